@@ -1,0 +1,88 @@
+//! Robots compiled into praxis, so every command works from any folder.
+
+use crate::{RobotModel, UrdfSource};
+
+/// The bundled Panda URDF text (see the comment at its top for where each number comes from).
+pub const PANDA_URDF: &str = include_str!("panda.urdf");
+
+/// Names of the bundled robots, as the CLI accepts them.
+pub const NAMES: &[&str] = &["panda"];
+
+/// The thesis's names of the Panda's nine DoF (seed 001, Fig 2.2), in joint-vector order.
+pub const PANDA_ALIASES: [(&str, &str); 9] = [
+    ("panda_joint1", "SHOULDER_ROT"),
+    ("panda_joint2", "SHOULDER"),
+    ("panda_joint3", "ELBOW_START_ROT"),
+    ("panda_joint4", "ELBOW"),
+    ("panda_joint5", "ELBOW_END_ROT"),
+    ("panda_joint6", "WRIST"),
+    ("panda_joint7", "WRIST_ROT"),
+    ("panda_finger_joint1", "FINGER1"),
+    ("panda_finger_joint2", "FINGER2"),
+];
+
+/// The Panda's rest pose: Franka's "ready" posture (0, −π/4, 0, −3π/4, 0, π/2, π/4) with the
+/// gripper open (0.04 m per finger).
+pub const PANDA_REST: [f64; 9] = [
+    0.0,
+    -std::f64::consts::FRAC_PI_4,
+    0.0,
+    -3.0 * std::f64::consts::FRAC_PI_4,
+    0.0,
+    std::f64::consts::FRAC_PI_2,
+    std::f64::consts::FRAC_PI_4,
+    0.04,
+    0.04,
+];
+
+/// Link pairs of the Panda that touch by construction and are never reported as collisions
+/// (parent–child pairs are always allowed).
+pub const PANDA_ALLOWED_CONTACTS: [(&str, &str); 3] = [
+    // The wrist flange (link7) carries the hand through the massless link8 frame.
+    ("panda_link7", "panda_hand"),
+    // Closed fingers touch each other.
+    ("panda_leftfinger", "panda_rightfinger"),
+    // The fingers' roots sit on the flange side of the hand, next to link7's capsule.
+    ("panda_link7", "panda_leftfinger"),
+];
+
+/// The Franka Emika Panda: 9 actuated DoF (7 arm joints, 2 fingers), end effector
+/// `panda_grasptarget` (between the fingertips), aliases from the thesis.
+pub fn panda() -> RobotModel {
+    build_panda().expect("the bundled Panda URDF is valid (checked by the crate's tests)")
+}
+
+fn build_panda() -> Result<RobotModel, Box<dyn std::error::Error>> {
+    let mut m = RobotModel::from_urdf(&UrdfSource {
+        text: PANDA_URDF,
+        name: "<bundled panda>".into(),
+        base_dir: None,
+    })?;
+    for (joint, alias) in PANDA_ALIASES {
+        m.set_alias(joint, alias)?;
+    }
+    for (a, b) in PANDA_ALLOWED_CONTACTS {
+        m.allow_contact(a, b)?;
+    }
+    m.set_rest_pose(&PANDA_REST)?;
+    m.set_end_effector("panda_grasptarget")?;
+    Ok(m)
+}
+
+/// A bundled robot by name (`panda`), or `None`.
+pub fn by_name(name: &str) -> Option<RobotModel> {
+    match name.to_ascii_lowercase().as_str() {
+        "panda" => Some(panda()),
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bundled_panda_builds() {
+        build_panda().unwrap();
+    }
+}

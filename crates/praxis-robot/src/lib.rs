@@ -1,0 +1,37 @@
+//! # praxis-robot
+//!
+//! Robot models and kinematics for praxis: URDF loading with validation ([`RobotModel`]),
+//! the bundled Franka Emika Panda ([`bundled::panda`]), DoF masks ([`DofMask`]), forward
+//! kinematics and geometric Jacobians ([`KinematicTree`]), numeric inverse kinematics
+//! ([`IkSolver`]) and kinematic collision checks ([`CollisionChecker`]).
+//!
+//! ```
+//! use praxis_robot::{bundled, KinematicTree};
+//! let panda = bundled::panda();
+//! let fk = KinematicTree::new(&panda);
+//! let mut frames = fk.frames_buffer();
+//! let tip = fk.forward_link(panda.rest_pose(), panda.end_effector(), &mut frames).unwrap();
+//! assert!(tip.translation.z > 0.0);
+//! ```
+#![warn(missing_docs)]
+
+pub use self::collision::{CollisionChecker, CollisionReport, Contact};
+pub use self::dof_mask::DofMask;
+pub use self::error::{LookupError, ModelError, SourceLocation};
+pub use self::ids::{JointId, LinkId};
+pub use self::ik::{IkError, IkSolution, IkSolver, IkSolverBuilder, IkTarget};
+pub use self::kinematics::{Frame, Jacobian, KinematicTree};
+pub use self::model::{
+    CollisionShape, Geometry, Inertial, Joint, JointKind, JointLimits, Link, Mimic, RobotModel,
+};
+pub use self::urdf::UrdfSource;
+
+pub mod bundled;
+pub mod collision;
+mod dof_mask;
+mod error;
+pub mod ik;
+mod ids;
+pub mod kinematics;
+pub mod model;
+pub mod urdf;

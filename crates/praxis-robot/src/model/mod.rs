@@ -1,0 +1,13 @@
+//! The robot model: links, joints, geometry and inertia, built from URDF.
+
+pub use self::geometry::{CollisionShape, Geometry};
+pub use self::inertial::Inertial;
+pub use self::joint::{Joint, JointKind, JointLimits, Mimic};
+pub use self::link::Link;
+pub use self::robot_model::RobotModel;
+
+mod geometry;
+mod inertial;
+mod joint;
+mod link;
+mod robot_model;
