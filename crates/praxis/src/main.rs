@@ -1,1 +1,40 @@
-fn main() {}
+//! `praxis`: the command line over the praxis libraries. Each command is a thin call
+//! into a library crate; this binary only parses arguments, prints and maps errors to
+//! exit codes (0 success, 1 a solver ran but found no solution, 2 bad input).
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod commands;
+
+/// praxis: simulated robots that learn motor skills.
+#[derive(Debug, Parser)]
+#[command(name = "praxis", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Robot models: show joints, forward/inverse kinematics, collision checks.
+    #[command(subcommand)]
+    Robot(commands::robot::RobotCommand),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Some(Command::Robot(cmd)) => commands::robot::run(cmd),
+        // The main job on bundled defaults.
+        None => commands::robot::run(commands::robot::RobotCommand::Demo(Default::default())),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            ExitCode::from(commands::exit_code(&err))
+        }
+    }
+}

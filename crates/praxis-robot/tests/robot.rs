@@ -1,0 +1,548 @@
+//! Integration tests of praxis-robot: FK against PyBullet, Jacobian against finite
+//! differences, IK round trips, URDF validation errors and collision checks.
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Point3, UnitQuaternion, Vector3};
+use praxis_robot::{
+    CollisionChecker, Contact, DofMask, Geometry, IkError, IkSolverBuilder, IkTarget, JointKind,
+    KinematicTree, LookupError, ModelError, RobotModel, UrdfSource, bundled,
+};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn random_pose(model: &RobotModel, rng: &mut ChaCha8Rng) -> Vec<f64> {
+    (0..model.dof())
+        .map(|i| {
+            let (lo, hi) = model.actuated_joint(i).limits.unwrap().sampling_range();
+            rng.random_range(lo..=hi)
+        })
+        .collect()
+}
+
+fn from_str(text: &str) -> Result<RobotModel, ModelError> {
+    RobotModel::from_urdf(&UrdfSource {
+        text,
+        name: "test.urdf".into(),
+        base_dir: None,
+    })
+}
+
+// ---------------------------------------------------------------------------------------
+// Bundled Panda
+
+#[test]
+fn bundled_panda_has_table_2_1_limits_and_aliases() {
+    let m = bundled::panda();
+    assert_eq!(m.dof(), 9);
+    let table = [
+        ("SHOULDER_ROT", -2.9671, 2.9671, 2.175),
+        ("SHOULDER", -1.8326, 1.8326, 2.175),
+        ("ELBOW_START_ROT", -2.9671, 2.9671, 2.175),
+        ("ELBOW", -3.1416, 0.0, 2.175),
+        ("ELBOW_END_ROT", -2.9671, 2.9671, 2.61),
+        ("WRIST", -0.0873, 3.8223, 2.61),
+        ("WRIST_ROT", -2.9671, 2.9671, 2.61),
+        ("FINGER1", 0.0, 0.04, 0.02),
+        ("FINGER2", 0.0, 0.04, 0.02),
+    ];
+    for (i, (alias, lo, hi, vel)) in table.into_iter().enumerate() {
+        assert_eq!(m.actuated_index(alias).unwrap(), i);
+        assert_eq!(m.actuated_index(&alias.to_lowercase()).unwrap(), i);
+        let l = m.actuated_joint(i).limits.unwrap();
+        assert_eq!((l.lower, l.upper, l.velocity), (lo, hi, vel), "{alias}");
+        let kind = if i < 7 { JointKind::Revolute } else { JointKind::Prismatic };
+        assert_eq!(m.actuated_joint(i).kind, kind);
+    }
+    // Realistic masses (Gaz et al. 2019: links 0-7 sum to 16.692 kg; hand 0.73 kg, fingers
+    // 2 x 0.015 kg; two virtual 1 g frames), and no massless link in the physics.
+    let total: f64 = m.links().iter().filter_map(|l| l.inertial.as_ref()).map(|i| i.mass).sum();
+    assert!((total - 17.454).abs() < 1e-3, "total mass {total}");
+    let link1 = m.link(m.link_id("panda_link1").unwrap()).inertial.as_ref().unwrap();
+    assert_eq!(link1.mass, 4.970684);
+    assert!(m.links().iter().all(|l| l.inertial.is_some()));
+    assert_eq!(m.link(m.end_effector()).name, "panda_grasptarget");
+}
+
+/// PyBullet's FK of its own panda.urdf (scripts/pybullet_fk_fixture.py) agrees with praxis's
+/// FK of the bundled Panda to 1e-6 m and 1e-6 in the quaternion.
+#[test]
+fn fk_matches_pybullet() {
+    let m = bundled::panda();
+    let kin = KinematicTree::new(&m);
+    let mut frames = kin.frames_buffer();
+    let text = include_str!("fixtures/panda_fk_pybullet.csv");
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let mut rows = 0;
+    for line in lines {
+        let v: Vec<f64> = line.split(',').map(|f| f.parse().unwrap()).collect();
+        kin.forward(&v[..9], &mut frames).unwrap();
+        for (k, name) in ["panda_hand", "panda_grasptarget", "panda_leftfinger"].iter().enumerate() {
+            let base = 9 + 7 * k;
+            assert!(header[base].starts_with(name));
+            let f = frames[m.link_id(name).unwrap().index()];
+            let p = Vector3::new(v[base], v[base + 1], v[base + 2]);
+            assert!((f.translation - p).norm() < 1e-6, "{name} {line}: {} vs {p}", f.translation);
+            let q = nalgebra::Quaternion::new(v[base + 6], v[base + 3], v[base + 4], v[base + 5]);
+            let ours = f.quaternion();
+            let d = (ours.coords - q.coords).norm().min((ours.coords + q.coords).norm());
+            assert!(d < 1e-6, "{name} orientation differs by {d}");
+        }
+        rows += 1;
+    }
+    assert_eq!(rows, 200);
+}
+
+#[test]
+fn forward_link_and_batches_agree_with_full_forward() {
+    let m = bundled::panda();
+    let kin = KinematicTree::new(&m);
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let ee = m.end_effector();
+    let n = 10_000;
+    let qs: Vec<f64> = (0..n).flat_map(|_| random_pose(&m, &mut rng)).collect();
+    let mut serial = vec![[0.0; 3]; n];
+    let mut parallel = vec![[0.0; 3]; n];
+    kin.positions_batch(&qs, ee, &mut serial).unwrap();
+    kin.positions_batch_parallel(&qs, ee, &mut parallel).unwrap();
+    assert_eq!(serial, parallel);
+    let mut frames = kin.frames_buffer();
+    for (row, p) in qs.chunks(9).zip(&serial).step_by(997) {
+        kin.forward(row, &mut frames).unwrap();
+        let t = frames[ee.index()].translation;
+        assert_eq!([t.x, t.y, t.z], *p);
+    }
+    let mut short = vec![[0.0; 3]; n - 1];
+    assert!(matches!(
+        kin.positions_batch(&qs, ee, &mut short),
+        Err(LookupError::WrongLength { .. })
+    ));
+    assert!(matches!(
+        kin.forward(&[0.0; 3], &mut frames),
+        Err(LookupError::WrongLength { expected: 9, got: 3 })
+    ));
+}
+
+// ---------------------------------------------------------------------------------------
+// Jacobian
+
+#[test]
+fn jacobian_matches_central_finite_differences() {
+    let m = bundled::panda();
+    let kin = KinematicTree::new(&m);
+    let mut frames = kin.frames_buffer();
+    let mut jac = praxis_robot::Jacobian::zeros(m.dof());
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let point = Point3::new(0.01, -0.02, 0.03);
+    let h = 1e-6;
+    for link_name in ["panda_grasptarget", "panda_leftfinger", "panda_link4"] {
+        let link = m.link_id(link_name).unwrap();
+        for _ in 0..50 {
+            let q = random_pose(&m, &mut rng);
+            kin.jacobian(&q, link, &point, &mut frames, &mut jac).unwrap();
+            for c in 0..m.dof() {
+                let (mut qp, mut qm) = (q.clone(), q.clone());
+                qp[c] += h;
+                qm[c] -= h;
+                let fp = kin.forward_link(&qp, link, &mut frames).unwrap();
+                let fm = kin.forward_link(&qm, link, &mut frames).unwrap();
+                let dp = (fp.transform_point(&point) - fm.transform_point(&point)) / (2.0 * h);
+                // The rotation between the two poses is exp([w]x 2h); its skew part gives w.
+                let r = fp.rotation * fm.rotation.transpose();
+                let dr = Vector3::new(r[(2, 1)] - r[(1, 2)], r[(0, 2)] - r[(2, 0)], r[(1, 0)] - r[(0, 1)])
+                    / (4.0 * h);
+                assert!((jac.linear(c) - dp).norm() < 1e-6, "{link_name} col {c}: {} vs {dp}", jac.linear(c));
+                assert!((jac.angular(c) - dr).norm() < 1e-6, "{link_name} col {c} angular");
+            }
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// IK
+
+#[test]
+fn ik_position_round_trip_succeeds_at_least_99_5_percent() {
+    let m = bundled::panda();
+    let kin = KinematicTree::new(&m);
+    let mut frames = kin.frames_buffer();
+    let mask = DofMask::from_names(&m, &["SHOULDER_ROT", "SHOULDER", "ELBOW_START_ROT", "ELBOW", "ELBOW_END_ROT", "WRIST", "WRIST_ROT"]).unwrap();
+    let mut solver = IkSolverBuilder::new(&m).dof_mask(mask).seed(1).build();
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let n = 2000;
+    let mut ok = 0;
+    for _ in 0..n {
+        let q = random_pose(&m, &mut rng);
+        let target = kin.forward_link(&q, m.end_effector(), &mut frames).unwrap().translation;
+        if let Ok(s) = solver.solve(&IkTarget::Position(target)) {
+            let got = kin.forward_link(&s.q, m.end_effector(), &mut frames).unwrap().translation;
+            assert!((got - target).norm() <= 1e-4);
+            assert!(m.check_joint_vector(&s.q, true).is_ok(), "solution within limits");
+            ok += 1;
+        }
+    }
+    assert!(ok as f64 / n as f64 >= 0.995, "success {ok}/{n}");
+}
+
+#[test]
+fn ik_full_pose_round_trip() {
+    let m = bundled::panda();
+    let kin = KinematicTree::new(&m);
+    let mut frames = kin.frames_buffer();
+    let mut solver = IkSolverBuilder::new(&m).seed(2).build();
+    let mut rng = ChaCha8Rng::seed_from_u64(12);
+    let n = 300;
+    let mut ok = 0;
+    for _ in 0..n {
+        let q = random_pose(&m, &mut rng);
+        let target = kin.forward_link(&q, m.end_effector(), &mut frames).unwrap().to_isometry();
+        if let Ok(s) = solver.solve(&IkTarget::Pose(target)) {
+            let got = kin.forward_link(&s.q, m.end_effector(), &mut frames).unwrap();
+            assert!((got.translation - target.translation.vector).norm() <= 1e-4);
+            assert!(got.quaternion().angle_to(&target.rotation) <= 1e-3);
+            ok += 1;
+        }
+    }
+    assert!(ok as f64 / n as f64 >= 0.98, "success {ok}/{n}");
+}
+
+#[test]
+fn ik_reports_structured_error_for_unreachable_target() {
+    let m = bundled::panda();
+    let mut solver = IkSolverBuilder::new(&m).restarts(3).build();
+    match solver.solve(&IkTarget::Position(Vector3::new(3.0, 0.0, 0.5))) {
+        Err(IkError::NotConverged { best_position_error, restarts, best, .. }) => {
+            assert!(best_position_error > 1.5);
+            assert_eq!(restarts, 3);
+            assert_eq!(best.len(), 9);
+        }
+        other => panic!("expected NotConverged, got {other:?}"),
+    }
+    assert!(matches!(
+        solver.solve(&IkTarget::Position(Vector3::new(f64::NAN, 0.0, 0.0))),
+        Err(IkError::TargetNotFinite)
+    ));
+}
+
+#[test]
+fn ik_respects_the_dof_mask() {
+    let m = bundled::panda();
+    let kin = KinematicTree::new(&m);
+    let mut frames = kin.frames_buffer();
+    let mask = DofMask::from_names(&m, &["SHOULDER", "ELBOW"]).unwrap();
+    let mut q = m.rest_pose().to_vec();
+    q[1] = 0.3;
+    q[3] = -1.2;
+    let target = kin.forward_link(&q, m.end_effector(), &mut frames).unwrap().translation;
+    let s = IkSolverBuilder::new(&m).dof_mask(mask.clone()).build().solve(&IkTarget::Position(target)).unwrap();
+    for i in 0..9 {
+        if !mask.is_enabled(i) {
+            assert_eq!(s.q[i], m.rest_pose()[i], "joint {i} stays locked");
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// DoF masks
+
+#[test]
+fn dof_mask_locks_disabled_joints_at_rest() {
+    let m = bundled::panda();
+    let mask = DofMask::from_names(&m, &["SHOULDER", "panda_joint4"]).unwrap();
+    assert_eq!(mask.indices(), &[1, 3]);
+    let mut full = vec![0.0; 9];
+    mask.expand(&[0.5, -1.0], m.rest_pose(), &mut full).unwrap();
+    let mut expected = m.rest_pose().to_vec();
+    expected[1] = 0.5;
+    expected[3] = -1.0;
+    assert_eq!(full, expected);
+    assert_eq!(mask.reduce(&full), vec![0.5, -1.0]);
+    assert!(mask.expand(&[0.5], m.rest_pose(), &mut full).is_err());
+    assert!(matches!(
+        DofMask::from_names(&m, &["KNEE"]),
+        Err(LookupError::UnknownJoint { .. })
+    ));
+}
+
+// ---------------------------------------------------------------------------------------
+// Collision checks
+
+#[test]
+fn rest_pose_is_collision_free() {
+    let m = bundled::panda();
+    let c = CollisionChecker::new(&m).unwrap();
+    assert!(c.check(m.rest_pose()).unwrap().is_free());
+    assert!(c.check(&[0.0; 9]).unwrap().is_free(), "zero pose");
+}
+
+#[test]
+fn folded_pose_self_collides() {
+    let m = bundled::panda();
+    let c = CollisionChecker::new(&m).unwrap();
+    // Elbow folded fully: the hand comes back onto the upper arm.
+    let q = [0.0, 0.0, 0.0, -3.0, 0.0, 0.0, 0.0, 0.04, 0.04];
+    let report = c.check(&q).unwrap();
+    let hand = m.link_id("panda_hand").unwrap();
+    let link3 = m.link_id("panda_link3").unwrap();
+    assert!(report.contacts.contains(&Contact::SelfCollision { a: link3, b: hand }), "{report:?}");
+    let mut scratch = c.scratch();
+    assert!(c.check_with(&q, &mut scratch).unwrap().is_some());
+    assert!(c.check_with(m.rest_pose(), &mut scratch).unwrap().is_none());
+}
+
+#[test]
+fn pose_below_the_floor_is_flagged() {
+    let m = bundled::panda();
+    let c = CollisionChecker::new(&m).unwrap();
+    // Shoulder pitched fully forward with the elbow stretched: the wrist goes through the floor.
+    let q = [0.0, 1.8, 0.0, -0.1, 0.0, 1.5, 0.0, 0.04, 0.04];
+    let report = c.check(&q).unwrap();
+    let floor: Vec<_> = report
+        .contacts
+        .iter()
+        .filter_map(|c| match c {
+            Contact::Floor { link, lowest_z } => Some((*link, *lowest_z)),
+            _ => None,
+        })
+        .collect();
+    assert!(!floor.is_empty(), "{report:?}");
+    assert!(floor.iter().all(|(_, z)| *z < 0.0));
+}
+
+#[test]
+fn allowed_and_adjacent_pairs_are_not_reported() {
+    let m = bundled::panda();
+    let c = CollisionChecker::new(&m).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    for _ in 0..2000 {
+        let q = random_pose(&m, &mut rng);
+        for contact in c.check(&q).unwrap().contacts {
+            if let Contact::SelfCollision { a, b } = contact {
+                assert!(!m.is_contact_allowed(a, b));
+            }
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// URDF loading and errors
+
+const TWO_LINK: &str = r#"<robot name="two">
+  <link name="base"/>
+  <link name="arm">
+    <inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial>
+    <collision><origin xyz="0 0 0.25"/><geometry><cylinder radius="0.05" length="0.5"/></geometry></collision>
+  </link>
+  <link name="finger"/>
+  <link name="twin"/>
+  <link name="wheel"/>
+  <joint name="j1" type="revolute">
+    <parent link="base"/><child link="arm"/><origin xyz="0 0 0.1" rpy="0 0 0"/>
+    <axis xyz="0 1 0"/><limit lower="-1" upper="1" velocity="2" effort="10"/>
+  </joint>
+  <joint name="slide" type="prismatic">
+    <parent link="arm"/><child link="finger"/><origin xyz="0 0 0.5"/>
+    <axis xyz="1 0 0"/><limit lower="0" upper="0.1" velocity="0.1" effort="5"/>
+  </joint>
+  <joint name="follow" type="prismatic">
+    <parent link="arm"/><child link="twin"/><origin xyz="0 0 0.5"/>
+    <axis xyz="1 0 0"/><limit lower="-0.2" upper="0" velocity="0.1" effort="5"/>
+    <mimic joint="slide" multiplier="-2" offset="0.01"/>
+  </joint>
+  <joint name="spin" type="continuous">
+    <parent link="base"/><child link="wheel"/><axis xyz="0 0 1"/>
+  </joint>
+</robot>"#;
+
+#[test]
+fn urdf_joint_types_limits_and_mimic() {
+    let m = from_str(TWO_LINK).unwrap();
+    assert_eq!(m.dof(), 3, "mimic joints are not actuated");
+    let names: Vec<&str> = (0..3).map(|i| m.actuated_joint(i).name.as_str()).collect();
+    assert_eq!(names, ["j1", "slide", "spin"]);
+    let spin = m.actuated_joint(2);
+    assert_eq!(spin.kind, JointKind::Continuous);
+    assert!(!spin.limits.unwrap().is_bounded());
+    let kin = KinematicTree::new(&m);
+    let mut frames = kin.frames_buffer();
+    kin.forward(&[0.0, 0.05, 0.0], &mut frames).unwrap();
+    let twin = frames[m.link_id("twin").unwrap().index()].translation;
+    assert!((twin - Vector3::new(-0.09, 0.0, 0.6)).norm() < 1e-12, "{twin}");
+    // Rotation about y by +0.5 rad moves the arm tip towards +x.
+    kin.forward(&[0.5, 0.0, 0.0], &mut frames).unwrap();
+    let tip = frames[m.link_id("finger").unwrap().index()].translation;
+    assert!((tip - Vector3::new(0.5 * 0.5f64.sin(), 0.0, 0.1 + 0.5 * 0.5f64.cos())).norm() < 1e-12);
+    let arm = m.link(m.link_id("arm").unwrap());
+    assert!(matches!(arm.collisions[0].geometry, Geometry::Cylinder { radius, length } if radius == 0.05 && length == 0.5));
+    // A mimic's Jacobian column folds into its source.
+    let mut jac = praxis_robot::Jacobian::zeros(3);
+    kin.jacobian(&[0.0, 0.0, 0.0], m.link_id("twin").unwrap(), &Point3::origin(), &mut frames, &mut jac).unwrap();
+    assert!((jac.linear(1) - Vector3::new(-2.0, 0.0, 0.0)).norm() < 1e-12);
+    // Continuous joints are unbounded but still sampled in [-pi, pi].
+    assert_eq!(spin.limits.unwrap().sampling_range(), (-std::f64::consts::PI, std::f64::consts::PI));
+    assert!(m.check_joint_vector(&[0.0, 0.0, 100.0], true).is_ok());
+    assert!(matches!(m.check_joint_vector(&[2.0, 0.0, 0.0], true), Err(LookupError::OutOfLimits { .. })));
+}
+
+fn error_of(text: &str) -> ModelError {
+    match from_str(text) {
+        Ok(_) => panic!("expected an error"),
+        Err(e) => e,
+    }
+}
+
+#[test]
+fn malformed_xml_is_a_parse_error() {
+    let e = error_of("<robot name=\"x\"><link name=\"a\"></robot>");
+    assert!(matches!(e, ModelError::Parse { .. }), "{e:?}");
+    assert!(e.to_string().contains("test.urdf"), "{e}");
+}
+
+#[test]
+fn unknown_parent_link_names_joint_and_line() {
+    let text = TWO_LINK.replace(r#"<parent link="arm"/><child link="finger"/>"#, r#"<parent link="elbow"/><child link="finger"/>"#);
+    let e = error_of(&text);
+    match &e {
+        ModelError::UnknownLink { at, role, link } => {
+            assert_eq!((*role, link.as_str()), ("parent", "elbow"));
+            assert_eq!(at.element, "joint 'slide'");
+            assert_eq!(at.line, Some(14));
+        }
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(e.to_string(), "test.urdf:14: joint 'slide': unknown parent link 'elbow'");
+}
+
+#[test]
+fn kinematic_loop_is_rejected() {
+    // arm -> base closes a cycle (base then has a parent, and no root remains).
+    let text = TWO_LINK.replace(
+        "</robot>",
+        r#"<joint name="back" type="fixed"><parent link="wheel"/><child link="base"/></joint></robot>"#,
+    );
+    assert!(matches!(error_of(&text), ModelError::KinematicLoop { .. }));
+    // A link with two parents.
+    let text = TWO_LINK.replace(
+        "</robot>",
+        r#"<joint name="again" type="fixed"><parent link="base"/><child link="finger"/></joint></robot>"#,
+    );
+    let e = error_of(&text);
+    assert!(matches!(e, ModelError::KinematicLoop { ref link, .. } if link == "finger"), "{e:?}");
+}
+
+#[test]
+fn nan_and_negative_limits_are_rejected() {
+    let text = TWO_LINK.replace(r#"lower="-1" upper="1""#, r#"lower="NaN" upper="1""#);
+    let e = error_of(&text);
+    assert!(matches!(e, ModelError::InvalidValue { field: "limit lower", .. }), "{e:?}");
+    assert!(e.to_string().contains("joint 'j1'"));
+    let text = TWO_LINK.replace(r#"velocity="2""#, r#"velocity="-2""#);
+    assert!(matches!(error_of(&text), ModelError::InvalidValue { field: "limit velocity", value, .. } if value == -2.0));
+    let text = TWO_LINK.replace(r#"lower="-1" upper="1""#, r#"lower="1" upper="-1""#);
+    assert!(matches!(error_of(&text), ModelError::InvalidValue { why: "is above the upper limit", .. }));
+    let text = TWO_LINK.replace(r#"<mass value="1"/>"#, r#"<mass value="-1"/>"#);
+    assert!(matches!(error_of(&text), ModelError::InvalidValue { field: "inertial mass", .. }));
+    let text = TWO_LINK.replace(r#"radius="0.05""#, r#"radius="0""#);
+    assert!(matches!(error_of(&text), ModelError::InvalidValue { field: "cylinder radius", .. }));
+}
+
+#[test]
+fn bad_mimic_and_joint_type_are_rejected() {
+    let text = TWO_LINK.replace(r#"<mimic joint="slide""#, r#"<mimic joint="nope""#);
+    assert!(matches!(error_of(&text), ModelError::BadMimic { why: "no such joint", .. }));
+    let text = TWO_LINK.replace(r#"type="continuous""#, r#"type="floating""#);
+    assert!(matches!(error_of(&text), ModelError::UnsupportedJoint { .. }));
+    let text = TWO_LINK.replace(r#"<axis xyz="0 1 0"/>"#, r#"<axis xyz="0 0 0"/>"#);
+    assert!(matches!(error_of(&text), ModelError::ZeroAxis { .. }));
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("praxis-robot-test-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+const MESH_URDF: &str = r#"<robot name="m">
+  <link name="base"><collision><geometry><mesh filename="MESH" scale="2 2 2"/></geometry></collision></link>
+</robot>"#;
+
+#[test]
+fn missing_mesh_is_reported_with_the_resolved_path() {
+    let dir = temp_dir("missing");
+    let path = dir.join("robot.urdf");
+    std::fs::write(&path, MESH_URDF.replace("MESH", "package://pkg/meshes/base.obj")).unwrap();
+    let e = RobotModel::from_urdf_file(&path).unwrap_err();
+    match &e {
+        ModelError::MissingMesh { filename, resolved, at } => {
+            assert_eq!(filename, "package://pkg/meshes/base.obj");
+            assert!(resolved.starts_with(&dir));
+            assert_eq!(at.line, Some(2));
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn relative_and_package_meshes_become_convex_hulls() {
+    let dir = temp_dir("mesh");
+    std::fs::create_dir_all(dir.join("meshes")).unwrap();
+    let cube: String = (0..8)
+        .map(|i| format!("v {} {} {}\n", i & 1, (i >> 1) & 1, (i >> 2) & 1))
+        .collect();
+    std::fs::write(dir.join("meshes/cube.obj"), cube).unwrap();
+    for filename in ["meshes/cube.obj", "package://anything/meshes/cube.obj", "package://meshes/cube.obj"] {
+        let path = dir.join("robot.urdf");
+        std::fs::write(&path, MESH_URDF.replace("MESH", filename)).unwrap();
+        let m = RobotModel::from_urdf_file(&path).unwrap();
+        match &m.links()[0].collisions[0].geometry {
+            Geometry::ConvexHull { points } => {
+                assert_eq!(points.len(), 8);
+                assert!(points.iter().any(|p| p.x == 2.0 && p.y == 2.0 && p.z == 2.0), "scaled");
+            }
+            other => panic!("{other:?}"),
+        }
+        CollisionChecker::new(&m).unwrap();
+    }
+    std::fs::write(dir.join("meshes/cube.dae"), "<COLLADA/>").unwrap();
+    let path = dir.join("robot.urdf");
+    std::fs::write(&path, MESH_URDF.replace("MESH", "meshes/cube.dae")).unwrap();
+    let e = RobotModel::from_urdf_file(&path).unwrap_err();
+    assert!(matches!(e, ModelError::BadMesh { .. }));
+    assert!(e.to_string().contains("unsupported mesh format '.dae'"), "{e}");
+}
+
+#[test]
+fn pybullet_style_urdf_file_loads_from_disk() {
+    // The bundled text written to disk loads identically from a file path.
+    let dir = temp_dir("file");
+    let path = dir.join("panda.urdf");
+    std::fs::write(&path, bundled::PANDA_URDF).unwrap();
+    let from_file = RobotModel::from_urdf_file(&path).unwrap();
+    assert_eq!(from_file.dof(), 9);
+    let bundled_joints: Vec<_> = bundled::panda()
+        .joints()
+        .iter()
+        .map(|j| {
+            let mut j = j.clone();
+            j.alias = None;
+            j
+        })
+        .collect();
+    assert_eq!(from_file.joints(), bundled_joints.as_slice());
+    let e = RobotModel::from_urdf_file(Path::new("/nonexistent/robot.urdf")).unwrap_err();
+    assert!(matches!(e, ModelError::Io { .. }));
+}
+
+#[test]
+fn rotation_convention_is_urdf_rpy() {
+    // URDF rpy = fixed-axis roll, pitch, yaw: R = Rz(y) Ry(p) Rx(r).
+    let text = r#"<robot name="r"><link name="a"/><link name="b"/>
+      <joint name="j" type="fixed"><parent link="a"/><child link="b"/><origin xyz="0 0 0" rpy="0.1 0.2 0.3"/></joint></robot>"#;
+    let m = from_str(text).unwrap();
+    let r = m.joints()[0].origin.rotation;
+    let expected = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 0.3)
+        * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), 0.2)
+        * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 0.1);
+    assert!(r.angle_to(&expected) < 1e-12);
+}
