@@ -38,7 +38,10 @@ impl Contact {
                 format!("{} / {}", model.link(a).name, model.link(b).name)
             }
             Contact::Floor { link, lowest_z } => {
-                format!("{} below the floor (z = {lowest_z:.4} m)", model.link(link).name)
+                format!(
+                    "{} below the floor (z = {lowest_z:.4} m)",
+                    model.link(link).name
+                )
             }
         }
     }
@@ -104,15 +107,16 @@ impl CollisionChecker {
         let mut shapes = Vec::new();
         for (li, link) in model.links().iter().enumerate() {
             for c in &link.collisions {
-                let (shape, extra) = parry_shape(&c.geometry).ok_or_else(|| ModelError::BadMesh {
-                    at: SourceLocation {
-                        source: model.name().to_owned(),
-                        element: format!("link '{}'", link.name),
-                        line: None,
-                    },
-                    resolved: Default::default(),
-                    why: "the mesh's convex hull is degenerate (flat or empty)".into(),
-                })?;
+                let (shape, extra) =
+                    parry_shape(&c.geometry).ok_or_else(|| ModelError::BadMesh {
+                        at: SourceLocation {
+                            source: model.name().to_owned(),
+                            element: format!("link '{}'", link.name),
+                            line: None,
+                        },
+                        resolved: Default::default(),
+                        why: "the mesh's convex hull is degenerate (flat or empty)".into(),
+                    })?;
                 let local = Frame::from_isometry(&(c.origin * extra));
                 shapes.push(ShapeEntry {
                     link: li,
@@ -278,7 +282,10 @@ fn parry_shape(g: &Geometry) -> Option<(SharedShape, Isometry3<f64>)> {
                 .iter()
                 .map(|p| Vector::new(p.x as f32, p.y as f32, p.z as f32))
                 .collect();
-            (SharedShape::new(ConvexPolyhedron::from_convex_hull(&pts)?), id)
+            (
+                SharedShape::new(ConvexPolyhedron::from_convex_hull(&pts)?),
+                id,
+            )
         }
     })
 }

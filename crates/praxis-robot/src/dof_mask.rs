@@ -1,7 +1,9 @@
 //! Selecting which actuated joints are free; the others stay locked at the rest pose.
 
-use crate::error::LookupError;
 use crate::RobotModel;
+use rand::Rng;
+
+use crate::error::LookupError;
 
 /// The enabled subset of a model's actuated joints.
 ///
@@ -20,7 +22,10 @@ impl DofMask {
     }
 
     /// Enable the named joints (URDF names or aliases such as `SHOULDER`); the rest are locked.
-    pub fn from_names<S: AsRef<str>>(model: &RobotModel, names: &[S]) -> Result<DofMask, LookupError> {
+    pub fn from_names<S: AsRef<str>>(
+        model: &RobotModel,
+        names: &[S],
+    ) -> Result<DofMask, LookupError> {
         let mut flags = vec![false; model.dof()];
         for n in names {
             flags[model.actuated_index(n.as_ref().trim())?] = true;
@@ -60,7 +65,12 @@ impl DofMask {
     }
 
     /// Write a full joint vector: `reduced` values at the enabled entries, `rest` elsewhere.
-    pub fn expand(&self, reduced: &[f64], rest: &[f64], full: &mut [f64]) -> Result<(), LookupError> {
+    pub fn expand(
+        &self,
+        reduced: &[f64],
+        rest: &[f64],
+        full: &mut [f64],
+    ) -> Result<(), LookupError> {
         if reduced.len() != self.count() {
             return Err(LookupError::WrongLength {
                 expected: self.count(),
@@ -82,6 +92,20 @@ impl DofMask {
 
     /// The enabled entries of a full joint vector.
     pub fn reduce(&self, full: &[f64]) -> Vec<f64> {
-        self.indices.iter().filter_map(|&i| full.get(i).copied()).collect()
+        self.indices
+            .iter()
+            .filter_map(|&i| full.get(i).copied())
+            .collect()
+    }
+
+    /// Draw the enabled entries of `full` uniformly within their limits (continuous joints
+    /// in [−π, π]); disabled entries are left as they are.
+    pub fn sample<R: Rng + ?Sized>(&self, model: &RobotModel, rng: &mut R, full: &mut [f64]) {
+        for &i in &self.indices {
+            let (lo, hi) = model.sampling_range(i);
+            if let Some(v) = full.get_mut(i) {
+                *v = rng.random_range(lo..=hi);
+            }
+        }
     }
 }

@@ -85,7 +85,9 @@ pub enum ModelError {
         roots: Vec<String>,
     },
     /// A joint type praxis does not model (floating, planar, spherical).
-    #[error("{at}: unsupported joint type '{kind}' (praxis supports revolute, continuous, prismatic and fixed)")]
+    #[error(
+        "{at}: unsupported joint type '{kind}' (praxis supports revolute, continuous, prismatic and fixed)"
+    )]
     UnsupportedJoint {
         /// Where.
         at: SourceLocation,

@@ -143,16 +143,7 @@ impl<'m> IkSolverBuilder<'m> {
                     .map_or((f64::NEG_INFINITY, f64::INFINITY), |l| (l.lower, l.upper))
             })
             .collect();
-        let sampling = (0..model.dof())
-            .map(|i| {
-                model
-                    .actuated_joint(i)
-                    .limits
-                    .map_or((-std::f64::consts::PI, std::f64::consts::PI), |l| {
-                        l.sampling_range()
-                    })
-            })
-            .collect();
+        let sampling = (0..model.dof()).map(|i| model.sampling_range(i)).collect();
         IkSolver {
             frames: kin.frames_buffer(),
             jac: Jacobian::zeros(kin.dof()),
@@ -203,7 +194,11 @@ fn error(target: &IkTarget, f: &Frame, point: &Point3<f64>) -> (Vector6<f64>, f6
             let e = t.translation.vector - p;
             let current = Rotation3::from_matrix_unchecked(f.rotation);
             let w = (t.rotation.to_rotation_matrix() * current.transpose()).scaled_axis();
-            (Vector6::new(e.x, e.y, e.z, w.x, w.y, w.z), e.norm(), w.norm())
+            (
+                Vector6::new(e.x, e.y, e.z, w.x, w.y, w.z),
+                e.norm(),
+                w.norm(),
+            )
         }
     }
 }
@@ -216,7 +211,11 @@ impl IkSolver {
     }
 
     /// Solve starting from `initial` (a full joint vector; disabled joints keep its values).
-    pub fn solve_from(&mut self, target: &IkTarget, initial: &[f64]) -> Result<IkSolution, IkError> {
+    pub fn solve_from(
+        &mut self,
+        target: &IkTarget,
+        initial: &[f64],
+    ) -> Result<IkSolution, IkError> {
         let finite = match target {
             IkTarget::Position(p) => p.iter().all(|v| v.is_finite()),
             IkTarget::Pose(t) => {
@@ -254,9 +253,9 @@ impl IkSolver {
                 }
             }
             let mut lambda = 1e-3;
-            let mut tip = self
-                .kin
-                .jacobian(&q, self.link, &self.point, &mut self.frames, &mut self.jac)?;
+            let mut tip =
+                self.kin
+                    .jacobian(&q, self.link, &self.point, &mut self.frames, &mut self.jac)?;
             let (mut e, mut pe, mut oe) = error(target, &tip, &self.point);
             for _ in 0..self.max_iterations {
                 let cost = e.norm_squared();
@@ -303,9 +302,13 @@ impl IkSolver {
                 if e_new.norm_squared() < cost {
                     std::mem::swap(&mut q, &mut trial);
                     lambda = (lambda * 0.3).max(1e-9);
-                    tip = self
-                        .kin
-                        .jacobian(&q, self.link, &self.point, &mut self.frames, &mut self.jac)?;
+                    tip = self.kin.jacobian(
+                        &q,
+                        self.link,
+                        &self.point,
+                        &mut self.frames,
+                        &mut self.jac,
+                    )?;
                     let _ = tip;
                     (e, pe, oe) = (e_new, pe_new, oe_new);
                 } else {

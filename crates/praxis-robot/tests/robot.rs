@@ -8,16 +8,13 @@ use praxis_robot::{
     CollisionChecker, Contact, DofMask, Geometry, IkError, IkSolverBuilder, IkTarget, JointKind,
     KinematicTree, LookupError, ModelError, RobotModel, UrdfSource, bundled,
 };
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 fn random_pose(model: &RobotModel, rng: &mut ChaCha8Rng) -> Vec<f64> {
-    (0..model.dof())
-        .map(|i| {
-            let (lo, hi) = model.actuated_joint(i).limits.unwrap().sampling_range();
-            rng.random_range(lo..=hi)
-        })
-        .collect()
+    let mut q = model.rest_pose().to_vec();
+    DofMask::all(model).sample(model, rng, &mut q);
+    q
 }
 
 fn from_str(text: &str) -> Result<RobotModel, ModelError> {
@@ -32,6 +29,7 @@ fn from_str(text: &str) -> Result<RobotModel, ModelError> {
 // Bundled Panda
 
 #[test]
+#[allow(clippy::approx_constant)] // -3.1416 is Table 2.1's value, not pi
 fn bundled_panda_has_table_2_1_limits_and_aliases() {
     let m = bundled::panda();
     assert_eq!(m.dof(), 9);
@@ -51,14 +49,27 @@ fn bundled_panda_has_table_2_1_limits_and_aliases() {
         assert_eq!(m.actuated_index(&alias.to_lowercase()).unwrap(), i);
         let l = m.actuated_joint(i).limits.unwrap();
         assert_eq!((l.lower, l.upper, l.velocity), (lo, hi, vel), "{alias}");
-        let kind = if i < 7 { JointKind::Revolute } else { JointKind::Prismatic };
+        let kind = if i < 7 {
+            JointKind::Revolute
+        } else {
+            JointKind::Prismatic
+        };
         assert_eq!(m.actuated_joint(i).kind, kind);
     }
     // Realistic masses (Gaz et al. 2019: links 0-7 sum to 16.692 kg; hand 0.73 kg, fingers
     // 2 x 0.015 kg; two virtual 1 g frames), and no massless link in the physics.
-    let total: f64 = m.links().iter().filter_map(|l| l.inertial.as_ref()).map(|i| i.mass).sum();
+    let total: f64 = m
+        .links()
+        .iter()
+        .filter_map(|l| l.inertial.as_ref())
+        .map(|i| i.mass)
+        .sum();
     assert!((total - 17.454).abs() < 1e-3, "total mass {total}");
-    let link1 = m.link(m.link_id("panda_link1").unwrap()).inertial.as_ref().unwrap();
+    let link1 = m
+        .link(m.link_id("panda_link1").unwrap())
+        .inertial
+        .as_ref()
+        .unwrap();
     assert_eq!(link1.mass, 4.970684);
     assert!(m.links().iter().all(|l| l.inertial.is_some()));
     assert_eq!(m.link(m.end_effector()).name, "panda_grasptarget");
@@ -78,15 +89,24 @@ fn fk_matches_pybullet() {
     for line in lines {
         let v: Vec<f64> = line.split(',').map(|f| f.parse().unwrap()).collect();
         kin.forward(&v[..9], &mut frames).unwrap();
-        for (k, name) in ["panda_hand", "panda_grasptarget", "panda_leftfinger"].iter().enumerate() {
+        for (k, name) in ["panda_hand", "panda_grasptarget", "panda_leftfinger"]
+            .iter()
+            .enumerate()
+        {
             let base = 9 + 7 * k;
             assert!(header[base].starts_with(name));
             let f = frames[m.link_id(name).unwrap().index()];
             let p = Vector3::new(v[base], v[base + 1], v[base + 2]);
-            assert!((f.translation - p).norm() < 1e-6, "{name} {line}: {} vs {p}", f.translation);
+            assert!(
+                (f.translation - p).norm() < 1e-6,
+                "{name} {line}: {} vs {p}",
+                f.translation
+            );
             let q = nalgebra::Quaternion::new(v[base + 6], v[base + 3], v[base + 4], v[base + 5]);
             let ours = f.quaternion();
-            let d = (ours.coords - q.coords).norm().min((ours.coords + q.coords).norm());
+            let d = (ours.coords - q.coords)
+                .norm()
+                .min((ours.coords + q.coords).norm());
             assert!(d < 1e-6, "{name} orientation differs by {d}");
         }
         rows += 1;
@@ -105,7 +125,8 @@ fn forward_link_and_batches_agree_with_full_forward() {
     let mut serial = vec![[0.0; 3]; n];
     let mut parallel = vec![[0.0; 3]; n];
     kin.positions_batch(&qs, ee, &mut serial).unwrap();
-    kin.positions_batch_parallel(&qs, ee, &mut parallel).unwrap();
+    kin.positions_batch_parallel(&qs, ee, &mut parallel)
+        .unwrap();
     assert_eq!(serial, parallel);
     let mut frames = kin.frames_buffer();
     for (row, p) in qs.chunks(9).zip(&serial).step_by(997) {
@@ -120,7 +141,10 @@ fn forward_link_and_batches_agree_with_full_forward() {
     ));
     assert!(matches!(
         kin.forward(&[0.0; 3], &mut frames),
-        Err(LookupError::WrongLength { expected: 9, got: 3 })
+        Err(LookupError::WrongLength {
+            expected: 9,
+            got: 3
+        })
     ));
 }
 
@@ -140,7 +164,8 @@ fn jacobian_matches_central_finite_differences() {
         let link = m.link_id(link_name).unwrap();
         for _ in 0..50 {
             let q = random_pose(&m, &mut rng);
-            kin.jacobian(&q, link, &point, &mut frames, &mut jac).unwrap();
+            kin.jacobian(&q, link, &point, &mut frames, &mut jac)
+                .unwrap();
             for c in 0..m.dof() {
                 let (mut qp, mut qm) = (q.clone(), q.clone());
                 qp[c] += h;
@@ -150,10 +175,20 @@ fn jacobian_matches_central_finite_differences() {
                 let dp = (fp.transform_point(&point) - fm.transform_point(&point)) / (2.0 * h);
                 // The rotation between the two poses is exp([w]x 2h); its skew part gives w.
                 let r = fp.rotation * fm.rotation.transpose();
-                let dr = Vector3::new(r[(2, 1)] - r[(1, 2)], r[(0, 2)] - r[(2, 0)], r[(1, 0)] - r[(0, 1)])
-                    / (4.0 * h);
-                assert!((jac.linear(c) - dp).norm() < 1e-6, "{link_name} col {c}: {} vs {dp}", jac.linear(c));
-                assert!((jac.angular(c) - dr).norm() < 1e-6, "{link_name} col {c} angular");
+                let dr = Vector3::new(
+                    r[(2, 1)] - r[(1, 2)],
+                    r[(0, 2)] - r[(2, 0)],
+                    r[(1, 0)] - r[(0, 1)],
+                ) / (4.0 * h);
+                assert!(
+                    (jac.linear(c) - dp).norm() < 1e-6,
+                    "{link_name} col {c}: {} vs {dp}",
+                    jac.linear(c)
+                );
+                assert!(
+                    (jac.angular(c) - dr).norm() < 1e-6,
+                    "{link_name} col {c} angular"
+                );
             }
         }
     }
@@ -167,18 +202,39 @@ fn ik_position_round_trip_succeeds_at_least_99_5_percent() {
     let m = bundled::panda();
     let kin = KinematicTree::new(&m);
     let mut frames = kin.frames_buffer();
-    let mask = DofMask::from_names(&m, &["SHOULDER_ROT", "SHOULDER", "ELBOW_START_ROT", "ELBOW", "ELBOW_END_ROT", "WRIST", "WRIST_ROT"]).unwrap();
+    let mask = DofMask::from_names(
+        &m,
+        &[
+            "SHOULDER_ROT",
+            "SHOULDER",
+            "ELBOW_START_ROT",
+            "ELBOW",
+            "ELBOW_END_ROT",
+            "WRIST",
+            "WRIST_ROT",
+        ],
+    )
+    .unwrap();
     let mut solver = IkSolverBuilder::new(&m).dof_mask(mask).seed(1).build();
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     let n = 2000;
     let mut ok = 0;
     for _ in 0..n {
         let q = random_pose(&m, &mut rng);
-        let target = kin.forward_link(&q, m.end_effector(), &mut frames).unwrap().translation;
+        let target = kin
+            .forward_link(&q, m.end_effector(), &mut frames)
+            .unwrap()
+            .translation;
         if let Ok(s) = solver.solve(&IkTarget::Position(target)) {
-            let got = kin.forward_link(&s.q, m.end_effector(), &mut frames).unwrap().translation;
+            let got = kin
+                .forward_link(&s.q, m.end_effector(), &mut frames)
+                .unwrap()
+                .translation;
             assert!((got - target).norm() <= 1e-4);
-            assert!(m.check_joint_vector(&s.q, true).is_ok(), "solution within limits");
+            assert!(
+                m.check_joint_vector(&s.q, true).is_ok(),
+                "solution within limits"
+            );
             ok += 1;
         }
     }
@@ -196,9 +252,14 @@ fn ik_full_pose_round_trip() {
     let mut ok = 0;
     for _ in 0..n {
         let q = random_pose(&m, &mut rng);
-        let target = kin.forward_link(&q, m.end_effector(), &mut frames).unwrap().to_isometry();
+        let target = kin
+            .forward_link(&q, m.end_effector(), &mut frames)
+            .unwrap()
+            .to_isometry();
         if let Ok(s) = solver.solve(&IkTarget::Pose(target)) {
-            let got = kin.forward_link(&s.q, m.end_effector(), &mut frames).unwrap();
+            let got = kin
+                .forward_link(&s.q, m.end_effector(), &mut frames)
+                .unwrap();
             assert!((got.translation - target.translation.vector).norm() <= 1e-4);
             assert!(got.quaternion().angle_to(&target.rotation) <= 1e-3);
             ok += 1;
@@ -212,7 +273,12 @@ fn ik_reports_structured_error_for_unreachable_target() {
     let m = bundled::panda();
     let mut solver = IkSolverBuilder::new(&m).restarts(3).build();
     match solver.solve(&IkTarget::Position(Vector3::new(3.0, 0.0, 0.5))) {
-        Err(IkError::NotConverged { best_position_error, restarts, best, .. }) => {
+        Err(IkError::NotConverged {
+            best_position_error,
+            restarts,
+            best,
+            ..
+        }) => {
             assert!(best_position_error > 1.5);
             assert_eq!(restarts, 3);
             assert_eq!(best.len(), 9);
@@ -234,8 +300,15 @@ fn ik_respects_the_dof_mask() {
     let mut q = m.rest_pose().to_vec();
     q[1] = 0.3;
     q[3] = -1.2;
-    let target = kin.forward_link(&q, m.end_effector(), &mut frames).unwrap().translation;
-    let s = IkSolverBuilder::new(&m).dof_mask(mask.clone()).build().solve(&IkTarget::Position(target)).unwrap();
+    let target = kin
+        .forward_link(&q, m.end_effector(), &mut frames)
+        .unwrap()
+        .translation;
+    let s = IkSolverBuilder::new(&m)
+        .dof_mask(mask.clone())
+        .build()
+        .solve(&IkTarget::Position(target))
+        .unwrap();
     for i in 0..9 {
         if !mask.is_enabled(i) {
             assert_eq!(s.q[i], m.rest_pose()[i], "joint {i} stays locked");
@@ -285,7 +358,12 @@ fn folded_pose_self_collides() {
     let report = c.check(&q).unwrap();
     let hand = m.link_id("panda_hand").unwrap();
     let link3 = m.link_id("panda_link3").unwrap();
-    assert!(report.contacts.contains(&Contact::SelfCollision { a: link3, b: hand }), "{report:?}");
+    assert!(
+        report
+            .contacts
+            .contains(&Contact::SelfCollision { a: link3, b: hand }),
+        "{report:?}"
+    );
     let mut scratch = c.scratch();
     assert!(c.check_with(&q, &mut scratch).unwrap().is_some());
     assert!(c.check_with(m.rest_pose(), &mut scratch).unwrap().is_none());
@@ -368,21 +446,39 @@ fn urdf_joint_types_limits_and_mimic() {
     let mut frames = kin.frames_buffer();
     kin.forward(&[0.0, 0.05, 0.0], &mut frames).unwrap();
     let twin = frames[m.link_id("twin").unwrap().index()].translation;
-    assert!((twin - Vector3::new(-0.09, 0.0, 0.6)).norm() < 1e-12, "{twin}");
+    assert!(
+        (twin - Vector3::new(-0.09, 0.0, 0.6)).norm() < 1e-12,
+        "{twin}"
+    );
     // Rotation about y by +0.5 rad moves the arm tip towards +x.
     kin.forward(&[0.5, 0.0, 0.0], &mut frames).unwrap();
     let tip = frames[m.link_id("finger").unwrap().index()].translation;
     assert!((tip - Vector3::new(0.5 * 0.5f64.sin(), 0.0, 0.1 + 0.5 * 0.5f64.cos())).norm() < 1e-12);
     let arm = m.link(m.link_id("arm").unwrap());
-    assert!(matches!(arm.collisions[0].geometry, Geometry::Cylinder { radius, length } if radius == 0.05 && length == 0.5));
+    assert!(
+        matches!(arm.collisions[0].geometry, Geometry::Cylinder { radius, length } if radius == 0.05 && length == 0.5)
+    );
     // A mimic's Jacobian column folds into its source.
     let mut jac = praxis_robot::Jacobian::zeros(3);
-    kin.jacobian(&[0.0, 0.0, 0.0], m.link_id("twin").unwrap(), &Point3::origin(), &mut frames, &mut jac).unwrap();
+    kin.jacobian(
+        &[0.0, 0.0, 0.0],
+        m.link_id("twin").unwrap(),
+        &Point3::origin(),
+        &mut frames,
+        &mut jac,
+    )
+    .unwrap();
     assert!((jac.linear(1) - Vector3::new(-2.0, 0.0, 0.0)).norm() < 1e-12);
     // Continuous joints are unbounded but still sampled in [-pi, pi].
-    assert_eq!(spin.limits.unwrap().sampling_range(), (-std::f64::consts::PI, std::f64::consts::PI));
+    assert_eq!(
+        spin.limits.unwrap().sampling_range(),
+        (-std::f64::consts::PI, std::f64::consts::PI)
+    );
     assert!(m.check_joint_vector(&[0.0, 0.0, 100.0], true).is_ok());
-    assert!(matches!(m.check_joint_vector(&[2.0, 0.0, 0.0], true), Err(LookupError::OutOfLimits { .. })));
+    assert!(matches!(
+        m.check_joint_vector(&[2.0, 0.0, 0.0], true),
+        Err(LookupError::OutOfLimits { .. })
+    ));
 }
 
 fn error_of(text: &str) -> ModelError {
@@ -401,7 +497,10 @@ fn malformed_xml_is_a_parse_error() {
 
 #[test]
 fn unknown_parent_link_names_joint_and_line() {
-    let text = TWO_LINK.replace(r#"<parent link="arm"/><child link="finger"/>"#, r#"<parent link="elbow"/><child link="finger"/>"#);
+    let text = TWO_LINK.replace(
+        r#"<parent link="arm"/><child link="finger"/>"#,
+        r#"<parent link="elbow"/><child link="finger"/>"#,
+    );
     let e = error_of(&text);
     match &e {
         ModelError::UnknownLink { at, role, link } => {
@@ -411,7 +510,10 @@ fn unknown_parent_link_names_joint_and_line() {
         }
         other => panic!("{other:?}"),
     }
-    assert_eq!(e.to_string(), "test.urdf:14: joint 'slide': unknown parent link 'elbow'");
+    assert_eq!(
+        e.to_string(),
+        "test.urdf:14: joint 'slide': unknown parent link 'elbow'"
+    );
 }
 
 #[test]
@@ -428,31 +530,72 @@ fn kinematic_loop_is_rejected() {
         r#"<joint name="again" type="fixed"><parent link="base"/><child link="finger"/></joint></robot>"#,
     );
     let e = error_of(&text);
-    assert!(matches!(e, ModelError::KinematicLoop { ref link, .. } if link == "finger"), "{e:?}");
+    assert!(
+        matches!(e, ModelError::KinematicLoop { ref link, .. } if link == "finger"),
+        "{e:?}"
+    );
 }
 
 #[test]
 fn nan_and_negative_limits_are_rejected() {
     let text = TWO_LINK.replace(r#"lower="-1" upper="1""#, r#"lower="NaN" upper="1""#);
     let e = error_of(&text);
-    assert!(matches!(e, ModelError::InvalidValue { field: "limit lower", .. }), "{e:?}");
+    assert!(
+        matches!(
+            e,
+            ModelError::InvalidValue {
+                field: "limit lower",
+                ..
+            }
+        ),
+        "{e:?}"
+    );
     assert!(e.to_string().contains("joint 'j1'"));
     let text = TWO_LINK.replace(r#"velocity="2""#, r#"velocity="-2""#);
-    assert!(matches!(error_of(&text), ModelError::InvalidValue { field: "limit velocity", value, .. } if value == -2.0));
+    assert!(
+        matches!(error_of(&text), ModelError::InvalidValue { field: "limit velocity", value, .. } if value == -2.0)
+    );
     let text = TWO_LINK.replace(r#"lower="-1" upper="1""#, r#"lower="1" upper="-1""#);
-    assert!(matches!(error_of(&text), ModelError::InvalidValue { why: "is above the upper limit", .. }));
+    assert!(matches!(
+        error_of(&text),
+        ModelError::InvalidValue {
+            why: "is above the upper limit",
+            ..
+        }
+    ));
     let text = TWO_LINK.replace(r#"<mass value="1"/>"#, r#"<mass value="-1"/>"#);
-    assert!(matches!(error_of(&text), ModelError::InvalidValue { field: "inertial mass", .. }));
+    assert!(matches!(
+        error_of(&text),
+        ModelError::InvalidValue {
+            field: "inertial mass",
+            ..
+        }
+    ));
     let text = TWO_LINK.replace(r#"radius="0.05""#, r#"radius="0""#);
-    assert!(matches!(error_of(&text), ModelError::InvalidValue { field: "cylinder radius", .. }));
+    assert!(matches!(
+        error_of(&text),
+        ModelError::InvalidValue {
+            field: "cylinder radius",
+            ..
+        }
+    ));
 }
 
 #[test]
 fn bad_mimic_and_joint_type_are_rejected() {
     let text = TWO_LINK.replace(r#"<mimic joint="slide""#, r#"<mimic joint="nope""#);
-    assert!(matches!(error_of(&text), ModelError::BadMimic { why: "no such joint", .. }));
+    assert!(matches!(
+        error_of(&text),
+        ModelError::BadMimic {
+            why: "no such joint",
+            ..
+        }
+    ));
     let text = TWO_LINK.replace(r#"type="continuous""#, r#"type="floating""#);
-    assert!(matches!(error_of(&text), ModelError::UnsupportedJoint { .. }));
+    assert!(matches!(
+        error_of(&text),
+        ModelError::UnsupportedJoint { .. }
+    ));
     let text = TWO_LINK.replace(r#"<axis xyz="0 1 0"/>"#, r#"<axis xyz="0 0 0"/>"#);
     assert!(matches!(error_of(&text), ModelError::ZeroAxis { .. }));
 }
@@ -471,10 +614,18 @@ const MESH_URDF: &str = r#"<robot name="m">
 fn missing_mesh_is_reported_with_the_resolved_path() {
     let dir = temp_dir("missing");
     let path = dir.join("robot.urdf");
-    std::fs::write(&path, MESH_URDF.replace("MESH", "package://pkg/meshes/base.obj")).unwrap();
+    std::fs::write(
+        &path,
+        MESH_URDF.replace("MESH", "package://pkg/meshes/base.obj"),
+    )
+    .unwrap();
     let e = RobotModel::from_urdf_file(&path).unwrap_err();
     match &e {
-        ModelError::MissingMesh { filename, resolved, at } => {
+        ModelError::MissingMesh {
+            filename,
+            resolved,
+            at,
+        } => {
             assert_eq!(filename, "package://pkg/meshes/base.obj");
             assert!(resolved.starts_with(&dir));
             assert_eq!(at.line, Some(2));
@@ -491,14 +642,23 @@ fn relative_and_package_meshes_become_convex_hulls() {
         .map(|i| format!("v {} {} {}\n", i & 1, (i >> 1) & 1, (i >> 2) & 1))
         .collect();
     std::fs::write(dir.join("meshes/cube.obj"), cube).unwrap();
-    for filename in ["meshes/cube.obj", "package://anything/meshes/cube.obj", "package://meshes/cube.obj"] {
+    for filename in [
+        "meshes/cube.obj",
+        "package://anything/meshes/cube.obj",
+        "package://meshes/cube.obj",
+    ] {
         let path = dir.join("robot.urdf");
         std::fs::write(&path, MESH_URDF.replace("MESH", filename)).unwrap();
         let m = RobotModel::from_urdf_file(&path).unwrap();
         match &m.links()[0].collisions[0].geometry {
             Geometry::ConvexHull { points } => {
                 assert_eq!(points.len(), 8);
-                assert!(points.iter().any(|p| p.x == 2.0 && p.y == 2.0 && p.z == 2.0), "scaled");
+                assert!(
+                    points
+                        .iter()
+                        .any(|p| p.x == 2.0 && p.y == 2.0 && p.z == 2.0),
+                    "scaled"
+                );
             }
             other => panic!("{other:?}"),
         }
@@ -509,7 +669,10 @@ fn relative_and_package_meshes_become_convex_hulls() {
     std::fs::write(&path, MESH_URDF.replace("MESH", "meshes/cube.dae")).unwrap();
     let e = RobotModel::from_urdf_file(&path).unwrap_err();
     assert!(matches!(e, ModelError::BadMesh { .. }));
-    assert!(e.to_string().contains("unsupported mesh format '.dae'"), "{e}");
+    assert!(
+        e.to_string().contains("unsupported mesh format '.dae'"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -37,10 +37,7 @@ impl Frame {
 
     /// As an isometry (the rotation is re-orthonormalised through a quaternion).
     pub fn to_isometry(&self) -> Isometry3<f64> {
-        Isometry3::from_parts(
-            Translation3::from(self.translation),
-            self.quaternion(),
-        )
+        Isometry3::from_parts(Translation3::from(self.translation), self.quaternion())
     }
 
     /// The rotation as a unit quaternion.

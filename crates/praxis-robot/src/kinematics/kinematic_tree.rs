@@ -2,9 +2,9 @@ use nalgebra::{Matrix3, Point3, Vector3};
 use rayon::prelude::*;
 
 use super::{Frame, Jacobian};
+use crate::LinkId;
 use crate::error::LookupError;
 use crate::model::{JointKind, RobotModel};
-use crate::LinkId;
 
 /// Which coordinate axis a joint turns about, so the common cases skip a full matrix product.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -284,7 +284,13 @@ impl KinematicTree {
 
 fn classify_axis(axis: &Vector3<f64>) -> (AxisKind, f64) {
     let exact = |i: usize| {
-        (0..3).all(|k| if k == i { axis[k].abs() == 1.0 } else { axis[k] == 0.0 })
+        (0..3).all(|k| {
+            if k == i {
+                axis[k].abs() == 1.0
+            } else {
+                axis[k] == 0.0
+            }
+        })
     };
     for (i, kind) in [(0, AxisKind::X), (1, AxisKind::Y), (2, AxisKind::Z)] {
         if exact(i) {
@@ -296,7 +302,13 @@ fn classify_axis(axis: &Vector3<f64>) -> (AxisKind, f64) {
 
 /// `m · R(axis, angle)`.
 #[inline(always)]
-fn rotate(m: &Matrix3<f64>, kind: AxisKind, sign: f64, axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
+fn rotate(
+    m: &Matrix3<f64>,
+    kind: AxisKind,
+    sign: f64,
+    axis: &Vector3<f64>,
+    angle: f64,
+) -> Matrix3<f64> {
     let (s, c) = (sign * angle).sin_cos();
     let (m0, m1, m2) = (m.column(0), m.column(1), m.column(2));
     match kind {
@@ -304,7 +316,8 @@ fn rotate(m: &Matrix3<f64>, kind: AxisKind, sign: f64, axis: &Vector3<f64>, angl
         AxisKind::X => Matrix3::from_columns(&[m0.into(), c * m1 + s * m2, c * m2 - s * m1]),
         AxisKind::Y => Matrix3::from_columns(&[c * m0 - s * m2, m1.into(), s * m0 + c * m2]),
         AxisKind::General => {
-            let r = nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_unchecked(*axis), angle);
+            let r =
+                nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_unchecked(*axis), angle);
             m * r.matrix()
         }
     }

@@ -129,6 +129,16 @@ impl RobotModel {
         &self.joints[self.actuated[index].0]
     }
 
+    /// The range joint-vector entry `index` is sampled from: its limits, or [−π, π] when
+    /// unbounded (continuous joints).
+    pub fn sampling_range(&self, index: usize) -> (f64, f64) {
+        self.actuated_joint(index)
+            .limits
+            .map_or((-std::f64::consts::PI, std::f64::consts::PI), |l| {
+                l.sampling_range()
+            })
+    }
+
     /// Check a joint vector: right length, finite, and (when `within_limits`) inside the limits.
     pub fn check_joint_vector(&self, q: &[f64], within_limits: bool) -> Result<(), LookupError> {
         if q.len() != self.dof() {
@@ -163,7 +173,11 @@ impl RobotModel {
 
     /// Whether two links are parent and child through one joint.
     pub fn are_adjacent(&self, a: LinkId, b: LinkId) -> bool {
-        let parent_of = |l: LinkId| self.links[l.0].parent_joint.map(|j| self.joints[j.0].parent);
+        let parent_of = |l: LinkId| {
+            self.links[l.0]
+                .parent_joint
+                .map(|j| self.joints[j.0].parent)
+        };
         parent_of(a) == Some(b) || parent_of(b) == Some(a)
     }
 

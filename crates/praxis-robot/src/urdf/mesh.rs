@@ -65,8 +65,8 @@ fn parse_stl(bytes: &[u8]) -> Result<Vec<[f64; 3]>, String> {
                     let mut v = [0.0; 3];
                     for (c, slot) in v.iter_mut().enumerate() {
                         let o = 12 + 12 * k + 4 * c;
-                        *slot = f32::from_le_bytes([tri[o], tri[o + 1], tri[o + 2], tri[o + 3]])
-                            as f64;
+                        *slot =
+                            f32::from_le_bytes([tri[o], tri[o + 1], tri[o + 2], tri[o + 3]]) as f64;
                     }
                     if v.iter().any(|x| !x.is_finite()) {
                         return Err(format!("triangle {t}: non-finite vertex"));
@@ -85,7 +85,11 @@ fn parse_stl(bytes: &[u8]) -> Result<Vec<[f64; 3]>, String> {
     parse_obj(
         &text
             .lines()
-            .filter_map(|l| l.trim_start().strip_prefix("vertex").map(|r| format!("v {r}")))
+            .filter_map(|l| {
+                l.trim_start()
+                    .strip_prefix("vertex")
+                    .map(|r| format!("v {r}"))
+            })
             .collect::<Vec<_>>()
             .join("\n"),
     )

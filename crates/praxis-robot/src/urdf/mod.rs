@@ -37,7 +37,13 @@ impl RobotModel {
         })?;
         let base_dir = path
             .parent()
-            .map(|p| if p.as_os_str().is_empty() { Path::new(".") } else { p })
+            .map(|p| {
+                if p.as_os_str().is_empty() {
+                    Path::new(".")
+                } else {
+                    p
+                }
+            })
             .map(Path::to_path_buf);
         RobotModel::from_urdf(&UrdfSource {
             text: &text,
@@ -48,6 +54,20 @@ impl RobotModel {
 
     /// Load a robot from URDF text.
     pub fn from_urdf(src: &UrdfSource<'_>) -> Result<RobotModel, ModelError> {
+        // Well-formedness first, for an error message with line and column.
+        let doc = roxmltree::Document::parse(src.text).map_err(|e| ModelError::Parse {
+            source_name: src.name.clone(),
+            message: e.to_string(),
+        })?;
+        if doc.root_element().tag_name().name() != "robot" {
+            return Err(ModelError::Parse {
+                source_name: src.name.clone(),
+                message: format!(
+                    "the root element is <{}>, expected <robot>",
+                    doc.root_element().tag_name().name()
+                ),
+            });
+        }
         let robot = urdf_rs::read_from_string(src.text).map_err(|e| ModelError::Parse {
             source_name: src.name.clone(),
             message: e.to_string(),
@@ -96,20 +116,22 @@ impl Builder<'_, '_> {
         let mut parent_joint: Vec<Option<usize>> = vec![None; robot.links.len()];
         let mut children: Vec<Vec<usize>> = vec![Vec::new(); robot.links.len()];
         for (ji, j) in robot.joints.iter().enumerate() {
-            let parent = *link_index.get(j.parent.link.as_str()).ok_or_else(|| {
-                ModelError::UnknownLink {
-                    at: self.at("joint", &j.name),
-                    role: "parent",
-                    link: j.parent.link.clone(),
-                }
-            })?;
-            let child = *link_index.get(j.child.link.as_str()).ok_or_else(|| {
-                ModelError::UnknownLink {
-                    at: self.at("joint", &j.name),
-                    role: "child",
-                    link: j.child.link.clone(),
-                }
-            })?;
+            let parent =
+                *link_index
+                    .get(j.parent.link.as_str())
+                    .ok_or_else(|| ModelError::UnknownLink {
+                        at: self.at("joint", &j.name),
+                        role: "parent",
+                        link: j.parent.link.clone(),
+                    })?;
+            let child =
+                *link_index
+                    .get(j.child.link.as_str())
+                    .ok_or_else(|| ModelError::UnknownLink {
+                        at: self.at("joint", &j.name),
+                        role: "child",
+                        link: j.child.link.clone(),
+                    })?;
             if parent == child {
                 return Err(ModelError::KinematicLoop {
                     at: self.at("joint", &j.name),
@@ -144,10 +166,7 @@ impl Builder<'_, '_> {
         if roots.len() > 1 {
             return Err(ModelError::MultipleRoots {
                 source_name: self.src.name.clone(),
-                roots: roots
-                    .iter()
-                    .map(|&l| robot.links[l].name.clone())
-                    .collect(),
+                roots: roots.iter().map(|&l| robot.links[l].name.clone()).collect(),
             });
         }
         // Depth-first order from the root, so parents precede children.
@@ -199,13 +218,14 @@ impl Builder<'_, '_> {
             let j = &robot.joints[old];
             if let Some(m) = &j.mimic {
                 let at = || self.at("joint", &j.name);
-                let target = *joint_names.get(m.joint.as_str()).ok_or_else(|| {
-                    ModelError::BadMimic {
-                        at: at(),
-                        joint: m.joint.clone(),
-                        why: "no such joint",
-                    }
-                })?;
+                let target =
+                    *joint_names
+                        .get(m.joint.as_str())
+                        .ok_or_else(|| ModelError::BadMimic {
+                            at: at(),
+                            joint: m.joint.clone(),
+                            why: "no such joint",
+                        })?;
                 let t = &robot.joints[target];
                 if target == old {
                     return Err(ModelError::BadMimic {
@@ -334,7 +354,12 @@ impl Builder<'_, '_> {
         Ok(pose_to_isometry(pose))
     }
 
-    fn joint(&self, j: &urdf_rs::Joint, parent: LinkId, child: LinkId) -> Result<Joint, ModelError> {
+    fn joint(
+        &self,
+        j: &urdf_rs::Joint,
+        parent: LinkId,
+        child: LinkId,
+    ) -> Result<Joint, ModelError> {
         let at = || self.at("joint", &j.name);
         let kind = match j.joint_type {
             urdf_rs::JointType::Revolute => JointKind::Revolute,
@@ -592,7 +617,8 @@ fn locate(text: &str, kind: &str, name: &str) -> Option<usize> {
         let tag = &text[start..tag_end];
         let next = tag.as_bytes().get(open.len()).copied();
         if matches!(next, Some(b' ' | b'\t' | b'\n' | b'\r'))
-            && (tag.contains(&format!("name=\"{name}\"")) || tag.contains(&format!("name='{name}'")))
+            && (tag.contains(&format!("name=\"{name}\""))
+                || tag.contains(&format!("name='{name}'")))
         {
             return Some(text[..start].matches('\n').count() + 1);
         }

@@ -11,7 +11,7 @@ use praxis_robot::{
     CollisionChecker, DofMask, IkSolverBuilder, IkTarget, KinematicTree, LinkId, RobotModel,
     bundled,
 };
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 
 use super::Negative;
 
@@ -212,7 +212,11 @@ fn parse_row(model: &RobotModel, mask: &DofMask, text: &str) -> Result<Vec<f64>>
                 )
             })?;
             if !v.is_finite() {
-                bail!("value {} ('{}') is not finite: {f}", k + 1, model.actuated_joint(i).name);
+                bail!(
+                    "value {} ('{}') is not finite: {f}",
+                    k + 1,
+                    model.actuated_joint(i).name
+                );
             }
             Ok(v)
         })
@@ -224,6 +228,15 @@ fn link_or_default(model: &RobotModel, link: &Option<String>) -> Result<LinkId> 
         Some(name) => model.link_id(name).context("--link")?,
         None => model.end_effector(),
     })
+}
+
+/// Nine decimals (nm), without a sign on values that round to zero.
+fn fmt_coord(v: f64) -> String {
+    if v.abs() < 5e-10 {
+        "0.000000000".into()
+    } else {
+        format!("{v:.9}")
+    }
 }
 
 fn fmt_limit(v: f64) -> String {
@@ -273,7 +286,10 @@ fn print_table(model: &RobotModel, source: &str, out: &mut impl Write) -> Result
             model.rest_pose()[i]
         )?;
     }
-    writeln!(out, "units: rad, rad/s, N·m for revolute joints; m, m/s, N for prismatic joints")?;
+    writeln!(
+        out,
+        "units: rad, rad/s, N·m for revolute joints; m, m/s, N for prismatic joints"
+    )?;
     for j in model.joints() {
         if let Some(m) = j.mimic {
             writeln!(
@@ -320,16 +336,13 @@ fn fk(a: &FkArgs) -> Result<()> {
     let mut emit = |q: &[f64], out: &mut BufWriter<_>| -> Result<()> {
         let f = kin.forward_link(q, link, &mut frames)?;
         let t = f.translation;
+        let mut fields = vec![t.x, t.y, t.z];
         if a.pose {
             let r = f.quaternion();
-            writeln!(
-                out,
-                "{:.9},{:.9},{:.9},{:.9},{:.9},{:.9},{:.9}",
-                t.x, t.y, t.z, r.i, r.j, r.k, r.w
-            )?;
-        } else {
-            writeln!(out, "{:.9},{:.9},{:.9}", t.x, t.y, t.z)?;
+            fields.extend([r.i, r.j, r.k, r.w]);
         }
+        let text: Vec<String> = fields.into_iter().map(fmt_coord).collect();
+        writeln!(out, "{}", text.join(","))?;
         Ok(())
     };
     match &a.input {
@@ -433,7 +446,11 @@ fn check(a: &CheckArgs) -> Result<()> {
             praxis_robot::Contact::Floor { .. } => writeln!(out, "floor: {}", c.describe(&model))?,
         }
     }
-    Err(Negative(format!("the pose collides ({} contacts)", report.contacts.len())).into())
+    Err(Negative(format!(
+        "the pose collides ({} contacts)",
+        report.contacts.len()
+    ))
+    .into())
 }
 
 fn demo(a: &DemoArgs) -> Result<()> {
@@ -456,29 +473,40 @@ fn demo(a: &DemoArgs) -> Result<()> {
     writeln!(
         out,
         "rest pose collision check: {}",
-        if checker.check(model.rest_pose())?.is_free() { "free" } else { "COLLIDES" }
+        if checker.check(model.rest_pose())?.is_free() {
+            "free"
+        } else {
+            "COLLIDES"
+        }
     )?;
 
     // Random in-limit arm poses (fingers at rest) as IK targets, and their collision statistics.
-    let arm: Vec<String> = (0..7).map(|i| model.actuated_joint(i).name.clone()).collect();
+    let arm: Vec<String> = (0..7)
+        .map(|i| model.actuated_joint(i).name.clone())
+        .collect();
     let mask = DofMask::from_names(&model, &arm)?;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(a.seed);
     let mut poses = Vec::with_capacity(a.targets);
     let (mut free, mut floor, mut selfc) = (0usize, 0usize, 0usize);
     for _ in 0..a.targets {
         let mut q = model.rest_pose().to_vec();
-        for &i in mask.indices() {
-            let (lo, hi) = model.actuated_joint(i).limits.map_or((-3.14, 3.14), |l| l.sampling_range());
-            q[i] = rng.random_range(lo..=hi);
-        }
+        mask.sample(&model, &mut rng, &mut q);
         let report = checker.check(&q)?;
         if report.is_free() {
             free += 1;
         }
-        if report.contacts.iter().any(|c| matches!(c, praxis_robot::Contact::Floor { .. })) {
+        if report
+            .contacts
+            .iter()
+            .any(|c| matches!(c, praxis_robot::Contact::Floor { .. }))
+        {
             floor += 1;
         }
-        if report.contacts.iter().any(|c| matches!(c, praxis_robot::Contact::SelfCollision { .. })) {
+        if report
+            .contacts
+            .iter()
+            .any(|c| matches!(c, praxis_robot::Contact::SelfCollision { .. }))
+        {
             selfc += 1;
         }
         poses.push(q);
@@ -493,7 +521,10 @@ fn demo(a: &DemoArgs) -> Result<()> {
         100.0 * floor as f64 / n,
         100.0 * selfc as f64 / n
     )?;
-    let mut solver = IkSolverBuilder::new(&model).dof_mask(mask).seed(a.seed).build();
+    let mut solver = IkSolverBuilder::new(&model)
+        .dof_mask(mask)
+        .seed(a.seed)
+        .build();
     let (mut ok, mut iters, mut worst) = (0usize, 0usize, 0.0f64);
     let start = Instant::now();
     for q in &poses {

@@ -1,0 +1,209 @@
+//! End-to-end tests of the `praxis` binary: output snapshots (insta), exit codes and error
+//! messages for bad input.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn praxis(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_praxis"))
+        .args(args)
+        .output()
+        .expect("the praxis binary runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn temp_file(name: &str, contents: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("praxis-cli-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, contents).unwrap();
+    path
+}
+
+#[test]
+fn robot_show_panda() {
+    let o = praxis(&["robot", "show", "panda"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    insta::assert_snapshot!(stdout(&o));
+}
+
+#[test]
+fn robot_fk_rest_pose() {
+    let o = praxis(&["robot", "fk", "--joints", "rest", "--pose"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    insta::assert_snapshot!(stdout(&o));
+}
+
+#[test]
+fn robot_fk_with_dof_subset_and_link() {
+    let o = praxis(&[
+        "robot",
+        "fk",
+        "--dof",
+        "SHOULDER,ELBOW",
+        "--joints",
+        "0.3,-1.2",
+        "--link",
+        "panda_hand",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    insta::assert_snapshot!(stdout(&o));
+}
+
+/// The batch form reproduces PyBullet's grasp-target positions from the FK fixture.
+#[test]
+fn robot_fk_batch_csv_matches_pybullet() {
+    let fixture = include_str!("../../praxis-robot/tests/fixtures/panda_fk_pybullet.csv");
+    let mut csv = String::from("q1,q2,q3,q4,q5,q6,q7,q8,q9\n");
+    let mut expected = Vec::new();
+    for line in fixture.lines().skip(1) {
+        let v: Vec<&str> = line.split(',').collect();
+        csv.push_str(&v[..9].join(","));
+        csv.push('\n');
+        expected.push([v[16], v[17], v[18]].map(|s| s.parse::<f64>().unwrap()));
+    }
+    let path = temp_file("joints.csv", &csv);
+    let o = praxis(&["robot", "fk", "--input", path.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    let rows: Vec<&str> = out.lines().collect();
+    assert_eq!(rows.len(), expected.len());
+    for (row, e) in rows.iter().zip(&expected) {
+        let p: Vec<f64> = row.split(',').map(|s| s.parse().unwrap()).collect();
+        for k in 0..3 {
+            assert!((p[k] - e[k]).abs() < 1e-6, "{row} vs {e:?}");
+        }
+    }
+}
+
+#[test]
+fn robot_fk_batch_reports_file_and_line_of_a_bad_row() {
+    let path = temp_file("bad.csv", "0,0,0,0,0,0,0,0,0\n0,0,0,abc,0,0,0,0,0\n");
+    let o = praxis(&["robot", "fk", "--input", path.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert!(err.contains("bad.csv:2"), "{err}");
+    assert!(err.contains("'abc' is not a number"), "{err}");
+    assert!(err.contains("panda_joint4"), "{err}");
+}
+
+#[test]
+fn robot_fk_rejects_wrong_count_and_nan() {
+    let o = praxis(&["robot", "fk", "--joints", "0,0,0"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("expected 9 joint values"),
+        "{}",
+        stderr(&o)
+    );
+    let o = praxis(&["robot", "fk", "--joints", "0,0,0,NaN,0,0,0,0,0"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("not finite"), "{}", stderr(&o));
+    let o = praxis(&["robot", "fk", "--joints", "rest", "--link", "panda_nose"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("unknown link 'panda_nose'"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn robot_ik_solution_reaches_the_target() {
+    let o = praxis(&["robot", "ik", "--target", "0.4", "-0.2", "0.3"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.starts_with("converged"), "{out}");
+    let joints = out
+        .lines()
+        .find_map(|l| l.strip_prefix("joints: "))
+        .unwrap();
+    let fk = praxis(&["robot", "fk", "--joints", joints]);
+    let p: Vec<f64> = stdout(&fk)
+        .trim()
+        .split(',')
+        .map(|s| s.parse().unwrap())
+        .collect();
+    let d = ((p[0] - 0.4).powi(2) + (p[1] + 0.2).powi(2) + (p[2] - 0.3).powi(2)).sqrt();
+    assert!(d < 2e-4, "{p:?}");
+}
+
+#[test]
+fn robot_ik_unreachable_target_exits_1() {
+    let o = praxis(&["robot", "ik", "--target", "2", "0", "0", "--restarts", "2"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("did not converge"), "{}", stderr(&o));
+}
+
+#[test]
+fn robot_check_free_and_colliding() {
+    let o = praxis(&["robot", "check", "--joints", "rest"]);
+    assert!(o.status.success());
+    assert_eq!(stdout(&o), "free\n");
+    let o = praxis(&["robot", "check", "--joints", "0,0,0,-3.0,0,0,0,0.04,0.04"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(
+        stdout(&o).contains("self-collision: panda_link3 / panda_hand"),
+        "{}",
+        stdout(&o)
+    );
+}
+
+#[test]
+fn malformed_urdf_file_is_a_clear_error() {
+    let path = temp_file(
+        "broken.urdf",
+        "<robot name=\"b\"><link name=\"a\">\n</robot>",
+    );
+    let o = praxis(&["robot", "show", path.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert!(
+        err.contains("broken.urdf") && err.contains("malformed URDF"),
+        "{err}"
+    );
+    let o = praxis(&["robot", "show", "no_such_robot"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("unknown robot 'no_such_robot'"));
+}
+
+#[test]
+fn robot_show_of_a_urdf_file_with_mimic() {
+    let path = temp_file(
+        "gripper.urdf",
+        r#"<robot name="gripper"><link name="palm"/><link name="l"/><link name="r"/>
+        <joint name="left" type="prismatic"><parent link="palm"/><child link="l"/><axis xyz="0 1 0"/>
+          <limit lower="0" upper="0.04" velocity="0.1" effort="20"/></joint>
+        <joint name="right" type="prismatic"><parent link="palm"/><child link="r"/><axis xyz="0 -1 0"/>
+          <limit lower="0" upper="0.04" velocity="0.1" effort="20"/><mimic joint="left"/></joint></robot>"#,
+    );
+    let o = praxis(&["robot", "show", path.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o).replace(path.to_str().unwrap(), "FILE");
+    insta::assert_snapshot!(out);
+}
+
+#[test]
+fn bare_praxis_runs_the_demo() {
+    let o = praxis(&[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("rest pose collision check: free"), "{out}");
+    assert!(out.contains("1000/1000 solved"), "{out}");
+    let o = praxis(&["robot", "demo", "--targets", "50", "--seed", "3"]);
+    assert!(stdout(&o).contains("50/50 solved"), "{}", stdout(&o));
+}
+
+#[test]
+fn robot_help() {
+    let o = praxis(&["robot", "--help"]);
+    assert!(o.status.success());
+    insta::assert_snapshot!(stdout(&o));
+}
