@@ -21,12 +21,16 @@ enum Command {
     /// Robot models: show joints, forward/inverse kinematics, collision checks.
     #[command(subcommand)]
     Robot(commands::robot::RobotCommand),
+    /// Throughput measurements (compared with peers by the scripts in scripts/).
+    #[command(subcommand)]
+    Bench(commands::bench::BenchCommand),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Some(Command::Robot(cmd)) => commands::robot::run(cmd),
+        Some(Command::Bench(cmd)) => commands::bench::run(cmd),
         // The main job on bundled defaults.
         None => commands::robot::run(commands::robot::RobotCommand::Demo(Default::default())),
     };

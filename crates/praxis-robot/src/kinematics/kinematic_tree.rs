@@ -29,6 +29,8 @@ struct Step {
     child: usize,
     origin_rotation: Matrix3<f64>,
     origin_translation: Vector3<f64>,
+    /// Whether `origin_rotation` is exactly the identity (skips a matrix product).
+    origin_is_identity: bool,
     axis: Vector3<f64>,
     axis_kind: AxisKind,
     /// The sign of the axis when it is a coordinate axis (so −z turns as z with −q).
@@ -86,6 +88,7 @@ impl KinematicTree {
                     parent: joint.parent.index(),
                     child: joint.child.index(),
                     origin_rotation: rot,
+                    origin_is_identity: rot == Matrix3::identity(),
                     origin_translation: joint.origin.translation.vector,
                     axis,
                     axis_kind,
@@ -155,7 +158,11 @@ impl KinematicTree {
     #[inline(always)]
     fn apply(&self, s: &Step, q: &[f64], frames: &mut [Frame]) {
         let parent = frames[s.parent];
-        let mut rotation = parent.rotation * s.origin_rotation;
+        let mut rotation = if s.origin_is_identity {
+            parent.rotation
+        } else {
+            parent.rotation * s.origin_rotation
+        };
         let mut translation = parent.translation + parent.rotation * s.origin_translation;
         match s.motion {
             Motion::Fixed => {}
@@ -309,7 +316,7 @@ fn rotate(
     axis: &Vector3<f64>,
     angle: f64,
 ) -> Matrix3<f64> {
-    let (s, c) = (sign * angle).sin_cos();
+    let (s, c) = super::sincos::sin_cos(sign * angle);
     let (m0, m1, m2) = (m.column(0), m.column(1), m.column(2));
     match kind {
         AxisKind::Z => Matrix3::from_columns(&[c * m0 + s * m1, c * m1 - s * m0, m2.into()]),

@@ -7,3 +7,4 @@ pub use self::kinematic_tree::KinematicTree;
 mod frame;
 mod jacobian;
 mod kinematic_tree;
+mod sincos;

@@ -1,5 +1,6 @@
 //! The subcommands, one module each.
 
+pub mod bench;
 pub mod robot;
 
 /// Exit code of an error: 1 when a solver ran and found no solution, 2 for bad input.

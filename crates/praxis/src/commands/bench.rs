@@ -1,0 +1,153 @@
+//! `praxis bench …`: in-process throughput measurements that peer scripts compare against
+//! (`scripts/bench_fk_pybullet.sh` runs PyBullet's loop beside this one).
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use clap::{Args, Subcommand};
+use nalgebra::Point3;
+use praxis_robot::{
+    CollisionChecker, DofMask, IkError, IkSolverBuilder, IkTarget, Jacobian, KinematicTree, bundled,
+};
+use rand::SeedableRng;
+
+/// Benchmark subcommands.
+#[derive(Debug, Subcommand)]
+pub enum BenchCommand {
+    /// FK, Jacobian, IK and collision-check throughput on the bundled Panda, on one thread.
+    Kinematics(KinematicsArgs),
+}
+
+/// Arguments of `bench kinematics`.
+#[derive(Debug, Args)]
+pub struct KinematicsArgs {
+    /// Random joint vectors (uniform within the limits) per measurement.
+    #[arg(long, default_value_t = 200_000)]
+    pub samples: usize,
+    /// IK solves (position-only, 7 arm joints, targets = FK of random poses).
+    #[arg(long, default_value_t = 20_000)]
+    pub ik_samples: usize,
+    /// Seed of the random poses.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Also write the figures as JSON here.
+    #[arg(long, value_name = "FILE.json")]
+    pub out: Option<PathBuf>,
+}
+
+/// Run a bench subcommand.
+pub fn run(cmd: BenchCommand) -> Result<()> {
+    match cmd {
+        BenchCommand::Kinematics(a) => kinematics(&a),
+    }
+}
+
+fn kinematics(a: &KinematicsArgs) -> Result<()> {
+    let model = bundled::panda();
+    let kin = KinematicTree::new(&model);
+    let ee = model.end_effector();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(a.seed);
+    let all = DofMask::all(&model);
+    let n = a.samples.max(1);
+    let mut qs = vec![0.0; n * model.dof()];
+    for row in qs.chunks_exact_mut(model.dof()) {
+        row.copy_from_slice(model.rest_pose());
+        all.sample(&model, &mut rng, row);
+    }
+    let mut frames = kin.frames_buffer();
+    let mut sink = 0.0;
+
+    let t = Instant::now();
+    for row in qs.chunks_exact(model.dof()) {
+        sink += kin.forward_link(row, ee, &mut frames)?.translation.z;
+    }
+    let fk_s = t.elapsed().as_secs_f64();
+
+    let mut jac = Jacobian::zeros(model.dof());
+    let t = Instant::now();
+    for row in qs.chunks_exact(model.dof()) {
+        sink += kin
+            .jacobian(row, ee, &Point3::origin(), &mut frames, &mut jac)?
+            .translation
+            .x;
+    }
+    let jac_s = t.elapsed().as_secs_f64();
+
+    let checker = CollisionChecker::new(&model)?;
+    let mut scratch = checker.scratch();
+    let mut colliding = 0usize;
+    let t = Instant::now();
+    for row in qs.chunks_exact(model.dof()) {
+        colliding += usize::from(checker.check_with(row, &mut scratch)?.is_some());
+    }
+    let col_s = t.elapsed().as_secs_f64();
+
+    let arm: Vec<String> = (0..7)
+        .map(|i| model.actuated_joint(i).name.clone())
+        .collect();
+    let mut solver = IkSolverBuilder::new(&model)
+        .dof_mask(DofMask::from_names(&model, &arm)?)
+        .seed(a.seed)
+        .build();
+    let m = a.ik_samples.clamp(1, n);
+    let targets: Vec<_> = qs
+        .chunks_exact(model.dof())
+        .take(m)
+        .map(|row| {
+            kin.forward_link(row, ee, &mut frames)
+                .map(|f| f.translation)
+        })
+        .collect::<Result<_, _>>()?;
+    let mut solved = 0usize;
+    let t = Instant::now();
+    for target in &targets {
+        match solver.solve(&IkTarget::Position(*target)) {
+            Ok(_) => solved += 1,
+            Err(IkError::NotConverged { .. }) => {}
+            Err(e) => return Err(e.into()),
+        }
+    }
+    let ik_s = t.elapsed().as_secs_f64();
+    std::hint::black_box(sink);
+
+    let fk_per_s = n as f64 / fk_s;
+    let figures = [
+        ("fk_samples_per_s", fk_per_s),
+        ("fk_ns_per_sample", 1e9 * fk_s / n as f64),
+        ("jacobian_ns", 1e9 * jac_s / n as f64),
+        ("collision_check_ns", 1e9 * col_s / n as f64),
+        ("collision_fraction", colliding as f64 / n as f64),
+        ("ik_ms_per_solve", 1e3 * ik_s / m as f64),
+        ("ik_success_rate", solved as f64 / m as f64),
+    ];
+    let mut out = std::io::stdout().lock();
+    writeln!(
+        out,
+        "praxis bench kinematics: bundled Panda, one thread, {n} random poses, {m} IK solves, seed {}",
+        a.seed
+    )?;
+    for (k, v) in figures {
+        writeln!(out, "  {k:<22} {v:.6}")?;
+    }
+    if let Some(path) = &a.out {
+        let body: Vec<String> = figures
+            .iter()
+            .map(|(k, v)| format!("  \"{k}\": {v}"))
+            .collect();
+        let json = format!(
+            "{{\n  \"samples\": {n},\n  \"ik_samples\": {m},\n  \"seed\": {},\n{}\n}}\n",
+            a.seed,
+            body.join(",\n")
+        );
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir)
+                .with_context(|| format!("cannot create {}", dir.display()))?;
+        }
+        let tmp = path.with_extension("json.tmp");
+        std::fs::write(&tmp, json).with_context(|| format!("cannot write {}", tmp.display()))?;
+        std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    Ok(())
+}
