@@ -2,6 +2,9 @@
 //! instead of two separate libm calls (`f64::sin_cos` calls `sin` and `cos`). Accurate to
 //! a few ulp for |x| < 2^20 rad; larger arguments fall back to the standard library.
 
+// The coefficients keep the digits they are published with.
+#![allow(clippy::excessive_precision)]
+
 use std::f64::consts::FRAC_2_PI;
 
 // π/2 split so that k · PIO2_HI is exact for |k| < 2^20 (the first 33 bits of π/2).
@@ -25,7 +28,7 @@ const C6: f64 = -1.135_964_755_778_819_482_65e-11;
 /// `(sin x, cos x)`.
 #[inline(always)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    if !(x.abs() < 1_048_576.0) {
+    if x.is_nan() || x.abs() >= 1_048_576.0 {
         return x.sin_cos();
     }
     // Round to nearest by the 1.5·2^52 trick (no libm call on baseline x86-64).
