@@ -6,12 +6,21 @@
 //! ([`IkSolver`]) and kinematic collision checks ([`CollisionChecker`]).
 //!
 //! ```
-//! use praxis_robot::{bundled, KinematicTree};
+//! use praxis_robot::{bundled, CollisionChecker, DofMask, IkSolverBuilder, IkTarget, KinematicTree};
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
 //! let panda = bundled::panda();
 //! let fk = KinematicTree::new(&panda);
-//! let mut frames = fk.frames_buffer();
-//! let tip = fk.forward_link(panda.rest_pose(), panda.end_effector(), &mut frames).unwrap();
-//! assert!(tip.translation.z > 0.0);
+//! let mut frames = fk.frames_buffer(); // reuse: no allocation per call
+//! let tip = fk.forward_link(panda.rest_pose(), panda.end_effector(), &mut frames)?;
+//!
+//! let mask = DofMask::from_names(&panda, &["SHOULDER", "ELBOW"])?;
+//! let mut ik = IkSolverBuilder::new(&panda).dof_mask(mask).seed(0).build();
+//! let solution = ik.solve(&IkTarget::Position(tip.translation))?;
+//!
+//! let checker = CollisionChecker::new(&panda)?;
+//! assert!(checker.check(&solution.q)?.is_free());
+//! # Ok(())
+//! # }
 //! ```
 #![warn(missing_docs)]
 
