@@ -709,3 +709,33 @@ fn rotation_convention_is_urdf_rpy() {
         * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 0.1);
     assert!(r.angle_to(&expected) < 1e-12);
 }
+
+#[test]
+fn links_joined_through_a_geometry_less_frame_are_adjacent() {
+    let text = r#"<robot name="r">
+      <link name="a"><collision><geometry><sphere radius="0.1"/></geometry></collision></link>
+      <link name="mid"/>
+      <link name="b"><collision><geometry><sphere radius="0.1"/></geometry></collision></link>
+      <link name="c"><collision><geometry><sphere radius="0.1"/></geometry></collision></link>
+      <joint name="j" type="revolute"><parent link="a"/><child link="mid"/><axis xyz="0 0 1"/>
+        <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+      <joint name="f" type="fixed"><parent link="mid"/><child link="b"/></joint>
+      <joint name="g" type="fixed"><parent link="b"/><child link="c"/><origin xyz="0 0 0.15"/></joint>
+    </robot>"#;
+    let m = from_str(text).unwrap();
+    let id = |n: &str| m.link_id(n).unwrap();
+    // `mid` hangs on a revolute joint, so a/b are not joined through fixed joints only…
+    assert!(!m.are_adjacent(id("a"), id("b")));
+    // …but b/c are parent and child.
+    assert!(m.are_adjacent(id("b"), id("c")));
+    let text = text.replace(
+        r#"<joint name="j" type="revolute">"#,
+        r#"<joint name="j" type="fixed">"#,
+    );
+    let m = from_str(&text).unwrap();
+    assert!(m.are_adjacent(m.link_id("a").unwrap(), m.link_id("b").unwrap()));
+    assert!(!m.are_adjacent(m.link_id("a").unwrap(), m.link_id("c").unwrap()));
+    let c = CollisionChecker::new(&m).unwrap();
+    // a and c overlap (0.15 apart, radii 0.1) and are not adjacent.
+    assert_eq!(c.check(&[]).unwrap().contacts.len(), 1);
+}

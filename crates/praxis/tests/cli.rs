@@ -83,6 +83,37 @@ fn robot_fk_batch_csv_matches_pybullet() {
     }
 }
 
+/// `--robot FILE.urdf` loads a robot from disk; the bundled Panda's URDF written to a file
+/// gives the same FK as the bundled robot.
+#[test]
+fn robot_fk_batch_with_a_urdf_file() {
+    let urdf = include_str!("../../praxis-robot/src/bundled/panda.urdf");
+    let path = temp_file("panda_copy.urdf", urdf);
+    let rows = "0,0,0,0,0,0,0,0,0\n0.1,-0.5,0.2,-2.0,0.3,1.9,-0.4,0.01,0.02\n";
+    let csv = temp_file("two.csv", rows);
+    let from_file = praxis(&[
+        "robot",
+        "fk",
+        "--robot",
+        path.to_str().unwrap(),
+        "--input",
+        csv.to_str().unwrap(),
+        "--link",
+        "panda_hand",
+    ]);
+    assert!(from_file.status.success(), "{}", stderr(&from_file));
+    let bundled = praxis(&[
+        "robot",
+        "fk",
+        "--input",
+        csv.to_str().unwrap(),
+        "--link",
+        "panda_hand",
+    ]);
+    assert_eq!(stdout(&from_file), stdout(&bundled));
+    assert_eq!(stdout(&bundled).lines().count(), 2);
+}
+
 #[test]
 fn robot_fk_batch_reports_file_and_line_of_a_bad_row() {
     let path = temp_file("bad.csv", "0,0,0,0,0,0,0,0,0\n0,0,0,abc,0,0,0,0,0\n");

@@ -171,14 +171,26 @@ impl RobotModel {
         Ok(())
     }
 
-    /// Whether two links are parent and child through one joint.
+    /// Whether two links are adjacent: parent and child, or connected through fixed joints
+    /// and intermediate links without collision geometry (such as the Panda's link8 frame).
     pub fn are_adjacent(&self, a: LinkId, b: LinkId) -> bool {
-        let parent_of = |l: LinkId| {
-            self.links[l.0]
-                .parent_joint
-                .map(|j| self.joints[j.0].parent)
-        };
-        parent_of(a) == Some(b) || parent_of(b) == Some(a)
+        self.geometric_parent(a) == Some(b) || self.geometric_parent(b) == Some(a)
+    }
+
+    /// The nearest ancestor with collision geometry, reached through geometry-less links
+    /// that hang on fixed joints (the direct parent otherwise).
+    fn geometric_parent(&self, link: LinkId) -> Option<LinkId> {
+        let mut parent = self.joints[self.links[link.0].parent_joint?.0].parent;
+        while self.links[parent.0].collisions.is_empty() {
+            let Some(j) = self.links[parent.0].parent_joint else {
+                break;
+            };
+            if self.joints[j.0].kind != JointKind::Fixed {
+                break;
+            }
+            parent = self.joints[j.0].parent;
+        }
+        Some(parent)
     }
 
     /// Whether a link is rigidly attached to the root (through fixed joints only).
