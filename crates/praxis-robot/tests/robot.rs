@@ -739,3 +739,70 @@ fn links_joined_through_a_geometry_less_frame_are_adjacent() {
     // a and c overlap (0.15 apart, radii 0.1) and are not adjacent.
     assert_eq!(c.check(&[]).unwrap().contacts.len(), 1);
 }
+
+/// Bad input never panics: 2000 seeded mutations of the bundled URDF (numbers replaced by
+/// NaN, negatives or garbage, tags and names corrupted, text truncated) each load or fail
+/// with an error, and whatever loads can be evaluated.
+#[test]
+fn mutated_urdfs_never_panic() {
+    let base = bundled::PANDA_URDF;
+    let mut rng = ChaCha8Rng::seed_from_u64(99);
+    let replacements = [
+        "NaN",
+        "-1",
+        "inf",
+        "abc",
+        "",
+        "1e309",
+        "0",
+        "\"",
+        "<",
+        "panda_link3",
+    ];
+    use rand::Rng;
+    let mut loaded = 0;
+    for _ in 0..2000 {
+        let mut text = base.to_owned();
+        for _ in 0..rng.random_range(1..4) {
+            let kind = rng.random_range(0..3);
+            let at = rng.random_range(0..text.len());
+            let at = (0..=at)
+                .rev()
+                .find(|&i| text.is_char_boundary(i))
+                .unwrap_or(0);
+            match kind {
+                0 => {
+                    // Replace the next quoted attribute value.
+                    if let Some(q) = text[at..].find('"') {
+                        let start = at + q + 1;
+                        if let Some(len) = text[start..].find('"') {
+                            let r = replacements[rng.random_range(0..replacements.len())];
+                            text.replace_range(start..start + len, r);
+                        }
+                    }
+                }
+                1 => text.truncate(at),
+                _ => {
+                    let end = (at + rng.random_range(1..20)).min(text.len());
+                    let end = (end..=text.len())
+                        .find(|&i| text.is_char_boundary(i))
+                        .unwrap_or(text.len());
+                    text.replace_range(at..end, "");
+                }
+            }
+        }
+        if let Ok(m) = from_str(&text) {
+            loaded += 1;
+            let kin = KinematicTree::new(&m);
+            let mut frames = kin.frames_buffer();
+            kin.forward(m.rest_pose(), &mut frames).unwrap();
+            if let Ok(c) = CollisionChecker::new(&m) {
+                let _ = c.check(m.rest_pose()).unwrap();
+            }
+        }
+    }
+    assert!(
+        loaded > 0 && loaded < 2000,
+        "mutations both load and fail: {loaded}"
+    );
+}
