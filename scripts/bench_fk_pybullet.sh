@@ -27,6 +27,8 @@ line = (f"FK throughput, one core: praxis {ours['fk_samples_per_s']:.0f}/s vs Py
         f"{peer['fk_samples_per_s']:.0f}/s = {ratio:.0f}x (target >= 100x)")
 print(line)
 print(f"IK: {ours['ik_ms_per_solve']:.4f} ms per position-only solve at "
-      f"{100 * ours['ik_success_rate']:.2f}% success (target <= 0.1 ms at >= 99.5%)")
+      f"{100 * ours['ik_success_rate']:.2f}% success (target <= 0.1 ms at >= 99.5%); full pose "
+      f"{ours['ik_pose_ms_per_solve']:.4f} ms at {100 * ours['ik_pose_success_rate']:.2f}% "
+      f"(TRAC-IK publishes 0.37 ms at 99.88%)")
 json.dump({"praxis": ours, "pybullet": peer, "fk_ratio": ratio}, open(f"{d}/fk_vs_pybullet.json", "w"), indent=2)
 PY

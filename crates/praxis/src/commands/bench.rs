@@ -26,7 +26,8 @@ pub struct KinematicsArgs {
     /// Random joint vectors (uniform within the limits) per measurement.
     #[arg(long, default_value_t = 200_000)]
     pub samples: usize,
-    /// IK solves (position-only, 7 arm joints, targets = FK of random poses).
+    /// IK solves of each kind: position-only with the 7 arm joints, and full pose with all
+    /// joints (targets = FK of random in-limit poses).
     #[arg(long, default_value_t = 20_000)]
     pub ik_samples: usize,
     /// Seed of the random poses.
@@ -110,6 +111,27 @@ fn kinematics(a: &KinematicsArgs) -> Result<()> {
         }
     }
     let ik_s = t.elapsed().as_secs_f64();
+
+    // Full pose (position and orientation of the grasp frame), all 9 DoF as TRAC-IK's benchmark.
+    let poses: Vec<_> = qs
+        .chunks_exact(model.dof())
+        .take(m)
+        .map(|row| {
+            kin.forward_link(row, ee, &mut frames)
+                .map(|f| f.to_isometry())
+        })
+        .collect::<Result<_, _>>()?;
+    let mut pose_solver = IkSolverBuilder::new(&model).seed(a.seed).build();
+    let mut pose_solved = 0usize;
+    let t = Instant::now();
+    for pose in &poses {
+        match pose_solver.solve(&IkTarget::Pose(*pose)) {
+            Ok(_) => pose_solved += 1,
+            Err(IkError::NotConverged { .. }) => {}
+            Err(e) => return Err(e.into()),
+        }
+    }
+    let ik_pose_s = t.elapsed().as_secs_f64();
     std::hint::black_box(sink);
 
     let fk_per_s = n as f64 / fk_s;
@@ -121,6 +143,8 @@ fn kinematics(a: &KinematicsArgs) -> Result<()> {
         ("collision_fraction", colliding as f64 / n as f64),
         ("ik_ms_per_solve", 1e3 * ik_s / m as f64),
         ("ik_success_rate", solved as f64 / m as f64),
+        ("ik_pose_ms_per_solve", 1e3 * ik_pose_s / m as f64),
+        ("ik_pose_success_rate", pose_solved as f64 / m as f64),
     ];
     let mut out = std::io::stdout().lock();
     writeln!(
