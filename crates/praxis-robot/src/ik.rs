@@ -237,90 +237,24 @@ impl IkSolver {
             IkTarget::Position(_) => 3,
             IkTarget::Pose(_) => 6,
         };
-        let mut q: Vec<f64> = initial
+        let clamped: Vec<f64> = initial
             .iter()
             .zip(&self.ranges)
             .map(|(&v, &(lo, hi))| v.clamp(lo, hi))
             .collect();
-        let mut trial = q.clone();
-        let mut best = (f64::INFINITY, f64::INFINITY, q.clone());
+        let mut q = clamped.clone();
+        let mut trial = clamped.clone();
+        let mut best = (f64::INFINITY, f64::INFINITY, clamped.clone());
         let mut iterations = 0;
         for attempt in 0..=self.restarts {
+            q.copy_from_slice(&clamped);
             if attempt > 0 {
                 for &i in self.mask.indices() {
                     let (lo, hi) = self.sampling[i];
                     q[i] = self.rng.random_range(lo..=hi);
                 }
             }
-            let mut lambda = 1e-3;
-            let mut tip =
-                self.kin
-                    .jacobian(&q, self.link, &self.point, &mut self.frames, &mut self.jac)?;
-            let (mut e, mut pe, mut oe) = error(target, &tip, &self.point);
-            for _ in 0..self.max_iterations {
-                let cost = e.norm_squared();
-                if pe < best.0 {
-                    best = (pe, oe, q.clone());
-                }
-                if pe <= self.position_tolerance && oe <= self.orientation_tolerance {
-                    return Ok(IkSolution {
-                        q,
-                        position_error: pe,
-                        orientation_error: oe,
-                        iterations,
-                        restarts: attempt,
-                    });
-                }
-                iterations += 1;
-                // A = J Jᵀ + λ I over the enabled columns (6×6, unused rows set to identity).
-                let mut a = Matrix6::<f64>::zeros();
-                for &c in self.mask.indices() {
-                    let col = self.jac.column(c);
-                    for r in 0..rows {
-                        for s in 0..rows {
-                            a[(r, s)] += col[r] * col[s];
-                        }
-                    }
-                }
-                for d in 0..6 {
-                    a[(d, d)] += if d < rows { lambda } else { 1.0 };
-                }
-                let Some(chol) = a.cholesky() else {
-                    lambda *= 10.0;
-                    continue;
-                };
-                let y = chol.solve(&e);
-                trial.copy_from_slice(&q);
-                for &c in self.mask.indices() {
-                    let col = self.jac.column(c);
-                    let dq: f64 = (0..rows).map(|r| col[r] * y[r]).sum();
-                    let (lo, hi) = self.ranges[c];
-                    trial[c] = (q[c] + dq).clamp(lo, hi);
-                }
-                let f = self.kin.forward_link(&trial, self.link, &mut self.frames)?;
-                let (e_new, pe_new, oe_new) = error(target, &f, &self.point);
-                if e_new.norm_squared() < cost {
-                    std::mem::swap(&mut q, &mut trial);
-                    lambda = (lambda * 0.3).max(1e-9);
-                    tip = self.kin.jacobian(
-                        &q,
-                        self.link,
-                        &self.point,
-                        &mut self.frames,
-                        &mut self.jac,
-                    )?;
-                    let _ = tip;
-                    (e, pe, oe) = (e_new, pe_new, oe_new);
-                } else {
-                    lambda *= 10.0;
-                    if lambda > 1e4 {
-                        break; // stuck in a local minimum or at the limits: restart
-                    }
-                }
-            }
-            if pe < best.0 {
-                best = (pe, oe, q.clone());
-            }
+            let (pe, oe) = self.descend(target, rows, &mut q, &mut trial, &mut iterations)?;
             if pe <= self.position_tolerance && oe <= self.orientation_tolerance {
                 return Ok(IkSolution {
                     q,
@@ -330,9 +264,8 @@ impl IkSolver {
                     restarts: attempt,
                 });
             }
-            q.copy_from_slice(initial);
-            for (v, &(lo, hi)) in q.iter_mut().zip(&self.ranges) {
-                *v = v.clamp(lo, hi);
+            if pe < best.0 {
+                best = (pe, oe, q.clone());
             }
         }
         Err(IkError::NotConverged {
@@ -342,5 +275,69 @@ impl IkSolver {
             restarts: self.restarts,
             best: best.2,
         })
+    }
+
+    /// One attempt: damped least-squares steps from `q` until the tolerances are met, the
+    /// step control gives up (a local minimum or the joint limits) or the iterations run out.
+    /// Leaves the final joint vector in `q` and returns its (position, orientation) errors.
+    fn descend(
+        &mut self,
+        target: &IkTarget,
+        rows: usize,
+        q: &mut Vec<f64>,
+        trial: &mut Vec<f64>,
+        iterations: &mut usize,
+    ) -> Result<(f64, f64), IkError> {
+        let mut lambda = 1e-3;
+        let tip = self
+            .kin
+            .jacobian(q, self.link, &self.point, &mut self.frames, &mut self.jac)?;
+        let (mut e, mut pe, mut oe) = error(target, &tip, &self.point);
+        for _ in 0..self.max_iterations {
+            if pe <= self.position_tolerance && oe <= self.orientation_tolerance {
+                break;
+            }
+            *iterations += 1;
+            // A = J Jᵀ + λ I over the enabled columns (6×6, unused rows set to identity).
+            let mut a = Matrix6::<f64>::zeros();
+            for &c in self.mask.indices() {
+                let col = self.jac.column(c);
+                for r in 0..rows {
+                    for s in 0..rows {
+                        a[(r, s)] += col[r] * col[s];
+                    }
+                }
+            }
+            for d in 0..6 {
+                a[(d, d)] += if d < rows { lambda } else { 1.0 };
+            }
+            let Some(chol) = a.cholesky() else {
+                lambda *= 10.0;
+                continue;
+            };
+            let y = chol.solve(&e);
+            trial.copy_from_slice(q);
+            for &c in self.mask.indices() {
+                let col = self.jac.column(c);
+                let dq: f64 = (0..rows).map(|r| col[r] * y[r]).sum();
+                let (lo, hi) = self.ranges[c];
+                trial[c] = (q[c] + dq).clamp(lo, hi);
+            }
+            let f = self.kin.forward_link(trial, self.link, &mut self.frames)?;
+            let (e_new, pe_new, oe_new) = error(target, &f, &self.point);
+            if e_new.norm_squared() < e.norm_squared() {
+                std::mem::swap(q, trial);
+                lambda = (lambda * 0.3).max(1e-9);
+                self.kin
+                    .jacobian(q, self.link, &self.point, &mut self.frames, &mut self.jac)?;
+                (e, pe, oe) = (e_new, pe_new, oe_new);
+            } else {
+                lambda *= 10.0;
+                if lambda > 1e4 {
+                    break; // stuck in a local minimum or at the limits: restart
+                }
+            }
+        }
+        Ok((pe, oe))
     }
 }

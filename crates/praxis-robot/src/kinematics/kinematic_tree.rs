@@ -155,6 +155,16 @@ impl KinematicTree {
         Ok(())
     }
 
+    fn check_batch(&self, qs: &[f64], out: &[[f64; 3]]) -> Result<(), LookupError> {
+        if self.dof == 0 || qs.len() != out.len() * self.dof {
+            return Err(LookupError::WrongLength {
+                expected: out.len() * self.dof,
+                got: qs.len(),
+            });
+        }
+        Ok(())
+    }
+
     #[inline(always)]
     fn apply(&self, s: &Step, q: &[f64], frames: &mut [Frame]) {
         let parent = frames[s.parent];
@@ -216,12 +226,7 @@ impl KinematicTree {
         link: LinkId,
         out: &mut [[f64; 3]],
     ) -> Result<(), LookupError> {
-        if self.dof == 0 || qs.len() != out.len() * self.dof {
-            return Err(LookupError::WrongLength {
-                expected: out.len() * self.dof,
-                got: qs.len(),
-            });
-        }
+        self.check_batch(qs, out)?;
         let mut frames = self.frames_buffer();
         for (row, o) in qs.chunks_exact(self.dof).zip(out.iter_mut()) {
             let f = self.forward_link(row, link, &mut frames)?;
@@ -237,12 +242,7 @@ impl KinematicTree {
         link: LinkId,
         out: &mut [[f64; 3]],
     ) -> Result<(), LookupError> {
-        if self.dof == 0 || qs.len() != out.len() * self.dof {
-            return Err(LookupError::WrongLength {
-                expected: out.len() * self.dof,
-                got: qs.len(),
-            });
-        }
+        self.check_batch(qs, out)?;
         const CHUNK: usize = 4096;
         qs.par_chunks(CHUNK * self.dof)
             .zip(out.par_chunks_mut(CHUNK))
