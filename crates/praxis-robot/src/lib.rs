@@ -29,6 +29,7 @@ pub use self::dof_mask::DofMask;
 pub use self::error::{LookupError, ModelError, SourceLocation};
 pub use self::ids::{JointId, LinkId};
 pub use self::ik::{IkError, IkSolution, IkSolver, IkSolverBuilder, IkTarget};
+pub use self::inverse_dynamics::InverseDynamics;
 pub use self::kinematics::{Frame, Jacobian, KinematicTree};
 pub use self::model::{
     CollisionShape, Geometry, Inertial, Joint, JointKind, JointLimits, Link, Mimic, RobotModel,
@@ -41,6 +42,7 @@ mod dof_mask;
 mod error;
 mod ids;
 pub mod ik;
+pub mod inverse_dynamics;
 pub mod kinematics;
 pub mod model;
 pub mod urdf;
