@@ -253,8 +253,9 @@ impl CollisionChecker {
 }
 
 /// A parry shape for a URDF geometry, plus the local rotation that maps parry's
-/// conventions (cylinders along y) onto URDF's (along z).
-fn parry_shape(g: &Geometry) -> Option<(SharedShape, Isometry3<f64>)> {
+/// conventions (cylinders along y) onto URDF's (along z); `None` for a degenerate hull.
+/// The simulation builds its colliders with this too, so both see the same shapes.
+pub fn parry_shape(g: &Geometry) -> Option<(SharedShape, Isometry3<f64>)> {
     let id = Isometry3::identity();
     Some(match g {
         Geometry::Box { half_extents } => (
@@ -290,7 +291,8 @@ fn parry_shape(g: &Geometry) -> Option<(SharedShape, Isometry3<f64>)> {
     })
 }
 
-fn to_pose(f: &Frame) -> Pose {
+/// A frame as a parry (f32) pose.
+pub fn to_pose(f: &Frame) -> Pose {
     let r = &f.rotation;
     let m = parry3d::math::Mat3::from_cols(
         Vector::new(r[(0, 0)] as f32, r[(1, 0)] as f32, r[(2, 0)] as f32),

@@ -1,0 +1,585 @@
+//! A robot model inserted into a rapier world as one multibody (reduced coordinates) with a
+//! fixed base, driven by praxis's own joint controller.
+
+use nalgebra::{Isometry3, UnitQuaternion, Vector3};
+use praxis_robot::collision::{parry_shape, to_pose};
+use praxis_robot::{DofMask, Frame, InverseDynamics, JointKind, KinematicTree, RobotModel};
+use rapier3d::prelude::*;
+
+use crate::{JointController, SimError, World};
+
+/// Index of a robot in its [`crate::Scene`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct RobotHandle(pub(crate) usize);
+
+#[derive(Debug, Clone)]
+struct SimJoint {
+    handle: MultibodyJointHandle,
+    prismatic: bool,
+    /// Unit axis in the child body frame.
+    axis: Vector3<f64>,
+    parent_body: RigidBodyHandle,
+    child_body: RigidBodyHandle,
+    /// Entry of the model's joint vector.
+    index: usize,
+    max_velocity: f64,
+    max_effort: f64,
+}
+
+/// Configures the insertion of a robot: which joints are free, the controller, limits.
+#[derive(Debug, Clone)]
+pub struct SimRobotBuilder {
+    model: RobotModel,
+    mask: DofMask,
+    controller: JointController,
+    joint_limits: bool,
+    initial: Option<Vec<f64>>,
+}
+
+impl SimRobotBuilder {
+    /// All actuated joints free, the default controller, URDF position limits on, starting
+    /// at the model's rest pose.
+    pub fn new(model: &RobotModel) -> Self {
+        SimRobotBuilder {
+            mask: DofMask::all(model),
+            model: model.clone(),
+            controller: JointController::default(),
+            joint_limits: true,
+            initial: None,
+        }
+    }
+    /// The free joints; the others are welded at the rest pose (their links merge into one body).
+    pub fn dof_mask(mut self, mask: DofMask) -> Self {
+        self.mask = mask;
+        self
+    }
+    /// The joint controller.
+    pub fn controller(mut self, c: JointController) -> Self {
+        self.controller = c;
+        self
+    }
+    /// Whether the URDF position limits are enforced (as rapier joint limits).
+    pub fn joint_limits(mut self, on: bool) -> Self {
+        self.joint_limits = on;
+        self
+    }
+    /// The initial full joint vector (default: the rest pose).
+    pub fn initial(mut self, q: Vec<f64>) -> Self {
+        self.initial = Some(q);
+        self
+    }
+}
+
+/// The runtime state of a simulated robot, readable after every step.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RobotState {
+    /// Positions of the enabled joints.
+    pub q: Vec<f64>,
+    /// Velocities of the enabled joints.
+    pub qd: Vec<f64>,
+    /// Torques applied in the last substep.
+    pub torque: Vec<f64>,
+    /// Mean torques over the last step's substeps (what the observation reports).
+    pub mean_torque: Vec<f64>,
+    /// Work done by the joint torques in the last step, Σ τ·ω·Δt over its substeps (J).
+    pub step_energy: f64,
+    /// Sum of |τ·ω·Δt| in the last step: energy spent, counting braking as spent too (J).
+    pub step_energy_abs: f64,
+    /// Work since the last reset (J).
+    pub total_energy: f64,
+    /// Steps since the last reset.
+    pub steps: u64,
+}
+
+/// A robot in a world.
+#[derive(Debug, Clone)]
+pub struct SimRobot {
+    model: RobotModel,
+    mask: DofMask,
+    controller: JointController,
+    dynamics: InverseDynamics,
+    bodies: Vec<RigidBodyHandle>,
+    /// For each link: its body (index into `bodies`) and the link frame in the body frame.
+    link_body: Vec<(usize, Frame)>,
+    joints: Vec<SimJoint>,
+    inertia: Vec<f64>,
+    targets: Vec<f64>,
+    q_full: Vec<f64>,
+    /// Joint velocities the controller saw at the start of the current substep.
+    qd_before: Vec<f64>,
+    state: RobotState,
+}
+
+/// Robot colliders touch the ground and other bodies but never each other: self-collision
+/// is detected kinematically (praxis-robot's checker), and the capsules of adjacent links
+/// overlap by construction.
+const ROBOT_GROUPS: InteractionGroups = InteractionGroups::new(
+    Group::GROUP_1,
+    Group::ALL.difference(Group::GROUP_1),
+    InteractionTestMode::And,
+);
+
+fn iso_to_pose(iso: &Isometry3<f64>) -> Pose {
+    to_pose(&Frame::from_isometry(iso))
+}
+
+fn vec3(v: &Vector3<f64>) -> Vector {
+    Vector::new(v.x as f32, v.y as f32, v.z as f32)
+}
+
+impl SimRobot {
+    pub(crate) fn insert(b: SimRobotBuilder, world: &mut World) -> Result<SimRobot, SimError> {
+        let model = b.model;
+        let mask = b.mask;
+        if mask.dof() != model.dof() {
+            return Err(SimError::WrongLength {
+                what: "dof mask",
+                expected: model.dof(),
+                got: mask.dof(),
+            });
+        }
+        let q0 = b.initial.unwrap_or_else(|| model.rest_pose().to_vec());
+        model.check_joint_vector(&q0, false)?;
+        for j in model.joints() {
+            if j.mimic.is_some() {
+                return Err(SimError::Unsupported {
+                    robot: model.name().to_owned(),
+                    what: format!("mimic joint '{}'", j.name),
+                });
+            }
+        }
+        let live: Vec<Option<usize>> = model
+            .joints()
+            .iter()
+            .enumerate()
+            .map(|(ji, _)| {
+                model
+                    .actuated_joints()
+                    .iter()
+                    .position(|a| a.index() == ji)
+                    .filter(|&i| mask.is_enabled(i))
+            })
+            .collect();
+        // Rigid offsets are taken at the rest pose (disabled joints are welded there).
+        let kin = KinematicTree::new(&model);
+        let mut frames = kin.frames_buffer();
+        kin.forward(model.rest_pose(), &mut frames)?;
+        let mut link_body: Vec<(usize, Frame)> = Vec::with_capacity(model.links().len());
+        let mut heads: Vec<usize> = vec![0];
+        for (l, link) in model.links().iter().enumerate() {
+            match link.parent_joint {
+                None => link_body.push((0, Frame::identity())),
+                Some(j) if live[j.index()].is_some() => {
+                    heads.push(l);
+                    link_body.push((heads.len() - 1, Frame::identity()));
+                }
+                Some(j) => {
+                    let parent = model.joint(j).parent.index();
+                    let group = link_body[parent].0;
+                    let head = frames[heads[group]];
+                    let offset = Frame {
+                        rotation: head.rotation.transpose() * frames[l].rotation,
+                        translation: head.rotation.transpose()
+                            * (frames[l].translation - head.translation),
+                    };
+                    link_body.push((group, offset));
+                }
+            }
+        }
+        let physics = &mut world.physics;
+        let mut bodies = Vec::with_capacity(heads.len());
+        for (g, &head) in heads.iter().enumerate() {
+            let mut mprops = MassProperties::default();
+            let mut mass = 0.0;
+            for (l, link) in model.links().iter().enumerate() {
+                let (lg, offset) = link_body[l];
+                if lg != g {
+                    continue;
+                }
+                if let Some(i) = &link.inertial {
+                    let origin = offset.compose(&Frame::from_isometry(&i.origin));
+                    let r = origin.rotation;
+                    let inertia = r * i.inertia * r.transpose();
+                    let m = rapier3d::glamx::Mat3::from_cols(
+                        vec3(&inertia.column(0).into()),
+                        vec3(&inertia.column(1).into()),
+                        vec3(&inertia.column(2).into()),
+                    );
+                    mprops += MassProperties::with_inertia_matrix(
+                        vec3(&origin.translation),
+                        i.mass as f32,
+                        m,
+                    );
+                    mass += i.mass;
+                }
+            }
+            if g > 0 && mass <= 0.0 {
+                return Err(SimError::Unsupported {
+                    robot: model.name().to_owned(),
+                    what: format!("moving link '{}' without mass", model.links()[head].name),
+                });
+            }
+            let rb = if g == 0 {
+                RigidBodyBuilder::fixed()
+            } else {
+                RigidBodyBuilder::dynamic()
+            }
+            .pose(to_pose(&frames[head]))
+            .can_sleep(false)
+            .additional_mass_properties(mprops)
+            .build();
+            bodies.push(physics.bodies.insert(rb));
+        }
+        for (l, link) in model.links().iter().enumerate() {
+            let (g, offset) = link_body[l];
+            for c in &link.collisions {
+                let Some((shape, extra)) = parry_shape(&c.geometry) else {
+                    return Err(SimError::Unsupported {
+                        robot: model.name().to_owned(),
+                        what: format!("degenerate collision mesh of link '{}'", link.name),
+                    });
+                };
+                let local = offset.compose(&Frame::from_isometry(&(c.origin * extra)));
+                let collider = ColliderBuilder::new(shape)
+                    .position(to_pose(&local))
+                    .density(0.0)
+                    .friction(0.8)
+                    .collision_groups(ROBOT_GROUPS)
+                    .build();
+                physics
+                    .colliders
+                    .insert_with_parent(collider, bodies[g], &mut physics.bodies);
+            }
+        }
+        let mut joints = Vec::new();
+        for (ji, joint) in model.joints().iter().enumerate() {
+            let Some(index) = live[ji] else { continue };
+            let parent_link = joint.parent.index();
+            let (pg, parent_offset) = link_body[parent_link];
+            let cg = link_body[joint.child.index()].0;
+            let axis = joint.axis.into_inner();
+            let align =
+                UnitQuaternion::rotation_between(&Vector3::x(), &axis).unwrap_or_else(|| {
+                    UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI)
+                });
+            let align_iso = Isometry3::from_parts(Default::default(), align);
+            let frame1 = parent_offset.to_isometry() * joint.origin * align_iso;
+            let prismatic = joint.kind == JointKind::Prismatic;
+            let (axes, free) = if prismatic {
+                (JointAxesMask::LOCKED_PRISMATIC_AXES, JointAxis::LinX)
+            } else {
+                (JointAxesMask::LOCKED_REVOLUTE_AXES, JointAxis::AngX)
+            };
+            let mut builder = GenericJointBuilder::new(axes)
+                .local_frame1(iso_to_pose(&frame1))
+                .local_frame2(iso_to_pose(&align_iso));
+            let limits = joint.limits.unwrap_or(praxis_robot::JointLimits {
+                lower: f64::NEG_INFINITY,
+                upper: f64::INFINITY,
+                velocity: f64::INFINITY,
+                effort: f64::INFINITY,
+            });
+            if b.joint_limits && limits.is_bounded() {
+                builder = builder.limits(free, [limits.lower as f32, limits.upper as f32]);
+            }
+            let handle = physics
+                .multibody_joints
+                .insert(bodies[pg], bodies[cg], builder.build(), true)
+                .ok_or_else(|| SimError::Unsupported {
+                    robot: model.name().to_owned(),
+                    what: format!(
+                        "joint '{}' (rapier refused the multibody joint)",
+                        joint.name
+                    ),
+                })?;
+            joints.push(SimJoint {
+                handle,
+                prismatic,
+                axis,
+                parent_body: bodies[pg],
+                child_body: bodies[cg],
+                index,
+                max_velocity: limits.velocity,
+                max_effort: limits.effort,
+            });
+        }
+        // No hidden joint damping: every torque on the joints is praxis's.
+        if let Some(j) = joints.first()
+            && let Some((mb, _)) = physics.multibody_joints.get_mut(j.handle)
+        {
+            mb.damping_mut().fill(0.0);
+        }
+        let dynamics = InverseDynamics::new(&model);
+        let mm = dynamics.mass_matrix(model.rest_pose())?;
+        let inertia = joints.iter().map(|j| mm[(j.index, j.index)]).collect();
+        let n = joints.len();
+        let mut robot = SimRobot {
+            targets: joints.iter().map(|j| q0[j.index]).collect(),
+            q_full: model.rest_pose().to_vec(),
+            qd_before: vec![0.0; n],
+            model,
+            mask,
+            controller: b.controller,
+            dynamics,
+            bodies,
+            link_body,
+            joints,
+            inertia,
+            state: RobotState {
+                q: vec![0.0; n],
+                qd: vec![0.0; n],
+                torque: vec![0.0; n],
+                mean_torque: vec![0.0; n],
+                ..Default::default()
+            },
+        };
+        let q_enabled: Vec<f64> = robot.joints.iter().map(|j| q0[j.index]).collect();
+        robot.set_state(world, &q_enabled, &vec![0.0; n])?;
+        if robot.controller.mode != crate::ControlMode::Position {
+            robot.targets.iter_mut().for_each(|t| *t = 0.0);
+        }
+        Ok(robot)
+    }
+
+    /// The robot model.
+    pub fn model(&self) -> &RobotModel {
+        &self.model
+    }
+
+    /// The enabled joints.
+    pub fn dof_mask(&self) -> &DofMask {
+        &self.mask
+    }
+
+    /// The controller.
+    pub fn controller(&self) -> &JointController {
+        &self.controller
+    }
+
+    /// Number of enabled joints (the length of targets and state vectors).
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// The state after the last step.
+    pub fn state(&self) -> &RobotState {
+        &self.state
+    }
+
+    /// The full joint vector (disabled joints at rest) of the current state.
+    pub fn full_positions(&self) -> Vec<f64> {
+        let mut q = self.model.rest_pose().to_vec();
+        for (j, v) in self.joints.iter().zip(&self.state.q) {
+            q[j.index] = *v;
+        }
+        q
+    }
+
+    /// Set the controller's targets (positions, velocities or torques of the enabled joints).
+    pub fn set_targets(&mut self, targets: &[f64]) -> Result<(), SimError> {
+        if targets.len() != self.joints.len() {
+            return Err(SimError::WrongLength {
+                what: "joint targets",
+                expected: self.joints.len(),
+                got: targets.len(),
+            });
+        }
+        if let Some((index, &value)) = targets.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(SimError::NotFinite {
+                what: "joint targets",
+                index,
+                value,
+            });
+        }
+        self.targets.copy_from_slice(targets);
+        Ok(())
+    }
+
+    /// The current targets.
+    pub fn targets(&self) -> &[f64] {
+        &self.targets
+    }
+
+    /// Teleport the enabled joints to positions `q` with velocities `qd` (no dynamics), and
+    /// reset the energy counters. Position targets are set to `q` (hold).
+    pub fn set_state(&mut self, world: &mut World, q: &[f64], qd: &[f64]) -> Result<(), SimError> {
+        for (what, v) in [("joint positions", q), ("joint velocities", qd)] {
+            if v.len() != self.joints.len() {
+                return Err(SimError::WrongLength {
+                    what,
+                    expected: self.joints.len(),
+                    got: v.len(),
+                });
+            }
+            if let Some((index, &value)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+                return Err(SimError::NotFinite { what, index, value });
+            }
+        }
+        let physics = &mut world.physics;
+        if let Some(first) = self.joints.first() {
+            let Some((mb, _)) = physics.multibody_joints.get_mut(first.handle) else {
+                return Ok(());
+            };
+            let mut disp = vec![0.0f32; mb.ndofs()];
+            let mut vel = vec![0.0f32; mb.ndofs()];
+            for (k, j) in self.joints.iter().enumerate() {
+                if let Some((mb, link_id)) = physics.multibody_joints.get(j.handle) {
+                    let Some(link) = mb.link(link_id) else {
+                        continue;
+                    };
+                    let coord = link.joint().coords()[if j.prismatic { 0 } else { 3 }];
+                    disp[link.assembly_id()] = q[k] as f32 - coord;
+                    vel[link.assembly_id()] = qd[k] as f32;
+                }
+            }
+            if let Some((mb, _)) = physics.multibody_joints.get_mut(first.handle) {
+                mb.apply_displacements(&disp);
+                mb.generalized_velocity_mut().copy_from_slice(&vel);
+                mb.forward_kinematics(&physics.bodies, false);
+                mb.update_rigid_bodies(&mut physics.bodies, true);
+            }
+        }
+        if self.controller.mode == crate::ControlMode::Position {
+            self.targets.copy_from_slice(q);
+        }
+        self.read(world);
+        self.state.torque.iter_mut().for_each(|t| *t = 0.0);
+        self.state.mean_torque.iter_mut().for_each(|t| *t = 0.0);
+        self.state.step_energy = 0.0;
+        self.state.step_energy_abs = 0.0;
+        self.state.total_energy = 0.0;
+        self.state.steps = 0;
+        Ok(())
+    }
+
+    /// Read positions and velocities from the physics into the state.
+    pub(crate) fn read(&mut self, world: &World) {
+        for (k, j) in self.joints.iter().enumerate() {
+            if let Some((mb, link_id)) = world.physics.multibody_joints.get(j.handle)
+                && let Some(link) = mb.link(link_id)
+            {
+                self.state.q[k] = link.joint().coords()[if j.prismatic { 0 } else { 3 }] as f64;
+                self.state.qd[k] = mb.joint_velocity(link)[0] as f64;
+            }
+        }
+    }
+
+    /// Compute and apply the joint torques for the next substep.
+    pub(crate) fn apply_torques(&mut self, world: &mut World) {
+        self.read(world);
+        self.qd_before.copy_from_slice(&self.state.qd);
+        let gravity = if self.controller.gravity_compensation {
+            for (j, v) in self.joints.iter().zip(&self.state.q) {
+                self.q_full[j.index] = *v;
+            }
+            let g = world.gravity();
+            self.dynamics
+                .gravity_torques(&self.q_full, &Vector3::from(g))
+                .unwrap_or_else(|_| vec![0.0; self.model.dof()])
+        } else {
+            vec![0.0; self.model.dof()]
+        };
+        let bodies = &mut world.physics.bodies;
+        for &h in &self.bodies {
+            if let Some(rb) = bodies.get_mut(h) {
+                rb.reset_forces(false);
+                rb.reset_torques(false);
+            }
+        }
+        for (k, j) in self.joints.iter().enumerate() {
+            let tau = self.controller.torque(
+                self.targets[k],
+                self.state.q[k],
+                self.state.qd[k],
+                gravity[j.index],
+                self.inertia[k],
+                j.max_velocity,
+                j.max_effort,
+            );
+            self.state.torque[k] = tau;
+            let Some(child) = bodies.get(j.child_body) else {
+                continue;
+            };
+            let axis = child.rotation() * vec3(&j.axis);
+            let at = child.translation();
+            let t = axis * tau as f32;
+            for (h, sign) in [(j.child_body, 1.0f32), (j.parent_body, -1.0)] {
+                if let Some(rb) = bodies.get_mut(h) {
+                    if j.prismatic {
+                        rb.add_force_at_point(t * sign, at, true);
+                    } else {
+                        rb.add_torque(t * sign, true);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Account the work of the substep just taken.
+    pub(crate) fn after_substep(&mut self, world: &World, first: bool, substeps: usize) {
+        self.read(world);
+        let dt = world.substep_dt();
+        if first {
+            self.state.step_energy = 0.0;
+            self.state.step_energy_abs = 0.0;
+            self.state.mean_torque.iter_mut().for_each(|t| *t = 0.0);
+        }
+        for k in 0..self.joints.len() {
+            // The torque is constant over the substep; the joint speed goes from the value
+            // the controller saw to the one after the step: use their mean.
+            let w = self.state.torque[k] * 0.5 * (self.qd_before[k] + self.state.qd[k]) * dt;
+            self.state.step_energy += w;
+            self.state.step_energy_abs += w.abs();
+            self.state.mean_torque[k] += self.state.torque[k] / substeps as f64;
+        }
+    }
+
+    pub(crate) fn finish_step(&mut self) -> Result<(), SimError> {
+        self.state.total_energy += self.state.step_energy;
+        self.state.steps += 1;
+        for (k, j) in self.joints.iter().enumerate() {
+            if !(self.state.q[k].is_finite() && self.state.qd[k].is_finite()) {
+                return Err(SimError::NonFinite {
+                    joint: self.model.actuated_joint(j.index).name.clone(),
+                    steps: self.state.steps,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// World frames of all links from the physics (for rendering and checks).
+    pub fn link_frames(&self, world: &World) -> Vec<Frame> {
+        self.link_body
+            .iter()
+            .map(|(g, offset)| {
+                let body = world.physics.bodies.get(self.bodies[*g]);
+                let f = body.map_or(Frame::identity(), |rb| pose_to_frame(rb.position()));
+                f.compose(offset)
+            })
+            .collect()
+    }
+}
+
+/// A rapier (f32) pose as an f64 frame.
+pub(crate) fn pose_to_frame(p: &Pose) -> Frame {
+    let r = rapier3d::glamx::Mat3::from_quat(p.rotation);
+    Frame {
+        rotation: nalgebra::Matrix3::new(
+            r.x_axis.x as f64,
+            r.y_axis.x as f64,
+            r.z_axis.x as f64,
+            r.x_axis.y as f64,
+            r.y_axis.y as f64,
+            r.z_axis.y as f64,
+            r.x_axis.z as f64,
+            r.y_axis.z as f64,
+            r.z_axis.z as f64,
+        ),
+        translation: Vector3::new(
+            p.translation.x as f64,
+            p.translation.y as f64,
+            p.translation.z as f64,
+        ),
+    }
+}

@@ -1,0 +1,228 @@
+//! Integration tests of praxis-sim: torque accounting against independent inverse
+//! dynamics, energy balance, determinism, snapshots, DoF welding.
+
+use nalgebra::Vector3;
+use praxis_robot::{DofMask, InverseDynamics, KinematicTree, bundled};
+use praxis_sim::{
+    ControlMode, JointController, RobotHandle, Scene, SimError, SimRobotBuilder, WorldBuilder,
+};
+
+fn panda_scene(
+    gravity: [f64; 3],
+    controller: JointController,
+    limits: bool,
+) -> (Scene, RobotHandle) {
+    let world = WorldBuilder::new().gravity(gravity).build().unwrap();
+    let mut scene = Scene::new(world);
+    let panda = bundled::panda();
+    let robot = scene
+        .add_robot(
+            SimRobotBuilder::new(&panda)
+                .controller(controller)
+                .joint_limits(limits),
+        )
+        .unwrap();
+    (scene, robot)
+}
+
+/// Holding the rest pose, the applied torques equal the gravity torques of the RNEA
+/// (an independent computation on the URDF model) within 5 %, with and without the
+/// controller's gravity feed-forward.
+#[test]
+fn holding_torques_match_inverse_dynamics() {
+    let panda = bundled::panda();
+    let dynamics = InverseDynamics::new(&panda);
+    let g = Vector3::new(0.0, 0.0, -9.81);
+    for compensation in [true, false] {
+        let controller = JointController {
+            gravity_compensation: compensation,
+            ..Default::default()
+        };
+        let (mut scene, robot) = panda_scene([0.0, 0.0, -9.81], controller, true);
+        for _ in 0..480 {
+            scene.step().unwrap();
+        }
+        let r = scene.robot(robot).unwrap();
+        let s = r.state();
+        assert!(s.qd.iter().all(|v| v.abs() < 1e-3), "settled: {:?}", s.qd);
+        let expected = dynamics.gravity_torques(&r.full_positions(), &g).unwrap();
+        for (i, (tau, e)) in s.mean_torque.iter().zip(&expected).enumerate() {
+            let tol = (0.05 * e.abs()).max(0.02);
+            assert!(
+                (tau - e).abs() <= tol,
+                "compensation {compensation}, joint {i}: applied {tau}, RNEA {e}"
+            );
+        }
+        // The shoulder and elbow carry real load in the rest pose.
+        assert!(
+            expected[1].abs() > 3.0 && expected[3].abs() > 20.0,
+            "{expected:?}"
+        );
+    }
+}
+
+/// With gravity and limits off, the work of the applied torques over a motion equals the
+/// change of kinetic energy within 2 %.
+#[test]
+fn work_equals_kinetic_energy_change() {
+    let panda = bundled::panda();
+    let dynamics = InverseDynamics::new(&panda);
+    let controller = JointController {
+        mode: ControlMode::Velocity,
+        gravity_compensation: false,
+        ..Default::default()
+    };
+    let (mut scene, robot) = panda_scene([0.0, 0.0, 0.0], controller, false);
+    let ke = |scene: &Scene| {
+        let r = scene.robot(robot).unwrap();
+        dynamics
+            .kinetic_energy(&r.full_positions(), &r.state().qd)
+            .unwrap()
+    };
+    let start = ke(&scene);
+    scene
+        .robot_mut(robot)
+        .unwrap()
+        .set_targets(&[0.5, -0.4, 0.3, 0.6, -0.6, 0.8, 0.5, 0.0, 0.0])
+        .unwrap();
+    let mut work = 0.0;
+    for _ in 0..72 {
+        scene.step().unwrap();
+        work += scene.robot(robot).unwrap().state().step_energy;
+    }
+    let end = ke(&scene);
+    assert!(end - start > 0.1, "the arm moves: ΔKE = {}", end - start);
+    let rel = (work - (end - start)).abs() / (end - start);
+    eprintln!(
+        "work {work} J, ΔKE {} J ({:.3} %)",
+        end - start,
+        100.0 * rel
+    );
+    assert!(
+        rel < 0.02,
+        "work {work} vs ΔKE {} ({:.2} %)",
+        end - start,
+        100.0 * rel
+    );
+    assert!((scene.robot(robot).unwrap().state().total_energy - work).abs() < 1e-9);
+}
+
+#[test]
+fn same_inputs_give_bitwise_identical_trajectories() {
+    let run = || {
+        let (mut scene, robot) = panda_scene([0.0, 0.0, -9.81], JointController::default(), true);
+        let mut out = Vec::new();
+        for k in 0..200 {
+            let t = k as f64 * 0.01;
+            let target = [
+                0.3 * t.sin(),
+                -0.7,
+                0.1,
+                -2.2 + 0.2 * t,
+                0.0,
+                1.6,
+                0.7,
+                0.02,
+                0.03,
+            ];
+            scene
+                .robot_mut(robot)
+                .unwrap()
+                .set_targets(&target)
+                .unwrap();
+            scene.step().unwrap();
+            out.extend_from_slice(&scene.robot(robot).unwrap().state().q);
+        }
+        out
+    };
+    assert_eq!(run(), run());
+}
+
+#[test]
+fn snapshot_restore_replays_exactly() {
+    let (mut scene, robot) = panda_scene([0.0, 0.0, -9.81], JointController::default(), true);
+    scene
+        .robot_mut(robot)
+        .unwrap()
+        .set_targets(&[0.5, -0.2, 0.0, -2.0, 0.3, 1.8, 0.4, 0.01, 0.01])
+        .unwrap();
+    for _ in 0..20 {
+        scene.step().unwrap();
+    }
+    let snap = scene.snapshot();
+    let t0 = scene.world().time();
+    let mut first = Vec::new();
+    for _ in 0..100 {
+        scene.step().unwrap();
+        first.extend_from_slice(&scene.robot(robot).unwrap().state().q);
+    }
+    scene.restore(&snap);
+    assert_eq!(scene.world().time(), t0);
+    let mut second = Vec::new();
+    for _ in 0..100 {
+        scene.step().unwrap();
+        second.extend_from_slice(&scene.robot(robot).unwrap().state().q);
+    }
+    assert_eq!(first, second);
+}
+
+/// The physics' link poses agree with praxis-robot's FK at the simulated joint positions,
+/// and disabled joints stay welded at the rest pose.
+#[test]
+fn physics_poses_match_fk_and_disabled_joints_stay_at_rest() {
+    let panda = bundled::panda();
+    let mask = DofMask::from_names(&panda, &["SHOULDER", "ELBOW"]).unwrap();
+    let world = WorldBuilder::new().build().unwrap();
+    let mut scene = Scene::new(world);
+    let robot = scene
+        .add_robot(SimRobotBuilder::new(&panda).dof_mask(mask))
+        .unwrap();
+    assert_eq!(scene.robot(robot).unwrap().dof(), 2);
+    scene
+        .robot_mut(robot)
+        .unwrap()
+        .set_targets(&[0.2, -1.5])
+        .unwrap();
+    for _ in 0..240 {
+        scene.step().unwrap();
+    }
+    let r = scene.robot(robot).unwrap();
+    let q = r.full_positions();
+    assert!(
+        (q[1] - 0.2).abs() < 0.01 && (q[3] + 1.5).abs() < 0.01,
+        "{q:?}"
+    );
+    let kin = KinematicTree::new(&panda);
+    let mut frames = kin.frames_buffer();
+    kin.forward(&q, &mut frames).unwrap();
+    for (a, b) in r.link_frames(scene.world()).iter().zip(&frames) {
+        assert!(
+            (a.translation - b.translation).norm() < 1e-4,
+            "{} vs {}",
+            a.translation,
+            b.translation
+        );
+    }
+}
+
+#[test]
+fn bad_targets_are_errors_not_panics() {
+    let (mut scene, robot) = panda_scene([0.0, 0.0, -9.81], JointController::default(), true);
+    let r = scene.robot_mut(robot).unwrap();
+    assert!(matches!(
+        r.set_targets(&[0.0; 3]),
+        Err(SimError::WrongLength {
+            expected: 9,
+            got: 3,
+            ..
+        })
+    ));
+    let mut t = [0.0; 9];
+    t[4] = f64::NAN;
+    assert!(matches!(
+        r.set_targets(&t),
+        Err(SimError::NotFinite { index: 4, .. })
+    ));
+    assert!(WorldBuilder::new().timestep(0.0).build().is_err());
+    assert!(WorldBuilder::new().substeps(0).build().is_err());
+}
