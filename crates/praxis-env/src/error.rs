@@ -1,0 +1,77 @@
+//! Errors of environments.
+
+/// Everything that can go wrong creating or running an environment.
+#[derive(Debug, thiserror::Error)]
+pub enum EnvError {
+    /// No environment is registered under this id.
+    #[error("unknown environment '{id}' (registered: {known})")]
+    UnknownEnv {
+        /// The id asked for.
+        id: String,
+        /// The registered ids, comma separated.
+        known: String,
+    },
+    /// A configuration key the environment does not know.
+    #[error("{env}: unknown config key '{key}' (known: {known})")]
+    UnknownConfigKey {
+        /// The environment id.
+        env: String,
+        /// The key.
+        key: String,
+        /// The keys it knows.
+        known: String,
+    },
+    /// A configuration value that does not parse or is out of range.
+    #[error("{env}: config {key} = '{value}': {why}")]
+    BadConfigValue {
+        /// The environment id.
+        env: String,
+        /// The key.
+        key: String,
+        /// The value given.
+        value: String,
+        /// What is wrong.
+        why: String,
+    },
+    /// An action of the wrong length.
+    #[error("action has {got} values, the action space has {expected}")]
+    ActionShape {
+        /// Values expected.
+        expected: usize,
+        /// Values given.
+        got: usize,
+    },
+    /// An action with a NaN or infinite entry.
+    #[error("action[{index}] is not finite: {value}")]
+    ActionNotFinite {
+        /// The entry.
+        index: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// `step` called before `reset`, or after the episode ended without a reset.
+    #[error("step() called {when}; call reset() first")]
+    NeedsReset {
+        /// `before reset()` or `after the episode ended`.
+        when: &'static str,
+    },
+    /// The render mode is not supported.
+    #[error("render mode '{mode}' is not supported by {env} (supported: {supported})")]
+    RenderMode {
+        /// The mode asked for.
+        mode: String,
+        /// The environment id.
+        env: String,
+        /// Supported modes.
+        supported: String,
+    },
+    /// An error of the simulation.
+    #[error(transparent)]
+    Sim(#[from] praxis_sim::SimError),
+    /// An error of the robot model.
+    #[error(transparent)]
+    Model(#[from] praxis_robot::ModelError),
+    /// A joint name or vector rejected by the robot model.
+    #[error(transparent)]
+    Lookup(#[from] praxis_robot::LookupError),
+}

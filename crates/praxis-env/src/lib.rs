@@ -1,0 +1,38 @@
+//! # praxis-env
+//!
+//! The Gymnasium environment contract in Rust ([`Env`], [`Step`], [`BoxSpace`] with its
+//! own seeded sampler, [`Info`] with reward terms by name), wrappers (time limit, action
+//! clipping, episode statistics, observation normalisation), a registry of versioned ids
+//! ([`make`]), a parallel [`VectorEnv`], and the tasks: `PandaEnv-v0`,
+//! `PandaTargetEnv-v0` (thesis §2.3, with reset-based simulation §2.5) and the smoke-test
+//! `PointReach-v0`.
+//!
+//! ```
+//! use praxis_env::{make, Env, ResetOptions};
+//! let mut env = make("PointReach-v0", &[]).unwrap();
+//! let (obs, _) = env.reset(Some(0), &ResetOptions::default()).unwrap();
+//! assert_eq!(obs.len(), 4);
+//! let step = env.step(&[1.0, 0.0]).unwrap();
+//! assert!(step.reward <= 0.0);
+//! ```
+#![warn(missing_docs)]
+
+pub use self::env::{Env, Metadata, RenderMode, ResetOptions, Step, check_action};
+pub use self::error::EnvError;
+pub use self::image::RgbImage;
+pub use self::info::{Info, InfoValue};
+pub use self::mt19937::PythonRandom;
+pub use self::registry::{EnvSpec, REGISTRY, make, parse_pairs, spec};
+pub use self::spaces::BoxSpace;
+pub use self::vector_env::{VectorEnv, VectorStep};
+
+mod env;
+mod error;
+mod image;
+mod info;
+mod mt19937;
+mod registry;
+pub mod spaces;
+pub mod tasks;
+mod vector_env;
+pub mod wrappers;

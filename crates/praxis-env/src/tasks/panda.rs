@@ -1,0 +1,627 @@
+//! `PandaEnv-v0` and `PandaTargetEnv-v0` (thesis §2.3): the bundled Franka Panda on the
+//! ground, driven by joint position or velocity targets; with a target sphere to reach.
+
+use nalgebra::Vector3;
+use praxis_robot::{
+    CollisionChecker, DofMask, Geometry, InverseDynamics, KinematicTree, RobotModel, bundled,
+};
+use praxis_sim::{
+    BodyBuilder, BodyHandle, BodyKind, ControlMode, JointController, RobotHandle, Scene,
+    SceneSnapshot, SimError, SimRobotBuilder, WorldBuilder,
+};
+
+use crate::env::check_action;
+use crate::mt19937::PythonRandom;
+use crate::{BoxSpace, Env, EnvError, Info, Metadata, RenderMode, ResetOptions, Step};
+
+/// How a step is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SimMode {
+    /// Physics: the controller tracks the action for `frame_skip` world steps.
+    Dynamic,
+    /// Reset-based simulation (thesis §2.5): the joints are set to the position action
+    /// directly and the final state is computed by FK and the collision check, without
+    /// stepping (position control only). τ reports the holding (gravity) torques.
+    ResetBased,
+}
+
+/// Where targets come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TargetMode {
+    /// Uniform in the box of Eq 2.4: −0.5 ≤ x, y < 0.5, 0 ≤ z < 0.5.
+    Box,
+    /// FK of a random joint vector of the enabled DoFs within limits, kept when it lies in
+    /// the box and the pose is collision-free (every target can be reached).
+    Reachable,
+}
+
+/// The reward (thesis §3.3.2); `W` is the energy spent in the step, Σ|τ·ω·Δt| (J).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Reward {
+    /// Eq 3.16: `z_gripper − clip(log10 W, 0, w_max)/w_max · k`.
+    Lift {
+        /// W_max.
+        w_max: f64,
+        /// k.
+        k: f64,
+    },
+    /// Eq 3.18: `1 − |target − gripper| − clip(log10 W, 0, w_max)/w_max · k`.
+    DistanceEnergy {
+        /// W_max.
+        w_max: f64,
+        /// k.
+        k: f64,
+    },
+    /// Eq 3.19: `1 − |target − gripper|`.
+    Distance,
+}
+
+/// The configuration of the Panda environments; every field can be set from `key=value`
+/// pairs ([`PandaConfig::set`]), which is how the registry and the CLI pass them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PandaConfig {
+    /// Enabled joints (names or aliases); `None`: all nine.
+    pub dof: Option<Vec<String>>,
+    /// `position` or `velocity` targets (key `control`).
+    pub control: ControlMode,
+    /// `dynamic` or `reset-based` (key `sim`).
+    pub sim: SimMode,
+    /// `box` or `reachable` (key `targets`); `None`: box with all DoFs, reachable otherwise.
+    pub targets: Option<TargetMode>,
+    /// `lift` (3.16), `distance-energy` (3.18) or `distance` (3.19) (key `reward`), with
+    /// keys `w_max` and `k` for the energy penalty.
+    pub reward: Reward,
+    /// Physics timestep (s) (key `timestep`).
+    pub timestep: f64,
+    /// Rapier substeps per timestep (key `substeps`).
+    pub substeps: usize,
+    /// Physics timesteps per env step (key `frame_skip`).
+    pub frame_skip: usize,
+    /// `none` or `rgb_array` (key `render_mode`).
+    pub render_mode: RenderMode,
+    /// Rendered image size (keys `width`, `height`).
+    pub width: usize,
+    /// Rendered image height.
+    pub height: usize,
+    /// Whether the task has a target (set by the registry: PandaTargetEnv).
+    pub with_target: bool,
+}
+
+impl Default for PandaConfig {
+    fn default() -> Self {
+        PandaConfig {
+            dof: None,
+            control: ControlMode::Position,
+            sim: SimMode::Dynamic,
+            targets: None,
+            reward: Reward::Distance,
+            timestep: 1.0 / 240.0,
+            substeps: 4,
+            frame_skip: 10,
+            render_mode: RenderMode::None,
+            width: 320,
+            height: 240,
+            with_target: true,
+        }
+    }
+}
+
+/// Keys [`PandaConfig::set`] accepts.
+pub const PANDA_CONFIG_KEYS: &[&str] = &[
+    "dof",
+    "control",
+    "sim",
+    "targets",
+    "reward",
+    "w_max",
+    "k",
+    "timestep",
+    "substeps",
+    "frame_skip",
+    "render_mode",
+    "width",
+    "height",
+];
+
+impl PandaConfig {
+    /// Set one field from text, e.g. `set("PandaTargetEnv-v0", "dof", "SHOULDER,ELBOW")`.
+    pub fn set(&mut self, env: &str, key: &str, value: &str) -> Result<(), EnvError> {
+        let bad = |why: &str| EnvError::BadConfigValue {
+            env: env.to_owned(),
+            key: key.to_owned(),
+            value: value.to_owned(),
+            why: why.to_owned(),
+        };
+        let number = || -> Result<f64, EnvError> {
+            value
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite() && *v > 0.0)
+                .ok_or_else(|| bad("expected a positive number"))
+        };
+        let count = || -> Result<usize, EnvError> {
+            value
+                .parse::<usize>()
+                .ok()
+                .filter(|v| *v > 0)
+                .ok_or_else(|| bad("expected a positive integer"))
+        };
+        let (w_max, k) = match self.reward {
+            Reward::Lift { w_max, k } | Reward::DistanceEnergy { w_max, k } => (w_max, k),
+            Reward::Distance => (1.0, 1.0),
+        };
+        match key {
+            "dof" => {
+                self.dof = match value {
+                    "all" => None,
+                    _ => Some(value.split(',').map(|s| s.trim().to_owned()).collect()),
+                }
+            }
+            "control" => {
+                self.control = match value {
+                    "position" => ControlMode::Position,
+                    "velocity" => ControlMode::Velocity,
+                    _ => return Err(bad("expected position or velocity")),
+                }
+            }
+            "sim" => {
+                self.sim = match value {
+                    "dynamic" => SimMode::Dynamic,
+                    "reset-based" | "reset_based" | "rbs" => SimMode::ResetBased,
+                    _ => return Err(bad("expected dynamic or reset-based")),
+                }
+            }
+            "targets" => {
+                self.targets = Some(match value {
+                    "box" => TargetMode::Box,
+                    "reachable" => TargetMode::Reachable,
+                    _ => return Err(bad("expected box or reachable")),
+                })
+            }
+            "reward" => {
+                self.reward = match value {
+                    "lift" | "3.16" => Reward::Lift { w_max, k },
+                    "distance-energy" | "3.18" => Reward::DistanceEnergy { w_max, k },
+                    "distance" | "3.19" => Reward::Distance,
+                    _ => return Err(bad("expected lift (3.16), distance-energy (3.18) or distance (3.19)")),
+                }
+            }
+            "w_max" | "k" => {
+                let v = number()?;
+                let (w, kk) = if key == "w_max" { (v, k) } else { (w_max, v) };
+                self.reward = match self.reward {
+                    Reward::Lift { .. } => Reward::Lift { w_max: w, k: kk },
+                    Reward::DistanceEnergy { .. } => Reward::DistanceEnergy { w_max: w, k: kk },
+                    Reward::Distance => return Err(bad("the distance reward (3.19) has no energy penalty; set reward first")),
+                }
+            }
+            "timestep" => self.timestep = number()?,
+            "substeps" => self.substeps = count()?,
+            "frame_skip" => self.frame_skip = count()?,
+            "render_mode" => {
+                self.render_mode = match value {
+                    "none" => RenderMode::None,
+                    "rgb_array" => RenderMode::RgbArray,
+                    _ => return Err(bad("expected none or rgb_array")),
+                }
+            }
+            "width" => self.width = count()?,
+            "height" => self.height = count()?,
+            _ => {
+                return Err(EnvError::UnknownConfigKey {
+                    env: env.to_owned(),
+                    key: key.to_owned(),
+                    known: PANDA_CONFIG_KEYS.join(", "),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The box of Eq 2.4.
+const TARGET_LOW: [f64; 3] = [-0.5, -0.5, 0.0];
+const TARGET_HIGH: [f64; 3] = [0.5, 0.5, 0.5];
+
+struct Dynamic {
+    scene: Scene,
+    robot: RobotHandle,
+    rest: SceneSnapshot,
+    target_body: BodyHandle,
+}
+
+/// The Panda environments. `PandaEnv-v0` has no target (observation (θ, τ), Eq 2.3);
+/// `PandaTargetEnv-v0` adds the target (Eq 2.5). Episodes terminate when the arm hits the
+/// floor or itself (`info["collision"]` names the pair) or the physics blows up
+/// (`info["physics_blow_up"]`).
+pub struct PandaEnv {
+    id: String,
+    config: PandaConfig,
+    model: RobotModel,
+    mask: DofMask,
+    target_mode: TargetMode,
+    kinematics: KinematicTree,
+    frames: Vec<praxis_robot::Frame>,
+    checker: CollisionChecker,
+    dynamics: InverseDynamics,
+    dynamic: Option<Dynamic>,
+    action_space: BoxSpace,
+    observation_space: BoxSpace,
+    /// Full joint vector of the current state.
+    q: Vec<f64>,
+    /// Observed torques of the enabled joints.
+    tau: Vec<f64>,
+    target: [f64; 3],
+    seed: u64,
+    episode: u64,
+    ready: bool,
+}
+
+impl std::fmt::Debug for PandaEnv {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PandaEnv")
+            .field("id", &self.id)
+            .field("config", &self.config)
+            .finish()
+    }
+}
+
+fn splitmix(mut x: u64) -> u64 {
+    x = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    x = (x ^ (x >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    x = (x ^ (x >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    x ^ (x >> 31)
+}
+
+impl PandaEnv {
+    /// Build the environment registered as `id` from a configuration.
+    pub fn new(id: &str, config: PandaConfig) -> Result<PandaEnv, EnvError> {
+        let model = bundled::panda();
+        let mask = match &config.dof {
+            Some(names) => DofMask::from_names(&model, names)?,
+            None => DofMask::all(&model),
+        };
+        let bad = |key: &str, value: &str, why: &str| EnvError::BadConfigValue {
+            env: id.to_owned(),
+            key: key.to_owned(),
+            value: value.to_owned(),
+            why: why.to_owned(),
+        };
+        if mask.count() == 0 {
+            return Err(bad("dof", "", "enable at least one joint"));
+        }
+        if config.render_mode != RenderMode::None {
+            return Err(EnvError::RenderMode {
+                mode: config.render_mode.as_str().into(),
+                env: id.to_owned(),
+                supported: "none".into(),
+            });
+        }
+        if config.sim == SimMode::ResetBased && config.control != ControlMode::Position {
+            return Err(bad("sim", "reset-based", "reset-based simulation needs control=position"));
+        }
+        if !config.with_target && !matches!(config.reward, Reward::Lift { .. }) {
+            return Err(bad("reward", "distance", "PandaEnv has no target: use reward=lift"));
+        }
+        let target_mode = config.targets.unwrap_or(if mask.count() == model.dof() {
+            TargetMode::Box
+        } else {
+            TargetMode::Reachable
+        });
+        let limits: Vec<_> = mask
+            .indices()
+            .iter()
+            .map(|&i| model.actuated_joint(i).limits.unwrap_or(praxis_robot::JointLimits {
+                lower: -std::f64::consts::PI,
+                upper: std::f64::consts::PI,
+                velocity: 1.0,
+                effort: 1.0,
+            }))
+            .collect();
+        let action_space = match config.control {
+            ControlMode::Velocity => BoxSpace::new(
+                limits.iter().map(|l| -l.velocity).collect(),
+                limits.iter().map(|l| l.velocity).collect(),
+            ),
+            _ => BoxSpace::new(
+                limits.iter().map(|l| l.lower).collect(),
+                limits.iter().map(|l| l.upper).collect(),
+            ),
+        };
+        let mut low: Vec<f64> = limits.iter().map(|l| l.lower).collect();
+        let mut high: Vec<f64> = limits.iter().map(|l| l.upper).collect();
+        low.extend(limits.iter().map(|l| -l.effort));
+        high.extend(limits.iter().map(|l| l.effort));
+        if config.with_target {
+            low.extend(TARGET_LOW);
+            high.extend(TARGET_HIGH);
+        }
+        let observation_space = BoxSpace::new(low, high);
+        let dynamic = match config.sim {
+            SimMode::ResetBased => None,
+            SimMode::Dynamic => {
+                let world = WorldBuilder::new()
+                    .timestep(config.timestep)
+                    .substeps(config.substeps)
+                    .build()?;
+                let mut scene = Scene::new(world);
+                let robot = scene.add_robot(
+                    SimRobotBuilder::new(&model)
+                        .dof_mask(mask.clone())
+                        .controller(JointController {
+                            mode: config.control,
+                            ..Default::default()
+                        }),
+                )?;
+                let target_body = scene.add_body(
+                    BodyBuilder::new(Geometry::Sphere { radius: 0.025 })
+                        .kind(BodyKind::Visual)
+                        .color([0.9, 0.1, 0.1, 0.5]),
+                )?;
+                let rest = scene.snapshot();
+                Some(Dynamic {
+                    scene,
+                    robot,
+                    rest,
+                    target_body,
+                })
+            }
+        };
+        let kinematics = KinematicTree::new(&model);
+        Ok(PandaEnv {
+            id: id.to_owned(),
+            frames: kinematics.frames_buffer(),
+            kinematics,
+            checker: CollisionChecker::new(&model)?,
+            dynamics: InverseDynamics::new(&model),
+            q: model.rest_pose().to_vec(),
+            tau: vec![0.0; mask.count()],
+            mask,
+            target_mode,
+            model,
+            dynamic,
+            action_space,
+            observation_space,
+            target: [0.0; 3],
+            seed: 0,
+            episode: 0,
+            ready: false,
+            config,
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &PandaConfig {
+        &self.config
+    }
+
+    /// The target mode in effect.
+    pub fn target_mode(&self) -> TargetMode {
+        self.target_mode
+    }
+
+    /// The current target.
+    pub fn target(&self) -> [f64; 3] {
+        self.target
+    }
+
+    /// The full joint vector of the current state.
+    pub fn joint_positions(&self) -> &[f64] {
+        &self.q
+    }
+
+    /// The robot model.
+    pub fn model(&self) -> &RobotModel {
+        &self.model
+    }
+
+    /// The world position of the grasp target (the gripper point).
+    pub fn gripper_position(&mut self) -> [f64; 3] {
+        let ee = self.model.end_effector();
+        match self.kinematics.forward_link(&self.q, ee, &mut self.frames) {
+            Ok(f) => [f.translation.x, f.translation.y, f.translation.z],
+            Err(_) => [f64::NAN; 3],
+        }
+    }
+
+    fn sample_target(&mut self, rng: &mut PythonRandom) -> Result<[f64; 3], EnvError> {
+        match self.target_mode {
+            TargetMode::Box => Ok([
+                rng.uniform(TARGET_LOW[0], TARGET_HIGH[0]),
+                rng.uniform(TARGET_LOW[1], TARGET_HIGH[1]),
+                rng.uniform(TARGET_LOW[2], TARGET_HIGH[2]),
+            ]),
+            TargetMode::Reachable => {
+                let ee = self.model.end_effector();
+                let mut q = self.model.rest_pose().to_vec();
+                for _ in 0..100_000 {
+                    for &i in self.mask.indices() {
+                        let (lo, hi) = self.model.sampling_range(i);
+                        q[i] = rng.uniform(lo, hi);
+                    }
+                    let t = self.kinematics.forward_link(&q, ee, &mut self.frames)?.translation;
+                    let inside = (0..3).all(|k| t[k] >= TARGET_LOW[k] && t[k] < TARGET_HIGH[k]);
+                    if inside && self.checker.check(&q)?.is_free() {
+                        return Ok([t.x, t.y, t.z]);
+                    }
+                }
+                Err(EnvError::BadConfigValue {
+                    env: self.id.clone(),
+                    key: "targets".into(),
+                    value: "reachable".into(),
+                    why: "no collision-free reachable target in the box of Eq 2.4 after 100000 draws".into(),
+                })
+            }
+        }
+    }
+
+    fn observation(&self) -> Vec<f64> {
+        let mut obs: Vec<f64> = self.mask.indices().iter().map(|&i| self.q[i]).collect();
+        obs.extend_from_slice(&self.tau);
+        if self.config.with_target {
+            obs.extend_from_slice(&self.target);
+        }
+        obs
+    }
+
+    fn energy_penalty(w: f64, w_max: f64, k: f64) -> f64 {
+        let l = if w > 0.0 { w.log10() } else { f64::NEG_INFINITY };
+        l.clamp(0.0, w_max) / w_max * k
+    }
+}
+
+impl Env for PandaEnv {
+    fn reset(&mut self, seed: Option<u64>, options: &ResetOptions) -> Result<(Vec<f64>, Info), EnvError> {
+        if let Some(s) = seed {
+            self.seed = s;
+            self.episode = 0;
+        }
+        let mut rng = PythonRandom::new(splitmix(self.seed ^ splitmix(self.episode)));
+        self.episode += 1;
+        let initial = match &options.initial_joints {
+            Some(q) => {
+                self.model.check_joint_vector(q, true)?;
+                q.clone()
+            }
+            None => self.model.rest_pose().to_vec(),
+        };
+        self.q = initial;
+        if self.config.with_target {
+            self.target = match options.target {
+                Some(t) => t,
+                None => self.sample_target(&mut rng)?,
+            };
+        }
+        match &mut self.dynamic {
+            Some(d) => {
+                d.scene.restore(&d.rest);
+                let reduced = self.mask.reduce(&self.q);
+                d.scene.set_robot_state(d.robot, &reduced, &vec![0.0; reduced.len()])?;
+                let mut pose = praxis_robot::Frame::identity();
+                pose.translation = Vector3::from(self.target);
+                d.scene.set_body_pose(d.target_body, pose);
+                self.tau = d.scene.robot(d.robot)?.state().mean_torque.clone();
+            }
+            None => {
+                let g = self.dynamics.gravity_torques(&self.q, &Vector3::new(0.0, 0.0, -9.81))?;
+                self.tau = self.mask.reduce(&g);
+            }
+        }
+        self.ready = true;
+        let mut info = Info::new();
+        if self.config.with_target {
+            info.vector("target", self.target.to_vec());
+        }
+        Ok((self.observation(), info))
+    }
+
+    fn step(&mut self, action: &[f64]) -> Result<Step, EnvError> {
+        check_action(&self.action_space, action)?;
+        if !self.ready {
+            return Err(EnvError::NeedsReset {
+                when: "before reset() or after the episode ended",
+            });
+        }
+        let mut info = Info::new();
+        let mut energy = 0.0;
+        let mut blow_up = None;
+        match &mut self.dynamic {
+            Some(d) => {
+                d.scene.robot_mut(d.robot)?.set_targets(action)?;
+                let mut tau_sum = vec![0.0; self.tau.len()];
+                let mut steps = 0;
+                for _ in 0..self.config.frame_skip {
+                    match d.scene.step() {
+                        Ok(()) => {}
+                        Err(e @ SimError::NonFinite { .. }) => {
+                            blow_up = Some(e.to_string());
+                            break;
+                        }
+                        Err(e) => return Err(e.into()),
+                    }
+                    let s = d.scene.robot(d.robot)?.state();
+                    energy += s.step_energy_abs;
+                    for (a, b) in tau_sum.iter_mut().zip(&s.mean_torque) {
+                        *a += b;
+                    }
+                    steps += 1;
+                }
+                let r = d.scene.robot(d.robot)?;
+                if blow_up.is_none() {
+                    self.q = r.full_positions();
+                    self.tau = tau_sum.iter().map(|t| t / steps.max(1) as f64).collect();
+                }
+            }
+            None => {
+                let clipped = self.action_space.clip(action);
+                self.mask.expand(&clipped, &self.model.rest_pose().to_vec(), &mut self.q)?;
+                let g = self.dynamics.gravity_torques(&self.q, &Vector3::new(0.0, 0.0, -9.81))?;
+                self.tau = self.mask.reduce(&g);
+            }
+        }
+        let gripper = self.gripper_position();
+        let mut terminated = false;
+        if let Some(msg) = blow_up {
+            info.text("physics_blow_up", msg);
+            terminated = true;
+        } else if let Some(c) = self.checker.check(&self.q)?.contacts.first() {
+            info.text("collision", c.describe(&self.model));
+            terminated = true;
+        }
+        let distance = if self.config.with_target {
+            let d = (0..3).map(|k| (gripper[k] - self.target[k]).powi(2)).sum::<f64>().sqrt();
+            info.number("distance", d);
+            d
+        } else {
+            0.0
+        };
+        info.number("energy", energy);
+        info.vector("gripper", gripper.to_vec());
+        let reward = match self.config.reward {
+            Reward::Lift { w_max, k } => {
+                let p = Self::energy_penalty(energy, w_max, k);
+                info.number("reward_lift", gripper[2]).number("reward_energy", -p);
+                gripper[2] - p
+            }
+            Reward::DistanceEnergy { w_max, k } => {
+                let p = Self::energy_penalty(energy, w_max, k);
+                info.number("reward_distance", 1.0 - distance)
+                    .number("reward_energy", -p);
+                1.0 - distance - p
+            }
+            Reward::Distance => {
+                info.number("reward_distance", 1.0 - distance);
+                1.0 - distance
+            }
+        };
+        if terminated {
+            self.ready = false;
+        }
+        Ok(Step {
+            obs: self.observation(),
+            reward,
+            terminated,
+            truncated: false,
+            info,
+        })
+    }
+
+    fn action_space(&self) -> &BoxSpace {
+        &self.action_space
+    }
+    fn action_space_mut(&mut self) -> &mut BoxSpace {
+        &mut self.action_space
+    }
+    fn observation_space(&self) -> &BoxSpace {
+        &self.observation_space
+    }
+    fn metadata(&self) -> Metadata {
+        Metadata {
+            render_modes: vec![RenderMode::None],
+            render_fps: 1.0 / (self.config.timestep * self.config.frame_skip as f64),
+        }
+    }
+    fn id(&self) -> &str {
+        &self.id
+    }
+}
