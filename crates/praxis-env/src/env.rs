@@ -52,6 +52,8 @@ pub struct ResetOptions {
     pub target: Option<[f64; 3]>,
     /// Start from this full joint vector instead of the rest pose (robot tasks).
     pub initial_joints: Option<Vec<f64>>,
+    /// Start with these joint velocities of the enabled joints (robot tasks, dynamic mode).
+    pub initial_velocities: Option<Vec<f64>>,
 }
 
 /// A reinforcement-learning environment with Gymnasium's contract.
@@ -63,7 +65,11 @@ pub struct ResetOptions {
 /// * Algorithms depend only on this trait.
 pub trait Env: Send {
     /// Start a new episode.
-    fn reset(&mut self, seed: Option<u64>, options: &ResetOptions) -> Result<(Vec<f64>, Info), EnvError>;
+    fn reset(
+        &mut self,
+        seed: Option<u64>,
+        options: &ResetOptions,
+    ) -> Result<(Vec<f64>, Info), EnvError>;
     /// Apply an action.
     fn step(&mut self, action: &[f64]) -> Result<Step, EnvError>;
     /// The action space.
@@ -103,7 +109,11 @@ pub fn check_action(space: &BoxSpace, action: &[f64]) -> Result<(), EnvError> {
 }
 
 impl Env for Box<dyn Env> {
-    fn reset(&mut self, seed: Option<u64>, options: &ResetOptions) -> Result<(Vec<f64>, Info), EnvError> {
+    fn reset(
+        &mut self,
+        seed: Option<u64>,
+        options: &ResetOptions,
+    ) -> Result<(Vec<f64>, Info), EnvError> {
         (**self).reset(seed, options)
     }
     fn step(&mut self, action: &[f64]) -> Result<Step, EnvError> {

@@ -68,10 +68,16 @@ pub enum EnvError {
     /// An error of the simulation.
     #[error(transparent)]
     Sim(#[from] praxis_sim::SimError),
-    /// An error of the robot model.
+    /// An error of the robot model (boxed: it is large and rare).
     #[error(transparent)]
-    Model(#[from] praxis_robot::ModelError),
+    Model(Box<praxis_robot::ModelError>),
     /// A joint name or vector rejected by the robot model.
     #[error(transparent)]
     Lookup(#[from] praxis_robot::LookupError),
+}
+
+impl From<praxis_robot::ModelError> for EnvError {
+    fn from(e: praxis_robot::ModelError) -> Self {
+        EnvError::Model(Box::new(e))
+    }
 }

@@ -34,7 +34,9 @@ pub struct VectorEnv {
 
 impl std::fmt::Debug for VectorEnv {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("VectorEnv").field("num_envs", &self.envs.len()).finish()
+        f.debug_struct("VectorEnv")
+            .field("num_envs", &self.envs.len())
+            .finish()
     }
 }
 
@@ -81,7 +83,12 @@ impl VectorEnv {
             .envs
             .par_iter_mut()
             .enumerate()
-            .map(|(i, e)| e.reset(seed.map(|s| s.wrapping_add(i as u64)), &ResetOptions::default()))
+            .map(|(i, e)| {
+                e.reset(
+                    seed.map(|s| s.wrapping_add(i as u64)),
+                    &ResetOptions::default(),
+                )
+            })
             .collect::<Result<_, _>>()?;
         self.needs_reset.iter_mut().for_each(|r| *r = false);
         let mut obs = Vec::with_capacity(self.envs.len() * self.obs_dim);

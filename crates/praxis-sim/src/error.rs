@@ -55,10 +55,16 @@ pub enum SimError {
         /// The handle's index.
         index: usize,
     },
-    /// An error of the robot model.
+    /// An error of the robot model (boxed: it is large and rare).
     #[error(transparent)]
-    Model(#[from] praxis_robot::ModelError),
+    Model(Box<praxis_robot::ModelError>),
     /// A joint vector rejected by the robot model.
     #[error(transparent)]
     Lookup(#[from] praxis_robot::LookupError),
+}
+
+impl From<praxis_robot::ModelError> for SimError {
+    fn from(e: praxis_robot::ModelError) -> Self {
+        SimError::Model(Box::new(e))
+    }
 }

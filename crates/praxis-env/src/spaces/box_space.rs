@@ -90,8 +90,7 @@ impl BoxSpace {
     /// Whether `x` has the right length, is finite and lies within the bounds.
     pub fn contains(&self, x: &[f64]) -> bool {
         x.len() == self.dim()
-            && x
-                .iter()
+            && x.iter()
                 .zip(self.low.iter().zip(&self.high))
                 .all(|(v, (l, h))| !v.is_nan() && v >= l && v <= h)
     }

@@ -183,7 +183,11 @@ impl PandaConfig {
                     "lift" | "3.16" => Reward::Lift { w_max, k },
                     "distance-energy" | "3.18" => Reward::DistanceEnergy { w_max, k },
                     "distance" | "3.19" => Reward::Distance,
-                    _ => return Err(bad("expected lift (3.16), distance-energy (3.18) or distance (3.19)")),
+                    _ => {
+                        return Err(bad(
+                            "expected lift (3.16), distance-energy (3.18) or distance (3.19)",
+                        ));
+                    }
                 }
             }
             "w_max" | "k" => {
@@ -192,7 +196,11 @@ impl PandaConfig {
                 self.reward = match self.reward {
                     Reward::Lift { .. } => Reward::Lift { w_max: w, k: kk },
                     Reward::DistanceEnergy { .. } => Reward::DistanceEnergy { w_max: w, k: kk },
-                    Reward::Distance => return Err(bad("the distance reward (3.19) has no energy penalty; set reward first")),
+                    Reward::Distance => {
+                        return Err(bad(
+                            "the distance reward (3.19) has no energy penalty; set reward first",
+                        ));
+                    }
                 }
             }
             "timestep" => self.timestep = number()?,
@@ -298,10 +306,18 @@ impl PandaEnv {
             });
         }
         if config.sim == SimMode::ResetBased && config.control != ControlMode::Position {
-            return Err(bad("sim", "reset-based", "reset-based simulation needs control=position"));
+            return Err(bad(
+                "sim",
+                "reset-based",
+                "reset-based simulation needs control=position",
+            ));
         }
         if !config.with_target && !matches!(config.reward, Reward::Lift { .. }) {
-            return Err(bad("reward", "distance", "PandaEnv has no target: use reward=lift"));
+            return Err(bad(
+                "reward",
+                "distance",
+                "PandaEnv has no target: use reward=lift",
+            ));
         }
         let target_mode = config.targets.unwrap_or(if mask.count() == model.dof() {
             TargetMode::Box
@@ -311,12 +327,17 @@ impl PandaEnv {
         let limits: Vec<_> = mask
             .indices()
             .iter()
-            .map(|&i| model.actuated_joint(i).limits.unwrap_or(praxis_robot::JointLimits {
-                lower: -std::f64::consts::PI,
-                upper: std::f64::consts::PI,
-                velocity: 1.0,
-                effort: 1.0,
-            }))
+            .map(|&i| {
+                model
+                    .actuated_joint(i)
+                    .limits
+                    .unwrap_or(praxis_robot::JointLimits {
+                        lower: -std::f64::consts::PI,
+                        upper: std::f64::consts::PI,
+                        velocity: 1.0,
+                        effort: 1.0,
+                    })
+            })
             .collect();
         let action_space = match config.control {
             ControlMode::Velocity => BoxSpace::new(
@@ -439,7 +460,10 @@ impl PandaEnv {
                         let (lo, hi) = self.model.sampling_range(i);
                         q[i] = rng.uniform(lo, hi);
                     }
-                    let t = self.kinematics.forward_link(&q, ee, &mut self.frames)?.translation;
+                    let t = self
+                        .kinematics
+                        .forward_link(&q, ee, &mut self.frames)?
+                        .translation;
                     let inside = (0..3).all(|k| t[k] >= TARGET_LOW[k] && t[k] < TARGET_HIGH[k]);
                     if inside && self.checker.check(&q)?.is_free() {
                         return Ok([t.x, t.y, t.z]);
@@ -449,7 +473,9 @@ impl PandaEnv {
                     env: self.id.clone(),
                     key: "targets".into(),
                     value: "reachable".into(),
-                    why: "no collision-free reachable target in the box of Eq 2.4 after 100000 draws".into(),
+                    why:
+                        "no collision-free reachable target in the box of Eq 2.4 after 100000 draws"
+                            .into(),
                 })
             }
         }
@@ -465,13 +491,21 @@ impl PandaEnv {
     }
 
     fn energy_penalty(w: f64, w_max: f64, k: f64) -> f64 {
-        let l = if w > 0.0 { w.log10() } else { f64::NEG_INFINITY };
+        let l = if w > 0.0 {
+            w.log10()
+        } else {
+            f64::NEG_INFINITY
+        };
         l.clamp(0.0, w_max) / w_max * k
     }
 }
 
 impl Env for PandaEnv {
-    fn reset(&mut self, seed: Option<u64>, options: &ResetOptions) -> Result<(Vec<f64>, Info), EnvError> {
+    fn reset(
+        &mut self,
+        seed: Option<u64>,
+        options: &ResetOptions,
+    ) -> Result<(Vec<f64>, Info), EnvError> {
         if let Some(s) = seed {
             self.seed = s;
             self.episode = 0;
@@ -496,14 +530,20 @@ impl Env for PandaEnv {
             Some(d) => {
                 d.scene.restore(&d.rest);
                 let reduced = self.mask.reduce(&self.q);
-                d.scene.set_robot_state(d.robot, &reduced, &vec![0.0; reduced.len()])?;
+                let velocities = options
+                    .initial_velocities
+                    .clone()
+                    .unwrap_or_else(|| vec![0.0; reduced.len()]);
+                d.scene.set_robot_state(d.robot, &reduced, &velocities)?;
                 let mut pose = praxis_robot::Frame::identity();
                 pose.translation = Vector3::from(self.target);
                 d.scene.set_body_pose(d.target_body, pose);
                 self.tau = d.scene.robot(d.robot)?.state().mean_torque.clone();
             }
             None => {
-                let g = self.dynamics.gravity_torques(&self.q, &Vector3::new(0.0, 0.0, -9.81))?;
+                let g = self
+                    .dynamics
+                    .gravity_torques(&self.q, &Vector3::new(0.0, 0.0, -9.81))?;
                 self.tau = self.mask.reduce(&g);
             }
         }
@@ -554,8 +594,11 @@ impl Env for PandaEnv {
             }
             None => {
                 let clipped = self.action_space.clip(action);
-                self.mask.expand(&clipped, &self.model.rest_pose().to_vec(), &mut self.q)?;
-                let g = self.dynamics.gravity_torques(&self.q, &Vector3::new(0.0, 0.0, -9.81))?;
+                self.mask
+                    .expand(&clipped, self.model.rest_pose(), &mut self.q)?;
+                let g = self
+                    .dynamics
+                    .gravity_torques(&self.q, &Vector3::new(0.0, 0.0, -9.81))?;
                 self.tau = self.mask.reduce(&g);
             }
         }
@@ -569,7 +612,10 @@ impl Env for PandaEnv {
             terminated = true;
         }
         let distance = if self.config.with_target {
-            let d = (0..3).map(|k| (gripper[k] - self.target[k]).powi(2)).sum::<f64>().sqrt();
+            let d = (0..3)
+                .map(|k| (gripper[k] - self.target[k]).powi(2))
+                .sum::<f64>()
+                .sqrt();
             info.number("distance", d);
             d
         } else {
@@ -580,7 +626,8 @@ impl Env for PandaEnv {
         let reward = match self.config.reward {
             Reward::Lift { w_max, k } => {
                 let p = Self::energy_penalty(energy, w_max, k);
-                info.number("reward_lift", gripper[2]).number("reward_energy", -p);
+                info.number("reward_lift", gripper[2])
+                    .number("reward_energy", -p);
                 gripper[2] - p
             }
             Reward::DistanceEnergy { w_max, k } => {

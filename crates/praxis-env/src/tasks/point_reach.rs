@@ -49,14 +49,24 @@ impl PointReach {
 }
 
 impl Env for PointReach {
-    fn reset(&mut self, seed: Option<u64>, options: &ResetOptions) -> Result<(Vec<f64>, Info), EnvError> {
+    fn reset(
+        &mut self,
+        seed: Option<u64>,
+        options: &ResetOptions,
+    ) -> Result<(Vec<f64>, Info), EnvError> {
         if let Some(s) = seed {
             self.rng = ChaCha8Rng::seed_from_u64(s);
         }
-        self.p = [self.rng.random_range(-1.0..1.0), self.rng.random_range(-1.0..1.0)];
+        self.p = [
+            self.rng.random_range(-1.0..1.0),
+            self.rng.random_range(-1.0..1.0),
+        ];
         self.g = match options.target {
             Some(t) => [t[0].clamp(-1.0, 1.0), t[1].clamp(-1.0, 1.0)],
-            None => [self.rng.random_range(-1.0..1.0), self.rng.random_range(-1.0..1.0)],
+            None => [
+                self.rng.random_range(-1.0..1.0),
+                self.rng.random_range(-1.0..1.0),
+            ],
         };
         self.ready = true;
         let mut info = Info::new();
@@ -67,7 +77,9 @@ impl Env for PointReach {
     fn step(&mut self, action: &[f64]) -> Result<Step, EnvError> {
         check_action(&self.action_space, action)?;
         if !self.ready {
-            return Err(EnvError::NeedsReset { when: "before reset()" });
+            return Err(EnvError::NeedsReset {
+                when: "before reset()",
+            });
         }
         for (p, a) in self.p.iter_mut().zip(action) {
             *p = (*p + 0.1 * a.clamp(-1.0, 1.0)).clamp(-1.0, 1.0);

@@ -37,7 +37,13 @@ impl<E: Env> NormalizeObservation<E> {
         let var = self
             .m2
             .iter()
-            .map(|m| if self.count > 1.0 { m / self.count } else { 1.0 })
+            .map(|m| {
+                if self.count > 1.0 {
+                    m / self.count
+                } else {
+                    1.0
+                }
+            })
             .collect();
         (self.mean.clone(), var)
     }
@@ -53,7 +59,11 @@ impl<E: Env> NormalizeObservation<E> {
         obs.iter()
             .enumerate()
             .map(|(i, &x)| {
-                let var = if self.count > 1.0 { self.m2[i] / self.count } else { 1.0 };
+                let var = if self.count > 1.0 {
+                    self.m2[i] / self.count
+                } else {
+                    1.0
+                };
                 ((x - self.mean[i]) / (var + 1e-8).sqrt()).clamp(-self.clip, self.clip)
             })
             .collect()
@@ -61,7 +71,11 @@ impl<E: Env> NormalizeObservation<E> {
 }
 
 impl<E: Env> Env for NormalizeObservation<E> {
-    fn reset(&mut self, seed: Option<u64>, options: &ResetOptions) -> Result<(Vec<f64>, Info), EnvError> {
+    fn reset(
+        &mut self,
+        seed: Option<u64>,
+        options: &ResetOptions,
+    ) -> Result<(Vec<f64>, Info), EnvError> {
         let (obs, info) = self.env.reset(seed, options)?;
         Ok((self.normalize(&obs), info))
     }

@@ -25,7 +25,11 @@ impl<E: Env> RecordEpisodeStatistics<E> {
 }
 
 impl<E: Env> Env for RecordEpisodeStatistics<E> {
-    fn reset(&mut self, seed: Option<u64>, options: &ResetOptions) -> Result<(Vec<f64>, Info), EnvError> {
+    fn reset(
+        &mut self,
+        seed: Option<u64>,
+        options: &ResetOptions,
+    ) -> Result<(Vec<f64>, Info), EnvError> {
         self.ret = 0.0;
         self.len = 0;
         self.energy = 0.0;

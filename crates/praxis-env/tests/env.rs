@@ -1,0 +1,374 @@
+//! Integration tests of praxis-env: the Gymnasium contract, seeding, determinism, vector
+//! envs, termination, bad actions, wrappers and the registry.
+
+use praxis_env::wrappers::{ClipAction, NormalizeObservation, RecordEpisodeStatistics, TimeLimit};
+use praxis_env::{BoxSpace, Env, EnvError, ResetOptions, VectorEnv, make};
+use praxis_robot::KinematicTree;
+
+fn pairs(items: &[&str]) -> Vec<(String, String)> {
+    praxis_env::parse_pairs(items).unwrap()
+}
+
+fn target_env(extra: &[&str]) -> Box<dyn Env> {
+    make("PandaTargetEnv-v0", &pairs(extra)).unwrap()
+}
+
+#[test]
+fn observation_layout_follows_eq_2_3_and_2_5() {
+    let mut env = make("PandaEnv-v0", &[]).unwrap();
+    let (obs, _) = env.reset(Some(0), &ResetOptions::default()).unwrap();
+    assert_eq!(obs.len(), 18, "(θ, τ) of 9 joints");
+    assert_eq!(env.action_space().dim(), 9);
+    let mut env = target_env(&["dof=SHOULDER,ELBOW"]);
+    let (obs, info) = env.reset(Some(0), &ResetOptions::default()).unwrap();
+    assert_eq!(obs.len(), 2 + 2 + 3, "(θ, τ, target) with 2 DoF");
+    assert_eq!(&obs[4..], info.get_vector("target").unwrap());
+    assert!(env.observation_space().contains(&obs), "{obs:?}");
+}
+
+#[test]
+fn reset_seeding_semantics() {
+    let mut env = target_env(&[]);
+    let t = |env: &mut Box<dyn Env>, seed| {
+        env.reset(seed, &ResetOptions::default())
+            .unwrap()
+            .1
+            .get_vector("target")
+            .unwrap()
+            .to_vec()
+    };
+    let a1 = t(&mut env, Some(7));
+    let a2 = t(&mut env, None);
+    let a3 = t(&mut env, None);
+    assert_ne!(a1, a2, "reset(None) continues the stream");
+    assert_ne!(a2, a3);
+    assert_eq!(t(&mut env, Some(7)), a1, "re-seeding restarts it");
+    assert_eq!(t(&mut env, None), a2);
+    assert_ne!(t(&mut env, Some(8)), a1);
+    for v in [&a1, &a2, &a3] {
+        assert!(
+            v[0] >= -0.5 && v[0] < 0.5 && v[1] >= -0.5 && v[1] < 0.5 && v[2] >= 0.0 && v[2] < 0.5,
+            "Eq 2.4 box: {v:?}"
+        );
+    }
+}
+
+#[test]
+fn reachable_targets_lie_on_the_enabled_joints_workspace() {
+    let mut env = target_env(&["dof=SHOULDER"]);
+    let panda = praxis_robot::bundled::panda();
+    let kin = KinematicTree::new(&panda);
+    let mut frames = kin.frames_buffer();
+    let (lo, hi) = panda.sampling_range(1);
+    let arc: Vec<[f64; 3]> = (0..=20000)
+        .map(|k| {
+            let mut q = panda.rest_pose().to_vec();
+            q[1] = lo + (hi - lo) * k as f64 / 20000.0;
+            let t = kin
+                .forward_link(&q, panda.end_effector(), &mut frames)
+                .unwrap()
+                .translation;
+            [t.x, t.y, t.z]
+        })
+        .collect();
+    for seed in 0..10 {
+        let (_, info) = env.reset(Some(seed), &ResetOptions::default()).unwrap();
+        let t = info.get_vector("target").unwrap();
+        let d = arc
+            .iter()
+            .map(|p| ((p[0] - t[0]).powi(2) + (p[1] - t[1]).powi(2) + (p[2] - t[2]).powi(2)).sqrt())
+            .fold(f64::INFINITY, f64::min);
+        assert!(d < 1e-3, "target {t:?} is {d} m from the shoulder's arc");
+        assert!(t[2] >= 0.0 && t[2] < 0.5);
+    }
+}
+
+fn rollout(env: &mut Box<dyn Env>, seed: u64, steps: usize) -> Vec<f64> {
+    let (mut out, _) = env.reset(Some(seed), &ResetOptions::default()).unwrap();
+    env.action_space_mut().seed(seed);
+    for _ in 0..steps {
+        let a = env.action_space_mut().sample();
+        let s = env.step(&a).unwrap();
+        out.extend(&s.obs);
+        out.push(s.reward);
+        if s.terminated || s.truncated {
+            let (o, _) = env.reset(None, &ResetOptions::default()).unwrap();
+            out.extend(o);
+        }
+    }
+    out
+}
+
+#[test]
+fn same_seed_gives_bitwise_identical_trajectories() {
+    let mut a = target_env(&["control=velocity"]);
+    let mut b = target_env(&["control=velocity"]);
+    assert_eq!(rollout(&mut a, 3, 60), rollout(&mut b, 3, 60));
+    assert_ne!(rollout(&mut a, 3, 20), rollout(&mut b, 4, 20));
+}
+
+#[test]
+fn vector_env_is_identical_for_one_and_two_threads() {
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut v = VectorEnv::new(3, |_| {
+                make(
+                    "PandaTargetEnv-v0",
+                    &pairs(&[
+                        "dof=SHOULDER,ELBOW",
+                        "control=velocity",
+                        "max_episode_steps=5",
+                    ]),
+                )
+            })
+            .unwrap();
+            let (mut out, _) = v.reset(Some(11)).unwrap();
+            let mut space = BoxSpace::uniform(6, -1.0, 1.0);
+            space.seed(5);
+            let mut resets = 0;
+            for _ in 0..12 {
+                let s = v.step(&space.sample()).unwrap();
+                out.extend(&s.obs);
+                out.extend(&s.rewards);
+                resets += s.infos.iter().filter(|i| i.contains("autoreset")).count();
+            }
+            (out, resets)
+        })
+    };
+    let (one, resets) = run(1);
+    assert!(resets >= 3, "episodes of 5 steps autoreset: {resets}");
+    assert_eq!(one, run(2).0);
+}
+
+#[test]
+fn folding_the_elbow_terminates_with_the_colliding_pair() {
+    for sim in ["sim=reset-based", "sim=dynamic"] {
+        let mut env = target_env(&[sim]);
+        env.reset(Some(0), &ResetOptions::default()).unwrap();
+        let action = [0.0, 0.0, 0.0, -3.0, 0.0, 0.0, 0.0, 0.04, 0.04];
+        let mut ended = None;
+        for _ in 0..100 {
+            let s = env.step(&action).unwrap();
+            if s.terminated {
+                ended = Some(s);
+                break;
+            }
+        }
+        let s = ended.unwrap_or_else(|| panic!("{sim}: no termination"));
+        let pair = s.info.get_text("collision").unwrap();
+        assert!(pair.contains(" / "), "{sim}: {pair}");
+        assert!(matches!(
+            env.step(&action),
+            Err(EnvError::NeedsReset { .. })
+        ));
+    }
+}
+
+#[test]
+fn reaching_through_the_floor_terminates() {
+    let mut env = target_env(&["sim=reset-based"]);
+    env.reset(Some(0), &ResetOptions::default()).unwrap();
+    let s = env
+        .step(&[0.0, 1.8, 0.0, -0.1, 0.0, 1.5, 0.0, 0.04, 0.04])
+        .unwrap();
+    assert!(s.terminated);
+    assert!(
+        s.info
+            .get_text("collision")
+            .unwrap()
+            .contains("below the floor"),
+        "{:?}",
+        s.info
+    );
+}
+
+#[test]
+fn reset_based_step_lands_on_the_fk_of_the_action_and_dynamic_converges_to_it() {
+    let action = [0.3, -0.5, 0.2, -2.0, 0.1, 1.8, 0.6, 0.02, 0.02];
+    let panda = praxis_robot::bundled::panda();
+    let kin = KinematicTree::new(&panda);
+    let mut frames = kin.frames_buffer();
+    let fk = kin
+        .forward_link(&action, panda.end_effector(), &mut frames)
+        .unwrap()
+        .translation;
+    let mut rbs = target_env(&["sim=reset-based"]);
+    rbs.reset(Some(0), &ResetOptions::default()).unwrap();
+    let s = rbs.step(&action).unwrap();
+    let g = s.info.get_vector("gripper").unwrap();
+    assert!((g[0] - fk.x).abs() < 1e-12 && (g[2] - fk.z).abs() < 1e-12);
+    assert_eq!(s.info.get_number("energy"), Some(0.0));
+    let mut dynamic = target_env(&[]);
+    dynamic.reset(Some(0), &ResetOptions::default()).unwrap();
+    let mut last = None;
+    for _ in 0..60 {
+        last = Some(dynamic.step(&action).unwrap());
+    }
+    let s = last.unwrap();
+    let g = s.info.get_vector("gripper").unwrap();
+    let d = ((g[0] - fk.x).powi(2) + (g[1] - fk.y).powi(2) + (g[2] - fk.z).powi(2)).sqrt();
+    assert!(d < 0.01, "dynamic gripper {g:?} vs FK {fk}: {d} m");
+    assert!(
+        s.info.get_number("distance").is_some() && s.info.get_number("reward_distance").is_some()
+    );
+}
+
+#[test]
+fn reward_terms_are_named_and_add_up() {
+    let mut env = target_env(&[
+        "reward=distance-energy",
+        "w_max=2",
+        "k=0.5",
+        "control=velocity",
+    ]);
+    env.reset(Some(1), &ResetOptions::default()).unwrap();
+    let mut moved = false;
+    for _ in 0..10 {
+        let s = env
+            .step(&[1.0, 1.0, -1.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0])
+            .unwrap();
+        let (rd, re) = (
+            s.info.get_number("reward_distance").unwrap(),
+            s.info.get_number("reward_energy").unwrap(),
+        );
+        assert!((s.reward - (rd + re)).abs() < 1e-12);
+        assert!((rd - (1.0 - s.info.get_number("distance").unwrap())).abs() < 1e-12);
+        assert!((-0.5..=0.0).contains(&re));
+        moved |= s.info.get_number("energy").unwrap() > 0.0;
+    }
+    assert!(moved, "velocity commands spend energy");
+    let mut lift = make("PandaEnv-v0", &[]).unwrap();
+    lift.reset(Some(0), &ResetOptions::default()).unwrap();
+    let s = lift.step(&praxis_robot::bundled::PANDA_REST).unwrap();
+    let z = s.info.get_vector("gripper").unwrap()[2];
+    assert!((s.info.get_number("reward_lift").unwrap() - z).abs() < 1e-12);
+}
+
+#[test]
+fn bad_actions_are_clear_errors() {
+    let mut env = target_env(&[]);
+    assert!(matches!(
+        env.step(&[0.0; 9]),
+        Err(EnvError::NeedsReset { .. })
+    ));
+    env.reset(Some(0), &ResetOptions::default()).unwrap();
+    assert!(matches!(
+        env.step(&[0.0; 3]),
+        Err(EnvError::ActionShape {
+            expected: 9,
+            got: 3
+        })
+    ));
+    let mut a = praxis_robot::bundled::PANDA_REST;
+    a[2] = f64::NAN;
+    let e = env.step(&a).unwrap_err();
+    assert!(matches!(e, EnvError::ActionNotFinite { index: 2, .. }));
+    assert_eq!(e.to_string(), "action[2] is not finite: NaN");
+    // The env is still usable after a rejected action.
+    env.step(&praxis_robot::bundled::PANDA_REST).unwrap();
+}
+
+#[test]
+fn a_physics_blow_up_ends_the_episode_with_info() {
+    let mut env = target_env(&["control=velocity"]);
+    let options = ResetOptions {
+        initial_velocities: Some(vec![1e30; 9]),
+        ..Default::default()
+    };
+    env.reset(Some(0), &options).unwrap();
+    let s = env.step(&[0.0; 9]).unwrap();
+    assert!(s.terminated);
+    assert!(
+        s.info
+            .get_text("physics_blow_up")
+            .unwrap()
+            .contains("non-finite"),
+        "{:?}",
+        s.info
+    );
+}
+
+#[test]
+fn spaces_sample_within_bounds_and_contain() {
+    let mut space = BoxSpace::new(
+        vec![-1.0, 0.0, f64::NEG_INFINITY, 2.0],
+        vec![1.0, 0.5, f64::INFINITY, f64::INFINITY],
+    );
+    space.seed(3);
+    let samples: Vec<Vec<f64>> = (0..1000).map(|_| space.sample()).collect();
+    assert!(samples.iter().all(|s| space.contains(s)));
+    space.seed(3);
+    assert_eq!(space.sample(), samples[0], "seeded sampler");
+    assert!(!space.contains(&[0.0, 0.6, 0.0, 3.0]));
+    assert!(!space.contains(&[0.0, 0.1, f64::NAN, 3.0]));
+    assert!(!space.contains(&[0.0]));
+    let env = target_env(&["control=velocity", "dof=WRIST"]);
+    assert_eq!(env.action_space().high(), &[2.61]);
+}
+
+#[test]
+fn registry_rejects_unknown_ids_keys_and_values() {
+    assert!(matches!(
+        make("Nope-v9", &[]),
+        Err(EnvError::UnknownEnv { .. })
+    ));
+    let e = make("PandaTargetEnv-v0", &pairs(&["colour=red"]))
+        .err()
+        .unwrap();
+    assert!(matches!(e, EnvError::UnknownConfigKey { .. }), "{e}");
+    let e = make("PandaTargetEnv-v0", &pairs(&["control=torque-ish"]))
+        .err()
+        .unwrap();
+    assert!(
+        e.to_string().contains("expected position or velocity"),
+        "{e}"
+    );
+    let e = make(
+        "PandaTargetEnv-v0",
+        &pairs(&["sim=reset-based", "control=velocity"]),
+    )
+    .err()
+    .unwrap();
+    assert!(e.to_string().contains("needs control=position"), "{e}");
+    assert!(make("PandaTargetEnv-v0", &pairs(&["dof=KNEE"])).is_err());
+    assert!(praxis_env::parse_pairs(&["novalue"]).is_err());
+}
+
+#[test]
+fn wrappers_truncate_clip_record_and_normalize() {
+    let env = make("PointReach-v0", &pairs(&["max_episode_steps=0"])).unwrap();
+    let mut env = RecordEpisodeStatistics::new(TimeLimit::new(ClipAction::new(env), 5));
+    env.reset(
+        Some(0),
+        &ResetOptions {
+            target: Some([0.9, 0.9, 0.0]),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let mut total = 0.0;
+    for k in 0..5 {
+        let s = env.step(&[-50.0, 0.0]).unwrap(); // clipped to -1
+        total += s.reward;
+        assert_eq!(s.truncated, k == 4);
+        if k == 4 {
+            assert_eq!(s.info.get_number("episode_length"), Some(5.0));
+            assert!((s.info.get_number("episode_return").unwrap() - total).abs() < 1e-12);
+        }
+    }
+    let mut norm = NormalizeObservation::new(make("PointReach-v0", &[]).unwrap(), 5.0);
+    let mut all = Vec::new();
+    for seed in 0..200 {
+        all.push(norm.reset(Some(seed), &ResetOptions::default()).unwrap().0);
+    }
+    let (mean, var) = norm.statistics();
+    assert!(
+        mean.iter().all(|m| m.abs() < 0.15) && var.iter().all(|v| (v - 1.0 / 3.0).abs() < 0.1),
+        "{mean:?} {var:?}"
+    );
+    assert!(all.iter().flatten().all(|v| v.abs() <= 5.0));
+}
