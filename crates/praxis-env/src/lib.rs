@@ -32,6 +32,7 @@ mod image;
 mod info;
 mod mt19937;
 mod registry;
+pub mod render;
 pub mod spaces;
 pub mod tasks;
 mod vector_env;

@@ -372,3 +372,71 @@ fn wrappers_truncate_clip_record_and_normalize() {
     );
     assert!(all.iter().flatten().all(|v| v.abs() <= 5.0));
 }
+
+#[test]
+fn rgb_array_renders_the_arm_and_gif_recording_round_trips() {
+    let mut env = target_env(&[
+        "render_mode=rgb_array",
+        "width=96",
+        "height=72",
+        "sim=reset-based",
+    ]);
+    env.reset(Some(0), &ResetOptions::default()).unwrap();
+    let rest = env.render().unwrap().unwrap();
+    assert_eq!(
+        (rest.width, rest.height, rest.data.len()),
+        (96, 72, 96 * 72 * 3)
+    );
+    // The robot's white links are in the picture: bright pixels that the empty scene lacks.
+    let mut empty = target_env(&[
+        "render_mode=rgb_array",
+        "width=96",
+        "height=72",
+        "sim=reset-based",
+        "camera_eye=0,0,-5",
+        "camera_target=0,0,-6",
+    ]);
+    empty.reset(Some(0), &ResetOptions::default()).unwrap();
+    assert_ne!(rest, empty.render().unwrap().unwrap());
+    let s = env
+        .step(&[1.2, 0.3, 0.0, -1.5, 0.0, 1.5, 0.0, 0.04, 0.04])
+        .unwrap();
+    assert!(!s.terminated);
+    let moved = env.render().unwrap().unwrap();
+    let changed = rest
+        .data
+        .iter()
+        .zip(&moved.data)
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(
+        changed > 100,
+        "moving the arm changes the picture ({changed} bytes)"
+    );
+    let dir = std::env::temp_dir().join(format!("praxis-env-gif-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("episode.gif");
+    let mut rec = praxis_env::render::GifRecorder::create(&path, 96, 72, 25.0).unwrap();
+    for img in [&rest, &moved, &rest] {
+        rec.push(img).unwrap();
+    }
+    assert!(rec.push(&praxis_env::RgbImage::new(10, 10)).is_err());
+    rec.finish().unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    assert_eq!(&bytes[..6], b"GIF89a");
+    let mut decoder = gif::DecodeOptions::new()
+        .read_info(std::fs::File::open(&path).unwrap())
+        .unwrap();
+    let mut frames = 0;
+    while decoder.read_next_frame().unwrap().is_some() {
+        frames += 1;
+    }
+    assert_eq!(frames, 3);
+    let png_path = dir.join("frame.png");
+    praxis_env::render::save_png(&rest, &png_path).unwrap();
+    assert_eq!(&std::fs::read(&png_path).unwrap()[1..4], b"PNG");
+    // No render mode: nothing.
+    let mut plain = target_env(&[]);
+    plain.reset(Some(0), &ResetOptions::default()).unwrap();
+    assert!(plain.render().unwrap().is_none());
+}

@@ -12,7 +12,8 @@ use praxis_sim::{
 
 use crate::env::check_action;
 use crate::mt19937::PythonRandom;
-use crate::{BoxSpace, Env, EnvError, Info, Metadata, RenderMode, ResetOptions, Step};
+use crate::render::{Camera, Primitive, render};
+use crate::{BoxSpace, Env, EnvError, Info, Metadata, RenderMode, ResetOptions, RgbImage, Step};
 
 /// How a step is computed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -83,6 +84,10 @@ pub struct PandaConfig {
     pub width: usize,
     /// Rendered image height.
     pub height: usize,
+    /// Camera position (key `camera_eye=x,y,z`).
+    pub camera_eye: [f64; 3],
+    /// Point the camera looks at (key `camera_target=x,y,z`).
+    pub camera_target: [f64; 3],
     /// Whether the task has a target (set by the registry: PandaTargetEnv).
     pub with_target: bool,
 }
@@ -101,6 +106,8 @@ impl Default for PandaConfig {
             render_mode: RenderMode::None,
             width: 320,
             height: 240,
+            camera_eye: Camera::default().eye,
+            camera_target: Camera::default().target,
             with_target: true,
         }
     }
@@ -121,6 +128,8 @@ pub const PANDA_CONFIG_KEYS: &[&str] = &[
     "render_mode",
     "width",
     "height",
+    "camera_eye",
+    "camera_target",
 ];
 
 impl PandaConfig {
@@ -213,8 +222,33 @@ impl PandaConfig {
                     _ => return Err(bad("expected none or rgb_array")),
                 }
             }
-            "width" => self.width = count()?,
-            "height" => self.height = count()?,
+            "camera_eye" | "camera_target" => {
+                let v: Vec<f64> = value
+                    .split(',')
+                    .map(|x| x.trim().parse::<f64>())
+                    .collect::<Result<_, _>>()
+                    .map_err(|_| bad("expected x,y,z"))?;
+                let p: [f64; 3] = v.try_into().map_err(|_| bad("expected x,y,z"))?;
+                if p.iter().any(|x| !x.is_finite()) {
+                    return Err(bad("expected finite x,y,z"));
+                }
+                if key == "camera_eye" {
+                    self.camera_eye = p;
+                } else {
+                    self.camera_target = p;
+                }
+            }
+            "width" | "height" => {
+                let n = count()?;
+                if n > 4096 {
+                    return Err(bad("at most 4096 pixels"));
+                }
+                if key == "width" {
+                    self.width = n;
+                } else {
+                    self.height = n;
+                }
+            }
             _ => {
                 return Err(EnvError::UnknownConfigKey {
                     env: env.to_owned(),
@@ -297,13 +331,6 @@ impl PandaEnv {
         };
         if mask.count() == 0 {
             return Err(bad("dof", "", "enable at least one joint"));
-        }
-        if config.render_mode != RenderMode::None {
-            return Err(EnvError::RenderMode {
-                mode: config.render_mode.as_str().into(),
-                env: id.to_owned(),
-                supported: "none".into(),
-            });
         }
         if config.sim == SimMode::ResetBased && config.control != ControlMode::Position {
             return Err(bad(
@@ -664,11 +691,67 @@ impl Env for PandaEnv {
     }
     fn metadata(&self) -> Metadata {
         Metadata {
-            render_modes: vec![RenderMode::None],
+            render_modes: vec![RenderMode::None, RenderMode::RgbArray],
             render_fps: 1.0 / (self.config.timestep * self.config.frame_skip as f64),
         }
     }
+    fn render(&mut self) -> Result<Option<RgbImage>, EnvError> {
+        if self.config.render_mode == RenderMode::None {
+            return Ok(None);
+        }
+        Ok(Some(render(&self.camera(), &self.primitives())))
+    }
     fn id(&self) -> &str {
         &self.id
+    }
+}
+
+impl PandaEnv {
+    /// The camera of `rgb_array` rendering (config keys `camera_eye`, `camera_target`,
+    /// `width`, `height`).
+    pub fn camera(&self) -> Camera {
+        Camera {
+            eye: self.config.camera_eye,
+            target: self.config.camera_target,
+            width: self.config.width,
+            height: self.config.height,
+            ..Default::default()
+        }
+    }
+
+    /// What the renderer draws: every link's collision shapes at the current pose, and the
+    /// target as a translucent red sphere.
+    pub fn primitives(&mut self) -> Vec<Primitive> {
+        let mut frames = self.kinematics.frames_buffer();
+        if self.kinematics.forward(&self.q, &mut frames).is_err() {
+            return Vec::new();
+        }
+        let mut out = Vec::new();
+        for (link, frame) in self.model.links().iter().zip(&frames) {
+            let color = if link.name.contains("finger") || link.name.contains("hand") {
+                [0.25, 0.25, 0.28, 1.0]
+            } else if link.name.ends_with("link0") || link.name.ends_with("link7") {
+                [0.3, 0.3, 0.32, 1.0]
+            } else {
+                [0.93, 0.93, 0.95, 1.0]
+            };
+            for c in &link.collisions {
+                out.push(Primitive {
+                    geometry: c.geometry.clone(),
+                    pose: frame.compose(&praxis_robot::Frame::from_isometry(&c.origin)),
+                    color,
+                });
+            }
+        }
+        if self.config.with_target {
+            let mut pose = praxis_robot::Frame::identity();
+            pose.translation = Vector3::from(self.target);
+            out.push(Primitive {
+                geometry: Geometry::Sphere { radius: 0.03 },
+                pose,
+                color: [0.95, 0.1, 0.1, 0.55],
+            });
+        }
+        out
     }
 }
