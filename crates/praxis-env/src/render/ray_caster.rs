@@ -54,8 +54,8 @@ pub fn render(camera: &Camera, primitives: &[Primitive]) -> RgbImage {
             let dir = (forward + right * sx + up * sy).normalize();
             let rgb = shade(&prepared, &eye, &dir, &light);
             let i = 3 * (y * w + x);
-            for k in 0..3 {
-                img.data[i + k] = (rgb[k].clamp(0.0, 1.0) * 255.0).round() as u8;
+            for (byte, v) in img.data[i..i + 3].iter_mut().zip(rgb) {
+                *byte = (v.clamp(0.0, 1.0) * 255.0).round() as u8;
             }
         }
     }
@@ -125,8 +125,8 @@ fn shade(
     translucent.sort_by(|a, b| b.0.total_cmp(&a.0));
     for (t, c) in translucent {
         if t < best_t {
-            for k in 0..3 {
-                color[k] = color[k] * (1.0 - c[3]) + c[k] * c[3];
+            for (dst, src) in color.iter_mut().zip(c) {
+                *dst = *dst * (1.0 - c[3]) + src * c[3];
             }
         }
     }
