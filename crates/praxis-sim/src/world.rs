@@ -42,14 +42,15 @@ impl Default for WorldBuilder {
 }
 
 impl WorldBuilder {
-    /// Defaults: gravity (0, 0, −9.81) m/s², timestep 1/240 s (PyBullet's), 4 substeps,
-    /// 4 solver iterations.
+    /// Defaults: gravity (0, 0, −9.81) m/s², timestep 1/240 s (PyBullet's), 1 substep,
+    /// 2 solver iterations (rapier's internal TGS substeps, which recompute the multibody's
+    /// mass matrix each time: they dominate the cost of a step).
     pub fn new() -> Self {
         WorldBuilder {
             gravity: [0.0, 0.0, -9.81],
             timestep: 1.0 / 240.0,
-            substeps: 4,
-            solver_iterations: 4,
+            substeps: 1,
+            solver_iterations: 2,
         }
     }
     /// Gravity (m/s²).
@@ -67,7 +68,7 @@ impl WorldBuilder {
         self.substeps = n;
         self
     }
-    /// Constraint solver iterations per rapier step.
+    /// Rapier solver iterations (internal substeps) per rapier step.
     pub fn solver_iterations(mut self, n: usize) -> Self {
         self.solver_iterations = n;
         self

@@ -21,6 +21,9 @@ enum Command {
     /// Robot models: show joints, forward/inverse kinematics, collision checks.
     #[command(subcommand)]
     Robot(commands::robot::RobotCommand),
+    /// Environments: list, run episodes, benchmark.
+    #[command(subcommand)]
+    Env(commands::env::EnvCommand),
     /// Throughput measurements (compared with peers by the scripts in scripts/).
     #[command(subcommand)]
     Bench(commands::bench::BenchCommand),
@@ -31,6 +34,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Some(Command::Robot(cmd)) => commands::robot::run(cmd),
         Some(Command::Bench(cmd)) => commands::bench::run(cmd),
+        Some(Command::Env(cmd)) => commands::env::run(cmd),
         // The main job on bundled defaults.
         None => commands::robot::run(commands::robot::RobotCommand::Demo(Default::default())),
     };

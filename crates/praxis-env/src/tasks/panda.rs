@@ -74,8 +74,10 @@ pub struct PandaConfig {
     pub reward: Reward,
     /// Physics timestep (s) (key `timestep`).
     pub timestep: f64,
-    /// Rapier substeps per timestep (key `substeps`).
+    /// Controller updates (rapier steps) per timestep (key `substeps`).
     pub substeps: usize,
+    /// Rapier solver iterations per rapier step (key `solver_iterations`).
+    pub solver_iterations: usize,
     /// Physics timesteps per env step (key `frame_skip`).
     pub frame_skip: usize,
     /// `none` or `rgb_array` (key `render_mode`).
@@ -101,7 +103,8 @@ impl Default for PandaConfig {
             targets: None,
             reward: Reward::Distance,
             timestep: 1.0 / 240.0,
-            substeps: 4,
+            substeps: 1,
+            solver_iterations: 2,
             frame_skip: 10,
             render_mode: RenderMode::None,
             width: 320,
@@ -124,6 +127,7 @@ pub const PANDA_CONFIG_KEYS: &[&str] = &[
     "k",
     "timestep",
     "substeps",
+    "solver_iterations",
     "frame_skip",
     "render_mode",
     "width",
@@ -214,6 +218,7 @@ impl PandaConfig {
             }
             "timestep" => self.timestep = number()?,
             "substeps" => self.substeps = count()?,
+            "solver_iterations" => self.solver_iterations = count()?,
             "frame_skip" => self.frame_skip = count()?,
             "render_mode" => {
                 self.render_mode = match value {
@@ -391,6 +396,7 @@ impl PandaEnv {
                 let world = WorldBuilder::new()
                     .timestep(config.timestep)
                     .substeps(config.substeps)
+                    .solver_iterations(config.solver_iterations)
                     .build()?;
                 let mut scene = Scene::new(world);
                 let robot = scene.add_robot(

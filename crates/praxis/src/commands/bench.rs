@@ -5,7 +5,7 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::{Args, Subcommand};
 use nalgebra::Point3;
 use praxis_robot::{
@@ -156,22 +156,13 @@ fn kinematics(a: &KinematicsArgs) -> Result<()> {
         writeln!(out, "  {k:<22} {v:.6}")?;
     }
     if let Some(path) = &a.out {
-        let body: Vec<String> = figures
-            .iter()
-            .map(|(k, v)| format!("  \"{k}\": {v}"))
-            .collect();
-        let json = format!(
-            "{{\n  \"samples\": {n},\n  \"ik_samples\": {m},\n  \"seed\": {},\n{}\n}}\n",
-            a.seed,
-            body.join(",\n")
-        );
-        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir)
-                .with_context(|| format!("cannot create {}", dir.display()))?;
-        }
-        let tmp = path.with_extension("json.tmp");
-        std::fs::write(&tmp, json).with_context(|| format!("cannot write {}", tmp.display()))?;
-        std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
+        let mut all = vec![
+            ("samples", n as f64),
+            ("ik_samples", m as f64),
+            ("seed", a.seed as f64),
+        ];
+        all.extend(figures);
+        super::write_json_figures(path, &all)?;
     }
     Ok(())
 }

@@ -1,6 +1,7 @@
 //! The subcommands, one module each.
 
 pub mod bench;
+pub mod env;
 pub mod robot;
 
 /// Exit code of an error: 1 when a solver ran and found no solution, 2 for bad input.
@@ -27,3 +28,20 @@ impl std::fmt::Display for Negative {
 }
 
 impl std::error::Error for Negative {}
+
+/// Write `{"name": value, …}` to `path` atomically (temporary file, then rename).
+pub fn write_json_figures(path: &std::path::Path, figures: &[(&str, f64)]) -> anyhow::Result<()> {
+    use anyhow::Context;
+    let body: Vec<String> = figures
+        .iter()
+        .map(|(k, v)| format!("  \"{k}\": {v}"))
+        .collect();
+    let json = format!("{{\n{}\n}}\n", body.join(",\n"));
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    }
+    let tmp = path.with_extension("json.tmp");
+    std::fs::write(&tmp, json).with_context(|| format!("cannot write {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(())
+}

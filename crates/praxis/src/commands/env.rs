@@ -1,0 +1,272 @@
+//! `praxis env …`: list, run and benchmark environments.
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::{Context, Result, bail};
+use clap::{Args, Subcommand};
+use praxis_env::render::GifRecorder;
+use praxis_env::{Env, REGISTRY, ResetOptions, VectorEnv, make, parse_pairs};
+
+/// Environment subcommands.
+#[derive(Debug, Subcommand)]
+pub enum EnvCommand {
+    /// List the registered environments.
+    List,
+    /// Run episodes with a simple policy and report returns (optionally record a GIF).
+    Run(RunArgs),
+    /// Measure physics steps/s, env steps/s (dynamic and reset-based) and vector-env scaling.
+    Bench(BenchArgs),
+}
+
+/// A policy that needs no learning.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SimplePolicy {
+    /// Uniform samples of the action space (seeded).
+    Random,
+    /// All-zero actions.
+    Zero,
+    /// The middle of the action space (the rest pose's neighbourhood for position control).
+    Mid,
+}
+
+/// Arguments of `env run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// The environment id (see `praxis env list`).
+    #[arg(default_value = "PandaTargetEnv-v0")]
+    pub id: String,
+    /// The policy.
+    #[arg(long, value_enum, default_value_t = SimplePolicy::Random)]
+    pub policy: SimplePolicy,
+    /// Episodes to run.
+    #[arg(long, default_value_t = 3)]
+    pub episodes: usize,
+    /// Seed of the env and of the random policy.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Environment config as key=value (repeatable), e.g. `--config dof=SHOULDER,ELBOW`.
+    #[arg(long = "config", value_name = "KEY=VALUE")]
+    pub config: Vec<String>,
+    /// Record the episodes as an animated GIF.
+    #[arg(long, value_name = "FILE.gif")]
+    pub record: Option<PathBuf>,
+}
+
+/// Arguments of `env bench`.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Env steps per measurement.
+    #[arg(long, default_value_t = 2000)]
+    pub steps: usize,
+    /// Also write the figures as JSON.
+    #[arg(long, value_name = "FILE.json")]
+    pub out: Option<PathBuf>,
+}
+
+/// Run an env subcommand.
+pub fn run(cmd: EnvCommand) -> Result<()> {
+    match cmd {
+        EnvCommand::List => list(),
+        EnvCommand::Run(a) => run_episodes(&a),
+        EnvCommand::Bench(a) => bench(&a),
+    }
+}
+
+fn list() -> Result<()> {
+    let mut out = std::io::stdout().lock();
+    writeln!(out, "{:<20} {:>9}  description", "id", "max steps")?;
+    for s in REGISTRY {
+        let steps = s.max_episode_steps.map_or("-".into(), |n| n.to_string());
+        writeln!(out, "{:<20} {:>9}  {}", s.id, steps, s.description)?;
+    }
+    Ok(())
+}
+
+fn run_episodes(a: &RunArgs) -> Result<()> {
+    let mut config = parse_pairs(&a.config)?;
+    if a.record.is_some() && !config.iter().any(|(k, _)| k == "render_mode") {
+        config.push(("render_mode".into(), "rgb_array".into()));
+    }
+    let mut env = make(&a.id, &config)?;
+    env.action_space_mut().seed(a.seed);
+    let mut recorder = match &a.record {
+        Some(path) => {
+            let (obs, _) = env.reset(Some(a.seed), &ResetOptions::default())?;
+            let _ = obs;
+            let Some(img) = env.render()? else {
+                bail!("{} cannot render, so it cannot be recorded", a.id);
+            };
+            let fps = env.metadata().render_fps;
+            Some(
+                GifRecorder::create(path, img.width, img.height, fps)
+                    .with_context(|| format!("cannot create {}", path.display()))?,
+            )
+        }
+        None => None,
+    };
+    let mut out = std::io::stdout().lock();
+    let (mut total, mut steps_total) = (0.0, 0usize);
+    let start = Instant::now();
+    for ep in 0..a.episodes {
+        let seed = (ep == 0).then_some(a.seed);
+        env.reset(seed, &ResetOptions::default())?;
+        let (mut ret, mut len) = (0.0, 0usize);
+        loop {
+            let action = match a.policy {
+                SimplePolicy::Random => env.action_space_mut().sample(),
+                SimplePolicy::Zero => vec![0.0; env.action_space().dim()],
+                SimplePolicy::Mid => {
+                    let s = env.action_space();
+                    s.low()
+                        .iter()
+                        .zip(s.high())
+                        .map(|(l, h)| 0.5 * (l + h))
+                        .collect()
+                }
+            };
+            let s = env.step(&action)?;
+            ret += s.reward;
+            len += 1;
+            if let Some(rec) = recorder.as_mut()
+                && let Some(img) = env.render()?
+            {
+                rec.push(&img)?;
+            }
+            if s.terminated || s.truncated {
+                let why = s
+                    .info
+                    .get_text("collision")
+                    .map(|c| format!("collision {c}"))
+                    .or_else(|| s.info.get_text("physics_blow_up").map(str::to_owned))
+                    .unwrap_or_else(|| {
+                        if s.truncated {
+                            "time limit".into()
+                        } else {
+                            "terminated".into()
+                        }
+                    });
+                let dist = s
+                    .info
+                    .get_number("distance")
+                    .map_or(String::new(), |d| format!(", final distance {d:.4} m"));
+                writeln!(
+                    out,
+                    "episode {ep}: return {ret:.4}, length {len}{dist}, ended by {why}"
+                )?;
+                break;
+            }
+        }
+        total += ret;
+        steps_total += len;
+    }
+    let secs = start.elapsed().as_secs_f64();
+    writeln!(
+        out,
+        "{} episodes of {}: mean return {:.4}, {} steps, {:.0} steps/s",
+        a.episodes,
+        a.id,
+        total / a.episodes.max(1) as f64,
+        steps_total,
+        steps_total as f64 / secs.max(1e-9)
+    )?;
+    if let Some(rec) = recorder {
+        let frames = rec.frames();
+        let path = rec.finish()?;
+        writeln!(out, "recorded {frames} frames to {}", path.display())?;
+    }
+    Ok(())
+}
+
+fn steps_per_second(env: &mut Box<dyn Env>, steps: usize, seed: u64) -> Result<f64> {
+    env.reset(Some(seed), &ResetOptions::default())?;
+    env.action_space_mut().seed(seed);
+    let actions: Vec<Vec<f64>> = (0..steps)
+        .map(|_| env.action_space_mut().sample())
+        .collect();
+    let start = Instant::now();
+    for a in &actions {
+        let s = env.step(a)?;
+        if s.terminated || s.truncated {
+            env.reset(None, &ResetOptions::default())?;
+        }
+    }
+    Ok(steps as f64 / start.elapsed().as_secs_f64())
+}
+
+fn bench(a: &BenchArgs) -> Result<()> {
+    let n = a.steps.max(10);
+    let pairs = |v: &[&str]| parse_pairs(v);
+    // Physics alone: one env step = one 1/240 s world step (PyBullet's default).
+    let mut physics = make(
+        "PandaTargetEnv-v0",
+        &pairs(&["control=position", "frame_skip=1", "max_episode_steps=0"])?,
+    )?;
+    let physics_sps = steps_per_second(&mut physics, n * 5, 0)?;
+    // A reach task with panda-gym's 0.04 s per step (PandaReachJoints-v3: 20 × 1/500 s).
+    let reach = [
+        "timestep=0.004",
+        "frame_skip=10",
+        "dof=SHOULDER_ROT,SHOULDER,ELBOW_START_ROT,ELBOW,ELBOW_END_ROT,WRIST,WRIST_ROT",
+        "max_episode_steps=50",
+    ];
+    let mut dynamic = make("PandaTargetEnv-v0", &pairs(&reach)?)?;
+    let dynamic_sps = steps_per_second(&mut dynamic, n, 1)?;
+    let mut rbs_cfg = reach.to_vec();
+    rbs_cfg.push("sim=reset-based");
+    let mut rbs = make("PandaTargetEnv-v0", &pairs(&rbs_cfg)?)?;
+    let rbs_sps = steps_per_second(&mut rbs, n * 20, 2)?;
+    // Vector env scaling over rayon threads.
+    let vec_sps = |threads: usize| -> Result<f64> {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()?;
+        pool.install(|| -> Result<f64> {
+            let mut v = VectorEnv::new(4, |_| make("PandaTargetEnv-v0", &pairs(&reach)?))?;
+            v.reset(Some(3))?;
+            let mut space = praxis_env::BoxSpace::new(
+                v.envs()[0].action_space().low().repeat(4),
+                v.envs()[0].action_space().high().repeat(4),
+            );
+            space.seed(3);
+            let steps = n / 4;
+            let actions: Vec<Vec<f64>> = (0..steps).map(|_| space.sample()).collect();
+            let start = Instant::now();
+            for act in &actions {
+                v.step(act)?;
+            }
+            Ok((steps * 4) as f64 / start.elapsed().as_secs_f64())
+        })
+    };
+    let (v1, v2) = (vec_sps(1)?, vec_sps(2)?);
+    let figures = [
+        ("physics_steps_per_s", physics_sps),
+        ("reach_env_steps_per_s", dynamic_sps),
+        ("reach_env_steps_per_s_reset_based", rbs_sps),
+        ("reset_based_speedup", rbs_sps / dynamic_sps),
+        ("vector4_steps_per_s_1_thread", v1),
+        ("vector4_steps_per_s_2_threads", v2),
+        ("vector_scaling_2_threads", v2 / v1),
+    ];
+    let mut out = std::io::stdout().lock();
+    writeln!(
+        out,
+        "praxis env bench: bundled Panda, {n} env steps per measurement"
+    )?;
+    writeln!(
+        out,
+        "  physics: 1/240 s world steps of the 9-DoF Panda under position control"
+    )?;
+    writeln!(
+        out,
+        "  reach: 7 arm DoF, 0.04 s per env step (as panda-gym's PandaReachJoints-v3), random position actions"
+    )?;
+    for (k, v) in figures {
+        writeln!(out, "  {k:<36} {v:.1}")?;
+    }
+    if let Some(path) = &a.out {
+        super::write_json_figures(path, &figures)?;
+    }
+    Ok(())
+}
