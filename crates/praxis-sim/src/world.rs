@@ -43,14 +43,14 @@ impl Default for WorldBuilder {
 
 impl WorldBuilder {
     /// Defaults: gravity (0, 0, −9.81) m/s², timestep 1/240 s (PyBullet's), 1 substep,
-    /// 2 solver iterations (rapier's internal TGS substeps, which recompute the multibody's
+    /// 1 solver iteration (rapier's internal TGS substeps, which recompute the multibody's
     /// mass matrix each time: they dominate the cost of a step).
     pub fn new() -> Self {
         WorldBuilder {
             gravity: [0.0, 0.0, -9.81],
             timestep: 1.0 / 240.0,
             substeps: 1,
-            solver_iterations: 2,
+            solver_iterations: 1,
         }
     }
     /// Gravity (m/s²).

@@ -104,7 +104,7 @@ impl Default for PandaConfig {
             reward: Reward::Distance,
             timestep: 1.0 / 240.0,
             substeps: 1,
-            solver_iterations: 2,
+            solver_iterations: 1,
             frame_skip: 10,
             render_mode: RenderMode::None,
             width: 320,
