@@ -238,3 +238,91 @@ fn robot_help() {
     assert!(o.status.success());
     insta::assert_snapshot!(stdout(&o));
 }
+
+#[test]
+fn env_list() {
+    let o = praxis(&["env", "list"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    insta::assert_snapshot!(stdout(&o));
+}
+
+#[test]
+fn env_run_random_policy_and_record_a_gif() {
+    let dir = std::env::temp_dir().join(format!("praxis-cli-env-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let gif = dir.join("episode.gif");
+    let o = praxis(&[
+        "env",
+        "run",
+        "PandaTargetEnv-v0",
+        "--policy",
+        "random",
+        "--episodes",
+        "2",
+        "--seed",
+        "4",
+        "--config",
+        "dof=SHOULDER,ELBOW",
+        "--config",
+        "max_episode_steps=6",
+        "--config",
+        "width=64",
+        "--config",
+        "height=48",
+        "--record",
+        gif.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(
+        out.contains("episode 0: return") && out.contains("episode 1: return"),
+        "{out}"
+    );
+    assert!(out.contains("recorded 12 frames"), "{out}");
+    assert_eq!(&std::fs::read(&gif).unwrap()[..6], b"GIF89a");
+    // Same seed, same returns.
+    let again = praxis(&[
+        "env",
+        "run",
+        "PandaTargetEnv-v0",
+        "--episodes",
+        "2",
+        "--seed",
+        "4",
+        "--config",
+        "dof=SHOULDER,ELBOW",
+        "--config",
+        "max_episode_steps=6",
+    ]);
+    let first: Vec<&str> = out.lines().filter(|l| l.starts_with("episode")).collect();
+    let second = stdout(&again);
+    let second: Vec<&str> = second
+        .lines()
+        .filter(|l| l.starts_with("episode"))
+        .collect();
+    assert_eq!(first, second);
+}
+
+#[test]
+fn env_run_rejects_bad_config() {
+    let o = praxis(&[
+        "env",
+        "run",
+        "PandaTargetEnv-v0",
+        "--config",
+        "control=sideways",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("control = 'sideways'"),
+        "{}",
+        stderr(&o)
+    );
+    let o = praxis(&["env", "run", "Nope-v0"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("unknown environment 'Nope-v0'"),
+        "{}",
+        stderr(&o)
+    );
+}
