@@ -1,4 +1,6 @@
-//! Steps the bundled Panda under position control (for profiling the physics loop).
+//! Steps the bundled Panda under position control and prints steps/s, for profiling the
+//! physics loop: `cargo run --release -p praxis-sim --example step_loop -- STEPS SUBSTEPS ITERATIONS`
+//! (e.g. under `valgrind --tool=callgrind`).
 use praxis_robot::bundled;
 use praxis_sim::{Scene, SimRobotBuilder, WorldBuilder};
 fn main() {
