@@ -1,0 +1,62 @@
+/// An elementwise activation function.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Activation {
+    /// y = x.
+    Identity,
+    /// y = 1 / (1 + e^−x).
+    Sigmoid,
+    /// y = tanh x.
+    Tanh,
+    /// y = max(0, x).
+    Relu,
+}
+
+impl Activation {
+    /// The name used in configs.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Activation::Identity => "identity",
+            Activation::Sigmoid => "sigmoid",
+            Activation::Tanh => "tanh",
+            Activation::Relu => "relu",
+        }
+    }
+
+    /// Parse a config name.
+    pub fn parse(s: &str) -> Option<Activation> {
+        Some(match s {
+            "identity" | "linear" => Activation::Identity,
+            "sigmoid" => Activation::Sigmoid,
+            "tanh" => Activation::Tanh,
+            "relu" => Activation::Relu,
+            _ => return None,
+        })
+    }
+
+    /// Apply in place.
+    pub fn apply(self, x: &mut [f32]) {
+        match self {
+            Activation::Identity => {}
+            Activation::Sigmoid => x.iter_mut().for_each(|v| *v = 1.0 / (1.0 + (-*v).exp())),
+            Activation::Tanh => x.iter_mut().for_each(|v| *v = v.tanh()),
+            Activation::Relu => x.iter_mut().for_each(|v| *v = v.max(0.0)),
+        }
+    }
+
+    /// Multiply `grad` by the derivative, given the activation's output `y`.
+    pub fn backprop(self, y: &[f32], grad: &mut [f32]) {
+        match self {
+            Activation::Identity => {}
+            Activation::Sigmoid => grad
+                .iter_mut()
+                .zip(y)
+                .for_each(|(g, y)| *g *= y * (1.0 - y)),
+            Activation::Tanh => grad.iter_mut().zip(y).for_each(|(g, y)| *g *= 1.0 - y * y),
+            Activation::Relu => grad.iter_mut().zip(y).for_each(|(g, y)| {
+                if *y <= 0.0 {
+                    *g = 0.0
+                }
+            }),
+        }
+    }
+}

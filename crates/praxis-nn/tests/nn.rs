@@ -1,0 +1,158 @@
+//! Integration tests of praxis-nn: gradients against finite differences, training,
+//! batching, safetensors round trips and bad files.
+
+use praxis_nn::{Activation, Adam, Mlp, NnError, Workspace};
+
+fn loss(net: &Mlp, params: &[f32], x: &[f32], t: &[f32], batch: usize) -> f64 {
+    let mut ws = Workspace::default();
+    let y = net.forward_with(params, x, batch, &mut ws);
+    y.iter()
+        .zip(t)
+        .map(|(a, b)| 0.5 * ((a - b) as f64).powi(2))
+        .sum()
+}
+
+#[test]
+fn parameter_count_of_the_thesis_network() {
+    for (n, expected) in [(1, 34_049), (2, 34_178), (3, 34_307), (7, 34_823)] {
+        let net = Mlp::new(
+            &[3, 256, 128, n],
+            Activation::Sigmoid,
+            Activation::Identity,
+            0,
+        );
+        assert_eq!(net.num_params(), expected, "3-256-128-{n}");
+    }
+}
+
+#[test]
+fn gradients_match_central_differences() {
+    for (hidden, output) in [
+        (Activation::Tanh, Activation::Identity),
+        (Activation::Sigmoid, Activation::Sigmoid),
+        (Activation::Relu, Activation::Tanh),
+    ] {
+        let net = Mlp::new(&[3, 5, 4, 2], hidden, output, 7);
+        let batch = 4;
+        let x: Vec<f32> = (0..batch * 3).map(|i| (i as f32 * 0.37).sin()).collect();
+        let t: Vec<f32> = (0..batch * 2)
+            .map(|i| (i as f32 * 0.61).cos() * 0.5)
+            .collect();
+        let mut ws = Workspace::default();
+        let y = net.forward(&x, batch, &mut ws).to_vec();
+        let grad_out: Vec<f32> = y.iter().zip(&t).map(|(a, b)| a - b).collect();
+        let mut grads = vec![0.0; net.num_params()];
+        net.backward(&mut ws, &grad_out, &mut grads);
+        let mut p = net.params().to_vec();
+        let h = 1e-3f32;
+        let mut mismatches = 0;
+        for k in 0..p.len() {
+            let orig = p[k];
+            p[k] = orig + h;
+            let lp = loss(&net, &p, &x, &t, batch);
+            p[k] = orig - h;
+            let lm = loss(&net, &p, &x, &t, batch);
+            p[k] = orig;
+            let fd = (lp - lm) / (2.0 * h as f64);
+            let g = grads[k] as f64;
+            if (g - fd).abs() > 2e-3 * (1.0 + fd.abs()) {
+                mismatches += 1;
+                // Only ReLU's kink may fool a finite difference.
+                assert_eq!(
+                    hidden,
+                    Activation::Relu,
+                    "{hidden:?}/{output:?} param {k}: backprop {g} vs fd {fd}"
+                );
+            }
+        }
+        assert!(
+            mismatches * 10 <= p.len(),
+            "{mismatches} of {} parameters differ",
+            p.len()
+        );
+    }
+}
+
+#[test]
+fn batched_forward_equals_row_by_row() {
+    let net = Mlp::new(&[3, 16, 8, 2], Activation::Sigmoid, Activation::Identity, 1);
+    let x: Vec<f32> = (0..30).map(|i| i as f32 / 30.0).collect();
+    let mut ws = Workspace::default();
+    let batched = net.forward(&x, 10, &mut ws).to_vec();
+    for r in 0..10 {
+        let y = net.forward(&x[3 * r..3 * r + 3], 1, &mut ws).to_vec();
+        for k in 0..2 {
+            assert!((y[k] - batched[2 * r + k]).abs() < 1e-6);
+        }
+    }
+}
+
+#[test]
+fn adam_fits_a_smooth_function() {
+    // y = sin(3x) on [-1, 1].
+    let mut net = Mlp::new(&[1, 32, 32, 1], Activation::Tanh, Activation::Identity, 3);
+    let n = 64;
+    let x: Vec<f32> = (0..n)
+        .map(|i| -1.0 + 2.0 * i as f32 / (n - 1) as f32)
+        .collect();
+    let t: Vec<f32> = x.iter().map(|v| (3.0 * v).sin()).collect();
+    let mut adam = Adam::new(net.num_params(), 0.01);
+    let mut ws = Workspace::default();
+    let mut grads = vec![0.0; net.num_params()];
+    let mut mse = f32::INFINITY;
+    for _ in 0..1500 {
+        let y = net.forward(&x, n, &mut ws);
+        mse = y
+            .iter()
+            .zip(&t)
+            .map(|(a, b)| (a - b) * (a - b))
+            .sum::<f32>()
+            / n as f32;
+        let g: Vec<f32> = y
+            .iter()
+            .zip(&t)
+            .map(|(a, b)| 2.0 * (a - b) / n as f32)
+            .collect();
+        net.backward(&mut ws, &g, &mut grads);
+        let mut p = net.params().to_vec();
+        adam.step(&mut p, &grads);
+        net.set_params(&p).unwrap();
+    }
+    assert!(mse < 1e-3, "mse {mse}");
+    assert_eq!(adam.steps(), 1500);
+}
+
+#[test]
+fn save_load_round_trip_and_bad_files() {
+    let dir = std::env::temp_dir().join(format!("praxis-nn-test-{}", std::process::id()));
+    let net = Mlp::new(&[3, 7, 2], Activation::Sigmoid, Activation::Identity, 9);
+    net.save(&dir).unwrap();
+    let back = Mlp::load(&dir).unwrap();
+    assert_eq!(back, net);
+    let cfg = std::fs::read_to_string(dir.join("config.json")).unwrap();
+    assert!(
+        cfg.contains("\"sizes\": [3, 7, 2]") && cfg.contains("\"num_params\": 44"),
+        "{cfg}"
+    );
+    // A truncated file is an error naming the file, not a panic.
+    let path = dir.join("weights.safetensors");
+    let bytes = std::fs::read(&path).unwrap();
+    std::fs::write(&path, &bytes[..bytes.len() / 2]).unwrap();
+    let e = Mlp::load(&dir).unwrap_err();
+    assert!(matches!(e, NnError::BadWeights { .. }), "{e}");
+    assert!(e.to_string().contains("weights.safetensors"));
+    std::fs::write(&path, b"not a safetensors file").unwrap();
+    assert!(Mlp::load(&dir).is_err());
+    assert!(matches!(
+        Mlp::load(&dir.join("missing")),
+        Err(NnError::Io { .. })
+    ));
+    let mut net2 = net.clone();
+    assert!(matches!(
+        net2.set_params(&[0.0; 3]),
+        Err(NnError::WrongParamCount {
+            expected: 44,
+            got: 3
+        })
+    ));
+}
