@@ -1,0 +1,174 @@
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use crate::optimizer::check_costs;
+use crate::{OptimError, Optimizer};
+
+/// Configuration of the evolution strategy.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EsConfig {
+    /// Antithetic pairs per generation (population = 2 × pairs).
+    pub pairs: usize,
+    /// Perturbation scale σ.
+    pub sigma: f64,
+    /// Adam learning rate on the search gradient.
+    pub learning_rate: f64,
+    /// L2 weight decay added to the gradient.
+    pub weight_decay: f64,
+    /// Seed.
+    pub seed: u64,
+}
+
+impl Default for EsConfig {
+    fn default() -> Self {
+        EsConfig {
+            pairs: 25,
+            sigma: 0.05,
+            learning_rate: 0.02,
+            weight_decay: 0.0,
+            seed: 0,
+        }
+    }
+}
+
+/// An OpenAI-style evolution strategy (Salimans et al. 2017) for very high dimensions:
+/// candidates `θ ± σ εₖ` (antithetic), costs turned into centred ranks in [−0.5, 0.5],
+/// search gradient `ĝ = Σₖ (r⁺ₖ − r⁻ₖ) εₖ / (2 n σ)`, and an Adam step on θ. Memory is
+/// O(dim · pairs); no covariance matrix.
+#[derive(Debug, Clone)]
+pub struct EvolutionStrategy {
+    config: EsConfig,
+    theta: Vec<f64>,
+    eps: Vec<Vec<f64>>,
+    m: Vec<f64>,
+    v: Vec<f64>,
+    t: i32,
+    rng: ChaCha8Rng,
+    best: Vec<f64>,
+    best_cost: f64,
+    asked: usize,
+}
+
+impl EvolutionStrategy {
+    /// Start the search at `theta`.
+    pub fn new(theta: Vec<f64>, config: EsConfig) -> Result<EvolutionStrategy, OptimError> {
+        if config.pairs == 0 {
+            return Err(OptimError::InvalidConfig {
+                field: "pairs",
+                value: 0.0,
+                why: "need at least one antithetic pair",
+            });
+        }
+        for (field, v) in [
+            ("sigma", config.sigma),
+            ("learning_rate", config.learning_rate),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(OptimError::InvalidConfig {
+                    field,
+                    value: v,
+                    why: "must be a positive number",
+                });
+            }
+        }
+        let d = theta.len();
+        Ok(EvolutionStrategy {
+            rng: ChaCha8Rng::seed_from_u64(config.seed),
+            best: theta.clone(),
+            theta,
+            eps: Vec::new(),
+            m: vec![0.0; d],
+            v: vec![0.0; d],
+            t: 0,
+            best_cost: f64::INFINITY,
+            asked: 0,
+            config,
+        })
+    }
+
+    /// The current search centre θ.
+    pub fn center(&self) -> &[f64] {
+        &self.theta
+    }
+
+    fn normal(&mut self) -> f64 {
+        let u1: f64 = self.rng.random_range(f64::EPSILON..1.0);
+        let u2: f64 = self.rng.random();
+        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    }
+}
+
+impl Optimizer for EvolutionStrategy {
+    fn name(&self) -> &'static str {
+        "es"
+    }
+    fn dim(&self) -> usize {
+        self.theta.len()
+    }
+    fn ask(&mut self) -> Vec<Vec<f64>> {
+        let d = self.theta.len();
+        self.eps = (0..self.config.pairs)
+            .map(|_| (0..d).map(|_| self.normal()).collect())
+            .collect();
+        let s = self.config.sigma;
+        let mut out = Vec::with_capacity(2 * self.config.pairs);
+        for e in &self.eps {
+            out.push(self.theta.iter().zip(e).map(|(t, e)| t + s * e).collect());
+            out.push(self.theta.iter().zip(e).map(|(t, e)| t - s * e).collect());
+        }
+        self.asked = out.len();
+        out
+    }
+    fn tell(&mut self, costs: &[f64]) -> Result<(), OptimError> {
+        check_costs(costs, self.asked)?;
+        // Track the best evaluated candidate.
+        for (k, &c) in costs.iter().enumerate() {
+            if c < self.best_cost {
+                self.best_cost = c;
+                let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+                let e = &self.eps[k / 2];
+                self.best = self
+                    .theta
+                    .iter()
+                    .zip(e)
+                    .map(|(t, e)| t + sign * self.config.sigma * e)
+                    .collect();
+            }
+        }
+        // Centred ranks: the lowest cost gets −0.5, the highest +0.5.
+        let n = costs.len();
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by(|&a, &b| costs[a].total_cmp(&costs[b]));
+        let mut rank = vec![0.0; n];
+        for (r, &i) in order.iter().enumerate() {
+            rank[i] = if n > 1 {
+                r as f64 / (n - 1) as f64 - 0.5
+            } else {
+                0.0
+            };
+        }
+        let mut g = vec![0.0; self.theta.len()];
+        for (k, e) in self.eps.iter().enumerate() {
+            let w = rank[2 * k] - rank[2 * k + 1];
+            for (gi, ei) in g.iter_mut().zip(e) {
+                *gi += w * ei;
+            }
+        }
+        let scale = 1.0 / (n as f64 * self.config.sigma);
+        self.t += 1;
+        let (b1, b2, eps): (f64, f64, f64) = (0.9, 0.999, 1e-8);
+        let (c1, c2) = (1.0 - b1.powi(self.t), 1.0 - b2.powi(self.t));
+        let (lr, wd) = (self.config.learning_rate, self.config.weight_decay);
+        let moments = self.m.iter_mut().zip(self.v.iter_mut());
+        for ((theta, (m, v)), g) in self.theta.iter_mut().zip(moments).zip(&g) {
+            let gi = g * scale + wd * *theta;
+            *m = b1 * *m + (1.0 - b1) * gi;
+            *v = b2 * *v + (1.0 - b2) * gi * gi;
+            *theta -= lr * (*m / c1) / ((*v / c2).sqrt() + eps);
+        }
+        Ok(())
+    }
+    fn best(&self) -> (&[f64], f64) {
+        (&self.best, self.best_cost)
+    }
+}
