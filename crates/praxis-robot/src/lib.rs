@@ -34,6 +34,7 @@ pub use self::kinematics::{Frame, Jacobian, KinematicTree};
 pub use self::model::{
     CollisionShape, Geometry, Inertial, Joint, JointKind, JointLimits, Link, Mimic, RobotModel,
 };
+pub use self::reachable_sampler::ReachableSampler;
 pub use self::urdf::UrdfSource;
 
 pub mod bundled;
@@ -45,4 +46,5 @@ pub mod ik;
 pub mod inverse_dynamics;
 pub mod kinematics;
 pub mod model;
+mod reachable_sampler;
 pub mod urdf;

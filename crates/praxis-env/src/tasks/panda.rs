@@ -3,7 +3,8 @@
 
 use nalgebra::Vector3;
 use praxis_robot::{
-    CollisionChecker, DofMask, Geometry, InverseDynamics, KinematicTree, RobotModel, bundled,
+    CollisionChecker, DofMask, Geometry, InverseDynamics, KinematicTree, ReachableSampler,
+    RobotModel, bundled,
 };
 use praxis_sim::{
     BodyBuilder, BodyHandle, BodyKind, ControlMode, JointController, RobotHandle, Scene,
@@ -290,6 +291,7 @@ pub struct PandaEnv {
     kinematics: KinematicTree,
     frames: Vec<praxis_robot::Frame>,
     checker: CollisionChecker,
+    reachable: ReachableSampler,
     dynamics: InverseDynamics,
     dynamic: Option<Dynamic>,
     action_space: BoxSpace,
@@ -427,6 +429,7 @@ impl PandaEnv {
             frames: kinematics.frames_buffer(),
             kinematics,
             checker: CollisionChecker::new(&model)?,
+            reachable: ReachableSampler::new(&model, mask.clone(), TARGET_LOW, TARGET_HIGH)?,
             dynamics: InverseDynamics::new(&model),
             q: model.rest_pose().to_vec(),
             tau: vec![0.0; mask.count()],
@@ -485,32 +488,20 @@ impl PandaEnv {
                 rng.uniform(TARGET_LOW[1], TARGET_HIGH[1]),
                 rng.uniform(TARGET_LOW[2], TARGET_HIGH[2]),
             ]),
-            TargetMode::Reachable => {
-                let ee = self.model.end_effector();
-                let mut q = self.model.rest_pose().to_vec();
-                for _ in 0..100_000 {
-                    for &i in self.mask.indices() {
-                        let (lo, hi) = self.model.sampling_range(i);
-                        q[i] = rng.uniform(lo, hi);
-                    }
-                    let t = self
-                        .kinematics
-                        .forward_link(&q, ee, &mut self.frames)?
-                        .translation;
-                    let inside = (0..3).all(|k| t[k] >= TARGET_LOW[k] && t[k] < TARGET_HIGH[k]);
-                    if inside && self.checker.check(&q)?.is_free() {
-                        return Ok([t.x, t.y, t.z]);
-                    }
-                }
-                Err(EnvError::BadConfigValue {
+            TargetMode::Reachable => match self
+                .reachable
+                .sample(&mut |lo, hi| rng.uniform(lo, hi))?
+            {
+                Some((t, _)) => Ok([t.x, t.y, t.z]),
+                None => Err(EnvError::BadConfigValue {
                     env: self.id.clone(),
                     key: "targets".into(),
                     value: "reachable".into(),
                     why:
                         "no collision-free reachable target in the box of Eq 2.4 after 100000 draws"
                             .into(),
-                })
-            }
+                }),
+            },
         }
     }
 
