@@ -6,6 +6,9 @@ use nalgebra::Vector3;
 use crate::collision::CollisionScratch;
 use crate::{CollisionChecker, DofMask, Frame, KinematicTree, LookupError, ModelError, RobotModel};
 
+/// A sampled target and the full joint vector that reaches it.
+pub type ReachedTarget = (Vector3<f64>, Vec<f64>);
+
 /// Samples reachable targets in an axis-aligned box (`low ≤ p < high`).
 ///
 /// The random source is a closure `uniform(lo, hi)`, so callers keep their own generator
@@ -54,7 +57,7 @@ impl ReachableSampler {
     pub fn sample(
         &mut self,
         uniform: &mut dyn FnMut(f64, f64) -> f64,
-    ) -> Result<Option<(Vector3<f64>, Vec<f64>)>, LookupError> {
+    ) -> Result<Option<ReachedTarget>, LookupError> {
         let ee = self.model.end_effector();
         for _ in 0..self.max_draws {
             for &i in self.mask.indices() {
