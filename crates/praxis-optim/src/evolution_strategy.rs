@@ -1,5 +1,7 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use rand_distr::StandardNormal;
+use rayon::prelude::*;
 
 use crate::optimizer::check_costs;
 use crate::{OptimError, Optimizer};
@@ -91,11 +93,6 @@ impl EvolutionStrategy {
         &self.theta
     }
 
-    fn normal(&mut self) -> f64 {
-        let u1: f64 = self.rng.random_range(f64::EPSILON..1.0);
-        let u2: f64 = self.rng.random();
-        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-    }
 }
 
 impl Optimizer for EvolutionStrategy {
@@ -107,15 +104,27 @@ impl Optimizer for EvolutionStrategy {
     }
     fn ask(&mut self) -> Vec<Vec<f64>> {
         let d = self.theta.len();
-        self.eps = (0..self.config.pairs)
-            .map(|_| (0..d).map(|_| self.normal()).collect())
+        // One seeded stream per pair, drawn in parallel: the same noise for any thread count.
+        let seeds: Vec<u64> = (0..self.config.pairs).map(|_| self.rng.random()).collect();
+        self.eps = seeds
+            .par_iter()
+            .map(|&s| {
+                let mut rng = ChaCha8Rng::seed_from_u64(s);
+                (0..d).map(|_| rng.sample::<f64, _>(StandardNormal)).collect()
+            })
             .collect();
         let s = self.config.sigma;
-        let mut out = Vec::with_capacity(2 * self.config.pairs);
-        for e in &self.eps {
-            out.push(self.theta.iter().zip(e).map(|(t, e)| t + s * e).collect());
-            out.push(self.theta.iter().zip(e).map(|(t, e)| t - s * e).collect());
-        }
+        let theta = &self.theta;
+        let out: Vec<Vec<f64>> = self
+            .eps
+            .par_iter()
+            .flat_map_iter(|e| {
+                [
+                    theta.iter().zip(e).map(|(t, e)| t + s * e).collect::<Vec<f64>>(),
+                    theta.iter().zip(e).map(|(t, e)| t - s * e).collect::<Vec<f64>>(),
+                ]
+            })
+            .collect();
         self.asked = out.len();
         out
     }

@@ -24,6 +24,9 @@ enum Command {
     /// Environments: list, run episodes, benchmark.
     #[command(subcommand)]
     Env(commands::env::EnvCommand),
+    /// Black-box optimisation of the IK network's weights (thesis Algorithm 3.2).
+    #[command(subcommand)]
+    Blackbox(commands::blackbox::BlackboxCommand),
     /// Throughput measurements (compared with peers by the scripts in scripts/).
     #[command(subcommand)]
     Bench(commands::bench::BenchCommand),
@@ -35,6 +38,7 @@ fn main() -> ExitCode {
         Some(Command::Robot(cmd)) => commands::robot::run(cmd),
         Some(Command::Bench(cmd)) => commands::bench::run(cmd),
         Some(Command::Env(cmd)) => commands::env::run(cmd),
+        Some(Command::Blackbox(cmd)) => commands::blackbox::run(cmd),
         // The main job on bundled defaults.
         None => commands::robot::run(commands::robot::RobotCommand::Demo(Default::default())),
     };

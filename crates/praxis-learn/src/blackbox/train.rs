@@ -1,0 +1,171 @@
+use std::path::Path;
+use std::time::Instant;
+
+use praxis_optim::{
+    Bounds, DeConfig, DifferentialEvolution, EsConfig, EvolutionStrategy, Objective, Optimizer, Pso,
+    PsoConfig,
+};
+use praxis_report::{RunDir, Series, line_plot};
+use praxis_robot::{ReachableSampler, bundled};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::controller::{TARGET_HIGH, TARGET_LOW};
+use super::{Accuracy, BlackboxConfig, BlackboxError, IkController, IkObjective, OptimizerKind, evaluate};
+
+/// What a training run produced.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrainReport {
+    /// Network parameters searched.
+    pub num_params: usize,
+    /// Generations (episodes) run.
+    pub generations: usize,
+    /// Objective evaluations.
+    pub evaluations: usize,
+    /// Wall time (s).
+    pub seconds: f64,
+    /// Held-out accuracy of the trained controller.
+    pub trained: Accuracy,
+    /// Held-out accuracy of the randomly initialised network (the baseline).
+    pub random: Accuracy,
+}
+
+/// Held-out targets: `n` reachable targets from their own seeded stream.
+pub fn sample_targets(controller: &IkController, n: usize, seed: u64) -> Result<Vec<[f64; 3]>, BlackboxError> {
+    let mut sampler = ReachableSampler::new(controller.model(), controller.mask().clone(), TARGET_LOW, TARGET_HIGH)?;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut out = Vec::with_capacity(n);
+    for _ in 0..n {
+        match sampler.sample(&mut |lo, hi| rng.random_range(lo..hi))? {
+            Some((t, _)) => out.push([t.x, t.y, t.z]),
+            None => {
+                return Err(BlackboxError::NoTargets {
+                    dof: format!("{:?}", controller.mask().indices()),
+                });
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Train a controller with Algorithm 3.2 and write the run folder `out`: `config.txt`,
+/// `metrics.csv` (generation, evaluations, seconds, mean and best episode loss),
+/// `loss_vs_evaluations.svg`, `loss_vs_seconds.svg`, `accuracy.txt` and `model/`.
+/// `on_generation(generation, evaluations, mean_loss)` reports progress.
+pub fn train(
+    config: &BlackboxConfig,
+    out: &Path,
+    mut on_generation: impl FnMut(usize, usize, f64),
+) -> Result<TrainReport, BlackboxError> {
+    if config.targets_per_episode == 0 || config.episodes == 0 {
+        return Err(BlackboxError::Config {
+            field: "targets_per_episode/episodes",
+            why: "must be positive".into(),
+        });
+    }
+    let run = RunDir::create(out)?;
+    run.write_config(&config.entries())?;
+    let model = bundled::panda();
+    let mut controller = IkController::new(&model, &config.dof, &config.hidden, config.seed)?;
+    let init: Vec<f64> = controller.net.params().iter().map(|&v| v as f64).collect();
+    let dim = init.len();
+    let objective = IkObjective::new(controller.clone(), config.crash_penalty)?;
+    let mut optimizer: Box<dyn Optimizer> = match config.optimizer {
+        OptimizerKind::Es => Box::new(EvolutionStrategy::new(
+            init.clone(),
+            EsConfig {
+                pairs: config.es_pairs,
+                sigma: config.es_sigma,
+                learning_rate: config.es_learning_rate,
+                weight_decay: 0.0,
+                seed: config.seed,
+            },
+        )?),
+        OptimizerKind::De => Box::new(DifferentialEvolution::new(
+            Bounds::uniform(dim, -2.0, 2.0)?,
+            DeConfig {
+                population: config.population,
+                seed: config.seed,
+                ..Default::default()
+            },
+        )?),
+        OptimizerKind::Pso => Box::new(Pso::new(
+            Bounds::uniform(dim, -2.0, 2.0)?,
+            PsoConfig {
+                particles: config.population.unwrap_or(50),
+                start: Some((init.clone(), vec![0.1; dim])),
+                inertia: 0.9,
+                inertia_decay: 0.999,
+                max_velocity: 0.05,
+                seed: config.seed,
+                ..Default::default()
+            },
+        )?),
+    };
+    let episode_seed = config.seed ^ 0x5EED_0F_E915_0DE5;
+    let mut sampler = ReachableSampler::new(&model, controller.mask().clone(), TARGET_LOW, TARGET_HIGH)?;
+    let mut rng = ChaCha8Rng::seed_from_u64(episode_seed);
+    let start = Instant::now();
+    let mut rows: Vec<Vec<f64>> = Vec::new();
+    let mut evaluations = 0;
+    let mut generation = 0;
+    while generation < config.episodes {
+        if config.budget_seconds.is_some_and(|b| start.elapsed().as_secs_f64() >= b) {
+            break;
+        }
+        let mut targets = Vec::with_capacity(config.targets_per_episode);
+        for _ in 0..config.targets_per_episode {
+            let (t, _) = sampler
+                .sample(&mut |lo, hi| rng.random_range(lo..hi))?
+                .ok_or_else(|| BlackboxError::NoTargets { dof: config.dof.join(",") })?;
+            targets.push([t.x, t.y, t.z]);
+        }
+        objective.set_targets(targets);
+        let candidates = optimizer.ask();
+        let costs = objective.evaluate_population(&candidates);
+        optimizer.tell(&costs)?;
+        evaluations += candidates.len();
+        let mean = costs.iter().sum::<f64>() / costs.len().max(1) as f64;
+        let best = costs.iter().copied().fold(f64::INFINITY, f64::min);
+        rows.push(vec![generation as f64, evaluations as f64, start.elapsed().as_secs_f64(), mean, best]);
+        on_generation(generation, evaluations, mean);
+        generation += 1;
+        if generation % 200 == 0 {
+            run.write_csv("metrics.csv", &METRICS_HEADER, &rows)?;
+        }
+    }
+    let seconds = start.elapsed().as_secs_f64();
+    // ES's answer is its search centre; DE's and PSO's the best member.
+    let final_params: Vec<f32> = match config.optimizer {
+        OptimizerKind::Es => {
+            let c = optimizer.ask();
+            // The centre is the mean of the antithetic pair.
+            c[0].iter().zip(&c[1]).map(|(a, b)| (0.5 * (a + b)) as f32).collect()
+        }
+        _ => optimizer.best().0.iter().map(|&v| v as f32).collect(),
+    };
+    let held_out = sample_targets(&controller, config.eval_targets.max(1), config.seed.wrapping_add(1_000_003))?;
+    let random = evaluate(&controller, controller.net.params(), &held_out)?;
+    let trained = evaluate(&controller, &final_params, &held_out)?;
+    controller.net.set_params(&final_params)?;
+    controller.save(&run.file("model"))?;
+    run.write_csv("metrics.csv", &METRICS_HEADER, &rows)?;
+    let series = |x: usize| {
+        vec![
+            Series { label: "episode loss (mean of generation)".into(), points: rows.iter().map(|r| (r[x], r[3])).collect() },
+            Series { label: "episode loss (best member)".into(), points: rows.iter().map(|r| (r[x], r[4])).collect() },
+        ]
+    };
+    let title = format!("black-box IK ({}, DoF {})", config.optimizer.as_str(), config.dof.join(","));
+    line_plot(&run.file("loss_vs_evaluations.svg"), &title, "evaluations", "loss (m)", &series(1), true)?;
+    line_plot(&run.file("loss_vs_seconds.svg"), &title, "wall time (s)", "loss (m)", &series(2), true)?;
+    let report = TrainReport { num_params: dim, generations: generation, evaluations, seconds, trained, random };
+    let text = format!(
+        "num_params = {}\ngenerations = {}\nevaluations = {}\nseconds = {:.3}\ntrained: {}\nrandom weights: {}\n",
+        report.num_params, report.generations, report.evaluations, report.seconds, report.trained, report.random
+    );
+    praxis_report::write_atomic(&run.file("accuracy.txt"), text.as_bytes())?;
+    Ok(report)
+}
+
+const METRICS_HEADER: [&str; 5] = ["generation", "evaluations", "seconds", "loss_mean", "loss_best"];

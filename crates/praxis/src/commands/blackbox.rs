@@ -1,0 +1,150 @@
+//! `praxis blackbox …`: black-box optimisation of the IK network (thesis Algorithm 3.2).
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use anyhow::Result;
+use clap::{Args, Subcommand, ValueEnum};
+use praxis_learn::blackbox::{self, BlackboxConfig, IkController, OptimizerKind};
+
+/// Black-box subcommands.
+#[derive(Debug, Subcommand)]
+pub enum BlackboxCommand {
+    /// Train the IK network's weights with a gradient-free optimiser.
+    Train(TrainArgs),
+    /// Evaluate a trained controller on held-out reachable targets.
+    Eval(EvalArgs),
+}
+
+/// The optimiser.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum OptimizerArg {
+    /// Differential evolution (SciPy's defaults, the thesis's setting).
+    De,
+    /// Inertia-weight particle swarm.
+    Pso,
+    /// Evolution strategy (antithetic, rank-shaped, Adam).
+    Es,
+}
+
+/// Arguments of `blackbox train` (the fields of `BlackboxConfig`).
+#[derive(Debug, Args)]
+pub struct TrainArgs {
+    /// The optimiser.
+    #[arg(long, value_enum, default_value_t = OptimizerArg::Es)]
+    pub optimizer: OptimizerArg,
+    /// Enabled joints (names or aliases).
+    #[arg(long, value_delimiter = ',', default_value = "SHOULDER,ELBOW")]
+    pub dof: Vec<String>,
+    /// Hidden layer sizes.
+    #[arg(long, value_delimiter = ',', default_value = "256,128")]
+    pub hidden: Vec<usize>,
+    /// Targets per episode.
+    #[arg(long, default_value_t = 10)]
+    pub targets_per_episode: usize,
+    /// Episodes (= generations).
+    #[arg(long, default_value_t = 2000)]
+    pub episodes: usize,
+    /// Wall-clock budget (s); stops earlier than --episodes.
+    #[arg(long)]
+    pub budget_seconds: Option<f64>,
+    /// Loss of a crashing target (m).
+    #[arg(long, default_value_t = 1.0)]
+    pub crash_penalty: f64,
+    /// Population (DE default 15 × parameters, PSO default 50).
+    #[arg(long)]
+    pub population: Option<usize>,
+    /// ES antithetic pairs.
+    #[arg(long, default_value_t = 32)]
+    pub es_pairs: usize,
+    /// ES perturbation scale σ.
+    #[arg(long, default_value_t = 0.02)]
+    pub es_sigma: f64,
+    /// ES Adam learning rate.
+    #[arg(long, default_value_t = 0.01)]
+    pub es_learning_rate: f64,
+    /// Held-out targets of the final evaluation.
+    #[arg(long, default_value_t = 1000)]
+    pub eval_targets: usize,
+    /// Seed.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Run folder (default runs/blackbox-OPTIMIZER-DOF-seedS).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// Arguments of `blackbox eval`.
+#[derive(Debug, Args)]
+pub struct EvalArgs {
+    /// A run folder or its model/ folder.
+    #[arg(long)]
+    pub model: PathBuf,
+    /// Held-out targets.
+    #[arg(long, default_value_t = 1000)]
+    pub targets: usize,
+    /// Seed of the targets.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+}
+
+/// Run a blackbox subcommand.
+pub fn run(cmd: BlackboxCommand) -> Result<()> {
+    match cmd {
+        BlackboxCommand::Train(a) => train(a),
+        BlackboxCommand::Eval(a) => eval(a),
+    }
+}
+
+fn train(a: TrainArgs) -> Result<()> {
+    let config = BlackboxConfig {
+        optimizer: match a.optimizer {
+            OptimizerArg::De => OptimizerKind::De,
+            OptimizerArg::Pso => OptimizerKind::Pso,
+            OptimizerArg::Es => OptimizerKind::Es,
+        },
+        dof: a.dof,
+        hidden: a.hidden,
+        targets_per_episode: a.targets_per_episode,
+        episodes: a.episodes,
+        budget_seconds: a.budget_seconds,
+        crash_penalty: a.crash_penalty,
+        population: a.population,
+        es_pairs: a.es_pairs,
+        es_sigma: a.es_sigma,
+        es_learning_rate: a.es_learning_rate,
+        eval_targets: a.eval_targets,
+        seed: a.seed,
+    };
+    let out = a.out.unwrap_or_else(|| {
+        PathBuf::from(format!(
+            "runs/blackbox-{}-{}-seed{}",
+            config.optimizer.as_str(),
+            config.dof.join("_"),
+            config.seed
+        ))
+    });
+    let bar = super::progress_bar(config.episodes as u64, "episodes");
+    let report = blackbox::train(&config, &out, |_, _, loss| {
+        bar.set_message(format!("loss {loss:.4} m"));
+        bar.inc(1);
+    })?;
+    bar.finish_and_clear();
+    let mut o = std::io::stdout().lock();
+    writeln!(o, "black-box IK, optimizer {}, DoF {}: {} parameters", config.optimizer.as_str(), config.dof.join(","), report.num_params)?;
+    writeln!(o, "{} episodes, {} evaluations in {:.1} s", report.generations, report.evaluations, report.seconds)?;
+    writeln!(o, "trained:        {}", report.trained)?;
+    writeln!(o, "random weights: {}", report.random)?;
+    writeln!(o, "run folder: {}", out.display())?;
+    Ok(())
+}
+
+fn eval(a: EvalArgs) -> Result<()> {
+    let dir = if a.model.join("model").is_dir() { a.model.join("model") } else { a.model.clone() };
+    let model = praxis_robot::bundled::panda();
+    let controller = IkController::load(&model, &dir)?;
+    let targets = blackbox::sample_targets(&controller, a.targets.max(1), a.seed)?;
+    let acc = blackbox::evaluate(&controller, controller.net.params(), &targets)?;
+    writeln!(std::io::stdout().lock(), "{acc}")?;
+    Ok(())
+}
