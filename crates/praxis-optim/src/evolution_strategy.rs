@@ -92,7 +92,6 @@ impl EvolutionStrategy {
     pub fn center(&self) -> &[f64] {
         &self.theta
     }
-
 }
 
 impl Optimizer for EvolutionStrategy {
@@ -110,7 +109,9 @@ impl Optimizer for EvolutionStrategy {
             .par_iter()
             .map(|&s| {
                 let mut rng = ChaCha8Rng::seed_from_u64(s);
-                (0..d).map(|_| rng.sample::<f64, _>(StandardNormal)).collect()
+                (0..d)
+                    .map(|_| rng.sample::<f64, _>(StandardNormal))
+                    .collect()
             })
             .collect();
         let s = self.config.sigma;
@@ -120,8 +121,16 @@ impl Optimizer for EvolutionStrategy {
             .par_iter()
             .flat_map_iter(|e| {
                 [
-                    theta.iter().zip(e).map(|(t, e)| t + s * e).collect::<Vec<f64>>(),
-                    theta.iter().zip(e).map(|(t, e)| t - s * e).collect::<Vec<f64>>(),
+                    theta
+                        .iter()
+                        .zip(e)
+                        .map(|(t, e)| t + s * e)
+                        .collect::<Vec<f64>>(),
+                    theta
+                        .iter()
+                        .zip(e)
+                        .map(|(t, e)| t - s * e)
+                        .collect::<Vec<f64>>(),
                 ]
             })
             .collect();

@@ -75,12 +75,20 @@ impl RunDir {
 
     /// Write the resolved config as `key = value` lines.
     pub fn write_config(&self, entries: &[(&str, String)]) -> Result<(), ReportError> {
-        let text: String = entries.iter().map(|(k, v)| format!("{k} = {v}\n")).collect();
+        let text: String = entries
+            .iter()
+            .map(|(k, v)| format!("{k} = {v}\n"))
+            .collect();
         write_atomic(&self.file("config.txt"), text.as_bytes())
     }
 
     /// Write a CSV table (header + rows) atomically.
-    pub fn write_csv(&self, name: &str, header: &[&str], rows: &[Vec<f64>]) -> Result<(), ReportError> {
+    pub fn write_csv(
+        &self,
+        name: &str,
+        header: &[&str],
+        rows: &[Vec<f64>],
+    ) -> Result<(), ReportError> {
         let mut text = header.join(",");
         text.push('\n');
         for r in rows {
@@ -114,8 +122,16 @@ pub fn line_plot(
         path: path.to_owned(),
         why: e,
     };
-    let pts = series.iter().flat_map(|s| s.points.iter()).filter(|p| p.0.is_finite() && p.1.is_finite());
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    let pts = series
+        .iter()
+        .flat_map(|s| s.points.iter())
+        .filter(|p| p.0.is_finite() && p.1.is_finite());
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
     for &(x, y) in pts {
         x0 = x0.min(x);
         x1 = x1.max(x);
@@ -156,12 +172,16 @@ pub fn line_plot(
                     let c = colors[i % colors.len()];
                     chart
                         .draw_series(LineSeries::new(
-                            s.points.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite() && (!log || p.1 > 0.0)),
+                            s.points.iter().copied().filter(|p| {
+                                p.0.is_finite() && p.1.is_finite() && (!log || p.1 > 0.0)
+                            }),
                             c.stroke_width(2),
                         ))
                         .map_err(|e| plot_err(e.to_string()))?
                         .label(s.label.clone())
-                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+                        .legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                        });
                 }
                 chart
                     .configure_series_labels()
@@ -189,13 +209,36 @@ mod tests {
     fn plot_and_run_dir_write_real_files() {
         let dir = std::env::temp_dir().join(format!("praxis-report-{}", std::process::id()));
         let run = RunDir::create(&dir).unwrap();
-        run.write_config(&[("seed", "3".into()), ("optimizer", "es".into())]).unwrap();
-        assert_eq!(std::fs::read_to_string(run.file("config.txt")).unwrap(), "seed = 3\noptimizer = es\n");
-        run.write_csv("m.csv", &["a", "b"], &[vec![1.0, 2.5], vec![2.0, 0.5]]).unwrap();
-        assert_eq!(std::fs::read_to_string(run.file("m.csv")).unwrap(), "a,b\n1,2.5\n2,0.5\n");
-        let s = Series { label: "loss".into(), points: (1..50).map(|i| (i as f64, 1.0 / i as f64)).collect() };
-        line_plot(&run.file("p.svg"), "loss", "evaluations", "loss (m)", &[s], true).unwrap();
+        run.write_config(&[("seed", "3".into()), ("optimizer", "es".into())])
+            .unwrap();
+        assert_eq!(
+            std::fs::read_to_string(run.file("config.txt")).unwrap(),
+            "seed = 3\noptimizer = es\n"
+        );
+        run.write_csv("m.csv", &["a", "b"], &[vec![1.0, 2.5], vec![2.0, 0.5]])
+            .unwrap();
+        assert_eq!(
+            std::fs::read_to_string(run.file("m.csv")).unwrap(),
+            "a,b\n1,2.5\n2,0.5\n"
+        );
+        let s = Series {
+            label: "loss".into(),
+            points: (1..50).map(|i| (i as f64, 1.0 / i as f64)).collect(),
+        };
+        line_plot(
+            &run.file("p.svg"),
+            "loss",
+            "evaluations",
+            "loss (m)",
+            &[s],
+            true,
+        )
+        .unwrap();
         let svg = std::fs::read_to_string(run.file("p.svg")).unwrap();
-        assert!(svg.starts_with("<svg") && svg.contains("<polyline") && svg.contains("loss"), "{}", &svg[..200.min(svg.len())]);
+        assert!(
+            svg.starts_with("<svg") && svg.contains("<polyline") && svg.contains("loss"),
+            "{}",
+            &svg[..200.min(svg.len())]
+        );
     }
 }

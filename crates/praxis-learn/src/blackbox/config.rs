@@ -77,12 +77,25 @@ impl BlackboxConfig {
         vec![
             ("optimizer", self.optimizer.as_str().into()),
             ("dof", self.dof.join(",")),
-            ("hidden", self.hidden.iter().map(|h| h.to_string()).collect::<Vec<_>>().join(",")),
+            (
+                "hidden",
+                self.hidden
+                    .iter()
+                    .map(|h| h.to_string())
+                    .collect::<Vec<_>>()
+                    .join(","),
+            ),
             ("targets_per_episode", self.targets_per_episode.to_string()),
             ("episodes", self.episodes.to_string()),
-            ("budget_seconds", self.budget_seconds.map_or("none".into(), |s| s.to_string())),
+            (
+                "budget_seconds",
+                self.budget_seconds.map_or("none".into(), |s| s.to_string()),
+            ),
             ("crash_penalty", self.crash_penalty.to_string()),
-            ("population", self.population.map_or("default".into(), |p| p.to_string())),
+            (
+                "population",
+                self.population.map_or("default".into(), |p| p.to_string()),
+            ),
             ("es_pairs", self.es_pairs.to_string()),
             ("es_sigma", self.es_sigma.to_string()),
             ("es_learning_rate", self.es_learning_rate.to_string()),

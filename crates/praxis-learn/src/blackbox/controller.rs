@@ -28,7 +28,12 @@ pub struct IkController {
 
 impl IkController {
     /// A randomly initialised controller for the named joints of `model`.
-    pub fn new(model: &RobotModel, dof: &[String], hidden: &[usize], seed: u64) -> Result<IkController, BlackboxError> {
+    pub fn new(
+        model: &RobotModel,
+        dof: &[String],
+        hidden: &[usize],
+        seed: u64,
+    ) -> Result<IkController, BlackboxError> {
         let mask = DofMask::from_names(model, dof)?;
         if mask.count() == 0 {
             return Err(BlackboxError::Config {
@@ -43,7 +48,12 @@ impl IkController {
         Ok(Self::with_net(model, mask, dof.to_vec(), net))
     }
 
-    fn with_net(model: &RobotModel, mask: DofMask, dof_names: Vec<String>, net: Mlp) -> IkController {
+    fn with_net(
+        model: &RobotModel,
+        mask: DofMask,
+        dof_names: Vec<String>,
+        net: Mlp,
+    ) -> IkController {
         let (mid, half) = mask
             .indices()
             .iter()
@@ -74,7 +84,13 @@ impl IkController {
 
     /// Full joint vectors for a batch of targets, computed with `params` (the network's
     /// shape, other values), appended to `out` (one vector per target).
-    pub fn joints_with(&self, params: &[f32], targets: &[[f64; 3]], ws: &mut Workspace, out: &mut Vec<Vec<f64>>) {
+    pub fn joints_with(
+        &self,
+        params: &[f32],
+        targets: &[[f64; 3]],
+        ws: &mut Workspace,
+        out: &mut Vec<Vec<f64>>,
+    ) {
         let x: Vec<f32> = targets
             .iter()
             .flat_map(|t| {
@@ -99,14 +115,23 @@ impl IkController {
     /// The full joint vector the controller commands for one target.
     pub fn solve(&self, target: [f64; 3]) -> Vec<f64> {
         let mut out = Vec::with_capacity(1);
-        self.joints_with(self.net.params(), &[target], &mut Workspace::default(), &mut out);
+        self.joints_with(
+            self.net.params(),
+            &[target],
+            &mut Workspace::default(),
+            &mut out,
+        );
         out.pop().unwrap_or_else(|| self.model.rest_pose().to_vec())
     }
 
     /// Save the network (safetensors + config.json) and `controller.txt` (robot, DoFs).
     pub fn save(&self, dir: &Path) -> Result<(), BlackboxError> {
         self.net.save(dir)?;
-        let text = format!("robot = {}\ndof = {}\ninput = box -0.5..0.5, -0.5..0.5, 0..0.5 -> [-1, 1]\noutput = mid + half * tanh(y)\n", self.model.name(), self.dof_names.join(","));
+        let text = format!(
+            "robot = {}\ndof = {}\ninput = box -0.5..0.5, -0.5..0.5, 0..0.5 -> [-1, 1]\noutput = mid + half * tanh(y)\n",
+            self.model.name(),
+            self.dof_names.join(",")
+        );
         praxis_report::write_atomic(&dir.join("controller.txt"), text.as_bytes())?;
         Ok(())
     }
@@ -133,7 +158,11 @@ impl IkController {
         if net.input_dim() != 3 || net.output_dim() != mask.count() {
             return Err(BlackboxError::BadModel {
                 path: dir.join("weights.safetensors"),
-                why: format!("network {:?} does not map 3 inputs to {} joints", net.sizes(), mask.count()),
+                why: format!(
+                    "network {:?} does not map 3 inputs to {} joints",
+                    net.sizes(),
+                    mask.count()
+                ),
             });
         }
         Ok(Self::with_net(model, mask, dof, net))

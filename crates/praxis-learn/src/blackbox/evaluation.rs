@@ -26,13 +26,21 @@ impl std::fmt::Display for Accuracy {
 }
 
 /// Evaluate `params` of the controller's network on `targets`.
-pub fn evaluate(controller: &IkController, params: &[f32], targets: &[[f64; 3]]) -> Result<Accuracy, super::BlackboxError> {
+pub fn evaluate(
+    controller: &IkController,
+    params: &[f32],
+    targets: &[[f64; 3]],
+) -> Result<Accuracy, super::BlackboxError> {
     let objective = IkObjective::new(controller.clone(), 1.0)?;
     let e = objective.errors(params, targets);
     let mut d: Vec<f64> = e.iter().map(|x| x.0).collect();
     d.sort_by(f64::total_cmp);
     let n = d.len().max(1);
-    let pick = |q: f64| d.get(((q * (n - 1) as f64).round() as usize).min(n - 1)).copied().unwrap_or(f64::NAN);
+    let pick = |q: f64| {
+        d.get(((q * (n - 1) as f64).round() as usize).min(n - 1))
+            .copied()
+            .unwrap_or(f64::NAN)
+    };
     Ok(Accuracy {
         targets: d.len(),
         mean_error: d.iter().sum::<f64>() / n as f64,

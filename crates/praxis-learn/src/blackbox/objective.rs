@@ -19,7 +19,9 @@ pub struct IkObjective {
 
 impl std::fmt::Debug for IkObjective {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("IkObjective").field("crash_penalty", &self.crash_penalty).finish()
+        f.debug_struct("IkObjective")
+            .field("crash_penalty", &self.crash_penalty)
+            .finish()
     }
 }
 
@@ -47,7 +49,8 @@ impl IkObjective {
     pub fn errors(&self, params: &[f32], targets: &[[f64; 3]]) -> Vec<(f64, bool)> {
         let mut ws = Workspace::default();
         let mut qs = Vec::with_capacity(targets.len());
-        self.controller.joints_with(params, targets, &mut ws, &mut qs);
+        self.controller
+            .joints_with(params, targets, &mut ws, &mut qs);
         let ee = self.controller.model().end_effector();
         let mut frames = self.kinematics.frames_buffer();
         let mut scratch = self.checker.scratch();

@@ -2,8 +2,8 @@ use std::path::Path;
 use std::time::Instant;
 
 use praxis_optim::{
-    Bounds, DeConfig, DifferentialEvolution, EsConfig, EvolutionStrategy, Objective, Optimizer, Pso,
-    PsoConfig,
+    Bounds, DeConfig, DifferentialEvolution, EsConfig, EvolutionStrategy, Objective, Optimizer,
+    Pso, PsoConfig,
 };
 use praxis_report::{RunDir, Series, line_plot};
 use praxis_robot::{ReachableSampler, bundled};
@@ -11,7 +11,9 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::controller::{TARGET_HIGH, TARGET_LOW};
-use super::{Accuracy, BlackboxConfig, BlackboxError, IkController, IkObjective, OptimizerKind, evaluate};
+use super::{
+    Accuracy, BlackboxConfig, BlackboxError, IkController, IkObjective, OptimizerKind, evaluate,
+};
 
 /// What a training run produced.
 #[derive(Debug, Clone, PartialEq)]
@@ -31,8 +33,17 @@ pub struct TrainReport {
 }
 
 /// Held-out targets: `n` reachable targets from their own seeded stream.
-pub fn sample_targets(controller: &IkController, n: usize, seed: u64) -> Result<Vec<[f64; 3]>, BlackboxError> {
-    let mut sampler = ReachableSampler::new(controller.model(), controller.mask().clone(), TARGET_LOW, TARGET_HIGH)?;
+pub fn sample_targets(
+    controller: &IkController,
+    n: usize,
+    seed: u64,
+) -> Result<Vec<[f64; 3]>, BlackboxError> {
+    let mut sampler = ReachableSampler::new(
+        controller.model(),
+        controller.mask().clone(),
+        TARGET_LOW,
+        TARGET_HIGH,
+    )?;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut out = Vec::with_capacity(n);
     for _ in 0..n {
@@ -102,22 +113,28 @@ pub fn train(
             },
         )?),
     };
-    let episode_seed = config.seed ^ 0x5EED_0F_E915_0DE5;
-    let mut sampler = ReachableSampler::new(&model, controller.mask().clone(), TARGET_LOW, TARGET_HIGH)?;
+    let episode_seed = config.seed ^ 0x005E_ED0F_E915_0DE5;
+    let mut sampler =
+        ReachableSampler::new(&model, controller.mask().clone(), TARGET_LOW, TARGET_HIGH)?;
     let mut rng = ChaCha8Rng::seed_from_u64(episode_seed);
     let start = Instant::now();
     let mut rows: Vec<Vec<f64>> = Vec::new();
     let mut evaluations = 0;
     let mut generation = 0;
     while generation < config.episodes {
-        if config.budget_seconds.is_some_and(|b| start.elapsed().as_secs_f64() >= b) {
+        if config
+            .budget_seconds
+            .is_some_and(|b| start.elapsed().as_secs_f64() >= b)
+        {
             break;
         }
         let mut targets = Vec::with_capacity(config.targets_per_episode);
         for _ in 0..config.targets_per_episode {
             let (t, _) = sampler
                 .sample(&mut |lo, hi| rng.random_range(lo..hi))?
-                .ok_or_else(|| BlackboxError::NoTargets { dof: config.dof.join(",") })?;
+                .ok_or_else(|| BlackboxError::NoTargets {
+                    dof: config.dof.join(","),
+                })?;
             targets.push([t.x, t.y, t.z]);
         }
         objective.set_targets(targets);
@@ -127,7 +144,13 @@ pub fn train(
         evaluations += candidates.len();
         let mean = costs.iter().sum::<f64>() / costs.len().max(1) as f64;
         let best = costs.iter().copied().fold(f64::INFINITY, f64::min);
-        rows.push(vec![generation as f64, evaluations as f64, start.elapsed().as_secs_f64(), mean, best]);
+        rows.push(vec![
+            generation as f64,
+            evaluations as f64,
+            start.elapsed().as_secs_f64(),
+            mean,
+            best,
+        ]);
         on_generation(generation, evaluations, mean);
         generation += 1;
         if generation % 200 == 0 {
@@ -140,11 +163,18 @@ pub fn train(
         OptimizerKind::Es => {
             let c = optimizer.ask();
             // The centre is the mean of the antithetic pair.
-            c[0].iter().zip(&c[1]).map(|(a, b)| (0.5 * (a + b)) as f32).collect()
+            c[0].iter()
+                .zip(&c[1])
+                .map(|(a, b)| (0.5 * (a + b)) as f32)
+                .collect()
         }
         _ => optimizer.best().0.iter().map(|&v| v as f32).collect(),
     };
-    let held_out = sample_targets(&controller, config.eval_targets.max(1), config.seed.wrapping_add(1_000_003))?;
+    let held_out = sample_targets(
+        &controller,
+        config.eval_targets.max(1),
+        config.seed.wrapping_add(1_000_003),
+    )?;
     let random = evaluate(&controller, controller.net.params(), &held_out)?;
     let trained = evaluate(&controller, &final_params, &held_out)?;
     controller.net.set_params(&final_params)?;
@@ -152,20 +182,62 @@ pub fn train(
     run.write_csv("metrics.csv", &METRICS_HEADER, &rows)?;
     let series = |x: usize| {
         vec![
-            Series { label: "episode loss (mean of generation)".into(), points: rows.iter().map(|r| (r[x], r[3])).collect() },
-            Series { label: "episode loss (best member)".into(), points: rows.iter().map(|r| (r[x], r[4])).collect() },
+            Series {
+                label: "episode loss (mean of generation)".into(),
+                points: rows.iter().map(|r| (r[x], r[3])).collect(),
+            },
+            Series {
+                label: "episode loss (best member)".into(),
+                points: rows.iter().map(|r| (r[x], r[4])).collect(),
+            },
         ]
     };
-    let title = format!("black-box IK ({}, DoF {})", config.optimizer.as_str(), config.dof.join(","));
-    line_plot(&run.file("loss_vs_evaluations.svg"), &title, "evaluations", "loss (m)", &series(1), true)?;
-    line_plot(&run.file("loss_vs_seconds.svg"), &title, "wall time (s)", "loss (m)", &series(2), true)?;
-    let report = TrainReport { num_params: dim, generations: generation, evaluations, seconds, trained, random };
+    let title = format!(
+        "black-box IK ({}, DoF {})",
+        config.optimizer.as_str(),
+        config.dof.join(",")
+    );
+    line_plot(
+        &run.file("loss_vs_evaluations.svg"),
+        &title,
+        "evaluations",
+        "loss (m)",
+        &series(1),
+        true,
+    )?;
+    line_plot(
+        &run.file("loss_vs_seconds.svg"),
+        &title,
+        "wall time (s)",
+        "loss (m)",
+        &series(2),
+        true,
+    )?;
+    let report = TrainReport {
+        num_params: dim,
+        generations: generation,
+        evaluations,
+        seconds,
+        trained,
+        random,
+    };
     let text = format!(
         "num_params = {}\ngenerations = {}\nevaluations = {}\nseconds = {:.3}\ntrained: {}\nrandom weights: {}\n",
-        report.num_params, report.generations, report.evaluations, report.seconds, report.trained, report.random
+        report.num_params,
+        report.generations,
+        report.evaluations,
+        report.seconds,
+        report.trained,
+        report.random
     );
     praxis_report::write_atomic(&run.file("accuracy.txt"), text.as_bytes())?;
     Ok(report)
 }
 
-const METRICS_HEADER: [&str; 5] = ["generation", "evaluations", "seconds", "loss_mean", "loss_best"];
+const METRICS_HEADER: [&str; 5] = [
+    "generation",
+    "evaluations",
+    "seconds",
+    "loss_mean",
+    "loss_best",
+];

@@ -131,8 +131,18 @@ fn train(a: TrainArgs) -> Result<()> {
     })?;
     bar.finish_and_clear();
     let mut o = std::io::stdout().lock();
-    writeln!(o, "black-box IK, optimizer {}, DoF {}: {} parameters", config.optimizer.as_str(), config.dof.join(","), report.num_params)?;
-    writeln!(o, "{} episodes, {} evaluations in {:.1} s", report.generations, report.evaluations, report.seconds)?;
+    writeln!(
+        o,
+        "black-box IK, optimizer {}, DoF {}: {} parameters",
+        config.optimizer.as_str(),
+        config.dof.join(","),
+        report.num_params
+    )?;
+    writeln!(
+        o,
+        "{} episodes, {} evaluations in {:.1} s",
+        report.generations, report.evaluations, report.seconds
+    )?;
     writeln!(o, "trained:        {}", report.trained)?;
     writeln!(o, "random weights: {}", report.random)?;
     writeln!(o, "run folder: {}", out.display())?;
@@ -140,7 +150,11 @@ fn train(a: TrainArgs) -> Result<()> {
 }
 
 fn eval(a: EvalArgs) -> Result<()> {
-    let dir = if a.model.join("model").is_dir() { a.model.join("model") } else { a.model.clone() };
+    let dir = if a.model.join("model").is_dir() {
+        a.model.join("model")
+    } else {
+        a.model.clone()
+    };
     let model = praxis_robot::bundled::panda();
     let controller = IkController::load(&model, &dir)?;
     let targets = blackbox::sample_targets(&controller, a.targets.max(1), a.seed)?;

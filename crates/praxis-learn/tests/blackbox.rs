@@ -1,0 +1,157 @@
+//! Black-box IK: the loss against a direct computation, parameter counts, determinism
+//! across thread counts, save/load, and that training beats random weights.
+
+use praxis_learn::blackbox::{
+    BlackboxConfig, IkController, IkObjective, OptimizerKind, sample_targets, train,
+};
+use praxis_optim::Objective;
+use praxis_robot::{CollisionChecker, KinematicTree, bundled};
+
+fn dof(names: &[&str]) -> Vec<String> {
+    names.iter().map(|s| s.to_string()).collect()
+}
+
+#[test]
+fn parameter_counts_of_the_thesis_network() {
+    let panda = bundled::panda();
+    for (names, n) in [
+        (dof(&["SHOULDER"]), 34_049),
+        (dof(&["SHOULDER", "ELBOW"]), 34_178),
+        (dof(&["SHOULDER", "ELBOW", "WRIST"]), 34_307),
+        (
+            dof(&[
+                "SHOULDER_ROT",
+                "SHOULDER",
+                "ELBOW_START_ROT",
+                "ELBOW",
+                "ELBOW_END_ROT",
+                "WRIST",
+                "WRIST_ROT",
+            ]),
+            34_823,
+        ),
+    ] {
+        let c = IkController::new(&panda, &names, &[256, 128], 0).unwrap();
+        assert_eq!(c.net.num_params(), n, "{names:?}");
+    }
+}
+
+/// The objective's loss of a fixed network equals FK + collision check done by hand.
+#[test]
+fn loss_of_a_fixed_network_equals_a_direct_computation() {
+    let panda = bundled::panda();
+    let controller = IkController::new(&panda, &dof(&["SHOULDER", "ELBOW"]), &[16, 8], 5).unwrap();
+    let targets = sample_targets(&controller, 25, 9).unwrap();
+    let objective = IkObjective::new(controller.clone(), 0.7).unwrap();
+    objective.set_targets(targets.clone());
+    let x: Vec<f64> = controller.net.params().iter().map(|&v| v as f64).collect();
+    let loss = objective.evaluate(&x);
+    let kin = KinematicTree::new(&panda);
+    let checker = CollisionChecker::new(&panda).unwrap();
+    let mut frames = kin.frames_buffer();
+    let mut direct = 0.0;
+    for t in &targets {
+        let q = controller.solve(*t);
+        assert!(
+            panda.check_joint_vector(&q, true).is_ok(),
+            "outputs stay within the limits"
+        );
+        let p = kin
+            .forward_link(&q, panda.end_effector(), &mut frames)
+            .unwrap()
+            .translation;
+        direct += if checker.check(&q).unwrap().is_free() {
+            ((p.x - t[0]).powi(2) + (p.y - t[1]).powi(2) + (p.z - t[2]).powi(2)).sqrt()
+        } else {
+            0.7
+        };
+    }
+    direct /= targets.len() as f64;
+    assert!((loss - direct).abs() < 1e-12, "{loss} vs {direct}");
+}
+
+fn tiny(optimizer: OptimizerKind, seed: u64) -> BlackboxConfig {
+    BlackboxConfig {
+        optimizer,
+        dof: dof(&["SHOULDER"]),
+        hidden: vec![16],
+        episodes: 300,
+        es_pairs: 16,
+        es_sigma: 0.05,
+        es_learning_rate: 0.05,
+        population: Some(20),
+        eval_targets: 200,
+        seed,
+        ..Default::default()
+    }
+}
+
+fn temp(name: &str) -> std::path::PathBuf {
+    std::env::temp_dir().join(format!("praxis-blackbox-{name}-{}", std::process::id()))
+}
+
+#[test]
+fn training_beats_random_weights_and_writes_the_run_folder() {
+    for kind in [OptimizerKind::Es, OptimizerKind::De, OptimizerKind::Pso] {
+        let out = temp(kind.as_str());
+        let report = train(&tiny(kind, 1), &out, |_, _, _| {}).unwrap();
+        assert_eq!(report.generations, 300);
+        assert!(
+            report.trained.mean_error < 0.6 * report.random.mean_error,
+            "{}: trained {} vs random {}",
+            kind.as_str(),
+            report.trained,
+            report.random
+        );
+        for f in [
+            "config.txt",
+            "metrics.csv",
+            "loss_vs_evaluations.svg",
+            "loss_vs_seconds.svg",
+            "accuracy.txt",
+            "model/weights.safetensors",
+            "model/controller.txt",
+        ] {
+            assert!(out.join(f).is_file(), "{}: {f}", kind.as_str());
+        }
+        let csv = std::fs::read_to_string(out.join("metrics.csv")).unwrap();
+        assert_eq!(csv.lines().count(), 301);
+        // The saved controller reproduces the reported accuracy.
+        let panda = bundled::panda();
+        let c = IkController::load(&panda, &out.join("model")).unwrap();
+        let targets = sample_targets(&c, 200, 1u64.wrapping_add(1_000_003)).unwrap();
+        let acc = praxis_learn::blackbox::evaluate(&c, c.net.params(), &targets).unwrap();
+        assert!((acc.mean_error - report.trained.mean_error).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn training_is_deterministic_across_thread_counts() {
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let out = temp(&format!("det{threads}"));
+        let mut cfg = tiny(OptimizerKind::Es, 3);
+        cfg.episodes = 30;
+        let r = pool.install(|| train(&cfg, &out, |_, _, _| {}).unwrap());
+        let csv = std::fs::read_to_string(out.join("metrics.csv")).unwrap();
+        let losses: Vec<String> = csv
+            .lines()
+            .map(|l| l.split(',').skip(3).collect::<Vec<_>>().join(","))
+            .collect();
+        (r.trained, losses)
+    };
+    assert_eq!(run(1), run(2));
+}
+
+#[test]
+fn bad_inputs_are_errors() {
+    let panda = bundled::panda();
+    assert!(IkController::new(&panda, &dof(&["KNEE"]), &[8], 0).is_err());
+    let mut cfg = tiny(OptimizerKind::Es, 0);
+    cfg.episodes = 0;
+    assert!(train(&cfg, &temp("bad"), |_, _, _| {}).is_err());
+    assert!(IkController::load(&panda, &temp("nowhere")).is_err());
+}
