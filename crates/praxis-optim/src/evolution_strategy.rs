@@ -189,4 +189,7 @@ impl Optimizer for EvolutionStrategy {
     fn best(&self) -> (&[f64], f64) {
         (&self.best, self.best_cost)
     }
+    fn solution(&self) -> &[f64] {
+        &self.theta
+    }
 }

@@ -13,6 +13,11 @@ pub trait Optimizer {
     fn tell(&mut self, costs: &[f64]) -> Result<(), OptimError>;
     /// The best candidate and cost seen so far (`f64::INFINITY` before the first `tell`).
     fn best(&self) -> (&[f64], f64);
+    /// The optimiser's current answer: the best candidate, or for a distribution-based
+    /// method (ES) its centre, which is what it converges to.
+    fn solution(&self) -> &[f64] {
+        self.best().0
+    }
 }
 
 /// Check a `tell`.

@@ -166,6 +166,8 @@ pub fn line_plot(
                     .configure_mesh()
                     .x_desc(x_label)
                     .y_desc(y_label)
+                    .x_label_formatter(&|v| format_tick(*v))
+                    .y_label_formatter(&|v| format_tick(*v))
                     .draw()
                     .map_err(|e| plot_err(e.to_string()))?;
                 for (i, s) in series.iter().enumerate() {
@@ -201,9 +203,35 @@ pub fn line_plot(
     write_atomic(path, svg.as_bytes())
 }
 
+/// A tick label with at most 4 significant digits (no `0.30000000000000004`).
+fn format_tick(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if (1e-3..1e5).contains(&a) {
+        let s = format!("{:.*}", (3 - a.log10().floor() as i32).max(0) as usize, v);
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_owned()
+        } else {
+            s
+        }
+    } else {
+        format!("{v:.2e}")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn ticks_are_short() {
+        assert_eq!(format_tick(0.30000000000000004), "0.3");
+        assert_eq!(format_tick(50000.0), "50000");
+        assert_eq!(format_tick(0.125), "0.125");
+        assert_eq!(format_tick(1e-5), "1.00e-5");
+    }
 
     #[test]
     fn plot_and_run_dir_write_real_files() {

@@ -117,6 +117,11 @@ pub fn train(
     let mut sampler =
         ReachableSampler::new(&model, controller.mask().clone(), TARGET_LOW, TARGET_HIGH)?;
     let mut rng = ChaCha8Rng::seed_from_u64(episode_seed);
+    // A fixed validation set scores the optimiser's current answer every few generations:
+    // the learning curve (episode losses are noisy and, for ES, of perturbed networks).
+    let validation = sample_targets(&controller, 200, config.seed.wrapping_add(7))?;
+    let validate_every = (config.episodes / 200).clamp(1, 50);
+    let mut validation_rows: Vec<Vec<f64>> = Vec::new();
     let start = Instant::now();
     let mut rows: Vec<Vec<f64>> = Vec::new();
     let mut evaluations = 0;
@@ -152,6 +157,16 @@ pub fn train(
             best,
         ]);
         on_generation(generation, evaluations, mean);
+        if generation % validate_every == 0 {
+            let p: Vec<f32> = optimizer.solution().iter().map(|&v| v as f32).collect();
+            let v = objective.loss(&p, &validation);
+            validation_rows.push(vec![
+                generation as f64,
+                evaluations as f64,
+                start.elapsed().as_secs_f64(),
+                v,
+            ]);
+        }
         generation += 1;
         if generation % 200 == 0 {
             run.write_csv("metrics.csv", &METRICS_HEADER, &rows)?;
