@@ -326,3 +326,51 @@ fn env_run_rejects_bad_config() {
         stderr(&o)
     );
 }
+
+#[test]
+fn blackbox_train_then_eval() {
+    let dir = std::env::temp_dir().join(format!("praxis-cli-blackbox-{}", std::process::id()));
+    let o = praxis(&[
+        "blackbox",
+        "train",
+        "--optimizer",
+        "es",
+        "--dof",
+        "SHOULDER",
+        "--hidden",
+        "8",
+        "--episodes",
+        "20",
+        "--eval-targets",
+        "50",
+        "--seed",
+        "2",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("DoF SHOULDER: 41 parameters"), "{out}");
+    assert!(
+        out.contains("20 episodes") && out.contains("trained:") && out.contains("random weights:"),
+        "{out}"
+    );
+    let config = std::fs::read_to_string(dir.join("config.txt")).unwrap();
+    assert!(
+        config.contains("optimizer = es") && config.contains("seed = 2"),
+        "{config}"
+    );
+    let e = praxis(&[
+        "blackbox",
+        "eval",
+        "--model",
+        dir.to_str().unwrap(),
+        "--targets",
+        "50",
+    ]);
+    assert!(e.status.success(), "{}", stderr(&e));
+    assert!(stdout(&e).starts_with("mean error"), "{}", stdout(&e));
+    let bad = praxis(&["blackbox", "eval", "--model", "/nonexistent/run"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(stderr(&bad).contains("controller.txt"), "{}", stderr(&bad));
+}

@@ -62,9 +62,9 @@ impl Default for BlackboxConfig {
             budget_seconds: None,
             crash_penalty: 1.0,
             population: None,
-            es_pairs: 32,
-            es_sigma: 0.02,
-            es_learning_rate: 0.01,
+            es_pairs: 64,
+            es_sigma: 0.01,
+            es_learning_rate: 0.005,
             eval_targets: 1000,
             seed: 0,
         }

@@ -27,6 +27,11 @@ pub enum OptimizerArg {
     Es,
 }
 
+/// The defaults of every flag are `BlackboxConfig::default()`'s: one source of truth.
+fn defaults() -> BlackboxConfig {
+    BlackboxConfig::default()
+}
+
 /// Arguments of `blackbox train` (the fields of `BlackboxConfig`).
 #[derive(Debug, Args)]
 pub struct TrainArgs {
@@ -34,40 +39,40 @@ pub struct TrainArgs {
     #[arg(long, value_enum, default_value_t = OptimizerArg::Es)]
     pub optimizer: OptimizerArg,
     /// Enabled joints (names or aliases).
-    #[arg(long, value_delimiter = ',', default_value = "SHOULDER,ELBOW")]
+    #[arg(long, value_delimiter = ',', default_values_t = defaults().dof)]
     pub dof: Vec<String>,
     /// Hidden layer sizes.
-    #[arg(long, value_delimiter = ',', default_value = "256,128")]
+    #[arg(long, value_delimiter = ',', default_values_t = defaults().hidden)]
     pub hidden: Vec<usize>,
     /// Targets per episode.
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, default_value_t = defaults().targets_per_episode)]
     pub targets_per_episode: usize,
     /// Episodes (= generations).
-    #[arg(long, default_value_t = 2000)]
+    #[arg(long, default_value_t = defaults().episodes)]
     pub episodes: usize,
     /// Wall-clock budget (s); stops earlier than --episodes.
     #[arg(long)]
     pub budget_seconds: Option<f64>,
     /// Loss of a crashing target (m).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = defaults().crash_penalty)]
     pub crash_penalty: f64,
     /// Population (DE default 15 × parameters, PSO default 50).
     #[arg(long)]
     pub population: Option<usize>,
     /// ES antithetic pairs.
-    #[arg(long, default_value_t = 32)]
+    #[arg(long, default_value_t = defaults().es_pairs)]
     pub es_pairs: usize,
     /// ES perturbation scale σ.
-    #[arg(long, default_value_t = 0.02)]
+    #[arg(long, default_value_t = defaults().es_sigma)]
     pub es_sigma: f64,
     /// ES Adam learning rate.
-    #[arg(long, default_value_t = 0.01)]
+    #[arg(long, default_value_t = defaults().es_learning_rate)]
     pub es_learning_rate: f64,
     /// Held-out targets of the final evaluation.
-    #[arg(long, default_value_t = 1000)]
+    #[arg(long, default_value_t = defaults().eval_targets)]
     pub eval_targets: usize,
     /// Seed.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = defaults().seed)]
     pub seed: u64,
     /// Run folder (default runs/blackbox-OPTIMIZER-DOF-seedS).
     #[arg(long)]
