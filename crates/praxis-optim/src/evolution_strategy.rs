@@ -88,6 +88,13 @@ impl EvolutionStrategy {
         })
     }
 
+    /// Change the Adam learning rate (for schedules).
+    pub fn set_learning_rate(&mut self, lr: f64) {
+        if lr.is_finite() && lr > 0.0 {
+            self.config.learning_rate = lr;
+        }
+    }
+
     /// The current search centre θ.
     pub fn center(&self) -> &[f64] {
         &self.theta

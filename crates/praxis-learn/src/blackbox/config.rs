@@ -43,8 +43,12 @@ pub struct BlackboxConfig {
     pub es_pairs: usize,
     /// ES perturbation scale.
     pub es_sigma: f64,
-    /// ES Adam learning rate.
+    /// ES Adam learning rate (at the start).
     pub es_learning_rate: f64,
+    /// ES learning rate at the end: cosine decay from `es_learning_rate` over the run
+    /// (progress = the larger of episodes done and budget spent). Equal to
+    /// `es_learning_rate` for a constant rate.
+    pub es_learning_rate_final: f64,
     /// Held-out targets of the final evaluation.
     pub eval_targets: usize,
     /// Seed of everything (network init, optimiser, targets).
@@ -65,6 +69,7 @@ impl Default for BlackboxConfig {
             es_pairs: 64,
             es_sigma: 0.01,
             es_learning_rate: 0.005,
+            es_learning_rate_final: 0.0005,
             eval_targets: 1000,
             seed: 0,
         }
@@ -99,6 +104,10 @@ impl BlackboxConfig {
             ("es_pairs", self.es_pairs.to_string()),
             ("es_sigma", self.es_sigma.to_string()),
             ("es_learning_rate", self.es_learning_rate.to_string()),
+            (
+                "es_learning_rate_final",
+                self.es_learning_rate_final.to_string(),
+            ),
             ("eval_targets", self.eval_targets.to_string()),
             ("seed", self.seed.to_string()),
         ]

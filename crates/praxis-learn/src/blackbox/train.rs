@@ -81,8 +81,8 @@ pub fn train(
     let init: Vec<f64> = controller.net.params().iter().map(|&v| v as f64).collect();
     let dim = init.len();
     let objective = IkObjective::new(controller.clone(), config.crash_penalty)?;
-    let mut optimizer: Box<dyn Optimizer> = match config.optimizer {
-        OptimizerKind::Es => Box::new(EvolutionStrategy::new(
+    let mut search = match config.optimizer {
+        OptimizerKind::Es => Search::Es(EvolutionStrategy::new(
             init.clone(),
             EsConfig {
                 pairs: config.es_pairs,
@@ -92,15 +92,15 @@ pub fn train(
                 seed: config.seed,
             },
         )?),
-        OptimizerKind::De => Box::new(DifferentialEvolution::new(
+        OptimizerKind::De => Search::Other(Box::new(DifferentialEvolution::new(
             Bounds::uniform(dim, -2.0, 2.0)?,
             DeConfig {
                 population: config.population,
                 seed: config.seed,
                 ..Default::default()
             },
-        )?),
-        OptimizerKind::Pso => Box::new(Pso::new(
+        )?)),
+        OptimizerKind::Pso => Search::Other(Box::new(Pso::new(
             Bounds::uniform(dim, -2.0, 2.0)?,
             PsoConfig {
                 particles: config.population.unwrap_or(50),
@@ -111,7 +111,7 @@ pub fn train(
                 seed: config.seed,
                 ..Default::default()
             },
-        )?),
+        )?)),
     };
     let episode_seed = config.seed ^ 0x005E_ED0F_E915_0DE5;
     let mut sampler =
@@ -143,6 +143,20 @@ pub fn train(
             targets.push([t.x, t.y, t.z]);
         }
         objective.set_targets(targets);
+        if let Search::Es(e) = &mut search {
+            let progress = (generation as f64 / config.episodes as f64)
+                .max(
+                    config
+                        .budget_seconds
+                        .map_or(0.0, |b| start.elapsed().as_secs_f64() / b),
+                )
+                .min(1.0);
+            let (a, b) = (config.es_learning_rate, config.es_learning_rate_final);
+            e.set_learning_rate(
+                b + 0.5 * (a - b) * (1.0 + (std::f64::consts::PI * progress).cos()),
+            );
+        }
+        let optimizer = search.get();
         let candidates = optimizer.ask();
         let costs = objective.evaluate_population(&candidates);
         optimizer.tell(&costs)?;
@@ -158,7 +172,7 @@ pub fn train(
         ]);
         on_generation(generation, evaluations, mean);
         if generation % validate_every == 0 {
-            let p: Vec<f32> = optimizer.solution().iter().map(|&v| v as f32).collect();
+            let p: Vec<f32> = search.get().solution().iter().map(|&v| v as f32).collect();
             let v = objective.loss(&p, &validation);
             validation_rows.push(vec![
                 generation as f64,
@@ -174,17 +188,7 @@ pub fn train(
     }
     let seconds = start.elapsed().as_secs_f64();
     // ES's answer is its search centre; DE's and PSO's the best member.
-    let final_params: Vec<f32> = match config.optimizer {
-        OptimizerKind::Es => {
-            let c = optimizer.ask();
-            // The centre is the mean of the antithetic pair.
-            c[0].iter()
-                .zip(&c[1])
-                .map(|(a, b)| (0.5 * (a + b)) as f32)
-                .collect()
-        }
-        _ => optimizer.best().0.iter().map(|&v| v as f32).collect(),
-    };
+    let final_params: Vec<f32> = search.get().solution().iter().map(|&v| v as f32).collect();
     let held_out = sample_targets(
         &controller,
         config.eval_targets.max(1),
@@ -195,11 +199,16 @@ pub fn train(
     controller.net.set_params(&final_params)?;
     controller.save(&run.file("model"))?;
     run.write_csv("metrics.csv", &METRICS_HEADER, &rows)?;
+    run.write_csv(
+        "validation.csv",
+        &["generation", "evaluations", "seconds", "validation_loss"],
+        &validation_rows,
+    )?;
     let series = |x: usize| {
         vec![
             Series {
-                label: "episode loss (mean of generation)".into(),
-                points: rows.iter().map(|r| (r[x], r[3])).collect(),
+                label: "validation loss of the current answer (200 targets)".into(),
+                points: validation_rows.iter().map(|r| (r[x], r[3])).collect(),
             },
             Series {
                 label: "episode loss (best member)".into(),
@@ -256,3 +265,18 @@ const METRICS_HEADER: [&str; 5] = [
     "loss_mean",
     "loss_best",
 ];
+
+/// The optimiser of a run: ES is kept typed for its learning-rate schedule.
+enum Search {
+    Es(EvolutionStrategy),
+    Other(Box<dyn Optimizer>),
+}
+
+impl Search {
+    fn get(&mut self) -> &mut dyn Optimizer {
+        match self {
+            Search::Es(e) => e,
+            Search::Other(o) => o.as_mut(),
+        }
+    }
+}

@@ -68,6 +68,9 @@ pub struct TrainArgs {
     /// ES Adam learning rate.
     #[arg(long, default_value_t = defaults().es_learning_rate)]
     pub es_learning_rate: f64,
+    /// ES learning rate at the end of the run (cosine decay; equal to the start for none).
+    #[arg(long, default_value_t = defaults().es_learning_rate_final)]
+    pub es_learning_rate_final: f64,
     /// Held-out targets of the final evaluation.
     #[arg(long, default_value_t = defaults().eval_targets)]
     pub eval_targets: usize,
@@ -118,6 +121,7 @@ fn train(a: TrainArgs) -> Result<()> {
         es_pairs: a.es_pairs,
         es_sigma: a.es_sigma,
         es_learning_rate: a.es_learning_rate,
+        es_learning_rate_final: a.es_learning_rate_final,
         eval_targets: a.eval_targets,
         seed: a.seed,
     };
