@@ -82,7 +82,7 @@ pub fn train(
     let dim = init.len();
     let objective = IkObjective::new(controller.clone(), config.crash_penalty)?;
     let mut search = match config.optimizer {
-        OptimizerKind::Es => Search::Es(EvolutionStrategy::new(
+        OptimizerKind::Es => Search::Es(Box::new(EvolutionStrategy::new(
             init.clone(),
             EsConfig {
                 pairs: config.es_pairs,
@@ -91,7 +91,7 @@ pub fn train(
                 weight_decay: 0.0,
                 seed: config.seed,
             },
-        )?),
+        )?)),
         OptimizerKind::De => Search::Other(Box::new(DifferentialEvolution::new(
             Bounds::uniform(dim, -2.0, 2.0)?,
             DeConfig {
@@ -206,13 +206,14 @@ pub fn train(
     )?;
     let series = |x: usize| {
         vec![
-            Series {
-                label: "validation loss of the current answer (200 targets)".into(),
-                points: validation_rows.iter().map(|r| (r[x], r[3])).collect(),
-            },
+            // The noisy episode curve first, so the validation curve is drawn over it.
             Series {
                 label: "episode loss (best member)".into(),
                 points: rows.iter().map(|r| (r[x], r[4])).collect(),
+            },
+            Series {
+                label: "validation loss of the current answer (200 targets)".into(),
+                points: validation_rows.iter().map(|r| (r[x], r[3])).collect(),
             },
         ]
     };
@@ -268,14 +269,14 @@ const METRICS_HEADER: [&str; 5] = [
 
 /// The optimiser of a run: ES is kept typed for its learning-rate schedule.
 enum Search {
-    Es(EvolutionStrategy),
+    Es(Box<EvolutionStrategy>),
     Other(Box<dyn Optimizer>),
 }
 
 impl Search {
     fn get(&mut self) -> &mut dyn Optimizer {
         match self {
-            Search::Es(e) => e,
+            Search::Es(e) => e.as_mut(),
             Search::Other(o) => o.as_mut(),
         }
     }
