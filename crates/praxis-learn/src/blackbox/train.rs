@@ -120,7 +120,7 @@ pub fn train(
     // A fixed validation set scores the optimiser's current answer every few generations:
     // the learning curve (episode losses are noisy and, for ES, of perturbed networks).
     let validation = sample_targets(&controller, 200, config.seed.wrapping_add(7))?;
-    let validate_every = (config.episodes / 200).clamp(1, 50);
+    let validate_every = (config.episodes / 100).clamp(5, 50);
     let mut validation_rows: Vec<Vec<f64>> = Vec::new();
     let start = Instant::now();
     let mut rows: Vec<Vec<f64>> = Vec::new();
