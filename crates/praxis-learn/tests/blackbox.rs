@@ -150,6 +150,7 @@ fn training_is_deterministic_across_thread_counts() {
 fn bad_inputs_are_errors() {
     let panda = bundled::panda();
     assert!(IkController::new(&panda, &dof(&["KNEE"]), &[8], 0).is_err());
+    assert!(IkController::new(&panda, &dof(&["SHOULDER"]), &[8, 0], 0).is_err());
     let mut cfg = tiny(OptimizerKind::Es, 0);
     cfg.episodes = 0;
     assert!(train(&cfg, &temp("bad"), |_, _, _| {}).is_err());

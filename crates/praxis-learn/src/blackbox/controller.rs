@@ -41,6 +41,12 @@ impl IkController {
                 why: "enable at least one joint".into(),
             });
         }
+        if hidden.contains(&0) {
+            return Err(BlackboxError::Config {
+                field: "hidden",
+                why: format!("layer sizes must be positive, got {hidden:?}"),
+            });
+        }
         let mut sizes = vec![3];
         sizes.extend_from_slice(hidden);
         sizes.push(mask.count());

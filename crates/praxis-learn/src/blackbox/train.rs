@@ -74,10 +74,11 @@ pub fn train(
             why: "must be positive".into(),
         });
     }
-    let run = RunDir::create(out)?;
-    run.write_config(&config.entries())?;
     let model = bundled::panda();
     let mut controller = IkController::new(&model, &config.dof, &config.hidden, config.seed)?;
+    // The folder is made only once the configuration has been accepted.
+    let run = RunDir::create(out)?;
+    run.write_config(&config.entries())?;
     let init: Vec<f64> = controller.net.params().iter().map(|&v| v as f64).collect();
     let dim = init.len();
     let objective = IkObjective::new(controller.clone(), config.crash_penalty)?;
