@@ -107,6 +107,8 @@ pub struct SimRobot {
     q_full: Vec<f64>,
     /// Joint velocities the controller saw at the start of the current substep.
     qd_before: Vec<f64>,
+    /// Gravity torques of the current substep (full joint vector), reused across substeps.
+    gravity: Vec<f64>,
     state: RobotState,
 }
 
@@ -317,6 +319,7 @@ impl SimRobot {
             targets: joints.iter().map(|j| q0[j.index]).collect(),
             q_full: model.rest_pose().to_vec(),
             qd_before: vec![0.0; n],
+            gravity: vec![0.0; model.dof()],
             model,
             mask,
             controller: b.controller,
@@ -468,17 +471,20 @@ impl SimRobot {
     pub(crate) fn apply_torques(&mut self, world: &mut World) {
         self.read(world);
         self.qd_before.copy_from_slice(&self.state.qd);
-        let gravity = if self.controller.gravity_compensation {
+        // The controller adds these only with gravity compensation on: skip the RNEA otherwise.
+        if self.controller.gravity_compensation {
             for (j, v) in self.joints.iter().zip(&self.state.q) {
                 self.q_full[j.index] = *v;
             }
             let g = world.gravity();
-            self.dynamics
+            match self
+                .dynamics
                 .gravity_torques(&self.q_full, &Vector3::from(g))
-                .unwrap_or_else(|_| vec![0.0; self.model.dof()])
-        } else {
-            vec![0.0; self.model.dof()]
-        };
+            {
+                Ok(t) => self.gravity.copy_from_slice(&t),
+                Err(_) => self.gravity.fill(0.0),
+            }
+        }
         let bodies = &mut world.physics.bodies;
         for &h in &self.bodies {
             if let Some(rb) = bodies.get_mut(h) {
@@ -491,7 +497,7 @@ impl SimRobot {
                 self.targets[k],
                 self.state.q[k],
                 self.state.qd[k],
-                gravity[j.index],
+                self.gravity[j.index],
                 self.inertia[k],
                 j.max_velocity,
                 j.max_effort,

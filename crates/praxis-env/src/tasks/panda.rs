@@ -505,6 +505,14 @@ impl PandaEnv {
         }
     }
 
+    /// Reset-based τ: the torques of the enabled joints that hold the current pose.
+    fn holding_torques(&self) -> Result<Vec<f64>, EnvError> {
+        let g = self
+            .dynamics
+            .gravity_torques(&self.q, &Vector3::new(0.0, 0.0, -9.81))?;
+        Ok(self.mask.reduce(&g))
+    }
+
     fn observation(&self) -> Vec<f64> {
         let mut obs: Vec<f64> = self.mask.indices().iter().map(|&i| self.q[i]).collect();
         obs.extend_from_slice(&self.tau);
@@ -565,10 +573,7 @@ impl Env for PandaEnv {
                 self.tau = d.scene.robot(d.robot)?.state().mean_torque.clone();
             }
             None => {
-                let g = self
-                    .dynamics
-                    .gravity_torques(&self.q, &Vector3::new(0.0, 0.0, -9.81))?;
-                self.tau = self.mask.reduce(&g);
+                self.tau = self.holding_torques()?;
             }
         }
         self.ready = true;
@@ -620,10 +625,7 @@ impl Env for PandaEnv {
                 let clipped = self.action_space.clip(action);
                 self.mask
                     .expand(&clipped, self.model.rest_pose(), &mut self.q)?;
-                let g = self
-                    .dynamics
-                    .gravity_torques(&self.q, &Vector3::new(0.0, 0.0, -9.81))?;
-                self.tau = self.mask.reduce(&g);
+                self.tau = self.holding_torques()?;
             }
         }
         let gripper = self.gripper_position();
@@ -719,12 +721,11 @@ impl PandaEnv {
     /// What the renderer draws: every link's collision shapes at the current pose, and the
     /// target as a translucent red sphere.
     pub fn primitives(&mut self) -> Vec<Primitive> {
-        let mut frames = self.kinematics.frames_buffer();
-        if self.kinematics.forward(&self.q, &mut frames).is_err() {
+        if self.kinematics.forward(&self.q, &mut self.frames).is_err() {
             return Vec::new();
         }
         let mut out = Vec::new();
-        for (link, frame) in self.model.links().iter().zip(&frames) {
+        for (link, frame) in self.model.links().iter().zip(&self.frames) {
             let color = if link.name.contains("finger") || link.name.contains("hand") {
                 [0.25, 0.25, 0.28, 1.0]
             } else if link.name.ends_with("link0") || link.name.ends_with("link7") {
