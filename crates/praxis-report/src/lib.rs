@@ -1,13 +1,21 @@
 //! # praxis-report
 //!
 //! What a run leaves behind: a run folder with its resolved config and metrics
-//! ([`RunDir`], files written atomically), and line plots a person can open ([`line_plot`],
-//! SVG).
+//! ([`RunDir`], files written atomically), and plots a person can open — line plots with
+//! optional error bars ([`line_plot`], [`error_bar_plot`]), box plots ([`box_plot`]) and a
+//! target-square hit map ([`hit_map`]) — as SVG or PNG by the file's extension (PNG text is
+//! drawn with the embedded DejaVu Sans font, so no system fonts are needed).
 #![warn(missing_docs)]
 
 use std::path::{Path, PathBuf};
 
-use plotters::prelude::*;
+pub use self::plot::{
+    BoxGroup, ErrorSeries, HitMap, HitMark, Series, box_plot, error_bar_plot, hit_map, line_plot,
+};
+pub use self::run_dir::RunDir;
+
+mod plot;
+mod run_dir;
 
 /// Errors of writing reports.
 #[derive(Debug, thiserror::Error)]
@@ -45,185 +53,10 @@ pub fn write_atomic(path: &Path, data: &[u8]) -> Result<(), ReportError> {
     std::fs::rename(&tmp, path).map_err(io)
 }
 
-/// A run folder: `config.txt` (resolved `key = value` lines), `metrics.csv`, plots, models.
-#[derive(Debug, Clone)]
-pub struct RunDir {
-    path: PathBuf,
-}
-
-impl RunDir {
-    /// Create (or reuse) the folder.
-    pub fn create(path: &Path) -> Result<RunDir, ReportError> {
-        std::fs::create_dir_all(path).map_err(|source| ReportError::Io {
-            path: path.to_owned(),
-            source,
-        })?;
-        Ok(RunDir {
-            path: path.to_owned(),
-        })
-    }
-
-    /// The folder.
-    pub fn path(&self) -> &Path {
-        &self.path
-    }
-
-    /// A file in the folder.
-    pub fn file(&self, name: &str) -> PathBuf {
-        self.path.join(name)
-    }
-
-    /// Write the resolved config as `key = value` lines.
-    pub fn write_config(&self, entries: &[(&str, String)]) -> Result<(), ReportError> {
-        let text: String = entries
-            .iter()
-            .map(|(k, v)| format!("{k} = {v}\n"))
-            .collect();
-        write_atomic(&self.file("config.txt"), text.as_bytes())
-    }
-
-    /// Write a CSV table (header + rows) atomically.
-    pub fn write_csv(
-        &self,
-        name: &str,
-        header: &[&str],
-        rows: &[Vec<f64>],
-    ) -> Result<(), ReportError> {
-        let mut text = header.join(",");
-        text.push('\n');
-        for r in rows {
-            let cells: Vec<String> = r.iter().map(|v| format!("{v}")).collect();
-            text.push_str(&cells.join(","));
-            text.push('\n');
-        }
-        write_atomic(&self.file(name), text.as_bytes())
-    }
-}
-
-/// One line of a plot.
-#[derive(Debug, Clone)]
-pub struct Series {
-    /// Legend label.
-    pub label: String,
-    /// Points (x, y).
-    pub points: Vec<(f64, f64)>,
-}
-
-/// Draw line series as an SVG (log-scaled y when `log_y` and all y > 0).
-pub fn line_plot(
-    path: &Path,
-    title: &str,
-    x_label: &str,
-    y_label: &str,
-    series: &[Series],
-    log_y: bool,
-) -> Result<(), ReportError> {
-    let plot_err = |e: String| ReportError::Plot {
-        path: path.to_owned(),
-        why: e,
-    };
-    let pts = series
-        .iter()
-        .flat_map(|s| s.points.iter())
-        .filter(|p| p.0.is_finite() && p.1.is_finite());
-    let (mut x0, mut x1, mut y0, mut y1) = (
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-    );
-    for &(x, y) in pts {
-        x0 = x0.min(x);
-        x1 = x1.max(x);
-        y0 = y0.min(y);
-        y1 = y1.max(y);
-    }
-    if !x0.is_finite() {
-        (x0, x1, y0, y1) = (0.0, 1.0, 0.0, 1.0);
-    }
-    if x1 <= x0 {
-        x1 = x0 + 1.0;
-    }
-    if y1 <= y0 {
-        y1 = y0 + 1.0;
-    }
-    let log = log_y && y0 > 0.0;
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (800, 500)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| plot_err(e.to_string()))?;
-        let colors = [RED, BLUE, GREEN, MAGENTA, CYAN, BLACK];
-        let mut builder = ChartBuilder::on(&root);
-        builder
-            .caption(title, ("sans-serif", 22))
-            .margin(15)
-            .x_label_area_size(45)
-            .y_label_area_size(70);
-        macro_rules! draw {
-            ($chart:expr) => {{
-                let mut chart = $chart.map_err(|e| plot_err(e.to_string()))?;
-                chart
-                    .configure_mesh()
-                    .x_desc(x_label)
-                    .y_desc(y_label)
-                    .x_label_formatter(&|v| format_tick(*v))
-                    .y_label_formatter(&|v| format_tick(*v))
-                    .draw()
-                    .map_err(|e| plot_err(e.to_string()))?;
-                for (i, s) in series.iter().enumerate() {
-                    let c = colors[i % colors.len()];
-                    chart
-                        .draw_series(LineSeries::new(
-                            s.points.iter().copied().filter(|p| {
-                                p.0.is_finite() && p.1.is_finite() && (!log || p.1 > 0.0)
-                            }),
-                            c.stroke_width(2),
-                        ))
-                        .map_err(|e| plot_err(e.to_string()))?
-                        .label(s.label.clone())
-                        .legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
-                        });
-                }
-                chart
-                    .configure_series_labels()
-                    .background_style(WHITE.mix(0.8))
-                    .border_style(BLACK)
-                    .draw()
-                    .map_err(|e| plot_err(e.to_string()))?;
-            }};
-        }
-        if log {
-            draw!(builder.build_cartesian_2d(x0..x1, (y0..y1).log_scale()));
-        } else {
-            draw!(builder.build_cartesian_2d(x0..x1, y0..y1));
-        }
-        root.present().map_err(|e| plot_err(e.to_string()))?;
-    }
-    write_atomic(path, svg.as_bytes())
-}
-
-/// A tick label with at most 4 significant digits (no `0.30000000000000004`).
-fn format_tick(v: f64) -> String {
-    if v == 0.0 {
-        return "0".into();
-    }
-    let a = v.abs();
-    if (1e-3..1e5).contains(&a) {
-        let s = format!("{:.*}", (3 - a.log10().floor() as i32).max(0) as usize, v);
-        if s.contains('.') {
-            s.trim_end_matches('0').trim_end_matches('.').to_owned()
-        } else {
-            s
-        }
-    } else {
-        format!("{v:.2e}")
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::plot::format_tick;
 
     #[test]
     fn ticks_are_short() {
@@ -262,6 +95,55 @@ mod tests {
             true,
         )
         .unwrap();
+        let e = ErrorSeries {
+            label: "rmse".into(),
+            points: (1..50)
+                .map(|i| (i as f64, 1.0 / i as f64, 0.1 / i as f64))
+                .collect(),
+            bar_every: 5,
+        };
+        error_bar_plot(&run.file("e.png"), "curve", "epoch", "RMSE", &[e], false).unwrap();
+        let groups: Vec<BoxGroup> = [200, 500]
+            .iter()
+            .map(|&ep| BoxGroup {
+                label: ep.to_string(),
+                samples: vec![vec![0.1, 0.2, 0.15, 0.9], vec![0.05, 0.07, 0.06, 0.08]],
+            })
+            .collect();
+        box_plot(
+            &run.file("b.png"),
+            "boxes",
+            "epoch",
+            "RMSE",
+            &["ANN", "DBN"],
+            &groups,
+        )
+        .unwrap();
+        let map = HitMap {
+            title: "final test".into(),
+            grid: 3,
+            marks: vec![
+                HitMark {
+                    target: [1.0 / 6.0, 1.0 / 6.0],
+                    landed: [0.2, 0.15],
+                    hit: true,
+                },
+                HitMark {
+                    target: [0.5, 0.5],
+                    landed: [1.6, -0.4],
+                    hit: false,
+                },
+            ],
+        };
+        hit_map(&run.file("h.png"), &map).unwrap();
+        hit_map(&run.file("h.svg"), &map).unwrap();
+        for f in ["e.png", "b.png", "h.png"] {
+            let bytes = std::fs::read(run.file(f)).unwrap();
+            assert!(
+                bytes.starts_with(b"\x89PNG\r\n\x1a\n") && bytes.len() > 2000,
+                "{f}"
+            );
+        }
         let svg = std::fs::read_to_string(run.file("p.svg")).unwrap();
         assert!(
             svg.starts_with("<svg") && svg.contains("<polyline") && svg.contains("loss"),

@@ -29,6 +29,12 @@ pub struct Body {
     pub color: [f32; 4],
     /// How it takes part in the physics.
     pub kind: BodyKind,
+    /// Linear velocity (m/s), updated from the physics after every step.
+    pub linear_velocity: [f64; 3],
+    /// Quadratic air-drag constant `k` (kg/m): the force `−k·|v|·v` is applied every substep.
+    pub drag: f64,
+    /// Whether it collides with robots.
+    pub robot_contacts: bool,
     pub(crate) rapier: Option<RigidBodyHandle>,
     pub(crate) mass: f64,
 }
@@ -41,6 +47,8 @@ pub struct BodyBuilder {
     color: [f32; 4],
     kind: BodyKind,
     mass: f64,
+    drag: f64,
+    robot_contacts: bool,
 }
 
 impl BodyBuilder {
@@ -52,6 +60,8 @@ impl BodyBuilder {
             color: [0.6, 0.6, 0.6, 1.0],
             kind: BodyKind::Dynamic,
             mass: 1.0,
+            drag: 0.0,
+            robot_contacts: true,
         }
     }
     /// Its pose.
@@ -79,14 +89,36 @@ impl BodyBuilder {
         self.mass = kg;
         self
     }
+    /// Quadratic air drag `F = −k·|v|·v` with `k = ½·ρ·C_d·A` (kg/m); 0 (the default) for none.
+    /// See [`air_drag_constant`].
+    pub fn quadratic_drag(mut self, k: f64) -> Self {
+        self.drag = k;
+        self
+    }
+    /// Whether it collides with robots (default true). A thrown ball that must not touch
+    /// the arm that throws it sets false.
+    pub fn robot_contacts(mut self, on: bool) -> Self {
+        self.robot_contacts = on;
+        self
+    }
     pub(crate) fn build(self) -> Body {
         Body {
             geometry: self.geometry,
             pose: self.pose,
             color: self.color,
             kind: self.kind,
+            linear_velocity: [0.0; 3],
+            drag: self.drag,
+            robot_contacts: self.robot_contacts,
             rapier: None,
             mass: self.mass,
         }
     }
+}
+
+/// The quadratic-drag constant `k = ½·ρ·C_d·A` (kg/m) of a sphere of `diameter` (m) with drag
+/// coefficient `drag_coefficient` in air of density `air_density` (kg/m³).
+pub fn air_drag_constant(diameter: f64, drag_coefficient: f64, air_density: f64) -> f64 {
+    let area = std::f64::consts::PI * diameter * diameter / 4.0;
+    0.5 * air_density * drag_coefficient * area
 }

@@ -8,7 +8,7 @@
 //! [`SceneSnapshot`] saves and restores a scene for fast resets.
 #![warn(missing_docs)]
 
-pub use self::body::{Body, BodyBuilder, BodyHandle, BodyKind};
+pub use self::body::{Body, BodyBuilder, BodyHandle, BodyKind, air_drag_constant};
 pub use self::error::SimError;
 pub use self::joint_controller::{ControlMode, JointController};
 pub use self::scene::Scene;

@@ -7,6 +7,13 @@ use crate::{SimRobot, SimRobotBuilder, World};
 use praxis_robot::Frame;
 use praxis_robot::collision::{parry_shape, to_pose};
 
+/// Collision groups of bodies that do not touch robots (robot colliders are group 1).
+const NON_ROBOT_GROUPS: InteractionGroups = InteractionGroups::new(
+    Group::GROUP_2,
+    Group::ALL.difference(Group::GROUP_1),
+    InteractionTestMode::And,
+);
+
 /// A world with a ground plane, bodies and robots.
 #[derive(Debug)]
 pub struct Scene {
@@ -68,10 +75,13 @@ impl Scene {
             } else {
                 0.0
             };
-            let collider = ColliderBuilder::new(shape)
+            let mut collider = ColliderBuilder::new(shape)
                 .position(to_pose(&Frame::from_isometry(&extra)))
-                .density(volume_density)
-                .build();
+                .density(volume_density);
+            if !body.robot_contacts {
+                collider = collider.collision_groups(NON_ROBOT_GROUPS);
+            }
+            let collider = collider.build();
             let physics = &mut self.world.physics;
             physics
                 .colliders
@@ -104,6 +114,27 @@ impl Scene {
         {
             rb.set_position(to_pose(&pose), true);
             rb.set_linvel(Vector::ZERO, true);
+            rb.set_angvel(Vector::ZERO, true);
+        }
+    }
+
+    /// Set a dynamic body's position (orientation kept) and linear velocity; its angular
+    /// velocity is zeroed. Used to carry a held object and to hand it over at release.
+    pub fn set_body_state(&mut self, h: BodyHandle, position: [f64; 3], velocity: [f64; 3]) {
+        let Some(body) = self.bodies.get_mut(h.0) else {
+            return;
+        };
+        body.pose.translation = nalgebra::Vector3::from(position);
+        body.linear_velocity = velocity;
+        if let Some(rb) = body
+            .rapier
+            .and_then(|r| self.world.physics.bodies.get_mut(r))
+        {
+            rb.set_position(to_pose(&body.pose), true);
+            rb.set_linvel(
+                Vector::new(velocity[0] as f32, velocity[1] as f32, velocity[2] as f32),
+                true,
+            );
             rb.set_angvel(Vector::ZERO, true);
         }
     }
@@ -151,6 +182,16 @@ impl Scene {
             for r in &mut self.robots {
                 r.apply_torques(&mut self.world);
             }
+            for body in self.bodies.iter().filter(|b| b.drag > 0.0) {
+                if let Some(rb) = body
+                    .rapier
+                    .and_then(|r| self.world.physics.bodies.get_mut(r))
+                {
+                    let v = rb.linvel();
+                    rb.reset_forces(false);
+                    rb.add_force(-(body.drag as f32) * v.length() * v, false);
+                }
+            }
             self.world.substep();
             for r in &mut self.robots {
                 r.after_substep(&self.world, s == 0, n);
@@ -159,6 +200,8 @@ impl Scene {
         for body in &mut self.bodies {
             if let Some(rb) = body.rapier.and_then(|r| self.world.physics.bodies.get(r)) {
                 body.pose = crate::sim_robot::pose_to_frame(rb.position());
+                let v = rb.linvel();
+                body.linear_velocity = [v.x as f64, v.y as f64, v.z as f64];
             }
         }
         for r in &mut self.robots {

@@ -554,6 +554,22 @@ impl SimRobot {
         Ok(())
     }
 
+    /// World position and velocity (m, m/s) of a point fixed in a link, given in the link's
+    /// frame, from the physics (the rigid body carrying the link).
+    pub fn link_point_state(
+        &self,
+        world: &World,
+        link: praxis_robot::LinkId,
+        point: [f64; 3],
+    ) -> Option<([f64; 3], [f64; 3])> {
+        let (g, offset) = self.link_body.get(link.index())?;
+        let rb = world.physics.bodies.get(self.bodies[*g])?;
+        let frame = pose_to_frame(rb.position()).compose(offset);
+        let p = frame.rotation * Vector3::from(point) + frame.translation;
+        let v = rb.velocity_at_point(Vector::new(p.x as f32, p.y as f32, p.z as f32));
+        Some(([p.x, p.y, p.z], [v.x as f64, v.y as f64, v.z as f64]))
+    }
+
     /// World frames of all links from the physics (for rendering and checks).
     pub fn link_frames(&self, world: &World) -> Vec<Frame> {
         self.link_body

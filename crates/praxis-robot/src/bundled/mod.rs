@@ -5,8 +5,15 @@ use crate::{RobotModel, UrdfSource};
 /// The bundled Panda URDF text (see the comment at its top for where each number comes from).
 pub const PANDA_URDF: &str = include_str!("panda.urdf");
 
+/// The bundled pitcher URDF text (the humanoid upper body of the pitching game, seed 000).
+pub const PITCHER_URDF: &str = include_str!("pitcher.urdf");
+
 /// Names of the bundled robots, as the CLI accepts them.
-pub const NAMES: &[&str] = &["panda"];
+pub const NAMES: &[&str] = &["panda", "pitcher"];
+
+/// The pitcher's wind-up pose: waist straight, arm behind the head (shoulder −120°), elbow
+/// straight.
+pub const PITCHER_REST: [f64; 3] = [0.0, -2.0944, 0.0];
 
 /// The thesis's names of the Panda's nine DoF (seed 001, Fig 2.2), in joint-vector order.
 pub const PANDA_ALIASES: [(&str, &str); 9] = [
@@ -69,10 +76,36 @@ fn build_panda() -> Result<RobotModel, Box<dyn std::error::Error>> {
     Ok(m)
 }
 
-/// A bundled robot by name (`panda`), or `None`.
+/// The pitcher of the pitching game (seed 000): waist yaw, shoulder and elbow pitch of the
+/// right arm; end effector `pitcher_ball_seat` (the centre of the held ball). See the comment
+/// at the top of `pitcher.urdf` for its dimensions and the meaning of each joint.
+pub fn pitcher() -> RobotModel {
+    build_pitcher().expect("the bundled pitcher URDF is valid (checked by the crate's tests)")
+}
+
+fn build_pitcher() -> Result<RobotModel, Box<dyn std::error::Error>> {
+    let mut m = RobotModel::from_urdf(&UrdfSource {
+        text: PITCHER_URDF,
+        name: "<bundled pitcher>".into(),
+        base_dir: None,
+    })?;
+    for (joint, alias) in [
+        ("pitcher_waist", "WAIST"),
+        ("pitcher_shoulder", "SHOULDER"),
+        ("pitcher_elbow", "ELBOW"),
+    ] {
+        m.set_alias(joint, alias)?;
+    }
+    m.set_rest_pose(&PITCHER_REST)?;
+    m.set_end_effector("pitcher_ball_seat")?;
+    Ok(m)
+}
+
+/// A bundled robot by name (`panda`, `pitcher`), or `None`.
 pub fn by_name(name: &str) -> Option<RobotModel> {
     match name.to_ascii_lowercase().as_str() {
         "panda" => Some(panda()),
+        "pitcher" => Some(pitcher()),
         _ => None,
     }
 }
@@ -84,5 +117,11 @@ mod tests {
     #[test]
     fn bundled_panda_builds() {
         build_panda().unwrap();
+    }
+
+    #[test]
+    fn bundled_pitcher_builds() {
+        let m = build_pitcher().unwrap();
+        assert_eq!(m.dof(), 3);
     }
 }

@@ -1,0 +1,476 @@
+//! The pitching world: the bundled pitcher, a tennis ball and the target square in rapier.
+
+use praxis_robot::{Geometry, LinkId, RobotModel, bundled};
+use praxis_sim::{
+    BodyBuilder, BodyHandle, ControlMode, JointController, RobotHandle, Scene, SceneSnapshot,
+    SimRobotBuilder, WorldBuilder, air_drag_constant,
+};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+
+use super::{CameraReading, MotorParams, MotorRanges, SquareCameras, TargetSquare};
+use crate::EnvError;
+
+/// Everything that defines the pitching world.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PitchWorldConfig {
+    /// The target square.
+    pub square: TargetSquare,
+    /// The cameras that read the hit point.
+    pub cameras: SquareCameras,
+    /// The motor parameters' ranges.
+    pub ranges: MotorRanges,
+    /// Ball mass (kg; a tennis ball: 0.058).
+    pub ball_mass: f64,
+    /// Ball diameter (m; a tennis ball: 0.067).
+    pub ball_diameter: f64,
+    /// Drag coefficient of the ball (a tennis ball: 0.55).
+    pub drag_coefficient: f64,
+    /// Air density (kg/m³; 1.204 at 20 °C).
+    pub air_density: f64,
+    /// Physics timestep (s).
+    pub timestep: f64,
+    /// Shoulder angle at the start of the swing (rad; the arm behind the head).
+    pub windup: f64,
+    /// Standard deviation of the actuator noise on each angle (rad).
+    pub noise_angle: f64,
+    /// Standard deviation of the actuator noise on the velocity, as a fraction of it.
+    pub noise_velocity: f64,
+    /// Longest flight simulated (s).
+    pub max_flight_time: f64,
+    /// Seed of the actuator noise.
+    pub seed: u64,
+}
+
+impl Default for PitchWorldConfig {
+    /// A tennis ball, the default square, 1 ms steps, noise of 0.2° and 1 %.
+    fn default() -> Self {
+        PitchWorldConfig {
+            square: TargetSquare::default(),
+            cameras: SquareCameras::default(),
+            ranges: MotorRanges::default(),
+            ball_mass: 0.058,
+            ball_diameter: 0.067,
+            drag_coefficient: 0.55,
+            air_density: 1.204,
+            timestep: 0.001,
+            windup: bundled::PITCHER_REST[1],
+            noise_angle: 0.2f64.to_radians(),
+            noise_velocity: 0.01,
+            max_flight_time: 2.0,
+            seed: 0,
+        }
+    }
+}
+
+impl PitchWorldConfig {
+    /// Check every value; the error names the first bad one.
+    pub fn validate(&self) -> Result<(), EnvError> {
+        let bad = |key: &str, value: f64, why: &str| EnvError::BadConfigValue {
+            env: "pitch world".into(),
+            key: key.into(),
+            value: value.to_string(),
+            why: why.into(),
+        };
+        for (key, v) in [
+            ("ball_mass", self.ball_mass),
+            ("ball_diameter", self.ball_diameter),
+            ("timestep", self.timestep),
+            ("max_flight_time", self.max_flight_time),
+            ("air_density", self.air_density + 1.0),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(bad(key, v, "must be a positive number"));
+            }
+        }
+        for (key, v) in [
+            ("drag_coefficient", self.drag_coefficient),
+            ("noise_angle", self.noise_angle),
+            ("noise_velocity", self.noise_velocity),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(bad(key, v, "must be a non-negative number"));
+            }
+        }
+        if self.timestep > 0.01 {
+            return Err(bad("timestep", self.timestep, "at most 0.01 s"));
+        }
+        if !self.square.is_valid() {
+            return Err(bad(
+                "square",
+                self.square.distance,
+                "distance, width and height must be positive",
+            ));
+        }
+        if !self.ranges.is_valid() {
+            return Err(bad(
+                "ranges",
+                self.ranges.low[0],
+                "every range needs low < high",
+            ));
+        }
+        if self.ranges.low[0] <= 0.0 {
+            return Err(bad(
+                "velocity range",
+                self.ranges.low[0],
+                "velocities must be positive",
+            ));
+        }
+        if !(self.windup < self.ranges.low[2]) {
+            return Err(bad(
+                "windup",
+                self.windup,
+                "must lie behind the earliest release angle",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// What one pitch did, measured as the paper measures it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PitchOutcome {
+    /// The parameters asked for.
+    pub commanded: MotorParams,
+    /// The parameters the motors executed (with actuator noise).
+    pub applied: MotorParams,
+    /// Waist angle at release, as the encoder reads it (rad).
+    pub waist_angle: f64,
+    /// Where and how fast the ball left the hand (m, m/s).
+    pub release_point: [f64; 3],
+    /// Release velocity (m/s).
+    pub release_velocity: [f64; 3],
+    /// Where the ball crossed the square's plane (m), if it got there.
+    pub crossing: Option<[f64; 3]>,
+    /// The cameras' reading of the crossing.
+    pub reading: Option<CameraReading>,
+    /// Where the ball touched the floor first (m), if it fell short.
+    pub landing: Option<[f64; 3]>,
+    /// The ball's position in square coordinates: the cameras' reading when it reached the
+    /// plane; for a ball that fell short, the floor unfolded below the square (its
+    /// shortfall added to the bottom edge's height) so that distances stay continuous.
+    pub square: [f64; 2],
+    /// Whether the ball hit the square.
+    pub on_square: bool,
+    /// The board it hit (1–9).
+    pub board: Option<u8>,
+    /// Flight time from release to the plane or the floor (s).
+    pub flight_time: f64,
+    /// Ball positions from release on, every physics step (m).
+    pub trajectory: Vec<[f64; 3]>,
+}
+
+impl PitchOutcome {
+    /// Distance from `target` (square coordinates), the paper's accuracy error d.
+    pub fn distance_to(&self, target: [f64; 2]) -> f64 {
+        ((self.square[0] - target[0]).powi(2) + (self.square[1] - target[1]).powi(2)).sqrt()
+    }
+}
+
+/// The pitching game's world: the bundled pitcher on a fixed pelvis, a tennis ball held at
+/// its ball seat, the square, and two cameras. Every [`PitchWorld::pitch`] is one pitch of the
+/// real experiment — counted, with seeded actuator noise.
+#[derive(Debug)]
+pub struct PitchWorld {
+    config: PitchWorldConfig,
+    scene: Scene,
+    robot: RobotHandle,
+    ball: BodyHandle,
+    seat: LinkId,
+    start: SceneSnapshot,
+    rng: ChaCha8Rng,
+    pitches: u64,
+}
+
+/// Gain of the position loops that hold the waist and elbow (1/s).
+const HOLD_GAIN: f64 = 40.0;
+
+impl PitchWorld {
+    /// Build the world.
+    pub fn new(config: PitchWorldConfig) -> Result<PitchWorld, EnvError> {
+        config.validate()?;
+        let model: RobotModel = bundled::pitcher();
+        let world = WorldBuilder::new()
+            .timestep(config.timestep)
+            .solver_iterations(2)
+            .build()?;
+        let mut scene = Scene::new(world);
+        let controller = JointController {
+            mode: ControlMode::Velocity,
+            bandwidth: 80.0,
+            ..JointController::default()
+        };
+        let robot = scene.add_robot(
+            SimRobotBuilder::new(&model)
+                .controller(controller)
+                .initial(vec![0.0, config.windup, 0.0]),
+        )?;
+        let seat = model.link_id("pitcher_ball_seat")?;
+        let k = air_drag_constant(
+            config.ball_diameter,
+            config.drag_coefficient,
+            config.air_density,
+        );
+        let ball = scene.add_body(
+            BodyBuilder::new(Geometry::Sphere {
+                radius: config.ball_diameter / 2.0,
+            })
+            .mass(config.ball_mass)
+            .quadratic_drag(k)
+            .robot_contacts(false)
+            .color([0.85, 0.95, 0.2, 1.0])
+            .position([0.0, 0.0, 3.0]),
+        )?;
+        let start = scene.snapshot();
+        Ok(PitchWorld {
+            rng: ChaCha8Rng::seed_from_u64(config.seed),
+            config,
+            scene,
+            robot,
+            ball,
+            seat,
+            start,
+            pitches: 0,
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &PitchWorldConfig {
+        &self.config
+    }
+
+    /// Pitches thrown so far (each one is a pitch of the real robot: the cost of learning).
+    pub fn pitches(&self) -> u64 {
+        self.pitches
+    }
+
+    /// Re-seed the actuator noise.
+    pub fn reseed(&mut self, seed: u64) {
+        self.rng = ChaCha8Rng::seed_from_u64(seed);
+    }
+
+    /// Pitch with parameters in motor units. The motors execute them with actuator noise.
+    pub fn pitch(&mut self, params: &MotorParams) -> Result<PitchOutcome, EnvError> {
+        for (index, value) in params.to_array().into_iter().enumerate() {
+            if !value.is_finite() {
+                return Err(EnvError::ActionNotFinite { index, value });
+            }
+        }
+        let n = |rng: &mut ChaCha8Rng| -> f64 { StandardNormal.sample(rng) };
+        let (sa, sv) = (self.config.noise_angle, self.config.noise_velocity);
+        let (e0, e1, e2, e3) = (
+            n(&mut self.rng),
+            n(&mut self.rng),
+            n(&mut self.rng),
+            n(&mut self.rng),
+        );
+        let r = &self.config.ranges;
+        let clamp = |v: f64, i: usize| v.clamp(r.low[i], r.high[i]);
+        let commanded =
+            MotorParams::from_array(std::array::from_fn(|i| clamp(params.to_array()[i], i)));
+        let applied = MotorParams {
+            velocity: commanded.velocity * (1.0 + sv * e0),
+            waist: commanded.waist + sa * e1,
+            release: commanded.release + sa * e2,
+            elbow: (commanded.elbow + sa * e3).min(0.0),
+        };
+        self.pitches += 1;
+        self.simulate(commanded, applied)
+    }
+
+    /// Pitch with parameters scaled to [0, 1] by the motor ranges.
+    pub fn pitch_normalized(&mut self, x: &[f64; 4]) -> Result<PitchOutcome, EnvError> {
+        for (index, value) in x.iter().copied().enumerate() {
+            if !value.is_finite() {
+                return Err(EnvError::ActionNotFinite { index, value });
+            }
+        }
+        let p = self.config.ranges.denormalize(x);
+        self.pitch(&p)
+    }
+
+    fn simulate(
+        &mut self,
+        commanded: MotorParams,
+        applied: MotorParams,
+    ) -> Result<PitchOutcome, EnvError> {
+        let cfg = self.config.clone();
+        let dt = cfg.timestep;
+        let g = -9.81;
+        let radius = cfg.ball_diameter / 2.0;
+        self.scene.restore(&self.start);
+        self.scene.set_robot_state(
+            self.robot,
+            &[applied.waist, cfg.windup, applied.elbow],
+            &[0.0; 3],
+        )?;
+        let seat_state = |scene: &Scene, robot: RobotHandle, seat: LinkId| {
+            scene
+                .robot(robot)
+                .ok()
+                .and_then(|r| r.link_point_state(scene.world(), seat, [0.0; 3]))
+                .unwrap_or(([0.0; 3], [0.0; 3]))
+        };
+        let (mut p_prev, mut v_prev) = seat_state(&self.scene, self.robot, self.seat);
+        self.scene.set_body_state(self.ball, p_prev, v_prev);
+        let mut q_prev = [applied.waist, cfg.windup];
+        // The swing: until the shoulder passes the release angle (or stalls).
+        let max_swing_steps = (3.0 / dt) as usize;
+        let mut release = None;
+        for _ in 0..max_swing_steps {
+            let q = self.scene.robot(self.robot)?.state().q.clone();
+            let targets = [
+                HOLD_GAIN * (applied.waist - q[0]),
+                applied.velocity,
+                HOLD_GAIN * (applied.elbow - q[2]),
+            ];
+            self.scene.robot_mut(self.robot)?.set_targets(&targets)?;
+            self.scene.step()?;
+            let q_now = self.scene.robot(self.robot)?.state().q.clone();
+            let (p_now, v_now) = seat_state(&self.scene, self.robot, self.seat);
+            if q_now[1] >= applied.release {
+                // Release between the two steps, at the interpolated instant, then carry the
+                // ball ballistically over the rest of the step.
+                let a = ((applied.release - q_prev[1]) / (q_now[1] - q_prev[1])).clamp(0.0, 1.0);
+                let lerp = |x: [f64; 3], y: [f64; 3]| -> [f64; 3] {
+                    std::array::from_fn(|i| x[i] + a * (y[i] - x[i]))
+                };
+                let (p, v) = (lerp(p_prev, p_now), lerp(v_prev, v_now));
+                let tau = (1.0 - a) * dt;
+                let mut pb = p;
+                let mut vb = v;
+                for i in 0..3 {
+                    pb[i] += v[i] * tau;
+                }
+                pb[2] += 0.5 * g * tau * tau;
+                vb[2] += g * tau;
+                self.scene.set_body_state(self.ball, pb, vb);
+                let waist = q_prev[0] + a * (q_now[0] - q_prev[0]);
+                release = Some((p, v, waist, tau));
+                break;
+            }
+            self.scene.set_body_state(self.ball, p_now, v_now);
+            (p_prev, v_prev, q_prev) = (p_now, v_now, [q_now[0], q_now[1]]);
+        }
+        let Some((release_point, release_velocity, waist_angle, tau)) = release else {
+            // The arm never reached the release angle: the ball drops at the hand.
+            return Ok(self.outcome_without_flight(commanded, applied, p_prev, q_prev[0]));
+        };
+        // The flight: the arm brakes, the ball flies under gravity and drag.
+        let mut trajectory = vec![release_point];
+        let mut b_prev = self.ball_position();
+        trajectory.push(b_prev);
+        let mut t = tau;
+        let mut crossing = None;
+        let mut landing = None;
+        let max_steps = (cfg.max_flight_time / dt) as usize;
+        for _ in 0..max_steps {
+            let q = self.scene.robot(self.robot)?.state().q.clone();
+            let targets = [
+                HOLD_GAIN * (applied.waist - q[0]),
+                0.0,
+                HOLD_GAIN * (applied.elbow - q[2]),
+            ];
+            self.scene.robot_mut(self.robot)?.set_targets(&targets)?;
+            self.scene.step()?;
+            let b = self.ball_position();
+            if !b.iter().all(|v| v.is_finite()) {
+                return Err(EnvError::Sim(praxis_sim::SimError::InvalidParameter {
+                    field: "ball state",
+                    value: f64::NAN,
+                    why: "the ball's flight became non-finite",
+                }));
+            }
+            let x = cfg.square.distance;
+            if b_prev[0] < x && b[0] >= x {
+                let a = (x - b_prev[0]) / (b[0] - b_prev[0]);
+                let c: [f64; 3] = std::array::from_fn(|i| b_prev[i] + a * (b[i] - b_prev[i]));
+                t += a * dt;
+                trajectory.push(c);
+                crossing = Some(c);
+                break;
+            }
+            t += dt;
+            trajectory.push(b);
+            if b[2] <= radius + 1e-3 {
+                landing = Some(b);
+                break;
+            }
+            b_prev = b;
+        }
+        let (square, reading) = match (crossing, landing) {
+            (Some(c), _) => {
+                let r = cfg.cameras.read(&cfg.square, c);
+                (r.square, Some(r))
+            }
+            (None, Some(l)) => (Self::unfold(&cfg.square, l), None),
+            (None, None) => (Self::unfold(&cfg.square, b_prev), None),
+        };
+        let on_square = crossing.is_some() && TargetSquare::contains(square);
+        Ok(PitchOutcome {
+            commanded,
+            applied,
+            waist_angle,
+            release_point,
+            release_velocity,
+            crossing,
+            reading,
+            landing,
+            square,
+            on_square,
+            board: if on_square {
+                TargetSquare::board_at(square)
+            } else {
+                None
+            },
+            flight_time: t,
+            trajectory,
+        })
+    }
+
+    /// Square coordinates of a point on the floor short of the square: the floor unfolded
+    /// below the square's plane.
+    fn unfold(square: &TargetSquare, p: [f64; 3]) -> [f64; 2] {
+        let short = (square.distance - p[0]).max(0.0);
+        let [u, _] = square.to_square(p[1], 0.0);
+        [u, (square.top() + short) / square.height]
+    }
+
+    fn outcome_without_flight(
+        &self,
+        commanded: MotorParams,
+        applied: MotorParams,
+        at: [f64; 3],
+        waist: f64,
+    ) -> PitchOutcome {
+        let square = Self::unfold(&self.config.square, [at[0], at[1], 0.0]);
+        PitchOutcome {
+            commanded,
+            applied,
+            waist_angle: waist,
+            release_point: at,
+            release_velocity: [0.0; 3],
+            crossing: None,
+            reading: None,
+            landing: Some([at[0], at[1], 0.0]),
+            square,
+            on_square: false,
+            board: None,
+            flight_time: 0.0,
+            trajectory: vec![at],
+        }
+    }
+
+    fn ball_position(&self) -> [f64; 3] {
+        self.scene
+            .body(self.ball)
+            .map(|b| b.pose.translation.into())
+            .unwrap_or([f64::NAN; 3])
+    }
+
+    /// The scene (for rendering).
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+}

@@ -1,0 +1,165 @@
+//! Line plots, optionally with error bars.
+
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::{COLORS, Figure, extent, format_tick, render};
+use crate::ReportError;
+
+/// One line of a plot.
+#[derive(Debug, Clone)]
+pub struct Series {
+    /// Legend label.
+    pub label: String,
+    /// Points (x, y).
+    pub points: Vec<(f64, f64)>,
+}
+
+/// One line with an error bar (± one standard deviation, say) at each point.
+#[derive(Debug, Clone)]
+pub struct ErrorSeries {
+    /// Legend label.
+    pub label: String,
+    /// Points (x, y, error).
+    pub points: Vec<(f64, f64, f64)>,
+    /// Draw an error bar at every `bar_every`-th point (1: all).
+    pub bar_every: usize,
+}
+
+struct LinePlot<'a> {
+    title: &'a str,
+    x_label: &'a str,
+    y_label: &'a str,
+    series: Vec<ErrorSeries>,
+    log_y: bool,
+}
+
+/// Draw line series (log-scaled y when `log_y` and all y > 0); SVG or PNG by extension.
+pub fn line_plot(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+    log_y: bool,
+) -> Result<(), ReportError> {
+    let series = series
+        .iter()
+        .map(|s| ErrorSeries {
+            label: s.label.clone(),
+            points: s.points.iter().map(|&(x, y)| (x, y, 0.0)).collect(),
+            bar_every: 0,
+        })
+        .collect();
+    let fig = LinePlot {
+        title,
+        x_label,
+        y_label,
+        series,
+        log_y,
+    };
+    render(path, (800, 500), &fig)
+}
+
+/// Draw lines with error bars (the bars span y ± error); SVG or PNG by extension.
+pub fn error_bar_plot(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[ErrorSeries],
+    log_y: bool,
+) -> Result<(), ReportError> {
+    let fig = LinePlot {
+        title,
+        x_label,
+        y_label,
+        series: series.to_vec(),
+        log_y,
+    };
+    render(path, (800, 500), &fig)
+}
+
+impl Figure for LinePlot<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let pts = || {
+            self.series
+                .iter()
+                .flat_map(|s| s.points.iter())
+                .filter(|p| p.0.is_finite() && p.1.is_finite())
+        };
+        let (x0, x1) = extent(pts().map(|p| p.0));
+        let (mut y0, mut y1) = extent(pts().flat_map(|p| [p.1 - p.2.abs(), p.1 + p.2.abs()]));
+        let log = self.log_y && y0 > 0.0;
+        if !log {
+            let pad = 0.03 * (y1 - y0);
+            (y0, y1) = (y0 - pad, y1 + pad);
+        }
+        let mut builder = ChartBuilder::on(root);
+        builder
+            .caption(self.title, ("sans-serif", 22))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(70);
+        macro_rules! draw {
+            ($chart:expr) => {{
+                let mut chart = $chart.map_err(|e| e.to_string())?;
+                chart
+                    .configure_mesh()
+                    .x_desc(self.x_label)
+                    .y_desc(self.y_label)
+                    .x_label_formatter(&|v| format_tick(*v))
+                    .y_label_formatter(&|v| format_tick(*v))
+                    .draw()
+                    .map_err(|e| e.to_string())?;
+                for (i, s) in self.series.iter().enumerate() {
+                    let c = COLORS[i % COLORS.len()];
+                    let ok = |y: f64| y.is_finite() && (!log || y > 0.0);
+                    chart
+                        .draw_series(LineSeries::new(
+                            s.points
+                                .iter()
+                                .filter(|p| p.0.is_finite() && ok(p.1))
+                                .map(|p| (p.0, p.1)),
+                            c.stroke_width(2),
+                        ))
+                        .map_err(|e| e.to_string())?
+                        .label(s.label.clone())
+                        .legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                        });
+                    if s.bar_every > 0 {
+                        let bars = s
+                            .points
+                            .iter()
+                            .step_by(s.bar_every)
+                            .filter(|p| p.0.is_finite() && ok(p.1) && p.2.is_finite())
+                            .map(|&(x, y, e)| {
+                                let lo = if log {
+                                    (y - e.abs()).max(y * 1e-3)
+                                } else {
+                                    y - e.abs()
+                                };
+                                PathElement::new(vec![(x, lo), (x, y + e.abs())], c.stroke_width(1))
+                            });
+                        chart.draw_series(bars).map_err(|e| e.to_string())?;
+                    }
+                }
+                chart
+                    .configure_series_labels()
+                    .background_style(WHITE.mix(0.8))
+                    .border_style(BLACK)
+                    .draw()
+                    .map_err(|e| e.to_string())?;
+            }};
+        }
+        if log {
+            draw!(builder.build_cartesian_2d(x0..x1, (y0..y1).log_scale()));
+        } else {
+            draw!(builder.build_cartesian_2d(x0..x1, y0..y1));
+        }
+        Ok(())
+    }
+}
