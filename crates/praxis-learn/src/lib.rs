@@ -9,3 +9,4 @@
 
 pub mod blackbox;
 pub mod dbn;
+pub mod pitch;

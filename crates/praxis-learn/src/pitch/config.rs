@@ -1,0 +1,358 @@
+//! Every hyperparameter of the pitching experiment: the CLI's defaults and the saved
+//! `config.txt` (`key = value` lines, readable back with [`PitchConfig::parse`]).
+
+use praxis_env::tasks::pitch::{PitchWorldConfig, TargetSquare};
+
+use super::PitchError;
+
+/// The pitching experiment's configuration (defaults: the paper's values where it gives
+/// them).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PitchConfig {
+    /// Seed of everything: actuator noise, network initialisation, PSO, random targets.
+    pub seed: u64,
+    /// Actuator noise on each angle, standard deviation (degrees).
+    pub noise_angle_deg: f64,
+    /// Actuator noise on the velocity, standard deviation as a fraction of it.
+    pub noise_velocity: f64,
+    /// Distance of the square from the robot (m; paper: 1.40).
+    pub distance: f64,
+    /// Width and height of the square (m).
+    pub square_size: f64,
+    /// Height of the square's bottom edge (m).
+    pub square_bottom: f64,
+    /// System 1's hidden layers (paper: 3, 3, 3).
+    pub hidden: Vec<usize>,
+    /// RBM pretraining epochs (paper: 100).
+    pub pretrain_epochs: usize,
+    /// RBM learning rate (paper: 0.5).
+    pub pretrain_learning_rate: f64,
+    /// Gibbs steps of contrastive divergence (paper: 1).
+    pub cd_k: usize,
+    /// Back-propagation learning rate (paper: 0.5).
+    pub finetune_learning_rate: f64,
+    /// Back-propagation epochs each time System 1 is retrained.
+    pub finetune_epochs: usize,
+    /// PSO particles (paper: 3).
+    pub particles: usize,
+    /// PSO C1 (paper: 2).
+    pub c1: f64,
+    /// PSO C2 (paper: 2).
+    pub c2: f64,
+    /// Initial inertia weight ω₀.
+    pub inertia: f64,
+    /// Inertia decay per iteration (paper Eq 8: 0.95).
+    pub inertia_decay: f64,
+    /// Half-width of the box around System 1's output the swarm starts in (fraction of
+    /// each motor range).
+    pub spread: f64,
+    /// Growth of the waist's `spread` after each System 2 episode that failed on the same
+    /// target (1: none). Eq 9's waist term rewards a straight waist by more than a near miss
+    /// gains, so a swarm around a straight waist can settle on a straight miss; a wider
+    /// waist vicinity lets the next episode find the turned hit. Only the waist widens: the
+    /// other three parameters are redundant for the height, and keeping them near System 1's
+    /// output keeps every correction on the same smooth branch System 1 can learn.
+    pub waist_spread_growth: f64,
+    /// Velocity clamp (fraction of each motor range).
+    pub max_velocity: f64,
+    /// Most PSO iterations of one System 2 episode.
+    pub pso_iterations: usize,
+    /// A System 2 episode also stops after this many iterations without a better fitness.
+    pub pso_stall: usize,
+    /// Accuracy threshold for accepting a pitch (square units; paper: 0.015).
+    pub accept_distance: f64,
+    /// Training boards (paper: 1, 3, 5, 7, 9).
+    pub training_targets: Vec<u8>,
+    /// Most training rounds (each visits every unfinished training target once).
+    pub max_rounds: usize,
+    /// Hit radius for targets that are not board centres (square units).
+    pub hit_radius: f64,
+    /// Random points of the finer test.
+    pub random_points: usize,
+    /// Runs of the ANN-vs-DBN learning curves (paper: 10).
+    pub curve_runs: usize,
+    /// Epochs of the learning curves (paper: 1500).
+    pub curve_epochs: usize,
+    /// Whether to run the comparisons beyond the paper.
+    pub baselines: bool,
+}
+
+impl Default for PitchConfig {
+    fn default() -> Self {
+        PitchConfig {
+            seed: 0,
+            noise_angle_deg: 0.1,
+            noise_velocity: 0.002,
+            distance: 1.40,
+            square_size: 0.60,
+            square_bottom: 0.35,
+            hidden: vec![3, 3, 3],
+            pretrain_epochs: 100,
+            pretrain_learning_rate: 0.5,
+            cd_k: 1,
+            finetune_learning_rate: 0.5,
+            finetune_epochs: 50000,
+            particles: 3,
+            c1: 2.0,
+            c2: 2.0,
+            inertia: 0.9,
+            inertia_decay: 0.95,
+            spread: 0.05,
+            waist_spread_growth: 2.0,
+            max_velocity: 0.2,
+            pso_iterations: 30,
+            pso_stall: 8,
+            accept_distance: 0.015,
+            training_targets: vec![1, 3, 5, 7, 9],
+            max_rounds: 30,
+            hit_radius: 0.1,
+            random_points: 100,
+            curve_runs: 10,
+            curve_epochs: 1500,
+            baselines: true,
+        }
+    }
+}
+
+fn join<T: ToString>(v: &[T]) -> String {
+    v.iter()
+        .map(|x| x.to_string())
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+impl PitchConfig {
+    /// The world these settings describe.
+    pub fn world(&self) -> PitchWorldConfig {
+        let square = TargetSquare {
+            distance: self.distance,
+            width: self.square_size,
+            height: self.square_size,
+            bottom: self.square_bottom,
+            ..TargetSquare::default()
+        };
+        PitchWorldConfig {
+            square,
+            noise_angle: self.noise_angle_deg.to_radians(),
+            noise_velocity: self.noise_velocity,
+            seed: self.seed,
+            ..PitchWorldConfig::default()
+        }
+    }
+
+    /// Check every value; the error names the first bad one.
+    pub fn validate(&self) -> Result<(), PitchError> {
+        let bad = |key: &'static str, value: String, why: &str| PitchError::Config {
+            key,
+            value,
+            why: why.into(),
+        };
+        for (key, v) in [
+            ("pretrain_learning_rate", self.pretrain_learning_rate),
+            ("finetune_learning_rate", self.finetune_learning_rate),
+            ("accept_distance", self.accept_distance),
+            ("hit_radius", self.hit_radius),
+            ("distance", self.distance),
+            ("square_size", self.square_size),
+            ("inertia_decay", self.inertia_decay),
+            ("max_velocity", self.max_velocity),
+            ("waist_spread_growth", self.waist_spread_growth),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(bad(key, v.to_string(), "must be a positive number"));
+            }
+        }
+        for (key, v) in [
+            ("noise_angle_deg", self.noise_angle_deg),
+            ("noise_velocity", self.noise_velocity),
+            ("square_bottom", self.square_bottom),
+            ("c1", self.c1),
+            ("c2", self.c2),
+            ("inertia", self.inertia),
+            ("spread", self.spread),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(bad(key, v.to_string(), "must be a non-negative number"));
+            }
+        }
+        for (key, v) in [
+            ("particles", self.particles),
+            ("cd_k", self.cd_k),
+            ("pso_iterations", self.pso_iterations),
+            ("max_rounds", self.max_rounds),
+            ("finetune_epochs", self.finetune_epochs),
+            ("curve_epochs", self.curve_epochs),
+        ] {
+            if v == 0 {
+                return Err(bad(key, "0".into(), "must be at least 1"));
+            }
+        }
+        if self.hidden.is_empty() || self.hidden.contains(&0) {
+            return Err(bad(
+                "hidden",
+                join(&self.hidden),
+                "needs at least one hidden layer, none of zero width",
+            ));
+        }
+        if self.training_targets.is_empty() {
+            return Err(bad(
+                "training_targets",
+                String::new(),
+                "the target list is empty",
+            ));
+        }
+        if let Some(b) = self.training_targets.iter().find(|b| !(1..=9).contains(*b)) {
+            return Err(bad(
+                "training_targets",
+                b.to_string(),
+                "boards are numbered 1 to 9",
+            ));
+        }
+        self.world().validate().map_err(PitchError::from)?;
+        Ok(())
+    }
+
+    /// The resolved config as `key = value` entries.
+    pub fn entries(&self) -> Vec<(&'static str, String)> {
+        vec![
+            ("seed", self.seed.to_string()),
+            ("noise_angle_deg", self.noise_angle_deg.to_string()),
+            ("noise_velocity", self.noise_velocity.to_string()),
+            ("distance", self.distance.to_string()),
+            ("square_size", self.square_size.to_string()),
+            ("square_bottom", self.square_bottom.to_string()),
+            ("hidden", join(&self.hidden)),
+            ("pretrain_epochs", self.pretrain_epochs.to_string()),
+            (
+                "pretrain_learning_rate",
+                self.pretrain_learning_rate.to_string(),
+            ),
+            ("cd_k", self.cd_k.to_string()),
+            (
+                "finetune_learning_rate",
+                self.finetune_learning_rate.to_string(),
+            ),
+            ("finetune_epochs", self.finetune_epochs.to_string()),
+            ("particles", self.particles.to_string()),
+            ("c1", self.c1.to_string()),
+            ("c2", self.c2.to_string()),
+            ("inertia", self.inertia.to_string()),
+            ("inertia_decay", self.inertia_decay.to_string()),
+            ("spread", self.spread.to_string()),
+            ("waist_spread_growth", self.waist_spread_growth.to_string()),
+            ("max_velocity", self.max_velocity.to_string()),
+            ("pso_iterations", self.pso_iterations.to_string()),
+            ("pso_stall", self.pso_stall.to_string()),
+            ("accept_distance", self.accept_distance.to_string()),
+            ("training_targets", join(&self.training_targets)),
+            ("max_rounds", self.max_rounds.to_string()),
+            ("hit_radius", self.hit_radius.to_string()),
+            ("random_points", self.random_points.to_string()),
+            ("curve_runs", self.curve_runs.to_string()),
+            ("curve_epochs", self.curve_epochs.to_string()),
+            ("baselines", self.baselines.to_string()),
+        ]
+    }
+
+    /// The config as `config.txt` text.
+    pub fn to_text(&self) -> String {
+        self.entries()
+            .iter()
+            .map(|(k, v)| format!("{k} = {v}\n"))
+            .collect()
+    }
+
+    /// Read `key = value` lines (`#` comments and blank lines allowed) over the defaults;
+    /// `source` names the text in errors. The result is validated.
+    pub fn parse(text: &str, source: &str) -> Result<PitchConfig, PitchError> {
+        let mut c = PitchConfig::default();
+        for (i, raw) in text.lines().enumerate() {
+            let line = raw.split('#').next().unwrap_or("").trim();
+            if line.is_empty() {
+                continue;
+            }
+            let syntax = |why: String| PitchError::ConfigSyntax {
+                file: source.to_owned(),
+                line: i + 1,
+                why,
+            };
+            let (key, value) = line
+                .split_once('=')
+                .ok_or_else(|| syntax(format!("expected 'key = value', got '{line}'")))?;
+            let (key, value) = (key.trim(), value.trim());
+            let num = |v: &str| -> Result<f64, PitchError> {
+                v.parse::<f64>()
+                    .map_err(|_| syntax(format!("{key}: '{v}' is not a number")))
+            };
+            let int = |v: &str| -> Result<usize, PitchError> {
+                v.parse::<usize>()
+                    .map_err(|_| syntax(format!("{key}: '{v}' is not a whole number")))
+            };
+            let list = |v: &str| -> Result<Vec<usize>, PitchError> {
+                v.split(',')
+                    .map(str::trim)
+                    .filter(|s| !s.is_empty())
+                    .map(int)
+                    .collect()
+            };
+            match key {
+                "seed" => {
+                    c.seed = value
+                        .parse()
+                        .map_err(|_| syntax(format!("seed: '{value}' is not a whole number")))?
+                }
+                "noise_angle_deg" => c.noise_angle_deg = num(value)?,
+                "noise_velocity" => c.noise_velocity = num(value)?,
+                "distance" => c.distance = num(value)?,
+                "square_size" => c.square_size = num(value)?,
+                "square_bottom" => c.square_bottom = num(value)?,
+                "hidden" => c.hidden = list(value)?,
+                "pretrain_epochs" => c.pretrain_epochs = int(value)?,
+                "pretrain_learning_rate" => c.pretrain_learning_rate = num(value)?,
+                "cd_k" => c.cd_k = int(value)?,
+                "finetune_learning_rate" => c.finetune_learning_rate = num(value)?,
+                "finetune_epochs" => c.finetune_epochs = int(value)?,
+                "particles" => c.particles = int(value)?,
+                "c1" => c.c1 = num(value)?,
+                "c2" => c.c2 = num(value)?,
+                "inertia" => c.inertia = num(value)?,
+                "inertia_decay" => c.inertia_decay = num(value)?,
+                "spread" => c.spread = num(value)?,
+                "waist_spread_growth" => c.waist_spread_growth = num(value)?,
+                "max_velocity" => c.max_velocity = num(value)?,
+                "pso_iterations" => c.pso_iterations = int(value)?,
+                "pso_stall" => c.pso_stall = int(value)?,
+                "accept_distance" => c.accept_distance = num(value)?,
+                "training_targets" => {
+                    c.training_targets = list(value)?
+                        .into_iter()
+                        .map(|b| u8::try_from(b).unwrap_or(u8::MAX))
+                        .collect()
+                }
+                "max_rounds" => c.max_rounds = int(value)?,
+                "hit_radius" => c.hit_radius = num(value)?,
+                "random_points" => c.random_points = int(value)?,
+                "curve_runs" => c.curve_runs = int(value)?,
+                "curve_epochs" => c.curve_epochs = int(value)?,
+                "baselines" => {
+                    c.baselines = value
+                        .parse()
+                        .map_err(|_| syntax(format!("baselines: '{value}' is not true/false")))?
+                }
+                _ => {
+                    let known: Vec<&str> = PitchConfig::default()
+                        .entries()
+                        .iter()
+                        .map(|(k, _)| *k)
+                        .collect();
+                    return Err(syntax(format!(
+                        "unknown key '{key}' (known: {})",
+                        known.join(", ")
+                    )));
+                }
+            }
+        }
+        c.validate()?;
+        Ok(c)
+    }
+}

@@ -1,0 +1,170 @@
+//! Tests of System 1 alone: the nine boards, finer grids, any list of targets.
+
+use std::path::Path;
+
+use praxis_env::tasks::pitch::{PitchWorld, TargetSquare, fitness};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::{PitchError, PitchRecord, Stage, System1};
+
+/// One test pitch.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TestPitch {
+    /// The target.
+    pub target: [f64; 2],
+    /// Where the ball landed.
+    pub landed: [f64; 2],
+    /// Distance (square units).
+    pub distance: f64,
+    /// Whether it counts as a hit.
+    pub hit: bool,
+    /// The full record.
+    pub record: PitchRecord,
+}
+
+/// The result of a test.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TestResult {
+    /// The test's name.
+    pub name: String,
+    /// Its pitches.
+    pub pitches: Vec<TestPitch>,
+}
+
+impl TestResult {
+    /// Hits.
+    pub fn hits(&self) -> usize {
+        self.pitches.iter().filter(|p| p.hit).count()
+    }
+    /// Targets.
+    pub fn len(&self) -> usize {
+        self.pitches.len()
+    }
+    /// Whether it has no pitches.
+    pub fn is_empty(&self) -> bool {
+        self.pitches.is_empty()
+    }
+    /// Mean distance (square units).
+    pub fn mean_distance(&self) -> f64 {
+        self.pitches.iter().map(|p| p.distance).sum::<f64>() / self.len().max(1) as f64
+    }
+    /// Largest distance.
+    pub fn max_distance(&self) -> f64 {
+        self.pitches.iter().map(|p| p.distance).fold(0.0, f64::max)
+    }
+    /// Pitches within `d` of their target.
+    pub fn within(&self, d: f64) -> usize {
+        self.pitches.iter().filter(|p| p.distance <= d).count()
+    }
+}
+
+/// How a test pitch counts as a hit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum HitRule {
+    /// The ball is on the board whose centre is the target (the paper's final test).
+    Board,
+    /// The ball is within this distance of the target (square units).
+    Radius(f64),
+}
+
+/// Pitch once at each target with System 1 alone.
+pub fn test_targets(
+    name: &str,
+    s1: &System1,
+    world: &mut PitchWorld,
+    targets: &[[f64; 2]],
+    rule: HitRule,
+) -> Result<TestResult, PitchError> {
+    let mut pitches = Vec::with_capacity(targets.len());
+    for &t in targets {
+        let x = s1.predict(t);
+        let o = world.pitch_normalized(&x)?;
+        let d = o.distance_to(t);
+        let hit = match rule {
+            HitRule::Board => o.board.is_some() && o.board == TargetSquare::board_at(t),
+            HitRule::Radius(r) => d <= r,
+        };
+        let record = PitchRecord::new(
+            world.pitches(),
+            Stage::Test,
+            t,
+            x,
+            &o,
+            fitness(d, o.waist_angle),
+            hit,
+        );
+        pitches.push(TestPitch {
+            target: t,
+            landed: o.square,
+            distance: d,
+            hit,
+            record,
+        });
+    }
+    Ok(TestResult {
+        name: name.to_owned(),
+        pitches,
+    })
+}
+
+/// The nine board centres, 1–9.
+pub fn board_targets() -> Vec<[f64; 2]> {
+    (1..=9).filter_map(TargetSquare::board_center).collect()
+}
+
+/// The centres of an n × n grid over the square.
+pub fn grid_targets(n: usize) -> Vec<[f64; 2]> {
+    let c = |i: usize| (i as f64 + 0.5) / n as f64;
+    (0..n * n).map(|k| [c(k % n), c(k / n)]).collect()
+}
+
+/// `n` uniform random points of the square.
+pub fn random_targets(n: usize, seed: u64) -> Vec<[f64; 2]> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    (0..n)
+        .map(|_| [rng.random::<f64>(), rng.random::<f64>()])
+        .collect()
+}
+
+/// Read `x,y` targets (square coordinates) from a CSV with a header row.
+pub fn read_targets(path: &Path) -> Result<Vec<[f64; 2]>, PitchError> {
+    let text = std::fs::read_to_string(path).map_err(|e| PitchError::BadTargets {
+        path: path.to_owned(),
+        line: 0,
+        why: e.to_string(),
+    })?;
+    let mut out = Vec::new();
+    for (i, line) in text.lines().enumerate().skip(1) {
+        let line = line.trim();
+        if line.is_empty() {
+            continue;
+        }
+        let bad = |why: String| PitchError::BadTargets {
+            path: path.to_owned(),
+            line: i + 1,
+            why,
+        };
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        if cells.len() < 2 {
+            return Err(bad(format!("expected 'x,y', got '{line}'")));
+        }
+        let mut xy = [0.0; 2];
+        for k in 0..2 {
+            xy[k] = cells[k]
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| bad(format!("'{}' is not a finite number", cells[k])))?;
+        }
+        out.push(xy);
+    }
+    if out.is_empty() {
+        return Err(PitchError::BadTargets {
+            path: path.to_owned(),
+            line: 0,
+            why: "no targets (a header row, then one 'x,y' per line)".into(),
+        });
+    }
+    Ok(out)
+}

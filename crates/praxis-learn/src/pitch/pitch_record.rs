@@ -1,0 +1,134 @@
+//! One logged pitch (a row of `pitches.csv`).
+
+use praxis_env::tasks::pitch::PitchOutcome;
+
+/// Which part of the experiment threw a pitch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Stage {
+    /// System 1's proposal during training.
+    System1,
+    /// A System 2 (PSO) particle during training.
+    System2,
+    /// A test pitch (System 1 alone).
+    Test,
+    /// A pitch of a comparison method.
+    Baseline,
+}
+
+impl Stage {
+    /// The name in CSVs.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Stage::System1 => "system1",
+            Stage::System2 => "system2",
+            Stage::Test => "test",
+            Stage::Baseline => "baseline",
+        }
+    }
+
+    /// A number for CSV columns (0 system1, 1 system2, 2 test, 3 baseline).
+    pub fn code(self) -> f64 {
+        match self {
+            Stage::System1 => 0.0,
+            Stage::System2 => 1.0,
+            Stage::Test => 2.0,
+            Stage::Baseline => 3.0,
+        }
+    }
+}
+
+/// One pitch as the experiment logs it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PitchRecord {
+    /// The pitch's number in the world's count.
+    pub pitch: u64,
+    /// Who threw it.
+    pub stage: Stage,
+    /// The target (square coordinates).
+    pub target: [f64; 2],
+    /// Motor parameters scaled to [0, 1].
+    pub params: [f64; 4],
+    /// Where it landed (square coordinates).
+    pub landed: [f64; 2],
+    /// Distance to the target (square units).
+    pub distance: f64,
+    /// Waist angle at release (degrees).
+    pub waist_deg: f64,
+    /// Whether it hit the square.
+    pub on_square: bool,
+    /// Board hit (0: none).
+    pub board: u8,
+    /// Fitness (Eq 9).
+    pub fitness: f64,
+    /// Whether it was accepted (accurate and reasonable).
+    pub accepted: bool,
+}
+
+impl PitchRecord {
+    /// A record of outcome `o`.
+    pub fn new(
+        pitch: u64,
+        stage: Stage,
+        target: [f64; 2],
+        params: [f64; 4],
+        o: &PitchOutcome,
+        fitness: f64,
+        accepted: bool,
+    ) -> PitchRecord {
+        PitchRecord {
+            pitch,
+            stage,
+            target,
+            params,
+            landed: o.square,
+            distance: o.distance_to(target),
+            waist_deg: o.waist_angle.to_degrees(),
+            on_square: o.on_square,
+            board: o.board.unwrap_or(0),
+            fitness,
+            accepted,
+        }
+    }
+
+    /// CSV header of [`PitchRecord::row`].
+    pub const HEADER: [&'static str; 16] = [
+        "pitch",
+        "stage",
+        "target_x",
+        "target_y",
+        "velocity",
+        "waist",
+        "release",
+        "elbow",
+        "landed_x",
+        "landed_y",
+        "distance",
+        "waist_deg",
+        "on_square",
+        "board",
+        "fitness",
+        "accepted",
+    ];
+
+    /// The record as numbers (stage as its code: 0 system1, 1 system2, 2 test, 3 baseline).
+    pub fn row(&self) -> Vec<f64> {
+        vec![
+            self.pitch as f64,
+            self.stage.code(),
+            self.target[0],
+            self.target[1],
+            self.params[0],
+            self.params[1],
+            self.params[2],
+            self.params[3],
+            self.landed[0],
+            self.landed[1],
+            self.distance,
+            self.waist_deg,
+            f64::from(u8::from(self.on_square)),
+            f64::from(self.board),
+            self.fitness,
+            f64::from(u8::from(self.accepted)),
+        ]
+    }
+}
