@@ -24,6 +24,17 @@ enum Command {
     /// Environments: list, run episodes, benchmark.
     #[command(subcommand)]
     Env(commands::env::EnvCommand),
+    /// The pitching game (seed 000): cognition learning with a DBN and PSO. Without a
+    /// subcommand, runs the whole experiment on the bundled defaults.
+    #[command(args_conflicts_with_subcommands = true)]
+    Pitch {
+        /// What to do (default: the whole experiment).
+        #[command(subcommand)]
+        command: Option<commands::pitch::PitchCommand>,
+        /// Settings of the whole experiment when no subcommand is given.
+        #[command(flatten)]
+        args: commands::pitch::TrainArgs,
+    },
     /// Black-box optimisation of the IK network's weights (thesis Algorithm 3.2).
     #[command(subcommand)]
     Blackbox(commands::blackbox::BlackboxCommand),
@@ -39,6 +50,7 @@ fn main() -> ExitCode {
         Some(Command::Bench(cmd)) => commands::bench::run(cmd),
         Some(Command::Env(cmd)) => commands::env::run(cmd),
         Some(Command::Blackbox(cmd)) => commands::blackbox::run(cmd),
+        Some(Command::Pitch { command, args }) => commands::pitch::run(command, args),
         // The main job on bundled defaults.
         None => commands::robot::run(commands::robot::RobotCommand::Demo(Default::default())),
     };

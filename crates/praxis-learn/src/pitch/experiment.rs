@@ -1,1 +1,596 @@
+//! The whole experiment of seed 000 in one run folder: training, the final and finer tests,
+//! Fig 11 (ANN vs DBN learning curves), Fig 12 (PSO fitness), Fig 13 (hit map), the
+//! comparisons, CSVs and a Markdown summary.
 
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use praxis_env::tasks::pitch::PitchWorld;
+use praxis_report::{
+    BoxGroup, ErrorSeries, HitMap, HitMark, RunDir, Series, box_plot, error_bar_plot, hit_map,
+    line_plot,
+};
+
+use super::baselines::{self, BaselineResult};
+use super::{
+    HitRule, NetworkKind, PitchConfig, PitchError, PitchRecord, System1, TestResult, board_targets,
+    grid_targets, random_targets, test_targets, train,
+};
+
+/// The headline numbers of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExperimentSummary {
+    /// The run folder.
+    pub run_dir: PathBuf,
+    /// Final test hits (of 9).
+    pub final_hits: usize,
+    /// Pitches spent in training.
+    pub training_pitches: u64,
+    /// Whether System 1 alone hit every training target within the acceptance distance.
+    pub completed: bool,
+    /// 5 × 5 grid hits (of 25).
+    pub grid_hits: usize,
+    /// Random-point hits.
+    pub random_hits: usize,
+    /// Random points tested.
+    pub random_total: usize,
+    /// The comparisons.
+    pub baselines: Vec<BaselineResult>,
+}
+
+/// Write a test's pitches (`NAME.csv`) and its hit map (`NAME.png`).
+pub fn write_test(run: &RunDir, name: &str, title: &str, r: &TestResult) -> Result<(), PitchError> {
+    let rows: Vec<Vec<f64>> = r.pitches.iter().map(|p| p.record.row()).collect();
+    run.write_csv(&format!("{name}.csv"), &PitchRecord::HEADER, &rows)?;
+    let map = HitMap {
+        title: format!("{title}: {}/{} hits", r.hits(), r.len()),
+        grid: 3,
+        marks: r
+            .pitches
+            .iter()
+            .map(|p| HitMark {
+                target: p.target,
+                landed: p.landed,
+                hit: p.hit,
+            })
+            .collect(),
+    };
+    hit_map(&run.file(&format!("{name}.png")), &map)?;
+    Ok(())
+}
+
+fn mean_sd(xs: &[f64]) -> (f64, f64) {
+    let n = xs.len().max(1) as f64;
+    let m = xs.iter().sum::<f64>() / n;
+    let v = xs.iter().map(|x| (x - m).powi(2)).sum::<f64>() / n;
+    (m, v.sqrt())
+}
+
+/// Run everything into `dir`; `progress(stage, pitches)` is told what is going on.
+pub fn run_experiment(
+    cfg: &PitchConfig,
+    dir: &Path,
+    progress: &mut dyn FnMut(&str, u64),
+) -> Result<ExperimentSummary, PitchError> {
+    cfg.validate()?;
+    let run = RunDir::create(dir)?;
+    run.write_config(&cfg.entries())?;
+    let mut world = PitchWorld::new(cfg.world())?;
+
+    // Training: the cognition loop.
+    let training = train(cfg, &mut world, &mut |n| progress("training", n))?;
+    training.system1.save(cfg, &run.file("model"))?;
+    let rows: Vec<Vec<f64>> = training.log.iter().map(PitchRecord::row).collect();
+    run.write_csv("training_pitches.csv", &PitchRecord::HEADER, &rows)?;
+    let rows: Vec<Vec<f64>> = training
+        .data
+        .iter()
+        .map(|e| {
+            let mut r = e.landed.to_vec();
+            r.extend(e.params);
+            r
+        })
+        .collect();
+    run.write_csv(
+        "training_data.csv",
+        &[
+            "landed_x", "landed_y", "velocity", "waist", "release", "elbow",
+        ],
+        &rows,
+    )?;
+
+    // Fig 12: PSO fitness per iteration, every System 2 episode.
+    let mut rows = Vec::new();
+    for (e, (board, ep)) in training.episodes.iter().enumerate() {
+        for (i, (b, m)) in ep.best_fitness.iter().zip(&ep.mean_fitness).enumerate() {
+            rows.push(vec![e as f64, f64::from(*board), (i + 1) as f64, *b, *m]);
+        }
+    }
+    run.write_csv(
+        "pso_fitness.csv",
+        &[
+            "episode",
+            "board",
+            "iteration",
+            "best_fitness",
+            "mean_fitness",
+        ],
+        &rows,
+    )?;
+    let mut seen = Vec::new();
+    let series: Vec<Series> = training
+        .episodes
+        .iter()
+        .filter(|(b, _)| {
+            let first = !seen.contains(b);
+            seen.push(*b);
+            first
+        })
+        .map(|(b, ep)| Series {
+            label: format!("target {b}"),
+            points: ep
+                .best_fitness
+                .iter()
+                .enumerate()
+                .map(|(i, f)| ((i + 1) as f64, *f))
+                .collect(),
+        })
+        .collect();
+    line_plot(
+        &run.file("fig12_pso_fitness.png"),
+        "Fig 12: System 2 (PSO) best fitness, first episode per target",
+        "iteration",
+        "fitness (Eq 9)",
+        &series,
+        false,
+    )?;
+
+    // Final and finer tests: System 1 alone.
+    progress("testing", world.pitches());
+    let s1 = &training.system1;
+    let final_test = test_targets("final", s1, &mut world, &board_targets(), HitRule::Board)?;
+    write_test(&run, "final_test", "Final test (Fig 13)", &final_test)?;
+    let grid = test_targets(
+        "grid",
+        s1,
+        &mut world,
+        &grid_targets(5),
+        HitRule::Radius(cfg.hit_radius),
+    )?;
+    write_test(&run, "grid_test", "5 x 5 grid", &grid)?;
+    let random = test_targets(
+        "random",
+        s1,
+        &mut world,
+        &random_targets(cfg.random_points, cfg.seed ^ 0xF00D),
+        HitRule::Radius(cfg.hit_radius),
+    )?;
+    write_test(&run, "random_test", "Random points", &random)?;
+
+    // Fig 11: ANN vs DBN on the experience System 1 was trained with.
+    progress("learning curves", world.pitches());
+    let checkpoints: Vec<usize> = [200, 500, 1000, 1500]
+        .into_iter()
+        .filter(|&c| c <= cfg.curve_epochs)
+        .collect();
+    let mut curves = [Vec::new(), Vec::new()];
+    for r in 0..cfg.curve_runs {
+        for (k, kind) in [NetworkKind::Ann, NetworkKind::Dbn].into_iter().enumerate() {
+            let seed = cfg.seed.wrapping_add(1000 + r as u64);
+            let (_, curve) = System1::fit(cfg, kind, &training.data, cfg.curve_epochs, seed);
+            curves[k].push(curve);
+        }
+    }
+    let mut rows = Vec::new();
+    let mut stats = [Vec::new(), Vec::new()];
+    for e in 0..cfg.curve_epochs {
+        let mut row = vec![(e + 1) as f64];
+        for k in 0..2 {
+            let at: Vec<f64> = curves[k].iter().filter_map(|c| c.get(e).copied()).collect();
+            let (m, s) = mean_sd(&at);
+            stats[k].push(((e + 1) as f64, m, s));
+            row.extend([m, s]);
+        }
+        rows.push(row);
+    }
+    if !training.data.is_empty() && cfg.curve_runs > 0 {
+        run.write_csv(
+            "learning_curves.csv",
+            &[
+                "epoch",
+                "ann_rmse_mean",
+                "ann_rmse_sd",
+                "dbn_rmse_mean",
+                "dbn_rmse_sd",
+            ],
+            &rows,
+        )?;
+        let bar_every = (cfg.curve_epochs / 15).max(1);
+        let es = |k: usize, label: &str| ErrorSeries {
+            label: label.into(),
+            points: stats[k].clone(),
+            bar_every,
+        };
+        let plain = |k: usize, label: &str| Series {
+            label: label.into(),
+            points: stats[k].iter().map(|p| (p.0, p.1)).collect(),
+        };
+        line_plot(
+            &run.file("fig11a_learning_curves.png"),
+            &format!("Fig 11(a): mean RMSE of {} runs", cfg.curve_runs),
+            "epoch",
+            "RMSE",
+            &[plain(0, "ANN"), plain(1, "DBN")],
+            true,
+        )?;
+        error_bar_plot(
+            &run.file("fig11b_ann.png"),
+            "Fig 11(b): ANN, mean ± 1 sd",
+            "epoch",
+            "RMSE",
+            &[es(0, "ANN")],
+            false,
+        )?;
+        error_bar_plot(
+            &run.file("fig11c_dbn.png"),
+            "Fig 11(c): DBN, mean ± 1 sd",
+            "epoch",
+            "RMSE",
+            &[es(1, "DBN")],
+            false,
+        )?;
+        let groups: Vec<BoxGroup> = checkpoints
+            .iter()
+            .map(|&c| BoxGroup {
+                label: format!("epoch {c}"),
+                samples: (0..2)
+                    .map(|k| {
+                        curves[k]
+                            .iter()
+                            .filter_map(|cv| cv.get(c - 1).copied())
+                            .collect()
+                    })
+                    .collect(),
+            })
+            .collect();
+        box_plot(
+            &run.file("fig11_boxplots.png"),
+            "Fig 11: RMSE at checkpoint epochs",
+            "",
+            "RMSE",
+            &["ANN", "DBN"],
+            &groups,
+        )?;
+    }
+
+    // Beyond the paper: the same world and seed for every method.
+    let mut results = Vec::new();
+    if cfg.baselines {
+        type Method = fn(&PitchConfig, &mut PitchWorld) -> Result<BaselineResult, PitchError>;
+        let methods: [(&str, Method); 3] = [
+            ("PSO alone", baselines::pso_alone),
+            ("System 1 on random pitches", baselines::random_system1),
+            ("ballistics + residual", baselines::ballistic_residual),
+        ];
+        for (name, method) in methods {
+            progress(name, 0);
+            let mut w = PitchWorld::new(cfg.world())?;
+            results.push(method(cfg, &mut w)?);
+        }
+        let rows: Vec<Vec<f64>> = results
+            .iter()
+            .enumerate()
+            .map(|(i, r)| {
+                vec![
+                    i as f64,
+                    r.pitches as f64,
+                    r.hits as f64,
+                    f64::from(u8::from(r.reached)),
+                ]
+            })
+            .collect();
+        run.write_csv(
+            "baselines.csv",
+            &["method", "pitches", "hits", "reached"],
+            &rows,
+        )?;
+    }
+
+    let summary = ExperimentSummary {
+        run_dir: dir.to_owned(),
+        final_hits: final_test.hits(),
+        training_pitches: training.pitches,
+        completed: training.completed,
+        grid_hits: grid.hits(),
+        random_hits: random.hits(),
+        random_total: random.len(),
+        baselines: results,
+    };
+    let md = summary_markdown(
+        cfg,
+        &training,
+        &final_test,
+        &grid,
+        &random,
+        &stats,
+        &checkpoints,
+        &summary,
+    );
+    praxis_report::write_atomic(&run.file("summary.md"), md.as_bytes())?;
+    run.write_csv(
+        "metrics.csv",
+        &[
+            "final_hits",
+            "training_pitches",
+            "completed",
+            "grid_hits",
+            "random_hits",
+            "random_total",
+            "final_mean_distance",
+            "grid_mean_distance",
+            "random_mean_distance",
+        ],
+        &[vec![
+            summary.final_hits as f64,
+            summary.training_pitches as f64,
+            f64::from(u8::from(summary.completed)),
+            summary.grid_hits as f64,
+            summary.random_hits as f64,
+            summary.random_total as f64,
+            final_test.mean_distance(),
+            grid.mean_distance(),
+            random.mean_distance(),
+        ]],
+    )?;
+    Ok(summary)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn summary_markdown(
+    cfg: &PitchConfig,
+    training: &super::Training,
+    final_test: &TestResult,
+    grid: &TestResult,
+    random: &TestResult,
+    stats: &[Vec<(f64, f64, f64)>; 2],
+    checkpoints: &[usize],
+    s: &ExperimentSummary,
+) -> String {
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "# Pitching game (seed 000): cognition learning, seed {}\n",
+        cfg.seed
+    );
+    let _ = writeln!(
+        md,
+        "Trained on boards {:?}; System 1 alone {} every training board within d ≤ {} after {} rounds and **{} pitches** ({} System 2 episodes, {} accepted pitches in System 1's data).\n",
+        cfg.training_targets,
+        if training.completed {
+            "hit"
+        } else {
+            "did not yet hit"
+        },
+        cfg.accept_distance,
+        training.rounds,
+        training.pitches,
+        training.episodes.len(),
+        training.data.len()
+    );
+    let _ = writeln!(md, "## Tests (System 1 alone, one pitch per target)\n");
+    let _ = writeln!(
+        md,
+        "| test | hits | mean d | max d | within {} |",
+        cfg.accept_distance
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|");
+    for (r, rule) in [
+        (final_test, "on the target's board".to_string()),
+        (grid, format!("d ≤ {}", cfg.hit_radius)),
+        (random, format!("d ≤ {}", cfg.hit_radius)),
+    ] {
+        let _ = writeln!(
+            md,
+            "| {} ({rule}) | {}/{} | {:.4} | {:.4} | {} |",
+            r.name,
+            r.hits(),
+            r.len(),
+            r.mean_distance(),
+            r.max_distance(),
+            r.within(cfg.accept_distance)
+        );
+    }
+    let _ = writeln!(
+        md,
+        "\nFinal test: `final test: hits {}/9` (paper: 9/9). Hit map: `final_test.png` (Fig 13).\n",
+        s.final_hits
+    );
+    if !stats[0].is_empty() && !training.data.is_empty() {
+        let _ = writeln!(
+            md,
+            "## Fig 11: ANN vs DBN ({} runs, {} epochs)\n",
+            cfg.curve_runs, cfg.curve_epochs
+        );
+        let _ = writeln!(
+            md,
+            "| epoch | ANN RMSE (mean ± sd) | DBN RMSE (mean ± sd) |"
+        );
+        let _ = writeln!(md, "|---|---|---|");
+        for &c in checkpoints {
+            let (a, d) = (stats[0][c - 1], stats[1][c - 1]);
+            let _ = writeln!(
+                md,
+                "| {c} | {:.4} ± {:.4} | {:.4} ± {:.4} |",
+                a.1, a.2, d.1, d.2
+            );
+        }
+        let _ = writeln!(md);
+    }
+    if !s.baselines.is_empty() {
+        let _ = writeln!(
+            md,
+            "## Beyond the paper: pitches to 9/9 on the same world and seed\n"
+        );
+        let _ = writeln!(md, "| method | pitches | last nine-board test | how |");
+        let _ = writeln!(md, "|---|---|---|---|");
+        let _ = writeln!(
+            md,
+            "| cognition learning (DBN + PSO) | {} | {}/9 | training to the paper's criterion, then the final test |",
+            s.training_pitches + 9,
+            s.final_hits
+        );
+        for b in &s.baselines {
+            let _ = writeln!(
+                md,
+                "| {} | {} | {}/9{} | {} |",
+                b.name,
+                b.pitches,
+                b.hits,
+                if b.reached { "" } else { " (budget spent)" },
+                b.note
+            );
+        }
+        let _ = writeln!(md);
+    }
+    let _ = writeln!(
+        md,
+        "Files: `config.txt`, `model/`, `training_pitches.csv`, `training_data.csv`, `pso_fitness.csv`, `final_test.csv`, `grid_test.csv`, `random_test.csv`, `learning_curves.csv`, `baselines.csv`, `metrics.csv`, `fig11a_learning_curves.png`, `fig11b_ann.png`, `fig11c_dbn.png`, `fig11_boxplots.png`, `fig12_pso_fitness.png`, `final_test.png`, `grid_test.png`, `random_test.png`."
+    );
+    md
+}
+
+/// A numeric CSV written by this module: its header and rows.
+fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), PitchError> {
+    let bad = |line: usize, why: String| PitchError::BadModel {
+        path: path.to_owned(),
+        why: if line == 0 {
+            why
+        } else {
+            format!("line {line}: {why}")
+        },
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| bad(0, e.to_string()))?;
+    let mut lines = text.lines();
+    let header: Vec<String> = lines
+        .next()
+        .ok_or_else(|| bad(0, "empty file".into()))?
+        .split(',')
+        .map(str::to_owned)
+        .collect();
+    let mut rows = Vec::new();
+    for (i, l) in lines.enumerate() {
+        let row: Result<Vec<f64>, _> = l.split(',').map(str::parse::<f64>).collect();
+        let row = row.map_err(|_| bad(i + 2, format!("not numbers: '{l}'")))?;
+        if row.len() != header.len() {
+            return Err(bad(
+                i + 2,
+                format!("{} cells, header has {}", row.len(), header.len()),
+            ));
+        }
+        rows.push(row);
+    }
+    Ok((header, rows))
+}
+
+/// Redraw a run's figures from its CSVs (hit maps, Fig 11 a–c, Fig 12) and return its
+/// `summary.md`. Files a run did not write (e.g. no comparisons) are skipped.
+pub fn redraw(dir: &Path) -> Result<String, PitchError> {
+    let summary_path = dir.join("summary.md");
+    let summary = std::fs::read_to_string(&summary_path).map_err(|e| PitchError::BadModel {
+        path: summary_path.clone(),
+        why: format!("{e} (is this a `praxis pitch` run folder?)"),
+    })?;
+    let run = RunDir::create(dir)?;
+    for (name, title) in [
+        ("final_test", "Final test (Fig 13)"),
+        ("grid_test", "5 x 5 grid"),
+        ("random_test", "Random points"),
+    ] {
+        let path = run.file(&format!("{name}.csv"));
+        if !path.exists() {
+            continue;
+        }
+        let (_, rows) = read_csv(&path)?;
+        // Columns of PitchRecord::HEADER: target 2-3, landed 8-9, accepted (= hit) 15.
+        let marks: Vec<HitMark> = rows
+            .iter()
+            .map(|r| HitMark {
+                target: [r[2], r[3]],
+                landed: [r[8], r[9]],
+                hit: r[15] > 0.5,
+            })
+            .collect();
+        let hits = marks.iter().filter(|m| m.hit).count();
+        let map = HitMap {
+            title: format!("{title}: {hits}/{} hits", marks.len()),
+            grid: 3,
+            marks,
+        };
+        hit_map(&run.file(&format!("{name}.png")), &map)?;
+    }
+    let curves = run.file("learning_curves.csv");
+    if curves.exists() {
+        let (_, rows) = read_csv(&curves)?;
+        let bar_every = (rows.len() / 15).max(1);
+        let col = |k: usize| -> Vec<(f64, f64, f64)> {
+            rows.iter()
+                .map(|r| (r[0], r[1 + 2 * k], r[2 + 2 * k]))
+                .collect()
+        };
+        let plain = |k: usize, label: &str| Series {
+            label: label.into(),
+            points: col(k).iter().map(|p| (p.0, p.1)).collect(),
+        };
+        line_plot(
+            &run.file("fig11a_learning_curves.png"),
+            "Fig 11(a): mean RMSE",
+            "epoch",
+            "RMSE",
+            &[plain(0, "ANN"), plain(1, "DBN")],
+            true,
+        )?;
+        for (k, file, label) in [(0, "fig11b_ann.png", "ANN"), (1, "fig11c_dbn.png", "DBN")] {
+            error_bar_plot(
+                &run.file(file),
+                &format!("Fig 11: {label}, mean ± 1 sd"),
+                "epoch",
+                "RMSE",
+                &[ErrorSeries {
+                    label: label.into(),
+                    points: col(k),
+                    bar_every,
+                }],
+                false,
+            )?;
+        }
+    }
+    let pso = run.file("pso_fitness.csv");
+    if pso.exists() {
+        let (_, rows) = read_csv(&pso)?;
+        let mut series: Vec<Series> = Vec::new();
+        let mut boards: Vec<(f64, f64)> = Vec::new();
+        for r in &rows {
+            let (episode, board) = (r[0], r[1]);
+            if let Some(k) = boards.iter().position(|b| b.1 == board) {
+                if boards[k].0 == episode {
+                    series[k].points.push((r[2], r[3]));
+                }
+            } else {
+                boards.push((episode, board));
+                series.push(Series {
+                    label: format!("target {board}"),
+                    points: vec![(r[2], r[3])],
+                });
+            }
+        }
+        line_plot(
+            &run.file("fig12_pso_fitness.png"),
+            "Fig 12: System 2 (PSO) best fitness, first episode per target",
+            "iteration",
+            "fitness (Eq 9)",
+            &series,
+            false,
+        )?;
+    }
+    Ok(summary)
+}

@@ -16,7 +16,7 @@ pub use self::evaluation::{
     HitRule, TestPitch, TestResult, board_targets, grid_targets, random_targets, read_targets,
     test_targets,
 };
-// EXP pub use self::experiment::{ExperimentSummary, run_experiment, write_test};
+pub use self::experiment::{ExperimentSummary, redraw, run_experiment, write_test};
 pub use self::pitch_record::{PitchRecord, Stage};
 pub use self::system1::{Experience, NetworkKind, System1};
 pub use self::system2::{System2Episode, accepted, remember, system2};
@@ -25,7 +25,7 @@ pub mod baselines;
 mod cognition;
 mod config;
 mod evaluation;
-// EXP mod experiment;
+mod experiment;
 mod pitch_record;
 mod system1;
 mod system2;

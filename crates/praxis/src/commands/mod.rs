@@ -3,6 +3,7 @@
 pub mod bench;
 pub mod blackbox;
 pub mod env;
+pub mod pitch;
 pub mod robot;
 
 /// Exit code of an error: 1 when a solver ran and found no solution, 2 for bad input.
@@ -57,6 +58,16 @@ pub fn progress_bar(len: u64, unit: &str) -> indicatif::ProgressBar {
         "{{bar:40}} {{pos}}/{{len}} {unit} {{elapsed}} {{msg}}"
     ))
     .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+    bar.set_style(style);
+    bar
+}
+
+/// A spinner on stderr for work of unknown length; hidden when stderr is not a terminal.
+pub fn spinner() -> indicatif::ProgressBar {
+    let bar =
+        indicatif::ProgressBar::with_draw_target(None, indicatif::ProgressDrawTarget::stderr());
+    let style = indicatif::ProgressStyle::with_template("{spinner} {elapsed} {msg}")
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner());
     bar.set_style(style);
     bar
 }

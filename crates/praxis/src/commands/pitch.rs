@@ -1,0 +1,230 @@
+//! `praxis pitch …`: the pitching game of seed 000 (cognition learning: DBN System 1,
+//! inertia-weight PSO System 2).
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use clap::{Args, Subcommand};
+use praxis_env::tasks::pitch::PitchWorld;
+use praxis_learn::pitch::{
+    self, HitRule, PitchConfig, System1, board_targets, read_targets, test_targets,
+};
+
+/// Pitching subcommands; without one, the whole experiment runs on the bundled defaults.
+#[derive(Debug, Subcommand)]
+pub enum PitchCommand {
+    /// Run the experiment (training, tests, Fig 11–13, comparisons) from a config.
+    Train(TrainArgs),
+    /// The final test of a trained System 1: one pitch at each of the nine boards.
+    Test(ModelArgs),
+    /// Pitch at any list of targets (CSV `x,y` in square coordinates, header row).
+    Eval(EvalArgs),
+    /// Print a run's summary and redraw its figures from its CSVs.
+    Report(ReportArgs),
+}
+
+/// The experiment's settings: a config file and `key=value` overrides.
+#[derive(Debug, Args, Default)]
+pub struct TrainArgs {
+    /// A config file of `key = value` lines (a run's `config.txt` works); defaults otherwise.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Override one setting, `key=value` (repeatable; keys as in config.txt).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Seed (overrides the config's).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Run folder (default runs/pitch-<timestamp>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// A trained model.
+#[derive(Debug, Args)]
+pub struct ModelArgs {
+    /// A run folder or its model/ folder.
+    #[arg(long)]
+    pub model: PathBuf,
+    /// Seed of the actuator noise of these pitches (default: the training seed + 1).
+    #[arg(long)]
+    pub seed: Option<u64>,
+}
+
+/// Arguments of `pitch eval`.
+#[derive(Debug, Args)]
+pub struct EvalArgs {
+    /// A run folder or its model/ folder.
+    #[arg(long)]
+    pub model: PathBuf,
+    /// CSV of targets: a header row, then `x,y` per line (square coordinates, [0, 1]²).
+    #[arg(long)]
+    pub targets: PathBuf,
+    /// A pitch hits when it lands within this distance of its target (square units;
+    /// default: the model's `hit_radius`).
+    #[arg(long)]
+    pub hit_radius: Option<f64>,
+    /// Seed of the actuator noise (default: the training seed + 1).
+    #[arg(long)]
+    pub seed: Option<u64>,
+}
+
+/// Arguments of `pitch report`.
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// The run folder.
+    pub dir: PathBuf,
+}
+
+/// Run a pitch subcommand (`None`: the whole experiment with `args`).
+pub fn run(cmd: Option<PitchCommand>, args: TrainArgs) -> Result<()> {
+    match cmd {
+        None => experiment(args),
+        Some(PitchCommand::Train(a)) => experiment(a),
+        Some(PitchCommand::Test(a)) => test(a),
+        Some(PitchCommand::Eval(a)) => eval(a),
+        Some(PitchCommand::Report(a)) => report(a),
+    }
+}
+
+/// The config from a file, `--set` overrides and `--seed`.
+fn resolve(a: &TrainArgs) -> Result<PitchConfig> {
+    let (mut text, source) = match &a.config {
+        Some(p) => (
+            std::fs::read_to_string(p).with_context(|| format!("cannot read {}", p.display()))?,
+            p.display().to_string(),
+        ),
+        None => (String::new(), "defaults".to_string()),
+    };
+    for s in &a.set {
+        let (k, v) = s
+            .split_once('=')
+            .with_context(|| format!("--set {s}: expected KEY=VALUE"))?;
+        text.push_str(&format!("\n{} = {}", k.trim(), v.trim()));
+    }
+    if let Some(seed) = a.seed {
+        text.push_str(&format!("\nseed = {seed}"));
+    }
+    Ok(PitchConfig::parse(&text, &source)?)
+}
+
+/// `YYYYMMDD-HHMMSS` (UTC) of now.
+fn timestamp() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    let (days, rem) = ((secs / 86_400) as i64, secs % 86_400);
+    // Civil date from days since 1970-01-01 (Howard Hinnant's algorithm).
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!(
+        "{y:04}{m:02}{d:02}-{:02}{:02}{:02}",
+        rem / 3600,
+        rem % 3600 / 60,
+        rem % 60
+    )
+}
+
+fn experiment(a: TrainArgs) -> Result<()> {
+    let cfg = resolve(&a)?;
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("runs/pitch-{}", timestamp())));
+    let bar = super::spinner();
+    let summary = pitch::run_experiment(&cfg, &out, &mut |stage, n| {
+        bar.set_message(format!("{stage}: {n} pitches"));
+        bar.tick();
+    })?;
+    bar.finish_and_clear();
+    let mut o = std::io::stdout().lock();
+    writeln!(
+        o,
+        "training: {} pitches, every training target hit by System 1: {}",
+        summary.training_pitches,
+        if summary.completed { "yes" } else { "no" }
+    )?;
+    writeln!(o, "final test: hits {}/9", summary.final_hits)?;
+    writeln!(
+        o,
+        "5x5 grid: hits {}/25, random points: hits {}/{}",
+        summary.grid_hits, summary.random_hits, summary.random_total
+    )?;
+    for b in &summary.baselines {
+        writeln!(
+            o,
+            "{}: {} pitches, last test {}/9{}",
+            b.name,
+            b.pitches,
+            b.hits,
+            if b.reached { "" } else { " (budget spent)" }
+        )?;
+    }
+    writeln!(o, "run folder: {}", out.display())?;
+    Ok(())
+}
+
+fn load(model: &Path, seed: Option<u64>) -> Result<(System1, PitchConfig, PitchWorld)> {
+    let (s1, mut cfg) = System1::load(model)?;
+    cfg.seed = seed.unwrap_or(cfg.seed.wrapping_add(1));
+    let world = PitchWorld::new(cfg.world())?;
+    Ok((s1, cfg, world))
+}
+
+fn test(a: ModelArgs) -> Result<()> {
+    let (s1, _, mut world) = load(&a.model, a.seed)?;
+    let r = test_targets("final", &s1, &mut world, &board_targets(), HitRule::Board)?;
+    let mut o = std::io::stdout().lock();
+    for (k, p) in r.pitches.iter().enumerate() {
+        writeln!(
+            o,
+            "board {}: landed ({:.3}, {:.3}), d = {:.4}, {}",
+            k + 1,
+            p.landed[0],
+            p.landed[1],
+            p.distance,
+            if p.hit { "hit" } else { "miss" }
+        )?;
+    }
+    writeln!(o, "final test: hits {}/9", r.hits())?;
+    writeln!(
+        o,
+        "mean error: {:.4}, max error: {:.4}",
+        r.mean_distance(),
+        r.max_distance()
+    )?;
+    Ok(())
+}
+
+fn eval(a: EvalArgs) -> Result<()> {
+    let (s1, cfg, mut world) = load(&a.model, a.seed)?;
+    let radius = a.hit_radius.unwrap_or(cfg.hit_radius);
+    if !(radius.is_finite() && radius > 0.0) {
+        anyhow::bail!("--hit-radius {radius}: must be a positive number");
+    }
+    let targets = read_targets(&a.targets)?;
+    let r = test_targets("eval", &s1, &mut world, &targets, HitRule::Radius(radius))?;
+    let mut o = std::io::stdout().lock();
+    writeln!(o, "hits: {}/{} (within {radius})", r.hits(), r.len())?;
+    writeln!(
+        o,
+        "mean error: {:.4}, max error: {:.4}",
+        r.mean_distance(),
+        r.max_distance()
+    )?;
+    Ok(())
+}
+
+fn report(a: ReportArgs) -> Result<()> {
+    let text = pitch::redraw(&a.dir)?;
+    std::io::stdout().lock().write_all(text.as_bytes())?;
+    Ok(())
+}
