@@ -231,3 +231,42 @@ fn bad_configs_are_errors() {
         Err(OptimError::WrongDimension { .. })
     ));
 }
+
+#[test]
+fn issue_3_three_particle_pso_with_the_eq_8_schedule_converges() {
+    // The pitching paper's swarm: 3 particles, C1 = C2 = 2, ω decaying ×0.95 per iteration.
+    let paper = |seed| {
+        Pso::new(
+            Bounds::uniform(2, -2.0, 2.0).unwrap(),
+            PsoConfig {
+                seed,
+                ..PsoConfig::default()
+            },
+        )
+        .unwrap()
+    };
+    let cfg = PsoConfig::default();
+    assert_eq!(
+        (cfg.particles, cfg.c1, cfg.c2, cfg.inertia_decay),
+        (3, 2.0, 2.0, 0.95)
+    );
+    let mut solved = 0;
+    for seed in 0..10 {
+        let (start, c) = run(&mut paper(seed), &Sphere(2), 200);
+        assert!(c < start, "sphere: {start} -> {c}");
+        if c < 1e-4 {
+            solved += 1;
+        }
+    }
+    assert!(solved >= 8, "sphere solved by {solved}/10 swarms");
+    // Rosenbrock's curved valley: the decaying inertia freezes the small swarm inside it,
+    // short of the minimum for some seeds; each swarm still gains by orders of magnitude.
+    let mut costs = Vec::new();
+    for seed in 0..10 {
+        let (start, c) = run(&mut paper(seed), &Rosenbrock(2), 300);
+        assert!(c < start / 10.0, "rosenbrock: {start} -> {c}");
+        costs.push(c);
+    }
+    costs.sort_by(f64::total_cmp);
+    assert!(costs[4] < 0.5, "median {costs:?}");
+}

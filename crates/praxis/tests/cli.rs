@@ -374,3 +374,105 @@ fn blackbox_train_then_eval() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(stderr(&bad).contains("controller.txt"), "{}", stderr(&bad));
 }
+
+#[test]
+fn issue_3_pitch_train_test_eval_report() {
+    let dir = std::env::temp_dir().join(format!("praxis-cli-pitch-{}", std::process::id()));
+    let out = dir.to_str().unwrap();
+    // A one-round experiment: quick, complete folder, not the paper's result.
+    let o = praxis(&[
+        "pitch",
+        "train",
+        "--out",
+        out,
+        "--seed",
+        "2",
+        "--set",
+        "max_rounds=2",
+        "--set",
+        "pso_iterations=4",
+        "--set",
+        "finetune_epochs=300",
+        "--set",
+        "curve_runs=2",
+        "--set",
+        "curve_epochs=30",
+        "--set",
+        "random_points=5",
+        "--set",
+        "baselines=false",
+        "--set",
+        "accept_distance=0.3",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = stdout(&o);
+    assert!(s.contains("final test: hits ") && s.contains("/9\n"), "{s}");
+    assert!(s.contains(&format!("run folder: {out}")), "{s}");
+    for f in [
+        "config.txt",
+        "summary.md",
+        "metrics.csv",
+        "training_pitches.csv",
+        "final_test.csv",
+        "final_test.png",
+        "fig11a_learning_curves.png",
+        "fig11_boxplots.png",
+        "fig12_pso_fitness.png",
+        "model/pitch_config.txt",
+    ] {
+        assert!(dir.join(f).is_file(), "missing {f}");
+    }
+    let config = std::fs::read_to_string(dir.join("config.txt")).unwrap();
+    assert!(
+        config.contains("seed = 2\n") && config.contains("max_rounds = 2\n"),
+        "{config}"
+    );
+
+    let o = praxis(&["pitch", "test", "--model", out]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("final test: hits "), "{}", stdout(&o));
+
+    let targets = temp_file("pitch_targets.csv", "x,y\n0.5,0.5\n0.2,0.8\n0.9,0.1\n");
+    let o = praxis(&[
+        "pitch",
+        "eval",
+        "--model",
+        out,
+        "--targets",
+        targets.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = stdout(&o);
+    assert!(
+        s.contains("hits: ") && s.contains("/3") && s.contains("max error"),
+        "{s}"
+    );
+
+    let o = praxis(&["pitch", "report", out]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).starts_with("# Pitching game"), "{}", stdout(&o));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn pitch_bad_input_exits_2() {
+    let o = praxis(&["pitch", "train", "--set", "finetune_learning_rate=-1"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("finetune_learning_rate"),
+        "{}",
+        stderr(&o)
+    );
+    let o = praxis(&["pitch", "train", "--set", "training_targets="]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("empty"), "{}", stderr(&o));
+    let cfg = temp_file("pitch.cfg", "seed = 1\nparticles = -3\n");
+    let o = praxis(&["pitch", "train", "--config", cfg.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("pitch.cfg:2"), "{}", stderr(&o));
+    let o = praxis(&["pitch", "test", "--model", "/nonexistent/run"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("pitch_config.txt"), "{}", stderr(&o));
+    let o = praxis(&["pitch", "report", "/nonexistent/run"]);
+    assert_eq!(o.status.code(), Some(2));
+}

@@ -117,17 +117,26 @@ pub fn run_experiment(
         ],
         &rows,
     )?;
-    let mut seen = Vec::new();
-    let series: Vec<Series> = training
-        .episodes
+    // Per training target, its last System 2 episode: the one that solved it, if any.
+    let mut last: Vec<(u8, &super::System2Episode)> = Vec::new();
+    for (b, ep) in &training.episodes {
+        match last.iter_mut().find(|(k, _)| k == b) {
+            Some(slot) => slot.1 = ep,
+            None => last.push((*b, ep)),
+        }
+    }
+    last.sort_by_key(|(b, _)| *b);
+    let series: Vec<Series> = last
         .iter()
-        .filter(|(b, _)| {
-            let first = !seen.contains(b);
-            seen.push(*b);
-            first
-        })
         .map(|(b, ep)| Series {
-            label: format!("target {b}"),
+            label: format!(
+                "target {b}{}",
+                if ep.solution.is_some() {
+                    ""
+                } else {
+                    " (unsolved)"
+                }
+            ),
             points: ep
                 .best_fitness
                 .iter()
@@ -138,7 +147,7 @@ pub fn run_experiment(
         .collect();
     line_plot(
         &run.file("fig12_pso_fitness.png"),
-        "Fig 12: System 2 (PSO) best fitness, first episode per target",
+        "Fig 12: System 2 (PSO) best fitness, last episode per target",
         "iteration",
         "fitness (Eq 9)",
         &series,
@@ -572,9 +581,12 @@ pub fn redraw(dir: &Path) -> Result<String, PitchError> {
         for r in &rows {
             let (episode, board) = (r[0], r[1]);
             if let Some(k) = boards.iter().position(|b| b.1 == board) {
-                if boards[k].0 == episode {
-                    series[k].points.push((r[2], r[3]));
+                if boards[k].0 != episode {
+                    // A later episode for the same target replaces the earlier one.
+                    boards[k].0 = episode;
+                    series[k].points.clear();
                 }
+                series[k].points.push((r[2], r[3]));
             } else {
                 boards.push((episode, board));
                 series.push(Series {
@@ -585,7 +597,7 @@ pub fn redraw(dir: &Path) -> Result<String, PitchError> {
         }
         line_plot(
             &run.file("fig12_pso_fitness.png"),
-            "Fig 12: System 2 (PSO) best fitness, first episode per target",
+            "Fig 12: System 2 (PSO) best fitness, last episode per target",
             "iteration",
             "fitness (Eq 9)",
             &series,

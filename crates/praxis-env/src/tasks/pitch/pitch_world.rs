@@ -117,7 +117,7 @@ impl PitchWorldConfig {
                 "velocities must be positive",
             ));
         }
-        if !(self.windup < self.ranges.low[2]) {
+        if !self.windup.is_finite() || self.windup >= self.ranges.low[2] {
             return Err(bad(
                 "windup",
                 self.windup,

@@ -1,0 +1,6 @@
+//! The integration tests of praxis-learn, one binary: black-box IK, the DBN, the pitching
+//! game.
+
+mod blackbox;
+mod dbn;
+mod pitch;

@@ -1,0 +1,170 @@
+//! The pitching game: the cognition loop reaching 9/9, determinism, config errors, model
+//! round trip, the comparisons.
+
+use praxis_env::tasks::pitch::PitchWorld;
+use praxis_learn::pitch::{
+    self, HitRule, NetworkKind, PitchConfig, PitchError, System1, board_targets, read_targets,
+    test_targets, train,
+};
+
+/// A small, noise-free configuration that trains in seconds.
+fn tiny(seed: u64) -> PitchConfig {
+    PitchConfig {
+        seed,
+        noise_angle_deg: 0.0,
+        noise_velocity: 0.0,
+        finetune_epochs: 20_000,
+        accept_distance: 0.05,
+        pso_iterations: 10,
+        ..PitchConfig::default()
+    }
+}
+
+fn temp(name: &str) -> std::path::PathBuf {
+    std::env::temp_dir().join(format!("praxis-pitch-{name}-{}", std::process::id()))
+}
+
+#[test]
+fn issue_3_cognition_loop_reaches_nine_of_nine_with_a_tiny_budget() {
+    let cfg = tiny(0);
+    let mut world = PitchWorld::new(cfg.world()).unwrap();
+    let t = train(&cfg, &mut world, &mut |_| {}).unwrap();
+    assert!(
+        t.completed,
+        "every training target within {}",
+        cfg.accept_distance
+    );
+    assert_eq!(t.data.len(), 5, "one experience per training board");
+    assert!(t.pitches > 5 && t.pitches < 3000, "pitches {}", t.pitches);
+    assert_eq!(t.pitches, world.pitches());
+    let r = test_targets(
+        "final",
+        &t.system1,
+        &mut world,
+        &board_targets(),
+        HitRule::Board,
+    )
+    .unwrap();
+    assert_eq!(
+        r.hits(),
+        9,
+        "{:?}",
+        r.pitches.iter().map(|p| p.landed).collect::<Vec<_>>()
+    );
+    // Every System 2 episode logs its fitness per iteration, and a solved one ends higher
+    // than it started (Fig 12).
+    let solved: Vec<_> = t
+        .episodes
+        .iter()
+        .filter(|(_, e)| e.solution.is_some())
+        .collect();
+    assert!(!solved.is_empty());
+    for (_, e) in solved {
+        assert!(e.best_fitness.last() >= e.best_fitness.first());
+    }
+}
+
+#[test]
+fn training_is_deterministic_for_a_seed() {
+    let mut cfg = tiny(3);
+    cfg.max_rounds = 1;
+    let run = || {
+        let mut world = PitchWorld::new(cfg.world()).unwrap();
+        let t = train(&cfg, &mut world, &mut |_| {}).unwrap();
+        (t.log, t.system1.predict([0.3, 0.6]))
+    };
+    assert_eq!(run(), run());
+}
+
+#[test]
+fn bad_configs_are_clear_errors() {
+    let neg = PitchConfig {
+        finetune_learning_rate: -0.5,
+        ..PitchConfig::default()
+    };
+    let e = neg.validate().unwrap_err().to_string();
+    assert!(
+        e.contains("finetune_learning_rate") && e.contains("-0.5"),
+        "{e}"
+    );
+    let empty = PitchConfig {
+        training_targets: vec![],
+        ..PitchConfig::default()
+    };
+    let e = empty.validate().unwrap_err().to_string();
+    assert!(e.contains("training_targets") && e.contains("empty"), "{e}");
+    let e = PitchConfig::parse("seed = 1\ntraining_targets = 1, 10\n", "c.txt")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("1 to 9"), "{e}");
+    let e = PitchConfig::parse("seed = 1\nparticles = three\n", "c.txt").unwrap_err();
+    assert!(
+        matches!(&e, PitchError::ConfigSyntax { line: 2, .. }) && e.to_string().contains("c.txt:2"),
+        "{e}"
+    );
+    let e = PitchConfig::parse("speed = 3\n", "c.txt")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("unknown key 'speed'"), "{e}");
+    let e = PitchConfig::parse("noise_velocity = nan\n", "c.txt")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("noise_velocity"), "{e}");
+}
+
+#[test]
+fn config_text_round_trips() {
+    let cfg = PitchConfig {
+        seed: 7,
+        hidden: vec![4, 3],
+        training_targets: vec![1, 5, 9],
+        baselines: false,
+        ..PitchConfig::default()
+    };
+    assert_eq!(PitchConfig::parse(&cfg.to_text(), "x").unwrap(), cfg);
+}
+
+#[test]
+fn system1_saves_and_loads() {
+    let cfg = tiny(1);
+    let data: Vec<_> = board_targets()
+        .iter()
+        .map(|&t| pitch::Experience {
+            landed: t,
+            params: [t[0], t[1], 0.5, 1.0 - t[0]],
+        })
+        .collect();
+    let (s1, _) = System1::fit(&cfg, NetworkKind::Dbn, &data, 200, 1);
+    let dir = temp("model");
+    s1.save(&cfg, &dir).unwrap();
+    let (back, back_cfg) = System1::load(&dir).unwrap();
+    assert_eq!(back_cfg, cfg);
+    for t in board_targets() {
+        assert_eq!(back.predict(t), s1.predict(t));
+    }
+    let e = System1::load(&temp("missing")).unwrap_err().to_string();
+    assert!(e.contains("pitch_config.txt"), "{e}");
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn targets_files_are_checked() {
+    let path = temp("targets.csv");
+    std::fs::write(&path, "x,y\n0.5,0.5\n0.2,oops\n").unwrap();
+    let e = read_targets(&path).unwrap_err().to_string();
+    assert!(e.contains(":3:") && e.contains("oops"), "{e}");
+    std::fs::write(&path, "x,y\n0.5,0.5\n0.1, 0.9\n").unwrap();
+    assert_eq!(read_targets(&path).unwrap(), vec![[0.5, 0.5], [0.1, 0.9]]);
+    std::fs::write(&path, "x,y\n").unwrap();
+    assert!(read_targets(&path).is_err());
+    let _ = std::fs::remove_file(path);
+}
+
+#[test]
+fn ballistics_with_a_residual_reaches_nine_of_nine() {
+    let cfg = tiny(0);
+    let mut world = PitchWorld::new(cfg.world()).unwrap();
+    let r = pitch::baselines::ballistic_residual(&cfg, &mut world).unwrap();
+    assert!(r.reached, "{r:?}");
+    assert_eq!(r.pitches, world.pitches());
+}
