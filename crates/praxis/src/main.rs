@@ -51,8 +51,8 @@ fn main() -> ExitCode {
         Some(Command::Env(cmd)) => commands::env::run(cmd),
         Some(Command::Blackbox(cmd)) => commands::blackbox::run(cmd),
         Some(Command::Pitch { command, args }) => commands::pitch::run(command, args),
-        // The main job on bundled defaults.
-        None => commands::robot::run(commands::robot::RobotCommand::Demo(Default::default())),
+        // The main job on bundled defaults: the pitching experiment of seed 000.
+        None => commands::pitch::run(None, Default::default()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

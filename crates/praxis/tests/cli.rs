@@ -222,8 +222,10 @@ fn robot_show_of_a_urdf_file_with_mimic() {
 }
 
 #[test]
-fn bare_praxis_runs_the_demo() {
-    let o = praxis(&[]);
+fn robot_demo_tours_the_robot_layer() {
+    // (Bare `praxis` runs the pitching experiment, too long for a test; its pieces are
+    // tested by issue_3_pitch_train_test_eval_report.)
+    let o = praxis(&["robot", "demo"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let out = stdout(&o);
     assert!(out.contains("rest pose collision check: free"), "{out}");

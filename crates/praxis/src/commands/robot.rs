@@ -114,7 +114,7 @@ pub struct CheckArgs {
     pub joints: JointsArg,
 }
 
-/// Arguments of `robot demo` (and of bare `praxis`).
+/// Arguments of `robot demo`.
 #[derive(Debug, Args)]
 pub struct DemoArgs {
     /// Number of random reachable targets for the IK and collision statistics.
