@@ -266,9 +266,9 @@ impl PitchWorld {
             n(&mut self.rng),
         );
         let r = &self.config.ranges;
-        let clamp = |v: f64, i: usize| v.clamp(r.low[i], r.high[i]);
+        let asked = params.to_array();
         let commanded =
-            MotorParams::from_array(std::array::from_fn(|i| clamp(params.to_array()[i], i)));
+            MotorParams::from_array(std::array::from_fn(|i| asked[i].clamp(r.low[i], r.high[i])));
         let applied = MotorParams {
             velocity: commanded.velocity * (1.0 + sv * e0),
             waist: commanded.waist + sa * e1,
@@ -319,15 +319,8 @@ impl PitchWorld {
         let max_swing_steps = (3.0 / dt) as usize;
         let mut release = None;
         for _ in 0..max_swing_steps {
-            let q = self.scene.robot(self.robot)?.state().q.clone();
-            let targets = [
-                HOLD_GAIN * (applied.waist - q[0]),
-                applied.velocity,
-                HOLD_GAIN * (applied.elbow - q[2]),
-            ];
-            self.scene.robot_mut(self.robot)?.set_targets(&targets)?;
-            self.scene.step()?;
-            let q_now = self.scene.robot(self.robot)?.state().q.clone();
+            self.servo_step(&applied, applied.velocity)?;
+            let q_now = self.joints()?;
             let (p_now, v_now) = seat_state(&self.scene, self.robot, self.seat);
             if q_now[1] >= applied.release {
                 // Release between the two steps, at the interpolated instant, then carry the
@@ -366,14 +359,7 @@ impl PitchWorld {
         let mut landing = None;
         let max_steps = (cfg.max_flight_time / dt) as usize;
         for _ in 0..max_steps {
-            let q = self.scene.robot(self.robot)?.state().q.clone();
-            let targets = [
-                HOLD_GAIN * (applied.waist - q[0]),
-                0.0,
-                HOLD_GAIN * (applied.elbow - q[2]),
-            ];
-            self.scene.robot_mut(self.robot)?.set_targets(&targets)?;
-            self.scene.step()?;
+            self.servo_step(&applied, 0.0)?;
             let b = self.ball_position();
             if !b.iter().all(|v| v.is_finite()) {
                 return Err(EnvError::Sim(praxis_sim::SimError::InvalidParameter {
@@ -460,6 +446,30 @@ impl PitchWorld {
             flight_time: 0.0,
             trajectory: vec![at],
         }
+    }
+
+    /// The pitcher's joint angles (waist, shoulder, elbow).
+    fn joints(&self) -> Result<[f64; 3], EnvError> {
+        let q = &self.scene.robot(self.robot)?.state().q;
+        Ok([q[0], q[1], q[2]])
+    }
+
+    /// One physics step with the waist and elbow held at `applied`'s angles and the
+    /// shoulder driven at `shoulder_velocity`.
+    fn servo_step(
+        &mut self,
+        applied: &MotorParams,
+        shoulder_velocity: f64,
+    ) -> Result<(), EnvError> {
+        let q = self.joints()?;
+        let targets = [
+            HOLD_GAIN * (applied.waist - q[0]),
+            shoulder_velocity,
+            HOLD_GAIN * (applied.elbow - q[2]),
+        ];
+        self.scene.robot_mut(self.robot)?.set_targets(&targets)?;
+        self.scene.step()?;
+        Ok(())
     }
 
     fn ball_position(&self) -> [f64; 3] {
