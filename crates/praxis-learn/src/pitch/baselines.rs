@@ -18,7 +18,7 @@ use rand_chacha::ChaCha8Rng;
 
 use super::{
     Experience, HitRule, NetworkKind, PitchConfig, PitchError, Stage, System1, board_targets,
-    remember, system2, test_targets,
+    remember, system2, test_policy, test_targets,
 };
 
 /// What a comparison did.
@@ -69,7 +69,7 @@ pub fn pso_alone(cfg: &PitchConfig, world: &mut PitchWorld) -> Result<BaselineRe
     for (t, s) in &solutions {
         let Some(p) = s else { continue };
         let o = world.pitch_normalized(p)?;
-        if o.board.is_some() && o.board == TargetSquare::board_at(*t) {
+        if HitRule::Board.hit(&o, *t) {
             hits += 1;
         }
     }
@@ -281,17 +281,12 @@ pub fn ballistic_residual(
                 .collect();
             *coeffs = fit_affine(&pts);
         }
-        let mut test_hits = 0;
-        for t in board_targets() {
-            let aim: [f64; 2] = std::array::from_fn(|k| {
+        let aimed = |t: [f64; 2]| {
+            b.params(std::array::from_fn(|k| {
                 t[k] + residual[k][0] * t[0] + residual[k][1] * t[1] + residual[k][2]
-            });
-            let o = world.pitch_normalized(&b.params(aim))?;
-            if o.board.is_some() && o.board == TargetSquare::board_at(t) {
-                test_hits += 1;
-            }
-        }
-        hits = test_hits;
+            }))
+        };
+        hits = test_policy("ballistic", &aimed, world, &board_targets(), HitRule::Board)?.hits();
         if hits == 9 {
             break;
         }

@@ -1,7 +1,7 @@
 //! The cognition learning loop (Fig 1, Fig 2): System 1 proposes, System 2 corrects and
 //! teaches.
 
-use praxis_env::tasks::pitch::{PitchWorld, TargetSquare, fitness, waist_agrees};
+use praxis_env::tasks::pitch::{PitchWorld, TargetSquare, fitness, in_centre_column, waist_agrees};
 
 use super::{
     Experience, NetworkKind, PitchConfig, PitchError, PitchRecord, Stage, System1, System2Episode,
@@ -90,8 +90,8 @@ pub fn train(
             // turn toward it, System 2 starts from a wider vicinity of System 1's waist
             // angle (see `PitchConfig::waist_spread_growth`).
             let mut spread = [cfg.spread; 4];
-            let turned = waist_agrees(target[0], o.waist_angle)
-                && (target[0] - 0.5).abs() > 1.0 / 6.0
+            let turned = !in_centre_column(target[0])
+                && waist_agrees(target[0], o.waist_angle)
                 && o.waist_angle.abs() >= 1f64.to_radians();
             if !turned {
                 spread[1] =

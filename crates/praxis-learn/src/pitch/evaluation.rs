@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use praxis_env::tasks::pitch::{PitchWorld, TargetSquare, fitness};
+use praxis_env::tasks::pitch::{PitchOutcome, PitchWorld, TargetSquare, fitness};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -68,6 +68,16 @@ pub enum HitRule {
     Radius(f64),
 }
 
+impl HitRule {
+    /// Whether pitch `o` at `target` is a hit.
+    pub fn hit(self, o: &PitchOutcome, target: [f64; 2]) -> bool {
+        match self {
+            HitRule::Board => o.board.is_some() && o.board == TargetSquare::board_at(target),
+            HitRule::Radius(r) => o.distance_to(target) <= r,
+        }
+    }
+}
+
 /// Pitch once at each target with System 1 alone.
 pub fn test_targets(
     name: &str,
@@ -76,15 +86,23 @@ pub fn test_targets(
     targets: &[[f64; 2]],
     rule: HitRule,
 ) -> Result<TestResult, PitchError> {
+    test_policy(name, &|t| s1.predict(t), world, targets, rule)
+}
+
+/// Pitch once at each target with the parameters (scaled to [0, 1]) `policy` gives it.
+pub fn test_policy(
+    name: &str,
+    policy: &dyn Fn([f64; 2]) -> [f64; 4],
+    world: &mut PitchWorld,
+    targets: &[[f64; 2]],
+    rule: HitRule,
+) -> Result<TestResult, PitchError> {
     let mut pitches = Vec::with_capacity(targets.len());
     for &t in targets {
-        let x = s1.predict(t);
+        let x = policy(t);
         let o = world.pitch_normalized(&x)?;
         let d = o.distance_to(t);
-        let hit = match rule {
-            HitRule::Board => o.board.is_some() && o.board == TargetSquare::board_at(t),
-            HitRule::Radius(r) => d <= r,
-        };
+        let hit = rule.hit(&o, t);
         let record = PitchRecord::new(
             world.pitches(),
             Stage::Test,

@@ -14,7 +14,7 @@ pub use self::cognition::{Training, train};
 pub use self::config::PitchConfig;
 pub use self::evaluation::{
     HitRule, TestPitch, TestResult, board_targets, grid_targets, random_targets, read_targets,
-    test_targets,
+    test_policy, test_targets,
 };
 pub use self::experiment::{ExperimentSummary, redraw, run_experiment, write_test};
 pub use self::pitch_record::{PitchRecord, Stage};

@@ -25,6 +25,11 @@ pub fn fitness(d: f64, waist_rad: f64) -> f64 {
 /// centre column needs a turn to the left (w > 0), one right of it a turn to the right
 /// (w < 0); for the centre column any turn agrees.
 pub fn waist_agrees(target_u: f64, waist_rad: f64) -> bool {
-    let side = 0.5 - target_u;
-    side.abs() <= 1.0 / 6.0 || side * waist_rad > 0.0
+    in_centre_column(target_u) || (0.5 - target_u) * waist_rad > 0.0
+}
+
+/// Whether square coordinate `u` lies in the centre column (|u − ½| ≤ 1/6), where any
+/// waist turn agrees with the target's side.
+pub fn in_centre_column(u: f64) -> bool {
+    (u - 0.5).abs() <= 1.0 / 6.0
 }

@@ -20,7 +20,7 @@
 //! rides on the hand's ball seat (its 58 g are not felt by the arm) and is released at the
 //! interpolated instant the shoulder passes angle 2, with the seat's velocity.
 
-pub use self::fitness::{K1, K2, fitness, waist_agrees};
+pub use self::fitness::{K1, K2, fitness, in_centre_column, waist_agrees};
 pub use self::motor_params::{MotorParams, MotorRanges};
 pub use self::pitch_world::{PitchOutcome, PitchWorld, PitchWorldConfig};
 pub use self::square_cameras::{CameraReading, SquareCameras};
