@@ -104,27 +104,26 @@ impl Scene {
 
     /// Move a body (teleport; velocities of dynamic bodies are zeroed).
     pub fn set_body_pose(&mut self, h: BodyHandle, pose: Frame) {
-        let Some(body) = self.bodies.get_mut(h.0) else {
-            return;
-        };
-        body.pose = pose;
-        if let Some(rb) = body
-            .rapier
-            .and_then(|r| self.world.physics.bodies.get_mut(r))
-        {
-            rb.set_position(to_pose(&pose), true);
-            rb.set_linvel(Vector::ZERO, true);
-            rb.set_angvel(Vector::ZERO, true);
-        }
+        self.teleport(h, |p| *p = pose, [0.0; 3]);
     }
 
     /// Set a dynamic body's position (orientation kept) and linear velocity; its angular
     /// velocity is zeroed. Used to carry a held object and to hand it over at release.
     pub fn set_body_state(&mut self, h: BodyHandle, position: [f64; 3], velocity: [f64; 3]) {
+        self.teleport(
+            h,
+            |p| p.translation = nalgebra::Vector3::from(position),
+            velocity,
+        );
+    }
+
+    /// Change a body's pose with `edit` and give it linear velocity `velocity` and no
+    /// angular velocity, in praxis's record and in rapier.
+    fn teleport(&mut self, h: BodyHandle, edit: impl FnOnce(&mut Frame), velocity: [f64; 3]) {
         let Some(body) = self.bodies.get_mut(h.0) else {
             return;
         };
-        body.pose.translation = nalgebra::Vector3::from(position);
+        edit(&mut body.pose);
         body.linear_velocity = velocity;
         if let Some(rb) = body
             .rapier
