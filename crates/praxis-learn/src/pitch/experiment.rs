@@ -42,20 +42,148 @@ pub struct ExperimentSummary {
 pub fn write_test(run: &RunDir, name: &str, title: &str, r: &TestResult) -> Result<(), PitchError> {
     let rows: Vec<Vec<f64>> = r.pitches.iter().map(|p| p.record.row()).collect();
     run.write_csv(&format!("{name}.csv"), &PitchRecord::HEADER, &rows)?;
+    let marks = r
+        .pitches
+        .iter()
+        .map(|p| HitMark {
+            target: p.target,
+            landed: p.landed,
+            hit: p.hit,
+        })
+        .collect();
+    draw_hit_map(run, name, title, marks)
+}
+
+/// `NAME.png`: the hit map of a test's pitches.
+fn draw_hit_map(
+    run: &RunDir,
+    name: &str,
+    title: &str,
+    marks: Vec<HitMark>,
+) -> Result<(), PitchError> {
+    let hits = marks.iter().filter(|m| m.hit).count();
     let map = HitMap {
-        title: format!("{title}: {}/{} hits", r.hits(), r.len()),
+        title: format!("{title}: {hits}/{} hits", marks.len()),
         grid: 3,
-        marks: r
-            .pitches
-            .iter()
-            .map(|p| HitMark {
-                target: p.target,
-                landed: p.landed,
-                hit: p.hit,
-            })
-            .collect(),
+        marks,
     };
     hit_map(&run.file(&format!("{name}.png")), &map)?;
+    Ok(())
+}
+
+/// Columns of `pso_fitness.csv`.
+const PSO_HEADER: [&str; 6] = [
+    "episode",
+    "board",
+    "iteration",
+    "best_fitness",
+    "mean_fitness",
+    "solved",
+];
+
+/// Fig 12 from the rows of `pso_fitness.csv`: per training target, its last System 2
+/// episode (the one that solved it, if any), in board order.
+fn draw_fig12(run: &RunDir, rows: &[Vec<f64>]) -> Result<(), PitchError> {
+    /// One board's latest episode.
+    struct Latest {
+        board: f64,
+        episode: f64,
+        solved: bool,
+        points: Vec<(f64, f64)>,
+    }
+    let mut last: Vec<Latest> = Vec::new();
+    for r in rows {
+        let fresh = Latest {
+            board: r[1],
+            episode: r[0],
+            solved: false,
+            points: Vec::new(),
+        };
+        let k = match last.iter().position(|l| l.board == fresh.board) {
+            Some(k) => {
+                if last[k].episode != fresh.episode {
+                    // A later episode for the same target replaces the earlier one.
+                    last[k] = fresh;
+                }
+                k
+            }
+            None => {
+                last.push(fresh);
+                last.len() - 1
+            }
+        };
+        last[k].solved = r[5] > 0.5;
+        last[k].points.push((r[2], r[3]));
+    }
+    last.sort_by(|a, b| a.board.total_cmp(&b.board));
+    let series: Vec<Series> = last
+        .into_iter()
+        .map(|l| Series {
+            label: format!(
+                "target {}{}",
+                l.board,
+                if l.solved { "" } else { " (unsolved)" }
+            ),
+            points: l.points,
+        })
+        .collect();
+    line_plot(
+        &run.file("fig12_pso_fitness.png"),
+        "Fig 12: System 2 (PSO) best fitness, last episode per target",
+        "iteration",
+        "fitness (Eq 9)",
+        &series,
+        false,
+    )?;
+    Ok(())
+}
+
+/// Columns of `learning_curves.csv`.
+const CURVES_HEADER: [&str; 5] = [
+    "epoch",
+    "ann_rmse_mean",
+    "ann_rmse_sd",
+    "dbn_rmse_mean",
+    "dbn_rmse_sd",
+];
+
+/// Fig 11 (a)–(c) from the rows of `learning_curves.csv`.
+fn draw_fig11(run: &RunDir, rows: &[Vec<f64>]) -> Result<(), PitchError> {
+    let bar_every = (rows.len() / 15).max(1);
+    let col = |k: usize| -> Vec<(f64, f64, f64)> {
+        rows.iter()
+            .map(|r| (r[0], r[1 + 2 * k], r[2 + 2 * k]))
+            .collect()
+    };
+    let plain = |k: usize, label: &str| Series {
+        label: label.into(),
+        points: col(k).iter().map(|p| (p.0, p.1)).collect(),
+    };
+    line_plot(
+        &run.file("fig11a_learning_curves.png"),
+        "Fig 11(a): mean RMSE",
+        "epoch",
+        "RMSE",
+        &[plain(0, "ANN"), plain(1, "DBN")],
+        true,
+    )?;
+    for (k, file, title, label) in [
+        (0, "fig11b_ann.png", "Fig 11(b): ANN, mean ± 1 sd", "ANN"),
+        (1, "fig11c_dbn.png", "Fig 11(c): DBN, mean ± 1 sd", "DBN"),
+    ] {
+        error_bar_plot(
+            &run.file(file),
+            title,
+            "epoch",
+            "RMSE",
+            &[ErrorSeries {
+                label: label.into(),
+                points: col(k),
+                bar_every,
+            }],
+            false,
+        )?;
+    }
     Ok(())
 }
 
@@ -102,63 +230,26 @@ pub fn run_experiment(
     // Fig 12: PSO fitness per iteration, every System 2 episode.
     let mut rows = Vec::new();
     for (e, (board, ep)) in training.episodes.iter().enumerate() {
+        let solved = f64::from(u8::from(ep.solution.is_some()));
         for (i, (b, m)) in ep.best_fitness.iter().zip(&ep.mean_fitness).enumerate() {
-            rows.push(vec![e as f64, f64::from(*board), (i + 1) as f64, *b, *m]);
+            rows.push(vec![
+                e as f64,
+                f64::from(*board),
+                (i + 1) as f64,
+                *b,
+                *m,
+                solved,
+            ]);
         }
     }
-    run.write_csv(
-        "pso_fitness.csv",
-        &[
-            "episode",
-            "board",
-            "iteration",
-            "best_fitness",
-            "mean_fitness",
-        ],
-        &rows,
-    )?;
-    // Per training target, its last System 2 episode: the one that solved it, if any.
-    let mut last: Vec<(u8, &super::System2Episode)> = Vec::new();
-    for (b, ep) in &training.episodes {
-        match last.iter_mut().find(|(k, _)| k == b) {
-            Some(slot) => slot.1 = ep,
-            None => last.push((*b, ep)),
-        }
-    }
-    last.sort_by_key(|(b, _)| *b);
-    let series: Vec<Series> = last
-        .iter()
-        .map(|(b, ep)| Series {
-            label: format!(
-                "target {b}{}",
-                if ep.solution.is_some() {
-                    ""
-                } else {
-                    " (unsolved)"
-                }
-            ),
-            points: ep
-                .best_fitness
-                .iter()
-                .enumerate()
-                .map(|(i, f)| ((i + 1) as f64, *f))
-                .collect(),
-        })
-        .collect();
-    line_plot(
-        &run.file("fig12_pso_fitness.png"),
-        "Fig 12: System 2 (PSO) best fitness, last episode per target",
-        "iteration",
-        "fitness (Eq 9)",
-        &series,
-        false,
-    )?;
+    run.write_csv("pso_fitness.csv", &PSO_HEADER, &rows)?;
+    draw_fig12(&run, &rows)?;
 
     // Final and finer tests: System 1 alone.
     progress("testing", world.pitches());
     let s1 = &training.system1;
     let final_test = test_targets("final", s1, &mut world, &board_targets(), HitRule::Board)?;
-    write_test(&run, "final_test", "Final test (Fig 13)", &final_test)?;
+    write_test(&run, TESTS[0].0, TESTS[0].1, &final_test)?;
     let grid = test_targets(
         "grid",
         s1,
@@ -166,7 +257,7 @@ pub fn run_experiment(
         &grid_targets(5),
         HitRule::Radius(cfg.hit_radius),
     )?;
-    write_test(&run, "grid_test", "5 x 5 grid", &grid)?;
+    write_test(&run, TESTS[1].0, TESTS[1].1, &grid)?;
     let random = test_targets(
         "random",
         s1,
@@ -174,7 +265,7 @@ pub fn run_experiment(
         &random_targets(cfg.random_points, cfg.seed ^ 0xF00D),
         HitRule::Radius(cfg.hit_radius),
     )?;
-    write_test(&run, "random_test", "Random points", &random)?;
+    write_test(&run, TESTS[2].0, TESTS[2].1, &random)?;
 
     // Fig 11: ANN vs DBN on the experience System 1 was trained with.
     progress("learning curves", world.pitches());
@@ -190,64 +281,19 @@ pub fn run_experiment(
             curves[k].push(curve);
         }
     }
-    let mut rows = Vec::new();
-    let mut stats = [Vec::new(), Vec::new()];
+    let mut curve_rows = Vec::new();
     for e in 0..cfg.curve_epochs {
         let mut row = vec![(e + 1) as f64];
-        for k in 0..2 {
-            let at: Vec<f64> = curves[k].iter().filter_map(|c| c.get(e).copied()).collect();
+        for runs in &curves {
+            let at: Vec<f64> = runs.iter().filter_map(|c| c.get(e).copied()).collect();
             let (m, s) = mean_sd(&at);
-            stats[k].push(((e + 1) as f64, m, s));
             row.extend([m, s]);
         }
-        rows.push(row);
+        curve_rows.push(row);
     }
     if !training.data.is_empty() && cfg.curve_runs > 0 {
-        run.write_csv(
-            "learning_curves.csv",
-            &[
-                "epoch",
-                "ann_rmse_mean",
-                "ann_rmse_sd",
-                "dbn_rmse_mean",
-                "dbn_rmse_sd",
-            ],
-            &rows,
-        )?;
-        let bar_every = (cfg.curve_epochs / 15).max(1);
-        let es = |k: usize, label: &str| ErrorSeries {
-            label: label.into(),
-            points: stats[k].clone(),
-            bar_every,
-        };
-        let plain = |k: usize, label: &str| Series {
-            label: label.into(),
-            points: stats[k].iter().map(|p| (p.0, p.1)).collect(),
-        };
-        line_plot(
-            &run.file("fig11a_learning_curves.png"),
-            &format!("Fig 11(a): mean RMSE of {} runs", cfg.curve_runs),
-            "epoch",
-            "RMSE",
-            &[plain(0, "ANN"), plain(1, "DBN")],
-            true,
-        )?;
-        error_bar_plot(
-            &run.file("fig11b_ann.png"),
-            "Fig 11(b): ANN, mean ± 1 sd",
-            "epoch",
-            "RMSE",
-            &[es(0, "ANN")],
-            false,
-        )?;
-        error_bar_plot(
-            &run.file("fig11c_dbn.png"),
-            "Fig 11(c): DBN, mean ± 1 sd",
-            "epoch",
-            "RMSE",
-            &[es(1, "DBN")],
-            false,
-        )?;
+        run.write_csv("learning_curves.csv", &CURVES_HEADER, &curve_rows)?;
+        draw_fig11(&run, &curve_rows)?;
         let groups: Vec<BoxGroup> = checkpoints
             .iter()
             .map(|&c| BoxGroup {
@@ -321,7 +367,7 @@ pub fn run_experiment(
         &final_test,
         &grid,
         &random,
-        &stats,
+        &curve_rows,
         &checkpoints,
         &summary,
     );
@@ -361,7 +407,7 @@ fn summary_markdown(
     final_test: &TestResult,
     grid: &TestResult,
     random: &TestResult,
-    stats: &[Vec<(f64, f64, f64)>; 2],
+    curve_rows: &[Vec<f64>],
     checkpoints: &[usize],
     s: &ExperimentSummary,
 ) -> String {
@@ -414,7 +460,7 @@ fn summary_markdown(
         "\nFinal test: `final test: hits {}/9` (paper: 9/9). Hit map: `final_test.png` (Fig 13).\n",
         s.final_hits
     );
-    if !stats[0].is_empty() && !training.data.is_empty() {
+    if !curve_rows.is_empty() && !training.data.is_empty() {
         let _ = writeln!(
             md,
             "## Fig 11: ANN vs DBN ({} runs, {} epochs)\n",
@@ -426,11 +472,11 @@ fn summary_markdown(
         );
         let _ = writeln!(md, "|---|---|---|");
         for &c in checkpoints {
-            let (a, d) = (stats[0][c - 1], stats[1][c - 1]);
+            let r = &curve_rows[c - 1];
             let _ = writeln!(
                 md,
                 "| {c} | {:.4} ± {:.4} | {:.4} ± {:.4} |",
-                a.1, a.2, d.1, d.2
+                r[1], r[2], r[3], r[4]
             );
         }
         let _ = writeln!(md);
@@ -468,8 +514,8 @@ fn summary_markdown(
     md
 }
 
-/// A numeric CSV written by this module: its header and rows.
-fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), PitchError> {
+/// The rows of a numeric CSV written by this module, whose header must be `header`.
+fn read_csv(path: &Path, header: &[&str]) -> Result<Vec<Vec<f64>>, PitchError> {
     let bad = |line: usize, why: String| PitchError::BadModel {
         path: path.to_owned(),
         why: if line == 0 {
@@ -480,12 +526,13 @@ fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), PitchError> {
     };
     let text = std::fs::read_to_string(path).map_err(|e| bad(0, e.to_string()))?;
     let mut lines = text.lines();
-    let header: Vec<String> = lines
-        .next()
-        .ok_or_else(|| bad(0, "empty file".into()))?
-        .split(',')
-        .map(str::to_owned)
-        .collect();
+    let first = lines.next().ok_or_else(|| bad(0, "empty file".into()))?;
+    if first.split(',').ne(header.iter().copied()) {
+        return Err(bad(
+            1,
+            format!("expected the columns '{}', got '{first}'", header.join(",")),
+        ));
+    }
     let mut rows = Vec::new();
     for (i, l) in lines.enumerate() {
         let row: Result<Vec<f64>, _> = l.split(',').map(str::parse::<f64>).collect();
@@ -498,11 +545,18 @@ fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), PitchError> {
         }
         rows.push(row);
     }
-    Ok((header, rows))
+    Ok(rows)
 }
 
+/// The tests a run writes: file name and hit-map title.
+const TESTS: [(&str, &str); 3] = [
+    ("final_test", "Final test (Fig 13)"),
+    ("grid_test", "5 x 5 grid"),
+    ("random_test", "Random points"),
+];
+
 /// Redraw a run's figures from its CSVs (hit maps, Fig 11 a–c, Fig 12) and return its
-/// `summary.md`. Files a run did not write (e.g. no comparisons) are skipped.
+/// `summary.md`. Files a run did not write (e.g. no learning curves) are skipped.
 pub fn redraw(dir: &Path) -> Result<String, PitchError> {
     let summary_path = dir.join("summary.md");
     let summary = std::fs::read_to_string(&summary_path).map_err(|e| PitchError::BadModel {
@@ -510,18 +564,13 @@ pub fn redraw(dir: &Path) -> Result<String, PitchError> {
         why: format!("{e} (is this a `praxis pitch` run folder?)"),
     })?;
     let run = RunDir::create(dir)?;
-    for (name, title) in [
-        ("final_test", "Final test (Fig 13)"),
-        ("grid_test", "5 x 5 grid"),
-        ("random_test", "Random points"),
-    ] {
+    for (name, title) in TESTS {
         let path = run.file(&format!("{name}.csv"));
         if !path.exists() {
             continue;
         }
-        let (_, rows) = read_csv(&path)?;
         // Columns of PitchRecord::HEADER: target 2-3, landed 8-9, accepted (= hit) 15.
-        let marks: Vec<HitMark> = rows
+        let marks: Vec<HitMark> = read_csv(&path, &PitchRecord::HEADER)?
             .iter()
             .map(|r| HitMark {
                 target: [r[2], r[3]],
@@ -529,80 +578,15 @@ pub fn redraw(dir: &Path) -> Result<String, PitchError> {
                 hit: r[15] > 0.5,
             })
             .collect();
-        let hits = marks.iter().filter(|m| m.hit).count();
-        let map = HitMap {
-            title: format!("{title}: {hits}/{} hits", marks.len()),
-            grid: 3,
-            marks,
-        };
-        hit_map(&run.file(&format!("{name}.png")), &map)?;
+        draw_hit_map(&run, name, title, marks)?;
     }
     let curves = run.file("learning_curves.csv");
     if curves.exists() {
-        let (_, rows) = read_csv(&curves)?;
-        let bar_every = (rows.len() / 15).max(1);
-        let col = |k: usize| -> Vec<(f64, f64, f64)> {
-            rows.iter()
-                .map(|r| (r[0], r[1 + 2 * k], r[2 + 2 * k]))
-                .collect()
-        };
-        let plain = |k: usize, label: &str| Series {
-            label: label.into(),
-            points: col(k).iter().map(|p| (p.0, p.1)).collect(),
-        };
-        line_plot(
-            &run.file("fig11a_learning_curves.png"),
-            "Fig 11(a): mean RMSE",
-            "epoch",
-            "RMSE",
-            &[plain(0, "ANN"), plain(1, "DBN")],
-            true,
-        )?;
-        for (k, file, label) in [(0, "fig11b_ann.png", "ANN"), (1, "fig11c_dbn.png", "DBN")] {
-            error_bar_plot(
-                &run.file(file),
-                &format!("Fig 11: {label}, mean ± 1 sd"),
-                "epoch",
-                "RMSE",
-                &[ErrorSeries {
-                    label: label.into(),
-                    points: col(k),
-                    bar_every,
-                }],
-                false,
-            )?;
-        }
+        draw_fig11(&run, &read_csv(&curves, &CURVES_HEADER)?)?;
     }
     let pso = run.file("pso_fitness.csv");
     if pso.exists() {
-        let (_, rows) = read_csv(&pso)?;
-        let mut series: Vec<Series> = Vec::new();
-        let mut boards: Vec<(f64, f64)> = Vec::new();
-        for r in &rows {
-            let (episode, board) = (r[0], r[1]);
-            if let Some(k) = boards.iter().position(|b| b.1 == board) {
-                if boards[k].0 != episode {
-                    // A later episode for the same target replaces the earlier one.
-                    boards[k].0 = episode;
-                    series[k].points.clear();
-                }
-                series[k].points.push((r[2], r[3]));
-            } else {
-                boards.push((episode, board));
-                series.push(Series {
-                    label: format!("target {board}"),
-                    points: vec![(r[2], r[3])],
-                });
-            }
-        }
-        line_plot(
-            &run.file("fig12_pso_fitness.png"),
-            "Fig 12: System 2 (PSO) best fitness, last episode per target",
-            "iteration",
-            "fitness (Eq 9)",
-            &series,
-            false,
-        )?;
+        draw_fig12(&run, &read_csv(&pso, &PSO_HEADER)?)?;
     }
     Ok(summary)
 }
