@@ -2,13 +2,13 @@
 //! inertia-weight PSO System 2).
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::{Args, Subcommand};
 use praxis_env::tasks::pitch::PitchWorld;
 use praxis_learn::pitch::{
-    self, HitRule, PitchConfig, System1, board_targets, read_targets, test_targets,
+    self, HitRule, PitchConfig, System1, TestResult, board_targets, read_targets, test_targets,
 };
 
 /// Pitching subcommands; without one, the whole experiment runs on the bundled defaults.
@@ -55,9 +55,9 @@ pub struct ModelArgs {
 /// Arguments of `pitch eval`.
 #[derive(Debug, Args)]
 pub struct EvalArgs {
-    /// A run folder or its model/ folder.
-    #[arg(long)]
-    pub model: PathBuf,
+    /// The model and the noise seed.
+    #[command(flatten)]
+    pub model: ModelArgs,
     /// CSV of targets: a header row, then `x,y` per line (square coordinates, [0, 1]²).
     #[arg(long)]
     pub targets: PathBuf,
@@ -65,9 +65,6 @@ pub struct EvalArgs {
     /// default: the model's `hit_radius`).
     #[arg(long)]
     pub hit_radius: Option<f64>,
-    /// Seed of the actuator noise (default: the training seed + 1).
-    #[arg(long)]
-    pub seed: Option<u64>,
 }
 
 /// Arguments of `pitch report`.
@@ -172,15 +169,15 @@ fn experiment(a: TrainArgs) -> Result<()> {
     Ok(())
 }
 
-fn load(model: &Path, seed: Option<u64>) -> Result<(System1, PitchConfig, PitchWorld)> {
-    let (s1, mut cfg) = System1::load(model)?;
-    cfg.seed = seed.unwrap_or(cfg.seed.wrapping_add(1));
+fn load(a: &ModelArgs) -> Result<(System1, PitchConfig, PitchWorld)> {
+    let (s1, mut cfg) = System1::load(&a.model)?;
+    cfg.seed = a.seed.unwrap_or(cfg.seed.wrapping_add(1));
     let world = PitchWorld::new(cfg.world())?;
     Ok((s1, cfg, world))
 }
 
 fn test(a: ModelArgs) -> Result<()> {
-    let (s1, _, mut world) = load(&a.model, a.seed)?;
+    let (s1, _, mut world) = load(&a)?;
     let r = test_targets("final", &s1, &mut world, &board_targets(), HitRule::Board)?;
     let mut o = std::io::stdout().lock();
     for (k, p) in r.pitches.iter().enumerate() {
@@ -195,17 +192,11 @@ fn test(a: ModelArgs) -> Result<()> {
         )?;
     }
     writeln!(o, "final test: hits {}/9", r.hits())?;
-    writeln!(
-        o,
-        "mean error: {:.4}, max error: {:.4}",
-        r.mean_distance(),
-        r.max_distance()
-    )?;
-    Ok(())
+    errors(&mut o, &r)
 }
 
 fn eval(a: EvalArgs) -> Result<()> {
-    let (s1, cfg, mut world) = load(&a.model, a.seed)?;
+    let (s1, cfg, mut world) = load(&a.model)?;
     let radius = a.hit_radius.unwrap_or(cfg.hit_radius);
     if !(radius.is_finite() && radius > 0.0) {
         anyhow::bail!("--hit-radius {radius}: must be a positive number");
@@ -214,6 +205,11 @@ fn eval(a: EvalArgs) -> Result<()> {
     let r = test_targets("eval", &s1, &mut world, &targets, HitRule::Radius(radius))?;
     let mut o = std::io::stdout().lock();
     writeln!(o, "hits: {}/{} (within {radius})", r.hits(), r.len())?;
+    errors(&mut o, &r)
+}
+
+/// The line with a test's mean and largest error.
+fn errors(o: &mut impl Write, r: &TestResult) -> Result<()> {
     writeln!(
         o,
         "mean error: {:.4}, max error: {:.4}",
