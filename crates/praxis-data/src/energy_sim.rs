@@ -15,6 +15,9 @@ use crate::DataError;
 pub struct EnergyConfig {
     /// Physics timestep (s).
     pub timestep: f64,
+    /// Controller updates (rapier substeps) per timestep: at one, the velocity loop of a
+    /// stretched arm oscillates (its inertia is far from the rest pose's).
+    pub substeps: usize,
     /// The move stops after this long even when it has not settled (s).
     pub max_seconds: f64,
     /// Settled when every enabled joint is within this of its target (rad or m)…
@@ -27,8 +30,9 @@ impl Default for EnergyConfig {
     fn default() -> Self {
         EnergyConfig {
             timestep: 1.0 / 240.0,
+            substeps: 4,
             max_seconds: 4.0,
-            position_tolerance: 1e-3,
+            position_tolerance: 5e-3,
             velocity_tolerance: 1e-2,
         }
     }
@@ -39,9 +43,9 @@ impl EnergyConfig {
     pub fn definition(&self) -> String {
         format!(
             "sum over substeps of |tau*omega*dt| (J) of the enabled joints, moving from the rest pose \
-             under praxis's position controller with gravity compensation (rapier, dt = {:.6} s) \
+             under praxis's position controller with gravity compensation (rapier, dt = {:.6} s, {} substeps) \
              until within {} of the target and slower than {}/s, or {} s",
-            self.timestep, self.position_tolerance, self.velocity_tolerance, self.max_seconds
+            self.timestep, self.substeps, self.position_tolerance, self.velocity_tolerance, self.max_seconds
         )
     }
 
@@ -52,6 +56,12 @@ impl EnergyConfig {
             ("energy position_tolerance", self.position_tolerance),
             ("energy velocity_tolerance", self.velocity_tolerance),
         ];
+        if self.substeps == 0 {
+            return Err(DataError::Config {
+                field: "energy",
+                why: "substeps must be at least 1".into(),
+            });
+        }
         for (field, v) in positive {
             if !(v.is_finite() && v > 0.0) {
                 return Err(DataError::Config {
@@ -88,7 +98,10 @@ impl EnergySim {
         config: EnergyConfig,
     ) -> Result<EnergySim, DataError> {
         config.check()?;
-        let world = WorldBuilder::new().timestep(config.timestep).build()?;
+        let world = WorldBuilder::new()
+            .timestep(config.timestep)
+            .substeps(config.substeps)
+            .build()?;
         let mut scene = Scene::new(world);
         let robot = scene.add_robot(SimRobotBuilder::new(model).dof_mask(mask).controller(
             JointController {

@@ -219,6 +219,52 @@ impl Mlp {
         }
     }
 
+    /// Data-parallel loss and gradient of a batch: the rows are split into shards of
+    /// `shard_rows`, each shard runs forward, `loss(first_row, outputs, grad_out)` (which
+    /// returns the shard's summed loss and writes ∂loss/∂output into `grad_out`) and
+    /// backward on the rayon pool; shard gradients are summed in shard order into `grads`
+    /// (so the result does not depend on the thread count). Returns the summed loss.
+    pub fn loss_and_gradient<F>(
+        &self,
+        x: &[f32],
+        batch: usize,
+        shard_rows: usize,
+        grads: &mut [f32],
+        loss: F,
+    ) -> f64
+    where
+        F: Fn(usize, &[f32], &mut [f32]) -> f64 + Sync,
+    {
+        use rayon::prelude::*;
+        let shard_rows = shard_rows.max(1);
+        let (inp, out) = (self.input_dim(), self.output_dim());
+        let shards: Vec<(f64, Vec<f32>)> = (0..batch.div_ceil(shard_rows))
+            .into_par_iter()
+            .map(|s| {
+                let first = s * shard_rows;
+                let rows = shard_rows.min(batch - first);
+                let mut ws = Workspace::default();
+                let y = self
+                    .forward(&x[first * inp..(first + rows) * inp], rows, &mut ws)
+                    .to_vec();
+                let mut grad_out = vec![0.0f32; rows * out];
+                let l = loss(first, &y, &mut grad_out);
+                let mut g = vec![0.0f32; self.params.len()];
+                self.backward(&mut ws, &grad_out, &mut g);
+                (l, g)
+            })
+            .collect();
+        grads.iter_mut().for_each(|g| *g = 0.0);
+        let mut total = 0.0;
+        for (l, g) in &shards {
+            total += l;
+            for (a, b) in grads.iter_mut().zip(g) {
+                *a += b;
+            }
+        }
+        total
+    }
+
     /// Save as `DIR/weights.safetensors` (tensors `layers.N.weight` `[in, out]` and
     /// `layers.N.bias` `[out]`, the config in the header metadata) and a human-readable
     /// `DIR/config.json`; both written atomically.

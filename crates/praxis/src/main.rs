@@ -35,6 +35,12 @@ enum Command {
         #[command(flatten)]
         args: commands::pitch::TrainArgs,
     },
+    /// IK datasets (thesis §3.1.4): the parallel generator, the efficient dataset.
+    #[command(subcommand)]
+    Dataset(commands::dataset::DatasetCommand),
+    /// Supervised inverse kinematics (thesis §3.1): train, evaluate, solve.
+    #[command(subcommand)]
+    Ik(commands::ik::IkCommand),
     /// Black-box optimisation of the IK network's weights (thesis Algorithm 3.2).
     #[command(subcommand)]
     Blackbox(commands::blackbox::BlackboxCommand),
@@ -50,6 +56,8 @@ fn main() -> ExitCode {
         Some(Command::Bench(cmd)) => commands::bench::run(cmd),
         Some(Command::Env(cmd)) => commands::env::run(cmd),
         Some(Command::Blackbox(cmd)) => commands::blackbox::run(cmd),
+        Some(Command::Dataset(cmd)) => commands::dataset::run(cmd),
+        Some(Command::Ik(cmd)) => commands::ik::run(cmd),
         Some(Command::Pitch { command, args }) => commands::pitch::run(command, args),
         // The main job on bundled defaults: the pitching experiment of seed 000.
         None => commands::pitch::run(None, Default::default()),

@@ -128,3 +128,4 @@ fn bad_settings_are_errors() {
         Err(DataError::Config { field: "workers", .. })
     ));
 }
+

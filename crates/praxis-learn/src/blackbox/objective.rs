@@ -1,18 +1,16 @@
 use std::sync::RwLock;
 
-use praxis_nn::Workspace;
 use praxis_optim::Objective;
-use praxis_robot::{CollisionChecker, KinematicTree};
 
-use super::{BlackboxError, IkController};
+use super::BlackboxError;
+use crate::ik::{IkController, PoseErrors};
 
 /// The black-box loss of Algorithm 3.2 over the current episode's targets: for each target
 /// the distance from the gripper to it, or `crash_penalty` when the commanded pose hits the
 /// floor or the arm; averaged over the episode. Candidates are flat weight vectors.
 pub struct IkObjective {
     controller: IkController,
-    kinematics: KinematicTree,
-    checker: CollisionChecker,
+    errors: PoseErrors,
     targets: RwLock<Vec<[f64; 3]>>,
     crash_penalty: f64,
 }
@@ -28,10 +26,8 @@ impl std::fmt::Debug for IkObjective {
 impl IkObjective {
     /// The objective for a controller's network shape.
     pub fn new(controller: IkController, crash_penalty: f64) -> Result<IkObjective, BlackboxError> {
-        let model = controller.model().clone();
         Ok(IkObjective {
-            kinematics: KinematicTree::new(&model),
-            checker: CollisionChecker::new(&model)?,
+            errors: PoseErrors::new(&controller)?,
             controller,
             targets: RwLock::new(Vec::new()),
             crash_penalty,
@@ -47,25 +43,7 @@ impl IkObjective {
 
     /// Per-target (error, crashed) for weights `params` on `targets`.
     pub fn errors(&self, params: &[f32], targets: &[[f64; 3]]) -> Vec<(f64, bool)> {
-        let mut ws = Workspace::default();
-        let mut qs = Vec::with_capacity(targets.len());
-        self.controller
-            .joints_with(params, targets, &mut ws, &mut qs);
-        let ee = self.controller.model().end_effector();
-        let mut frames = self.kinematics.frames_buffer();
-        let mut scratch = self.checker.scratch();
-        qs.iter()
-            .zip(targets)
-            .map(|(q, t)| {
-                let p = match self.kinematics.forward_link(q, ee, &mut frames) {
-                    Ok(f) => f.translation,
-                    Err(_) => return (f64::INFINITY, true),
-                };
-                let d = ((p.x - t[0]).powi(2) + (p.y - t[1]).powi(2) + (p.z - t[2]).powi(2)).sqrt();
-                let crashed = !matches!(self.checker.check_with(q, &mut scratch), Ok(None));
-                (d, crashed)
-            })
-            .collect()
+        self.errors.of_params(&self.controller, params, targets)
     }
 
     /// The loss of `params` on `targets` (mean of distance or crash penalty).

@@ -10,10 +10,8 @@ use praxis_robot::{ReachableSampler, bundled};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::controller::{TARGET_HIGH, TARGET_LOW};
-use super::{
-    Accuracy, BlackboxConfig, BlackboxError, IkController, IkObjective, OptimizerKind, evaluate,
-};
+use super::{BlackboxConfig, BlackboxError, IkObjective, OptimizerKind};
+use crate::ik::{Accuracy, IkController, TARGET_HIGH, TARGET_LOW, evaluate, sample_targets};
 
 /// What a training run produced.
 #[derive(Debug, Clone, PartialEq)]
@@ -30,33 +28,6 @@ pub struct TrainReport {
     pub trained: Accuracy,
     /// Held-out accuracy of the randomly initialised network (the baseline).
     pub random: Accuracy,
-}
-
-/// Held-out targets: `n` reachable targets from their own seeded stream.
-pub fn sample_targets(
-    controller: &IkController,
-    n: usize,
-    seed: u64,
-) -> Result<Vec<[f64; 3]>, BlackboxError> {
-    let mut sampler = ReachableSampler::new(
-        controller.model(),
-        controller.mask().clone(),
-        TARGET_LOW,
-        TARGET_HIGH,
-    )?;
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut out = Vec::with_capacity(n);
-    for _ in 0..n {
-        match sampler.sample(&mut |lo, hi| rng.random_range(lo..hi))? {
-            Some((t, _)) => out.push([t.x, t.y, t.z]),
-            None => {
-                return Err(BlackboxError::NoTargets {
-                    dof: format!("{:?}", controller.mask().indices()),
-                });
-            }
-        }
-    }
-    Ok(out)
 }
 
 /// Train a controller with Algorithm 3.2 and write the run folder `out`: `config.txt`,

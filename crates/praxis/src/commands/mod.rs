@@ -2,7 +2,9 @@
 
 pub mod bench;
 pub mod blackbox;
+pub mod dataset;
 pub mod env;
+pub mod ik;
 pub mod pitch;
 pub mod robot;
 

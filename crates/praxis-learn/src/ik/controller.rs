@@ -1,0 +1,318 @@
+use std::path::Path;
+
+use praxis_nn::{Activation, Mlp, Workspace};
+use praxis_robot::{DofMask, RobotModel};
+
+use super::IkLearnError;
+
+/// The box of thesis Eq 2.4 the targets come from: centre and half extents, used to
+/// normalise the network's inputs to [−1, 1].
+pub const TARGET_LOW: [f64; 3] = [-0.5, -0.5, 0.0];
+/// Upper corner of the target box.
+pub const TARGET_HIGH: [f64; 3] = [0.5, 0.5, 0.5];
+
+/// How the network's outputs become joint values (`mid`, `half`: centre and half range of
+/// each enabled joint's limits).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OutputMap {
+    /// `q = mid + half · tanh(y)`: always within the limits (the black-box controller).
+    Tanh,
+    /// `q = clamp(mid + half · y)`: the thesis's linear output layer with the joints
+    /// normalised to [−1, 1] (the supervised controller).
+    Linear,
+}
+
+impl OutputMap {
+    /// The name in `controller.txt`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            OutputMap::Tanh => "tanh",
+            OutputMap::Linear => "linear",
+        }
+    }
+
+    /// The normalised joint value (in [−1, 1]) of an output, and its derivative.
+    pub fn apply(self, y: f64) -> (f64, f64) {
+        match self {
+            OutputMap::Tanh => {
+                let t = y.tanh();
+                (t, 1.0 - t * t)
+            }
+            OutputMap::Linear if y.abs() <= 1.0 => (y, 1.0),
+            OutputMap::Linear => (y.signum(), 0.0),
+        }
+    }
+}
+
+/// An IK controller: a target (x, y, z) → the network → joint values of the enabled joints.
+///
+/// Inputs are normalised to [−1, 1] over an input box (by default the target box of
+/// Eq 2.4); outputs become joint values through the [`OutputMap`].
+#[derive(Debug, Clone)]
+pub struct IkController {
+    /// The network (3 → hidden… → enabled DoFs; sigmoid hidden, linear output).
+    pub net: Mlp,
+    model: RobotModel,
+    mask: DofMask,
+    dof_names: Vec<String>,
+    mid: Vec<f64>,
+    half: Vec<f64>,
+    input_low: [f64; 3],
+    input_high: [f64; 3],
+    output: OutputMap,
+}
+
+impl IkController {
+    /// A randomly initialised controller for the named joints of `model` (sigmoid hidden
+    /// layers, the thesis's).
+    pub fn new(
+        model: &RobotModel,
+        dof: &[String],
+        hidden: &[usize],
+        seed: u64,
+    ) -> Result<IkController, IkLearnError> {
+        Self::with_activation(model, dof, hidden, Activation::Sigmoid, seed)
+    }
+
+    /// A randomly initialised controller whose hidden layers use `activation`.
+    pub fn with_activation(
+        model: &RobotModel,
+        dof: &[String],
+        hidden: &[usize],
+        activation: Activation,
+        seed: u64,
+    ) -> Result<IkController, IkLearnError> {
+        let mask = DofMask::from_names(model, dof)?;
+        if mask.count() == 0 {
+            return Err(IkLearnError::Config {
+                field: "dof",
+                why: "enable at least one joint".into(),
+            });
+        }
+        if hidden.contains(&0) {
+            return Err(IkLearnError::Config {
+                field: "hidden",
+                why: format!("layer sizes must be positive, got {hidden:?}"),
+            });
+        }
+        let mut sizes = vec![3];
+        sizes.extend_from_slice(hidden);
+        sizes.push(mask.count());
+        let net = Mlp::new(&sizes, activation, Activation::Identity, seed);
+        Ok(Self::with_net(model, mask, dof.to_vec(), net))
+    }
+
+    /// Normalise inputs over the box `low..high` instead of Eq 2.4's target box.
+    pub fn with_input_box(mut self, low: [f64; 3], high: [f64; 3]) -> Self {
+        self.input_low = low;
+        self.input_high = high;
+        self
+    }
+
+    /// Use `output` to turn network outputs into joint values.
+    pub fn with_output(mut self, output: OutputMap) -> Self {
+        self.output = output;
+        self
+    }
+
+    /// The output map.
+    pub fn output(&self) -> OutputMap {
+        self.output
+    }
+
+    /// The enabled joints' names as given.
+    pub fn dof_names(&self) -> &[String] {
+        &self.dof_names
+    }
+
+    fn with_net(
+        model: &RobotModel,
+        mask: DofMask,
+        dof_names: Vec<String>,
+        net: Mlp,
+    ) -> IkController {
+        let (mid, half) = mask
+            .indices()
+            .iter()
+            .map(|&i| {
+                let (lo, hi) = model.sampling_range(i);
+                (0.5 * (lo + hi), 0.5 * (hi - lo))
+            })
+            .unzip();
+        IkController {
+            net,
+            model: model.clone(),
+            mask,
+            dof_names,
+            mid,
+            half,
+            input_low: TARGET_LOW,
+            input_high: TARGET_HIGH,
+            output: OutputMap::Tanh,
+        }
+    }
+
+    /// The network input of a target (each coordinate normalised to [−1, 1] over the
+    /// input box), appended to `x`.
+    pub fn encode(&self, target: &[f64; 3], x: &mut Vec<f32>) {
+        for k in 0..3 {
+            let c = 0.5 * (self.input_low[k] + self.input_high[k]);
+            let h = 0.5 * (self.input_high[k] - self.input_low[k]);
+            x.push(((target[k] - c) / h) as f32);
+        }
+    }
+
+    /// The network output (before the output map) that commands the enabled joints' values
+    /// `q`: the supervised learner's label.
+    pub fn label(&self, q: &[f64], y: &mut Vec<f32>) {
+        for (k, &v) in q.iter().enumerate() {
+            let n = ((v - self.mid[k]) / self.half[k]).clamp(-1.0, 1.0);
+            y.push(match self.output {
+                OutputMap::Linear => n,
+                OutputMap::Tanh => n.clamp(-0.999_999, 0.999_999).atanh(),
+            } as f32);
+        }
+    }
+
+    /// The enabled joint `k`'s value `mid + half · y` for network output `y` ignoring the
+    /// limits (the task-space loss's training view of a linear output), and dq/dy.
+    pub fn decode_unclamped(&self, k: usize, y: f64) -> (f64, f64) {
+        match self.output {
+            OutputMap::Linear => (self.mid[k] + self.half[k] * y, self.half[k]),
+            OutputMap::Tanh => self.decode(k, y),
+        }
+    }
+
+    /// The enabled joint `k`'s value for network output `y`, and dq/dy.
+    pub fn decode(&self, k: usize, y: f64) -> (f64, f64) {
+        let (n, dn) = self.output.apply(y);
+        (self.mid[k] + self.half[k] * n, self.half[k] * dn)
+    }
+
+    /// The robot model.
+    pub fn model(&self) -> &RobotModel {
+        &self.model
+    }
+
+    /// The enabled joints.
+    pub fn mask(&self) -> &DofMask {
+        &self.mask
+    }
+
+    /// Full joint vectors for a batch of targets, computed with `params` (the network's
+    /// shape, other values), appended to `out` (one vector per target).
+    pub fn joints_with(
+        &self,
+        params: &[f32],
+        targets: &[[f64; 3]],
+        ws: &mut Workspace,
+        out: &mut Vec<Vec<f64>>,
+    ) {
+        let mut x = Vec::with_capacity(3 * targets.len());
+        for t in targets {
+            self.encode(t, &mut x);
+        }
+        let y = self.net.forward_with(params, &x, targets.len(), ws);
+        let n = self.mask.count();
+        for row in y.chunks_exact(n) {
+            let mut q = self.model.rest_pose().to_vec();
+            for (k, &i) in self.mask.indices().iter().enumerate() {
+                q[i] = self.decode(k, row[k] as f64).0;
+            }
+            out.push(q);
+        }
+    }
+
+    /// The full joint vector the controller commands for one target.
+    pub fn solve(&self, target: [f64; 3]) -> Vec<f64> {
+        let mut out = Vec::with_capacity(1);
+        self.joints_with(
+            self.net.params(),
+            &[target],
+            &mut Workspace::default(),
+            &mut out,
+        );
+        out.pop().unwrap_or_else(|| self.model.rest_pose().to_vec())
+    }
+
+    /// Save the network (safetensors + config.json) and `controller.txt` (robot, DoFs).
+    pub fn save(&self, dir: &Path) -> Result<(), IkLearnError> {
+        self.net.save(dir)?;
+        let join = |v: &[f64; 3]| format!("{},{},{}", v[0], v[1], v[2]);
+        let text = format!(
+            "robot = {}\ndof = {}\ninput_low = {}\ninput_high = {}\noutput = {}\n\
+             # input: each coordinate mapped from input_low..input_high to [-1, 1]\n\
+             # output: tanh: q = mid + half * tanh(y); linear: q = clamp(mid + half * y), over the joint limits\n",
+            self.model.name(),
+            self.dof_names.join(","),
+            join(&self.input_low),
+            join(&self.input_high),
+            self.output.as_str()
+        );
+        praxis_report::write_atomic(&dir.join("controller.txt"), text.as_bytes())?;
+        Ok(())
+    }
+
+    /// Load a controller saved by [`IkController::save`] for `model`.
+    pub fn load(model: &RobotModel, dir: &Path) -> Result<IkController, IkLearnError> {
+        let path = dir.join("controller.txt");
+        let text = std::fs::read_to_string(&path).map_err(|e| IkLearnError::BadModel {
+            path: path.clone(),
+            why: e.to_string(),
+        })?;
+        let dof: Vec<String> = text
+            .lines()
+            .find_map(|l| l.strip_prefix("dof = "))
+            .ok_or_else(|| IkLearnError::BadModel {
+                path: path.clone(),
+                why: "no 'dof = …' line".into(),
+            })?
+            .split(',')
+            .map(|s| s.trim().to_owned())
+            .collect();
+        let mask = DofMask::from_names(model, &dof)?;
+        let bad = |why: String| IkLearnError::BadModel {
+            path: path.clone(),
+            why,
+        };
+        let vector = |key: &str, default: [f64; 3]| -> Result<[f64; 3], IkLearnError> {
+            let Some(v) = text.lines().find_map(|l| l.strip_prefix(key)) else {
+                return Ok(default);
+            };
+            let parts: Vec<f64> = v
+                .split(',')
+                .map(|s| s.trim().parse::<f64>())
+                .collect::<Result<_, _>>()
+                .map_err(|e| bad(format!("{}: {e}", key.trim_end_matches(" = "))))?;
+            match parts[..] {
+                [a, b, c] if parts.iter().all(|x| x.is_finite()) => Ok([a, b, c]),
+                _ => Err(bad(format!("{} needs three numbers, got '{v}'", key.trim_end_matches(" = ")))),
+            }
+        };
+        let input_low = vector("input_low = ", TARGET_LOW)?;
+        let input_high = vector("input_high = ", TARGET_HIGH)?;
+        if (0..3).any(|k| input_high[k] <= input_low[k]) {
+            return Err(bad(format!("input_high {input_high:?} must exceed input_low {input_low:?}")));
+        }
+        let output = match text.lines().find_map(|l| l.strip_prefix("output = ")) {
+            None => OutputMap::Tanh,
+            Some(s) if s.trim() == "linear" => OutputMap::Linear,
+            Some(s) if s.trim() == "tanh" || s.contains("tanh(y)") => OutputMap::Tanh,
+            Some(s) => return Err(bad(format!("output '{s}' is neither tanh nor linear"))),
+        };
+        let net = Mlp::load(dir)?;
+        if net.input_dim() != 3 || net.output_dim() != mask.count() {
+            return Err(IkLearnError::BadModel {
+                path: dir.join("weights.safetensors"),
+                why: format!(
+                    "network {:?} does not map 3 inputs to {} joints",
+                    net.sizes(),
+                    mask.count()
+                ),
+            });
+        }
+        Ok(Self::with_net(model, mask, dof, net)
+            .with_input_box(input_low, input_high)
+            .with_output(output))
+    }
+}

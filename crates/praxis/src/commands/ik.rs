@@ -1,0 +1,276 @@
+//! `praxis ik …`: supervised inverse kinematics (thesis §3.1) and its evaluation.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use clap::{Args, Subcommand, ValueEnum};
+use praxis_data::Dataset;
+use praxis_learn::ik::supervised::{self, LossKind, Schedule, SupervisedConfig};
+use praxis_nn::Activation;
+use praxis_learn::ik::{IkController, numeric_ik, sample_targets};
+
+/// IK subcommands.
+#[derive(Debug, Subcommand)]
+pub enum IkCommand {
+    /// Train the IK network on a dataset.
+    Train(TrainArgs),
+    /// Evaluate a trained network on held-out reachable targets (and the numeric solver).
+    Eval(EvalArgs),
+    /// The joint values a trained network commands for one target.
+    Solve(SolveArgs),
+}
+
+/// The loss.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum LossArg {
+    /// MSE to the dataset's joints (thesis).
+    Joint,
+    /// Position error through differentiable FK (praxis).
+    TaskSpace,
+}
+
+/// The learning-rate schedule.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ScheduleArg {
+    /// ×lr-decay on every plateau (thesis).
+    Plateau,
+    /// Cosine decay to 1e-3 × the initial rate.
+    Cosine,
+}
+
+fn defaults() -> SupervisedConfig {
+    SupervisedConfig::default()
+}
+
+/// Arguments of `ik train` (the fields of `SupervisedConfig`).
+#[derive(Debug, Args)]
+pub struct TrainArgs {
+    /// Dataset file (from `praxis dataset generate` or `efficient`).
+    #[arg(long)]
+    pub data: PathBuf,
+    /// Run folder (the network is saved in its model/ folder).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Bundled robot or URDF file (default: the dataset's robot).
+    #[arg(long)]
+    pub robot: Option<String>,
+    /// The loss.
+    #[arg(long, value_enum, default_value_t = LossArg::Joint)]
+    pub loss: LossArg,
+    /// Hidden layer sizes.
+    #[arg(long, value_delimiter = ',', default_values_t = defaults().hidden)]
+    pub hidden: Vec<usize>,
+    /// Hidden activation: sigmoid (thesis), tanh or relu.
+    #[arg(long, default_value = "sigmoid")]
+    pub activation: String,
+    /// Learning-rate schedule.
+    #[arg(long, value_enum, default_value_t = ScheduleArg::Plateau)]
+    pub schedule: ScheduleArg,
+    /// Adam's initial learning rate.
+    #[arg(long, default_value_t = defaults().learning_rate)]
+    pub learning_rate: f64,
+    /// Learning-rate factor on a plateau.
+    #[arg(long, default_value_t = defaults().lr_decay)]
+    pub lr_decay: f64,
+    /// Epochs over which a loss change below --plateau-delta is a plateau.
+    #[arg(long, default_value_t = defaults().plateau_epochs)]
+    pub plateau_epochs: usize,
+    /// See --plateau-epochs.
+    #[arg(long, default_value_t = defaults().plateau_delta)]
+    pub plateau_delta: f64,
+    /// Stop once the learning rate is below this.
+    #[arg(long, default_value_t = defaults().min_learning_rate)]
+    pub min_learning_rate: f64,
+    /// Epochs (passes over the training split).
+    #[arg(long, default_value_t = defaults().epochs)]
+    pub epochs: usize,
+    /// Samples per Adam step.
+    #[arg(long, default_value_t = defaults().batch)]
+    pub batch: usize,
+    /// Test split fraction.
+    #[arg(long, default_value_t = defaults().test_fraction)]
+    pub test_fraction: f64,
+    /// Rest-pose weight λ of the task-space loss.
+    #[arg(long, default_value_t = defaults().rest_weight)]
+    pub rest_weight: f64,
+    /// Task-space loss: epochs of joint loss first (warm start).
+    #[arg(long, default_value_t = defaults().warmup_epochs)]
+    pub warmup_epochs: usize,
+    /// Held-out reachable targets of the final evaluation.
+    #[arg(long, default_value_t = defaults().eval_targets)]
+    pub eval_targets: usize,
+    /// Wall-clock budget (s).
+    #[arg(long)]
+    pub budget_seconds: Option<f64>,
+    /// Seed.
+    #[arg(long, default_value_t = defaults().seed)]
+    pub seed: u64,
+}
+
+/// Arguments of `ik eval`.
+#[derive(Debug, Args)]
+pub struct EvalArgs {
+    /// A run folder or its model/ folder.
+    #[arg(long)]
+    pub model: PathBuf,
+    /// Held-out reachable targets.
+    #[arg(long, default_value_t = 1000)]
+    pub targets: usize,
+    /// Seed of the targets.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Also run the numeric IK solver on the same targets.
+    #[arg(long)]
+    pub numeric: bool,
+}
+
+/// Arguments of `ik solve`.
+#[derive(Debug, Args)]
+pub struct SolveArgs {
+    /// A run folder or its model/ folder.
+    #[arg(long)]
+    pub model: PathBuf,
+    /// Target x y z (m).
+    #[arg(num_args = 3, allow_negative_numbers = true, value_names = ["X", "Y", "Z"])]
+    pub target: Vec<f64>,
+}
+
+/// Run an IK subcommand.
+pub fn run(cmd: IkCommand) -> Result<()> {
+    match cmd {
+        IkCommand::Train(a) => train(a),
+        IkCommand::Eval(a) => eval(a),
+        IkCommand::Solve(a) => solve(a),
+    }
+}
+
+fn train(a: TrainArgs) -> Result<()> {
+    let config = SupervisedConfig {
+        hidden: a.hidden,
+        activation: Activation::parse(&a.activation)
+            .filter(|x| *x != Activation::Identity)
+            .ok_or_else(|| anyhow::anyhow!("--activation: expected sigmoid, tanh or relu, got '{}'", a.activation))?,
+        schedule: match a.schedule {
+            ScheduleArg::Plateau => Schedule::Plateau,
+            ScheduleArg::Cosine => Schedule::Cosine,
+        },
+        loss: match a.loss {
+            LossArg::Joint => LossKind::Joint,
+            LossArg::TaskSpace => LossKind::TaskSpace,
+        },
+        learning_rate: a.learning_rate,
+        lr_decay: a.lr_decay,
+        plateau_epochs: a.plateau_epochs,
+        plateau_delta: a.plateau_delta,
+        min_learning_rate: a.min_learning_rate,
+        epochs: a.epochs,
+        batch: a.batch,
+        test_fraction: a.test_fraction,
+        rest_weight: a.rest_weight,
+        warmup_epochs: a.warmup_epochs,
+        eval_targets: a.eval_targets,
+        budget_seconds: a.budget_seconds,
+        seed: a.seed,
+    };
+    let data = Dataset::read(&a.data)?;
+    let model = super::robot::load_robot(a.robot.as_deref().unwrap_or(&data.meta.robot))
+        .context("the dataset's robot (pass --robot for a URDF file)")?;
+    let bar = super::progress_bar(config.epochs as u64, "epochs");
+    let report = supervised::train(&config, &model, &data, &a.data, &a.out, |_, train, test| {
+        bar.set_message(format!("train {train:.3e} test {test:.3e}"));
+        bar.inc(1);
+    })?;
+    bar.finish_and_clear();
+    let mut o = std::io::stdout().lock();
+    writeln!(
+        o,
+        "supervised IK, {} loss, DoF {}: {} parameters, {} train / {} test samples",
+        config.loss.as_str(),
+        data.meta.dof_names.join(","),
+        report.num_params,
+        report.train_samples,
+        report.test_samples
+    )?;
+    writeln!(
+        o,
+        "{} epochs in {:.1} s: train loss {:.4e}, test loss {:.4e}",
+        report.epochs, report.seconds, report.train_loss, report.test_loss
+    )?;
+    writeln!(o, "held-out: {}", report.accuracy)?;
+    writeln!(o, "inference {:.2} µs per target (batched)", report.us_per_query)?;
+    writeln!(o, "run folder: {}", a.out.display())?;
+    Ok(())
+}
+
+fn model_dir(p: &Path) -> PathBuf {
+    if p.join("model").is_dir() {
+        p.join("model")
+    } else {
+        p.to_owned()
+    }
+}
+
+fn load(p: &Path) -> Result<IkController> {
+    let dir = model_dir(p);
+    let path = dir.join("controller.txt");
+    let text = std::fs::read_to_string(&path)
+        .with_context(|| format!("{}: not a trained IK model", dir.display()))?;
+    let robot = text
+        .lines()
+        .find_map(|l| l.strip_prefix("robot = "))
+        .unwrap_or("panda")
+        .trim()
+        .to_owned();
+    let model = super::robot::load_robot(&robot)?;
+    Ok(IkController::load(&model, &dir)?)
+}
+
+fn eval(a: EvalArgs) -> Result<()> {
+    let controller = load(&a.model)?;
+    let targets = sample_targets(&controller, a.targets.max(1), a.seed)?;
+    let (acc, us) = supervised::evaluate_timed(&controller, &targets)?;
+    let mut o = std::io::stdout().lock();
+    writeln!(o, "network: {acc}")?;
+    writeln!(
+        o,
+        "network: mean {:.1} mm, median {:.1} mm, p95 {:.1} mm, MSE {:.3e} m², {:.2} µs per target",
+        acc.mean_error * 1e3,
+        acc.median_error * 1e3,
+        acc.p95_error * 1e3,
+        acc.mse,
+        us
+    )?;
+    if a.numeric {
+        let n = numeric_ik(&controller, &targets, a.seed)?;
+        writeln!(
+            o,
+            "numeric IK: mean {:.2} mm, median {:.2} mm, p95 {:.2} mm, crash rate {:.3}, {:.3} ms per target, {} not converged",
+            n.accuracy.mean_error * 1e3,
+            n.accuracy.median_error * 1e3,
+            n.accuracy.p95_error * 1e3,
+            n.accuracy.crash_rate,
+            n.ms_per_query,
+            n.not_converged
+        )?;
+    }
+    Ok(())
+}
+
+fn solve(a: SolveArgs) -> Result<()> {
+    let controller = load(&a.model)?;
+    if a.target.iter().any(|v| !v.is_finite()) {
+        anyhow::bail!("the target must be three finite numbers, got {:?}", a.target);
+    }
+    let t = [a.target[0], a.target[1], a.target[2]];
+    let q = controller.solve(t);
+    let e = praxis_learn::ik::PoseErrors::new(&controller)?.of_poses(&controller, std::slice::from_ref(&q), &[t]);
+    let model = controller.model();
+    let mut o = std::io::stdout().lock();
+    for &i in controller.mask().indices() {
+        writeln!(o, "{} = {:.6}", model.actuated_joint(i).name, q[i])?;
+    }
+    let (d, crashed) = e[0];
+    writeln!(o, "position error {:.2} mm{}", d * 1e3, if crashed { ", pose collides" } else { "" })?;
+    Ok(())
+}
