@@ -91,7 +91,8 @@ pub fn efficient(
                     };
                     members.retain(|&j| {
                         let p = data.cartesian[j as usize];
-                        let d2 = (p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2) + (p[2] - c[2]).powi(2);
+                        let d2 =
+                            (p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2) + (p[2] - c[2]).powi(2);
                         if d2 >= eps2 {
                             return true;
                         }

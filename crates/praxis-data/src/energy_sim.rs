@@ -4,8 +4,7 @@
 
 use praxis_robot::{DofMask, RobotModel};
 use praxis_sim::{
-    ControlMode, JointController, RobotHandle, Scene, SceneSnapshot, SimRobotBuilder,
-    WorldBuilder,
+    ControlMode, JointController, RobotHandle, Scene, SceneSnapshot, SimRobotBuilder, WorldBuilder,
 };
 
 use crate::DataError;
@@ -45,7 +44,11 @@ impl EnergyConfig {
             "sum over substeps of |tau*omega*dt| (J) of the enabled joints, moving from the rest pose \
              under praxis's position controller with gravity compensation (rapier, dt = {:.6} s, {} substeps) \
              until within {} of the target and slower than {}/s, or {} s",
-            self.timestep, self.substeps, self.position_tolerance, self.velocity_tolerance, self.max_seconds
+            self.timestep,
+            self.substeps,
+            self.position_tolerance,
+            self.velocity_tolerance,
+            self.max_seconds
         )
     }
 
@@ -129,14 +132,13 @@ impl EnergySim {
             self.scene.step()?;
             let s = self.scene.robot(self.robot)?.state();
             energy += s.step_energy_abs;
-            let settled = s
-                .q
-                .iter()
-                .zip(q)
-                .all(|(a, b)| (a - b).abs() < self.config.position_tolerance)
-                && s.qd
-                    .iter()
-                    .all(|v| v.abs() < self.config.velocity_tolerance);
+            let settled =
+                s.q.iter()
+                    .zip(q)
+                    .all(|(a, b)| (a - b).abs() < self.config.position_tolerance)
+                    && s.qd
+                        .iter()
+                        .all(|v| v.abs() < self.config.velocity_tolerance);
             if settled {
                 return Ok((energy, true));
             }

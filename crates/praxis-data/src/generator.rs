@@ -248,7 +248,10 @@ impl Generator {
                 }
                 None => {}
             }
-            let p = tools.kinematics.forward_link(&q, ee, &mut frames)?.translation;
+            let p = tools
+                .kinematics
+                .forward_link(&q, ee, &mut frames)?
+                .translation;
             let row = self.mask.reduce(&q);
             if let Some(sim) = tools.energy.as_mut() {
                 let (e, settled) = sim.energy(&row)?;

@@ -50,7 +50,9 @@ pub enum DataError {
         why: String,
     },
     /// A dataset or attribute the format requires is missing.
-    #[error("{path}: missing {what} '{name}' (a praxis dataset has cartesian, joints and the robot/dof_names attributes)")]
+    #[error(
+        "{path}: missing {what} '{name}' (a praxis dataset has cartesian, joints and the robot/dof_names attributes)"
+    )]
     Missing {
         /// The file.
         path: PathBuf,

@@ -8,6 +8,6 @@
 #![warn(missing_docs)]
 
 pub mod blackbox;
-pub mod ik;
 pub mod dbn;
+pub mod ik;
 pub mod pitch;

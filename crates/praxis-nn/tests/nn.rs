@@ -156,3 +156,51 @@ fn save_load_round_trip_and_bad_files() {
         })
     ));
 }
+
+/// The data-parallel gradient equals one whole-batch backward pass, for any shard size, and
+/// the thread count does not change it.
+#[test]
+fn sharded_gradient_equals_the_whole_batch() {
+    let net = Mlp::new(&[3, 16, 8, 2], Activation::Relu, Activation::Identity, 3);
+    let batch = 37;
+    let x: Vec<f32> = (0..batch * 3).map(|i| (i as f32 * 0.21).sin()).collect();
+    let t: Vec<f32> = (0..batch * 2).map(|i| (i as f32 * 0.43).cos()).collect();
+    let mut ws = Workspace::default();
+    let y = net.forward(&x, batch, &mut ws).to_vec();
+    let grad_out: Vec<f32> = y.iter().zip(&t).map(|(a, b)| a - b).collect();
+    let mut whole = vec![0.0; net.num_params()];
+    net.backward(&mut ws, &grad_out, &mut whole);
+    let expected_loss = loss(&net, net.params(), &x, &t, batch);
+    let shard_loss = |first: usize, out: &[f32], g: &mut [f32]| {
+        let mut l = 0.0;
+        for (j, (o, gi)) in out.iter().zip(g.iter_mut()).enumerate() {
+            let d = o - t[2 * first + j];
+            l += 0.5 * (d as f64).powi(2);
+            *gi = d;
+        }
+        l
+    };
+    let mut results = Vec::new();
+    for shard in [1, 5, 16, 64] {
+        let mut g = vec![0.0; net.num_params()];
+        let l = net.loss_and_gradient(&x, batch, shard, &mut g, shard_loss);
+        assert!(
+            (l - expected_loss).abs() < 1e-6 * (1.0 + expected_loss),
+            "shard {shard}"
+        );
+        for (a, b) in g.iter().zip(&whole) {
+            assert!(
+                (a - b).abs() < 1e-4 * (1.0 + b.abs()),
+                "shard {shard}: {a} vs {b}"
+            );
+        }
+        results.push(g);
+    }
+    let one_thread = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let mut g = vec![0.0; net.num_params()];
+    one_thread.install(|| net.loss_and_gradient(&x, batch, 5, &mut g, shard_loss));
+    assert_eq!(g, results[1], "same shards, one thread: identical sums");
+}

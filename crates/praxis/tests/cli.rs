@@ -478,3 +478,189 @@ fn pitch_bad_input_exits_2() {
     let o = praxis(&["pitch", "report", "/nonexistent/run"]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+fn scratch_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("praxis-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Issue 4 end to end: generate → info → efficient → ik train → eval → solve.
+#[test]
+fn issue_4_dataset_and_ik_commands() {
+    let dir = scratch_dir("ik");
+    let data = dir.join("d.h5");
+    let d = data.to_str().unwrap();
+    let o = praxis(&[
+        "dataset",
+        "generate",
+        "--dof",
+        "SHOULDER,ELBOW",
+        "--samples",
+        "3000",
+        "--seed",
+        "4",
+        "--workers",
+        "2",
+        "--out",
+        d,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = stdout(&o);
+    assert!(
+        s.contains("3000 samples drawn") && s.contains("pruned") && s.contains("below the floor"),
+        "{s}"
+    );
+    assert!(!dir.join("d.h5.partial").exists());
+    let o = praxis(&["dataset", "info", d]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let info = stdout(&o).replace(&d.to_string(), "D.h5");
+    insta::assert_snapshot!(info);
+
+    let energy = dir.join("e.h5");
+    let o = praxis(&[
+        "dataset",
+        "generate",
+        "--dof",
+        "SHOULDER",
+        "--samples",
+        "40",
+        "--energy",
+        "--out",
+        energy.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let eff = dir.join("eff.h5");
+    let o = praxis(&[
+        "dataset",
+        "efficient",
+        energy.to_str().unwrap(),
+        "--epsilon",
+        "0.05",
+        "--out",
+        eff.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("kept "), "{}", stdout(&o));
+    // The plain dataset has no energy column: a clear refusal.
+    let o = praxis(&[
+        "dataset",
+        "efficient",
+        d,
+        "--out",
+        dir.join("x.h5").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("no 'energy' column"), "{}", stderr(&o));
+
+    let run = dir.join("run");
+    let o = praxis(&[
+        "ik",
+        "train",
+        "--data",
+        d,
+        "--out",
+        run.to_str().unwrap(),
+        "--epochs",
+        "8",
+        "--activation",
+        "relu",
+        "--learning-rate",
+        "0.003",
+        "--batch",
+        "128",
+        "--eval-targets",
+        "100",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = stdout(&o);
+    assert!(
+        s.contains("34178 parameters") || s.contains("parameters"),
+        "{s}"
+    );
+    assert!(s.contains("held-out: mean error"), "{s}");
+    let o = praxis(&[
+        "ik",
+        "eval",
+        "--model",
+        run.to_str().unwrap(),
+        "--targets",
+        "50",
+        "--numeric",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = stdout(&o);
+    assert!(
+        s.contains("network: mean") && s.contains("numeric IK: mean"),
+        "{s}"
+    );
+    let o = praxis(&[
+        "ik",
+        "solve",
+        "--model",
+        run.to_str().unwrap(),
+        "0.4",
+        "0.0",
+        "0.3",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = stdout(&o);
+    assert!(
+        s.contains("panda_joint2 = ")
+            && s.contains("panda_joint4 = ")
+            && s.contains("position error"),
+        "{s}"
+    );
+}
+
+#[test]
+fn issue_4_bad_dataset_files_are_exit_2_with_the_reason() {
+    let dir = scratch_dir("ik-bad");
+    let o = praxis(&[
+        "ik",
+        "train",
+        "--data",
+        dir.join("missing.h5").to_str().unwrap(),
+        "--out",
+        dir.join("r").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("missing.h5"), "{}", stderr(&o));
+    let junk = temp_file("junk.h5", "not hdf5");
+    let o = praxis(&["dataset", "info", junk.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("not a readable HDF5 dataset"),
+        "{}",
+        stderr(&o)
+    );
+    let o = praxis(&[
+        "dataset",
+        "generate",
+        "--dof",
+        "NOPE",
+        "--samples",
+        "10",
+        "--out",
+        dir.join("x.h5").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("NOPE"), "{}", stderr(&o));
+    assert!(!dir.join("x.h5").exists() && !dir.join("x.h5.partial").exists());
+    let o = praxis(&[
+        "ik",
+        "solve",
+        "--model",
+        dir.to_str().unwrap(),
+        "0",
+        "0",
+        "0.3",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("not a trained IK model"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -43,7 +43,15 @@ fn samples_are_fk_of_their_joints_within_limits_and_collisions_are_pruned() {
     let dir = scratch("fk");
     let model = bundled::panda();
     let path = dir.join("all.h5");
-    let dof: Vec<&str> = vec!["SHOULDER_ROT", "SHOULDER", "ELBOW_START_ROT", "ELBOW", "ELBOW_END_ROT", "WRIST", "WRIST_ROT"];
+    let dof: Vec<&str> = vec![
+        "SHOULDER_ROT",
+        "SHOULDER",
+        "ELBOW_START_ROT",
+        "ELBOW",
+        "ELBOW_END_ROT",
+        "WRIST",
+        "WRIST_ROT",
+    ];
     let report = GeneratorBuilder::new(&model)
         .dof(&dof)
         .samples(3000)
@@ -54,8 +62,14 @@ fn samples_are_fk_of_their_joints_within_limits_and_collisions_are_pruned() {
         .unwrap();
     let d = Dataset::read(&path).unwrap();
     assert_eq!(d.len() as u64, report.kept);
-    assert_eq!(report.kept + report.pruned_floor + report.pruned_self_collision, 3000);
-    assert!(report.pruned_floor > 0, "all seven joints reach the floor sometimes");
+    assert_eq!(
+        report.kept + report.pruned_floor + report.pruned_self_collision,
+        3000
+    );
+    assert!(
+        report.pruned_floor > 0,
+        "all seven joints reach the floor sometimes"
+    );
     assert_eq!(d.meta.pruned_floor, report.pruned_floor);
     assert_eq!(d.meta.dof_names, dof);
     let mask = DofMask::from_names(&model, &dof).unwrap();
@@ -64,12 +78,16 @@ fn samples_are_fk_of_their_joints_within_limits_and_collisions_are_pruned() {
     let mut frames = tree.frames_buffer();
     for i in (0..d.len()).step_by(37) {
         let mut q = model.rest_pose().to_vec();
-        mask.expand(d.joint_row(i), model.rest_pose(), &mut q).unwrap();
+        mask.expand(d.joint_row(i), model.rest_pose(), &mut q)
+            .unwrap();
         for (k, &j) in mask.indices().iter().enumerate() {
             let (lo, hi) = model.sampling_range(j);
             assert!((lo..=hi).contains(&d.joint_row(i)[k]));
         }
-        let p = tree.forward_link(&q, model.end_effector(), &mut frames).unwrap().translation;
+        let p = tree
+            .forward_link(&q, model.end_effector(), &mut frames)
+            .unwrap()
+            .translation;
         for k in 0..3 {
             assert!((p[k] - d.cartesian[i][k]).abs() < 1e-12);
         }
@@ -88,7 +106,10 @@ fn energy_grows_with_the_move_and_is_zero_at_rest() {
     let (small, s1) = sim.energy(&[rest + 0.2]).unwrap();
     let (large, s2) = sim.energy(&[rest + 1.2]).unwrap();
     assert!(s1 && s2);
-    assert!(small > 0.0 && large > 2.0 * small, "small {small} J, large {large} J");
+    assert!(
+        small > 0.0 && large > 2.0 * small,
+        "small {small} J, large {large} J"
+    );
     // The same move costs the same every time (the scene is restored to rest).
     assert_eq!(sim.energy(&[rest + 0.2]).unwrap().0, small);
 }
@@ -111,21 +132,35 @@ fn energy_column_is_written_when_asked() {
     let e = d.energy.as_ref().expect("energy column");
     assert_eq!(e.len() as u64, report.kept);
     assert!(e.iter().all(|&w| w >= 0.0) && e.iter().any(|&w| w > 0.1));
-    assert!(d.meta.energy_definition.as_deref().unwrap_or("").contains("tau*omega*dt"));
+    assert!(
+        d.meta
+            .energy_definition
+            .as_deref()
+            .unwrap_or("")
+            .contains("tau*omega*dt")
+    );
 }
 
 #[test]
 fn bad_settings_are_errors() {
     let model = bundled::panda();
-    let e = GeneratorBuilder::new(&model).dof(&["NOPE"]).build().unwrap_err();
+    let e = GeneratorBuilder::new(&model)
+        .dof(&["NOPE"])
+        .build()
+        .unwrap_err();
     assert!(e.to_string().contains("NOPE"), "{e}");
     assert!(matches!(
         GeneratorBuilder::new(&model).samples(0).build(),
-        Err(DataError::Config { field: "samples", .. })
+        Err(DataError::Config {
+            field: "samples",
+            ..
+        })
     ));
     assert!(matches!(
         GeneratorBuilder::new(&model).workers(0).build(),
-        Err(DataError::Config { field: "workers", .. })
+        Err(DataError::Config {
+            field: "workers",
+            ..
+        })
     ));
 }
-

@@ -3,13 +3,23 @@ use praxis_data::{DataError, Dataset, DatasetMeta};
 use crate::scratch;
 
 fn sample() -> Dataset {
-    let mut meta = DatasetMeta::new("panda", &["SHOULDER".into(), "ELBOW".into()], "panda_grasptarget", 7);
+    let mut meta = DatasetMeta::new(
+        "panda",
+        &["SHOULDER".into(), "ELBOW".into()],
+        "panda_grasptarget",
+        7,
+    );
     meta.drawn = 5;
     meta.pruned_floor = 1;
     meta.energy_definition = Some("test".into());
     Dataset {
         meta,
-        cartesian: vec![[0.1, 0.2, 0.3], [0.4, -0.5, 0.6], [1.0, 2.0, 3.0], [-1.0, 0.0, 0.5]],
+        cartesian: vec![
+            [0.1, 0.2, 0.3],
+            [0.4, -0.5, 0.6],
+            [1.0, 2.0, 3.0],
+            [-1.0, 0.0, 0.5],
+        ],
         joints: vec![0.1, -0.2, 0.3, -0.4, 0.5, -0.6, 0.7, -0.8],
         energy: Some(vec![1.0, 2.0, 3.0, 4.0]),
     }
@@ -36,7 +46,9 @@ fn round_trip_keeps_every_value_and_attribute() {
 
 #[test]
 fn h5py_reads_the_layout_when_python_has_it() {
-    let probe = std::process::Command::new("python3").args(["-c", "import h5py"]).output();
+    let probe = std::process::Command::new("python3")
+        .args(["-c", "import h5py"])
+        .output();
     if !probe.is_ok_and(|o| o.status.success()) {
         eprintln!("h5py not installed: skipped (benches/setup.sh installs it in a venv)");
         return;
@@ -56,7 +68,11 @@ print(float(f['cartesian'][1, 1]), float(f['energy'][3]))\n";
         .arg(&path)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert_eq!(String::from_utf8_lossy(&out.stdout).trim(), "-0.5 4.0");
 }
 
@@ -78,7 +94,10 @@ fn missing_truncated_and_foreign_files_are_clear_errors() {
     let truncated = dir.join("truncated.h5");
     std::fs::write(&truncated, &bytes[..bytes.len() / 3]).unwrap();
     let e = Dataset::read(&truncated).unwrap_err();
-    assert!(matches!(e, DataError::Hdf5 { .. } | DataError::Missing { .. }), "{e}");
+    assert!(
+        matches!(e, DataError::Hdf5 { .. } | DataError::Missing { .. }),
+        "{e}"
+    );
 }
 
 #[test]
@@ -86,11 +105,18 @@ fn a_file_without_joints_or_with_nan_names_what_is_wrong() {
     let dir = scratch("layout");
     let path = dir.join("nojoints.h5");
     let f = rust_hdf5::H5File::create(&path).unwrap();
-    let ds = f.new_dataset::<f64>().shape([2usize, 3]).create("cartesian").unwrap();
+    let ds = f
+        .new_dataset::<f64>()
+        .shape([2usize, 3])
+        .create("cartesian")
+        .unwrap();
     ds.write_raw(&[0.0f64; 6]).unwrap();
     f.close().unwrap();
     let e = Dataset::read(&path).unwrap_err();
-    assert!(matches!(&e, DataError::Missing { name, .. } if name == "joints"), "{e}");
+    assert!(
+        matches!(&e, DataError::Missing { name, .. } if name == "joints"),
+        "{e}"
+    );
 
     let mut bad = sample();
     bad.cartesian[2][1] = f64::NAN;
@@ -105,6 +131,9 @@ fn mismatched_columns_are_refused_before_writing() {
     let dir = scratch("mismatch");
     let mut d = sample();
     d.joints.pop();
-    assert!(matches!(d.write(&dir.join("x.h5")), Err(DataError::Shape { .. })));
+    assert!(matches!(
+        d.write(&dir.join("x.h5")),
+        Err(DataError::Shape { .. })
+    ));
     assert!(!dir.join("x.h5").exists() && !dir.join("x.h5.partial").exists());
 }

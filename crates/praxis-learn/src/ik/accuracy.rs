@@ -103,21 +103,21 @@ pub fn evaluate(
 impl Accuracy {
     /// Summarise per-target (distance, crashed) pairs.
     pub fn from_errors(e: &[(f64, bool)]) -> Accuracy {
-    let mut d: Vec<f64> = e.iter().map(|x| x.0).collect();
-    d.sort_by(f64::total_cmp);
-    let n = d.len().max(1);
-    let pick = |q: f64| {
-        d.get(((q * (n - 1) as f64).round() as usize).min(n - 1))
-            .copied()
-            .unwrap_or(f64::NAN)
-    };
-    Accuracy {
-        targets: d.len(),
-        mean_error: d.iter().sum::<f64>() / n as f64,
-        median_error: pick(0.5),
-        p95_error: pick(0.95),
-        crash_rate: e.iter().filter(|x| x.1).count() as f64 / n as f64,
-        mse: d.iter().map(|x| x * x).sum::<f64>() / n as f64,
-    }
+        let mut d: Vec<f64> = e.iter().map(|x| x.0).collect();
+        d.sort_by(f64::total_cmp);
+        let n = d.len().max(1);
+        let pick = |q: f64| {
+            d.get(((q * (n - 1) as f64).round() as usize).min(n - 1))
+                .copied()
+                .unwrap_or(f64::NAN)
+        };
+        Accuracy {
+            targets: d.len(),
+            mean_error: d.iter().sum::<f64>() / n as f64,
+            median_error: pick(0.5),
+            p95_error: pick(0.95),
+            crash_rate: e.iter().filter(|x| x.1).count() as f64 / n as f64,
+            mse: d.iter().map(|x| x * x).sum::<f64>() / n as f64,
+        }
     }
 }

@@ -155,10 +155,9 @@ impl IkController {
     /// The network input of a target (each coordinate normalised to [−1, 1] over the
     /// input box), appended to `x`.
     pub fn encode(&self, target: &[f64; 3], x: &mut Vec<f32>) {
-        for k in 0..3 {
-            let c = 0.5 * (self.input_low[k] + self.input_high[k]);
-            let h = 0.5 * (self.input_high[k] - self.input_low[k]);
-            x.push(((target[k] - c) / h) as f32);
+        for ((t, lo), hi) in target.iter().zip(&self.input_low).zip(&self.input_high) {
+            let (c, h) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+            x.push(((t - c) / h) as f32);
         }
     }
 
@@ -286,13 +285,18 @@ impl IkController {
                 .map_err(|e| bad(format!("{}: {e}", key.trim_end_matches(" = "))))?;
             match parts[..] {
                 [a, b, c] if parts.iter().all(|x| x.is_finite()) => Ok([a, b, c]),
-                _ => Err(bad(format!("{} needs three numbers, got '{v}'", key.trim_end_matches(" = ")))),
+                _ => Err(bad(format!(
+                    "{} needs three numbers, got '{v}'",
+                    key.trim_end_matches(" = ")
+                ))),
             }
         };
         let input_low = vector("input_low = ", TARGET_LOW)?;
         let input_high = vector("input_high = ", TARGET_HIGH)?;
         if (0..3).any(|k| input_high[k] <= input_low[k]) {
-            return Err(bad(format!("input_high {input_high:?} must exceed input_low {input_low:?}")));
+            return Err(bad(format!(
+                "input_high {input_high:?} must exceed input_low {input_low:?}"
+            )));
         }
         let output = match text.lines().find_map(|l| l.strip_prefix("output = ")) {
             None => OutputMap::Tanh,

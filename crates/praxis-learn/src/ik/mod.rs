@@ -19,6 +19,7 @@ pub use self::targets::sample_targets;
 
 mod accuracy;
 mod controller;
+pub mod morphology;
 mod numeric;
 pub mod supervised;
 mod targets;

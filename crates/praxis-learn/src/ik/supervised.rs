@@ -156,8 +156,7 @@ impl SupervisedConfig {
             ("eval_targets", self.eval_targets.to_string()),
             (
                 "budget_seconds",
-                self.budget_seconds
-                    .map_or("none".into(), |b| b.to_string()),
+                self.budget_seconds.map_or("none".into(), |b| b.to_string()),
             ),
             ("seed", self.seed.to_string()),
         ]
@@ -231,7 +230,14 @@ struct LossFn<'a> {
 impl LossFn<'_> {
     /// Summed loss of rows `first..first + y.len()/n` of a batch with dataset positions
     /// `targets` and joint labels `labels`, gradient into `g`.
-    fn eval(&self, targets: &[[f64; 3]], labels: &[f32], first: usize, y: &[f32], g: &mut [f32]) -> f64 {
+    fn eval(
+        &self,
+        targets: &[[f64; 3]],
+        labels: &[f32],
+        first: usize,
+        y: &[f32],
+        g: &mut [f32],
+    ) -> f64 {
         let n = self.controller.mask().count();
         match self.kind {
             LossKind::Joint => {
@@ -270,7 +276,9 @@ impl LossFn<'_> {
                         }
                     }
                     let t = targets[first + r];
-                    let Ok(tip) = self.kinematics.jacobian(&q, ee, &origin, &mut frames, &mut jac)
+                    let Ok(tip) = self
+                        .kinematics
+                        .jacobian(&q, ee, &origin, &mut frames, &mut jac)
                     else {
                         grow.iter_mut().for_each(|v| *v = 0.0);
                         continue;
@@ -282,7 +290,8 @@ impl LossFn<'_> {
                         let half = 0.5 * (hi - lo);
                         let off = (q[i] - self.rest[i]) / half;
                         sum += self.rest_weight * off * off;
-                        let dl_dq = 2.0 * e.dot(&jac.linear(i)) + 2.0 * self.rest_weight * off / half;
+                        let dl_dq =
+                            2.0 * e.dot(&jac.linear(i)) + 2.0 * self.rest_weight * off / half;
                         grow[k] = (dl_dq * dq[k] + limit_grad[k.min(15)]) as f32;
                     }
                 }
@@ -307,11 +316,19 @@ fn batch_loss(
 }
 
 /// Check that `data` was generated for `model` and return its DoF mask.
-pub fn dataset_mask(model: &RobotModel, data: &Dataset, path: &Path) -> Result<DofMask, IkLearnError> {
+pub fn dataset_mask(
+    model: &RobotModel,
+    data: &Dataset,
+    path: &Path,
+) -> Result<DofMask, IkLearnError> {
     if data.meta.robot != model.name() {
         return Err(IkLearnError::BadDataset {
             path: path.to_owned(),
-            why: format!("generated for robot '{}', not '{}'", data.meta.robot, model.name()),
+            why: format!(
+                "generated for robot '{}', not '{}'",
+                data.meta.robot,
+                model.name()
+            ),
         });
     }
     if data.meta.end_effector != model.link(model.end_effector()).name {
@@ -327,7 +344,10 @@ pub fn dataset_mask(model: &RobotModel, data: &Dataset, path: &Path) -> Result<D
     if data.len() < 2 {
         return Err(IkLearnError::BadDataset {
             path: path.to_owned(),
-            why: format!("{} samples: need at least 2 for a train/test split", data.len()),
+            why: format!(
+                "{} samples: need at least 2 for a train/test split",
+                data.len()
+            ),
         });
     }
     Ok(DofMask::from_names(model, &data.meta.dof_names)?)
@@ -363,16 +383,15 @@ pub fn train(
         high[k] += pad;
     }
     let output = OutputMap::Linear;
-    let mut controller =
-        IkController::with_activation(
-            model,
-            &data.meta.dof_names,
-            &config.hidden,
-            config.activation,
-            config.seed,
-        )?
-            .with_input_box(low, high)
-            .with_output(output);
+    let mut controller = IkController::with_activation(
+        model,
+        &data.meta.dof_names,
+        &config.hidden,
+        config.activation,
+        config.seed,
+    )?
+    .with_input_box(low, high)
+    .with_output(output);
     let n = controller.mask().count();
     let run = RunDir::create(out)?;
     let mut entries = config.entries();
@@ -384,7 +403,8 @@ pub fn train(
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
     let mut order: Vec<usize> = (0..data.len()).collect();
     order.shuffle(&mut rng);
-    let test_len = ((data.len() as f64 * config.test_fraction).round() as usize).clamp(1, data.len() - 1);
+    let test_len =
+        ((data.len() as f64 * config.test_fraction).round() as usize).clamp(1, data.len() - 1);
     let (test_idx, train_idx) = order.split_at(test_len);
     let encode = |idx: &[usize]| {
         let mut x = Vec::with_capacity(3 * idx.len());
@@ -405,7 +425,11 @@ pub fn train(
     let kinematics = KinematicTree::new(model);
     let mut loss_fn = LossFn {
         controller: &controller,
-        kind: if config.warmup_epochs > 0 { LossKind::Joint } else { config.loss },
+        kind: if config.warmup_epochs > 0 {
+            LossKind::Joint
+        } else {
+            config.loss
+        },
         rest_weight: config.rest_weight,
         kinematics: &kinematics,
         rest: model.rest_pose().to_vec(),
@@ -452,7 +476,8 @@ pub fn train(
         }
         train_loss = sum / train_t.len() as f64;
         test_loss = batch_loss(&net, &loss_fn, &test_x, &test_t, &test_y, &mut scratch);
-        let probe = Accuracy::from_errors(&errors.of_params(&controller, net.params(), error_probe));
+        let probe =
+            Accuracy::from_errors(&errors.of_params(&controller, net.params(), error_probe));
         rows.push(vec![
             epoch as f64,
             start.elapsed().as_secs_f64(),
@@ -473,7 +498,10 @@ pub fn train(
         if config.schedule == Schedule::Cosine {
             let progress = epoch as f64 / config.epochs as f64;
             let low = 1e-3 * config.learning_rate;
-            lr = low + 0.5 * (config.learning_rate - low) * (1.0 + (std::f64::consts::PI * progress).cos());
+            lr = low
+                + 0.5
+                    * (config.learning_rate - low)
+                    * (1.0 + (std::f64::consts::PI * progress).cos());
             adam.lr = lr as f32;
         } else if history.len() > config.plateau_epochs {
             let before = history[history.len() - 1 - config.plateau_epochs];
@@ -532,7 +560,11 @@ pub fn train(
         &[curve(5, "test")],
         true,
     )?;
-    let targets = sample_targets(&controller, config.eval_targets.max(1), config.seed.wrapping_add(1_000_003))?;
+    let targets = sample_targets(
+        &controller,
+        config.eval_targets.max(1),
+        config.seed.wrapping_add(1_000_003),
+    )?;
     let (accuracy, us_per_query) = evaluate_timed(&controller, &targets)?;
     let report = SupervisedReport {
         num_params: controller.net.num_params(),
@@ -602,8 +634,13 @@ mod tests {
         let targets = [[0.3, -0.2, 0.4], [-0.1, 0.4, 0.2], [0.5, 0.1, 0.1]];
         let labels: Vec<f32> = (0..12).map(|i| ((i as f32) * 0.37).sin() * 0.8).collect();
         let y: Vec<f32> = (0..12).map(|i| ((i as f32) * 0.91).cos() * 0.7).collect();
-        for (kind, output) in [(LossKind::Joint, OutputMap::Linear), (LossKind::TaskSpace, OutputMap::Linear)] {
-            let controller = IkController::new(&model, &dof, &[8], 0).unwrap().with_output(output);
+        for (kind, output) in [
+            (LossKind::Joint, OutputMap::Linear),
+            (LossKind::TaskSpace, OutputMap::Linear),
+        ] {
+            let controller = IkController::new(&model, &dof, &[8], 0)
+                .unwrap()
+                .with_output(output);
             let f = LossFn {
                 controller: &controller,
                 kind,

@@ -32,4 +32,3 @@ pub fn sample_targets(
     }
     Ok(out)
 }
-

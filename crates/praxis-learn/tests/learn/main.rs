@@ -3,4 +3,5 @@
 
 mod blackbox;
 mod dbn;
+mod ik;
 mod pitch;

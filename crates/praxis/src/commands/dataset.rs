@@ -115,7 +115,11 @@ fn generate(a: GenerateArgs) -> Result<()> {
         report.kept
     )?;
     if a.energy && report.unsettled > 0 {
-        writeln!(o, "{} moves had not settled after 4 s (energy up to then)", report.unsettled)?;
+        writeln!(
+            o,
+            "{} moves had not settled after 4 s (energy up to then)",
+            report.unsettled
+        )?;
     }
     writeln!(o, "wrote {}", a.out.display())?;
     Ok(())
@@ -146,8 +150,20 @@ fn info(a: InfoArgs) -> Result<()> {
     let d = Dataset::read(&a.file)?;
     let m = &d.meta;
     let mut o = std::io::stdout().lock();
-    writeln!(o, "{}: {} samples, kind {}", a.file.display(), d.len(), m.kind.as_str())?;
-    writeln!(o, "robot {}, DoF {}, end effector {}", m.robot, m.dof_names.join(","), m.end_effector)?;
+    writeln!(
+        o,
+        "{}: {} samples, kind {}",
+        a.file.display(),
+        d.len(),
+        m.kind.as_str()
+    )?;
+    writeln!(
+        o,
+        "robot {}, DoF {}, end effector {}",
+        m.robot,
+        m.dof_names.join(","),
+        m.end_effector
+    )?;
     writeln!(
         o,
         "seed {}, drawn {}, pruned {} below the floor and {} self-collisions ({:.2} %)",

@@ -7,8 +7,8 @@ use anyhow::{Context, Result};
 use clap::{Args, Subcommand, ValueEnum};
 use praxis_data::Dataset;
 use praxis_learn::ik::supervised::{self, LossKind, Schedule, SupervisedConfig};
-use praxis_nn::Activation;
 use praxis_learn::ik::{IkController, numeric_ik, sample_targets};
+use praxis_nn::Activation;
 
 /// IK subcommands.
 #[derive(Debug, Subcommand)]
@@ -19,6 +19,38 @@ pub enum IkCommand {
     Eval(EvalArgs),
     /// The joint values a trained network commands for one target.
     Solve(SolveArgs),
+    /// The morphology benchmark: DoF sets growing one at a time, plain / efficient /
+    /// task-space training beside numeric IK.
+    Morphology(MorphologyArgs),
+}
+
+/// Arguments of `ik morphology`.
+#[derive(Debug, Args)]
+pub struct MorphologyArgs {
+    /// Largest DoF count (1–7).
+    #[arg(long, default_value_t = 7)]
+    pub max_dof: usize,
+    /// Draws of each plain dataset.
+    #[arg(long, default_value_t = 100_000)]
+    pub samples: u64,
+    /// Draws of each energy dataset (input of the efficient dataset).
+    #[arg(long, default_value_t = 10_000)]
+    pub energy_samples: u64,
+    /// ε of Algorithm 3.1 (m).
+    #[arg(long, default_value_t = 0.02)]
+    pub epsilon: f64,
+    /// Epochs of every training.
+    #[arg(long, default_value_t = 30)]
+    pub epochs: usize,
+    /// Held-out targets per DoF set.
+    #[arg(long, default_value_t = 500)]
+    pub eval_targets: usize,
+    /// Seed.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Output folder.
+    #[arg(long, default_value = "runs/ik-morphology")]
+    pub out: PathBuf,
 }
 
 /// The loss.
@@ -142,6 +174,7 @@ pub fn run(cmd: IkCommand) -> Result<()> {
         IkCommand::Train(a) => train(a),
         IkCommand::Eval(a) => eval(a),
         IkCommand::Solve(a) => solve(a),
+        IkCommand::Morphology(a) => morphology(a),
     }
 }
 
@@ -150,7 +183,12 @@ fn train(a: TrainArgs) -> Result<()> {
         hidden: a.hidden,
         activation: Activation::parse(&a.activation)
             .filter(|x| *x != Activation::Identity)
-            .ok_or_else(|| anyhow::anyhow!("--activation: expected sigmoid, tanh or relu, got '{}'", a.activation))?,
+            .ok_or_else(|| {
+                anyhow::anyhow!(
+                    "--activation: expected sigmoid, tanh or relu, got '{}'",
+                    a.activation
+                )
+            })?,
         schedule: match a.schedule {
             ScheduleArg::Plateau => Schedule::Plateau,
             ScheduleArg::Cosine => Schedule::Cosine,
@@ -198,7 +236,11 @@ fn train(a: TrainArgs) -> Result<()> {
         report.epochs, report.seconds, report.train_loss, report.test_loss
     )?;
     writeln!(o, "held-out: {}", report.accuracy)?;
-    writeln!(o, "inference {:.2} µs per target (batched)", report.us_per_query)?;
+    writeln!(
+        o,
+        "inference {:.2} µs per target (batched)",
+        report.us_per_query
+    )?;
     writeln!(o, "run folder: {}", a.out.display())?;
     Ok(())
 }
@@ -260,17 +302,75 @@ fn eval(a: EvalArgs) -> Result<()> {
 fn solve(a: SolveArgs) -> Result<()> {
     let controller = load(&a.model)?;
     if a.target.iter().any(|v| !v.is_finite()) {
-        anyhow::bail!("the target must be three finite numbers, got {:?}", a.target);
+        anyhow::bail!(
+            "the target must be three finite numbers, got {:?}",
+            a.target
+        );
     }
     let t = [a.target[0], a.target[1], a.target[2]];
     let q = controller.solve(t);
-    let e = praxis_learn::ik::PoseErrors::new(&controller)?.of_poses(&controller, std::slice::from_ref(&q), &[t]);
+    let e = praxis_learn::ik::PoseErrors::new(&controller)?.of_poses(
+        &controller,
+        std::slice::from_ref(&q),
+        &[t],
+    );
     let model = controller.model();
     let mut o = std::io::stdout().lock();
     for &i in controller.mask().indices() {
         writeln!(o, "{} = {:.6}", model.actuated_joint(i).name, q[i])?;
     }
     let (d, crashed) = e[0];
-    writeln!(o, "position error {:.2} mm{}", d * 1e3, if crashed { ", pose collides" } else { "" })?;
+    writeln!(
+        o,
+        "position error {:.2} mm{}",
+        d * 1e3,
+        if crashed { ", pose collides" } else { "" }
+    )?;
+    Ok(())
+}
+
+fn morphology(a: MorphologyArgs) -> Result<()> {
+    use praxis_learn::ik::morphology::{MorphologyConfig, morphology};
+    let d = MorphologyConfig::default();
+    let config = MorphologyConfig {
+        max_dof: a.max_dof,
+        samples: a.samples,
+        energy_samples: a.energy_samples,
+        epsilon: a.epsilon,
+        joint: SupervisedConfig {
+            epochs: a.epochs,
+            ..d.joint
+        },
+        task: SupervisedConfig {
+            epochs: a.epochs,
+            ..d.task
+        },
+        eval_targets: a.eval_targets,
+        seed: a.seed,
+    };
+    let model = praxis_robot::bundled::panda();
+    let bar = super::spinner();
+    let rows = morphology(&config, &model, &a.out, |m| bar.set_message(m.to_owned()))?;
+    bar.finish_and_clear();
+    let mut o = std::io::stdout().lock();
+    writeln!(
+        o,
+        "dof  method       samples  mean mm  median mm  p95 mm  crash  train s"
+    )?;
+    for r in &rows {
+        writeln!(
+            o,
+            "{:<4} {:<12} {:>7}  {:>7.1}  {:>9.1}  {:>6.1}  {:>5.3}  {:>7.1}",
+            r.dof,
+            r.method,
+            r.samples,
+            r.mean_error * 1e3,
+            r.median_error * 1e3,
+            r.p95_error * 1e3,
+            r.crash_rate,
+            r.train_seconds
+        )?;
+    }
+    writeln!(o, "report: {}", a.out.join("summary.md").display())?;
     Ok(())
 }

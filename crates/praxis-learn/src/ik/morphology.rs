@@ -1,0 +1,299 @@
+//! The morphology benchmark of thesis §3.1.5: DoF sets growing one joint at a time, each
+//! trained three ways on the same robot and scored on the same held-out reachable targets
+//! as the numeric IK solver:
+//!
+//! 1. `plain`: joint loss on the plain dataset D (the thesis's first experiment);
+//! 2. `efficient`: joint loss on D_efficient (Algorithm 3.1 over D_energy; the second);
+//! 3. `task-space`: praxis's task-space loss on D.
+//!
+//! The thesis found (1) good while the DoFs do not overlap (SHOULDER, ELBOW) and poor once
+//! a rotation is added, and (2) no better.
+
+use std::path::Path;
+
+use praxis_data::{Dataset, EnergyConfig, GeneratorBuilder, efficient};
+use praxis_nn::Activation;
+use praxis_report::{RunDir, Series, line_plot};
+use praxis_robot::RobotModel;
+
+use super::supervised::{self, LossKind, Schedule, SupervisedConfig};
+use super::{IkController, IkLearnError, numeric_ik, sample_targets};
+
+/// The Panda's arm joints in the order the benchmark enables them: the two pitch joints that
+/// do not overlap, then the base rotation, then the rest.
+pub const DOF_ORDER: [&str; 7] = [
+    "SHOULDER",
+    "ELBOW",
+    "SHOULDER_ROT",
+    "WRIST",
+    "ELBOW_START_ROT",
+    "ELBOW_END_ROT",
+    "WRIST_ROT",
+];
+
+/// Settings of the benchmark.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MorphologyConfig {
+    /// Largest DoF count (1…7).
+    pub max_dof: usize,
+    /// Draws of each plain dataset.
+    pub samples: u64,
+    /// Draws of each energy dataset (the efficient dataset's input; far slower).
+    pub energy_samples: u64,
+    /// ε of Algorithm 3.1 (m).
+    pub epsilon: f64,
+    /// The joint-loss learner (plain and efficient).
+    pub joint: SupervisedConfig,
+    /// The task-space learner.
+    pub task: SupervisedConfig,
+    /// Held-out targets per DoF set.
+    pub eval_targets: usize,
+    /// Seed.
+    pub seed: u64,
+}
+
+impl Default for MorphologyConfig {
+    fn default() -> Self {
+        MorphologyConfig {
+            max_dof: 7,
+            samples: 100_000,
+            energy_samples: 10_000,
+            epsilon: 0.02,
+            joint: SupervisedConfig {
+                epochs: 30,
+                ..SupervisedConfig::default()
+            },
+            task: SupervisedConfig {
+                loss: LossKind::TaskSpace,
+                activation: Activation::Relu,
+                schedule: Schedule::Cosine,
+                learning_rate: 1e-3,
+                batch: 256,
+                epochs: 30,
+                ..SupervisedConfig::default()
+            },
+            eval_targets: 500,
+            seed: 0,
+        }
+    }
+}
+
+/// One row of the benchmark.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MorphologyRow {
+    /// DoF count.
+    pub dof: usize,
+    /// Method: plain, efficient, task-space, numeric.
+    pub method: &'static str,
+    /// Training samples (0 for numeric).
+    pub samples: usize,
+    /// Mean, median, p95 error (m), crash rate.
+    pub mean_error: f64,
+    /// See `mean_error`.
+    pub median_error: f64,
+    /// See `mean_error`.
+    pub p95_error: f64,
+    /// See `mean_error`.
+    pub crash_rate: f64,
+    /// Training time (s) (0 for numeric).
+    pub train_seconds: f64,
+    /// Inference time per target (µs).
+    pub us_per_query: f64,
+}
+
+const HEADER: [&str; 9] = [
+    "dof",
+    "method",
+    "samples",
+    "mean_error_mm",
+    "median_error_mm",
+    "p95_error_mm",
+    "crash_rate",
+    "train_seconds",
+    "us_per_query",
+];
+
+/// Run the benchmark into the folder `out` (datasets, one run folder per DoF set and
+/// method, `morphology.csv`, `morphology.png`, `summary.md`). `on_step(message)` reports
+/// progress.
+pub fn morphology(
+    config: &MorphologyConfig,
+    model: &RobotModel,
+    out: &Path,
+    mut on_step: impl FnMut(&str),
+) -> Result<Vec<MorphologyRow>, IkLearnError> {
+    if config.max_dof == 0 || config.max_dof > DOF_ORDER.len() {
+        return Err(IkLearnError::Config {
+            field: "max_dof",
+            why: format!("must lie in 1..={}", DOF_ORDER.len()),
+        });
+    }
+    let run = RunDir::create(out)?;
+    let mut entries = vec![
+        ("max_dof", config.max_dof.to_string()),
+        ("samples", config.samples.to_string()),
+        ("energy_samples", config.energy_samples.to_string()),
+        ("epsilon", config.epsilon.to_string()),
+        ("eval_targets", config.eval_targets.to_string()),
+        ("seed", config.seed.to_string()),
+    ];
+    for (k, v) in config.joint.entries() {
+        entries.push((k, format!("joint learner: {v}")));
+    }
+    for (k, v) in config.task.entries() {
+        entries.push((k, format!("task-space learner: {v}")));
+    }
+    run.write_config(&entries)?;
+    let mut rows = Vec::new();
+    for k in 1..=config.max_dof {
+        let dof: Vec<String> = DOF_ORDER[..k].iter().map(|s| s.to_string()).collect();
+        let tag = format!("dof{k}");
+        let seed = config.seed.wrapping_add(k as u64);
+        on_step(&format!("{k} DoF: datasets"));
+        let plain_path = run.file(&format!("datasets/{tag}_plain.h5"));
+        GeneratorBuilder::new(model)
+            .dof(&dof)
+            .samples(config.samples)
+            .seed(seed)
+            .build()?
+            .run(&plain_path, |_| {})?;
+        let plain = Dataset::read(&plain_path)?;
+        let energy_path = run.file(&format!("datasets/{tag}_energy.h5"));
+        GeneratorBuilder::new(model)
+            .dof(&dof)
+            .samples(config.energy_samples)
+            .chunk(64)
+            .seed(seed.wrapping_add(1000))
+            .energy(Some(EnergyConfig::default()))
+            .build()?
+            .run(&energy_path, |_| {})?;
+        let (eff, _) = efficient(&Dataset::read(&energy_path)?, config.epsilon, seed)?;
+        let eff_path = run.file(&format!("datasets/{tag}_efficient.h5"));
+        eff.write(&eff_path)?;
+
+        let controller = IkController::new(model, &dof, &[1], 0)?;
+        let targets = sample_targets(
+            &controller,
+            config.eval_targets.max(1),
+            seed.wrapping_add(77),
+        )?;
+        let methods: [(&'static str, &SupervisedConfig, &Dataset, &Path); 3] = [
+            ("plain", &config.joint, &plain, &plain_path),
+            ("efficient", &config.joint, &eff, &eff_path),
+            ("task-space", &config.task, &plain, &plain_path),
+        ];
+        for (method, cfg, data, path) in methods {
+            on_step(&format!("{k} DoF: {method} ({} samples)", data.len()));
+            // Every learner gets the same number of Adam steps as the plain one: a small
+            // efficient dataset runs more epochs (at most 100×).
+            let steps = |n: usize, batch: usize| n.div_ceil(batch.max(1)).max(1);
+            let plain_steps = cfg.epochs * steps(plain.len() * 9 / 10, cfg.batch);
+            let epochs = (plain_steps / steps(data.len() * 9 / 10, cfg.batch))
+                .clamp(cfg.epochs, 100 * cfg.epochs);
+            let cfg = SupervisedConfig {
+                seed,
+                epochs,
+                eval_targets: 1,
+                ..cfg.clone()
+            };
+            let dir = run.file(&format!("{tag}_{method}"));
+            let report = supervised::train(&cfg, model, data, path, &dir, |_, _, _| {})?;
+            let trained = IkController::load(model, &dir.join("model"))?;
+            let (acc, us) = supervised::evaluate_timed(&trained, &targets)?;
+            rows.push(MorphologyRow {
+                dof: k,
+                method,
+                samples: data.len(),
+                mean_error: acc.mean_error,
+                median_error: acc.median_error,
+                p95_error: acc.p95_error,
+                crash_rate: acc.crash_rate,
+                train_seconds: report.seconds,
+                us_per_query: us,
+            });
+        }
+        on_step(&format!("{k} DoF: numeric IK"));
+        let n = numeric_ik(&controller, &targets, seed)?;
+        rows.push(MorphologyRow {
+            dof: k,
+            method: "numeric",
+            samples: 0,
+            mean_error: n.accuracy.mean_error,
+            median_error: n.accuracy.median_error,
+            p95_error: n.accuracy.p95_error,
+            crash_rate: n.accuracy.crash_rate,
+            train_seconds: 0.0,
+            us_per_query: 1e3 * n.ms_per_query,
+        });
+        write_outputs(&run, &rows)?;
+    }
+    Ok(rows)
+}
+
+const METHODS: [&str; 4] = ["plain", "efficient", "task-space", "numeric"];
+
+fn write_outputs(run: &RunDir, rows: &[MorphologyRow]) -> Result<(), IkLearnError> {
+    let method_index = |m: &str| METHODS.iter().position(|x| *x == m).unwrap_or(0) as f64;
+    let table: Vec<Vec<f64>> = rows
+        .iter()
+        .map(|r| {
+            vec![
+                r.dof as f64,
+                method_index(r.method),
+                r.samples as f64,
+                r.mean_error * 1e3,
+                r.median_error * 1e3,
+                r.p95_error * 1e3,
+                r.crash_rate,
+                r.train_seconds,
+                r.us_per_query,
+            ]
+        })
+        .collect();
+    // The CSV names the method; write_csv takes numbers, so the column is rewritten.
+    let mut text = HEADER.join(",") + "\n";
+    for (r, t) in rows.iter().zip(&table) {
+        let mut cells: Vec<String> = t.iter().map(|v| v.to_string()).collect();
+        cells[1] = r.method.to_owned();
+        text += &(cells.join(",") + "\n");
+    }
+    praxis_report::write_atomic(&run.file("morphology.csv"), text.as_bytes())?;
+    let series: Vec<Series> = METHODS
+        .iter()
+        .map(|m| Series {
+            label: (*m).to_owned(),
+            points: rows
+                .iter()
+                .filter(|r| r.method == *m)
+                .map(|r| (r.dof as f64, (r.mean_error * 1e3).max(1e-3)))
+                .collect(),
+        })
+        .collect();
+    line_plot(
+        &run.file("morphology.png"),
+        "IK accuracy vs enabled DoFs (held-out reachable targets)",
+        "enabled DoFs",
+        "mean position error (mm)",
+        &series,
+        true,
+    )?;
+    let mut md = String::from(
+        "# Morphology benchmark\n\n| DoF | method | samples | mean (mm) | median (mm) | p95 (mm) | crash rate | train (s) | µs/target |\n|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for r in rows {
+        md += &format!(
+            "| {} | {} | {} | {:.1} | {:.1} | {:.1} | {:.3} | {:.1} | {:.1} |\n",
+            r.dof,
+            r.method,
+            r.samples,
+            r.mean_error * 1e3,
+            r.median_error * 1e3,
+            r.p95_error * 1e3,
+            r.crash_rate,
+            r.train_seconds,
+            r.us_per_query
+        );
+    }
+    praxis_report::write_atomic(&run.file("summary.md"), md.as_bytes())?;
+    Ok(())
+}

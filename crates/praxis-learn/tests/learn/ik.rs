@@ -1,0 +1,198 @@
+//! Supervised IK (thesis §3.1): training on generated datasets, the task-space loss,
+//! save/load, dataset checks, determinism.
+
+use std::path::PathBuf;
+
+use praxis_data::{Dataset, GeneratorBuilder};
+use praxis_learn::ik::supervised::{LossKind, Schedule, SupervisedConfig, train};
+use praxis_learn::ik::{IkController, IkLearnError, evaluate, numeric_ik, sample_targets};
+use praxis_nn::Activation;
+use praxis_robot::bundled;
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("praxis-learn-ik-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn dataset(dir: &std::path::Path, dof: &[&str], samples: u64, seed: u64) -> (Dataset, PathBuf) {
+    let path = dir.join("data.h5");
+    GeneratorBuilder::new(&bundled::panda())
+        .dof(dof)
+        .samples(samples)
+        .seed(seed)
+        .build()
+        .unwrap()
+        .run(&path, |_| {})
+        .unwrap();
+    (Dataset::read(&path).unwrap(), path)
+}
+
+fn quick(loss: LossKind, epochs: usize) -> SupervisedConfig {
+    SupervisedConfig {
+        loss,
+        hidden: vec![64, 64],
+        activation: Activation::Relu,
+        schedule: Schedule::Cosine,
+        learning_rate: 3e-3,
+        batch: 128,
+        epochs,
+        eval_targets: 200,
+        ..SupervisedConfig::default()
+    }
+}
+
+/// The issue's core loop: generate a 2-DoF dataset, train the MLP, and reach the target
+/// box's reachable targets within centimetres; the run folder holds every artefact and the
+/// saved controller reproduces the trained one.
+#[test]
+fn issue_4_two_dof_network_learns_ik_and_round_trips() {
+    let dir = scratch("two-dof");
+    let (data, path) = dataset(&dir, &["SHOULDER", "ELBOW"], 8000, 1);
+    let model = bundled::panda();
+    let out = dir.join("run");
+    let mut epochs_seen = 0;
+    let report = train(
+        &quick(LossKind::Joint, 25),
+        &model,
+        &data,
+        &path,
+        &out,
+        |_, _, _| epochs_seen += 1,
+    )
+    .unwrap();
+    assert_eq!(epochs_seen, report.epochs);
+    assert!(report.test_loss < 0.01, "test loss {}", report.test_loss);
+    assert!(report.accuracy.mean_error < 0.03, "{}", report.accuracy);
+    for f in [
+        "config.txt",
+        "metrics.csv",
+        "loss.png",
+        "error.png",
+        "accuracy.txt",
+        "model/weights.safetensors",
+        "model/controller.txt",
+    ] {
+        assert!(out.join(f).is_file(), "missing {f}");
+    }
+    let png = std::fs::read(out.join("loss.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    let loaded = IkController::load(&model, &out.join("model")).unwrap();
+    let targets = sample_targets(&loaded, 50, 9).unwrap();
+    let acc = evaluate(&loaded, loaded.net.params(), &targets).unwrap();
+    assert!(acc.mean_error < 0.04, "{acc}");
+    assert_eq!(loaded.solve(targets[0]), loaded.solve(targets[0]));
+    // An untrained network of the same shape is far worse.
+    let random = IkController::new(&model, &data.meta.dof_names, &[64, 64], 0).unwrap();
+    let r = evaluate(&random, random.net.params(), &targets).unwrap();
+    assert!(
+        r.mean_error > 3.0 * acc.mean_error,
+        "random {r} vs trained {acc}"
+    );
+}
+
+/// With the base rotation added the dataset is one-to-many (two yaw branches per target):
+/// the joint loss averages the branches, the task-space loss does not.
+#[test]
+fn task_space_loss_beats_the_joint_loss_when_dofs_overlap() {
+    let dir = scratch("overlap");
+    let (data, path) = dataset(&dir, &["SHOULDER_ROT", "SHOULDER", "ELBOW"], 8000, 2);
+    let model = bundled::panda();
+    let joint = train(
+        &quick(LossKind::Joint, 40),
+        &model,
+        &data,
+        &path,
+        &dir.join("j"),
+        |_, _, _| {},
+    )
+    .unwrap();
+    let task = train(
+        &quick(LossKind::TaskSpace, 40),
+        &model,
+        &data,
+        &path,
+        &dir.join("t"),
+        |_, _, _| {},
+    )
+    .unwrap();
+    assert!(
+        task.accuracy.mean_error < 0.75 * joint.accuracy.mean_error,
+        "task-space {} vs joint {}",
+        task.accuracy,
+        joint.accuracy
+    );
+}
+
+#[test]
+fn same_seed_same_training() {
+    let dir = scratch("determinism");
+    let (data, path) = dataset(&dir, &["SHOULDER", "ELBOW"], 2000, 3);
+    let model = bundled::panda();
+    let cfg = quick(LossKind::TaskSpace, 3);
+    let a = train(&cfg, &model, &data, &path, &dir.join("a"), |_, _, _| {}).unwrap();
+    let b = train(&cfg, &model, &data, &path, &dir.join("b"), |_, _, _| {}).unwrap();
+    assert_eq!(a.train_loss, b.train_loss);
+    assert_eq!(a.accuracy, b.accuracy);
+    let wa = praxis_nn::Mlp::load(&dir.join("a/model")).unwrap();
+    let wb = praxis_nn::Mlp::load(&dir.join("b/model")).unwrap();
+    assert!(wa.params() == wb.params(), "the saved weights differ");
+}
+
+#[test]
+fn a_dataset_of_another_robot_or_too_small_is_refused() {
+    let dir = scratch("bad-dataset");
+    let (mut data, path) = dataset(&dir, &["SHOULDER"], 50, 4);
+    let model = bundled::panda();
+    data.meta.robot = "pitcher".into();
+    let e = train(
+        &quick(LossKind::Joint, 1),
+        &model,
+        &data,
+        &path,
+        &dir.join("r"),
+        |_, _, _| {},
+    )
+    .unwrap_err();
+    assert!(matches!(e, IkLearnError::BadDataset { .. }), "{e}");
+    assert!(e.to_string().contains("pitcher"));
+    data.meta.robot = "panda".into();
+    data.cartesian.truncate(1);
+    data.joints.truncate(1);
+    let e = train(
+        &quick(LossKind::Joint, 1),
+        &model,
+        &data,
+        &path,
+        &dir.join("r"),
+        |_, _, _| {},
+    )
+    .unwrap_err();
+    assert!(matches!(e, IkLearnError::BadDataset { .. }), "{e}");
+    let bad = SupervisedConfig {
+        test_fraction: 1.5,
+        ..quick(LossKind::Joint, 1)
+    };
+    let (data, path) = dataset(&dir, &["SHOULDER"], 50, 4);
+    assert!(matches!(
+        train(&bad, &model, &data, &path, &dir.join("r"), |_, _, _| {}),
+        Err(IkLearnError::Config { .. })
+    ));
+}
+
+#[test]
+fn numeric_ik_baseline_is_sub_millimetre_on_reachable_targets() {
+    let model = bundled::panda();
+    let c = IkController::new(
+        &model,
+        &["SHOULDER".into(), "ELBOW".into(), "WRIST".into()],
+        &[4],
+        0,
+    )
+    .unwrap();
+    let targets = sample_targets(&c, 40, 5).unwrap();
+    let n = numeric_ik(&c, &targets, 0).unwrap();
+    assert!(n.accuracy.mean_error < 1e-3, "{}", n.accuracy);
+    assert!(n.ms_per_query > 0.0);
+}
