@@ -11,13 +11,35 @@ use nalgebra::Point3;
 use praxis_robot::{
     CollisionChecker, DofMask, IkError, IkSolverBuilder, IkTarget, Jacobian, KinematicTree, bundled,
 };
-use rand::SeedableRng;
+use rand::{Rng, SeedableRng};
 
 /// Benchmark subcommands.
 #[derive(Debug, Subcommand)]
 pub enum BenchCommand {
     /// FK, Jacobian, IK and collision-check throughput on the bundled Panda, on one thread.
     Kinematics(KinematicsArgs),
+    /// Supervised IK: dataset samples/s, the MLP's epoch time, Algorithm 3.1 on 10⁶ samples.
+    Ik(IkBenchArgs),
+}
+
+/// Arguments of `bench ik`.
+#[derive(Debug, Args)]
+pub struct IkBenchArgs {
+    /// Dataset draws (7 arm DoFs, FK + collision check, written to HDF5).
+    #[arg(long, default_value_t = 1_000_000)]
+    pub samples: u64,
+    /// Samples per training epoch of the 3-256-128-7 network.
+    #[arg(long, default_value_t = 200_000)]
+    pub epoch_samples: usize,
+    /// Batch sizes of the epoch measurement.
+    #[arg(long, value_delimiter = ',', default_value = "1000,100000")]
+    pub batches: Vec<usize>,
+    /// Epochs timed per batch size (the best is reported).
+    #[arg(long, default_value_t = 3)]
+    pub epochs: usize,
+    /// Also write the figures as JSON here.
+    #[arg(long, value_name = "FILE.json")]
+    pub out: Option<PathBuf>,
 }
 
 /// Arguments of `bench kinematics`.
@@ -42,6 +64,7 @@ pub struct KinematicsArgs {
 pub fn run(cmd: BenchCommand) -> Result<()> {
     match cmd {
         BenchCommand::Kinematics(a) => kinematics(&a),
+        BenchCommand::Ik(a) => ik(&a),
     }
 }
 
@@ -163,6 +186,112 @@ fn kinematics(a: &KinematicsArgs) -> Result<()> {
         ];
         all.extend(figures);
         super::write_json_figures(path, &all)?;
+    }
+    Ok(())
+}
+
+fn ik(a: &IkBenchArgs) -> Result<()> {
+    use praxis_data::{Dataset, GeneratorBuilder, efficient};
+    use praxis_nn::{Activation, Adam, Mlp};
+    let model = bundled::panda();
+    let arm: Vec<String> = (0..7)
+        .map(|i| model.actuated_joint(i).name.clone())
+        .collect();
+    let dir = std::env::temp_dir().join(format!("praxis-bench-ik-{}", std::process::id()));
+    let path = dir.join("bench.h5");
+    let mut figures: Vec<(String, f64)> = Vec::new();
+    let mut o = std::io::stdout().lock();
+    let threads = rayon::current_num_threads();
+    for workers in [1, threads] {
+        let g = GeneratorBuilder::new(&model)
+            .dof(&arm)
+            .samples(a.samples)
+            .workers(workers)
+            .build()?;
+        let r = g.run(&path, |_| {})?;
+        writeln!(
+            o,
+            "dataset, 7 DoF, FK + collision check + HDF5, {workers} worker(s): {:.0} samples/s ({:.2} % pruned)",
+            r.samples_per_second(),
+            100.0 * r.pruned_fraction()
+        )?;
+        figures.push((
+            format!("dataset_samples_per_s_{workers}_workers"),
+            r.samples_per_second(),
+        ));
+    }
+    // Algorithm 3.1 on the dataset; its cost does not depend on where the energies come
+    // from, so they are the squared joint distance from rest here (10⁶ dynamic moves would
+    // take hours).
+    let mut data = Dataset::read(&path)?;
+    let rest: Vec<f64> = (0..7).map(|i| model.rest_pose()[i]).collect();
+    data.energy = Some(
+        (0..data.len())
+            .map(|i| {
+                data.joint_row(i)
+                    .iter()
+                    .zip(&rest)
+                    .map(|(q, r)| (q - r).powi(2))
+                    .sum()
+            })
+            .collect(),
+    );
+    for eps in [0.1, 0.02] {
+        let (_, r) = efficient(&data, eps, 0)?;
+        writeln!(
+            o,
+            "efficient dataset (Algorithm 3.1) on {} samples, eps = {eps} m: {:.3} s, kept {:.2} %",
+            r.input,
+            r.seconds,
+            100.0 * r.kept_fraction()
+        )?;
+        figures.push((format!("efficient_seconds_eps_{eps}"), r.seconds));
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    // One epoch of the thesis network: MSE, Adam, data-parallel over the rayon pool.
+    let n = a.epoch_samples.max(1);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0);
+    let x: Vec<f32> = (0..3 * n).map(|_| rng.random_range(-1.0..1.0)).collect();
+    let y: Vec<f32> = (0..7 * n).map(|_| rng.random_range(-1.0..1.0)).collect();
+    for &batch in &a.batches {
+        let mut net = Mlp::new(
+            &[3, 256, 128, 7],
+            Activation::Sigmoid,
+            Activation::Identity,
+            0,
+        );
+        let mut adam = Adam::new(net.num_params(), 0.01);
+        let mut grads = vec![0.0f32; net.num_params()];
+        let mut best = f64::INFINITY;
+        for _ in 0..a.epochs.max(1) {
+            let t = Instant::now();
+            for start in (0..n).step_by(batch.max(1)) {
+                let rows = batch.min(n - start);
+                let xb = &x[3 * start..3 * (start + rows)];
+                let yb = &y[7 * start..7 * (start + rows)];
+                net.loss_and_gradient(xb, rows, 256, &mut grads, |first, out, g| {
+                    let mut l = 0.0;
+                    for (j, (o, gi)) in out.iter().zip(g.iter_mut()).enumerate() {
+                        let d = o - yb[7 * first + j];
+                        l += (d * d) as f64;
+                        *gi = 2.0 * d / (7 * rows) as f32;
+                    }
+                    l
+                });
+                adam.step(net.params_mut(), &grads);
+            }
+            best = best.min(t.elapsed().as_secs_f64());
+        }
+        writeln!(
+            o,
+            "epoch of 3-256-128-7 (sigmoid, MSE, Adam), {n} samples, batch {batch}, {threads} threads: {:.3} s",
+            best
+        )?;
+        figures.push((format!("epoch_seconds_batch_{batch}"), best));
+    }
+    if let Some(out) = &a.out {
+        let refs: Vec<(&str, f64)> = figures.iter().map(|(k, v)| (k.as_str(), *v)).collect();
+        super::write_json_figures(out, &refs)?;
     }
     Ok(())
 }
