@@ -30,7 +30,7 @@ for k in sorted(ours):
         ratios[k] = peer[k] / ours[k]
         print(f"{k.replace('epoch_seconds_', 'epoch, ')}: praxis {ours[k]:.3f} s vs PyTorch {peer[k]:.3f} s "
               f"= {ratios[k]:.2f}x ({threads} threads; target >= 1)")
-w = max(int(k.split("_")[3]) for k in ours if k.startswith("dataset_samples_per_s_"))
+w = max(int(k.split("_")[4]) for k in ours if k.startswith("dataset_samples_per_s_"))
 ds = ours[f"dataset_samples_per_s_{w}_workers"] / peer["pybullet_dataset_samples_per_s"]
 ds1 = ours["dataset_samples_per_s_1_workers"] / peer["pybullet_dataset_samples_per_s"]
 print(f"dataset samples/s: praxis {ours[f'dataset_samples_per_s_{w}_workers']:.0f} ({w} workers) vs PyBullet "

@@ -60,11 +60,14 @@ def pybullet_dataset(samples, path):
 
     p.connect(p.DIRECT)
     p.setAdditionalSearchPath(pybullet_data.getDataPath())
-    p.loadURDF("plane.urdf")
+    plane = p.loadURDF("plane.urdf")
     robot = p.loadURDF("franka_panda/panda.urdf", [0, 0, 0], useFixedBase=True,
                        flags=p.URDF_USE_SELF_COLLISION)
     joints = [j for j in range(p.getNumJoints(robot)) if p.getJointInfo(robot, j)[2] != p.JOINT_FIXED][:7]
     tip = next(j for j in range(p.getNumJoints(robot)) if p.getJointInfo(robot, j)[12] == b"panda_grasptarget")
+    p.performCollisionDetection()
+    allowed = {(c[3], c[4]) for c in p.getContactPoints(bodyA=robot, bodyB=robot)}
+    allowed |= {(b, a) for a, b in allowed}
     qs = np.random.default_rng(0).uniform(LOWER, UPPER, size=(samples, 7))
     cart = np.empty((samples, 3))
     kept = 0
@@ -73,7 +76,11 @@ def pybullet_dataset(samples, path):
         for j, v in zip(joints, q):
             p.resetJointState(robot, j, v)
         p.performCollisionDetection()
-        if p.getContactPoints(bodyA=robot):
+        # Floor contacts of any link above link 0, and self contacts of pairs that do not
+        # already touch at rest (praxis's allowed-contact list plays that role).
+        floor = any(c[3] > 0 for c in p.getContactPoints(bodyA=robot, bodyB=plane))
+        own = any((c[3], c[4]) not in allowed for c in p.getContactPoints(bodyA=robot, bodyB=robot))
+        if floor or own:
             continue
         cart[kept] = p.getLinkState(robot, tip, computeForwardKinematics=1)[4]
         kept += 1

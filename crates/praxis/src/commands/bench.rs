@@ -253,6 +253,8 @@ fn ik(a: &IkBenchArgs) -> Result<()> {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0);
     let x: Vec<f32> = (0..3 * n).map(|_| rng.random_range(-1.0..1.0)).collect();
     let y: Vec<f32> = (0..7 * n).map(|_| rng.random_range(-1.0..1.0)).collect();
+    // The shard size of praxis-learn's supervised trainer.
+    let shard = 256;
     for &batch in &a.batches {
         let mut net = Mlp::new(
             &[3, 256, 128, 7],
@@ -269,7 +271,7 @@ fn ik(a: &IkBenchArgs) -> Result<()> {
                 let rows = batch.min(n - start);
                 let xb = &x[3 * start..3 * (start + rows)];
                 let yb = &y[7 * start..7 * (start + rows)];
-                net.loss_and_gradient(xb, rows, 256, &mut grads, |first, out, g| {
+                net.loss_and_gradient(xb, rows, shard, &mut grads, |first, out, g| {
                     let mut l = 0.0;
                     for (j, (o, gi)) in out.iter().zip(g.iter_mut()).enumerate() {
                         let d = o - yb[7 * first + j];
