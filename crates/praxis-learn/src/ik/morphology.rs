@@ -277,8 +277,15 @@ fn write_outputs(run: &RunDir, rows: &[MorphologyRow]) -> Result<(), IkLearnErro
         &series,
         true,
     )?;
+    let md = format!("# Morphology benchmark\n\n{}", markdown_table(rows));
+    praxis_report::write_atomic(&run.file("summary.md"), md.as_bytes())?;
+    Ok(())
+}
+
+/// The rows as a Markdown table (errors in mm): `summary.md` and the CLI's output.
+pub fn markdown_table(rows: &[MorphologyRow]) -> String {
     let mut md = String::from(
-        "# Morphology benchmark\n\n| DoF | method | samples | mean (mm) | median (mm) | p95 (mm) | crash rate | train (s) | µs/target |\n|---|---|---|---|---|---|---|---|---|\n",
+        "| DoF | method | samples | mean (mm) | median (mm) | p95 (mm) | crash rate | train (s) | µs/target |\n|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in rows {
         md += &format!(
@@ -294,6 +301,5 @@ fn write_outputs(run: &RunDir, rows: &[MorphologyRow]) -> Result<(), IkLearnErro
             r.us_per_query
         );
     }
-    praxis_report::write_atomic(&run.file("summary.md"), md.as_bytes())?;
-    Ok(())
+    md
 }

@@ -301,7 +301,10 @@ impl LossFn<'_> {
     }
 }
 
-/// The mean loss of a batch and its summed gradient in `grads`, over shards of 256 rows.
+/// The mean loss of a batch and its summed gradient in `grads`, over shards of 256 rows on
+/// the rayon pool (a fixed size, so the result does not depend on the thread count).
+/// Smaller shards keep both cores busy at batch 256 but ran 9 % slower on the 512×3
+/// network: the GEMMs lose more than the second core gives.
 fn batch_loss(
     net: &praxis_nn::Mlp,
     f: &LossFn,

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use clap::{Args, Subcommand, ValueEnum};
-use praxis_learn::blackbox::{self, BlackboxConfig, IkController, OptimizerKind};
+use praxis_learn::blackbox::{self, BlackboxConfig, OptimizerKind};
 
 /// Black-box subcommands.
 #[derive(Debug, Subcommand)]
@@ -82,19 +82,8 @@ pub struct TrainArgs {
     pub out: Option<PathBuf>,
 }
 
-/// Arguments of `blackbox eval`.
-#[derive(Debug, Args)]
-pub struct EvalArgs {
-    /// A run folder or its model/ folder.
-    #[arg(long)]
-    pub model: PathBuf,
-    /// Held-out targets.
-    #[arg(long, default_value_t = 1000)]
-    pub targets: usize,
-    /// Seed of the targets.
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
-}
+/// Arguments of `blackbox eval`: the same as `ik eval`'s model and targets.
+pub type EvalArgs = super::ik::HeldOutArgs;
 
 /// Run a blackbox subcommand.
 pub fn run(cmd: BlackboxCommand) -> Result<()> {
@@ -159,14 +148,7 @@ fn train(a: TrainArgs) -> Result<()> {
 }
 
 fn eval(a: EvalArgs) -> Result<()> {
-    let dir = if a.model.join("model").is_dir() {
-        a.model.join("model")
-    } else {
-        a.model.clone()
-    };
-    let model = praxis_robot::bundled::panda();
-    let controller = IkController::load(&model, &dir)?;
-    let targets = blackbox::sample_targets(&controller, a.targets.max(1), a.seed)?;
+    let (controller, targets) = a.load()?;
     let acc = blackbox::evaluate(&controller, controller.net.params(), &targets)?;
     writeln!(std::io::stdout().lock(), "{acc}")?;
     Ok(())

@@ -140,9 +140,10 @@ pub struct TrainArgs {
     pub seed: u64,
 }
 
-/// Arguments of `ik eval`.
+/// A trained IK controller and the held-out targets to score it on (shared by `ik eval`
+/// and `blackbox eval`: the same seed gives the same targets to both).
 #[derive(Debug, Args)]
-pub struct EvalArgs {
+pub struct HeldOutArgs {
     /// A run folder or its model/ folder.
     #[arg(long)]
     pub model: PathBuf,
@@ -152,6 +153,23 @@ pub struct EvalArgs {
     /// Seed of the targets.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+}
+
+impl HeldOutArgs {
+    /// Load the controller and draw the targets.
+    pub fn load(&self) -> Result<(IkController, Vec<[f64; 3]>)> {
+        let controller = load(&self.model)?;
+        let targets = sample_targets(&controller, self.targets.max(1), self.seed)?;
+        Ok((controller, targets))
+    }
+}
+
+/// Arguments of `ik eval`.
+#[derive(Debug, Args)]
+pub struct EvalArgs {
+    /// The model and the targets.
+    #[command(flatten)]
+    pub held_out: HeldOutArgs,
     /// Also run the numeric IK solver on the same targets.
     #[arg(long)]
     pub numeric: bool,
@@ -253,7 +271,9 @@ fn model_dir(p: &Path) -> PathBuf {
     }
 }
 
-fn load(p: &Path) -> Result<IkController> {
+/// Load a trained controller from a run folder or its model/ folder; the robot is the one
+/// `controller.txt` names.
+pub fn load(p: &Path) -> Result<IkController> {
     let dir = model_dir(p);
     let path = dir.join("controller.txt");
     let text = std::fs::read_to_string(&path)
@@ -269,8 +289,7 @@ fn load(p: &Path) -> Result<IkController> {
 }
 
 fn eval(a: EvalArgs) -> Result<()> {
-    let controller = load(&a.model)?;
-    let targets = sample_targets(&controller, a.targets.max(1), a.seed)?;
+    let (controller, targets) = a.held_out.load()?;
     let (acc, us) = supervised::evaluate_timed(&controller, &targets)?;
     let mut o = std::io::stdout().lock();
     writeln!(o, "network: {acc}")?;
@@ -284,7 +303,7 @@ fn eval(a: EvalArgs) -> Result<()> {
         us
     )?;
     if a.numeric {
-        let n = numeric_ik(&controller, &targets, a.seed)?;
+        let n = numeric_ik(&controller, &targets, a.held_out.seed)?;
         writeln!(
             o,
             "numeric IK: mean {:.2} mm, median {:.2} mm, p95 {:.2} mm, crash rate {:.3}, {:.3} ms per target, {} not converged",
@@ -353,24 +372,7 @@ fn morphology(a: MorphologyArgs) -> Result<()> {
     let rows = morphology(&config, &model, &a.out, |m| bar.set_message(m.to_owned()))?;
     bar.finish_and_clear();
     let mut o = std::io::stdout().lock();
-    writeln!(
-        o,
-        "dof  method       samples  mean mm  median mm  p95 mm  crash  train s"
-    )?;
-    for r in &rows {
-        writeln!(
-            o,
-            "{:<4} {:<12} {:>7}  {:>7.1}  {:>9.1}  {:>6.1}  {:>5.3}  {:>7.1}",
-            r.dof,
-            r.method,
-            r.samples,
-            r.mean_error * 1e3,
-            r.median_error * 1e3,
-            r.p95_error * 1e3,
-            r.crash_rate,
-            r.train_seconds
-        )?;
-    }
+    write!(o, "{}", praxis_learn::ik::morphology::markdown_table(&rows))?;
     writeln!(o, "report: {}", a.out.join("summary.md").display())?;
     Ok(())
 }
