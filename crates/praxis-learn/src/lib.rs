@@ -11,3 +11,4 @@ pub mod blackbox;
 pub mod dbn;
 pub mod ik;
 pub mod pitch;
+pub mod ppo;

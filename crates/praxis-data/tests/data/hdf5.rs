@@ -137,3 +137,24 @@ fn mismatched_columns_are_refused_before_writing() {
     ));
     assert!(!dir.join("x.h5").exists() && !dir.join("x.h5.partial").exists());
 }
+
+/// A writer that never finishes (an error or a panic mid-run) leaves neither the file nor
+/// its partial version behind; one that finishes leaves only the file.
+#[test]
+fn an_unfinished_writer_leaves_no_file_that_looks_complete() {
+    let dir = scratch("unfinished");
+    let path = dir.join("u.h5");
+    let d = sample();
+    {
+        let mut w = praxis_data::DatasetWriter::create(&path, &d.meta, true).unwrap();
+        w.append(&d.cartesian, &d.joints, d.energy.as_deref()).unwrap();
+        assert!(dir.join("u.h5.partial").exists() && !path.exists());
+    }
+    assert!(!path.exists() && !dir.join("u.h5.partial").exists());
+    let mut w = praxis_data::DatasetWriter::create(&path, &d.meta, true).unwrap();
+    w.append(&d.cartesian, &d.joints, d.energy.as_deref()).unwrap();
+    assert_eq!(w.rows(), 4);
+    w.finish(&d.meta).unwrap();
+    assert!(path.exists() && !dir.join("u.h5.partial").exists());
+    assert_eq!(Dataset::read(&path).unwrap(), d);
+}

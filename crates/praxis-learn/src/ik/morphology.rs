@@ -114,7 +114,9 @@ const HEADER: [&str; 9] = [
 ];
 
 /// Run the benchmark into the folder `out` (datasets, one run folder per DoF set and
-/// method, `morphology.csv`, `morphology.png`, `summary.md`). `on_step(message)` reports
+/// method, `morphology.csv`, `morphology.png`, `summary.md`, and the train/test loss
+/// curves of every DoF count as Fig 3.9 (`fig3_9_plain_losses.png`) and Fig 3.10
+/// (`fig3_10_efficient_losses.png`)). `on_step(message)` reports
 /// progress.
 pub fn morphology(
     config: &MorphologyConfig,
@@ -145,6 +147,8 @@ pub fn morphology(
     }
     run.write_config(&entries)?;
     let mut rows = Vec::new();
+    // Loss curves per DoF count of the plain and the efficient runs (Fig 3.9 and 3.10).
+    let mut curves: [Vec<(usize, Vec<(usize, f64, f64)>)>; 2] = [Vec::new(), Vec::new()];
     for k in 1..=config.max_dof {
         let dof: Vec<String> = DOF_ORDER[..k].iter().map(|s| s.to_string()).collect();
         let tag = format!("dof{k}");
@@ -198,6 +202,11 @@ pub fn morphology(
             };
             let dir = run.file(&format!("{tag}_{method}"));
             let report = supervised::train(&cfg, model, data, path, &dir, |_, _, _| {})?;
+            match method {
+                "plain" => curves[0].push((k, report.curve.clone())),
+                "efficient" => curves[1].push((k, report.curve.clone())),
+                _ => {}
+            }
             let trained = IkController::load(model, &dir.join("model"))?;
             let (acc, us) = supervised::evaluate_timed(&trained, &targets)?;
             rows.push(MorphologyRow {
@@ -226,6 +235,27 @@ pub fn morphology(
             us_per_query: 1e3 * n.ms_per_query,
         });
         write_outputs(&run, &rows)?;
+        for (file, title, c) in [
+            ("fig3_9_plain_losses.png", "joint loss on the plain dataset D (Fig 3.9)", &curves[0]),
+            ("fig3_10_efficient_losses.png", "joint loss on D_efficient (Fig 3.10)", &curves[1]),
+        ] {
+            let series: Vec<Series> = c
+                .iter()
+                .flat_map(|(k, curve)| {
+                    [(1, "train"), (2, "test")].map(|(col, split)| Series {
+                        label: format!("{k} DoF {split}"),
+                        points: curve
+                            .iter()
+                            .map(|r| {
+                                let y = if col == 1 { r.1 } else { r.2 };
+                                ((r.0 + 1) as f64, y.max(1e-9))
+                            })
+                            .collect(),
+                    })
+                })
+                .collect();
+            line_plot(&run.file(file), title, "epoch", "MSE of normalised joints", &series, true)?;
+        }
     }
     Ok(rows)
 }

@@ -212,6 +212,8 @@ pub struct SupervisedReport {
     pub accuracy: Accuracy,
     /// Inference time per target (µs), batched.
     pub us_per_query: f64,
+    /// Per epoch: (epoch, train loss, test loss).
+    pub curve: Vec<(usize, f64, f64)>,
 }
 
 /// Weight of the task-space loss's penalty on outputs beyond the joint limits (per
@@ -579,6 +581,7 @@ pub fn train(
         seconds,
         accuracy,
         us_per_query,
+        curve: rows.iter().map(|r| (r[0] as usize, r[3], r[4])).collect(),
     };
     let text = format!(
         "num_params = {}\ntrain_samples = {}\ntest_samples = {}\nepochs = {}\ntrain_loss = {}\ntest_loss = {}\nseconds = {:.3}\nus_per_query = {:.3}\nheld-out reachable targets: {}\n",

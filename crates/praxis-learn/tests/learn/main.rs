@@ -5,3 +5,4 @@ mod blackbox;
 mod dbn;
 mod ik;
 mod pitch;
+mod ppo;

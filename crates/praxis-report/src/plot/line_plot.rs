@@ -36,7 +36,8 @@ struct LinePlot<'a> {
     log_y: bool,
 }
 
-/// Draw line series (log-scaled y when `log_y` and all y > 0); SVG or PNG by extension.
+/// Draw line series (log-scaled y when `log_y`, all y > 0 and they span a decade or more);
+/// SVG or PNG by extension.
 pub fn line_plot(
     path: &Path,
     title: &str,
@@ -92,7 +93,8 @@ impl Figure for LinePlot<'_> {
         };
         let (x0, x1) = extent(pts().map(|p| p.0));
         let (mut y0, mut y1) = extent(pts().flat_map(|p| [p.1 - p.2.abs(), p.1 + p.2.abs()]));
-        let log = self.log_y && y0 > 0.0;
+        // A log axis within one decade gets no tick labels: draw those linearly.
+        let log = self.log_y && y0 > 0.0 && y1 / y0 >= 10.0;
         if !log {
             let pad = 0.03 * (y1 - y0);
             (y0, y1) = (y0 - pad, y1 + pad);

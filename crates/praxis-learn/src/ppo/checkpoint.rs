@@ -1,0 +1,88 @@
+//! Checkpoints that resume exactly: the actor-critic, the three Adam states and the
+//! number of updates done (every random draw of an update derives from the seed and the
+//! update's index, so nothing else is needed).
+
+use std::path::Path;
+
+use praxis_nn::Adam;
+
+use super::{ActorCritic, PpoError};
+
+fn adam_bytes(a: &Adam) -> Vec<u8> {
+    let (m, v, t) = a.state();
+    let mut out = Vec::with_capacity(16 + 8 * m.len());
+    out.extend_from_slice(&t.to_le_bytes());
+    out.extend_from_slice(&(m.len() as u64).to_le_bytes());
+    for x in m.iter().chain(v) {
+        out.extend_from_slice(&x.to_le_bytes());
+    }
+    out
+}
+
+fn adam_from(path: &Path, bytes: &[u8], a: &mut Adam) -> Result<(), PpoError> {
+    let bad = |why: &str| PpoError::BadPolicy {
+        path: path.to_owned(),
+        why: why.into(),
+    };
+    if bytes.len() < 16 {
+        return Err(bad("truncated optimiser state"));
+    }
+    let t = u64::from_le_bytes(bytes[0..8].try_into().map_err(|_| bad("header"))?);
+    let n = u64::from_le_bytes(bytes[8..16].try_into().map_err(|_| bad("header"))?) as usize;
+    if bytes.len() != 16 + 8 * n || n != a.state().0.len() {
+        return Err(bad("optimiser state of the wrong size"));
+    }
+    let f = |k: usize| f32::from_le_bytes([bytes[16 + 4 * k], bytes[17 + 4 * k], bytes[18 + 4 * k], bytes[19 + 4 * k]]);
+    let m = (0..n).map(f).collect();
+    let v = (n..2 * n).map(f).collect();
+    a.set_state(m, v, t);
+    Ok(())
+}
+
+/// Write a checkpoint into `dir`.
+pub fn save(dir: &Path, ac: &ActorCritic, actor: &Adam, critic: &Adam, log_std: &Adam, updates: usize) -> Result<(), PpoError> {
+    ac.save(dir)?;
+    for (name, a) in [("adam_actor.bin", actor), ("adam_critic.bin", critic), ("adam_log_std.bin", log_std)] {
+        praxis_report::write_atomic(&dir.join(name), &adam_bytes(a))?;
+    }
+    praxis_report::write_atomic(&dir.join("updates.txt"), format!("{updates}\n").as_bytes())?;
+    Ok(())
+}
+
+/// Read a checkpoint; the Adam states are restored into the given optimisers.
+pub fn load(dir: &Path, actor: &mut Adam, critic: &mut Adam, log_std: &mut Adam) -> Result<(ActorCritic, usize), PpoError> {
+    let ac = ActorCritic::load(dir)?;
+    *actor = Adam::new(ac.actor.num_params(), actor.lr);
+    *critic = Adam::new(ac.critic.num_params(), critic.lr);
+    *log_std = Adam::new(ac.log_std.len(), log_std.lr);
+    for (name, a) in [("adam_actor.bin", actor), ("adam_critic.bin", critic), ("adam_log_std.bin", log_std)] {
+        let path = dir.join(name);
+        let bytes = std::fs::read(&path).map_err(|e| PpoError::BadPolicy {
+            path: path.clone(),
+            why: e.to_string(),
+        })?;
+        adam_from(&path, &bytes, a)?;
+    }
+    let path = dir.join("updates.txt");
+    let updates = std::fs::read_to_string(&path)
+        .ok()
+        .and_then(|s| s.trim().parse().ok())
+        .ok_or_else(|| PpoError::BadPolicy {
+            path,
+            why: "no update count".into(),
+        })?;
+    Ok((ac, updates))
+}
+
+/// The first `updates` rows of a run's `metrics.csv` (kept when resuming).
+pub fn read_metrics(path: &Path, updates: usize) -> Result<Vec<Vec<f64>>, PpoError> {
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return Ok(Vec::new());
+    };
+    Ok(text
+        .lines()
+        .skip(1)
+        .filter_map(|l| l.split(',').map(|c| c.parse::<f64>().ok()).collect::<Option<Vec<_>>>())
+        .filter(|r| r.first().is_some_and(|&u| (u as usize) < updates))
+        .collect())
+}

@@ -1,0 +1,223 @@
+//! PPO's hyperparameters (one struct: the CLI's flags and `config.txt`) and the thesis's
+//! trial presets (Table 3.2).
+
+/// Every hyperparameter of a PPO run. Defaults are the thesis's Table 3.1 where it gives
+/// one (learning rate, batch, γ, λ, clip, coefficients, gradient norm, initial log std) and
+/// Stable-Baselines3's otherwise.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PpoConfig {
+    /// Environment id (`praxis env list`).
+    pub env: String,
+    /// Environment config pairs (`key=value`).
+    pub env_config: Vec<(String, String)>,
+    /// Parallel environments.
+    pub num_envs: usize,
+    /// Steps per environment per rollout (the rollout is `num_envs × n_steps`).
+    pub n_steps: usize,
+    /// Total environment steps.
+    pub total_timesteps: u64,
+    /// Adam's learning rate (Table 3.1: 3e-4).
+    pub learning_rate: f64,
+    /// Minibatch size (Table 3.1: 64).
+    pub batch_size: usize,
+    /// Passes over a rollout.
+    pub n_epochs: usize,
+    /// Discount γ (Table 3.1: 0.95).
+    pub gamma: f64,
+    /// GAE λ (Table 3.1: 0.95).
+    pub gae_lambda: f64,
+    /// Clip range ε (Table 3.1: 0.2).
+    pub clip_range: f64,
+    /// Value-loss coefficient c1 (Table 3.1: 0.5).
+    pub vf_coef: f64,
+    /// Entropy coefficient c2 (Table 3.1: 0.0).
+    pub ent_coef: f64,
+    /// Global gradient-norm clip (Table 3.1: 0.5).
+    pub max_grad_norm: f64,
+    /// Initial log standard deviation of the policy (Table 3.1: 0.0).
+    pub log_std_init: f64,
+    /// Stop an update's epochs once the approximate KL exceeds 1.5 × this (`None`: never).
+    pub target_kl: Option<f64>,
+    /// Hidden layers of the actor and of the critic (thesis §3.3.2.1: 128, 256, 256; tanh).
+    pub hidden: Vec<usize>,
+    /// Normalise advantages per minibatch.
+    pub normalize_advantage: bool,
+    /// Seed of everything.
+    pub seed: u64,
+}
+
+impl Default for PpoConfig {
+    fn default() -> Self {
+        PpoConfig {
+            env: "PointReach-v0".into(),
+            env_config: Vec::new(),
+            num_envs: 4,
+            n_steps: 256,
+            total_timesteps: 100_000,
+            learning_rate: 3e-4,
+            batch_size: 64,
+            n_epochs: 10,
+            gamma: 0.95,
+            gae_lambda: 0.95,
+            clip_range: 0.2,
+            vf_coef: 0.5,
+            ent_coef: 0.0,
+            max_grad_norm: 0.5,
+            log_std_init: 0.0,
+            target_kl: None,
+            hidden: vec![128, 256, 256],
+            normalize_advantage: true,
+            seed: 0,
+        }
+    }
+}
+
+/// A trial preset: the thesis's Table 3.2 rows, and the smoke-test task.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Preset {
+    /// `PointReach-v0`, the fast smoke test.
+    Point,
+    /// Trial 62: all arm DoFs, reward Eq 3.16 (lift with energy penalty).
+    T62,
+    /// Trial 73: SHOULDER, reward Eq 3.18 (distance with energy penalty).
+    T73,
+    /// Trial 74: SHOULDER, reward Eq 3.19 (distance).
+    T74,
+    /// Trial 75: SHOULDER, WRIST, ELBOW, reward Eq 3.19.
+    T75,
+    /// All seven arm DoFs, reward Eq 3.19.
+    Arm7,
+}
+
+impl Preset {
+    /// Every preset.
+    pub const ALL: [Preset; 6] = [
+        Preset::Point,
+        Preset::T62,
+        Preset::T73,
+        Preset::T74,
+        Preset::T75,
+        Preset::Arm7,
+    ];
+
+    /// The CLI spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Preset::Point => "point",
+            Preset::T62 => "62",
+            Preset::T73 => "73",
+            Preset::T74 => "74",
+            Preset::T75 => "75",
+            Preset::Arm7 => "arm7",
+        }
+    }
+
+    /// Parse a CLI spelling.
+    pub fn parse(s: &str) -> Option<Preset> {
+        Preset::ALL.into_iter().find(|p| p.as_str() == s)
+    }
+
+    /// The preset's config (velocity control and reachable targets as in the thesis).
+    pub fn config(self) -> PpoConfig {
+        let panda = |dof: &str, reward: &str, steps: u64| {
+            let pairs = [
+                ("dof", dof),
+                ("control", "velocity"),
+                ("reward", reward),
+                ("targets", "reachable"),
+            ];
+            PpoConfig {
+                env: "PandaTargetEnv-v0".into(),
+                env_config: pairs
+                    .iter()
+                    .map(|(k, v)| (k.to_string(), v.to_string()))
+                    .collect(),
+                total_timesteps: steps,
+                ..PpoConfig::default()
+            }
+        };
+        match self {
+            Preset::Point => PpoConfig::default(),
+            Preset::T62 => panda(
+                "SHOULDER_ROT,SHOULDER,ELBOW_START_ROT,ELBOW,ELBOW_END_ROT,WRIST,WRIST_ROT",
+                "lift",
+                1_000_000,
+            ),
+            Preset::T73 => panda("SHOULDER", "distance-energy", 200_000),
+            Preset::T74 => panda("SHOULDER", "distance", 200_000),
+            Preset::T75 => panda("SHOULDER,WRIST,ELBOW", "distance", 500_000),
+            Preset::Arm7 => panda(
+                "SHOULDER_ROT,SHOULDER,ELBOW_START_ROT,ELBOW,ELBOW_END_ROT,WRIST,WRIST_ROT",
+                "distance",
+                2_000_000,
+            ),
+        }
+    }
+}
+
+impl PpoConfig {
+    /// The resolved config as `key = value` entries (`config.txt`).
+    pub fn entries(&self) -> Vec<(&'static str, String)> {
+        let join = |v: &[usize]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(",");
+        vec![
+            ("env", self.env.clone()),
+            (
+                "env_config",
+                self.env_config
+                    .iter()
+                    .map(|(k, v)| format!("{k}={v}"))
+                    .collect::<Vec<_>>()
+                    .join(" "),
+            ),
+            ("num_envs", self.num_envs.to_string()),
+            ("n_steps", self.n_steps.to_string()),
+            ("total_timesteps", self.total_timesteps.to_string()),
+            ("learning_rate", self.learning_rate.to_string()),
+            ("batch_size", self.batch_size.to_string()),
+            ("n_epochs", self.n_epochs.to_string()),
+            ("gamma", self.gamma.to_string()),
+            ("gae_lambda", self.gae_lambda.to_string()),
+            ("clip_range", self.clip_range.to_string()),
+            ("vf_coef", self.vf_coef.to_string()),
+            ("ent_coef", self.ent_coef.to_string()),
+            ("max_grad_norm", self.max_grad_norm.to_string()),
+            ("log_std_init", self.log_std_init.to_string()),
+            (
+                "target_kl",
+                self.target_kl.map_or("none".into(), |k| k.to_string()),
+            ),
+            ("hidden", join(&self.hidden)),
+            ("normalize_advantage", self.normalize_advantage.to_string()),
+            ("seed", self.seed.to_string()),
+        ]
+    }
+
+    /// Check the values.
+    pub fn check(&self) -> Result<(), super::PpoError> {
+        let bad = |field: &'static str, why: &str| {
+            Err(super::PpoError::Config {
+                field,
+                why: why.into(),
+            })
+        };
+        if self.num_envs == 0 || self.n_steps == 0 || self.batch_size == 0 || self.n_epochs == 0 {
+            return bad("num_envs/n_steps/batch_size/n_epochs", "must be positive");
+        }
+        if self.total_timesteps == 0 {
+            return bad("total_timesteps", "must be positive");
+        }
+        if !(self.learning_rate > 0.0 && self.learning_rate.is_finite()) {
+            return bad("learning_rate", "must be positive");
+        }
+        if !(0.0..=1.0).contains(&self.gamma) || !(0.0..=1.0).contains(&self.gae_lambda) {
+            return bad("gamma/gae_lambda", "must lie in [0, 1]");
+        }
+        if !(self.clip_range > 0.0) || !(self.max_grad_norm > 0.0) {
+            return bad("clip_range/max_grad_norm", "must be positive");
+        }
+        if self.hidden.is_empty() || self.hidden.contains(&0) {
+            return bad("hidden", "needs at least one positive layer size");
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,444 @@
+//! PPO (Schulman et al. 2017) for continuous actions, read top to bottom like CleanRL's
+//! single-file PPO. One update:
+//!
+//! 1. reset the vector env with seeds derived from (seed, update) — episodes restart with
+//!    every rollout, so an update depends only on the weights, the optimiser state and its
+//!    index, which makes resuming from a checkpoint exact;
+//! 2. roll out `n_steps` steps of `num_envs` envs, sampling a ~ N(μ(s), σ) (clipped to the
+//!    action space for the env, stored unclipped), recording log π, V(s), rewards and how
+//!    each step ended;
+//! 3. GAE(λ) per env (terminated: no bootstrap; truncated, including the rollout's end:
+//!    bootstrap from V of the final observation; autoreset steps are not transitions);
+//! 4. `n_epochs` passes of shuffled minibatches: clipped surrogate + c1 · value loss −
+//!    c2 · entropy, gradients through both MLPs, one global gradient-norm clip, Adam;
+//!    optional early stop on the approximate KL;
+//! 5. metrics row, checkpoint.
+
+use std::path::Path;
+use std::time::Instant;
+
+use praxis_env::{Env, VectorEnv, make};
+use praxis_nn::{Adam, Workspace};
+use praxis_report::{RunDir, Series, line_plot};
+use rand::SeedableRng;
+use rand::seq::SliceRandom;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+
+use super::gae::{StepEnd, gae};
+use super::loss::{clipped_surrogate, entropy, log_prob};
+use super::{ActorCritic, PpoConfig, PpoError};
+
+/// Success: the episode's final distance (`info["distance"]`) is below this (m).
+pub const SUCCESS_DISTANCE: f64 = 0.05;
+
+/// One row of `metrics.csv`.
+pub const METRICS_HEADER: [&str; 17] = [
+    "update",
+    "timesteps",
+    "seconds",
+    "steps_per_second",
+    "episodes",
+    "mean_return",
+    "mean_length",
+    "success_rate",
+    "mean_final_distance",
+    "policy_loss",
+    "value_loss",
+    "entropy",
+    "approx_kl",
+    "clip_fraction",
+    "explained_variance",
+    "std",
+    "epochs_run",
+];
+
+/// What a run produced.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PpoReport {
+    /// Updates done (in this call and before a resume).
+    pub updates: usize,
+    /// Environment steps.
+    pub timesteps: u64,
+    /// Wall time of this call (s).
+    pub seconds: f64,
+    /// Mean return of the episodes that ended in the last update.
+    pub last_mean_return: f64,
+    /// Success rate of the episodes that ended in the last update.
+    pub last_success_rate: f64,
+    /// Metrics rows (as in `metrics.csv`).
+    pub rows: Vec<Vec<f64>>,
+}
+
+/// Adam states of the three parameter groups.
+struct Optimisers {
+    actor: Adam,
+    critic: Adam,
+    log_std: Adam,
+}
+
+fn derive(seed: u64, update: usize, salt: u64) -> u64 {
+    // SplitMix64 of (seed, update, salt).
+    let mut z = seed
+        .wrapping_add((update as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15))
+        .wrapping_add(salt.wrapping_mul(0xD1B5_4A32_D192_ED03));
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Build the vector env of a config.
+pub fn make_envs(config: &PpoConfig) -> Result<VectorEnv, PpoError> {
+    Ok(VectorEnv::new(config.num_envs, |_| make(&config.env, &config.env_config))?)
+}
+
+/// Train with PPO into the run folder `out` (`config.txt`, `metrics.csv`, plots,
+/// `checkpoint/`, `policy/`). With `resume`, continue from `out/checkpoint`.
+/// `on_update(timesteps, metrics_row)` reports progress.
+pub fn train(
+    config: &PpoConfig,
+    out: &Path,
+    resume: bool,
+    mut on_update: impl FnMut(u64, &[f64]),
+) -> Result<PpoReport, PpoError> {
+    config.check()?;
+    let mut envs = make_envs(config)?;
+    let (obs_dim, act_dim) = (envs.obs_dim(), envs.act_dim());
+    let action_space = envs.envs()[0].action_space().clone();
+    let run = RunDir::create(out)?;
+    run.write_config(&config.entries())?;
+
+    // Policy, optimisers and progress: fresh, or from the checkpoint.
+    let mut ac = ActorCritic::new(obs_dim, act_dim, &config.hidden, config.log_std_init, config.seed);
+    let lr = config.learning_rate as f32;
+    let mut opt = Optimisers {
+        actor: Adam::new(ac.actor.num_params(), lr),
+        critic: Adam::new(ac.critic.num_params(), lr),
+        log_std: Adam::new(act_dim, lr),
+    };
+    let mut rows: Vec<Vec<f64>> = Vec::new();
+    let mut start_update = 0;
+    if resume {
+        let ck = run.file("checkpoint");
+        let (loaded, update) = super::checkpoint::load(&ck, &mut opt.actor, &mut opt.critic, &mut opt.log_std)?;
+        if loaded.obs_dim() != obs_dim || loaded.act_dim() != act_dim {
+            return Err(PpoError::BadPolicy {
+                path: ck,
+                why: format!("the checkpoint maps {} → {}, the env {} → {}", loaded.obs_dim(), loaded.act_dim(), obs_dim, act_dim),
+            });
+        }
+        ac = loaded;
+        start_update = update;
+        rows = super::checkpoint::read_metrics(&run.file("metrics.csv"), start_update)?;
+    }
+    for e in [&mut opt.actor, &mut opt.critic, &mut opt.log_std] {
+        e.eps = 1e-5;
+    }
+
+    let steps_per_update = (config.num_envs * config.n_steps) as u64;
+    let updates = config.total_timesteps.div_ceil(steps_per_update) as usize;
+    let started = Instant::now();
+    // Wall time of the updates before a resume.
+    let seconds_before = rows.last().map_or(0.0, |r| r[2]);
+    let (n, t_max) = (config.num_envs, config.n_steps);
+    let mut ws = Workspace::default();
+    for update in start_update..updates {
+        let t0 = Instant::now();
+        // 1–2. Rollout.
+        let mut rng = ChaCha8Rng::seed_from_u64(derive(config.seed, update, 1));
+        let (mut obs, _) = envs.reset(Some(derive(config.seed, update, 2)))?;
+        let mut buf_obs = vec![0.0f32; t_max * n * obs_dim];
+        let mut buf_act = vec![0.0f64; t_max * n * act_dim];
+        let mut buf_logp = vec![0.0f64; t_max * n];
+        let mut buf_val = vec![0.0f64; t_max * n];
+        let mut buf_rew = vec![0.0f64; t_max * n];
+        let mut buf_end = vec![StepEnd::Running; t_max * n];
+        let mut ep_ret = vec![0.0f64; n];
+        let mut ep_len = vec![0usize; n];
+        let (mut finished, mut returns, mut lengths, mut successes, mut final_d) = (0usize, 0.0, 0.0, 0usize, 0.0);
+        for t in 0..t_max {
+            let o32: Vec<f32> = obs.iter().map(|&v| v as f32).collect();
+            buf_obs[t * n * obs_dim..(t + 1) * n * obs_dim].copy_from_slice(&o32);
+            let means = ac.means(&o32, &mut ws);
+            let values = ac.values(&o32, &mut ws);
+            let mut env_actions = Vec::with_capacity(n * act_dim);
+            for e in 0..n {
+                let i = t * n + e;
+                let mu = &means[e * act_dim..(e + 1) * act_dim];
+                let a: Vec<f64> = mu
+                    .iter()
+                    .zip(&ac.log_std)
+                    .map(|(m, s)| {
+                        let z: f64 = StandardNormal.sample(&mut rng);
+                        m + s.exp() * z
+                    })
+                    .collect();
+                buf_logp[i] = log_prob(&a, mu, &ac.log_std);
+                buf_val[i] = values[e];
+                env_actions.extend(action_space.clip(&a));
+                buf_act[i * act_dim..(i + 1) * act_dim].copy_from_slice(&a);
+            }
+            let step = envs.step(&env_actions)?;
+            for e in 0..n {
+                let i = t * n + e;
+                let info = &step.infos[e];
+                if info.contains("autoreset") {
+                    buf_end[i] = StepEnd::Reset;
+                    continue;
+                }
+                buf_rew[i] = step.rewards[e];
+                ep_ret[e] += step.rewards[e];
+                ep_len[e] += 1;
+                buf_end[i] = if step.terminated[e] {
+                    StepEnd::Terminated
+                } else if step.truncated[e] || t + 1 == t_max {
+                    StepEnd::Truncated
+                } else {
+                    StepEnd::Running
+                };
+                if step.terminated[e] || step.truncated[e] {
+                    finished += 1;
+                    returns += ep_ret[e];
+                    lengths += ep_len[e] as f64;
+                    let d = info.get_number("distance").unwrap_or(f64::NAN);
+                    final_d += d;
+                    successes += usize::from(d < SUCCESS_DISTANCE);
+                    ep_ret[e] = 0.0;
+                    ep_len[e] = 0;
+                }
+            }
+            obs = step.obs;
+        }
+        // V of the observations each last step returned (bootstrap at the rollout's end).
+        let last32: Vec<f32> = obs.iter().map(|&v| v as f32).collect();
+        let last_values = ac.values(&last32, &mut ws);
+
+        // 3. Advantages per env.
+        let mut adv = vec![0.0f64; t_max * n];
+        for e in 0..n {
+            let col = |b: &[f64]| (0..t_max).map(|t| b[t * n + e]).collect::<Vec<_>>();
+            let (r, v) = (col(&buf_rew), col(&buf_val));
+            let ends: Vec<StepEnd> = (0..t_max).map(|t| buf_end[t * n + e]).collect();
+            let next: Vec<f64> = (0..t_max)
+                .map(|t| if t + 1 < t_max { buf_val[(t + 1) * n + e] } else { last_values[e] })
+                .collect();
+            for (t, a) in gae(&r, &v, &next, &ends, config.gamma, config.gae_lambda).into_iter().enumerate() {
+                adv[t * n + e] = a;
+            }
+        }
+        let returns_target: Vec<f64> = adv.iter().zip(&buf_val).map(|(a, v)| a + v).collect();
+        let mut valid: Vec<usize> = (0..t_max * n).filter(|&i| buf_end[i] != StepEnd::Reset).collect();
+
+        // 4. Optimise.
+        let (mut pg_sum, mut v_sum, mut kl_sum, mut clip_sum, mut batches) = (0.0, 0.0, 0.0, 0.0, 0usize);
+        let mut epochs_run = 0;
+        let mut g_actor = vec![0.0f32; ac.actor.num_params()];
+        let mut g_critic = vec![0.0f32; ac.critic.num_params()];
+        'epochs: for _ in 0..config.n_epochs {
+            epochs_run += 1;
+            valid.shuffle(&mut rng);
+            let mut epoch_kl = 0.0;
+            let mut epoch_batches = 0;
+            for mb in valid.chunks(config.batch_size) {
+                let m = mb.len();
+                let mut x = Vec::with_capacity(m * obs_dim);
+                for &i in mb {
+                    x.extend_from_slice(&buf_obs[i * obs_dim..(i + 1) * obs_dim]);
+                }
+                let mut a_mb: Vec<f64> = mb.iter().map(|&i| adv[i]).collect();
+                if config.normalize_advantage && m > 1 {
+                    let mean = a_mb.iter().sum::<f64>() / m as f64;
+                    let sd = (a_mb.iter().map(|a| (a - mean).powi(2)).sum::<f64>() / (m - 1) as f64).sqrt();
+                    a_mb.iter_mut().for_each(|a| *a = (*a - mean) / (sd + 1e-8));
+                }
+                // Actor: forward, per-sample surrogate gradient, backward.
+                let mut aws = Workspace::default();
+                let means: Vec<f64> = ac.actor.forward(&x, m, &mut aws).iter().map(|&v| v as f64).collect();
+                let mut d_out = vec![0.0f32; m * act_dim];
+                let mut d_log_std = vec![0.0f64; act_dim];
+                let mut d_mu = vec![0.0f64; act_dim];
+                let (mut pg, mut kl, mut clipped) = (0.0, 0.0, 0usize);
+                for (k, &i) in mb.iter().enumerate() {
+                    let a = &buf_act[i * act_dim..(i + 1) * act_dim];
+                    let mu = &means[k * act_dim..(k + 1) * act_dim];
+                    let (l, ratio, was_clipped) =
+                        clipped_surrogate(a, mu, &ac.log_std, buf_logp[i], a_mb[k], config.clip_range, &mut d_mu, &mut d_log_std);
+                    pg += l;
+                    kl += (ratio - 1.0) - ratio.ln();
+                    clipped += usize::from(was_clipped);
+                    for j in 0..act_dim {
+                        d_out[k * act_dim + j] = (d_mu[j] / m as f64) as f32;
+                    }
+                }
+                // Entropy bonus: −c2 · H, ∂H/∂log σ = 1.
+                let mut g_log_std: Vec<f64> = d_log_std.iter().map(|g| g / m as f64 - config.ent_coef).collect();
+                ac.actor.backward(&mut aws, &d_out, &mut g_actor);
+                // Critic: c1 · ½(V − R)² averaged.
+                let mut cws = Workspace::default();
+                let v: Vec<f64> = ac.critic.forward(&x, m, &mut cws).iter().map(|&v| v as f64).collect();
+                let mut d_v = vec![0.0f32; m];
+                let mut vl = 0.0;
+                for (k, &i) in mb.iter().enumerate() {
+                    let e = v[k] - returns_target[i];
+                    vl += 0.5 * e * e;
+                    d_v[k] = (config.vf_coef * e / m as f64) as f32;
+                }
+                ac.critic.backward(&mut cws, &d_v, &mut g_critic);
+                // One global norm over all three groups.
+                let norm = (g_actor.iter().chain(&g_critic).map(|g| (*g as f64).powi(2)).sum::<f64>()
+                    + g_log_std.iter().map(|g| g * g).sum::<f64>())
+                .sqrt();
+                if norm > config.max_grad_norm {
+                    let s = config.max_grad_norm / (norm + 1e-6);
+                    g_actor.iter_mut().chain(g_critic.iter_mut()).for_each(|g| *g *= s as f32);
+                    g_log_std.iter_mut().for_each(|g| *g *= s);
+                }
+                opt.actor.step(ac.actor.params_mut(), &g_actor);
+                opt.critic.step(ac.critic.params_mut(), &g_critic);
+                let mut ls: Vec<f32> = ac.log_std.iter().map(|&v| v as f32).collect();
+                let gls: Vec<f32> = g_log_std.iter().map(|&g| g as f32).collect();
+                opt.log_std.step(&mut ls, &gls);
+                ac.log_std = ls.iter().map(|&v| v as f64).collect();
+                pg_sum += pg / m as f64;
+                v_sum += vl / m as f64;
+                kl_sum += kl / m as f64;
+                clip_sum += clipped as f64 / m as f64;
+                epoch_kl += kl / m as f64;
+                epoch_batches += 1;
+                batches += 1;
+            }
+            if config
+                .target_kl
+                .is_some_and(|k| epoch_kl / epoch_batches.max(1) as f64 > 1.5 * k)
+            {
+                break 'epochs;
+            }
+        }
+
+        // 5. Metrics and checkpoint.
+        let nb = batches.max(1) as f64;
+        let ev = explained_variance(
+            &valid.iter().map(|&i| buf_val[i]).collect::<Vec<_>>(),
+            &valid.iter().map(|&i| returns_target[i]).collect::<Vec<_>>(),
+        );
+        let timesteps = (update as u64 + 1) * steps_per_update;
+        let f = finished.max(1) as f64;
+        let row = vec![
+            update as f64,
+            timesteps as f64,
+            seconds_before + started.elapsed().as_secs_f64(),
+            steps_per_update as f64 / t0.elapsed().as_secs_f64().max(1e-9),
+            finished as f64,
+            if finished > 0 { returns / f } else { f64::NAN },
+            if finished > 0 { lengths / f } else { f64::NAN },
+            if finished > 0 { successes as f64 / f } else { f64::NAN },
+            if finished > 0 { final_d / f } else { f64::NAN },
+            pg_sum / nb,
+            v_sum / nb,
+            entropy(&ac.log_std),
+            kl_sum / nb,
+            clip_sum / nb,
+            ev,
+            ac.log_std.iter().map(|s| s.exp()).sum::<f64>() / act_dim.max(1) as f64,
+            epochs_run as f64,
+        ];
+        rows.push(row);
+        on_update(timesteps, rows.last().map_or(&[][..], |r| r.as_slice()));
+        let last = update + 1 == updates;
+        if last || (update + 1) % 10 == 0 {
+            run.write_csv("metrics.csv", &METRICS_HEADER, &rows)?;
+            super::checkpoint::save(&run.file("checkpoint"), &ac, &opt.actor, &opt.critic, &opt.log_std, update + 1)?;
+        }
+    }
+    ac.save(&run.file("policy"))?;
+    run.write_csv("metrics.csv", &METRICS_HEADER, &rows)?;
+    plot_metrics(&run, &rows, &config.env)?;
+    let last = rows.last().cloned().unwrap_or_default();
+    Ok(PpoReport {
+        updates,
+        timesteps: updates as u64 * steps_per_update,
+        seconds: started.elapsed().as_secs_f64(),
+        last_mean_return: last.get(5).copied().unwrap_or(f64::NAN),
+        last_success_rate: last.get(7).copied().unwrap_or(f64::NAN),
+        rows,
+    })
+}
+
+/// 1 − Var(returns − values) / Var(returns).
+fn explained_variance(values: &[f64], returns: &[f64]) -> f64 {
+    let n = returns.len().max(1) as f64;
+    let var = |x: &mut dyn Iterator<Item = f64>| {
+        let v: Vec<f64> = x.collect();
+        let m = v.iter().sum::<f64>() / n;
+        v.iter().map(|a| (a - m).powi(2)).sum::<f64>() / n
+    };
+    let vr = var(&mut returns.iter().copied());
+    if vr == 0.0 {
+        return f64::NAN;
+    }
+    1.0 - var(&mut returns.iter().zip(values).map(|(r, v)| r - v)) / vr
+}
+
+fn plot_metrics(run: &RunDir, rows: &[Vec<f64>], env: &str) -> Result<(), PpoError> {
+    let series = |col: usize, label: &str| Series {
+        label: label.into(),
+        points: rows
+            .iter()
+            .filter(|r| r[col].is_finite())
+            .map(|r| (r[1], r[col]))
+            .collect(),
+    };
+    let plots: [(&str, &str, Vec<Series>); 4] = [
+        ("return.png", "mean episode return", vec![series(5, "mean return")]),
+        ("success.png", "success rate (final distance < 5 cm)", vec![series(7, "success rate")]),
+        (
+            "losses.png",
+            "loss",
+            vec![series(9, "policy loss"), series(10, "value loss")],
+        ),
+        (
+            "diagnostics.png",
+            "value",
+            vec![series(12, "approx KL"), series(13, "clip fraction"), series(14, "explained variance"), series(15, "mean std")],
+        ),
+    ];
+    for (file, y, s) in plots {
+        line_plot(&run.file(file), &format!("PPO on {env}"), "timesteps", y, &s, false)?;
+    }
+    Ok(())
+}
+
+/// Run `episodes` episodes of the deterministic policy (the mean action) on `env`, seeded
+/// `seed + k`; returns (success rate, mean final distance, mean episode energy, mean return).
+pub fn evaluate(
+    ac: &ActorCritic,
+    env: &mut dyn Env,
+    episodes: usize,
+    seed: u64,
+    mut on_frame: impl FnMut(&mut dyn Env) -> Result<(), PpoError>,
+) -> Result<(f64, f64, f64, f64), PpoError> {
+    let mut ws = Workspace::default();
+    let (mut ok, mut dist, mut energy, mut ret) = (0usize, 0.0, 0.0, 0.0);
+    let space = env.action_space().clone();
+    for k in 0..episodes {
+        let (mut obs, _) = env.reset(Some(seed.wrapping_add(k as u64)), &Default::default())?;
+        on_frame(env)?;
+        loop {
+            let o32: Vec<f32> = obs.iter().map(|&v| v as f32).collect();
+            let a = space.clip(&ac.means(&o32, &mut ws));
+            let s = env.step(&a)?;
+            on_frame(env)?;
+            ret += s.reward;
+            energy += s.info.get_number("energy").unwrap_or(0.0);
+            obs = s.obs;
+            if s.terminated || s.truncated {
+                let d = s.info.get_number("distance").unwrap_or(f64::NAN);
+                dist += d;
+                ok += usize::from(d < SUCCESS_DISTANCE);
+                break;
+            }
+        }
+    }
+    let e = episodes.max(1) as f64;
+    Ok((ok as f64 / e, dist / e, energy / e, ret / e))
+}

@@ -1,0 +1,139 @@
+//! PPO: GAE by hand, the clipped loss's gradient by finite differences, learning the
+//! smoke-test env, determinism, exact resume.
+
+use praxis_learn::ppo::gae::{StepEnd, gae};
+use praxis_learn::ppo::loss::{clipped_surrogate, log_prob};
+use praxis_learn::ppo::{ActorCritic, PpoConfig, PpoError, Preset, evaluate, train};
+
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("praxis-ppo-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// γ = 0.5, λ = 0.5, worked by hand:
+/// t2 terminated: A2 = r2 − V2 = 1 − 0.5 = 0.5
+/// t1 running:    δ1 = 0 + 0.5·0.5 − 1 = −0.75; A1 = −0.75 + 0.25·0.5 = −0.625
+/// t0 running:    δ0 = 1 + 0.5·1 − 2 = −0.5;    A0 = −0.5 + 0.25·(−0.625) = −0.65625
+/// t3 autoreset (not a transition): 0; t4 truncated: δ4 = 2 + 0.5·4 − 1 = 3 (no carry);
+/// t5 running, last step, bootstrap 2: δ5 = 0 + 0.5·2 − 3 = −2.
+#[test]
+fn gae_matches_a_hand_computed_example() {
+    let rewards = [1.0, 0.0, 1.0, 0.0, 2.0, 0.0];
+    let values = [2.0, 1.0, 0.5, 9.0, 1.0, 3.0];
+    let next = [1.0, 0.5, 9.0, 1.0, 4.0, 2.0];
+    let ends = [
+        StepEnd::Running,
+        StepEnd::Running,
+        StepEnd::Terminated,
+        StepEnd::Reset,
+        StepEnd::Truncated,
+        StepEnd::Running,
+    ];
+    let a = gae(&rewards, &values, &next, &ends, 0.5, 0.5);
+    let expected = [-0.65625, -0.625, 0.5, 0.0, 3.0, -2.0];
+    for (x, y) in a.iter().zip(expected) {
+        assert!((x - y).abs() < 1e-12, "{a:?}");
+    }
+}
+
+/// The analytic gradients of the clipped surrogate against central differences, in the
+/// unclipped regime and for both signs of the advantage; zero where the clip is active.
+#[test]
+fn clipped_surrogate_gradient_matches_finite_differences() {
+    let action = [0.3, -0.7, 1.1];
+    let mean = [0.1, -0.5, 0.9];
+    let log_std = [-0.2, 0.1, -0.4];
+    for (old_shift, adv) in [(0.05, 1.3), (-0.05, -0.8), (-0.6, 1.0), (0.6, -1.0)] {
+        let old = log_prob(&action, &mean, &log_std) + old_shift;
+        let mut dm = [0.0; 3];
+        let mut ds = [0.0; 3];
+        let (_, ratio, clipped) = clipped_surrogate(&action, &mean, &log_std, old, adv, 0.2, &mut dm, &mut ds);
+        let f = |m: &[f64], s: &[f64]| {
+            let mut a = [0.0; 3];
+            let mut b = [0.0; 3];
+            clipped_surrogate(&action, m, s, old, adv, 0.2, &mut a, &mut b).0
+        };
+        let h = 1e-6;
+        for i in 0..3 {
+            let (mut mp, mut mm) = (mean, mean);
+            mp[i] += h;
+            mm[i] -= h;
+            let fd = (f(&mp, &log_std) - f(&mm, &log_std)) / (2.0 * h);
+            assert!((fd - dm[i]).abs() < 1e-6, "mean {i}: {fd} vs {} (ratio {ratio})", dm[i]);
+            let (mut sp, mut sm) = (log_std, log_std);
+            sp[i] += h;
+            sm[i] -= h;
+            let fd = (f(&mean, &sp) - f(&mean, &sm)) / (2.0 * h);
+            assert!((fd - ds[i]).abs() < 1e-6, "log std {i}: {fd} vs {}", ds[i]);
+        }
+        // ρ = e^0.6 with A > 0 and ρ = e^−0.6 with A < 0 lie beyond the clip on the side the
+        // advantage favours: the gradient is cut.
+        assert_eq!(clipped, old_shift.abs() > 0.5, "shift {old_shift}, ratio {ratio}");
+        if clipped {
+            assert!(dm.iter().all(|&g| g == 0.0));
+        }
+    }
+}
+
+fn point(total: u64, seed: u64) -> PpoConfig {
+    PpoConfig {
+        total_timesteps: total,
+        n_steps: 100,
+        num_envs: 4,
+        hidden: vec![32, 32],
+        learning_rate: 1e-3,
+        seed,
+        ..Preset::Point.config()
+    }
+}
+
+/// The smoke test: PointReach-v0 learned from scratch within a small budget.
+#[test]
+fn learns_the_point_reach_smoke_test() {
+    let dir = scratch("learn");
+    let report = train(&point(40_000, 1), &dir, false, |_, _| {}).unwrap();
+    let first = report.rows.first().unwrap()[5];
+    let ac = ActorCritic::load(&dir.join("policy")).unwrap();
+    let mut env = praxis_env::make("PointReach-v0", &[]).unwrap();
+    let (success, distance, _, ret) = evaluate(&ac, env.as_mut(), 50, 1000, |_| Ok(())).unwrap();
+    assert!(success >= 0.9, "success {success}, final distance {distance}, return {ret} (first update's return {first})");
+    for f in ["config.txt", "metrics.csv", "return.png", "success.png", "losses.png", "policy/actor/weights.safetensors", "checkpoint/updates.txt"] {
+        assert!(dir.join(f).is_file(), "missing {f}");
+    }
+}
+
+#[test]
+fn same_seed_same_returns() {
+    let a = train(&point(2_000, 3), &scratch("det-a"), false, |_, _| {}).unwrap();
+    let b = train(&point(2_000, 3), &scratch("det-b"), false, |_, _| {}).unwrap();
+    let cols = |r: &[Vec<f64>]| r.iter().map(|x| (x[5], x[9], x[10])).collect::<Vec<_>>();
+    assert_eq!(cols(&a.rows), cols(&b.rows));
+    let c = train(&point(2_000, 4), &scratch("det-c"), false, |_, _| {}).unwrap();
+    assert_ne!(cols(&a.rows), cols(&c.rows));
+}
+
+/// Interrupted after 10 updates and resumed, the run's next updates equal those of an
+/// uninterrupted run.
+#[test]
+fn resuming_a_checkpoint_gives_the_same_next_update() {
+    let whole = train(&point(12 * 400, 5), &scratch("whole"), false, |_, _| {}).unwrap();
+    let dir = scratch("resumed");
+    train(&point(10 * 400, 5), &dir, false, |_, _| {}).unwrap();
+    let resumed = train(&point(12 * 400, 5), &dir, true, |_, _| {}).unwrap();
+    assert_eq!(resumed.rows.len(), 12);
+    for u in 10..12 {
+        // Columns after the wall-clock ones: episodes, return, …, losses, KL.
+        assert_eq!(whole.rows[u][4..15], resumed.rows[u][4..15], "update {u}");
+    }
+}
+
+#[test]
+fn bad_settings_and_files_are_errors() {
+    let cfg = PpoConfig { batch_size: 0, ..point(100, 0) };
+    assert!(matches!(train(&cfg, &scratch("bad"), false, |_, _| {}), Err(PpoError::Config { .. })));
+    let cfg = PpoConfig { env: "Nope-v0".into(), ..point(100, 0) };
+    let e = train(&cfg, &scratch("bad2"), false, |_, _| {}).unwrap_err();
+    assert!(e.to_string().contains("Nope-v0"), "{e}");
+    assert!(matches!(ActorCritic::load(&scratch("missing")), Err(PpoError::Nn(_)) | Err(PpoError::BadPolicy { .. })));
+}
