@@ -38,7 +38,7 @@ impl Activation {
         match self {
             Activation::Identity => {}
             Activation::Sigmoid => x.iter_mut().for_each(|v| *v = 1.0 / (1.0 + exp_f32(-*v))),
-            Activation::Tanh => x.iter_mut().for_each(|v| *v = v.tanh()),
+            Activation::Tanh => x.iter_mut().for_each(|v| *v = tanh_f32(*v)),
             Activation::Relu => x.iter_mut().for_each(|v| *v = v.max(0.0)),
         }
     }
@@ -93,6 +93,22 @@ pub fn exp_f32(x: f32) -> f32 {
     er * f32::from_bits(bits)
 }
 
+/// `tanh x` as `sign(x) · (1 − 2 / (e^{2|x|} + 1))` on [`exp_f32`] (its Taylor series near
+/// 0): within 2e-7 absolute and 1e-6 relative, branch-free and vectorisable (libm's `tanhf`
+/// was a third of a PPO update).
+#[inline(always)]
+pub fn tanh_f32(x: f32) -> f32 {
+    let a = x.abs();
+    let far = 1.0 - 2.0 / (exp_f32(2.0 * a) + 1.0);
+    // Near zero the subtraction cancels: the odd Taylor series to x⁹ instead (error < 1e-12
+    // below 0.1). Both are computed and one selected, which keeps the loop branch-free.
+    let x2 = x * x;
+    let near = x
+        * (1.0
+            + x2 * (-1.0 / 3.0 + x2 * (2.0 / 15.0 + x2 * (-17.0 / 315.0 + x2 * (62.0 / 2835.0)))));
+    if a < 0.1 { near } else { far.copysign(x) }
+}
+
 #[cfg(test)]
 mod exp_tests {
     use super::exp_f32;
@@ -110,5 +126,20 @@ mod exp_tests {
         assert_eq!(exp_f32(-1000.0), exp_f32(-87.3));
         assert!(exp_f32(1000.0).is_finite());
         assert!((exp_f32(0.0) - 1.0).abs() < 1e-7);
+    }
+
+    #[test]
+    fn tanh_f32_matches_std() {
+        let mut x = -20.0f32;
+        while x < 20.0 {
+            let (a, b) = (super::tanh_f32(x), x.tanh());
+            assert!(
+                (a - b).abs() < 2e-7 && (a - b).abs() <= 1e-6 * b.abs().max(1e-30),
+                "{x}: {a} vs {b}"
+            );
+            x += 0.000_731;
+        }
+        assert_eq!(super::tanh_f32(0.0), 0.0);
+        assert_eq!(super::tanh_f32(100.0), 1.0);
     }
 }

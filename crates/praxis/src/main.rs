@@ -41,6 +41,9 @@ enum Command {
     /// Supervised inverse kinematics (thesis §3.1): train, evaluate, solve.
     #[command(subcommand)]
     Ik(commands::ik::IkCommand),
+    /// Reinforcement learning (thesis §3.3): PPO train and eval.
+    #[command(subcommand)]
+    Rl(commands::rl::RlCommand),
     /// Black-box optimisation of the IK network's weights (thesis Algorithm 3.2).
     #[command(subcommand)]
     Blackbox(commands::blackbox::BlackboxCommand),
@@ -58,6 +61,7 @@ fn main() -> ExitCode {
         Some(Command::Blackbox(cmd)) => commands::blackbox::run(cmd),
         Some(Command::Dataset(cmd)) => commands::dataset::run(cmd),
         Some(Command::Ik(cmd)) => commands::ik::run(cmd),
+        Some(Command::Rl(cmd)) => commands::rl::run(cmd),
         Some(Command::Pitch { command, args }) => commands::pitch::run(command, args),
         // The main job on bundled defaults: the pitching experiment of seed 000.
         None => commands::pitch::run(None, Default::default()),

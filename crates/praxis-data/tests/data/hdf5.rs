@@ -147,12 +147,14 @@ fn an_unfinished_writer_leaves_no_file_that_looks_complete() {
     let d = sample();
     {
         let mut w = praxis_data::DatasetWriter::create(&path, &d.meta, true).unwrap();
-        w.append(&d.cartesian, &d.joints, d.energy.as_deref()).unwrap();
+        w.append(&d.cartesian, &d.joints, d.energy.as_deref())
+            .unwrap();
         assert!(dir.join("u.h5.partial").exists() && !path.exists());
     }
     assert!(!path.exists() && !dir.join("u.h5.partial").exists());
     let mut w = praxis_data::DatasetWriter::create(&path, &d.meta, true).unwrap();
-    w.append(&d.cartesian, &d.joints, d.energy.as_deref()).unwrap();
+    w.append(&d.cartesian, &d.joints, d.energy.as_deref())
+        .unwrap();
     assert_eq!(w.rows(), 4);
     w.finish(&d.meta).unwrap();
     assert!(path.exists() && !dir.join("u.h5.partial").exists());

@@ -148,7 +148,7 @@ pub fn morphology(
     run.write_config(&entries)?;
     let mut rows = Vec::new();
     // Loss curves per DoF count of the plain and the efficient runs (Fig 3.9 and 3.10).
-    let mut curves: [Vec<(usize, Vec<(usize, f64, f64)>)>; 2] = [Vec::new(), Vec::new()];
+    let mut curves: [Vec<(usize, Curve)>; 2] = [Vec::new(), Vec::new()];
     for k in 1..=config.max_dof {
         let dof: Vec<String> = DOF_ORDER[..k].iter().map(|s| s.to_string()).collect();
         let tag = format!("dof{k}");
@@ -236,8 +236,16 @@ pub fn morphology(
         });
         write_outputs(&run, &rows)?;
         for (file, title, c) in [
-            ("fig3_9_plain_losses.png", "joint loss on the plain dataset D (Fig 3.9)", &curves[0]),
-            ("fig3_10_efficient_losses.png", "joint loss on D_efficient (Fig 3.10)", &curves[1]),
+            (
+                "fig3_9_plain_losses.png",
+                "joint loss on the plain dataset D (Fig 3.9)",
+                &curves[0],
+            ),
+            (
+                "fig3_10_efficient_losses.png",
+                "joint loss on D_efficient (Fig 3.10)",
+                &curves[1],
+            ),
         ] {
             let series: Vec<Series> = c
                 .iter()
@@ -254,11 +262,21 @@ pub fn morphology(
                     })
                 })
                 .collect();
-            line_plot(&run.file(file), title, "epoch", "MSE of normalised joints", &series, true)?;
+            line_plot(
+                &run.file(file),
+                title,
+                "epoch",
+                "MSE of normalised joints",
+                &series,
+                true,
+            )?;
         }
     }
     Ok(rows)
 }
+
+/// A run's (epoch, train loss, test loss) rows.
+type Curve = Vec<(usize, f64, f64)>;
 
 const METHODS: [&str; 4] = ["plain", "efficient", "task-space", "numeric"];
 

@@ -32,7 +32,14 @@ fn adam_from(path: &Path, bytes: &[u8], a: &mut Adam) -> Result<(), PpoError> {
     if bytes.len() != 16 + 8 * n || n != a.state().0.len() {
         return Err(bad("optimiser state of the wrong size"));
     }
-    let f = |k: usize| f32::from_le_bytes([bytes[16 + 4 * k], bytes[17 + 4 * k], bytes[18 + 4 * k], bytes[19 + 4 * k]]);
+    let f = |k: usize| {
+        f32::from_le_bytes([
+            bytes[16 + 4 * k],
+            bytes[17 + 4 * k],
+            bytes[18 + 4 * k],
+            bytes[19 + 4 * k],
+        ])
+    };
     let m = (0..n).map(f).collect();
     let v = (n..2 * n).map(f).collect();
     a.set_state(m, v, t);
@@ -40,9 +47,20 @@ fn adam_from(path: &Path, bytes: &[u8], a: &mut Adam) -> Result<(), PpoError> {
 }
 
 /// Write a checkpoint into `dir`.
-pub fn save(dir: &Path, ac: &ActorCritic, actor: &Adam, critic: &Adam, log_std: &Adam, updates: usize) -> Result<(), PpoError> {
+pub fn save(
+    dir: &Path,
+    ac: &ActorCritic,
+    actor: &Adam,
+    critic: &Adam,
+    log_std: &Adam,
+    updates: usize,
+) -> Result<(), PpoError> {
     ac.save(dir)?;
-    for (name, a) in [("adam_actor.bin", actor), ("adam_critic.bin", critic), ("adam_log_std.bin", log_std)] {
+    for (name, a) in [
+        ("adam_actor.bin", actor),
+        ("adam_critic.bin", critic),
+        ("adam_log_std.bin", log_std),
+    ] {
         praxis_report::write_atomic(&dir.join(name), &adam_bytes(a))?;
     }
     praxis_report::write_atomic(&dir.join("updates.txt"), format!("{updates}\n").as_bytes())?;
@@ -50,12 +68,21 @@ pub fn save(dir: &Path, ac: &ActorCritic, actor: &Adam, critic: &Adam, log_std: 
 }
 
 /// Read a checkpoint; the Adam states are restored into the given optimisers.
-pub fn load(dir: &Path, actor: &mut Adam, critic: &mut Adam, log_std: &mut Adam) -> Result<(ActorCritic, usize), PpoError> {
+pub fn load(
+    dir: &Path,
+    actor: &mut Adam,
+    critic: &mut Adam,
+    log_std: &mut Adam,
+) -> Result<(ActorCritic, usize), PpoError> {
     let ac = ActorCritic::load(dir)?;
     *actor = Adam::new(ac.actor.num_params(), actor.lr);
     *critic = Adam::new(ac.critic.num_params(), critic.lr);
     *log_std = Adam::new(ac.log_std.len(), log_std.lr);
-    for (name, a) in [("adam_actor.bin", actor), ("adam_critic.bin", critic), ("adam_log_std.bin", log_std)] {
+    for (name, a) in [
+        ("adam_actor.bin", actor),
+        ("adam_critic.bin", critic),
+        ("adam_log_std.bin", log_std),
+    ] {
         let path = dir.join(name);
         let bytes = std::fs::read(&path).map_err(|e| PpoError::BadPolicy {
             path: path.clone(),
@@ -82,7 +109,11 @@ pub fn read_metrics(path: &Path, updates: usize) -> Result<Vec<Vec<f64>>, PpoErr
     Ok(text
         .lines()
         .skip(1)
-        .filter_map(|l| l.split(',').map(|c| c.parse::<f64>().ok()).collect::<Option<Vec<_>>>())
+        .filter_map(|l| {
+            l.split(',')
+                .map(|c| c.parse::<f64>().ok())
+                .collect::<Option<Vec<_>>>()
+        })
         .filter(|r| r.first().is_some_and(|&u| (u as usize) < updates))
         .collect())
 }

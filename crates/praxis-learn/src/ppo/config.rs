@@ -158,7 +158,12 @@ impl Preset {
 impl PpoConfig {
     /// The resolved config as `key = value` entries (`config.txt`).
     pub fn entries(&self) -> Vec<(&'static str, String)> {
-        let join = |v: &[usize]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(",");
+        let join = |v: &[usize]| {
+            v.iter()
+                .map(|x| x.to_string())
+                .collect::<Vec<_>>()
+                .join(",")
+        };
         vec![
             ("env", self.env.clone()),
             (
@@ -192,6 +197,72 @@ impl PpoConfig {
         ]
     }
 
+    /// Read a `config.txt` written by [`PpoConfig::entries`] (missing keys keep defaults).
+    pub fn parse(text: &str, path: &std::path::Path) -> Result<PpoConfig, super::PpoError> {
+        let mut c = PpoConfig::default();
+        for (line_no, line) in text.lines().enumerate() {
+            let line = line.trim();
+            if line.is_empty() || line.starts_with('#') {
+                continue;
+            }
+            let bad = |why: String| super::PpoError::BadPolicy {
+                path: path.to_owned(),
+                why: format!("line {}: {why}", line_no + 1),
+            };
+            let (k, v) = line
+                .split_once(" = ")
+                .map(|(k, v)| (k.trim(), v.trim()))
+                .or_else(|| line.strip_suffix(" =").map(|k| (k.trim(), "")))
+                .ok_or_else(|| bad(format!("expected 'key = value', got '{line}'")))?;
+            fn num<T: std::str::FromStr>(v: &str) -> Option<T> {
+                v.parse().ok()
+            }
+            let ok = match k {
+                "env" => {
+                    c.env = v.to_owned();
+                    true
+                }
+                "env_config" => {
+                    c.env_config = v
+                        .split_whitespace()
+                        .filter_map(|p| {
+                            p.split_once('=').map(|(a, b)| (a.to_owned(), b.to_owned()))
+                        })
+                        .collect();
+                    true
+                }
+                "num_envs" => num(v).map(|x| c.num_envs = x).is_some(),
+                "n_steps" => num(v).map(|x| c.n_steps = x).is_some(),
+                "total_timesteps" => num(v).map(|x| c.total_timesteps = x).is_some(),
+                "learning_rate" => num(v).map(|x| c.learning_rate = x).is_some(),
+                "batch_size" => num(v).map(|x| c.batch_size = x).is_some(),
+                "n_epochs" => num(v).map(|x| c.n_epochs = x).is_some(),
+                "gamma" => num(v).map(|x| c.gamma = x).is_some(),
+                "gae_lambda" => num(v).map(|x| c.gae_lambda = x).is_some(),
+                "clip_range" => num(v).map(|x| c.clip_range = x).is_some(),
+                "vf_coef" => num(v).map(|x| c.vf_coef = x).is_some(),
+                "ent_coef" => num(v).map(|x| c.ent_coef = x).is_some(),
+                "max_grad_norm" => num(v).map(|x| c.max_grad_norm = x).is_some(),
+                "log_std_init" => num(v).map(|x| c.log_std_init = x).is_some(),
+                "target_kl" => {
+                    c.target_kl = if v == "none" { None } else { num(v) };
+                    v == "none" || c.target_kl.is_some()
+                }
+                "hidden" => {
+                    let h: Option<Vec<usize>> = v.split(',').map(num).collect();
+                    h.map(|h| c.hidden = h).is_some()
+                }
+                "normalize_advantage" => num(v).map(|x| c.normalize_advantage = x).is_some(),
+                "seed" => num(v).map(|x| c.seed = x).is_some(),
+                _ => return Err(bad(format!("unknown key '{k}'"))),
+            };
+            if !ok {
+                return Err(bad(format!("bad value '{v}' for {k}")));
+            }
+        }
+        Ok(c)
+    }
+
     /// Check the values.
     pub fn check(&self) -> Result<(), super::PpoError> {
         let bad = |field: &'static str, why: &str| {
@@ -212,7 +283,8 @@ impl PpoConfig {
         if !(0.0..=1.0).contains(&self.gamma) || !(0.0..=1.0).contains(&self.gae_lambda) {
             return bad("gamma/gae_lambda", "must lie in [0, 1]");
         }
-        if !(self.clip_range > 0.0) || !(self.max_grad_norm > 0.0) {
+        let positive = |x: f64| x.is_finite() && x > 0.0;
+        if !positive(self.clip_range) || !positive(self.max_grad_norm) {
             return bad("clip_range/max_grad_norm", "must be positive");
         }
         if self.hidden.is_empty() || self.hidden.contains(&0) {

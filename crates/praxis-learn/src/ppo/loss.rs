@@ -25,6 +25,7 @@ pub fn entropy(log_std: &[f64]) -> f64 {
 /// One sample's policy loss `−min(ρA, clip(ρ, 1 − ε, 1 + ε)A)` with `ρ = exp(logπ − logπ_old)`,
 /// and its gradients with respect to the mean (into `d_mean`) and the log standard
 /// deviations (added into `d_log_std`). Returns (loss, ρ, whether the clip was active).
+#[allow(clippy::too_many_arguments)]
 pub fn clipped_surrogate(
     action: &[f64],
     mean: &[f64],

@@ -46,4 +46,7 @@ pub enum PpoError {
     /// Report errors.
     #[error(transparent)]
     Report(#[from] praxis_report::ReportError),
+    /// Writing a recording failed.
+    #[error("recording: {0}")]
+    Io(#[from] std::io::Error),
 }

@@ -20,21 +20,37 @@ pub struct ActorCritic {
 
 impl ActorCritic {
     /// A fresh actor-critic (orthogonal-free Glorot init of praxis-nn, seeded).
-    pub fn new(obs_dim: usize, act_dim: usize, hidden: &[usize], log_std_init: f64, seed: u64) -> ActorCritic {
+    pub fn new(
+        obs_dim: usize,
+        act_dim: usize,
+        hidden: &[usize],
+        log_std_init: f64,
+        seed: u64,
+    ) -> ActorCritic {
         let sizes = |out: usize| {
             let mut s = vec![obs_dim];
             s.extend_from_slice(hidden);
             s.push(out);
             s
         };
-        let mut actor = Mlp::new(&sizes(act_dim), Activation::Tanh, Activation::Identity, seed);
+        let mut actor = Mlp::new(
+            &sizes(act_dim),
+            Activation::Tanh,
+            Activation::Identity,
+            seed,
+        );
         // A small last layer: the first actions are close to zero mean (as CleanRL's 0.01 gain).
         let n = actor.num_params();
         let last = hidden.last().copied().unwrap_or(obs_dim) * act_dim + act_dim;
         for w in &mut actor.params_mut()[n - last..] {
             *w *= 0.01;
         }
-        let critic = Mlp::new(&sizes(1), Activation::Tanh, Activation::Identity, seed.wrapping_add(1));
+        let critic = Mlp::new(
+            &sizes(1),
+            Activation::Tanh,
+            Activation::Identity,
+            seed.wrapping_add(1),
+        );
         ActorCritic {
             actor,
             critic,
@@ -55,13 +71,21 @@ impl ActorCritic {
     /// Action means of a batch of observations (row-major).
     pub fn means(&self, obs: &[f32], ws: &mut Workspace) -> Vec<f64> {
         let n = obs.len() / self.obs_dim().max(1);
-        self.actor.forward(obs, n, ws).iter().map(|&v| v as f64).collect()
+        self.actor
+            .forward(obs, n, ws)
+            .iter()
+            .map(|&v| v as f64)
+            .collect()
     }
 
     /// Values of a batch of observations.
     pub fn values(&self, obs: &[f32], ws: &mut Workspace) -> Vec<f64> {
         let n = obs.len() / self.obs_dim().max(1);
-        self.critic.forward(obs, n, ws).iter().map(|&v| v as f64).collect()
+        self.critic
+            .forward(obs, n, ws)
+            .iter()
+            .map(|&v| v as f64)
+            .collect()
     }
 
     /// Save to `dir/actor`, `dir/critic` and `dir/log_std.txt`.
@@ -69,7 +93,10 @@ impl ActorCritic {
         self.actor.save(&dir.join("actor"))?;
         self.critic.save(&dir.join("critic"))?;
         let text: Vec<String> = self.log_std.iter().map(|v| format!("{v:e}")).collect();
-        praxis_report::write_atomic(&dir.join("log_std.txt"), (text.join("\n") + "\n").as_bytes())?;
+        praxis_report::write_atomic(
+            &dir.join("log_std.txt"),
+            (text.join("\n") + "\n").as_bytes(),
+        )?;
         Ok(())
     }
 
@@ -86,9 +113,16 @@ impl ActorCritic {
         let log_std = text
             .lines()
             .filter(|l| !l.trim().is_empty())
-            .map(|l| l.trim().parse::<f64>().map_err(|e| bad(format!("'{l}': {e}"))))
+            .map(|l| {
+                l.trim()
+                    .parse::<f64>()
+                    .map_err(|e| bad(format!("'{l}': {e}")))
+            })
             .collect::<Result<Vec<_>, _>>()?;
-        if log_std.len() != actor.output_dim() || critic.output_dim() != 1 || critic.input_dim() != actor.input_dim() {
+        if log_std.len() != actor.output_dim()
+            || critic.output_dim() != 1
+            || critic.input_dim() != actor.input_dim()
+        {
             return Err(bad(format!(
                 "{} log stds for an actor {:?} and a critic {:?}",
                 log_std.len(),

@@ -89,7 +89,9 @@ fn derive(seed: u64, update: usize, salt: u64) -> u64 {
 
 /// Build the vector env of a config.
 pub fn make_envs(config: &PpoConfig) -> Result<VectorEnv, PpoError> {
-    Ok(VectorEnv::new(config.num_envs, |_| make(&config.env, &config.env_config))?)
+    Ok(VectorEnv::new(config.num_envs, |_| {
+        make(&config.env, &config.env_config)
+    })?)
 }
 
 /// Train with PPO into the run folder `out` (`config.txt`, `metrics.csv`, plots,
@@ -109,7 +111,13 @@ pub fn train(
     run.write_config(&config.entries())?;
 
     // Policy, optimisers and progress: fresh, or from the checkpoint.
-    let mut ac = ActorCritic::new(obs_dim, act_dim, &config.hidden, config.log_std_init, config.seed);
+    let mut ac = ActorCritic::new(
+        obs_dim,
+        act_dim,
+        &config.hidden,
+        config.log_std_init,
+        config.seed,
+    );
     let lr = config.learning_rate as f32;
     let mut opt = Optimisers {
         actor: Adam::new(ac.actor.num_params(), lr),
@@ -120,11 +128,18 @@ pub fn train(
     let mut start_update = 0;
     if resume {
         let ck = run.file("checkpoint");
-        let (loaded, update) = super::checkpoint::load(&ck, &mut opt.actor, &mut opt.critic, &mut opt.log_std)?;
+        let (loaded, update) =
+            super::checkpoint::load(&ck, &mut opt.actor, &mut opt.critic, &mut opt.log_std)?;
         if loaded.obs_dim() != obs_dim || loaded.act_dim() != act_dim {
             return Err(PpoError::BadPolicy {
                 path: ck,
-                why: format!("the checkpoint maps {} → {}, the env {} → {}", loaded.obs_dim(), loaded.act_dim(), obs_dim, act_dim),
+                why: format!(
+                    "the checkpoint maps {} → {}, the env {} → {}",
+                    loaded.obs_dim(),
+                    loaded.act_dim(),
+                    obs_dim,
+                    act_dim
+                ),
             });
         }
         ac = loaded;
@@ -155,7 +170,8 @@ pub fn train(
         let mut buf_end = vec![StepEnd::Running; t_max * n];
         let mut ep_ret = vec![0.0f64; n];
         let mut ep_len = vec![0usize; n];
-        let (mut finished, mut returns, mut lengths, mut successes, mut final_d) = (0usize, 0.0, 0.0, 0usize, 0.0);
+        let (mut finished, mut returns, mut lengths, mut successes, mut final_d) =
+            (0usize, 0.0, 0.0, 0usize, 0.0);
         for t in 0..t_max {
             let o32: Vec<f32> = obs.iter().map(|&v| v as f32).collect();
             buf_obs[t * n * obs_dim..(t + 1) * n * obs_dim].copy_from_slice(&o32);
@@ -220,17 +236,29 @@ pub fn train(
             let (r, v) = (col(&buf_rew), col(&buf_val));
             let ends: Vec<StepEnd> = (0..t_max).map(|t| buf_end[t * n + e]).collect();
             let next: Vec<f64> = (0..t_max)
-                .map(|t| if t + 1 < t_max { buf_val[(t + 1) * n + e] } else { last_values[e] })
+                .map(|t| {
+                    if t + 1 < t_max {
+                        buf_val[(t + 1) * n + e]
+                    } else {
+                        last_values[e]
+                    }
+                })
                 .collect();
-            for (t, a) in gae(&r, &v, &next, &ends, config.gamma, config.gae_lambda).into_iter().enumerate() {
+            for (t, a) in gae(&r, &v, &next, &ends, config.gamma, config.gae_lambda)
+                .into_iter()
+                .enumerate()
+            {
                 adv[t * n + e] = a;
             }
         }
         let returns_target: Vec<f64> = adv.iter().zip(&buf_val).map(|(a, v)| a + v).collect();
-        let mut valid: Vec<usize> = (0..t_max * n).filter(|&i| buf_end[i] != StepEnd::Reset).collect();
+        let mut valid: Vec<usize> = (0..t_max * n)
+            .filter(|&i| buf_end[i] != StepEnd::Reset)
+            .collect();
 
         // 4. Optimise.
-        let (mut pg_sum, mut v_sum, mut kl_sum, mut clip_sum, mut batches) = (0.0, 0.0, 0.0, 0.0, 0usize);
+        let (mut pg_sum, mut v_sum, mut kl_sum, mut clip_sum, mut batches) =
+            (0.0, 0.0, 0.0, 0.0, 0usize);
         let mut epochs_run = 0;
         let mut g_actor = vec![0.0f32; ac.actor.num_params()];
         let mut g_critic = vec![0.0f32; ac.critic.num_params()];
@@ -248,53 +276,95 @@ pub fn train(
                 let mut a_mb: Vec<f64> = mb.iter().map(|&i| adv[i]).collect();
                 if config.normalize_advantage && m > 1 {
                     let mean = a_mb.iter().sum::<f64>() / m as f64;
-                    let sd = (a_mb.iter().map(|a| (a - mean).powi(2)).sum::<f64>() / (m - 1) as f64).sqrt();
+                    let sd = (a_mb.iter().map(|a| (a - mean).powi(2)).sum::<f64>()
+                        / (m - 1) as f64)
+                        .sqrt();
                     a_mb.iter_mut().for_each(|a| *a = (*a - mean) / (sd + 1e-8));
                 }
-                // Actor: forward, per-sample surrogate gradient, backward.
-                let mut aws = Workspace::default();
-                let means: Vec<f64> = ac.actor.forward(&x, m, &mut aws).iter().map(|&v| v as f64).collect();
-                let mut d_out = vec![0.0f32; m * act_dim];
-                let mut d_log_std = vec![0.0f64; act_dim];
-                let mut d_mu = vec![0.0f64; act_dim];
-                let (mut pg, mut kl, mut clipped) = (0.0, 0.0, 0usize);
-                for (k, &i) in mb.iter().enumerate() {
-                    let a = &buf_act[i * act_dim..(i + 1) * act_dim];
-                    let mu = &means[k * act_dim..(k + 1) * act_dim];
-                    let (l, ratio, was_clipped) =
-                        clipped_surrogate(a, mu, &ac.log_std, buf_logp[i], a_mb[k], config.clip_range, &mut d_mu, &mut d_log_std);
-                    pg += l;
-                    kl += (ratio - 1.0) - ratio.ln();
-                    clipped += usize::from(was_clipped);
-                    for j in 0..act_dim {
-                        d_out[k * act_dim + j] = (d_mu[j] / m as f64) as f32;
-                    }
-                }
+                // Actor (forward, per-sample surrogate gradient, backward) and critic
+                // (c1 · ½(V − R)² averaged) are independent: one on each core.
+                let (actor_part, vl) = rayon::join(
+                    || {
+                        let mut aws = Workspace::default();
+                        let means: Vec<f64> = ac
+                            .actor
+                            .forward(&x, m, &mut aws)
+                            .iter()
+                            .map(|&v| v as f64)
+                            .collect();
+                        let mut d_out = vec![0.0f32; m * act_dim];
+                        let mut d_log_std = vec![0.0f64; act_dim];
+                        let mut d_mu = vec![0.0f64; act_dim];
+                        let (mut pg, mut kl, mut clipped) = (0.0, 0.0, 0usize);
+                        for (k, &i) in mb.iter().enumerate() {
+                            let a = &buf_act[i * act_dim..(i + 1) * act_dim];
+                            let mu = &means[k * act_dim..(k + 1) * act_dim];
+                            let (l, ratio, was_clipped) = clipped_surrogate(
+                                a,
+                                mu,
+                                &ac.log_std,
+                                buf_logp[i],
+                                a_mb[k],
+                                config.clip_range,
+                                &mut d_mu,
+                                &mut d_log_std,
+                            );
+                            pg += l;
+                            kl += (ratio - 1.0) - ratio.ln();
+                            clipped += usize::from(was_clipped);
+                            for j in 0..act_dim {
+                                d_out[k * act_dim + j] = (d_mu[j] / m as f64) as f32;
+                            }
+                        }
+                        ac.actor.backward(&mut aws, &d_out, &mut g_actor);
+                        (d_log_std, pg, kl, clipped)
+                    },
+                    || {
+                        let mut cws = Workspace::default();
+                        let v: Vec<f64> = ac
+                            .critic
+                            .forward(&x, m, &mut cws)
+                            .iter()
+                            .map(|&v| v as f64)
+                            .collect();
+                        let mut d_v = vec![0.0f32; m];
+                        let mut vl = 0.0;
+                        for (k, &i) in mb.iter().enumerate() {
+                            let e = v[k] - returns_target[i];
+                            vl += 0.5 * e * e;
+                            d_v[k] = (config.vf_coef * e / m as f64) as f32;
+                        }
+                        ac.critic.backward(&mut cws, &d_v, &mut g_critic);
+                        vl
+                    },
+                );
+                let (d_log_std, pg, kl, clipped) = actor_part;
                 // Entropy bonus: −c2 · H, ∂H/∂log σ = 1.
-                let mut g_log_std: Vec<f64> = d_log_std.iter().map(|g| g / m as f64 - config.ent_coef).collect();
-                ac.actor.backward(&mut aws, &d_out, &mut g_actor);
-                // Critic: c1 · ½(V − R)² averaged.
-                let mut cws = Workspace::default();
-                let v: Vec<f64> = ac.critic.forward(&x, m, &mut cws).iter().map(|&v| v as f64).collect();
-                let mut d_v = vec![0.0f32; m];
-                let mut vl = 0.0;
-                for (k, &i) in mb.iter().enumerate() {
-                    let e = v[k] - returns_target[i];
-                    vl += 0.5 * e * e;
-                    d_v[k] = (config.vf_coef * e / m as f64) as f32;
-                }
-                ac.critic.backward(&mut cws, &d_v, &mut g_critic);
+                let mut g_log_std: Vec<f64> = d_log_std
+                    .iter()
+                    .map(|g| g / m as f64 - config.ent_coef)
+                    .collect();
                 // One global norm over all three groups.
-                let norm = (g_actor.iter().chain(&g_critic).map(|g| (*g as f64).powi(2)).sum::<f64>()
+                let norm = (g_actor
+                    .iter()
+                    .chain(&g_critic)
+                    .map(|g| (*g as f64).powi(2))
+                    .sum::<f64>()
                     + g_log_std.iter().map(|g| g * g).sum::<f64>())
                 .sqrt();
                 if norm > config.max_grad_norm {
                     let s = config.max_grad_norm / (norm + 1e-6);
-                    g_actor.iter_mut().chain(g_critic.iter_mut()).for_each(|g| *g *= s as f32);
+                    g_actor
+                        .iter_mut()
+                        .chain(g_critic.iter_mut())
+                        .for_each(|g| *g *= s as f32);
                     g_log_std.iter_mut().for_each(|g| *g *= s);
                 }
-                opt.actor.step(ac.actor.params_mut(), &g_actor);
-                opt.critic.step(ac.critic.params_mut(), &g_critic);
+                let (actor, critic) = (&mut ac.actor, &mut ac.critic);
+                rayon::join(
+                    || opt.actor.step(actor.params_mut(), &g_actor),
+                    || opt.critic.step(critic.params_mut(), &g_critic),
+                );
                 let mut ls: Vec<f32> = ac.log_std.iter().map(|&v| v as f32).collect();
                 let gls: Vec<f32> = g_log_std.iter().map(|&g| g as f32).collect();
                 opt.log_std.step(&mut ls, &gls);
@@ -331,7 +401,11 @@ pub fn train(
             finished as f64,
             if finished > 0 { returns / f } else { f64::NAN },
             if finished > 0 { lengths / f } else { f64::NAN },
-            if finished > 0 { successes as f64 / f } else { f64::NAN },
+            if finished > 0 {
+                successes as f64 / f
+            } else {
+                f64::NAN
+            },
             if finished > 0 { final_d / f } else { f64::NAN },
             pg_sum / nb,
             v_sum / nb,
@@ -347,7 +421,14 @@ pub fn train(
         let last = update + 1 == updates;
         if last || (update + 1) % 10 == 0 {
             run.write_csv("metrics.csv", &METRICS_HEADER, &rows)?;
-            super::checkpoint::save(&run.file("checkpoint"), &ac, &opt.actor, &opt.critic, &opt.log_std, update + 1)?;
+            super::checkpoint::save(
+                &run.file("checkpoint"),
+                &ac,
+                &opt.actor,
+                &opt.critic,
+                &opt.log_std,
+                update + 1,
+            )?;
         }
     }
     ac.save(&run.file("policy"))?;
@@ -389,8 +470,16 @@ fn plot_metrics(run: &RunDir, rows: &[Vec<f64>], env: &str) -> Result<(), PpoErr
             .collect(),
     };
     let plots: [(&str, &str, Vec<Series>); 4] = [
-        ("return.png", "mean episode return", vec![series(5, "mean return")]),
-        ("success.png", "success rate (final distance < 5 cm)", vec![series(7, "success rate")]),
+        (
+            "return.png",
+            "mean episode return",
+            vec![series(5, "mean return")],
+        ),
+        (
+            "success.png",
+            "success rate (final distance < 5 cm)",
+            vec![series(7, "success rate")],
+        ),
         (
             "losses.png",
             "loss",
@@ -399,11 +488,23 @@ fn plot_metrics(run: &RunDir, rows: &[Vec<f64>], env: &str) -> Result<(), PpoErr
         (
             "diagnostics.png",
             "value",
-            vec![series(12, "approx KL"), series(13, "clip fraction"), series(14, "explained variance"), series(15, "mean std")],
+            vec![
+                series(12, "approx KL"),
+                series(13, "clip fraction"),
+                series(14, "explained variance"),
+                series(15, "mean std"),
+            ],
         ),
     ];
     for (file, y, s) in plots {
-        line_plot(&run.file(file), &format!("PPO on {env}"), "timesteps", y, &s, false)?;
+        line_plot(
+            &run.file(file),
+            &format!("PPO on {env}"),
+            "timesteps",
+            y,
+            &s,
+            false,
+        )?;
     }
     Ok(())
 }

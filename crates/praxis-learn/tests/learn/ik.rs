@@ -207,8 +207,16 @@ fn morphology_benchmark_writes_its_table_and_figures() {
         samples: 2000,
         energy_samples: 60,
         epsilon: 0.05,
-        joint: SupervisedConfig { epochs: 2, hidden: vec![16], ..d.joint },
-        task: SupervisedConfig { epochs: 2, hidden: vec![16], ..d.task },
+        joint: SupervisedConfig {
+            epochs: 2,
+            hidden: vec![16],
+            ..d.joint
+        },
+        task: SupervisedConfig {
+            epochs: 2,
+            hidden: vec![16],
+            ..d.task
+        },
         eval_targets: 20,
         seed: 1,
     };
@@ -216,15 +224,41 @@ fn morphology_benchmark_writes_its_table_and_figures() {
     let rows = morphology(&config, &bundled::panda(), &dir, |_| steps += 1).unwrap();
     assert_eq!(rows.len(), 8, "4 methods × 2 DoF counts");
     assert!(steps >= 10);
-    assert!(rows.iter().filter(|r| r.method == "numeric").all(|r| r.mean_error < 1e-3));
-    for f in ["summary.md", "morphology.csv", "morphology.png", "fig3_9_plain_losses.png", "fig3_10_efficient_losses.png", "datasets/dof2_efficient.h5", "dof2_task-space/model/controller.txt"] {
+    assert!(
+        rows.iter()
+            .filter(|r| r.method == "numeric")
+            .all(|r| r.mean_error < 1e-3)
+    );
+    for f in [
+        "summary.md",
+        "morphology.csv",
+        "morphology.png",
+        "fig3_9_plain_losses.png",
+        "fig3_10_efficient_losses.png",
+        "datasets/dof2_efficient.h5",
+        "dof2_task-space/model/controller.txt",
+    ] {
         assert!(dir.join(f).is_file(), "missing {f}");
     }
     let csv = std::fs::read_to_string(dir.join("morphology.csv")).unwrap();
     assert_eq!(csv.lines().count(), 9);
-    assert!(csv.lines().nth(3).unwrap().starts_with("1,task-space,"), "{csv}");
+    assert!(
+        csv.lines().nth(3).unwrap().starts_with("1,task-space,"),
+        "{csv}"
+    );
     assert!(matches!(
-        morphology(&MorphologyConfig { max_dof: 8, ..config }, &bundled::panda(), &dir.join("x"), |_| {}),
-        Err(IkLearnError::Config { field: "max_dof", .. })
+        morphology(
+            &MorphologyConfig {
+                max_dof: 8,
+                ..config
+            },
+            &bundled::panda(),
+            &dir.join("x"),
+            |_| {}
+        ),
+        Err(IkLearnError::Config {
+            field: "max_dof",
+            ..
+        })
     ));
 }

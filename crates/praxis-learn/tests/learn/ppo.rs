@@ -48,7 +48,8 @@ fn clipped_surrogate_gradient_matches_finite_differences() {
         let old = log_prob(&action, &mean, &log_std) + old_shift;
         let mut dm = [0.0; 3];
         let mut ds = [0.0; 3];
-        let (_, ratio, clipped) = clipped_surrogate(&action, &mean, &log_std, old, adv, 0.2, &mut dm, &mut ds);
+        let (_, ratio, clipped) =
+            clipped_surrogate(&action, &mean, &log_std, old, adv, 0.2, &mut dm, &mut ds);
         let f = |m: &[f64], s: &[f64]| {
             let mut a = [0.0; 3];
             let mut b = [0.0; 3];
@@ -60,7 +61,11 @@ fn clipped_surrogate_gradient_matches_finite_differences() {
             mp[i] += h;
             mm[i] -= h;
             let fd = (f(&mp, &log_std) - f(&mm, &log_std)) / (2.0 * h);
-            assert!((fd - dm[i]).abs() < 1e-6, "mean {i}: {fd} vs {} (ratio {ratio})", dm[i]);
+            assert!(
+                (fd - dm[i]).abs() < 1e-6,
+                "mean {i}: {fd} vs {} (ratio {ratio})",
+                dm[i]
+            );
             let (mut sp, mut sm) = (log_std, log_std);
             sp[i] += h;
             sm[i] -= h;
@@ -69,7 +74,11 @@ fn clipped_surrogate_gradient_matches_finite_differences() {
         }
         // ρ = e^0.6 with A > 0 and ρ = e^−0.6 with A < 0 lie beyond the clip on the side the
         // advantage favours: the gradient is cut.
-        assert_eq!(clipped, old_shift.abs() > 0.5, "shift {old_shift}, ratio {ratio}");
+        assert_eq!(
+            clipped,
+            old_shift.abs() > 0.5,
+            "shift {old_shift}, ratio {ratio}"
+        );
         if clipped {
             assert!(dm.iter().all(|&g| g == 0.0));
         }
@@ -97,8 +106,19 @@ fn learns_the_point_reach_smoke_test() {
     let ac = ActorCritic::load(&dir.join("policy")).unwrap();
     let mut env = praxis_env::make("PointReach-v0", &[]).unwrap();
     let (success, distance, _, ret) = evaluate(&ac, env.as_mut(), 50, 1000, |_| Ok(())).unwrap();
-    assert!(success >= 0.9, "success {success}, final distance {distance}, return {ret} (first update's return {first})");
-    for f in ["config.txt", "metrics.csv", "return.png", "success.png", "losses.png", "policy/actor/weights.safetensors", "checkpoint/updates.txt"] {
+    assert!(
+        success >= 0.9,
+        "success {success}, final distance {distance}, return {ret} (first update's return {first})"
+    );
+    for f in [
+        "config.txt",
+        "metrics.csv",
+        "return.png",
+        "success.png",
+        "losses.png",
+        "policy/actor/weights.safetensors",
+        "checkpoint/updates.txt",
+    ] {
         assert!(dir.join(f).is_file(), "missing {f}");
     }
 }
@@ -130,10 +150,22 @@ fn resuming_a_checkpoint_gives_the_same_next_update() {
 
 #[test]
 fn bad_settings_and_files_are_errors() {
-    let cfg = PpoConfig { batch_size: 0, ..point(100, 0) };
-    assert!(matches!(train(&cfg, &scratch("bad"), false, |_, _| {}), Err(PpoError::Config { .. })));
-    let cfg = PpoConfig { env: "Nope-v0".into(), ..point(100, 0) };
+    let cfg = PpoConfig {
+        batch_size: 0,
+        ..point(100, 0)
+    };
+    assert!(matches!(
+        train(&cfg, &scratch("bad"), false, |_, _| {}),
+        Err(PpoError::Config { .. })
+    ));
+    let cfg = PpoConfig {
+        env: "Nope-v0".into(),
+        ..point(100, 0)
+    };
     let e = train(&cfg, &scratch("bad2"), false, |_, _| {}).unwrap_err();
     assert!(e.to_string().contains("Nope-v0"), "{e}");
-    assert!(matches!(ActorCritic::load(&scratch("missing")), Err(PpoError::Nn(_)) | Err(PpoError::BadPolicy { .. })));
+    assert!(matches!(
+        ActorCritic::load(&scratch("missing")),
+        Err(PpoError::Nn(_)) | Err(PpoError::BadPolicy { .. })
+    ));
 }

@@ -6,6 +6,7 @@ pub mod dataset;
 pub mod env;
 pub mod ik;
 pub mod pitch;
+pub mod rl;
 pub mod robot;
 
 /// Exit code of an error: 1 when a solver ran and found no solution, 2 for bad input.
