@@ -664,3 +664,86 @@ fn issue_4_bad_dataset_files_are_exit_2_with_the_reason() {
         stderr(&o)
     );
 }
+
+/// Issue 6: `rl train` on the smoke-test preset, `rl eval` prints the success line, a
+/// resumed run continues, bad input is exit 2.
+#[test]
+fn issue_6_rl_train_eval_resume_and_errors() {
+    let dir = scratch_dir("rl");
+    let out = dir.join("run");
+    let o_ = out.to_str().unwrap();
+    let args = [
+        "rl",
+        "train",
+        "--preset",
+        "point",
+        "--total-timesteps",
+        "4000",
+        "--n-steps",
+        "100",
+        "--hidden",
+        "16,16",
+        "--out",
+        o_,
+    ];
+    let o = praxis(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("PPO on PointReach-v0 (point): 4000 timesteps, 10 updates"),
+        "{}",
+        stdout(&o)
+    );
+    let config = std::fs::read_to_string(out.join("config.txt")).unwrap();
+    assert!(
+        config.contains("batch_size = 64")
+            && config.contains("gamma = 0.95")
+            && config.contains("clip_range = 0.2"),
+        "{config}"
+    );
+    let o = praxis(&["rl", "eval", "--policy", o_, "--episodes", "5"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = stdout(&o);
+    assert!(
+        s.starts_with("success rate: ") && s.contains("mean final distance: "),
+        "{s}"
+    );
+    let o = praxis(&[
+        "rl",
+        "train",
+        "--preset",
+        "point",
+        "--total-timesteps",
+        "6000",
+        "--out",
+        o_,
+        "--resume",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("6000 timesteps, 15 updates"),
+        "{}",
+        stdout(&o)
+    );
+    let metrics = std::fs::read_to_string(out.join("metrics.csv")).unwrap();
+    assert_eq!(metrics.lines().count(), 16);
+    let o = praxis(&["rl", "train", "--preset", "99"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("unknown '99'"), "{}", stderr(&o));
+    let o = praxis(&["rl", "eval", "--policy", dir.join("nope").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("not a PPO run folder"),
+        "{}",
+        stderr(&o)
+    );
+    let o = praxis(&[
+        "rl",
+        "eval",
+        "--policy",
+        o_,
+        "--record",
+        dir.join("x.gif").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("cannot render"), "{}", stderr(&o));
+}

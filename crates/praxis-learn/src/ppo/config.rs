@@ -42,6 +42,9 @@ pub struct PpoConfig {
     pub hidden: Vec<usize>,
     /// Normalise advantages per minibatch.
     pub normalize_advantage: bool,
+    /// Scale observations to [−1, 1] by the observation space's bounds (the Panda's joint
+    /// limits, effort limits and target box; torques of tens of N·m would saturate tanh).
+    pub normalize_observation: bool,
     /// Seed of everything.
     pub seed: u64,
 }
@@ -67,6 +70,7 @@ impl Default for PpoConfig {
             target_kl: None,
             hidden: vec![128, 256, 256],
             normalize_advantage: true,
+            normalize_observation: true,
             seed: 0,
         }
     }
@@ -193,6 +197,10 @@ impl PpoConfig {
             ),
             ("hidden", join(&self.hidden)),
             ("normalize_advantage", self.normalize_advantage.to_string()),
+            (
+                "normalize_observation",
+                self.normalize_observation.to_string(),
+            ),
             ("seed", self.seed.to_string()),
         ]
     }
@@ -253,6 +261,7 @@ impl PpoConfig {
                     h.map(|h| c.hidden = h).is_some()
                 }
                 "normalize_advantage" => num(v).map(|x| c.normalize_advantage = x).is_some(),
+                "normalize_observation" => num(v).map(|x| c.normalize_observation = x).is_some(),
                 "seed" => num(v).map(|x| c.seed = x).is_some(),
                 _ => return Err(bad(format!("unknown key '{k}'"))),
             };

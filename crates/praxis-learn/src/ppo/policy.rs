@@ -16,6 +16,9 @@ pub struct ActorCritic {
     pub critic: Mlp,
     /// Log standard deviation per action dimension.
     pub log_std: Vec<f64>,
+    /// Observation bounds the networks' inputs are scaled from to [−1, 1] (empty: raw
+    /// observations; unbounded dimensions stay raw).
+    pub obs_bounds: Vec<(f64, f64)>,
 }
 
 impl ActorCritic {
@@ -55,7 +58,28 @@ impl ActorCritic {
             actor,
             critic,
             log_std: vec![log_std_init; act_dim],
+            obs_bounds: Vec::new(),
         }
+    }
+
+    /// Scale observations from `low..high` to [−1, 1] before the networks.
+    pub fn with_obs_bounds(mut self, low: &[f64], high: &[f64]) -> Self {
+        self.obs_bounds = low.iter().copied().zip(high.iter().copied()).collect();
+        self
+    }
+
+    /// The networks' input for a batch of observations (row-major).
+    pub fn encode(&self, obs: &[f64]) -> Vec<f32> {
+        let d = self.obs_dim().max(1);
+        obs.iter()
+            .enumerate()
+            .map(|(i, &o)| match self.obs_bounds.get(i % d) {
+                Some(&(lo, hi)) if lo.is_finite() && hi.is_finite() && hi > lo => {
+                    ((o - 0.5 * (lo + hi)) / (0.5 * (hi - lo))) as f32
+                }
+                _ => o as f32,
+            })
+            .collect()
     }
 
     /// Observation length.
@@ -97,6 +121,15 @@ impl ActorCritic {
             &dir.join("log_std.txt"),
             (text.join("\n") + "\n").as_bytes(),
         )?;
+        let bounds: Vec<String> = self
+            .obs_bounds
+            .iter()
+            .map(|(l, h)| format!("{l:e} {h:e}"))
+            .collect();
+        praxis_report::write_atomic(
+            &dir.join("obs_bounds.txt"),
+            (bounds.join("\n") + "\n").as_bytes(),
+        )?;
         Ok(())
     }
 
@@ -133,10 +166,32 @@ impl ActorCritic {
         if log_std.iter().any(|v| !v.is_finite()) {
             return Err(bad("a log std is not finite".into()));
         }
+        let bounds_path = dir.join("obs_bounds.txt");
+        let obs_bounds = match std::fs::read_to_string(&bounds_path) {
+            Err(_) => Vec::new(),
+            Ok(text) => text
+                .lines()
+                .filter(|l| !l.trim().is_empty())
+                .map(|l| {
+                    let v: Vec<f64> = l
+                        .split_whitespace()
+                        .filter_map(|x| x.parse().ok())
+                        .collect();
+                    match v[..] {
+                        [lo, hi] => Ok((lo, hi)),
+                        _ => Err(PpoError::BadPolicy {
+                            path: bounds_path.clone(),
+                            why: format!("expected 'low high', got '{l}'"),
+                        }),
+                    }
+                })
+                .collect::<Result<Vec<_>, _>>()?,
+        };
         Ok(ActorCritic {
             actor,
             critic,
             log_std,
+            obs_bounds,
         })
     }
 }

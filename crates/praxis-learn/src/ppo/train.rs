@@ -118,6 +118,10 @@ pub fn train(
         config.log_std_init,
         config.seed,
     );
+    if config.normalize_observation {
+        let space = envs.envs()[0].observation_space();
+        ac = ac.with_obs_bounds(space.low(), space.high());
+    }
     let lr = config.learning_rate as f32;
     let mut opt = Optimisers {
         actor: Adam::new(ac.actor.num_params(), lr),
@@ -173,7 +177,7 @@ pub fn train(
         let (mut finished, mut returns, mut lengths, mut successes, mut final_d) =
             (0usize, 0.0, 0.0, 0usize, 0.0);
         for t in 0..t_max {
-            let o32: Vec<f32> = obs.iter().map(|&v| v as f32).collect();
+            let o32 = ac.encode(&obs);
             buf_obs[t * n * obs_dim..(t + 1) * n * obs_dim].copy_from_slice(&o32);
             let means = ac.means(&o32, &mut ws);
             let values = ac.values(&o32, &mut ws);
@@ -226,7 +230,7 @@ pub fn train(
             obs = step.obs;
         }
         // V of the observations each last step returned (bootstrap at the rollout's end).
-        let last32: Vec<f32> = obs.iter().map(|&v| v as f32).collect();
+        let last32 = ac.encode(&obs);
         let last_values = ac.values(&last32, &mut ws);
 
         // 3. Advantages per env.
@@ -525,7 +529,7 @@ pub fn evaluate(
         let (mut obs, _) = env.reset(Some(seed.wrapping_add(k as u64)), &Default::default())?;
         on_frame(env)?;
         loop {
-            let o32: Vec<f32> = obs.iter().map(|&v| v as f32).collect();
+            let o32 = ac.encode(&obs);
             let a = space.clip(&ac.means(&o32, &mut ws));
             let s = env.step(&a)?;
             on_frame(env)?;
