@@ -1,6 +1,6 @@
 //! Versioned environment ids and `make` (Gymnasium's registry).
 
-use crate::tasks::{PandaConfig, PandaEnv, PointReach};
+use crate::tasks::{PandaConfig, PandaEnv, PandaReach, PointReach};
 use crate::wrappers::TimeLimit;
 use crate::{Env, EnvError};
 
@@ -26,6 +26,11 @@ pub const REGISTRY: &[EnvSpec] = &[
         id: "PandaTargetEnv-v0",
         description: "PandaEnv with a target sphere; obs (θ, τ, target); rewards Eq 3.16/3.18/3.19",
         max_episode_steps: Some(100),
+    },
+    EnvSpec {
+        id: "PandaReach-v0",
+        description: "panda-gym's PandaReachDense-v3 on rapier: end-effector moves, reward -d, success at 5 cm",
+        max_episode_steps: Some(50),
     },
     EnvSpec {
         id: "PointReach-v0",
@@ -78,7 +83,7 @@ pub fn make(id: &str, config: &[(String, String)]) -> Result<Box<dyn Env>, EnvEr
             }
             Box::new(PandaEnv::new(id, c)?)
         }
-        _ => {
+        other => {
             if let Some((k, _)) = rest.first() {
                 return Err(EnvError::UnknownConfigKey {
                     env: id.to_owned(),
@@ -86,7 +91,11 @@ pub fn make(id: &str, config: &[(String, String)]) -> Result<Box<dyn Env>, EnvEr
                     known: "max_episode_steps".into(),
                 });
             }
-            Box::new(PointReach::new())
+            if other == "PandaReach-v0" {
+                Box::new(PandaReach::new()?)
+            } else {
+                Box::new(PointReach::new())
+            }
         }
     };
     Ok(match limit {

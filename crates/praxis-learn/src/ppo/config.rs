@@ -91,17 +91,20 @@ pub enum Preset {
     T75,
     /// All seven arm DoFs, reward Eq 3.19.
     Arm7,
+    /// `PandaReach-v0`, panda-gym's PandaReachDense-v3 (the Stable-Baselines3 comparison).
+    Reach,
 }
 
 impl Preset {
     /// Every preset.
-    pub const ALL: [Preset; 6] = [
+    pub const ALL: [Preset; 7] = [
         Preset::Point,
         Preset::T62,
         Preset::T73,
         Preset::T74,
         Preset::T75,
         Preset::Arm7,
+        Preset::Reach,
     ];
 
     /// The CLI spelling.
@@ -113,6 +116,7 @@ impl Preset {
             Preset::T74 => "74",
             Preset::T75 => "75",
             Preset::Arm7 => "arm7",
+            Preset::Reach => "reach",
         }
     }
 
@@ -155,6 +159,11 @@ impl Preset {
                 "distance",
                 2_000_000,
             ),
+            Preset::Reach => PpoConfig {
+                env: "PandaReach-v0".into(),
+                total_timesteps: 200_000,
+                ..PpoConfig::default()
+            },
         }
     }
 }
