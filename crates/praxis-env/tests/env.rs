@@ -602,3 +602,65 @@ mod pitch {
         assert!(e.contains("ball_mass"), "{e}");
     }
 }
+
+/// PandaReach-v0 (issue 6's `reach` preset): actions move the end effector by about 5 cm
+/// each, a zero action holds it, episodes are 50 steps, reward −d and `is_success` agree.
+#[test]
+fn issue_6_panda_reach_moves_the_end_effector_as_panda_gym() {
+    let mut env = make("PandaReach-v0", &[]).unwrap();
+    assert_eq!(
+        (env.observation_space().dim(), env.action_space().dim()),
+        (9, 3)
+    );
+    let (obs, info) = env.reset(Some(3), &ResetOptions::default()).unwrap();
+    let goal = [obs[6], obs[7], obs[8]];
+    assert!(
+        (0.45..0.75).contains(&goal[0]) && goal[1].abs() <= 0.15 && (0.0..0.3).contains(&goal[2])
+    );
+    assert!(info.get_number("distance").is_some());
+    let held = obs[..3].to_vec();
+    let mut last = env.step(&[0.0, 0.0, 0.0]).unwrap();
+    for _ in 0..9 {
+        last = env.step(&[0.0, 0.0, 0.0]).unwrap();
+    }
+    let drift: f64 = (0..3)
+        .map(|k| (last.obs[k] - held[k]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    // The torque-level position loop settles with a small sag under gravity (≈ 1.3 cm
+    // here), which panda-gym's ideal position motors do not have.
+    assert!(drift < 0.02, "a zero action drifted {drift} m");
+    let x0 = last.obs[0];
+    last = env.step(&[1.0, 0.0, 0.0]).unwrap();
+    assert!(
+        last.obs[0] - x0 > 0.03 && last.obs[0] - x0 < 0.055,
+        "moved {}",
+        last.obs[0] - x0
+    );
+    last = env.step(&[0.0, 0.0, 0.0]).unwrap();
+    let d = last.info.get_number("distance").unwrap();
+    assert!((last.reward + d).abs() < 1e-12);
+    let mut steps = 12;
+    while !last.truncated {
+        last = env.step(&[0.0, 0.0, 0.0]).unwrap();
+        steps += 1;
+        assert!(!last.terminated);
+    }
+    assert_eq!(steps, 50);
+    // Put the goal at the end effector: success.
+    let (obs, _) = env
+        .reset(
+            Some(3),
+            &ResetOptions {
+                target: Some([0.6384, 0.0, 0.1974]),
+                ..Default::default()
+            },
+        )
+        .unwrap();
+    assert!(obs[6] > 0.6);
+    let s = env.step(&[0.0, 0.0, 0.0]).unwrap();
+    assert_eq!(
+        s.info.0.get("is_success").map(|v| format!("{v:?}")),
+        Some("Flag(true)".into())
+    );
+}

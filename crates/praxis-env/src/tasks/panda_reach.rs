@@ -12,7 +12,9 @@
 use nalgebra::Vector3;
 use nalgebra::{Matrix3, Point3};
 use praxis_robot::{DofMask, Frame, Jacobian, KinematicTree, RobotModel, bundled};
-use praxis_sim::{ControlMode, JointController, RobotHandle, Scene, SceneSnapshot, SimRobotBuilder, WorldBuilder};
+use praxis_sim::{
+    ControlMode, JointController, RobotHandle, Scene, SceneSnapshot, SimRobotBuilder, WorldBuilder,
+};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -53,7 +55,9 @@ pub struct PandaReach {
 
 impl std::fmt::Debug for PandaReach {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("PandaReach").field("goal", &self.goal).finish_non_exhaustive()
+        f.debug_struct("PandaReach")
+            .field("goal", &self.goal)
+            .finish_non_exhaustive()
     }
 }
 
@@ -61,7 +65,9 @@ impl PandaReach {
     /// The task on the bundled Panda: 1/250 s physics steps, 10 per env step (0.04 s).
     pub fn new() -> Result<PandaReach, EnvError> {
         let mut model = bundled::panda();
-        let arm: Vec<String> = (0..7).map(|i| model.actuated_joint(i).name.clone()).collect();
+        let arm: Vec<String> = (0..7)
+            .map(|i| model.actuated_joint(i).name.clone())
+            .collect();
         let mask = DofMask::from_names(&model, &arm)?;
         let mut rest = model.rest_pose().to_vec();
         rest[..7].copy_from_slice(&REACH_NEUTRAL);
@@ -69,7 +75,10 @@ impl PandaReach {
         rest[8] = 0.0;
         model.set_rest_pose(&rest)?;
         // Two controller updates per 1/250 s step: the stiff loop oscillates at one.
-        let world = WorldBuilder::new().timestep(1.0 / 250.0).substeps(2).build()?;
+        let world = WorldBuilder::new()
+            .timestep(1.0 / 250.0)
+            .substeps(2)
+            .build()?;
         let mut scene = Scene::new(world);
         let robot = scene.add_robot(
             SimRobotBuilder::new(&model)
@@ -87,8 +96,12 @@ impl PandaReach {
         let start = scene.snapshot();
         let kinematics = KinematicTree::new(&model);
         let jacobian = Jacobian::zeros(model.dof());
-        let lo: Vec<f64> = (0..3).map(|k| REACH_GOAL_CENTRE[k] - REACH_GOAL_HALF[k]).collect();
-        let hi: Vec<f64> = (0..3).map(|k| REACH_GOAL_CENTRE[k] + REACH_GOAL_HALF[k]).collect();
+        let lo: Vec<f64> = (0..3)
+            .map(|k| REACH_GOAL_CENTRE[k] - REACH_GOAL_HALF[k])
+            .collect();
+        let hi: Vec<f64> = (0..3)
+            .map(|k| REACH_GOAL_CENTRE[k] + REACH_GOAL_HALF[k])
+            .collect();
         let mut obs_low = vec![-1.0, -1.0, 0.0, -2.0, -2.0, -2.0];
         let mut obs_high = vec![1.0, 1.0, 1.2, 2.0, 2.0, 2.0];
         obs_low.extend(&lo);
@@ -128,7 +141,10 @@ impl PandaReach {
     }
 
     fn distance(&self) -> f64 {
-        (0..3).map(|k| (self.ee[k] - self.goal[k]).powi(2)).sum::<f64>().sqrt()
+        (0..3)
+            .map(|k| (self.ee[k] - self.goal[k]).powi(2))
+            .sum::<f64>()
+            .sqrt()
     }
 
     fn obs(&self) -> Vec<f64> {
@@ -149,7 +165,11 @@ impl PandaReach {
 }
 
 impl Env for PandaReach {
-    fn reset(&mut self, seed: Option<u64>, options: &ResetOptions) -> Result<(Vec<f64>, Info), EnvError> {
+    fn reset(
+        &mut self,
+        seed: Option<u64>,
+        options: &ResetOptions,
+    ) -> Result<(Vec<f64>, Info), EnvError> {
         if let Some(s) = seed {
             self.rng = ChaCha8Rng::seed_from_u64(s);
         }
@@ -159,7 +179,10 @@ impl Env for PandaReach {
             None => {
                 let mut g = [0.0; 3];
                 for (k, v) in g.iter_mut().enumerate() {
-                    *v = self.rng.random_range(REACH_GOAL_CENTRE[k] - REACH_GOAL_HALF[k]..REACH_GOAL_CENTRE[k] + REACH_GOAL_HALF[k]);
+                    *v = self.rng.random_range(
+                        REACH_GOAL_CENTRE[k] - REACH_GOAL_HALF[k]
+                            ..REACH_GOAL_CENTRE[k] + REACH_GOAL_HALF[k],
+                    );
                 }
                 g
             }
@@ -173,14 +196,22 @@ impl Env for PandaReach {
     fn step(&mut self, action: &[f64]) -> Result<Step, EnvError> {
         check_action(&self.action_space, action)?;
         if !self.ready {
-            return Err(EnvError::NeedsReset { when: "before reset()" });
+            return Err(EnvError::NeedsReset {
+                when: "before reset()",
+            });
         }
         let a = self.action_space.clip(action);
         // Differential IK on the commanded pose: Δq = Jᵀ(JJᵀ + λ²I)⁻¹ Δx, the least joint
         // motion that moves the end effector by the commanded displacement (no null-space
         // drift when the action is zero).
         let ee = self.model.end_effector();
-        let tip = self.kinematics.jacobian(&self.q_cmd, ee, &Point3::origin(), &mut self.frames, &mut self.jacobian)?;
+        let tip = self.kinematics.jacobian(
+            &self.q_cmd,
+            ee,
+            &Point3::origin(),
+            &mut self.frames,
+            &mut self.jacobian,
+        )?;
         let mut dx = Vector3::new(
             REACH_ACTION_SCALE * a[0],
             REACH_ACTION_SCALE * a[1],
@@ -232,4 +263,3 @@ impl Env for PandaReach {
         "PandaReach-v0"
     }
 }
-
