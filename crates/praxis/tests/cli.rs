@@ -372,6 +372,53 @@ fn blackbox_train_then_eval() {
     ]);
     assert!(e.status.success(), "{}", stderr(&e));
     assert!(stdout(&e).starts_with("mean error"), "{}", stdout(&e));
+    // Issue 7: the supervised network beside it on the same targets.
+    let data = dir.join("d.h5");
+    let o = praxis(&[
+        "dataset",
+        "generate",
+        "--dof",
+        "SHOULDER",
+        "--samples",
+        "2000",
+        "--out",
+        data.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let ik = dir.join("ik");
+    let o = praxis(&[
+        "ik",
+        "train",
+        "--data",
+        data.to_str().unwrap(),
+        "--out",
+        ik.to_str().unwrap(),
+        "--epochs",
+        "3",
+        "--hidden",
+        "16",
+        "--eval-targets",
+        "20",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let e = praxis(&[
+        "blackbox",
+        "eval",
+        "--model",
+        dir.to_str().unwrap(),
+        "--targets",
+        "50",
+        "--compare",
+        ik.to_str().unwrap(),
+    ]);
+    assert!(e.status.success(), "{}", stderr(&e));
+    let s = stdout(&e);
+    assert_eq!(s.lines().count(), 2, "{s}");
+    assert!(
+        s.lines()
+            .all(|l| l.contains("mean error") && l.contains("(50 targets)")),
+        "{s}"
+    );
     let bad = praxis(&["blackbox", "eval", "--model", "/nonexistent/run"]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(stderr(&bad).contains("controller.txt"), "{}", stderr(&bad));

@@ -82,8 +82,18 @@ pub struct TrainArgs {
     pub out: Option<PathBuf>,
 }
 
-/// Arguments of `blackbox eval`: the same as `ik eval`'s model and targets.
-pub type EvalArgs = super::ik::HeldOutArgs;
+/// Arguments of `blackbox eval`: the same model and targets as `ik eval`, and other models
+/// to score on those targets.
+#[derive(Debug, Args)]
+pub struct EvalArgs {
+    /// The model and the targets.
+    #[command(flatten)]
+    pub held_out: super::ik::HeldOutArgs,
+    /// Also score these trained IK models (`praxis ik train` run folders, say) on the
+    /// same targets, for a side-by-side comparison.
+    #[arg(long, value_name = "MODEL")]
+    pub compare: Vec<PathBuf>,
+}
 
 /// Run a blackbox subcommand.
 pub fn run(cmd: BlackboxCommand) -> Result<()> {
@@ -148,8 +158,25 @@ fn train(a: TrainArgs) -> Result<()> {
 }
 
 fn eval(a: EvalArgs) -> Result<()> {
-    let (controller, targets) = a.load()?;
+    let (controller, targets) = a.held_out.load()?;
     let acc = blackbox::evaluate(&controller, controller.net.params(), &targets)?;
-    writeln!(std::io::stdout().lock(), "{acc}")?;
+    let mut o = std::io::stdout().lock();
+    if a.compare.is_empty() {
+        writeln!(o, "{acc}")?;
+        return Ok(());
+    }
+    writeln!(o, "{}: {acc}", a.held_out.model.display())?;
+    for other in &a.compare {
+        let c = super::ik::load(other)?;
+        if c.mask() != controller.mask() {
+            anyhow::bail!(
+                "{} drives other joints than {}: compare models of the same DoF",
+                other.display(),
+                a.held_out.model.display()
+            );
+        }
+        let acc = blackbox::evaluate(&c, c.net.params(), &targets)?;
+        writeln!(o, "{}: {acc}", other.display())?;
+    }
     Ok(())
 }

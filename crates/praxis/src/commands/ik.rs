@@ -277,7 +277,7 @@ pub fn load(p: &Path) -> Result<IkController> {
     let dir = model_dir(p);
     let path = dir.join("controller.txt");
     let text = std::fs::read_to_string(&path)
-        .with_context(|| format!("{}: not a trained IK model", dir.display()))?;
+        .with_context(|| format!("{}: not a trained IK model", path.display()))?;
     let robot = text
         .lines()
         .find_map(|l| l.strip_prefix("robot = "))
