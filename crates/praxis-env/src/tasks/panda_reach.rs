@@ -45,7 +45,6 @@ pub struct PandaReach {
     goal: [f64; 3],
     ee: [f64; 3],
     ee_velocity: [f64; 3],
-    q: Vec<f64>,
     /// The commanded joint targets (the differential IK integrates on these, so holding
     /// still does not accumulate the controller's tracking error).
     q_cmd: Vec<f64>,
@@ -65,10 +64,7 @@ impl PandaReach {
     /// The task on the bundled Panda: 1/250 s physics steps, 10 per env step (0.04 s).
     pub fn new() -> Result<PandaReach, EnvError> {
         let mut model = bundled::panda();
-        let arm: Vec<String> = (0..7)
-            .map(|i| model.actuated_joint(i).name.clone())
-            .collect();
-        let mask = DofMask::from_names(&model, &arm)?;
+        let mask = DofMask::from_names(&model, &bundled::PANDA_ARM)?;
         let mut rest = model.rest_pose().to_vec();
         rest[..7].copy_from_slice(&REACH_NEUTRAL);
         rest[7] = 0.0;
@@ -120,8 +116,7 @@ impl PandaReach {
             goal: REACH_GOAL_CENTRE,
             ee: [0.0; 3],
             ee_velocity: [0.0; 3],
-            q_cmd: rest.clone(),
-            q: rest,
+            q_cmd: rest,
             ready: false,
             frame_skip: 10,
         };
@@ -131,12 +126,11 @@ impl PandaReach {
 
     fn read_state(&mut self) {
         let ee = self.model.end_effector();
-        if let Ok(r) = self.scene.robot(self.robot) {
-            self.q = r.full_positions();
-            if let Some((p, v)) = r.link_point_state(self.scene.world(), ee, [0.0; 3]) {
-                self.ee = p;
-                self.ee_velocity = v;
-            }
+        if let Ok(r) = self.scene.robot(self.robot)
+            && let Some((p, v)) = r.link_point_state(self.scene.world(), ee, [0.0; 3])
+        {
+            self.ee = p;
+            self.ee_velocity = v;
         }
     }
 
@@ -188,7 +182,7 @@ impl Env for PandaReach {
             }
         };
         self.read_state();
-        self.q_cmd = self.q.clone();
+        self.q_cmd = self.scene.robot(self.robot)?.full_positions();
         self.ready = true;
         Ok((self.obs(), self.info()))
     }

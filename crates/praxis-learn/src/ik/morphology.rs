@@ -281,28 +281,19 @@ type Curve = Vec<(usize, f64, f64)>;
 const METHODS: [&str; 4] = ["plain", "efficient", "task-space", "numeric"];
 
 fn write_outputs(run: &RunDir, rows: &[MorphologyRow]) -> Result<(), IkLearnError> {
-    let method_index = |m: &str| METHODS.iter().position(|x| *x == m).unwrap_or(0) as f64;
-    let table: Vec<Vec<f64>> = rows
-        .iter()
-        .map(|r| {
-            vec![
-                r.dof as f64,
-                method_index(r.method),
-                r.samples as f64,
-                r.mean_error * 1e3,
-                r.median_error * 1e3,
-                r.p95_error * 1e3,
-                r.crash_rate,
-                r.train_seconds,
-                r.us_per_query,
-            ]
-        })
-        .collect();
-    // The CSV names the method; write_csv takes numbers, so the column is rewritten.
     let mut text = HEADER.join(",") + "\n";
-    for (r, t) in rows.iter().zip(&table) {
-        let mut cells: Vec<String> = t.iter().map(|v| v.to_string()).collect();
-        cells[1] = r.method.to_owned();
+    for r in rows {
+        let cells = [
+            r.dof.to_string(),
+            r.method.to_owned(),
+            r.samples.to_string(),
+            (r.mean_error * 1e3).to_string(),
+            (r.median_error * 1e3).to_string(),
+            (r.p95_error * 1e3).to_string(),
+            r.crash_rate.to_string(),
+            r.train_seconds.to_string(),
+            r.us_per_query.to_string(),
+        ];
         text += &(cells.join(",") + "\n");
     }
     praxis_report::write_atomic(&run.file("morphology.csv"), text.as_bytes())?;

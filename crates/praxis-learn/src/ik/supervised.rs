@@ -260,22 +260,21 @@ impl LossFn<'_> {
                 let mut jac = Jacobian::zeros(model.dof());
                 let mut q = self.rest.clone();
                 let mut dq = vec![0.0; n];
+                // ∂(limit penalty)/∂y per enabled joint of the current row.
+                let mut d_limit = vec![0.0; n];
                 let idx = self.controller.mask().indices();
                 let mut sum = 0.0;
                 for (r, (row, grow)) in y.chunks_exact(n).zip(g.chunks_exact_mut(n)).enumerate() {
                     // Unclamped during training (the gradient never vanishes at a limit);
                     // leaving [−1, 1] costs LIMIT_WEIGHT · excess².
-                    let mut limit_grad = [0.0f64; 16];
                     for (k, &i) in idx.iter().enumerate() {
                         let (v, d) = self.controller.decode_unclamped(k, row[k] as f64);
                         q[i] = v;
                         dq[k] = d;
                         let yk = row[k] as f64;
-                        let excess = yk.abs() - 1.0;
-                        if excess > 0.0 {
-                            sum += LIMIT_WEIGHT * excess * excess;
-                            limit_grad[k.min(15)] = 2.0 * LIMIT_WEIGHT * excess * yk.signum();
-                        }
+                        let excess = (yk.abs() - 1.0).max(0.0);
+                        sum += LIMIT_WEIGHT * excess * excess;
+                        d_limit[k] = 2.0 * LIMIT_WEIGHT * excess * yk.signum();
                     }
                     let t = targets[first + r];
                     let Ok(tip) = self
@@ -294,7 +293,7 @@ impl LossFn<'_> {
                         sum += self.rest_weight * off * off;
                         let dl_dq =
                             2.0 * e.dot(&jac.linear(i)) + 2.0 * self.rest_weight * off / half;
-                        grow[k] = (dl_dq * dq[k] + limit_grad[k.min(15)]) as f32;
+                        grow[k] = (dl_dq * dq[k] + d_limit[k]) as f32;
                     }
                 }
                 sum
@@ -531,7 +530,6 @@ pub fn train(
     let seconds = start.elapsed().as_secs_f64();
 
     // 4. Save, plot, evaluate on held-out reachable targets.
-    drop(loss_fn);
     controller.net = net;
     controller.save(&run.file("model"))?;
     run.write_csv("metrics.csv", &METRICS_HEADER, &rows)?;

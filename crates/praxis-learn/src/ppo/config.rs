@@ -127,6 +127,7 @@ impl Preset {
 
     /// The preset's config (velocity control and reachable targets as in the thesis).
     pub fn config(self) -> PpoConfig {
+        let arm = praxis_robot::bundled::PANDA_ARM.join(",");
         let panda = |dof: &str, reward: &str, steps: u64| {
             let pairs = [
                 ("dof", dof),
@@ -146,19 +147,11 @@ impl Preset {
         };
         match self {
             Preset::Point => PpoConfig::default(),
-            Preset::T62 => panda(
-                "SHOULDER_ROT,SHOULDER,ELBOW_START_ROT,ELBOW,ELBOW_END_ROT,WRIST,WRIST_ROT",
-                "lift",
-                1_000_000,
-            ),
+            Preset::T62 => panda(&arm, "lift", 1_000_000),
             Preset::T73 => panda("SHOULDER", "distance-energy", 200_000),
             Preset::T74 => panda("SHOULDER", "distance", 200_000),
             Preset::T75 => panda("SHOULDER,WRIST,ELBOW", "distance", 500_000),
-            Preset::Arm7 => panda(
-                "SHOULDER_ROT,SHOULDER,ELBOW_START_ROT,ELBOW,ELBOW_END_ROT,WRIST,WRIST_ROT",
-                "distance",
-                2_000_000,
-            ),
+            Preset::Arm7 => panda(&arm, "distance", 2_000_000),
             Preset::Reach => PpoConfig {
                 env: "PandaReach-v0".into(),
                 total_timesteps: 200_000,

@@ -28,6 +28,18 @@ pub const PANDA_ALIASES: [(&str, &str); 9] = [
     ("panda_finger_joint2", "FINGER2"),
 ];
 
+/// The thesis's names of the Panda's seven arm joints (the DoFs its experiments enable; the
+/// fingers excluded), in joint-vector order.
+pub const PANDA_ARM: [&str; 7] = [
+    "SHOULDER_ROT",
+    "SHOULDER",
+    "ELBOW_START_ROT",
+    "ELBOW",
+    "ELBOW_END_ROT",
+    "WRIST",
+    "WRIST_ROT",
+];
+
 /// The Panda's rest pose: Franka's "ready" posture (0, −π/4, 0, −3π/4, 0, π/2, π/4) with the
 /// gripper open (0.04 m per finger).
 pub const PANDA_REST: [f64; 9] = [

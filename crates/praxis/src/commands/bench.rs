@@ -108,9 +108,7 @@ fn kinematics(a: &KinematicsArgs) -> Result<()> {
     }
     let col_s = t.elapsed().as_secs_f64();
 
-    let arm: Vec<String> = (0..7)
-        .map(|i| model.actuated_joint(i).name.clone())
-        .collect();
+    let arm = bundled::PANDA_ARM;
     let mut solver = IkSolverBuilder::new(&model)
         .dof_mask(DofMask::from_names(&model, &arm)?)
         .seed(a.seed)
@@ -194,9 +192,7 @@ fn ik(a: &IkBenchArgs) -> Result<()> {
     use praxis_data::{Dataset, GeneratorBuilder, efficient};
     use praxis_nn::{Activation, Adam, Mlp};
     let model = bundled::panda();
-    let arm: Vec<String> = (0..7)
-        .map(|i| model.actuated_joint(i).name.clone())
-        .collect();
+    let arm = bundled::PANDA_ARM;
     let dir = std::env::temp_dir().join(format!("praxis-bench-ik-{}", std::process::id()));
     let path = dir.join("bench.h5");
     let mut figures: Vec<(String, f64)> = Vec::new();
@@ -224,13 +220,13 @@ fn ik(a: &IkBenchArgs) -> Result<()> {
     // from, so they are the squared joint distance from rest here (10⁶ dynamic moves would
     // take hours).
     let mut data = Dataset::read(&path)?;
-    let rest: Vec<f64> = (0..7).map(|i| model.rest_pose()[i]).collect();
+    let rest = &model.rest_pose()[..7];
     data.energy = Some(
         (0..data.len())
             .map(|i| {
                 data.joint_row(i)
                     .iter()
-                    .zip(&rest)
+                    .zip(rest)
                     .map(|(q, r)| (q - r).powi(2))
                     .sum()
             })

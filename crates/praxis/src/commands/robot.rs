@@ -481,9 +481,7 @@ fn demo(a: &DemoArgs) -> Result<()> {
     )?;
 
     // Random in-limit arm poses (fingers at rest) as IK targets, and their collision statistics.
-    let arm: Vec<String> = (0..7)
-        .map(|i| model.actuated_joint(i).name.clone())
-        .collect();
+    let arm = bundled::PANDA_ARM;
     let mask = DofMask::from_names(&model, &arm)?;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(a.seed);
     let mut poses = Vec::with_capacity(a.targets);
