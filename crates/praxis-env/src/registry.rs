@@ -1,6 +1,6 @@
 //! Versioned environment ids and `make` (Gymnasium's registry).
 
-use crate::tasks::{PandaConfig, PandaEnv, PandaReach, PointReach};
+use crate::tasks::{PandaConfig, PandaEnv, PandaReach, PandaReachConfig, PointReach};
 use crate::wrappers::TimeLimit;
 use crate::{Env, EnvError};
 
@@ -83,6 +83,13 @@ pub fn make(id: &str, config: &[(String, String)]) -> Result<Box<dyn Env>, EnvEr
             }
             Box::new(PandaEnv::new(id, c)?)
         }
+        "PandaReach-v0" => {
+            let mut c = PandaReachConfig::default();
+            for (k, v) in rest {
+                c.set(id, k, v)?;
+            }
+            Box::new(PandaReach::with_config(c)?)
+        }
         other => {
             if let Some((k, _)) = rest.first() {
                 return Err(EnvError::UnknownConfigKey {
@@ -91,11 +98,8 @@ pub fn make(id: &str, config: &[(String, String)]) -> Result<Box<dyn Env>, EnvEr
                     known: "max_episode_steps".into(),
                 });
             }
-            if other == "PandaReach-v0" {
-                Box::new(PandaReach::new()?)
-            } else {
-                Box::new(PointReach::new())
-            }
+            debug_assert_eq!(other, "PointReach-v0");
+            Box::new(PointReach::new())
         }
     };
     Ok(match limit {

@@ -607,7 +607,8 @@ mod pitch {
 /// each, a zero action holds it, episodes are 50 steps, reward −d and `is_success` agree.
 #[test]
 fn issue_6_panda_reach_moves_the_end_effector_as_panda_gym() {
-    let mut env = make("PandaReach-v0", &[]).unwrap();
+    let keep_going = [("terminate_on_success".to_owned(), "false".to_owned())];
+    let mut env = make("PandaReach-v0", &keep_going).unwrap();
     assert_eq!(
         (env.observation_space().dim(), env.action_space().dim()),
         (9, 3)
@@ -627,27 +628,41 @@ fn issue_6_panda_reach_moves_the_end_effector_as_panda_gym() {
         .map(|k| (last.obs[k] - held[k]).powi(2))
         .sum::<f64>()
         .sqrt();
-    // The torque-level position loop settles with a small sag under gravity (≈ 1.3 cm
-    // here), which panda-gym's ideal position motors do not have.
-    assert!(drift < 0.02, "a zero action drifted {drift} m");
+    // A zero action holds the pose (the per-joint loops of the first controller let the
+    // nearly parallel joints 1 and 3 fight at their effort limits: 1.3 cm of drift).
+    assert!(drift < 1e-3, "a zero action drifted {drift} m");
     let x0 = last.obs[0];
     last = env.step(&[1.0, 0.0, 0.0]).unwrap();
+    // panda-gym's PyBullet motors move it 2.4-2.7 cm per unit action.
     assert!(
-        last.obs[0] - x0 > 0.03 && last.obs[0] - x0 < 0.055,
+        last.obs[0] - x0 > 0.02 && last.obs[0] - x0 < 0.035,
         "moved {}",
         last.obs[0] - x0
     );
+    // Two more steps of +5 cm, then zero actions (goal = where the end effector is, as
+    // panda-gym): the arm comes to rest within a few steps, 7-10 cm further on.
+    for a in [1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0] {
+        last = env.step(&[a, 0.0, 0.0]).unwrap();
+    }
+    let moved = last.obs[0] - x0;
+    assert!(
+        (0.07..0.1).contains(&moved),
+        "three 5 cm steps moved {moved} m"
+    );
+    let speed = last.obs[3..6].iter().map(|v| v * v).sum::<f64>().sqrt();
+    assert!(speed < 1e-3, "still moving at {speed} m/s");
     last = env.step(&[0.0, 0.0, 0.0]).unwrap();
     let d = last.info.get_number("distance").unwrap();
     assert!((last.reward + d).abs() < 1e-12);
-    let mut steps = 12;
+    let mut steps = 20;
     while !last.truncated {
         last = env.step(&[0.0, 0.0, 0.0]).unwrap();
         steps += 1;
         assert!(!last.terminated);
     }
     assert_eq!(steps, 50);
-    // Put the goal at the end effector: success.
+    // Put the goal at the end effector: success, which (as panda-gym v3) ends the episode.
+    let mut env = make("PandaReach-v0", &[]).unwrap();
     let (obs, _) = env
         .reset(
             Some(3),
@@ -663,4 +678,15 @@ fn issue_6_panda_reach_moves_the_end_effector_as_panda_gym() {
         s.info.0.get("is_success").map(|v| format!("{v:?}")),
         Some("Flag(true)".into())
     );
+    assert!(s.terminated && !s.truncated);
+    let e = env.step(&[0.0, 0.0, 0.0]).unwrap_err().to_string();
+    assert!(e.contains("reset"), "{e}");
+    let Err(e) = make(
+        "PandaReach-v0",
+        &[("terminate_on_success".into(), "maybe".into())],
+    ) else {
+        panic!("terminate_on_success=maybe was accepted")
+    };
+    let e = e.to_string();
+    assert!(e.contains("true or false"), "{e}");
 }

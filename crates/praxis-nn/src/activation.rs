@@ -37,8 +37,8 @@ impl Activation {
     pub fn apply(self, x: &mut [f32]) {
         match self {
             Activation::Identity => {}
-            Activation::Sigmoid => x.iter_mut().for_each(|v| *v = 1.0 / (1.0 + exp_f32(-*v))),
-            Activation::Tanh => x.iter_mut().for_each(|v| *v = tanh_f32(*v)),
+            Activation::Sigmoid => crate::wide::sigmoid(x),
+            Activation::Tanh => crate::wide::tanh(x),
             Activation::Relu => x.iter_mut().for_each(|v| *v = v.max(0.0)),
         }
     }
@@ -51,7 +51,7 @@ impl Activation {
                 .iter_mut()
                 .zip(y)
                 .for_each(|(g, y)| *g *= y * (1.0 - y)),
-            Activation::Tanh => grad.iter_mut().zip(y).for_each(|(g, y)| *g *= 1.0 - y * y),
+            Activation::Tanh => crate::wide::tanh_backprop(y, grad),
             Activation::Relu => grad.iter_mut().zip(y).for_each(|(g, y)| {
                 if *y <= 0.0 {
                     *g = 0.0

@@ -38,14 +38,16 @@ impl Adam {
         self.t += 1;
         let b1t = 1.0 - self.beta1.powi(self.t as i32);
         let b2t = 1.0 - self.beta2.powi(self.t as i32);
-        for i in 0..params.len().min(grads.len()) {
-            let g = grads[i];
-            self.m[i] = self.beta1 * self.m[i] + (1.0 - self.beta1) * g;
-            self.v[i] = self.beta2 * self.v[i] + (1.0 - self.beta2) * g * g;
-            let mh = self.m[i] / b1t;
-            let vh = self.v[i] / b2t;
-            params[i] -= self.lr * mh / (vh.sqrt() + self.eps);
-        }
+        // p −= lr·m̂/(√v̂ + ε) with m̂ = m/b1t, v̂ = v/b2t, written as one zipped pass with the
+        // bias corrections hoisted (no bounds checks: the loop vectorises).
+        let k = [
+            self.beta1,
+            self.beta2,
+            self.eps,
+            self.lr / b1t,
+            1.0 / b2t.sqrt(),
+        ];
+        crate::wide::adam(params, grads, &mut self.m, &mut self.v, k);
     }
 
     /// Moments and step count, for checkpoints.

@@ -77,3 +77,45 @@ mod tests {
         }
     }
 }
+
+/// Σ xᵢ² of a gradient or parameter vector, for gradient-norm clipping: sixteen f32 lanes
+/// summed per block of 16 (so the loop vectorises), blocks accumulated in f64.
+pub fn sum_squares(x: &[f32]) -> f64 {
+    let mut total = 0.0f64;
+    let whole = x.len() / 16 * 16;
+    let (body, rest) = x.split_at(whole);
+    for block in body.chunks(1024) {
+        let mut lanes = [0.0f32; 16];
+        for c in block.chunks_exact(16) {
+            for (l, v) in lanes.iter_mut().zip(c) {
+                *l += v * v;
+            }
+        }
+        total += lanes.iter().map(|&l| l as f64).sum::<f64>();
+    }
+    total + rest.iter().map(|&v| (v as f64) * (v as f64)).sum::<f64>()
+}
+
+/// `x *= s` in place.
+pub fn scale(x: &mut [f32], s: f32) {
+    x.iter_mut().for_each(|v| *v *= s);
+}
+
+#[cfg(test)]
+mod sum_squares_tests {
+    use super::sum_squares;
+
+    #[test]
+    fn sum_squares_matches_the_plain_sum() {
+        for n in [0usize, 1, 15, 16, 17, 1000, 20_000, 20_011] {
+            let x: Vec<f32> = (0..n)
+                .map(|i| ((i * 37 % 101) as f32 - 50.0) * 0.01)
+                .collect();
+            let plain: f64 = x.iter().map(|&v| (v as f64).powi(2)).sum();
+            assert!(
+                (sum_squares(&x) - plain).abs() <= 1e-6 * plain.max(1.0),
+                "n {n}"
+            );
+        }
+    }
+}

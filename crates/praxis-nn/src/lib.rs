@@ -19,7 +19,7 @@
 pub use self::activation::Activation;
 pub use self::adam::Adam;
 pub use self::error::NnError;
-pub use self::gemm::gemm;
+pub use self::gemm::{gemm, scale, sum_squares};
 pub use self::mlp::{Mlp, Workspace};
 
 mod activation;
@@ -27,3 +27,4 @@ mod adam;
 mod error;
 mod gemm;
 mod mlp;
+mod wide;

@@ -124,6 +124,27 @@ impl InverseDynamics {
         Ok(self.rnea(&frames, qd, qdd, gravity))
     }
 
+    /// The two parts of [`InverseDynamics::torques`], from one forward-kinematics pass:
+    /// the inertial torques M(q) q̈ and the bias torques C(q, q̇) q̇ + g(q). Their sum is
+    /// the full torque; a controller that must respect effort limits scales the first.
+    pub fn torques_split(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        gravity: &Vector3<f64>,
+    ) -> Result<(Vec<f64>, Vec<f64>), LookupError> {
+        self.check(q)?;
+        self.check(qd)?;
+        self.check(qdd)?;
+        let mut frames = self.kinematics.frames_buffer();
+        self.kinematics.forward(q, &mut frames)?;
+        let zero = vec![0.0; self.dof];
+        let inertial = self.rnea(&frames, &zero, qdd, &Vector3::zeros());
+        let bias = self.rnea(&frames, qd, &zero, gravity);
+        Ok((inertial, bias))
+    }
+
     /// The torques that hold pose `q` still against gravity.
     pub fn gravity_torques(
         &self,

@@ -24,17 +24,22 @@ impl ControlMode {
     }
 }
 
-/// A joint controller with gravity compensation:
+/// A model-based (computed-torque) joint controller:
 ///
 /// ```text
 /// v* = clamp(position_gain · (q* − q), ±v_max)      (position mode)
 /// v* = clamp(target, ±v_max)                         (velocity mode)
-/// τ  = clamp(g(q) + M_ii · bandwidth · (v* − q̇), ±effort)
+/// a* = bandwidth · (v* − q̇)                        (both gains capped at 1/Δt)
+/// τ  = clamp(M(q) a* + C(q, q̇) q̇ + g(q), ±effort)
 /// ```
 ///
-/// where `g(q)` is the model's gravity torque (RNEA) and `M_ii` the diagonal of the mass
-/// matrix at the rest pose, so every joint has the same velocity-loop bandwidth. The
-/// velocity and effort limits are the URDF's.
+/// `M(q) a* + C(q, q̇) q̇ + g(q)` is one recursive Newton–Euler pass of the robot model
+/// (without `g` when gravity compensation is off). Using the full mass matrix, not its
+/// diagonal, gives every motion of the arm the same velocity-loop bandwidth: with
+/// independent per-joint loops, nearly parallel joints (the Panda's 1 and 3 in its
+/// neutral pose) form a light null-space mode whose loop gain is far above the step's
+/// stability limit, and the two joints chatter at their effort limits against each other.
+/// The velocity and effort limits are the URDF's.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct JointController {
     /// The control mode.
@@ -59,34 +64,28 @@ impl Default for JointController {
 }
 
 impl JointController {
-    /// The torque for one joint.
-    #[allow(clippy::too_many_arguments)]
-    pub fn torque(
+    /// The commanded joint acceleration a* of one joint in position or velocity mode
+    /// (`None` in torque mode, where the target is the torque itself), for a controller
+    /// update every `dt` seconds.
+    ///
+    /// Both gains are capped at 1/`dt`: at the cap the loop reaches its target in one update
+    /// and never overshoots it, so a coarse timestep stays stable (the discrete loop
+    /// `e ← (1 − gain·dt)·e` diverges for gain·dt > 2).
+    pub fn acceleration(
         &self,
         target: f64,
         q: f64,
         qd: f64,
-        gravity: f64,
-        inertia: f64,
         max_velocity: f64,
-        max_effort: f64,
-    ) -> f64 {
-        let g = if self.gravity_compensation {
-            gravity
-        } else {
-            0.0
-        };
-        let tau = match self.mode {
-            ControlMode::Torque => target,
-            ControlMode::Position | ControlMode::Velocity => {
-                let v = match self.mode {
-                    ControlMode::Position => self.position_gain * (target - q),
-                    _ => target,
-                }
-                .clamp(-max_velocity, max_velocity);
-                g + inertia * self.bandwidth * (v - qd)
-            }
-        };
-        tau.clamp(-max_effort, max_effort)
+        dt: f64,
+    ) -> Option<f64> {
+        let cap = 1.0 / dt;
+        let v = match self.mode {
+            ControlMode::Torque => return None,
+            ControlMode::Position => self.position_gain.min(cap) * (target - q),
+            ControlMode::Velocity => target,
+        }
+        .clamp(-max_velocity, max_velocity);
+        Some(self.bandwidth.min(cap) * (v - qd))
     }
 }

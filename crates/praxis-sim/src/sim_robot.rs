@@ -102,13 +102,13 @@ pub struct SimRobot {
     /// For each link: its body (index into `bodies`) and the link frame in the body frame.
     link_body: Vec<(usize, Frame)>,
     joints: Vec<SimJoint>,
-    inertia: Vec<f64>,
     targets: Vec<f64>,
+    /// Full joint vectors of the controller's dynamics pass (disabled joints at rest, still).
     q_full: Vec<f64>,
+    qd_full: Vec<f64>,
+    qdd_full: Vec<f64>,
     /// Joint velocities the controller saw at the start of the current substep.
     qd_before: Vec<f64>,
-    /// Gravity torques of the current substep (full joint vector), reused across substeps.
-    gravity: Vec<f64>,
     state: RobotState,
 }
 
@@ -312,14 +312,13 @@ impl SimRobot {
             mb.damping_mut().fill(0.0);
         }
         let dynamics = InverseDynamics::new(&model);
-        let mm = dynamics.mass_matrix(model.rest_pose())?;
-        let inertia = joints.iter().map(|j| mm[(j.index, j.index)]).collect();
         let n = joints.len();
         let mut robot = SimRobot {
             targets: joints.iter().map(|j| q0[j.index]).collect(),
             q_full: model.rest_pose().to_vec(),
+            qd_full: vec![0.0; model.dof()],
+            qdd_full: vec![0.0; model.dof()],
             qd_before: vec![0.0; n],
-            gravity: vec![0.0; model.dof()],
             model,
             mask,
             controller: b.controller,
@@ -327,7 +326,6 @@ impl SimRobot {
             bodies,
             link_body,
             joints,
-            inertia,
             state: RobotState {
                 q: vec![0.0; n],
                 qd: vec![0.0; n],
@@ -471,18 +469,50 @@ impl SimRobot {
     pub(crate) fn apply_torques(&mut self, world: &mut World) {
         self.read(world);
         self.qd_before.copy_from_slice(&self.state.qd);
-        // The controller adds these only with gravity compensation on: skip the RNEA otherwise.
-        if self.controller.gravity_compensation {
-            for (j, v) in self.joints.iter().zip(&self.state.q) {
-                self.q_full[j.index] = *v;
+        let c = self.controller;
+        let dt = world.substep_dt();
+        let mut model_based = false;
+        for (k, j) in self.joints.iter().enumerate() {
+            let (q, qd) = (self.state.q[k], self.state.qd[k]);
+            self.q_full[j.index] = q;
+            self.qd_full[j.index] = qd;
+            match c.acceleration(self.targets[k], q, qd, j.max_velocity, dt) {
+                Some(a) => {
+                    self.qdd_full[j.index] = a;
+                    model_based = true;
+                }
+                None => self.state.torque[k] = self.targets[k],
             }
-            let g = world.gravity();
+        }
+        if model_based {
+            let g = if c.gravity_compensation {
+                Vector3::from(world.gravity())
+            } else {
+                Vector3::zeros()
+            };
             match self
                 .dynamics
-                .gravity_torques(&self.q_full, &Vector3::from(g))
+                .torques_split(&self.q_full, &self.qd_full, &self.qdd_full, &g)
             {
-                Ok(t) => self.gravity.copy_from_slice(&t),
-                Err(_) => self.gravity.fill(0.0),
+                Ok((inertial, bias)) => {
+                    // τ = bias + s·M a*, with the largest s ≤ 1 that keeps every joint within
+                    // its effort limit: the commanded acceleration keeps its direction in
+                    // joint space. Clamping joints one by one instead would leave the others'
+                    // coupling torques computed for accelerations the clamped joint cannot
+                    // reach, and drive them away.
+                    let mut scale = 1.0f64;
+                    for j in &self.joints {
+                        let (m, h, limit) = (inertial[j.index], bias[j.index], j.max_effort);
+                        if h.abs() < limit && m != 0.0 {
+                            let room = if m > 0.0 { limit - h } else { -limit - h };
+                            scale = scale.min(room / m);
+                        }
+                    }
+                    for (k, j) in self.joints.iter().enumerate() {
+                        self.state.torque[k] = bias[j.index] + scale * inertial[j.index];
+                    }
+                }
+                Err(_) => self.state.torque.iter_mut().for_each(|t| *t = 0.0),
             }
         }
         let bodies = &mut world.physics.bodies;
@@ -493,15 +523,7 @@ impl SimRobot {
             }
         }
         for (k, j) in self.joints.iter().enumerate() {
-            let tau = self.controller.torque(
-                self.targets[k],
-                self.state.q[k],
-                self.state.qd[k],
-                self.gravity[j.index],
-                self.inertia[k],
-                j.max_velocity,
-                j.max_effort,
-            );
+            let tau = self.state.torque[k].clamp(-j.max_effort, j.max_effort);
             self.state.torque[k] = tau;
             let Some(child) = bodies.get(j.child_body) else {
                 continue;

@@ -226,3 +226,54 @@ fn bad_targets_are_errors_not_panics() {
     assert!(WorldBuilder::new().timestep(0.0).build().is_err());
     assert!(WorldBuilder::new().substeps(0).build().is_err());
 }
+
+/// Regression (issue 6): in panda-gym's neutral pose the Panda's joints 1 and 3 are nearly
+/// parallel. The old per-joint velocity loops (scaled by the diagonal of M at rest) drove
+/// their light null-space mode unstable: both sat at ±87 N·m against each other and the
+/// arm drifted. With the computed-torque controller the pose holds with small torques,
+/// at the default 1/240 s step and at a coarse 1/60 s step alike.
+#[test]
+fn issue_6_holds_neutral_pose_with_parallel_joints() {
+    let mut panda = bundled::panda();
+    let neutral = [0.0, 0.41, 0.0, -1.85, 0.0, 2.26, 0.79, 0.0, 0.0];
+    panda.set_rest_pose(&neutral).unwrap();
+    let dynamics = InverseDynamics::new(&panda);
+    let g = Vector3::new(0.0, 0.0, -9.81);
+    let expected = dynamics.gravity_torques(&neutral, &g).unwrap();
+    for dt in [1.0 / 240.0, 1.0 / 60.0] {
+        let world = WorldBuilder::new()
+            .gravity([0.0, 0.0, -9.81])
+            .timestep(dt)
+            .build()
+            .unwrap();
+        let mut scene = Scene::new(world);
+        let robot = scene
+            .add_robot(
+                SimRobotBuilder::new(&panda)
+                    .controller(JointController {
+                        position_gain: 40.0,
+                        ..Default::default()
+                    })
+                    .initial(neutral.to_vec()),
+            )
+            .unwrap();
+        let steps = (2.0 / dt) as usize;
+        let mut worst = 0.0f64;
+        for _ in 0..steps {
+            scene.step().unwrap();
+            let s = scene.robot(robot).unwrap().state();
+            for (tau, e) in s.torque.iter().zip(&expected) {
+                worst = worst.max((tau - e).abs());
+            }
+        }
+        let r = scene.robot(robot).unwrap();
+        let drift = r
+            .full_positions()
+            .iter()
+            .zip(&neutral)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(drift < 1e-3, "dt {dt}: drift {drift} rad");
+        assert!(worst < 2.0, "dt {dt}: torque off gravity by {worst} N·m");
+    }
+}

@@ -2,11 +2,13 @@
 //! compared with Stable-Baselines3 on the same task.
 //!
 //! As panda-gym: the goal is drawn uniformly in a box 0.6 m in front of the base
-//! (x ∈ 0.6 ± 0.15, y ∈ ±0.15, z ∈ [0, 0.3]); the action a ∈ [−1, 1]³ moves the end-effector
-//! target by 0.05·a (IK of the 7 arm joints, here praxis's damped-least-squares solver from
-//! the current pose) and the position controller runs 0.04 s; the reward is −d, success is
-//! d < 5 cm (`info["is_success"]`); episodes never terminate, the registry's time limit is 50
-//! steps; the observation is (end-effector position, its velocity, the goal). The arm starts
+//! (x ∈ 0.6 ± 0.15, y ∈ ±0.15, z ∈ [0, 0.3]); the action a ∈ [−1, 1]³ sets the end-effector
+//! target to its current position + 0.05·a (IK of the 7 arm joints, here damped least
+//! squares from the measured pose) and the position controller runs 0.04 s (by default four
+//! 0.01 s steps of the computed-torque controller); the reward is −d, success is
+//! d < 5 cm (`info["is_success"]`) and, as in panda-gym v3, ends the episode (`terminated`;
+//! config `terminate_on_success=false` keeps going so a policy must hold the goal); the
+//! registry's time limit is 50 steps; the observation is (end-effector position, its velocity, the goal). The arm starts
 //! at panda-gym's neutral pose (0, 0.41, 0, −1.85, 0, 2.26, 0.79) with the gripper closed.
 
 use nalgebra::Vector3;
@@ -27,8 +29,106 @@ pub const REACH_NEUTRAL: [f64; 7] = [0.0, 0.41, 0.0, -1.85, 0.0, 2.26, 0.79];
 pub const REACH_GOAL_CENTRE: [f64; 3] = [0.6, 0.0, 0.15];
 /// Half extents of the goal box (m).
 pub const REACH_GOAL_HALF: [f64; 3] = [0.15, 0.15, 0.15];
+/// Distance to the goal that counts as reached (m).
+pub const SUCCESS_DISTANCE: f64 = 0.05;
 /// End-effector displacement per unit action (m).
 pub const REACH_ACTION_SCALE: f64 = 0.05;
+
+/// The physics and controller settings of [`PandaReach`]; the task itself (goal box,
+/// action scale, 0.04 s per step by default) is panda-gym's.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PandaReachConfig {
+    /// Physics timestep (s) (key `timestep`).
+    pub timestep: f64,
+    /// Controller updates (rapier steps) per timestep (key `substeps`).
+    pub substeps: usize,
+    /// Physics timesteps per env step (key `frame_skip`); timestep × frame_skip is the
+    /// simulated time of one env step.
+    pub frame_skip: usize,
+    /// Position-loop gain of the joint controller (1/s) (key `position_gain`).
+    pub position_gain: f64,
+    /// Velocity-loop bandwidth of the joint controller (rad/s) (key `bandwidth`).
+    pub bandwidth: f64,
+    /// End the episode when the goal is reached, as panda-gym v3 does (key
+    /// `terminate_on_success`, `true` or `false`).
+    pub terminate_on_success: bool,
+}
+
+impl Default for PandaReachConfig {
+    fn default() -> Self {
+        PandaReachConfig {
+            timestep: 0.01,
+            substeps: 1,
+            frame_skip: 4,
+            // A unit action then moves the end effector 2.6-2.8 cm in the 0.04 s and a zero
+            // action stops it within one step, as panda-gym's PyBullet motors do (2.4-2.7 cm).
+            position_gain: 18.0,
+            bandwidth: 100.0,
+            terminate_on_success: true,
+        }
+    }
+}
+
+/// Keys [`PandaReachConfig::set`] accepts.
+pub const PANDA_REACH_CONFIG_KEYS: &[&str] = &[
+    "timestep",
+    "substeps",
+    "frame_skip",
+    "position_gain",
+    "bandwidth",
+    "terminate_on_success",
+];
+
+impl PandaReachConfig {
+    /// Set one field from text, e.g. `set("PandaReach-v0", "timestep", "0.004")`.
+    pub fn set(&mut self, env: &str, key: &str, value: &str) -> Result<(), EnvError> {
+        let bad = |why: &str| EnvError::BadConfigValue {
+            env: env.to_owned(),
+            key: key.to_owned(),
+            value: value.to_owned(),
+            why: why.to_owned(),
+        };
+        let number = || {
+            value
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite() && *v > 0.0)
+                .ok_or_else(|| bad("expected a positive number"))
+        };
+        let count = || {
+            value
+                .parse::<usize>()
+                .ok()
+                .filter(|v| *v > 0)
+                .ok_or_else(|| bad("expected a positive integer"))
+        };
+        match key {
+            "timestep" => self.timestep = number()?,
+            "substeps" => self.substeps = count()?,
+            "frame_skip" => self.frame_skip = count()?,
+            "position_gain" => self.position_gain = number()?,
+            "bandwidth" => self.bandwidth = number()?,
+            "terminate_on_success" => {
+                self.terminate_on_success = value
+                    .parse::<bool>()
+                    .map_err(|_| bad("expected true or false"))?
+            }
+            _ => {
+                return Err(EnvError::UnknownConfigKey {
+                    env: env.to_owned(),
+                    key: key.to_owned(),
+                    known: PANDA_REACH_CONFIG_KEYS.join(", "),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Damped least-squares iterations per step for the commanded pose.
+const IK_ITERATIONS: usize = 4;
+/// End-effector distance at which the commanded pose's IK stops (m).
+const IK_TOLERANCE: f64 = 1e-4;
 
 /// The reach task; see the module documentation.
 pub struct PandaReach {
@@ -45,11 +145,11 @@ pub struct PandaReach {
     goal: [f64; 3],
     ee: [f64; 3],
     ee_velocity: [f64; 3],
-    /// The commanded joint targets (the differential IK integrates on these, so holding
-    /// still does not accumulate the controller's tracking error).
+    /// The joint targets of the current step (IK from the measured pose).
     q_cmd: Vec<f64>,
     ready: bool,
     frame_skip: usize,
+    terminate_on_success: bool,
 }
 
 impl std::fmt::Debug for PandaReach {
@@ -61,8 +161,14 @@ impl std::fmt::Debug for PandaReach {
 }
 
 impl PandaReach {
-    /// The task on the bundled Panda: 1/250 s physics steps, 10 per env step (0.04 s).
+    /// The task on the bundled Panda with the default settings (0.01 s physics steps, 4
+    /// per env step: 0.04 s, as panda-gym).
     pub fn new() -> Result<PandaReach, EnvError> {
+        PandaReach::with_config(PandaReachConfig::default())
+    }
+
+    /// The task with the given physics and controller settings.
+    pub fn with_config(config: PandaReachConfig) -> Result<PandaReach, EnvError> {
         let mut model = bundled::panda();
         let mask = DofMask::from_names(&model, &bundled::PANDA_ARM)?;
         let mut rest = model.rest_pose().to_vec();
@@ -70,21 +176,18 @@ impl PandaReach {
         rest[7] = 0.0;
         rest[8] = 0.0;
         model.set_rest_pose(&rest)?;
-        // Two controller updates per 1/250 s step: the stiff loop oscillates at one.
         let world = WorldBuilder::new()
-            .timestep(1.0 / 250.0)
-            .substeps(2)
+            .timestep(config.timestep)
+            .substeps(config.substeps)
             .build()?;
         let mut scene = Scene::new(world);
         let robot = scene.add_robot(
             SimRobotBuilder::new(&model)
                 .dof_mask(mask.clone())
-                // Stiffer than the default so the arm follows each IK target within the
-                // 0.04 s step, as PyBullet's position motors do in panda-gym.
                 .controller(JointController {
                     mode: ControlMode::Position,
-                    position_gain: 40.0,
-                    bandwidth: 60.0,
+                    position_gain: config.position_gain,
+                    bandwidth: config.bandwidth,
                     ..Default::default()
                 })
                 .initial(rest.clone()),
@@ -118,7 +221,8 @@ impl PandaReach {
             ee_velocity: [0.0; 3],
             q_cmd: rest,
             ready: false,
-            frame_skip: 10,
+            frame_skip: config.frame_skip,
+            terminate_on_success: config.terminate_on_success,
         };
         env.read_state();
         Ok(env)
@@ -153,7 +257,7 @@ impl PandaReach {
         let mut info = Info::new();
         info.number("distance", d)
             .number("reward_distance", -d)
-            .flag("is_success", d < 0.05);
+            .flag("is_success", d < SUCCESS_DISTANCE);
         info
     }
 }
@@ -191,36 +295,44 @@ impl Env for PandaReach {
         check_action(&self.action_space, action)?;
         if !self.ready {
             return Err(EnvError::NeedsReset {
-                when: "before reset()",
+                when: "before reset() or after the episode ended",
             });
         }
         let a = self.action_space.clip(action);
-        // Differential IK on the commanded pose: Δq = Jᵀ(JJᵀ + λ²I)⁻¹ Δx, the least joint
-        // motion that moves the end effector by the commanded displacement (no null-space
-        // drift when the action is zero).
+        // As panda-gym: the end-effector goal is the current end-effector position plus the
+        // displacement (z kept ≥ 0), and the joint targets are its IK from the measured
+        // pose, by a few damped least-squares steps Δq = Jᵀ(JJᵀ + λ²I)⁻¹ e (the least joint
+        // motion: no null-space drift when the action is zero).
         let ee = self.model.end_effector();
-        let tip = self.kinematics.jacobian(
-            &self.q_cmd,
-            ee,
-            &Point3::origin(),
-            &mut self.frames,
-            &mut self.jacobian,
-        )?;
-        let mut dx = Vector3::new(
-            REACH_ACTION_SCALE * a[0],
-            REACH_ACTION_SCALE * a[1],
-            REACH_ACTION_SCALE * a[2],
-        );
-        dx.z = dx.z.max(-tip.translation.z);
-        let cols: Vec<Vector3<f64>> = (0..7).map(|i| self.jacobian.linear(i)).collect();
-        let mut jjt = Matrix3::from_diagonal_element(1e-4);
-        for c in &cols {
-            jjt += c * c.transpose();
-        }
-        let y = jjt.try_inverse().map_or(Vector3::zeros(), |inv| inv * dx);
-        for (i, c) in cols.iter().enumerate() {
-            let (lo, hi) = self.model.sampling_range(i);
-            self.q_cmd[i] = (self.q_cmd[i] + c.dot(&y)).clamp(lo, hi);
+        self.q_cmd = self.scene.robot(self.robot)?.full_positions();
+        let mut goal = None;
+        for _ in 0..IK_ITERATIONS {
+            let tip = self.kinematics.jacobian(
+                &self.q_cmd,
+                ee,
+                &Point3::origin(),
+                &mut self.frames,
+                &mut self.jacobian,
+            )?;
+            let goal = *goal.get_or_insert_with(|| {
+                let mut g = tip.translation + REACH_ACTION_SCALE * Vector3::new(a[0], a[1], a[2]);
+                g.z = g.z.max(0.0);
+                g
+            });
+            let e = goal - tip.translation;
+            if e.norm() < IK_TOLERANCE {
+                break;
+            }
+            let cols: Vec<Vector3<f64>> = (0..7).map(|i| self.jacobian.linear(i)).collect();
+            let mut jjt = Matrix3::from_diagonal_element(1e-4);
+            for c in &cols {
+                jjt += c * c.transpose();
+            }
+            let y = jjt.try_inverse().map_or(Vector3::zeros(), |inv| inv * e);
+            for (i, c) in cols.iter().enumerate() {
+                let (lo, hi) = self.model.sampling_range(i);
+                self.q_cmd[i] = (self.q_cmd[i] + c.dot(&y)).clamp(lo, hi);
+            }
         }
         let q = self.q_cmd.clone();
         self.scene.robot_mut(self.robot)?.set_targets(&q[..7])?;
@@ -229,10 +341,13 @@ impl Env for PandaReach {
         }
         self.read_state();
         let info = self.info();
+        let d = self.distance();
+        let terminated = self.terminate_on_success && d < SUCCESS_DISTANCE;
+        self.ready = !terminated;
         Ok(Step {
             obs: self.obs(),
-            reward: -self.distance(),
-            terminated: false,
+            reward: -d,
+            terminated,
             truncated: false,
             info,
         })

@@ -152,9 +152,14 @@ impl Preset {
             Preset::T74 => panda("SHOULDER", "distance", 200_000),
             Preset::T75 => panda("SHOULDER,WRIST,ELBOW", "distance", 500_000),
             Preset::Arm7 => panda(&arm, "distance", 2_000_000),
+            // Raw observations, as Stable-Baselines3 sees them: positions and the goal are
+            // all metres of the same scale, and scaling the end effector by the workspace
+            // but the goal by its small box made the difference harder to learn (95 % at
+            // ~21 k instead of ~13 k timesteps).
             Preset::Reach => PpoConfig {
                 env: "PandaReach-v0".into(),
-                total_timesteps: 200_000,
+                total_timesteps: 100_000,
+                normalize_observation: false,
                 ..PpoConfig::default()
             },
         }

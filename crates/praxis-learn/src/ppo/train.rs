@@ -18,7 +18,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use praxis_env::{Env, VectorEnv, make};
-use praxis_nn::{Adam, Workspace};
+use praxis_nn::{Adam, Workspace, scale, sum_squares};
 use praxis_report::{RunDir, Series, line_plot};
 use rand::SeedableRng;
 use rand::seq::SliceRandom;
@@ -349,26 +349,19 @@ pub fn train(
                     .map(|g| g / m as f64 - config.ent_coef)
                     .collect();
                 // One global norm over all three groups.
-                let norm = (g_actor
-                    .iter()
-                    .chain(&g_critic)
-                    .map(|g| (*g as f64).powi(2))
-                    .sum::<f64>()
+                let norm = (sum_squares(&g_actor)
+                    + sum_squares(&g_critic)
                     + g_log_std.iter().map(|g| g * g).sum::<f64>())
                 .sqrt();
                 if norm > config.max_grad_norm {
                     let s = config.max_grad_norm / (norm + 1e-6);
-                    g_actor
-                        .iter_mut()
-                        .chain(g_critic.iter_mut())
-                        .for_each(|g| *g *= s as f32);
+                    scale(&mut g_actor, s as f32);
+                    scale(&mut g_critic, s as f32);
                     g_log_std.iter_mut().for_each(|g| *g *= s);
                 }
-                let (actor, critic) = (&mut ac.actor, &mut ac.critic);
-                rayon::join(
-                    || opt.actor.step(actor.params_mut(), &g_actor),
-                    || opt.critic.step(critic.params_mut(), &g_critic),
-                );
+                // Adam is memory-bound and short: on this thread (waking a worker costs more).
+                opt.actor.step(ac.actor.params_mut(), &g_actor);
+                opt.critic.step(ac.critic.params_mut(), &g_critic);
                 let mut ls: Vec<f32> = ac.log_std.iter().map(|&v| v as f32).collect();
                 let gls: Vec<f32> = g_log_std.iter().map(|&g| g as f32).collect();
                 opt.log_std.step(&mut ls, &gls);

@@ -20,7 +20,8 @@ pub enum RlCommand {
 /// Arguments of `rl train`. Every hyperparameter defaults to the preset's value.
 #[derive(Debug, Args)]
 pub struct TrainArgs {
-    /// Trial preset: point (smoke test), 62, 73, 74, 75 (thesis Table 3.2), arm7.
+    /// Trial preset: point (smoke test), 62, 73, 74, 75 (thesis Table 3.2), arm7, reach
+    /// (panda-gym's PandaReachDense-v3).
     #[arg(long, default_value = "point")]
     pub preset: String,
     /// Run folder (default runs/ppo-PRESET-seedS).
@@ -77,6 +78,12 @@ pub struct TrainArgs {
     /// Hidden layers of actor and critic.
     #[arg(long, value_delimiter = ',')]
     pub hidden: Option<Vec<usize>>,
+    /// Normalise advantages per minibatch (true or false).
+    #[arg(long)]
+    pub normalize_advantage: Option<bool>,
+    /// Scale observations to [−1, 1] by the observation space's bounds (true or false).
+    #[arg(long)]
+    pub normalize_observation: Option<bool>,
     /// Seed.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -155,7 +162,9 @@ fn train(a: TrainArgs) -> Result<()> {
         ent_coef,
         max_grad_norm,
         log_std_init,
-        hidden
+        hidden,
+        normalize_advantage,
+        normalize_observation
     );
     if a.target_kl.is_some() {
         c.target_kl = a.target_kl;

@@ -1,0 +1,48 @@
+//! Elementwise loops compiled twice: for the baseline target and for AVX2 (8 f32 lanes
+//! instead of SSE2's 4), picked at run time. Only AVX2, not FMA: every operation rounds as
+//! in the baseline build, so results are bitwise the same on every x86-64 CPU.
+
+use crate::activation::{exp_f32, tanh_f32};
+
+macro_rules! elementwise {
+    ($(#[$doc:meta] $name:ident($($arg:ident: $ty:ty),*) $body:block)*) => {$(
+        #[$doc]
+        pub(crate) fn $name($($arg: $ty),*) {
+            #[cfg(target_arch = "x86_64")]
+            {
+                #[target_feature(enable = "avx2")]
+                fn avx2($($arg: $ty),*) $body
+                if std::arch::is_x86_feature_detected!("avx2") {
+                    // SAFETY: the CPU supports AVX2, checked just above.
+                    unsafe { avx2($($arg),*) };
+                    return;
+                }
+            }
+            $body
+        }
+    )*};
+}
+
+elementwise! {
+    /// `x ← tanh x`.
+    tanh(x: &mut [f32]) {
+        x.iter_mut().for_each(|v| *v = tanh_f32(*v))
+    }
+    /// `x ← 1 / (1 + e^{−x})`.
+    sigmoid(x: &mut [f32]) {
+        x.iter_mut().for_each(|v| *v = 1.0 / (1.0 + exp_f32(-*v)))
+    }
+    /// `grad ← grad · (1 − y²)`.
+    tanh_backprop(y: &[f32], grad: &mut [f32]) {
+        grad.iter_mut().zip(y).for_each(|(g, y)| *g *= 1.0 - y * y)
+    }
+    /// One Adam update of every parameter (see [`crate::Adam::step`]).
+    adam(params: &mut [f32], grads: &[f32], m: &mut [f32], v: &mut [f32], k: [f32; 5]) {
+        let [b1, b2, eps, step, inv_sqrt_b2t] = k;
+        for (((p, &g), m), v) in params.iter_mut().zip(grads).zip(m.iter_mut()).zip(v.iter_mut()) {
+            *m = b1 * *m + (1.0 - b1) * g;
+            *v = b2 * *v + (1.0 - b2) * g * g;
+            *p -= step * *m / (v.sqrt() * inv_sqrt_b2t + eps);
+        }
+    }
+}
