@@ -24,7 +24,7 @@ pub use self::info::{Info, InfoValue};
 pub use self::mt19937::PythonRandom;
 pub use self::registry::{EnvSpec, REGISTRY, make, parse_pairs, spec};
 pub use self::spaces::BoxSpace;
-pub use self::vector_env::{VectorEnv, VectorStep};
+pub use self::vector_env::{AutoresetMode, VectorEnv, VectorStep};
 
 mod env;
 mod error;

@@ -1,4 +1,5 @@
-//! Many environments stepped in parallel (Gymnasium's vector API, next-step autoreset).
+//! Many environments stepped in parallel (Gymnasium's vector API, next-step or same-step
+//! autoreset).
 
 use rayon::prelude::*;
 
@@ -17,17 +18,35 @@ pub struct VectorStep {
     pub truncated: Vec<bool>,
     /// Infos.
     pub infos: Vec<Info>,
+    /// Same-step autoreset only: the last observation of each episode that ended in this
+    /// step (`obs` then holds the first observation of the next episode).
+    pub final_obs: Vec<Option<Vec<f64>>>,
+}
+
+/// When a [`VectorEnv`] resets an environment whose episode ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum AutoresetMode {
+    /// Gymnasium's default: the *next* step resets it (its action is ignored; reward 0, not
+    /// terminated, `info["autoreset"]`).
+    #[default]
+    NextStep,
+    /// Reset within the ending step, as Stable-Baselines3's vector envs do: every step is a
+    /// transition; the final observation is in [`VectorStep::final_obs`] and the info is the
+    /// ending step's.
+    SameStep,
 }
 
 /// N environments of one kind, stepped in parallel with rayon.
 ///
-/// Autoreset is Gymnasium's *next-step* mode: the step after an episode ended resets that
-/// environment (its action is ignored; reward 0, not terminated, and `info["autoreset"]`).
+/// Autoreset is Gymnasium's *next-step* mode by default: the step after an episode ended
+/// resets that environment (its action is ignored; reward 0, not terminated, and
+/// `info["autoreset"]`); [`AutoresetMode::SameStep`] resets within the ending step.
 /// Environment `i` is seeded with `seed + i`, so results are identical for any number of
 /// threads.
 pub struct VectorEnv {
     envs: Vec<Box<dyn Env>>,
     needs_reset: Vec<bool>,
+    mode: AutoresetMode,
     obs_dim: usize,
     act_dim: usize,
 }
@@ -51,10 +70,22 @@ impl VectorEnv {
         let act_dim = envs.first().map_or(0, |e| e.action_space().dim());
         Ok(VectorEnv {
             needs_reset: vec![false; envs.len()],
+            mode: AutoresetMode::NextStep,
             envs,
             obs_dim,
             act_dim,
         })
+    }
+
+    /// Choose the autoreset mode (default [`AutoresetMode::NextStep`]).
+    pub fn with_autoreset(mut self, mode: AutoresetMode) -> Self {
+        self.mode = mode;
+        self
+    }
+
+    /// The autoreset mode.
+    pub fn autoreset(&self) -> AutoresetMode {
+        self.mode
     }
 
     /// Number of environments.
@@ -75,6 +106,12 @@ impl VectorEnv {
     /// The environments.
     pub fn envs(&self) -> &[Box<dyn Env>] {
         &self.envs
+    }
+
+    /// The environments, to step them directly (a learner that runs each environment's own
+    /// loop on a worker thread; it then owns their autoreset).
+    pub fn envs_mut(&mut self) -> &mut [Box<dyn Env>] {
+        &mut self.envs
     }
 
     /// Reset all; environment `i` gets seed `seed + i` (or continues its stream).
@@ -109,7 +146,8 @@ impl VectorEnv {
             });
         }
         let act_dim = self.act_dim.max(1);
-        let results: Vec<Step> = self
+        let same_step = self.mode == AutoresetMode::SameStep;
+        let results: Vec<(Step, Option<Vec<f64>>)> = self
             .envs
             .par_iter_mut()
             .zip(self.needs_reset.par_iter())
@@ -118,21 +156,31 @@ impl VectorEnv {
                 if reset {
                     let (obs, mut info) = e.reset(None, &ResetOptions::default())?;
                     info.flag("autoreset", true);
-                    Ok(Step {
-                        obs,
-                        reward: 0.0,
-                        terminated: false,
-                        truncated: false,
-                        info,
-                    })
+                    Ok((
+                        Step {
+                            obs,
+                            reward: 0.0,
+                            terminated: false,
+                            truncated: false,
+                            info,
+                        },
+                        None,
+                    ))
                 } else {
-                    e.step(a)
+                    let mut s = e.step(a)?;
+                    if same_step && (s.terminated || s.truncated) {
+                        let (obs, _) = e.reset(None, &ResetOptions::default())?;
+                        let last = std::mem::replace(&mut s.obs, obs);
+                        return Ok((s, Some(last)));
+                    }
+                    Ok((s, None))
                 }
             })
             .collect::<Result<_, EnvError>>()?;
         let mut out = VectorStep::default();
-        for (i, s) in results.into_iter().enumerate() {
-            self.needs_reset[i] = s.terminated || s.truncated;
+        for (i, (s, last)) in results.into_iter().enumerate() {
+            self.needs_reset[i] = !same_step && (s.terminated || s.truncated);
+            out.final_obs.push(last);
             out.obs.extend(s.obs);
             out.rewards.push(s.reward);
             out.terminated.push(s.terminated);

@@ -1,3 +1,8 @@
+/// Up to this many rows of `A` (a policy acting in a few environments), `A·B` is computed
+/// row by row as `n`-wide multiply-adds instead of by matrixmultiply, whose packing costs
+/// more than the product at that size.
+const SMALL_BATCH: usize = 8;
+
 /// `C ← A·B + β·C` for row-major matrices, with optional transposes: `A` is `m × k`
 /// (stored `k × m` when `a_t`), `B` is `k × n` (stored `n × k` when `b_t`), `C` is `m × n`.
 ///
@@ -32,6 +37,10 @@ pub fn gemm(
     } else {
         (n as isize, 1)
     };
+    if m <= SMALL_BATCH && !a_t && !b_t {
+        crate::wide::small_gemm(m, k, n, a, b, beta, c);
+        return;
+    }
     // SAFETY: the asserts above guarantee every index the kernel touches is in bounds.
     unsafe {
         matrixmultiply::sgemm(

@@ -3,6 +3,7 @@ use std::path::Path;
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use rand_distr::Distribution;
 use safetensors::tensor::{Dtype, SafeTensors, TensorView};
 
 use crate::{Activation, NnError, gemm};
@@ -56,6 +57,55 @@ impl Mlp {
             hidden,
             output,
             params,
+        }
+    }
+
+    /// Re-initialise every layer orthogonally (Saxe et al. 2014, as Stable-Baselines3 and
+    /// CleanRL initialise PPO's networks): each weight matrix is a random semi-orthogonal
+    /// matrix (Gram–Schmidt on Gaussian vectors) times its layer's gain, biases zero. `gains`
+    /// has one entry per layer (e.g. √2 for tanh hidden layers, 0.01 for a policy head).
+    ///
+    /// # Panics
+    /// When `gains` does not have one entry per layer (a programming error).
+    pub fn init_orthogonal(&mut self, gains: &[f32], seed: u64) {
+        assert_eq!(gains.len(), self.sizes.len() - 1, "one gain per layer");
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut offset = 0;
+        for (w, &gain) in self.sizes.windows(2).zip(gains) {
+            let (inputs, outputs) = (w[0], w[1]);
+            let (long, short) = (inputs.max(outputs), inputs.min(outputs));
+            // `short` orthonormal vectors of length `long` (modified Gram–Schmidt in f64;
+            // a vector that comes out degenerate is redrawn).
+            let mut basis: Vec<Vec<f64>> = Vec::with_capacity(short);
+            while basis.len() < short {
+                let mut v: Vec<f64> = (0..long)
+                    .map(|_| rand_distr::StandardNormal.sample(&mut rng))
+                    .collect();
+                for b in &basis {
+                    let d: f64 = v.iter().zip(b).map(|(x, y)| x * y).sum();
+                    v.iter_mut().zip(b).for_each(|(x, y)| *x -= d * y);
+                }
+                let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+                if norm > 1e-6 {
+                    v.iter_mut().for_each(|x| *x /= norm);
+                    basis.push(v);
+                }
+            }
+            // Weights are stored input-major: W[i·outputs + j].
+            let weights = &mut self.params[offset..offset + inputs * outputs];
+            for (i, row) in weights.chunks_exact_mut(outputs).enumerate() {
+                for (j, w) in row.iter_mut().enumerate() {
+                    let x = if inputs >= outputs {
+                        basis[j][i]
+                    } else {
+                        basis[i][j]
+                    };
+                    *w = gain * x as f32;
+                }
+            }
+            let bias = offset + inputs * outputs;
+            self.params[bias..bias + outputs].fill(0.0);
+            offset += layer_params(inputs, outputs);
         }
     }
 

@@ -5,8 +5,8 @@
 use crate::activation::{exp_f32, tanh_f32};
 
 macro_rules! elementwise {
-    ($(#[$doc:meta] $name:ident($($arg:ident: $ty:ty),*) $body:block)*) => {$(
-        #[$doc]
+    ($($(#[$doc:meta])* $name:ident($($arg:ident: $ty:ty),*) $body:block)*) => {$(
+        $(#[$doc])*
         pub(crate) fn $name($($arg: $ty),*) {
             #[cfg(target_arch = "x86_64")]
             {
@@ -43,6 +43,20 @@ elementwise! {
             *m = b1 * *m + (1.0 - b1) * g;
             *v = b2 * *v + (1.0 - b2) * g * g;
             *p -= step * *m / (v.sqrt() * inv_sqrt_b2t + eps);
+        }
+    }
+    /// `C ← A·B + β·C` (row-major, no transposes) one row of `C` at a time: `β·c` then one
+    /// `c += a_rk · B_k` per `k`, vectorised along the row.
+    small_gemm(m: usize, k: usize, n: usize, a: &[f32], b: &[f32], beta: f32, c: &mut [f32]) {
+        for (r, row) in c[..m * n].chunks_exact_mut(n).enumerate() {
+            if beta == 0.0 {
+                row.fill(0.0);
+            } else if beta != 1.0 {
+                row.iter_mut().for_each(|x| *x *= beta);
+            }
+            for (&x, b_row) in a[r * k..(r + 1) * k].iter().zip(b.chunks_exact(n)) {
+                row.iter_mut().zip(b_row).for_each(|(y, &w)| *y += x * w);
+            }
         }
     }
 }

@@ -204,3 +204,43 @@ fn sharded_gradient_equals_the_whole_batch() {
     one_thread.install(|| net.loss_and_gradient(&x, batch, 5, &mut g, shard_loss));
     assert_eq!(g, results[1], "same shards, one thread: identical sums");
 }
+
+/// Orthogonal init: every layer's weight matrix has orthonormal columns (or rows, when it is
+/// wider than tall) times its gain, biases are zero, and the same seed gives the same net.
+#[test]
+fn orthogonal_init_is_semi_orthogonal_and_seeded() {
+    let sizes = [5usize, 16, 3];
+    let gains = [2.0f32.sqrt(), 0.01];
+    let mut net = Mlp::new(&sizes, Activation::Tanh, Activation::Identity, 1);
+    net.init_orthogonal(&gains, 7);
+    let mut again = Mlp::new(&sizes, Activation::Tanh, Activation::Identity, 1);
+    again.init_orthogonal(&gains, 7);
+    assert_eq!(net.params(), again.params());
+    let mut offset = 0;
+    for (w, &gain) in sizes.windows(2).zip(&gains) {
+        let (i, o) = (w[0], w[1]);
+        let at = |r: usize, c: usize| net.params()[offset + r * o + c] as f64 / gain as f64;
+        // Gram matrix of the short side.
+        let short = i.min(o);
+        for a in 0..short {
+            for b in 0..short {
+                let dot: f64 = if i >= o {
+                    (0..i).map(|r| at(r, a) * at(r, b)).sum()
+                } else {
+                    (0..o).map(|c| at(a, c) * at(b, c)).sum()
+                };
+                let expect = if a == b { 1.0 } else { 0.0 };
+                assert!(
+                    (dot - expect).abs() < 1e-4,
+                    "layer {i}x{o}: <{a},{b}> = {dot}"
+                );
+            }
+        }
+        assert!(
+            net.params()[offset + i * o..offset + i * o + o]
+                .iter()
+                .all(|&b| b == 0.0)
+        );
+        offset += i * o + o;
+    }
+}

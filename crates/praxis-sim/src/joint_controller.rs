@@ -29,7 +29,8 @@ impl ControlMode {
 /// ```text
 /// v* = clamp(position_gain · (q* − q), ±v_max)      (position mode)
 /// v* = clamp(target, ±v_max)                         (velocity mode)
-/// a* = bandwidth · (v* − q̇)                        (both gains capped at 1/Δt)
+/// a* = bandwidth · (v* − q̇)
+/// (each gain k applied as (1 − e^(−k·Δt))/Δt: exact per update, at most 1/Δt)
 /// τ  = clamp(M(q) a* + C(q, q̇) q̇ + g(q), ±effort)
 /// ```
 ///
@@ -68,9 +69,11 @@ impl JointController {
     /// (`None` in torque mode, where the target is the torque itself), for a controller
     /// update every `dt` seconds.
     ///
-    /// Both gains are capped at 1/`dt`: at the cap the loop reaches its target in one update
-    /// and never overshoots it, so a coarse timestep stays stable (the discrete loop
-    /// `e ← (1 − gain·dt)·e` diverges for gain·dt > 2).
+    /// Each gain k is applied as (1 − e^(−k·dt))/dt, the exact discretisation of its
+    /// first-order loop: the error shrinks by e^(−k·dt) per update as in continuous time,
+    /// so the response hardly depends on the timestep, and a coarse timestep stays stable
+    /// (the plain discrete loop `e ← (1 − k·dt)·e` overshoots for k·dt > 1 and diverges
+    /// for k·dt > 2).
     pub fn acceleration(
         &self,
         target: f64,
@@ -79,13 +82,15 @@ impl JointController {
         max_velocity: f64,
         dt: f64,
     ) -> Option<f64> {
-        let cap = 1.0 / dt;
+        // The exact discretisation of a first-order loop: per update the error shrinks by
+        // e^(−gain·dt), as in continuous time, whatever dt (and never overshoots).
+        let discrete = |gain: f64| -(-gain * dt).exp_m1() / dt;
         let v = match self.mode {
             ControlMode::Torque => return None,
-            ControlMode::Position => self.position_gain.min(cap) * (target - q),
+            ControlMode::Position => discrete(self.position_gain) * (target - q),
             ControlMode::Velocity => target,
         }
         .clamp(-max_velocity, max_velocity);
-        Some(self.bandwidth.min(cap) * (v - qd))
+        Some(discrete(self.bandwidth) * (v - qd))
     }
 }

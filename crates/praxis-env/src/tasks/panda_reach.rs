@@ -4,8 +4,8 @@
 //! As panda-gym: the goal is drawn uniformly in a box 0.6 m in front of the base
 //! (x ∈ 0.6 ± 0.15, y ∈ ±0.15, z ∈ [0, 0.3]); the action a ∈ [−1, 1]³ sets the end-effector
 //! target to its current position + 0.05·a (IK of the 7 arm joints, here damped least
-//! squares from the measured pose) and the position controller runs 0.04 s (by default four
-//! 0.01 s steps of the computed-torque controller); the reward is −d, success is
+//! squares from the measured pose) and the position controller runs 0.04 s (by default two
+//! 0.02 s steps of the computed-torque controller); the reward is −d, success is
 //! d < 5 cm (`info["is_success"]`) and, as in panda-gym v3, ends the episode (`terminated`;
 //! config `terminate_on_success=false` keeps going so a policy must hold the goal); the
 //! registry's time limit is 50 steps; the observation is (end-effector position, its velocity, the goal). The arm starts
@@ -56,11 +56,14 @@ pub struct PandaReachConfig {
 
 impl Default for PandaReachConfig {
     fn default() -> Self {
+        // 0.04 s per step as two 0.02 s physics steps: with the exactly discretised
+        // controller a unit action moves the end effector 24.9 mm, against 22.8 mm with
+        // forty 1 ms steps (panda-gym's PyBullet: 26.8 mm), at ten times the speed.
         PandaReachConfig {
-            timestep: 0.01,
+            timestep: 0.02,
             substeps: 1,
-            frame_skip: 4,
-            // A unit action then moves the end effector 2.6-2.8 cm in the 0.04 s and a zero
+            frame_skip: 2,
+            // A unit action then moves the end effector 2.5-2.7 cm in the 0.04 s and a zero
             // action stops it within one step, as panda-gym's PyBullet motors do (2.4-2.7 cm).
             position_gain: 18.0,
             bandwidth: 100.0,
@@ -161,7 +164,7 @@ impl std::fmt::Debug for PandaReach {
 }
 
 impl PandaReach {
-    /// The task on the bundled Panda with the default settings (0.01 s physics steps, 4
+    /// The task on the bundled Panda with the default settings (0.02 s physics steps, 2
     /// per env step: 0.04 s, as panda-gym).
     pub fn new() -> Result<PandaReach, EnvError> {
         PandaReach::with_config(PandaReachConfig::default())

@@ -22,7 +22,9 @@ pub struct ActorCritic {
 }
 
 impl ActorCritic {
-    /// A fresh actor-critic (orthogonal-free Glorot init of praxis-nn, seeded).
+    /// A fresh actor-critic, initialised as Stable-Baselines3 and CleanRL do: orthogonal
+    /// weights with gain √2 in the hidden layers, 0.01 in the policy head (the first
+    /// actions have near-zero mean) and 1 in the value head; zero biases; seeded.
     pub fn new(
         obs_dim: usize,
         act_dim: usize,
@@ -36,24 +38,25 @@ impl ActorCritic {
             s.push(out);
             s
         };
+        let gains = |head: f32| {
+            let mut g = vec![std::f32::consts::SQRT_2; hidden.len()];
+            g.push(head);
+            g
+        };
         let mut actor = Mlp::new(
             &sizes(act_dim),
             Activation::Tanh,
             Activation::Identity,
             seed,
         );
-        // A small last layer: the first actions are close to zero mean (as CleanRL's 0.01 gain).
-        let n = actor.num_params();
-        let last = hidden.last().copied().unwrap_or(obs_dim) * act_dim + act_dim;
-        for w in &mut actor.params_mut()[n - last..] {
-            *w *= 0.01;
-        }
-        let critic = Mlp::new(
+        actor.init_orthogonal(&gains(0.01), seed);
+        let mut critic = Mlp::new(
             &sizes(1),
             Activation::Tanh,
             Activation::Identity,
             seed.wrapping_add(1),
         );
+        critic.init_orthogonal(&gains(1.0), seed.wrapping_add(1));
         ActorCritic {
             actor,
             critic,

@@ -17,13 +17,14 @@
 use std::path::Path;
 use std::time::Instant;
 
-use praxis_env::{Env, VectorEnv, make};
+use praxis_env::{AutoresetMode, Env, ResetOptions, VectorEnv, make};
 use praxis_nn::{Adam, Workspace, scale, sum_squares};
 use praxis_report::{RunDir, Series, line_plot};
 use rand::SeedableRng;
 use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
+use rayon::prelude::*;
 
 use super::gae::{StepEnd, gae};
 use super::loss::{clipped_surrogate, entropy, log_prob};
@@ -77,6 +78,141 @@ struct Optimisers {
     log_std: Adam,
 }
 
+/// Episode counts and sums of one rollout.
+#[derive(Debug, Clone, Copy, Default)]
+struct EpisodeStats {
+    finished: usize,
+    returns: f64,
+    lengths: f64,
+    successes: usize,
+    final_d: f64,
+}
+
+impl EpisodeStats {
+    fn add(&mut self, o: &EpisodeStats) {
+        self.finished += o.finished;
+        self.returns += o.returns;
+        self.lengths += o.lengths;
+        self.successes += o.successes;
+        self.final_d += o.final_d;
+    }
+}
+
+/// One group's rollout, step-major (`t · k + j` for the group's `j`-th of `k` envs).
+struct Lane {
+    obs: Vec<f32>,
+    act: Vec<f64>,
+    logp: Vec<f64>,
+    val: Vec<f64>,
+    rew: Vec<f64>,
+    end: Vec<StepEnd>,
+    final_value: Vec<Option<f64>>,
+    /// V of each env's observation after the last step (the bootstrap at the cut).
+    last_values: Vec<f64>,
+    /// Per env, in env order (summed in that order, whatever the grouping).
+    stats: Vec<EpisodeStats>,
+}
+
+/// Run `t_max` steps of the group `envs` (global indices from `first`): reset each with
+/// `reset_seed + index`, act with the policy's Gaussian (env `j`'s noise from `seeds[j]`),
+/// reset an env within the step that ends its episode.
+fn run_lane(
+    envs: &mut [Box<dyn Env>],
+    first: usize,
+    reset_seed: u64,
+    seeds: &[u64],
+    ac: &ActorCritic,
+    space: &praxis_env::BoxSpace,
+    t_max: usize,
+) -> Result<Lane, PpoError> {
+    let k = envs.len();
+    let (obs_dim, act_dim) = (ac.obs_dim(), ac.act_dim());
+    let mut rngs: Vec<ChaCha8Rng> = seeds
+        .iter()
+        .map(|&s| ChaCha8Rng::seed_from_u64(s))
+        .collect();
+    let mut obs = Vec::with_capacity(k * obs_dim);
+    for (j, env) in envs.iter_mut().enumerate() {
+        let seed = reset_seed.wrapping_add((first + j) as u64);
+        obs.extend(env.reset(Some(seed), &ResetOptions::default())?.0);
+    }
+    let mut lane = Lane {
+        obs: Vec::with_capacity(t_max * k * obs_dim),
+        act: Vec::with_capacity(t_max * k * act_dim),
+        logp: Vec::with_capacity(t_max * k),
+        val: Vec::with_capacity(t_max * k),
+        rew: Vec::with_capacity(t_max * k),
+        end: Vec::with_capacity(t_max * k),
+        final_value: vec![None; t_max * k],
+        last_values: Vec::new(),
+        stats: vec![EpisodeStats::default(); k],
+    };
+    let mut ws = Workspace::default();
+    let mut ep_ret = vec![0.0f64; k];
+    let mut ep_len = vec![0usize; k];
+    let std: Vec<f64> = ac.log_std.iter().map(|s| s.exp()).collect();
+    for t in 0..t_max {
+        let o32 = ac.encode(&obs);
+        lane.obs.extend_from_slice(&o32);
+        let means = ac.means(&o32, &mut ws);
+        let values = ac.values(&o32, &mut ws);
+        let mut cut: Vec<(usize, Vec<f64>)> = Vec::new();
+        for (j, env) in envs.iter_mut().enumerate() {
+            let mu = &means[j * act_dim..(j + 1) * act_dim];
+            let a: Vec<f64> = mu
+                .iter()
+                .zip(&std)
+                .map(|(m, s)| {
+                    let z: f64 = StandardNormal.sample(&mut rngs[j]);
+                    m + s * z
+                })
+                .collect();
+            lane.logp.push(log_prob(&a, mu, &ac.log_std));
+            lane.val.push(values[j]);
+            lane.act.extend_from_slice(&a);
+            let step = env.step(&space.clip(&a))?;
+            lane.rew.push(step.reward);
+            ep_ret[j] += step.reward;
+            ep_len[j] += 1;
+            lane.end.push(if step.terminated {
+                StepEnd::Terminated
+            } else if step.truncated || t + 1 == t_max {
+                StepEnd::Truncated
+            } else {
+                StepEnd::Running
+            });
+            let row = &mut obs[j * obs_dim..(j + 1) * obs_dim];
+            if step.terminated || step.truncated {
+                let st = &mut lane.stats[j];
+                st.finished += 1;
+                st.returns += ep_ret[j];
+                st.lengths += ep_len[j] as f64;
+                let d = step.info.get_number("distance").unwrap_or(f64::NAN);
+                st.final_d += d;
+                st.successes += usize::from(d < SUCCESS_DISTANCE);
+                ep_ret[j] = 0.0;
+                ep_len[j] = 0;
+                if !step.terminated {
+                    cut.push((j, step.obs.clone()));
+                }
+                let (first_obs, _) = env.reset(None, &ResetOptions::default())?;
+                row.copy_from_slice(&first_obs);
+            } else {
+                row.copy_from_slice(&step.obs);
+            }
+        }
+        if !cut.is_empty() {
+            let last: Vec<f64> = cut.iter().flat_map(|(_, o)| o.iter().copied()).collect();
+            let v = ac.values(&ac.encode(&last), &mut ws);
+            for ((j, _), v) in cut.iter().zip(v) {
+                lane.final_value[t * k + j] = Some(v);
+            }
+        }
+    }
+    lane.last_values = ac.values(&ac.encode(&obs), &mut ws);
+    Ok(lane)
+}
+
 fn derive(seed: u64, update: usize, salt: u64) -> u64 {
     // SplitMix64 of (seed, update, salt).
     let mut z = seed
@@ -89,9 +225,12 @@ fn derive(seed: u64, update: usize, salt: u64) -> u64 {
 
 /// Build the vector env of a config.
 pub fn make_envs(config: &PpoConfig) -> Result<VectorEnv, PpoError> {
-    Ok(VectorEnv::new(config.num_envs, |_| {
-        make(&config.env, &config.env_config)
-    })?)
+    // Same-step autoreset (as Stable-Baselines3): every stored step is a transition, none is
+    // spent on a reset.
+    Ok(
+        VectorEnv::new(config.num_envs, |_| make(&config.env, &config.env_config))?
+            .with_autoreset(AutoresetMode::SameStep),
+    )
 }
 
 /// Train with PPO into the run folder `out` (`config.txt`, `metrics.csv`, plots,
@@ -101,7 +240,19 @@ pub fn train(
     config: &PpoConfig,
     out: &Path,
     resume: bool,
-    mut on_update: impl FnMut(u64, &[f64]),
+    mut on_update: impl FnMut(u64, &[f64]) + Send,
+) -> Result<PpoReport, PpoError> {
+    // Run the loop on a rayon worker: its joins and parallel env steps then hand work to the
+    // other workers through their deques, not through the global injector, which costs a
+    // futex wake-up per call (a tenth of the time with 2 threads).
+    rayon::scope(|_| train_on_worker(config, out, resume, &mut on_update))
+}
+
+fn train_on_worker(
+    config: &PpoConfig,
+    out: &Path,
+    resume: bool,
+    on_update: &mut (dyn FnMut(u64, &[f64]) + Send),
 ) -> Result<PpoReport, PpoError> {
     config.check()?;
     let mut envs = make_envs(config)?;
@@ -160,78 +311,72 @@ pub fn train(
     // Wall time of the updates before a resume.
     let seconds_before = rows.last().map_or(0.0, |r| r[2]);
     let (n, t_max) = (config.num_envs, config.n_steps);
-    let mut ws = Workspace::default();
     for update in start_update..updates {
         let t0 = Instant::now();
-        // 1–2. Rollout.
+        // 1–2. Rollout: the environments run in groups of at most eight, one group per
+        // rayon task, each with its own loop (policy on its own observations, every
+        // environment its own noise stream, same-step autoreset), so the workers meet once
+        // per rollout instead of once per step. A group's rows are computed one by one
+        // (praxis-nn's small-batch path), so the grouping, and hence the thread count,
+        // does not change any number.
         let mut rng = ChaCha8Rng::seed_from_u64(derive(config.seed, update, 1));
-        let (mut obs, _) = envs.reset(Some(derive(config.seed, update, 2)))?;
+        let reset_seed = derive(config.seed, update, 2);
+        let group = n.div_ceil(rayon::current_num_threads().max(1)).clamp(1, 8);
+        let ac_ref = &ac;
+        let space = &action_space;
+        let lanes: Vec<Lane> = envs
+            .envs_mut()
+            .par_chunks_mut(group)
+            .enumerate()
+            .map(|(g, chunk)| {
+                let first = g * group;
+                let seeds: Vec<u64> = (first..first + chunk.len())
+                    .map(|e| derive(config.seed, update, 16 + e as u64))
+                    .collect();
+                run_lane(chunk, first, reset_seed, &seeds, ac_ref, space, t_max)
+            })
+            .collect::<Result<_, PpoError>>()?;
         let mut buf_obs = vec![0.0f32; t_max * n * obs_dim];
         let mut buf_act = vec![0.0f64; t_max * n * act_dim];
         let mut buf_logp = vec![0.0f64; t_max * n];
         let mut buf_val = vec![0.0f64; t_max * n];
         let mut buf_rew = vec![0.0f64; t_max * n];
         let mut buf_end = vec![StepEnd::Running; t_max * n];
-        let mut ep_ret = vec![0.0f64; n];
-        let mut ep_len = vec![0usize; n];
-        let (mut finished, mut returns, mut lengths, mut successes, mut final_d) =
-            (0usize, 0.0, 0.0, 0usize, 0.0);
-        for t in 0..t_max {
-            let o32 = ac.encode(&obs);
-            buf_obs[t * n * obs_dim..(t + 1) * n * obs_dim].copy_from_slice(&o32);
-            let means = ac.means(&o32, &mut ws);
-            let values = ac.values(&o32, &mut ws);
-            let mut env_actions = Vec::with_capacity(n * act_dim);
-            for e in 0..n {
-                let i = t * n + e;
-                let mu = &means[e * act_dim..(e + 1) * act_dim];
-                let a: Vec<f64> = mu
-                    .iter()
-                    .zip(&ac.log_std)
-                    .map(|(m, s)| {
-                        let z: f64 = StandardNormal.sample(&mut rng);
-                        m + s.exp() * z
-                    })
-                    .collect();
-                buf_logp[i] = log_prob(&a, mu, &ac.log_std);
-                buf_val[i] = values[e];
-                env_actions.extend(action_space.clip(&a));
-                buf_act[i * act_dim..(i + 1) * act_dim].copy_from_slice(&a);
-            }
-            let step = envs.step(&env_actions)?;
-            for e in 0..n {
-                let i = t * n + e;
-                let info = &step.infos[e];
-                if info.contains("autoreset") {
-                    buf_end[i] = StepEnd::Reset;
-                    continue;
-                }
-                buf_rew[i] = step.rewards[e];
-                ep_ret[e] += step.rewards[e];
-                ep_len[e] += 1;
-                buf_end[i] = if step.terminated[e] {
-                    StepEnd::Terminated
-                } else if step.truncated[e] || t + 1 == t_max {
-                    StepEnd::Truncated
-                } else {
-                    StepEnd::Running
-                };
-                if step.terminated[e] || step.truncated[e] {
-                    finished += 1;
-                    returns += ep_ret[e];
-                    lengths += ep_len[e] as f64;
-                    let d = info.get_number("distance").unwrap_or(f64::NAN);
-                    final_d += d;
-                    successes += usize::from(d < SUCCESS_DISTANCE);
-                    ep_ret[e] = 0.0;
-                    ep_len[e] = 0;
+        // V(final observation) of steps whose episode was truncated (the env has already
+        // reset, so the next stored observation belongs to the next episode).
+        let mut buf_final_value: Vec<Option<f64>> = vec![None; t_max * n];
+        let mut last_values = vec![0.0f64; n];
+        let mut stats = EpisodeStats::default();
+        for (g, lane) in lanes.iter().enumerate() {
+            let k = lane.last_values.len();
+            for t in 0..t_max {
+                for j in 0..k {
+                    let (i, l) = (t * n + g * group + j, t * k + j);
+                    buf_obs[i * obs_dim..(i + 1) * obs_dim]
+                        .copy_from_slice(&lane.obs[l * obs_dim..(l + 1) * obs_dim]);
+                    buf_act[i * act_dim..(i + 1) * act_dim]
+                        .copy_from_slice(&lane.act[l * act_dim..(l + 1) * act_dim]);
+                    buf_logp[i] = lane.logp[l];
+                    buf_val[i] = lane.val[l];
+                    buf_rew[i] = lane.rew[l];
+                    buf_end[i] = lane.end[l];
+                    buf_final_value[i] = lane.final_value[l];
                 }
             }
-            obs = step.obs;
+            last_values[g * group..g * group + k].copy_from_slice(&lane.last_values);
         }
-        // V of the observations each last step returned (bootstrap at the rollout's end).
-        let last32 = ac.encode(&obs);
-        let last_values = ac.values(&last32, &mut ws);
+        for lane in &lanes {
+            for s in &lane.stats {
+                stats.add(s);
+            }
+        }
+        let EpisodeStats {
+            finished,
+            returns,
+            lengths,
+            successes,
+            final_d,
+        } = stats;
 
         // 3. Advantages per env.
         let mut adv = vec![0.0f64; t_max * n];
@@ -241,7 +386,9 @@ pub fn train(
             let ends: Vec<StepEnd> = (0..t_max).map(|t| buf_end[t * n + e]).collect();
             let next: Vec<f64> = (0..t_max)
                 .map(|t| {
-                    if t + 1 < t_max {
+                    if let Some(v) = buf_final_value[t * n + e] {
+                        v
+                    } else if t + 1 < t_max {
                         buf_val[(t + 1) * n + e]
                     } else {
                         last_values[e]
@@ -286,7 +433,7 @@ pub fn train(
                     a_mb.iter_mut().for_each(|a| *a = (*a - mean) / (sd + 1e-8));
                 }
                 // Actor (forward, per-sample surrogate gradient, backward) and critic
-                // (c1 · ½(V − R)² averaged) are independent: one on each core.
+                // (c1 · mean (V − R)²) are independent: one on each core.
                 let (actor_part, vl) = rayon::join(
                     || {
                         let mut aws = Workspace::default();
@@ -335,8 +482,9 @@ pub fn train(
                         let mut vl = 0.0;
                         for (k, &i) in mb.iter().enumerate() {
                             let e = v[k] - returns_target[i];
-                            vl += 0.5 * e * e;
-                            d_v[k] = (config.vf_coef * e / m as f64) as f32;
+                            // c1 · mean (V − R)², Stable-Baselines3's value loss.
+                            vl += e * e;
+                            d_v[k] = (2.0 * config.vf_coef * e / m as f64) as f32;
                         }
                         ac.critic.backward(&mut cws, &d_v, &mut g_critic);
                         vl

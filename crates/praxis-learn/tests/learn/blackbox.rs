@@ -67,7 +67,9 @@ fn loss_of_a_fixed_network_equals_a_direct_computation() {
         };
     }
     direct /= targets.len() as f64;
-    assert!((loss - direct).abs() < 1e-12, "{loss} vs {direct}");
+    // The objective runs the network on the whole batch, `solve` on one target (praxis-nn's
+    // small-batch path): the same f32 network, summed in another order (< 1 µm apart).
+    assert!((loss - direct).abs() < 1e-6, "{loss} vs {direct}");
 }
 
 fn tiny(optimizer: OptimizerKind, seed: u64) -> BlackboxConfig {

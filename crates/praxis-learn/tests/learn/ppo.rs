@@ -133,6 +133,24 @@ fn same_seed_same_returns() {
     assert_ne!(cols(&a.rows), cols(&c.rows));
 }
 
+/// The rollout runs environments in groups, one group per rayon task, sized by the thread
+/// count: 1 and 3 threads (groups of 4 and of 2) give the same run, number for number.
+#[test]
+fn same_run_for_any_thread_count() {
+    let run = |threads: usize, name: &str| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| train(&point(3 * 400, 6), &scratch(name), false, |_, _| {}).unwrap())
+    };
+    let (one, three) = (run(1, "threads-1"), run(3, "threads-3"));
+    assert_eq!(one.rows.len(), 3);
+    for (a, b) in one.rows.iter().zip(&three.rows) {
+        assert_eq!(a[4..15], b[4..15]);
+    }
+}
+
 /// Interrupted after 10 updates and resumed, the run's next updates equal those of an
 /// uninterrupted run.
 #[test]
