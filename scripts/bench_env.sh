@@ -32,8 +32,14 @@ print(f"physics steps/s at 1/240 s: praxis {ours['physics_steps_per_s']:.0f} vs 
 print(f"reach env steps/s (0.04 s per step): praxis dynamic {ours['reach_env_steps_per_s']:.0f} vs panda-gym "
       f"PandaReachJoints-v3 {peer['panda_gym_reach_joints_steps_per_s']:.0f} = {reach:.2f}x (target >= 20x); "
       f"praxis reset-based = {rbs:.0f}x")
+coarse = ours["reach_env_steps_per_s_0_02"] / peer["panda_gym_reach_joints_steps_per_s"]
+ee = ours["panda_reach_v0_steps_per_s"] / peer["panda_gym_reach_dense_steps_per_s"]
+print(f"  the same on 2 x 0.02 s physics steps: praxis {ours['reach_env_steps_per_s_0_02']:.0f} = {coarse:.1f}x")
+print(f"PandaReach-v0 vs panda-gym PandaReachDense-v3 (end-effector actions): praxis "
+      f"{ours['panda_reach_v0_steps_per_s']:.0f} vs {peer['panda_gym_reach_dense_steps_per_s']:.0f} = {ee:.1f}x")
 print(f"reset-based vs dynamic: {ours['reset_based_speedup']:.0f}x; vector env 2 threads vs 1: "
       f"{ours['vector_scaling_2_threads']:.2f}x")
-json.dump({"praxis": ours, "peers": peer, "physics_ratio": phys, "reach_ratio": reach, "reach_ratio_reset_based": rbs},
+json.dump({"praxis": ours, "peers": peer, "physics_ratio": phys, "reach_ratio": reach, "reach_ratio_0_02": coarse,
+           "panda_reach_ratio": ee, "reach_ratio_reset_based": rbs},
           open(f"{d}/env_vs_peers.json", "w"), indent=2)
 PY

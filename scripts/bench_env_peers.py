@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Peer side of `scripts/bench_env.sh`: PyBullet's stepSimulation of its Panda at 1/240 s
-under position control, and panda-gym's PandaReachJoints-v3 env steps with random actions.
+under position control, and panda-gym's PandaReachJoints-v3 and PandaReachDense-v3 env steps
+with random actions.
 Prints the figures and optionally writes them as JSON."""
 import argparse
 import json
@@ -35,11 +36,11 @@ def pybullet_steps(n, seed):
     return n / dt
 
 
-def panda_gym_steps(n, seed):
+def panda_gym_steps(n, seed, env_id="PandaReachJoints-v3"):
     import gymnasium as gym
     import panda_gym  # noqa: F401  (registers the envs)
 
-    env = gym.make("PandaReachJoints-v3")
+    env = gym.make(env_id)
     env.reset(seed=seed)
     env.action_space.seed(seed)
     actions = [env.action_space.sample() for _ in range(n)]
@@ -63,6 +64,7 @@ def main():
     fig = {
         "pybullet_physics_steps_per_s": pybullet_steps(a.physics_steps, a.seed),
         "panda_gym_reach_joints_steps_per_s": panda_gym_steps(a.env_steps, a.seed),
+        "panda_gym_reach_dense_steps_per_s": panda_gym_steps(a.env_steps, a.seed, "PandaReachDense-v3"),
     }
     for k, v in fig.items():
         print(f"  {k:<36} {v:.1f}")

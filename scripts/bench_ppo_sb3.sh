@@ -23,14 +23,13 @@ python3 - "$out" <<'PY'
 import csv, json, sys
 d = sys.argv[1]
 rows = list(csv.DictReader(open(f"{d}/ppo-reach/metrics.csv")))
+# As SB3's callback: the success rate of the last 100 finished training episodes, checked
+# after every episode (praxis writes them to episodes.csv, in the order they finished).
 window, reached = [], None
-for r in rows:
-    n = int(float(r["episodes"]))
-    s = float(r["success_rate"]) if n else 0.0
-    window += [1] * round(s * n) + [0] * (n - round(s * n))
-    window = window[-100:]
+for e in csv.DictReader(open(f"{d}/ppo-reach/episodes.csv")):
+    window = (window + [float(e["success"])])[-100:]
     if reached is None and len(window) >= 100 and sum(window) / len(window) >= 0.95:
-        reached = (int(float(r["timesteps"])), float(r["seconds"]))
+        reached = (int(float(e["timesteps"])), float(e["seconds"]))
 last = rows[-1]
 sps = float(last["timesteps"]) / float(last["seconds"])
 peer = json.load(open(f"{d}/sb3_reach.json"))

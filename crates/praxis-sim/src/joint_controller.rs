@@ -41,6 +41,10 @@ impl ControlMode {
 /// neutral pose) form a light null-space mode whose loop gain is far above the step's
 /// stability limit, and the two joints chatter at their effort limits against each other.
 /// The velocity and effort limits are the URDF's.
+///
+/// [`Coupling::Independent`] instead runs one servo loop per joint,
+/// `τᵢ = gᵢ(q) + Mᵢᵢ(rest) · bandwidth · (v*ᵢ − q̇ᵢ)` with the gains as given — the hobby
+/// servos of a small humanoid such as the pitcher.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct JointController {
     /// The control mode.
@@ -51,6 +55,19 @@ pub struct JointController {
     pub bandwidth: f64,
     /// Whether the model's gravity torques are added (as Franka's torque interface does).
     pub gravity_compensation: bool,
+    /// Computed torque over the whole arm, or independent per-joint servo loops.
+    pub coupling: Coupling,
+}
+
+/// How the joints' loops are coupled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Coupling {
+    /// One model-based loop over all joints (M(q), Coriolis, gravity; exact discretisation).
+    #[default]
+    ComputedTorque,
+    /// A servo per joint: its own gain on the rest pose's diagonal inertia, gravity
+    /// feed-forward, the gains applied as given.
+    Independent,
 }
 
 impl Default for JointController {
@@ -60,6 +77,7 @@ impl Default for JointController {
             position_gain: 20.0,
             bandwidth: 60.0,
             gravity_compensation: true,
+            coupling: Coupling::ComputedTorque,
         }
     }
 }
@@ -83,8 +101,12 @@ impl JointController {
         dt: f64,
     ) -> Option<f64> {
         // The exact discretisation of a first-order loop: per update the error shrinks by
-        // e^(−gain·dt), as in continuous time, whatever dt (and never overshoots).
-        let discrete = |gain: f64| -(-gain * dt).exp_m1() / dt;
+        // e^(−gain·dt), as in continuous time, whatever dt (and never overshoots). A servo
+        // (independent coupling) applies its gains as given.
+        let discrete = |gain: f64| match self.coupling {
+            Coupling::ComputedTorque => -(-gain * dt).exp_m1() / dt,
+            Coupling::Independent => gain,
+        };
         let v = match self.mode {
             ControlMode::Torque => return None,
             ControlMode::Position => discrete(self.position_gain) * (target - q),

@@ -10,7 +10,7 @@
 
 pub use self::body::{Body, BodyBuilder, BodyHandle, BodyKind, air_drag_constant};
 pub use self::error::SimError;
-pub use self::joint_controller::{ControlMode, JointController};
+pub use self::joint_controller::{ControlMode, Coupling, JointController};
 pub use self::scene::Scene;
 pub use self::scene_snapshot::SceneSnapshot;
 pub use self::sim_robot::{RobotHandle, RobotState, SimRobot, SimRobotBuilder};

@@ -6,7 +6,7 @@ use praxis_robot::collision::{parry_shape, to_pose};
 use praxis_robot::{DofMask, Frame, InverseDynamics, JointKind, KinematicTree, RobotModel};
 use rapier3d::prelude::*;
 
-use crate::{JointController, SimError, World};
+use crate::{Coupling, JointController, SimError, World};
 
 /// Index of a robot in its [`crate::Scene`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -102,6 +102,8 @@ pub struct SimRobot {
     /// For each link: its body (index into `bodies`) and the link frame in the body frame.
     link_body: Vec<(usize, Frame)>,
     joints: Vec<SimJoint>,
+    /// The mass matrix's diagonal at the rest pose, per enabled joint (independent loops).
+    inertia: Vec<f64>,
     targets: Vec<f64>,
     /// Full joint vectors of the controller's dynamics pass (disabled joints at rest, still).
     q_full: Vec<f64>,
@@ -312,6 +314,8 @@ impl SimRobot {
             mb.damping_mut().fill(0.0);
         }
         let dynamics = InverseDynamics::new(&model);
+        let mm = dynamics.mass_matrix(model.rest_pose())?;
+        let inertia = joints.iter().map(|j| mm[(j.index, j.index)]).collect();
         let n = joints.len();
         let mut robot = SimRobot {
             targets: joints.iter().map(|j| q0[j.index]).collect(),
@@ -326,6 +330,7 @@ impl SimRobot {
             bodies,
             link_body,
             joints,
+            inertia,
             state: RobotState {
                 q: vec![0.0; n],
                 qd: vec![0.0; n],
@@ -484,7 +489,18 @@ impl SimRobot {
                 None => self.state.torque[k] = self.targets[k],
             }
         }
-        if model_based {
+        if model_based && c.coupling == Coupling::Independent {
+            let g = if c.gravity_compensation {
+                Vector3::from(world.gravity())
+            } else {
+                Vector3::zeros()
+            };
+            let gravity = self.dynamics.gravity_torques(&self.q_full, &g);
+            for (k, j) in self.joints.iter().enumerate() {
+                let g = gravity.as_ref().map_or(0.0, |t| t[j.index]);
+                self.state.torque[k] = g + self.inertia[k] * self.qdd_full[j.index];
+            }
+        } else if model_based {
             let g = if c.gravity_compensation {
                 Vector3::from(world.gravity())
             } else {

@@ -255,11 +255,13 @@ impl PandaReach {
         o
     }
 
-    fn info(&self) -> Info {
+    /// `energy`: the joint work of the last step, Σ|τ·ω·Δt| over its physics steps (J).
+    fn info(&self, energy: f64) -> Info {
         let d = self.distance();
         let mut info = Info::new();
         info.number("distance", d)
             .number("reward_distance", -d)
+            .number("energy", energy)
             .flag("is_success", d < SUCCESS_DISTANCE);
         info
     }
@@ -291,7 +293,7 @@ impl Env for PandaReach {
         self.read_state();
         self.q_cmd = self.scene.robot(self.robot)?.full_positions();
         self.ready = true;
-        Ok((self.obs(), self.info()))
+        Ok((self.obs(), self.info(0.0)))
     }
 
     fn step(&mut self, action: &[f64]) -> Result<Step, EnvError> {
@@ -339,11 +341,13 @@ impl Env for PandaReach {
         }
         let q = self.q_cmd.clone();
         self.scene.robot_mut(self.robot)?.set_targets(&q[..7])?;
+        let mut energy = 0.0;
         for _ in 0..self.frame_skip {
             self.scene.step()?;
+            energy += self.scene.robot(self.robot)?.state().step_energy_abs;
         }
         self.read_state();
-        let info = self.info();
+        let info = self.info(energy);
         let d = self.distance();
         let terminated = self.terminate_on_success && d < SUCCESS_DISTANCE;
         self.ready = !terminated;

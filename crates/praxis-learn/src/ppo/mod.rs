@@ -9,7 +9,9 @@
 
 pub use self::config::{PpoConfig, Preset};
 pub use self::policy::ActorCritic;
-pub use self::train::{METRICS_HEADER, PpoReport, SUCCESS_DISTANCE, evaluate, make_envs, train};
+pub use self::train::{
+    EPISODES_HEADER, METRICS_HEADER, PpoReport, SUCCESS_DISTANCE, evaluate, make_envs, train,
+};
 
 mod checkpoint;
 mod config;

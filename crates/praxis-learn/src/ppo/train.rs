@@ -34,6 +34,21 @@ use super::{ActorCritic, PpoConfig, PpoError};
 pub const SUCCESS_DISTANCE: f64 = 0.05;
 
 /// One row of `metrics.csv`.
+/// Columns of `episodes.csv`: one row per finished training episode, in the order the
+/// vector env finished them (as Stable-Baselines3's Monitor files). `seconds` is the run's
+/// wall time at that point of the rollout (interpolated within the rollout).
+pub const EPISODES_HEADER: [&str; 8] = [
+    "update",
+    "timesteps",
+    "seconds",
+    "env",
+    "return",
+    "length",
+    "success",
+    "final_distance",
+];
+
+/// Columns of `metrics.csv`, one row per update.
 pub const METRICS_HEADER: [&str; 17] = [
     "update",
     "timesteps",
@@ -111,6 +126,9 @@ struct Lane {
     last_values: Vec<f64>,
     /// Per env, in env order (summed in that order, whatever the grouping).
     stats: Vec<EpisodeStats>,
+    /// Finished episodes: (rollout step, env index in the group, return, length, final
+    /// distance).
+    episodes: Vec<(usize, usize, f64, usize, f64)>,
 }
 
 /// Run `t_max` steps of the group `envs` (global indices from `first`): reset each with
@@ -146,6 +164,7 @@ fn run_lane(
         final_value: vec![None; t_max * k],
         last_values: Vec::new(),
         stats: vec![EpisodeStats::default(); k],
+        episodes: Vec::new(),
     };
     let mut ws = Workspace::default();
     let mut ep_ret = vec![0.0f64; k];
@@ -190,6 +209,7 @@ fn run_lane(
                 let d = step.info.get_number("distance").unwrap_or(f64::NAN);
                 st.final_d += d;
                 st.successes += usize::from(d < SUCCESS_DISTANCE);
+                lane.episodes.push((t, j, ep_ret[j], ep_len[j], d));
                 ep_ret[j] = 0.0;
                 ep_len[j] = 0;
                 if !step.terminated {
@@ -280,6 +300,7 @@ fn train_on_worker(
         log_std: Adam::new(act_dim, lr),
     };
     let mut rows: Vec<Vec<f64>> = Vec::new();
+    let mut episodes: Vec<Vec<f64>> = Vec::new();
     let mut start_update = 0;
     if resume {
         let ck = run.file("checkpoint");
@@ -300,6 +321,7 @@ fn train_on_worker(
         ac = loaded;
         start_update = update;
         rows = super::checkpoint::read_metrics(&run.file("metrics.csv"), start_update)?;
+        episodes = super::checkpoint::read_metrics(&run.file("episodes.csv"), start_update)?;
     }
     for e in [&mut opt.actor, &mut opt.critic, &mut opt.log_std] {
         e.eps = 1e-5;
@@ -319,6 +341,7 @@ fn train_on_worker(
         // per rollout instead of once per step. A group's rows are computed one by one
         // (praxis-nn's small-batch path), so the grouping, and hence the thread count,
         // does not change any number.
+        let rollout_start = seconds_before + started.elapsed().as_secs_f64();
         let mut rng = ChaCha8Rng::seed_from_u64(derive(config.seed, update, 1));
         let reset_seed = derive(config.seed, update, 2);
         let group = n.div_ceil(rayon::current_num_threads().max(1)).clamp(1, 8);
@@ -369,6 +392,29 @@ fn train_on_worker(
             for s in &lane.stats {
                 stats.add(s);
             }
+        }
+        let rollout_seconds = t0.elapsed().as_secs_f64();
+        let mut finished_now: Vec<(usize, usize, f64, usize, f64)> = lanes
+            .iter()
+            .enumerate()
+            .flat_map(|(g, lane)| {
+                lane.episodes
+                    .iter()
+                    .map(move |&(t, j, r, l, d)| (t, g * group + j, r, l, d))
+            })
+            .collect();
+        finished_now.sort_by_key(|e| (e.0, e.1));
+        for (t, e, r, l, d) in finished_now {
+            episodes.push(vec![
+                update as f64,
+                (update as u64 * steps_per_update + ((t + 1) * n) as u64) as f64,
+                rollout_start + rollout_seconds * (t + 1) as f64 / t_max as f64,
+                e as f64,
+                r,
+                l as f64,
+                f64::from(u8::from(d < SUCCESS_DISTANCE)),
+                d,
+            ]);
         }
         let EpisodeStats {
             finished,
@@ -566,6 +612,7 @@ fn train_on_worker(
         let last = update + 1 == updates;
         if last || (update + 1) % 10 == 0 {
             run.write_csv("metrics.csv", &METRICS_HEADER, &rows)?;
+            run.write_csv("episodes.csv", &EPISODES_HEADER, &episodes)?;
             super::checkpoint::save(
                 &run.file("checkpoint"),
                 &ac,
@@ -578,6 +625,7 @@ fn train_on_worker(
     }
     ac.save(&run.file("policy"))?;
     run.write_csv("metrics.csv", &METRICS_HEADER, &rows)?;
+    run.write_csv("episodes.csv", &EPISODES_HEADER, &episodes)?;
     plot_metrics(&run, &rows, &config.env)?;
     let last = rows.last().cloned().unwrap_or_default();
     Ok(PpoReport {

@@ -118,9 +118,23 @@ fn learns_the_point_reach_smoke_test() {
         "losses.png",
         "policy/actor/weights.safetensors",
         "checkpoint/updates.txt",
+        "episodes.csv",
     ] {
         assert!(dir.join(f).is_file(), "missing {f}");
     }
+    // One row per finished episode, in order; the per-update episode counts add up.
+    let text = std::fs::read_to_string(dir.join("episodes.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect();
+    let counted: f64 = report.rows.iter().map(|r| r[4]).sum();
+    assert_eq!(rows.len() as f64, counted);
+    assert!(
+        rows.windows(2).all(|w| w[0][1] <= w[1][1]),
+        "timesteps in order"
+    );
 }
 
 #[test]

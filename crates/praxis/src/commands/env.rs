@@ -213,6 +213,16 @@ fn bench(a: &BenchArgs) -> Result<()> {
     ];
     let mut dynamic = make("PandaTargetEnv-v0", &pairs(&reach)?)?;
     let dynamic_sps = steps_per_second(&mut dynamic, n, 1)?;
+    // The same task on two 0.02 s physics steps (the controller's gains are discretised
+    // exactly, so the response hardly depends on the step; see the README).
+    let mut coarse_cfg = reach.to_vec();
+    coarse_cfg.retain(|p| !p.starts_with("timestep=") && !p.starts_with("frame_skip="));
+    coarse_cfg.extend(["timestep=0.02", "frame_skip=2"]);
+    let mut coarse = make("PandaTargetEnv-v0", &pairs(&coarse_cfg)?)?;
+    let coarse_sps = steps_per_second(&mut coarse, n * 4, 1)?;
+    // panda-gym's PandaReachDense-v3 (end-effector actions) on its defaults.
+    let mut ee = make("PandaReach-v0", &[])?;
+    let ee_sps = steps_per_second(&mut ee, n * 4, 1)?;
     let mut rbs_cfg = reach.to_vec();
     rbs_cfg.push("sim=reset-based");
     let mut rbs = make("PandaTargetEnv-v0", &pairs(&rbs_cfg)?)?;
@@ -243,6 +253,8 @@ fn bench(a: &BenchArgs) -> Result<()> {
     let figures = [
         ("physics_steps_per_s", physics_sps),
         ("reach_env_steps_per_s", dynamic_sps),
+        ("reach_env_steps_per_s_0_02", coarse_sps),
+        ("panda_reach_v0_steps_per_s", ee_sps),
         ("reach_env_steps_per_s_reset_based", rbs_sps),
         ("reset_based_speedup", rbs_sps / dynamic_sps),
         ("vector4_steps_per_s_1_thread", v1),
@@ -261,6 +273,14 @@ fn bench(a: &BenchArgs) -> Result<()> {
     writeln!(
         out,
         "  reach: 7 arm DoF, 0.04 s per env step (as panda-gym's PandaReachJoints-v3), random position actions"
+    )?;
+    writeln!(
+        out,
+        "  (as 10 × 0.004 s physics steps, and as 2 × 0.02 s: reach_env_steps_per_s_0_02)"
+    )?;
+    writeln!(
+        out,
+        "  PandaReach-v0: panda-gym's PandaReachDense-v3 (end-effector actions), its defaults"
     )?;
     for (k, v) in figures {
         writeln!(out, "  {k:<36} {v:.1}")?;

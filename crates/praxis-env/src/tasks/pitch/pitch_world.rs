@@ -2,8 +2,8 @@
 
 use praxis_robot::{Geometry, LinkId, RobotModel, bundled};
 use praxis_sim::{
-    BodyBuilder, BodyHandle, ControlMode, JointController, RobotHandle, Scene, SceneSnapshot,
-    SimRobotBuilder, WorldBuilder, air_drag_constant,
+    BodyBuilder, BodyHandle, ControlMode, Coupling, JointController, RobotHandle, Scene,
+    SceneSnapshot, SimRobotBuilder, WorldBuilder, air_drag_constant,
 };
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -196,9 +196,11 @@ impl PitchWorld {
             .solver_iterations(2)
             .build()?;
         let mut scene = Scene::new(world);
+        // The pitcher's joints are hobby servos: one loop each.
         let controller = JointController {
             mode: ControlMode::Velocity,
             bandwidth: 80.0,
+            coupling: Coupling::Independent,
             ..JointController::default()
         };
         let robot = scene.add_robot(
