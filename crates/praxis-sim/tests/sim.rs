@@ -4,7 +4,8 @@
 use nalgebra::Vector3;
 use praxis_robot::{DofMask, InverseDynamics, KinematicTree, bundled};
 use praxis_sim::{
-    ControlMode, JointController, RobotHandle, Scene, SimError, SimRobotBuilder, WorldBuilder,
+    ControlMode, Coupling, JointController, RobotHandle, Scene, SimError, SimRobotBuilder,
+    WorldBuilder,
 };
 
 fn panda_scene(
@@ -33,9 +34,15 @@ fn holding_torques_match_inverse_dynamics() {
     let panda = bundled::panda();
     let dynamics = InverseDynamics::new(&panda);
     let g = Vector3::new(0.0, 0.0, -9.81);
-    for compensation in [true, false] {
+    for (compensation, coupling) in [
+        (true, Coupling::ComputedTorque),
+        (false, Coupling::ComputedTorque),
+        (true, Coupling::Independent),
+        (false, Coupling::Independent),
+    ] {
         let controller = JointController {
             gravity_compensation: compensation,
+            coupling,
             ..Default::default()
         };
         let (mut scene, robot) = panda_scene([0.0, 0.0, -9.81], controller, true);
@@ -50,7 +57,7 @@ fn holding_torques_match_inverse_dynamics() {
             let tol = (0.05 * e.abs()).max(0.02);
             assert!(
                 (tau - e).abs() <= tol,
-                "compensation {compensation}, joint {i}: applied {tau}, RNEA {e}"
+                "{coupling:?}, compensation {compensation}, joint {i}: applied {tau}, RNEA {e}"
             );
         }
         // The shoulder and elbow carry real load in the rest pose.
