@@ -26,6 +26,7 @@ pub use self::registry::{EnvSpec, REGISTRY, make, parse_pairs, spec};
 pub use self::spaces::BoxSpace;
 pub use self::vector_env::{AutoresetMode, VectorEnv, VectorStep};
 
+mod config_value;
 mod env;
 mod error;
 mod image;

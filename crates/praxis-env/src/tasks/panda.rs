@@ -11,6 +11,7 @@ use praxis_sim::{
     SceneSnapshot, SimError, SimRobotBuilder, WorldBuilder,
 };
 
+use crate::config_value::ConfigValue;
 use crate::env::check_action;
 use crate::mt19937::PythonRandom;
 use crate::render::{Camera, Primitive, render};
@@ -140,26 +141,10 @@ pub const PANDA_CONFIG_KEYS: &[&str] = &[
 impl PandaConfig {
     /// Set one field from text, e.g. `set("PandaTargetEnv-v0", "dof", "SHOULDER,ELBOW")`.
     pub fn set(&mut self, env: &str, key: &str, value: &str) -> Result<(), EnvError> {
-        let bad = |why: &str| EnvError::BadConfigValue {
-            env: env.to_owned(),
-            key: key.to_owned(),
-            value: value.to_owned(),
-            why: why.to_owned(),
-        };
-        let number = || -> Result<f64, EnvError> {
-            value
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite() && *v > 0.0)
-                .ok_or_else(|| bad("expected a positive number"))
-        };
-        let count = || -> Result<usize, EnvError> {
-            value
-                .parse::<usize>()
-                .ok()
-                .filter(|v| *v > 0)
-                .ok_or_else(|| bad("expected a positive integer"))
-        };
+        let entry = ConfigValue { env, key, value };
+        let bad = |why: &str| entry.bad(why);
+        let number = || entry.positive_number();
+        let count = || entry.positive_count();
         let (w_max, k) = match self.reward {
             Reward::Lift { w_max, k } | Reward::DistanceEnergy { w_max, k } => (w_max, k),
             Reward::Distance => (1.0, 1.0),

@@ -20,6 +20,7 @@ use praxis_sim::{
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use crate::config_value::ConfigValue;
 use crate::env::check_action;
 use crate::{BoxSpace, Env, EnvError, Info, Metadata, RenderMode, ResetOptions, Step};
 
@@ -85,37 +86,14 @@ pub const PANDA_REACH_CONFIG_KEYS: &[&str] = &[
 impl PandaReachConfig {
     /// Set one field from text, e.g. `set("PandaReach-v0", "timestep", "0.004")`.
     pub fn set(&mut self, env: &str, key: &str, value: &str) -> Result<(), EnvError> {
-        let bad = |why: &str| EnvError::BadConfigValue {
-            env: env.to_owned(),
-            key: key.to_owned(),
-            value: value.to_owned(),
-            why: why.to_owned(),
-        };
-        let number = || {
-            value
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite() && *v > 0.0)
-                .ok_or_else(|| bad("expected a positive number"))
-        };
-        let count = || {
-            value
-                .parse::<usize>()
-                .ok()
-                .filter(|v| *v > 0)
-                .ok_or_else(|| bad("expected a positive integer"))
-        };
+        let v = ConfigValue { env, key, value };
         match key {
-            "timestep" => self.timestep = number()?,
-            "substeps" => self.substeps = count()?,
-            "frame_skip" => self.frame_skip = count()?,
-            "position_gain" => self.position_gain = number()?,
-            "bandwidth" => self.bandwidth = number()?,
-            "terminate_on_success" => {
-                self.terminate_on_success = value
-                    .parse::<bool>()
-                    .map_err(|_| bad("expected true or false"))?
-            }
+            "timestep" => self.timestep = v.positive_number()?,
+            "substeps" => self.substeps = v.positive_count()?,
+            "frame_skip" => self.frame_skip = v.positive_count()?,
+            "position_gain" => self.position_gain = v.positive_number()?,
+            "bandwidth" => self.bandwidth = v.positive_number()?,
+            "terminate_on_success" => self.terminate_on_success = v.boolean()?,
             _ => {
                 return Err(EnvError::UnknownConfigKey {
                     env: env.to_owned(),
