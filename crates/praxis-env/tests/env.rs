@@ -24,6 +24,18 @@ fn observation_layout_follows_eq_2_3_and_2_5() {
     assert_eq!(obs.len(), 2 + 2 + 3, "(θ, τ, target) with 2 DoF");
     assert_eq!(&obs[4..], info.get_vector("target").unwrap());
     assert!(env.observation_space().contains(&obs), "{obs:?}");
+    // observe_gripper appends the gripper position and target − gripper.
+    let mut env = target_env(&["dof=SHOULDER,ELBOW", "observe_gripper=true"]);
+    let (obs, _) = env.reset(Some(0), &ResetOptions::default()).unwrap();
+    assert_eq!(obs.len(), 7 + 6);
+    let step = env.step(&[0.1, -0.1]).unwrap();
+    let gripper = step.info.get_vector("gripper").unwrap();
+    let target = &step.obs[4..7];
+    for k in 0..3 {
+        assert!((step.obs[7 + k] - gripper[k]).abs() < 1e-12);
+        assert!((step.obs[10 + k] - (target[k] - gripper[k])).abs() < 1e-12);
+    }
+    assert!(env.observation_space().contains(&step.obs));
 }
 
 #[test]

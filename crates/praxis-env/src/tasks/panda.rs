@@ -94,6 +94,9 @@ pub struct PandaConfig {
     pub camera_target: [f64; 3],
     /// Whether the task has a target (set by the registry: PandaTargetEnv).
     pub with_target: bool,
+    /// Append the gripper position and, with a target, target − gripper to the observation
+    /// (key `observe_gripper`, `true` or `false`; default false: the thesis's Eq 2.3/2.5).
+    pub observe_gripper: bool,
 }
 
 impl Default for PandaConfig {
@@ -114,6 +117,7 @@ impl Default for PandaConfig {
             camera_eye: Camera::default().eye,
             camera_target: Camera::default().target,
             with_target: true,
+            observe_gripper: false,
         }
     }
 }
@@ -136,6 +140,7 @@ pub const PANDA_CONFIG_KEYS: &[&str] = &[
     "height",
     "camera_eye",
     "camera_target",
+    "observe_gripper",
 ];
 
 impl PandaConfig {
@@ -206,6 +211,7 @@ impl PandaConfig {
             "substeps" => self.substeps = count()?,
             "solver_iterations" => self.solver_iterations = count()?,
             "frame_skip" => self.frame_skip = count()?,
+            "observe_gripper" => self.observe_gripper = entry.boolean()?,
             "render_mode" => {
                 self.render_mode = match value {
                     "none" => RenderMode::None,
@@ -376,6 +382,15 @@ impl PandaEnv {
             low.extend(TARGET_LOW);
             high.extend(TARGET_HIGH);
         }
+        if config.observe_gripper {
+            // The Panda's reach (≈ 1.2 m) around its base, then the target offset.
+            low.extend([-1.2, -1.2, -0.4]);
+            high.extend([1.2, 1.2, 1.6]);
+            if config.with_target {
+                low.extend([-2.0; 3]);
+                high.extend([2.0; 3]);
+            }
+        }
         let observation_space = BoxSpace::new(low, high);
         let dynamic = match config.sim {
             SimMode::ResetBased => None,
@@ -498,11 +513,18 @@ impl PandaEnv {
         Ok(self.mask.reduce(&g))
     }
 
-    fn observation(&self) -> Vec<f64> {
+    fn observation(&mut self) -> Vec<f64> {
         let mut obs: Vec<f64> = self.mask.indices().iter().map(|&i| self.q[i]).collect();
         obs.extend_from_slice(&self.tau);
         if self.config.with_target {
             obs.extend_from_slice(&self.target);
+        }
+        if self.config.observe_gripper {
+            let g = self.gripper_position();
+            obs.extend_from_slice(&g);
+            if self.config.with_target {
+                obs.extend((0..3).map(|k| self.target[k] - g[k]));
+            }
         }
         obs
     }
