@@ -2,7 +2,7 @@
 //! envs, termination, bad actions, wrappers and the registry.
 
 use praxis_env::wrappers::{ClipAction, NormalizeObservation, RecordEpisodeStatistics, TimeLimit};
-use praxis_env::{BoxSpace, Env, EnvError, ResetOptions, VectorEnv, make};
+use praxis_env::{AutoresetMode, BoxSpace, Env, EnvError, ResetOptions, VectorEnv, make};
 use praxis_robot::KinematicTree;
 
 fn pairs(items: &[&str]) -> Vec<(String, String)> {
@@ -154,6 +154,49 @@ fn vector_env_is_identical_for_one_and_two_threads() {
     let (one, resets) = run(1);
     assert!(resets >= 3, "episodes of 5 steps autoreset: {resets}");
     assert_eq!(one, run(2).0);
+}
+
+/// Same-step autoreset: the step that ends an episode already returns the next episode's
+/// first observation, with the last one in `final_obs` and the ending step's info; no step
+/// is spent on the reset.
+#[test]
+fn same_step_autoreset_returns_the_final_observation() {
+    let make_v = |mode| {
+        VectorEnv::new(2, |_| {
+            make("PointReach-v0", &pairs(&["max_episode_steps=3"]))
+        })
+        .unwrap()
+        .with_autoreset(mode)
+    };
+    let mut same = make_v(AutoresetMode::SameStep);
+    let mut next = make_v(AutoresetMode::NextStep);
+    assert_eq!(same.autoreset(), AutoresetMode::SameStep);
+    same.reset(Some(4)).unwrap();
+    next.reset(Some(4)).unwrap();
+    let a = vec![0.5; 2 * same.act_dim()];
+    for t in 0..3 {
+        let (s, n) = (same.step(&a).unwrap(), next.step(&a).unwrap());
+        assert_eq!(s.rewards, n.rewards, "step {t}");
+        if t < 2 {
+            assert_eq!(s.obs, n.obs);
+            assert!(s.final_obs.iter().all(Option::is_none));
+        } else {
+            // Truncated here: next-step mode returns the final observation now and resets
+            // on the next call; same-step mode returns it in final_obs.
+            assert!(s.truncated.iter().all(|&x| x));
+            for e in 0..2 {
+                let d = same.obs_dim();
+                assert_eq!(s.final_obs[e].as_deref(), Some(&n.obs[e * d..(e + 1) * d]));
+            }
+            assert_ne!(s.obs, n.obs);
+            let r = next.step(&a).unwrap();
+            assert!(r.infos.iter().all(|i| i.contains("autoreset")));
+            assert_eq!(r.obs, s.obs, "both reset to the same next episode");
+        }
+    }
+    // The next step of same-step mode is a real transition.
+    let s = same.step(&a).unwrap();
+    assert!(s.infos.iter().all(|i| !i.contains("autoreset")));
 }
 
 #[test]

@@ -245,8 +245,8 @@ fn derive(seed: u64, update: usize, salt: u64) -> u64 {
 
 /// Build the vector env of a config.
 pub fn make_envs(config: &PpoConfig) -> Result<VectorEnv, PpoError> {
-    // Same-step autoreset (as Stable-Baselines3): every stored step is a transition, none is
-    // spent on a reset.
+    // `train` steps the environments itself (`run_lane`, resetting within the step that
+    // ends an episode); a caller stepping the vector env gets the same semantics.
     Ok(
         VectorEnv::new(config.num_envs, |_| make(&config.env, &config.env_config))?
             .with_autoreset(AutoresetMode::SameStep),
