@@ -658,6 +658,33 @@ mod pitch {
     }
 }
 
+/// PandaReach-v0 renders (for `rl eval --record`): the arm and the red goal are in the
+/// picture, and an image is only made in `rgb_array` mode.
+#[test]
+fn panda_reach_renders_the_arm_and_the_goal() {
+    let mut plain = make("PandaReach-v0", &[]).unwrap();
+    plain.reset(Some(1), &ResetOptions::default()).unwrap();
+    assert!(plain.render().unwrap().is_none());
+    let mut env = make(
+        "PandaReach-v0",
+        &pairs(&["render_mode=rgb_array", "width=160", "height=120"]),
+    )
+    .unwrap();
+    env.reset(Some(1), &ResetOptions::default()).unwrap();
+    let img = env.render().unwrap().unwrap();
+    assert_eq!((img.width, img.height), (160, 120));
+    let px: Vec<&[u8]> = img.data.chunks_exact(3).collect();
+    let red = px
+        .iter()
+        .filter(|p| p[0] > 150 && p[1] < 90 && p[2] < 90)
+        .count();
+    let white = px.iter().filter(|p| p.iter().all(|&c| c > 200)).count();
+    if let Ok(dir) = std::env::var("PRAXIS_TEST_IMAGES") {
+        praxis_env::render::save_png(&img, &std::path::Path::new(&dir).join("reach.png")).unwrap();
+    }
+    assert!(red > 10 && white > 50, "red {red}, white {white}");
+}
+
 /// PandaReach-v0 (issue 6's `reach` preset): actions move the end effector by about 5 cm
 /// each, a zero action holds it, episodes are 50 steps, reward −d and `is_success` agree.
 #[test]

@@ -10,3 +10,42 @@ pub struct Primitive {
     /// RGBA in [0, 1].
     pub color: [f32; 4],
 }
+
+impl Primitive {
+    /// A robot's collision shapes at the link frames `frames` (the model's FK), arm links
+    /// white, hand, fingers and the first and last links dark, plus an optional translucent
+    /// red target sphere.
+    pub fn robot_scene(
+        model: &praxis_robot::RobotModel,
+        frames: &[Frame],
+        target: Option<[f64; 3]>,
+    ) -> Vec<Primitive> {
+        let mut out = Vec::new();
+        for (link, frame) in model.links().iter().zip(frames) {
+            let color = if link.name.contains("finger") || link.name.contains("hand") {
+                [0.25, 0.25, 0.28, 1.0]
+            } else if link.name.ends_with("link0") || link.name.ends_with("link7") {
+                [0.3, 0.3, 0.32, 1.0]
+            } else {
+                [0.93, 0.93, 0.95, 1.0]
+            };
+            for c in &link.collisions {
+                out.push(Primitive {
+                    geometry: c.geometry.clone(),
+                    pose: frame.compose(&Frame::from_isometry(&c.origin)),
+                    color,
+                });
+            }
+        }
+        if let Some(t) = target {
+            let mut pose = Frame::identity();
+            pose.translation = nalgebra::Vector3::from(t);
+            out.push(Primitive {
+                geometry: Geometry::Sphere { radius: 0.03 },
+                pose,
+                color: [0.95, 0.1, 0.1, 0.55],
+            });
+        }
+        out
+    }
+}

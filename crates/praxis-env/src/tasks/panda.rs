@@ -731,32 +731,7 @@ impl PandaEnv {
         if self.kinematics.forward(&self.q, &mut self.frames).is_err() {
             return Vec::new();
         }
-        let mut out = Vec::new();
-        for (link, frame) in self.model.links().iter().zip(&self.frames) {
-            let color = if link.name.contains("finger") || link.name.contains("hand") {
-                [0.25, 0.25, 0.28, 1.0]
-            } else if link.name.ends_with("link0") || link.name.ends_with("link7") {
-                [0.3, 0.3, 0.32, 1.0]
-            } else {
-                [0.93, 0.93, 0.95, 1.0]
-            };
-            for c in &link.collisions {
-                out.push(Primitive {
-                    geometry: c.geometry.clone(),
-                    pose: frame.compose(&praxis_robot::Frame::from_isometry(&c.origin)),
-                    color,
-                });
-            }
-        }
-        if self.config.with_target {
-            let mut pose = praxis_robot::Frame::identity();
-            pose.translation = Vector3::from(self.target);
-            out.push(Primitive {
-                geometry: Geometry::Sphere { radius: 0.03 },
-                pose,
-                color: [0.95, 0.1, 0.1, 0.55],
-            });
-        }
-        out
+        let target = self.config.with_target.then_some(self.target);
+        Primitive::robot_scene(&self.model, &self.frames, target)
     }
 }

@@ -22,7 +22,8 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::config_value::ConfigValue;
 use crate::env::check_action;
-use crate::{BoxSpace, Env, EnvError, Info, Metadata, RenderMode, ResetOptions, Step};
+use crate::render::{Camera, Primitive, render};
+use crate::{BoxSpace, Env, EnvError, Info, Metadata, RenderMode, ResetOptions, RgbImage, Step};
 
 /// panda-gym's neutral pose of the arm joints.
 pub const REACH_NEUTRAL: [f64; 7] = [0.0, 0.41, 0.0, -1.85, 0.0, 2.26, 0.79];
@@ -53,6 +54,12 @@ pub struct PandaReachConfig {
     /// End the episode when the goal is reached, as panda-gym v3 does (key
     /// `terminate_on_success`, `true` or `false`).
     pub terminate_on_success: bool,
+    /// `none` or `rgb_array` (key `render_mode`).
+    pub render_mode: RenderMode,
+    /// Rendered image size (keys `width`, `height`).
+    pub width: usize,
+    /// Rendered image height.
+    pub height: usize,
 }
 
 impl Default for PandaReachConfig {
@@ -69,6 +76,9 @@ impl Default for PandaReachConfig {
             position_gain: 18.0,
             bandwidth: 100.0,
             terminate_on_success: true,
+            render_mode: RenderMode::None,
+            width: 320,
+            height: 240,
         }
     }
 }
@@ -81,6 +91,9 @@ pub const PANDA_REACH_CONFIG_KEYS: &[&str] = &[
     "position_gain",
     "bandwidth",
     "terminate_on_success",
+    "render_mode",
+    "width",
+    "height",
 ];
 
 impl PandaReachConfig {
@@ -94,6 +107,24 @@ impl PandaReachConfig {
             "position_gain" => self.position_gain = v.positive_number()?,
             "bandwidth" => self.bandwidth = v.positive_number()?,
             "terminate_on_success" => self.terminate_on_success = v.boolean()?,
+            "render_mode" => {
+                self.render_mode = match value {
+                    "none" => RenderMode::None,
+                    "rgb_array" => RenderMode::RgbArray,
+                    _ => return Err(v.bad("expected none or rgb_array")),
+                }
+            }
+            "width" | "height" => {
+                let n = v.positive_count()?;
+                if n > 4096 {
+                    return Err(v.bad("at most 4096 pixels"));
+                }
+                if key == "width" {
+                    self.width = n;
+                } else {
+                    self.height = n;
+                }
+            }
             _ => {
                 return Err(EnvError::UnknownConfigKey {
                     env: env.to_owned(),
@@ -131,6 +162,8 @@ pub struct PandaReach {
     ready: bool,
     frame_skip: usize,
     terminate_on_success: bool,
+    render_mode: RenderMode,
+    camera: Camera,
 }
 
 impl std::fmt::Debug for PandaReach {
@@ -204,6 +237,15 @@ impl PandaReach {
             ready: false,
             frame_skip: config.frame_skip,
             terminate_on_success: config.terminate_on_success,
+            render_mode: config.render_mode,
+            camera: Camera {
+                // Beside and above the goal box, looking at it.
+                eye: [1.25, -0.85, 0.65],
+                target: [0.45, 0.0, 0.2],
+                width: config.width,
+                height: config.height,
+                ..Camera::default()
+            },
         };
         env.read_state();
         Ok(env)
@@ -349,9 +391,18 @@ impl Env for PandaReach {
     }
     fn metadata(&self) -> Metadata {
         Metadata {
-            render_modes: vec![RenderMode::None],
+            render_modes: vec![RenderMode::None, RenderMode::RgbArray],
             render_fps: 25.0,
         }
+    }
+    fn render(&mut self) -> Result<Option<RgbImage>, EnvError> {
+        if self.render_mode == RenderMode::None {
+            return Ok(None);
+        }
+        let q = self.scene.robot(self.robot)?.full_positions();
+        self.kinematics.forward(&q, &mut self.frames)?;
+        let scene = Primitive::robot_scene(&self.model, &self.frames, Some(self.goal));
+        Ok(Some(render(&self.camera, &scene)))
     }
     fn id(&self) -> &str {
         "PandaReach-v0"
