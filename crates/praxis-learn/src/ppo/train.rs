@@ -459,6 +459,8 @@ fn train_on_worker(
         let mut epochs_run = 0;
         let mut g_actor = vec![0.0f32; ac.actor.num_params()];
         let mut g_critic = vec![0.0f32; ac.critic.num_params()];
+        // Activation buffers reused by every minibatch (one per network: they run in parallel).
+        let (mut aws, mut cws) = (Workspace::default(), Workspace::default());
         'epochs: for _ in 0..config.n_epochs {
             epochs_run += 1;
             valid.shuffle(&mut rng);
@@ -482,7 +484,6 @@ fn train_on_worker(
                 // (c1 · mean (V − R)²) are independent: one on each core.
                 let (actor_part, vl) = rayon::join(
                     || {
-                        let mut aws = Workspace::default();
                         let means: Vec<f64> = ac
                             .actor
                             .forward(&x, m, &mut aws)
@@ -517,7 +518,6 @@ fn train_on_worker(
                         (d_log_std, pg, kl, clipped)
                     },
                     || {
-                        let mut cws = Workspace::default();
                         let v: Vec<f64> = ac
                             .critic
                             .forward(&x, m, &mut cws)
