@@ -793,4 +793,19 @@ fn issue_6_rl_train_eval_resume_and_errors() {
     ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("cannot render"), "{}", stderr(&o));
+    // A run folder without its final policy (stopped early) points at its checkpoint.
+    std::fs::remove_dir_all(out.join("policy")).unwrap();
+    let o = praxis(&["rl", "eval", "--policy", o_, "--episodes", "2"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--policy"), "{}", stderr(&o));
+    let ck = out.join("checkpoint");
+    let o = praxis(&[
+        "rl",
+        "eval",
+        "--policy",
+        ck.to_str().unwrap(),
+        "--episodes",
+        "2",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
 }

@@ -202,6 +202,13 @@ fn train(a: TrainArgs) -> Result<()> {
 fn eval(a: EvalArgs) -> Result<()> {
     let (run, policy_dir) = if a.policy.join("policy").is_dir() {
         (a.policy.clone(), a.policy.join("policy"))
+    } else if a.policy.join("config.txt").is_file() {
+        bail!(
+            "{}: a run folder without policy/ (a run still training, or stopped before its \
+             end); evaluate its checkpoint with --policy {}",
+            a.policy.display(),
+            a.policy.join("checkpoint").display()
+        );
     } else {
         (
             a.policy.parent().map(Path::to_path_buf).unwrap_or_default(),
