@@ -89,7 +89,7 @@ pub enum Preset {
     T74,
     /// Trial 75: SHOULDER, WRIST, ELBOW, reward Eq 3.19.
     T75,
-    /// All seven arm DoFs, reward Eq 3.19.
+    /// All seven arm DoFs, reward Eq 3.19, the gripper observed, 16 envs, minibatch 512.
     Arm7,
     /// `PandaReach-v0`, panda-gym's PandaReachDense-v3 (the Stable-Baselines3 comparison).
     Reach,
@@ -151,7 +151,18 @@ impl Preset {
             Preset::T73 => panda("SHOULDER", "distance-energy", 200_000),
             Preset::T74 => panda("SHOULDER", "distance", 200_000),
             Preset::T75 => panda("SHOULDER,WRIST,ELBOW", "distance", 500_000),
-            Preset::Arm7 => panda(&arm, "distance", 2_000_000),
+            // Beyond the thesis: all seven arm joints. With Table 3.1's 4 envs and minibatch 64
+            // the policy plateaus 0.16-0.30 m from the target (with or without the gripper in
+            // the observation, velocity or position actions); 16 envs (4096 steps per update),
+            // minibatch 512 and the gripper position and target offset observed reach 95 %.
+            Preset::Arm7 => {
+                let mut c = panda(&arm, "distance", 2_000_000);
+                c.env_config
+                    .push(("observe_gripper".to_owned(), "true".to_owned()));
+                c.num_envs = 16;
+                c.batch_size = 512;
+                c
+            }
             // Raw observations, as Stable-Baselines3 sees them: positions and the goal are
             // all metres of the same scale, and scaling the end effector by the workspace
             // but the goal by its small box made the difference harder to learn (95 % at
