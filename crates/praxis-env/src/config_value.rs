@@ -1,6 +1,6 @@
 //! One `key=value` config entry being parsed, with the errors that name it.
 
-use crate::EnvError;
+use crate::{EnvError, RenderMode};
 
 /// A config value of env `env` under `key`, as text.
 #[derive(Debug, Clone, Copy)]
@@ -44,5 +44,23 @@ impl ConfigValue<'_> {
         self.value
             .parse::<bool>()
             .map_err(|_| self.bad("expected true or false"))
+    }
+
+    /// An image side in pixels: 1 to 4096.
+    pub fn image_size(&self) -> Result<usize, EnvError> {
+        let n = self.positive_count()?;
+        if n > 4096 {
+            return Err(self.bad("at most 4096 pixels"));
+        }
+        Ok(n)
+    }
+
+    /// `none` or `rgb_array`.
+    pub fn render_mode(&self) -> Result<RenderMode, EnvError> {
+        match self.value {
+            "none" => Ok(RenderMode::None),
+            "rgb_array" => Ok(RenderMode::RgbArray),
+            _ => Err(self.bad("expected none or rgb_array")),
+        }
     }
 }

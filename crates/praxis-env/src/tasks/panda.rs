@@ -212,13 +212,7 @@ impl PandaConfig {
             "solver_iterations" => self.solver_iterations = count()?,
             "frame_skip" => self.frame_skip = count()?,
             "observe_gripper" => self.observe_gripper = entry.boolean()?,
-            "render_mode" => {
-                self.render_mode = match value {
-                    "none" => RenderMode::None,
-                    "rgb_array" => RenderMode::RgbArray,
-                    _ => return Err(bad("expected none or rgb_array")),
-                }
-            }
+            "render_mode" => self.render_mode = entry.render_mode()?,
             "camera_eye" | "camera_target" => {
                 let v: Vec<f64> = value
                     .split(',')
@@ -235,17 +229,8 @@ impl PandaConfig {
                     self.camera_target = p;
                 }
             }
-            "width" | "height" => {
-                let n = count()?;
-                if n > 4096 {
-                    return Err(bad("at most 4096 pixels"));
-                }
-                if key == "width" {
-                    self.width = n;
-                } else {
-                    self.height = n;
-                }
-            }
+            "width" => self.width = entry.image_size()?,
+            "height" => self.height = entry.image_size()?,
             _ => {
                 return Err(EnvError::UnknownConfigKey {
                     env: env.to_owned(),

@@ -107,24 +107,9 @@ impl PandaReachConfig {
             "position_gain" => self.position_gain = v.positive_number()?,
             "bandwidth" => self.bandwidth = v.positive_number()?,
             "terminate_on_success" => self.terminate_on_success = v.boolean()?,
-            "render_mode" => {
-                self.render_mode = match value {
-                    "none" => RenderMode::None,
-                    "rgb_array" => RenderMode::RgbArray,
-                    _ => return Err(v.bad("expected none or rgb_array")),
-                }
-            }
-            "width" | "height" => {
-                let n = v.positive_count()?;
-                if n > 4096 {
-                    return Err(v.bad("at most 4096 pixels"));
-                }
-                if key == "width" {
-                    self.width = n;
-                } else {
-                    self.height = n;
-                }
-            }
+            "render_mode" => self.render_mode = v.render_mode()?,
+            "width" => self.width = v.image_size()?,
+            "height" => self.height = v.image_size()?,
             _ => {
                 return Err(EnvError::UnknownConfigKey {
                     env: env.to_owned(),
