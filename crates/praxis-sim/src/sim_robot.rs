@@ -489,46 +489,51 @@ impl SimRobot {
                 None => self.state.torque[k] = self.targets[k],
             }
         }
-        if model_based && c.coupling == Coupling::Independent {
+        if model_based {
             let g = if c.gravity_compensation {
                 Vector3::from(world.gravity())
             } else {
                 Vector3::zeros()
             };
-            let gravity = self.dynamics.gravity_torques(&self.q_full, &g);
-            for (k, j) in self.joints.iter().enumerate() {
-                let g = gravity.as_ref().map_or(0.0, |t| t[j.index]);
-                self.state.torque[k] = g + self.inertia[k] * self.qdd_full[j.index];
-            }
-        } else if model_based {
-            let g = if c.gravity_compensation {
-                Vector3::from(world.gravity())
-            } else {
-                Vector3::zeros()
-            };
-            match self
-                .dynamics
-                .torques_split(&self.q_full, &self.qd_full, &self.qdd_full, &g)
-            {
-                Ok((inertial, bias)) => {
-                    // τ = bias + s·M a*, with the largest s ≤ 1 that keeps every joint within
-                    // its effort limit: the commanded acceleration keeps its direction in
-                    // joint space. Clamping joints one by one instead would leave the others'
-                    // coupling torques computed for accelerations the clamped joint cannot
-                    // reach, and drive them away.
-                    let mut scale = 1.0f64;
-                    for j in &self.joints {
-                        let (m, h, limit) = (inertial[j.index], bias[j.index], j.max_effort);
-                        if h.abs() < limit && m != 0.0 {
-                            let room = if m > 0.0 { limit - h } else { -limit - h };
-                            scale = scale.min(room / m);
-                        }
-                    }
+            match c.coupling {
+                Coupling::Independent => {
+                    // The gravity feed-forward needs an RNEA pass only when it is on.
+                    let gravity = if c.gravity_compensation {
+                        self.dynamics.gravity_torques(&self.q_full, &g).ok()
+                    } else {
+                        None
+                    };
                     for (k, j) in self.joints.iter().enumerate() {
-                        self.state.torque[k] = bias[j.index] + scale * inertial[j.index];
+                        let g = gravity.as_ref().map_or(0.0, |t| t[j.index]);
+                        self.state.torque[k] = g + self.inertia[k] * self.qdd_full[j.index];
                     }
                 }
-                Err(_) => self.state.torque.iter_mut().for_each(|t| *t = 0.0),
+                Coupling::ComputedTorque => match self.dynamics.torques_split(
+                    &self.q_full,
+                    &self.qd_full,
+                    &self.qdd_full,
+                    &g,
+                ) {
+                    Ok((inertial, bias)) => {
+                        // τ = bias + s·M a*, with the largest s ≤ 1 that keeps every joint
+                        // within its effort limit: the commanded acceleration keeps its
+                        // direction in joint space. Clamping joints one by one instead would
+                        // leave the others' coupling torques computed for accelerations the
+                        // clamped joint cannot reach, and drive them away.
+                        let mut scale = 1.0f64;
+                        for j in &self.joints {
+                            let (m, h, limit) = (inertial[j.index], bias[j.index], j.max_effort);
+                            if h.abs() < limit && m != 0.0 {
+                                let room = if m > 0.0 { limit - h } else { -limit - h };
+                                scale = scale.min(room / m);
+                            }
+                        }
+                        for (k, j) in self.joints.iter().enumerate() {
+                            self.state.torque[k] = bias[j.index] + scale * inertial[j.index];
+                        }
+                    }
+                    Err(_) => self.state.torque.iter_mut().for_each(|t| *t = 0.0),
+                },
             }
         }
         let bodies = &mut world.physics.bodies;

@@ -43,15 +43,7 @@ fn samples_are_fk_of_their_joints_within_limits_and_collisions_are_pruned() {
     let dir = scratch("fk");
     let model = bundled::panda();
     let path = dir.join("all.h5");
-    let dof: Vec<&str> = vec![
-        "SHOULDER_ROT",
-        "SHOULDER",
-        "ELBOW_START_ROT",
-        "ELBOW",
-        "ELBOW_END_ROT",
-        "WRIST",
-        "WRIST_ROT",
-    ];
+    let dof: Vec<&str> = bundled::PANDA_ARM.to_vec();
     let report = GeneratorBuilder::new(&model)
         .dof(&dof)
         .samples(3000)

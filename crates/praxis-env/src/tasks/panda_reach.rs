@@ -377,7 +377,7 @@ impl Env for PandaReach {
     fn metadata(&self) -> Metadata {
         Metadata {
             render_modes: vec![RenderMode::None, RenderMode::RgbArray],
-            render_fps: 25.0,
+            render_fps: 1.0 / (self.scene.world().timestep() * self.frame_skip as f64),
         }
     }
     fn render(&mut self) -> Result<Option<RgbImage>, EnvError> {

@@ -449,9 +449,8 @@ fn train_on_worker(
             }
         }
         let returns_target: Vec<f64> = adv.iter().zip(&buf_val).map(|(a, v)| a + v).collect();
-        let mut valid: Vec<usize> = (0..t_max * n)
-            .filter(|&i| buf_end[i] != StepEnd::Reset)
-            .collect();
+        // Every stored step is a transition (the lanes reset within the ending step).
+        let mut valid: Vec<usize> = (0..t_max * n).collect();
 
         // 4. Optimise.
         let (mut pg_sum, mut v_sum, mut kl_sum, mut clip_sum, mut batches) =

@@ -18,18 +18,7 @@ fn parameter_counts_of_the_thesis_network() {
         (dof(&["SHOULDER"]), 34_049),
         (dof(&["SHOULDER", "ELBOW"]), 34_178),
         (dof(&["SHOULDER", "ELBOW", "WRIST"]), 34_307),
-        (
-            dof(&[
-                "SHOULDER_ROT",
-                "SHOULDER",
-                "ELBOW_START_ROT",
-                "ELBOW",
-                "ELBOW_END_ROT",
-                "WRIST",
-                "WRIST_ROT",
-            ]),
-            34_823,
-        ),
+        (dof(&bundled::PANDA_ARM), 34_823),
     ] {
         let c = IkController::new(&panda, &names, &[256, 128], 0).unwrap();
         assert_eq!(c.net.num_params(), n, "{names:?}");
