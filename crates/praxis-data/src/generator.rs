@@ -58,13 +58,17 @@ pub struct GeneratorBuilder {
     samples: u64,
     workers: usize,
     seed: u64,
-    chunk: usize,
+    chunk: Option<usize>,
     energy: Option<EnergyConfig>,
 }
 
+/// Draws per chunk unless set: 4096 for plain datasets, 64 when every draw is simulated
+/// for its energy (so work spreads over the workers).
+pub const DEFAULT_CHUNK: (usize, usize) = (4096, 64);
+
 impl GeneratorBuilder {
     /// A generator for `model`: all joints, 10⁶ samples, one worker per core, seed 0,
-    /// chunks of 4096 draws, no energy.
+    /// chunks of [`DEFAULT_CHUNK`] draws, no energy.
     pub fn new(model: &RobotModel) -> Self {
         GeneratorBuilder {
             dof: (0..model.dof())
@@ -74,7 +78,7 @@ impl GeneratorBuilder {
             samples: 1_000_000,
             workers: std::thread::available_parallelism().map_or(1, |n| n.get()),
             seed: 0,
-            chunk: 4096,
+            chunk: None,
             energy: None,
         }
     }
@@ -105,7 +109,7 @@ impl GeneratorBuilder {
 
     /// Draws per chunk (part of what the file's contents depend on).
     pub fn chunk(mut self, rows: usize) -> Self {
-        self.chunk = rows;
+        self.chunk = Some(rows);
         self
     }
 
@@ -136,7 +140,12 @@ impl GeneratorBuilder {
                 why: "must be at least 1".into(),
             });
         }
-        if self.chunk == 0 {
+        let chunk = self.chunk.unwrap_or(if self.energy.is_some() {
+            DEFAULT_CHUNK.1
+        } else {
+            DEFAULT_CHUNK.0
+        });
+        if chunk == 0 {
             return Err(DataError::Config {
                 field: "chunk",
                 why: "must be at least 1".into(),
@@ -155,7 +164,7 @@ impl GeneratorBuilder {
             samples: self.samples,
             workers: self.workers,
             seed: self.seed,
-            chunk: self.chunk,
+            chunk,
             energy: self.energy,
         })
     }

@@ -49,6 +49,14 @@ pub enum EnvError {
         /// Its value.
         value: f64,
     },
+    /// A vector env reset with a seed list of the wrong length.
+    #[error("{got} seeds for {expected} environments")]
+    SeedCount {
+        /// Environments.
+        expected: usize,
+        /// Seeds given.
+        got: usize,
+    },
     /// `step` called before `reset`, or after the episode ended without a reset.
     #[error("step() called {when}; call reset() first")]
     NeedsReset {

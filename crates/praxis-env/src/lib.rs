@@ -23,6 +23,7 @@ pub use self::image::RgbImage;
 pub use self::info::{Info, InfoValue};
 pub use self::mt19937::PythonRandom;
 pub use self::registry::{EnvSpec, REGISTRY, make, parse_pairs, spec};
+pub use self::replay::{Transition, TransitionKind, replay};
 pub use self::spaces::BoxSpace;
 pub use self::vector_env::{AutoresetMode, VectorEnv, VectorStep};
 
@@ -33,6 +34,7 @@ mod image;
 mod info;
 mod mt19937;
 mod registry;
+mod replay;
 pub mod render;
 pub mod spaces;
 pub mod tasks;

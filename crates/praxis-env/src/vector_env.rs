@@ -21,6 +21,9 @@ pub struct VectorStep {
     /// Same-step autoreset only: the last observation of each episode that ended in this
     /// step (`obs` then holds the first observation of the next episode).
     pub final_obs: Vec<Option<Vec<f64>>>,
+    /// Same-step autoreset only: the `reset` info of each environment that was reset in this
+    /// step (`infos` holds the ending step's info).
+    pub reset_infos: Vec<Option<Info>>,
 }
 
 /// When a [`VectorEnv`] resets an environment whose episode ended.
@@ -116,16 +119,25 @@ impl VectorEnv {
 
     /// Reset all; environment `i` gets seed `seed + i` (or continues its stream).
     pub fn reset(&mut self, seed: Option<u64>) -> Result<(Vec<f64>, Vec<Info>), EnvError> {
+        let seeds: Vec<Option<u64>> = (0..self.envs.len())
+            .map(|i| seed.map(|s| s.wrapping_add(i as u64)))
+            .collect();
+        self.reset_each(&seeds)
+    }
+
+    /// Reset all; environment `i` gets `seeds[i]` (`None`: it continues its stream).
+    pub fn reset_each(&mut self, seeds: &[Option<u64>]) -> Result<(Vec<f64>, Vec<Info>), EnvError> {
+        if seeds.len() != self.envs.len() {
+            return Err(EnvError::SeedCount {
+                expected: self.envs.len(),
+                got: seeds.len(),
+            });
+        }
         let results: Vec<_> = self
             .envs
             .par_iter_mut()
-            .enumerate()
-            .map(|(i, e)| {
-                e.reset(
-                    seed.map(|s| s.wrapping_add(i as u64)),
-                    &ResetOptions::default(),
-                )
-            })
+            .zip(seeds)
+            .map(|(e, &seed)| e.reset(seed, &ResetOptions::default()))
             .collect::<Result<_, _>>()?;
         self.needs_reset.iter_mut().for_each(|r| *r = false);
         let mut obs = Vec::with_capacity(self.envs.len() * self.obs_dim);
@@ -139,6 +151,13 @@ impl VectorEnv {
 
     /// Step all with `actions` (`num_envs × act_dim` row-major).
     pub fn step(&mut self, actions: &[f64]) -> Result<VectorStep, EnvError> {
+        let mut out = VectorStep::default();
+        self.step_into(actions, &mut out)?;
+        Ok(out)
+    }
+
+    /// [`VectorEnv::step`] into `out`, whose buffers are cleared and reused.
+    pub fn step_into(&mut self, actions: &[f64], out: &mut VectorStep) -> Result<(), EnvError> {
         if actions.len() != self.envs.len() * self.act_dim {
             return Err(EnvError::ActionShape {
                 expected: self.envs.len() * self.act_dim,
@@ -147,7 +166,8 @@ impl VectorEnv {
         }
         let act_dim = self.act_dim.max(1);
         let same_step = self.mode == AutoresetMode::SameStep;
-        let results: Vec<(Step, Option<Vec<f64>>)> = self
+        type Result1 = (Step, Option<(Vec<f64>, Info)>);
+        let results: Vec<Result1> = self
             .envs
             .par_iter_mut()
             .zip(self.needs_reset.par_iter())
@@ -169,24 +189,32 @@ impl VectorEnv {
                 } else {
                     let mut s = e.step(a)?;
                     if same_step && (s.terminated || s.truncated) {
-                        let (obs, _) = e.reset(None, &ResetOptions::default())?;
+                        let (obs, reset_info) = e.reset(None, &ResetOptions::default())?;
                         let last = std::mem::replace(&mut s.obs, obs);
-                        return Ok((s, Some(last)));
+                        return Ok((s, Some((last, reset_info))));
                     }
                     Ok((s, None))
                 }
             })
             .collect::<Result<_, EnvError>>()?;
-        let mut out = VectorStep::default();
+        out.obs.clear();
+        out.rewards.clear();
+        out.terminated.clear();
+        out.truncated.clear();
+        out.infos.clear();
+        out.final_obs.clear();
+        out.reset_infos.clear();
         for (i, (s, last)) in results.into_iter().enumerate() {
             self.needs_reset[i] = !same_step && (s.terminated || s.truncated);
-            out.final_obs.push(last);
+            let (last_obs, reset_info) = last.unzip();
+            out.final_obs.push(last_obs);
+            out.reset_infos.push(reset_info);
             out.obs.extend(s.obs);
             out.rewards.push(s.reward);
             out.terminated.push(s.terminated);
             out.truncated.push(s.truncated);
             out.infos.push(s.info);
         }
-        Ok(out)
+        Ok(())
     }
 }

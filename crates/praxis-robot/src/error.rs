@@ -148,6 +148,14 @@ pub enum ModelError {
         /// The name.
         name: String,
     },
+    /// A robot named neither a bundled robot nor an existing URDF file.
+    #[error("unknown robot '{spec}': not a bundled robot ({known}) and no such URDF file")]
+    UnknownRobot {
+        /// The name or path given.
+        spec: String,
+        /// The bundled robots, comma separated.
+        known: String,
+    },
 }
 
 /// Errors of name and dimension look-ups on a built model.

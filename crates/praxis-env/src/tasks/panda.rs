@@ -97,6 +97,11 @@ pub struct PandaConfig {
     /// Append the gripper position and, with a target, target − gripper to the observation
     /// (key `observe_gripper`, `true` or `false`; default false: the thesis's Eq 2.3/2.5).
     pub observe_gripper: bool,
+    /// Actions in [−1, 1] per joint, mapped linearly onto the joint range (position
+    /// control) or ±the velocity limit (velocity control) (key `normalize_action`, `true` or
+    /// `false`; default false: the thesis's actions in radians and rad/s). Actions outside
+    /// [−1, 1] are clipped first.
+    pub normalize_action: bool,
 }
 
 impl Default for PandaConfig {
@@ -118,6 +123,7 @@ impl Default for PandaConfig {
             camera_target: Camera::default().target,
             with_target: true,
             observe_gripper: false,
+            normalize_action: false,
         }
     }
 }
@@ -141,6 +147,7 @@ pub const PANDA_CONFIG_KEYS: &[&str] = &[
     "camera_eye",
     "camera_target",
     "observe_gripper",
+    "normalize_action",
 ];
 
 impl PandaConfig {
@@ -212,6 +219,7 @@ impl PandaConfig {
             "solver_iterations" => self.solver_iterations = count()?,
             "frame_skip" => self.frame_skip = count()?,
             "observe_gripper" => self.observe_gripper = entry.boolean()?,
+            "normalize_action" => self.normalize_action = entry.boolean()?,
             "render_mode" => self.render_mode = entry.render_mode()?,
             "camera_eye" | "camera_target" => {
                 let v: Vec<f64> = value
@@ -271,6 +279,10 @@ pub struct PandaEnv {
     dynamics: InverseDynamics,
     dynamic: Option<Dynamic>,
     action_space: BoxSpace,
+    /// With `normalize_action`: the action range the normalised actions map onto.
+    action_range: Option<BoxSpace>,
+    /// The action in joint units (the mapped one with `normalize_action`).
+    joint_action: Vec<f64>,
     observation_space: BoxSpace,
     /// Full joint vector of the current state.
     q: Vec<f64>,
@@ -349,7 +361,7 @@ impl PandaEnv {
                     })
             })
             .collect();
-        let action_space = match config.control {
+        let joint_space = match config.control {
             ControlMode::Velocity => BoxSpace::new(
                 limits.iter().map(|l| -l.velocity).collect(),
                 limits.iter().map(|l| l.velocity).collect(),
@@ -358,6 +370,11 @@ impl PandaEnv {
                 limits.iter().map(|l| l.lower).collect(),
                 limits.iter().map(|l| l.upper).collect(),
             ),
+        };
+        let (action_space, action_range) = if config.normalize_action {
+            (BoxSpace::uniform(limits.len(), -1.0, 1.0), Some(joint_space))
+        } else {
+            (joint_space, None)
         };
         let mut low: Vec<f64> = limits.iter().map(|l| l.lower).collect();
         let mut high: Vec<f64> = limits.iter().map(|l| l.upper).collect();
@@ -422,7 +439,9 @@ impl PandaEnv {
             target_mode,
             model,
             dynamic,
+            joint_action: vec![0.0; action_space.dim()],
             action_space,
+            action_range,
             observation_space,
             target: [0.0; 3],
             seed: 0,
@@ -583,6 +602,50 @@ impl Env for PandaEnv {
                 when: "before reset() or after the episode ended",
             });
         }
+        let mut joint_action = std::mem::take(&mut self.joint_action);
+        match &self.action_range {
+            None => joint_action.copy_from_slice(action),
+            Some(range) => {
+                for (k, (out, &a)) in joint_action.iter_mut().zip(action).enumerate() {
+                    let (lo, hi) = (range.low()[k], range.high()[k]);
+                    *out = lo + 0.5 * (a.clamp(-1.0, 1.0) + 1.0) * (hi - lo);
+                }
+            }
+        }
+        let result = self.step_joints(&joint_action);
+        self.joint_action = joint_action;
+        result
+    }
+
+    fn action_space(&self) -> &BoxSpace {
+        &self.action_space
+    }
+    fn action_space_mut(&mut self) -> &mut BoxSpace {
+        &mut self.action_space
+    }
+    fn observation_space(&self) -> &BoxSpace {
+        &self.observation_space
+    }
+    fn metadata(&self) -> Metadata {
+        Metadata {
+            render_modes: vec![RenderMode::None, RenderMode::RgbArray],
+            render_fps: 1.0 / (self.config.timestep * self.config.frame_skip as f64),
+        }
+    }
+    fn render(&mut self) -> Result<Option<RgbImage>, EnvError> {
+        if self.config.render_mode == RenderMode::None {
+            return Ok(None);
+        }
+        Ok(Some(render(&self.camera(), &self.primitives())))
+    }
+    fn id(&self) -> &str {
+        &self.id
+    }
+}
+
+impl PandaEnv {
+    /// One step with `action` in joint units (targets of the enabled joints).
+    fn step_joints(&mut self, action: &[f64]) -> Result<Step, EnvError> {
         let mut info = Info::new();
         let mut energy = 0.0;
         let mut blow_up = None;
@@ -614,7 +677,8 @@ impl Env for PandaEnv {
                 }
             }
             None => {
-                let clipped = self.action_space.clip(action);
+                let joint_space = self.action_range.as_ref().unwrap_or(&self.action_space);
+                let clipped = joint_space.clip(action);
                 self.mask
                     .expand(&clipped, self.model.rest_pose(), &mut self.q)?;
                 self.tau = self.holding_torques()?;
@@ -634,7 +698,8 @@ impl Env for PandaEnv {
                 .map(|k| (gripper[k] - self.target[k]).powi(2))
                 .sum::<f64>()
                 .sqrt();
-            info.number("distance", d);
+            info.number("distance", d)
+                .flag("is_success", d < super::SUCCESS_DISTANCE);
             d
         } else {
             0.0
@@ -671,33 +736,6 @@ impl Env for PandaEnv {
         })
     }
 
-    fn action_space(&self) -> &BoxSpace {
-        &self.action_space
-    }
-    fn action_space_mut(&mut self) -> &mut BoxSpace {
-        &mut self.action_space
-    }
-    fn observation_space(&self) -> &BoxSpace {
-        &self.observation_space
-    }
-    fn metadata(&self) -> Metadata {
-        Metadata {
-            render_modes: vec![RenderMode::None, RenderMode::RgbArray],
-            render_fps: 1.0 / (self.config.timestep * self.config.frame_skip as f64),
-        }
-    }
-    fn render(&mut self) -> Result<Option<RgbImage>, EnvError> {
-        if self.config.render_mode == RenderMode::None {
-            return Ok(None);
-        }
-        Ok(Some(render(&self.camera(), &self.primitives())))
-    }
-    fn id(&self) -> &str {
-        &self.id
-    }
-}
-
-impl PandaEnv {
     /// The camera of `rgb_array` rendering (config keys `camera_eye`, `camera_target`,
     /// `width`, `height`).
     pub fn camera(&self) -> Camera {

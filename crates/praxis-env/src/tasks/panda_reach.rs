@@ -20,6 +20,7 @@ use praxis_sim::{
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use super::SUCCESS_DISTANCE;
 use crate::config_value::ConfigValue;
 use crate::env::check_action;
 use crate::render::{Camera, Primitive, render};
@@ -31,8 +32,6 @@ pub const REACH_NEUTRAL: [f64; 7] = [0.0, 0.41, 0.0, -1.85, 0.0, 2.26, 0.79];
 pub const REACH_GOAL_CENTRE: [f64; 3] = [0.6, 0.0, 0.15];
 /// Half extents of the goal box (m).
 pub const REACH_GOAL_HALF: [f64; 3] = [0.15, 0.15, 0.15];
-/// Distance to the goal that counts as reached (m).
-pub const SUCCESS_DISTANCE: f64 = 0.05;
 /// End-effector displacement per unit action (m).
 pub const REACH_ACTION_SCALE: f64 = 0.05;
 

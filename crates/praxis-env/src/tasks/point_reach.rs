@@ -85,12 +85,14 @@ impl Env for PointReach {
             *p = (*p + 0.1 * a.clamp(-1.0, 1.0)).clamp(-1.0, 1.0);
         }
         let d = self.distance();
-        let terminated = d < 0.05;
+        let terminated = d < super::SUCCESS_DISTANCE;
         if terminated {
             self.ready = false;
         }
         let mut info = Info::new();
-        info.number("distance", d).number("reward_distance", -d);
+        info.number("distance", d)
+            .number("reward_distance", -d)
+            .flag("is_success", terminated);
         Ok(Step {
             obs: self.obs(),
             reward: -d,

@@ -222,6 +222,19 @@ impl IkController {
         }
     }
 
+    /// The full joint vectors the controller commands for a batch of targets (one forward
+    /// pass).
+    pub fn solve_batch(&self, targets: &[[f64; 3]]) -> Vec<Vec<f64>> {
+        let mut out = Vec::with_capacity(targets.len());
+        self.joints_with(
+            self.net.params(),
+            targets,
+            &mut Workspace::default(),
+            &mut out,
+        );
+        out
+    }
+
     /// The full joint vector the controller commands for one target.
     pub fn solve(&self, target: [f64; 3]) -> Vec<f64> {
         let mut out = Vec::with_capacity(1);
@@ -250,6 +263,28 @@ impl IkController {
         );
         praxis_report::write_atomic(&dir.join("controller.txt"), text.as_bytes())?;
         Ok(())
+    }
+
+    /// Load a trained controller from a run folder or its `model/` folder; the robot is the
+    /// one `controller.txt` names (a bundled robot or a URDF path).
+    pub fn load_run(path: &Path) -> Result<IkController, IkLearnError> {
+        let dir = if path.join("model").is_dir() {
+            path.join("model")
+        } else {
+            path.to_owned()
+        };
+        let file = dir.join("controller.txt");
+        let text = std::fs::read_to_string(&file).map_err(|e| IkLearnError::BadModel {
+            path: file.clone(),
+            why: format!("not a trained IK model: {e}"),
+        })?;
+        let robot = text
+            .lines()
+            .find_map(|l| l.strip_prefix("robot = "))
+            .unwrap_or("panda")
+            .trim();
+        let model = praxis_robot::bundled::load(robot)?;
+        Self::load(&model, &dir)
     }
 
     /// Load a controller saved by [`IkController::save`] for `model`.

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use praxis_nn::{Activation, Mlp, Workspace};
 
-use super::PpoError;
+use super::{PpoConfig, PpoError};
 
 /// Actor, log std and critic.
 #[derive(Debug, Clone, PartialEq)]
@@ -134,6 +134,37 @@ impl ActorCritic {
             (bounds.join("\n") + "\n").as_bytes(),
         )?;
         Ok(())
+    }
+
+    /// Load a trained policy and its run's config from a run folder (its `policy/`) or from a
+    /// policy folder inside a run (`policy/` or `checkpoint/`, whose parent holds
+    /// `config.txt`). A run folder without `policy/` (still training, or stopped early) is
+    /// an error that points at its checkpoint.
+    pub fn load_run(path: &Path) -> Result<(PpoConfig, ActorCritic), PpoError> {
+        let (run, policy_dir) = if path.join("policy").is_dir() {
+            (path.to_owned(), path.join("policy"))
+        } else if path.join("config.txt").is_file() {
+            return Err(PpoError::BadPolicy {
+                path: path.to_owned(),
+                why: format!(
+                    "a run folder without policy/ (a run still training, or stopped before its \
+                     end); evaluate its checkpoint, {}",
+                    path.join("checkpoint").display()
+                ),
+            });
+        } else {
+            (
+                path.parent().map(Path::to_path_buf).unwrap_or_default(),
+                path.to_owned(),
+            )
+        };
+        let config_path = run.join("config.txt");
+        let text = std::fs::read_to_string(&config_path).map_err(|e| PpoError::BadPolicy {
+            path: config_path.clone(),
+            why: format!("not a PPO run folder: {e}"),
+        })?;
+        let config = PpoConfig::parse(&text, &config_path)?;
+        Ok((config, ActorCritic::load(&policy_dir)?))
     }
 
     /// Load what [`ActorCritic::save`] wrote.

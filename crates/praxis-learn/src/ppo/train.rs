@@ -31,7 +31,7 @@ use super::loss::{clipped_surrogate, entropy, log_prob};
 use super::{ActorCritic, PpoConfig, PpoError};
 
 /// Success: the episode's final distance (`info["distance"]`) is below this (m).
-pub const SUCCESS_DISTANCE: f64 = 0.05;
+pub use praxis_env::tasks::SUCCESS_DISTANCE;
 
 /// One row of `metrics.csv`.
 /// Columns of `episodes.csv`: one row per finished training episode, in the order the

@@ -1,6 +1,6 @@
 //! Robots compiled into praxis, so every command works from any folder.
 
-use crate::{RobotModel, UrdfSource};
+use crate::{ModelError, RobotModel, UrdfSource};
 
 /// The bundled Panda URDF text (see the comment at its top for where each number comes from).
 pub const PANDA_URDF: &str = include_str!("panda.urdf");
@@ -120,6 +120,21 @@ pub fn by_name(name: &str) -> Option<RobotModel> {
         "pitcher" => Some(pitcher()),
         _ => None,
     }
+}
+
+/// A bundled robot by name, or else the URDF file at that path.
+pub fn load(spec: &str) -> Result<RobotModel, ModelError> {
+    if let Some(m) = by_name(spec) {
+        return Ok(m);
+    }
+    let path = std::path::Path::new(spec);
+    if !path.exists() {
+        return Err(ModelError::UnknownRobot {
+            spec: spec.to_owned(),
+            known: NAMES.join(", "),
+        });
+    }
+    RobotModel::from_urdf_file(path)
 }
 
 #[cfg(test)]

@@ -85,11 +85,13 @@ fn generate(a: GenerateArgs) -> Result<()> {
     let mut builder = GeneratorBuilder::new(&model)
         .dof(&a.dof)
         .samples(a.samples)
-        .chunk(a.chunk.unwrap_or(if a.energy { 64 } else { 4096 }))
         .seed(a.seed)
         .energy(a.energy.then(EnergyConfig::default));
     if let Some(w) = a.workers {
         builder = builder.workers(w);
+    }
+    if let Some(c) = a.chunk {
+        builder = builder.chunk(c);
     }
     let generator = builder.build()?;
     let bar = super::progress_bar(a.samples, "samples");

@@ -7,7 +7,9 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand};
 use praxis_env::render::GifRecorder;
-use praxis_env::{Env, REGISTRY, ResetOptions, VectorEnv, make, parse_pairs};
+use praxis_env::{
+    Env, InfoValue, REGISTRY, ResetOptions, TransitionKind, VectorEnv, make, parse_pairs,
+};
 
 /// Environment subcommands.
 #[derive(Debug, Subcommand)]
@@ -16,8 +18,33 @@ pub enum EnvCommand {
     List,
     /// Run episodes with a simple policy and report returns (optionally record a GIF).
     Run(RunArgs),
+    /// Drive an env with actions from a CSV file and write every state it passes through.
+    Replay(ReplayArgs),
     /// Measure physics steps/s, env steps/s (dynamic and reset-based) and vector-env scaling.
     Bench(BenchArgs),
+}
+
+/// Arguments of `env replay`.
+#[derive(Debug, Args)]
+pub struct ReplayArgs {
+    /// The environment id (see `praxis env list`).
+    pub id: String,
+    /// Actions, one row per step, one column per action dimension (a header row is
+    /// allowed). An episode that ends is reset (continuing the seed's stream) before the
+    /// next row.
+    #[arg(long, value_name = "FILE.csv")]
+    pub actions: PathBuf,
+    /// Seed of the first reset.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Environment config as key=value (repeatable).
+    #[arg(long = "config", value_name = "KEY=VALUE")]
+    pub config: Vec<String>,
+    /// Write the trace here instead of standard output: one row per reset or step with
+    /// `kind, action, reward, terminated, truncated, obs_0…`, then every numeric or flag
+    /// `info` key as `info.KEY` (empty where a row lacks it).
+    #[arg(long, value_name = "FILE.csv")]
+    pub out: Option<PathBuf>,
 }
 
 /// A policy that needs no learning.
@@ -70,8 +97,88 @@ pub fn run(cmd: EnvCommand) -> Result<()> {
     match cmd {
         EnvCommand::List => list(),
         EnvCommand::Run(a) => run_episodes(&a),
+        EnvCommand::Replay(a) => replay(&a),
         EnvCommand::Bench(a) => bench(&a),
     }
+}
+
+/// Read a CSV of numbers: one row of `width` values per line, an optional header row.
+fn read_actions(path: &std::path::Path, width: usize) -> Result<Vec<Vec<f64>>> {
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .trim(csv::Trim::All)
+        .from_path(path)
+        .with_context(|| format!("cannot read {}", path.display()))?;
+    let mut rows = Vec::new();
+    for (n, record) in reader.records().enumerate() {
+        let record = record.with_context(|| format!("{}", path.display()))?;
+        let line = record.position().map_or(n + 1, |p| p.line() as usize);
+        let at = || format!("{}:{line}", path.display());
+        if n == 0 && record.iter().any(|f| f.parse::<f64>().is_err()) {
+            continue; // header row
+        }
+        if record.len() != width {
+            bail!("{}: {} values, the action space has {width}", at(), record.len());
+        }
+        let row = record
+            .iter()
+            .enumerate()
+            .map(|(k, f)| match f.parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                _ => Err(anyhow::anyhow!("{}: value {} ('{f}') is not a finite number", at(), k + 1)),
+            })
+            .collect::<Result<Vec<_>>>()?;
+        rows.push(row);
+    }
+    Ok(rows)
+}
+
+fn replay(a: &ReplayArgs) -> Result<()> {
+    let config = parse_pairs(&a.config)?;
+    let mut env = make(&a.id, &config)?;
+    let actions = read_actions(&a.actions, env.action_space().dim())?;
+    let trace = praxis_env::replay(env.as_mut(), Some(a.seed), &actions)?;
+    let mut keys = std::collections::BTreeSet::new();
+    for t in &trace {
+        for (k, v) in &t.info.0 {
+            if matches!(v, InfoValue::Number(_) | InfoValue::Flag(_)) {
+                keys.insert(k.clone());
+            }
+        }
+    }
+    let sink: Box<dyn Write> = match &a.out {
+        Some(p) => Box::new(
+            std::fs::File::create(p).with_context(|| format!("cannot create {}", p.display()))?,
+        ),
+        None => Box::new(std::io::stdout().lock()),
+    };
+    let mut w = csv::Writer::from_writer(sink);
+    let mut header = vec!["kind".to_owned(), "action".into(), "reward".into()];
+    header.extend(["terminated".into(), "truncated".into()]);
+    header.extend((0..env.observation_space().dim()).map(|i| format!("obs_{i}")));
+    header.extend(keys.iter().map(|k| format!("info.{k}")));
+    w.write_record(&header)?;
+    for t in &trace {
+        let mut row = vec![
+            match t.kind {
+                TransitionKind::Reset => "reset".to_owned(),
+                TransitionKind::Step => "step".to_owned(),
+            },
+            t.action_index.to_string(),
+            t.reward.to_string(),
+            t.terminated.to_string(),
+            t.truncated.to_string(),
+        ];
+        row.extend(t.obs.iter().map(f64::to_string));
+        row.extend(keys.iter().map(|k| match t.info.0.get(k) {
+            Some(InfoValue::Number(v)) => v.to_string(),
+            Some(InfoValue::Flag(b)) => b.to_string(),
+            _ => String::new(),
+        }));
+        w.write_record(&row)?;
+    }
+    w.flush()?;
+    Ok(())
 }
 
 fn list() -> Result<()> {

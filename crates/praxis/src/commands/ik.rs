@@ -263,29 +263,9 @@ fn train(a: TrainArgs) -> Result<()> {
     Ok(())
 }
 
-fn model_dir(p: &Path) -> PathBuf {
-    if p.join("model").is_dir() {
-        p.join("model")
-    } else {
-        p.to_owned()
-    }
-}
-
-/// Load a trained controller from a run folder or its model/ folder; the robot is the one
-/// `controller.txt` names.
+/// Load a trained controller from a run folder or its model/ folder.
 pub fn load(p: &Path) -> Result<IkController> {
-    let dir = model_dir(p);
-    let path = dir.join("controller.txt");
-    let text = std::fs::read_to_string(&path)
-        .with_context(|| format!("{}: not a trained IK model", path.display()))?;
-    let robot = text
-        .lines()
-        .find_map(|l| l.strip_prefix("robot = "))
-        .unwrap_or("panda")
-        .trim()
-        .to_owned();
-    let model = super::robot::load_robot(&robot)?;
-    Ok(IkController::load(&model, &dir)?)
+    Ok(IkController::load_run(p)?)
 }
 
 fn eval(a: EvalArgs) -> Result<()> {

@@ -200,23 +200,15 @@ fn train(a: TrainArgs) -> Result<()> {
 }
 
 fn eval(a: EvalArgs) -> Result<()> {
-    let (run, policy_dir) = if a.policy.join("policy").is_dir() {
-        (a.policy.clone(), a.policy.join("policy"))
-    } else if a.policy.join("config.txt").is_file() {
+    if !a.policy.join("policy").is_dir() && a.policy.join("config.txt").is_file() {
         bail!(
             "{}: a run folder without policy/ (a run still training, or stopped before its \
              end); evaluate its checkpoint with --policy {}",
             a.policy.display(),
             a.policy.join("checkpoint").display()
         );
-    } else {
-        (
-            a.policy.parent().map(Path::to_path_buf).unwrap_or_default(),
-            a.policy.clone(),
-        )
-    };
-    let config = read_config(&run)?;
-    let ac = ActorCritic::load(&policy_dir)?;
+    }
+    let (config, ac) = ActorCritic::load_run(&a.policy)?;
     let mut env_config = config.env_config.clone();
     if a.record.is_some() {
         env_config.push(("render_mode".into(), "rgb_array".into()));

@@ -1,7 +1,7 @@
 //! `praxis robot …`: inspect robot models, forward and inverse kinematics, collision checks.
 
 use std::io::{BufWriter, Write};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, Result, anyhow, bail};
@@ -147,17 +147,7 @@ pub fn run(cmd: RobotCommand) -> Result<()> {
 
 /// Load a bundled robot by name or a URDF file.
 pub fn load_robot(spec: &str) -> Result<RobotModel> {
-    if let Some(m) = bundled::by_name(spec) {
-        return Ok(m);
-    }
-    let path = Path::new(spec);
-    if !path.exists() {
-        bail!(
-            "unknown robot '{spec}': not a bundled robot ({}) and no such URDF file",
-            bundled::NAMES.join(", ")
-        );
-    }
-    Ok(RobotModel::from_urdf_file(path)?)
+    Ok(bundled::load(spec)?)
 }
 
 fn dof_mask(model: &RobotModel, dof: &Option<Vec<String>>) -> Result<DofMask> {

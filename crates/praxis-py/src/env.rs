@@ -1,0 +1,254 @@
+//! One environment of the registry, stepped from Python.
+
+use std::sync::Mutex;
+
+use numpy::{PyArray1, PyArray3, PyArrayMethods, PyReadonlyArray1};
+use praxis_env::{Env, RenderMode, ResetOptions};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+
+use crate::convert::info_dict;
+use crate::{env_err, guard, value_err};
+
+/// The registry as `(id, description, max_episode_steps)` tuples.
+#[pyfunction]
+pub fn registry() -> Vec<(String, String, Option<usize>)> {
+    praxis_env::REGISTRY
+        .iter()
+        .map(|s| {
+            (
+                s.id.to_owned(),
+                s.description.to_owned(),
+                s.max_episode_steps,
+            )
+        })
+        .collect()
+}
+
+/// Build env `id` from `key=value` pairs, without its time limit (the Python side applies
+/// Gymnasium's `TimeLimit`) unless `max_episode_steps` is among the pairs.
+pub(crate) fn make_env(
+    id: &str,
+    config: &[(String, String)],
+) -> Result<Box<dyn Env>, praxis_env::EnvError> {
+    let mut pairs = config.to_vec();
+    if !pairs.iter().any(|(k, _)| k == "max_episode_steps") {
+        pairs.push(("max_episode_steps".into(), "0".into()));
+    }
+    praxis_env::make(id, &pairs)
+}
+
+/// Reset options from a Gymnasium `options` dict (`target`, `initial_joints`,
+/// `initial_velocities`); an unknown key is a `ValueError` naming it.
+pub(crate) fn reset_options(options: Option<&Bound<'_, PyDict>>) -> PyResult<ResetOptions> {
+    let mut o = ResetOptions::default();
+    let Some(d) = options else {
+        return Ok(o);
+    };
+    for (k, v) in d.iter() {
+        let key: String = k.extract()?;
+        let numbers = |what: &str| -> PyResult<Vec<f64>> {
+            let x: Vec<f64> = v
+                .extract()
+                .map_err(|_| value_err(format!("options['{what}']: expected a list of numbers")))?;
+            if x.iter().any(|e| !e.is_finite()) {
+                return Err(value_err(format!("options['{what}']: values must be finite")));
+            }
+            Ok(x)
+        };
+        match key.as_str() {
+            "target" => {
+                let t = numbers("target")?;
+                o.target = Some(
+                    t.try_into()
+                        .map_err(|_| value_err("options['target']: expected 3 numbers (x, y, z)"))?,
+                );
+            }
+            "initial_joints" => o.initial_joints = Some(numbers("initial_joints")?),
+            "initial_velocities" => o.initial_velocities = Some(numbers("initial_velocities")?),
+            other => {
+                return Err(value_err(format!(
+                    "unknown reset option '{other}' (known: target, initial_joints, initial_velocities)"
+                )));
+            }
+        }
+    }
+    Ok(o)
+}
+
+/// A praxis environment (`praxis._praxis.Env(id, config)`); `praxis.PraxisEnv` is the
+/// Gymnasium class around it.
+#[pyclass(name = "Env", module = "praxis._praxis")]
+pub struct PyEnv {
+    env: Mutex<Option<Box<dyn Env>>>,
+    id: String,
+    obs_low: Vec<f64>,
+    obs_high: Vec<f64>,
+    act_low: Vec<f64>,
+    act_high: Vec<f64>,
+    render_modes: Vec<String>,
+    render_fps: f64,
+}
+
+impl PyEnv {
+    fn with_env<T>(&self, f: impl FnOnce(&mut dyn Env) -> PyResult<T>) -> PyResult<T> {
+        let mut g = self
+            .env
+            .lock()
+            .map_err(|_| crate::PraxisError::new_err("the environment is poisoned"))?;
+        match g.as_mut() {
+            Some(e) => f(e.as_mut()),
+            None => Err(crate::PraxisError::new_err(format!(
+                "{}: the environment is closed",
+                self.id
+            ))),
+        }
+    }
+}
+
+#[pymethods]
+impl PyEnv {
+    /// Create env `id` from `(key, value)` string pairs.
+    #[new]
+    fn new(id: &str, config: Vec<(String, String)>) -> PyResult<Self> {
+        guard(|| {
+            let env = make_env(id, &config).map_err(env_err)?;
+            let meta = env.metadata();
+            Ok(PyEnv {
+                id: id.to_owned(),
+                obs_low: env.observation_space().low().to_vec(),
+                obs_high: env.observation_space().high().to_vec(),
+                act_low: env.action_space().low().to_vec(),
+                act_high: env.action_space().high().to_vec(),
+                render_modes: meta
+                    .render_modes
+                    .iter()
+                    .filter(|m| **m != RenderMode::None)
+                    .map(|m| m.as_str().to_owned())
+                    .collect(),
+                render_fps: meta.render_fps,
+                env: Mutex::new(Some(env)),
+            })
+        })
+    }
+
+    /// The registered id.
+    #[getter]
+    fn id(&self) -> &str {
+        &self.id
+    }
+
+    /// `(low, high)` of the observation space.
+    #[getter]
+    fn observation_bounds<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
+        (
+            PyArray1::from_slice(py, &self.obs_low),
+            PyArray1::from_slice(py, &self.obs_high),
+        )
+    }
+
+    /// `(low, high)` of the action space.
+    #[getter]
+    fn action_bounds<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
+        (
+            PyArray1::from_slice(py, &self.act_low),
+            PyArray1::from_slice(py, &self.act_high),
+        )
+    }
+
+    /// Render modes other than none (`["rgb_array"]` or `[]`).
+    #[getter]
+    fn render_modes(&self) -> Vec<String> {
+        self.render_modes.clone()
+    }
+
+    /// Frames per second of rendered episodes.
+    #[getter]
+    fn render_fps(&self) -> f64 {
+        self.render_fps
+    }
+
+    /// Start an episode: `seed` re-seeds the env, `None` continues its stream. Returns
+    /// `(obs, info)`.
+    #[pyo3(signature = (seed=None, options=None))]
+    fn reset<'py>(
+        &self,
+        py: Python<'py>,
+        seed: Option<u64>,
+        options: Option<&Bound<'py, PyDict>>,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        guard(|| {
+            let options = reset_options(options)?;
+            let (obs, info) = py.detach(|| {
+                self.with_env(|e| e.reset(seed, &options).map_err(env_err))
+            })?;
+            PyTuple::new(
+                py,
+                [
+                    PyArray1::from_vec(py, obs).into_any(),
+                    info_dict(py, &info)?.into_any(),
+                ],
+            )
+        })
+    }
+
+    /// Apply an action (`float64`, the action space's length). Returns
+    /// `(obs, reward, terminated, truncated, info)`.
+    fn step<'py>(
+        &self,
+        py: Python<'py>,
+        action: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        guard(|| {
+            let a = action.as_slice().map_err(|e| value_err(e.to_string()))?.to_vec();
+            let s = py.detach(|| self.with_env(|e| e.step(&a).map_err(env_err)))?;
+            PyTuple::new(
+                py,
+                [
+                    PyArray1::from_vec(py, s.obs).into_any(),
+                    s.reward.into_pyobject(py)?.into_any(),
+                    pyo3::types::PyBool::new(py, s.terminated).to_owned().into_any(),
+                    pyo3::types::PyBool::new(py, s.truncated).to_owned().into_any(),
+                    info_dict(py, &s.info)?.into_any(),
+                ],
+            )
+        })
+    }
+
+    /// The current frame as an `H × W × 3` `uint8` array, or `None` without a render mode.
+    fn render<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyArray3<u8>>>> {
+        guard(|| {
+            let img = py.detach(|| self.with_env(|e| e.render().map_err(env_err)))?;
+            match img {
+                None => Ok(None),
+                Some(img) => {
+                    let flat = PyArray1::from_vec(py, img.data);
+                    Ok(Some(flat.reshape([img.height, img.width, 3])?))
+                }
+            }
+        })
+    }
+
+    /// Free the environment; later calls raise. Closing twice is allowed.
+    fn close(&self) -> PyResult<()> {
+        let mut g = self
+            .env
+            .lock()
+            .map_err(|_| crate::PraxisError::new_err("the environment is poisoned"))?;
+        if let Some(mut e) = g.take() {
+            e.close();
+        }
+        Ok(())
+    }
+
+    /// `<praxis._praxis.Env ID>`.
+    fn __repr__(&self) -> String {
+        format!("<praxis._praxis.Env {}>", self.id)
+    }
+}

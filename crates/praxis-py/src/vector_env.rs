@@ -1,0 +1,253 @@
+//! Many environments stepped together in Rust (rayon, the GIL released), their results
+//! written into preallocated NumPy arrays.
+
+use std::sync::Mutex;
+
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
+use praxis_env::{AutoresetMode, VectorEnv, VectorStep};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+
+use crate::convert::{add_info, fill};
+use crate::env::make_env;
+use crate::{env_err, guard, value_err};
+
+struct Inner {
+    envs: VectorEnv,
+    step: VectorStep,
+}
+
+/// `num_envs` copies of one registered env (`praxis._praxis.VectorEnv(id, config,
+/// num_envs, same_step)`); `praxis.PraxisVectorEnv` is the Gymnasium class around it.
+///
+/// `step` and `reset` return the same observation, reward and flag arrays every call,
+/// overwritten in place (copy them to keep them); the info dict is new each call.
+#[pyclass(name = "VectorEnv", module = "praxis._praxis")]
+pub struct PyVectorEnv {
+    inner: Mutex<Inner>,
+    num_envs: usize,
+    obs_dim: usize,
+    act_dim: usize,
+    same_step: bool,
+    obs: Py<PyArray2<f64>>,
+    rewards: Py<PyArray1<f64>>,
+    terminated: Py<PyArray1<bool>>,
+    truncated: Py<PyArray1<bool>>,
+}
+
+impl PyVectorEnv {
+    fn lock(&self) -> PyResult<std::sync::MutexGuard<'_, Inner>> {
+        self.inner
+            .lock()
+            .map_err(|_| crate::PraxisError::new_err("the vector environment is poisoned"))
+    }
+
+    fn write_obs(&self, py: Python<'_>, obs: &[f64]) -> PyResult<()> {
+        let a = self.obs.bind(py);
+        let mut w = a.readwrite();
+        w.as_slice_mut()
+            .map_err(|e| crate::PraxisError::new_err(e.to_string()))?
+            .copy_from_slice(obs);
+        Ok(())
+    }
+}
+
+#[pymethods]
+impl PyVectorEnv {
+    /// `num_envs` envs `id` built from `(key, value)` pairs; `same_step` chooses same-step
+    /// autoreset (default next-step). `max_episode_steps` among the pairs sets the time
+    /// limit (Rust's `TimeLimit`, applied to each env).
+    #[new]
+    #[pyo3(signature = (id, config, num_envs, same_step=false))]
+    fn new(
+        py: Python<'_>,
+        id: &str,
+        config: Vec<(String, String)>,
+        num_envs: usize,
+        same_step: bool,
+    ) -> PyResult<Self> {
+        guard(|| {
+            if num_envs == 0 {
+                return Err(value_err("num_envs must be at least 1"));
+            }
+            let envs = VectorEnv::new(num_envs, |_| make_env(id, &config))
+                .map_err(env_err)?
+                .with_autoreset(
+                if same_step {
+                    AutoresetMode::SameStep
+                } else {
+                    AutoresetMode::NextStep
+                },
+            );
+            let (obs_dim, act_dim) = (envs.obs_dim(), envs.act_dim());
+            Ok(PyVectorEnv {
+                inner: Mutex::new(Inner {
+                    envs,
+                    step: VectorStep::default(),
+                }),
+                num_envs,
+                obs_dim,
+                act_dim,
+                same_step,
+                obs: PyArray2::zeros(py, [num_envs, obs_dim], false).unbind(),
+                rewards: PyArray1::zeros(py, num_envs, false).unbind(),
+                terminated: PyArray1::from_vec(py, vec![false; num_envs]).unbind(),
+                truncated: PyArray1::from_vec(py, vec![false; num_envs]).unbind(),
+            })
+        })
+    }
+
+    /// Number of envs.
+    #[getter]
+    fn num_envs(&self) -> usize {
+        self.num_envs
+    }
+
+    /// Whether autoreset happens within the ending step.
+    #[getter]
+    fn same_step(&self) -> bool {
+        self.same_step
+    }
+
+    /// Reset every env; env `i` gets `seeds[i]` (`None`: it continues its stream).
+    /// Returns `(obs, infos)`.
+    fn reset<'py>(
+        &self,
+        py: Python<'py>,
+        seeds: Vec<Option<u64>>,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        guard(|| {
+            let (obs, infos) = py.detach(|| {
+                let mut g = self.lock()?;
+                g.envs.reset_each(&seeds).map_err(env_err)
+            })?;
+            self.write_obs(py, &obs)?;
+            let d = PyDict::new(py);
+            for (i, info) in infos.iter().enumerate() {
+                add_info(py, &d, info, i, self.num_envs)?;
+            }
+            fill(self.rewards.bind(py), &vec![0.0; self.num_envs])?;
+            fill(self.terminated.bind(py), &vec![false; self.num_envs])?;
+            fill(self.truncated.bind(py), &vec![false; self.num_envs])?;
+            PyTuple::new(py, [self.obs.bind(py).clone().into_any(), d.into_any()])
+        })
+    }
+
+    /// Step every env with `actions` (`num_envs × act_dim`, `float64`). Returns
+    /// `(obs, rewards, terminated, truncated, infos)`.
+    ///
+    /// `infos` is Gymnasium's merged dict (an array per key and a `_key` mask); in
+    /// same-step mode it holds `final_obs` and `final_info` for the envs that ended (with
+    /// `_final_obs`, `_final_info` masks) and the other keys come from their reset. With
+    /// `per_env=True` it is instead a list of one dict per env (the step's info; an env
+    /// that ended in same-step mode has its last observation under `final_obs`), as
+    /// Stable-Baselines3's vector envs report them.
+    #[pyo3(signature = (actions, per_env=false))]
+    fn step<'py>(
+        &self,
+        py: Python<'py>,
+        actions: PyReadonlyArray2<'py, f64>,
+        per_env: bool,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        guard(|| {
+            let shape = actions.shape();
+            if shape != [self.num_envs, self.act_dim] {
+                return Err(value_err(format!(
+                    "actions have shape {shape:?}, expected ({}, {})",
+                    self.num_envs, self.act_dim
+                )));
+            }
+            let a = actions
+                .as_slice()
+                .map_err(|e| value_err(e.to_string()))?
+                .to_vec();
+            let mut g = self.lock()?;
+            let inner = &mut *g;
+            py.detach(|| inner.envs.step_into(&a, &mut inner.step))
+                .map_err(env_err)?;
+            let s = &inner.step;
+            self.write_obs(py, &s.obs)?;
+            fill(self.rewards.bind(py), &s.rewards)?;
+            fill(self.terminated.bind(py), &s.terminated)?;
+            fill(self.truncated.bind(py), &s.truncated)?;
+            let n = self.num_envs;
+            if per_env {
+                let list = pyo3::types::PyList::empty(py);
+                for i in 0..n {
+                    let d = crate::convert::info_dict(py, &s.infos[i])?;
+                    if let Some(last) = &s.final_obs[i] {
+                        d.set_item("final_obs", PyArray1::from_slice(py, last))?;
+                    }
+                    list.append(d)?;
+                }
+                return PyTuple::new(
+                    py,
+                    [
+                        self.obs.bind(py).clone().into_any(),
+                        self.rewards.bind(py).clone().into_any(),
+                        self.terminated.bind(py).clone().into_any(),
+                        self.truncated.bind(py).clone().into_any(),
+                        list.into_any(),
+                    ],
+                );
+            }
+            let d = PyDict::new(py);
+            let mut final_obs: Option<Bound<'py, PyAny>> = None;
+            let mut final_info: Option<Bound<'py, PyDict>> = None;
+            let np = py.import("numpy")?;
+            for i in 0..n {
+                match (&s.final_obs[i], &s.reset_infos[i]) {
+                    (Some(last), Some(reset_info)) => {
+                        let fo = match &final_obs {
+                            Some(a) => a.clone(),
+                            None => {
+                                let a = np.call_method1("full", (n, py.None(), "object"))?;
+                                final_obs = Some(a.clone());
+                                a
+                            }
+                        };
+                        fo.set_item(i, PyArray1::from_slice(py, last))?;
+                        let fi = final_info.get_or_insert_with(|| PyDict::new(py));
+                        add_info(py, fi, &s.infos[i], i, n)?;
+                        add_info(py, &d, reset_info, i, n)?;
+                    }
+                    _ => add_info(py, &d, &s.infos[i], i, n)?,
+                }
+            }
+            if let (Some(fo), Some(fi)) = (final_obs, final_info) {
+                let ended: Vec<bool> = s.final_obs.iter().map(Option::is_some).collect();
+                d.set_item("final_obs", fo)?;
+                d.set_item("_final_obs", PyArray1::from_vec(py, ended.clone()))?;
+                d.set_item("final_info", fi)?;
+                d.set_item("_final_info", PyArray1::from_vec(py, ended))?;
+            }
+            PyTuple::new(
+                py,
+                [
+                    self.obs.bind(py).clone().into_any(),
+                    self.rewards.bind(py).clone().into_any(),
+                    self.terminated.bind(py).clone().into_any(),
+                    self.truncated.bind(py).clone().into_any(),
+                    d.into_any(),
+                ],
+            )
+        })
+    }
+
+    /// Free the envs. Closing twice is allowed.
+    fn close(&self) -> PyResult<()> {
+        let mut g = self.lock()?;
+        for e in g.envs.envs_mut() {
+            e.close();
+        }
+        Ok(())
+    }
+
+    /// `<praxis._praxis.VectorEnv N × obs_dim>`.
+    fn __repr__(&self) -> String {
+        format!(
+            "<praxis._praxis.VectorEnv {} envs, obs {}, act {}>",
+            self.num_envs, self.obs_dim, self.act_dim
+        )
+    }
+}

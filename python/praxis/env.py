@@ -1,0 +1,108 @@
+"""praxis environments as Gymnasium environments.
+
+Every id of praxis's registry has a class here (``PandaReach-v0`` → ``PandaReach_v0``),
+registered with Gymnasium as ``praxis/<id>`` when ``praxis`` is imported. The env steps in
+Rust; this class only converts between Gymnasium's types and the native env.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Optional
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from . import _praxis
+from ._config import config_pairs
+
+_SEED_LIMIT = 2**63 - 1
+
+
+class PraxisEnv(gym.Env):
+    """A praxis environment (``praxis_id`` names it) with Gymnasium's contract.
+
+    * Keyword arguments are the env's config keys (``praxis env list`` and ``docs/python.md``
+      list them), typed as Python values: ``dof=["SHOULDER", "ELBOW"]``, ``timestep=0.02``,
+      ``observe_gripper=True``. An unknown key or a bad value raises ``ValueError`` naming it.
+    * Observations and actions are ``float64`` ``Box`` spaces: what the Rust env produces.
+    * ``reset(seed=s)`` re-seeds the env; later unseeded resets continue that stream. A first
+      reset without a seed draws one from ``self.np_random`` (seeded from OS entropy, as
+      Gymnasium does).
+    * ``reset(options=…)`` takes ``target`` (x, y, z), ``initial_joints`` and
+      ``initial_velocities`` where the task has them.
+    * Time limits are Gymnasium's ``TimeLimit``, applied by ``gymnasium.make`` (the id's
+      ``max_episode_steps``).
+    """
+
+    praxis_id: str = ""
+    metadata: dict[str, Any] = {"render_modes": [], "render_fps": 25.0}
+
+    def __init__(self, render_mode: Optional[str] = None, **config: Any) -> None:
+        if not self.praxis_id:
+            raise TypeError("use a registered subclass, e.g. gymnasium.make('praxis/PandaReach-v0')")
+        modes = type(self).metadata["render_modes"]
+        if render_mode is not None and render_mode not in modes:
+            raise ValueError(
+                f"{self.praxis_id}: render_mode={render_mode!r} is not supported (supported: {modes})"
+            )
+        pairs = config_pairs(config)
+        if render_mode is not None:
+            pairs.append(("render_mode", render_mode))
+        self._env = _praxis.Env(self.praxis_id, pairs)
+        self.render_mode = render_mode
+        self.metadata = {"render_modes": list(modes), "render_fps": float(self._env.render_fps)}
+        low, high = self._env.observation_bounds
+        self.observation_space = spaces.Box(low, high, dtype=np.float64)
+        low, high = self._env.action_bounds
+        self.action_space = spaces.Box(low, high, dtype=np.float64)
+        self._seeded = False
+
+    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+        super().reset(seed=seed)
+        if seed is None and not self._seeded:
+            seed = int(self.np_random.integers(0, _SEED_LIMIT))
+        if seed is not None:
+            if seed < 0:
+                raise ValueError(f"seed must be non-negative, got {seed}")
+            self._seeded = True
+        return self._env.reset(seed, options)
+
+    def step(self, action):
+        a = np.ascontiguousarray(action, dtype=np.float64).reshape(-1)
+        return self._env.step(a)
+
+    def render(self):
+        return self._env.render()
+
+    def close(self) -> None:
+        self._env.close()
+
+
+def _class_name(env_id: str) -> str:
+    return env_id.replace("-", "_")
+
+
+def _make_classes() -> dict[str, type]:
+    classes = {}
+    for env_id, description, _ in _praxis.registry():
+        probe = _praxis.Env(env_id, [])
+        meta = {"render_modes": list(probe.render_modes), "render_fps": float(probe.render_fps)}
+        probe.close()
+        name = _class_name(env_id)
+        classes[env_id] = type(
+            name,
+            (PraxisEnv,),
+            {
+                "praxis_id": env_id,
+                "metadata": meta,
+                "__module__": __name__,
+                "__qualname__": name,
+                "__doc__": f"praxis's {env_id}: {description}.",
+            },
+        )
+    return classes
+
+
+ENV_CLASSES: dict[str, type] = _make_classes()
+globals().update({cls.__name__: cls for cls in ENV_CLASSES.values()})

@@ -1,0 +1,131 @@
+"""Stable-Baselines3 on praxis without subprocesses: a ``VecEnv`` over the native vector env.
+
+    from stable_baselines3 import PPO
+    import praxis.sb3
+    venv = praxis.sb3.make_vec_env("PandaReach-v0", n_envs=4)
+    PPO("MlpPolicy", venv).learn(100_000)
+
+All sub-envs step in Rust with the GIL released. The adapter follows SB3's ``VecEnv``
+contract: same-step autoreset, ``info["terminal_observation"]`` and
+``info["TimeLimit.truncated"]``; ``info["is_success"]`` (where the task has success) feeds
+SB3's success-rate buffer. Needs ``stable-baselines3`` (``pip install praxis[sb3]``).
+"""
+
+from __future__ import annotations
+
+from typing import Any, Optional, Sequence
+
+import numpy as np
+from gymnasium import spaces
+from stable_baselines3.common.vec_env import VecMonitor
+from stable_baselines3.common.vec_env.base_vec_env import VecEnv
+
+from . import _praxis
+from ._config import config_pairs
+from .env import ENV_CLASSES
+
+
+def _praxis_id(env_id: str) -> str:
+    return env_id[len("praxis/"):] if env_id.startswith("praxis/") else env_id
+
+
+class PraxisVecEnv(VecEnv):
+    """``n_envs`` copies of praxis env ``env_id`` as one SB3 ``VecEnv``.
+
+    ``max_episode_steps`` defaults to the registry's limit; ``**config`` are the env's
+    config keys. Sub-env ``i`` gets seed ``seed + i`` from :meth:`seed`.
+    """
+
+    def __init__(
+        self,
+        env_id: str,
+        n_envs: int = 1,
+        max_episode_steps: Optional[int] = None,
+        **config: Any,
+    ) -> None:
+        env_id = _praxis_id(env_id)
+        if env_id not in ENV_CLASSES:
+            raise ValueError(f"unknown praxis env {env_id!r} (registered: {', '.join(ENV_CLASSES)})")
+        limit = max_episode_steps
+        if limit is None:
+            limit = next(m for i, _, m in _praxis.registry() if i == env_id)
+        pairs = config_pairs(config)
+        pairs.append(("max_episode_steps", str(int(limit or 0))))
+        self.praxis_id = env_id
+        self.render_mode = None
+        self._venv = _praxis.VectorEnv(env_id, pairs, int(n_envs), True)
+        probe = _praxis.Env(env_id, pairs)
+        observation_space = spaces.Box(*probe.observation_bounds, dtype=np.float64)
+        action_space = spaces.Box(*probe.action_bounds, dtype=np.float64)
+        probe.close()
+        self._actions: Optional[np.ndarray] = None
+        self._seeded = False
+        super().__init__(int(n_envs), observation_space, action_space)
+
+    def reset(self):
+        seeds = list(self._seeds)
+        if all(s is None for s in seeds) and not self._seeded:
+            base = int(np.random.randint(0, np.iinfo(np.uint32).max, dtype=np.uint32))
+            seeds = [base + i for i in range(self.num_envs)]
+        if any(s is not None for s in seeds):
+            self._seeded = True
+        obs, _ = self._venv.reset(seeds)
+        self.reset_infos = [{} for _ in range(self.num_envs)]
+        self._reset_seeds()
+        self._reset_options()
+        return obs.copy()
+
+    def step_async(self, actions: np.ndarray) -> None:
+        self._actions = np.ascontiguousarray(actions, dtype=np.float64).reshape(self.num_envs, -1)
+
+    def step_wait(self):
+        obs, rewards, terminated, truncated, infos = self._venv.step(self._actions, per_env=True)
+        for i, info in enumerate(infos):
+            info["TimeLimit.truncated"] = bool(truncated[i] and not terminated[i])
+            if "final_obs" in info:
+                info["terminal_observation"] = info.pop("final_obs")
+        dones = np.logical_or(terminated, truncated)
+        return obs.copy(), rewards.astype(np.float32), dones, infos
+
+    def close(self) -> None:
+        self._venv.close()
+
+    def _indices(self, indices) -> Sequence[int]:
+        if indices is None:
+            return range(self.num_envs)
+        if isinstance(indices, int):
+            return [indices]
+        return indices
+
+    def get_attr(self, attr_name: str, indices=None) -> list:
+        return [getattr(self, attr_name) for _ in self._indices(indices)]
+
+    def set_attr(self, attr_name: str, value: Any, indices=None) -> None:
+        raise AttributeError(f"praxis sub-envs have no settable attribute {attr_name!r}")
+
+    def env_method(self, method_name: str, *method_args, indices=None, **method_kwargs) -> list:
+        raise AttributeError(
+            f"praxis sub-envs run in Rust; {method_name!r} cannot be called on them"
+        )
+
+    def env_is_wrapped(self, wrapper_class, indices=None) -> list:
+        return [False for _ in self._indices(indices)]
+
+
+def make_vec_env(
+    env_id: str,
+    n_envs: int = 1,
+    seed: Optional[int] = None,
+    monitor: bool = True,
+    **config: Any,
+) -> VecEnv:
+    """SB3's ``make_vec_env`` for praxis: a :class:`PraxisVecEnv` (in a ``VecMonitor`` that
+    records episode returns and lengths, as SB3's own ``make_vec_env`` does with
+    ``Monitor``), seeded ``seed + i`` when ``seed`` is given."""
+    venv: VecEnv = PraxisVecEnv(env_id, n_envs, **config)
+    if seed is not None:
+        venv.seed(seed)
+    if monitor:
+        venv = VecMonitor(venv)
+    return venv
+

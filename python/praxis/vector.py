@@ -1,0 +1,131 @@
+"""A native vector env: ``gymnasium.make_vec("praxis/<id>", num_envs=N,
+vectorization_mode="vector_entry_point")``.
+
+All sub-envs step in Rust on rayon threads with the GIL released; observations, rewards
+and flags are written into arrays allocated once. Autoreset follows Gymnasium 1.x:
+``NEXT_STEP`` (default) or ``SAME_STEP`` (``final_obs`` / ``final_info`` in the infos).
+"""
+
+from __future__ import annotations
+
+from typing import Any, Optional, Sequence, Union
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from gymnasium.vector import AutoresetMode
+from gymnasium.vector.utils import batch_space
+
+from . import _praxis
+from ._config import config_pairs
+
+_SEED_LIMIT = 2**63 - 1
+
+
+class PraxisVectorEnv(gym.vector.VectorEnv):
+    """``num_envs`` copies of praxis env ``env_id`` stepped together in Rust.
+
+    Args:
+        env_id: a praxis id, e.g. ``"PandaReach-v0"`` (without the ``praxis/`` namespace).
+        num_envs: number of sub-envs.
+        max_episode_steps: the time limit of each sub-env (``None``: the registry's).
+        autoreset_mode: ``AutoresetMode.NEXT_STEP`` (default) or ``AutoresetMode.SAME_STEP``.
+        copy: return copies of the observation, reward and flag arrays. By default
+            (``False``) every ``step``/``reset`` returns the same arrays, overwritten by the
+            next call: copy what you keep.
+        **config: the env's config keys, as for ``gymnasium.make``.
+
+    Sub-env ``i`` is seeded ``seed + i`` by ``reset(seed=seed)``; a list of seeds gives one
+    per sub-env. Results do not depend on the number of threads.
+    """
+
+    def __init__(
+        self,
+        env_id: str,
+        num_envs: int = 1,
+        max_episode_steps: Optional[int] = None,
+        autoreset_mode: Union[str, AutoresetMode] = AutoresetMode.NEXT_STEP,
+        render_mode: Optional[str] = None,
+        copy: bool = False,
+        **config: Any,
+    ) -> None:
+        if render_mode is not None:
+            raise ValueError(
+                f"{env_id}: the native vector env does not render; use gymnasium.make for a single env"
+            )
+        mode = AutoresetMode(autoreset_mode)
+        if mode not in (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP):
+            raise ValueError(f"autoreset_mode={mode.value!r}: praxis supports NextStep and SameStep")
+        if not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
+            raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
+        pairs = config_pairs(config)
+        if max_episode_steps is not None:
+            pairs.append(("max_episode_steps", str(int(max_episode_steps))))
+        self._env = _praxis.VectorEnv(env_id, pairs, int(num_envs), mode == AutoresetMode.SAME_STEP)
+        self.praxis_id = env_id
+        self.num_envs = int(num_envs)
+        self.autoreset_mode = mode
+        self.render_mode = None
+        self._copy = copy
+        probe = _praxis.Env(env_id, pairs)
+        self.single_observation_space = spaces.Box(*probe.observation_bounds, dtype=np.float64)
+        self.single_action_space = spaces.Box(*probe.action_bounds, dtype=np.float64)
+        self.metadata = {
+            "render_modes": [],
+            "render_fps": float(probe.render_fps),
+            "autoreset_mode": mode,
+        }
+        probe.close()
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self._seeded = False
+        self._closed = False
+
+    def reset(
+        self,
+        *,
+        seed: Optional[Union[int, Sequence[Optional[int]]]] = None,
+        options: Optional[dict] = None,
+    ):
+        if options:
+            raise ValueError(
+                f"the native vector env takes no reset options, got {sorted(options)}"
+            )
+        if seed is None and not self._seeded:
+            seed = int(np.random.SeedSequence().generate_state(1, np.uint64)[0] % _SEED_LIMIT)
+        if seed is None:
+            seeds = [None] * self.num_envs
+        elif isinstance(seed, (int, np.integer)):
+            seeds = [int(seed) + i for i in range(self.num_envs)]
+        else:
+            seeds = [None if s is None else int(s) for s in seed]
+            if len(seeds) != self.num_envs:
+                raise ValueError(
+                    f"{len(seeds)} seeds for num_envs={self.num_envs}: pass one per sub-env"
+                )
+        if any(s is not None and s < 0 for s in seeds):
+            raise ValueError(f"seeds must be non-negative, got {seed}")
+        if any(s is not None for s in seeds):
+            self._seeded = True
+        obs, infos = self._env.reset(seeds)
+        return (obs.copy() if self._copy else obs), infos
+
+    def step(self, actions):
+        a = np.ascontiguousarray(actions, dtype=np.float64).reshape(self.num_envs, -1)
+        obs, rewards, terminated, truncated, infos = self._env.step(a)
+        if self._copy:
+            return obs.copy(), rewards.copy(), terminated.copy(), truncated.copy(), infos
+        return obs, rewards, terminated, truncated, infos
+
+    def close_extras(self, **kwargs: Any) -> None:
+        self._env.close()
+
+
+def vector_entry_point(env_id: str):
+    """The ``vector_entry_point`` Gymnasium registers for ``praxis/<env_id>``."""
+
+    def make(num_envs: int = 1, **kwargs: Any) -> PraxisVectorEnv:
+        return PraxisVectorEnv(env_id, num_envs=num_envs, **kwargs)
+
+    make.__name__ = f"make_vec_{env_id.replace('-', '_')}"
+    return make

@@ -1,0 +1,252 @@
+"""Every praxis env as a Gymnasium env: Gymnasium's checker, seeding, info, rendering,
+errors, and the same trajectories as the Rust env."""
+
+from __future__ import annotations
+
+import csv
+import io
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import praxis
+
+# The thesis's Panda envs take actions in radians (rad/s), not in [-1, 1]; Gymnasium's
+# checker recommends normalised actions for them, which `normalize_action=True` gives.
+NORMALIZE_HINT = "we recommend using a symmetric and normalized space"
+
+
+def checker_warnings(env) -> list:
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        check_env(env.unwrapped)
+    return [str(w.message) for w in caught]
+
+
+def test_every_registry_id_is_registered():
+    ids = [f"praxis/{i}" for i, _, _ in praxis._praxis.registry()]
+    assert ids == praxis.env_ids()
+    assert len(ids) >= 4
+    for gid in ids:
+        assert gid in gym.registry
+        assert gym.registry[gid].vector_entry_point is not None
+
+
+@pytest.mark.parametrize("gid", praxis.env_ids())
+def test_check_env_passes(gid):
+    found = checker_warnings(gym.make(gid))
+    if gid.startswith("praxis/PandaEnv") or gid.startswith("praxis/PandaTargetEnv"):
+        assert all(NORMALIZE_HINT in w for w in found), found
+        found = checker_warnings(gym.make(gid, normalize_action=True))
+    assert found == []
+
+
+@pytest.mark.parametrize(
+    "config",
+    [
+        {"sim": "dynamic", "control": "position"},
+        {"sim": "dynamic", "control": "velocity"},
+        {"sim": "reset-based", "control": "position"},
+        {"targets": "box"},
+        {"targets": "reachable", "dof": ["SHOULDER", "ELBOW"]},
+        {"dof": "SHOULDER,ELBOW", "observe_gripper": True, "reward": "distance-energy", "k": 0.5},
+    ],
+)
+def test_check_env_passes_for_panda_target_variants(config):
+    assert checker_warnings(gym.make("praxis/PandaTargetEnv-v0", normalize_action=True, **config)) == []
+
+
+def test_spaces_are_float64_boxes_with_the_env_bounds():
+    env = gym.make("praxis/PandaTargetEnv-v0", dof=["SHOULDER", "ELBOW"])
+    assert isinstance(env.observation_space, gym.spaces.Box)
+    assert env.observation_space.dtype == np.float64
+    assert env.action_space.dtype == np.float64
+    assert env.action_space.shape == (2,)
+    assert env.observation_space.shape == (7,)  # θ, τ of 2 joints + target
+    robot = praxis.Robot.panda()
+    lim = robot.limits[robot.dof_mask("SHOULDER,ELBOW")]
+    np.testing.assert_array_equal(env.action_space.low, lim[:, 0])
+    np.testing.assert_array_equal(env.action_space.high, lim[:, 1])
+    obs, _ = env.reset(seed=0)
+    assert obs.dtype == np.float64 and obs in env.observation_space
+
+
+def test_typed_config_keywords():
+    a = gym.make("praxis/PandaReach-v0", timestep=0.01, frame_skip=4, terminate_on_success=False)
+    b = gym.make("praxis/PandaReach-v0", timestep="0.01", frame_skip="4", terminate_on_success="false")
+    oa, _ = a.reset(seed=5)
+    ob, _ = b.reset(seed=5)
+    np.testing.assert_array_equal(oa, ob)
+    act = np.array([0.3, -0.2, 0.5])
+    np.testing.assert_array_equal(a.step(act)[0], b.step(act)[0])
+    assert a.unwrapped.metadata["render_fps"] == pytest.approx(25.0)
+
+
+@pytest.mark.parametrize(
+    "kwargs, key",
+    [
+        ({"no_such_key": 1}, "no_such_key"),
+        ({"timestep": -1.0}, "timestep"),
+        ({"control": "torque"}, "control"),
+        ({"dof": ["SHOULDER", "NOSE"]}, "NOSE"),
+        ({"observe_gripper": {"a": 1}}, "observe_gripper"),
+    ],
+)
+def test_bad_config_raises_value_error_naming_the_key(kwargs, key):
+    with pytest.raises(ValueError, match=key):
+        gym.make("praxis/PandaTargetEnv-v0", **kwargs)
+
+
+def test_seeded_reset_then_unseeded_resets_continue_the_stream():
+    def firsts(env, n):
+        out = [env.reset(seed=42)[0]]
+        out += [env.reset()[0] for _ in range(n)]
+        return np.array(out)
+
+    a = firsts(gym.make("praxis/PandaTargetEnv-v0"), 4)
+    b = firsts(gym.make("praxis/PandaTargetEnv-v0"), 4)
+    np.testing.assert_array_equal(a, b)
+    # targets differ from episode to episode
+    assert len({tuple(r[-3:]) for r in a}) == 5
+    # an unseeded first reset draws a seed from OS entropy, as Gymnasium does
+    c = [gym.make("praxis/PointReach-v0").reset()[0] for _ in range(3)]
+    assert not all(np.array_equal(c[0], x) for x in c[1:])
+
+
+def test_reset_options():
+    env = gym.make("praxis/PandaTargetEnv-v0")
+    obs, info = env.reset(seed=0, options={"target": [0.3, 0.1, 0.4]})
+    np.testing.assert_array_equal(obs[-3:], [0.3, 0.1, 0.4])
+    np.testing.assert_array_equal(info["target"], [0.3, 0.1, 0.4])
+    with pytest.raises(ValueError, match="colour"):
+        env.reset(options={"colour": "red"})
+    with pytest.raises(ValueError, match="target"):
+        env.reset(options={"target": [1.0, 2.0]})
+
+
+def test_info_carries_reward_terms_distance_energy_and_success():
+    env = gym.make("praxis/PandaReach-v0")
+    env.reset(seed=1)
+    _, reward, _, _, info = env.step(env.action_space.sample())
+    assert {"distance", "energy", "is_success"} <= set(info)
+    assert isinstance(info["is_success"], bool)
+    assert reward == pytest.approx(-info["distance"])
+    env = gym.make("praxis/PandaTargetEnv-v0", reward="distance-energy")
+    env.reset(seed=1)
+    _, reward, _, _, info = env.step(env.action_space.sample())
+    assert reward == pytest.approx(info["reward_distance"] + info["reward_energy"])
+    assert info["energy"] > 0
+    assert info["is_success"] == (info["distance"] < 0.05)
+    env = gym.make("praxis/PointReach-v0")
+    env.reset(seed=1)
+    assert "is_success" in env.step(np.zeros(2))[4]
+
+
+def test_success_terminates_panda_reach_and_sb3_reads_is_success():
+    env = gym.make("praxis/PandaReach-v0")
+    obs, _ = env.reset(seed=3)
+    for _ in range(50):
+        # move the end effector straight at the goal (obs: ee position, velocity, goal)
+        obs, _, terminated, truncated, info = env.step(np.clip(10 * (obs[-3:] - obs[:3]), -1, 1))
+        if terminated or truncated:
+            break
+    assert terminated and info["is_success"]
+
+
+def test_render_returns_uint8_rgb_frames():
+    env = gym.make("praxis/PandaReach-v0", render_mode="rgb_array", width=64, height=48)
+    env.reset(seed=0)
+    frame = env.render()
+    assert frame.shape == (48, 64, 3) and frame.dtype == np.uint8
+    assert frame.std() > 0
+    plain = gym.make("praxis/PandaReach-v0")
+    plain.reset(seed=0)
+    assert plain.render() is None
+    with pytest.raises(ValueError, match="render_mode"):
+        praxis.env.PointReach_v0(render_mode="rgb_array")
+
+
+def test_time_limit_is_gymnasiums():
+    env = gym.make("praxis/PointReach-v0", max_episode_steps=5)
+    assert isinstance(env, gym.wrappers.TimeLimit) or "TimeLimit" in repr(env)
+    env.reset(seed=0)
+    flags = [env.step(np.zeros(2))[3] for _ in range(5)]
+    assert flags == [False] * 4 + [True]
+    assert gym.make("praxis/PandaReach-v0").spec.max_episode_steps == 50
+
+
+def test_nan_action_and_wrong_shape_raise_value_error():
+    env = gym.make("praxis/PandaReach-v0")
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="not finite"):
+        env.unwrapped.step(np.array([np.nan, 0.0, 0.0]))
+    with pytest.raises(ValueError, match="3"):
+        env.unwrapped.step(np.zeros(4))
+    # the env is still usable
+    env.step(np.zeros(3))
+
+
+def test_step_before_reset_and_after_close_raise_praxis_error():
+    env = praxis.env.PointReach_v0()
+    with pytest.raises(praxis.PraxisError, match="reset"):
+        env.step(np.zeros(2))
+    env.close()
+    env.close()  # twice is allowed
+    with pytest.raises(praxis.PraxisError, match="closed"):
+        env.reset(seed=0)
+
+
+def read_trace(text: str):
+    rows = list(csv.DictReader(io.StringIO(text)))
+    obs_keys = [k for k in rows[0] if k.startswith("obs_")]
+    return [
+        (
+            r["kind"],
+            np.array([float(r[k]) for k in obs_keys]),
+            float(r["reward"]),
+            r["terminated"] == "true",
+            r["truncated"] == "true",
+        )
+        for r in rows
+    ]
+
+
+@pytest.mark.parametrize(
+    "env_id, config",
+    [
+        ("PandaReach-v0", {}),
+        ("PandaTargetEnv-v0", {"dof": "SHOULDER,ELBOW", "reward": "distance-energy"}),
+        ("PandaTargetEnv-v0", {"sim": "reset-based"}),
+        ("PointReach-v0", {}),
+    ],
+)
+def test_python_steps_exactly_as_the_rust_env(cli, tmp_path, env_id, config):
+    """The same seed and actions give bit-identical observations, rewards and flags from
+    Python (through gymnasium.make) and from the Rust CLI (`praxis env replay`)."""
+    env = gym.make(f"praxis/{env_id}", max_episode_steps=10**6, **config)
+    rng = np.random.default_rng(7)
+    actions = rng.uniform(env.action_space.low, env.action_space.high, size=(300, env.action_space.shape[0]))
+    path = tmp_path / "actions.csv"
+    np.savetxt(path, actions, delimiter=",", fmt="%.17g")
+    args = ["env", "replay", env_id, "--actions", path, "--seed", 11]
+    for k, v in config.items():
+        args += ["--config", f"{k}={v}"]
+    rust = read_trace(cli(*args, "--config", "max_episode_steps=0").stdout)
+
+    python = []
+    obs, _ = env.reset(seed=11)
+    python.append(("reset", obs, 0.0, False, False))
+    for i, a in enumerate(actions):
+        obs, r, te, tr, _ = env.step(a)
+        python.append(("step", obs, r, te, tr))
+        if (te or tr) and i + 1 < len(actions):
+            obs, _ = env.reset()
+            python.append(("reset", obs, 0.0, False, False))
+    assert len(rust) == len(python)
+    for (rk, ro, rr, rte, rtr), (pk, po, pr, pte, ptr) in zip(rust, python):
+        assert (rk, rte, rtr) == (pk, pte, ptr)
+        np.testing.assert_array_equal(ro, po)
+        assert rr == pr

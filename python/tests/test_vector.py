@@ -1,0 +1,143 @@
+"""The native vector env: Gymnasium's make_vec, both autoreset modes, the same results as
+Gymnasium's own SyncVectorEnv over the single envs."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.vector import AutoresetMode, SyncVectorEnv
+
+import praxis
+
+
+def make_native(env_id="praxis/PointReach-v0", n=4, mode=AutoresetMode.NEXT_STEP, **kw):
+    return gym.make_vec(
+        env_id,
+        num_envs=n,
+        vectorization_mode="vector_entry_point",
+        vector_kwargs=None,
+        autoreset_mode=mode,
+        **kw,
+    )
+
+
+def test_make_vec_returns_the_native_vector_env():
+    envs = make_native("praxis/PandaReach-v0", n=16)
+    assert isinstance(envs, praxis.PraxisVectorEnv)
+    assert isinstance(envs, gym.vector.VectorEnv)
+    assert envs.num_envs == 16
+    assert envs.metadata["autoreset_mode"] == AutoresetMode.NEXT_STEP
+    assert envs.observation_space.shape == (16, 9)
+    assert envs.single_action_space.shape == (3,)
+    obs, infos = envs.reset(seed=0)
+    assert obs.shape == (16, 9) and obs.dtype == np.float64
+    obs, rew, te, tr, infos = envs.step(envs.action_space.sample())
+    assert rew.shape == (16,) and te.dtype == np.bool_ and tr.dtype == np.bool_
+    assert infos["distance"].shape == (16,) and infos["_distance"].all()
+    assert infos["is_success"].dtype == np.bool_
+    envs.close()
+    envs.close()
+
+
+def test_arrays_are_preallocated_and_reused():
+    envs = make_native(n=3)
+    obs0, _ = envs.reset(seed=0)
+    obs1, r1, *_ = envs.step(np.zeros((3, 2)))
+    obs2, r2, *_ = envs.step(np.zeros((3, 2)))
+    assert obs1 is obs2 and r1 is r2 and obs0 is obs1
+    copying = praxis.PraxisVectorEnv("PointReach-v0", num_envs=3, copy=True)
+    a, _ = copying.reset(seed=0)
+    b, *_ = copying.step(np.zeros((3, 2)))
+    assert a is not b
+
+
+def run_pair(native, reference, steps, seed=3):
+    rng = np.random.default_rng(seed)
+    no, ni = native.reset(seed=seed)
+    ro, ri = reference.reset(seed=seed)
+    np.testing.assert_array_equal(no, ro)
+    ended = 0
+    for _ in range(steps):
+        a = rng.uniform(-1, 1, size=native.action_space.shape)
+        n_out = native.step(a)
+        r_out = reference.step(a)
+        for x, y in zip(n_out[:4], r_out[:4]):
+            np.testing.assert_array_equal(x, y)
+        yield n_out, r_out
+        ended += int(np.logical_or(n_out[2], n_out[3]).sum())
+    assert ended > 0, "no episode ended: the test would not check autoreset"
+
+
+@pytest.mark.parametrize("mode", [AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP])
+def test_same_results_as_gymnasium_sync_vector_env(mode):
+    n = 4
+    native = make_native("praxis/PointReach-v0", n=n, mode=mode, max_episode_steps=20)
+    reference = SyncVectorEnv(
+        [lambda: gym.make("praxis/PointReach-v0", max_episode_steps=20) for _ in range(n)],
+        autoreset_mode=mode,
+    )
+    for (_, _, te, tr, ninfo), (_, _, _, _, rinfo) in run_pair(native, reference, 120):
+        np.testing.assert_array_equal(ninfo["distance"], rinfo["distance"])
+        np.testing.assert_array_equal(ninfo["_distance"], rinfo["_distance"])
+        if mode == AutoresetMode.SAME_STEP and (te | tr).any():
+            done = te | tr
+            np.testing.assert_array_equal(ninfo["_final_obs"], done)
+            np.testing.assert_array_equal(ninfo["_final_obs"], rinfo["_final_obs"])
+            for i in np.flatnonzero(done):
+                np.testing.assert_array_equal(ninfo["final_obs"][i], rinfo["final_obs"][i])
+            np.testing.assert_array_equal(
+                ninfo["final_info"]["distance"][done], rinfo["final_info"]["distance"][done]
+            )
+        else:
+            assert "final_obs" not in ninfo
+
+
+def test_next_step_autoreset_contract():
+    envs = make_native("praxis/PointReach-v0", n=2, max_episode_steps=3)
+    envs.reset(seed=0)
+    for _ in range(3):
+        obs, rew, te, tr, _ = envs.step(np.zeros((2, 2)))
+    assert tr.all()
+    last = obs.copy()
+    obs, rew, te, tr, infos = envs.step(np.ones((2, 2)))  # ignored: the envs reset
+    assert (rew == 0).all() and not te.any() and not tr.any()
+    assert not np.array_equal(obs, last)
+
+
+def test_same_step_autoreset_contract():
+    envs = make_native("praxis/PointReach-v0", n=2, mode=AutoresetMode.SAME_STEP, max_episode_steps=3)
+    assert envs.metadata["autoreset_mode"] == AutoresetMode.SAME_STEP
+    envs.reset(seed=0)
+    for _ in range(3):
+        obs, rew, te, tr, infos = envs.step(np.zeros((2, 2)))
+    assert tr.all()
+    assert infos["_final_obs"].all() and infos["_final_info"].all()
+    assert infos["final_obs"][0].shape == (4,)
+    assert not np.array_equal(infos["final_obs"][0], obs[0])  # obs is the next episode's
+    assert (rew != 0).all()
+
+
+def test_seeds_per_env_and_thread_independence():
+    a = praxis.PraxisVectorEnv("PandaTargetEnv-v0", num_envs=3)
+    b = praxis.PraxisVectorEnv("PandaTargetEnv-v0", num_envs=3)
+    oa, _ = a.reset(seed=[5, 6, 7])
+    ob, _ = b.reset(seed=5)
+    np.testing.assert_array_equal(oa, ob)
+    single = gym.make("praxis/PandaTargetEnv-v0")
+    np.testing.assert_array_equal(single.reset(seed=6)[0], oa[1])
+    with pytest.raises(ValueError, match="seeds"):
+        a.reset(seed=[1, 2])
+
+
+def test_bad_arguments():
+    with pytest.raises(ValueError, match="num_envs"):
+        praxis.PraxisVectorEnv("PointReach-v0", num_envs=0)
+    with pytest.raises(ValueError, match="bogus"):
+        praxis.PraxisVectorEnv("PointReach-v0", num_envs=2, bogus=1)
+    envs = praxis.PraxisVectorEnv("PointReach-v0", num_envs=2)
+    envs.reset(seed=0)
+    with pytest.raises(ValueError, match="shape"):
+        envs.step(np.zeros((3, 2)))
+    with pytest.raises(ValueError, match="not finite"):
+        envs.step(np.full((2, 2), np.nan))
