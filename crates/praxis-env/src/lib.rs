@@ -3,9 +3,10 @@
 //! The Gymnasium environment contract in Rust ([`Env`], [`Step`], [`BoxSpace`] with its
 //! own seeded sampler, [`Info`] with reward terms by name), wrappers (time limit, action
 //! clipping, episode statistics, observation normalisation), a registry of versioned ids
-//! ([`make`]), a parallel [`VectorEnv`], and the tasks: `PandaEnv-v0`,
-//! `PandaTargetEnv-v0` (thesis §2.3, with reset-based simulation §2.5) and the smoke-test
-//! `PointReach-v0`.
+//! ([`make`]), a parallel [`VectorEnv`], [`replay`] (an env driven by given actions), and
+//! the tasks: `PandaEnv-v0`, `PandaTargetEnv-v0` (thesis §2.3, with reset-based simulation
+//! §2.5), `PandaReach-v0` (panda-gym's PandaReachDense-v3), the smoke-test `PointReach-v0`,
+//! and the pitching world of seed 000 ([`tasks::pitch`]).
 //!
 //! ```
 //! use praxis_env::{make, Env, ResetOptions};
@@ -34,8 +35,8 @@ mod image;
 mod info;
 mod mt19937;
 mod registry;
-mod replay;
 pub mod render;
+mod replay;
 pub mod spaces;
 pub mod tasks;
 mod vector_env;

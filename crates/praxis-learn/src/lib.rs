@@ -1,10 +1,18 @@
 //! # praxis-learn
 //!
-//! The learners of praxis: [`blackbox`], the thesis's Algorithm 3.2 — the IK network's
-//! weights adjusted by a gradient-free optimiser that only sees the simulated arm
-//! (reset-based: FK and the collision check) as a black box; and [`dbn`], the pitching
-//! paper's System 1 (RBMs by contrastive divergence, stacked, fine-tuned) with its ANN
-//! baseline.
+//! The learners of praxis:
+//!
+//! - [`ik`]: the IK controller every IK learner trains (target → joints), supervised IK
+//!   (thesis §3.1: joint or task-space loss), evaluation through FK, the morphology
+//!   benchmark;
+//! - [`blackbox`]: the thesis's Algorithm 3.2 — the IK network's weights adjusted by a
+//!   gradient-free optimiser that only sees the simulated arm (reset-based: FK and the
+//!   collision check) as a black box;
+//! - [`ppo`]: PPO (thesis §3.3) on any env of the registry;
+//! - [`dbn`]: the pitching paper's System 1 (RBMs by contrastive divergence, stacked,
+//!   fine-tuned) with its ANN baseline;
+//! - [`pitch`]: the pitching paper's cognition loop (System 1 + the PSO as System 2), its
+//!   tests, baselines and run folder.
 #![warn(missing_docs)]
 
 pub mod blackbox;

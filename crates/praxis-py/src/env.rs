@@ -52,17 +52,19 @@ pub(crate) fn reset_options(options: Option<&Bound<'_, PyDict>>) -> PyResult<Res
                 .extract()
                 .map_err(|_| value_err(format!("options['{what}']: expected a list of numbers")))?;
             if x.iter().any(|e| !e.is_finite()) {
-                return Err(value_err(format!("options['{what}']: values must be finite")));
+                return Err(value_err(format!(
+                    "options['{what}']: values must be finite"
+                )));
             }
             Ok(x)
         };
         match key.as_str() {
             "target" => {
                 let t = numbers("target")?;
-                o.target = Some(
-                    t.try_into()
-                        .map_err(|_| value_err("options['target']: expected 3 numbers (x, y, z)"))?,
-                );
+                o.target =
+                    Some(t.try_into().map_err(|_| {
+                        value_err("options['target']: expected 3 numbers (x, y, z)")
+                    })?);
             }
             "initial_joints" => o.initial_joints = Some(numbers("initial_joints")?),
             "initial_velocities" => o.initial_velocities = Some(numbers("initial_velocities")?),
@@ -185,9 +187,8 @@ impl PyEnv {
     ) -> PyResult<Bound<'py, PyTuple>> {
         guard(|| {
             let options = reset_options(options)?;
-            let (obs, info) = py.detach(|| {
-                self.with_env(|e| e.reset(seed, &options).map_err(env_err))
-            })?;
+            let (obs, info) =
+                py.detach(|| self.with_env(|e| e.reset(seed, &options).map_err(env_err)))?;
             PyTuple::new(
                 py,
                 [
@@ -206,15 +207,22 @@ impl PyEnv {
         action: PyReadonlyArray1<'py, f64>,
     ) -> PyResult<Bound<'py, PyTuple>> {
         guard(|| {
-            let a = action.as_slice().map_err(|e| value_err(e.to_string()))?.to_vec();
+            let a = action
+                .as_slice()
+                .map_err(|e| value_err(e.to_string()))?
+                .to_vec();
             let s = py.detach(|| self.with_env(|e| e.step(&a).map_err(env_err)))?;
             PyTuple::new(
                 py,
                 [
                     PyArray1::from_vec(py, s.obs).into_any(),
                     s.reward.into_pyobject(py)?.into_any(),
-                    pyo3::types::PyBool::new(py, s.terminated).to_owned().into_any(),
-                    pyo3::types::PyBool::new(py, s.truncated).to_owned().into_any(),
+                    pyo3::types::PyBool::new(py, s.terminated)
+                        .to_owned()
+                        .into_any(),
+                    pyo3::types::PyBool::new(py, s.truncated)
+                        .to_owned()
+                        .into_any(),
                     info_dict(py, &s.info)?.into_any(),
                 ],
             )

@@ -137,7 +137,7 @@ impl PyIkController {
                 .into_iter()
                 .flatten()
                 .collect();
-            Ok(PyArray1::from_vec(py, q).reshape([t.len(), d])?)
+            PyArray1::from_vec(py, q).reshape([t.len(), d])
         })
     }
 }
@@ -159,8 +159,8 @@ impl PyPolicy {
     #[staticmethod]
     fn load(path: PathBuf) -> PyResult<Self> {
         guard(|| {
-            let (config, ac) = ActorCritic::load_run(&path)
-                .map_err(|e| PraxisError::new_err(e.to_string()))?;
+            let (config, ac) =
+                ActorCritic::load_run(&path).map_err(|e| PraxisError::new_err(e.to_string()))?;
             let env = praxis_env::make(&config.env, &config.env_config).map_err(crate::env_err)?;
             if env.observation_space().dim() != ac.obs_dim()
                 || env.action_space().dim() != ac.act_dim()
@@ -234,7 +234,7 @@ impl PyPolicy {
                     *v = v.clamp(self.act_low[k], self.act_high[k]);
                 }
             }
-            Ok(PyArray1::from_vec(py, means).reshape([shape[0], d])?)
+            PyArray1::from_vec(py, means).reshape([shape[0], d])
         })
     }
 }

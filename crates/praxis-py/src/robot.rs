@@ -2,15 +2,20 @@
 //! Batched calls run on rayon with the GIL released.
 
 use nalgebra::{Point3, Vector3};
-use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{
+    PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods,
+};
 use praxis_robot::{
-    CollisionChecker, DofMask, IkError, IkSolverBuilder, IkTarget, Jacobian, KinematicTree,
-    LinkId, RobotModel, bundled,
+    CollisionChecker, DofMask, IkError, IkSolverBuilder, IkTarget, Jacobian, KinematicTree, LinkId,
+    RobotModel, bundled,
 };
 use pyo3::prelude::*;
 use rayon::prelude::*;
 
 use crate::{PraxisError, guard, model_err, value_err};
+
+/// What `Robot.ik` returns: the joint vectors and which solves converged.
+type IkResult<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<bool>>);
 
 /// A robot: `praxis.Robot.panda()`, `praxis.Robot.from_urdf(path)`.
 ///
@@ -138,10 +143,7 @@ impl PyRobot {
     /// The end-effector link (the default of `fk`, `jacobian` and `ik`).
     #[getter]
     fn end_effector(&self) -> String {
-        self.model
-            .link(self.model.end_effector())
-            .name
-            .clone()
+        self.model.link(self.model.end_effector()).name.clone()
     }
 
     /// The rest pose.
@@ -162,11 +164,15 @@ impl PyRobot {
                 None => v.extend([f64::NAN; 4]),
             }
         }
-        Ok(PyArray1::from_vec(py, v).reshape([d, 4])?)
+        PyArray1::from_vec(py, v).reshape([d, 4])
     }
 
     /// The DoF mask of these joints (names or aliases) as a `bool` array over the joints.
-    fn dof_mask<'py>(&self, py: Python<'py>, names: Vec<String>) -> PyResult<Bound<'py, PyArray1<bool>>> {
+    fn dof_mask<'py>(
+        &self,
+        py: Python<'py>,
+        names: Vec<String>,
+    ) -> PyResult<Bound<'py, PyArray1<bool>>> {
         let m = self.mask(Some(names))?;
         Ok(PyArray1::from_vec(
             py,
@@ -198,7 +204,7 @@ impl PyRobot {
             mask.expand(row, self.model.rest_pose(), o)
                 .map_err(|e| value_err(e.to_string()))?;
         }
-        Ok(PyArray1::from_vec(py, out).reshape([shape[0], d])?)
+        PyArray1::from_vec(py, out).reshape([shape[0], d])
     }
 
     /// Forward kinematics of `link` (default the end effector) for `n × dof` joint vectors:
@@ -233,7 +239,7 @@ impl PyRobot {
                     )
             })
             .map_err(|e| value_err(e.to_string()))?;
-            Ok(PyArray1::from_vec(py, out).reshape([n, w])?)
+            PyArray1::from_vec(py, out).reshape([n, w])
         })
     }
 
@@ -269,7 +275,7 @@ impl PyRobot {
                     )
             })
             .map_err(|e| value_err(e.to_string()))?;
-            Ok(PyArray1::from_vec(py, out).reshape([n, 6, d])?)
+            PyArray1::from_vec(py, out).reshape([n, 6, d])
         })
     }
 
@@ -288,7 +294,7 @@ impl PyRobot {
         seed: u64,
         restarts: usize,
         tolerance: f64,
-    ) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<bool>>)> {
+    ) -> PyResult<IkResult<'py>> {
         guard(|| {
             let link = self.link(link)?;
             let mask = self.mask(dof)?;
@@ -308,27 +314,28 @@ impl PyRobot {
                 return Err(value_err("targets must be finite"));
             }
             let (n, d) = (targets.shape()[0], self.model.dof());
-            let results: Vec<(Vec<f64>, bool)> = py.detach(|| {
-                t.par_chunks(3)
-                    .enumerate()
-                    .map(|(i, p)| {
-                        let mut solver = IkSolverBuilder::new(&self.model)
-                            .link(link)
-                            .dof_mask(mask.clone())
-                            .seed(seed.wrapping_add(i as u64))
-                            .restarts(restarts)
-                            .position_tolerance(tolerance)
-                            .build();
-                        match solver.solve(&IkTarget::Position(Vector3::new(p[0], p[1], p[2])))
-                        {
-                            Ok(sol) => Ok((sol.q, true)),
-                            Err(IkError::NotConverged { best, .. }) => Ok((best, false)),
-                            Err(e) => Err(e),
-                        }
-                    })
-                    .collect::<Result<_, _>>()
-            })
-            .map_err(|e| value_err(e.to_string()))?;
+            let results: Vec<(Vec<f64>, bool)> = py
+                .detach(|| {
+                    t.par_chunks(3)
+                        .enumerate()
+                        .map(|(i, p)| {
+                            let mut solver = IkSolverBuilder::new(&self.model)
+                                .link(link)
+                                .dof_mask(mask.clone())
+                                .seed(seed.wrapping_add(i as u64))
+                                .restarts(restarts)
+                                .position_tolerance(tolerance)
+                                .build();
+                            match solver.solve(&IkTarget::Position(Vector3::new(p[0], p[1], p[2])))
+                            {
+                                Ok(sol) => Ok((sol.q, true)),
+                                Err(IkError::NotConverged { best, .. }) => Ok((best, false)),
+                                Err(e) => Err(e),
+                            }
+                        })
+                        .collect::<Result<_, _>>()
+                })
+                .map_err(|e| value_err(e.to_string()))?;
             let mut q = Vec::with_capacity(n * d);
             let mut ok = Vec::with_capacity(n);
             for (row, c) in results {
@@ -349,7 +356,10 @@ impl PyRobot {
         q: PyReadonlyArray2<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray1<bool>>> {
         guard(|| {
-            let checker = self.checker.as_ref().map_err(|e| PraxisError::new_err(e.clone()))?;
+            let checker = self
+                .checker
+                .as_ref()
+                .map_err(|e| PraxisError::new_err(e.clone()))?;
             let s = self.rows(&q, "q")?;
             let d = self.model.dof().max(1);
             let hits: Vec<bool> = py
@@ -366,7 +376,10 @@ impl PyRobot {
     /// The contacts of one pose (`dof` values), described as `praxis robot check` does.
     fn contacts(&self, q: Vec<f64>) -> PyResult<Vec<String>> {
         guard(|| {
-            let checker = self.checker.as_ref().map_err(|e| PraxisError::new_err(e.clone()))?;
+            let checker = self
+                .checker
+                .as_ref()
+                .map_err(|e| PraxisError::new_err(e.clone()))?;
             self.model
                 .check_joint_vector(&q, false)
                 .map_err(|e| value_err(e.to_string()))?;

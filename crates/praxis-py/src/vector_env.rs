@@ -72,13 +72,11 @@ impl PyVectorEnv {
             }
             let envs = VectorEnv::new(num_envs, |_| make_env(id, &config))
                 .map_err(env_err)?
-                .with_autoreset(
-                if same_step {
+                .with_autoreset(if same_step {
                     AutoresetMode::SameStep
                 } else {
                     AutoresetMode::NextStep
-                },
-            );
+                });
             let (obs_dim, act_dim) = (envs.obs_dim(), envs.act_dim());
             Ok(PyVectorEnv {
                 inner: Mutex::new(Inner {

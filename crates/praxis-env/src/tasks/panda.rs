@@ -372,7 +372,10 @@ impl PandaEnv {
             ),
         };
         let (action_space, action_range) = if config.normalize_action {
-            (BoxSpace::uniform(limits.len(), -1.0, 1.0), Some(joint_space))
+            (
+                BoxSpace::uniform(limits.len(), -1.0, 1.0),
+                Some(joint_space),
+            )
         } else {
             (joint_space, None)
         };

@@ -118,14 +118,22 @@ fn read_actions(path: &std::path::Path, width: usize) -> Result<Vec<Vec<f64>>> {
             continue; // header row
         }
         if record.len() != width {
-            bail!("{}: {} values, the action space has {width}", at(), record.len());
+            bail!(
+                "{}: {} values, the action space has {width}",
+                at(),
+                record.len()
+            );
         }
         let row = record
             .iter()
             .enumerate()
             .map(|(k, f)| match f.parse::<f64>() {
                 Ok(v) if v.is_finite() => Ok(v),
-                _ => Err(anyhow::anyhow!("{}: value {} ('{f}') is not a finite number", at(), k + 1)),
+                _ => Err(anyhow::anyhow!(
+                    "{}: value {} ('{f}') is not a finite number",
+                    at(),
+                    k + 1
+                )),
             })
             .collect::<Result<Vec<_>>>()?;
         rows.push(row);

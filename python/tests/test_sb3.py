@@ -1,0 +1,73 @@
+"""Stable-Baselines3's own checker and the SB3 VecEnv adapter. SB3 (and torch) are not
+test dependencies of praxis: these run where SB3 is installed, as in
+scripts/bench_python.sh's virtualenv, and are skipped elsewhere."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+sb3 = pytest.importorskip("stable_baselines3")
+
+import praxis  # noqa: E402
+import praxis.sb3  # noqa: E402
+from stable_baselines3.common.env_checker import check_env  # noqa: E402
+
+
+@pytest.mark.parametrize("gid", praxis.env_ids())
+def test_sb3_check_env_passes(gid):
+    kwargs = {"normalize_action": True} if "PandaEnv" in gid or "PandaTargetEnv" in gid else {}
+    check_env(gym.make(gid, **kwargs).unwrapped, warn=True)
+
+
+def test_vec_env_contract():
+    venv = praxis.sb3.PraxisVecEnv("praxis/PointReach-v0", n_envs=3, max_episode_steps=4)
+    assert isinstance(venv, sb3.common.vec_env.VecEnv)
+    venv.seed(0)
+    obs = venv.reset()
+    assert obs.shape == (3, 4)
+    for _ in range(4):
+        venv.step_async(np.zeros((3, 2)))
+        obs, rewards, dones, infos = venv.step_wait()
+    assert dones.all() and len(infos) == 3
+    for info in infos:
+        assert info["TimeLimit.truncated"] is True
+        assert info["terminal_observation"].shape == (4,)
+        assert "is_success" in info
+    assert not np.array_equal(infos[0]["terminal_observation"], obs[0])
+    assert venv.env_is_wrapped(gym.Wrapper) == [False] * 3
+    assert venv.get_attr("render_mode") == [None] * 3
+
+
+def test_same_transitions_as_sb3_dummy_vec_env():
+    from stable_baselines3.common.vec_env import DummyVecEnv
+
+    n = 2
+    native = praxis.sb3.PraxisVecEnv("PointReach-v0", n_envs=n, max_episode_steps=7)
+    dummy = DummyVecEnv([lambda: gym.make("praxis/PointReach-v0", max_episode_steps=7) for _ in range(n)])
+    native.seed(5)
+    dummy.seed(5)
+    np.testing.assert_array_equal(native.reset(), dummy.reset())
+    rng = np.random.default_rng(0)
+    for _ in range(30):
+        a = rng.uniform(-1, 1, size=(n, 2))
+        o1, r1, d1, i1 = native.step(a)
+        o2, r2, d2, i2 = dummy.step(a)
+        np.testing.assert_array_equal(o1, o2)
+        np.testing.assert_allclose(r1, r2)
+        np.testing.assert_array_equal(d1, d2)
+        for x, y in zip(i1, i2):
+            assert x["TimeLimit.truncated"] == y["TimeLimit.truncated"]
+            if "terminal_observation" in y:
+                np.testing.assert_array_equal(x["terminal_observation"], y["terminal_observation"])
+
+
+def test_ppo_trains_on_the_adapter():
+    from stable_baselines3 import PPO
+
+    venv = praxis.sb3.make_vec_env("PointReach-v0", n_envs=2, seed=0)
+    model = PPO("MlpPolicy", venv, n_steps=64, batch_size=32, n_epochs=1, seed=0, device="cpu")
+    model.learn(512)
+    assert len(model.ep_info_buffer) > 0
+    assert len(model.ep_success_buffer) > 0

@@ -1,0 +1,142 @@
+#!/usr/bin/env python3
+"""praxis from Python against panda-gym, side by side in one run (scripts/bench_python.sh):
+
+1. a Python loop of random actions: praxis/PandaReach-v0 vs panda-gym's PandaReachDense-v3;
+2. 16 envs: praxis's native vector env vs Gymnasium's AsyncVectorEnv of 16 panda-gym envs;
+3. Stable-Baselines3 PPO with Table 3.1's settings (4 envs, 256 steps, minibatch 64,
+   10 epochs, 128-256-256 tanh, log std 0) on praxis (praxis.sb3.make_vec_env) vs on
+   panda-gym (SB3's make_vec_env): steps/s, and steps and wall time until the success rate
+   of the last 100 training episodes reaches 95 %.
+
+Prints each figure and ratio and writes them as JSON (--out).
+"""
+import argparse
+import json
+import os
+import time
+
+import gymnasium as gym
+import numpy as np
+
+
+def loop(env, steps, seed):
+    env.reset(seed=seed)
+    env.action_space.seed(seed)
+    t = time.perf_counter()
+    for _ in range(steps):
+        _, _, te, tr, _ = env.step(env.action_space.sample())
+        if te or tr:
+            env.reset()
+    return steps / (time.perf_counter() - t)
+
+
+def vector_loop(envs, steps, seed):
+    envs.reset(seed=seed)
+    envs.action_space.seed(seed)
+    t = time.perf_counter()
+    for _ in range(steps):
+        envs.step(envs.action_space.sample())
+    return steps * envs.num_envs / (time.perf_counter() - t)
+
+
+def ppo(make_env, policy, threads, max_timesteps, seed):
+    import torch
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    torch.set_num_threads(threads)
+
+    class Stop(BaseCallback):
+        def __init__(self):
+            super().__init__()
+            self.reached = None
+
+        def _on_step(self):
+            buf = self.model.ep_success_buffer
+            if self.reached is None and len(buf) >= 100 and sum(buf) / len(buf) >= 0.95:
+                self.reached = (self.num_timesteps, time.perf_counter() - start)
+                return False
+            return True
+
+    model = PPO(
+        policy, make_env(), learning_rate=3e-4, n_steps=256, batch_size=64, n_epochs=10,
+        gamma=0.95, gae_lambda=0.95, clip_range=0.2, vf_coef=0.5, ent_coef=0.0, max_grad_norm=0.5,
+        policy_kwargs=dict(net_arch=dict(pi=[128, 256, 256], vf=[128, 256, 256]), log_std_init=0.0),
+        device="cpu", seed=seed, verbose=0,
+    )
+    cb = Stop()
+    start = time.perf_counter()
+    model.learn(total_timesteps=max_timesteps, callback=cb)
+    wall = time.perf_counter() - start
+    return {
+        "steps_per_s": model.num_timesteps / wall,
+        "timesteps_to_95": cb.reached[0] if cb.reached else None,
+        "seconds_to_95": cb.reached[1] if cb.reached else None,
+    }
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--steps", type=int, default=5000, help="env steps per single-env loop")
+    ap.add_argument("--vector-steps", type=int, default=500, help="vector steps (× 16 envs)")
+    ap.add_argument("--ppo-timesteps", type=int, default=100_000, help="PPO cap (0: skip PPO)")
+    ap.add_argument("--rust-sps", type=float, help="praxis env bench's PandaReach-v0 steps/s")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--out")
+    a = ap.parse_args()
+    import panda_gym  # noqa: F401  (registers its envs)
+
+    import praxis
+    import praxis.sb3
+
+    fig = {}
+    fig["praxis_python_steps_per_s"] = loop(gym.make("praxis/PandaReach-v0"), a.steps, a.seed)
+    fig["panda_gym_steps_per_s"] = loop(gym.make("PandaReachDense-v3"), a.steps // 5, a.seed)
+    fig["single_ratio"] = fig["praxis_python_steps_per_s"] / fig["panda_gym_steps_per_s"]
+    print(f"single env, Python loop of random actions: praxis/PandaReach-v0 {fig['praxis_python_steps_per_s']:.0f} "
+          f"steps/s, panda-gym PandaReachDense-v3 {fig['panda_gym_steps_per_s']:.0f} steps/s: "
+          f"{fig['single_ratio']:.1f}x (target >= 10x)")
+    if a.rust_sps:
+        over = 1e6 / fig["praxis_python_steps_per_s"] - 1e6 / a.rust_sps
+        fig["rust_steps_per_s"] = a.rust_sps
+        fig["python_overhead_us_per_step"] = over
+        print(f"  the same env from Rust (praxis env bench): {a.rust_sps:.0f} steps/s; "
+              f"Python's overhead {over:.1f} us per step")
+
+    native = gym.make_vec("praxis/PandaReach-v0", num_envs=16, vectorization_mode="vector_entry_point")
+    fig["praxis_vector16_steps_per_s"] = vector_loop(native, a.vector_steps, a.seed)
+    native.close()
+    peer = gym.vector.AsyncVectorEnv([lambda: gym.make("PandaReachDense-v3") for _ in range(16)])
+    fig["panda_gym_async16_steps_per_s"] = vector_loop(peer, max(a.vector_steps // 10, 20), a.seed)
+    peer.close()
+    fig["vector_ratio"] = fig["praxis_vector16_steps_per_s"] / fig["panda_gym_async16_steps_per_s"]
+    print(f"16 envs: praxis native vector env {fig['praxis_vector16_steps_per_s']:.0f} steps/s, "
+          f"AsyncVectorEnv of panda-gym {fig['panda_gym_async16_steps_per_s']:.0f} steps/s: "
+          f"{fig['vector_ratio']:.1f}x (target >= 20x)")
+
+    if a.ppo_timesteps > 0:
+        from stable_baselines3.common.env_util import make_vec_env
+
+        threads = os.cpu_count()
+        mine = ppo(lambda: praxis.sb3.make_vec_env("PandaReach-v0", n_envs=4, seed=a.seed),
+                   "MlpPolicy", threads, a.ppo_timesteps, a.seed)
+        theirs = ppo(lambda: make_vec_env("PandaReachDense-v3", n_envs=4, seed=a.seed),
+                     "MultiInputPolicy", threads, a.ppo_timesteps, a.seed)
+        fig["sb3_on_praxis"] = mine
+        fig["sb3_on_panda_gym"] = theirs
+        for name, r in (("praxis", mine), ("panda-gym", theirs)):
+            to95 = (f"{r['timesteps_to_95']} steps, {r['seconds_to_95']:.1f} s" if r["timesteps_to_95"]
+                    else "not reached")
+            print(f"SB3 PPO on {name}: {r['steps_per_s']:.0f} steps/s; 95 % success: {to95}")
+        fig["ppo_steps_per_s_ratio"] = mine["steps_per_s"] / theirs["steps_per_s"]
+        print(f"  steps/s ratio {fig['ppo_steps_per_s_ratio']:.1f}x")
+        if mine["seconds_to_95"] and theirs["seconds_to_95"]:
+            fig["ppo_wall_time_ratio"] = theirs["seconds_to_95"] / mine["seconds_to_95"]
+            print(f"  wall time to 95 % ratio {fig['ppo_wall_time_ratio']:.1f}x (target >= 2x)")
+    if a.out:
+        with open(a.out, "w") as f:
+            json.dump(fig, f, indent=2)
+
+
+if __name__ == "__main__":
+    main()
