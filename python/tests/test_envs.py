@@ -81,6 +81,15 @@ def test_spaces_are_float64_boxes_with_the_env_bounds():
     assert obs.dtype == np.float64 and obs in env.observation_space
 
 
+def test_the_issue_example_makes_a_two_dof_reach_env():
+    env = gym.make("praxis/PandaReach-v0", render_mode="rgb_array", dof="SHOULDER,ELBOW", terminate_on_success=False)
+    obs, _ = env.reset(seed=0)
+    for _ in range(3):
+        obs2, *_ = env.step(np.array([1.0, 0.0, 0.0]))
+    assert abs(obs2[1] - obs[1]) < 1e-6  # SHOULDER and ELBOW cannot move sideways
+    assert env.render().shape == (240, 320, 3)
+
+
 def test_typed_config_keywords():
     a = gym.make("praxis/PandaReach-v0", timestep=0.01, frame_skip=4, terminate_on_success=False)
     b = gym.make("praxis/PandaReach-v0", timestep="0.01", frame_skip="4", terminate_on_success="false")

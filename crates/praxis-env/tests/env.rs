@@ -772,3 +772,31 @@ fn issue_6_panda_reach_moves_the_end_effector_as_panda_gym() {
     let e = e.to_string();
     assert!(e.contains("true or false"), "{e}");
 }
+
+/// PandaReach-v0 with `dof`: IK moves only the enabled joints, the others hold the neutral
+/// pose; the default is the seven arm joints, exactly as before the key existed.
+#[test]
+fn panda_reach_dof_limits_the_joints_ik_moves() {
+    let arm = "dof=panda_joint1,panda_joint2,panda_joint3,panda_joint4,panda_joint5,panda_joint6,panda_joint7";
+    let mut default = make("PandaReach-v0", &[]).unwrap();
+    let mut explicit = make("PandaReach-v0", &pairs(&[arm])).unwrap();
+    assert_eq!(rollout(&mut default, 4, 30), rollout(&mut explicit, 4, 30));
+
+    let mut two = make("PandaReach-v0", &pairs(&["dof=SHOULDER,ELBOW"])).unwrap();
+    let (start, _) = two.reset(Some(1), &ResetOptions::default()).unwrap();
+    let mut moved = start.clone();
+    for _ in 0..5 {
+        moved = two.step(&[1.0, 0.0, 0.0]).unwrap().obs;
+    }
+    // SHOULDER and ELBOW move in the arm's vertical plane: no sideways motion (y), but the
+    // end effector does move.
+    assert!(
+        (moved[1] - start[1]).abs() < 1e-6,
+        "y moved: {start:?} -> {moved:?}"
+    );
+    assert!((moved[0] - start[0]).abs() + (moved[2] - start[2]).abs() > 0.01);
+    let Err(e) = make("PandaReach-v0", &pairs(&["dof=NOSE"])) else {
+        panic!("dof=NOSE accepted")
+    };
+    assert!(e.to_string().contains("NOSE"), "{e}");
+}

@@ -39,6 +39,9 @@ pub const REACH_ACTION_SCALE: f64 = 0.05;
 /// action scale, 0.04 s per step by default) is panda-gym's.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PandaReachConfig {
+    /// The joints IK moves (key `dof`, names or aliases; `None` or `all`: the seven arm
+    /// joints, as panda-gym). The others stay at the neutral pose.
+    pub dof: Option<Vec<String>>,
     /// Physics timestep (s) (key `timestep`).
     pub timestep: f64,
     /// Controller updates (rapier steps) per timestep (key `substeps`).
@@ -67,6 +70,7 @@ impl Default for PandaReachConfig {
         // controller a unit action moves the end effector 24.9 mm, against 22.8 mm with
         // forty 1 ms steps (panda-gym's PyBullet: 26.8 mm), at ten times the speed.
         PandaReachConfig {
+            dof: None,
             timestep: 0.02,
             substeps: 1,
             frame_skip: 2,
@@ -84,6 +88,7 @@ impl Default for PandaReachConfig {
 
 /// Keys [`PandaReachConfig::set`] accepts.
 pub const PANDA_REACH_CONFIG_KEYS: &[&str] = &[
+    "dof",
     "timestep",
     "substeps",
     "frame_skip",
@@ -100,6 +105,12 @@ impl PandaReachConfig {
     pub fn set(&mut self, env: &str, key: &str, value: &str) -> Result<(), EnvError> {
         let v = ConfigValue { env, key, value };
         match key {
+            "dof" => {
+                self.dof = match value {
+                    "all" => None,
+                    _ => Some(value.split(',').map(|s| s.trim().to_owned()).collect()),
+                }
+            }
             "timestep" => self.timestep = v.positive_number()?,
             "substeps" => self.substeps = v.positive_count()?,
             "frame_skip" => self.frame_skip = v.positive_count()?,
@@ -129,6 +140,8 @@ const IK_TOLERANCE: f64 = 1e-4;
 /// The reach task; see the module documentation.
 pub struct PandaReach {
     model: RobotModel,
+    /// The joints IK moves.
+    mask: DofMask,
     scene: Scene,
     robot: RobotHandle,
     start: SceneSnapshot,
@@ -168,7 +181,18 @@ impl PandaReach {
     /// The task with the given physics and controller settings.
     pub fn with_config(config: PandaReachConfig) -> Result<PandaReach, EnvError> {
         let mut model = bundled::panda();
-        let mask = DofMask::from_names(&model, &bundled::PANDA_ARM)?;
+        let mask = match &config.dof {
+            None => DofMask::from_names(&model, &bundled::PANDA_ARM)?,
+            Some(names) => DofMask::from_names(&model, names)?,
+        };
+        if mask.count() == 0 {
+            return Err(EnvError::BadConfigValue {
+                env: "PandaReach-v0".into(),
+                key: "dof".into(),
+                value: String::new(),
+                why: "enable at least one joint".into(),
+            });
+        }
         let mut rest = model.rest_pose().to_vec();
         rest[..7].copy_from_slice(&REACH_NEUTRAL);
         rest[7] = 0.0;
@@ -204,6 +228,7 @@ impl PandaReach {
         obs_low.extend(&lo);
         obs_high.extend(&hi);
         let mut env = PandaReach {
+            mask,
             model,
             scene,
             robot,
@@ -332,19 +357,26 @@ impl Env for PandaReach {
             if e.norm() < IK_TOLERANCE {
                 break;
             }
-            let cols: Vec<Vector3<f64>> = (0..7).map(|i| self.jacobian.linear(i)).collect();
+            let cols: Vec<Vector3<f64>> = self
+                .mask
+                .indices()
+                .iter()
+                .map(|&i| self.jacobian.linear(i))
+                .collect();
             let mut jjt = Matrix3::from_diagonal_element(1e-4);
             for c in &cols {
                 jjt += c * c.transpose();
             }
             let y = jjt.try_inverse().map_or(Vector3::zeros(), |inv| inv * e);
-            for (i, c) in cols.iter().enumerate() {
+            for (&i, c) in self.mask.indices().iter().zip(&cols) {
                 let (lo, hi) = self.model.sampling_range(i);
                 self.q_cmd[i] = (self.q_cmd[i] + c.dot(&y)).clamp(lo, hi);
             }
         }
         let q = self.q_cmd.clone();
-        self.scene.robot_mut(self.robot)?.set_targets(&q[..7])?;
+        self.scene
+            .robot_mut(self.robot)?
+            .set_targets(&self.mask.reduce(&q))?;
         let mut energy = 0.0;
         for _ in 0..self.frame_skip {
             self.scene.step()?;
