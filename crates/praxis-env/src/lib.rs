@@ -37,6 +37,7 @@ mod mt19937;
 mod registry;
 pub mod render;
 mod replay;
+pub mod seeding;
 pub mod spaces;
 pub mod tasks;
 mod vector_env;

@@ -21,10 +21,12 @@ pub use self::adam::Adam;
 pub use self::error::NnError;
 pub use self::gemm::{gemm, scale, sum_squares};
 pub use self::mlp::{Mlp, Workspace};
+pub use self::schedule::cosine_decay;
 
 mod activation;
 mod adam;
 mod error;
 mod gemm;
 mod mlp;
+mod schedule;
 mod wide;

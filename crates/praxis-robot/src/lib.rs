@@ -34,7 +34,7 @@ pub use self::kinematics::{Frame, Jacobian, KinematicTree};
 pub use self::model::{
     CollisionShape, Geometry, Inertial, Joint, JointKind, JointLimits, Link, Mimic, RobotModel,
 };
-pub use self::reachable_sampler::ReachableSampler;
+pub use self::reachable_sampler::{ReachableSampler, TARGET_HIGH, TARGET_LOW};
 pub use self::urdf::UrdfSource;
 
 pub mod bundled;

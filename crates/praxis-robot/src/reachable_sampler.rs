@@ -6,6 +6,13 @@ use nalgebra::Vector3;
 use crate::collision::CollisionScratch;
 use crate::{CollisionChecker, DofMask, Frame, KinematicTree, LookupError, ModelError, RobotModel};
 
+/// Lower corner of the box of thesis Eq 2.4 that targets come from (m):
+/// −0.5 ≤ x, y < 0.5, 0 ≤ z < 0.5. The Panda environments draw targets in it and the IK
+/// learners normalise their inputs by it.
+pub const TARGET_LOW: [f64; 3] = [-0.5, -0.5, 0.0];
+/// Upper corner of the box of thesis Eq 2.4 (m).
+pub const TARGET_HIGH: [f64; 3] = [0.5, 0.5, 0.5];
+
 /// A sampled target and the full joint vector that reaches it.
 pub type ReachedTarget = (Vector3<f64>, Vec<f64>);
 

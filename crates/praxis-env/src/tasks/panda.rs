@@ -4,7 +4,7 @@
 use nalgebra::Vector3;
 use praxis_robot::{
     CollisionChecker, DofMask, Geometry, InverseDynamics, KinematicTree, ReachableSampler,
-    RobotModel, bundled,
+    RobotModel, TARGET_HIGH, TARGET_LOW, bundled,
 };
 use praxis_sim::{
     BodyBuilder, BodyHandle, BodyKind, ControlMode, JointController, RobotHandle, Scene,
@@ -15,6 +15,7 @@ use crate::config_value::ConfigValue;
 use crate::env::check_action;
 use crate::mt19937::PythonRandom;
 use crate::render::{Camera, Primitive, render};
+use crate::seeding::splitmix64;
 use crate::{BoxSpace, Env, EnvError, Info, Metadata, RenderMode, ResetOptions, RgbImage, Step};
 
 /// How a step is computed.
@@ -251,10 +252,6 @@ impl PandaConfig {
     }
 }
 
-/// The box of Eq 2.4.
-const TARGET_LOW: [f64; 3] = [-0.5, -0.5, 0.0];
-const TARGET_HIGH: [f64; 3] = [0.5, 0.5, 0.5];
-
 struct Dynamic {
     scene: Scene,
     robot: RobotHandle,
@@ -301,13 +298,6 @@ impl std::fmt::Debug for PandaEnv {
             .field("config", &self.config)
             .finish()
     }
-}
-
-fn splitmix(mut x: u64) -> u64 {
-    x = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    x = (x ^ (x >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    x = (x ^ (x >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    x ^ (x >> 31)
 }
 
 impl PandaEnv {
@@ -556,7 +546,7 @@ impl Env for PandaEnv {
             self.seed = s;
             self.episode = 0;
         }
-        let mut rng = PythonRandom::new(splitmix(self.seed ^ splitmix(self.episode)));
+        let mut rng = PythonRandom::new(splitmix64(self.seed ^ splitmix64(self.episode)));
         self.episode += 1;
         let initial = match &options.initial_joints {
             Some(q) => {

@@ -49,6 +49,16 @@ pub struct BlackboxConfig {
     /// (progress = the larger of episodes done and budget spent). Equal to
     /// `es_learning_rate` for a constant rate.
     pub es_learning_rate_final: f64,
+    /// PSO: initial inertia weight ω₀.
+    pub pso_inertia: f64,
+    /// PSO: factor applied to ω after every iteration.
+    pub pso_inertia_decay: f64,
+    /// PSO: velocity clamp per weight.
+    pub pso_max_velocity: f64,
+    /// PSO: particles start within ± this of the initial network's weights.
+    pub pso_start_spread: f64,
+    /// DE and PSO search every weight within ± this bound.
+    pub weight_bound: f64,
     /// Held-out targets of the final evaluation.
     pub eval_targets: usize,
     /// Seed of everything (network init, optimiser, targets).
@@ -70,6 +80,11 @@ impl Default for BlackboxConfig {
             es_sigma: 0.01,
             es_learning_rate: 0.005,
             es_learning_rate_final: 0.0005,
+            pso_inertia: 0.9,
+            pso_inertia_decay: 0.999,
+            pso_max_velocity: 0.05,
+            pso_start_spread: 0.1,
+            weight_bound: 2.0,
             eval_targets: 1000,
             seed: 0,
         }
@@ -108,6 +123,11 @@ impl BlackboxConfig {
                 "es_learning_rate_final",
                 self.es_learning_rate_final.to_string(),
             ),
+            ("pso_inertia", self.pso_inertia.to_string()),
+            ("pso_inertia_decay", self.pso_inertia_decay.to_string()),
+            ("pso_max_velocity", self.pso_max_velocity.to_string()),
+            ("pso_start_spread", self.pso_start_spread.to_string()),
+            ("weight_bound", self.weight_bound.to_string()),
             ("eval_targets", self.eval_targets.to_string()),
             ("seed", self.seed.to_string()),
         ]

@@ -6,12 +6,10 @@ use praxis_optim::{
     Pso, PsoConfig,
 };
 use praxis_report::{RunDir, Series, line_plot};
-use praxis_robot::{ReachableSampler, bundled};
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
+use praxis_robot::bundled;
 
 use super::{BlackboxConfig, BlackboxError, IkObjective, OptimizerKind};
-use crate::ik::{Accuracy, IkController, TARGET_HIGH, TARGET_LOW, evaluate, sample_targets};
+use crate::ik::{Accuracy, IkController, TargetStream, evaluate, sample_targets};
 
 /// What a training run produced.
 #[derive(Debug, Clone, PartialEq)]
@@ -65,7 +63,7 @@ pub fn train(
             },
         )?)),
         OptimizerKind::De => Search::Other(Box::new(DifferentialEvolution::new(
-            Bounds::uniform(dim, -2.0, 2.0)?,
+            Bounds::uniform(dim, -config.weight_bound, config.weight_bound)?,
             DeConfig {
                 population: config.population,
                 seed: config.seed,
@@ -73,22 +71,20 @@ pub fn train(
             },
         )?)),
         OptimizerKind::Pso => Search::Other(Box::new(Pso::new(
-            Bounds::uniform(dim, -2.0, 2.0)?,
+            Bounds::uniform(dim, -config.weight_bound, config.weight_bound)?,
             PsoConfig {
                 particles: config.population.unwrap_or(50),
-                start: Some((init.clone(), vec![0.1; dim])),
-                inertia: 0.9,
-                inertia_decay: 0.999,
-                max_velocity: 0.05,
+                start: Some((init.clone(), vec![config.pso_start_spread; dim])),
+                inertia: config.pso_inertia,
+                inertia_decay: config.pso_inertia_decay,
+                max_velocity: config.pso_max_velocity,
                 seed: config.seed,
                 ..Default::default()
             },
         )?)),
     };
     let episode_seed = config.seed ^ 0x005E_ED0F_E915_0DE5;
-    let mut sampler =
-        ReachableSampler::new(&model, controller.mask().clone(), TARGET_LOW, TARGET_HIGH)?;
-    let mut rng = ChaCha8Rng::seed_from_u64(episode_seed);
+    let mut episodes = TargetStream::new(&model, controller.mask().clone(), episode_seed)?;
     // A fixed validation set scores the optimiser's current answer every few generations:
     // the learning curve (episode losses are noisy and, for ES, of perturbed networks).
     let validation = sample_targets(&controller, 200, config.seed.wrapping_add(7))?;
@@ -105,16 +101,7 @@ pub fn train(
         {
             break;
         }
-        let mut targets = Vec::with_capacity(config.targets_per_episode);
-        for _ in 0..config.targets_per_episode {
-            let (t, _) = sampler
-                .sample(&mut |lo, hi| rng.random_range(lo..hi))?
-                .ok_or_else(|| BlackboxError::NoTargets {
-                    dof: config.dof.join(","),
-                })?;
-            targets.push([t.x, t.y, t.z]);
-        }
-        objective.set_targets(targets);
+        objective.set_targets(episodes.take(config.targets_per_episode)?);
         if let Search::Es(e) = &mut search {
             let progress = (generation as f64 / config.episodes as f64)
                 .max(
@@ -124,9 +111,7 @@ pub fn train(
                 )
                 .min(1.0);
             let (a, b) = (config.es_learning_rate, config.es_learning_rate_final);
-            e.set_learning_rate(
-                b + 0.5 * (a - b) * (1.0 + (std::f64::consts::PI * progress).cos()),
-            );
+            e.set_learning_rate(praxis_nn::cosine_decay(a, b, progress));
         }
         let optimizer = search.get();
         let candidates = optimizer.ask();

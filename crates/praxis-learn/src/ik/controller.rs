@@ -5,11 +5,9 @@ use praxis_robot::{DofMask, RobotModel};
 
 use super::IkLearnError;
 
-/// The box of thesis Eq 2.4 the targets come from: centre and half extents, used to
-/// normalise the network's inputs to [−1, 1].
-pub const TARGET_LOW: [f64; 3] = [-0.5, -0.5, 0.0];
-/// Upper corner of the target box.
-pub const TARGET_HIGH: [f64; 3] = [0.5, 0.5, 0.5];
+/// The box of thesis Eq 2.4 the targets come from; the network's inputs are normalised by
+/// it to [−1, 1].
+pub use praxis_robot::{TARGET_HIGH, TARGET_LOW};
 
 /// How the network's outputs become joint values (`mid`, `half`: centre and half range of
 /// each enabled joint's limits).

@@ -15,7 +15,7 @@
 pub use self::accuracy::{Accuracy, PoseErrors, evaluate};
 pub use self::controller::{IkController, OutputMap, TARGET_HIGH, TARGET_LOW};
 pub use self::numeric::{NumericIkReport, numeric_ik};
-pub use self::targets::sample_targets;
+pub use self::targets::{TargetStream, sample_targets};
 
 mod accuracy;
 mod controller;

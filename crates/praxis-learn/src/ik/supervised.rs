@@ -502,10 +502,7 @@ pub fn train(
         if config.schedule == Schedule::Cosine {
             let progress = epoch as f64 / config.epochs as f64;
             let low = 1e-3 * config.learning_rate;
-            lr = low
-                + 0.5
-                    * (config.learning_rate - low)
-                    * (1.0 + (std::f64::consts::PI * progress).cos());
+            lr = praxis_nn::cosine_decay(config.learning_rate, low, progress);
             adam.lr = lr as f32;
         } else if history.len() > config.plateau_epochs {
             let before = history[history.len() - 1 - config.plateau_epochs];

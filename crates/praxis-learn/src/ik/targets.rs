@@ -1,10 +1,56 @@
-//! Held-out targets the enabled joints can reach.
+//! Reachable targets from a seeded stream: held-out sets and training episodes.
 
-use praxis_robot::ReachableSampler;
+use praxis_robot::{DofMask, ReachableSampler, RobotModel};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::{IkController, IkLearnError, TARGET_HIGH, TARGET_LOW};
+
+/// Targets the enabled joints reach collision-free in the box of Eq 2.4, drawn from their
+/// own ChaCha stream.
+#[derive(Debug, Clone)]
+pub struct TargetStream {
+    sampler: ReachableSampler,
+    rng: ChaCha8Rng,
+    dof: String,
+}
+
+impl TargetStream {
+    /// A stream for the joints of `mask`, seeded `seed`.
+    pub fn new(model: &RobotModel, mask: DofMask, seed: u64) -> Result<TargetStream, IkLearnError> {
+        let dof = mask
+            .indices()
+            .iter()
+            .map(|&i| model.actuated_joint(i).name.as_str())
+            .collect::<Vec<_>>()
+            .join(",");
+        Ok(TargetStream {
+            sampler: ReachableSampler::new(model, mask, TARGET_LOW, TARGET_HIGH)?,
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            dof,
+        })
+    }
+
+    /// The next `n` targets.
+    pub fn take(&mut self, n: usize) -> Result<Vec<[f64; 3]>, IkLearnError> {
+        let mut out = Vec::with_capacity(n);
+        for _ in 0..n {
+            let rng = &mut self.rng;
+            match self
+                .sampler
+                .sample(&mut |lo, hi| rng.random_range(lo..hi))?
+            {
+                Some((t, _)) => out.push([t.x, t.y, t.z]),
+                None => {
+                    return Err(IkLearnError::NoTargets {
+                        dof: self.dof.clone(),
+                    });
+                }
+            }
+        }
+        Ok(out)
+    }
+}
 
 /// Held-out targets: `n` reachable targets from their own seeded stream.
 pub fn sample_targets(
@@ -12,23 +58,5 @@ pub fn sample_targets(
     n: usize,
     seed: u64,
 ) -> Result<Vec<[f64; 3]>, IkLearnError> {
-    let mut sampler = ReachableSampler::new(
-        controller.model(),
-        controller.mask().clone(),
-        TARGET_LOW,
-        TARGET_HIGH,
-    )?;
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut out = Vec::with_capacity(n);
-    for _ in 0..n {
-        match sampler.sample(&mut |lo, hi| rng.random_range(lo..hi))? {
-            Some((t, _)) => out.push([t.x, t.y, t.z]),
-            None => {
-                return Err(IkLearnError::NoTargets {
-                    dof: format!("{:?}", controller.mask().indices()),
-                });
-            }
-        }
-    }
-    Ok(out)
+    TargetStream::new(controller.model(), controller.mask().clone(), seed)?.take(n)
 }

@@ -233,14 +233,17 @@ fn run_lane(
     Ok(lane)
 }
 
+/// The random streams of an update, each derived from (run seed, update, salt) so an
+/// update depends only on the weights, the Adam state and its index (exact resume).
+/// Salt of the minibatch shuffle.
+const SALT_MINIBATCHES: u64 = 1;
+/// Salt of the environments' reset seeds.
+const SALT_RESETS: u64 = 2;
+/// Salt of environment `e`'s action noise: `SALT_NOISE + e`.
+const SALT_NOISE: u64 = 16;
+
 fn derive(seed: u64, update: usize, salt: u64) -> u64 {
-    // SplitMix64 of (seed, update, salt).
-    let mut z = seed
-        .wrapping_add((update as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15))
-        .wrapping_add(salt.wrapping_mul(0xD1B5_4A32_D192_ED03));
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
+    praxis_env::seeding::derive_seed(seed, update as u64, salt)
 }
 
 /// Build the vector env of a config.
@@ -342,8 +345,8 @@ fn train_on_worker(
         // (praxis-nn's small-batch path), so the grouping, and hence the thread count,
         // does not change any number.
         let rollout_start = seconds_before + started.elapsed().as_secs_f64();
-        let mut rng = ChaCha8Rng::seed_from_u64(derive(config.seed, update, 1));
-        let reset_seed = derive(config.seed, update, 2);
+        let mut rng = ChaCha8Rng::seed_from_u64(derive(config.seed, update, SALT_MINIBATCHES));
+        let reset_seed = derive(config.seed, update, SALT_RESETS);
         let group = n.div_ceil(rayon::current_num_threads().max(1)).clamp(1, 8);
         let ac_ref = &ac;
         let space = &action_space;
@@ -354,7 +357,7 @@ fn train_on_worker(
             .map(|(g, chunk)| {
                 let first = g * group;
                 let seeds: Vec<u64> = (first..first + chunk.len())
-                    .map(|e| derive(config.seed, update, 16 + e as u64))
+                    .map(|e| derive(config.seed, update, SALT_NOISE + e as u64))
                     .collect();
                 run_lane(chunk, first, reset_seed, &seeds, ac_ref, space, t_max)
             })

@@ -71,6 +71,21 @@ pub struct TrainArgs {
     /// ES learning rate at the end of the run (cosine decay; equal to the start for none).
     #[arg(long, default_value_t = defaults().es_learning_rate_final)]
     pub es_learning_rate_final: f64,
+    /// PSO: initial inertia weight.
+    #[arg(long, default_value_t = defaults().pso_inertia)]
+    pub pso_inertia: f64,
+    /// PSO: inertia factor per iteration.
+    #[arg(long, default_value_t = defaults().pso_inertia_decay)]
+    pub pso_inertia_decay: f64,
+    /// PSO: velocity clamp per weight.
+    #[arg(long, default_value_t = defaults().pso_max_velocity)]
+    pub pso_max_velocity: f64,
+    /// PSO: particles start within ± this of the initial weights.
+    #[arg(long, default_value_t = defaults().pso_start_spread)]
+    pub pso_start_spread: f64,
+    /// DE and PSO search each weight within ± this.
+    #[arg(long, default_value_t = defaults().weight_bound)]
+    pub weight_bound: f64,
     /// Held-out targets of the final evaluation.
     #[arg(long, default_value_t = defaults().eval_targets)]
     pub eval_targets: usize,
@@ -121,6 +136,11 @@ fn train(a: TrainArgs) -> Result<()> {
         es_sigma: a.es_sigma,
         es_learning_rate: a.es_learning_rate,
         es_learning_rate_final: a.es_learning_rate_final,
+        pso_inertia: a.pso_inertia,
+        pso_inertia_decay: a.pso_inertia_decay,
+        pso_max_velocity: a.pso_max_velocity,
+        pso_start_spread: a.pso_start_spread,
+        weight_bound: a.weight_bound,
         eval_targets: a.eval_targets,
         seed: a.seed,
     };
