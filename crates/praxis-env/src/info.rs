@@ -52,6 +52,13 @@ impl Info {
             _ => None,
         }
     }
+    /// A flag by key.
+    pub fn get_flag(&self, key: &str) -> Option<bool> {
+        match self.0.get(key) {
+            Some(InfoValue::Flag(v)) => Some(*v),
+            _ => None,
+        }
+    }
     /// A text by key.
     pub fn get_text(&self, key: &str) -> Option<&str> {
         match self.0.get(key) {

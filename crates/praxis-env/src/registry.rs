@@ -33,6 +33,11 @@ pub const REGISTRY: &[EnvSpec] = &[
         max_episode_steps: Some(50),
     },
     EnvSpec {
+        id: "Pitch-v0",
+        description: "seed 000's pitching world: one pitch per episode; obs the target board, action the 4 motor parameters, reward Eq 9",
+        max_episode_steps: None,
+    },
+    EnvSpec {
         id: "PointReach-v0",
         description: "a point moving to a goal in the plane: the fast smoke-test env",
         max_episode_steps: Some(50),
@@ -89,6 +94,13 @@ pub fn make(id: &str, config: &[(String, String)]) -> Result<Box<dyn Env>, EnvEr
                 c.set(id, k, v)?;
             }
             Box::new(PandaReach::with_config(c)?)
+        }
+        "Pitch-v0" => {
+            let mut c = crate::tasks::pitch::PitchEnvConfig::default();
+            for (k, v) in rest {
+                c.set(id, k, v)?;
+            }
+            Box::new(crate::tasks::pitch::PitchEnv::new(c)?)
         }
         other => {
             if let Some((k, _)) = rest.first() {

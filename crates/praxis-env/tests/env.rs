@@ -559,7 +559,7 @@ mod pitch {
         let sq = TargetSquare::default();
         let cams = SquareCameras::default();
         for uv in [[0.5, 0.5], [0.1, 0.9], [0.9, 0.05], [-0.2, 1.3]] {
-            let r = cams.read(&sq, sq.to_world(uv));
+            let r = cams.read(&sq, sq.to_world(uv)).unwrap();
             // One pixel is at most 0.6 m × 2.15 m / 400 px / 0.6 m ≈ 0.009 of the square.
             assert!(
                 (r.square[0] - uv[0]).abs() < 0.01,
@@ -572,9 +572,14 @@ mod pitch {
                 r.square
             );
         }
-        let centre = cams.read(&sq, sq.to_world([0.5, 0.5]));
+        let centre = cams.read(&sq, sq.to_world([0.5, 0.5])).unwrap();
         assert_eq!(centre.top[0], 160);
         assert_eq!(centre.side[1], 120);
+        // A lob above the top camera (1.2 m over the square's top edge) cannot be imaged:
+        // no reading, instead of a pinhole projection through a near-zero depth.
+        let high = sq.to_world([0.5, -4.0]);
+        assert!(high[2] > sq.top() + cams.top_clearance);
+        assert!(cams.read(&sq, high).is_none());
     }
 
     #[test]
@@ -799,4 +804,61 @@ fn panda_reach_dof_limits_the_joints_ik_moves() {
         panic!("dof=NOSE accepted")
     };
     assert!(e.to_string().contains("NOSE"), "{e}");
+}
+
+/// `Pitch-v0`: spaces, one pitch per episode, seeding, Eq 9 and its info.
+#[test]
+fn pitch_env_contract() {
+    use praxis_env::tasks::pitch::{TargetSquare, fitness};
+    let mut env = make("Pitch-v0", &pairs(&["boards=1,3,5,7,9"])).unwrap();
+    assert_eq!(env.observation_space().low(), &[0.0, 0.0]);
+    assert_eq!(env.observation_space().high(), &[1.0, 1.0]);
+    assert_eq!(env.action_space().dim(), 4);
+    let run = |env: &mut Box<dyn Env>, seed| {
+        let mut out = Vec::new();
+        let (obs, _) = env.reset(Some(seed), &ResetOptions::default()).unwrap();
+        for k in 0..3 {
+            let obs = if k == 0 {
+                obs.clone()
+            } else {
+                env.reset(None, &ResetOptions::default()).unwrap().0
+            };
+            let board = TargetSquare::board_at([obs[0], obs[1]]).unwrap();
+            assert!([1, 3, 5, 7, 9].contains(&board), "{obs:?}");
+            let s = env.step(&[0.0, 0.0, 0.6, 0.0]).unwrap();
+            assert!(s.terminated && !s.truncated);
+            assert_eq!(s.obs, obs);
+            let d = s.info.get_number("distance").unwrap();
+            let w = s.info.get_number("waist_angle").unwrap();
+            assert_eq!(s.reward, fitness(d, w));
+            let landing = s.info.get_vector("landing").unwrap();
+            let dd = ((landing[0] - obs[0]).powi(2) + (landing[1] - obs[1]).powi(2)).sqrt();
+            assert!((dd - d).abs() < 1e-12);
+            let hit = s.info.get_number("board").unwrap();
+            assert_eq!(
+                s.info.get_flag("is_success"),
+                Some(hit == f64::from(board)),
+            );
+            assert!(matches!(
+                env.step(&[0.0; 4]),
+                Err(EnvError::NeedsReset { .. })
+            ));
+            out.push((obs, s.reward));
+        }
+        out
+    };
+    let a = run(&mut env, 3);
+    assert_eq!(a, run(&mut env, 3), "the same seed repeats exactly");
+    let mut other = make("Pitch-v0", &[]).unwrap();
+    let Err(e) = make("Pitch-v0", &pairs(&["boards=0,10"])) else {
+        panic!("boards=0,10 accepted")
+    };
+    assert!(e.to_string().contains("boards"), "{e}");
+    let (obs, _) = other
+        .reset(Some(0), &ResetOptions {
+            target: Some([0.1, 0.2, 0.0]),
+            ..Default::default()
+        })
+        .unwrap();
+    assert_eq!(obs, vec![0.1, 0.2]);
 }

@@ -93,11 +93,13 @@ pub enum Preset {
     Arm7,
     /// `PandaReach-v0`, panda-gym's PandaReachDense-v3 (the Stable-Baselines3 comparison).
     Reach,
+    /// `Pitch-v0`, seed 000's pitching task (one pitch per episode).
+    Pitch,
 }
 
 impl Preset {
     /// Every preset.
-    pub const ALL: [Preset; 7] = [
+    pub const ALL: [Preset; 8] = [
         Preset::Point,
         Preset::T62,
         Preset::T73,
@@ -105,6 +107,7 @@ impl Preset {
         Preset::T75,
         Preset::Arm7,
         Preset::Reach,
+        Preset::Pitch,
     ];
 
     /// The CLI spelling.
@@ -117,6 +120,7 @@ impl Preset {
             Preset::T75 => "75",
             Preset::Arm7 => "arm7",
             Preset::Reach => "reach",
+            Preset::Pitch => "pitch",
         }
     }
 
@@ -171,6 +175,13 @@ impl Preset {
                 env: "PandaReach-v0".into(),
                 total_timesteps: 100_000,
                 normalize_observation: false,
+                ..PpoConfig::default()
+            },
+            // One pitch per episode: 4 envs × 64 steps = 256 pitches per update.
+            Preset::Pitch => PpoConfig {
+                env: "Pitch-v0".into(),
+                n_steps: 64,
+                total_timesteps: 20_000,
                 ..PpoConfig::default()
             },
         }

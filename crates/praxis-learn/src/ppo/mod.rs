@@ -10,7 +10,7 @@
 pub use self::config::{PpoConfig, Preset};
 pub use self::policy::ActorCritic;
 pub use self::train::{
-    EPISODES_HEADER, METRICS_HEADER, PpoReport, SUCCESS_DISTANCE, evaluate, make_envs, train,
+    EPISODES_HEADER, Evaluation, METRICS_HEADER, PpoReport, evaluate, make_envs, train,
 };
 
 mod checkpoint;

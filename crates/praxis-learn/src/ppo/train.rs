@@ -30,9 +30,6 @@ use super::gae::{StepEnd, gae};
 use super::loss::{clipped_surrogate, entropy, log_prob};
 use super::{ActorCritic, PpoConfig, PpoError};
 
-/// Success: the episode's final distance (`info["distance"]`) is below this (m).
-pub use praxis_env::tasks::SUCCESS_DISTANCE;
-
 /// One row of `metrics.csv`.
 /// Columns of `episodes.csv`: one row per finished training episode, in the order the
 /// vector env finished them (as Stable-Baselines3's Monitor files). `seconds` is the run's
@@ -128,7 +125,22 @@ struct Lane {
     stats: Vec<EpisodeStats>,
     /// Finished episodes: (rollout step, env index in the group, return, length, final
     /// distance).
-    episodes: Vec<(usize, usize, f64, usize, f64)>,
+    episodes: Vec<FinishedEpisode>,
+}
+
+/// A training episode that ended in a rollout.
+#[derive(Debug, Clone, Copy)]
+struct FinishedEpisode {
+    /// The rollout step it ended at.
+    t: usize,
+    /// The env (index within its group in a lane, global after the merge).
+    env: usize,
+    ret: f64,
+    len: usize,
+    /// `info["distance"]` of its last step (NaN where the task has none).
+    distance: f64,
+    /// `info["is_success"]` of its last step (false where the task has none).
+    success: bool,
 }
 
 /// Run `t_max` steps of the group `envs` (global indices from `first`): reset each with
@@ -207,9 +219,17 @@ fn run_lane(
                 st.returns += ep_ret[j];
                 st.lengths += ep_len[j] as f64;
                 let d = step.info.get_number("distance").unwrap_or(f64::NAN);
+                let success = step.info.get_flag("is_success").unwrap_or(false);
                 st.final_d += d;
-                st.successes += usize::from(d < SUCCESS_DISTANCE);
-                lane.episodes.push((t, j, ep_ret[j], ep_len[j], d));
+                st.successes += usize::from(success);
+                lane.episodes.push(FinishedEpisode {
+                    t,
+                    env: j,
+                    ret: ep_ret[j],
+                    len: ep_len[j],
+                    distance: d,
+                    success,
+                });
                 ep_ret[j] = 0.0;
                 ep_len[j] = 0;
                 if !step.terminated {
@@ -397,26 +417,27 @@ fn train_on_worker(
             }
         }
         let rollout_seconds = t0.elapsed().as_secs_f64();
-        let mut finished_now: Vec<(usize, usize, f64, usize, f64)> = lanes
+        let mut finished_now: Vec<FinishedEpisode> = lanes
             .iter()
             .enumerate()
             .flat_map(|(g, lane)| {
-                lane.episodes
-                    .iter()
-                    .map(move |&(t, j, r, l, d)| (t, g * group + j, r, l, d))
+                lane.episodes.iter().map(move |&e| FinishedEpisode {
+                    env: g * group + e.env,
+                    ..e
+                })
             })
             .collect();
-        finished_now.sort_by_key(|e| (e.0, e.1));
-        for (t, e, r, l, d) in finished_now {
+        finished_now.sort_by_key(|e| (e.t, e.env));
+        for e in finished_now {
             episodes.push(vec![
                 update as f64,
-                (update as u64 * steps_per_update + ((t + 1) * n) as u64) as f64,
-                rollout_start + rollout_seconds * (t + 1) as f64 / t_max as f64,
-                e as f64,
-                r,
-                l as f64,
-                f64::from(u8::from(d < SUCCESS_DISTANCE)),
-                d,
+                (update as u64 * steps_per_update + ((e.t + 1) * n) as u64) as f64,
+                rollout_start + rollout_seconds * (e.t + 1) as f64 / t_max as f64,
+                e.env as f64,
+                e.ret,
+                e.len as f64,
+                f64::from(u8::from(e.success)),
+                e.distance,
             ]);
         }
         let EpisodeStats {
@@ -704,15 +725,28 @@ fn plot_metrics(run: &RunDir, rows: &[Vec<f64>], env: &str) -> Result<(), PpoErr
     Ok(())
 }
 
+/// What [`evaluate`] measured over its episodes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Evaluation {
+    /// Fraction of episodes whose last step reported `info["is_success"]`.
+    pub success_rate: f64,
+    /// Mean `info["distance"]` at the end of an episode (NaN where the task has none).
+    pub mean_distance: f64,
+    /// Mean energy per episode (Σ `info["energy"]`, J).
+    pub mean_energy: f64,
+    /// Mean return.
+    pub mean_return: f64,
+}
+
 /// Run `episodes` episodes of the deterministic policy (the mean action) on `env`, seeded
-/// `seed + k`; returns (success rate, mean final distance, mean episode energy, mean return).
+/// `seed + k`.
 pub fn evaluate(
     ac: &ActorCritic,
     env: &mut dyn Env,
     episodes: usize,
     seed: u64,
     mut on_frame: impl FnMut(&mut dyn Env) -> Result<(), PpoError>,
-) -> Result<(f64, f64, f64, f64), PpoError> {
+) -> Result<Evaluation, PpoError> {
     let mut ws = Workspace::default();
     let (mut ok, mut dist, mut energy, mut ret) = (0usize, 0.0, 0.0, 0.0);
     let space = env.action_space().clone();
@@ -730,11 +764,16 @@ pub fn evaluate(
             if s.terminated || s.truncated {
                 let d = s.info.get_number("distance").unwrap_or(f64::NAN);
                 dist += d;
-                ok += usize::from(d < SUCCESS_DISTANCE);
+                ok += usize::from(s.info.get_flag("is_success").unwrap_or(false));
                 break;
             }
         }
     }
     let e = episodes.max(1) as f64;
-    Ok((ok as f64 / e, dist / e, energy / e, ret / e))
+    Ok(Evaluation {
+        success_rate: ok as f64 / e,
+        mean_distance: dist / e,
+        mean_energy: energy / e,
+        mean_return: ret / e,
+    })
 }

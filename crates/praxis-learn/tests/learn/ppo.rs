@@ -105,7 +105,8 @@ fn learns_the_point_reach_smoke_test() {
     let first = report.rows.first().unwrap()[5];
     let ac = ActorCritic::load(&dir.join("policy")).unwrap();
     let mut env = praxis_env::make("PointReach-v0", &[]).unwrap();
-    let (success, distance, _, ret) = evaluate(&ac, env.as_mut(), 50, 1000, |_| Ok(())).unwrap();
+    let e = evaluate(&ac, env.as_mut(), 50, 1000, |_| Ok(())).unwrap();
+    let (success, distance, ret) = (e.success_rate, e.mean_distance, e.mean_return);
     assert!(
         success >= 0.9,
         "success {success}, final distance {distance}, return {ret} (first update's return {first})"

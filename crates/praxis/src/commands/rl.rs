@@ -232,32 +232,32 @@ fn eval(a: EvalArgs) -> Result<()> {
     }
     let mut recorder: Option<GifRecorder> = None;
     let record = a.record.clone();
-    let (success, distance, energy, ret) =
-        ppo::evaluate(&ac, env.as_mut(), a.episodes.max(1), a.seed, |e| {
-            if let Some(path) = &record
-                && let Some(img) = e.render()?
-            {
-                if recorder.is_none() {
-                    recorder = Some(GifRecorder::create(
-                        path,
-                        img.width,
-                        img.height,
-                        e.metadata().render_fps,
-                    )?);
-                }
-                if let Some(r) = recorder.as_mut() {
-                    r.push(&img)?;
-                }
+    let result = ppo::evaluate(&ac, env.as_mut(), a.episodes.max(1), a.seed, |e| {
+        if let Some(path) = &record
+            && let Some(img) = e.render()?
+        {
+            if recorder.is_none() {
+                recorder = Some(GifRecorder::create(
+                    path,
+                    img.width,
+                    img.height,
+                    e.metadata().render_fps,
+                )?);
             }
-            Ok(())
-        })?;
+            if let Some(r) = recorder.as_mut() {
+                r.push(&img)?;
+            }
+        }
+        Ok(())
+    })?;
     let mut o = std::io::stdout().lock();
-    writeln!(o, "success rate: {success:.2}")?;
-    writeln!(o, "mean final distance: {distance:.4} m")?;
-    writeln!(o, "mean energy per episode: {energy:.3} J")?;
+    writeln!(o, "success rate: {:.2}", result.success_rate)?;
+    writeln!(o, "mean final distance: {:.4} m", result.mean_distance)?;
+    writeln!(o, "mean energy per episode: {:.3} J", result.mean_energy)?;
     writeln!(
         o,
-        "mean return: {ret:.4} ({} episodes of {})",
+        "mean return: {:.4} ({} episodes of {})",
+        result.mean_return,
         a.episodes.max(1),
         config.env
     )?;

@@ -388,10 +388,12 @@ impl PitchWorld {
             b_prev = b;
         }
         let (square, reading) = match (crossing, landing) {
-            (Some(c), _) => {
-                let r = cfg.cameras.read(&cfg.square, c);
-                (r.square, Some(r))
-            }
+            // A crossing no camera can image (above the top camera) is placed at its
+            // true square coordinates, far off the square.
+            (Some(c), _) => match cfg.cameras.read(&cfg.square, c) {
+                Some(r) => (r.square, Some(r)),
+                None => (cfg.square.to_square(c[1], c[2]), None),
+            },
             (None, Some(l)) => (Self::unfold(&cfg.square, l), None),
             (None, None) => (Self::unfold(&cfg.square, b_prev), None),
         };

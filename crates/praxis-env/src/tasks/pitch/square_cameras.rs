@@ -20,7 +20,9 @@ pub struct CameraReading {
 /// resolution, about 3 mm here); the ball's lateral position and height are then
 /// triangulated from the two views (each view's depth depends on the other's coordinate)
 /// and normalised so that the square is [0, 1]² — what the paper obtains from the square's
-/// pixel boundaries. Points outside a frame are extrapolated with the same pinhole model.
+/// pixel boundaries. Points outside a frame are extrapolated with the same pinhole model;
+/// a point at or behind a camera (a lob higher than the top camera, say) cannot be imaged
+/// and gives no reading.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SquareCameras {
     /// Image width (pixels; paper: 320).
@@ -47,25 +49,31 @@ impl Default for SquareCameras {
     }
 }
 
+/// Nearest depth (m) at which a camera still images a point.
+const MIN_DEPTH: f64 = 0.05;
+
 impl SquareCameras {
     fn centre(&self) -> (f64, f64) {
         (self.width as f64 / 2.0, self.height as f64 / 2.0)
     }
 
-    /// Read the ball at world point `p` (on the square's plane) with both cameras.
-    pub fn read(&self, square: &TargetSquare, p: [f64; 3]) -> CameraReading {
+    /// Read the ball at world point `p` (on the square's plane) with both cameras; `None`
+    /// when it is at or behind one of them.
+    pub fn read(&self, square: &TargetSquare, p: [f64; 3]) -> Option<CameraReading> {
         let (cx, cy) = self.centre();
         let cam_top_z = square.top() + self.top_clearance;
         let cam_side_y = square.lateral + self.side_distance;
         let cam_side_z = square.bottom + square.height / 2.0;
+        let (depth_top, depth_side) = (cam_top_z - p[2], cam_side_y - p[1]);
+        if depth_top < MIN_DEPTH || depth_side < MIN_DEPTH {
+            return None;
+        }
         // Top view: columns run along the robot's right (−y), rows along +x.
-        let depth_top = (cam_top_z - p[2]).max(1e-6);
         let top = [
             (cx + self.focal * (square.lateral - p[1]) / depth_top).round() as i64,
             (cy + self.focal * (p[0] - square.distance) / depth_top).round() as i64,
         ];
         // Side view: columns along +x, rows downward.
-        let depth_side = (cam_side_y - p[1]).max(1e-6);
         let side = [
             (cx + self.focal * (p[0] - square.distance) / depth_side).round() as i64,
             (cy + self.focal * (cam_side_z - p[2]) / depth_side).round() as i64,
@@ -76,10 +84,10 @@ impl SquareCameras {
             z = cam_side_z - (side[1] as f64 - cy) * (cam_side_y - y) / self.focal;
             y = square.lateral - (top[0] as f64 - cx) * (cam_top_z - z) / self.focal;
         }
-        CameraReading {
+        Some(CameraReading {
             top,
             side,
             square: square.to_square(y, z),
-        }
+        })
     }
 }

@@ -1,0 +1,218 @@
+//! `Pitch-v0`: the pitching world as a one-step environment, so any learner of the env
+//! contract (PPO, a Python agent) can be tried on the pitching task.
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::{K1, PitchWorld, PitchWorldConfig, TargetSquare, fitness};
+use crate::config_value::ConfigValue;
+use crate::env::check_action;
+use crate::seeding::derive_seed;
+use crate::{BoxSpace, Env, EnvError, Info, Metadata, RenderMode, ResetOptions, Step};
+
+/// The settings of [`PitchEnv`]: the world's (square, ball, noise) and where targets come
+/// from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PitchEnvConfig {
+    /// The world. The defaults are the pitching experiment's: actuator noise of 0.1° on
+    /// each angle and 0.2 % of the velocity (keys `noise_angle_deg`, `noise_velocity`).
+    pub world: PitchWorldConfig,
+    /// The boards (1–9) whose centres are the targets, drawn uniformly at each reset (key
+    /// `boards`, e.g. `1,3,5,7,9` for the paper's training boards; default all nine).
+    pub boards: Vec<u8>,
+}
+
+impl Default for PitchEnvConfig {
+    fn default() -> Self {
+        PitchEnvConfig {
+            world: PitchWorldConfig {
+                noise_angle: 0.1f64.to_radians(),
+                noise_velocity: 0.002,
+                ..PitchWorldConfig::default()
+            },
+            boards: (1..=9).collect(),
+        }
+    }
+}
+
+/// Keys [`PitchEnvConfig::set`] accepts.
+pub const PITCH_ENV_CONFIG_KEYS: &[&str] = &["boards", "noise_angle_deg", "noise_velocity"];
+
+impl PitchEnvConfig {
+    /// Set one field from text.
+    pub fn set(&mut self, env: &str, key: &str, value: &str) -> Result<(), EnvError> {
+        let v = ConfigValue { env, key, value };
+        let non_negative = || {
+            value
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite() && *x >= 0.0)
+                .ok_or_else(|| v.bad("expected a number ≥ 0"))
+        };
+        match key {
+            "boards" => {
+                let boards: Vec<u8> = value
+                    .split(',')
+                    .map(|s| s.trim().parse::<u8>().ok().filter(|b| (1..=9).contains(b)))
+                    .collect::<Option<_>>()
+                    .ok_or_else(|| v.bad("expected board numbers 1-9, comma separated"))?;
+                self.boards = boards;
+            }
+            "noise_angle_deg" => self.world.noise_angle = non_negative()?.to_radians(),
+            "noise_velocity" => self.world.noise_velocity = non_negative()?,
+            _ => {
+                return Err(EnvError::UnknownConfigKey {
+                    env: env.to_owned(),
+                    key: key.to_owned(),
+                    known: PITCH_ENV_CONFIG_KEYS.join(", "),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The pitching task of seed 000 as an env: each episode is one pitch.
+///
+/// * Observation: the target in square coordinates (u, v) ∈ [0, 1]² (u left to right, v
+///   top to bottom as seen from the robot; a board's centre at 1/6, 1/2 or 5/6).
+/// * Action: the paper's four motor parameters (velocity, waist angle w, release angle,
+///   elbow angle), each scaled to [−1, 1] over its range.
+/// * Reward: Eq 9, `1/(0.1 + d) + 200/(1 + |w|)` (w in revolutions), `d` the distance from
+///   the target in square coordinates.
+/// * Info: `landing` (u, v), `distance`, `waist_angle` (rad, as the encoder read it),
+///   `board` (1–9, 0 off the square), `on_square`, `is_success` (the target's board was
+///   hit), `reward_accuracy` and `reward_waist` (Eq 9's terms).
+/// * Every step terminates the episode; reset draws the next target.
+pub struct PitchEnv {
+    world: PitchWorld,
+    boards: Vec<u8>,
+    rng: ChaCha8Rng,
+    target: [f64; 2],
+    ready: bool,
+    action_space: BoxSpace,
+    observation_space: BoxSpace,
+}
+
+impl std::fmt::Debug for PitchEnv {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PitchEnv")
+            .field("boards", &self.boards)
+            .field("target", &self.target)
+            .finish_non_exhaustive()
+    }
+}
+
+impl PitchEnv {
+    /// The env on a world.
+    pub fn new(config: PitchEnvConfig) -> Result<PitchEnv, EnvError> {
+        if config.boards.is_empty() {
+            return Err(EnvError::BadConfigValue {
+                env: "Pitch-v0".into(),
+                key: "boards".into(),
+                value: String::new(),
+                why: "name at least one board".into(),
+            });
+        }
+        Ok(PitchEnv {
+            world: PitchWorld::new(config.world)?,
+            boards: config.boards,
+            rng: ChaCha8Rng::seed_from_u64(0),
+            target: TargetSquare::board_center(5).unwrap_or([0.5, 0.5]),
+            ready: false,
+            action_space: BoxSpace::uniform(4, -1.0, 1.0),
+            observation_space: BoxSpace::uniform(2, 0.0, 1.0),
+        })
+    }
+
+    /// Pitches thrown so far (the cost of learning, as the paper counts it).
+    pub fn pitches(&self) -> u64 {
+        self.world.pitches()
+    }
+
+    /// The current target (square coordinates).
+    pub fn target(&self) -> [f64; 2] {
+        self.target
+    }
+}
+
+impl Env for PitchEnv {
+    fn reset(
+        &mut self,
+        seed: Option<u64>,
+        options: &ResetOptions,
+    ) -> Result<(Vec<f64>, Info), EnvError> {
+        if let Some(s) = seed {
+            self.rng = ChaCha8Rng::seed_from_u64(derive_seed(s, 0, 1));
+            self.world.reseed(derive_seed(s, 0, 2));
+        }
+        self.target = match options.target {
+            Some([u, v, _]) => [u.clamp(0.0, 1.0), v.clamp(0.0, 1.0)],
+            None => {
+                let board = self.boards[self.rng.random_range(0..self.boards.len())];
+                TargetSquare::board_center(board).unwrap_or([0.5, 0.5])
+            }
+        };
+        self.ready = true;
+        let mut info = Info::new();
+        info.number(
+            "target_board",
+            f64::from(TargetSquare::board_at(self.target).unwrap_or(0)),
+        );
+        Ok((self.target.to_vec(), info))
+    }
+
+    fn step(&mut self, action: &[f64]) -> Result<Step, EnvError> {
+        check_action(&self.action_space, action)?;
+        if !self.ready {
+            return Err(EnvError::NeedsReset {
+                when: "before reset() or after the episode ended",
+            });
+        }
+        let x: [f64; 4] = std::array::from_fn(|i| 0.5 * (action[i].clamp(-1.0, 1.0) + 1.0));
+        let outcome = self.world.pitch_normalized(&x)?;
+        let d = outcome.distance_to(self.target);
+        let reward = fitness(d, outcome.waist_angle);
+        let accuracy = K1 / (0.1 + d);
+        let board = outcome.board;
+        let mut info = Info::new();
+        info.vector("landing", outcome.square.to_vec())
+            .number("distance", d)
+            .number("waist_angle", outcome.waist_angle)
+            .number("board", f64::from(board.unwrap_or(0)))
+            .flag("on_square", outcome.on_square)
+            .flag(
+                "is_success",
+                board.is_some() && board == TargetSquare::board_at(self.target),
+            )
+            .number("reward_accuracy", accuracy)
+            .number("reward_waist", reward - accuracy);
+        self.ready = false;
+        Ok(Step {
+            obs: self.target.to_vec(),
+            reward,
+            terminated: true,
+            truncated: false,
+            info,
+        })
+    }
+
+    fn action_space(&self) -> &BoxSpace {
+        &self.action_space
+    }
+    fn action_space_mut(&mut self) -> &mut BoxSpace {
+        &mut self.action_space
+    }
+    fn observation_space(&self) -> &BoxSpace {
+        &self.observation_space
+    }
+    fn metadata(&self) -> Metadata {
+        Metadata {
+            render_modes: vec![RenderMode::None],
+            render_fps: 1.0,
+        }
+    }
+    fn id(&self) -> &str {
+        "Pitch-v0"
+    }
+}
