@@ -835,10 +835,7 @@ fn pitch_env_contract() {
             let dd = ((landing[0] - obs[0]).powi(2) + (landing[1] - obs[1]).powi(2)).sqrt();
             assert!((dd - d).abs() < 1e-12);
             let hit = s.info.get_number("board").unwrap();
-            assert_eq!(
-                s.info.get_flag("is_success"),
-                Some(hit == f64::from(board)),
-            );
+            assert_eq!(s.info.get_flag("is_success"), Some(hit == f64::from(board)),);
             assert!(matches!(
                 env.step(&[0.0; 4]),
                 Err(EnvError::NeedsReset { .. })
@@ -855,10 +852,13 @@ fn pitch_env_contract() {
     };
     assert!(e.to_string().contains("boards"), "{e}");
     let (obs, _) = other
-        .reset(Some(0), &ResetOptions {
-            target: Some([0.1, 0.2, 0.0]),
-            ..Default::default()
-        })
+        .reset(
+            Some(0),
+            &ResetOptions {
+                target: Some([0.1, 0.2, 0.0]),
+                ..Default::default()
+            },
+        )
         .unwrap();
     assert_eq!(obs, vec![0.1, 0.2]);
 }

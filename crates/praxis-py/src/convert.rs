@@ -25,69 +25,102 @@ pub fn info_dict<'py>(py: Python<'py>, info: &Info) -> PyResult<Bound<'py, PyDic
     Ok(d)
 }
 
-/// Add env `i`'s info to a vector info dict, as Gymnasium's `VectorEnv._add_info`: numbers
-/// go into `float64` arrays, flags into `bool` arrays, vectors into `(num_envs, len)`
-/// arrays (an object array when lengths differ), texts into object arrays; `_key` marks
-/// the envs that have the key.
-pub fn add_info<'py>(
+/// One key's values over the envs of a vector env.
+enum Column {
+    Numbers(Vec<f64>),
+    Flags(Vec<bool>),
+    Vectors(Vec<Option<Vec<f64>>>),
+    Objects(Vec<Option<InfoValue>>),
+}
+
+/// Many envs' infos merged as Gymnasium's `VectorEnv._add_info` merges them: per key an
+/// array over the `n` envs (numbers `float64`, flags `bool`, vectors `(n, len)` — an
+/// object array when lengths differ — texts and mixed types object arrays) and a `_key`
+/// mask of the envs that have it. `infos` holds `(env index, info)` pairs. Each column is
+/// built in Rust and becomes one array.
+pub fn merge_infos<'py, 'a>(
     py: Python<'py>,
-    infos: &Bound<'py, PyDict>,
-    info: &Info,
-    i: usize,
+    infos: impl IntoIterator<Item = (usize, &'a Info)>,
     n: usize,
-) -> PyResult<()> {
-    let np = py.import("numpy")?;
-    for (k, v) in &info.0 {
-        let array = match infos.get_item(k)? {
-            Some(a) => a,
-            None => {
-                let a = match v {
-                    InfoValue::Number(_) => np.call_method1("zeros", (n, "float64"))?,
-                    InfoValue::Flag(_) => np.call_method1("zeros", (n, "bool"))?,
-                    InfoValue::Vector(x) => np.call_method1("zeros", ((n, x.len()), "float64"))?,
-                    InfoValue::Text(_) => np.call_method1("full", (n, py.None(), "object"))?,
+) -> PyResult<Bound<'py, PyDict>> {
+    let mut columns: std::collections::BTreeMap<&'a str, (Column, Vec<bool>)> =
+        std::collections::BTreeMap::new();
+    for (i, info) in infos {
+        for (k, v) in &info.0 {
+            let (col, mask) = columns.entry(k.as_str()).or_insert_with(|| {
+                let col = match v {
+                    InfoValue::Number(_) => Column::Numbers(vec![0.0; n]),
+                    InfoValue::Flag(_) => Column::Flags(vec![false; n]),
+                    InfoValue::Vector(_) => Column::Vectors(vec![None; n]),
+                    InfoValue::Text(_) => Column::Objects(vec![None; n]),
                 };
-                infos.set_item(k, &a)?;
-                a
-            }
-        };
-        let fits = match v {
-            InfoValue::Vector(x) => {
-                let shape: Vec<usize> = array.getattr("shape")?.extract()?;
-                shape.len() == 2 && shape[1] == x.len()
-            }
-            _ => true,
-        };
-        if fits {
-            array.set_item(i, value(py, v)?)?;
-        } else {
-            // Vectors of different lengths under one key: an object array of arrays.
-            let objects = np.call_method1("full", (n, py.None(), "object"))?;
-            for j in 0..n {
-                let mask = infos.get_item(format!("_{k}"))?;
-                let present = match &mask {
-                    Some(m) => m.get_item(j)?.is_truthy()?,
-                    None => false,
-                };
-                if present {
-                    objects.set_item(j, array.get_item(j)?.call_method0("copy")?)?;
+                (col, vec![false; n])
+            });
+            mask[i] = true;
+            match (col, v) {
+                (Column::Numbers(c), InfoValue::Number(x)) => c[i] = *x,
+                (Column::Flags(c), InfoValue::Flag(b)) => c[i] = *b,
+                (Column::Vectors(c), InfoValue::Vector(x)) => c[i] = Some(x.clone()),
+                (Column::Objects(c), v) => c[i] = Some(v.clone()),
+                (col, v) => {
+                    // The same key with different types in different envs: objects.
+                    let mut objects: Vec<Option<InfoValue>> = match col {
+                        Column::Numbers(c) => {
+                            c.iter().map(|x| Some(InfoValue::Number(*x))).collect()
+                        }
+                        Column::Flags(c) => c.iter().map(|b| Some(InfoValue::Flag(*b))).collect(),
+                        Column::Vectors(c) => {
+                            c.iter().map(|x| x.clone().map(InfoValue::Vector)).collect()
+                        }
+                        Column::Objects(c) => c.clone(),
+                    };
+                    for (o, m) in objects.iter_mut().zip(mask.iter()) {
+                        if !m {
+                            *o = None;
+                        }
+                    }
+                    objects[i] = Some(v.clone());
+                    *col = Column::Objects(objects);
                 }
             }
-            objects.set_item(i, value(py, v)?)?;
-            infos.set_item(k, objects)?;
         }
-        let mask_key = format!("_{k}");
-        let mask = match infos.get_item(&mask_key)? {
-            Some(m) => m,
-            None => {
-                let m = np.call_method1("zeros", (n, "bool"))?;
-                infos.set_item(&mask_key, &m)?;
-                m
-            }
-        };
-        mask.set_item(i, true)?;
     }
-    Ok(())
+    let d = PyDict::new(py);
+    let objects = |values: Vec<Option<InfoValue>>| -> PyResult<Bound<'py, PyAny>> {
+        let a = py
+            .import("numpy")?
+            .call_method1("full", (n, py.None(), "object"))?;
+        for (i, v) in values.iter().enumerate() {
+            if let Some(v) = v {
+                a.set_item(i, value(py, v)?)?;
+            }
+        }
+        Ok(a)
+    };
+    for (k, (col, mask)) in columns {
+        let array = match col {
+            Column::Numbers(c) => PyArray1::from_vec(py, c).into_any(),
+            Column::Flags(c) => PyArray1::from_vec(py, c).into_any(),
+            Column::Vectors(c) => {
+                let len = c.iter().flatten().map(Vec::len).next().unwrap_or(0);
+                if c.iter().flatten().all(|x| x.len() == len) {
+                    let mut flat = vec![0.0; n * len];
+                    for (i, x) in c.iter().enumerate() {
+                        if let Some(x) = x {
+                            flat[i * len..(i + 1) * len].copy_from_slice(x);
+                        }
+                    }
+                    PyArray1::from_vec(py, flat).reshape([n, len])?.into_any()
+                } else {
+                    objects(c.into_iter().map(|x| x.map(InfoValue::Vector)).collect())?
+                }
+            }
+            Column::Objects(c) => objects(c)?,
+        };
+        d.set_item(k, array)?;
+        d.set_item(format!("_{k}"), PyArray1::from_vec(py, mask))?;
+    }
+    Ok(d)
 }
 
 /// Copy `src` into a preallocated 1-D array.

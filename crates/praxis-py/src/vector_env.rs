@@ -6,9 +6,9 @@ use std::sync::Mutex;
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use praxis_env::{AutoresetMode, VectorEnv, VectorStep};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyTuple};
+use pyo3::types::PyTuple;
 
-use crate::convert::{add_info, fill};
+use crate::convert::{fill, merge_infos};
 use crate::env::make_env;
 use crate::{env_err, guard, value_err};
 
@@ -120,10 +120,7 @@ impl PyVectorEnv {
                 g.envs.reset_each(&seeds).map_err(env_err)
             })?;
             self.write_obs(py, &obs)?;
-            let d = PyDict::new(py);
-            for (i, info) in infos.iter().enumerate() {
-                add_info(py, &d, info, i, self.num_envs)?;
-            }
+            let d = merge_infos(py, infos.iter().enumerate(), self.num_envs)?;
             fill(self.rewards.bind(py), &vec![0.0; self.num_envs])?;
             fill(self.terminated.bind(py), &vec![false; self.num_envs])?;
             fill(self.truncated.bind(py), &vec![false; self.num_envs])?;
@@ -189,34 +186,31 @@ impl PyVectorEnv {
                     ],
                 );
             }
-            let d = PyDict::new(py);
-            let mut final_obs: Option<Bound<'py, PyAny>> = None;
-            let mut final_info: Option<Bound<'py, PyDict>> = None;
-            let np = py.import("numpy")?;
-            for i in 0..n {
-                match (&s.final_obs[i], &s.reset_infos[i]) {
-                    (Some(last), Some(reset_info)) => {
-                        let fo = match &final_obs {
-                            Some(a) => a.clone(),
-                            None => {
-                                let a = np.call_method1("full", (n, py.None(), "object"))?;
-                                final_obs = Some(a.clone());
-                                a
-                            }
-                        };
-                        fo.set_item(i, PyArray1::from_slice(py, last))?;
-                        let fi = final_info.get_or_insert_with(|| PyDict::new(py));
-                        add_info(py, fi, &s.infos[i], i, n)?;
-                        add_info(py, &d, reset_info, i, n)?;
+            // Same-step mode: an env that ended contributes its last step's info to
+            // `final_info` and its reset's info to the top level, as Gymnasium's SyncVectorEnv.
+            let ended: Vec<bool> = s.final_obs.iter().map(Option::is_some).collect();
+            let d = merge_infos(
+                py,
+                (0..n).map(|i| (i, s.reset_infos[i].as_ref().unwrap_or(&s.infos[i]))),
+                n,
+            )?;
+            if ended.iter().any(|e| *e) {
+                let final_obs = py
+                    .import("numpy")?
+                    .call_method1("full", (n, py.None(), "object"))?;
+                for (i, last) in s.final_obs.iter().enumerate() {
+                    if let Some(last) = last {
+                        final_obs.set_item(i, PyArray1::from_slice(py, last))?;
                     }
-                    _ => add_info(py, &d, &s.infos[i], i, n)?,
                 }
-            }
-            if let (Some(fo), Some(fi)) = (final_obs, final_info) {
-                let ended: Vec<bool> = s.final_obs.iter().map(Option::is_some).collect();
-                d.set_item("final_obs", fo)?;
+                let final_info = merge_infos(
+                    py,
+                    (0..n).filter(|&i| ended[i]).map(|i| (i, &s.infos[i])),
+                    n,
+                )?;
+                d.set_item("final_obs", final_obs)?;
                 d.set_item("_final_obs", PyArray1::from_vec(py, ended.clone()))?;
-                d.set_item("final_info", fi)?;
+                d.set_item("final_info", final_info)?;
                 d.set_item("_final_info", PyArray1::from_vec(py, ended))?;
             }
             PyTuple::new(
