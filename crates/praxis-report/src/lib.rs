@@ -9,11 +9,13 @@
 
 use std::path::{Path, PathBuf};
 
+pub use self::csv_table::{read_csv, write_csv};
 pub use self::plot::{
     BoxGroup, ErrorSeries, HitMap, HitMark, Series, box_plot, error_bar_plot, hit_map, line_plot,
 };
 pub use self::run_dir::RunDir;
 
+mod csv_table;
 mod plot;
 mod run_dir;
 
@@ -27,6 +29,16 @@ pub enum ReportError {
         path: PathBuf,
         /// The I/O error.
         source: std::io::Error,
+    },
+    /// A CSV table that cannot be written or read back as the run wrote it.
+    #[error("{path}{}: {why}", line.map_or(String::new(), |l| format!(":{l}")))]
+    BadCsv {
+        /// The file.
+        path: PathBuf,
+        /// The line, when known.
+        line: Option<u64>,
+        /// What is wrong.
+        why: String,
     },
     /// The plotting backend failed.
     #[error("{path}: cannot draw the plot: {why}")]

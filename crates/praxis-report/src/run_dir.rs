@@ -48,13 +48,6 @@ impl RunDir {
         header: &[&str],
         rows: &[Vec<f64>],
     ) -> Result<(), ReportError> {
-        let mut text = header.join(",");
-        text.push('\n');
-        for r in rows {
-            let cells: Vec<String> = r.iter().map(|v| format!("{v}")).collect();
-            text.push_str(&cells.join(","));
-            text.push('\n');
-        }
-        write_atomic(&self.file(name), text.as_bytes())
+        crate::write_csv(&self.file(name), header, rows)
     }
 }

@@ -516,36 +516,7 @@ fn summary_markdown(
 
 /// The rows of a numeric CSV written by this module, whose header must be `header`.
 fn read_csv(path: &Path, header: &[&str]) -> Result<Vec<Vec<f64>>, PitchError> {
-    let bad = |line: usize, why: String| PitchError::BadModel {
-        path: path.to_owned(),
-        why: if line == 0 {
-            why
-        } else {
-            format!("line {line}: {why}")
-        },
-    };
-    let text = std::fs::read_to_string(path).map_err(|e| bad(0, e.to_string()))?;
-    let mut lines = text.lines();
-    let first = lines.next().ok_or_else(|| bad(0, "empty file".into()))?;
-    if first.split(',').ne(header.iter().copied()) {
-        return Err(bad(
-            1,
-            format!("expected the columns '{}', got '{first}'", header.join(",")),
-        ));
-    }
-    let mut rows = Vec::new();
-    for (i, l) in lines.enumerate() {
-        let row: Result<Vec<f64>, _> = l.split(',').map(str::parse::<f64>).collect();
-        let row = row.map_err(|_| bad(i + 2, format!("not numbers: '{l}'")))?;
-        if row.len() != header.len() {
-            return Err(bad(
-                i + 2,
-                format!("{} cells, header has {}", row.len(), header.len()),
-            ));
-        }
-        rows.push(row);
-    }
-    Ok(rows)
+    Ok(praxis_report::read_csv(path, header)?)
 }
 
 /// The tests a run writes: file name and hit-map title.

@@ -101,19 +101,30 @@ pub fn load(
     Ok((ac, updates))
 }
 
-/// The first `updates` rows of a run's `metrics.csv` (kept when resuming).
-pub fn read_metrics(path: &Path, updates: usize) -> Result<Vec<Vec<f64>>, PpoError> {
-    let Ok(text) = std::fs::read_to_string(path) else {
-        return Ok(Vec::new());
-    };
-    Ok(text
-        .lines()
-        .skip(1)
-        .filter_map(|l| {
-            l.split(',')
-                .map(|c| c.parse::<f64>().ok())
-                .collect::<Option<Vec<_>>>()
-        })
-        .filter(|r| r.first().is_some_and(|&u| (u as usize) < updates))
-        .collect())
+/// The rows of updates before `updates` of a run's `metrics.csv` or `episodes.csv` (first
+/// column: the update), kept when resuming. A missing or malformed file is an error, and
+/// with `one_per_update` (metrics.csv) every update before `updates` must have its row, in
+/// order: a run cannot resume with part of its history silently gone.
+pub fn read_metrics(
+    path: &Path,
+    header: &[&str],
+    updates: usize,
+    one_per_update: bool,
+) -> Result<Vec<Vec<f64>>, PpoError> {
+    let rows: Vec<Vec<f64>> = praxis_report::read_csv(path, header)?
+        .into_iter()
+        .filter(|r| r[0] < updates as f64)
+        .collect();
+    if one_per_update
+        && (rows.len() != updates || rows.iter().enumerate().any(|(k, r)| r[0] != k as f64))
+    {
+        return Err(PpoError::BadPolicy {
+            path: path.to_owned(),
+            why: format!(
+                "the checkpoint is at update {updates} but the file holds {} rows for updates 0..{updates}; cannot resume",
+                rows.len()
+            ),
+        });
+    }
+    Ok(rows)
 }

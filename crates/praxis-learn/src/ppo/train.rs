@@ -253,6 +253,9 @@ fn run_lane(
     Ok(lane)
 }
 
+/// Updates between checkpoints (and the metrics files written with them).
+const CHECKPOINT_EVERY: usize = 10;
+
 /// The random streams of an update, each derived from (run seed, update, salt) so an
 /// update depends only on the weights, the Adam state and its index (exact resume).
 /// Salt of the minibatch shuffle.
@@ -343,8 +346,18 @@ fn train_on_worker(
         }
         ac = loaded;
         start_update = update;
-        rows = super::checkpoint::read_metrics(&run.file("metrics.csv"), start_update)?;
-        episodes = super::checkpoint::read_metrics(&run.file("episodes.csv"), start_update)?;
+        rows = super::checkpoint::read_metrics(
+            &run.file("metrics.csv"),
+            &METRICS_HEADER,
+            start_update,
+            true,
+        )?;
+        episodes = super::checkpoint::read_metrics(
+            &run.file("episodes.csv"),
+            &EPISODES_HEADER,
+            start_update,
+            false,
+        )?;
     }
     for e in [&mut opt.actor, &mut opt.critic, &mut opt.log_std] {
         e.eps = 1e-5;
@@ -633,7 +646,7 @@ fn train_on_worker(
         rows.push(row);
         on_update(timesteps, rows.last().map_or(&[][..], |r| r.as_slice()));
         let last = update + 1 == updates;
-        if last || (update + 1) % 10 == 0 {
+        if last || (update + 1) % CHECKPOINT_EVERY == 0 {
             run.write_csv("metrics.csv", &METRICS_HEADER, &rows)?;
             run.write_csv("episodes.csv", &EPISODES_HEADER, &episodes)?;
             super::checkpoint::save(

@@ -181,6 +181,36 @@ fn resuming_a_checkpoint_gives_the_same_next_update() {
     }
 }
 
+/// Resume refuses a run whose metrics.csv is missing, truncated or malformed instead of
+/// continuing with part of its history gone.
+#[test]
+fn resume_refuses_a_broken_metrics_csv() {
+    let dir = scratch("broken-metrics");
+    train(&point(10 * 400, 2), &dir, false, |_, _| {}).unwrap();
+    let metrics = dir.join("metrics.csv");
+    let good = std::fs::read_to_string(&metrics).unwrap();
+    let resume = || train(&point(12 * 400, 2), &dir, true, |_, _| {});
+    let lines: Vec<&str> = good.lines().collect();
+    // Truncated: the last three updates' rows lost.
+    std::fs::write(&metrics, lines[..lines.len() - 3].join("\n") + "\n").unwrap();
+    let e = resume().unwrap_err().to_string();
+    assert!(e.contains("metrics.csv") && e.contains("cannot resume"), "{e}");
+    // A cell that is not a number: the error names the line.
+    let mut broken = lines.clone();
+    let bad_row = broken[4].replacen(',', ",x", 1);
+    broken[4] = &bad_row;
+    std::fs::write(&metrics, broken.join("\n") + "\n").unwrap();
+    let e = resume().unwrap_err().to_string();
+    assert!(e.contains("metrics.csv:5") && e.contains("not a number"), "{e}");
+    // Missing.
+    std::fs::remove_file(&metrics).unwrap();
+    let e = resume().unwrap_err().to_string();
+    assert!(e.contains("metrics.csv"), "{e}");
+    // Restored, it resumes.
+    std::fs::write(&metrics, &good).unwrap();
+    assert_eq!(resume().unwrap().rows.len(), 12);
+}
+
 #[test]
 fn bad_settings_and_files_are_errors() {
     let cfg = PpoConfig {
