@@ -78,7 +78,7 @@ def ppo(make_env, policy, threads, max_timesteps, seed):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--steps", type=int, default=5000, help="env steps per single-env loop")
-    ap.add_argument("--vector-steps", type=int, default=500, help="vector steps (× 16 envs)")
+    ap.add_argument("--vector-steps", type=int, default=2000, help="vector steps (× 16 envs)")
     ap.add_argument("--ppo-timesteps", type=int, default=100_000, help="PPO cap (0: skip PPO)")
     ap.add_argument("--rust-sps", type=float, help="praxis env bench's PandaReach-v0 steps/s")
     ap.add_argument("--seed", type=int, default=0)
@@ -107,7 +107,7 @@ def main():
     fig["praxis_vector16_steps_per_s"] = vector_loop(native, a.vector_steps, a.seed)
     native.close()
     peer = gym.vector.AsyncVectorEnv([lambda: gym.make("PandaReachDense-v3") for _ in range(16)])
-    fig["panda_gym_async16_steps_per_s"] = vector_loop(peer, max(a.vector_steps // 10, 20), a.seed)
+    fig["panda_gym_async16_steps_per_s"] = vector_loop(peer, max(a.vector_steps // 10, 50), a.seed)
     peer.close()
     fig["vector_ratio"] = fig["praxis_vector16_steps_per_s"] / fig["panda_gym_async16_steps_per_s"]
     print(f"16 envs: praxis native vector env {fig['praxis_vector16_steps_per_s']:.0f} steps/s, "

@@ -167,12 +167,16 @@ impl VectorEnv {
         let act_dim = self.act_dim.max(1);
         let same_step = self.mode == AutoresetMode::SameStep;
         type Result1 = (Step, Option<(Vec<f64>, Info)>);
-        let results: Vec<Result1> = self
+        // One contiguous block of environments per worker thread: the workers meet once
+        // per call (each env's result depends only on its own state, so the blocking does
+        // not change any number).
+        let block = self
             .envs
-            .par_iter_mut()
-            .zip(self.needs_reset.par_iter())
-            .zip(actions.par_chunks(act_dim))
-            .map(|((e, &reset), a)| {
+            .len()
+            .div_ceil(rayon::current_num_threads().max(1))
+            .max(1);
+        let step_one =
+            |e: &mut Box<dyn Env>, reset: bool, a: &[f64]| -> Result<Result1, EnvError> {
                 if reset {
                     let (obs, mut info) = e.reset(None, &ResetOptions::default())?;
                     info.flag("autoreset", true);
@@ -195,6 +199,17 @@ impl VectorEnv {
                     }
                     Ok((s, None))
                 }
+            };
+        let results: Vec<Result1> = self
+            .envs
+            .par_chunks_mut(block)
+            .zip(self.needs_reset.par_chunks(block))
+            .zip(actions.par_chunks(act_dim * block))
+            .flat_map_iter(|((envs, resets), acts)| {
+                envs.iter_mut()
+                    .zip(resets)
+                    .zip(acts.chunks(act_dim))
+                    .map(|((e, &reset), a)| step_one(e, reset, a))
             })
             .collect::<Result<_, EnvError>>()?;
         out.obs.clear();

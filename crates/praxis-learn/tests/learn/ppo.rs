@@ -194,14 +194,20 @@ fn resume_refuses_a_broken_metrics_csv() {
     // Truncated: the last three updates' rows lost.
     std::fs::write(&metrics, lines[..lines.len() - 3].join("\n") + "\n").unwrap();
     let e = resume().unwrap_err().to_string();
-    assert!(e.contains("metrics.csv") && e.contains("cannot resume"), "{e}");
+    assert!(
+        e.contains("metrics.csv") && e.contains("cannot resume"),
+        "{e}"
+    );
     // A cell that is not a number: the error names the line.
     let mut broken = lines.clone();
     let bad_row = broken[4].replacen(',', ",x", 1);
     broken[4] = &bad_row;
     std::fs::write(&metrics, broken.join("\n") + "\n").unwrap();
     let e = resume().unwrap_err().to_string();
-    assert!(e.contains("metrics.csv:5") && e.contains("not a number"), "{e}");
+    assert!(
+        e.contains("metrics.csv:5") && e.contains("not a number"),
+        "{e}"
+    );
     // Missing.
     std::fs::remove_file(&metrics).unwrap();
     let e = resume().unwrap_err().to_string();
