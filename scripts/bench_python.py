@@ -18,6 +18,8 @@ import time
 import gymnasium as gym
 import numpy as np
 
+from bench_ppo_sb3 import sb3_ppo  # the SB3 run both comparisons share (this folder)
+
 
 def loop(env, steps, seed):
     env.reset(seed=seed)
@@ -37,42 +39,6 @@ def vector_loop(envs, steps, seed):
     for _ in range(steps):
         envs.step(envs.action_space.sample())
     return steps * envs.num_envs / (time.perf_counter() - t)
-
-
-def ppo(make_env, policy, threads, max_timesteps, seed):
-    import torch
-    from stable_baselines3 import PPO
-    from stable_baselines3.common.callbacks import BaseCallback
-
-    torch.set_num_threads(threads)
-
-    class Stop(BaseCallback):
-        def __init__(self):
-            super().__init__()
-            self.reached = None
-
-        def _on_step(self):
-            buf = self.model.ep_success_buffer
-            if self.reached is None and len(buf) >= 100 and sum(buf) / len(buf) >= 0.95:
-                self.reached = (self.num_timesteps, time.perf_counter() - start)
-                return False
-            return True
-
-    model = PPO(
-        policy, make_env(), learning_rate=3e-4, n_steps=256, batch_size=64, n_epochs=10,
-        gamma=0.95, gae_lambda=0.95, clip_range=0.2, vf_coef=0.5, ent_coef=0.0, max_grad_norm=0.5,
-        policy_kwargs=dict(net_arch=dict(pi=[128, 256, 256], vf=[128, 256, 256]), log_std_init=0.0),
-        device="cpu", seed=seed, verbose=0,
-    )
-    cb = Stop()
-    start = time.perf_counter()
-    model.learn(total_timesteps=max_timesteps, callback=cb)
-    wall = time.perf_counter() - start
-    return {
-        "steps_per_s": model.num_timesteps / wall,
-        "timesteps_to_95": cb.reached[0] if cb.reached else None,
-        "seconds_to_95": cb.reached[1] if cb.reached else None,
-    }
 
 
 def main():
@@ -118,9 +84,9 @@ def main():
         from stable_baselines3.common.env_util import make_vec_env
 
         threads = os.cpu_count()
-        mine = ppo(lambda: praxis.sb3.make_vec_env("PandaReach-v0", n_envs=4, seed=a.seed),
+        mine = sb3_ppo(lambda: praxis.sb3.make_vec_env("PandaReach-v0", n_envs=4, seed=a.seed),
                    "MlpPolicy", threads, a.ppo_timesteps, a.seed)
-        theirs = ppo(lambda: make_vec_env("PandaReachDense-v3", n_envs=4, seed=a.seed),
+        theirs = sb3_ppo(lambda: make_vec_env("PandaReachDense-v3", n_envs=4, seed=a.seed),
                      "MultiInputPolicy", threads, a.ppo_timesteps, a.seed)
         fig["sb3_on_praxis"] = mine
         fig["sb3_on_panda_gym"] = theirs

@@ -34,7 +34,7 @@ import numpy as np
 from . import _praxis
 from ._praxis import PraxisError, UrdfError
 from .env import ENV_CLASSES, PraxisEnv
-from .robot import Robot
+from .robot import Robot, batched
 from .vector import PraxisVectorEnv, vector_entry_point
 
 __version__ = _praxis.__version__
@@ -111,10 +111,7 @@ class IkController:
 
     def solve(self, targets) -> np.ndarray:
         """Full joint vectors for targets (``… × 3``)."""
-        t = np.ascontiguousarray(targets, dtype=np.float64)
-        single = t.ndim == 1
-        out = self._c.solve(t.reshape(1, -1) if single else t)
-        return out[0] if single else out
+        return batched(self._c.solve, targets, "targets")
 
 
 def load_ik_controller(path: Union[str, os.PathLike]) -> IkController:
@@ -145,10 +142,7 @@ class Policy:
     def act(self, obs) -> np.ndarray:
         """The mean actions (clipped to the env's action space, as ``praxis rl eval``) for
         observations (``… × obs_dim``)."""
-        o = np.ascontiguousarray(obs, dtype=np.float64)
-        single = o.ndim == 1
-        out = self._p.act(o.reshape(1, -1) if single else o)
-        return out[0] if single else out
+        return batched(self._p.act, obs, "obs")
 
 
 def load_policy(path: Union[str, os.PathLike]) -> Policy:

@@ -25,6 +25,14 @@ def _rows(x: ArrayLike, what: str) -> Tuple[np.ndarray, bool]:
     return a, False
 
 
+def batched(fn, x: ArrayLike, what: str):
+    """``fn`` over the rows of ``x`` (one vector or an ``n × k`` batch), answered in the
+    same shape: a batch for a batch, one result for one vector."""
+    rows, single = _rows(x, what)
+    out = fn(rows)
+    return out[0] if single else out
+
+
 class Robot:
     """A robot model: ``Robot.panda()``, ``Robot.load("pitcher")``, ``Robot.from_urdf(path)``.
 
@@ -101,22 +109,16 @@ class Robot:
 
     def expand(self, q: ArrayLike, dof: Union[str, Sequence[str]]) -> np.ndarray:
         """Full joint vectors from values of the joints ``dof``; the others at the rest pose."""
-        rows, single = _rows(q, "q")
-        out = self._robot.expand(rows, _names(dof))
-        return out[0] if single else out
+        return batched(lambda rows: self._robot.expand(rows, _names(dof)), q, "q")
 
     def fk(self, q: ArrayLike, link: Optional[str] = None, pose: bool = False) -> np.ndarray:
         """Positions (``… × 3``) of ``link`` (default the end effector), or poses
         (``… × 7``: x, y, z, qx, qy, qz, qw) with ``pose=True``."""
-        rows, single = _rows(q, "q")
-        out = self._robot.fk(rows, link, pose)
-        return out[0] if single else out
+        return batched(lambda rows: self._robot.fk(rows, link, pose), q, "q")
 
     def jacobian(self, q: ArrayLike, link: Optional[str] = None) -> np.ndarray:
         """Geometric Jacobians (``… × 6 × dof``: linear then angular rows, world frame)."""
-        rows, single = _rows(q, "q")
-        out = self._robot.jacobian(rows, link)
-        return out[0] if single else out
+        return batched(lambda rows: self._robot.jacobian(rows, link), q, "q")
 
     def ik(
         self,
@@ -138,9 +140,8 @@ class Robot:
 
     def check_collision(self, q: ArrayLike):
         """Whether each pose collides with itself or the floor (a bool, or a bool array)."""
-        rows, single = _rows(q, "q")
-        out = self._robot.check_collision(rows)
-        return bool(out[0]) if single else out
+        out = batched(self._robot.check_collision, q, "q")
+        return bool(out) if np.ndim(out) == 0 else out
 
     def contacts(self, q: ArrayLike) -> list:
         """The contacts of one pose, described as ``praxis robot check`` prints them."""

@@ -42,6 +42,24 @@ impl PyVectorEnv {
             .map_err(|_| crate::PraxisError::new_err("the vector environment is poisoned"))
     }
 
+    /// `(obs, rewards, terminated, truncated, infos)` over the preallocated arrays.
+    fn step_result<'py>(
+        &self,
+        py: Python<'py>,
+        infos: Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        PyTuple::new(
+            py,
+            [
+                self.obs.bind(py).clone().into_any(),
+                self.rewards.bind(py).clone().into_any(),
+                self.terminated.bind(py).clone().into_any(),
+                self.truncated.bind(py).clone().into_any(),
+                infos,
+            ],
+        )
+    }
+
     fn write_obs(&self, py: Python<'_>, obs: &[f64]) -> PyResult<()> {
         let a = self.obs.bind(py);
         let mut w = a.readwrite();
@@ -175,16 +193,7 @@ impl PyVectorEnv {
                     }
                     list.append(d)?;
                 }
-                return PyTuple::new(
-                    py,
-                    [
-                        self.obs.bind(py).clone().into_any(),
-                        self.rewards.bind(py).clone().into_any(),
-                        self.terminated.bind(py).clone().into_any(),
-                        self.truncated.bind(py).clone().into_any(),
-                        list.into_any(),
-                    ],
-                );
+                return self.step_result(py, list.into_any());
             }
             // Same-step mode: an env that ended contributes its last step's info to
             // `final_info` and its reset's info to the top level, as Gymnasium's SyncVectorEnv.
@@ -213,16 +222,7 @@ impl PyVectorEnv {
                 d.set_item("final_info", final_info)?;
                 d.set_item("_final_info", PyArray1::from_vec(py, ended))?;
             }
-            PyTuple::new(
-                py,
-                [
-                    self.obs.bind(py).clone().into_any(),
-                    self.rewards.bind(py).clone().into_any(),
-                    self.terminated.bind(py).clone().into_any(),
-                    self.truncated.bind(py).clone().into_any(),
-                    d.into_any(),
-                ],
-            )
+            self.step_result(py, d.into_any())
         })
     }
 
