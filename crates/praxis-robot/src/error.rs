@@ -123,14 +123,16 @@ pub enum ModelError {
         why: &'static str,
     },
     /// A collision mesh file does not exist.
-    #[error("{at}: mesh file '{filename}' not found (looked for {resolved})")]
+    #[error("{at}: mesh file '{filename}' not found (looked for {})", tried.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "))]
     MissingMesh {
         /// Where.
         at: SourceLocation,
         /// The filename as written in the URDF.
         filename: String,
-        /// The resolved path.
+        /// The first path it was looked for at.
         resolved: PathBuf,
+        /// Every path it was looked for at, in order.
+        tried: Vec<PathBuf>,
     },
     /// A collision mesh exists but cannot be used.
     #[error("{at}: cannot use mesh '{resolved}': {why}")]

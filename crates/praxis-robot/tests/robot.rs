@@ -625,10 +625,16 @@ fn missing_mesh_is_reported_with_the_resolved_path() {
             filename,
             resolved,
             at,
+            tried,
         } => {
             assert_eq!(filename, "package://pkg/meshes/base.obj");
             assert!(resolved.starts_with(&dir));
             assert_eq!(at.line, Some(2));
+            // The message lists every place it looked, not only the first.
+            assert!(tried.len() > 2, "{tried:?}");
+            for p in tried {
+                assert!(e.to_string().contains(&p.display().to_string()), "{e}");
+            }
         }
         other => panic!("{other:?}"),
     }

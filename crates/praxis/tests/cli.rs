@@ -809,3 +809,43 @@ fn issue_6_rl_train_eval_resume_and_errors() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
 }
+
+/// A URDF inside a ROS-style package (`pkg/urdf/robot.urdf` with `package://pkg/meshes/…`)
+/// loads when named relative to the working directory, as when named by an absolute path.
+#[test]
+fn package_meshes_resolve_from_a_relative_urdf_path() {
+    let dir = std::env::temp_dir().join(format!("praxis-cli-relative-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("pkg/urdf")).unwrap();
+    std::fs::create_dir_all(dir.join("pkg/meshes")).unwrap();
+    let cube: String = (0..8)
+        .map(|i| format!("v {} {} {}\n", i & 1, (i >> 1) & 1, (i >> 2) & 1))
+        .collect();
+    std::fs::write(dir.join("pkg/meshes/cube.obj"), cube).unwrap();
+    std::fs::write(
+        dir.join("pkg/urdf/robot.urdf"),
+        r#"<robot name="m">
+  <link name="base"><collision><geometry><mesh filename="package://pkg/meshes/cube.obj"/></geometry></collision></link>
+</robot>"#,
+    )
+    .unwrap();
+    for (cwd, path) in [
+        (dir.join("pkg/urdf"), "robot.urdf".to_owned()),
+        (dir.clone(), "pkg/urdf/robot.urdf".to_owned()),
+        (
+            dir.clone(),
+            dir.join("pkg/urdf/robot.urdf").display().to_string(),
+        ),
+    ] {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_praxis"))
+            .args(["robot", "show", &path])
+            .current_dir(&cwd)
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{path} from {}: {}",
+            cwd.display(),
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+}

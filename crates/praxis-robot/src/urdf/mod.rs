@@ -28,7 +28,9 @@ pub struct UrdfSource<'a> {
 }
 
 impl RobotModel {
-    /// Load a robot from a URDF file; meshes resolve against the file's folder.
+    /// Load a robot from a URDF file; meshes resolve against the file's folder (made
+    /// absolute, so `package://` paths find the package above it whether the file was
+    /// named by a relative or an absolute path).
     pub fn from_urdf_file(path: impl AsRef<Path>) -> Result<RobotModel, ModelError> {
         let path = path.as_ref();
         let text = std::fs::read_to_string(path).map_err(|source| ModelError::Io {
@@ -44,7 +46,7 @@ impl RobotModel {
                     p
                 }
             })
-            .map(Path::to_path_buf);
+            .map(|p| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf()));
         RobotModel::from_urdf(&UrdfSource {
             text: &text,
             name: path.display().to_string(),
@@ -546,7 +548,8 @@ impl Builder<'_, '_> {
                         return Err(ModelError::MissingMesh {
                             at: at(),
                             filename: filename.clone(),
-                            resolved: resolved.into_iter().next().unwrap_or_default(),
+                            resolved: resolved.first().cloned().unwrap_or_default(),
+                            tried: resolved,
                         });
                     };
                     let vertices = load_mesh_vertices(path).map_err(|why| ModelError::BadMesh {
