@@ -129,8 +129,6 @@ pub enum ModelError {
         at: SourceLocation,
         /// The filename as written in the URDF.
         filename: String,
-        /// The first path it was looked for at.
-        resolved: PathBuf,
         /// Every path it was looked for at, in order.
         tried: Vec<PathBuf>,
     },

@@ -623,12 +623,11 @@ fn missing_mesh_is_reported_with_the_resolved_path() {
     match &e {
         ModelError::MissingMesh {
             filename,
-            resolved,
             at,
             tried,
         } => {
             assert_eq!(filename, "package://pkg/meshes/base.obj");
-            assert!(resolved.starts_with(&dir));
+            assert!(tried[0].starts_with(&dir));
             assert_eq!(at.line, Some(2));
             // The message lists every place it looked, not only the first.
             assert!(tried.len() > 2, "{tried:?}");

@@ -548,7 +548,6 @@ impl Builder<'_, '_> {
                         return Err(ModelError::MissingMesh {
                             at: at(),
                             filename: filename.clone(),
-                            resolved: resolved.first().cloned().unwrap_or_default(),
                             tried: resolved,
                         });
                     };
