@@ -1,7 +1,7 @@
 //! `Info` maps as Python dicts: one env's, and many envs' merged as Gymnasium's vector envs
 //! merge them (an array per key with a `_key` mask).
 
-use numpy::{PyArray1, PyArrayMethods};
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use praxis_env::{Info, InfoValue};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -130,4 +130,21 @@ pub fn fill<T: numpy::Element + Copy>(dst: &Bound<'_, PyArray1<T>>, src: &[T]) -
         .map_err(|e| crate::PraxisError::new_err(e.to_string()))?
         .copy_from_slice(src);
     Ok(())
+}
+
+/// `n × 3` targets as points, checked for shape and finiteness.
+pub fn targets(targets: &PyReadonlyArray2<'_, f64>) -> PyResult<Vec<[f64; 3]>> {
+    if targets.shape()[1] != 3 {
+        return Err(crate::value_err(format!(
+            "targets have {} columns, expected 3 (x, y, z)",
+            targets.shape()[1]
+        )));
+    }
+    let s = targets
+        .as_slice()
+        .map_err(|e| crate::value_err(e.to_string()))?;
+    if s.iter().any(|v| !v.is_finite()) {
+        return Err(crate::value_err("targets must be finite"));
+    }
+    Ok(s.chunks(3).map(|c| [c[0], c[1], c[2]]).collect())
 }

@@ -76,20 +76,6 @@ pub fn generate_dataset<'py>(
     })
 }
 
-fn targets_of(targets: &PyReadonlyArray2<'_, f64>) -> PyResult<Vec<[f64; 3]>> {
-    if targets.shape()[1] != 3 {
-        return Err(value_err(format!(
-            "targets have {} columns, expected 3 (x, y, z)",
-            targets.shape()[1]
-        )));
-    }
-    let s = targets.as_slice().map_err(|e| value_err(e.to_string()))?;
-    if s.iter().any(|v| !v.is_finite()) {
-        return Err(value_err("targets must be finite"));
-    }
-    Ok(s.chunks(3).map(|c| [c[0], c[1], c[2]]).collect())
-}
-
 /// A trained IK controller (`praxis ik train` or `praxis blackbox train`):
 /// `praxis.load_ik_controller(run_dir)`.
 #[pyclass(name = "IkController", module = "praxis._praxis", frozen)]
@@ -130,7 +116,7 @@ impl PyIkController {
         targets: PyReadonlyArray2<'py, f64>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         guard(|| {
-            let t = targets_of(&targets)?;
+            let t = crate::convert::targets(&targets)?;
             let d = self.controller.model().dof();
             let q: Vec<f64> = py
                 .detach(|| self.controller.solve_batch(&t))

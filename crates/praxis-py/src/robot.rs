@@ -303,20 +303,11 @@ impl PyRobot {
                     "tolerance must be a positive number, got {tolerance}"
                 )));
             }
-            if targets.shape()[1] != 3 {
-                return Err(value_err(format!(
-                    "targets have {} columns, expected 3 (x, y, z)",
-                    targets.shape()[1]
-                )));
-            }
-            let t = targets.as_slice().map_err(|e| value_err(e.to_string()))?;
-            if t.iter().any(|v| !v.is_finite()) {
-                return Err(value_err("targets must be finite"));
-            }
-            let (n, d) = (targets.shape()[0], self.model.dof());
+            let t = crate::convert::targets(&targets)?;
+            let (n, d) = (t.len(), self.model.dof());
             let results: Vec<(Vec<f64>, bool)> = py
                 .detach(|| {
-                    t.par_chunks(3)
+                    t.par_iter()
                         .enumerate()
                         .map(|(i, p)| {
                             let mut solver = IkSolverBuilder::new(&self.model)
