@@ -278,8 +278,6 @@ pub struct PandaEnv {
     action_space: BoxSpace,
     /// With `normalize_action`: the action range the normalised actions map onto.
     action_range: Option<BoxSpace>,
-    /// The action in joint units (the mapped one with `normalize_action`).
-    joint_action: Vec<f64>,
     observation_space: BoxSpace,
     /// Full joint vector of the current state.
     q: Vec<f64>,
@@ -432,7 +430,6 @@ impl PandaEnv {
             target_mode,
             model,
             dynamic,
-            joint_action: vec![0.0; action_space.dim()],
             action_space,
             action_range,
             observation_space,
@@ -595,19 +592,17 @@ impl Env for PandaEnv {
                 when: "before reset() or after the episode ended",
             });
         }
-        let mut joint_action = std::mem::take(&mut self.joint_action);
         match &self.action_range {
-            None => joint_action.copy_from_slice(action),
+            None => self.step_joints(action),
             Some(range) => {
-                for (k, (out, &a)) in joint_action.iter_mut().zip(action).enumerate() {
-                    let (lo, hi) = (range.low()[k], range.high()[k]);
-                    *out = lo + 0.5 * (a.clamp(-1.0, 1.0) + 1.0) * (hi - lo);
-                }
+                let joints: Vec<f64> = action
+                    .iter()
+                    .zip(range.low().iter().zip(range.high()))
+                    .map(|(&a, (&lo, &hi))| lo + 0.5 * (a.clamp(-1.0, 1.0) + 1.0) * (hi - lo))
+                    .collect();
+                self.step_joints(&joints)
             }
         }
-        let result = self.step_joints(&joint_action);
-        self.joint_action = joint_action;
-        result
     }
 
     fn action_space(&self) -> &BoxSpace {
