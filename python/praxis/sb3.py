@@ -54,10 +54,8 @@ class PraxisVecEnv(VecEnv):
         self.praxis_id = env_id
         self.render_mode = None
         self._venv = _praxis.VectorEnv(env_id, pairs, int(n_envs), True)
-        probe = _praxis.Env(env_id, pairs)
-        observation_space = spaces.Box(*probe.observation_bounds, dtype=np.float64)
-        action_space = spaces.Box(*probe.action_bounds, dtype=np.float64)
-        probe.close()
+        observation_space = spaces.Box(*self._venv.observation_bounds, dtype=np.float64)
+        action_space = spaces.Box(*self._venv.action_bounds, dtype=np.float64)
         self._actions: Optional[np.ndarray] = None
         self._seeded = False
         super().__init__(int(n_envs), observation_space, action_space)

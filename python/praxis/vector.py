@@ -67,15 +67,13 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
         self.autoreset_mode = mode
         self.render_mode = None
         self._copy = copy
-        probe = _praxis.Env(env_id, pairs)
-        self.single_observation_space = spaces.Box(*probe.observation_bounds, dtype=np.float64)
-        self.single_action_space = spaces.Box(*probe.action_bounds, dtype=np.float64)
+        self.single_observation_space = spaces.Box(*self._env.observation_bounds, dtype=np.float64)
+        self.single_action_space = spaces.Box(*self._env.action_bounds, dtype=np.float64)
         self.metadata = {
             "render_modes": [],
-            "render_fps": float(probe.render_fps),
+            "render_fps": float(self._env.render_fps),
             "autoreset_mode": mode,
         }
-        probe.close()
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self._seeded = False

@@ -26,8 +26,11 @@ struct Inner {
 pub struct PyVectorEnv {
     inner: Mutex<Inner>,
     num_envs: usize,
-    obs_dim: usize,
-    act_dim: usize,
+    /// `(low, high)` of one env's observation space.
+    obs_bounds: (Vec<f64>, Vec<f64>),
+    /// `(low, high)` of one env's action space.
+    act_bounds: (Vec<f64>, Vec<f64>),
+    render_fps: f64,
     same_step: bool,
     obs: Py<PyArray2<f64>>,
     rewards: Py<PyArray1<f64>>,
@@ -95,15 +98,23 @@ impl PyVectorEnv {
                 } else {
                     AutoresetMode::NextStep
                 });
-            let (obs_dim, act_dim) = (envs.obs_dim(), envs.act_dim());
+            let bounds = |b: &praxis_env::BoxSpace| (b.low().to_vec(), b.high().to_vec());
+            let first = &envs.envs()[0];
+            let (obs_bounds, act_bounds) = (
+                bounds(first.observation_space()),
+                bounds(first.action_space()),
+            );
+            let render_fps = first.metadata().render_fps;
+            let obs_dim = envs.obs_dim();
             Ok(PyVectorEnv {
                 inner: Mutex::new(Inner {
                     envs,
                     step: VectorStep::default(),
                 }),
                 num_envs,
-                obs_dim,
-                act_dim,
+                obs_bounds,
+                act_bounds,
+                render_fps,
                 same_step,
                 obs: PyArray2::zeros(py, [num_envs, obs_dim], false).unbind(),
                 rewards: PyArray1::zeros(py, num_envs, false).unbind(),
@@ -117,6 +128,36 @@ impl PyVectorEnv {
     #[getter]
     fn num_envs(&self) -> usize {
         self.num_envs
+    }
+
+    /// `(low, high)` of one env's observation space.
+    #[getter]
+    fn observation_bounds<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
+        (
+            PyArray1::from_slice(py, &self.obs_bounds.0),
+            PyArray1::from_slice(py, &self.obs_bounds.1),
+        )
+    }
+
+    /// `(low, high)` of one env's action space.
+    #[getter]
+    fn action_bounds<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
+        (
+            PyArray1::from_slice(py, &self.act_bounds.0),
+            PyArray1::from_slice(py, &self.act_bounds.1),
+        )
+    }
+
+    /// Frames per second of one env's rendered episodes.
+    #[getter]
+    fn render_fps(&self) -> f64 {
+        self.render_fps
     }
 
     /// Whether autoreset happens within the ending step.
@@ -164,10 +205,11 @@ impl PyVectorEnv {
     ) -> PyResult<Bound<'py, PyTuple>> {
         guard(|| {
             let shape = actions.shape();
-            if shape != [self.num_envs, self.act_dim] {
+            let act_dim = self.act_bounds.0.len();
+            if shape != [self.num_envs, act_dim] {
                 return Err(value_err(format!(
                     "actions have shape {shape:?}, expected ({}, {})",
-                    self.num_envs, self.act_dim
+                    self.num_envs, act_dim
                 )));
             }
             let a = actions
@@ -239,7 +281,9 @@ impl PyVectorEnv {
     fn __repr__(&self) -> String {
         format!(
             "<praxis._praxis.VectorEnv {} envs, obs {}, act {}>",
-            self.num_envs, self.obs_dim, self.act_dim
+            self.num_envs,
+            self.obs_bounds.0.len(),
+            self.act_bounds.0.len()
         )
     }
 }
