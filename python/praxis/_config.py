@@ -6,6 +6,10 @@ import numbers
 from typing import Any, Mapping
 
 
+#: Seeds drawn for a first unseeded reset lie below this (the native envs take u64 seeds).
+SEED_LIMIT = 2**63 - 1
+
+
 def _text(key: str, value: Any) -> str:
     if isinstance(value, (bool,)) or type(value).__name__ == "bool_":
         return "true" if bool(value) else "false"

@@ -14,9 +14,8 @@ import numpy as np
 from gymnasium import spaces
 
 from . import _praxis
-from ._config import config_pairs
+from ._config import SEED_LIMIT, config_pairs
 
-_SEED_LIMIT = 2**63 - 1
 
 
 class PraxisEnv(gym.Env):
@@ -61,7 +60,7 @@ class PraxisEnv(gym.Env):
     def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
         super().reset(seed=seed)
         if seed is None and not self._seeded:
-            seed = int(self.np_random.integers(0, _SEED_LIMIT))
+            seed = int(self.np_random.integers(0, SEED_LIMIT))
         if seed is not None:
             if seed < 0:
                 raise ValueError(f"seed must be non-negative, got {seed}")

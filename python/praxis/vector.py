@@ -17,9 +17,8 @@ from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
 from . import _praxis
-from ._config import config_pairs
+from ._config import SEED_LIMIT, config_pairs
 
-_SEED_LIMIT = 2**63 - 1
 
 
 class PraxisVectorEnv(gym.vector.VectorEnv):
@@ -90,7 +89,7 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
                 f"the native vector env takes no reset options, got {sorted(options)}"
             )
         if seed is None and not self._seeded:
-            seed = int(np.random.SeedSequence().generate_state(1, np.uint64)[0] % _SEED_LIMIT)
+            seed = int(np.random.SeedSequence().generate_state(1, np.uint64)[0] % SEED_LIMIT)
         if seed is None:
             seeds = [None] * self.num_envs
         elif isinstance(seed, (int, np.integer)):
