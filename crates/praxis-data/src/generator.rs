@@ -62,13 +62,15 @@ pub struct GeneratorBuilder {
     energy: Option<EnergyConfig>,
 }
 
-/// Draws per chunk unless set: 4096 for plain datasets, 64 when every draw is simulated
-/// for its energy (so work spreads over the workers).
-pub const DEFAULT_CHUNK: (usize, usize) = (4096, 64);
+/// Draws per chunk of a plain dataset unless set.
+pub const DEFAULT_CHUNK: usize = 4096;
+/// Draws per chunk when every draw is simulated for its energy (small, so the slow work
+/// spreads over the workers).
+pub const DEFAULT_ENERGY_CHUNK: usize = 64;
 
 impl GeneratorBuilder {
     /// A generator for `model`: all joints, 10⁶ samples, one worker per core, seed 0,
-    /// chunks of [`DEFAULT_CHUNK`] draws, no energy.
+    /// chunks of [`DEFAULT_CHUNK`] draws ([`DEFAULT_ENERGY_CHUNK`] with energy), no energy.
     pub fn new(model: &RobotModel) -> Self {
         GeneratorBuilder {
             dof: (0..model.dof())
@@ -141,9 +143,9 @@ impl GeneratorBuilder {
             });
         }
         let chunk = self.chunk.unwrap_or(if self.energy.is_some() {
-            DEFAULT_CHUNK.1
+            DEFAULT_ENERGY_CHUNK
         } else {
-            DEFAULT_CHUNK.0
+            DEFAULT_CHUNK
         });
         if chunk == 0 {
             return Err(DataError::Config {

@@ -21,7 +21,9 @@ use std::path::PathBuf;
 pub use self::dataset::{Dataset, DatasetKind, DatasetMeta};
 pub use self::efficient::{EfficientReport, efficient};
 pub use self::energy_sim::{EnergyConfig, EnergySim};
-pub use self::generator::{DEFAULT_CHUNK, GenerateReport, Generator, GeneratorBuilder};
+pub use self::generator::{
+    DEFAULT_CHUNK, DEFAULT_ENERGY_CHUNK, GenerateReport, Generator, GeneratorBuilder,
+};
 pub use self::hdf5_io::DatasetWriter;
 
 mod dataset;
