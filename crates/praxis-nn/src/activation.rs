@@ -1,7 +1,9 @@
 /// An elementwise activation function.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Activation {
     /// y = x.
+    #[serde(alias = "linear")]
     Identity,
     /// y = 1 / (1 + e^−x).
     Sigmoid,
@@ -9,6 +11,15 @@ pub enum Activation {
     Tanh,
     /// y = max(0, x).
     Relu,
+}
+
+impl std::str::FromStr for Activation {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Activation, String> {
+        Activation::parse(s).ok_or_else(|| {
+            format!("unknown activation '{s}' (expected identity, sigmoid, tanh or relu)")
+        })
+    }
 }
 
 impl Activation {

@@ -2,6 +2,9 @@
 
 use std::path::Path;
 
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+
 use crate::{ReportError, write_atomic};
 
 /// Write `rows` under `header` to `path` (atomically): numbers in shortest round-trip form.
@@ -75,6 +78,118 @@ pub fn read_csv(path: &Path, header: &[&str]) -> Result<Vec<Vec<f64>>, ReportErr
                     .map_err(|_| bad(line, format!("{column} = '{cell}' is not a number")))
             })
             .collect::<Result<Vec<_>, _>>()?;
+        rows.push(row);
+    }
+    Ok(rows)
+}
+
+/// The column names of a record type: its serde field names, in order.
+pub fn header_of<T: DeserializeOwned>() -> &'static [&'static str] {
+    /// A deserializer that only records the struct's field names.
+    struct Fields(&'static [&'static str]);
+    #[derive(Debug)]
+    struct Stop;
+    impl std::fmt::Display for Stop {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            f.write_str("header probe")
+        }
+    }
+    impl std::error::Error for Stop {}
+    impl serde::de::Error for Stop {
+        fn custom<M: std::fmt::Display>(_: M) -> Self {
+            Stop
+        }
+    }
+    impl<'de> serde::Deserializer<'de> for &mut Fields {
+        type Error = Stop;
+        fn deserialize_any<V: serde::de::Visitor<'de>>(self, _: V) -> Result<V::Value, Stop> {
+            Err(Stop)
+        }
+        fn deserialize_struct<V: serde::de::Visitor<'de>>(
+            self,
+            _: &'static str,
+            fields: &'static [&'static str],
+            _: V,
+        ) -> Result<V::Value, Stop> {
+            self.0 = fields;
+            Err(Stop)
+        }
+        serde::forward_to_deserialize_any! {
+            bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string bytes
+            byte_buf option unit unit_struct newtype_struct seq tuple tuple_struct map enum
+            identifier ignored_any
+        }
+    }
+    let mut probe = Fields(&[]);
+    let _ = T::deserialize(&mut probe);
+    probe.0
+}
+
+/// Write typed records (a serde struct per row; its field names are the header) to `path`
+/// atomically.
+pub fn write_records<T: Serialize + DeserializeOwned>(
+    path: &Path,
+    rows: &[T],
+) -> Result<(), ReportError> {
+    let bad = |why: String| ReportError::BadCsv {
+        path: path.to_owned(),
+        line: None,
+        why,
+    };
+    let mut w = csv::WriterBuilder::new()
+        .has_headers(false)
+        .from_writer(Vec::new());
+    w.write_record(header_of::<T>())
+        .map_err(|e| bad(e.to_string()))?;
+    for r in rows {
+        w.serialize(r).map_err(|e| bad(e.to_string()))?;
+    }
+    let data = w.into_inner().map_err(|e| bad(e.to_string()))?;
+    write_atomic(path, &data)
+}
+
+/// Read typed records written by [`write_records`]: the header must be exactly the
+/// record's field names and every row must parse. Errors name the file, the line and the
+/// column; a missing file is an error too.
+pub fn read_records<T: DeserializeOwned>(path: &Path) -> Result<Vec<T>, ReportError> {
+    let bad = |line: Option<u64>, why: String| ReportError::BadCsv {
+        path: path.to_owned(),
+        line,
+        why,
+    };
+    let header = header_of::<T>();
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .from_path(path)
+        .map_err(|e| bad(None, e.to_string()))?;
+    let found = reader
+        .headers()
+        .map_err(|e| bad(Some(1), e.to_string()))?
+        .clone();
+    if found.iter().ne(header.iter().copied()) {
+        return Err(bad(
+            Some(1),
+            format!(
+                "expected the columns '{}', got '{}'",
+                header.join(","),
+                found.iter().collect::<Vec<_>>().join(",")
+            ),
+        ));
+    }
+    let mut rows = Vec::new();
+    for record in reader.records() {
+        let record = record.map_err(|e| bad(None, e.to_string()))?;
+        let line = record.position().map(|p| p.line());
+        let row = record.deserialize(Some(&found)).map_err(|e| {
+            let column = match e.kind() {
+                csv::ErrorKind::Deserialize { err, .. } => err
+                    .field()
+                    .and_then(|f| header.get(f as usize))
+                    .map_or(String::new(), |c| format!("column {c}: ")),
+                _ => String::new(),
+            };
+            bad(line, format!("{column}{e}"))
+        })?;
         rows.push(row);
     }
     Ok(rows)

@@ -9,12 +9,13 @@
 
 use std::path::{Path, PathBuf};
 
-pub use self::csv_table::{read_csv, write_csv};
+pub use self::csv_table::{header_of, read_csv, read_records, write_csv, write_records};
 pub use self::plot::{
     BoxGroup, ErrorSeries, HitMap, HitMark, Series, box_plot, error_bar_plot, hit_map, line_plot,
 };
-pub use self::run_dir::RunDir;
+pub use self::run_dir::{RunDir, timestamp};
 
+pub mod config_codec;
 mod csv_table;
 mod plot;
 mod run_dir;
@@ -37,6 +38,16 @@ pub enum ReportError {
         path: PathBuf,
         /// The line, when known.
         line: Option<u64>,
+        /// What is wrong.
+        why: String,
+    },
+    /// A config that cannot be written or read.
+    #[error("{file}{}: {why}", line.map_or(String::new(), |l| format!(":{l}")))]
+    BadConfig {
+        /// The file (or `--set`, `defaults`).
+        file: String,
+        /// The line, when known.
+        line: Option<usize>,
         /// What is wrong.
         why: String,
     },
@@ -82,11 +93,19 @@ mod tests {
     fn plot_and_run_dir_write_real_files() {
         let dir = std::env::temp_dir().join(format!("praxis-report-{}", std::process::id()));
         let run = RunDir::create(&dir).unwrap();
-        run.write_config(&[("seed", "3".into()), ("optimizer", "es".into())])
-            .unwrap();
+        #[derive(serde::Serialize)]
+        struct Config {
+            seed: u64,
+            optimizer: &'static str,
+        }
+        run.write_config(&Config {
+            seed: 3,
+            optimizer: "es",
+        })
+        .unwrap();
         assert_eq!(
             std::fs::read_to_string(run.file("config.txt")).unwrap(),
-            "seed = 3\noptimizer = es\n"
+            "seed = 3\noptimizer = \"es\"\n"
         );
         run.write_csv("m.csv", &["a", "b"], &[vec![1.0, 2.5], vec![2.0, 0.5]])
             .unwrap();

@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use crate::{ReportError, write_atomic};
 
-/// A run folder: `config.txt` (resolved `key = value` lines), `metrics.csv`, plots, models.
+/// A run folder: `config.txt` (the resolved config, TOML), `metrics.csv`, plots, models.
 #[derive(Debug, Clone)]
 pub struct RunDir {
     path: PathBuf,
@@ -32,13 +32,19 @@ impl RunDir {
         self.path.join(name)
     }
 
-    /// Write the resolved config as `key = value` lines.
-    pub fn write_config(&self, entries: &[(&str, String)]) -> Result<(), ReportError> {
-        let text: String = entries
-            .iter()
-            .map(|(k, v)| format!("{k} = {v}\n"))
-            .collect();
+    /// Write the resolved config (`config.txt`, TOML; see [`crate::config_codec`]).
+    pub fn write_config<T: serde::Serialize>(&self, config: &T) -> Result<(), ReportError> {
+        let text = crate::config_codec::to_text(config)?;
         write_atomic(&self.file("config.txt"), text.as_bytes())
+    }
+
+    /// Write typed records (see [`crate::write_records`]) atomically.
+    pub fn write_records<T: serde::Serialize + serde::de::DeserializeOwned>(
+        &self,
+        name: &str,
+        rows: &[T],
+    ) -> Result<(), ReportError> {
+        crate::write_records(&self.file(name), rows)
     }
 
     /// Write a CSV table (header + rows) atomically.
@@ -50,4 +56,15 @@ impl RunDir {
     ) -> Result<(), ReportError> {
         crate::write_csv(&self.file(name), header, rows)
     }
+}
+
+/// `YYYYMMDD-HHMMSS` (UTC) of now: the suffix of default run folder names.
+pub fn timestamp() -> String {
+    humantime::format_rfc3339_seconds(std::time::SystemTime::now())
+        .to_string()
+        .chars()
+        .filter(char::is_ascii_digit)
+        .enumerate()
+        .flat_map(|(i, c)| (i == 8).then_some('-').into_iter().chain([c]))
+        .collect()
 }

@@ -359,7 +359,7 @@ fn blackbox_train_then_eval() {
     );
     let config = std::fs::read_to_string(dir.join("config.txt")).unwrap();
     assert!(
-        config.contains("optimizer = es") && config.contains("seed = 2"),
+        config.contains("optimizer = \"es\"") && config.contains("seed = 2"),
         "{config}"
     );
     let e = praxis(&[

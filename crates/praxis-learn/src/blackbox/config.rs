@@ -1,5 +1,8 @@
 /// Which optimiser adjusts the weights.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, clap::ValueEnum,
+)]
+#[serde(rename_all = "lowercase")]
 pub enum OptimizerKind {
     /// Differential evolution, SciPy's defaults (the thesis's setting).
     De,
@@ -21,47 +24,69 @@ impl OptimizerKind {
 }
 
 /// Every hyperparameter of a black-box run; the CLI's flags and the saved `config.txt`.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize, clap::Args)]
+#[serde(default, deny_unknown_fields)]
 pub struct BlackboxConfig {
     /// The optimiser.
+    #[arg(long)]
     pub optimizer: OptimizerKind,
     /// Enabled joints (names or aliases); the others stay at the rest pose.
+    #[arg(long, value_delimiter = ',')]
     pub dof: Vec<String>,
     /// Hidden layer sizes (thesis: 256, 128; sigmoid).
+    #[arg(long, value_delimiter = ',')]
     pub hidden: Vec<usize>,
     /// Targets per episode (thesis: 10).
+    #[arg(long)]
     pub targets_per_episode: usize,
     /// Episodes (= generations; thesis: 2000).
+    #[arg(long)]
     pub episodes: usize,
     /// Wall-clock budget in seconds (stops earlier than `episodes` when set).
+    #[arg(long)]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub budget_seconds: Option<f64>,
     /// Loss of a target whose commanded pose crashes (m).
+    #[arg(long)]
     pub crash_penalty: f64,
     /// Population (DE: default 15 × dims as SciPy; PSO: particles, default 50).
+    #[arg(long)]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub population: Option<usize>,
     /// ES antithetic pairs.
+    #[arg(long)]
     pub es_pairs: usize,
     /// ES perturbation scale.
+    #[arg(long)]
     pub es_sigma: f64,
     /// ES Adam learning rate (at the start).
+    #[arg(long)]
     pub es_learning_rate: f64,
     /// ES learning rate at the end: cosine decay from `es_learning_rate` over the run
     /// (progress = the larger of episodes done and budget spent). Equal to
     /// `es_learning_rate` for a constant rate.
+    #[arg(long)]
     pub es_learning_rate_final: f64,
     /// PSO: initial inertia weight ω₀.
+    #[arg(long)]
     pub pso_inertia: f64,
     /// PSO: factor applied to ω after every iteration.
+    #[arg(long)]
     pub pso_inertia_decay: f64,
     /// PSO: velocity clamp per weight.
+    #[arg(long)]
     pub pso_max_velocity: f64,
     /// PSO: particles start within ± this of the initial network's weights.
+    #[arg(long)]
     pub pso_start_spread: f64,
     /// DE and PSO search every weight within ± this bound.
+    #[arg(long)]
     pub weight_bound: f64,
     /// Held-out targets of the final evaluation.
+    #[arg(long)]
     pub eval_targets: usize,
     /// Seed of everything (network init, optimiser, targets).
+    #[arg(long)]
     pub seed: u64,
 }
 
@@ -88,48 +113,5 @@ impl Default for BlackboxConfig {
             eval_targets: 1000,
             seed: 0,
         }
-    }
-}
-
-impl BlackboxConfig {
-    /// The resolved config as `key = value` entries (for `config.txt`).
-    pub fn entries(&self) -> Vec<(&'static str, String)> {
-        vec![
-            ("optimizer", self.optimizer.as_str().into()),
-            ("dof", self.dof.join(",")),
-            (
-                "hidden",
-                self.hidden
-                    .iter()
-                    .map(|h| h.to_string())
-                    .collect::<Vec<_>>()
-                    .join(","),
-            ),
-            ("targets_per_episode", self.targets_per_episode.to_string()),
-            ("episodes", self.episodes.to_string()),
-            (
-                "budget_seconds",
-                self.budget_seconds.map_or("none".into(), |s| s.to_string()),
-            ),
-            ("crash_penalty", self.crash_penalty.to_string()),
-            (
-                "population",
-                self.population.map_or("default".into(), |p| p.to_string()),
-            ),
-            ("es_pairs", self.es_pairs.to_string()),
-            ("es_sigma", self.es_sigma.to_string()),
-            ("es_learning_rate", self.es_learning_rate.to_string()),
-            (
-                "es_learning_rate_final",
-                self.es_learning_rate_final.to_string(),
-            ),
-            ("pso_inertia", self.pso_inertia.to_string()),
-            ("pso_inertia_decay", self.pso_inertia_decay.to_string()),
-            ("pso_max_velocity", self.pso_max_velocity.to_string()),
-            ("pso_start_spread", self.pso_start_spread.to_string()),
-            ("weight_bound", self.weight_bound.to_string()),
-            ("eval_targets", self.eval_targets.to_string()),
-            ("seed", self.seed.to_string()),
-        ]
     }
 }

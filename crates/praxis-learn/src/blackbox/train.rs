@@ -47,7 +47,7 @@ pub fn train(
     let mut controller = IkController::new(&model, &config.dof, &config.hidden, config.seed)?;
     // The folder is made only once the configuration has been accepted.
     let run = RunDir::create(out)?;
-    run.write_config(&config.entries())?;
+    run.write_config(config)?;
     let init: Vec<f64> = controller.net.params().iter().map(|&v| v as f64).collect();
     let dim = init.len();
     let objective = IkObjective::new(controller.clone(), config.crash_penalty)?;

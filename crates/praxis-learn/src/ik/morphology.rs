@@ -32,7 +32,8 @@ pub const DOF_ORDER: [&str; 7] = [
 ];
 
 /// Settings of the benchmark.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct MorphologyConfig {
     /// Largest DoF count (1…7).
     pub max_dof: usize,
@@ -131,21 +132,7 @@ pub fn morphology(
         });
     }
     let run = RunDir::create(out)?;
-    let mut entries = vec![
-        ("max_dof", config.max_dof.to_string()),
-        ("samples", config.samples.to_string()),
-        ("energy_samples", config.energy_samples.to_string()),
-        ("epsilon", config.epsilon.to_string()),
-        ("eval_targets", config.eval_targets.to_string()),
-        ("seed", config.seed.to_string()),
-    ];
-    for (k, v) in config.joint.entries() {
-        entries.push((k, format!("joint learner: {v}")));
-    }
-    for (k, v) in config.task.entries() {
-        entries.push((k, format!("task-space learner: {v}")));
-    }
-    run.write_config(&entries)?;
+    run.write_config(config)?;
     let mut rows = Vec::new();
     // Loss curves per DoF count of the plain and the efficient runs (Fig 3.9 and 3.10).
     let mut curves: [Vec<(usize, Curve)>; 2] = [Vec::new(), Vec::new()];

@@ -27,7 +27,10 @@ use rand_chacha::ChaCha8Rng;
 use super::{Accuracy, IkController, IkLearnError, OutputMap, PoseErrors, sample_targets};
 
 /// What the network is trained to match.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, clap::ValueEnum,
+)]
+#[serde(rename_all = "kebab-case")]
 pub enum LossKind {
     /// MSE to the dataset's joint values (thesis).
     Joint,
@@ -46,7 +49,10 @@ impl LossKind {
 }
 
 /// How the learning rate evolves.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, clap::ValueEnum,
+)]
+#[serde(rename_all = "lowercase")]
 pub enum Schedule {
     /// ×`lr_decay` on every plateau (thesis).
     Plateau,
@@ -65,42 +71,61 @@ impl Schedule {
 }
 
 /// Every hyperparameter of a supervised run: the CLI's flags and `config.txt`.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize, clap::Args)]
+#[serde(default, deny_unknown_fields)]
 pub struct SupervisedConfig {
     /// Hidden layer sizes (thesis: 256, 128).
+    #[arg(long, value_delimiter = ',')]
     pub hidden: Vec<usize>,
     /// Hidden activation (thesis: sigmoid).
+    #[arg(long)]
     pub activation: Activation,
     /// Learning-rate schedule (thesis: plateau).
+    #[arg(long)]
     pub schedule: Schedule,
     /// The loss.
+    #[arg(long)]
     pub loss: LossKind,
     /// Adam's initial learning rate (thesis: 0.01).
+    #[arg(long)]
     pub learning_rate: f64,
     /// Factor applied to the learning rate on a plateau (thesis: 0.1).
+    #[arg(long)]
     pub lr_decay: f64,
     /// A plateau: the training loss changed less than `plateau_delta` over this many epochs
     /// (thesis: 1000 of its epochs).
+    #[arg(long)]
     pub plateau_epochs: usize,
     /// See `plateau_epochs` (thesis: 1e-4).
+    #[arg(long)]
     pub plateau_delta: f64,
     /// Training stops once the learning rate falls below this.
+    #[arg(long)]
     pub min_learning_rate: f64,
     /// Epochs (passes over the training split).
+    #[arg(long)]
     pub epochs: usize,
     /// Samples per Adam step (thesis: 10⁵).
+    #[arg(long)]
     pub batch: usize,
     /// Fraction of the dataset held out as the test split.
+    #[arg(long)]
     pub test_fraction: f64,
     /// λ of the task-space loss's rest-pose term (per normalised joint).
+    #[arg(long)]
     pub rest_weight: f64,
     /// Task-space loss only: the first epochs use the joint loss (a warm start).
+    #[arg(long)]
     pub warmup_epochs: usize,
     /// Held-out reachable targets of the final evaluation.
+    #[arg(long)]
     pub eval_targets: usize,
     /// Wall-clock budget (s); training stops at the first epoch past it.
+    #[arg(long)]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub budget_seconds: Option<f64>,
     /// Seed of the network, the split, the batches and the evaluation targets.
+    #[arg(long)]
     pub seed: u64,
 }
 
@@ -129,39 +154,6 @@ impl Default for SupervisedConfig {
 }
 
 impl SupervisedConfig {
-    /// The resolved config as `key = value` entries.
-    pub fn entries(&self) -> Vec<(&'static str, String)> {
-        vec![
-            (
-                "hidden",
-                self.hidden
-                    .iter()
-                    .map(|h| h.to_string())
-                    .collect::<Vec<_>>()
-                    .join(","),
-            ),
-            ("activation", self.activation.as_str().into()),
-            ("schedule", self.schedule.as_str().into()),
-            ("loss", self.loss.as_str().into()),
-            ("learning_rate", self.learning_rate.to_string()),
-            ("lr_decay", self.lr_decay.to_string()),
-            ("plateau_epochs", self.plateau_epochs.to_string()),
-            ("plateau_delta", self.plateau_delta.to_string()),
-            ("min_learning_rate", self.min_learning_rate.to_string()),
-            ("epochs", self.epochs.to_string()),
-            ("batch", self.batch.to_string()),
-            ("test_fraction", self.test_fraction.to_string()),
-            ("rest_weight", self.rest_weight.to_string()),
-            ("warmup_epochs", self.warmup_epochs.to_string()),
-            ("eval_targets", self.eval_targets.to_string()),
-            (
-                "budget_seconds",
-                self.budget_seconds.map_or("none".into(), |b| b.to_string()),
-            ),
-            ("seed", self.seed.to_string()),
-        ]
-    }
-
     fn check(&self) -> Result<(), IkLearnError> {
         let bad = |field, why: &str| {
             Err(IkLearnError::Config {
@@ -171,6 +163,12 @@ impl SupervisedConfig {
         };
         if self.hidden.is_empty() || self.hidden.contains(&0) {
             return bad("hidden", "needs at least one positive layer size");
+        }
+        if self.activation == Activation::Identity {
+            return bad(
+                "activation",
+                "expected sigmoid, tanh or relu (a hidden layer needs one)",
+            );
         }
         if !(self.learning_rate > 0.0 && self.learning_rate.is_finite()) {
             return bad("learning_rate", "must be positive");
@@ -189,6 +187,18 @@ impl SupervisedConfig {
         }
         Ok(())
     }
+}
+
+/// A supervised run's `config.txt`: the dataset, its DoFs and the training settings.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SupervisedRun {
+    /// The dataset trained on.
+    pub dataset: std::path::PathBuf,
+    /// Its enabled joints.
+    pub dof: Vec<String>,
+    /// The hyperparameters.
+    pub training: SupervisedConfig,
 }
 
 /// What a supervised run produced.
@@ -398,10 +408,11 @@ pub fn train(
     .with_output(output);
     let n = controller.mask().count();
     let run = RunDir::create(out)?;
-    let mut entries = config.entries();
-    entries.insert(0, ("dataset", data_path.display().to_string()));
-    entries.insert(1, ("dof", data.meta.dof_names.join(",")));
-    run.write_config(&entries)?;
+    run.write_config(&SupervisedRun {
+        dataset: data_path.to_owned(),
+        dof: data.meta.dof_names.clone(),
+        training: config.clone(),
+    })?;
 
     // 2. Train/test split (seeded), inputs and labels precomputed.
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);

@@ -7,44 +7,63 @@ use super::PitchError;
 
 /// The pitching experiment's configuration (defaults: the paper's values where it gives
 /// them).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize, clap::Args)]
+#[serde(default, deny_unknown_fields)]
 pub struct PitchConfig {
     /// Seed of everything: actuator noise, network initialisation, PSO, random targets.
+    #[arg(long)]
     pub seed: u64,
     /// Actuator noise on each angle, standard deviation (degrees).
+    #[arg(long)]
     pub noise_angle_deg: f64,
     /// Actuator noise on the velocity, standard deviation as a fraction of it.
+    #[arg(long)]
     pub noise_velocity: f64,
     /// Distance of the square from the robot (m; paper: 1.40).
+    #[arg(long)]
     pub distance: f64,
     /// Width and height of the square (m).
+    #[arg(long)]
     pub square_size: f64,
     /// Height of the square's bottom edge (m).
+    #[arg(long)]
     pub square_bottom: f64,
     /// System 1's hidden layers (paper: 3, 3, 3).
+    #[arg(long, value_delimiter = ',')]
     pub hidden: Vec<usize>,
     /// RBM pretraining epochs (paper: 100).
+    #[arg(long)]
     pub pretrain_epochs: usize,
     /// RBM learning rate (paper: 0.5).
+    #[arg(long)]
     pub pretrain_learning_rate: f64,
     /// Gibbs steps of contrastive divergence (paper: 1).
+    #[arg(long)]
     pub cd_k: usize,
     /// Back-propagation learning rate (paper: 0.5).
+    #[arg(long)]
     pub finetune_learning_rate: f64,
     /// Back-propagation epochs each time System 1 is retrained.
+    #[arg(long)]
     pub finetune_epochs: usize,
     /// PSO particles (paper: 3).
+    #[arg(long)]
     pub particles: usize,
     /// PSO C1 (paper: 2).
+    #[arg(long)]
     pub c1: f64,
     /// PSO C2 (paper: 2).
+    #[arg(long)]
     pub c2: f64,
     /// Initial inertia weight ω₀.
+    #[arg(long)]
     pub inertia: f64,
     /// Inertia decay per iteration (paper Eq 8: 0.95).
+    #[arg(long)]
     pub inertia_decay: f64,
     /// Half-width of the box around System 1's output the swarm starts in (fraction of
     /// each motor range).
+    #[arg(long)]
     pub spread: f64,
     /// Growth of the waist's `spread` after each System 2 episode that failed on the same
     /// target (1: none). Eq 9's waist term rewards a straight waist by more than a near miss
@@ -52,28 +71,40 @@ pub struct PitchConfig {
     /// waist vicinity lets the next episode find the turned hit. Only the waist widens: the
     /// other three parameters are redundant for the height, and keeping them near System 1's
     /// output keeps every correction on the same smooth branch System 1 can learn.
+    #[arg(long)]
     pub waist_spread_growth: f64,
     /// Velocity clamp (fraction of each motor range).
+    #[arg(long)]
     pub max_velocity: f64,
     /// Most PSO iterations of one System 2 episode.
+    #[arg(long)]
     pub pso_iterations: usize,
     /// A System 2 episode also stops after this many iterations without a better fitness.
+    #[arg(long)]
     pub pso_stall: usize,
     /// Accuracy threshold for accepting a pitch (square units; paper: 0.015).
+    #[arg(long)]
     pub accept_distance: f64,
     /// Training boards (paper: 1, 3, 5, 7, 9).
+    #[arg(long, value_delimiter = ',')]
     pub training_targets: Vec<u8>,
     /// Most training rounds (each visits every unfinished training target once).
+    #[arg(long)]
     pub max_rounds: usize,
     /// Hit radius for targets that are not board centres (square units).
+    #[arg(long)]
     pub hit_radius: f64,
     /// Random points of the finer test.
+    #[arg(long)]
     pub random_points: usize,
     /// Runs of the ANN-vs-DBN learning curves (paper: 10).
+    #[arg(long)]
     pub curve_runs: usize,
     /// Epochs of the learning curves (paper: 1500).
+    #[arg(long)]
     pub curve_epochs: usize,
     /// Whether to run the comparisons beyond the paper.
+    #[arg(long, action = clap::ArgAction::Set)]
     pub baselines: bool,
 }
 
@@ -212,146 +243,15 @@ impl PitchConfig {
         Ok(())
     }
 
-    /// The resolved config as `key = value` entries.
-    pub fn entries(&self) -> Vec<(&'static str, String)> {
-        vec![
-            ("seed", self.seed.to_string()),
-            ("noise_angle_deg", self.noise_angle_deg.to_string()),
-            ("noise_velocity", self.noise_velocity.to_string()),
-            ("distance", self.distance.to_string()),
-            ("square_size", self.square_size.to_string()),
-            ("square_bottom", self.square_bottom.to_string()),
-            ("hidden", join(&self.hidden)),
-            ("pretrain_epochs", self.pretrain_epochs.to_string()),
-            (
-                "pretrain_learning_rate",
-                self.pretrain_learning_rate.to_string(),
-            ),
-            ("cd_k", self.cd_k.to_string()),
-            (
-                "finetune_learning_rate",
-                self.finetune_learning_rate.to_string(),
-            ),
-            ("finetune_epochs", self.finetune_epochs.to_string()),
-            ("particles", self.particles.to_string()),
-            ("c1", self.c1.to_string()),
-            ("c2", self.c2.to_string()),
-            ("inertia", self.inertia.to_string()),
-            ("inertia_decay", self.inertia_decay.to_string()),
-            ("spread", self.spread.to_string()),
-            ("waist_spread_growth", self.waist_spread_growth.to_string()),
-            ("max_velocity", self.max_velocity.to_string()),
-            ("pso_iterations", self.pso_iterations.to_string()),
-            ("pso_stall", self.pso_stall.to_string()),
-            ("accept_distance", self.accept_distance.to_string()),
-            ("training_targets", join(&self.training_targets)),
-            ("max_rounds", self.max_rounds.to_string()),
-            ("hit_radius", self.hit_radius.to_string()),
-            ("random_points", self.random_points.to_string()),
-            ("curve_runs", self.curve_runs.to_string()),
-            ("curve_epochs", self.curve_epochs.to_string()),
-            ("baselines", self.baselines.to_string()),
-        ]
+    /// The config as `config.txt` text (TOML).
+    pub fn to_text(&self) -> Result<String, PitchError> {
+        Ok(praxis_report::config_codec::to_text(self)?)
     }
 
-    /// The config as `config.txt` text.
-    pub fn to_text(&self) -> String {
-        self.entries()
-            .iter()
-            .map(|(k, v)| format!("{k} = {v}\n"))
-            .collect()
-    }
-
-    /// Read `key = value` lines (`#` comments and blank lines allowed) over the defaults;
-    /// `source` names the text in errors. The result is validated.
+    /// Read a config (TOML, or the older `key = value` lines) over the defaults; `source`
+    /// names the text in errors. The result is validated.
     pub fn parse(text: &str, source: &str) -> Result<PitchConfig, PitchError> {
-        let mut c = PitchConfig::default();
-        for (i, raw) in text.lines().enumerate() {
-            let line = raw.split('#').next().unwrap_or("").trim();
-            if line.is_empty() {
-                continue;
-            }
-            let syntax = |why: String| PitchError::ConfigSyntax {
-                file: source.to_owned(),
-                line: i + 1,
-                why,
-            };
-            let (key, value) = line
-                .split_once('=')
-                .ok_or_else(|| syntax(format!("expected 'key = value', got '{line}'")))?;
-            let (key, value) = (key.trim(), value.trim());
-            let num = |v: &str| -> Result<f64, PitchError> {
-                v.parse::<f64>()
-                    .map_err(|_| syntax(format!("{key}: '{v}' is not a number")))
-            };
-            let int = |v: &str| -> Result<usize, PitchError> {
-                v.parse::<usize>()
-                    .map_err(|_| syntax(format!("{key}: '{v}' is not a whole number")))
-            };
-            let list = |v: &str| -> Result<Vec<usize>, PitchError> {
-                v.split(',')
-                    .map(str::trim)
-                    .filter(|s| !s.is_empty())
-                    .map(int)
-                    .collect()
-            };
-            match key {
-                "seed" => {
-                    c.seed = value
-                        .parse()
-                        .map_err(|_| syntax(format!("seed: '{value}' is not a whole number")))?
-                }
-                "noise_angle_deg" => c.noise_angle_deg = num(value)?,
-                "noise_velocity" => c.noise_velocity = num(value)?,
-                "distance" => c.distance = num(value)?,
-                "square_size" => c.square_size = num(value)?,
-                "square_bottom" => c.square_bottom = num(value)?,
-                "hidden" => c.hidden = list(value)?,
-                "pretrain_epochs" => c.pretrain_epochs = int(value)?,
-                "pretrain_learning_rate" => c.pretrain_learning_rate = num(value)?,
-                "cd_k" => c.cd_k = int(value)?,
-                "finetune_learning_rate" => c.finetune_learning_rate = num(value)?,
-                "finetune_epochs" => c.finetune_epochs = int(value)?,
-                "particles" => c.particles = int(value)?,
-                "c1" => c.c1 = num(value)?,
-                "c2" => c.c2 = num(value)?,
-                "inertia" => c.inertia = num(value)?,
-                "inertia_decay" => c.inertia_decay = num(value)?,
-                "spread" => c.spread = num(value)?,
-                "waist_spread_growth" => c.waist_spread_growth = num(value)?,
-                "max_velocity" => c.max_velocity = num(value)?,
-                "pso_iterations" => c.pso_iterations = int(value)?,
-                "pso_stall" => c.pso_stall = int(value)?,
-                "accept_distance" => c.accept_distance = num(value)?,
-                "training_targets" => {
-                    c.training_targets = list(value)?
-                        .into_iter()
-                        .map(|b| u8::try_from(b).unwrap_or(u8::MAX))
-                        .collect()
-                }
-                "max_rounds" => c.max_rounds = int(value)?,
-                "hit_radius" => c.hit_radius = num(value)?,
-                "random_points" => c.random_points = int(value)?,
-                "curve_runs" => c.curve_runs = int(value)?,
-                "curve_epochs" => c.curve_epochs = int(value)?,
-                "baselines" => {
-                    c.baselines = value
-                        .parse()
-                        .map_err(|_| syntax(format!("baselines: '{value}' is not true/false")))?
-                }
-                _ => {
-                    let known: Vec<&str> = PitchConfig::default()
-                        .entries()
-                        .iter()
-                        .map(|(k, _)| *k)
-                        .collect();
-                    return Err(syntax(format!(
-                        "unknown key '{key}' (known: {})",
-                        known.join(", ")
-                    )));
-                }
-            }
-        }
+        let c: PitchConfig = praxis_report::config_codec::from_text(text, source)?;
         c.validate()?;
         Ok(c)
     }

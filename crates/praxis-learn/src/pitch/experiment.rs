@@ -202,7 +202,7 @@ pub fn run_experiment(
 ) -> Result<ExperimentSummary, PitchError> {
     cfg.validate()?;
     let run = RunDir::create(dir)?;
-    run.write_config(&cfg.entries())?;
+    run.write_config(cfg)?;
     let mut world = PitchWorld::new(cfg.world())?;
 
     // Training: the cognition loop.

@@ -43,16 +43,6 @@ pub enum PitchError {
         /// What is wrong.
         why: String,
     },
-    /// A config file that does not parse.
-    #[error("{file}:{line}: {why}")]
-    ConfigSyntax {
-        /// The file.
-        file: String,
-        /// The line (1-based).
-        line: usize,
-        /// What is wrong.
-        why: String,
-    },
     /// A saved model that cannot be loaded.
     #[error("{path}: {why}")]
     BadModel {

@@ -103,7 +103,7 @@ impl System1 {
     /// `dir`.
     pub fn save(&self, cfg: &PitchConfig, dir: &Path) -> Result<(), PitchError> {
         self.dbn.net.save(dir)?;
-        praxis_report::write_atomic(&dir.join("pitch_config.txt"), cfg.to_text().as_bytes())?;
+        praxis_report::write_atomic(&dir.join("pitch_config.txt"), cfg.to_text()?.as_bytes())?;
         Ok(())
     }
 

@@ -4,48 +4,71 @@
 /// Every hyperparameter of a PPO run. Defaults are the thesis's Table 3.1 where it gives
 /// one (learning rate, batch, γ, λ, clip, coefficients, gradient norm, initial log std) and
 /// Stable-Baselines3's otherwise.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize, clap::Args)]
+#[serde(default, deny_unknown_fields)]
 pub struct PpoConfig {
     /// Environment id (`praxis env list`).
+    #[arg(long)]
     pub env: String,
     /// Environment config pairs (`key=value`).
+    #[arg(skip)]
+    #[serde(with = "praxis_report::config_codec::pairs")]
     pub env_config: Vec<(String, String)>,
     /// Parallel environments.
+    #[arg(long)]
     pub num_envs: usize,
     /// Steps per environment per rollout (the rollout is `num_envs × n_steps`).
+    #[arg(long)]
     pub n_steps: usize,
     /// Total environment steps.
+    #[arg(long)]
     pub total_timesteps: u64,
     /// Adam's learning rate (Table 3.1: 3e-4).
+    #[arg(long)]
     pub learning_rate: f64,
     /// Minibatch size (Table 3.1: 64).
+    #[arg(long)]
     pub batch_size: usize,
     /// Passes over a rollout.
+    #[arg(long)]
     pub n_epochs: usize,
     /// Discount γ (Table 3.1: 0.95).
+    #[arg(long)]
     pub gamma: f64,
     /// GAE λ (Table 3.1: 0.95).
+    #[arg(long)]
     pub gae_lambda: f64,
     /// Clip range ε (Table 3.1: 0.2).
+    #[arg(long)]
     pub clip_range: f64,
     /// Value-loss coefficient c1 (Table 3.1: 0.5).
+    #[arg(long)]
     pub vf_coef: f64,
     /// Entropy coefficient c2 (Table 3.1: 0.0).
+    #[arg(long)]
     pub ent_coef: f64,
     /// Global gradient-norm clip (Table 3.1: 0.5).
+    #[arg(long)]
     pub max_grad_norm: f64,
     /// Initial log standard deviation of the policy (Table 3.1: 0.0).
+    #[arg(long)]
     pub log_std_init: f64,
     /// Stop an update's epochs once the approximate KL exceeds 1.5 × this (`None`: never).
+    #[arg(long)]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub target_kl: Option<f64>,
     /// Hidden layers of the actor and of the critic (thesis §3.3.2.1: 128, 256, 256; tanh).
+    #[arg(long, value_delimiter = ',')]
     pub hidden: Vec<usize>,
     /// Normalise advantages per minibatch.
+    #[arg(long, action = clap::ArgAction::Set)]
     pub normalize_advantage: bool,
     /// Scale observations to [−1, 1] by the observation space's bounds (the Panda's joint
     /// limits, effort limits and target box; torques of tens of N·m would saturate tanh).
+    #[arg(long, action = clap::ArgAction::Set)]
     pub normalize_observation: bool,
     /// Seed of everything.
+    #[arg(long)]
     pub seed: u64,
 }
 
@@ -189,116 +212,9 @@ impl Preset {
 }
 
 impl PpoConfig {
-    /// The resolved config as `key = value` entries (`config.txt`).
-    pub fn entries(&self) -> Vec<(&'static str, String)> {
-        let join = |v: &[usize]| {
-            v.iter()
-                .map(|x| x.to_string())
-                .collect::<Vec<_>>()
-                .join(",")
-        };
-        vec![
-            ("env", self.env.clone()),
-            (
-                "env_config",
-                self.env_config
-                    .iter()
-                    .map(|(k, v)| format!("{k}={v}"))
-                    .collect::<Vec<_>>()
-                    .join(" "),
-            ),
-            ("num_envs", self.num_envs.to_string()),
-            ("n_steps", self.n_steps.to_string()),
-            ("total_timesteps", self.total_timesteps.to_string()),
-            ("learning_rate", self.learning_rate.to_string()),
-            ("batch_size", self.batch_size.to_string()),
-            ("n_epochs", self.n_epochs.to_string()),
-            ("gamma", self.gamma.to_string()),
-            ("gae_lambda", self.gae_lambda.to_string()),
-            ("clip_range", self.clip_range.to_string()),
-            ("vf_coef", self.vf_coef.to_string()),
-            ("ent_coef", self.ent_coef.to_string()),
-            ("max_grad_norm", self.max_grad_norm.to_string()),
-            ("log_std_init", self.log_std_init.to_string()),
-            (
-                "target_kl",
-                self.target_kl.map_or("none".into(), |k| k.to_string()),
-            ),
-            ("hidden", join(&self.hidden)),
-            ("normalize_advantage", self.normalize_advantage.to_string()),
-            (
-                "normalize_observation",
-                self.normalize_observation.to_string(),
-            ),
-            ("seed", self.seed.to_string()),
-        ]
-    }
-
-    /// Read a `config.txt` written by [`PpoConfig::entries`] (missing keys keep defaults).
-    pub fn parse(text: &str, path: &std::path::Path) -> Result<PpoConfig, super::PpoError> {
-        let mut c = PpoConfig::default();
-        for (line_no, line) in text.lines().enumerate() {
-            let line = line.trim();
-            if line.is_empty() || line.starts_with('#') {
-                continue;
-            }
-            let bad = |why: String| super::PpoError::BadPolicy {
-                path: path.to_owned(),
-                why: format!("line {}: {why}", line_no + 1),
-            };
-            let (k, v) = line
-                .split_once(" = ")
-                .map(|(k, v)| (k.trim(), v.trim()))
-                .or_else(|| line.strip_suffix(" =").map(|k| (k.trim(), "")))
-                .ok_or_else(|| bad(format!("expected 'key = value', got '{line}'")))?;
-            fn num<T: std::str::FromStr>(v: &str) -> Option<T> {
-                v.parse().ok()
-            }
-            let ok = match k {
-                "env" => {
-                    c.env = v.to_owned();
-                    true
-                }
-                "env_config" => {
-                    c.env_config = v
-                        .split_whitespace()
-                        .filter_map(|p| {
-                            p.split_once('=').map(|(a, b)| (a.to_owned(), b.to_owned()))
-                        })
-                        .collect();
-                    true
-                }
-                "num_envs" => num(v).map(|x| c.num_envs = x).is_some(),
-                "n_steps" => num(v).map(|x| c.n_steps = x).is_some(),
-                "total_timesteps" => num(v).map(|x| c.total_timesteps = x).is_some(),
-                "learning_rate" => num(v).map(|x| c.learning_rate = x).is_some(),
-                "batch_size" => num(v).map(|x| c.batch_size = x).is_some(),
-                "n_epochs" => num(v).map(|x| c.n_epochs = x).is_some(),
-                "gamma" => num(v).map(|x| c.gamma = x).is_some(),
-                "gae_lambda" => num(v).map(|x| c.gae_lambda = x).is_some(),
-                "clip_range" => num(v).map(|x| c.clip_range = x).is_some(),
-                "vf_coef" => num(v).map(|x| c.vf_coef = x).is_some(),
-                "ent_coef" => num(v).map(|x| c.ent_coef = x).is_some(),
-                "max_grad_norm" => num(v).map(|x| c.max_grad_norm = x).is_some(),
-                "log_std_init" => num(v).map(|x| c.log_std_init = x).is_some(),
-                "target_kl" => {
-                    c.target_kl = if v == "none" { None } else { num(v) };
-                    v == "none" || c.target_kl.is_some()
-                }
-                "hidden" => {
-                    let h: Option<Vec<usize>> = v.split(',').map(num).collect();
-                    h.map(|h| c.hidden = h).is_some()
-                }
-                "normalize_advantage" => num(v).map(|x| c.normalize_advantage = x).is_some(),
-                "normalize_observation" => num(v).map(|x| c.normalize_observation = x).is_some(),
-                "seed" => num(v).map(|x| c.seed = x).is_some(),
-                _ => return Err(bad(format!("unknown key '{k}'"))),
-            };
-            if !ok {
-                return Err(bad(format!("bad value '{v}' for {k}")));
-            }
-        }
-        Ok(c)
+    /// Read a run's `config.txt` (TOML, or the older `key = value` form).
+    pub fn read(path: &std::path::Path) -> Result<PpoConfig, super::PpoError> {
+        Ok(praxis_report::config_codec::read_file(path)?)
     }
 
     /// Check the values.
@@ -327,6 +243,12 @@ impl PpoConfig {
         }
         if self.hidden.is_empty() || self.hidden.contains(&0) {
             return bad("hidden", "needs at least one positive layer size");
+        }
+        if self.seed > i64::MAX as u64 {
+            return bad(
+                "seed",
+                "must be below 2^63 (config.txt stores it as a TOML integer)",
+            );
         }
         Ok(())
     }

@@ -159,11 +159,13 @@ impl ActorCritic {
             )
         };
         let config_path = run.join("config.txt");
-        let text = std::fs::read_to_string(&config_path).map_err(|e| PpoError::BadPolicy {
-            path: config_path.clone(),
-            why: format!("not a PPO run folder: {e}"),
-        })?;
-        let config = PpoConfig::parse(&text, &config_path)?;
+        if !config_path.is_file() {
+            return Err(PpoError::BadPolicy {
+                path: run,
+                why: "not a PPO run folder (no config.txt)".into(),
+            });
+        }
+        let config = PpoConfig::read(&config_path)?;
         Ok((config, ActorCritic::load(&policy_dir)?))
     }
 

@@ -305,7 +305,7 @@ fn train_on_worker(
     let (obs_dim, act_dim) = (envs.obs_dim(), envs.act_dim());
     let action_space = envs.envs()[0].action_space().clone();
     let run = RunDir::create(out)?;
-    run.write_config(&config.entries())?;
+    run.write_config(config)?;
 
     // Policy, optimisers and progress: fresh, or from the checkpoint.
     let mut ac = ActorCritic::new(

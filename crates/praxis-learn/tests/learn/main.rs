@@ -2,6 +2,7 @@
 //! game.
 
 mod blackbox;
+mod config;
 mod dbn;
 mod ik;
 mod pitch;

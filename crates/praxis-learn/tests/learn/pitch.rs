@@ -99,13 +99,19 @@ fn bad_configs_are_clear_errors() {
     assert!(e.contains("1 to 9"), "{e}");
     let e = PitchConfig::parse("seed = 1\nparticles = three\n", "c.txt").unwrap_err();
     assert!(
-        matches!(&e, PitchError::ConfigSyntax { line: 2, .. }) && e.to_string().contains("c.txt:2"),
+        matches!(
+            &e,
+            PitchError::Report(praxis_report::ReportError::BadConfig { line: Some(2), .. })
+        ) && e.to_string().contains("c.txt:2"),
         "{e}"
     );
     let e = PitchConfig::parse("speed = 3\n", "c.txt")
         .unwrap_err()
         .to_string();
-    assert!(e.contains("unknown key 'speed'"), "{e}");
+    assert!(
+        e.contains("unknown field `speed`") && e.contains("c.txt:1"),
+        "{e}"
+    );
     let e = PitchConfig::parse("noise_velocity = nan\n", "c.txt")
         .unwrap_err()
         .to_string();
@@ -121,7 +127,10 @@ fn config_text_round_trips() {
         baselines: false,
         ..PitchConfig::default()
     };
-    assert_eq!(PitchConfig::parse(&cfg.to_text(), "x").unwrap(), cfg);
+    assert_eq!(
+        PitchConfig::parse(&cfg.to_text().unwrap(), "x").unwrap(),
+        cfg
+    );
 }
 
 #[test]

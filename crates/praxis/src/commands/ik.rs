@@ -4,11 +4,12 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use clap::{Args, Subcommand, ValueEnum};
+use clap::{Args, Subcommand};
 use praxis_data::Dataset;
-use praxis_learn::ik::supervised::{self, LossKind, Schedule, SupervisedConfig};
+use praxis_learn::ik::supervised::{self, SupervisedConfig};
 use praxis_learn::ik::{IkController, numeric_ik, sample_targets};
-use praxis_nn::Activation;
+
+use super::overrides::Overrides;
 
 /// IK subcommands.
 #[derive(Debug, Subcommand)]
@@ -53,28 +54,6 @@ pub struct MorphologyArgs {
     pub out: PathBuf,
 }
 
-/// The loss.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum LossArg {
-    /// MSE to the dataset's joints (thesis).
-    Joint,
-    /// Position error through differentiable FK (praxis).
-    TaskSpace,
-}
-
-/// The learning-rate schedule.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum ScheduleArg {
-    /// ×lr-decay on every plateau (thesis).
-    Plateau,
-    /// Cosine decay to 1e-3 × the initial rate.
-    Cosine,
-}
-
-fn defaults() -> SupervisedConfig {
-    SupervisedConfig::default()
-}
-
 /// Arguments of `ik train` (the fields of `SupervisedConfig`).
 #[derive(Debug, Args)]
 pub struct TrainArgs {
@@ -87,57 +66,9 @@ pub struct TrainArgs {
     /// Bundled robot or URDF file (default: the dataset's robot).
     #[arg(long)]
     pub robot: Option<String>,
-    /// The loss.
-    #[arg(long, value_enum, default_value_t = LossArg::Joint)]
-    pub loss: LossArg,
-    /// Hidden layer sizes.
-    #[arg(long, value_delimiter = ',', default_values_t = defaults().hidden)]
-    pub hidden: Vec<usize>,
-    /// Hidden activation: sigmoid (thesis), tanh or relu.
-    #[arg(long, default_value = "sigmoid")]
-    pub activation: String,
-    /// Learning-rate schedule.
-    #[arg(long, value_enum, default_value_t = ScheduleArg::Plateau)]
-    pub schedule: ScheduleArg,
-    /// Adam's initial learning rate.
-    #[arg(long, default_value_t = defaults().learning_rate)]
-    pub learning_rate: f64,
-    /// Learning-rate factor on a plateau.
-    #[arg(long, default_value_t = defaults().lr_decay)]
-    pub lr_decay: f64,
-    /// Epochs over which a loss change below --plateau-delta is a plateau.
-    #[arg(long, default_value_t = defaults().plateau_epochs)]
-    pub plateau_epochs: usize,
-    /// See --plateau-epochs.
-    #[arg(long, default_value_t = defaults().plateau_delta)]
-    pub plateau_delta: f64,
-    /// Stop once the learning rate is below this.
-    #[arg(long, default_value_t = defaults().min_learning_rate)]
-    pub min_learning_rate: f64,
-    /// Epochs (passes over the training split).
-    #[arg(long, default_value_t = defaults().epochs)]
-    pub epochs: usize,
-    /// Samples per Adam step.
-    #[arg(long, default_value_t = defaults().batch)]
-    pub batch: usize,
-    /// Test split fraction.
-    #[arg(long, default_value_t = defaults().test_fraction)]
-    pub test_fraction: f64,
-    /// Rest-pose weight λ of the task-space loss.
-    #[arg(long, default_value_t = defaults().rest_weight)]
-    pub rest_weight: f64,
-    /// Task-space loss: epochs of joint loss first (warm start).
-    #[arg(long, default_value_t = defaults().warmup_epochs)]
-    pub warmup_epochs: usize,
-    /// Held-out reachable targets of the final evaluation.
-    #[arg(long, default_value_t = defaults().eval_targets)]
-    pub eval_targets: usize,
-    /// Wall-clock budget (s).
-    #[arg(long)]
-    pub budget_seconds: Option<f64>,
-    /// Seed.
-    #[arg(long, default_value_t = defaults().seed)]
-    pub seed: u64,
+    /// The hyperparameters.
+    #[command(flatten)]
+    pub hp: Overrides<SupervisedConfig>,
 }
 
 /// A trained IK controller and the held-out targets to score it on (shared by `ik eval`
@@ -197,38 +128,7 @@ pub fn run(cmd: IkCommand) -> Result<()> {
 }
 
 fn train(a: TrainArgs) -> Result<()> {
-    let config = SupervisedConfig {
-        hidden: a.hidden,
-        activation: Activation::parse(&a.activation)
-            .filter(|x| *x != Activation::Identity)
-            .ok_or_else(|| {
-                anyhow::anyhow!(
-                    "--activation: expected sigmoid, tanh or relu, got '{}'",
-                    a.activation
-                )
-            })?,
-        schedule: match a.schedule {
-            ScheduleArg::Plateau => Schedule::Plateau,
-            ScheduleArg::Cosine => Schedule::Cosine,
-        },
-        loss: match a.loss {
-            LossArg::Joint => LossKind::Joint,
-            LossArg::TaskSpace => LossKind::TaskSpace,
-        },
-        learning_rate: a.learning_rate,
-        lr_decay: a.lr_decay,
-        plateau_epochs: a.plateau_epochs,
-        plateau_delta: a.plateau_delta,
-        min_learning_rate: a.min_learning_rate,
-        epochs: a.epochs,
-        batch: a.batch,
-        test_fraction: a.test_fraction,
-        rest_weight: a.rest_weight,
-        warmup_epochs: a.warmup_epochs,
-        eval_targets: a.eval_targets,
-        budget_seconds: a.budget_seconds,
-        seed: a.seed,
-    };
+    let config = a.hp.config()?;
     let data = Dataset::read(&a.data)?;
     let model = super::robot::load_robot(a.robot.as_deref().unwrap_or(&data.meta.robot))
         .context("the dataset's robot (pass --robot for a URDF file)")?;

@@ -5,6 +5,7 @@ pub mod blackbox;
 pub mod dataset;
 pub mod env;
 pub mod ik;
+pub mod overrides;
 pub mod pitch;
 pub mod rl;
 pub mod robot;

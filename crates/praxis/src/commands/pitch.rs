@@ -6,6 +6,8 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::{Args, Subcommand};
+
+use super::overrides::Overrides;
 use praxis_env::tasks::pitch::PitchWorld;
 use praxis_learn::pitch::{
     self, HitRule, PitchConfig, System1, TestResult, board_targets, read_targets, test_targets,
@@ -27,18 +29,19 @@ pub enum PitchCommand {
 /// The experiment's settings: a config file and `key=value` overrides.
 #[derive(Debug, Args, Default)]
 pub struct TrainArgs {
-    /// A config file of `key = value` lines (a run's `config.txt` works); defaults otherwise.
+    /// A config file (TOML, as a run's `config.txt`; older `key = value` files work too);
+    /// defaults otherwise.
     #[arg(long)]
     pub config: Option<PathBuf>,
     /// Override one setting, `key=value` (repeatable; keys as in config.txt).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
-    /// Seed (overrides the config's).
-    #[arg(long)]
-    pub seed: Option<u64>,
     /// Run folder (default runs/pitch-<timestamp>).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Every setting as a flag (`PitchConfig`'s fields), over the config file and `--set`.
+    #[command(flatten, next_help_heading = "Settings")]
+    pub hp: Overrides<PitchConfig>,
 }
 
 /// A trained model.
@@ -85,49 +88,27 @@ pub fn run(cmd: Option<PitchCommand>, args: TrainArgs) -> Result<()> {
     }
 }
 
-/// The config from a file, `--set` overrides and `--seed`.
+/// The config from a file, then `--set` overrides, then flags.
 fn resolve(a: &TrainArgs) -> Result<PitchConfig> {
-    let (mut text, source) = match &a.config {
-        Some(p) => (
-            std::fs::read_to_string(p).with_context(|| format!("cannot read {}", p.display()))?,
-            p.display().to_string(),
-        ),
-        None => (String::new(), "defaults".to_string()),
+    let base = match &a.config {
+        Some(p) => {
+            let text = std::fs::read_to_string(p)
+                .with_context(|| format!("cannot read {}", p.display()))?;
+            praxis_report::config_codec::from_text(&text, &p.display().to_string())?
+        }
+        None => PitchConfig::default(),
     };
+    let mut text = String::new();
     for s in &a.set {
         let (k, v) = s
             .split_once('=')
             .with_context(|| format!("--set {s}: expected KEY=VALUE"))?;
-        text.push_str(&format!("\n{} = {}", k.trim(), v.trim()));
+        text.push_str(&format!("{} = {}\n", k.trim(), v.trim()));
     }
-    if let Some(seed) = a.seed {
-        text.push_str(&format!("\nseed = {seed}"));
-    }
-    Ok(PitchConfig::parse(&text, &source)?)
-}
-
-/// `YYYYMMDD-HHMMSS` (UTC) of now.
-fn timestamp() -> String {
-    let secs = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0, |d| d.as_secs());
-    let (days, rem) = ((secs / 86_400) as i64, secs % 86_400);
-    // Civil date from days since 1970-01-01 (Howard Hinnant's algorithm).
-    let z = days + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z - era * 146_097;
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let d = doy - (153 * mp + 2) / 5 + 1;
-    let m = if mp < 10 { mp + 3 } else { mp - 9 };
-    let y = yoe + era * 400 + i64::from(m <= 2);
-    format!(
-        "{y:04}{m:02}{d:02}-{:02}{:02}{:02}",
-        rem / 3600,
-        rem % 3600 / 60,
-        rem % 60
-    )
+    let with_set = praxis_report::config_codec::overlay(&base, &text, "--set")?;
+    let cfg = a.hp.apply(with_set)?;
+    cfg.validate()?;
+    Ok(cfg)
 }
 
 fn experiment(a: TrainArgs) -> Result<()> {
@@ -135,7 +116,7 @@ fn experiment(a: TrainArgs) -> Result<()> {
     let out = a
         .out
         .clone()
-        .unwrap_or_else(|| PathBuf::from(format!("runs/pitch-{}", timestamp())));
+        .unwrap_or_else(|| PathBuf::from(format!("runs/pitch-{}", praxis_report::timestamp())));
     let bar = super::spinner();
     let summary = pitch::run_experiment(&cfg, &out, &mut |stage, n| {
         bar.set_message(format!("{stage}: {n} pitches"));

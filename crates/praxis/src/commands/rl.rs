@@ -8,6 +8,8 @@ use clap::{Args, Subcommand};
 use praxis_env::render::GifRecorder;
 use praxis_learn::ppo::{self, ActorCritic, PpoConfig, Preset};
 
+use super::overrides::Overrides;
+
 /// RL subcommands.
 #[derive(Debug, Subcommand)]
 pub enum RlCommand {
@@ -33,60 +35,9 @@ pub struct TrainArgs {
     /// Environment config pairs added to the preset's (`key=value`).
     #[arg(long = "env-config", value_name = "KEY=VALUE")]
     pub env_config: Vec<String>,
-    /// Total environment steps.
-    #[arg(long)]
-    pub total_timesteps: Option<u64>,
-    /// Parallel environments.
-    #[arg(long)]
-    pub num_envs: Option<usize>,
-    /// Steps per environment per rollout.
-    #[arg(long)]
-    pub n_steps: Option<usize>,
-    /// Adam learning rate (Table 3.1: 3e-4).
-    #[arg(long)]
-    pub learning_rate: Option<f64>,
-    /// Minibatch size (Table 3.1: 64).
-    #[arg(long)]
-    pub batch_size: Option<usize>,
-    /// Epochs per rollout.
-    #[arg(long)]
-    pub n_epochs: Option<usize>,
-    /// Discount (Table 3.1: 0.95).
-    #[arg(long)]
-    pub gamma: Option<f64>,
-    /// GAE λ (Table 3.1: 0.95).
-    #[arg(long)]
-    pub gae_lambda: Option<f64>,
-    /// Clip range (Table 3.1: 0.2).
-    #[arg(long)]
-    pub clip_range: Option<f64>,
-    /// Value coefficient (Table 3.1: 0.5).
-    #[arg(long)]
-    pub vf_coef: Option<f64>,
-    /// Entropy coefficient (Table 3.1: 0.0).
-    #[arg(long)]
-    pub ent_coef: Option<f64>,
-    /// Gradient-norm clip (Table 3.1: 0.5).
-    #[arg(long)]
-    pub max_grad_norm: Option<f64>,
-    /// Initial log std (Table 3.1: 0.0).
-    #[arg(long)]
-    pub log_std_init: Option<f64>,
-    /// Early stop of an update's epochs at 1.5 × this approximate KL.
-    #[arg(long)]
-    pub target_kl: Option<f64>,
-    /// Hidden layers of actor and critic.
-    #[arg(long, value_delimiter = ',')]
-    pub hidden: Option<Vec<usize>>,
-    /// Normalise advantages per minibatch (true or false).
-    #[arg(long)]
-    pub normalize_advantage: Option<bool>,
-    /// Scale observations to [−1, 1] by the observation space's bounds (true or false).
-    #[arg(long)]
-    pub normalize_observation: Option<bool>,
-    /// Seed.
-    #[arg(long, default_value_t = 0)]
-    pub seed: u64,
+    /// The hyperparameters (`PpoConfig`'s fields), each over the preset's value.
+    #[command(flatten, next_help_heading = "Hyperparameters (default: the preset's)")]
+    pub hp: Overrides<PpoConfig, false>,
 }
 
 /// Arguments of `rl eval`.
@@ -116,9 +67,10 @@ pub fn run(cmd: RlCommand) -> Result<()> {
 
 fn read_config(dir: &Path) -> Result<PpoConfig> {
     let path = dir.join("config.txt");
-    let text = std::fs::read_to_string(&path)
-        .with_context(|| format!("{}: not a PPO run folder", dir.display()))?;
-    Ok(PpoConfig::parse(&text, &path)?)
+    if !path.is_file() {
+        bail!("{}: not a PPO run folder (no config.txt)", dir.display());
+    }
+    Ok(PpoConfig::read(&path)?)
 }
 
 fn train(a: TrainArgs) -> Result<()> {
@@ -129,45 +81,37 @@ fn train(a: TrainArgs) -> Result<()> {
             Preset::ALL.map(|p| p.as_str()).join(", ")
         )
     })?;
+    let base = preset.config();
+    let seed = a.hp.apply(base.clone())?.seed;
     let out = a
         .out
         .clone()
-        .unwrap_or_else(|| PathBuf::from(format!("runs/ppo-{}-seed{}", preset.as_str(), a.seed)));
+        .unwrap_or_else(|| PathBuf::from(format!("runs/ppo-{}-seed{seed}", preset.as_str())));
     let mut c = if a.resume {
         read_config(&out)?
     } else {
-        preset.config()
+        a.hp.apply(base)?
     };
-    if !a.resume {
-        c.seed = a.seed;
+    if a.resume {
+        // The run's own config; only the length of the run may change.
+        let contradicting: Vec<String> =
+            a.hp.given()
+                .into_iter()
+                .filter(|f| f != "--total-timesteps")
+                .chain((!a.env_config.is_empty()).then(|| "--env-config".to_owned()))
+                .collect();
+        if !contradicting.is_empty() {
+            bail!(
+                "--resume continues the run with its own config.txt; {} cannot change on \
+                 resume (only --total-timesteps can)",
+                contradicting.join(", ")
+            );
+        }
+        c.total_timesteps = a.hp.apply(c.clone())?.total_timesteps;
     }
     for (k, v) in praxis_env::parse_pairs(&a.env_config)? {
         c.env_config.retain(|(key, _)| *key != k);
         c.env_config.push((k, v));
-    }
-    macro_rules! set {
-        ($($f:ident),*) => { $( if let Some(v) = a.$f.clone() { c.$f = v; } )* };
-    }
-    set!(
-        total_timesteps,
-        num_envs,
-        n_steps,
-        learning_rate,
-        batch_size,
-        n_epochs,
-        gamma,
-        gae_lambda,
-        clip_range,
-        vf_coef,
-        ent_coef,
-        max_grad_norm,
-        log_std_init,
-        hidden,
-        normalize_advantage,
-        normalize_observation
-    );
-    if a.target_kl.is_some() {
-        c.target_kl = a.target_kl;
     }
     let bar = super::progress_bar(c.total_timesteps, "steps");
     let report = ppo::train(&c, &out, a.resume, |t, row| {

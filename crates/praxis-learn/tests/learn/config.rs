@@ -1,0 +1,101 @@
+//! Every learner's config goes through the one codec: written as `config.txt` (TOML),
+//! read back to the same struct; the older `key = value` files still read; bad keys and
+//! values are refused naming them.
+
+use praxis_learn::blackbox::{BlackboxConfig, OptimizerKind};
+use praxis_learn::ik::morphology::MorphologyConfig;
+use praxis_learn::ik::supervised::{LossKind, Schedule, SupervisedConfig, SupervisedRun};
+use praxis_learn::pitch::PitchConfig;
+use praxis_learn::ppo::{PpoConfig, Preset};
+use praxis_nn::Activation;
+use praxis_report::config_codec::{from_text, read_file};
+use praxis_report::{ReportError, RunDir};
+
+fn round_trip<T>(name: &str, config: &T) -> T
+where
+    T: serde::Serialize + serde::de::DeserializeOwned + Default + PartialEq + std::fmt::Debug,
+{
+    let dir = std::env::temp_dir().join(format!("praxis-config-{name}-{}", std::process::id()));
+    let run = RunDir::create(&dir).unwrap();
+    run.write_config(config).unwrap();
+    let back: T = read_file(&run.file("config.txt")).unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+    back
+}
+
+#[test]
+fn every_learner_config_round_trips_through_config_txt() {
+    for preset in Preset::ALL {
+        let mut c = preset.config();
+        c.target_kl = Some(0.02);
+        c.seed = 7;
+        assert_eq!(round_trip("ppo", &c), c, "{}", preset.as_str());
+    }
+    let c = BlackboxConfig {
+        optimizer: OptimizerKind::Pso,
+        dof: vec!["SHOULDER".into(), "WRIST".into()],
+        budget_seconds: Some(12.5),
+        population: Some(33),
+        pso_inertia: 0.7,
+        seed: 3,
+        ..BlackboxConfig::default()
+    };
+    assert_eq!(round_trip("blackbox", &c), c);
+    let c = SupervisedRun {
+        dataset: "data/x.h5".into(),
+        dof: vec!["SHOULDER".into()],
+        training: SupervisedConfig {
+            loss: LossKind::TaskSpace,
+            schedule: Schedule::Cosine,
+            activation: Activation::Relu,
+            hidden: vec![64],
+            budget_seconds: Some(3.0),
+            ..SupervisedConfig::default()
+        },
+    };
+    assert_eq!(round_trip("supervised", &c), c);
+    let c = MorphologyConfig {
+        max_dof: 3,
+        ..MorphologyConfig::default()
+    };
+    assert_eq!(round_trip("morphology", &c), c);
+    let c = PitchConfig {
+        seed: 9,
+        training_targets: vec![2, 4],
+        baselines: false,
+        ..PitchConfig::default()
+    };
+    assert_eq!(round_trip("pitch", &c), c);
+}
+
+#[test]
+fn config_txt_files_of_earlier_versions_still_read() {
+    // As `rl train` wrote them before config.txt was TOML.
+    let old = "env = PandaTargetEnv-v0\n\
+               env_config = dof=SHOULDER control=velocity reward=distance targets=reachable\n\
+               num_envs = 4\nn_steps = 256\ntotal_timesteps = 200000\nlearning_rate = 0.0003\n\
+               target_kl = none\nhidden = 128,256,256\nnormalize_advantage = true\nseed = 0\n";
+    let c: PpoConfig = from_text(old, "old.txt").unwrap();
+    assert_eq!(c, Preset::T74.config());
+    let old = "optimizer = de\ndof = SHOULDER,ELBOW\npopulation = default\nbudget_seconds = 60\n";
+    let c: BlackboxConfig = from_text(old, "old.txt").unwrap();
+    assert_eq!(c.optimizer, OptimizerKind::De);
+    assert_eq!((c.population, c.budget_seconds), (None, Some(60.0)));
+    let c = PitchConfig::parse("hidden = 4,4\ntraining_targets = 1,9\n", "old.txt").unwrap();
+    assert_eq!((c.hidden, c.training_targets), (vec![4, 4], vec![1, 9]));
+}
+
+#[test]
+fn bad_keys_and_values_are_refused_naming_them() {
+    let err = |r: Result<PpoConfig, ReportError>| r.unwrap_err().to_string();
+    let e = err(from_text("seed = 1\nlearning_rat = 0.1\n", "c.toml"));
+    assert!(e.contains("c.toml:2") && e.contains("learning_rat"), "{e}");
+    let e = err(from_text("n_steps = \"many\"\n", "c.toml"));
+    assert!(e.contains("c.toml") && e.contains("n_steps"), "{e}");
+    let e = err(from_text("env = X\nn_steps = many\n", "old.txt"));
+    assert!(e.contains("old.txt:2") && e.contains("n_steps"), "{e}");
+    let e = PitchConfig::parse("particles = 0\n", "p.txt")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("particles"), "{e}");
+}
