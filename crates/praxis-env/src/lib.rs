@@ -25,6 +25,7 @@ pub use self::info::{Info, InfoValue};
 pub use self::mt19937::PythonRandom;
 pub use self::registry::{EnvSpec, REGISTRY, make, parse_pairs, spec};
 pub use self::replay::{Transition, TransitionKind, replay};
+pub use self::rollout::{EpisodeEnd, Rollout, RolloutPolicy};
 pub use self::spaces::BoxSpace;
 pub use self::vector_env::{AutoresetMode, VectorEnv, VectorStep};
 
@@ -37,6 +38,7 @@ mod mt19937;
 mod registry;
 pub mod render;
 mod replay;
+mod rollout;
 pub mod seeding;
 pub mod spaces;
 pub mod tasks;

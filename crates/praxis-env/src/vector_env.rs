@@ -3,6 +3,7 @@
 
 use rayon::prelude::*;
 
+use crate::rollout::{EpisodeEnd, Rollout, RolloutPolicy};
 use crate::{Env, EnvError, Info, ResetOptions, Step};
 
 /// The results of [`VectorEnv::step`], one entry per environment.
@@ -49,6 +50,8 @@ pub enum AutoresetMode {
 pub struct VectorEnv {
     envs: Vec<Box<dyn Env>>,
     needs_reset: Vec<bool>,
+    /// The current observations (`None` before the first reset).
+    obs: Option<Vec<f64>>,
     mode: AutoresetMode,
     obs_dim: usize,
     act_dim: usize,
@@ -73,6 +76,7 @@ impl VectorEnv {
         let act_dim = envs.first().map_or(0, |e| e.action_space().dim());
         Ok(VectorEnv {
             needs_reset: vec![false; envs.len()],
+            obs: None,
             mode: AutoresetMode::NextStep,
             envs,
             obs_dim,
@@ -146,6 +150,7 @@ impl VectorEnv {
             obs.extend(o);
             infos.push(i);
         }
+        self.obs = Some(obs.clone());
         Ok((obs, infos))
     }
 
@@ -230,6 +235,121 @@ impl VectorEnv {
             out.truncated.push(s.truncated);
             out.infos.push(s.info);
         }
+        self.obs = Some(out.obs.clone());
         Ok(())
     }
+
+    /// Run `n_steps` steps of every environment under `policy`, from the current
+    /// observations (after a [`VectorEnv::reset`]), with same-step autoreset whatever the
+    /// configured mode. Each block of environments runs its own loop on one worker thread
+    /// (the workers meet once per rollout, not once per step); with a policy that keeps
+    /// rows independent (see [`RolloutPolicy`]) the result does not depend on the thread
+    /// count. Actions are stored as the policy returned them and stepped clipped to the
+    /// action space.
+    pub fn rollout<P: RolloutPolicy>(
+        &mut self,
+        n_steps: usize,
+        policy: &P,
+    ) -> Result<Rollout, EnvError> {
+        let n = self.envs.len();
+        let (od, ad, xd) = (self.obs_dim, self.act_dim, policy.extras());
+        let mut obs = self.obs.take().ok_or(EnvError::NeedsReset {
+            when: "before reset() (a rollout starts from the current observations)",
+        })?;
+        // Environments a next-step autoreset left pending start a new episode first.
+        for (i, e) in self.envs.iter_mut().enumerate() {
+            if std::mem::take(&mut self.needs_reset[i]) {
+                let (o, _) = e.reset(None, &ResetOptions::default())?;
+                obs[i * od..(i + 1) * od].copy_from_slice(&o);
+            }
+        }
+        // Blocks of at most eight: the policy's small-batch path then computes each row
+        // on its own.
+        let block = n.div_ceil(rayon::current_num_threads().max(1)).clamp(1, 8);
+        let blocks: Vec<Rollout> = self
+            .envs
+            .par_chunks_mut(block)
+            .zip(obs.par_chunks(od.max(1) * block))
+            .enumerate()
+            .map(|(b, (envs, first_obs))| {
+                let first = b * block;
+                run_block(envs, first, first_obs, n_steps, policy, (od, ad, xd))
+            })
+            .collect::<Result<_, EnvError>>()?;
+        // Merge the blocks' step-major buffers into (t, env) order.
+        let mut out = Rollout::with_shape(n, n_steps, od, ad, xd);
+        for (b, part) in blocks.into_iter().enumerate() {
+            let k = part.num_envs;
+            for t in 0..n_steps {
+                for j in 0..k {
+                    let (i, l) = (t * n + b * block + j, t * k + j);
+                    out.obs[i * od..(i + 1) * od].copy_from_slice(&part.obs[l * od..(l + 1) * od]);
+                    out.actions[i * ad..(i + 1) * ad]
+                        .copy_from_slice(&part.actions[l * ad..(l + 1) * ad]);
+                    out.extras[i * xd..(i + 1) * xd]
+                        .copy_from_slice(&part.extras[l * xd..(l + 1) * xd]);
+                    out.rewards[i] = part.rewards[l];
+                    out.terminated[i] = part.terminated[l];
+                    out.truncated[i] = part.truncated[l];
+                    out.final_obs[i] = part.final_obs[l].clone();
+                }
+            }
+            let first = b * block;
+            out.last_obs[first * od..(first + k) * od].copy_from_slice(&part.last_obs);
+            out.episodes.extend(part.episodes.into_iter().map(|mut e| {
+                e.env += first;
+                e
+            }));
+        }
+        out.episodes.sort_by_key(|e| (e.step, e.env));
+        self.obs = Some(out.last_obs.clone());
+        Ok(out)
+    }
+}
+
+/// One block's rollout, step-major within the block (`t · k + j`); `first` is the global
+/// index of its first environment.
+fn run_block<P: RolloutPolicy>(
+    envs: &mut [Box<dyn Env>],
+    first: usize,
+    first_obs: &[f64],
+    n_steps: usize,
+    policy: &P,
+    (od, ad, xd): (usize, usize, usize),
+) -> Result<Rollout, EnvError> {
+    let k = envs.len();
+    let mut worker = policy.worker(first..first + k);
+    let mut part = Rollout::with_shape(k, n_steps, od, ad, xd);
+    let mut obs = first_obs.to_vec();
+    let mut actions = vec![0.0; k * ad];
+    let mut extras = vec![0.0; k * xd];
+    for t in 0..n_steps {
+        let l = t * k;
+        part.obs[l * od..(l + k) * od].copy_from_slice(&obs);
+        policy.act(&mut worker, &obs, &mut actions, &mut extras);
+        part.actions[l * ad..(l + k) * ad].copy_from_slice(&actions);
+        part.extras[l * xd..(l + k) * xd].copy_from_slice(&extras);
+        for (j, env) in envs.iter_mut().enumerate() {
+            let a = env.action_space().clip(&actions[j * ad..(j + 1) * ad]);
+            let step = env.step(&a)?;
+            part.rewards[l + j] = step.reward;
+            part.terminated[l + j] = step.terminated;
+            part.truncated[l + j] = step.truncated;
+            let row = &mut obs[j * od..(j + 1) * od];
+            if step.terminated || step.truncated {
+                part.final_obs[l + j] = Some(step.obs);
+                part.episodes.push(EpisodeEnd {
+                    step: t,
+                    env: j,
+                    info: step.info,
+                });
+                let (next, _) = env.reset(None, &ResetOptions::default())?;
+                row.copy_from_slice(&next);
+            } else {
+                row.copy_from_slice(&step.obs);
+            }
+        }
+    }
+    part.last_obs = obs;
+    Ok(part)
 }

@@ -862,3 +862,108 @@ fn pitch_env_contract() {
         .unwrap();
     assert_eq!(obs, vec![0.1, 0.2]);
 }
+
+/// A deterministic policy whose row i depends only on observation i, with one extra.
+struct TowardsGoal;
+
+impl praxis_env::RolloutPolicy for TowardsGoal {
+    type Worker = ();
+    fn extras(&self) -> usize {
+        1
+    }
+    fn worker(&self, _: std::ops::Range<usize>) -> Self::Worker {}
+    fn act(&self, _: &mut (), obs: &[f64], actions: &mut [f64], extras: &mut [f64]) {
+        let (od, ad) = (obs.len() / extras.len(), actions.len() / extras.len());
+        for (j, o) in obs.chunks(od).enumerate() {
+            for k in 0..ad {
+                // PointReach observes (position, goal): push 3× towards the goal (clipped).
+                actions[j * ad + k] = 3.0 * (o[ad + k] - o[k]) + 0.3;
+            }
+            extras[j] = o[0];
+        }
+    }
+}
+
+/// `VectorEnv::rollout` equals stepping the same-step vector env by hand with the same
+/// actions, for 1 and 3 threads, and its episodes are the ones that ended, in order.
+#[test]
+fn rollout_equals_stepping_by_hand_for_any_thread_count() {
+    let make_vec = || {
+        VectorEnv::new(5, |_| praxis_env::make("PointReach-v0", &[]))
+            .unwrap()
+            .with_autoreset(AutoresetMode::SameStep)
+    };
+    let (steps, policy) = (60, TowardsGoal);
+    let by_hand = {
+        let mut v = make_vec();
+        let (mut obs, _) = v.reset(Some(11)).unwrap();
+        let mut rows = Vec::new();
+        for _ in 0..steps {
+            let mut a = vec![0.0; 5 * v.act_dim()];
+            let mut x = vec![0.0; 5];
+            praxis_env::RolloutPolicy::act(&policy, &mut (), &obs, &mut a, &mut x);
+            let clipped: Vec<f64> = a
+                .chunks(v.act_dim())
+                .flat_map(|r| v.envs()[0].action_space().clip(r))
+                .collect();
+            let s = v.step(&clipped).unwrap();
+            rows.push((
+                obs.clone(),
+                a,
+                x,
+                s.rewards.clone(),
+                s.terminated.clone(),
+                s.truncated.clone(),
+                s.final_obs.clone(),
+            ));
+            obs = s.obs;
+        }
+        (rows, obs)
+    };
+    for threads in [1, 3] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let r = pool.install(|| {
+            let mut v = make_vec();
+            v.reset(Some(11)).unwrap();
+            v.rollout(steps, &policy).unwrap()
+        });
+        let (od, ad) = (r.obs_dim, r.act_dim);
+        let mut ended = 0;
+        for (t, (obs, a, x, rew, term, trunc, fin)) in by_hand.0.iter().enumerate() {
+            for e in 0..5 {
+                let i = r.index(t, e);
+                assert_eq!(
+                    &r.obs[i * od..(i + 1) * od],
+                    &obs[e * od..(e + 1) * od],
+                    "t {t} env {e}"
+                );
+                assert_eq!(&r.actions[i * ad..(i + 1) * ad], &a[e * ad..(e + 1) * ad]);
+                assert_eq!(r.extras[i], x[e]);
+                assert_eq!(
+                    (r.rewards[i], r.terminated[i], r.truncated[i]),
+                    (rew[e], term[e], trunc[e])
+                );
+                assert_eq!(r.final_obs[i], fin[e]);
+                ended += usize::from(term[e] || trunc[e]);
+            }
+        }
+        assert_eq!(r.last_obs, by_hand.1, "{threads} threads");
+        assert!(ended >= 5, "episodes must end within the rollout ({ended})");
+        assert_eq!(r.episodes.len(), ended);
+        assert!(
+            r.episodes
+                .windows(2)
+                .all(|w| (w[0].step, w[0].env) < (w[1].step, w[1].env))
+        );
+    }
+}
+
+#[test]
+fn rollout_needs_a_reset_first() {
+    let mut v = VectorEnv::new(2, |_| praxis_env::make("PointReach-v0", &[])).unwrap();
+    let e = v.rollout(3, &TowardsGoal).unwrap_err();
+    assert!(e.to_string().contains("reset"), "{e}");
+}

@@ -15,6 +15,12 @@ pub struct Adam {
 }
 
 impl Adam {
+    /// The same optimiser with denominator epsilon `eps` (Stable-Baselines3's PPO: 1e-5).
+    pub fn with_eps(mut self, eps: f32) -> Adam {
+        self.eps = eps;
+        self
+    }
+
     /// Adam for `n` parameters with the usual constants (β1 0.9, β2 0.999, ε 1e-8).
     pub fn new(n: usize, lr: f32) -> Adam {
         Adam {

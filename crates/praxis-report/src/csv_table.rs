@@ -181,14 +181,19 @@ pub fn read_records<T: DeserializeOwned>(path: &Path) -> Result<Vec<T>, ReportEr
         let record = record.map_err(|e| bad(None, e.to_string()))?;
         let line = record.position().map(|p| p.line());
         let row = record.deserialize(Some(&found)).map_err(|e| {
-            let column = match e.kind() {
-                csv::ErrorKind::Deserialize { err, .. } => err
-                    .field()
-                    .and_then(|f| header.get(f as usize))
-                    .map_or(String::new(), |c| format!("column {c}: ")),
-                _ => String::new(),
+            let why = match e.kind() {
+                csv::ErrorKind::Deserialize { err, .. } => match err.field() {
+                    Some(f) => format!(
+                        "column {}: '{}' is not a valid value ({})",
+                        header.get(f as usize).unwrap_or(&"?"),
+                        record.get(f as usize).unwrap_or(""),
+                        err.kind()
+                    ),
+                    None => err.to_string(),
+                },
+                _ => e.to_string(),
             };
-            bad(line, format!("{column}{e}"))
+            bad(line, why)
         })?;
         rows.push(row);
     }

@@ -75,9 +75,9 @@ pub fn load(
     log_std: &mut Adam,
 ) -> Result<(ActorCritic, usize), PpoError> {
     let ac = ActorCritic::load(dir)?;
-    *actor = Adam::new(ac.actor.num_params(), actor.lr);
-    *critic = Adam::new(ac.critic.num_params(), critic.lr);
-    *log_std = Adam::new(ac.log_std.len(), log_std.lr);
+    *actor = Adam::new(ac.actor.num_params(), actor.lr).with_eps(actor.eps);
+    *critic = Adam::new(ac.critic.num_params(), critic.lr).with_eps(critic.eps);
+    *log_std = Adam::new(ac.log_std.len(), log_std.lr).with_eps(log_std.eps);
     for (name, a) in [
         ("adam_actor.bin", actor),
         ("adam_critic.bin", critic),
@@ -101,22 +101,22 @@ pub fn load(
     Ok((ac, updates))
 }
 
-/// The rows of updates before `updates` of a run's `metrics.csv` or `episodes.csv` (first
-/// column: the update), kept when resuming. A missing or malformed file is an error, and
-/// with `one_per_update` (metrics.csv) every update before `updates` must have its row, in
+/// The rows of `path` (a run's `metrics.csv` or `episodes.csv`) of updates before
+/// `updates`, kept when resuming. A missing or malformed file is an error, and with
+/// `one_per_update` (metrics.csv) every update before `updates` must have its row, in
 /// order: a run cannot resume with part of its history silently gone.
-pub fn read_metrics(
+pub fn read_history<T: serde::de::DeserializeOwned>(
     path: &Path,
-    header: &[&str],
     updates: usize,
     one_per_update: bool,
-) -> Result<Vec<Vec<f64>>, PpoError> {
-    let rows: Vec<Vec<f64>> = praxis_report::read_csv(path, header)?
+    update_of: impl Fn(&T) -> usize,
+) -> Result<Vec<T>, PpoError> {
+    let rows: Vec<T> = praxis_report::read_records::<T>(path)?
         .into_iter()
-        .filter(|r| r[0] < updates as f64)
+        .filter(|r| update_of(r) < updates)
         .collect();
     if one_per_update
-        && (rows.len() != updates || rows.iter().enumerate().any(|(k, r)| r[0] != k as f64))
+        && (rows.len() != updates || rows.iter().enumerate().any(|(k, r)| update_of(r) != k))
     {
         return Err(PpoError::BadPolicy {
             path: path.to_owned(),

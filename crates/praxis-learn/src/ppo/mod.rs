@@ -8,16 +8,18 @@
 //! - [`gae`] and [`loss`]: the pieces the tests check by hand and by finite differences.
 
 pub use self::config::{PpoConfig, Preset};
+pub use self::evaluate::{Evaluation, evaluate};
 pub use self::policy::ActorCritic;
-pub use self::train::{
-    EPISODES_HEADER, Evaluation, METRICS_HEADER, PpoReport, evaluate, make_envs, train,
-};
+pub use self::records::{EpisodeRecord, UpdateMetrics};
+pub use self::train::{CHECKPOINT_EVERY, PpoReport, make_envs, train};
 
 mod checkpoint;
 mod config;
+mod evaluate;
 pub mod gae;
 pub mod loss;
 mod policy;
+mod records;
 mod train;
 
 /// Errors of PPO.

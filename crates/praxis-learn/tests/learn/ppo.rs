@@ -3,7 +3,9 @@
 
 use praxis_learn::ppo::gae::{StepEnd, gae};
 use praxis_learn::ppo::loss::{clipped_surrogate, log_prob};
-use praxis_learn::ppo::{ActorCritic, PpoConfig, PpoError, Preset, evaluate, train};
+use praxis_learn::ppo::{
+    ActorCritic, EpisodeRecord, PpoConfig, PpoError, Preset, UpdateMetrics, evaluate, train,
+};
 
 fn scratch(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("praxis-ppo-{name}-{}", std::process::id()));
@@ -97,12 +99,22 @@ fn point(total: u64, seed: u64) -> PpoConfig {
     }
 }
 
+/// Every figure of a metrics row but the wall-clock ones, as text (NaN equals NaN).
+fn deterministic(r: &UpdateMetrics) -> String {
+    let r = UpdateMetrics {
+        seconds: 0.0,
+        steps_per_second: 0.0,
+        ..r.clone()
+    };
+    format!("{r:?}")
+}
+
 /// The smoke test: PointReach-v0 learned from scratch within a small budget.
 #[test]
 fn learns_the_point_reach_smoke_test() {
     let dir = scratch("learn");
-    let report = train(&point(40_000, 1), &dir, false, |_, _| {}).unwrap();
-    let first = report.rows.first().unwrap()[5];
+    let report = train(&point(40_000, 1), &dir, false, |_| {}).unwrap();
+    let first = report.rows.first().unwrap().mean_return;
     let ac = ActorCritic::load(&dir.join("policy")).unwrap();
     let mut env = praxis_env::make("PointReach-v0", &[]).unwrap();
     let e = evaluate(&ac, env.as_mut(), 50, 1000, |_| Ok(())).unwrap();
@@ -124,27 +136,29 @@ fn learns_the_point_reach_smoke_test() {
         assert!(dir.join(f).is_file(), "missing {f}");
     }
     // One row per finished episode, in order; the per-update episode counts add up.
-    let text = std::fs::read_to_string(dir.join("episodes.csv")).unwrap();
-    let rows: Vec<Vec<f64>> = text
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
-        .collect();
-    let counted: f64 = report.rows.iter().map(|r| r[4]).sum();
-    assert_eq!(rows.len() as f64, counted);
+    let rows: Vec<EpisodeRecord> = praxis_report::read_records(&dir.join("episodes.csv")).unwrap();
+    let counted: usize = report.rows.iter().map(|r| r.episodes).sum();
+    assert_eq!(rows.len(), counted);
     assert!(
-        rows.windows(2).all(|w| w[0][1] <= w[1][1]),
+        rows.windows(2).all(|w| w[0].timesteps <= w[1].timesteps),
         "timesteps in order"
     );
+    // The metrics read back by name equal the report's.
+    let back: Vec<UpdateMetrics> = praxis_report::read_records(&dir.join("metrics.csv")).unwrap();
+    assert_eq!(format!("{back:?}"), format!("{:?}", report.rows));
 }
 
 #[test]
 fn same_seed_same_returns() {
-    let a = train(&point(2_000, 3), &scratch("det-a"), false, |_, _| {}).unwrap();
-    let b = train(&point(2_000, 3), &scratch("det-b"), false, |_, _| {}).unwrap();
-    let cols = |r: &[Vec<f64>]| r.iter().map(|x| (x[5], x[9], x[10])).collect::<Vec<_>>();
+    let a = train(&point(2_000, 3), &scratch("det-a"), false, |_| {}).unwrap();
+    let b = train(&point(2_000, 3), &scratch("det-b"), false, |_| {}).unwrap();
+    let cols = |r: &[UpdateMetrics]| {
+        r.iter()
+            .map(|x| format!("{} {} {}", x.mean_return, x.policy_loss, x.value_loss))
+            .collect::<Vec<_>>()
+    };
     assert_eq!(cols(&a.rows), cols(&b.rows));
-    let c = train(&point(2_000, 4), &scratch("det-c"), false, |_, _| {}).unwrap();
+    let c = train(&point(2_000, 4), &scratch("det-c"), false, |_| {}).unwrap();
     assert_ne!(cols(&a.rows), cols(&c.rows));
 }
 
@@ -157,12 +171,12 @@ fn same_run_for_any_thread_count() {
             .num_threads(threads)
             .build()
             .unwrap();
-        pool.install(|| train(&point(3 * 400, 6), &scratch(name), false, |_, _| {}).unwrap())
+        pool.install(|| train(&point(3 * 400, 6), &scratch(name), false, |_| {}).unwrap())
     };
     let (one, three) = (run(1, "threads-1"), run(3, "threads-3"));
     assert_eq!(one.rows.len(), 3);
     for (a, b) in one.rows.iter().zip(&three.rows) {
-        assert_eq!(a[4..15], b[4..15]);
+        assert_eq!(deterministic(a), deterministic(b));
     }
 }
 
@@ -170,14 +184,17 @@ fn same_run_for_any_thread_count() {
 /// uninterrupted run.
 #[test]
 fn resuming_a_checkpoint_gives_the_same_next_update() {
-    let whole = train(&point(12 * 400, 5), &scratch("whole"), false, |_, _| {}).unwrap();
+    let whole = train(&point(12 * 400, 5), &scratch("whole"), false, |_| {}).unwrap();
     let dir = scratch("resumed");
-    train(&point(10 * 400, 5), &dir, false, |_, _| {}).unwrap();
-    let resumed = train(&point(12 * 400, 5), &dir, true, |_, _| {}).unwrap();
+    train(&point(10 * 400, 5), &dir, false, |_| {}).unwrap();
+    let resumed = train(&point(12 * 400, 5), &dir, true, |_| {}).unwrap();
     assert_eq!(resumed.rows.len(), 12);
     for u in 10..12 {
-        // Columns after the wall-clock ones: episodes, return, …, losses, KL.
-        assert_eq!(whole.rows[u][4..15], resumed.rows[u][4..15], "update {u}");
+        assert_eq!(
+            deterministic(&whole.rows[u]),
+            deterministic(&resumed.rows[u]),
+            "update {u}"
+        );
     }
 }
 
@@ -186,10 +203,10 @@ fn resuming_a_checkpoint_gives_the_same_next_update() {
 #[test]
 fn resume_refuses_a_broken_metrics_csv() {
     let dir = scratch("broken-metrics");
-    train(&point(10 * 400, 2), &dir, false, |_, _| {}).unwrap();
+    train(&point(10 * 400, 2), &dir, false, |_| {}).unwrap();
     let metrics = dir.join("metrics.csv");
     let good = std::fs::read_to_string(&metrics).unwrap();
-    let resume = || train(&point(12 * 400, 2), &dir, true, |_, _| {});
+    let resume = || train(&point(12 * 400, 2), &dir, true, |_| {});
     let lines: Vec<&str> = good.lines().collect();
     // Truncated: the last three updates' rows lost.
     std::fs::write(&metrics, lines[..lines.len() - 3].join("\n") + "\n").unwrap();
@@ -205,7 +222,7 @@ fn resume_refuses_a_broken_metrics_csv() {
     std::fs::write(&metrics, broken.join("\n") + "\n").unwrap();
     let e = resume().unwrap_err().to_string();
     assert!(
-        e.contains("metrics.csv:5") && e.contains("not a number"),
+        e.contains("metrics.csv:5") && e.contains("column timesteps"),
         "{e}"
     );
     // Missing.
@@ -224,14 +241,14 @@ fn bad_settings_and_files_are_errors() {
         ..point(100, 0)
     };
     assert!(matches!(
-        train(&cfg, &scratch("bad"), false, |_, _| {}),
+        train(&cfg, &scratch("bad"), false, |_| {}),
         Err(PpoError::Config { .. })
     ));
     let cfg = PpoConfig {
         env: "Nope-v0".into(),
         ..point(100, 0)
     };
-    let e = train(&cfg, &scratch("bad2"), false, |_, _| {}).unwrap_err();
+    let e = train(&cfg, &scratch("bad2"), false, |_| {}).unwrap_err();
     assert!(e.to_string().contains("Nope-v0"), "{e}");
     assert!(matches!(
         ActorCritic::load(&scratch("missing")),

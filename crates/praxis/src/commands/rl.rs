@@ -114,15 +114,16 @@ fn train(a: TrainArgs) -> Result<()> {
         c.env_config.push((k, v));
     }
     let bar = super::progress_bar(c.total_timesteps, "steps");
-    let report = ppo::train(&c, &out, a.resume, |t, row| {
-        bar.set_position(t);
+    let report = ppo::train(&c, &out, a.resume, |m| {
+        bar.set_position(m.timesteps);
         bar.set_message(format!(
             "{:.0} SPS, return {:.3}, success {:.2}",
-            row[3], row[5], row[7]
+            m.steps_per_second, m.mean_return, m.success_rate
         ));
     })?;
     bar.finish_and_clear();
     let mut o = std::io::stdout().lock();
+    let last = report.last();
     writeln!(
         o,
         "PPO on {} ({}): {} timesteps, {} updates in {:.1} s ({:.0} steps/s)",
@@ -131,13 +132,13 @@ fn train(a: TrainArgs) -> Result<()> {
         report.timesteps,
         report.updates,
         report.seconds,
-        report.rows.last().map_or(0.0, |r| r[1])
-            / report.rows.last().map_or(1.0, |r| r[2]).max(1e-9)
+        last.map_or(0.0, |r| r.timesteps as f64 / r.seconds.max(1e-9))
     )?;
     writeln!(
         o,
         "last update: mean return {:.4}, success rate {:.2}",
-        report.last_mean_return, report.last_success_rate
+        last.map_or(f64::NAN, |r| r.mean_return),
+        last.map_or(f64::NAN, |r| r.success_rate)
     )?;
     writeln!(o, "run folder: {}", out.display())?;
     Ok(())
