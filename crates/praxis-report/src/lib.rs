@@ -9,7 +9,7 @@
 
 use std::path::{Path, PathBuf};
 
-pub use self::csv_table::{header_of, read_csv, read_records, write_csv, write_records};
+pub use self::csv_table::{header_of, read_records, write_records};
 pub use self::plot::{
     BoxGroup, ErrorSeries, HitMap, HitMark, Series, box_plot, error_bar_plot, hit_map, line_plot,
 };
@@ -107,12 +107,46 @@ mod tests {
             std::fs::read_to_string(run.file("config.txt")).unwrap(),
             "seed = 3\noptimizer = \"es\"\n"
         );
-        run.write_csv("m.csv", &["a", "b"], &[vec![1.0, 2.5], vec![2.0, 0.5]])
-            .unwrap();
+        #[derive(Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+        struct Row {
+            a: usize,
+            b: f64,
+            ok: bool,
+        }
+        let rows = [
+            Row {
+                a: 1,
+                b: 2.5,
+                ok: true,
+            },
+            Row {
+                a: 2,
+                b: f64::NAN,
+                ok: false,
+            },
+        ];
+        run.write_records("m.csv", &rows).unwrap();
         assert_eq!(
             std::fs::read_to_string(run.file("m.csv")).unwrap(),
-            "a,b\n1,2.5\n2,0.5\n"
+            "a,b,ok\n1,2.5,true\n2,NaN,false\n"
         );
+        let back: Vec<Row> = read_records(&run.file("m.csv")).unwrap();
+        assert_eq!((back[0].a, back[0].b, back[1].b.is_nan()), (1, 2.5, true));
+        // A wrong header, a bad cell, a missing file: errors naming file, line, column.
+        std::fs::write(run.file("bad.csv"), "a,c,ok\n1,2,true\n").unwrap();
+        let e = read_records::<Row>(&run.file("bad.csv"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("bad.csv:1") && e.contains("a,b,ok"), "{e}");
+        std::fs::write(run.file("bad.csv"), "a,b,ok\n1,2,true\n1,x,true\n").unwrap();
+        let e = read_records::<Row>(&run.file("bad.csv"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("bad.csv:3") && e.contains("column b") && e.contains("'x'"),
+            "{e}"
+        );
+        assert!(read_records::<Row>(&run.file("none.csv")).is_err());
         let s = Series {
             label: "loss".into(),
             points: (1..50).map(|i| (i as f64, 1.0 / i as f64)).collect(),

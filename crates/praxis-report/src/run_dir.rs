@@ -46,16 +46,6 @@ impl RunDir {
     ) -> Result<(), ReportError> {
         crate::write_records(&self.file(name), rows)
     }
-
-    /// Write a CSV table (header + rows) atomically.
-    pub fn write_csv(
-        &self,
-        name: &str,
-        header: &[&str],
-        rows: &[Vec<f64>],
-    ) -> Result<(), ReportError> {
-        crate::write_csv(&self.file(name), header, rows)
-    }
 }
 
 /// `YYYYMMDD-HHMMSS` (UTC) of now: the suffix of default run folder names.

@@ -7,7 +7,7 @@
 
 pub use self::config::{BlackboxConfig, OptimizerKind};
 pub use self::objective::IkObjective;
-pub use self::train::{TrainReport, train};
+pub use self::train::{GenerationMetrics, TrainReport, ValidationRecord, train};
 pub use crate::ik::{Accuracy, IkController, evaluate, sample_targets};
 
 mod config;

@@ -89,9 +89,9 @@ pub fn train(
     // the learning curve (episode losses are noisy and, for ES, of perturbed networks).
     let validation = sample_targets(&controller, 200, config.seed.wrapping_add(7))?;
     let validate_every = (config.episodes / 100).clamp(5, 50);
-    let mut validation_rows: Vec<Vec<f64>> = Vec::new();
+    let mut validation_rows: Vec<ValidationRecord> = Vec::new();
     let start = Instant::now();
-    let mut rows: Vec<Vec<f64>> = Vec::new();
+    let mut rows: Vec<GenerationMetrics> = Vec::new();
     let mut evaluations = 0;
     let mut generation = 0;
     while generation < config.episodes {
@@ -120,27 +120,27 @@ pub fn train(
         evaluations += candidates.len();
         let mean = costs.iter().sum::<f64>() / costs.len().max(1) as f64;
         let best = costs.iter().copied().fold(f64::INFINITY, f64::min);
-        rows.push(vec![
-            generation as f64,
-            evaluations as f64,
-            start.elapsed().as_secs_f64(),
-            mean,
-            best,
-        ]);
+        rows.push(GenerationMetrics {
+            generation,
+            evaluations,
+            seconds: start.elapsed().as_secs_f64(),
+            loss_mean: mean,
+            loss_best: best,
+        });
         on_generation(generation, evaluations, mean);
         if generation % validate_every == 0 {
             let p: Vec<f32> = search.get().solution().iter().map(|&v| v as f32).collect();
             let v = objective.loss(&p, &validation);
-            validation_rows.push(vec![
-                generation as f64,
-                evaluations as f64,
-                start.elapsed().as_secs_f64(),
-                v,
-            ]);
+            validation_rows.push(ValidationRecord {
+                generation,
+                evaluations,
+                seconds: start.elapsed().as_secs_f64(),
+                validation_loss: v,
+            });
         }
         generation += 1;
         if generation % 200 == 0 {
-            run.write_csv("metrics.csv", &METRICS_HEADER, &rows)?;
+            run.write_records("metrics.csv", &rows)?;
         }
     }
     let seconds = start.elapsed().as_secs_f64();
@@ -155,22 +155,31 @@ pub fn train(
     let trained = evaluate(&controller, &final_params, &held_out)?;
     controller.net.set_params(&final_params)?;
     controller.save(&run.file("model"))?;
-    run.write_csv("metrics.csv", &METRICS_HEADER, &rows)?;
-    run.write_csv(
-        "validation.csv",
-        &["generation", "evaluations", "seconds", "validation_loss"],
-        &validation_rows,
-    )?;
-    let series = |x: usize| {
+    run.write_records("metrics.csv", &rows)?;
+    run.write_records("validation.csv", &validation_rows)?;
+    let series = |by_seconds: bool| {
+        let x = |evaluations: usize, seconds: f64| {
+            if by_seconds {
+                seconds
+            } else {
+                evaluations as f64
+            }
+        };
         vec![
             // The noisy episode curve first, so the validation curve is drawn over it.
             Series {
                 label: "episode loss (best member)".into(),
-                points: rows.iter().map(|r| (r[x], r[4])).collect(),
+                points: rows
+                    .iter()
+                    .map(|r| (x(r.evaluations, r.seconds), r.loss_best))
+                    .collect(),
             },
             Series {
                 label: "validation loss of the current answer (200 targets)".into(),
-                points: validation_rows.iter().map(|r| (r[x], r[3])).collect(),
+                points: validation_rows
+                    .iter()
+                    .map(|r| (x(r.evaluations, r.seconds), r.validation_loss))
+                    .collect(),
             },
         ]
     };
@@ -184,7 +193,7 @@ pub fn train(
         &title,
         "evaluations",
         "loss (m)",
-        &series(1),
+        &series(false),
         true,
     )?;
     line_plot(
@@ -192,7 +201,7 @@ pub fn train(
         &title,
         "wall time (s)",
         "loss (m)",
-        &series(2),
+        &series(true),
         true,
     )?;
     let report = TrainReport {
@@ -216,13 +225,33 @@ pub fn train(
     Ok(report)
 }
 
-const METRICS_HEADER: [&str; 5] = [
-    "generation",
-    "evaluations",
-    "seconds",
-    "loss_mean",
-    "loss_best",
-];
+/// One row of `metrics.csv`: one per generation (= episode).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct GenerationMetrics {
+    /// The generation (from 0).
+    pub generation: usize,
+    /// Candidate networks evaluated so far.
+    pub evaluations: usize,
+    /// Wall time so far (s).
+    pub seconds: f64,
+    /// Mean episode loss of the generation's candidates (m).
+    pub loss_mean: f64,
+    /// Best episode loss among them (m).
+    pub loss_best: f64,
+}
+
+/// One row of `validation.csv`: the current answer scored on the fixed validation targets.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ValidationRecord {
+    /// The generation.
+    pub generation: usize,
+    /// Candidate networks evaluated so far.
+    pub evaluations: usize,
+    /// Wall time so far (s).
+    pub seconds: f64,
+    /// Mean loss of the current answer on the validation targets (m).
+    pub validation_loss: f64,
+}
 
 /// The optimiser of a run: ES is kept typed for its learning-rate schedule.
 enum Search {

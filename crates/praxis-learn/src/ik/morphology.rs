@@ -16,7 +16,7 @@ use praxis_nn::Activation;
 use praxis_report::{RunDir, Series, line_plot};
 use praxis_robot::RobotModel;
 
-use super::supervised::{self, LossKind, Schedule, SupervisedConfig};
+use super::supervised::{self, EpochMetrics, LossKind, Schedule, SupervisedConfig};
 use super::{IkController, IkLearnError, numeric_ik, sample_targets};
 
 /// The Panda's arm joints in the order the benchmark enables them: the two pitch joints that
@@ -79,40 +79,28 @@ impl Default for MorphologyConfig {
     }
 }
 
-/// One row of the benchmark.
-#[derive(Debug, Clone, PartialEq)]
+/// One row of the benchmark (`morphology.csv`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MorphologyRow {
     /// DoF count.
     pub dof: usize,
     /// Method: plain, efficient, task-space, numeric.
-    pub method: &'static str,
+    pub method: String,
     /// Training samples (0 for numeric).
     pub samples: usize,
-    /// Mean, median, p95 error (m), crash rate.
-    pub mean_error: f64,
-    /// See `mean_error`.
-    pub median_error: f64,
-    /// See `mean_error`.
-    pub p95_error: f64,
-    /// See `mean_error`.
+    /// Mean, median, p95 error (mm).
+    pub mean_error_mm: f64,
+    /// See `mean_error_mm`.
+    pub median_error_mm: f64,
+    /// See `mean_error_mm`.
+    pub p95_error_mm: f64,
+    /// Fraction of commanded poses that crash.
     pub crash_rate: f64,
     /// Training time (s) (0 for numeric).
     pub train_seconds: f64,
     /// Inference time per target (µs).
     pub us_per_query: f64,
 }
-
-const HEADER: [&str; 9] = [
-    "dof",
-    "method",
-    "samples",
-    "mean_error_mm",
-    "median_error_mm",
-    "p95_error_mm",
-    "crash_rate",
-    "train_seconds",
-    "us_per_query",
-];
 
 /// Run the benchmark into the folder `out` (datasets, one run folder per DoF set and
 /// method, `morphology.csv`, `morphology.png`, `summary.md`, and the train/test loss
@@ -198,11 +186,11 @@ pub fn morphology(
             let (acc, us) = supervised::evaluate_timed(&trained, &targets)?;
             rows.push(MorphologyRow {
                 dof: k,
-                method,
+                method: method.into(),
                 samples: data.len(),
-                mean_error: acc.mean_error,
-                median_error: acc.median_error,
-                p95_error: acc.p95_error,
+                mean_error_mm: 1e3 * acc.mean_error,
+                median_error_mm: 1e3 * acc.median_error,
+                p95_error_mm: 1e3 * acc.p95_error,
                 crash_rate: acc.crash_rate,
                 train_seconds: report.seconds,
                 us_per_query: us,
@@ -212,11 +200,11 @@ pub fn morphology(
         let n = numeric_ik(&controller, &targets, seed)?;
         rows.push(MorphologyRow {
             dof: k,
-            method: "numeric",
+            method: "numeric".into(),
             samples: 0,
-            mean_error: n.accuracy.mean_error,
-            median_error: n.accuracy.median_error,
-            p95_error: n.accuracy.p95_error,
+            mean_error_mm: 1e3 * n.accuracy.mean_error,
+            median_error_mm: 1e3 * n.accuracy.median_error,
+            p95_error_mm: 1e3 * n.accuracy.p95_error,
             crash_rate: n.accuracy.crash_rate,
             train_seconds: 0.0,
             us_per_query: 1e3 * n.ms_per_query,
@@ -237,16 +225,17 @@ pub fn morphology(
             let series: Vec<Series> = c
                 .iter()
                 .flat_map(|(k, curve)| {
-                    [(1, "train"), (2, "test")].map(|(col, split)| Series {
+                    let loss = |split: &str, y: fn(&EpochMetrics) -> f64| Series {
                         label: format!("{k} DoF {split}"),
                         points: curve
                             .iter()
-                            .map(|r| {
-                                let y = if col == 1 { r.1 } else { r.2 };
-                                ((r.0 + 1) as f64, y.max(1e-9))
-                            })
+                            .map(|r| ((r.epoch + 1) as f64, y(r).max(1e-9)))
                             .collect(),
-                    })
+                    };
+                    [
+                        loss("train", |r| r.train_loss),
+                        loss("test", |r| r.test_loss),
+                    ]
                 })
                 .collect();
             line_plot(
@@ -262,28 +251,13 @@ pub fn morphology(
     Ok(rows)
 }
 
-/// A run's (epoch, train loss, test loss) rows.
-type Curve = Vec<(usize, f64, f64)>;
+/// A run's per-epoch metrics.
+type Curve = Vec<EpochMetrics>;
 
 const METHODS: [&str; 4] = ["plain", "efficient", "task-space", "numeric"];
 
 fn write_outputs(run: &RunDir, rows: &[MorphologyRow]) -> Result<(), IkLearnError> {
-    let mut text = HEADER.join(",") + "\n";
-    for r in rows {
-        let cells = [
-            r.dof.to_string(),
-            r.method.to_owned(),
-            r.samples.to_string(),
-            (r.mean_error * 1e3).to_string(),
-            (r.median_error * 1e3).to_string(),
-            (r.p95_error * 1e3).to_string(),
-            r.crash_rate.to_string(),
-            r.train_seconds.to_string(),
-            r.us_per_query.to_string(),
-        ];
-        text += &(cells.join(",") + "\n");
-    }
-    praxis_report::write_atomic(&run.file("morphology.csv"), text.as_bytes())?;
+    run.write_records("morphology.csv", rows)?;
     let series: Vec<Series> = METHODS
         .iter()
         .map(|m| Series {
@@ -291,7 +265,7 @@ fn write_outputs(run: &RunDir, rows: &[MorphologyRow]) -> Result<(), IkLearnErro
             points: rows
                 .iter()
                 .filter(|r| r.method == *m)
-                .map(|r| (r.dof as f64, (r.mean_error * 1e3).max(1e-3)))
+                .map(|r| (r.dof as f64, r.mean_error_mm.max(1e-3)))
                 .collect(),
         })
         .collect();
@@ -319,9 +293,9 @@ pub fn markdown_table(rows: &[MorphologyRow]) -> String {
             r.dof,
             r.method,
             r.samples,
-            r.mean_error * 1e3,
-            r.median_error * 1e3,
-            r.p95_error * 1e3,
+            r.mean_error_mm,
+            r.median_error_mm,
+            r.p95_error_mm,
             r.crash_rate,
             r.train_seconds,
             r.us_per_query

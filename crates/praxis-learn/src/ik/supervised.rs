@@ -222,8 +222,8 @@ pub struct SupervisedReport {
     pub accuracy: Accuracy,
     /// Inference time per target (µs), batched.
     pub us_per_query: f64,
-    /// Per epoch: (epoch, train loss, test loss).
-    pub curve: Vec<(usize, f64, f64)>,
+    /// Every epoch's metrics (as in `metrics.csv`).
+    pub curve: Vec<EpochMetrics>,
 }
 
 /// Weight of the task-space loss's penalty on outputs beyond the joint limits (per
@@ -460,7 +460,7 @@ pub fn train(
     let mut bx = Vec::new();
     let mut by = Vec::new();
     let mut bt = Vec::new();
-    let mut rows: Vec<Vec<f64>> = Vec::new();
+    let mut rows: Vec<EpochMetrics> = Vec::new();
     let mut history: Vec<f64> = Vec::new();
     let errors = PoseErrors::new(&controller)?;
     let start = Instant::now();
@@ -493,14 +493,14 @@ pub fn train(
         test_loss = batch_loss(&net, &loss_fn, &test_x, &test_t, &test_y, &mut scratch);
         let probe =
             Accuracy::from_errors(&errors.of_params(&controller, net.params(), error_probe));
-        rows.push(vec![
-            epoch as f64,
-            start.elapsed().as_secs_f64(),
-            lr,
+        rows.push(EpochMetrics {
+            epoch,
+            seconds: start.elapsed().as_secs_f64(),
+            learning_rate: lr,
             train_loss,
             test_loss,
-            probe.mean_error * 1e3,
-        ]);
+            test_mean_error_mm: probe.mean_error * 1e3,
+        });
         on_epoch(epoch, train_loss, test_loss);
         epoch += 1;
         if !train_loss.is_finite() {
@@ -525,7 +525,7 @@ pub fn train(
             }
         }
         if epoch % 20 == 0 {
-            run.write_csv("metrics.csv", &METRICS_HEADER, &rows)?;
+            run.write_records("metrics.csv", &rows)?;
         }
         if lr < config.min_learning_rate
             || config
@@ -540,10 +540,10 @@ pub fn train(
     // 4. Save, plot, evaluate on held-out reachable targets.
     controller.net = net;
     controller.save(&run.file("model"))?;
-    run.write_csv("metrics.csv", &METRICS_HEADER, &rows)?;
-    let curve = |col: usize, label: &str| Series {
+    run.write_records("metrics.csv", &rows)?;
+    let curve = |label: &str, y: fn(&EpochMetrics) -> f64| Series {
         label: label.into(),
-        points: rows.iter().map(|r| (r[0] + 1.0, r[col])).collect(),
+        points: rows.iter().map(|r| (r.epoch as f64 + 1.0, y(r))).collect(),
     };
     let title = format!(
         "supervised IK, {} loss, DoF {} ({} samples)",
@@ -560,7 +560,10 @@ pub fn train(
         &title,
         "epoch",
         loss_label,
-        &[curve(3, "train"), curve(4, "test")],
+        &[
+            curve("train", |r| r.train_loss),
+            curve("test", |r| r.test_loss),
+        ],
         true,
     )?;
     line_plot(
@@ -568,7 +571,7 @@ pub fn train(
         &title,
         "epoch",
         "mean position error on test samples (mm)",
-        &[curve(5, "test")],
+        &[curve("test", |r| r.test_mean_error_mm)],
         true,
     )?;
     let targets = sample_targets(
@@ -587,7 +590,7 @@ pub fn train(
         seconds,
         accuracy,
         us_per_query,
-        curve: rows.iter().map(|r| (r[0] as usize, r[3], r[4])).collect(),
+        curve: rows,
     };
     let text = format!(
         "num_params = {}\ntrain_samples = {}\ntest_samples = {}\nepochs = {}\ntrain_loss = {}\ntest_loss = {}\nseconds = {:.3}\nus_per_query = {:.3}\nheld-out reachable targets: {}\n",
@@ -620,14 +623,22 @@ pub fn evaluate_timed(
     Ok((Accuracy::from_errors(&e), us))
 }
 
-const METRICS_HEADER: [&str; 6] = [
-    "epoch",
-    "seconds",
-    "learning_rate",
-    "train_loss",
-    "test_loss",
-    "test_mean_error_mm",
-];
+/// One row of a supervised run's `metrics.csv`: one per epoch.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct EpochMetrics {
+    /// The epoch (from 0).
+    pub epoch: usize,
+    /// Wall time after it (s).
+    pub seconds: f64,
+    /// Adam's learning rate during it.
+    pub learning_rate: f64,
+    /// Mean training loss.
+    pub train_loss: f64,
+    /// Loss on the test split.
+    pub test_loss: f64,
+    /// Mean position error of the test samples' commanded poses (mm).
+    pub test_mean_error_mm: f64,
+}
 
 #[cfg(test)]
 mod tests {

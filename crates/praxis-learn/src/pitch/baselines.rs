@@ -6,6 +6,9 @@
 //! * **System 1 on random pitches** — random postures are pitched, the reasonable ones that
 //!   hit the square become System 1's data (landing point → parameters); the pool doubles
 //!   until the nine-board test is 9/9.
+//! * **PPO on `Pitch-v0`** — the `pitch` preset's PPO, one pitch per episode, trained on the
+//!   training boards with Eq 9 as the reward; its deterministic policy (the mean action)
+//!   takes the nine-board test every few updates, until 9/9 or `ppo_pitches` are spent.
 //! * **Ballistics + learned residual** (after TossingBot) — a drag-free ballistic model on
 //!   the pitcher's kinematics gives the waist angle and swing speed for a fixed release
 //!   posture; a residual, affine in the target, corrects where it aims, refitted from the
@@ -299,6 +302,59 @@ pub fn ballistic_residual(
         note: format!(
             "{rounds} rounds of {} training pitches and a nine-board test",
             train.len()
+        ),
+    })
+}
+
+/// Updates of PPO between two nine-board tests.
+const PPO_TEST_EVERY: u64 = 4;
+
+/// PPO on `Pitch-v0` (the `pitch` preset, seeded by the experiment's seed), trained on the
+/// training boards with the experiment's actuator noise, its run folder `dir`; the mean
+/// action is tested on the nine boards in `world` every [`PPO_TEST_EVERY`] updates. Counts
+/// PPO's pitches and the test pitches.
+pub fn ppo_pitch(
+    cfg: &PitchConfig,
+    world: &mut PitchWorld,
+    dir: &std::path::Path,
+) -> Result<BaselineResult, PitchError> {
+    use crate::ppo::{self, ActorCritic, Preset};
+    let start = world.pitches();
+    let boards: Vec<String> = cfg.training_targets.iter().map(u8::to_string).collect();
+    let mut config = Preset::Pitch.config();
+    config.seed = cfg.seed;
+    config.env_config = [
+        ("boards", boards.join(",")),
+        ("noise_angle_deg", cfg.noise_angle_deg.to_string()),
+        ("noise_velocity", cfg.noise_velocity.to_string()),
+    ]
+    .map(|(k, v)| (k.to_owned(), v))
+    .to_vec();
+    let chunk = PPO_TEST_EVERY * (config.num_envs * config.n_steps) as u64;
+    let (mut trained, mut hits, mut tests) = (0u64, 0, 0);
+    while trained + chunk <= cfg.ppo_pitches.max(chunk) && hits < 9 {
+        config.total_timesteps = trained + chunk;
+        let report = ppo::train(&config, dir, trained > 0, |_| {})?;
+        trained = report.timesteps;
+        let ac = ActorCritic::load(&dir.join("policy"))?;
+        let policy = |t: [f64; 2]| -> [f64; 4] {
+            let a = ac.means(&ac.encode(&t), &mut praxis_nn::Workspace::default());
+            std::array::from_fn(|i| 0.5 * (a[i].clamp(-1.0, 1.0) + 1.0))
+        };
+        hits = test_policy("ppo", &policy, world, &board_targets(), HitRule::Board)?.hits();
+        tests += 1;
+        if trained >= cfg.ppo_pitches {
+            break;
+        }
+    }
+    Ok(BaselineResult {
+        name: "PPO on Pitch-v0".into(),
+        pitches: trained + (world.pitches() - start),
+        hits,
+        reached: hits == 9,
+        note: format!(
+            "{trained} PPO pitches on boards {:?} (reward Eq 9), {tests} nine-board tests of the mean action",
+            cfg.training_targets
         ),
     })
 }

@@ -106,6 +106,9 @@ pub struct PitchConfig {
     /// Whether to run the comparisons beyond the paper.
     #[arg(long, action = clap::ArgAction::Set)]
     pub baselines: bool,
+    /// Most training pitches of the PPO comparison (`Pitch-v0`; 0: skip it).
+    #[arg(long)]
+    pub ppo_pitches: u64,
 }
 
 impl Default for PitchConfig {
@@ -141,6 +144,7 @@ impl Default for PitchConfig {
             curve_runs: 10,
             curve_epochs: 1500,
             baselines: true,
+            ppo_pitches: 8192,
         }
     }
 }

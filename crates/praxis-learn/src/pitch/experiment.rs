@@ -8,12 +8,13 @@ use std::path::{Path, PathBuf};
 use praxis_env::tasks::pitch::PitchWorld;
 use praxis_report::{
     BoxGroup, ErrorSeries, HitMap, HitMark, RunDir, Series, box_plot, error_bar_plot, hit_map,
-    line_plot,
+    line_plot, read_records,
 };
 
 use super::baselines::{self, BaselineResult};
+use super::records::{BaselineRow, CurvePoint, PitchRow, PsoIteration, RunMetrics, TrainingSample};
 use super::{
-    HitRule, NetworkKind, PitchConfig, PitchError, PitchRecord, System1, TestResult, board_targets,
+    HitRule, NetworkKind, PitchConfig, PitchError, System1, TestResult, board_targets,
     grid_targets, random_targets, test_targets, train,
 };
 
@@ -40,8 +41,12 @@ pub struct ExperimentSummary {
 
 /// Write a test's pitches (`NAME.csv`) and its hit map (`NAME.png`).
 pub fn write_test(run: &RunDir, name: &str, title: &str, r: &TestResult) -> Result<(), PitchError> {
-    let rows: Vec<Vec<f64>> = r.pitches.iter().map(|p| p.record.row()).collect();
-    run.write_csv(&format!("{name}.csv"), &PitchRecord::HEADER, &rows)?;
+    let rows: Vec<PitchRow> = r
+        .pitches
+        .iter()
+        .map(|p| PitchRow::from(&p.record))
+        .collect();
+    run.write_records(&format!("{name}.csv"), &rows)?;
     let marks = r
         .pitches
         .iter()
@@ -71,31 +76,21 @@ fn draw_hit_map(
     Ok(())
 }
 
-/// Columns of `pso_fitness.csv`.
-const PSO_HEADER: [&str; 6] = [
-    "episode",
-    "board",
-    "iteration",
-    "best_fitness",
-    "mean_fitness",
-    "solved",
-];
-
 /// Fig 12 from the rows of `pso_fitness.csv`: per training target, its last System 2
 /// episode (the one that solved it, if any), in board order.
-fn draw_fig12(run: &RunDir, rows: &[Vec<f64>]) -> Result<(), PitchError> {
+fn draw_fig12(run: &RunDir, rows: &[PsoIteration]) -> Result<(), PitchError> {
     /// One board's latest episode.
     struct Latest {
-        board: f64,
-        episode: f64,
+        board: u8,
+        episode: usize,
         solved: bool,
         points: Vec<(f64, f64)>,
     }
     let mut last: Vec<Latest> = Vec::new();
     for r in rows {
         let fresh = Latest {
-            board: r[1],
-            episode: r[0],
+            board: r.board,
+            episode: r.episode,
             solved: false,
             points: Vec::new(),
         };
@@ -112,10 +107,10 @@ fn draw_fig12(run: &RunDir, rows: &[Vec<f64>]) -> Result<(), PitchError> {
                 last.len() - 1
             }
         };
-        last[k].solved = r[5] > 0.5;
-        last[k].points.push((r[2], r[3]));
+        last[k].solved = r.solved;
+        last[k].points.push((r.iteration as f64, r.best_fitness));
     }
-    last.sort_by(|a, b| a.board.total_cmp(&b.board));
+    last.sort_by_key(|l| l.board);
     let series: Vec<Series> = last
         .into_iter()
         .map(|l| Series {
@@ -138,21 +133,16 @@ fn draw_fig12(run: &RunDir, rows: &[Vec<f64>]) -> Result<(), PitchError> {
     Ok(())
 }
 
-/// Columns of `learning_curves.csv`.
-const CURVES_HEADER: [&str; 5] = [
-    "epoch",
-    "ann_rmse_mean",
-    "ann_rmse_sd",
-    "dbn_rmse_mean",
-    "dbn_rmse_sd",
-];
-
 /// Fig 11 (a)–(c) from the rows of `learning_curves.csv`.
-fn draw_fig11(run: &RunDir, rows: &[Vec<f64>]) -> Result<(), PitchError> {
+fn draw_fig11(run: &RunDir, rows: &[CurvePoint]) -> Result<(), PitchError> {
     let bar_every = (rows.len() / 15).max(1);
+    // (epoch, mean, sd) of the ANN (k = 0) or the DBN (k = 1).
     let col = |k: usize| -> Vec<(f64, f64, f64)> {
         rows.iter()
-            .map(|r| (r[0], r[1 + 2 * k], r[2 + 2 * k]))
+            .map(|r| match k {
+                0 => (r.epoch as f64, r.ann_rmse_mean, r.ann_rmse_sd),
+                _ => (r.epoch as f64, r.dbn_rmse_mean, r.dbn_rmse_sd),
+            })
             .collect()
     };
     let plain = |k: usize, label: &str| Series {
@@ -208,41 +198,37 @@ pub fn run_experiment(
     // Training: the cognition loop.
     let training = train(cfg, &mut world, &mut |n| progress("training", n))?;
     training.system1.save(cfg, &run.file("model"))?;
-    let rows: Vec<Vec<f64>> = training.log.iter().map(PitchRecord::row).collect();
-    run.write_csv("training_pitches.csv", &PitchRecord::HEADER, &rows)?;
-    let rows: Vec<Vec<f64>> = training
+    let rows: Vec<PitchRow> = training.log.iter().map(PitchRow::from).collect();
+    run.write_records("training_pitches.csv", &rows)?;
+    let rows: Vec<TrainingSample> = training
         .data
         .iter()
-        .map(|e| {
-            let mut r = e.landed.to_vec();
-            r.extend(e.params);
-            r
+        .map(|e| TrainingSample {
+            landed_x: e.landed[0],
+            landed_y: e.landed[1],
+            velocity: e.params[0],
+            waist: e.params[1],
+            release: e.params[2],
+            elbow: e.params[3],
         })
         .collect();
-    run.write_csv(
-        "training_data.csv",
-        &[
-            "landed_x", "landed_y", "velocity", "waist", "release", "elbow",
-        ],
-        &rows,
-    )?;
+    run.write_records("training_data.csv", &rows)?;
 
     // Fig 12: PSO fitness per iteration, every System 2 episode.
     let mut rows = Vec::new();
     for (e, (board, ep)) in training.episodes.iter().enumerate() {
-        let solved = f64::from(u8::from(ep.solution.is_some()));
         for (i, (b, m)) in ep.best_fitness.iter().zip(&ep.mean_fitness).enumerate() {
-            rows.push(vec![
-                e as f64,
-                f64::from(*board),
-                (i + 1) as f64,
-                *b,
-                *m,
-                solved,
-            ]);
+            rows.push(PsoIteration {
+                episode: e,
+                board: *board,
+                iteration: i + 1,
+                best_fitness: *b,
+                mean_fitness: *m,
+                solved: ep.solution.is_some(),
+            });
         }
     }
-    run.write_csv("pso_fitness.csv", &PSO_HEADER, &rows)?;
+    run.write_records("pso_fitness.csv", &rows)?;
     draw_fig12(&run, &rows)?;
 
     // Final and finer tests: System 1 alone.
@@ -283,16 +269,21 @@ pub fn run_experiment(
     }
     let mut curve_rows = Vec::new();
     for e in 0..cfg.curve_epochs {
-        let mut row = vec![(e + 1) as f64];
-        for runs in &curves {
-            let at: Vec<f64> = runs.iter().filter_map(|c| c.get(e).copied()).collect();
-            let (m, s) = mean_sd(&at);
-            row.extend([m, s]);
-        }
-        curve_rows.push(row);
+        let at = |k: usize| -> (f64, f64) {
+            let xs: Vec<f64> = curves[k].iter().filter_map(|c| c.get(e).copied()).collect();
+            mean_sd(&xs)
+        };
+        let ((ann_rmse_mean, ann_rmse_sd), (dbn_rmse_mean, dbn_rmse_sd)) = (at(0), at(1));
+        curve_rows.push(CurvePoint {
+            epoch: e + 1,
+            ann_rmse_mean,
+            ann_rmse_sd,
+            dbn_rmse_mean,
+            dbn_rmse_sd,
+        });
     }
     if !training.data.is_empty() && cfg.curve_runs > 0 {
-        run.write_csv("learning_curves.csv", &CURVES_HEADER, &curve_rows)?;
+        run.write_records("learning_curves.csv", &curve_rows)?;
         draw_fig11(&run, &curve_rows)?;
         let groups: Vec<BoxGroup> = checkpoints
             .iter()
@@ -332,23 +323,21 @@ pub fn run_experiment(
             let mut w = PitchWorld::new(cfg.world())?;
             results.push(method(cfg, &mut w)?);
         }
-        let rows: Vec<Vec<f64>> = results
+        if cfg.ppo_pitches > 0 {
+            progress("PPO on Pitch-v0", 0);
+            let mut w = PitchWorld::new(cfg.world())?;
+            results.push(baselines::ppo_pitch(cfg, &mut w, &run.file("ppo_pitch"))?);
+        }
+        let rows: Vec<BaselineRow> = results
             .iter()
-            .enumerate()
-            .map(|(i, r)| {
-                vec![
-                    i as f64,
-                    r.pitches as f64,
-                    r.hits as f64,
-                    f64::from(u8::from(r.reached)),
-                ]
+            .map(|r| BaselineRow {
+                method: r.name.to_string(),
+                pitches: r.pitches,
+                hits: r.hits,
+                reached: r.reached,
             })
             .collect();
-        run.write_csv(
-            "baselines.csv",
-            &["method", "pitches", "hits", "reached"],
-            &rows,
-        )?;
+        run.write_records("baselines.csv", &rows)?;
     }
 
     let summary = ExperimentSummary {
@@ -372,30 +361,19 @@ pub fn run_experiment(
         &summary,
     );
     praxis_report::write_atomic(&run.file("summary.md"), md.as_bytes())?;
-    run.write_csv(
+    run.write_records(
         "metrics.csv",
-        &[
-            "final_hits",
-            "training_pitches",
-            "completed",
-            "grid_hits",
-            "random_hits",
-            "random_total",
-            "final_mean_distance",
-            "grid_mean_distance",
-            "random_mean_distance",
-        ],
-        &[vec![
-            summary.final_hits as f64,
-            summary.training_pitches as f64,
-            f64::from(u8::from(summary.completed)),
-            summary.grid_hits as f64,
-            summary.random_hits as f64,
-            summary.random_total as f64,
-            final_test.mean_distance(),
-            grid.mean_distance(),
-            random.mean_distance(),
-        ]],
+        &[RunMetrics {
+            final_hits: summary.final_hits,
+            training_pitches: summary.training_pitches,
+            completed: summary.completed,
+            grid_hits: summary.grid_hits,
+            random_hits: summary.random_hits,
+            random_total: summary.random_total,
+            final_mean_distance: final_test.mean_distance(),
+            grid_mean_distance: grid.mean_distance(),
+            random_mean_distance: random.mean_distance(),
+        }],
     )?;
     Ok(summary)
 }
@@ -407,7 +385,7 @@ fn summary_markdown(
     final_test: &TestResult,
     grid: &TestResult,
     random: &TestResult,
-    curve_rows: &[Vec<f64>],
+    curve_rows: &[CurvePoint],
     checkpoints: &[usize],
     s: &ExperimentSummary,
 ) -> String {
@@ -476,7 +454,7 @@ fn summary_markdown(
             let _ = writeln!(
                 md,
                 "| {c} | {:.4} ± {:.4} | {:.4} ± {:.4} |",
-                r[1], r[2], r[3], r[4]
+                r.ann_rmse_mean, r.ann_rmse_sd, r.dbn_rmse_mean, r.dbn_rmse_sd
             );
         }
         let _ = writeln!(md);
@@ -514,11 +492,6 @@ fn summary_markdown(
     md
 }
 
-/// The rows of a numeric CSV written by this module, whose header must be `header`.
-fn read_csv(path: &Path, header: &[&str]) -> Result<Vec<Vec<f64>>, PitchError> {
-    Ok(praxis_report::read_csv(path, header)?)
-}
-
 /// The tests a run writes: file name and hit-map title.
 const TESTS: [(&str, &str); 3] = [
     ("final_test", "Final test (Fig 13)"),
@@ -540,24 +513,23 @@ pub fn redraw(dir: &Path) -> Result<String, PitchError> {
         if !path.exists() {
             continue;
         }
-        // Columns of PitchRecord::HEADER: target 2-3, landed 8-9, accepted (= hit) 15.
-        let marks: Vec<HitMark> = read_csv(&path, &PitchRecord::HEADER)?
+        let marks: Vec<HitMark> = read_records::<PitchRow>(&path)?
             .iter()
             .map(|r| HitMark {
-                target: [r[2], r[3]],
-                landed: [r[8], r[9]],
-                hit: r[15] > 0.5,
+                target: [r.target_x, r.target_y],
+                landed: [r.landed_x, r.landed_y],
+                hit: r.accepted,
             })
             .collect();
         draw_hit_map(&run, name, title, marks)?;
     }
     let curves = run.file("learning_curves.csv");
     if curves.exists() {
-        draw_fig11(&run, &read_csv(&curves, &CURVES_HEADER)?)?;
+        draw_fig11(&run, &read_records(&curves)?)?;
     }
     let pso = run.file("pso_fitness.csv");
     if pso.exists() {
-        draw_fig12(&run, &read_csv(&pso, &PSO_HEADER)?)?;
+        draw_fig12(&run, &read_records(&pso)?)?;
     }
     Ok(summary)
 }

@@ -27,6 +27,7 @@ mod config;
 mod evaluation;
 mod experiment;
 mod pitch_record;
+pub mod records;
 mod system1;
 mod system2;
 
@@ -73,4 +74,13 @@ pub enum PitchError {
     /// An error writing the report.
     #[error(transparent)]
     Report(#[from] praxis_report::ReportError),
+    /// An error of the PPO comparison.
+    #[error(transparent)]
+    Ppo(#[from] Box<crate::ppo::PpoError>),
+}
+
+impl From<crate::ppo::PpoError> for PitchError {
+    fn from(e: crate::ppo::PpoError) -> PitchError {
+        PitchError::Ppo(Box::new(e))
+    }
 }

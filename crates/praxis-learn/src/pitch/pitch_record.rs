@@ -1,9 +1,10 @@
-//! One logged pitch (a row of `pitches.csv`).
+//! One logged pitch (written as a [`super::records::PitchRow`]).
 
 use praxis_env::tasks::pitch::PitchOutcome;
 
 /// Which part of the experiment threw a pitch.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Stage {
     /// System 1's proposal during training.
     System1,
@@ -23,16 +24,6 @@ impl Stage {
             Stage::System2 => "system2",
             Stage::Test => "test",
             Stage::Baseline => "baseline",
-        }
-    }
-
-    /// A number for CSV columns (0 system1, 1 system2, 2 test, 3 baseline).
-    pub fn code(self) -> f64 {
-        match self {
-            Stage::System1 => 0.0,
-            Stage::System2 => 1.0,
-            Stage::Test => 2.0,
-            Stage::Baseline => 3.0,
         }
     }
 }
@@ -88,47 +79,5 @@ impl PitchRecord {
             fitness,
             accepted,
         }
-    }
-
-    /// CSV header of [`PitchRecord::row`].
-    pub const HEADER: [&'static str; 16] = [
-        "pitch",
-        "stage",
-        "target_x",
-        "target_y",
-        "velocity",
-        "waist",
-        "release",
-        "elbow",
-        "landed_x",
-        "landed_y",
-        "distance",
-        "waist_deg",
-        "on_square",
-        "board",
-        "fitness",
-        "accepted",
-    ];
-
-    /// The record as numbers (stage as its code: 0 system1, 1 system2, 2 test, 3 baseline).
-    pub fn row(&self) -> Vec<f64> {
-        vec![
-            self.pitch as f64,
-            self.stage.code(),
-            self.target[0],
-            self.target[1],
-            self.params[0],
-            self.params[1],
-            self.params[2],
-            self.params[3],
-            self.landed[0],
-            self.landed[1],
-            self.distance,
-            self.waist_deg,
-            f64::from(u8::from(self.on_square)),
-            f64::from(self.board),
-            self.fitness,
-            f64::from(u8::from(self.accepted)),
-        ]
     }
 }

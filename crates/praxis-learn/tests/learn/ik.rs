@@ -227,7 +227,7 @@ fn morphology_benchmark_writes_its_table_and_figures() {
     assert!(
         rows.iter()
             .filter(|r| r.method == "numeric")
-            .all(|r| r.mean_error < 1e-3)
+            .all(|r| r.mean_error_mm < 1.0)
     );
     for f in [
         "summary.md",

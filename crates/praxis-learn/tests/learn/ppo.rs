@@ -255,3 +255,33 @@ fn bad_settings_and_files_are_errors() {
         Err(PpoError::Nn(_)) | Err(PpoError::BadPolicy { .. })
     ));
 }
+
+/// PPO on `Pitch-v0` (one pitch per episode, reward Eq 9) with a tiny budget: its mean
+/// action earns more than random pitches on the same seeded targets.
+#[test]
+fn ppo_on_pitch_v0_improves_over_random_pitches() {
+    let dir = scratch("pitch");
+    let config = PpoConfig {
+        n_steps: 32,
+        total_timesteps: 8 * 4 * 32,
+        seed: 4,
+        ..Preset::Pitch.config()
+    };
+    let report = train(&config, &dir, false, |_| {}).unwrap();
+    assert_eq!(report.timesteps, 1024);
+    let ac = ActorCritic::load(&dir.join("policy")).unwrap();
+    let mut env = praxis_env::make("Pitch-v0", &[]).unwrap();
+    let trained = evaluate(&ac, env.as_mut(), 64, 500, |_| Ok(())).unwrap();
+    let mut random = 0.0;
+    for k in 0..64u64 {
+        env.reset(Some(500 + k), &Default::default()).unwrap();
+        env.action_space_mut().seed(k);
+        let a = env.action_space_mut().sample();
+        random += env.step(&a).unwrap().reward / 64.0;
+    }
+    assert!(
+        trained.mean_return > random + 5.0,
+        "trained {} vs random {random}",
+        trained.mean_return
+    );
+}
