@@ -63,6 +63,9 @@ pub enum EnvError {
         /// `before reset()` or `after the episode ended`.
         when: &'static str,
     },
+    /// A thread pool could not be built.
+    #[error("cannot start worker threads: {0}")]
+    Threads(String),
     /// The render mode is not supported.
     #[error("render mode '{mode}' is not supported by {env} (supported: {supported})")]
     RenderMode {

@@ -42,5 +42,6 @@ mod rollout;
 pub mod seeding;
 pub mod spaces;
 pub mod tasks;
+pub mod throughput;
 mod vector_env;
 pub mod wrappers;

@@ -47,4 +47,5 @@ pub mod inverse_dynamics;
 pub mod kinematics;
 pub mod model;
 mod reachable_sampler;
+pub mod survey;
 pub mod urdf;

@@ -23,6 +23,7 @@ pub mod morphology;
 mod numeric;
 pub mod supervised;
 mod targets;
+pub mod throughput;
 
 /// Errors of the IK learners.
 #[derive(Debug, thiserror::Error)]

@@ -7,9 +7,7 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand};
 use praxis_env::render::GifRecorder;
-use praxis_env::{
-    Env, InfoValue, REGISTRY, ResetOptions, TransitionKind, VectorEnv, make, parse_pairs,
-};
+use praxis_env::{Env, InfoValue, REGISTRY, ResetOptions, TransitionKind, make, parse_pairs};
 
 /// Environment subcommands.
 #[derive(Debug, Subcommand)]
@@ -294,88 +292,9 @@ fn run_episodes(a: &RunArgs) -> Result<()> {
     Ok(())
 }
 
-fn steps_per_second(env: &mut Box<dyn Env>, steps: usize, seed: u64) -> Result<f64> {
-    env.reset(Some(seed), &ResetOptions::default())?;
-    env.action_space_mut().seed(seed);
-    let actions: Vec<Vec<f64>> = (0..steps)
-        .map(|_| env.action_space_mut().sample())
-        .collect();
-    let start = Instant::now();
-    for a in &actions {
-        let s = env.step(a)?;
-        if s.terminated || s.truncated {
-            env.reset(None, &ResetOptions::default())?;
-        }
-    }
-    Ok(steps as f64 / start.elapsed().as_secs_f64())
-}
-
 fn bench(a: &BenchArgs) -> Result<()> {
-    let n = a.steps.max(10);
-    let pairs = |v: &[&str]| parse_pairs(v);
-    // Physics alone: one env step = one 1/240 s world step (PyBullet's default).
-    let mut physics = make(
-        "PandaTargetEnv-v0",
-        &pairs(&["control=position", "frame_skip=1", "max_episode_steps=0"])?,
-    )?;
-    let physics_sps = steps_per_second(&mut physics, n * 5, 0)?;
-    // A reach task with panda-gym's 0.04 s per step (PandaReachJoints-v3: 20 × 1/500 s).
-    let reach = [
-        "timestep=0.004",
-        "frame_skip=10",
-        "dof=SHOULDER_ROT,SHOULDER,ELBOW_START_ROT,ELBOW,ELBOW_END_ROT,WRIST,WRIST_ROT",
-        "max_episode_steps=50",
-    ];
-    let mut dynamic = make("PandaTargetEnv-v0", &pairs(&reach)?)?;
-    let dynamic_sps = steps_per_second(&mut dynamic, n, 1)?;
-    // The same task on two 0.02 s physics steps (the controller's gains are discretised
-    // exactly, so the response hardly depends on the step; see the README).
-    let mut coarse_cfg = reach.to_vec();
-    coarse_cfg.retain(|p| !p.starts_with("timestep=") && !p.starts_with("frame_skip="));
-    coarse_cfg.extend(["timestep=0.02", "frame_skip=2"]);
-    let mut coarse = make("PandaTargetEnv-v0", &pairs(&coarse_cfg)?)?;
-    let coarse_sps = steps_per_second(&mut coarse, n * 4, 1)?;
-    // panda-gym's PandaReachDense-v3 (end-effector actions) on its defaults.
-    let mut ee = make("PandaReach-v0", &[])?;
-    let ee_sps = steps_per_second(&mut ee, n * 4, 1)?;
-    let mut rbs_cfg = reach.to_vec();
-    rbs_cfg.push("sim=reset-based");
-    let mut rbs = make("PandaTargetEnv-v0", &pairs(&rbs_cfg)?)?;
-    let rbs_sps = steps_per_second(&mut rbs, n * 20, 2)?;
-    // Vector env scaling over rayon threads.
-    let vec_sps = |threads: usize| -> Result<f64> {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()?;
-        pool.install(|| -> Result<f64> {
-            let mut v = VectorEnv::new(4, |_| make("PandaTargetEnv-v0", &pairs(&reach)?))?;
-            v.reset(Some(3))?;
-            let mut space = praxis_env::BoxSpace::new(
-                v.envs()[0].action_space().low().repeat(4),
-                v.envs()[0].action_space().high().repeat(4),
-            );
-            space.seed(3);
-            let steps = n / 4;
-            let actions: Vec<Vec<f64>> = (0..steps).map(|_| space.sample()).collect();
-            let start = Instant::now();
-            for act in &actions {
-                v.step(act)?;
-            }
-            Ok((steps * 4) as f64 / start.elapsed().as_secs_f64())
-        })
-    };
-    let (v1, v2) = (vec_sps(1)?, vec_sps(2)?);
-    let figures = [
-        ("physics_steps_per_s", physics_sps),
-        ("reach_env_steps_per_s", dynamic_sps),
-        ("reach_env_steps_per_s_0_02", coarse_sps),
-        ("panda_reach_v0_steps_per_s", ee_sps),
-        ("reach_env_steps_per_s_reset_based", rbs_sps),
-        ("reset_based_speedup", rbs_sps / dynamic_sps),
-        ("vector4_steps_per_s_1_thread", v1),
-        ("vector4_steps_per_s_2_threads", v2),
-        ("vector_scaling_2_threads", v2 / v1),
-    ];
+    let t = praxis_env::throughput::env_throughput(a.steps)?;
+    let (n, figures) = (t.steps, t.figures());
     let mut out = std::io::stdout().lock();
     writeln!(
         out,
@@ -397,7 +316,7 @@ fn bench(a: &BenchArgs) -> Result<()> {
         out,
         "  PandaReach-v0: panda-gym's PandaReachDense-v3 (end-effector actions), its defaults"
     )?;
-    for (k, v) in figures {
+    for (k, v) in &figures {
         writeln!(out, "  {k:<36} {v:.1}")?;
     }
     if let Some(path) = &a.out {

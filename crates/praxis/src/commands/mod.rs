@@ -35,20 +35,15 @@ impl std::fmt::Display for Negative {
 
 impl std::error::Error for Negative {}
 
-/// Write `{"name": value, …}` to `path` atomically (temporary file, then rename).
+/// Write `{"name": value, …}` (in the given order) to `path` atomically.
 pub fn write_json_figures(path: &std::path::Path, figures: &[(&str, f64)]) -> anyhow::Result<()> {
-    use anyhow::Context;
-    let body: Vec<String> = figures
+    let map: serde_json::Map<String, serde_json::Value> = figures
         .iter()
-        .map(|(k, v)| format!("  \"{k}\": {v}"))
+        .map(|(k, v)| ((*k).to_owned(), serde_json::json!(v)))
         .collect();
-    let json = format!("{{\n{}\n}}\n", body.join(",\n"));
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    }
-    let tmp = path.with_extension("json.tmp");
-    std::fs::write(&tmp, json).with_context(|| format!("cannot write {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
+    let mut text = serde_json::to_string_pretty(&map)?;
+    text.push('\n');
+    praxis_report::write_atomic(path, text.as_bytes())?;
     Ok(())
 }
 

@@ -2,7 +2,6 @@
 
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
-use std::time::Instant;
 
 use anyhow::{Context, Result, anyhow, bail};
 use clap::{Args, Subcommand};
@@ -11,7 +10,6 @@ use praxis_robot::{
     CollisionChecker, DofMask, IkSolverBuilder, IkTarget, KinematicTree, LinkId, RobotModel,
     bundled,
 };
-use rand::SeedableRng;
 
 use super::Negative;
 
@@ -447,95 +445,31 @@ fn demo(a: &DemoArgs) -> Result<()> {
     let model = bundled::panda();
     let mut out = std::io::stdout().lock();
     print_table(&model, "bundled", &mut out)?;
-    let kin = KinematicTree::new(&model);
-    let mut frames = kin.frames_buffer();
-    let ee = model.end_effector();
-    let tip = kin.forward_link(model.rest_pose(), ee, &mut frames)?;
-    writeln!(
-        out,
-        "\nrest pose: {} at ({:.4}, {:.4}, {:.4}) m",
-        model.link(ee).name,
-        tip.translation.x,
-        tip.translation.y,
-        tip.translation.z
-    )?;
-    let checker = CollisionChecker::new(&model)?;
-    writeln!(
-        out,
-        "rest pose collision check: {}",
-        if checker.check(model.rest_pose())?.is_free() {
-            "free"
-        } else {
-            "COLLIDES"
-        }
-    )?;
-
-    // Random in-limit arm poses (fingers at rest) as IK targets, and their collision statistics.
-    let arm = bundled::PANDA_ARM;
-    let mask = DofMask::from_names(&model, &arm)?;
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(a.seed);
-    let mut poses = Vec::with_capacity(a.targets);
-    let (mut free, mut floor, mut selfc) = (0usize, 0usize, 0usize);
-    for _ in 0..a.targets {
-        let mut q = model.rest_pose().to_vec();
-        mask.sample(&model, &mut rng, &mut q);
-        let report = checker.check(&q)?;
-        if report.is_free() {
-            free += 1;
-        }
-        if report
-            .contacts
-            .iter()
-            .any(|c| matches!(c, praxis_robot::Contact::Floor { .. }))
-        {
-            floor += 1;
-        }
-        if report
-            .contacts
-            .iter()
-            .any(|c| matches!(c, praxis_robot::Contact::SelfCollision { .. }))
-        {
-            selfc += 1;
-        }
-        poses.push(q);
-    }
-    let n = a.targets.max(1) as f64;
+    let s = praxis_robot::survey::survey_poses(&model, &bundled::PANDA_ARM, a.targets, a.seed)?;
+    let [x, y, z] = s.rest_tip;
+    let ee = &model.link(model.end_effector()).name;
+    writeln!(out, "\nrest pose: {ee} at ({x:.4}, {y:.4}, {z:.4}) m")?;
+    let rest = if s.rest_free { "free" } else { "COLLIDES" };
+    writeln!(out, "rest pose collision check: {rest}")?;
+    let pct = |k: usize| 100.0 * k as f64 / s.poses.max(1) as f64;
     writeln!(
         out,
         "{} random arm poses (seed {}): {:.1}% collision-free, {:.1}% below the floor, {:.1}% self-colliding",
-        a.targets,
+        s.poses,
         a.seed,
-        100.0 * free as f64 / n,
-        100.0 * floor as f64 / n,
-        100.0 * selfc as f64 / n
+        pct(s.free),
+        pct(s.floor),
+        pct(s.self_colliding)
     )?;
-    let mut solver = IkSolverBuilder::new(&model)
-        .dof_mask(mask)
-        .seed(a.seed)
-        .build();
-    let (mut ok, mut iters, mut worst) = (0usize, 0usize, 0.0f64);
-    let start = Instant::now();
-    for q in &poses {
-        let t = kin.forward_link(q, ee, &mut frames)?.translation;
-        match solver.solve(&IkTarget::Position(t)) {
-            Ok(s) => {
-                ok += 1;
-                iters += s.iterations;
-                worst = worst.max(s.position_error);
-            }
-            Err(praxis_robot::IkError::NotConverged { iterations, .. }) => iters += iterations,
-            Err(e) => return Err(e.into()),
-        }
-    }
-    let elapsed = start.elapsed().as_secs_f64();
     writeln!(
         out,
-        "position IK to their grasp-target positions: {ok}/{} solved ({:.2}%), {:.1} iterations and {:.3} ms per solve, worst error {:.2e} m",
-        a.targets,
-        100.0 * ok as f64 / n,
-        iters as f64 / n,
-        1e3 * elapsed / n,
-        worst
+        "position IK to their grasp-target positions: {}/{} solved ({:.2}%), {:.1} iterations and {:.3} ms per solve, worst error {:.2e} m",
+        s.ik_solved,
+        s.poses,
+        pct(s.ik_solved),
+        s.ik_iterations,
+        s.ik_ms,
+        s.ik_worst_error
     )?;
     Ok(())
 }
