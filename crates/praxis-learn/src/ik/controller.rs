@@ -11,9 +11,11 @@ pub use praxis_robot::{TARGET_HIGH, TARGET_LOW};
 
 /// How the network's outputs become joint values (`mid`, `half`: centre and half range of
 /// each enabled joint's limits).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum OutputMap {
     /// `q = mid + half · tanh(y)`: always within the limits (the black-box controller).
+    #[default]
     Tanh,
     /// `q = clamp(mid + half · y)`: the thesis's linear output layer with the joints
     /// normalised to [−1, 1] (the supervised controller).
@@ -191,6 +193,16 @@ impl IkController {
         &self.model
     }
 
+    /// The input box's low corner (targets are mapped from the box to [−1, 1]).
+    pub fn input_low(&self) -> [f64; 3] {
+        self.input_low
+    }
+
+    /// The input box's high corner.
+    pub fn input_high(&self) -> [f64; 3] {
+        self.input_high
+    }
+
     /// The enabled joints.
     pub fn mask(&self) -> &DofMask {
         &self.mask
@@ -245,19 +257,21 @@ impl IkController {
         out.pop().unwrap_or_else(|| self.model.rest_pose().to_vec())
     }
 
-    /// Save the network (safetensors + config.json) and `controller.txt` (robot, DoFs).
+    /// Save the network (safetensors + config.json) and `controller.txt` (robot, DoFs,
+    /// input box, output map; TOML).
     pub fn save(&self, dir: &Path) -> Result<(), IkLearnError> {
         self.net.save(dir)?;
-        let join = |v: &[f64; 3]| format!("{},{},{}", v[0], v[1], v[2]);
+        let meta = ControllerMeta {
+            robot: self.model.name().to_owned(),
+            dof: self.dof_names.clone(),
+            input_low: self.input_low,
+            input_high: self.input_high,
+            output: self.output,
+        };
         let text = format!(
-            "robot = {}\ndof = {}\ninput_low = {}\ninput_high = {}\noutput = {}\n\
-             # input: each coordinate mapped from input_low..input_high to [-1, 1]\n\
-             # output: tanh: q = mid + half * tanh(y); linear: q = clamp(mid + half * y), over the joint limits\n",
-            self.model.name(),
-            self.dof_names.join(","),
-            join(&self.input_low),
-            join(&self.input_high),
-            self.output.as_str()
+            "# input: each coordinate mapped from input_low..input_high to [-1, 1]\n\
+             # output: tanh: q = mid + half * tanh(y); linear: q = clamp(mid + half * y), over the joint limits\n{}",
+            praxis_report::config_codec::to_text(&meta)?
         );
         praxis_report::write_atomic(&dir.join("controller.txt"), text.as_bytes())?;
         Ok(())
@@ -271,72 +285,36 @@ impl IkController {
         } else {
             path.to_owned()
         };
-        let file = dir.join("controller.txt");
-        let text = std::fs::read_to_string(&file).map_err(|e| IkLearnError::BadModel {
-            path: file.clone(),
-            why: format!("not a trained IK model: {e}"),
-        })?;
-        let robot = text
-            .lines()
-            .find_map(|l| l.strip_prefix("robot = "))
-            .unwrap_or("panda")
-            .trim();
-        let model = praxis_robot::bundled::load(robot)?;
+        let meta = ControllerMeta::read(&dir.join("controller.txt"))?;
+        let model = praxis_robot::bundled::load(&meta.robot)?;
         Self::load(&model, &dir)
     }
 
     /// Load a controller saved by [`IkController::save`] for `model`.
     pub fn load(model: &RobotModel, dir: &Path) -> Result<IkController, IkLearnError> {
         let path = dir.join("controller.txt");
-        let text = std::fs::read_to_string(&path).map_err(|e| IkLearnError::BadModel {
-            path: path.clone(),
-            why: e.to_string(),
-        })?;
-        let dof: Vec<String> = text
-            .lines()
-            .find_map(|l| l.strip_prefix("dof = "))
-            .ok_or_else(|| IkLearnError::BadModel {
-                path: path.clone(),
-                why: "no 'dof = …' line".into(),
-            })?
-            .split(',')
-            .map(|s| s.trim().to_owned())
-            .collect();
-        let mask = DofMask::from_names(model, &dof)?;
+        let ControllerMeta {
+            dof,
+            input_low,
+            input_high,
+            output,
+            ..
+        } = ControllerMeta::read(&path)?;
         let bad = |why: String| IkLearnError::BadModel {
             path: path.clone(),
             why,
         };
-        let vector = |key: &str, default: [f64; 3]| -> Result<[f64; 3], IkLearnError> {
-            let Some(v) = text.lines().find_map(|l| l.strip_prefix(key)) else {
-                return Ok(default);
-            };
-            let parts: Vec<f64> = v
-                .split(',')
-                .map(|s| s.trim().parse::<f64>())
-                .collect::<Result<_, _>>()
-                .map_err(|e| bad(format!("{}: {e}", key.trim_end_matches(" = "))))?;
-            match parts[..] {
-                [a, b, c] if parts.iter().all(|x| x.is_finite()) => Ok([a, b, c]),
-                _ => Err(bad(format!(
-                    "{} needs three numbers, got '{v}'",
-                    key.trim_end_matches(" = ")
-                ))),
-            }
-        };
-        let input_low = vector("input_low = ", TARGET_LOW)?;
-        let input_high = vector("input_high = ", TARGET_HIGH)?;
-        if (0..3).any(|k| input_high[k] <= input_low[k]) {
+        if dof.is_empty() {
+            return Err(bad("no 'dof' entry".into()));
+        }
+        let mask = DofMask::from_names(model, &dof)?;
+        if input_low.iter().chain(&input_high).any(|x| !x.is_finite())
+            || (0..3).any(|k| input_high[k] <= input_low[k])
+        {
             return Err(bad(format!(
                 "input_high {input_high:?} must exceed input_low {input_low:?}"
             )));
         }
-        let output = match text.lines().find_map(|l| l.strip_prefix("output = ")) {
-            None => OutputMap::Tanh,
-            Some(s) if s.trim() == "linear" => OutputMap::Linear,
-            Some(s) if s.trim() == "tanh" || s.contains("tanh(y)") => OutputMap::Tanh,
-            Some(s) => return Err(bad(format!("output '{s}' is neither tanh nor linear"))),
-        };
         let net = Mlp::load(dir)?;
         if net.input_dim() != 3 || net.output_dim() != mask.count() {
             return Err(IkLearnError::BadModel {
@@ -351,5 +329,58 @@ impl IkController {
         Ok(Self::with_net(model, mask, dof, net)
             .with_input_box(input_low, input_high)
             .with_output(output))
+    }
+}
+
+/// `controller.txt`: what a saved IK network needs beside its weights.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+struct ControllerMeta {
+    /// The robot (a bundled name or a URDF path).
+    robot: String,
+    /// The enabled joints, in output order.
+    dof: Vec<String>,
+    /// The input box (mapped to [−1, 1]).
+    input_low: [f64; 3],
+    /// See `input_low`.
+    input_high: [f64; 3],
+    /// How outputs become joint values.
+    output: OutputMap,
+}
+
+impl Default for ControllerMeta {
+    fn default() -> Self {
+        ControllerMeta {
+            robot: "panda".into(),
+            dof: Vec::new(),
+            input_low: TARGET_LOW,
+            input_high: TARGET_HIGH,
+            output: OutputMap::Tanh,
+        }
+    }
+}
+
+impl ControllerMeta {
+    /// Read it (TOML, or the older `key = value` lines, whose `output` line may carry a
+    /// description after the name).
+    fn read(path: &Path) -> Result<ControllerMeta, IkLearnError> {
+        let text = std::fs::read_to_string(path).map_err(|e| IkLearnError::BadModel {
+            path: path.to_owned(),
+            why: format!("not a trained IK model: {e}"),
+        })?;
+        let text: String = text
+            .lines()
+            .map(|l| match l.strip_prefix("output = ") {
+                Some(v) if !v.starts_with('"') => {
+                    let name = v.split(|c: char| !c.is_ascii_alphanumeric()).next();
+                    format!("output = {}\n", name.unwrap_or(v))
+                }
+                _ => format!("{l}\n"),
+            })
+            .collect();
+        Ok(praxis_report::config_codec::from_text(
+            &text,
+            &path.display().to_string(),
+        )?)
     }
 }

@@ -83,6 +83,23 @@ fn issue_4_two_dof_network_learns_ik_and_round_trips() {
     let acc = evaluate(&loaded, loaded.net.params(), &targets).unwrap();
     assert!(acc.mean_error < 0.04, "{acc}");
     assert_eq!(loaded.solve(targets[0]), loaded.solve(targets[0]));
+    // controller.txt is TOML; a model folder written before (bare key = value lines,
+    // a description after the output map's name) still loads to the same controller.
+    let meta = out.join("model/controller.txt");
+    let toml_text = std::fs::read_to_string(&meta).unwrap();
+    assert!(toml_text.contains("robot = \"panda\""), "{toml_text}");
+    let f = |v: [f64; 3]| format!("{},{},{}", v[0], v[1], v[2]);
+    let old = format!(
+        "robot = panda\ndof = {}\ninput_low = {}\ninput_high = {}\noutput = linear: q = clamp(mid + half * y)\n",
+        data.meta.dof_names.join(","),
+        f(loaded.input_low()),
+        f(loaded.input_high())
+    );
+    std::fs::write(&meta, old).unwrap();
+    let old_loaded = IkController::load(&model, &out.join("model")).unwrap();
+    for t in &targets {
+        assert_eq!(old_loaded.solve(*t), loaded.solve(*t));
+    }
     // An untrained network of the same shape is far worse.
     let random = IkController::new(&model, &data.meta.dof_names, &[64, 64], 0).unwrap();
     let r = evaluate(&random, random.net.params(), &targets).unwrap();
