@@ -13,10 +13,10 @@ if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c "import pybullet, pand
   python3 -m venv "$venv"
   "$venv/bin/pip" install --quiet pybullet numpy gymnasium panda-gym
 fi
-cargo build --release -q -p praxis
+cargo build --profile dist -q -p praxis
 pin=""
 if command -v taskset >/dev/null; then pin="taskset -c 0"; fi
-target/release/praxis env bench --steps "$steps" --out "$out/praxis_env.json"
+target/dist/praxis env bench --steps "$steps" --out "$out/praxis_env.json"
 $pin "$venv/bin/python" scripts/bench_env_peers.py --env-steps "$steps" --physics-steps $((steps * 10)) \
   --out "$out/peers_env.json" 2>/dev/null | grep -v -e "^pybullet build time" -e "^argv" || true
 python3 - "$out" <<'PY'

@@ -12,10 +12,10 @@ if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c "import pybullet, nump
   python3 -m venv "$venv"
   "$venv/bin/pip" install --quiet pybullet numpy
 fi
-cargo build --release -q -p praxis
+cargo build --profile dist -q -p praxis
 pin=""
 if command -v taskset >/dev/null; then pin="taskset -c 0"; fi
-$pin target/release/praxis bench kinematics --samples "$samples" --ik-samples 10000 --out "$out/praxis_kinematics.json"
+$pin target/dist/praxis bench kinematics --samples "$samples" --ik-samples 10000 --out "$out/praxis_kinematics.json"
 $pin "$venv/bin/python" scripts/bench_fk_pybullet.py --samples "$samples" --out "$out/pybullet_fk.json" 2>/dev/null | grep -v "^pybullet build time" || true
 python3 - "$out" <<'PY'
 import json, sys

@@ -14,9 +14,9 @@ if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c "import torch, pybulle
   python3 -m venv "$venv"
   "$venv/bin/pip" install --quiet torch pybullet h5py numpy
 fi
-cargo build --release -q -p praxis
+cargo build --profile dist -q -p praxis
 threads=$(nproc)
-target/release/praxis bench ik --samples "$samples" --out "$out/praxis_ik.json"
+target/dist/praxis bench ik --samples "$samples" --out "$out/praxis_ik.json"
 "$venv/bin/python" scripts/bench_ik_peers.py --threads "$threads" --dataset-samples $((samples / 10)) \
   --out "$out/peers_ik.json" 2>/dev/null | grep -v "^pybullet build time" || true
 python3 - "$out" "$threads" <<'PY'

@@ -14,9 +14,9 @@ if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c "import stable_baselin
   python3 -m venv "$venv"
   "$venv/bin/pip" install --quiet torch stable-baselines3 panda-gym gymnasium
 fi
-cargo build --release -q -p praxis
+cargo build --profile dist -q -p praxis
 rm -rf "$out/ppo-reach"
-target/release/praxis rl train --preset reach --total-timesteps "$max" --out "$out/ppo-reach"
+target/dist/praxis rl train --preset reach --total-timesteps "$max" --out "$out/ppo-reach"
 "$venv/bin/python" scripts/bench_ppo_sb3.py --max-timesteps "$max" --threads "$(nproc)" --out "$out/sb3_reach.json" 2>/dev/null \
   | grep -v -e "^pybullet build time" -e "^argv" || true
 python3 - "$out" <<'PY'

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # praxis from Python against panda-gym, side by side in one run: a Python loop of random
 # actions, 16 envs (native vector env vs AsyncVectorEnv), and Stable-Baselines3 PPO on each
-# until 95 % success. Installs the package (a release build), gymnasium, panda-gym,
+# until 95 % success. Installs the package (built with the dist profile), gymnasium, panda-gym,
 # Stable-Baselines3 and torch into a virtualenv of their own (target/bench-python-venv),
 # never into praxis; runs the Python tests there too (SB3's env checker included).
 # Usage: scripts/bench_python.sh [--ppo-timesteps N] [--steps N] [--vector-steps N]
@@ -15,12 +15,12 @@ if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c "import stable_baselin
   "$venv/bin/pip" install --quiet torch stable-baselines3 panda-gym gymnasium h5py pytest
 fi
 echo "== building the package (release) into $venv"
-"$venv/bin/pip" install --quiet --force-reinstall --no-deps ./python
-cargo build --release -q -p praxis
+MATURIN_PEP517_ARGS="--profile dist" "$venv/bin/pip" install --quiet --force-reinstall --no-deps ./python
+cargo build --profile dist -q -p praxis
 echo "== Python tests with SB3 installed"
-PRAXIS_BIN="$PWD/target/release/praxis" "$venv/bin/python" -m pytest -q python/tests
+PRAXIS_BIN="$PWD/target/dist/praxis" "$venv/bin/python" -m pytest -q python/tests
 echo "== the Rust side: praxis env bench"
-target/release/praxis env bench --steps 2000 --out "$out/env.json" > /dev/null
+target/dist/praxis env bench --steps 2000 --out "$out/env.json" > /dev/null
 rust_sps=$(python3 -c "import json; print(json.load(open('$out/env.json'))['panda_reach_v0_steps_per_s'])")
 echo "== side by side"
 "$venv/bin/python" scripts/bench_python.py --rust-sps "$rust_sps" --out "$out/python.json" "$@" 2>&1 \

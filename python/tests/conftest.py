@@ -14,7 +14,7 @@ ROOT = Path(__file__).resolve().parents[2]
 def _cli() -> Path:
     if os.environ.get("PRAXIS_BIN"):
         return Path(os.environ["PRAXIS_BIN"])
-    for profile in ("debug", "release"):
+    for profile in ("debug", "release", "dist"):
         p = ROOT / "target" / profile / "praxis"
         if p.exists():
             return p

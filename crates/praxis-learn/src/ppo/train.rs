@@ -132,10 +132,14 @@ fn train_on_worker(
         critic: adam(ac.critic.num_params()),
         log_std: adam(act_dim),
     };
-    let (mut rows, mut episodes, start_update) = if resume {
+    let History {
+        mut rows,
+        mut episodes,
+        updates: start_update,
+    } = if resume {
         resume_from(&run, &mut ac, &mut opt)?
     } else {
-        (Vec::new(), Vec::new(), 0)
+        History::default()
     };
 
     let steps_per_update = (config.num_envs * config.n_steps) as u64;
@@ -233,13 +237,22 @@ fn train_on_worker(
     })
 }
 
-/// The checkpoint's weights and Adam states, its update count and the run's records up to
-/// it; a checkpoint of another shape, or records that do not reach it, are refused.
+/// A run's records up to its checkpoint.
+#[derive(Default)]
+struct History {
+    rows: Vec<UpdateMetrics>,
+    episodes: Vec<EpisodeRecord>,
+    /// Updates done.
+    updates: usize,
+}
+
+/// The checkpoint's weights and Adam states into `ac` and `opt`, and the run's records up
+/// to it; a checkpoint of another shape, or records that do not reach it, are refused.
 fn resume_from(
     run: &RunDir,
     ac: &mut ActorCritic,
     opt: &mut Optimisers,
-) -> Result<(Vec<UpdateMetrics>, Vec<EpisodeRecord>, usize), PpoError> {
+) -> Result<History, PpoError> {
     let ck = run.file("checkpoint");
     let (loaded, update) =
         super::checkpoint::load(&ck, &mut opt.actor, &mut opt.critic, &mut opt.log_std)?;
@@ -269,7 +282,11 @@ fn resume_from(
         false,
         |r: &EpisodeRecord| r.update,
     )?;
-    Ok((rows, episodes, update))
+    Ok(History {
+        rows,
+        episodes,
+        updates: update,
+    })
 }
 
 /// The rollout's behaviour policy: a ~ N(μ(s), σ), environment `e`'s noise from its own
