@@ -3,7 +3,8 @@
 //! The Gymnasium environment contract in Rust ([`Env`], [`Step`], [`BoxSpace`] with its
 //! own seeded sampler, [`Info`] with reward terms by name), wrappers (time limit, action
 //! clipping, episode statistics, observation normalisation), a registry of versioned ids
-//! ([`make`]), a parallel [`VectorEnv`], [`replay`] (an env driven by given actions), and
+//! ([`make`]), a parallel [`VectorEnv`] with the on-policy [`VectorEnv::rollout`],
+//! [`replay`] (an env driven by given actions), throughput measurements, and
 //! the tasks: `PandaEnv-v0`, `PandaTargetEnv-v0` (thesis §2.3, with reset-based simulation
 //! §2.5), `PandaReach-v0` (panda-gym's PandaReachDense-v3), the smoke-test `PointReach-v0`,
 //! and the pitching world of seed 000 ([`tasks::pitch`]).

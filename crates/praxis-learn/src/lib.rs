@@ -8,11 +8,15 @@
 //! - [`blackbox`]: the thesis's Algorithm 3.2 — the IK network's weights adjusted by a
 //!   gradient-free optimiser that only sees the simulated arm (reset-based: FK and the
 //!   collision check) as a black box;
-//! - [`ppo`]: PPO (thesis §3.3) on any env of the registry;
+//! - [`ppo`]: PPO (thesis §3.3) on any env of the registry, through the env contract only;
 //! - [`dbn`]: the pitching paper's System 1 (RBMs by contrastive divergence, stacked,
 //!   fine-tuned) with its ANN baseline;
 //! - [`pitch`]: the pitching paper's cognition loop (System 1 + the PSO as System 2), its
-//!   tests, baselines and run folder.
+//!   tests, baselines (PPO on `Pitch-v0` among them) and run folder.
+//!
+//! Every learner's hyperparameters are one struct deriving serde and `clap::Args`: the
+//! library's config, the binary's flags and the run's `config.txt`; its metrics are serde
+//! row types (`ppo::UpdateMetrics`, `ik::supervised::EpochMetrics`, …).
 #![warn(missing_docs)]
 
 pub mod blackbox;

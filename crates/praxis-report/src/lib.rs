@@ -1,7 +1,10 @@
 //! # praxis-report
 //!
 //! What a run leaves behind: a run folder with its resolved config and metrics
-//! ([`RunDir`], files written atomically), and plots a person can open — line plots with
+//! ([`RunDir`], files written atomically) — the one config codec of every learner
+//! ([`config_codec`]: `config.txt` as TOML through serde) and typed CSV records
+//! ([`write_records`] / [`read_records`]: a serde struct per row, read back by name) — and
+//! plots a person can open — line plots with
 //! optional error bars ([`line_plot`], [`error_bar_plot`]), box plots ([`box_plot`]) and a
 //! target-square hit map ([`hit_map`]) — as SVG or PNG by the file's extension (PNG text is
 //! drawn with the embedded DejaVu Sans font, so no system fonts are needed).

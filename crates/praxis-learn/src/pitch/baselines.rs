@@ -307,7 +307,7 @@ pub fn ballistic_residual(
 }
 
 /// Updates of PPO between two nine-board tests.
-const PPO_TEST_EVERY: u64 = 4;
+pub const PPO_TEST_EVERY: u64 = 4;
 
 /// PPO on `Pitch-v0` (the `pitch` preset, seeded by the experiment's seed), trained on the
 /// training boards with the experiment's actuator noise, its run folder `dir`; the mean
