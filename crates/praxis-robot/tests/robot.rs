@@ -669,15 +669,20 @@ fn relative_and_package_meshes_become_convex_hulls() {
         }
         CollisionChecker::new(&m).unwrap();
     }
-    std::fs::write(dir.join("meshes/cube.dae"), "<COLLADA/>").unwrap();
+    std::fs::write(dir.join("meshes/cube.ply"), "ply\n").unwrap();
     let path = dir.join("robot.urdf");
-    std::fs::write(&path, MESH_URDF.replace("MESH", "meshes/cube.dae")).unwrap();
+    std::fs::write(&path, MESH_URDF.replace("MESH", "meshes/cube.ply")).unwrap();
     let e = RobotModel::from_urdf_file(&path).unwrap_err();
     assert!(matches!(e, ModelError::BadMesh { .. }));
     assert!(
-        e.to_string().contains("unsupported mesh format '.dae'"),
+        e.to_string().contains("unsupported mesh format '.ply'"),
         "{e}"
     );
+    // A COLLADA file without geometry is refused as too small for a hull, naming it.
+    std::fs::write(dir.join("meshes/cube.dae"), "<COLLADA/>").unwrap();
+    std::fs::write(&path, MESH_URDF.replace("MESH", "meshes/cube.dae")).unwrap();
+    let e = RobotModel::from_urdf_file(&path).unwrap_err().to_string();
+    assert!(e.contains("cube.dae") && e.contains("0 vertices"), "{e}");
 }
 
 #[test]
@@ -936,6 +941,107 @@ fn rnea_torques_satisfy_the_power_balance() {
         assert!(
             (de - power).abs() < 1e-5 * (1.0 + power.abs()),
             "{de} vs {power}"
+        );
+    }
+}
+
+/// The URDF corpus (`tests/fixtures/urdf_corpus/`): what PyBullet loads, praxis loads with
+/// a warning naming file, line and element; what praxis cannot model is refused naming
+/// them too.
+#[test]
+fn urdf_corpus_loads_what_pybullet_loads() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/urdf_corpus");
+    // (file, the warning's line and a phrase of it); no warning expected: line 0.
+    let loads: [(&str, usize, &str); 11] = [
+        ("declaration_not_first.urdf", 4, "XML declaration"),
+        ("trailing_nul.urdf", 15, "NUL"),
+        ("commas_in_xyz.urdf", 11, "commas"),
+        (
+            "four_element_rpy.urdf",
+            11,
+            "4 numbers, the first three used",
+        ),
+        ("duplicate_axis.urdf", 13, "second <axis>"),
+        (
+            "plane_collision.urdf",
+            3,
+            "plane collision geometry dropped",
+        ),
+        (
+            "mirrored_visual_mesh.urdf",
+            6,
+            "negative (mirrored) mesh scale",
+        ),
+        (
+            "texture_without_filename.urdf",
+            6,
+            "<texture> without a file name",
+        ),
+        (
+            "limit_without_velocity.urdf",
+            13,
+            "without effort or velocity",
+        ),
+        ("package_triple_slash.urdf", 0, ""),
+        ("collada_mesh.urdf", 0, ""),
+    ];
+    for (file, line, phrase) in loads {
+        let path = dir.join(file);
+        let (model, warnings) = RobotModel::from_urdf_file_with_warnings(&path)
+            .unwrap_or_else(|e| panic!("{file}: {e}"));
+        assert_eq!(model.dof(), 1, "{file}");
+        if line == 0 {
+            assert!(warnings.is_empty(), "{file}: {warnings:?}");
+            continue;
+        }
+        let w = warnings
+            .iter()
+            .find(|w| w.message.contains(phrase))
+            .unwrap_or_else(|| panic!("{file}: no warning '{phrase}' in {warnings:?}"));
+        let text = w.to_string();
+        assert!(
+            text.contains(&format!("{file}:{line}:")) && text.starts_with("warning: "),
+            "{text}"
+        );
+    }
+    // The COLLADA cube: ±1 scaled by 0.5 and lifted by 4 in its node, centimetres, Y up.
+    let (model, _) =
+        RobotModel::from_urdf_file_with_warnings(dir.join("collada_mesh.urdf")).unwrap();
+    let base = model.links().iter().find(|l| l.name == "base").unwrap();
+    let praxis_robot::Geometry::ConvexHull { points } = &base.collisions[0].geometry else {
+        panic!("not a hull: {:?}", base.collisions[0].geometry);
+    };
+    let (lo, hi) = points
+        .iter()
+        .fold(([f64::MAX; 3], [f64::MIN; 3]), |(lo, hi), p| {
+            (
+                [lo[0].min(p.x), lo[1].min(p.y), lo[2].min(p.z)],
+                [hi[0].max(p.x), hi[1].max(p.y), hi[2].max(p.z)],
+            )
+        });
+    for (k, (l, h)) in [(-0.005, 0.005), (-0.005, 0.005), (0.035, 0.045)]
+        .iter()
+        .enumerate()
+    {
+        assert!(
+            (lo[k] - l).abs() < 1e-9 && (hi[k] - h).abs() < 1e-9,
+            "axis {k}: {lo:?} {hi:?}"
+        );
+    }
+    // Refused, naming file, line and element.
+    for (file, line, phrase) in [
+        ("lower_above_upper.urdf", 8, "above the upper limit"),
+        ("spherical_joint.urdf", 8, "spherical"),
+        ("floating_joint.urdf", 8, "floating"),
+        ("planar_joint.urdf", 8, "planar"),
+        ("unknown_joint_type.urdf", 8, "'weird'"),
+    ] {
+        let e = RobotModel::from_urdf_file(dir.join(file))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains(&format!("{file}:{line}: joint 'j1'")) && e.contains(phrase),
+            "{file}: {e}"
         );
     }
 }

@@ -849,3 +849,29 @@ fn package_meshes_resolve_from_a_relative_urdf_path() {
         );
     }
 }
+
+/// A URDF fault PyBullet tolerates loads with a warning on stderr naming file, line and
+/// element; one praxis cannot model is exit 2 naming them.
+#[test]
+fn urdf_faults_warn_or_refuse_naming_the_line() {
+    let corpus = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../praxis-robot/tests/fixtures/urdf_corpus"
+    );
+    let o = praxis(&["robot", "show", &format!("{corpus}/commas_in_xyz.urdf")]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("commas_in_xyz.urdf:11: <origin> in joint 'j1'")
+            && stderr(&o).starts_with("warning: "),
+        "{}",
+        stderr(&o)
+    );
+    assert!(stdout(&o).contains("actuated DoF: 1"), "{}", stdout(&o));
+    let o = praxis(&["robot", "show", &format!("{corpus}/spherical_joint.urdf")]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("spherical_joint.urdf:8: joint 'j1'"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -124,8 +124,16 @@ pub fn by_name(name: &str) -> Option<RobotModel> {
 
 /// A bundled robot by name, or else the URDF file at that path.
 pub fn load(spec: &str) -> Result<RobotModel, ModelError> {
+    Ok(load_with_warnings(spec)?.0)
+}
+
+/// [`load`], with the URDF faults repaired or skipped as PyBullet does (none for a bundled
+/// robot).
+pub fn load_with_warnings(
+    spec: &str,
+) -> Result<(RobotModel, Vec<crate::urdf::UrdfWarning>), ModelError> {
     if let Some(m) = by_name(spec) {
-        return Ok(m);
+        return Ok((m, Vec::new()));
     }
     let path = std::path::Path::new(spec);
     if !path.exists() {
@@ -134,7 +142,7 @@ pub fn load(spec: &str) -> Result<RobotModel, ModelError> {
             known: NAMES.join(", "),
         });
     }
-    RobotModel::from_urdf_file(path)
+    RobotModel::from_urdf_file_with_warnings(path)
 }
 
 #[cfg(test)]

@@ -1,8 +1,10 @@
 //! Building a [`RobotModel`] from URDF (parsed by `urdf-rs`), with validation that names
 //! the offending element and line.
 
+pub use self::lenient::UrdfWarning;
 pub use self::mesh::load_mesh_vertices;
 
+mod lenient;
 mod mesh;
 
 use std::collections::HashMap;
@@ -32,6 +34,14 @@ impl RobotModel {
     /// absolute, so `package://` paths find the package above it whether the file was
     /// named by a relative or an absolute path).
     pub fn from_urdf_file(path: impl AsRef<Path>) -> Result<RobotModel, ModelError> {
+        Ok(RobotModel::from_urdf_file_with_warnings(path)?.0)
+    }
+
+    /// [`RobotModel::from_urdf_file`], with the faults it repaired or skipped as PyBullet
+    /// does (see [`UrdfWarning`]).
+    pub fn from_urdf_file_with_warnings(
+        path: impl AsRef<Path>,
+    ) -> Result<(RobotModel, Vec<UrdfWarning>), ModelError> {
         let path = path.as_ref();
         let text = std::fs::read_to_string(path).map_err(|source| ModelError::Io {
             path: path.to_owned(),
@@ -47,7 +57,7 @@ impl RobotModel {
                 }
             })
             .map(|p| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf()));
-        RobotModel::from_urdf(&UrdfSource {
+        RobotModel::from_urdf_with_warnings(&UrdfSource {
             text: &text,
             name: path.display().to_string(),
             base_dir,
@@ -56,6 +66,20 @@ impl RobotModel {
 
     /// Load a robot from URDF text.
     pub fn from_urdf(src: &UrdfSource<'_>) -> Result<RobotModel, ModelError> {
+        Ok(RobotModel::from_urdf_with_warnings(src)?.0)
+    }
+
+    /// [`RobotModel::from_urdf`], with the faults it repaired or skipped as PyBullet does.
+    pub fn from_urdf_with_warnings(
+        src: &UrdfSource<'_>,
+    ) -> Result<(RobotModel, Vec<UrdfWarning>), ModelError> {
+        // What PyBullet tolerates is repaired first (lines kept in place).
+        let (text, warnings) = lenient::repair(src.text, &src.name)?;
+        let src = &UrdfSource {
+            text: &text,
+            name: src.name.clone(),
+            base_dir: src.base_dir.clone(),
+        };
         // Well-formedness first, for an error message with line and column.
         let doc = roxmltree::Document::parse(src.text).map_err(|e| ModelError::Parse {
             source_name: src.name.clone(),
@@ -74,7 +98,7 @@ impl RobotModel {
             source_name: src.name.clone(),
             message: e.to_string(),
         })?;
-        Builder { src }.build(&robot)
+        Ok((Builder { src }.build(&robot)?, warnings))
     }
 }
 
@@ -593,6 +617,14 @@ pub fn resolve_mesh_path(filename: &str, base_dir: Option<&Path>) -> Vec<PathBuf
         return vec![PathBuf::from(filename)];
     };
     if let Some(rest) = filename.strip_prefix("package://") {
+        // `package:///path` (an empty package name, which PyBullet accepts): the path
+        // relative to the URDF's folder and the folders above it.
+        if let Some(path) = rest.strip_prefix('/') {
+            let mut out = vec![base.join(path)];
+            out.extend(base.ancestors().skip(1).take(3).map(|a| a.join(path)));
+            out.push(PathBuf::from(rest));
+            return out;
+        }
         let after_pkg = rest.split_once('/').map_or(rest, |(_, r)| r);
         let mut out = vec![base.join(rest), base.join(after_pkg)];
         for anc in base.ancestors().skip(1).take(3) {

@@ -145,7 +145,11 @@ pub fn run(cmd: RobotCommand) -> Result<()> {
 
 /// Load a bundled robot by name or a URDF file.
 pub fn load_robot(spec: &str) -> Result<RobotModel> {
-    Ok(bundled::load(spec)?)
+    let (model, warnings) = bundled::load_with_warnings(spec)?;
+    for w in warnings {
+        eprintln!("{w}");
+    }
+    Ok(model)
 }
 
 fn dof_mask(model: &RobotModel, dof: &Option<Vec<String>>) -> Result<DofMask> {

@@ -1,0 +1,294 @@
+//! What PyBullet tolerates in a URDF, tolerated here with a warning: the text is repaired
+//! before the schema parser sees it, keeping every line where it was so that later errors
+//! still point at the right line.
+//!
+//! Repaired, each with a [`UrdfWarning`] naming file, line and element:
+//! - an XML declaration that is not at the very start, and trailing NUL bytes;
+//! - commas as separators and more than three numbers in `xyz`, `rpy`, `scale` and `size`;
+//! - a second `<axis>` in a joint (the first counts);
+//! - a `<limit>` without `effort` or `velocity` (unbounded, as PyBullet's 0 means);
+//! - visual elements: praxis draws and collides with the collision shapes only, so every
+//!   `<visual>` is dropped before parsing; those with a fault PyBullet would skip (a
+//!   `plane`, a negative mesh scale, a `<texture>` without a file name, no geometry) are
+//!   reported;
+//! - `plane` collision geometry (praxis's floor is the z = 0 plane of the collision
+//!   checker), dropped.
+//!
+//! Refused with file, line and element: a joint type that is not URDF's. Spherical,
+//! floating and planar joints are parsed and then refused by the model builder, naming the
+//! joint and its line.
+
+use std::ops::Range;
+
+use roxmltree::{Document, Node};
+
+use crate::error::{ModelError, SourceLocation};
+
+/// A fault in a URDF that praxis repaired or skipped, as PyBullet does.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct UrdfWarning {
+    /// Where (file, element, line).
+    pub at: SourceLocation,
+    /// What was wrong and what praxis did.
+    pub message: String,
+}
+
+impl std::fmt::Display for UrdfWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "warning: {}: {}", self.at, self.message)
+    }
+}
+
+/// The joint types of the URDF specification.
+const JOINT_TYPES: [&str; 7] = [
+    "revolute",
+    "continuous",
+    "prismatic",
+    "fixed",
+    "floating",
+    "planar",
+    "spherical",
+];
+
+/// Attributes holding vectors of three numbers.
+const VECTORS: [&str; 4] = ["xyz", "rpy", "scale", "size"];
+
+struct Repair<'t> {
+    text: &'t str,
+    source: &'t str,
+    edits: Vec<(Range<usize>, String)>,
+    warnings: Vec<UrdfWarning>,
+}
+
+impl Repair<'_> {
+    fn line(&self, pos: usize) -> usize {
+        self.text[..pos.min(self.text.len())].matches('\n').count() + 1
+    }
+
+    fn at(&self, node: Node, pos: usize) -> SourceLocation {
+        let tag = node.tag_name().name();
+        let element = match node.attribute("name") {
+            Some(n) => format!("{tag} '{n}'"),
+            None => {
+                // The nearest named ancestor gives the element a place.
+                let owner = node
+                    .ancestors()
+                    .skip(1)
+                    .find(|a| a.is_element() && a.attribute("name").is_some());
+                match owner {
+                    Some(o) => format!(
+                        "<{tag}> in {} '{}'",
+                        o.tag_name().name(),
+                        o.attribute("name").unwrap_or_default()
+                    ),
+                    None => format!("<{tag}>"),
+                }
+            }
+        };
+        SourceLocation {
+            source: self.source.to_owned(),
+            element,
+            line: Some(self.line(pos)),
+        }
+    }
+
+    fn warn(&mut self, node: Node, message: String) {
+        let at = self.at(node, node.range().start);
+        self.warnings.push(UrdfWarning { at, message });
+    }
+
+    /// Blank a range: spaces, its newlines kept, so line numbers do not move.
+    fn blank(&mut self, range: Range<usize>) {
+        let kept: String = self.text[range.clone()]
+            .chars()
+            .map(|c| if c == '\n' { '\n' } else { ' ' })
+            .collect();
+        self.edits.push((range, kept));
+    }
+
+    fn apply(mut self) -> (String, Vec<UrdfWarning>) {
+        self.edits.sort_by_key(|(r, _)| std::cmp::Reverse(r.start));
+        let mut out = self.text.to_owned();
+        let mut last_start = usize::MAX;
+        for (r, with) in self.edits {
+            // Nested edits (an attribute inside a dropped element): the outer one wins.
+            if r.end > last_start {
+                continue;
+            }
+            last_start = r.start;
+            out.replace_range(r, &with);
+        }
+        (out, self.warnings)
+    }
+}
+
+/// Repair what PyBullet tolerates; return the repaired text (same lines) and the warnings.
+pub(crate) fn repair(text: &str, source: &str) -> Result<(String, Vec<UrdfWarning>), ModelError> {
+    let mut warnings = Vec::new();
+    let whole = |line: usize, message: &str| UrdfWarning {
+        at: SourceLocation {
+            source: source.to_owned(),
+            element: "the document".into(),
+            line: Some(line),
+        },
+        message: message.to_owned(),
+    };
+    let mut text = text.trim_start_matches('\u{feff}').to_owned();
+    let end = text
+        .trim_end_matches(|c: char| c == '\0' || c.is_whitespace())
+        .len();
+    if text[end..].contains('\0') {
+        let line = text[..end].matches('\n').count() + 1;
+        text.truncate(end);
+        warnings.push(whole(line, "trailing NUL bytes ignored"));
+    }
+    if let Some(pos) = text.find("<?xml").filter(|&p| p > 0) {
+        let end = text[pos..].find("?>").map_or(text.len(), |e| pos + e + 2);
+        let line = text[..pos].matches('\n').count() + 1;
+        let kept: String = text[pos..end]
+            .chars()
+            .map(|c| if c == '\n' { '\n' } else { ' ' })
+            .collect();
+        text.replace_range(pos..end, &kept);
+        warnings.push(whole(
+            line,
+            "the XML declaration is not at the start of the file; ignored",
+        ));
+    }
+    let doc = Document::parse(&text).map_err(|e| ModelError::Parse {
+        source_name: source.to_owned(),
+        message: e.to_string(),
+    })?;
+    let mut r = Repair {
+        text: &text,
+        source,
+        edits: Vec::new(),
+        warnings,
+    };
+    for node in doc.descendants().filter(Node::is_element) {
+        match node.tag_name().name() {
+            "joint" if node.parent().is_some_and(|p| p.has_tag_name("robot")) => {
+                joint(&mut r, node)?;
+            }
+            "visual" => visual(&mut r, node),
+            "collision" => {
+                let plane = node
+                    .children()
+                    .find(|c| c.has_tag_name("geometry"))
+                    .and_then(|g| g.children().find(|c| c.has_tag_name("plane")));
+                if plane.is_some() {
+                    r.warn(
+                        node,
+                        "plane collision geometry dropped (praxis's floor is the z = 0 plane of \
+                         the collision checker)"
+                            .into(),
+                    );
+                    r.blank(node.range());
+                }
+            }
+            "texture" if node.attribute("filename").is_none_or(str::is_empty) => {
+                r.warn(node, "<texture> without a file name ignored".into());
+                r.blank(node.range());
+            }
+            _ => {}
+        }
+        for name in VECTORS {
+            if let Some(attr) = node.attribute_node(name) {
+                vector(&mut r, node, attr);
+            }
+        }
+    }
+    let (out, mut warnings) = r.apply();
+    warnings.sort_by_key(|w| w.at.line);
+    Ok((out, warnings))
+}
+
+/// Commas and extra numbers in a vector attribute.
+fn vector(r: &mut Repair, node: Node, attr: roxmltree::Attribute) {
+    let value = attr.value();
+    let parts: Vec<&str> = value
+        .split(|c: char| c.is_whitespace() || c == ',')
+        .filter(|s| !s.is_empty())
+        .collect();
+    let commas = value.contains(',');
+    if !commas && parts.len() <= 3 {
+        return;
+    }
+    let mut why = Vec::new();
+    if commas {
+        why.push("commas as separators".to_owned());
+    }
+    if parts.len() > 3 {
+        why.push(format!("{} numbers, the first three used", parts.len()));
+    }
+    r.warn(
+        node,
+        format!("{}=\"{value}\": {}", attr.name(), why.join("; ")),
+    );
+    let range = attr.range_value();
+    r.edits.push((range, parts[..parts.len().min(3)].join(" ")));
+}
+
+fn joint(r: &mut Repair, node: Node) -> Result<(), ModelError> {
+    let kind = node.attribute("type").unwrap_or("");
+    if !JOINT_TYPES.contains(&kind) {
+        return Err(ModelError::UnsupportedJoint {
+            at: r.at(node, node.range().start),
+            kind: format!("'{kind}' (URDF's types: {})", JOINT_TYPES.join(", ")),
+        });
+    }
+    let axes: Vec<Node> = node.children().filter(|c| c.has_tag_name("axis")).collect();
+    for extra in axes.iter().skip(1) {
+        r.warn(
+            *extra,
+            "a second <axis> in the joint; the first one counts".into(),
+        );
+        r.blank(extra.range());
+    }
+    if let Some(limit) = node.children().find(|c| c.has_tag_name("limit")) {
+        let missing: Vec<&str> = ["effort", "velocity"]
+            .into_iter()
+            .filter(|a| limit.attribute(*a).is_none())
+            .collect();
+        if !missing.is_empty() {
+            r.warn(
+                limit,
+                format!("<limit> without {}: unbounded", missing.join(" or ")),
+            );
+            // Insert the attributes right after the tag name.
+            let at = limit.range().start + "<limit".len();
+            let added: String = missing.iter().map(|a| format!(" {a}=\"0\"")).collect();
+            r.edits.push((at..at, added));
+        }
+    }
+    Ok(())
+}
+
+/// Every visual is dropped (praxis uses the collision shapes); faults are reported.
+fn visual(r: &mut Repair, node: Node) {
+    let geometry = node.children().find(|c| c.has_tag_name("geometry"));
+    let shape = geometry.and_then(|g| g.children().find(Node::is_element));
+    let fault = match shape {
+        None => Some("no geometry".to_owned()),
+        Some(s) if s.has_tag_name("plane") => Some("plane geometry".to_owned()),
+        Some(s) if s.has_tag_name("mesh") => {
+            let negative = s.attribute("scale").is_some_and(|v| {
+                v.split(|c: char| c.is_whitespace() || c == ',')
+                    .filter_map(|x| x.parse::<f64>().ok())
+                    .any(|x| x < 0.0)
+            });
+            if s.attribute("filename").is_none_or(str::is_empty) {
+                Some("a mesh without a file name".to_owned())
+            } else if negative {
+                Some("a negative (mirrored) mesh scale".to_owned())
+            } else {
+                None
+            }
+        }
+        Some(_) => None,
+    };
+    if let Some(f) = fault {
+        r.warn(node, format!("visual with {f} dropped"));
+    }
+    r.blank(node.range());
+}
