@@ -1,4 +1,4 @@
-//! Reading the vertices of collision meshes (Wavefront OBJ, binary and ASCII STL), which
+//! Reading the vertices of collision meshes (Wavefront OBJ, binary and ASCII STL, COLLADA), which
 //! praxis approximates by their convex hull.
 
 use std::path::Path;
