@@ -875,3 +875,69 @@ fn urdf_faults_warn_or_refuse_naming_the_line() {
         stderr(&o)
     );
 }
+
+/// CLI papercuts: exponent-form negative numbers as values, `robot show --robot`, list
+/// flags given space-separated, `fk --input`'s header rule and separators.
+#[test]
+fn papercuts_negative_exponents_robot_flag_lists_and_csv_headers() {
+    let o = praxis(&["robot", "ik", "--target", "-6.8e-12", "0.3", "0.3"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = praxis(&["robot", "show", "--robot", "panda"]);
+    assert!(
+        o.status.success() && stdout(&o).contains("panda (bundled)"),
+        "{}",
+        stderr(&o)
+    );
+    let o = praxis(&["ik", "train", "--help"]);
+    assert!(stdout(&o).contains("[default: 256,128]"), "{}", stdout(&o));
+    let o = praxis(&[
+        "ik",
+        "train",
+        "--data",
+        "/nonexistent.h5",
+        "--out",
+        "/tmp/x",
+        "--hidden",
+        "32",
+        "16",
+    ]);
+    assert!(
+        !stderr(&o).contains("unexpected argument"),
+        "{}",
+        stderr(&o)
+    );
+    // A header naming the joints (names or aliases) is a header;
+    // a header alone, or rows separated by ';', are refused.
+    let csv = temp_file("named.csv", "SHOULDER,ELBOW\n0.1,0.2\n");
+    let o = praxis(&[
+        "robot",
+        "fk",
+        "--dof",
+        "SHOULDER,ELBOW",
+        "--input",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(stdout(&o).lines().count(), 1, "{}", stdout(&o));
+    let csv = temp_file("semicolons.csv", "0;0;0;0;0;0;0;0;0\n");
+    let o = praxis(&["robot", "fk", "--input", csv.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("semicolons.csv:1") && stderr(&o).contains("comma-separated"),
+        "{}",
+        stderr(&o)
+    );
+    let csv = temp_file("header_only.csv", "panda_joint2,panda_joint4\n");
+    let o = praxis(&[
+        "robot",
+        "fk",
+        "--dof",
+        "SHOULDER,ELBOW",
+        "--input",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("no joint rows"), "{}", stderr(&o));
+    let o = praxis(&["ik", "solve", "--model", "/nonexistent"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}

@@ -31,10 +31,10 @@ pub struct BlackboxConfig {
     #[arg(long)]
     pub optimizer: OptimizerKind,
     /// Enabled joints (names or aliases); the others stay at the rest pose.
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', num_args = 1..)]
     pub dof: Vec<String>,
     /// Hidden layer sizes (thesis: 256, 128; sigmoid).
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', num_args = 1..)]
     pub hidden: Vec<usize>,
     /// Targets per episode (thesis: 10).
     #[arg(long)]

@@ -75,7 +75,7 @@ impl Schedule {
 #[serde(default, deny_unknown_fields)]
 pub struct SupervisedConfig {
     /// Hidden layer sizes (thesis: 256, 128).
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', num_args = 1..)]
     pub hidden: Vec<usize>,
     /// Hidden activation (thesis: sigmoid).
     #[arg(long)]

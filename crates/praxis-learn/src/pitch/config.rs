@@ -29,7 +29,7 @@ pub struct PitchConfig {
     #[arg(long)]
     pub square_bottom: f64,
     /// System 1's hidden layers (paper: 3, 3, 3).
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', num_args = 1..)]
     pub hidden: Vec<usize>,
     /// RBM pretraining epochs (paper: 100).
     #[arg(long)]
@@ -86,7 +86,7 @@ pub struct PitchConfig {
     #[arg(long)]
     pub accept_distance: f64,
     /// Training boards (paper: 1, 3, 5, 7, 9).
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', num_args = 1..)]
     pub training_targets: Vec<u8>,
     /// Most training rounds (each visits every unfinished training target once).
     #[arg(long)]

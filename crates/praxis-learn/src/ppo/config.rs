@@ -58,7 +58,7 @@ pub struct PpoConfig {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub target_kl: Option<f64>,
     /// Hidden layers of the actor and of the critic (thesis §3.3.2.1: 128, 256, 256; tanh).
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', num_args = 1..)]
     pub hidden: Vec<usize>,
     /// Normalise advantages per minibatch.
     #[arg(long, action = clap::ArgAction::Set)]

@@ -113,7 +113,7 @@ pub struct SolveArgs {
     #[arg(long)]
     pub model: PathBuf,
     /// Target x y z (m).
-    #[arg(num_args = 3, allow_negative_numbers = true, value_names = ["X", "Y", "Z"])]
+    #[arg(num_args = 3, required = true, allow_hyphen_values = true, value_names = ["X", "Y", "Z"])]
     pub target: Vec<f64>,
 }
 

@@ -40,8 +40,25 @@ pub struct RobotSelect {
 #[derive(Debug, Args)]
 pub struct ShowArgs {
     /// A bundled robot (`panda`) or a URDF file.
-    #[arg(default_value = "panda", value_name = "NAME|FILE.urdf")]
-    pub robot: String,
+    #[arg(value_name = "NAME|FILE.urdf")]
+    pub robot: Option<String>,
+    /// The same, as every other robot command takes it.
+    #[arg(
+        long = "robot",
+        value_name = "NAME|FILE.urdf",
+        conflicts_with = "robot"
+    )]
+    pub robot_flag: Option<String>,
+}
+
+impl ShowArgs {
+    /// The robot named positionally or by `--robot` (default: the bundled Panda).
+    fn spec(&self) -> &str {
+        self.robot
+            .as_deref()
+            .or(self.robot_flag.as_deref())
+            .unwrap_or("panda")
+    }
 }
 
 /// Joint-vector input shared by `fk` and `check`.
@@ -81,10 +98,10 @@ pub struct IkArgs {
     #[command(flatten)]
     pub robot: RobotSelect,
     /// Target position x y z (m, world frame).
-    #[arg(long, num_args = 3, allow_negative_numbers = true, value_names = ["X", "Y", "Z"], required = true)]
+    #[arg(long, num_args = 3, allow_hyphen_values = true, value_names = ["X", "Y", "Z"], required = true)]
     pub target: Vec<f64>,
     /// Also reach this orientation, as roll pitch yaw (rad, URDF convention): a full-pose solve.
-    #[arg(long, num_args = 3, allow_negative_numbers = true, value_names = ["R", "P", "Y"])]
+    #[arg(long, num_args = 3, allow_hyphen_values = true, value_names = ["R", "P", "Y"])]
     pub rpy: Option<Vec<f64>>,
     /// The link to place (default: the robot's end effector).
     #[arg(long, value_name = "NAME")]
@@ -314,9 +331,9 @@ fn source_label(spec: &str) -> &'static str {
 }
 
 fn show(a: &ShowArgs) -> Result<()> {
-    let model = load_robot(&a.robot)?;
+    let model = load_robot(a.spec())?;
     let mut out = std::io::stdout().lock();
-    print_table(&model, source_label(&a.robot), &mut out)
+    print_table(&model, source_label(a.spec()), &mut out)
 }
 
 fn fk(a: &FkArgs) -> Result<()> {
@@ -348,14 +365,32 @@ fn fk(a: &FkArgs) -> Result<()> {
                 .with_context(|| format!("cannot read {}", path.display()))?;
             let mut full = vec![0.0; model.dof()];
             let mut rows = 0usize;
+            let mut header_seen = false;
             for (n, line) in text.lines().enumerate() {
                 let line = line.trim();
                 if line.is_empty() || line.starts_with('#') {
                     continue;
                 }
-                let first = line.split(',').next().unwrap_or("").trim();
-                if rows == 0 && first.parse::<f64>().is_err() && !first.is_empty() {
-                    rows += 1; // header row
+                if !line.contains(',') && (line.contains(';') || line.contains('\t')) {
+                    bail!(
+                        "{}:{}: rows are comma-separated; this one uses ';' or tabs",
+                        path.display(),
+                        n + 1
+                    );
+                }
+                // The header rule: the first row is a header when a cell is not a number,
+                // or when its cells are the enabled joints' names or aliases.
+                let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+                let names_joints = cells.len() == mask.count()
+                    && cells.iter().zip(mask.indices()).all(|(c, &i)| {
+                        let j = model.actuated_joint(i);
+                        *c == j.name || j.alias.as_deref() == Some(*c)
+                    });
+                if rows == 0
+                    && !header_seen
+                    && (cells.iter().any(|c| c.parse::<f64>().is_err()) || names_joints)
+                {
+                    header_seen = true;
                     continue;
                 }
                 rows += 1;
@@ -363,6 +398,12 @@ fn fk(a: &FkArgs) -> Result<()> {
                     .with_context(|| format!("{}:{}", path.display(), n + 1))?;
                 mask.expand(&reduced, model.rest_pose(), &mut full)?;
                 emit(&full, &mut out)?;
+            }
+            if rows == 0 {
+                bail!(
+                    "{}: no joint rows (only a header, or empty)",
+                    path.display()
+                );
             }
         }
     }
