@@ -12,6 +12,11 @@ mod commands;
 #[derive(Debug, Parser)]
 #[command(name = "praxis", version, about, long_about = None)]
 struct Cli {
+    /// Folders that hold ROS packages, searched for `package://PKG/…` meshes after the
+    /// URDF's own folder and those above it (repeatable; also `PRAXIS_PACKAGE_PATH`,
+    /// colon-separated).
+    #[arg(long, global = true, value_name = "DIR")]
+    package_path: Vec<std::path::PathBuf>,
     #[command(subcommand)]
     command: Option<Command>,
 }
@@ -54,6 +59,7 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    praxis_robot::urdf::add_package_paths(&cli.package_path);
     let result = match cli.command {
         Some(Command::Robot(cmd)) => commands::robot::run(cmd),
         Some(Command::Bench(cmd)) => commands::bench::run(cmd),

@@ -941,3 +941,41 @@ fn papercuts_negative_exponents_robot_flag_lists_and_csv_headers() {
     let o = praxis(&["ik", "solve", "--model", "/nonexistent"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
 }
+
+/// `package://` meshes outside the URDF's folder tree are found through `--package-path`
+/// or `PRAXIS_PACKAGE_PATH`; without them the error lists every path tried.
+#[test]
+fn package_path_flag_and_variable_find_meshes_elsewhere() {
+    let root = std::env::temp_dir().join(format!("praxis-cli-pkgpath-{}", std::process::id()));
+    let (robots, packages) = (root.join("robots"), root.join("ws/src"));
+    std::fs::create_dir_all(&robots).unwrap();
+    std::fs::create_dir_all(packages.join("mypkg/meshes")).unwrap();
+    let cube: String = (0..8)
+        .map(|i| format!("v {} {} {}\n", i & 1, (i >> 1) & 1, (i >> 2) & 1))
+        .collect();
+    std::fs::write(packages.join("mypkg/meshes/cube.obj"), cube).unwrap();
+    let urdf = robots.join("r.urdf");
+    std::fs::write(
+        &urdf,
+        r#"<robot name="r"><link name="base"><collision><geometry><mesh filename="package://mypkg/meshes/cube.obj"/></geometry></collision></link></robot>"#,
+    )
+    .unwrap();
+    let urdf = urdf.to_str().unwrap();
+    let o = praxis(&["robot", "show", urdf]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("looked for"), "{}", stderr(&o));
+    let o = praxis(&[
+        "--package-path",
+        packages.to_str().unwrap(),
+        "robot",
+        "show",
+        urdf,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = Command::new(env!("CARGO_BIN_EXE_praxis"))
+        .args(["robot", "show", urdf])
+        .env("PRAXIS_PACKAGE_PATH", &packages)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+}

@@ -604,11 +604,33 @@ pub fn pose_to_isometry(pose: &urdf_rs::Pose) -> Isometry3<f64> {
     )
 }
 
+/// Package folders added by the program (`praxis --package-path`).
+static PACKAGE_PATHS: std::sync::RwLock<Vec<PathBuf>> = std::sync::RwLock::new(Vec::new());
+
+/// Add folders that hold ROS packages: `package://PKG/rest` is also looked up as
+/// `DIR/PKG/rest` in each, after the URDF's own folder and those above it. The folders of
+/// the `PRAXIS_PACKAGE_PATH` environment variable (colon-separated) are searched too.
+pub fn add_package_paths(dirs: &[PathBuf]) {
+    if let Ok(mut p) = PACKAGE_PATHS.write() {
+        p.extend(dirs.iter().cloned());
+    }
+}
+
+/// The package folders to search: those added, then `PRAXIS_PACKAGE_PATH`'s.
+fn package_paths() -> Vec<PathBuf> {
+    let mut dirs = PACKAGE_PATHS.read().map(|p| p.clone()).unwrap_or_default();
+    if let Some(v) = std::env::var_os("PRAXIS_PACKAGE_PATH") {
+        dirs.extend(std::env::split_paths(&v).filter(|p| !p.as_os_str().is_empty()));
+    }
+    dirs
+}
+
 /// Candidate files for a URDF mesh reference, most likely first.
 ///
 /// `package://PKG/rest` is looked up as `BASE/PKG/rest`, `BASE/rest`, then `rest` and
 /// `PKG/rest` in each folder above `BASE` (the usual `PKG/urdf/robot.urdf` layout);
-/// `file://` paths are taken as they are; relative paths resolve against `BASE`.
+/// `file://` paths are taken as they are; relative paths resolve against `BASE`; then the
+/// package folders of [`add_package_paths`] and `PRAXIS_PACKAGE_PATH` (`DIR/PKG/rest`).
 pub fn resolve_mesh_path(filename: &str, base_dir: Option<&Path>) -> Vec<PathBuf> {
     if let Some(abs) = filename.strip_prefix("file://") {
         return vec![PathBuf::from(abs)];
@@ -631,6 +653,7 @@ pub fn resolve_mesh_path(filename: &str, base_dir: Option<&Path>) -> Vec<PathBuf
             out.push(anc.join(after_pkg));
             out.push(anc.join(rest));
         }
+        out.extend(package_paths().iter().map(|d| d.join(rest)));
         return out;
     }
     let p = Path::new(filename);
