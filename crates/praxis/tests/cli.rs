@@ -979,3 +979,65 @@ fn package_path_flag_and_variable_find_meshes_elsewhere() {
         .unwrap();
     assert!(o.status.success(), "{}", stderr(&o));
 }
+
+/// `env run --trace` writes every reset and step; its actions fed back with `--actions`
+/// give the same trace, row for row.
+#[test]
+fn env_run_trace_and_actions_round_trip() {
+    let dir = std::env::temp_dir().join(format!("praxis-cli-trace-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (first, second) = (dir.join("first.csv"), dir.join("second.csv"));
+    let o = praxis(&[
+        "env",
+        "run",
+        "PointReach-v0",
+        "--episodes",
+        "2",
+        "--seed",
+        "5",
+        "--trace",
+        first.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&first).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    for col in [
+        "kind",
+        "act_0",
+        "act_1",
+        "reward",
+        "terminated",
+        "truncated",
+        "obs_0",
+        "info.distance",
+    ] {
+        assert!(header.contains(&col), "{header:?}");
+    }
+    let actions: String = std::iter::once("a0,a1\n".to_owned())
+        .chain(
+            text.lines()
+                .skip(1)
+                .filter(|l| l.starts_with("step,"))
+                .map(|l| {
+                    let c: Vec<&str> = l.split(',').collect();
+                    format!("{},{}\n", c[2], c[3])
+                }),
+        )
+        .collect();
+    let actions_file = dir.join("actions.csv");
+    std::fs::write(&actions_file, actions).unwrap();
+    let o = praxis(&[
+        "env",
+        "run",
+        "PointReach-v0",
+        "--seed",
+        "5",
+        "--actions",
+        actions_file.to_str().unwrap(),
+        "--trace",
+        second.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("episode 1:"), "{}", stdout(&o));
+    assert_eq!(std::fs::read_to_string(&second).unwrap(), text);
+}

@@ -77,6 +77,15 @@ pub struct RunArgs {
     /// Record the episodes as an animated GIF.
     #[arg(long, value_name = "FILE.gif")]
     pub record: Option<PathBuf>,
+    /// Take the actions from this CSV instead of a policy (one row per step; an episode
+    /// that ends is reset, continuing the seed's stream, before the next row; `--episodes`
+    /// is then ignored).
+    #[arg(long, value_name = "FILE.csv", conflicts_with_all = ["policy", "episodes"])]
+    pub actions: Option<PathBuf>,
+    /// Write every reset and step (observation, action, reward, terminated, truncated,
+    /// the numeric and flag info terms) to this CSV, as `env replay` does.
+    #[arg(long, value_name = "FILE.csv")]
+    pub trace: Option<PathBuf>,
 }
 
 /// Arguments of `env bench`.
@@ -144,37 +153,55 @@ fn replay(a: &ReplayArgs) -> Result<()> {
     let mut env = make(&a.id, &config)?;
     let actions = read_actions(&a.actions, env.action_space().dim())?;
     let trace = praxis_env::replay(env.as_mut(), Some(a.seed), &actions)?;
+    write_trace(env.as_ref(), &trace, &actions, a.out.as_deref())
+}
+
+/// Write a replay's trace as CSV (to `out`, or standard output): one row per reset or step
+/// with `kind, action, act_0…, reward, terminated, truncated, obs_0…`, then every numeric
+/// or flag `info` key as `info.KEY` (empty where a row lacks it).
+fn write_trace(
+    env: &dyn Env,
+    trace: &[praxis_env::Transition],
+    actions: &[Vec<f64>],
+    out: Option<&std::path::Path>,
+) -> Result<()> {
     let mut keys = std::collections::BTreeSet::new();
-    for t in &trace {
+    for t in trace {
         for (k, v) in &t.info.0 {
             if matches!(v, InfoValue::Number(_) | InfoValue::Flag(_)) {
                 keys.insert(k.clone());
             }
         }
     }
-    let sink: Box<dyn Write> = match &a.out {
+    let sink: Box<dyn Write> = match out {
         Some(p) => Box::new(
             std::fs::File::create(p).with_context(|| format!("cannot create {}", p.display()))?,
         ),
         None => Box::new(std::io::stdout().lock()),
     };
+    let act_dim = env.action_space().dim();
     let mut w = csv::Writer::from_writer(sink);
-    let mut header = vec!["kind".to_owned(), "action".into(), "reward".into()];
-    header.extend(["terminated".into(), "truncated".into()]);
+    let mut header = vec!["kind".to_owned(), "action".into()];
+    header.extend((0..act_dim).map(|i| format!("act_{i}")));
+    header.extend(["reward".into(), "terminated".into(), "truncated".into()]);
     header.extend((0..env.observation_space().dim()).map(|i| format!("obs_{i}")));
     header.extend(keys.iter().map(|k| format!("info.{k}")));
     w.write_record(&header)?;
-    for t in &trace {
+    for t in trace {
+        let step = t.kind == TransitionKind::Step;
         let mut row = vec![
-            match t.kind {
-                TransitionKind::Reset => "reset".to_owned(),
-                TransitionKind::Step => "step".to_owned(),
-            },
+            if step { "step" } else { "reset" }.to_owned(),
             t.action_index.to_string(),
+        ];
+        row.extend((0..act_dim).map(|k| match actions.get(t.action_index) {
+            Some(a) if step => a[k].to_string(),
+            _ => String::new(),
+        }));
+        row.extend([
             t.reward.to_string(),
             t.terminated.to_string(),
             t.truncated.to_string(),
-        ];
+        ]);
         row.extend(t.obs.iter().map(f64::to_string));
         row.extend(keys.iter().map(|k| match t.info.0.get(k) {
             Some(InfoValue::Number(v)) => v.to_string(),
@@ -198,6 +225,9 @@ fn list() -> Result<()> {
 }
 
 fn run_episodes(a: &RunArgs) -> Result<()> {
+    if let Some(path) = &a.actions {
+        return run_actions(a, path);
+    }
     let mut config = parse_pairs(&a.config)?;
     if a.record.is_some() && !config.iter().any(|(k, _)| k == "render_mode") {
         config.push(("render_mode".into(), "rgb_array".into()));
@@ -221,6 +251,7 @@ fn run_episodes(a: &RunArgs) -> Result<()> {
     };
     let mut out = std::io::stdout().lock();
     let (mut total, mut steps_total) = (0.0, 0usize);
+    let mut taken: Vec<Vec<f64>> = Vec::new();
     let start = Instant::now();
     for ep in 0..a.episodes {
         let seed = (ep == 0).then_some(a.seed);
@@ -240,6 +271,7 @@ fn run_episodes(a: &RunArgs) -> Result<()> {
                 }
             };
             let s = env.step(&action)?;
+            taken.push(action);
             ret += s.reward;
             len += 1;
             if let Some(rec) = recorder.as_mut()
@@ -288,6 +320,64 @@ fn run_episodes(a: &RunArgs) -> Result<()> {
         let frames = rec.frames();
         let path = rec.finish()?;
         writeln!(out, "recorded {frames} frames to {}", path.display())?;
+    }
+    if let Some(path) = &a.trace {
+        // The same episodes again from the same seed with the actions taken: the env is
+        // deterministic, so this is their trace.
+        let mut fresh = make(&a.id, &parse_pairs(&a.config)?)?;
+        let trace = praxis_env::replay(fresh.as_mut(), Some(a.seed), &taken)?;
+        write_trace(fresh.as_ref(), &trace, &taken, Some(path))?;
+        writeln!(
+            out,
+            "trace of {} steps written to {}",
+            taken.len(),
+            path.display()
+        )?;
+    }
+    Ok(())
+}
+
+/// `env run --actions FILE`: the actions of the file, an episode summary per episode.
+fn run_actions(a: &RunArgs, path: &std::path::Path) -> Result<()> {
+    if a.record.is_some() {
+        bail!("--record records policy episodes; with --actions use --trace");
+    }
+    let mut env = make(&a.id, &parse_pairs(&a.config)?)?;
+    let actions = read_actions(path, env.action_space().dim())?;
+    let trace = praxis_env::replay(env.as_mut(), Some(a.seed), &actions)?;
+    let mut out = std::io::stdout().lock();
+    let (mut ep, mut ret, mut len) = (0usize, 0.0, 0usize);
+    for t in trace.iter().filter(|t| t.kind == TransitionKind::Step) {
+        ret += t.reward;
+        len += 1;
+        if t.terminated || t.truncated {
+            let why = if t.truncated {
+                "time limit"
+            } else {
+                "terminated"
+            };
+            writeln!(
+                out,
+                "episode {ep}: return {ret:.4}, length {len}, ended by {why}"
+            )?;
+            (ep, ret, len) = (ep + 1, 0.0, 0);
+        }
+    }
+    if len > 0 {
+        writeln!(
+            out,
+            "episode {ep}: return {ret:.4}, length {len}, not ended (actions ran out)"
+        )?;
+    }
+    writeln!(
+        out,
+        "{} actions of {} from {}",
+        actions.len(),
+        a.id,
+        path.display()
+    )?;
+    if let Some(p) = &a.trace {
+        write_trace(env.as_ref(), &trace, &actions, Some(p))?;
     }
     Ok(())
 }
