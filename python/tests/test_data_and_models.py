@@ -98,3 +98,25 @@ def test_policy_acts_as_rl_eval(cli, tmp_path):
     assert batch.shape == (3, 2) and (np.abs(batch) <= 1).all()
     with pytest.raises(ValueError, match="columns"):
         policy.act(np.zeros((3, 5)))
+
+
+@pytest.mark.parametrize("compression", ["gzip", "lzf"])
+def test_datasets_compressed_by_h5py_train_as_the_original(cli, tmp_path, compression):
+    """A dataset rewritten by h5py with a compression filter (chunked) reads as the
+    original: the same one-epoch training, number for number."""
+    plain = tmp_path / "plain.h5"
+    praxis.generate_dataset(plain, 3000, dof=["SHOULDER", "ELBOW"], seed=2)
+    packed = tmp_path / f"{compression}.h5"
+    with h5py.File(plain, "r") as src, h5py.File(packed, "w") as dst:
+        dst.attrs.update(dict(src.attrs))
+        for name, d in src.items():
+            out = dst.create_dataset(name, data=d[...], compression=compression, chunks=True)
+            out.attrs.update(dict(d.attrs))
+    with h5py.File(packed, "r") as f:
+        assert f["joints"].compression == compression
+    runs = []
+    for path in (plain, packed):
+        out = cli("ik", "train", "--data", path, "--out", tmp_path / f"run-{path.stem}", "--epochs", 2,
+                  "--eval-targets", 20)
+        runs.append([line for line in out.stdout.splitlines() if "loss" in line or "held-out" in line])
+    assert runs[0] == runs[1] and runs[0]
