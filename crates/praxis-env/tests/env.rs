@@ -967,3 +967,37 @@ fn rollout_needs_a_reset_first() {
     let e = v.rollout(3, &TowardsGoal).unwrap_err();
     assert!(e.to_string().contains("reset"), "{e}");
 }
+
+/// Every rendering env draws its target so that a person sees it at 320 × 240: an opaque
+/// saturated green sphere of at least 150 pixels, in the first frame and after steps.
+#[test]
+fn rendered_targets_are_visible() {
+    let green = |img: &praxis_env::RgbImage| {
+        img.data
+            .chunks(3)
+            .filter(|p| p[1] as i32 > p[0] as i32 + 50 && p[1] as i32 > p[2] as i32 + 50)
+            .count()
+    };
+    for (id, config) in [
+        ("PandaTargetEnv-v0", vec!["render_mode=rgb_array"]),
+        (
+            "PandaTargetEnv-v0",
+            vec!["render_mode=rgb_array", "sim=reset-based"],
+        ),
+        ("PandaReach-v0", vec!["render_mode=rgb_array"]),
+    ] {
+        let mut env = make(id, &pairs(&config)).unwrap();
+        for seed in 0..3 {
+            env.reset(Some(seed), &ResetOptions::default()).unwrap();
+            let img = env.render().unwrap().unwrap();
+            assert_eq!((img.width, img.height), (320, 240));
+            let n = green(&img);
+            assert!(n >= 150, "{id} {config:?} seed {seed}: {n} target pixels");
+            env.step(&vec![0.0; env.action_space().dim()]).unwrap();
+            assert!(
+                green(&env.render().unwrap().unwrap()) >= 150,
+                "{id} after a step"
+            );
+        }
+    }
+}

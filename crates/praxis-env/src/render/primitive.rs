@@ -1,5 +1,12 @@
 use praxis_robot::{Frame, Geometry};
 
+/// The colour of a rendered target: opaque, saturated green, unlike the grey floor and
+/// the white and grey arm.
+pub const TARGET_COLOR: [f32; 4] = [0.1, 0.85, 0.15, 1.0];
+/// The radius of a rendered target (m): the success distance of the reach tasks, so the
+/// sphere is the region to reach (about 16 px across at 320 × 240).
+pub const TARGET_RADIUS: f64 = crate::tasks::SUCCESS_DISTANCE;
+
 /// Something to draw: a shape at a pose with a colour (alpha < 1 is translucent).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Primitive {
@@ -41,9 +48,11 @@ impl Primitive {
             let mut pose = Frame::identity();
             pose.translation = nalgebra::Vector3::from(t);
             out.push(Primitive {
-                geometry: Geometry::Sphere { radius: 0.03 },
+                geometry: Geometry::Sphere {
+                    radius: TARGET_RADIUS,
+                },
                 pose,
-                color: [0.95, 0.1, 0.1, 0.55],
+                color: TARGET_COLOR,
             });
         }
         out

@@ -403,9 +403,11 @@ impl PandaEnv {
                         }),
                 )?;
                 let target_body = scene.add_body(
-                    BodyBuilder::new(Geometry::Sphere { radius: 0.025 })
-                        .kind(BodyKind::Visual)
-                        .color([0.9, 0.1, 0.1, 0.5]),
+                    BodyBuilder::new(Geometry::Sphere {
+                        radius: crate::render::TARGET_RADIUS,
+                    })
+                    .kind(BodyKind::Visual)
+                    .color(crate::render::TARGET_COLOR),
                 )?;
                 let rest = scene.snapshot();
                 Some(Dynamic {
