@@ -679,15 +679,16 @@ fn panda_reach_renders_the_arm_and_the_goal() {
     let img = env.render().unwrap().unwrap();
     assert_eq!((img.width, img.height), (160, 120));
     let px: Vec<&[u8]> = img.data.chunks_exact(3).collect();
-    let red = px
+    // The goal is the saturated green sphere (see `rendered_targets_are_visible`).
+    let goal = px
         .iter()
-        .filter(|p| p[0] > 150 && p[1] < 90 && p[2] < 90)
+        .filter(|p| p[1] as i32 > p[0] as i32 + 50 && p[1] as i32 > p[2] as i32 + 50)
         .count();
     let white = px.iter().filter(|p| p.iter().all(|&c| c > 200)).count();
     if let Ok(dir) = std::env::var("PRAXIS_TEST_IMAGES") {
         praxis_env::render::save_png(&img, &std::path::Path::new(&dir).join("reach.png")).unwrap();
     }
-    assert!(red > 10 && white > 50, "red {red}, white {white}");
+    assert!(goal > 10 && white > 50, "goal {goal}, white {white}");
 }
 
 /// PandaReach-v0 (issue 6's `reach` preset): actions move the end effector by about 5 cm
