@@ -35,8 +35,10 @@ impl DatasetKind {
 /// What produced a dataset; stored as attributes of the HDF5 file's root group.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DatasetMeta {
-    /// The robot model's name (`robot`).
+    /// The robot (`robot`): a bundled robot's name, or the URDF file's absolute path.
     pub robot: String,
+    /// SHA-256 of the URDF the robot was loaded from (`urdf_sha256`; none when bundled).
+    pub urdf_sha256: Option<String>,
     /// The enabled joints, in column order of `joints` (`dof_names`).
     pub dof_names: Vec<String>,
     /// The link whose origin `cartesian` holds (`end_effector`).
@@ -64,6 +66,7 @@ impl DatasetMeta {
     pub fn new(robot: &str, dof_names: &[String], end_effector: &str, seed: u64) -> DatasetMeta {
         DatasetMeta {
             robot: robot.to_owned(),
+            urdf_sha256: None,
             dof_names: dof_names.to_vec(),
             end_effector: end_effector.to_owned(),
             seed,

@@ -212,12 +212,16 @@ impl Generator {
 
     /// Metadata of the file this generator writes (counts filled in by [`Generator::run`]).
     pub fn meta(&self) -> DatasetMeta {
+        let source = self.model.source();
         let mut meta = DatasetMeta::new(
-            self.model.name(),
+            &source
+                .spec()
+                .unwrap_or_else(|| self.model.name().to_owned()),
             &self.dof,
             &self.model.link(self.model.end_effector()).name,
             self.seed,
         );
+        meta.urdf_sha256 = source.sha256().map(str::to_owned);
         meta.energy_definition = self.energy.map(|e| e.definition());
         meta
     }

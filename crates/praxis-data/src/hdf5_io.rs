@@ -6,7 +6,7 @@
 //! /energy      float64 (n,)     energy from rest (J), only when computed
 //! attributes of /: robot, dof_names (string array), end_effector, seed, kind, drawn,
 //!                  pruned_floor, pruned_self_collision, energy_definition, epsilon,
-//!                  praxis_version, samples
+//!                  praxis_version, samples, urdf_sha256 (a URDF robot)
 //! ```
 //!
 //! Datasets are chunked along the sample axis and appended to as samples arrive.
@@ -190,6 +190,9 @@ impl DatasetWriter {
         if let Some(eps) = meta.epsilon {
             file.set_attr_numeric("epsilon", &eps).map_err(&err)?;
         }
+        if let Some(h) = &meta.urdf_sha256 {
+            file.set_attr_string("urdf_sha256", h).map_err(&err)?;
+        }
         file.set_attr_string("praxis_version", &meta.praxis_version)
             .map_err(&err)?;
         file.close().map_err(&err)?;
@@ -306,6 +309,7 @@ pub(crate) fn read(path: &Path) -> Result<Dataset, DataError> {
     })?;
     let meta = DatasetMeta {
         robot: text("robot")?,
+        urdf_sha256: text("urdf_sha256").ok(),
         dof_names,
         end_effector: text("end_effector")?,
         seed: number("seed")?,

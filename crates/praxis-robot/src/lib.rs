@@ -32,7 +32,8 @@ pub use self::ik::{IkError, IkSolution, IkSolver, IkSolverBuilder, IkTarget};
 pub use self::inverse_dynamics::InverseDynamics;
 pub use self::kinematics::{Frame, Jacobian, KinematicTree};
 pub use self::model::{
-    CollisionShape, Geometry, Inertial, Joint, JointKind, JointLimits, Link, Mimic, RobotModel,
+    CollisionShape, Geometry, Inertial, Joint, JointKind, JointLimits, Link, Mimic, ModelSource,
+    RobotModel, sha256_hex,
 };
 pub use self::reachable_sampler::{ReachableSampler, TARGET_HIGH, TARGET_LOW};
 pub use self::urdf::UrdfSource;

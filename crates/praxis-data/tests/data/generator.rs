@@ -156,3 +156,37 @@ fn bad_settings_are_errors() {
         })
     ));
 }
+
+/// A dataset of a URDF robot names the file (absolute) and its SHA-256, so the dataset
+/// alone says which robot made it; a bundled robot's names it.
+#[test]
+fn a_urdf_robot_dataset_records_the_file_and_its_hash() {
+    let urdf = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../praxis-robot/tests/fixtures/urdf_corpus/package_triple_slash.urdf");
+    let model = praxis_robot::RobotModel::from_urdf_file(&urdf).unwrap();
+    let path = scratch("urdf-robot").join("d.h5");
+    GeneratorBuilder::new(&model)
+        .dof(&["j1"])
+        .samples(200)
+        .build()
+        .unwrap()
+        .run(&path, |_| {})
+        .unwrap();
+    let meta = Dataset::read(&path).unwrap().meta;
+    assert_eq!(
+        std::path::PathBuf::from(&meta.robot),
+        std::fs::canonicalize(&urdf).unwrap()
+    );
+    let hash = praxis_robot::sha256_hex(&std::fs::read(&urdf).unwrap());
+    assert_eq!(meta.urdf_sha256.as_deref(), Some(hash.as_str()));
+    let path = scratch("bundled-robot").join("d.h5");
+    GeneratorBuilder::new(&bundled::panda())
+        .dof(&["SHOULDER"])
+        .samples(100)
+        .build()
+        .unwrap()
+        .run(&path, |_| {})
+        .unwrap();
+    let meta = Dataset::read(&path).unwrap().meta;
+    assert_eq!((meta.robot.as_str(), meta.urdf_sha256), ("panda", None));
+}

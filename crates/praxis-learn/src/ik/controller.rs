@@ -261,9 +261,32 @@ impl IkController {
     /// input box, output map; TOML).
     pub fn save(&self, dir: &Path) -> Result<(), IkLearnError> {
         self.net.save(dir)?;
+        let source = self.model.source();
+        let joints = (self.mask().indices().iter())
+            .map(|&i| self.model.actuated_joint(i).name.clone())
+            .collect();
+        // The range each output maps onto (the joint limits; ±π for a continuous joint).
+        let lower = self
+            .mid
+            .iter()
+            .zip(&self.half)
+            .map(|(m, h)| m - h)
+            .collect();
+        let upper = self
+            .mid
+            .iter()
+            .zip(&self.half)
+            .map(|(m, h)| m + h)
+            .collect();
         let meta = ControllerMeta {
-            robot: self.model.name().to_owned(),
+            robot: source
+                .spec()
+                .unwrap_or_else(|| self.model.name().to_owned()),
+            urdf_sha256: source.sha256().map(str::to_owned),
             dof: self.dof_names.clone(),
+            joints,
+            lower,
+            upper,
             input_low: self.input_low,
             input_high: self.input_high,
             output: self.output,
@@ -285,8 +308,20 @@ impl IkController {
         } else {
             path.to_owned()
         };
-        let meta = ControllerMeta::read(&dir.join("controller.txt"))?;
+        let file = dir.join("controller.txt");
+        let meta = ControllerMeta::read(&file)?;
         let model = praxis_robot::bundled::load(&meta.robot)?;
+        if let (Some(saved), Some(now)) = (&meta.urdf_sha256, model.source().sha256())
+            && saved != now
+        {
+            return Err(IkLearnError::BadModel {
+                path: file,
+                why: format!(
+                    "the URDF {} has changed since the model was trained (SHA-256 {now}, the model's {saved})",
+                    meta.robot
+                ),
+            });
+        }
         Self::load(&model, &dir)
     }
 
@@ -332,14 +367,25 @@ impl IkController {
     }
 }
 
-/// `controller.txt`: what a saved IK network needs beside its weights.
+/// `controller.txt`: everything a saved IK network needs beside its weights to be run
+/// anywhere: the robot's identity, the joints it drives with their limits, the input box
+/// and the output map.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 struct ControllerMeta {
     /// The robot (a bundled name or a URDF path).
     robot: String,
-    /// The enabled joints, in output order.
+    /// SHA-256 of the URDF (none for a bundled robot).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    urdf_sha256: Option<String>,
+    /// The enabled joints as given (names or aliases), in output order.
     dof: Vec<String>,
+    /// Their URDF names.
+    joints: Vec<String>,
+    /// Their lower limits (rad or m): output k maps onto [lower[k], upper[k]].
+    lower: Vec<f64>,
+    /// Their upper limits.
+    upper: Vec<f64>,
     /// The input box (mapped to [−1, 1]).
     input_low: [f64; 3],
     /// See `input_low`.
@@ -352,7 +398,11 @@ impl Default for ControllerMeta {
     fn default() -> Self {
         ControllerMeta {
             robot: "panda".into(),
+            urdf_sha256: None,
             dof: Vec::new(),
+            joints: Vec::new(),
+            lower: Vec::new(),
+            upper: Vec::new(),
             input_low: TARGET_LOW,
             input_high: TARGET_HIGH,
             output: OutputMap::Tanh,

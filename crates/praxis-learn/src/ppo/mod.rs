@@ -9,7 +9,7 @@
 
 pub use self::config::{PpoConfig, Preset};
 pub use self::evaluate::{Evaluation, evaluate};
-pub use self::policy::ActorCritic;
+pub use self::policy::{ActorCritic, POLICY_META, PolicyMeta};
 pub use self::records::{EpisodeRecord, UpdateMetrics};
 pub use self::train::{CHECKPOINT_EVERY, PpoReport, make_envs, train};
 

@@ -159,13 +159,24 @@ impl ActorCritic {
             )
         };
         let config_path = run.join("config.txt");
-        if !config_path.is_file() {
+        let meta_path = policy_dir.join(POLICY_META);
+        let config = if config_path.is_file() {
+            PpoConfig::read(&config_path)?
+        } else if meta_path.is_file() {
+            // A policy folder on its own: its env comes from policy.toml.
+            let meta: PolicyMeta = praxis_report::config_codec::read_file(&meta_path)?;
+            PpoConfig {
+                env: meta.env,
+                env_config: meta.env_config,
+                ..PpoConfig::default()
+            }
+        } else {
             return Err(PpoError::BadPolicy {
                 path: run,
-                why: "not a PPO run folder (no config.txt)".into(),
+                why: "not a PPO run folder (no config.txt) nor a policy folder (no policy.toml)"
+                    .into(),
             });
-        }
-        let config = PpoConfig::read(&config_path)?;
+        };
         Ok((config, ActorCritic::load(&policy_dir)?))
     }
 
@@ -229,5 +240,64 @@ impl ActorCritic {
             log_std,
             obs_bounds,
         })
+    }
+}
+
+/// The file of a policy folder that makes it stand alone.
+pub const POLICY_META: &str = "policy.toml";
+
+/// `policy.toml`: what a saved policy needs beside its weights to be run anywhere — its
+/// env and the spaces. The recipe: `x = (obs − mid) / half` per observation element where
+/// `obs_low` and `obs_high` are finite (`mid`, `half` their centre and half range; the
+/// element as it is otherwise), the actor MLP (`actor/`: tanh hidden layers, linear output)
+/// gives the mean action, clipped to `action_low..action_high`; σ = exp(`log_std.txt`).
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PolicyMeta {
+    /// The environment id.
+    pub env: String,
+    /// Its config pairs.
+    #[serde(with = "praxis_report::config_codec::pairs")]
+    pub env_config: Vec<(String, String)>,
+    /// The bounds the observation is scaled by (equal infinite bounds: not scaled).
+    pub obs_low: Vec<f64>,
+    /// See `obs_low`.
+    pub obs_high: Vec<f64>,
+    /// The action space's low bounds (the mean action is clipped to them).
+    pub action_low: Vec<f64>,
+    /// The action space's high bounds.
+    pub action_high: Vec<f64>,
+}
+
+impl ActorCritic {
+    /// Write `policy.toml` into the policy folder `dir` for the env `env` (`env_config`),
+    /// with the action space's bounds.
+    pub fn save_meta(
+        &self,
+        dir: &Path,
+        env: &str,
+        env_config: &[(String, String)],
+        action_low: &[f64],
+        action_high: &[f64],
+    ) -> Result<(), PpoError> {
+        let (obs_low, obs_high) = if self.obs_bounds.is_empty() {
+            (
+                vec![f64::NEG_INFINITY; self.obs_dim()],
+                vec![f64::INFINITY; self.obs_dim()],
+            )
+        } else {
+            self.obs_bounds.iter().copied().unzip()
+        };
+        let meta = PolicyMeta {
+            env: env.to_owned(),
+            env_config: env_config.to_vec(),
+            obs_low,
+            obs_high,
+            action_low: action_low.to_vec(),
+            action_high: action_high.to_vec(),
+        };
+        let text = praxis_report::config_codec::to_text(&meta)?;
+        praxis_report::write_atomic(&dir.join(POLICY_META), text.as_bytes())?;
+        Ok(())
     }
 }

@@ -226,6 +226,14 @@ fn train_on_worker(
         }
     }
     ac.save(&run.file("policy"))?;
+    let space = envs.envs()[0].action_space();
+    ac.save_meta(
+        &run.file("policy"),
+        &config.env,
+        &config.env_config,
+        space.low(),
+        space.high(),
+    )?;
     run.write_records("metrics.csv", &rows)?;
     run.write_records("episodes.csv", &episodes)?;
     plot_metrics(&run, &rows, &config.env)?;

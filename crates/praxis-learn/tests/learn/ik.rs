@@ -5,7 +5,9 @@ use std::path::PathBuf;
 
 use praxis_data::{Dataset, GeneratorBuilder};
 use praxis_learn::ik::supervised::{LossKind, Schedule, SupervisedConfig, train};
-use praxis_learn::ik::{IkController, IkLearnError, evaluate, numeric_ik, sample_targets};
+use praxis_learn::ik::{
+    IkController, IkLearnError, OutputMap, evaluate, numeric_ik, sample_targets,
+};
 use praxis_nn::Activation;
 use praxis_robot::bundled;
 
@@ -278,4 +280,133 @@ fn morphology_benchmark_writes_its_table_and_figures() {
             ..
         })
     ));
+}
+
+/// A saved IK model folder stands alone: from `weights.safetensors`, `config.json` and
+/// `controller.txt` only (no praxis, no robot model), the joint values are recomputed as
+/// the controller commands them, for both output maps and a continuous-free DoF set.
+#[test]
+fn a_model_folder_is_enough_to_run_the_network_elsewhere() {
+    let model = praxis_robot::bundled::panda();
+    let dof: Vec<String> = ["SHOULDER", "ELBOW", "WRIST"].map(String::from).to_vec();
+    for (k, output) in [OutputMap::Linear, OutputMap::Tanh].into_iter().enumerate() {
+        let c = IkController::new(&model, &dof, &[16, 8], k as u64)
+            .unwrap()
+            .with_input_box([-0.5, -0.6, 0.0], [0.7, 0.6, 1.1])
+            .with_output(output);
+        let dir = scratch(&format!("standalone-{k}"));
+        c.save(&dir).unwrap();
+        // The files alone.
+        let meta: toml::Table = std::fs::read_to_string(dir.join("controller.txt"))
+            .unwrap()
+            .parse()
+            .unwrap();
+        let cfg: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("config.json")).unwrap())
+                .unwrap();
+        let bytes = std::fs::read(dir.join("weights.safetensors")).unwrap();
+        let tensors = safetensors::SafeTensors::deserialize(&bytes).unwrap();
+        let nums = |key: &str| -> Vec<f64> {
+            meta[key]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.as_float().unwrap())
+                .collect()
+        };
+        let (low, high, lower, upper) = (
+            nums("input_low"),
+            nums("input_high"),
+            nums("lower"),
+            nums("upper"),
+        );
+        assert_eq!(meta["robot"].as_str(), Some("panda"));
+        assert_eq!(meta["joints"].as_array().unwrap().len(), 3);
+        let layers = cfg["sizes"].as_array().unwrap().len() - 1;
+        let sigmoid = cfg["hidden_activation"] == "sigmoid";
+        for t in [[0.3, -0.2, 0.4], [0.5, 0.1, 0.2], [-0.1, 0.4, 0.6]] {
+            let mut x: Vec<f64> = (0..3)
+                .map(|i| 2.0 * (t[i] - low[i]) / (high[i] - low[i]) - 1.0)
+                .collect();
+            for l in 0..layers {
+                let f = |name: &str| -> (Vec<usize>, Vec<f64>) {
+                    let v = tensors.tensor(&format!("layers.{l}.{name}")).unwrap();
+                    let data = v
+                        .data()
+                        .chunks(4)
+                        .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f64);
+                    (v.shape().to_vec(), data.collect())
+                };
+                let ((shape, w), (_, b)) = (f("weight"), f("bias"));
+                let (i, o) = (shape[0], shape[1]);
+                let mut y = b.clone();
+                for (r, xr) in x.iter().enumerate().take(i) {
+                    for c in 0..o {
+                        y[c] += xr * w[r * o + c];
+                    }
+                }
+                if l + 1 < layers {
+                    y.iter_mut().for_each(|v| {
+                        *v = if sigmoid {
+                            1.0 / (1.0 + (-*v).exp())
+                        } else {
+                            v.tanh()
+                        }
+                    });
+                }
+                x = y;
+            }
+            let q: Vec<f64> = x
+                .iter()
+                .enumerate()
+                .map(|(k, &y)| {
+                    let (mid, half) = (0.5 * (lower[k] + upper[k]), 0.5 * (upper[k] - lower[k]));
+                    match meta["output"].as_str() {
+                        Some("tanh") => mid + half * y.tanh(),
+                        _ => (mid + half * y).clamp(lower[k], upper[k]),
+                    }
+                })
+                .collect();
+            let full = c.solve(t);
+            let mine: Vec<f64> = c.mask().indices().iter().map(|&i| full[i]).collect();
+            for (a, b) in q.iter().zip(&mine) {
+                assert!(
+                    (a - b).abs() < 1e-5,
+                    "{output:?}: files {q:?} vs controller {mine:?}"
+                );
+            }
+        }
+    }
+}
+
+/// A controller of a URDF robot records the file and its SHA-256: the folder loads the
+/// robot again by itself, and a URDF changed since training is refused.
+#[test]
+fn a_urdf_robot_model_folder_names_its_file_and_hash() {
+    let dir = scratch("urdf-robot");
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = dir.join("arm.urdf");
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../praxis-robot/tests/fixtures/urdf_corpus/limit_without_velocity.urdf"
+    ))
+    .unwrap()
+    .replace(
+        r#"<limit lower="-1" upper="1"/>"#,
+        r#"<limit lower="-1" upper="1" effort="5" velocity="1"/>"#,
+    );
+    std::fs::write(&urdf, &text).unwrap();
+    let model = praxis_robot::RobotModel::from_urdf_file(&urdf).unwrap();
+    let c = IkController::new(&model, &["j1".to_owned()], &[4], 0).unwrap();
+    c.save(&dir.join("model")).unwrap();
+    let meta = std::fs::read_to_string(dir.join("model/controller.txt")).unwrap();
+    assert!(
+        meta.contains("urdf_sha256 = \"") && meta.contains("arm.urdf"),
+        "{meta}"
+    );
+    let back = IkController::load_run(&dir).unwrap();
+    assert_eq!(back.solve([0.1, 0.0, 0.3]), c.solve([0.1, 0.0, 0.3]));
+    std::fs::write(&urdf, text.replace("0.1", "0.2")).unwrap();
+    let e = IkController::load_run(&dir).unwrap_err().to_string();
+    assert!(e.contains("has changed since the model was trained"), "{e}");
 }

@@ -285,3 +285,99 @@ fn ppo_on_pitch_v0_improves_over_random_pitches() {
         trained.mean_return
     );
 }
+
+/// A policy folder stands alone: copied out of its run, it loads by itself (its env from
+/// `policy.toml`), and from its files only (no praxis) the mean action is recomputed as
+/// `rl eval` computes it.
+#[test]
+fn a_policy_folder_is_enough_to_run_the_policy_elsewhere() {
+    let dir = scratch("standalone");
+    train(&point(800, 9), &dir, false, |_| {}).unwrap();
+    let alone = scratch("standalone-copy");
+    std::fs::create_dir_all(alone.join("actor")).unwrap();
+    for f in [
+        "actor/weights.safetensors",
+        "actor/config.json",
+        "log_std.txt",
+        "policy.toml",
+    ] {
+        std::fs::copy(dir.join("policy").join(f), alone.join(f)).unwrap();
+    }
+    std::fs::create_dir_all(alone.join("critic")).unwrap();
+    for f in [
+        "critic/weights.safetensors",
+        "critic/config.json",
+        "obs_bounds.txt",
+    ] {
+        std::fs::copy(dir.join("policy").join(f), alone.join(f)).unwrap();
+    }
+    let (config, ac) = ActorCritic::load_run(&alone).unwrap();
+    assert_eq!(config.env, "PointReach-v0");
+    let meta: toml::Table = std::fs::read_to_string(alone.join("policy.toml"))
+        .unwrap()
+        .parse()
+        .unwrap();
+    let floats = |k: &str| -> Vec<f64> {
+        meta[k]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_float().unwrap())
+            .collect()
+    };
+    let (lo, hi, alo, ahi) = (
+        floats("obs_low"),
+        floats("obs_high"),
+        floats("action_low"),
+        floats("action_high"),
+    );
+    let bytes = std::fs::read(alone.join("actor/weights.safetensors")).unwrap();
+    let tensors = safetensors::SafeTensors::deserialize(&bytes).unwrap();
+    let layers = tensors.names().len() / 2;
+    let mut env = praxis_env::make("PointReach-v0", &[]).unwrap();
+    let (obs, _) = env.reset(Some(3), &Default::default()).unwrap();
+    let mut x: Vec<f64> = obs
+        .iter()
+        .enumerate()
+        .map(|(i, &o)| {
+            if lo[i].is_finite() && hi[i].is_finite() && hi[i] > lo[i] {
+                (o - 0.5 * (lo[i] + hi[i])) / (0.5 * (hi[i] - lo[i]))
+            } else {
+                o
+            }
+        })
+        .collect();
+    for l in 0..layers {
+        let t = |name: &str| {
+            let v = tensors.tensor(&format!("layers.{l}.{name}")).unwrap();
+            let d: Vec<f64> = v
+                .data()
+                .chunks(4)
+                .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f64)
+                .collect();
+            (v.shape().to_vec(), d)
+        };
+        let ((shape, w), (_, b)) = (t("weight"), t("bias"));
+        let mut y = b;
+        for (r, xr) in x.iter().enumerate() {
+            for c in 0..shape[1] {
+                y[c] += xr * w[r * shape[1] + c];
+            }
+        }
+        if l + 1 < layers {
+            y.iter_mut().for_each(|v| *v = v.tanh());
+        }
+        x = y;
+    }
+    let mine: Vec<f64> = x
+        .iter()
+        .enumerate()
+        .map(|(k, a)| a.clamp(alo[k], ahi[k]))
+        .collect();
+    let theirs = env
+        .action_space()
+        .clip(&ac.means(&ac.encode(&obs), &mut praxis_nn::Workspace::default()));
+    for (a, b) in mine.iter().zip(&theirs) {
+        assert!((a - b).abs() < 1e-5, "files {mine:?} vs policy {theirs:?}");
+    }
+}

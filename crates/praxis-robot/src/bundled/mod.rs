@@ -85,6 +85,7 @@ fn build_panda() -> Result<RobotModel, Box<dyn std::error::Error>> {
     }
     m.set_rest_pose(&PANDA_REST)?;
     m.set_end_effector("panda_grasptarget")?;
+    m.source = crate::ModelSource::Bundled("panda".into());
     Ok(m)
 }
 
@@ -110,6 +111,7 @@ fn build_pitcher() -> Result<RobotModel, Box<dyn std::error::Error>> {
     }
     m.set_rest_pose(&PITCHER_REST)?;
     m.set_end_effector("pitcher_ball_seat")?;
+    m.source = crate::ModelSource::Bundled("pitcher".into());
     Ok(m)
 }
 

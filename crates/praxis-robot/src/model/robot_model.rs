@@ -16,12 +16,18 @@ pub struct RobotModel {
     pub(crate) rest: Vec<f64>,
     pub(crate) allowed_contacts: Vec<(LinkId, LinkId)>,
     pub(crate) end_effector: LinkId,
+    pub(crate) source: super::ModelSource,
 }
 
 impl RobotModel {
     /// The robot's name from the URDF.
     pub fn name(&self) -> &str {
         &self.name
+    }
+
+    /// Where the model came from (bundled name, or URDF file and content hash).
+    pub fn source(&self) -> &super::ModelSource {
+        &self.source
     }
 
     /// All links, parents first; `links()[id.index()]` is the link of `id`.

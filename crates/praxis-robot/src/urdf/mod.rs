@@ -57,11 +57,16 @@ impl RobotModel {
                 }
             })
             .map(|p| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf()));
-        RobotModel::from_urdf_with_warnings(&UrdfSource {
+        let (mut model, warnings) = RobotModel::from_urdf_with_warnings(&UrdfSource {
             text: &text,
             name: path.display().to_string(),
             base_dir,
-        })
+        })?;
+        model.source = crate::ModelSource::UrdfFile {
+            path: std::fs::canonicalize(path).unwrap_or_else(|_| path.to_owned()),
+            sha256: crate::sha256_hex(text.as_bytes()),
+        };
+        Ok((model, warnings))
     }
 
     /// Load a robot from URDF text.
@@ -74,6 +79,7 @@ impl RobotModel {
         src: &UrdfSource<'_>,
     ) -> Result<(RobotModel, Vec<UrdfWarning>), ModelError> {
         // What PyBullet tolerates is repaired first (lines kept in place).
+        let text_as_given = src.text;
         let (text, warnings) = lenient::repair(src.text, &src.name)?;
         let src = &UrdfSource {
             text: &text,
@@ -98,12 +104,21 @@ impl RobotModel {
             source_name: src.name.clone(),
             message: e.to_string(),
         })?;
-        Ok((Builder { src }.build(&robot)?, warnings))
+        Ok((
+            Builder {
+                src,
+                original: text_as_given,
+            }
+            .build(&robot)?,
+            warnings,
+        ))
     }
 }
 
 struct Builder<'s, 'a> {
     src: &'s UrdfSource<'a>,
+    /// The text as given (before the repairs), whose hash identifies the model.
+    original: &'s str,
 }
 
 impl Builder<'_, '_> {
@@ -326,6 +341,9 @@ impl Builder<'_, '_> {
             rest,
             allowed_contacts: Vec::new(),
             end_effector,
+            source: crate::ModelSource::UrdfText {
+                sha256: crate::sha256_hex(self.original.as_bytes()),
+            },
         })
     }
 
