@@ -44,6 +44,15 @@ pub enum ModelError {
         /// The parser's message.
         message: String,
     },
+    /// An element lacks a required attribute or child, or an attribute is not the number(s)
+    /// URDF wants.
+    #[error("{at}: {why}")]
+    Schema {
+        /// Where.
+        at: SourceLocation,
+        /// What is wrong.
+        why: String,
+    },
     /// The model has no links at all.
     #[error("{source_name}: the robot has no links")]
     NoLinks {

@@ -1029,18 +1029,41 @@ fn urdf_corpus_loads_what_pybullet_loads() {
         );
     }
     // Refused, naming file, line and element.
-    for (file, line, phrase) in [
-        ("lower_above_upper.urdf", 8, "above the upper limit"),
-        ("spherical_joint.urdf", 8, "spherical"),
-        ("floating_joint.urdf", 8, "floating"),
-        ("planar_joint.urdf", 8, "planar"),
-        ("unknown_joint_type.urdf", 8, "'weird'"),
+    for (file, line, element, phrase) in [
+        (
+            "lower_above_upper.urdf",
+            8,
+            "joint 'j1'",
+            "above the upper limit",
+        ),
+        ("spherical_joint.urdf", 8, "joint 'j1'", "spherical"),
+        ("floating_joint.urdf", 8, "joint 'j1'", "floating"),
+        ("planar_joint.urdf", 8, "joint 'j1'", "planar"),
+        ("unknown_joint_type.urdf", 8, "joint 'j1'", "'weird'"),
+        (
+            "link_without_name.urdf",
+            5,
+            "<link> in robot 'corpus'",
+            "lacks the attribute 'name'",
+        ),
+        (
+            "bad_number.urdf",
+            6,
+            "<cylinder> in link 'arm'",
+            "radius=\"wide\" is not 1 number",
+        ),
+        (
+            "joint_without_child.urdf",
+            8,
+            "joint 'j1'",
+            "no <child> element",
+        ),
     ] {
         let e = RobotModel::from_urdf_file(dir.join(file))
             .unwrap_err()
             .to_string();
         assert!(
-            e.contains(&format!("{file}:{line}: joint 'j1'")) && e.contains(phrase),
+            e.contains(&format!("{file}:{line}: {element}")) && e.contains(phrase),
             "{file}: {e}"
         );
     }

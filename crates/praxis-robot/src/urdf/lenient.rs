@@ -197,6 +197,9 @@ pub(crate) fn repair(text: &str, source: &str) -> Result<(String, Vec<UrdfWarnin
                 vector(&mut r, node, attr);
             }
         }
+        if in_model(node) {
+            schema(&r, node)?;
+        }
     }
     let (out, mut warnings) = r.apply();
     warnings.sort_by_key(|w| w.at.line);
@@ -291,4 +294,112 @@ fn visual(r: &mut Repair, node: Node) {
         r.warn(node, format!("visual with {f} dropped"));
     }
     r.blank(node.range());
+}
+
+/// Required attributes of the URDF elements praxis reads (visuals are dropped unread).
+const REQUIRED: [(&str, &[&str]); 12] = [
+    ("link", &["name"]),
+    ("joint", &["name", "type"]),
+    ("parent", &["link"]),
+    ("child", &["link"]),
+    ("box", &["size"]),
+    ("cylinder", &["radius", "length"]),
+    ("capsule", &["radius", "length"]),
+    ("sphere", &["radius"]),
+    ("mesh", &["filename"]),
+    ("mass", &["value"]),
+    ("inertia", &["ixx", "ixy", "ixz", "iyy", "iyz", "izz"]),
+    ("mimic", &["joint"]),
+];
+
+/// Attributes that hold numbers, and how many.
+const NUMERIC: [(&str, usize); 20] = [
+    ("xyz", 3),
+    ("rpy", 3),
+    ("scale", 3),
+    ("size", 3),
+    ("radius", 1),
+    ("length", 1),
+    ("value", 1),
+    ("ixx", 1),
+    ("ixy", 1),
+    ("ixz", 1),
+    ("iyy", 1),
+    ("iyz", 1),
+    ("izz", 1),
+    ("lower", 1),
+    ("upper", 1),
+    ("effort", 1),
+    ("velocity", 1),
+    ("multiplier", 1),
+    ("offset", 1),
+    ("damping", 1),
+];
+
+/// What the schema parser would refuse without saying where: refused here with the line.
+fn schema(r: &Repair, node: Node) -> Result<(), ModelError> {
+    let tag = node.tag_name().name();
+    let bad = |why: String| ModelError::Schema {
+        at: r.at(node, node.range().start),
+        why,
+    };
+    if let Some((_, attrs)) = REQUIRED.iter().find(|(t, _)| *t == tag) {
+        // `<limit>`'s effort and velocity are filled in by the repair; `mass`/`inertia`
+        // only inside `<inertial>`; `parent`/`child` only inside a joint.
+        let applies = match tag {
+            "parent" | "child" => node.parent().is_some_and(|p| p.has_tag_name("joint")),
+            "mass" | "inertia" => node.parent().is_some_and(|p| p.has_tag_name("inertial")),
+            _ => true,
+        };
+        if applies && let Some(missing) = attrs.iter().find(|a| node.attribute(**a).is_none()) {
+            return Err(bad(format!("<{tag}> lacks the attribute '{missing}'")));
+        }
+    }
+    if tag == "joint" && node.parent().is_some_and(|p| p.has_tag_name("robot")) {
+        for child in ["parent", "child"] {
+            if !node.children().any(|c| c.has_tag_name(child)) {
+                return Err(bad(format!("the joint has no <{child}> element")));
+            }
+        }
+    }
+    if tag == "collision" && !node.children().any(|c| c.has_tag_name("geometry")) {
+        return Err(bad("<collision> without <geometry>".into()));
+    }
+    for attr in node.attributes() {
+        let Some((_, n)) = NUMERIC.iter().find(|(a, _)| *a == attr.name()) else {
+            continue;
+        };
+        // A joint's `type` or a link's `name` are not numbers; only these attributes are.
+        let parts: Vec<&str> = attr
+            .value()
+            .split(|c: char| c.is_whitespace() || c == ',')
+            .filter(|s| !s.is_empty())
+            .collect();
+        if parts.len() < *n || parts.iter().take(*n).any(|p| p.parse::<f64>().is_err()) {
+            return Err(bad(format!(
+                "{}=\"{}\" is not {} number{}",
+                attr.name(),
+                attr.value(),
+                n,
+                if *n == 1 { "" } else { "s" }
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Whether `node` is part of a link or joint that praxis reads (not a visual, not a
+/// simulator's or controller's extension such as `<gazebo>` or `<ros2_control>`).
+fn in_model(node: Node) -> bool {
+    let mut owner = false;
+    for a in node.ancestors().filter(Node::is_element) {
+        match a.tag_name().name() {
+            "visual" | "gazebo" | "transmission" | "ros2_control" | "plugin" => return false,
+            "link" | "joint" if a.parent().is_some_and(|p| p.has_tag_name("robot")) => {
+                owner = true;
+            }
+            _ => {}
+        }
+    }
+    owner
 }
