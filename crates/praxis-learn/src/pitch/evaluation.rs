@@ -153,9 +153,15 @@ pub fn read_targets(path: &Path) -> Result<Vec<[f64; 2]>, PitchError> {
         why: e.to_string(),
     })?;
     let mut out = Vec::new();
-    for (i, line) in text.lines().enumerate().skip(1) {
+    let mut first = true;
+    for (i, line) in text.lines().enumerate() {
         let line = line.trim();
         if line.is_empty() {
+            continue;
+        }
+        // The header rule: the first row is a header when one of its cells is not a
+        // number (so a file without a header loses no target).
+        if std::mem::take(&mut first) && line.split(',').any(|c| c.trim().parse::<f64>().is_err()) {
             continue;
         }
         let bad = |why: String| PitchError::BadTargets {
@@ -164,7 +170,7 @@ pub fn read_targets(path: &Path) -> Result<Vec<[f64; 2]>, PitchError> {
             why,
         };
         let cells: Vec<&str> = line.split(',').map(str::trim).collect();
-        if cells.len() < 2 {
+        if cells.len() != 2 {
             return Err(bad(format!("expected 'x,y', got '{line}'")));
         }
         let mut xy = [0.0; 2];

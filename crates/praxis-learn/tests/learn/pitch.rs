@@ -166,6 +166,12 @@ fn targets_files_are_checked() {
     assert_eq!(read_targets(&path).unwrap(), vec![[0.5, 0.5], [0.1, 0.9]]);
     std::fs::write(&path, "x,y\n").unwrap();
     assert!(read_targets(&path).is_err());
+    // Without a header every row is a target (none dropped); three columns are refused.
+    std::fs::write(&path, "0.5,0.5\n0.1,0.9\n").unwrap();
+    assert_eq!(read_targets(&path).unwrap(), vec![[0.5, 0.5], [0.1, 0.9]]);
+    std::fs::write(&path, "x,y\n0.5,0.5,0.3\n").unwrap();
+    let e = read_targets(&path).unwrap_err().to_string();
+    assert!(e.contains(":2:"), "{e}");
     let _ = std::fs::remove_file(path);
 }
 

@@ -20,7 +20,7 @@ pub enum PitchCommand {
     Train(TrainArgs),
     /// The final test of a trained System 1: one pitch at each of the nine boards.
     Test(ModelArgs),
-    /// Pitch at any list of targets (CSV `x,y` in square coordinates, header row).
+    /// Pitch at any list of targets (CSV `x,y` in square coordinates, optional header row).
     Eval(EvalArgs),
     /// Print a run's summary and redraw its figures from its CSVs.
     Report(ReportArgs),
@@ -61,7 +61,8 @@ pub struct EvalArgs {
     /// The model and the noise seed.
     #[command(flatten)]
     pub model: ModelArgs,
-    /// CSV of targets: a header row, then `x,y` per line (square coordinates, [0, 1]²).
+    /// CSV of targets: `x,y` per line (square coordinates, [0, 1]²), after an optional
+    /// header row (a first row with a cell that is not a number).
     #[arg(long)]
     pub targets: PathBuf,
     /// A pitch hits when it lands within this distance of its target (square units;
