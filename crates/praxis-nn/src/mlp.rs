@@ -366,7 +366,7 @@ impl Mlp {
             path: path.clone(),
             why: e.to_string(),
         })?;
-        write_atomic(&path, &data)?;
+        write_atomic(&path, &canonical_header(data))?;
         let config = format!(
             "{{\n  \"format\": \"praxis-mlp-v1\",\n  \"sizes\": [{}],\n  \"hidden_activation\": \"{}\",\n  \"output_activation\": \"{}\",\n  \"num_params\": {}\n}}\n",
             self.sizes
@@ -457,4 +457,38 @@ fn write_atomic(path: &Path, data: &[u8]) -> Result<(), NnError> {
     };
     std::fs::write(&tmp, data).map_err(io)?;
     std::fs::rename(&tmp, path).map_err(io)
+}
+
+/// The safetensors bytes with the header's `__metadata__` keys in sorted order: the crate
+/// writes them in a `HashMap`'s random order, so identical networks would give different
+/// files. The header keeps its length (the same JSON, reordered), so the offsets hold.
+fn canonical_header(mut data: Vec<u8>) -> Vec<u8> {
+    let Some(n) = data
+        .get(..8)
+        .and_then(|b| b.try_into().ok())
+        .map(|b: [u8; 8]| u64::from_le_bytes(b) as usize)
+    else {
+        return data;
+    };
+    let Some(Ok(text)) = data.get(8..8 + n).map(std::str::from_utf8) else {
+        return data;
+    };
+    let Ok(mut header) = serde_json::from_str::<serde_json::Value>(text.trim_end()) else {
+        return data;
+    };
+    if let Some(serde_json::Value::Object(meta)) = header.get_mut("__metadata__") {
+        let mut entries: Vec<(String, serde_json::Value)> =
+            std::mem::take(meta).into_iter().collect();
+        entries.sort_by(|a, b| a.0.cmp(&b.0));
+        meta.extend(entries);
+    }
+    let Ok(sorted) = serde_json::to_string(&header) else {
+        return data;
+    };
+    if sorted.len() <= n {
+        let mut bytes = sorted.into_bytes();
+        bytes.resize(n, b' ');
+        data[8..8 + n].copy_from_slice(&bytes);
+    }
+    data
 }

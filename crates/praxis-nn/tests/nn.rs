@@ -244,3 +244,25 @@ fn orthogonal_init_is_semi_orthogonal_and_seeded() {
         offset += i * o + o;
     }
 }
+
+/// The same network saved twice gives the same bytes (the safetensors header's metadata
+/// keys in a fixed order), and the file still loads and reads in the safetensors crate.
+#[test]
+fn saved_weights_are_byte_reproducible() {
+    let net = Mlp::new(&[3, 8, 2], Activation::Tanh, Activation::Identity, 5);
+    let base = std::env::temp_dir().join(format!("praxis-nn-repro-{}", std::process::id()));
+    let mut files = Vec::new();
+    for k in 0..8 {
+        let dir = base.join(k.to_string());
+        net.save(&dir).unwrap();
+        files.push(std::fs::read(dir.join("weights.safetensors")).unwrap());
+        assert_eq!(Mlp::load(&dir).unwrap().params(), net.params());
+    }
+    assert!(
+        files.windows(2).all(|w| w[0] == w[1]),
+        "the saved bytes differ between saves"
+    );
+    let t = safetensors::SafeTensors::deserialize(&files[0]).unwrap();
+    assert_eq!(t.tensor("layers.1.bias").unwrap().shape(), &[2]);
+    let _ = std::fs::remove_dir_all(base);
+}

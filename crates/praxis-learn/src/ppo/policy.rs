@@ -141,6 +141,12 @@ impl ActorCritic {
     /// `config.txt`). A run folder without `policy/` (still training, or stopped early) is
     /// an error that points at its checkpoint.
     pub fn load_run(path: &Path) -> Result<(PpoConfig, ActorCritic), PpoError> {
+        if !path.exists() {
+            return Err(PpoError::BadPolicy {
+                path: path.to_owned(),
+                why: "no such file or folder".into(),
+            });
+        }
         let (run, policy_dir) = if path.join("policy").is_dir() {
             (path.to_owned(), path.join("policy"))
         } else if path.join("config.txt").is_file() {
