@@ -779,6 +779,13 @@ fn issue_6_rl_train_eval_resume_and_errors() {
     let o = praxis(&["rl", "eval", "--policy", dir.join("nope").to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
+        stderr(&o).contains("nope: no such file or folder"),
+        "{}",
+        stderr(&o)
+    );
+    let o = praxis(&["rl", "eval", "--policy", dir.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
         stderr(&o).contains("not a PPO run folder"),
         "{}",
         stderr(&o)
@@ -1040,4 +1047,30 @@ fn env_run_trace_and_actions_round_trip() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stdout(&o).contains("episode 1:"), "{}", stdout(&o));
     assert_eq!(std::fs::read_to_string(&second).unwrap(), text);
+}
+
+/// Off a terminal (here: a pipe) long work reports in plain lines instead of a bar: at
+/// least the final state, with the count and the unit.
+#[test]
+fn progress_off_a_terminal_is_plain_lines() {
+    let out = std::env::temp_dir().join(format!("praxis-cli-progress-{}.h5", std::process::id()));
+    let _ = std::fs::remove_file(&out);
+    let o = praxis(&[
+        "dataset",
+        "generate",
+        "--dof",
+        "SHOULDER",
+        "--samples",
+        "3000",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("3000/3000 samples") && err.contains("(done)"),
+        "{err}"
+    );
+    assert!(!err.contains('\u{1b}'), "no terminal escapes: {err:?}");
+    let _ = std::fs::remove_file(&out);
 }

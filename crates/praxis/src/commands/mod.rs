@@ -47,8 +47,111 @@ pub fn write_json_figures(path: &std::path::Path, figures: &[(&str, f64)]) -> an
     Ok(())
 }
 
-/// A progress bar on stderr that stays hidden when stderr is not a terminal.
-pub fn progress_bar(len: u64, unit: &str) -> indicatif::ProgressBar {
+/// Seconds between the plain progress lines printed when stderr is not a terminal.
+const PLAIN_EVERY_SECONDS: u64 = 10;
+
+/// Progress on stderr: a bar (or spinner) on a terminal; elsewhere (nohup, CI, a
+/// notebook) a plain line every ten seconds, as SB3's logger prints, and one at the end.
+pub struct Progress {
+    bar: indicatif::ProgressBar,
+    plain: Option<std::sync::Mutex<Plain>>,
+}
+
+/// The state of the plain lines.
+struct Plain {
+    len: Option<u64>,
+    unit: String,
+    position: u64,
+    message: String,
+    started: std::time::Instant,
+    printed: std::time::Instant,
+}
+
+impl Plain {
+    fn line(&self) -> String {
+        let secs = self.started.elapsed().as_secs();
+        let done = match self.len {
+            Some(len) => format!("{}/{len} {}", self.position, self.unit),
+            None => String::new(),
+        };
+        format!(
+            "[{:02}:{:02}] {done} {}",
+            secs / 60,
+            secs % 60,
+            self.message
+        )
+        .trim()
+        .to_owned()
+    }
+}
+
+impl Progress {
+    fn new(bar: indicatif::ProgressBar, len: Option<u64>, unit: &str) -> Progress {
+        use std::io::IsTerminal;
+        let plain = (!std::io::stderr().is_terminal()).then(|| {
+            let now = std::time::Instant::now();
+            std::sync::Mutex::new(Plain {
+                len,
+                unit: unit.to_owned(),
+                position: 0,
+                message: String::new(),
+                started: now,
+                printed: now,
+            })
+        });
+        Progress { bar, plain }
+    }
+
+    fn update(&self, f: impl FnOnce(&mut Plain)) {
+        if let Some(p) = &self.plain
+            && let Ok(mut p) = p.lock()
+        {
+            f(&mut p);
+            if p.printed.elapsed().as_secs() >= PLAIN_EVERY_SECONDS {
+                p.printed = std::time::Instant::now();
+                eprintln!("{}", p.line());
+            }
+        }
+    }
+
+    /// Set the position (of the bar's length).
+    pub fn set_position(&self, pos: u64) {
+        self.bar.set_position(pos);
+        self.update(|p| p.position = pos);
+    }
+
+    /// Advance by `n`.
+    pub fn inc(&self, n: u64) {
+        self.bar.inc(n);
+        self.update(|p| p.position += n);
+    }
+
+    /// Set the message after the bar.
+    pub fn set_message(&self, msg: impl Into<String>) {
+        let msg = msg.into();
+        self.update(|p| p.message = msg.clone());
+        self.bar.set_message(msg);
+    }
+
+    /// Redraw a spinner.
+    pub fn tick(&self) {
+        self.bar.tick();
+        self.update(|_| {});
+    }
+
+    /// Remove the bar; off a terminal, print the last state once.
+    pub fn finish_and_clear(&self) {
+        self.bar.finish_and_clear();
+        if let Some(p) = &self.plain
+            && let Ok(p) = p.lock()
+        {
+            eprintln!("{} (done)", p.line());
+        }
+    }
+}
+
+/// A progress bar of `len` `unit`s on stderr (plain lines off a terminal).
+pub fn progress_bar(len: u64, unit: &str) -> Progress {
     let bar = indicatif::ProgressBar::with_draw_target(
         Some(len),
         indicatif::ProgressDrawTarget::stderr(),
@@ -58,15 +161,15 @@ pub fn progress_bar(len: u64, unit: &str) -> indicatif::ProgressBar {
     ))
     .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
     bar.set_style(style);
-    bar
+    Progress::new(bar, Some(len), unit)
 }
 
-/// A spinner on stderr for work of unknown length; hidden when stderr is not a terminal.
-pub fn spinner() -> indicatif::ProgressBar {
+/// A spinner on stderr for work of unknown length (plain lines off a terminal).
+pub fn spinner() -> Progress {
     let bar =
         indicatif::ProgressBar::with_draw_target(None, indicatif::ProgressDrawTarget::stderr());
     let style = indicatif::ProgressStyle::with_template("{spinner} {elapsed} {msg}")
         .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner());
     bar.set_style(style);
-    bar
+    Progress::new(bar, None, "")
 }
