@@ -77,10 +77,23 @@ fn main() -> ExitCode {
         // A closed stdout (`praxis robot fk … | head`) ends the command quietly.
         Err(err) if is_broken_pipe(&err) => ExitCode::SUCCESS,
         Err(err) => {
-            eprintln!("error: {err:#}");
+            eprintln!("error: {}", message(&err));
             ExitCode::from(commands::exit_code(&err))
         }
     }
+}
+
+/// The error and its causes, `a: b: c`, each cause once: library errors already name their
+/// source in their message (`path: File exists`), so a cause the message holds is skipped.
+fn message(err: &anyhow::Error) -> String {
+    let mut msg = err.to_string();
+    for cause in err.chain().skip(1) {
+        let c = cause.to_string();
+        if !msg.contains(&c) {
+            msg = format!("{msg}: {c}");
+        }
+    }
+    msg
 }
 
 fn is_broken_pipe(err: &anyhow::Error) -> bool {

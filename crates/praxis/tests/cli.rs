@@ -1074,3 +1074,21 @@ fn progress_off_a_terminal_is_plain_lines() {
     assert!(!err.contains('\u{1b}'), "no terminal escapes: {err:?}");
     let _ = std::fs::remove_file(&out);
 }
+
+/// An OS error is printed once, not once per level of the error chain.
+#[test]
+fn os_errors_are_printed_once() {
+    let file = temp_file("not-a-folder", "x");
+    let o = praxis(&[
+        "blackbox",
+        "train",
+        "--episodes",
+        "1",
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert_eq!(err.matches("os error").count(), 1, "{err}");
+    assert!(err.contains("not-a-folder"), "{err}");
+}
