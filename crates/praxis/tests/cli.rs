@@ -1092,3 +1092,53 @@ fn os_errors_are_printed_once() {
     assert_eq!(err.matches("os error").count(), 1, "{err}");
     assert!(err.contains("not-a-folder"), "{err}");
 }
+
+/// `blackbox train --budget-seconds` alone governs the run (the default episode count
+/// does not cut it short); with both, the first reached ends it and the output says which;
+/// NaN, negative or zero limits are refused naming the key.
+#[test]
+fn blackbox_budgets_mean_what_they_say() {
+    let dir = std::env::temp_dir().join(format!("praxis-cli-budget-{}", std::process::id()));
+    let run = |args: &[&str], out: &str| {
+        let mut all = vec![
+            "blackbox",
+            "train",
+            "--dof",
+            "SHOULDER",
+            "--hidden",
+            "4",
+            "--eval-targets",
+            "20",
+        ];
+        all.extend_from_slice(args);
+        let out = dir.join(out);
+        all.extend(["--out", out.to_str().unwrap()]);
+        (praxis(&all), out)
+    };
+    let (o, out) = run(&["--budget-seconds", "1"], "budget");
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("stopped by the wall-clock budget (1 s)"),
+        "{}",
+        stdout(&o)
+    );
+    let config = std::fs::read_to_string(out.join("config.txt")).unwrap();
+    assert!(config.contains("episodes = 4294967295"), "{config}");
+    let (o, _) = run(&["--budget-seconds", "100", "--episodes", "3"], "both");
+    assert!(
+        stdout(&o).contains("stopped by the episode count (3)"),
+        "{}",
+        stdout(&o)
+    );
+    for (arg, key) in [
+        ("--budget-seconds=nan", "budget_seconds"),
+        ("--budget-seconds=-5", "budget_seconds"),
+        ("--crash-penalty=nan", "crash_penalty"),
+        ("--targets-per-episode=0", "targets_per_episode"),
+        ("--episodes=0", "episodes"),
+    ] {
+        let (o, _) = run(&[arg], "bad");
+        assert_eq!(o.status.code(), Some(2), "{arg}");
+        assert!(stderr(&o).contains(key), "{arg}: {}", stderr(&o));
+    }
+}

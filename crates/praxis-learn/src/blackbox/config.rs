@@ -115,3 +115,64 @@ impl Default for BlackboxConfig {
         }
     }
 }
+
+impl BlackboxConfig {
+    /// Check every value; the error names the first bad field.
+    pub fn check(&self) -> Result<(), super::BlackboxError> {
+        let bad = |field: &'static str, why: &str| {
+            Err(super::BlackboxError::Config {
+                field,
+                why: why.into(),
+            })
+        };
+        for (field, v) in [
+            ("targets_per_episode", self.targets_per_episode),
+            ("episodes", self.episodes),
+            ("es_pairs", self.es_pairs),
+            ("eval_targets", self.eval_targets),
+        ] {
+            if v == 0 {
+                return bad(field, "must be at least 1");
+            }
+        }
+        if self.population == Some(0) {
+            return bad("population", "must be at least 1");
+        }
+        if let Some(b) = self.budget_seconds
+            && !(b.is_finite() && b > 0.0)
+        {
+            return bad("budget_seconds", "must be a positive number of seconds");
+        }
+        for (field, v) in [
+            ("es_sigma", self.es_sigma),
+            ("es_learning_rate", self.es_learning_rate),
+            ("pso_max_velocity", self.pso_max_velocity),
+            ("pso_inertia_decay", self.pso_inertia_decay),
+            ("weight_bound", self.weight_bound),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return bad(field, "must be a positive number");
+            }
+        }
+        for (field, v) in [
+            ("crash_penalty", self.crash_penalty),
+            ("es_learning_rate_final", self.es_learning_rate_final),
+            ("pso_inertia", self.pso_inertia),
+            ("pso_start_spread", self.pso_start_spread),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return bad(field, "must be a number ≥ 0");
+            }
+        }
+        if self.hidden.is_empty() || self.hidden.contains(&0) {
+            return bad("hidden", "needs at least one positive layer size");
+        }
+        if self.seed > i64::MAX as u64 {
+            return bad(
+                "seed",
+                "must be below 2^63 (config.txt stores it as a TOML integer)",
+            );
+        }
+        Ok(())
+    }
+}

@@ -37,12 +37,7 @@ pub fn train(
     out: &Path,
     mut on_generation: impl FnMut(usize, usize, f64),
 ) -> Result<TrainReport, BlackboxError> {
-    if config.targets_per_episode == 0 || config.episodes == 0 {
-        return Err(BlackboxError::Config {
-            field: "targets_per_episode/episodes",
-            why: "must be positive".into(),
-        });
-    }
+    config.check()?;
     let model = bundled::panda();
     let mut controller = IkController::new(&model, &config.dof, &config.hidden, config.seed)?;
     // The folder is made only once the configuration has been accepted.

@@ -185,6 +185,22 @@ impl SupervisedConfig {
         if !(self.rest_weight >= 0.0 && self.rest_weight.is_finite()) {
             return bad("rest_weight", "must be ≥ 0");
         }
+        if self.eval_targets == 0 {
+            return bad("eval_targets", "must be at least 1");
+        }
+        if let Some(b) = self.budget_seconds
+            && !(b.is_finite() && b > 0.0)
+        {
+            return bad("budget_seconds", "must be a positive number of seconds");
+        }
+        for (field, v) in [
+            ("plateau_delta", self.plateau_delta),
+            ("min_learning_rate", self.min_learning_rate),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return bad(field, "must be a number ≥ 0");
+            }
+        }
         Ok(())
     }
 }

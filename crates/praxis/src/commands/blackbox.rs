@@ -18,6 +18,10 @@ pub enum BlackboxCommand {
     Eval(EvalArgs),
 }
 
+/// The episode limit of a run governed by `--budget-seconds` alone (a count no budget
+/// reaches; TOML-representable for `config.txt`).
+const EPISODES_UNTIL_BUDGET: usize = u32::MAX as usize;
+
 /// Arguments of `blackbox train`: `BlackboxConfig`'s fields and the run folder.
 #[derive(Debug, Args)]
 pub struct TrainArgs {
@@ -51,7 +55,15 @@ pub fn run(cmd: BlackboxCommand) -> Result<()> {
 }
 
 fn train(a: TrainArgs) -> Result<()> {
-    let config = a.hp.config()?;
+    let mut config = a.hp.config()?;
+    // A wall-clock budget given alone governs the run: the default episode count does not
+    // cut it short. With both, the first reached ends it.
+    let given = a.hp.given();
+    let budget_only =
+        given.iter().any(|f| f == "--budget-seconds") && !given.iter().any(|f| f == "--episodes");
+    if budget_only {
+        config.episodes = EPISODES_UNTIL_BUDGET;
+    }
     let out = a.out.unwrap_or_else(|| {
         PathBuf::from(format!(
             "runs/blackbox-{}-{}-seed{}",
@@ -60,7 +72,11 @@ fn train(a: TrainArgs) -> Result<()> {
             config.seed
         ))
     });
-    let bar = super::progress_bar(config.episodes as u64, "episodes");
+    let bar = if budget_only {
+        super::spinner()
+    } else {
+        super::progress_bar(config.episodes as u64, "episodes")
+    };
     let report = blackbox::train(&config, &out, |_, _, loss| {
         bar.set_message(format!("loss {loss:.4} m"));
         bar.inc(1);
@@ -79,6 +95,11 @@ fn train(a: TrainArgs) -> Result<()> {
         "{} episodes, {} evaluations in {:.1} s",
         report.generations, report.evaluations, report.seconds
     )?;
+    let stopped_by = match config.budget_seconds {
+        Some(b) if report.generations < config.episodes => format!("the wall-clock budget ({b} s)"),
+        _ => format!("the episode count ({})", config.episodes),
+    };
+    writeln!(o, "stopped by {stopped_by}")?;
     writeln!(o, "trained:        {}", report.trained)?;
     writeln!(o, "random weights: {}", report.random)?;
     writeln!(o, "run folder: {}", out.display())?;
