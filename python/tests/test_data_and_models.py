@@ -73,8 +73,10 @@ def test_ik_controller_loads_and_solves_as_the_cli(cli, ik_run):
 def test_loading_errors(tmp_path):
     with pytest.raises(praxis.PraxisError, match="not a trained IK model"):
         praxis.load_ik_controller(tmp_path)
-    with pytest.raises(praxis.PraxisError, match="not a PPO run folder"):
+    with pytest.raises(praxis.PraxisError, match="nope: no such file or folder"):
         praxis.load_policy(tmp_path / "nope")
+    with pytest.raises(praxis.PraxisError, match="not a PPO run folder"):
+        praxis.load_policy(tmp_path)
 
 
 def test_policy_acts_as_rl_eval(cli, tmp_path):
