@@ -122,3 +122,22 @@ def test_datasets_compressed_by_h5py_train_as_the_original(cli, tmp_path, compre
                   "--eval-targets", 20)
         runs.append([line for line in out.stdout.splitlines() if "loss" in line or "held-out" in line])
     assert runs[0] == runs[1] and runs[0]
+
+
+def test_float32_datasets_read_and_other_types_are_named(cli, tmp_path):
+    """h5py's float32 columns are widened exactly; an integer column is refused naming the
+    dataset."""
+    plain = tmp_path / "plain.h5"
+    praxis.generate_dataset(plain, 2000, dof=["SHOULDER", "ELBOW"], seed=3)
+    for dtype, ok in (("f4", True), ("i1", False)):
+        path = tmp_path / f"{dtype}.h5"
+        with h5py.File(plain, "r") as src, h5py.File(path, "w") as dst:
+            dst.attrs.update(dict(src.attrs))
+            for name, d in src.items():
+                dst.create_dataset(name, data=d[...].astype(dtype)).attrs.update(dict(d.attrs))
+        p = cli("ik", "train", "--data", path, "--out", tmp_path / f"run-{dtype}", "--epochs", 1,
+                "--eval-targets", 10, check=False)
+        if ok:
+            assert p.returncode == 0, p.stderr
+        else:
+            assert p.returncode == 2 and "dataset 'cartesian'" in p.stderr and "float32" in p.stderr, p.stderr

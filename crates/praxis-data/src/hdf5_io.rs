@@ -274,7 +274,19 @@ pub(crate) fn read(path: &Path) -> Result<Dataset, DataError> {
         });
     }
     let read = |ds: &H5Dataset, name: &str| -> Result<Vec<f64>, DataError> {
-        let v = ds.read_raw::<f64>().map_err(&err)?;
+        // float64 as praxis writes it; float32 (h5py's `dtype="f4"`) widened exactly.
+        let v = match ds.read_raw::<f64>() {
+            Ok(v) => v,
+            Err(e64) => match ds.read_raw::<f32>() {
+                Ok(v) => v.into_iter().map(f64::from).collect(),
+                Err(_) => {
+                    return Err(DataError::Hdf5 {
+                        path: path.to_owned(),
+                        why: format!("dataset '{name}': {e64} (praxis reads float64 or float32)"),
+                    });
+                }
+            },
+        };
         let width = ds.shape().get(1).copied().unwrap_or(1).max(1);
         if let Some(i) = v.iter().position(|x| !x.is_finite()) {
             return Err(DataError::NotFinite {

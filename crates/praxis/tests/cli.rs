@@ -1142,3 +1142,37 @@ fn blackbox_budgets_mean_what_they_say() {
         assert!(stderr(&o).contains(key), "{arg}: {}", stderr(&o));
     }
 }
+
+/// A benchmark's `--out` is checked before the measurement, not after it.
+#[test]
+fn bench_out_is_checked_first() {
+    let file = temp_file("plain-file", "x");
+    let bad = file.join("figures.json");
+    for args in [
+        vec![
+            "env",
+            "bench",
+            "--steps",
+            "100000000",
+            "--out",
+            bad.to_str().unwrap(),
+        ],
+        vec![
+            "bench",
+            "kinematics",
+            "--samples",
+            "100000000",
+            "--out",
+            bad.to_str().unwrap(),
+        ],
+    ] {
+        let t = std::time::Instant::now();
+        let o = praxis(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(stderr(&o).contains("--out"), "{}", stderr(&o));
+        assert!(
+            t.elapsed().as_secs() < 30,
+            "{args:?} measured before failing"
+        );
+    }
+}

@@ -64,6 +64,9 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
 }
 
 fn kinematics(a: &KinematicsArgs) -> Result<()> {
+    if let Some(out) = &a.out {
+        super::check_writable(out)?;
+    }
     let model = bundled::panda();
     let t = praxis_robot::survey::kinematics_throughput(
         &model,
@@ -91,6 +94,9 @@ fn kinematics(a: &KinematicsArgs) -> Result<()> {
 }
 
 fn ik(a: &IkBenchArgs) -> Result<()> {
+    if let Some(out) = &a.out {
+        super::check_writable(out)?;
+    }
     let dir = std::env::temp_dir().join(format!("praxis-bench-ik-{}", std::process::id()));
     std::fs::create_dir_all(&dir)?;
     let t = praxis_learn::ik::throughput::ik_throughput(

@@ -383,6 +383,9 @@ fn run_actions(a: &RunArgs, path: &std::path::Path) -> Result<()> {
 }
 
 fn bench(a: &BenchArgs) -> Result<()> {
+    if let Some(out) = &a.out {
+        super::check_writable(out)?;
+    }
     let t = praxis_env::throughput::env_throughput(a.steps)?;
     let (n, figures) = (t.steps, t.figures());
     let mut out = std::io::stdout().lock();

@@ -35,6 +35,31 @@ impl std::fmt::Display for Negative {
 
 impl std::error::Error for Negative {}
 
+/// Check before a long measurement that its `--out` file can be written (its folder is
+/// made), so a bad path fails at once instead of after the work.
+pub fn check_writable(path: &std::path::Path) -> anyhow::Result<()> {
+    use anyhow::Context;
+    if path.is_dir() {
+        anyhow::bail!("--out {}: is a folder; give a file name", path.display());
+    }
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(std::path::Path::new("."));
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("--out {}: cannot create {}", path.display(), dir.display()))?;
+    let probe = dir.join(format!(".praxis-write-probe-{}", std::process::id()));
+    std::fs::write(&probe, b"").with_context(|| {
+        format!(
+            "--out {}: cannot write into {}",
+            path.display(),
+            dir.display()
+        )
+    })?;
+    let _ = std::fs::remove_file(probe);
+    Ok(())
+}
+
 /// Write `{"name": value, …}` (in the given order) to `path` atomically.
 pub fn write_json_figures(path: &std::path::Path, figures: &[(&str, f64)]) -> anyhow::Result<()> {
     let map: serde_json::Map<String, serde_json::Value> = figures
