@@ -1068,3 +1068,42 @@ fn urdf_corpus_loads_what_pybullet_loads() {
         );
     }
 }
+
+/// A collision mesh too large for a convex hull in reasonable time is refused at once,
+/// naming the file and the limit, instead of keeping the loader busy for minutes.
+#[test]
+fn a_huge_mesh_is_refused_naming_the_file() {
+    let dir = temp_dir("huge-mesh");
+    std::fs::create_dir_all(dir.join("meshes")).unwrap();
+    let triangles = praxis_robot::urdf::MAX_MESH_VERTICES / 3 + 1;
+    let mut stl = vec![0u8; 80];
+    stl.extend((triangles as u32).to_le_bytes());
+    for t in 0..triangles {
+        let mut tri = [0u8; 50];
+        for (k, v) in [
+            [0.0f32, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, t as f32 * 1e-6],
+        ]
+        .iter()
+        .enumerate()
+        {
+            for (c, x) in v.iter().enumerate() {
+                let o = 12 + 12 * k + 4 * c;
+                tri[o..o + 4].copy_from_slice(&x.to_le_bytes());
+            }
+        }
+        stl.extend(tri);
+    }
+    std::fs::write(dir.join("meshes/huge.stl"), stl).unwrap();
+    let path = dir.join("robot.urdf");
+    std::fs::write(&path, MESH_URDF.replace("MESH", "meshes/huge.stl")).unwrap();
+    let t = std::time::Instant::now();
+    let e = RobotModel::from_urdf_file(&path).unwrap_err().to_string();
+    assert!(e.contains("huge.stl") && e.contains("simplify"), "{e}");
+    assert!(
+        t.elapsed().as_secs() < 20,
+        "refused only after {:?}",
+        t.elapsed()
+    );
+}

@@ -26,6 +26,15 @@ pub fn load_mesh_vertices(path: &Path) -> Result<Vec<[f64; 3]>, String> {
             ));
         }
     };
+    if vertices.len() > MAX_MESH_VERTICES {
+        return Err(format!(
+            "mesh has {} vertices (about {} triangles), more than the {MAX_MESH_VERTICES} \
+             praxis approximates by a convex hull (the hull would take minutes); simplify it \
+             (e.g. Blender's Decimate or MeshLab's quadric edge collapse) or use primitives",
+            vertices.len(),
+            vertices.len() / 3
+        ));
+    }
     if vertices.len() < 4 {
         return Err(format!(
             "mesh has {} vertices; a convex hull needs at least 4",
@@ -96,6 +105,10 @@ fn parse_stl(bytes: &[u8]) -> Result<Vec<[f64; 3]>, String> {
             .join("\n"),
     )
 }
+
+/// The most vertices a collision mesh may have (100 000 triangles of an STL): the convex
+/// hull of more takes minutes.
+pub const MAX_MESH_VERTICES: usize = 300_000;
 
 /// The first descendant of `n` with tag `tag`.
 fn find<'a, 'i>(n: roxmltree::Node<'a, 'i>, tag: &str) -> Option<roxmltree::Node<'a, 'i>> {

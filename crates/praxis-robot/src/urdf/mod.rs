@@ -2,7 +2,7 @@
 //! the offending element and line.
 
 pub use self::lenient::UrdfWarning;
-pub use self::mesh::load_mesh_vertices;
+pub use self::mesh::{MAX_MESH_VERTICES, load_mesh_vertices};
 
 mod lenient;
 mod mesh;
