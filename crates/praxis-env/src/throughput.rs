@@ -3,7 +3,7 @@
 
 use std::time::Instant;
 
-use crate::{BoxSpace, Env, EnvError, ResetOptions, VectorEnv, make};
+use crate::{BoxSpace, Env, EnvError, ResetOptions, VectorEnv, make, parse_pairs};
 
 /// What [`env_throughput`] measured.
 #[derive(Debug, Clone, PartialEq)]
@@ -81,20 +81,12 @@ pub fn steps_per_second(env: &mut dyn Env, steps: usize, seed: u64) -> Result<f6
     Ok(steps as f64 / start.elapsed().as_secs_f64())
 }
 
-fn pairs(items: &[&str]) -> Vec<(String, String)> {
-    items
-        .iter()
-        .filter_map(|p| p.split_once('='))
-        .map(|(k, v)| (k.to_owned(), v.to_owned()))
-        .collect()
-}
-
 /// Measure with `steps` (at least 10) env steps per measurement (physics: 5×, the cheap
 /// tasks: 4× or 20×).
 pub fn env_throughput(steps: usize) -> Result<EnvThroughput, EnvError> {
     let n = steps.max(10);
     // Physics alone: one env step = one 1/240 s world step (PyBullet's default).
-    let physics_cfg = pairs(&["control=position", "frame_skip=1", "max_episode_steps=0"]);
+    let physics_cfg = parse_pairs(&["control=position", "frame_skip=1", "max_episode_steps=0"])?;
     let mut physics = make("PandaTargetEnv-v0", &physics_cfg)?;
     // A reach task with panda-gym's 0.04 s per step (PandaReachJoints-v3: 20 × 1/500 s).
     let reach = [
@@ -103,17 +95,17 @@ pub fn env_throughput(steps: usize) -> Result<EnvThroughput, EnvError> {
         "dof=SHOULDER_ROT,SHOULDER,ELBOW_START_ROT,ELBOW,ELBOW_END_ROT,WRIST,WRIST_ROT",
         "max_episode_steps=50",
     ];
-    let mut dynamic = make("PandaTargetEnv-v0", &pairs(&reach))?;
+    let mut dynamic = make("PandaTargetEnv-v0", &parse_pairs(&reach)?)?;
     // The same task on two 0.02 s physics steps (the controller's gains are discretised
     // exactly, so the response hardly depends on the step).
     let mut coarse_cfg = reach.to_vec();
     coarse_cfg.retain(|p| !p.starts_with("timestep=") && !p.starts_with("frame_skip="));
     coarse_cfg.extend(["timestep=0.02", "frame_skip=2"]);
-    let mut coarse = make("PandaTargetEnv-v0", &pairs(&coarse_cfg))?;
+    let mut coarse = make("PandaTargetEnv-v0", &parse_pairs(&coarse_cfg)?)?;
     let mut ee = make("PandaReach-v0", &[])?;
     let mut rbs_cfg = reach.to_vec();
     rbs_cfg.push("sim=reset-based");
-    let mut rbs = make("PandaTargetEnv-v0", &pairs(&rbs_cfg))?;
+    let mut rbs = make("PandaTargetEnv-v0", &parse_pairs(&rbs_cfg)?)?;
     // Vector env scaling over rayon threads.
     let vec_sps = |threads: usize| -> Result<f64, EnvError> {
         let pool = rayon::ThreadPoolBuilder::new()
@@ -121,7 +113,7 @@ pub fn env_throughput(steps: usize) -> Result<EnvThroughput, EnvError> {
             .build()
             .map_err(|e| EnvError::Threads(e.to_string()))?;
         pool.install(|| {
-            let mut v = VectorEnv::new(4, |_| make("PandaTargetEnv-v0", &pairs(&reach)))?;
+            let mut v = VectorEnv::new(4, |_| make("PandaTargetEnv-v0", &parse_pairs(&reach)?))?;
             v.reset(Some(3))?;
             let one = v.envs()[0].action_space();
             let mut space = BoxSpace::new(one.low().repeat(4), one.high().repeat(4));

@@ -322,11 +322,22 @@ impl IkController {
                 ),
             });
         }
-        Self::load(&model, &dir)
+        Self::from_meta(&model, &dir, meta)
     }
 
     /// Load a controller saved by [`IkController::save`] for `model`.
     pub fn load(model: &RobotModel, dir: &Path) -> Result<IkController, IkLearnError> {
+        let meta = ControllerMeta::read(&dir.join("controller.txt"))?;
+        Self::from_meta(model, dir, meta)
+    }
+
+    /// The controller of the folder `dir` from its `controller.txt` (already read) and
+    /// weights.
+    fn from_meta(
+        model: &RobotModel,
+        dir: &Path,
+        meta: ControllerMeta,
+    ) -> Result<IkController, IkLearnError> {
         let path = dir.join("controller.txt");
         let ControllerMeta {
             dof,
@@ -334,7 +345,7 @@ impl IkController {
             input_high,
             output,
             ..
-        } = ControllerMeta::read(&path)?;
+        } = meta;
         let bad = |why: String| IkLearnError::BadModel {
             path: path.clone(),
             why,

@@ -304,8 +304,6 @@ fn a_model_folder_is_enough_to_run_the_network_elsewhere() {
         let cfg: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(dir.join("config.json")).unwrap())
                 .unwrap();
-        let bytes = std::fs::read(dir.join("weights.safetensors")).unwrap();
-        let tensors = safetensors::SafeTensors::deserialize(&bytes).unwrap();
         let nums = |key: &str| -> Vec<f64> {
             meta[key]
                 .as_array()
@@ -322,40 +320,17 @@ fn a_model_folder_is_enough_to_run_the_network_elsewhere() {
         );
         assert_eq!(meta["robot"].as_str(), Some("panda"));
         assert_eq!(meta["joints"].as_array().unwrap().len(), 3);
-        let layers = cfg["sizes"].as_array().unwrap().len() - 1;
         let sigmoid = cfg["hidden_activation"] == "sigmoid";
         for t in [[0.3, -0.2, 0.4], [0.5, 0.1, 0.2], [-0.1, 0.4, 0.6]] {
-            let mut x: Vec<f64> = (0..3)
+            let x: Vec<f64> = (0..3)
                 .map(|i| 2.0 * (t[i] - low[i]) / (high[i] - low[i]) - 1.0)
                 .collect();
-            for l in 0..layers {
-                let f = |name: &str| -> (Vec<usize>, Vec<f64>) {
-                    let v = tensors.tensor(&format!("layers.{l}.{name}")).unwrap();
-                    let data = v
-                        .data()
-                        .chunks(4)
-                        .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f64);
-                    (v.shape().to_vec(), data.collect())
-                };
-                let ((shape, w), (_, b)) = (f("weight"), f("bias"));
-                let (i, o) = (shape[0], shape[1]);
-                let mut y = b.clone();
-                for (r, xr) in x.iter().enumerate().take(i) {
-                    for c in 0..o {
-                        y[c] += xr * w[r * o + c];
-                    }
-                }
-                if l + 1 < layers {
-                    y.iter_mut().for_each(|v| {
-                        *v = if sigmoid {
-                            1.0 / (1.0 + (-*v).exp())
-                        } else {
-                            v.tanh()
-                        }
-                    });
-                }
-                x = y;
-            }
+            let hidden: fn(f64) -> f64 = if sigmoid {
+                |v| 1.0 / (1.0 + (-v).exp())
+            } else {
+                f64::tanh
+            };
+            let x = crate::forward_from_safetensors(&dir.join("weights.safetensors"), x, hidden);
             let q: Vec<f64> = x
                 .iter()
                 .enumerate()

@@ -331,12 +331,9 @@ fn a_policy_folder_is_enough_to_run_the_policy_elsewhere() {
         floats("action_low"),
         floats("action_high"),
     );
-    let bytes = std::fs::read(alone.join("actor/weights.safetensors")).unwrap();
-    let tensors = safetensors::SafeTensors::deserialize(&bytes).unwrap();
-    let layers = tensors.names().len() / 2;
     let mut env = praxis_env::make("PointReach-v0", &[]).unwrap();
     let (obs, _) = env.reset(Some(3), &Default::default()).unwrap();
-    let mut x: Vec<f64> = obs
+    let x: Vec<f64> = obs
         .iter()
         .enumerate()
         .map(|(i, &o)| {
@@ -347,28 +344,7 @@ fn a_policy_folder_is_enough_to_run_the_policy_elsewhere() {
             }
         })
         .collect();
-    for l in 0..layers {
-        let t = |name: &str| {
-            let v = tensors.tensor(&format!("layers.{l}.{name}")).unwrap();
-            let d: Vec<f64> = v
-                .data()
-                .chunks(4)
-                .map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]]) as f64)
-                .collect();
-            (v.shape().to_vec(), d)
-        };
-        let ((shape, w), (_, b)) = (t("weight"), t("bias"));
-        let mut y = b;
-        for (r, xr) in x.iter().enumerate() {
-            for c in 0..shape[1] {
-                y[c] += xr * w[r * shape[1] + c];
-            }
-        }
-        if l + 1 < layers {
-            y.iter_mut().for_each(|v| *v = v.tanh());
-        }
-        x = y;
-    }
+    let x = crate::forward_from_safetensors(&alone.join("actor/weights.safetensors"), x, f64::tanh);
     let mine: Vec<f64> = x
         .iter()
         .enumerate()

@@ -81,17 +81,12 @@ fn train(a: TrainArgs) -> Result<()> {
             Preset::ALL.map(|p| p.as_str()).join(", ")
         )
     })?;
-    let base = preset.config();
-    let seed = a.hp.apply(base.clone())?.seed;
-    let out = a
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from(format!("runs/ppo-{}-seed{seed}", preset.as_str())));
-    let mut c = if a.resume {
-        read_config(&out)?
-    } else {
-        a.hp.apply(base)?
-    };
+    // The preset with the flags given: the run's config, unless it resumes.
+    let fresh = a.hp.apply(preset.config())?;
+    let out = a.out.clone().unwrap_or_else(|| {
+        PathBuf::from(format!("runs/ppo-{}-seed{}", preset.as_str(), fresh.seed))
+    });
+    let mut c = if a.resume { read_config(&out)? } else { fresh };
     if a.resume {
         // The run's own config; only the length of the run may change.
         let contradicting: Vec<String> =
