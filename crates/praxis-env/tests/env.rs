@@ -703,9 +703,7 @@ fn issue_6_panda_reach_moves_the_end_effector_as_panda_gym() {
     );
     let (obs, info) = env.reset(Some(3), &ResetOptions::default()).unwrap();
     let goal = [obs[6], obs[7], obs[8]];
-    assert!(
-        (0.45..0.75).contains(&goal[0]) && goal[1].abs() <= 0.15 && (0.0..0.3).contains(&goal[2])
-    );
+    assert!(goal[0].abs() <= 0.15 && goal[1].abs() <= 0.15 && (0.0..0.3).contains(&goal[2]));
     assert!(info.get_number("distance").is_some());
     let held = obs[..3].to_vec();
     let mut last = env.step(&[0.0, 0.0, 0.0]).unwrap();
@@ -716,19 +714,22 @@ fn issue_6_panda_reach_moves_the_end_effector_as_panda_gym() {
         .map(|k| (last.obs[k] - held[k]).powi(2))
         .sum::<f64>()
         .sqrt();
-    // A zero action holds the pose (the per-joint loops of the first controller let the
-    // nearly parallel joints 1 and 3 fight at their effort limits: 1.3 cm of drift).
-    assert!(drift < 1e-3, "a zero action drifted {drift} m");
+    // A zero action holds the position but for the IK turning the gripper exactly down from
+    // the neutral pose's 0.26° tilt: 1.19 mm over 10 steps, as panda-gym (1.18 mm).
+    assert!(
+        (0.9e-3..1.5e-3).contains(&drift),
+        "a zero action drifted {drift} m"
+    );
     let x0 = last.obs[0];
     last = env.step(&[1.0, 0.0, 0.0]).unwrap();
-    // panda-gym's PyBullet motors move it 2.4-2.7 cm per unit action.
+    // panda-gym's PyBullet motors move it 2.68 cm for this unit action.
     assert!(
         last.obs[0] - x0 > 0.02 && last.obs[0] - x0 < 0.035,
         "moved {}",
         last.obs[0] - x0
     );
     // Two more steps of +5 cm, then zero actions (goal = where the end effector is, as
-    // panda-gym): the arm comes to rest within a few steps, 7-10 cm further on.
+    // panda-gym): the arm comes to rest within a few steps, 7.7 cm further on (panda-gym).
     for a in [1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0] {
         last = env.step(&[a, 0.0, 0.0]).unwrap();
     }
@@ -755,12 +756,13 @@ fn issue_6_panda_reach_moves_the_end_effector_as_panda_gym() {
         .reset(
             Some(3),
             &ResetOptions {
-                target: Some([0.6384, 0.0, 0.1974]),
+                // panda-gym's world frame: the base at (-0.6, 0, 0).
+                target: Some([0.0384, 0.0, 0.1974]),
                 ..Default::default()
             },
         )
         .unwrap();
-    assert!(obs[6] > 0.6);
+    assert!((obs[6] - 0.0384).abs() < 1e-12 && (obs[0] - 0.0384).abs() < 1e-4);
     let s = env.step(&[0.0, 0.0, 0.0]).unwrap();
     assert_eq!(
         s.info.0.get("is_success").map(|v| format!("{v:?}")),

@@ -172,6 +172,42 @@ impl InverseDynamics {
         Ok(m)
     }
 
+    /// The mass matrix M(q) and the bias torques C(q, q̇) q̇ + g(q) from one
+    /// forward-kinematics pass into `frames` (a [`KinematicTree::frames_buffer`]): what a
+    /// forward-dynamics step needs, M(q) q̈ = τ − bias.
+    pub fn mass_matrix_and_bias(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        gravity: &Vector3<f64>,
+        frames: &mut [Frame],
+        mass: &mut DMatrix<f64>,
+    ) -> Result<Vec<f64>, LookupError> {
+        self.check(q)?;
+        self.check(qd)?;
+        if mass.nrows() != self.dof || mass.ncols() != self.dof {
+            return Err(LookupError::WrongLength {
+                expected: self.dof,
+                got: mass.nrows(),
+            });
+        }
+        self.kinematics.forward(q, frames)?;
+        let zero = vec![0.0; self.dof];
+        let mut e = vec![0.0; self.dof];
+        for k in 0..self.dof {
+            e[k] = 1.0;
+            let col = self.rnea(frames, &zero, &e, &Vector3::zeros());
+            mass.set_column(k, &nalgebra::DVector::from_vec(col));
+            e[k] = 0.0;
+        }
+        Ok(self.rnea(frames, qd, &zero, gravity))
+    }
+
+    /// The kinematic tree this uses (for a caller's frames buffer).
+    pub fn kinematics(&self) -> &KinematicTree {
+        &self.kinematics
+    }
+
     /// Kinetic energy ½ q̇ᵀ M(q) q̇ (J).
     pub fn kinetic_energy(&self, q: &[f64], qd: &[f64]) -> Result<f64, LookupError> {
         self.check(qd)?;

@@ -25,6 +25,7 @@
 #![warn(missing_docs)]
 
 pub use self::collision::{CollisionChecker, CollisionReport, Contact};
+pub use self::damped_pose_ik::DampedPoseIk;
 pub use self::dof_mask::DofMask;
 pub use self::error::{LookupError, ModelError, SourceLocation};
 pub use self::ids::{JointId, LinkId};
@@ -40,6 +41,7 @@ pub use self::urdf::UrdfSource;
 
 pub mod bundled;
 pub mod collision;
+pub mod damped_pose_ik;
 mod dof_mask;
 mod error;
 mod ids;

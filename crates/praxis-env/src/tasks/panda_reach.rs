@@ -1,21 +1,29 @@
-//! `PandaReach-v0`: panda-gym's PandaReachDense-v3 on praxis's physics, so PPO can be
-//! compared with Stable-Baselines3 on the same task.
+//! `PandaReach-v0`: panda-gym's PandaReachDense-v3 on praxis's physics, step for step, so
+//! that PPO can be compared with Stable-Baselines3 on the same task and a policy moves
+//! between the two.
 //!
-//! As panda-gym: the goal is drawn uniformly in a box 0.6 m in front of the base
-//! (x ∈ 0.6 ± 0.15, y ∈ ±0.15, z ∈ [0, 0.3]); the action a ∈ [−1, 1]³ sets the end-effector
-//! target to its current position + 0.05·a (IK of the 7 arm joints, here damped least
-//! squares from the measured pose) and the position controller runs 0.04 s (by default two
-//! 0.02 s steps of the computed-torque controller); the reward is −d, success is
-//! d < 5 cm (`info["is_success"]`) and, as in panda-gym v3, ends the episode (`terminated`;
-//! config `terminate_on_success=false` keeps going so a policy must hold the goal); the
-//! registry's time limit is 50 steps; the observation is (end-effector position, its velocity, the goal). The arm starts
-//! at panda-gym's neutral pose (0, 0.41, 0, −1.85, 0, 2.26, 0.79) with the gripper closed.
+//! As panda-gym, in its world frame (the robot's base at (−0.6, 0, 0)): the goal is drawn
+//! uniformly in the box x, y ∈ ±0.15, z ∈ [0, 0.3]; the action a ∈ [−1, 1]³ sets the
+//! end-effector target to its current position + 0.05·a with z kept ≥ 0; the joint targets
+//! are PyBullet's pose IK of that target with the gripper pointing down ([`DampedPoseIk`]),
+//! the fingers' targets 0 (gripper blocked); PyBullet's position motors (k_p = 0.1, forces
+//! 87, 87, 87, 87, 12, 120, 120, 170, 170) drive the arm for 20 physics steps of 2 ms
+//! ([`ArticulatedRobot`] with the Panda's mass properties as PyBullet computes them,
+//! [`bundled::panda_gym`]). The reward is −d, success is d < 5 cm (`info["is_success"]`)
+//! and, as in panda-gym v3, ends the episode (`terminated`; config
+//! `terminate_on_success=false` keeps going so a policy must hold the goal); the registry's
+//! time limit is 50 steps; the observation is (end-effector position, its velocity, the
+//! goal), in the world frame. The arm starts at rest in panda-gym's neutral pose
+//! (0, 0.41, 0, −1.85, 0, 2.26, 0.79) with the gripper closed.
+//!
+//! Config `physics=rapier` runs the same IK on rapier with praxis's computed-torque
+//! controller instead (by default 2 × 0.02 s per step): faster, not panda-gym's motion.
 
-use nalgebra::Vector3;
-use nalgebra::{Matrix3, Point3};
-use praxis_robot::{DofMask, Frame, Jacobian, KinematicTree, RobotModel, bundled};
+use nalgebra::{Point3, Quaternion, UnitQuaternion, Vector3};
+use praxis_robot::{DampedPoseIk, DofMask, Frame, Jacobian, KinematicTree, RobotModel, bundled};
 use praxis_sim::{
-    ControlMode, JointController, RobotHandle, Scene, SceneSnapshot, SimRobotBuilder, WorldBuilder,
+    ArticulatedRobot, ControlMode, JointController, RobotHandle, Scene, SceneSnapshot,
+    SimRobotBuilder, VelocityMotors, WorldBuilder,
 };
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -28,30 +36,45 @@ use crate::{BoxSpace, Env, EnvError, Info, Metadata, RenderMode, ResetOptions, R
 
 /// panda-gym's neutral pose of the arm joints.
 pub const REACH_NEUTRAL: [f64; 7] = [0.0, 0.41, 0.0, -1.85, 0.0, 2.26, 0.79];
-/// Centre of the goal box (m, in the base frame).
-pub const REACH_GOAL_CENTRE: [f64; 3] = [0.6, 0.0, 0.15];
+/// Where panda-gym places the robot's base in its world frame (m).
+pub const REACH_BASE: [f64; 3] = [-0.6, 0.0, 0.0];
+/// Centre of the goal box (m, world frame).
+pub const REACH_GOAL_CENTRE: [f64; 3] = [0.0, 0.0, 0.15];
 /// Half extents of the goal box (m).
 pub const REACH_GOAL_HALF: [f64; 3] = [0.15, 0.15, 0.15];
 /// End-effector displacement per unit action (m).
 pub const REACH_ACTION_SCALE: f64 = 0.05;
+/// panda-gym's motor force limits (N·m for the arm, N for the fingers).
+pub const REACH_MOTOR_FORCES: [f64; 9] = [87.0, 87.0, 87.0, 87.0, 12.0, 120.0, 120.0, 170.0, 170.0];
+
+/// Which physics steps the arm.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ReachPhysics {
+    /// PyBullet's motors on praxis's articulated integrator: panda-gym's motion (default).
+    Articulated,
+    /// praxis's computed-torque controller on rapier.
+    Rapier,
+}
 
 /// The physics and controller settings of [`PandaReach`]; the task itself (goal box,
-/// action scale, 0.04 s per step by default) is panda-gym's.
+/// action scale) is panda-gym's.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PandaReachConfig {
     /// The joints IK moves (key `dof`, names or aliases; `None` or `all`: the seven arm
     /// joints, as panda-gym). The others stay at the neutral pose.
     pub dof: Option<Vec<String>>,
-    /// Physics timestep (s) (key `timestep`).
-    pub timestep: f64,
-    /// Controller updates (rapier steps) per timestep (key `substeps`).
+    /// Key `physics`: `articulated` (default) or `rapier`.
+    pub physics: ReachPhysics,
+    /// Physics timestep (s) (key `timestep`; default 0.002 articulated, 0.02 rapier).
+    pub timestep: Option<f64>,
+    /// Controller updates (rapier steps) per timestep (key `substeps`; rapier only).
     pub substeps: usize,
-    /// Physics timesteps per env step (key `frame_skip`); timestep × frame_skip is the
-    /// simulated time of one env step.
-    pub frame_skip: usize,
-    /// Position-loop gain of the joint controller (1/s) (key `position_gain`).
+    /// Physics timesteps per env step (key `frame_skip`; default 20 articulated, 2 rapier);
+    /// timestep × frame_skip is the simulated time of one env step (0.04 s by default).
+    pub frame_skip: Option<usize>,
+    /// Position-loop gain of the rapier joint controller (1/s) (key `position_gain`).
     pub position_gain: f64,
-    /// Velocity-loop bandwidth of the joint controller (rad/s) (key `bandwidth`).
+    /// Velocity-loop bandwidth of the rapier joint controller (rad/s) (key `bandwidth`).
     pub bandwidth: f64,
     /// End the episode when the goal is reached, as panda-gym v3 does (key
     /// `terminate_on_success`, `true` or `false`).
@@ -66,16 +89,14 @@ pub struct PandaReachConfig {
 
 impl Default for PandaReachConfig {
     fn default() -> Self {
-        // 0.04 s per step as two 0.02 s physics steps: with the exactly discretised
-        // controller a unit action moves the end effector 24.9 mm, against 22.8 mm with
-        // forty 1 ms steps (panda-gym's PyBullet: 26.8 mm), at ten times the speed.
         PandaReachConfig {
             dof: None,
-            timestep: 0.02,
+            physics: ReachPhysics::Articulated,
+            timestep: None,
             substeps: 1,
-            frame_skip: 2,
-            // A unit action then moves the end effector 2.5-2.7 cm in the 0.04 s and a zero
-            // action stops it within one step, as panda-gym's PyBullet motors do (2.4-2.7 cm).
+            frame_skip: None,
+            // With rapier: a unit action moves the end effector 2.5-2.7 cm in the 0.04 s and
+            // a zero action stops it within one step.
             position_gain: 18.0,
             bandwidth: 100.0,
             terminate_on_success: true,
@@ -89,6 +110,7 @@ impl Default for PandaReachConfig {
 /// Keys [`PandaReachConfig::set`] accepts.
 pub const PANDA_REACH_CONFIG_KEYS: &[&str] = &[
     "dof",
+    "physics",
     "timestep",
     "substeps",
     "frame_skip",
@@ -111,9 +133,16 @@ impl PandaReachConfig {
                     _ => Some(value.split(',').map(|s| s.trim().to_owned()).collect()),
                 }
             }
-            "timestep" => self.timestep = v.positive_number()?,
+            "physics" => {
+                self.physics = match value {
+                    "articulated" => ReachPhysics::Articulated,
+                    "rapier" => ReachPhysics::Rapier,
+                    _ => return Err(v.bad("expected articulated or rapier")),
+                }
+            }
+            "timestep" => self.timestep = Some(v.positive_number()?),
             "substeps" => self.substeps = v.positive_count()?,
-            "frame_skip" => self.frame_skip = v.positive_count()?,
+            "frame_skip" => self.frame_skip = Some(v.positive_count()?),
             "position_gain" => self.position_gain = v.positive_number()?,
             "bandwidth" => self.bandwidth = v.positive_number()?,
             "terminate_on_success" => self.terminate_on_success = v.boolean()?,
@@ -132,19 +161,27 @@ impl PandaReachConfig {
     }
 }
 
-/// Damped least-squares iterations per step for the commanded pose.
-const IK_ITERATIONS: usize = 4;
-/// End-effector distance at which the commanded pose's IK stops (m).
-const IK_TOLERANCE: f64 = 1e-4;
+/// The arm's physics: PyBullet's motors on joint coordinates, or rapier.
+enum Arm {
+    Articulated {
+        arm: Box<ArticulatedRobot>,
+        motors: VelocityMotors,
+        start: Vec<f64>,
+    },
+    Rapier {
+        scene: Box<Scene>,
+        robot: RobotHandle,
+        start: Box<SceneSnapshot>,
+    },
+}
 
 /// The reach task; see the module documentation.
 pub struct PandaReach {
     model: RobotModel,
     /// The joints IK moves.
     mask: DofMask,
-    scene: Scene,
-    robot: RobotHandle,
-    start: SceneSnapshot,
+    arm: Arm,
+    ik: DampedPoseIk,
     kinematics: KinematicTree,
     frames: Vec<Frame>,
     jacobian: Jacobian,
@@ -154,9 +191,10 @@ pub struct PandaReach {
     goal: [f64; 3],
     ee: [f64; 3],
     ee_velocity: [f64; 3],
-    /// The joint targets of the current step (IK from the measured pose).
-    q_cmd: Vec<f64>,
+    /// Neutral pose: the targets of the joints IK does not move.
+    neutral: Vec<f64>,
     ready: bool,
+    timestep: f64,
     frame_skip: usize,
     terminate_on_success: bool,
     render_mode: RenderMode,
@@ -171,16 +209,24 @@ impl std::fmt::Debug for PandaReach {
     }
 }
 
+/// panda-gym's end-effector orientation target, (x, y, z, w) = (1, 0, 0, 0): the gripper
+/// pointing down.
+fn gripper_down() -> UnitQuaternion<f64> {
+    UnitQuaternion::from_quaternion(Quaternion::new(0.0, 1.0, 0.0, 0.0))
+}
+
 impl PandaReach {
-    /// The task on the bundled Panda with the default settings (0.02 s physics steps, 2
-    /// per env step: 0.04 s, as panda-gym).
+    /// The task with panda-gym's settings.
     pub fn new() -> Result<PandaReach, EnvError> {
         PandaReach::with_config(PandaReachConfig::default())
     }
 
     /// The task with the given physics and controller settings.
     pub fn with_config(config: PandaReachConfig) -> Result<PandaReach, EnvError> {
-        let mut model = bundled::panda();
+        let mut model = match config.physics {
+            ReachPhysics::Articulated => bundled::panda_gym(),
+            ReachPhysics::Rapier => bundled::panda(),
+        };
         let mask = match &config.dof {
             None => DofMask::from_names(&model, &bundled::PANDA_ARM)?,
             Some(names) => DofMask::from_names(&model, names)?,
@@ -198,57 +244,83 @@ impl PandaReach {
         rest[7] = 0.0;
         rest[8] = 0.0;
         model.set_rest_pose(&rest)?;
-        let world = WorldBuilder::new()
-            .timestep(config.timestep)
-            .substeps(config.substeps)
-            .build()?;
-        let mut scene = Scene::new(world);
-        let robot = scene.add_robot(
-            SimRobotBuilder::new(&model)
-                .dof_mask(mask.clone())
-                .controller(JointController {
-                    mode: ControlMode::Position,
-                    position_gain: config.position_gain,
-                    bandwidth: config.bandwidth,
-                    ..Default::default()
-                })
-                .initial(rest.clone()),
-        )?;
-        let start = scene.snapshot();
+        let (timestep, frame_skip) = match config.physics {
+            ReachPhysics::Articulated => (
+                config.timestep.unwrap_or(0.002),
+                config.frame_skip.unwrap_or(20),
+            ),
+            ReachPhysics::Rapier => (
+                config.timestep.unwrap_or(0.02),
+                config.frame_skip.unwrap_or(2),
+            ),
+        };
+        let arm = match config.physics {
+            ReachPhysics::Articulated => Arm::Articulated {
+                arm: Box::new(ArticulatedRobot::new(
+                    &model,
+                    timestep,
+                    Vector3::new(0.0, 0.0, -9.81),
+                )?),
+                motors: VelocityMotors::bullet(REACH_MOTOR_FORCES.to_vec()),
+                start: rest.clone(),
+            },
+            ReachPhysics::Rapier => {
+                let world = WorldBuilder::new()
+                    .timestep(timestep)
+                    .substeps(config.substeps)
+                    .build()?;
+                let mut scene = Scene::new(world);
+                let robot = scene.add_robot(
+                    SimRobotBuilder::new(&model)
+                        .controller(JointController {
+                            mode: ControlMode::Position,
+                            position_gain: config.position_gain,
+                            bandwidth: config.bandwidth,
+                            ..Default::default()
+                        })
+                        .initial(rest.clone()),
+                )?;
+                Arm::Rapier {
+                    start: Box::new(scene.snapshot()),
+                    scene: Box::new(scene),
+                    robot,
+                }
+            }
+        };
         let kinematics = KinematicTree::new(&model);
-        let jacobian = Jacobian::zeros(model.dof());
         let lo: Vec<f64> = (0..3)
             .map(|k| REACH_GOAL_CENTRE[k] - REACH_GOAL_HALF[k])
             .collect();
         let hi: Vec<f64> = (0..3)
             .map(|k| REACH_GOAL_CENTRE[k] + REACH_GOAL_HALF[k])
             .collect();
-        let mut obs_low = vec![-1.0, -1.0, 0.0, -2.0, -2.0, -2.0];
-        let mut obs_high = vec![1.0, 1.0, 1.2, 2.0, 2.0, 2.0];
+        // As panda-gym: ±10 for the end effector's position and velocity.
+        let mut obs_low = vec![-10.0; 6];
+        let mut obs_high = vec![10.0; 6];
         obs_low.extend(&lo);
         obs_high.extend(&hi);
         let mut env = PandaReach {
+            ik: DampedPoseIk::new(&model, model.end_effector()),
             mask,
-            model,
-            scene,
-            robot,
-            start,
             frames: kinematics.frames_buffer(),
-            jacobian,
+            jacobian: Jacobian::zeros(model.dof()),
             kinematics,
+            model,
+            arm,
             action_space: BoxSpace::uniform(3, -1.0, 1.0),
             observation_space: BoxSpace::new(obs_low, obs_high),
             rng: ChaCha8Rng::seed_from_u64(0),
             goal: REACH_GOAL_CENTRE,
             ee: [0.0; 3],
             ee_velocity: [0.0; 3],
-            q_cmd: rest,
+            neutral: rest,
             ready: false,
-            frame_skip: config.frame_skip,
+            timestep,
+            frame_skip,
             terminate_on_success: config.terminate_on_success,
             render_mode: config.render_mode,
             camera: Camera {
-                // Beside and above the goal box, looking at it.
+                // Beside and above the goal box, looking at it (the robot's base frame).
                 eye: [1.25, -0.85, 0.65],
                 target: [0.45, 0.0, 0.2],
                 width: config.width,
@@ -256,18 +328,53 @@ impl PandaReach {
                 ..Camera::default()
             },
         };
-        env.read_state();
+        env.read_state()?;
         Ok(env)
     }
 
-    fn read_state(&mut self) {
+    /// Joint positions of the arm.
+    fn positions(&self) -> Result<Vec<f64>, EnvError> {
+        Ok(match &self.arm {
+            Arm::Articulated { arm, .. } => arm.positions().to_vec(),
+            Arm::Rapier { scene, robot, .. } => scene.robot(*robot)?.full_positions(),
+        })
+    }
+
+    /// End-effector position and velocity, in the world frame.
+    fn read_state(&mut self) -> Result<(), EnvError> {
         let ee = self.model.end_effector();
-        if let Ok(r) = self.scene.robot(self.robot)
-            && let Some((p, v)) = r.link_point_state(self.scene.world(), ee, [0.0; 3])
-        {
-            self.ee = p;
-            self.ee_velocity = v;
-        }
+        let (p, v) = match &self.arm {
+            Arm::Articulated { arm, .. } => {
+                // As PyBullet reports them (its cached link transforms lag one physics step):
+                // the position from the joint positions before the last physics step; the
+                // velocity of the current state, in the link frame, turned into the world
+                // by that earlier rotation.
+                let tip = self.kinematics.jacobian(
+                    arm.positions(),
+                    ee,
+                    &Point3::origin(),
+                    &mut self.frames,
+                    &mut self.jacobian,
+                )?;
+                let mut v = Vector3::zeros();
+                for (c, w) in arm.velocities().iter().enumerate() {
+                    v += self.jacobian.linear(c) * *w;
+                }
+                let before =
+                    self.kinematics
+                        .forward_link(arm.previous_positions(), ee, &mut self.frames)?;
+                let v = before.rotation * (tip.rotation.transpose() * v);
+                let p = before.translation;
+                ([p.x, p.y, p.z], [v.x, v.y, v.z])
+            }
+            Arm::Rapier { scene, robot, .. } => scene
+                .robot(*robot)?
+                .link_point_state(scene.world(), ee, [0.0; 3])
+                .unwrap_or(([0.0; 3], [0.0; 3])),
+        };
+        self.ee = [0, 1, 2].map(|k| p[k] + REACH_BASE[k]);
+        self.ee_velocity = v;
+        Ok(())
     }
 
     fn distance(&self) -> f64 {
@@ -294,6 +401,29 @@ impl PandaReach {
             .flag("is_success", d < SUCCESS_DISTANCE);
         info
     }
+
+    /// The joint targets for a clipped action: PyBullet's pose IK of the displaced end
+    /// effector (only the enabled joints move), the fingers closed.
+    fn joint_targets(&mut self, a: &[f64]) -> Result<Vec<f64>, EnvError> {
+        let q = self.positions()?;
+        let mut goal = Vector3::from(self.ee) + REACH_ACTION_SCALE * Vector3::new(a[0], a[1], a[2]);
+        goal.z = goal.z.max(0.0);
+        let goal = goal - Vector3::from(REACH_BASE);
+        let ik = self
+            .ik
+            .solve_masked(&q, &goal, &gripper_down(), &self.mask)?;
+        Ok((0..q.len())
+            .map(|i| {
+                if i >= 7 {
+                    0.0
+                } else if self.mask.is_enabled(i) {
+                    ik[i]
+                } else {
+                    self.neutral[i]
+                }
+            })
+            .collect())
+    }
 }
 
 impl Env for PandaReach {
@@ -305,7 +435,13 @@ impl Env for PandaReach {
         if let Some(s) = seed {
             self.rng = ChaCha8Rng::seed_from_u64(s);
         }
-        self.scene.restore(&self.start);
+        match &mut self.arm {
+            Arm::Articulated { arm, start, .. } => {
+                let zero = vec![0.0; start.len()];
+                arm.set_state(start, &zero)?;
+            }
+            Arm::Rapier { scene, start, .. } => scene.restore(start),
+        }
         self.goal = match options.target {
             Some(t) => t,
             None => {
@@ -319,8 +455,7 @@ impl Env for PandaReach {
                 g
             }
         };
-        self.read_state();
-        self.q_cmd = self.scene.robot(self.robot)?.full_positions();
+        self.read_state()?;
         self.ready = true;
         Ok((self.obs(), self.info(0.0)))
     }
@@ -333,56 +468,23 @@ impl Env for PandaReach {
             });
         }
         let a = self.action_space.clip(action);
-        // As panda-gym: the end-effector goal is the current end-effector position plus the
-        // displacement (z kept ≥ 0), and the joint targets are its IK from the measured
-        // pose, by a few damped least-squares steps Δq = Jᵀ(JJᵀ + λ²I)⁻¹ e (the least joint
-        // motion: no null-space drift when the action is zero).
-        let ee = self.model.end_effector();
-        self.q_cmd = self.scene.robot(self.robot)?.full_positions();
-        let mut goal = None;
-        for _ in 0..IK_ITERATIONS {
-            let tip = self.kinematics.jacobian(
-                &self.q_cmd,
-                ee,
-                &Point3::origin(),
-                &mut self.frames,
-                &mut self.jacobian,
-            )?;
-            let goal = *goal.get_or_insert_with(|| {
-                let mut g = tip.translation + REACH_ACTION_SCALE * Vector3::new(a[0], a[1], a[2]);
-                g.z = g.z.max(0.0);
-                g
-            });
-            let e = goal - tip.translation;
-            if e.norm() < IK_TOLERANCE {
-                break;
-            }
-            let cols: Vec<Vector3<f64>> = self
-                .mask
-                .indices()
-                .iter()
-                .map(|&i| self.jacobian.linear(i))
-                .collect();
-            let mut jjt = Matrix3::from_diagonal_element(1e-4);
-            for c in &cols {
-                jjt += c * c.transpose();
-            }
-            let y = jjt.try_inverse().map_or(Vector3::zeros(), |inv| inv * e);
-            for (&i, c) in self.mask.indices().iter().zip(&cols) {
-                let (lo, hi) = self.model.sampling_range(i);
-                self.q_cmd[i] = (self.q_cmd[i] + c.dot(&y)).clamp(lo, hi);
-            }
-        }
-        let q = self.q_cmd.clone();
-        self.scene
-            .robot_mut(self.robot)?
-            .set_targets(&self.mask.reduce(&q))?;
+        let targets = self.joint_targets(&a)?;
         let mut energy = 0.0;
-        for _ in 0..self.frame_skip {
-            self.scene.step()?;
-            energy += self.scene.robot(self.robot)?.state().step_energy_abs;
+        match &mut self.arm {
+            Arm::Articulated { arm, motors, .. } => {
+                for _ in 0..self.frame_skip {
+                    energy += arm.step(&targets, motors)?;
+                }
+            }
+            Arm::Rapier { scene, robot, .. } => {
+                scene.robot_mut(*robot)?.set_targets(&targets)?;
+                for _ in 0..self.frame_skip {
+                    scene.step()?;
+                    energy += scene.robot(*robot)?.state().step_energy_abs;
+                }
+            }
         }
-        self.read_state();
+        self.read_state()?;
         let info = self.info(energy);
         let d = self.distance();
         let terminated = self.terminate_on_success && d < SUCCESS_DISTANCE;
@@ -408,16 +510,18 @@ impl Env for PandaReach {
     fn metadata(&self) -> Metadata {
         Metadata {
             render_modes: vec![RenderMode::None, RenderMode::RgbArray],
-            render_fps: 1.0 / (self.scene.world().timestep() * self.frame_skip as f64),
+            render_fps: 1.0 / (self.timestep * self.frame_skip as f64),
         }
     }
     fn render(&mut self) -> Result<Option<RgbImage>, EnvError> {
         if self.render_mode == RenderMode::None {
             return Ok(None);
         }
-        let q = self.scene.robot(self.robot)?.full_positions();
+        let q = self.positions()?;
         self.kinematics.forward(&q, &mut self.frames)?;
-        let scene = Primitive::robot_scene(&self.model, &self.frames, Some(self.goal));
+        // Drawn in the robot's base frame.
+        let goal = [0, 1, 2].map(|k| self.goal[k] - REACH_BASE[k]);
+        let scene = Primitive::robot_scene(&self.model, &self.frames, Some(goal));
         Ok(Some(render(&self.camera, &scene)))
     }
     fn id(&self) -> &str {

@@ -1,6 +1,8 @@
 //! Robots compiled into praxis, so every command works from any folder.
 
-use crate::{ModelError, RobotModel, UrdfSource};
+use nalgebra::{Isometry3, Matrix3, Vector3};
+
+use crate::{Inertial, ModelError, RobotModel, UrdfSource};
 
 /// The bundled Panda URDF text (see the comment at its top for where each number comes from).
 pub const PANDA_URDF: &str = include_str!("panda.urdf");
@@ -87,6 +89,138 @@ fn build_panda() -> Result<RobotModel, Box<dyn std::error::Error>> {
     m.set_end_effector("panda_grasptarget")?;
     m.source = crate::ModelSource::Bundled("panda".into());
     Ok(m)
+}
+
+/// Mass properties (link, mass kg, centre of mass in the link frame m, principal moments
+/// kg·m² along the link axes) of the Panda as panda-gym simulates it: PyBullet 3.2.7 loading
+/// `pybullet_data/franka_panda/panda.urdf` without `URDF_USE_INERTIA_FROM_FILE` (panda-gym's
+/// call) keeps that file's masses and centres of mass and computes the inertia from the
+/// collision meshes; these are the values its `getDynamicsInfo` reports. Links not listed
+/// (`panda_link0`, `panda_link8`, `panda_grasptarget`) are massless there.
+pub const PANDA_GYM_MASS_PROPERTIES: [(&str, f64, [f64; 3], [f64; 3]); 10] = [
+    (
+        "panda_link1",
+        2.7,
+        [0.0, -0.04, -0.05],
+        [
+            0.022971310389984522,
+            0.01776877102229142,
+            0.011484087974461593,
+        ],
+    ),
+    (
+        "panda_link2",
+        2.73,
+        [0.0, -0.04, 0.06],
+        [
+            0.02349085160608955,
+            0.011612936175750141,
+            0.018228194873754607,
+        ],
+    ),
+    (
+        "panda_link3",
+        2.04,
+        [0.01, 0.01, -0.05],
+        [
+            0.010920469109455731,
+            0.012580504703418519,
+            0.011968102730050932,
+        ],
+    ),
+    (
+        "panda_link4",
+        2.08,
+        [-0.03, 0.03, 0.02],
+        [
+            0.011335035930755783,
+            0.012248637158702998,
+            0.013056772449709824,
+        ],
+    ),
+    (
+        "panda_link5",
+        3.0,
+        [0.0, 0.04, -0.12],
+        [
+            0.03567647060576987,
+            0.029848038429338662,
+            0.012802225427126258,
+        ],
+    ),
+    (
+        "panda_link6",
+        1.3,
+        [0.04, 0.0, 0.0],
+        [
+            0.003427981781879856,
+            0.005116921975647636,
+            0.005987757238480443,
+        ],
+    ),
+    (
+        "panda_link7",
+        0.2,
+        [0.0, 0.0, 0.08],
+        [
+            0.00036160707958990526,
+            0.0003621570716527675,
+            0.0005921080851494213,
+        ],
+    ),
+    (
+        "panda_hand",
+        0.81,
+        [0.0, 0.0, 0.04],
+        [
+            0.003719113196189524,
+            0.0010161597230577961,
+            0.0033883221196255096,
+        ],
+    ),
+    (
+        "panda_leftfinger",
+        0.1,
+        [0.0, 0.01, 0.02],
+        [
+            4.168136569435522e-05,
+            3.8737797717464715e-05,
+            1.6935402193251877e-05,
+        ],
+    ),
+    (
+        "panda_rightfinger",
+        0.1,
+        [0.0, -0.01, 0.02],
+        [
+            4.1681365694358424e-05,
+            3.873779771746797e-05,
+            1.693540219325834e-05,
+        ],
+    ),
+];
+
+/// The bundled Panda with the mass properties panda-gym's PyBullet gives it
+/// ([`PANDA_GYM_MASS_PROPERTIES`]), for `PandaReach-v0`: the kinematics (the same URDF
+/// numbers) are [`panda`]'s, the dynamics panda-gym's.
+pub fn panda_gym() -> RobotModel {
+    let mut m = panda();
+    let listed: Vec<&str> = PANDA_GYM_MASS_PROPERTIES.iter().map(|p| p.0).collect();
+    let names: Vec<String> = m.links().iter().map(|l| l.name.clone()).collect();
+    for name in names.iter().filter(|n| !listed.contains(&n.as_str())) {
+        m.set_inertial(name, None)
+            .expect("every link of the bundled Panda exists");
+    }
+    for (link, mass, com, moments) in PANDA_GYM_MASS_PROPERTIES {
+        let inertial = Inertial {
+            origin: Isometry3::translation(com[0], com[1], com[2]),
+            mass,
+            inertia: Matrix3::from_diagonal(&Vector3::from(moments)),
+        };
+        m.set_inertial(link, Some(inertial))
+            .expect("the listed links are the bundled Panda's");
+    }
+    m
 }
 
 /// The pitcher of the pitching game (seed 000): waist yaw, shoulder and elbow pitch of the

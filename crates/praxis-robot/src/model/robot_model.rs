@@ -243,6 +243,17 @@ impl RobotModel {
         self.are_adjacent(a, b) || self.allowed_contacts.contains(&pair)
     }
 
+    /// Replace the mass properties of a link (by name); `None` makes it massless.
+    pub fn set_inertial(
+        &mut self,
+        link: &str,
+        inertial: Option<super::Inertial>,
+    ) -> Result<(), LookupError> {
+        let id = self.link_id(link)?;
+        self.links[id.0].inertial = inertial;
+        Ok(())
+    }
+
     /// Set the default end-effector link.
     pub fn set_end_effector(&mut self, link: &str) -> Result<(), LookupError> {
         self.end_effector = self.link_id(link)?;
