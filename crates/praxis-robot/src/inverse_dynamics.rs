@@ -1,6 +1,7 @@
 //! Rigid-body dynamics of a [`RobotModel`] by the recursive Newton–Euler algorithm (RNEA),
 //! in world coordinates and f64: joint torques for given positions, velocities and
-//! accelerations, gravity torques, the joint-space mass matrix and the energies.
+//! accelerations, gravity torques, the joint-space mass matrix (by RNEA column by column,
+//! and by the composite-rigid-body algorithm, CRBA, for forward dynamics) and the energies.
 //!
 //! This is praxis's independent reference for the physics: the simulation's applied
 //! torques and energy accounting are tested against it.
@@ -192,14 +193,8 @@ impl InverseDynamics {
             });
         }
         self.kinematics.forward(q, frames)?;
+        self.crba(frames, mass);
         let zero = vec![0.0; self.dof];
-        let mut e = vec![0.0; self.dof];
-        for k in 0..self.dof {
-            e[k] = 1.0;
-            let col = self.rnea(frames, &zero, &e, &Vector3::zeros());
-            mass.set_column(k, &nalgebra::DVector::from_vec(col));
-            e[k] = 0.0;
-        }
         Ok(self.rnea(frames, qd, &zero, gravity))
     }
 
@@ -227,6 +222,70 @@ impl InverseDynamics {
             .zip(&frames)
             .map(|(b, f)| -b.mass * gravity.dot(&(f.rotation * b.com + f.translation)))
             .sum())
+    }
+
+    /// The mass matrix by the composite-rigid-body algorithm, in world coordinates: each
+    /// body's subtree inertia (mass, first moment Σ m c, rotational inertia about the world
+    /// origin), then M[i][j] = S_jᵀ (I_subtree(i) S_i) for every joint j on the path from
+    /// joint i to the root, S the joints' twists.
+    fn crba(&self, frames: &[Frame], mass: &mut DMatrix<f64>) {
+        let n = frames.len();
+        // (mass, first moment, rotational inertia about the world origin) per subtree.
+        let mut sub: Vec<(f64, Vector3<f64>, Matrix3<f64>)> = self
+            .bodies
+            .iter()
+            .zip(frames)
+            .map(|(b, f)| {
+                let c = f.rotation * b.com + f.translation;
+                let ic = f.rotation * b.inertia * f.rotation.transpose();
+                let cx = c.cross_matrix();
+                (b.mass, b.mass * c, ic - b.mass * cx * cx)
+            })
+            .collect();
+        let mut parent_joint = vec![None; n];
+        for (ji, j) in self.joints.iter().enumerate() {
+            parent_joint[j.child] = Some(ji);
+        }
+        for j in self.joints.iter().rev() {
+            let (m, h, i) = sub[j.child];
+            let p = &mut sub[j.parent];
+            p.0 += m;
+            p.1 += h;
+            p.2 += i;
+        }
+        // A joint's twist (angular, linear velocity of the point at the world origin).
+        let twist = |j: &JointInfo| -> (Vector3<f64>, Vector3<f64>) {
+            let f = &frames[j.child];
+            let a = f.rotation * j.axis;
+            match j.kind {
+                JointKind::Prismatic => (Vector3::zeros(), a),
+                _ => (a, f.translation.cross(&a)),
+            }
+        };
+        mass.fill(0.0);
+        for (ji, j) in self.joints.iter().enumerate() {
+            let Some((si, mi, _)) = j.source else {
+                continue;
+            };
+            let (w, v) = twist(j);
+            let (m, h, i) = sub[j.child];
+            // The subtree's momentum for the unit twist: angular about the origin, linear.
+            let ang = i * w + h.cross(&v);
+            let lin = m * v - h.cross(&w);
+            let mut k = Some(ji);
+            while let Some(ki) = k {
+                let jk = &self.joints[ki];
+                if let Some((sk, mk, _)) = jk.source {
+                    let (wk, vk) = twist(jk);
+                    let e = mi * mk * (wk.dot(&ang) + vk.dot(&lin));
+                    mass[(sk, si)] += e;
+                    if ki != ji {
+                        mass[(si, sk)] += e;
+                    }
+                }
+                k = parent_joint[jk.parent];
+            }
+        }
     }
 
     fn rnea(&self, frames: &[Frame], qd: &[f64], qdd: &[f64], gravity: &Vector3<f64>) -> Vec<f64> {

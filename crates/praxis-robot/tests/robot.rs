@@ -1107,3 +1107,57 @@ fn a_huge_mesh_is_refused_naming_the_file() {
         t.elapsed()
     );
 }
+
+/// The composite-rigid-body mass matrix (forward dynamics) equals the RNEA one column by
+/// column, and its bias torques equal RNEA at zero acceleration: Panda (both mass
+/// property sets), the pitcher, and a robot with prismatic, continuous and mimic joints.
+#[test]
+fn crba_mass_matrix_and_bias_equal_rnea() {
+    let inertial = r#"<inertial><origin xyz="0.03 -0.02 0.05"/><mass value="0.4"/><inertia ixx="0.01" ixy="0.001" ixz="0" iyy="0.02" iyz="0.002" izz="0.015"/></inertial>"#;
+    let massive = TWO_LINK
+        .replace(
+            r#"<link name="finger"/>"#,
+            &format!(r#"<link name="finger">{inertial}</link>"#),
+        )
+        .replace(
+            r#"<link name="twin"/>"#,
+            &format!(r#"<link name="twin">{inertial}</link>"#),
+        )
+        .replace(
+            r#"<link name="wheel"/>"#,
+            &format!(r#"<link name="wheel">{inertial}</link>"#),
+        );
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    for m in [
+        bundled::panda(),
+        bundled::panda_gym(),
+        bundled::pitcher(),
+        from_str(&massive).unwrap(),
+    ] {
+        let dynamics = praxis_robot::InverseDynamics::new(&m);
+        let mut frames = dynamics.kinematics().frames_buffer();
+        let mut crba = nalgebra::DMatrix::zeros(m.dof(), m.dof());
+        for _ in 0..10 {
+            let q = random_pose(&m, &mut rng);
+            let qd: Vec<f64> = (0..m.dof()).map(|_| rng.random_range(-1.0..1.0)).collect();
+            let bias = dynamics
+                .mass_matrix_and_bias(&q, &qd, &G, &mut frames, &mut crba)
+                .unwrap();
+            let rnea = dynamics.mass_matrix(&q).unwrap();
+            let scale = rnea.abs().max();
+            assert!(
+                (&crba - &rnea).abs().max() < 1e-12 * (1.0 + scale),
+                "{}: {crba} vs {rnea}",
+                m.name()
+            );
+            let expected = dynamics.torques(&q, &qd, &vec![0.0; m.dof()], &G).unwrap();
+            for (b, e) in bias.iter().zip(&expected) {
+                assert!(
+                    (b - e).abs() < 1e-12 * (1.0 + e.abs()),
+                    "{}: {b} vs {e}",
+                    m.name()
+                );
+            }
+        }
+    }
+}
