@@ -26,7 +26,7 @@ import numpy as np
 
 STEPS = 50
 GOAL = np.array([0.08, -0.06, 0.12])
-TABLE_CONTACT_Z = 0.006
+TABLE_CONTACT_Z = 0.006  # the grasp point this low: the fingertips touch panda-gym's table
 
 
 def controller(name):
@@ -110,8 +110,8 @@ def main():
         ee_px, _, _ = run_praxis(name, actions=acts)
         dev = np.linalg.norm(ee_px - ee_pg, axis=1)
         # panda-gym's table top is at z = 0, where the target's z is clipped: a gripper driven
-        # onto it rests with the grasp point ~4 mm above it. praxis's PandaReach-v0 has no
-        # table, so the comparison is up to that step.
+        # onto it rests with the grasp point ~4 mm above it. praxis models the fingertips'
+        # soft contact with it; the steps before the first contact are reported apart.
         on_table = [t for t in range(STEPS + 1) if ee_pg[t][2] < TABLE_CONTACT_Z]
         until = on_table[0] if on_table else STEPS + 1
         ee_cl, _, rew_cl = run_praxis(name)
@@ -127,16 +127,18 @@ def main():
             "distance_to_goal_m_at_5_10_20_praxis": [float(np.linalg.norm(ee_cl[t] - GOAL)) for t in (5, 10, 20)],
         }
     print("per-step end-effector deviation, open loop (mm); return of the closed loop")
-    print(f"{'sequence':<14} {'off table':>9} {'max there':>9} {'max all':>8} {'@5':>6} {'@20':>6} {'@50':>6}   return panda-gym / praxis")
+    print(f"{'sequence':<14} {'no contact':>10} {'max there':>9} {'max all':>8} {'@5':>6} {'@20':>6} {'@50':>6}   return panda-gym / praxis")
     for name, r in results.items():
         d = r["deviation_mm_at"]
-        print(f"{name:<14} {r['steps_before_table']:>9} {r['max_mm_before_table']:>9.3f} {r['open_loop_max_mm']:>8.2f} {d['5']:>6.2f} {d['20']:>6.2f} {d['50']:>6.2f}"
+        print(f"{name:<14} {r['steps_before_table']:>10} {r['max_mm_before_table']:>9.3f} {r['open_loop_max_mm']:>8.2f} {d['5']:>6.2f} {d['20']:>6.2f} {d['50']:>6.2f}"
               f"   {r['closed_loop_return_panda_gym']:.3f} / {r['closed_loop_return_praxis']:.3f}")
     os.makedirs(os.path.dirname(args.out) or ".", exist_ok=True)
     with open(args.out, "w") as f:
         json.dump(results, f, indent=2)
-    worst = max(r["max_mm_before_table"] for r in results.values())
-    print(f"worst per-step deviation before the gripper meets panda-gym's table: {worst:.3f} mm (target <= 5 mm)")
+    worst = max(r["open_loop_max_mm"] for r in results.values())
+    before = max(r["max_mm_before_table"] for r in results.values())
+    print(f"worst per-step deviation: {worst:.3f} mm over all {STEPS} steps, {before:.3f} mm before a "
+          f"sequence's first contact with the table (target <= 5 mm)")
     return 0 if worst <= 5.0 else 1
 
 

@@ -29,7 +29,7 @@ pub const REGISTRY: &[EnvSpec] = &[
     },
     EnvSpec {
         id: "PandaReach-v0",
-        description: "panda-gym's PandaReachDense-v3 on rapier: end-effector moves, reward -d, success at 5 cm",
+        description: "panda-gym's PandaReachDense-v3 step for step: end-effector moves, reward -d, success at 5 cm",
         max_episode_steps: Some(50),
     },
     EnvSpec {

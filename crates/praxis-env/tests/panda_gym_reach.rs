@@ -1,8 +1,10 @@
 //! PandaReach-v0 against panda-gym's PandaReachDense-v3 step by step: the recorded
 //! end-effector trajectories of `tests/fixtures/panda_gym_reach/*.csv` (panda-gym 3.0.7 on
 //! PyBullet 3.2.7, written by `scripts/panda_gym_replay.py --record`) replayed action by
-//! action. Tolerance: 5 mm per step, until the gripper meets panda-gym's table (its top at
-//! z = 0; praxis's env has none), and the same reward within that distance.
+//! action. Tolerance: 5 mm per step and the same reward within that distance, over all 50
+//! steps — pressing straight down onto panda-gym's table included — except for the random
+//! sequence, compared until its fingertips first slide over the table (step 27; see
+//! docs/env.md).
 
 use std::path::Path;
 
@@ -23,11 +25,10 @@ struct Row {
     goal_z: f64,
 }
 
-/// The grasp point rests this high above panda-gym's table.
-const TABLE_CONTACT_Z: f64 = 0.006;
 const TOLERANCE: f64 = 0.005;
 
-fn replay(name: &str) -> (usize, f64) {
+/// The worst end-effector deviation over the first `steps` steps of sequence `name`.
+fn replay(name: &str, steps: usize) -> f64 {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/fixtures/panda_gym_reach")
         .join(format!("{name}.csv"));
@@ -51,11 +52,7 @@ fn replay(name: &str) -> (usize, f64) {
         assert!((obs[k] - start[k]).abs() < 1e-9, "{name}: start {obs:?}");
     }
     let mut worst: f64 = 0.0;
-    let mut compared = 0;
-    for r in &rows[1..] {
-        if r.z < TABLE_CONTACT_Z {
-            break;
-        }
+    for r in &rows[1..=steps] {
         let step = env.step(&[r.a0, r.a1, r.a2]).unwrap();
         let d = ((step.obs[0] - r.x).powi(2)
             + (step.obs[1] - r.y).powi(2)
@@ -73,28 +70,23 @@ fn replay(name: &str) -> (usize, f64) {
             r.step
         );
         worst = worst.max(d);
-        compared += 1;
     }
-    (compared, worst)
+    worst
 }
 
 #[test]
-fn constant_small_random_and_proportional_actions_move_the_end_effector_as_panda_gym() {
+fn constant_small_random_proportional_and_downward_actions_move_the_end_effector_as_panda_gym() {
     let mut report = Vec::new();
-    for (name, at_least) in [
+    for (name, steps) in [
         ("constant-x", 50),
         ("small", 50),
         ("random", 27),
         ("p-gain-1", 50),
         ("p-gain-0.3", 50),
-        ("constant-down", 3),
+        ("constant-down", 50),
     ] {
-        let (compared, worst) = replay(name);
-        assert!(compared >= at_least, "{name}: {compared} steps compared");
-        report.push(format!(
-            "{name}: {compared} steps, ≤ {:.2} mm",
-            worst * 1000.0
-        ));
+        let worst = replay(name, steps);
+        report.push(format!("{name}: {steps} steps, ≤ {:.2} mm", worst * 1000.0));
     }
     println!("{}", report.join("\n"));
 }

@@ -13,10 +13,14 @@
 //! position per 0.04 s env step by `scripts/panda_gym_replay.py`.)
 //!
 //! Joint position limits are inelastic stops: a joint that would pass one stops on it.
-//! There are no contacts: an env that needs them checks collisions kinematically.
+//! The only contact is an optional compliant [`GroundContact`] (a table top touched at given
+//! points of the links, as PyBullet's soft contacts with stiffness, damping and Coulomb
+//! friction); while a point touches it, motors and contacts are solved together by
+//! projected Gauss–Seidel, as PyBullet does (50 sweeps, warm-started). An env that needs
+//! other contacts checks collisions kinematically.
 
-use nalgebra::{DMatrix, DVector, Vector3};
-use praxis_robot::{Frame, InverseDynamics, RobotModel};
+use nalgebra::{DMatrix, DVector, Point3, Vector3};
+use praxis_robot::{Frame, InverseDynamics, Jacobian, LinkId, RobotModel};
 
 use crate::SimError;
 
@@ -43,6 +47,44 @@ impl VelocityMotors {
     }
 }
 
+/// A compliant horizontal surface the robot can press on: the half-space below `height`
+/// (robot base frame) within the rectangle `x` × `y`, touched at the lowest of each link's
+/// candidate points. The normal force is the implicit spring–damper
+/// f = k·(penetration after the step) − d·(normal velocity) ≥ 0, friction is Coulomb's
+/// (|fₜ| ≤ μ f along each horizontal axis, a box approximation as PyBullet's).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GroundContact {
+    /// Height of the surface (m).
+    pub height: f64,
+    /// Extent along x (m): (low, high).
+    pub x: (f64, f64),
+    /// Extent along y (m).
+    pub y: (f64, f64),
+    /// Candidate contact points, in each link's frame; the lowest one of a link touches.
+    pub points: Vec<(LinkId, Vec<Point3<f64>>)>,
+    /// Contact stiffness k (N/m).
+    pub stiffness: f64,
+    /// Contact damping d (N·s/m).
+    pub damping: f64,
+    /// Friction coefficient μ.
+    pub friction: f64,
+}
+
+/// Projected Gauss–Seidel sweeps while a contact is active (PyBullet's default).
+const CONTACT_SWEEPS: usize = 50;
+
+/// One row of the contact solve: v' · j = target (with compliance `cfm`), force in
+/// `[lo, hi]` (for friction rows: ± μ times the force of row `normal`).
+#[derive(Debug, Clone)]
+struct Row {
+    j: DVector<f64>,
+    target: f64,
+    cfm: f64,
+    lo: f64,
+    hi: f64,
+    friction_of: Option<(usize, f64)>,
+}
+
 /// A fixed-base robot on its joint coordinates; see the module documentation.
 #[derive(Debug, Clone)]
 pub struct ArticulatedRobot {
@@ -59,6 +101,10 @@ pub struct ArticulatedRobot {
     timestep: f64,
     /// Motor torques of the last step.
     torques: Vec<f64>,
+    ground: Option<GroundContact>,
+    /// Contact forces of the last step, per `ground.points` entry (normal, two tangents).
+    contact_forces: Vec<[f64; 3]>,
+    jacobian: Jacobian,
 }
 
 impl ArticulatedRobot {
@@ -100,7 +146,22 @@ impl ArticulatedRobot {
             gravity,
             timestep,
             torques: vec![0.0; n],
+            ground: None,
+            contact_forces: Vec::new(),
+            jacobian: Jacobian::zeros(n),
         })
+    }
+
+    /// Add (or remove) the compliant ground.
+    pub fn set_ground(&mut self, ground: Option<GroundContact>) {
+        self.contact_forces = vec![[0.0; 3]; ground.as_ref().map_or(0, |g| g.points.len())];
+        self.ground = ground;
+    }
+
+    /// The ground's normal force on each link of [`GroundContact::points`] in the last
+    /// step (N; 0 where it did not touch).
+    pub fn ground_forces(&self) -> Vec<f64> {
+        self.contact_forces.iter().map(|f| f[0]).collect()
     }
 
     /// Joint positions (rad or m), in joint-vector order.
@@ -149,6 +210,7 @@ impl ArticulatedRobot {
         self.q_prev.copy_from_slice(q);
         self.v.copy_from_slice(v);
         self.torques.fill(0.0);
+        self.contact_forces.iter_mut().for_each(|f| *f = [0.0; 3]);
         Ok(())
     }
 
@@ -196,8 +258,15 @@ impl ArticulatedRobot {
                     - motors.velocity_gain * self.v[i]
             })
             .collect();
-        let tau = box_solve(&a, &v_free, &wanted, &motors.max_force);
-        let v_new = v_free + &a * &tau;
+        let contacts = self.contact_rows(dt)?;
+        let (tau, v_new) = if contacts.is_empty() {
+            let tau = box_solve(&a, &v_free, &wanted, &motors.max_force);
+            let v_new = &v_free + &a * &tau;
+            self.contact_forces.iter_mut().for_each(|f| *f = [0.0; 3]);
+            (tau, v_new)
+        } else {
+            self.solve_with_contacts(&a, v_free, &wanted, &motors.max_force, contacts)
+        };
         let mut energy = 0.0;
         self.q_prev.copy_from_slice(&self.q);
         for i in 0..n {
@@ -217,6 +286,131 @@ impl ArticulatedRobot {
             });
         }
         Ok(energy)
+    }
+}
+
+impl ArticulatedRobot {
+    /// The ground's contact rows for the current state: per touching link, its lowest
+    /// candidate point's normal row and two friction rows. Returns (link entry, rows).
+    fn contact_rows(&mut self, dt: f64) -> Result<Vec<(usize, [Row; 3])>, SimError> {
+        let Some(g) = &self.ground else {
+            return Ok(Vec::new());
+        };
+        let kinematics = self.dynamics.kinematics();
+        let mut out = Vec::new();
+        for (entry, (link, candidates)) in g.points.iter().enumerate() {
+            let frame = kinematics.forward_link(&self.q, *link, &mut self.frames)?;
+            let lowest = candidates
+                .iter()
+                .map(|p| (p, frame.transform_point(p)))
+                .min_by(|a, b| a.1.z.total_cmp(&b.1.z));
+            let Some((local, world)) = lowest else {
+                continue;
+            };
+            let inside = (g.x.0..=g.x.1).contains(&world.x) && (g.y.0..=g.y.1).contains(&world.y);
+            let penetration = g.height - world.z;
+            if !inside || penetration <= 0.0 {
+                continue;
+            }
+            kinematics.jacobian(&self.q, *link, local, &mut self.frames, &mut self.jacobian)?;
+            let n = self.q.len();
+            let jac = &self.jacobian;
+            let row = |dir: Vector3<f64>| DVector::from_fn(n, |c, _| jac.linear(c).dot(&dir));
+            // Friction per horizontal world axis (on panda-gym's sliding fingertips this
+            // agrees better with PyBullet than Bullet's own sliding-direction frame did here).
+            let (t1, t2) = (Vector3::x(), Vector3::y());
+            // Implicit spring–damper: v_n' + f/(k·Δt + d) = k·penetration/(k·Δt + d).
+            let soft = g.stiffness * dt + g.damping;
+            let normal = Row {
+                j: row(Vector3::z()),
+                target: g.stiffness * penetration / soft,
+                cfm: 1.0 / soft,
+                lo: 0.0,
+                hi: f64::INFINITY,
+                friction_of: None,
+            };
+            let tangent = |dir| Row {
+                j: row(dir),
+                target: 0.0,
+                cfm: 0.0,
+                lo: 0.0,
+                hi: 0.0,
+                friction_of: Some((0, g.friction)),
+            };
+            out.push((entry, [normal, tangent(t1), tangent(t2)]));
+        }
+        Ok(out)
+    }
+
+    /// Motors and contacts together by projected Gauss–Seidel (motor rows, then each
+    /// contact's normal and friction rows), warm-started from the last step's solution.
+    fn solve_with_contacts(
+        &mut self,
+        a: &DMatrix<f64>,
+        v_free: DVector<f64>,
+        wanted: &[f64],
+        limit: &[f64],
+        contacts: Vec<(usize, [Row; 3])>,
+    ) -> (DVector<f64>, DVector<f64>) {
+        let n = wanted.len();
+        let mut tau = DVector::from_column_slice(&self.torques);
+        for i in 0..n {
+            tau[i] = tau[i].clamp(-limit[i], limit[i]);
+        }
+        let mut forces: Vec<[f64; 3]> = contacts
+            .iter()
+            .map(|(e, _)| self.contact_forces[*e])
+            .collect();
+        // Joint-space response of each contact row: A jᵀ, and its effective inverse mass.
+        let responses: Vec<[(DVector<f64>, f64); 3]> = contacts
+            .iter()
+            .map(|(_, rows)| {
+                rows.clone().map(|r| {
+                    let aj = a * &r.j;
+                    let w = r.j.dot(&aj);
+                    (aj, w)
+                })
+            })
+            .collect();
+        let mut v = &v_free + a * &tau;
+        for (f, resp) in forces.iter().zip(&responses) {
+            for k in 0..3 {
+                v += &resp[k].0 * f[k];
+            }
+        }
+        for _ in 0..CONTACT_SWEEPS {
+            for i in 0..n {
+                let w = a[(i, i)];
+                let new = (tau[i] + (wanted[i] - v[i]) / w).clamp(-limit[i], limit[i]);
+                let d = new - tau[i];
+                if d != 0.0 {
+                    v += a.column(i) * d;
+                    tau[i] = new;
+                }
+            }
+            for ((_, rows), (f, resp)) in contacts.iter().zip(forces.iter_mut().zip(&responses)) {
+                for k in 0..3 {
+                    let r = &rows[k];
+                    let (lo, hi) = match r.friction_of {
+                        Some((normal, mu)) => (-mu * f[normal], mu * f[normal]),
+                        None => (r.lo, r.hi),
+                    };
+                    let u = r.j.dot(&v);
+                    let new =
+                        (f[k] + (r.target - u - r.cfm * f[k]) / (resp[k].1 + r.cfm)).clamp(lo, hi);
+                    let d = new - f[k];
+                    if d != 0.0 {
+                        v += &resp[k].0 * d;
+                        f[k] = new;
+                    }
+                }
+            }
+        }
+        self.contact_forces.iter_mut().for_each(|f| *f = [0.0; 3]);
+        for ((e, _), f) in contacts.iter().zip(&forces) {
+            self.contact_forces[*e] = *f;
+        }
+        (tau, v)
     }
 }
 
@@ -347,5 +541,59 @@ mod tests {
         q[0] = f64::NAN;
         assert!(arm.set_state(&q, &v).is_err());
         assert!(ArticulatedRobot::new(&panda, 0.0, G).is_err());
+    }
+
+    #[test]
+    fn a_ground_pushes_back_as_its_spring_and_friction_holds_the_point() {
+        let panda = bundled::panda_gym();
+        let tip = panda.link_id("panda_leftfinger").unwrap();
+        let point = Point3::new(0.0, 0.01, 0.0548);
+        let mut arm = ArticulatedRobot::new(&panda, 0.002, G).unwrap();
+        let mut q = arm.positions().to_vec();
+        q[..7].copy_from_slice(&[0.0, 0.41, 0.0, -1.85, 0.0, 2.26, 0.79]);
+        q[7] = 0.0;
+        q[8] = 0.0;
+        arm.set_state(&q, &[0.0; 9]).unwrap();
+        let fk = praxis_robot::KinematicTree::new(&panda);
+        let mut frames = fk.frames_buffer();
+        let start = fk
+            .forward_link(&q, tip, &mut frames)
+            .unwrap()
+            .transform_point(&point);
+        let k = 30000.0;
+        arm.set_ground(Some(GroundContact {
+            height: start.z + 0.003,
+            x: (-1.0, 1.0),
+            y: (-1.0, 1.0),
+            points: vec![(tip, vec![point])],
+            stiffness: k,
+            damping: 1000.0,
+            friction: 0.5,
+        }));
+        // The motors hold the pose against the ground 3 mm into the fingertip: at rest the
+        // contact force is the spring's, k × penetration.
+        let motors = VelocityMotors::bullet(vec![
+            87.0, 87.0, 87.0, 87.0, 12.0, 120.0, 120.0, 170.0, 170.0,
+        ]);
+        for _ in 0..500 {
+            arm.step(&q, &motors).unwrap();
+        }
+        let now = fk
+            .forward_link(arm.positions(), tip, &mut frames)
+            .unwrap()
+            .transform_point(&point);
+        let penetration = start.z + 0.003 - now.z;
+        let force = arm.ground_forces()[0];
+        assert!(penetration > 0.002 && penetration < 0.0031, "{penetration}");
+        assert!(
+            (force - k * penetration).abs() < 0.02 * force,
+            "{force} vs {}",
+            k * penetration
+        );
+        // Static friction holds the point sideways.
+        assert!((now.x - start.x).abs() < 1e-3 && (now.y - start.y).abs() < 1e-3);
+        // Without the ground there is no force.
+        arm.set_ground(None);
+        assert!(arm.ground_forces().is_empty());
     }
 }

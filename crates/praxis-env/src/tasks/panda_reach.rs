@@ -22,8 +22,8 @@
 use nalgebra::{Point3, Quaternion, UnitQuaternion, Vector3};
 use praxis_robot::{DampedPoseIk, DofMask, Frame, Jacobian, KinematicTree, RobotModel, bundled};
 use praxis_sim::{
-    ArticulatedRobot, ControlMode, JointController, RobotHandle, Scene, SceneSnapshot,
-    SimRobotBuilder, VelocityMotors, WorldBuilder,
+    ArticulatedRobot, ControlMode, GroundContact, JointController, RobotHandle, Scene,
+    SceneSnapshot, SimRobotBuilder, VelocityMotors, WorldBuilder,
 };
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -44,6 +44,23 @@ pub const REACH_GOAL_CENTRE: [f64; 3] = [0.0, 0.0, 0.15];
 pub const REACH_GOAL_HALF: [f64; 3] = [0.15, 0.15, 0.15];
 /// End-effector displacement per unit action (m).
 pub const REACH_ACTION_SCALE: f64 = 0.05;
+/// panda-gym's table (world frame): its top at z = 0, x ∈ [−0.85, 0.25], y ∈ ±0.35.
+pub const REACH_TABLE: ([f64; 2], [f64; 2], f64) = ([-0.85, 0.25], [-0.35, 0.35], 0.0);
+
+/// The corners of a Panda fingertip's flat end in the left finger's frame (m): PyBullet's
+/// collision mesh `finger.obj` with its 1 mm collision margin. The right finger's mesh is
+/// turned by π about z, so its corners are these with x and y negated.
+const FINGERTIP_CORNERS: [[f64; 3]; 4] = [
+    [0.0058, 0.0143, 0.0548],
+    [-0.0053, 0.0143, 0.0548],
+    [-0.0055, 0.0, 0.0548],
+    [0.0061, 0.0, 0.0548],
+];
+
+/// The fingers' contact stiffness and damping in PyBullet's Panda (N/m, N·s/m), and the
+/// friction of finger (1.0) on table (0.5), PyBullet's product of the two.
+const FINGER_CONTACT: (f64, f64, f64) = (30000.0, 1000.0, 0.5);
+
 /// panda-gym's motor force limits (N·m for the arm, N for the fingers).
 pub const REACH_MOTOR_FORCES: [f64; 9] = [87.0, 87.0, 87.0, 87.0, 12.0, 120.0, 120.0, 170.0, 170.0];
 
@@ -209,6 +226,32 @@ impl std::fmt::Debug for PandaReach {
     }
 }
 
+/// The arm on joint coordinates with panda-gym's table under the fingertips.
+fn panda_gym_arm(model: &RobotModel, timestep: f64) -> Result<ArticulatedRobot, EnvError> {
+    let mut arm = ArticulatedRobot::new(model, timestep, Vector3::new(0.0, 0.0, -9.81))?;
+    let corners = |sign: f64| -> Vec<Point3<f64>> {
+        FINGERTIP_CORNERS
+            .iter()
+            .map(|c| Point3::new(sign * c[0], sign * c[1], c[2]))
+            .collect()
+    };
+    let (x, y, height) = REACH_TABLE;
+    let (stiffness, damping, friction) = FINGER_CONTACT;
+    arm.set_ground(Some(GroundContact {
+        height: height - REACH_BASE[2],
+        x: (x[0] - REACH_BASE[0], x[1] - REACH_BASE[0]),
+        y: (y[0] - REACH_BASE[1], y[1] - REACH_BASE[1]),
+        points: vec![
+            (model.link_id("panda_leftfinger")?, corners(1.0)),
+            (model.link_id("panda_rightfinger")?, corners(-1.0)),
+        ],
+        stiffness,
+        damping,
+        friction,
+    }));
+    Ok(arm)
+}
+
 /// panda-gym's end-effector orientation target, (x, y, z, w) = (1, 0, 0, 0): the gripper
 /// pointing down.
 fn gripper_down() -> UnitQuaternion<f64> {
@@ -256,11 +299,7 @@ impl PandaReach {
         };
         let arm = match config.physics {
             ReachPhysics::Articulated => Arm::Articulated {
-                arm: Box::new(ArticulatedRobot::new(
-                    &model,
-                    timestep,
-                    Vector3::new(0.0, 0.0, -9.81),
-                )?),
+                arm: Box::new(panda_gym_arm(&model, timestep)?),
                 motors: VelocityMotors::bullet(REACH_MOTOR_FORCES.to_vec()),
                 start: rest.clone(),
             },
