@@ -3,13 +3,13 @@
 //! by it — `PandaReach-v0`, as panda-gym — commands the same joint targets as PyBullet.
 //!
 //! Each iteration, from the current estimate q: e = (target position − p, θ·axis of the
-//! rotation target·current⁻¹) and Δq = (JᵀJ + D)⁻¹ Jᵀ e over every DoF, with D = 0.5·I
+//! rotation target·current⁻¹) and Δq = (JᵀJ + D)⁻¹ Jᵀ e (computed as Jᵀ(JJᵀ + D)⁻¹e) over every DoF, with D = 0.5·I
 //! (PyBullet's default joint damping) and Δq scaled down so that no entry exceeds 45°.
 //! It stops after 20 iterations or once the position error measured at the start of an
 //! iteration is ≤ 10⁻⁴ m (that iteration's step is still applied). The result is not
 //! clamped to the joint limits (PyBullet's motors clamp their targets).
 
-use nalgebra::{DMatrix, DVector, Point3, UnitQuaternion, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix6, Point3, UnitQuaternion, Vector3, Vector6};
 
 use crate::dof_mask::DofMask;
 use crate::error::LookupError;
@@ -114,15 +114,21 @@ impl DampedPoseIk {
                     j[(r + 3, c)] = a[r];
                 }
             }
-            let e = DVector::from_iterator(6, dp.iter().chain(dr.iter()).copied());
-            let mut u = j.transpose() * &j;
-            for d in 0..n {
-                u[(d, d)] += self.damping;
+            let e = Vector6::from_iterator(dp.iter().chain(dr.iter()).copied());
+            // (JᵀJ + λI)⁻¹Jᵀe = Jᵀ(JJᵀ + λI)⁻¹e for the uniform damping λ: a 6 × 6 solve.
+            let mut u = Matrix6::zeros();
+            for r in 0..6 {
+                for c in r..6 {
+                    let v: f64 = (0..n).map(|k| j[(r, k)] * j[(c, k)]).sum();
+                    u[(r, c)] = v;
+                    u[(c, r)] = v;
+                }
+                u[(r, r)] += self.damping;
             }
-            let rhs = j.transpose() * e;
-            let Some(mut step) = u.lu().solve(&rhs) else {
+            let Some(y) = u.cholesky().map(|ch| ch.solve(&e)) else {
                 break;
             };
+            let mut step = j.transpose() * DVector::from_column_slice(y.as_slice());
             let largest = step.amax();
             if largest > BULLET_IK_MAX_STEP {
                 step *= BULLET_IK_MAX_STEP / largest;

@@ -16,7 +16,7 @@
 //! The only contact is an optional compliant [`GroundContact`] (a table top touched at given
 //! points of the links, as PyBullet's soft contacts with stiffness, damping and Coulomb
 //! friction); while a point touches it, motors and contacts are solved together by
-//! projected Gauss–Seidel, as PyBullet does (50 sweeps, warm-started). An env that needs
+//! projected Gauss–Seidel, as PyBullet does (up to 50 sweeps, warm-started). An env that needs
 //! other contacts checks collisions kinematically.
 
 use nalgebra::{DMatrix, DVector, Point3, Vector3};
@@ -72,6 +72,9 @@ pub struct GroundContact {
 
 /// Projected Gauss–Seidel sweeps while a contact is active (PyBullet's default).
 const CONTACT_SWEEPS: usize = 50;
+/// The sweeps stop early once no row's velocity changes by more than this (m/s or rad/s;
+/// PyBullet's default `solverResidualThreshold`).
+const CONTACT_RESIDUAL: f64 = 1e-7;
 
 /// One row of the contact solve: v' · j = target (with compliance `cfm`), force in
 /// `[lo, hi]` (for friction rows: ± μ times the force of row `normal`).
@@ -260,7 +263,7 @@ impl ArticulatedRobot {
             .collect();
         let contacts = self.contact_rows(dt)?;
         let (tau, v_new) = if contacts.is_empty() {
-            let tau = box_solve(&a, &v_free, &wanted, &motors.max_force);
+            let tau = box_solve(&self.mass, dt, &a, &v_free, &wanted, &motors.max_force);
             let v_new = &v_free + &a * &tau;
             self.contact_forces.iter_mut().for_each(|f| *f = [0.0; 3]);
             (tau, v_new)
@@ -375,17 +378,20 @@ impl ArticulatedRobot {
         let mut v = &v_free + a * &tau;
         for (f, resp) in forces.iter().zip(&responses) {
             for k in 0..3 {
-                v += &resp[k].0 * f[k];
+                v.axpy(f[k], &resp[k].0, 1.0);
             }
         }
         for _ in 0..CONTACT_SWEEPS {
+            // The largest velocity change of a row in this sweep.
+            let mut change: f64 = 0.0;
             for i in 0..n {
                 let w = a[(i, i)];
                 let new = (tau[i] + (wanted[i] - v[i]) / w).clamp(-limit[i], limit[i]);
                 let d = new - tau[i];
                 if d != 0.0 {
-                    v += a.column(i) * d;
+                    v.axpy(d, &a.column(i), 1.0);
                     tau[i] = new;
+                    change = change.max((d * w).abs());
                 }
             }
             for ((_, rows), (f, resp)) in contacts.iter().zip(forces.iter_mut().zip(&responses)) {
@@ -400,10 +406,14 @@ impl ArticulatedRobot {
                         (f[k] + (r.target - u - r.cfm * f[k]) / (resp[k].1 + r.cfm)).clamp(lo, hi);
                     let d = new - f[k];
                     if d != 0.0 {
-                        v += &resp[k].0 * d;
+                        v.axpy(d, &resp[k].0, 1.0);
                         f[k] = new;
+                        change = change.max((d * resp[k].1).abs());
                     }
                 }
+            }
+            if change < CONTACT_RESIDUAL {
+                break;
             }
         }
         self.contact_forces.iter_mut().for_each(|f| *f = [0.0; 3]);
@@ -417,13 +427,21 @@ impl ArticulatedRobot {
 /// The torques τ, |τᵢ| ≤ limitᵢ, for which v_free + A τ reaches `wanted` on every joint whose
 /// torque is within its limit; the others are held at ± their limit. Active set: solve for
 /// all free joints, fix the one furthest beyond its limit at that limit, repeat.
+/// `mass` and `dt` give the all-free solution directly: τ = A⁻¹(wanted − v_free) =
+/// M (wanted − v_free)/Δt.
 fn box_solve(
+    mass: &DMatrix<f64>,
+    dt: f64,
     a: &DMatrix<f64>,
     v_free: &DVector<f64>,
     wanted: &[f64],
     limit: &[f64],
 ) -> DVector<f64> {
     let n = wanted.len();
+    let all_free = mass * (DVector::from_column_slice(wanted) - v_free) / dt;
+    if all_free.iter().zip(limit).all(|(t, l)| t.abs() <= *l) {
+        return all_free;
+    }
     let mut tau = DVector::zeros(n);
     let mut free = vec![true; n];
     for _ in 0..=n {
