@@ -27,7 +27,7 @@ rows = list(csv.DictReader(open(f"{d}/ppo-reach/metrics.csv")))
 # after every episode (praxis writes them to episodes.csv, in the order they finished).
 window, reached = [], None
 for e in csv.DictReader(open(f"{d}/ppo-reach/episodes.csv")):
-    window = (window + [float(e["success"])])[-100:]
+    window = (window + [1.0 if e["success"] in ("true", "1", "1.0") else 0.0])[-100:]
     if reached is None and len(window) >= 100 and sum(window) / len(window) >= 0.95:
         reached = (int(float(e["timesteps"])), float(e["seconds"]))
 last = rows[-1]

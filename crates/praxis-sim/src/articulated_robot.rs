@@ -251,9 +251,9 @@ impl ArticulatedRobot {
                 steps: 0,
             });
         };
-        // Velocity response to torque: v' = v_free + A τ with A = Δt M⁻¹.
-        let a = chol.inverse() * dt;
-        let v_free = DVector::from_column_slice(&self.v) - &a * DVector::from_vec(bias);
+        // Free motion v_free = v − Δt M⁻¹ bias; torques τ add Δt M⁻¹ τ.
+        let v_free =
+            DVector::from_column_slice(&self.v) - chol.solve(&DVector::from_vec(bias)) * dt;
         let wanted: Vec<f64> = (0..n)
             .map(|i| {
                 let target = targets[i].clamp(self.lower[i], self.upper[i]);
@@ -262,13 +262,27 @@ impl ArticulatedRobot {
             })
             .collect();
         let contacts = self.contact_rows(dt)?;
-        let (tau, v_new) = if contacts.is_empty() {
-            let tau = box_solve(&self.mass, dt, &a, &v_free, &wanted, &motors.max_force);
-            let v_new = &v_free + &a * &tau;
+        let wanted_v = DVector::from_column_slice(&wanted);
+        // Every motor within its force (the usual case): τ = M (wanted − v_free)/Δt and the
+        // joints reach `wanted` exactly; otherwise the box-constrained solve.
+        let all_free = &self.mass * (&wanted_v - &v_free) / dt;
+        let within = all_free
+            .iter()
+            .zip(&motors.max_force)
+            .all(|(t, l)| t.abs() <= *l);
+        let (tau, v_new) = if contacts.is_empty() && within {
             self.contact_forces.iter_mut().for_each(|f| *f = [0.0; 3]);
-            (tau, v_new)
+            (all_free, wanted_v)
         } else {
-            self.solve_with_contacts(&a, v_free, &wanted, &motors.max_force, contacts)
+            let a = chol.inverse() * dt;
+            if contacts.is_empty() {
+                let tau = box_solve(&a, &v_free, &wanted, &motors.max_force);
+                let v_new = &v_free + &a * &tau;
+                self.contact_forces.iter_mut().for_each(|f| *f = [0.0; 3]);
+                (tau, v_new)
+            } else {
+                self.solve_with_contacts(&a, v_free, &wanted, &motors.max_force, contacts)
+            }
         };
         let mut energy = 0.0;
         self.q_prev.copy_from_slice(&self.q);
@@ -302,7 +316,8 @@ impl ArticulatedRobot {
         let kinematics = self.dynamics.kinematics();
         let mut out = Vec::new();
         for (entry, (link, candidates)) in g.points.iter().enumerate() {
-            let frame = kinematics.forward_link(&self.q, *link, &mut self.frames)?;
+            // The link frames of the current positions (left by the mass-matrix pass).
+            let frame = self.frames[link.index()];
             let lowest = candidates
                 .iter()
                 .map(|p| (p, frame.transform_point(p)))
@@ -427,21 +442,13 @@ impl ArticulatedRobot {
 /// The torques τ, |τᵢ| ≤ limitᵢ, for which v_free + A τ reaches `wanted` on every joint whose
 /// torque is within its limit; the others are held at ± their limit. Active set: solve for
 /// all free joints, fix the one furthest beyond its limit at that limit, repeat.
-/// `mass` and `dt` give the all-free solution directly: τ = A⁻¹(wanted − v_free) =
-/// M (wanted − v_free)/Δt.
 fn box_solve(
-    mass: &DMatrix<f64>,
-    dt: f64,
     a: &DMatrix<f64>,
     v_free: &DVector<f64>,
     wanted: &[f64],
     limit: &[f64],
 ) -> DVector<f64> {
     let n = wanted.len();
-    let all_free = mass * (DVector::from_column_slice(wanted) - v_free) / dt;
-    if all_free.iter().zip(limit).all(|(t, l)| t.abs() <= *l) {
-        return all_free;
-    }
     let mut tau = DVector::zeros(n);
     let mut free = vec![true; n];
     for _ in 0..=n {
