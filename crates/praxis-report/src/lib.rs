@@ -16,7 +16,7 @@ pub use self::csv_table::{header_of, read_records, write_records};
 pub use self::plot::{
     BoxGroup, ErrorSeries, HitMap, HitMark, Series, box_plot, error_bar_plot, hit_map, line_plot,
 };
-pub use self::run_dir::{RunDir, timestamp};
+pub use self::run_dir::{RunDir, STATUS_FILE, holds_run, timestamp};
 
 pub mod config_codec;
 mod csv_table;
@@ -53,6 +53,24 @@ pub enum ReportError {
         line: Option<usize>,
         /// What is wrong.
         why: String,
+    },
+    /// A new run asked for a folder that holds one.
+    #[error(
+        "{path} already holds a run (config.txt): choose another --out, pass --overwrite to replace it, or --resume where the command has it"
+    )]
+    RunExists {
+        /// The folder.
+        path: PathBuf,
+    },
+    /// A run folder whose run did not finish.
+    #[error(
+        "{path}: its run did not finish (status.txt: {status}); resume it, or rerun with --overwrite"
+    )]
+    Incomplete {
+        /// The folder.
+        path: PathBuf,
+        /// What `status.txt` says.
+        status: String,
     },
     /// The plotting backend failed.
     #[error("{path}: cannot draw the plot: {why}")]

@@ -1176,3 +1176,120 @@ fn bench_out_is_checked_first() {
         );
     }
 }
+
+/// Issue 17: a run folder that holds a run is refused (no mixed folders), `--overwrite`
+/// replaces it whole, `status.txt` tells a finished run from an interrupted one, and output
+/// files are never overwritten unasked or while they are read.
+#[test]
+fn issue_17_no_silent_overwrites() {
+    let dir = scratch_dir("overwrite");
+    let data = dir.join("d.h5");
+    let d = data.to_str().unwrap();
+    let generate = |extra: &[&str]| {
+        let mut args = vec![
+            "dataset",
+            "generate",
+            "--dof",
+            "SHOULDER",
+            "--samples",
+            "300",
+            "--out",
+            d,
+        ];
+        args.extend_from_slice(extra);
+        praxis(&args)
+    };
+    assert!(generate(&[]).status.success());
+    let before = std::fs::read(&data).unwrap();
+    let o = generate(&["--seed", "9"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("exists") && stderr(&o).contains("--overwrite"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(
+        std::fs::read(&data).unwrap(),
+        before,
+        "the file is untouched"
+    );
+    let o = generate(&["--seed", "9", "--overwrite"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_ne!(std::fs::read(&data).unwrap(), before);
+    // An output that is its own input is refused even with --overwrite.
+    let o = praxis(&["dataset", "efficient", d, "--out", d, "--overwrite"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("is the input file"), "{}", stderr(&o));
+
+    let run = dir.join("run");
+    let r = run.to_str().unwrap();
+    let train = |extra: &[&str]| {
+        let mut args = vec![
+            "ik", "train", "--data", d, "--out", r, "--epochs", "2", "--hidden", "8",
+        ];
+        args.extend_from_slice(extra);
+        praxis(&args)
+    };
+    let o = train(&[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(run.join("status.txt")).unwrap(),
+        "complete\n"
+    );
+    std::fs::write(run.join("stale.txt"), "from the first run").unwrap();
+    let config = std::fs::read_to_string(run.join("config.txt")).unwrap();
+    let o = train(&["--seed", "5"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("already holds a run"), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(run.join("config.txt")).unwrap(),
+        config
+    );
+    let o = train(&["--seed", "5", "--overwrite"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        !run.join("stale.txt").exists(),
+        "--overwrite replaces the whole run"
+    );
+    assert!(
+        std::fs::read_to_string(run.join("config.txt"))
+            .unwrap()
+            .contains("seed = 5")
+    );
+
+    // rl train: the same refusal; --resume with --overwrite contradicts itself.
+    let ppo = dir.join("ppo");
+    let p = ppo.to_str().unwrap();
+    let rl = |extra: &[&str]| {
+        let mut args = vec![
+            "rl",
+            "train",
+            "--preset",
+            "point",
+            "--total-timesteps",
+            "512",
+            "--out",
+            p,
+        ];
+        args.extend_from_slice(extra);
+        praxis(&args)
+    };
+    assert!(rl(&[]).status.success());
+    assert_eq!(rl(&[]).status.code(), Some(2));
+    let o = rl(&["--resume", "--overwrite"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("--overwrite would delete it"),
+        "{}",
+        stderr(&o)
+    );
+
+    // A run that did not finish is not reported as if it had.
+    let pitch = dir.join("pitch");
+    std::fs::create_dir_all(&pitch).unwrap();
+    std::fs::write(pitch.join("summary.md"), "# partial\n").unwrap();
+    std::fs::write(pitch.join("status.txt"), "running\n").unwrap();
+    let o = praxis(&["pitch", "report", pitch.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stdout(&o));
+    assert!(stderr(&o).contains("did not finish"), "{}", stderr(&o));
+}

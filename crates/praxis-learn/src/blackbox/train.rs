@@ -217,6 +217,7 @@ pub fn train(
         report.random
     );
     praxis_report::write_atomic(&run.file("accuracy.txt"), text.as_bytes())?;
+    run.mark_complete()?;
     Ok(report)
 }
 

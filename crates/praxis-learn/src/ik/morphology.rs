@@ -248,6 +248,7 @@ pub fn morphology(
             )?;
         }
     }
+    run.mark_complete()?;
     Ok(rows)
 }
 

@@ -621,6 +621,7 @@ pub fn train(
         report.accuracy
     );
     praxis_report::write_atomic(&run.file("accuracy.txt"), text.as_bytes())?;
+    run.mark_complete()?;
     Ok(report)
 }
 

@@ -375,6 +375,7 @@ pub fn run_experiment(
             random_mean_distance: random.mean_distance(),
         }],
     )?;
+    run.mark_complete()?;
     Ok(summary)
 }
 
@@ -507,7 +508,7 @@ pub fn redraw(dir: &Path) -> Result<String, PitchError> {
         path: summary_path.clone(),
         why: format!("{e} (is this a `praxis pitch` run folder?)"),
     })?;
-    let run = RunDir::create(dir)?;
+    let run = RunDir::open_complete(dir)?;
     for (name, title) in TESTS {
         let path = run.file(&format!("{name}.csv"));
         if !path.exists() {

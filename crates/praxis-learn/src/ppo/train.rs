@@ -111,7 +111,11 @@ fn train_on_worker(
     config.check()?;
     let mut envs = make_envs(config)?;
     let (obs_dim, act_dim) = (envs.obs_dim(), envs.act_dim());
-    let run = RunDir::create(out)?;
+    let run = if resume {
+        RunDir::resume(out)?
+    } else {
+        RunDir::create(out)?
+    };
     run.write_config(config)?;
 
     // Policy and optimisers: fresh, or from the checkpoint with the run's history.
@@ -237,6 +241,7 @@ fn train_on_worker(
     run.write_records("metrics.csv", &rows)?;
     run.write_records("episodes.csv", &episodes)?;
     plot_metrics(&run, &rows, &config.env)?;
+    run.mark_complete()?;
     Ok(PpoReport {
         updates,
         timesteps: updates as u64 * steps_per_update,

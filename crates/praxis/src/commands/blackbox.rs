@@ -31,6 +31,9 @@ pub struct TrainArgs {
     /// Run folder (default runs/blackbox-OPTIMIZER-DOF-seedS).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Replace a run already in the run folder (by default a folder holding one is refused).
+    #[arg(long)]
+    pub overwrite: bool,
 }
 
 /// Arguments of `blackbox eval`: the same model and targets as `ik eval`, and other models
@@ -72,6 +75,7 @@ fn train(a: TrainArgs) -> Result<()> {
             config.seed
         ))
     });
+    super::prepare_run_dir(&out, a.overwrite)?;
     let bar = if budget_only {
         super::spinner()
     } else {

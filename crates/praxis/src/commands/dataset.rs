@@ -46,6 +46,9 @@ pub struct GenerateArgs {
     /// Output file.
     #[arg(long)]
     pub out: PathBuf,
+    /// Replace the output file if it exists (by default an existing file is refused).
+    #[arg(long)]
+    pub overwrite: bool,
 }
 
 /// Arguments of `dataset efficient`.
@@ -62,6 +65,9 @@ pub struct EfficientArgs {
     /// Output file.
     #[arg(long)]
     pub out: PathBuf,
+    /// Replace the output file if it exists (by default an existing file is refused).
+    #[arg(long)]
+    pub overwrite: bool,
 }
 
 /// Arguments of `dataset info`.
@@ -81,6 +87,7 @@ pub fn run(cmd: DatasetCommand) -> Result<()> {
 }
 
 fn generate(a: GenerateArgs) -> Result<()> {
+    super::check_new_file(&a.out, a.overwrite, &[])?;
     let model = super::robot::load_robot(&a.robot)?;
     let mut builder = GeneratorBuilder::new(&model)
         .dof(&a.dof)
@@ -128,6 +135,7 @@ fn generate(a: GenerateArgs) -> Result<()> {
 }
 
 fn efficient_cmd(a: EfficientArgs) -> Result<()> {
+    super::check_new_file(&a.out, a.overwrite, &[&a.input])?;
     let data = Dataset::read(&a.input)?;
     if data.energy.is_none() {
         return Err(praxis_data::DataError::NoEnergy { path: a.input }.into());

@@ -52,6 +52,9 @@ pub struct MorphologyArgs {
     /// Output folder.
     #[arg(long, default_value = "runs/ik-morphology")]
     pub out: PathBuf,
+    /// Replace a run already in the run folder (by default a folder holding one is refused).
+    #[arg(long)]
+    pub overwrite: bool,
 }
 
 /// Arguments of `ik train` (the fields of `SupervisedConfig`).
@@ -63,6 +66,9 @@ pub struct TrainArgs {
     /// Run folder (the network is saved in its model/ folder).
     #[arg(long)]
     pub out: PathBuf,
+    /// Replace a run already in the run folder (by default a folder holding one is refused).
+    #[arg(long)]
+    pub overwrite: bool,
     /// Bundled robot or URDF file (default: the dataset's robot).
     #[arg(long)]
     pub robot: Option<String>,
@@ -129,6 +135,7 @@ pub fn run(cmd: IkCommand) -> Result<()> {
 
 fn train(a: TrainArgs) -> Result<()> {
     let config = a.hp.config()?;
+    super::prepare_run_dir(&a.out, a.overwrite)?;
     let data = Dataset::read(&a.data)?;
     let model = super::robot::load_robot(a.robot.as_deref().unwrap_or(&data.meta.robot))
         .context("the dataset's robot (pass --robot for a URDF file)")?;
@@ -231,6 +238,7 @@ fn solve(a: SolveArgs) -> Result<()> {
 fn morphology(a: MorphologyArgs) -> Result<()> {
     use praxis_learn::ik::morphology::{MorphologyConfig, morphology};
     let d = MorphologyConfig::default();
+    super::prepare_run_dir(&a.out, a.overwrite)?;
     let config = MorphologyConfig {
         max_dof: a.max_dof,
         samples: a.samples,

@@ -35,6 +35,47 @@ impl std::fmt::Display for Negative {
 
 impl std::error::Error for Negative {}
 
+/// Before a run starts in `out`: with `--overwrite`, delete the run already there; without,
+/// refuse a folder that holds one at once (the libraries refuse it too; this says so
+/// before any work).
+pub fn prepare_run_dir(out: &std::path::Path, overwrite: bool) -> anyhow::Result<()> {
+    if overwrite {
+        praxis_report::RunDir::remove_run(out)?;
+    } else if praxis_report::holds_run(out) {
+        return Err(praxis_report::ReportError::RunExists {
+            path: out.to_owned(),
+        }
+        .into());
+    }
+    Ok(())
+}
+
+/// Before writing the output file `out`: refuse one that exists unless `overwrite`, and
+/// always refuse one that is also an input (it would be destroyed while read).
+pub fn check_new_file(
+    out: &std::path::Path,
+    overwrite: bool,
+    inputs: &[&std::path::Path],
+) -> anyhow::Result<()> {
+    if let Ok(o) = out.canonicalize() {
+        for input in inputs {
+            if input.canonicalize().is_ok_and(|i| i == o) {
+                anyhow::bail!(
+                    "--out {}: is the input file too; write to another file",
+                    out.display()
+                );
+            }
+        }
+        if !overwrite {
+            anyhow::bail!(
+                "--out {}: exists; choose another file or pass --overwrite to replace it",
+                out.display()
+            );
+        }
+    }
+    Ok(())
+}
+
 /// Check before a long measurement that its `--out` file can be written (its folder is
 /// made), so a bad path fails at once instead of after the work.
 pub fn check_writable(path: &std::path::Path) -> anyhow::Result<()> {

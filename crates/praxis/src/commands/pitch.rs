@@ -39,6 +39,9 @@ pub struct TrainArgs {
     /// Run folder (default runs/pitch-<timestamp>).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Replace a run already in the run folder (by default a folder holding one is refused).
+    #[arg(long)]
+    pub overwrite: bool,
     /// Every setting as a flag (`PitchConfig`'s fields), over the config file and `--set`.
     #[command(flatten, next_help_heading = "Settings")]
     pub hp: Overrides<PitchConfig>,
@@ -118,6 +121,7 @@ fn experiment(a: TrainArgs) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("runs/pitch-{}", praxis_report::timestamp())));
+    super::prepare_run_dir(&out, a.overwrite)?;
     let bar = super::spinner();
     let summary = pitch::run_experiment(&cfg, &out, &mut |stage, n| {
         bar.set_message(format!("{stage}: {n} pitches"));

@@ -29,6 +29,9 @@ pub struct TrainArgs {
     /// Run folder (default runs/ppo-PRESET-seedS).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Replace a run already in the run folder (by default a folder holding one is refused).
+    #[arg(long)]
+    pub overwrite: bool,
     /// Continue the run in --out from its checkpoint (its config.txt is used).
     #[arg(long)]
     pub resume: bool,
@@ -86,6 +89,15 @@ fn train(a: TrainArgs) -> Result<()> {
     let out = a.out.clone().unwrap_or_else(|| {
         PathBuf::from(format!("runs/ppo-{}-seed{}", preset.as_str(), fresh.seed))
     });
+    if a.resume && a.overwrite {
+        bail!(
+            "--resume continues the run in {}; --overwrite would delete it",
+            out.display()
+        );
+    }
+    if !a.resume {
+        super::prepare_run_dir(&out, a.overwrite)?;
+    }
     let mut c = if a.resume { read_config(&out)? } else { fresh };
     if a.resume {
         // The run's own config; only the length of the run may change.
