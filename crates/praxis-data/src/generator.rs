@@ -11,7 +11,7 @@
 
 use std::collections::BTreeMap;
 use std::path::Path;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
 use std::time::Instant;
 
@@ -281,10 +281,18 @@ impl Generator {
 
     /// Generate the dataset into `out` (HDF5, written under a temporary name and renamed
     /// when complete). `progress(drawn)` is called after each chunk is written.
-    pub fn run(
+    pub fn run(&self, out: &Path, progress: impl FnMut(u64)) -> Result<GenerateReport, DataError> {
+        self.run_until(out, progress, &AtomicBool::new(false))
+    }
+
+    /// [`Generator::run`] that stops when `stop` is set (Ctrl-C): the workers finish their
+    /// chunk, the temporary file is deleted and [`DataError::Interrupted`] is returned, so an
+    /// interrupted run leaves neither a partial file nor a file under the final name.
+    pub fn run_until(
         &self,
         out: &Path,
         mut progress: impl FnMut(u64),
+        stop: &AtomicBool,
     ) -> Result<GenerateReport, DataError> {
         let started = Instant::now();
         let mut meta = self.meta();
@@ -328,31 +336,45 @@ impl Generator {
                 });
             }
             drop(tx);
+            // The receiver is owned here and dropped before the scope joins the workers, so
+            // a stop or an error unblocks any worker waiting to send (it sees the closed
+            // channel and returns).
+            let rx = rx;
             let mut pending = BTreeMap::new();
             let mut expected = 0usize;
-            for message in &rx {
-                let (k, chunk) = message?;
-                pending.insert(k, chunk);
-                while let Some(chunk) = pending.remove(&expected) {
-                    writer.append(
-                        &chunk.cartesian,
-                        &chunk.joints,
-                        self.energy.map(|_| chunk.energy.as_slice()),
-                    )?;
-                    report.drawn += chunk.drawn;
-                    report.kept += chunk.cartesian.len() as u64;
-                    report.pruned_floor += chunk.floor;
-                    report.pruned_self_collision += chunk.self_collision;
-                    report.unsettled += chunk.unsettled;
-                    expected += 1;
-                    progress(report.drawn);
+            let mut received = || -> Result<(), DataError> {
+                for message in &rx {
+                    if stop.load(Ordering::Relaxed) {
+                        return Err(DataError::Interrupted {
+                            path: out.to_owned(),
+                        });
+                    }
+                    let (k, chunk) = message?;
+                    pending.insert(k, chunk);
+                    while let Some(chunk) = pending.remove(&expected) {
+                        writer.append(
+                            &chunk.cartesian,
+                            &chunk.joints,
+                            self.energy.map(|_| chunk.energy.as_slice()),
+                        )?;
+                        report.drawn += chunk.drawn;
+                        report.kept += chunk.cartesian.len() as u64;
+                        report.pruned_floor += chunk.floor;
+                        report.pruned_self_collision += chunk.self_collision;
+                        report.unsettled += chunk.unsettled;
+                        expected += 1;
+                        progress(report.drawn);
+                    }
                 }
-            }
-            if expected == chunks {
-                Ok(())
-            } else {
-                Err(DataError::Worker)
-            }
+                if expected == chunks {
+                    Ok(())
+                } else {
+                    Err(DataError::Worker)
+                }
+            };
+            let result = received();
+            drop(rx);
+            result
         });
         written?;
         meta.drawn = report.drawn;

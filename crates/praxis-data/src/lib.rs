@@ -108,6 +108,12 @@ pub enum DataError {
     /// The energy simulation failed.
     #[error(transparent)]
     Sim(#[from] praxis_sim::SimError),
+    /// The run was stopped (Ctrl-C) before it finished; nothing was left behind.
+    #[error("{path}: interrupted before it was complete; nothing was written")]
+    Interrupted {
+        /// The file that was being written.
+        path: PathBuf,
+    },
     /// A worker thread panicked (a bug; the partial file is left under its temporary name).
     #[error("a dataset worker thread stopped unexpectedly")]
     Worker,

@@ -60,6 +60,7 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     praxis_robot::urdf::add_package_paths(&cli.package_path);
+    commands::install_interrupt_handler();
     let result = match cli.command {
         Some(Command::Robot(cmd)) => commands::robot::run(cmd),
         Some(Command::Bench(cmd)) => commands::bench::run(cmd),

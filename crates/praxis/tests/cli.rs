@@ -1293,3 +1293,46 @@ fn issue_17_no_silent_overwrites() {
     assert_eq!(o.status.code(), Some(2), "{}", stdout(&o));
     assert!(stderr(&o).contains("did not finish"), "{}", stderr(&o));
 }
+
+/// Issue 17: Ctrl-C (SIGINT) or SIGTERM on `dataset generate` stops it cleanly: exit 130,
+/// no `.partial` file and no file under the final name.
+#[cfg(unix)]
+#[test]
+fn issue_17_interrupted_dataset_generation_leaves_nothing_behind() {
+    let dir = scratch_dir("interrupt");
+    for signal in ["-INT", "-TERM"] {
+        let out = dir.join(format!("big{signal}.h5"));
+        let child = Command::new(env!("CARGO_BIN_EXE_praxis"))
+            .args([
+                "dataset",
+                "generate",
+                "--dof",
+                "SHOULDER,ELBOW",
+                "--samples",
+                "200000000",
+            ])
+            .arg("--out")
+            .arg(&out)
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        // Wait until it has started writing.
+        let partial = dir.join(format!("big{signal}.h5.partial"));
+        let started = std::time::Instant::now();
+        while !partial.exists() && started.elapsed().as_secs() < 60 {
+            std::thread::sleep(std::time::Duration::from_millis(50));
+        }
+        assert!(partial.exists(), "the generator started");
+        std::thread::sleep(std::time::Duration::from_millis(300));
+        let killed = Command::new("kill")
+            .args([signal, &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(killed.success());
+        let o = child.wait_with_output().unwrap();
+        assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+        assert!(stderr(&o).contains("interrupted"), "{}", stderr(&o));
+        assert!(!partial.exists(), "no partial file left");
+        assert!(!out.exists(), "no file under the final name");
+    }
+}

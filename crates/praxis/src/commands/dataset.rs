@@ -102,8 +102,10 @@ fn generate(a: GenerateArgs) -> Result<()> {
     }
     let generator = builder.build()?;
     let bar = super::progress_bar(a.samples, "samples");
-    let report = generator.run(&a.out, |drawn| bar.set_position(drawn))?;
+    super::INTERRUPTIBLE.store(true, std::sync::atomic::Ordering::SeqCst);
+    let report = generator.run_until(&a.out, |drawn| bar.set_position(drawn), &super::STOP);
     bar.finish_and_clear();
+    let report = report?;
     let mut o = std::io::stdout().lock();
     writeln!(
         o,

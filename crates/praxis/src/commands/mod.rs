@@ -12,6 +12,12 @@ pub mod robot;
 
 /// Exit code of an error: 1 when a solver ran and found no solution, 2 for bad input.
 pub fn exit_code(err: &anyhow::Error) -> u8 {
+    if err
+        .downcast_ref::<praxis_data::DataError>()
+        .is_some_and(|e| matches!(e, praxis_data::DataError::Interrupted { .. }))
+    {
+        return 130;
+    }
     let not_converged = err
         .downcast_ref::<praxis_robot::IkError>()
         .is_some_and(|e| matches!(e, praxis_robot::IkError::NotConverged { .. }));
@@ -34,6 +40,25 @@ impl std::fmt::Display for Negative {
 }
 
 impl std::error::Error for Negative {}
+
+/// Set by the Ctrl-C / SIGTERM handler for a command that stops cleanly on it.
+pub static STOP: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+/// Whether the running command watches [`STOP`]; otherwise a signal ends the process at
+/// once (exit 130), as without a handler.
+pub static INTERRUPTIBLE: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Install the Ctrl-C / SIGTERM handler: a command that watches [`STOP`] is asked to stop
+/// (a second signal ends the process); any other command ends at once with exit code 130.
+pub fn install_interrupt_handler() {
+    use std::sync::atomic::Ordering;
+    let _ = ctrlc::set_handler(|| {
+        if INTERRUPTIBLE.load(Ordering::SeqCst) && !STOP.swap(true, Ordering::SeqCst) {
+            eprintln!("\ninterrupted: stopping cleanly (again to quit at once)");
+        } else {
+            std::process::exit(130);
+        }
+    });
+}
 
 /// Before a run starts in `out`: with `--overwrite`, delete the run already there; without,
 /// refuse a folder that holds one at once (the libraries refuse it too; this says so
