@@ -28,7 +28,7 @@ pub struct TrainArgs {
     /// The hyperparameters.
     #[command(flatten)]
     pub hp: Overrides<BlackboxConfig>,
-    /// Run folder (default runs/blackbox-OPTIMIZER-DOF-seedS).
+    /// Run folder (default runs/blackbox-OPTIMIZER-DOF-seedS-TIMESTAMP).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Replace a run already in the run folder (by default a folder holding one is refused).
@@ -69,10 +69,11 @@ fn train(a: TrainArgs) -> Result<()> {
     }
     let out = a.out.unwrap_or_else(|| {
         PathBuf::from(format!(
-            "runs/blackbox-{}-{}-seed{}",
+            "runs/blackbox-{}-{}-seed{}-{}",
             config.optimizer.as_str(),
             config.dof.join("_"),
-            config.seed
+            config.seed,
+            praxis_report::timestamp()
         ))
     });
     super::prepare_run_dir(&out, a.overwrite)?;

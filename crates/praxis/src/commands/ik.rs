@@ -49,9 +49,9 @@ pub struct MorphologyArgs {
     /// Seed.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Output folder.
-    #[arg(long, default_value = "runs/ik-morphology")]
-    pub out: PathBuf,
+    /// Output folder (default runs/ik-morphology-TIMESTAMP).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
     /// Replace a run already in the run folder (by default a folder holding one is refused).
     #[arg(long)]
     pub overwrite: bool,
@@ -238,7 +238,10 @@ fn solve(a: SolveArgs) -> Result<()> {
 fn morphology(a: MorphologyArgs) -> Result<()> {
     use praxis_learn::ik::morphology::{MorphologyConfig, morphology};
     let d = MorphologyConfig::default();
-    super::prepare_run_dir(&a.out, a.overwrite)?;
+    let out = a.out.clone().unwrap_or_else(|| {
+        PathBuf::from(format!("runs/ik-morphology-{}", praxis_report::timestamp()))
+    });
+    super::prepare_run_dir(&out, a.overwrite)?;
     let config = MorphologyConfig {
         max_dof: a.max_dof,
         samples: a.samples,
@@ -257,10 +260,10 @@ fn morphology(a: MorphologyArgs) -> Result<()> {
     };
     let model = praxis_robot::bundled::panda();
     let bar = super::spinner();
-    let rows = morphology(&config, &model, &a.out, |m| bar.set_message(m.to_owned()))?;
+    let rows = morphology(&config, &model, &out, |m| bar.set_message(m.to_owned()))?;
     bar.finish_and_clear();
     let mut o = std::io::stdout().lock();
     write!(o, "{}", praxis_learn::ik::morphology::markdown_table(&rows))?;
-    writeln!(o, "report: {}", a.out.join("summary.md").display())?;
+    writeln!(o, "report: {}", out.join("summary.md").display())?;
     Ok(())
 }

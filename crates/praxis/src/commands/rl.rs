@@ -26,7 +26,7 @@ pub struct TrainArgs {
     /// (panda-gym's PandaReachDense-v3).
     #[arg(long, default_value = "point")]
     pub preset: String,
-    /// Run folder (default runs/ppo-PRESET-seedS).
+    /// Run folder (default runs/ppo-PRESET-seedS-TIMESTAMP; `--resume` needs it given).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Replace a run already in the run folder (by default a folder holding one is refused).
@@ -86,8 +86,16 @@ fn train(a: TrainArgs) -> Result<()> {
     })?;
     // The preset with the flags given: the run's config, unless it resumes.
     let fresh = a.hp.apply(preset.config())?;
+    if a.resume && a.out.is_none() {
+        bail!("--resume needs --out DIR, the run folder to continue");
+    }
     let out = a.out.clone().unwrap_or_else(|| {
-        PathBuf::from(format!("runs/ppo-{}-seed{}", preset.as_str(), fresh.seed))
+        PathBuf::from(format!(
+            "runs/ppo-{}-seed{}-{}",
+            preset.as_str(),
+            fresh.seed,
+            praxis_report::timestamp()
+        ))
     });
     if a.resume && a.overwrite {
         bail!(
