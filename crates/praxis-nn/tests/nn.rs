@@ -32,7 +32,27 @@ fn gradients_match_central_differences() {
         (Activation::Sigmoid, Activation::Sigmoid),
         (Activation::Relu, Activation::Tanh),
     ] {
-        let net = Mlp::new(&[3, 5, 4, 2], hidden, output, 7);
+        let mut net = Mlp::new(&[3, 5, 4, 2], hidden, output, 7);
+        if hidden == Activation::Relu {
+            // Keep every ReLU away from its kink, where a finite difference is meaningless:
+            // small hidden weights and biases of ±2 (half the units on, half off) keep each
+            // pre-activation at least 1 from zero for these inputs, so both branches are
+            // checked and every parameter must agree.
+            let sizes = net.sizes().to_vec();
+            let p = net.params_mut();
+            let mut offset = 0;
+            for l in 0..sizes.len() - 2 {
+                let (n, m) = (sizes[l], sizes[l + 1]);
+                for w in &mut p[offset..offset + n * m] {
+                    *w *= 0.1;
+                }
+                for (k, b) in p[offset + n * m..offset + n * m + m].iter_mut().enumerate() {
+                    *b = if k % 2 == 0 { 2.0 } else { -2.0 };
+                }
+                offset += n * m + m;
+            }
+        }
+        let net = net;
         let batch = 4;
         let x: Vec<f32> = (0..batch * 3).map(|i| (i as f32 * 0.37).sin()).collect();
         let t: Vec<f32> = (0..batch * 2)
@@ -57,18 +77,12 @@ fn gradients_match_central_differences() {
             let g = grads[k] as f64;
             if (g - fd).abs() > 2e-3 * (1.0 + fd.abs()) {
                 mismatches += 1;
-                // Only ReLU's kink may fool a finite difference.
-                assert_eq!(
-                    hidden,
-                    Activation::Relu,
-                    "{hidden:?}/{output:?} param {k}: backprop {g} vs fd {fd}"
-                );
+                eprintln!("{hidden:?}/{output:?} param {k}: backprop {g} vs fd {fd}");
             }
         }
-        assert!(
-            mismatches * 10 <= p.len(),
-            "{mismatches} of {} parameters differ",
-            p.len()
+        assert_eq!(
+            mismatches, 0,
+            "{hidden:?}/{output:?}: parameters whose gradient differs"
         );
     }
 }

@@ -25,6 +25,9 @@ impl Objective for Rosenbrock {
     }
 }
 
+/// Minimise for `generations`; returns (the best cost of the first generation, the best
+/// cost at the end): progress is measured against the best the search started from, not
+/// against a mean the best-ever cost beats by construction.
 fn run(opt: &mut dyn Optimizer, obj: &dyn Objective, generations: usize) -> (f64, f64) {
     let mut first = None;
     let s = minimize(
@@ -35,7 +38,7 @@ fn run(opt: &mut dyn Optimizer, obj: &dyn Objective, generations: usize) -> (f64
             ..Default::default()
         },
         |g| {
-            first.get_or_insert(g.mean_cost);
+            first.get_or_insert(g.best_cost);
         },
     )
     .unwrap();
@@ -260,13 +263,22 @@ fn issue_3_three_particle_pso_with_the_eq_8_schedule_converges() {
     }
     assert!(solved >= 8, "sphere solved by {solved}/10 swarms");
     // Rosenbrock's curved valley: the decaying inertia freezes the small swarm inside it,
-    // short of the minimum for some seeds; each swarm still gains by orders of magnitude.
+    // short of the minimum for some seeds; every swarm improves on its best start, most by
+    // an order of magnitude.
     let mut costs = Vec::new();
+    let mut tenfold = 0;
     for seed in 0..10 {
         let (start, c) = run(&mut paper(seed), &Rosenbrock(2), 300);
-        assert!(c < start / 10.0, "rosenbrock: {start} -> {c}");
+        assert!(c < start, "rosenbrock: {start} -> {c}");
+        if c < start / 10.0 {
+            tenfold += 1;
+        }
         costs.push(c);
     }
+    assert!(
+        tenfold >= 7,
+        "{tenfold}/10 swarms gained tenfold: {costs:?}"
+    );
     costs.sort_by(f64::total_cmp);
     assert!(costs[4] < 0.5, "median {costs:?}");
 }

@@ -46,11 +46,18 @@ fn round_trip_keeps_every_value_and_attribute() {
 
 #[test]
 fn h5py_reads_the_layout_when_python_has_it() {
-    let probe = std::process::Command::new("python3")
+    // The interpreter: $PRAXIS_PYTHON (CI points it at its virtualenv with h5py), else
+    // python3. Under CI (`CI` set) a missing h5py fails the test instead of skipping it.
+    let python = std::env::var("PRAXIS_PYTHON").unwrap_or_else(|_| "python3".into());
+    let probe = std::process::Command::new(&python)
         .args(["-c", "import h5py"])
         .output();
     if !probe.is_ok_and(|o| o.status.success()) {
-        eprintln!("h5py not installed: skipped (benches/setup.sh installs it in a venv)");
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI is set but {python} cannot import h5py"
+        );
+        eprintln!("h5py not installed for {python}: skipped (set PRAXIS_PYTHON to one with it)");
         return;
     }
     let dir = scratch("h5py");
@@ -63,7 +70,7 @@ assert f['joints'].shape == (4, 2)\n\
 assert list(f.attrs['dof_names']) == ['SHOULDER', 'ELBOW'], f.attrs['dof_names']\n\
 assert f.attrs['robot'] == 'panda' and int(f.attrs['seed']) == 7\n\
 print(float(f['cartesian'][1, 1]), float(f['energy'][3]))\n";
-    let out = std::process::Command::new("python3")
+    let out = std::process::Command::new(&python)
         .args(["-c", script])
         .arg(&path)
         .output()

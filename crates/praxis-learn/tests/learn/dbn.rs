@@ -90,11 +90,21 @@ fn pretrained_dbn_and_ann_both_fit_the_training_targets() {
     assert_eq!(errors.len(), 3, "three stacked RBMs for 3x3 hidden units");
     assert!(errors.iter().all(|e| e.is_finite()));
     assert_eq!(dbn.net.sizes(), &[2, 3, 3, 3, 4]);
+    // Pretraining starts from the ANN's initialisation (same seed) and replaces the hidden
+    // layers' weights and biases by the RBMs'; the output layer keeps its initialisation.
     let ann_start = Dbn::ann(DbnConfig::default());
-    assert_ne!(
-        dbn.net.params(),
-        ann_start.net.params(),
-        "pretraining changed the hidden layers"
+    let hidden = (2 * 3 + 3) + (3 * 3 + 3) + (3 * 3 + 3);
+    let (pre, init) = (dbn.net.params(), ann_start.net.params());
+    assert_eq!(pre.len(), hidden + 3 * 4 + 4);
+    let changed = (0..hidden).filter(|&i| pre[i] != init[i]).count();
+    assert!(
+        changed >= hidden - 3,
+        "only {changed} of {hidden} hidden parameters changed"
+    );
+    assert_eq!(
+        &pre[hidden..],
+        &init[hidden..],
+        "the output layer is untouched"
     );
     let dbn_curve = dbn.fine_tune(&xs, &ys, 20_000);
     let mut ann = Dbn::ann(DbnConfig::default());

@@ -84,7 +84,25 @@ fn issue_4_two_dof_network_learns_ik_and_round_trips() {
     let targets = sample_targets(&loaded, 50, 9).unwrap();
     let acc = evaluate(&loaded, loaded.net.params(), &targets).unwrap();
     assert!(acc.mean_error < 0.04, "{acc}");
-    assert_eq!(loaded.solve(targets[0]), loaded.solve(targets[0]));
+    // The saved controller is the trained one: on the targets the training run scored it
+    // on, its accuracy is the report's, bit for bit.
+    let config = quick(LossKind::Joint, 25);
+    let scored = sample_targets(
+        &loaded,
+        config.eval_targets,
+        config.seed.wrapping_add(1_000_003),
+    )
+    .unwrap();
+    let again = evaluate(&loaded, loaded.net.params(), &scored).unwrap();
+    assert_eq!(
+        again.mean_error.to_bits(),
+        report.accuracy.mean_error.to_bits()
+    );
+    assert_eq!(
+        again.p95_error.to_bits(),
+        report.accuracy.p95_error.to_bits()
+    );
+    assert_eq!(again.mse.to_bits(), report.accuracy.mse.to_bits());
     // controller.txt is TOML; a model folder written before (bare key = value lines,
     // a description after the output map's name) still loads to the same controller.
     let meta = out.join("model/controller.txt");

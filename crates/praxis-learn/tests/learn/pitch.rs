@@ -59,9 +59,21 @@ fn issue_3_cognition_loop_reaches_nine_of_nine_with_a_tiny_budget() {
         .filter(|(_, e)| e.solution.is_some())
         .collect();
     assert!(!solved.is_empty());
+    let mut searched = 0;
     for (_, e) in solved {
-        assert!(e.best_fitness.last() >= e.best_fitness.first());
+        // The log is the best fitness so far per iteration (never falls) …
+        assert!(e.best_fitness.windows(2).all(|w| w[1] >= w[0]));
+        // … and an episode that needed the search ended strictly better than it started.
+        if e.best_fitness.len() > 1 {
+            assert!(
+                e.best_fitness.last() > e.best_fitness.first(),
+                "{:?}",
+                e.best_fitness
+            );
+            searched += 1;
+        }
     }
+    assert!(searched > 0, "some System 2 episode searched");
 }
 
 #[test]
@@ -182,4 +194,24 @@ fn ballistics_with_a_residual_reaches_nine_of_nine() {
     let r = pitch::baselines::ballistic_residual(&cfg, &mut world).unwrap();
     assert!(r.reached, "{r:?}");
     assert_eq!(r.pitches, world.pitches());
+}
+
+/// The README's headline result: `praxis pitch` on its bundled defaults (noise on,
+/// acceptance 0.015, seed 0) — 3328 training pitches, 9/9 boards, 25/25 and 96/100 on the
+/// denser grids. About 90 s in release: ignored by `cargo test`, run by `.ci/run` with
+/// `cargo test --release -- --ignored`.
+#[test]
+#[ignore = "the full experiment: ~90 s in release (run by .ci/run)"]
+fn readme_headline_pitching_result() {
+    let dir = temp("headline");
+    let _ = std::fs::remove_dir_all(&dir);
+    let cfg = PitchConfig::default();
+    assert_eq!((cfg.seed, cfg.accept_distance), (0, 0.015));
+    let s = pitch::run_experiment(&cfg, &dir, &mut |_, _| {}).unwrap();
+    assert_eq!(s.final_hits, 9, "final test: hits {}/9", s.final_hits);
+    assert!(s.completed);
+    assert_eq!(s.training_pitches, 3328);
+    assert_eq!(s.grid_hits, 25);
+    assert_eq!((s.random_hits, s.random_total), (96, 100));
+    let _ = std::fs::remove_dir_all(&dir);
 }
