@@ -22,7 +22,19 @@
 use nalgebra::{DMatrix, DVector, Point3, Vector3};
 use praxis_robot::{Frame, InverseDynamics, Jacobian, LinkId, RobotModel};
 
-use crate::SimError;
+use crate::{Coupling, JointController, SimError};
+
+/// How [`ArticulatedRobot::step_controlled`] integrates a step (the torques held over it).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Integrator {
+    /// v ← v + Δt·q̈(q, v), q ← q + Δt·v: one dynamics pass per step; the energy error
+    /// grows by O(Δt) per unit time (≈ 1 % per second of a free swing at 1 ms).
+    #[default]
+    SemiImplicitEuler,
+    /// Classic fourth-order Runge–Kutta: four dynamics passes per step, energy error
+    /// O(Δt⁴) (≈ 10⁻⁷ of the swing's energy over 10 s at 1 ms).
+    RungeKutta4,
+}
 
 /// PyBullet's position motors; see the module documentation.
 #[derive(Debug, Clone, PartialEq)]
@@ -100,6 +112,13 @@ pub struct ArticulatedRobot {
     q_prev: Vec<f64>,
     lower: Vec<f64>,
     upper: Vec<f64>,
+    /// Velocity and effort limits per joint.
+    max_velocity: Vec<f64>,
+    max_effort: Vec<f64>,
+    /// M(q)ᵢᵢ at the rest pose (the independent loops' inertia).
+    rest_inertia: Vec<f64>,
+    limits_on: bool,
+    integrator: Integrator,
     gravity: Vector3<f64>,
     timestep: f64,
     /// Motor torques of the last step.
@@ -136,8 +155,26 @@ impl ArticulatedRobot {
                     .map_or((f64::NEG_INFINITY, f64::INFINITY), |l| (l.lower, l.upper))
             })
             .unzip();
+        let (max_velocity, max_effort) = model
+            .actuated_joints()
+            .iter()
+            .map(|&j| {
+                model
+                    .joint(j)
+                    .limits
+                    .as_ref()
+                    .map_or((f64::INFINITY, f64::INFINITY), |l| (l.velocity, l.effort))
+            })
+            .unzip();
         let dynamics = InverseDynamics::new(model);
+        let rest_mass = dynamics.mass_matrix(model.rest_pose())?;
+        let rest_inertia = (0..n).map(|i| rest_mass[(i, i)]).collect();
         Ok(ArticulatedRobot {
+            max_velocity,
+            max_effort,
+            rest_inertia,
+            limits_on: true,
+            integrator: Integrator::default(),
             frames: dynamics.kinematics().frames_buffer(),
             dynamics,
             mass: DMatrix::zeros(n, n),
@@ -153,6 +190,191 @@ impl ArticulatedRobot {
             contact_forces: Vec::new(),
             jacobian: Jacobian::zeros(n),
         })
+    }
+
+    /// Turn the joint position limits (inelastic stops, the motors' target clamp) on or off
+    /// (on by default; off for checks of the bare dynamics).
+    pub fn set_limits(&mut self, on: bool) {
+        self.limits_on = on;
+    }
+
+    /// Choose the integrator of [`ArticulatedRobot::step_controlled`].
+    pub fn set_integrator(&mut self, integrator: Integrator) {
+        self.integrator = integrator;
+    }
+
+    /// Joint accelerations M(q)⁻¹(τ − bias(q, v)) (forward dynamics).
+    fn forward_dynamics(
+        &mut self,
+        q: &[f64],
+        v: &[f64],
+        tau: &[f64],
+    ) -> Result<DVector<f64>, SimError> {
+        let bias = self.dynamics.mass_matrix_and_bias(
+            q,
+            v,
+            &self.gravity,
+            &mut self.frames,
+            &mut self.mass,
+        )?;
+        let Some(chol) = self.mass.clone().cholesky() else {
+            return Err(SimError::NonFinite {
+                joint: "mass matrix (not positive definite)".into(),
+                steps: 0,
+            });
+        };
+        Ok(chol.solve(&(DVector::from_column_slice(tau) - DVector::from_vec(bias))))
+    }
+
+    /// Kinetic plus potential energy of the current state (J; potential zero at the base).
+    pub fn energy(&self) -> Result<f64, SimError> {
+        Ok(self.dynamics.kinetic_energy(&self.q, &self.v)?
+            + self.dynamics.potential_energy(&self.q, &self.gravity)?)
+    }
+
+    /// One step under praxis's [`JointController`] (the law `SimRobot` applies on rapier):
+    /// in position or velocity mode each joint's commanded acceleration a*, turned into
+    /// τ = bias + s·M(q)a* (computed torque; s ≤ 1 keeps every joint within its effort
+    /// limit; the bias holds gravity only with `gravity_compensation`) or gᵢ + Mᵢᵢ(rest)·a*ᵢ
+    /// (independent loops); in torque mode the targets are the torques, held over the step
+    /// and integrated by the chosen [`Integrator`]. Returns the step's signed joint work
+    /// Σ τ·Δq (J; for semi-implicit Euler Σ τ·ω·Δt with the step's final ω).
+    pub fn step_controlled(
+        &mut self,
+        targets: &[f64],
+        controller: &JointController,
+    ) -> Result<f64, SimError> {
+        let n = self.q.len();
+        if targets.len() != n {
+            return Err(SimError::WrongLength {
+                what: "targets",
+                expected: n,
+                got: targets.len(),
+            });
+        }
+        if let Some((index, &value)) = targets.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+            return Err(SimError::NotFinite {
+                what: "targets",
+                index,
+                value,
+            });
+        }
+        let dt = self.timestep;
+        let bias = self.dynamics.mass_matrix_and_bias(
+            &self.q,
+            &self.v,
+            &self.gravity,
+            &mut self.frames,
+            &mut self.mass,
+        )?;
+        let accel: Vec<Option<f64>> = (0..n)
+            .map(|i| {
+                controller.acceleration(targets[i], self.q[i], self.v[i], self.max_velocity[i], dt)
+            })
+            .collect();
+        let g = if controller.gravity_compensation {
+            self.gravity
+        } else {
+            Vector3::zeros()
+        };
+        let mut tau = vec![0.0; n];
+        match controller.coupling {
+            _ if accel.iter().all(Option::is_none) => tau.copy_from_slice(targets),
+            Coupling::Independent => {
+                let gravity = if controller.gravity_compensation {
+                    self.dynamics.gravity_torques(&self.q, &g)?
+                } else {
+                    vec![0.0; n]
+                };
+                for i in 0..n {
+                    tau[i] = accel[i].map_or(targets[i], |a| gravity[i] + self.rest_inertia[i] * a);
+                }
+            }
+            Coupling::ComputedTorque => {
+                let a = DVector::from_iterator(n, accel.iter().map(|a| a.unwrap_or(0.0)));
+                let inertial = &self.mass * a;
+                let controller_bias = if controller.gravity_compensation {
+                    bias.clone()
+                } else {
+                    let zero = vec![0.0; n];
+                    self.dynamics.torques(&self.q, &self.v, &zero, &g)?
+                };
+                let mut scale = 1.0f64;
+                for i in (0..n).filter(|&i| accel[i].is_some()) {
+                    let (m, h, limit) = (inertial[i], controller_bias[i], self.max_effort[i]);
+                    if h.abs() < limit && m != 0.0 {
+                        let room = if m > 0.0 { limit - h } else { -limit - h };
+                        scale = scale.min(room / m);
+                    }
+                }
+                for i in 0..n {
+                    tau[i] = match accel[i] {
+                        Some(_) => controller_bias[i] + scale * inertial[i],
+                        None => targets[i],
+                    };
+                }
+            }
+        }
+        for i in 0..n {
+            tau[i] = tau[i].clamp(-self.max_effort[i], self.max_effort[i]);
+        }
+        self.q_prev.copy_from_slice(&self.q);
+        match self.integrator {
+            Integrator::SemiImplicitEuler => {
+                let Some(chol) = self.mass.clone().cholesky() else {
+                    return Err(SimError::NonFinite {
+                        joint: "mass matrix (not positive definite)".into(),
+                        steps: 0,
+                    });
+                };
+                let accel =
+                    chol.solve(&(DVector::from_column_slice(&tau) - DVector::from_vec(bias)));
+                for i in 0..n {
+                    self.v[i] += dt * accel[i];
+                    self.q[i] += dt * self.v[i];
+                }
+            }
+            Integrator::RungeKutta4 => {
+                let (q0, v0) = (self.q.clone(), self.v.clone());
+                let shift = |x: &[f64], d: &[f64], h: f64| -> Vec<f64> {
+                    x.iter().zip(d).map(|(a, b)| a + h * b).collect()
+                };
+                let a1 = self.forward_dynamics(&q0, &v0, &tau)?;
+                let (q1, v1) = (
+                    shift(&q0, &v0, dt / 2.0),
+                    shift(&v0, a1.as_slice(), dt / 2.0),
+                );
+                let a2 = self.forward_dynamics(&q1, &v1, &tau)?;
+                let (q2, v2) = (
+                    shift(&q0, &v1, dt / 2.0),
+                    shift(&v0, a2.as_slice(), dt / 2.0),
+                );
+                let a3 = self.forward_dynamics(&q2, &v2, &tau)?;
+                let (q3, v3) = (shift(&q0, &v2, dt), shift(&v0, a3.as_slice(), dt));
+                let a4 = self.forward_dynamics(&q3, &v3, &tau)?;
+                for i in 0..n {
+                    self.q[i] = q0[i] + dt / 6.0 * (v0[i] + 2.0 * v1[i] + 2.0 * v2[i] + v3[i]);
+                    self.v[i] = v0[i] + dt / 6.0 * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i]);
+                }
+            }
+        }
+        // The work of torques held over the step: τ·Δq, exact for either integrator.
+        let mut work = 0.0;
+        for i in 0..n {
+            work += tau[i] * (self.q[i] - self.q_prev[i]);
+            if self.limits_on && (self.q[i] < self.lower[i] || self.q[i] > self.upper[i]) {
+                self.q[i] = self.q[i].clamp(self.lower[i], self.upper[i]);
+                self.v[i] = 0.0;
+            }
+        }
+        self.torques.copy_from_slice(&tau);
+        if let Some(i) = (0..n).find(|&i| !(self.q[i].is_finite() && self.v[i].is_finite())) {
+            return Err(SimError::NonFinite {
+                joint: format!("joint {i}"),
+                steps: 0,
+            });
+        }
+        Ok(work)
     }
 
     /// Add (or remove) the compliant ground.
@@ -289,7 +511,7 @@ impl ArticulatedRobot {
         for i in 0..n {
             self.v[i] = v_new[i];
             self.q[i] += dt * v_new[i];
-            if self.q[i] < self.lower[i] || self.q[i] > self.upper[i] {
+            if self.limits_on && (self.q[i] < self.lower[i] || self.q[i] > self.upper[i]) {
                 self.q[i] = self.q[i].clamp(self.lower[i], self.upper[i]);
                 self.v[i] = 0.0;
             }

@@ -8,7 +8,7 @@
 //! [`SceneSnapshot`] saves and restores a scene for fast resets.
 #![warn(missing_docs)]
 
-pub use self::articulated_robot::{ArticulatedRobot, GroundContact, VelocityMotors};
+pub use self::articulated_robot::{ArticulatedRobot, GroundContact, Integrator, VelocityMotors};
 pub use self::body::{Body, BodyBuilder, BodyHandle, BodyKind, air_drag_constant};
 pub use self::error::SimError;
 pub use self::joint_controller::{ControlMode, Coupling, JointController};

@@ -284,3 +284,174 @@ fn issue_6_holds_neutral_pose_with_parallel_joints() {
         assert!(worst < 2.0, "dt {dt}: torque off gravity by {worst} N·m");
     }
 }
+
+// ---------------------------------------------------------------------------------------
+// The joint-space backend (`ArticulatedRobot`) against energy, RNEA and rapier.
+
+use praxis_sim::{ArticulatedRobot, Integrator};
+
+const G: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);
+
+fn swinging_start() -> Vec<f64> {
+    vec![0.3, 0.9, -0.4, -1.2, 0.5, 1.4, 0.2, 0.02, 0.02]
+}
+
+/// No controller, damping or limits: a swinging arm keeps its energy — with the RK4
+/// integrator within 0.5 % of its energy over 10 s at 1 ms (measured: ~2·10⁻⁵). (Semi-
+/// implicit Euler, the default, drifts ~1 % per second of such a swing at 1 ms: its error
+/// is first order, and it is not symplectic for a configuration-dependent mass matrix.)
+#[test]
+fn articulated_energy_is_conserved_while_swinging() {
+    let panda = bundled::panda();
+    let mut arm = ArticulatedRobot::new(&panda, 0.001, G).unwrap();
+    arm.set_limits(false);
+    arm.set_integrator(Integrator::RungeKutta4);
+    arm.set_state(&swinging_start(), &[0.0; 9]).unwrap();
+    let free = JointController {
+        mode: ControlMode::Torque,
+        ..Default::default()
+    };
+    let e0 = arm.energy().unwrap();
+    let (mut lowest_pe, mut worst) = (f64::INFINITY, 0.0f64);
+    let dynamics = InverseDynamics::new(&panda);
+    for _ in 0..10_000 {
+        arm.step_controlled(&[0.0; 9], &free).unwrap();
+        let e = arm.energy().unwrap();
+        worst = worst.max((e - e0).abs());
+        lowest_pe = lowest_pe.min(dynamics.potential_energy(arm.positions(), &G).unwrap());
+    }
+    let moving = e0 - lowest_pe;
+    assert!(moving > 5.0, "the arm swings: {moving} J");
+    assert!(
+        worst <= 0.005 * e0.abs(),
+        "energy drift {worst} J of {e0} J"
+    );
+}
+
+/// Under the computed-torque controller, the joints' work Σ τ·Δq equals the change of
+/// kinetic + potential energy within 1 % (RK4 at 1 ms; semi-implicit Euler's first-order
+/// energy error makes that 2.7 % on this motion).
+#[test]
+fn articulated_work_equals_the_energy_change() {
+    let panda = bundled::panda();
+    let mut arm = ArticulatedRobot::new(&panda, 0.001, G).unwrap();
+    arm.set_limits(false);
+    arm.set_integrator(Integrator::RungeKutta4);
+    let controller = JointController::default();
+    let e0 = arm.energy().unwrap();
+    let target = [0.5, -0.2, 0.3, -1.5, -0.6, 2.0, 0.5, 0.01, 0.01];
+    let mut work = 0.0;
+    for _ in 0..1500 {
+        work += arm.step_controlled(&target, &controller).unwrap();
+    }
+    let change = arm.energy().unwrap() - e0;
+    assert!(change.abs() > 1.0, "the arm moves: ΔE = {change}");
+    assert!(
+        (work - change).abs() <= 0.01 * change.abs(),
+        "work {work} vs ΔE {change}"
+    );
+}
+
+/// Holding a pose, the computed-torque controller applies RNEA's gravity torques.
+#[test]
+fn articulated_holding_torques_are_rnea() {
+    let panda = bundled::panda();
+    let mut arm = ArticulatedRobot::new(&panda, 0.002, G).unwrap();
+    let q = panda.rest_pose().to_vec();
+    for _ in 0..10 {
+        arm.step_controlled(&q, &JointController::default())
+            .unwrap();
+    }
+    let g = InverseDynamics::new(&panda)
+        .gravity_torques(arm.positions(), &G)
+        .unwrap();
+    for (t, g) in arm.torques().iter().zip(&g) {
+        assert!((t - g).abs() < 1e-9 * (1.0 + g.abs()), "{t} vs {g}");
+    }
+    assert!(g[1].abs() > 3.0 && g[3].abs() > 20.0, "{g:?}");
+}
+
+/// The two backends agree on a contact-free 1 s trajectory under the same torques (gravity
+/// compensation plus a 0.5 N·m excitation that swings the joints by up to 3 rad, limits
+/// off), at 1 ms and at 1/240 s. Both are first-order integrators (rapier's in single
+/// precision), so they differ by O(Δt): stated tolerances 30 mrad at 1 ms and 130 mrad at
+/// 1/240 s on every arm joint (measured 28 and 120, on the light wrist joint 5), and the
+/// difference must shrink with the step as first order predicts (4.2× the step: 2–8× the
+/// difference), i.e. both converge on the same trajectory.
+#[test]
+fn articulated_and_rapier_agree_without_contacts() {
+    let panda = bundled::panda();
+    let dynamics = InverseDynamics::new(&panda);
+    let mut worst = Vec::new();
+    for (dt, tol) in [(0.001, 0.03), (1.0 / 240.0, 0.13)] {
+        let world = WorldBuilder::new()
+            .gravity([0.0, 0.0, -9.81])
+            .timestep(dt)
+            .build()
+            .unwrap();
+        let mut scene = Scene::new(world);
+        let torque_mode = JointController {
+            mode: ControlMode::Torque,
+            ..Default::default()
+        };
+        let robot = scene
+            .add_robot(
+                SimRobotBuilder::new(&panda)
+                    .controller(torque_mode)
+                    .joint_limits(false),
+            )
+            .unwrap();
+        let mut arm = ArticulatedRobot::new(&panda, dt, G).unwrap();
+        arm.set_limits(false);
+        let steps = (1.0 / dt).round() as usize;
+        for k in 0..steps {
+            let t = k as f64 * dt;
+            let q = arm.positions().to_vec();
+            let mut tau = dynamics.gravity_torques(&q, &G).unwrap();
+            for (i, x) in tau.iter_mut().enumerate().take(7) {
+                *x += 0.5 * (3.0 * t + i as f64).sin();
+            }
+            arm.step_controlled(&tau, &torque_mode).unwrap();
+            scene.robot_mut(robot).unwrap().set_targets(&tau).unwrap();
+            scene.step().unwrap();
+        }
+        let rapier = scene.robot(robot).unwrap().full_positions();
+        for (i, (a, r)) in arm.positions().iter().zip(&rapier).enumerate().take(7) {
+            assert!(
+                (a - r).abs() <= tol,
+                "Δt {dt}: joint {i}: articulated {a}, rapier {r}"
+            );
+        }
+        let diff = arm
+            .positions()
+            .iter()
+            .zip(&rapier)
+            .take(7)
+            .map(|(a, r)| (a - r).abs())
+            .fold(0.0, f64::max);
+        worst.push(diff);
+    }
+    let ratio = worst[1] / worst[0];
+    assert!(
+        (2.0..8.0).contains(&ratio),
+        "difference ratio {ratio}: {worst:?}"
+    );
+}
+
+#[test]
+fn articulated_steps_are_bitwise_deterministic() {
+    let panda = bundled::panda();
+    let run = || {
+        let mut arm = ArticulatedRobot::new(&panda, 0.002, G).unwrap();
+        let target = [0.5, -0.2, 0.3, -1.5, -0.6, 2.0, 0.5, 0.01, 0.01];
+        for _ in 0..300 {
+            arm.step_controlled(&target, &JointController::default())
+                .unwrap();
+        }
+        arm.positions()
+            .iter()
+            .map(|x| x.to_bits())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(run(), run());
+}
