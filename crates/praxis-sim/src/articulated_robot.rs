@@ -315,8 +315,8 @@ impl ArticulatedRobot {
                 }
             }
         }
-        for i in 0..n {
-            tau[i] = tau[i].clamp(-self.max_effort[i], self.max_effort[i]);
+        for (t, limit) in tau.iter_mut().zip(&self.max_effort) {
+            *t = t.clamp(-limit, *limit);
         }
         self.q_prev.copy_from_slice(&self.q);
         match self.integrator {
@@ -360,8 +360,8 @@ impl ArticulatedRobot {
         }
         // The work of torques held over the step: τ·Δq, exact for either integrator.
         let mut work = 0.0;
-        for i in 0..n {
-            work += tau[i] * (self.q[i] - self.q_prev[i]);
+        for (i, t) in tau.iter().enumerate() {
+            work += t * (self.q[i] - self.q_prev[i]);
             if self.limits_on && (self.q[i] < self.lower[i] || self.q[i] > self.upper[i]) {
                 self.q[i] = self.q[i].clamp(self.lower[i], self.upper[i]);
                 self.v[i] = 0.0;
