@@ -15,6 +15,7 @@ pub use self::joint_controller::{ControlMode, Coupling, JointController};
 pub use self::scene::Scene;
 pub use self::scene_snapshot::SceneSnapshot;
 pub use self::sim_robot::{RobotHandle, RobotState, SimRobot, SimRobotBuilder};
+pub use self::throughput::{PhysicsThroughput, physics_throughput};
 pub use self::world::{World, WorldBuilder};
 
 mod articulated_robot;
@@ -24,4 +25,5 @@ mod joint_controller;
 mod scene;
 mod scene_snapshot;
 mod sim_robot;
+mod throughput;
 mod world;

@@ -15,6 +15,23 @@ pub enum BenchCommand {
     Kinematics(KinematicsArgs),
     /// Supervised IK: dataset samples/s, the MLP's epoch time, Algorithm 3.1 on 10⁶ samples.
     Ik(IkBenchArgs),
+    /// Physics steps/s of the 9-DoF Panda under computed-torque position control: the
+    /// joint-space backend (semi-implicit Euler, RK4) and rapier, one thread.
+    Physics(PhysicsBenchArgs),
+}
+
+/// Arguments of `bench physics`.
+#[derive(Debug, Args)]
+pub struct PhysicsBenchArgs {
+    /// Physics timesteps (s).
+    #[arg(long, value_delimiter = ',', num_args = 1.., default_value = "0.001,0.002,0.0041666666666666667")]
+    pub dt: Vec<f64>,
+    /// Steps timed per backend and timestep.
+    #[arg(long, default_value_t = 20_000)]
+    pub steps: usize,
+    /// Also write the figures as JSON.
+    #[arg(long, value_name = "FILE.json")]
+    pub out: Option<PathBuf>,
 }
 
 /// Arguments of `bench ik`.
@@ -60,7 +77,44 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
     match cmd {
         BenchCommand::Kinematics(a) => kinematics(&a),
         BenchCommand::Ik(a) => ik(&a),
+        BenchCommand::Physics(a) => physics(&a),
     }
+}
+
+fn physics(a: &PhysicsBenchArgs) -> Result<()> {
+    if let Some(out) = &a.out {
+        super::check_writable(out)?;
+    }
+    if let Some(bad) = a.dt.iter().find(|d| !(d.is_finite() && **d > 0.0)) {
+        anyhow::bail!("--dt {bad}: timesteps must be positive");
+    }
+    let model = bundled::panda();
+    let mut rows = Vec::new();
+    let mut out = std::io::stdout().lock();
+    writeln!(
+        out,
+        "praxis bench physics: bundled Panda (9 DoF), computed-torque position control, one thread, {} steps each",
+        a.steps
+    )?;
+    writeln!(
+        out,
+        "  {:>10} {:>22} {:>22} {:>16}",
+        "dt (s)", "articulated (Euler)", "articulated (RK4)", "rapier"
+    )?;
+    for &dt in &a.dt {
+        let t = praxis_sim::physics_throughput(&model, dt, a.steps)?;
+        writeln!(
+            out,
+            "  {:>10.6} {:>22.0} {:>22.0} {:>16.0}",
+            dt, t.articulated_steps_per_s, t.articulated_rk4_steps_per_s, t.rapier_steps_per_s
+        )?;
+        rows.push(t);
+    }
+    if let Some(path) = &a.out {
+        let text = serde_json::to_string_pretty(&rows)?;
+        praxis_report::write_atomic(path, text.as_bytes())?;
+    }
+    Ok(())
 }
 
 fn kinematics(a: &KinematicsArgs) -> Result<()> {
