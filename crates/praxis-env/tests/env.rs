@@ -1004,3 +1004,43 @@ fn rendered_targets_are_visible() {
         }
     }
 }
+
+/// Issue 18: `physics=articulated` runs PandaTargetEnv on praxis's joint-space backend with
+/// the same controller: the same actions move the arm as on rapier (joint angles within
+/// 20 mrad after 1 s of position targets; first-order integrators at 1/240 s), the
+/// disabled joints stay welded, and the energy bookkeeping agrees within 10 %.
+#[test]
+fn articulated_physics_moves_the_arm_as_rapier() {
+    let run = |physics: &str| {
+        let mut env = target_env(&["dof=SHOULDER,ELBOW", &format!("physics={physics}")]);
+        let (obs0, _) = env.reset(Some(2), &ResetOptions::default()).unwrap();
+        let (mut energy, mut last) = (0.0, obs0.clone());
+        for k in 0..24 {
+            let a = if k < 12 { [0.4, -1.2] } else { [-0.3, -0.8] };
+            let s = env.step(&a).unwrap();
+            assert!(!s.terminated, "{physics}: {:?}", s.info);
+            energy += s.info.get_number("energy").unwrap();
+            last = s.obs;
+        }
+        (obs0, last, energy)
+    };
+    let (r0, rapier, e_rapier) = run("rapier");
+    let (a0, articulated, e_articulated) = run("articulated");
+    assert_eq!(r0, a0, "the same start");
+    for k in 0..2 {
+        assert!(
+            (rapier[k] - articulated[k]).abs() < 0.02,
+            "joint {k}: rapier {} articulated {}",
+            rapier[k],
+            articulated[k]
+        );
+    }
+    assert!(
+        (e_rapier - e_articulated).abs() < 0.1 * e_rapier,
+        "energy {e_rapier} vs {e_articulated}"
+    );
+    let Err(e) = make("PandaTargetEnv-v0", &pairs(&["physics=bullet"])) else {
+        panic!("bad physics accepted")
+    };
+    assert!(e.to_string().contains("physics"), "{e}");
+}

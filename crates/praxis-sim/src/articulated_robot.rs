@@ -118,11 +118,16 @@ pub struct ArticulatedRobot {
     /// M(q)ᵢᵢ at the rest pose (the independent loops' inertia).
     rest_inertia: Vec<f64>,
     limits_on: bool,
+    /// Joints welded at their position (as `SimRobot` welds the joints a DoF mask
+    /// disables): no velocity, and the dynamics solved on the others alone.
+    locked: Vec<bool>,
     integrator: Integrator,
     gravity: Vector3<f64>,
     timestep: f64,
     /// Motor torques of the last step.
     torques: Vec<f64>,
+    /// Σ |τᵢ·Δqᵢ| of the last controlled step (J).
+    work_abs: f64,
     ground: Option<GroundContact>,
     /// Contact forces of the last step, per `ground.points` entry (normal, two tangents).
     contact_forces: Vec<[f64; 3]>,
@@ -174,6 +179,7 @@ impl ArticulatedRobot {
             max_effort,
             rest_inertia,
             limits_on: true,
+            locked: vec![false; n],
             integrator: Integrator::default(),
             frames: dynamics.kinematics().frames_buffer(),
             dynamics,
@@ -186,6 +192,7 @@ impl ArticulatedRobot {
             gravity,
             timestep,
             torques: vec![0.0; n],
+            work_abs: 0.0,
             ground: None,
             contact_forces: Vec::new(),
             jacobian: Jacobian::zeros(n),
@@ -196,6 +203,17 @@ impl ArticulatedRobot {
     /// (on by default; off for checks of the bare dynamics).
     pub fn set_limits(&mut self, on: bool) {
         self.limits_on = on;
+    }
+
+    /// Weld the joints a mask disables at their current positions (they keep them, with
+    /// zero velocity; the others move as the robot with those joints fixed).
+    pub fn lock_disabled(&mut self, mask: &praxis_robot::DofMask) {
+        for (i, l) in self.locked.iter_mut().enumerate() {
+            *l = !mask.is_enabled(i);
+            if *l {
+                self.v[i] = 0.0;
+            }
+        }
     }
 
     /// Choose the integrator of [`ArticulatedRobot::step_controlled`].
@@ -217,13 +235,7 @@ impl ArticulatedRobot {
             &mut self.frames,
             &mut self.mass,
         )?;
-        let Some(chol) = self.mass.clone().cholesky() else {
-            return Err(SimError::NonFinite {
-                joint: "mass matrix (not positive definite)".into(),
-                steps: 0,
-            });
-        };
-        Ok(chol.solve(&(DVector::from_column_slice(tau) - DVector::from_vec(bias))))
+        solve_unlocked(&self.mass, &self.locked, tau, &bias)
     }
 
     /// Kinetic plus potential energy of the current state (J; potential zero at the base).
@@ -321,14 +333,7 @@ impl ArticulatedRobot {
         self.q_prev.copy_from_slice(&self.q);
         match self.integrator {
             Integrator::SemiImplicitEuler => {
-                let Some(chol) = self.mass.clone().cholesky() else {
-                    return Err(SimError::NonFinite {
-                        joint: "mass matrix (not positive definite)".into(),
-                        steps: 0,
-                    });
-                };
-                let accel =
-                    chol.solve(&(DVector::from_column_slice(&tau) - DVector::from_vec(bias)));
+                let accel = solve_unlocked(&self.mass, &self.locked, &tau, &bias)?;
                 for i in 0..n {
                     self.v[i] += dt * accel[i];
                     self.q[i] += dt * self.v[i];
@@ -360,8 +365,10 @@ impl ArticulatedRobot {
         }
         // The work of torques held over the step: τ·Δq, exact for either integrator.
         let mut work = 0.0;
+        self.work_abs = 0.0;
         for (i, t) in tau.iter().enumerate() {
             work += t * (self.q[i] - self.q_prev[i]);
+            self.work_abs += (t * (self.q[i] - self.q_prev[i])).abs();
             if self.limits_on && (self.q[i] < self.lower[i] || self.q[i] > self.upper[i]) {
                 self.q[i] = self.q[i].clamp(self.lower[i], self.upper[i]);
                 self.v[i] = 0.0;
@@ -409,6 +416,12 @@ impl ArticulatedRobot {
     /// The motor torques of the last step (N·m or N).
     pub fn torques(&self) -> &[f64] {
         &self.torques
+    }
+
+    /// Σ |τᵢ·Δqᵢ| of the last [`ArticulatedRobot::step_controlled`] (J): the joints' work
+    /// counted without sign, as `RobotState::step_energy_abs` on rapier (thesis Eq 3.9).
+    pub fn step_energy_abs(&self) -> f64 {
+        self.work_abs
     }
 
     /// The physics timestep (s).
@@ -659,6 +672,31 @@ impl ArticulatedRobot {
         }
         (tau, v)
     }
+}
+
+/// Joint accelerations M⁻¹(τ − bias) with the locked joints held still: the unlocked
+/// joints' block of M solved alone, the locked joints' accelerations zero.
+fn solve_unlocked(
+    mass: &DMatrix<f64>,
+    locked: &[bool],
+    tau: &[f64],
+    bias: &[f64],
+) -> Result<DVector<f64>, SimError> {
+    let free: Vec<usize> = (0..tau.len()).filter(|&i| !locked[i]).collect();
+    let m = DMatrix::from_fn(free.len(), free.len(), |r, c| mass[(free[r], free[c])]);
+    let rhs = DVector::from_iterator(free.len(), free.iter().map(|&i| tau[i] - bias[i]));
+    let Some(chol) = m.cholesky() else {
+        return Err(SimError::NonFinite {
+            joint: "mass matrix (not positive definite)".into(),
+            steps: 0,
+        });
+    };
+    let a = chol.solve(&rhs);
+    let mut out = DVector::zeros(tau.len());
+    for (r, &i) in free.iter().enumerate() {
+        out[i] = a[r];
+    }
+    Ok(out)
 }
 
 /// The torques τ, |τᵢ| ≤ limitᵢ, for which v_free + A τ reaches `wanted` on every joint whose

@@ -7,8 +7,8 @@ use praxis_robot::{
     RobotModel, TARGET_HIGH, TARGET_LOW, bundled,
 };
 use praxis_sim::{
-    BodyBuilder, BodyHandle, BodyKind, ControlMode, JointController, RobotHandle, Scene,
-    SceneSnapshot, SimError, SimRobotBuilder, WorldBuilder,
+    ArticulatedRobot, BodyBuilder, BodyHandle, BodyKind, ControlMode, JointController, RobotHandle,
+    Scene, SceneSnapshot, SimError, SimRobotBuilder, WorldBuilder,
 };
 
 use crate::config_value::ConfigValue;
@@ -70,6 +70,9 @@ pub struct PandaConfig {
     pub control: ControlMode,
     /// `dynamic` or `reset-based` (key `sim`).
     pub sim: SimMode,
+    /// The dynamic simulation's backend (key `physics`): `rapier` (default) or
+    /// `articulated` (praxis's joint-space dynamics, the same controller, no rapier).
+    pub physics: Physics,
     /// `box` or `reachable` (key `targets`); `None`: box with all DoFs, reachable otherwise.
     pub targets: Option<TargetMode>,
     /// `lift` (3.16), `distance-energy` (3.18) or `distance` (3.19) (key `reward`), with
@@ -111,6 +114,7 @@ impl Default for PandaConfig {
             dof: None,
             control: ControlMode::Position,
             sim: SimMode::Dynamic,
+            physics: Physics::Rapier,
             targets: None,
             reward: Reward::Distance,
             timestep: 1.0 / 240.0,
@@ -134,6 +138,7 @@ pub const PANDA_CONFIG_KEYS: &[&str] = &[
     "dof",
     "control",
     "sim",
+    "physics",
     "targets",
     "reward",
     "w_max",
@@ -181,6 +186,13 @@ impl PandaConfig {
                     "dynamic" => SimMode::Dynamic,
                     "reset-based" | "reset_based" | "rbs" => SimMode::ResetBased,
                     _ => return Err(bad("expected dynamic or reset-based")),
+                }
+            }
+            "physics" => {
+                self.physics = match value {
+                    "rapier" => Physics::Rapier,
+                    "articulated" => Physics::Articulated,
+                    _ => return Err(bad("expected rapier or articulated")),
                 }
             }
             "targets" => {
@@ -252,11 +264,29 @@ impl PandaConfig {
     }
 }
 
+/// The backend of the dynamic simulation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Physics {
+    /// rapier's multibody with praxis's joint controller.
+    Rapier,
+    /// praxis's joint-space dynamics (`praxis_sim::ArticulatedRobot`) with the same
+    /// controller; the disabled joints welded as on rapier.
+    Articulated,
+}
+
 struct Dynamic {
     scene: Scene,
     robot: RobotHandle,
     rest: SceneSnapshot,
     target_body: BodyHandle,
+}
+
+/// The joint-space backend: the arm, its controller, and how many of its steps make one
+/// physics timestep (the substeps).
+struct Articulated {
+    arm: Box<ArticulatedRobot>,
+    controller: JointController,
+    substeps: usize,
 }
 
 /// The Panda environments. `PandaEnv-v0` has no target (observation (θ, τ), Eq 2.3);
@@ -273,6 +303,7 @@ pub struct PandaEnv {
     frames: Vec<praxis_robot::Frame>,
     checker: CollisionChecker,
     reachable: ReachableSampler,
+    articulated: Option<Articulated>,
     dynamics: InverseDynamics,
     dynamic: Option<Dynamic>,
     action_space: BoxSpace,
@@ -385,8 +416,24 @@ impl PandaEnv {
             }
         }
         let observation_space = BoxSpace::new(low, high);
+        let articulated = match (config.sim, config.physics) {
+            (SimMode::Dynamic, Physics::Articulated) => Some(Articulated {
+                arm: Box::new(ArticulatedRobot::new(
+                    &model,
+                    config.timestep / config.substeps as f64,
+                    Vector3::new(0.0, 0.0, -9.81),
+                )?),
+                controller: JointController {
+                    mode: config.control,
+                    ..Default::default()
+                },
+                substeps: config.substeps,
+            }),
+            _ => None,
+        };
         let dynamic = match config.sim {
             SimMode::ResetBased => None,
+            SimMode::Dynamic if config.physics == Physics::Articulated => None,
             SimMode::Dynamic => {
                 let world = WorldBuilder::new()
                     .timestep(config.timestep)
@@ -432,6 +479,7 @@ impl PandaEnv {
             target_mode,
             model,
             dynamic,
+            articulated,
             action_space,
             action_range,
             observation_space,
@@ -561,7 +609,22 @@ impl Env for PandaEnv {
                 None => self.sample_target(&mut rng)?,
             };
         }
+        if let Some(a) = &mut self.articulated {
+            let reduced = options
+                .initial_velocities
+                .clone()
+                .unwrap_or_else(|| vec![0.0; self.mask.count()]);
+            let mut velocities = vec![0.0; self.model.dof()];
+            self.mask
+                .expand(&reduced, &vec![0.0; self.model.dof()], &mut velocities)?;
+            a.arm.set_state(&self.q, &velocities)?;
+            a.arm.lock_disabled(&self.mask);
+        }
         match &mut self.dynamic {
+            _ if self.articulated.is_some() => {
+                // No step taken yet: no torque measured, as on rapier after a restore.
+                self.tau = vec![0.0; self.mask.count()];
+            }
             Some(d) => {
                 d.scene.restore(&d.rest);
                 let reduced = self.mask.reduce(&self.q);
@@ -640,6 +703,35 @@ impl PandaEnv {
         let mut energy = 0.0;
         let mut blow_up = None;
         match &mut self.dynamic {
+            _ if self.articulated.is_some() => {
+                let a = self.articulated.as_mut().expect("checked");
+                let mut targets = self.model.rest_pose().to_vec();
+                self.mask
+                    .expand(action, self.model.rest_pose(), &mut targets)?;
+                let mut tau_sum = vec![0.0; self.tau.len()];
+                let mut steps = 0;
+                'physics: for _ in 0..self.config.frame_skip {
+                    for _ in 0..a.substeps {
+                        match a.arm.step_controlled(&targets, &a.controller) {
+                            Ok(_) => {}
+                            Err(e @ SimError::NonFinite { .. }) => {
+                                blow_up = Some(e.to_string());
+                                break 'physics;
+                            }
+                            Err(e) => return Err(e.into()),
+                        }
+                        energy += a.arm.step_energy_abs();
+                        for (s, t) in tau_sum.iter_mut().zip(self.mask.reduce(a.arm.torques())) {
+                            *s += t;
+                        }
+                        steps += 1;
+                    }
+                }
+                if blow_up.is_none() {
+                    self.q = a.arm.positions().to_vec();
+                    self.tau = tau_sum.iter().map(|t| t / steps.max(1) as f64).collect();
+                }
+            }
             Some(d) => {
                 d.scene.robot_mut(d.robot)?.set_targets(action)?;
                 let mut tau_sum = vec![0.0; self.tau.len()];
