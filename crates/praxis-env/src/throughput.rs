@@ -16,6 +16,8 @@ pub struct EnvThroughput {
     pub reach_env_steps_per_s: f64,
     /// The same task on 2 × 0.02 s physics steps.
     pub reach_env_steps_per_s_0_02: f64,
+    /// The 10 × 0.004 s task on the joint-space backend (`physics=articulated`).
+    pub reach_env_steps_per_s_articulated: f64,
     /// `PandaReach-v0` on its defaults.
     pub panda_reach_v0_steps_per_s: f64,
     /// The reach task, reset-based simulation.
@@ -35,6 +37,10 @@ impl EnvThroughput {
             (
                 "reach_env_steps_per_s_0_02",
                 self.reach_env_steps_per_s_0_02,
+            ),
+            (
+                "reach_env_steps_per_s_articulated",
+                self.reach_env_steps_per_s_articulated,
             ),
             (
                 "panda_reach_v0_steps_per_s",
@@ -102,6 +108,9 @@ pub fn env_throughput(steps: usize) -> Result<EnvThroughput, EnvError> {
     coarse_cfg.retain(|p| !p.starts_with("timestep=") && !p.starts_with("frame_skip="));
     coarse_cfg.extend(["timestep=0.02", "frame_skip=2"]);
     let mut coarse = make("PandaTargetEnv-v0", &parse_pairs(&coarse_cfg)?)?;
+    let mut joint_space_cfg = reach.to_vec();
+    joint_space_cfg.push("physics=articulated");
+    let mut joint_space = make("PandaTargetEnv-v0", &parse_pairs(&joint_space_cfg)?)?;
     let mut ee = make("PandaReach-v0", &[])?;
     let mut rbs_cfg = reach.to_vec();
     rbs_cfg.push("sim=reset-based");
@@ -132,6 +141,7 @@ pub fn env_throughput(steps: usize) -> Result<EnvThroughput, EnvError> {
         physics_steps_per_s: steps_per_second(physics.as_mut(), n * 5, 0)?,
         reach_env_steps_per_s: steps_per_second(dynamic.as_mut(), n, 1)?,
         reach_env_steps_per_s_0_02: steps_per_second(coarse.as_mut(), n * 4, 1)?,
+        reach_env_steps_per_s_articulated: steps_per_second(joint_space.as_mut(), n * 4, 1)?,
         panda_reach_v0_steps_per_s: steps_per_second(ee.as_mut(), n * 4, 1)?,
         reach_env_steps_per_s_reset_based: steps_per_second(rbs.as_mut(), n * 20, 2)?,
         vector4_steps_per_s_1_thread: vec_sps(1)?,

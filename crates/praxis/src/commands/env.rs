@@ -403,7 +403,7 @@ fn bench(a: &BenchArgs) -> Result<()> {
     )?;
     writeln!(
         out,
-        "  (as 10 × 0.004 s physics steps, and as 2 × 0.02 s: reach_env_steps_per_s_0_02)"
+        "  (as 10 × 0.004 s physics steps; as 2 × 0.02 s: reach_env_steps_per_s_0_02; on the joint-space backend: reach_env_steps_per_s_articulated)"
     )?;
     writeln!(
         out,
