@@ -1,11 +1,11 @@
 //! The energy of a sample (thesis Eq 3.6–3.10): the work the joint motors do to move the
-//! arm from rest to the sample's pose, from a dynamic simulation (rapier) in which praxis
-//! applies — and so knows — every joint torque.
+//! arm from rest to the sample's pose, from a dynamic simulation in which praxis applies —
+//! and so knows — every joint torque: praxis's joint-space dynamics
+//! ([`praxis_sim::ArticulatedRobot`], the same controller as on rapier, the disabled joints
+//! welded; no contacts are needed for a move in free space).
 
 use praxis_robot::{DofMask, RobotModel};
-use praxis_sim::{
-    ControlMode, JointController, RobotHandle, Scene, SceneSnapshot, SimRobotBuilder, WorldBuilder,
-};
+use praxis_sim::{ArticulatedRobot, ControlMode, JointController};
 
 use crate::DataError;
 
@@ -14,7 +14,7 @@ use crate::DataError;
 pub struct EnergyConfig {
     /// Physics timestep (s).
     pub timestep: f64,
-    /// Controller updates (rapier substeps) per timestep: at one, the velocity loop of a
+    /// Controller updates (physics substeps) per timestep: at one, the velocity loop of a
     /// stretched arm oscillates (its inertia is far from the rest pose's).
     pub substeps: usize,
     /// The move stops after this long even when it has not settled (s).
@@ -42,7 +42,7 @@ impl EnergyConfig {
     pub fn definition(&self) -> String {
         format!(
             "sum over substeps of |tau*omega*dt| (J) of the enabled joints, moving from the rest pose \
-             under praxis's position controller with gravity compensation (rapier, dt = {:.6} s, {} substeps) \
+             under praxis's position controller with gravity compensation (joint-space dynamics, dt = {:.6} s, {} substeps) \
              until within {} of the target and slower than {}/s, or {} s",
             self.timestep,
             self.substeps,
@@ -79,9 +79,10 @@ impl EnergyConfig {
 
 /// A simulated arm that measures the energy of moves from rest; one per worker thread.
 pub struct EnergySim {
-    scene: Scene,
-    robot: RobotHandle,
-    rest: SceneSnapshot,
+    arm: ArticulatedRobot,
+    controller: JointController,
+    mask: DofMask,
+    rest: Vec<f64>,
     config: EnergyConfig,
 }
 
@@ -94,29 +95,26 @@ impl std::fmt::Debug for EnergySim {
 }
 
 impl EnergySim {
-    /// A scene with `model` on the floor, the joints of `mask` position-controlled.
+    /// `model` at rest, the joints of `mask` position-controlled (the others welded).
     pub fn new(
         model: &RobotModel,
         mask: DofMask,
         config: EnergyConfig,
     ) -> Result<EnergySim, DataError> {
         config.check()?;
-        let world = WorldBuilder::new()
-            .timestep(config.timestep)
-            .substeps(config.substeps)
-            .build()?;
-        let mut scene = Scene::new(world);
-        let robot = scene.add_robot(SimRobotBuilder::new(model).dof_mask(mask).controller(
-            JointController {
+        let arm = ArticulatedRobot::new(
+            model,
+            config.timestep / config.substeps as f64,
+            nalgebra::Vector3::new(0.0, 0.0, -9.81),
+        )?;
+        Ok(EnergySim {
+            arm,
+            controller: JointController {
                 mode: ControlMode::Position,
                 ..Default::default()
             },
-        ))?;
-        let rest = scene.snapshot();
-        Ok(EnergySim {
-            scene,
-            robot,
-            rest,
+            mask,
+            rest: model.rest_pose().to_vec(),
             config,
         })
     }
@@ -124,21 +122,23 @@ impl EnergySim {
     /// The energy (J) of moving from rest to the enabled joints' values `q`, and whether
     /// the move settled within `max_seconds`.
     pub fn energy(&mut self, q: &[f64]) -> Result<(f64, bool), DataError> {
-        self.scene.restore(&self.rest);
-        self.scene.robot_mut(self.robot)?.set_targets(q)?;
+        let zero = vec![0.0; self.rest.len()];
+        self.arm.set_state(&self.rest, &zero)?;
+        self.arm.lock_disabled(&self.mask);
+        let mut targets = self.rest.clone();
+        self.mask.expand(q, &self.rest, &mut targets)?;
         let steps = (self.config.max_seconds / self.config.timestep).ceil() as usize;
         let mut energy = 0.0;
         for _ in 0..steps {
-            self.scene.step()?;
-            let s = self.scene.robot(self.robot)?.state();
-            energy += s.step_energy_abs;
-            let settled =
-                s.q.iter()
-                    .zip(q)
-                    .all(|(a, b)| (a - b).abs() < self.config.position_tolerance)
-                    && s.qd
-                        .iter()
-                        .all(|v| v.abs() < self.config.velocity_tolerance);
+            for _ in 0..self.config.substeps {
+                self.arm.step_controlled(&targets, &self.controller)?;
+                energy += self.arm.step_energy_abs();
+            }
+            let (pos, vel) = (self.arm.positions(), self.arm.velocities());
+            let settled = self.mask.indices().iter().zip(q).all(|(&i, target)| {
+                (pos[i] - target).abs() < self.config.position_tolerance
+                    && vel[i].abs() < self.config.velocity_tolerance
+            });
             if settled {
                 return Ok((energy, true));
             }
