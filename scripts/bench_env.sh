@@ -37,6 +37,8 @@ ee = ours["panda_reach_v0_steps_per_s"] / peer["panda_gym_reach_dense_steps_per_
 print(f"  the same on 2 x 0.02 s physics steps: praxis {ours['reach_env_steps_per_s_0_02']:.0f} = {coarse:.1f}x")
 art = ours["reach_env_steps_per_s_articulated"] / peer["panda_gym_reach_joints_steps_per_s"]
 print(f"  the 10 x 0.004 s task on the joint-space backend (physics=articulated): praxis {ours['reach_env_steps_per_s_articulated']:.0f} = {art:.1f}x (target >= 20x)")
+fine = ours["reach_env_steps_per_s_articulated_2ms"] / peer["panda_gym_reach_joints_steps_per_s"]
+print(f"  at panda-gym's own resolution, 20 x 2 ms, joint-space backend: praxis {ours['reach_env_steps_per_s_articulated_2ms']:.0f} = {fine:.1f}x (target >= 20x)")
 print(f"PandaReach-v0 vs panda-gym PandaReachDense-v3 (end-effector actions): praxis "
       f"{ours['panda_reach_v0_steps_per_s']:.0f} vs {peer['panda_gym_reach_dense_steps_per_s']:.0f} = {ee:.1f}x")
 print(f"reset-based vs dynamic: {ours['reset_based_speedup']:.0f}x; vector env 2 threads vs 1: "

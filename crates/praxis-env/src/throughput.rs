@@ -18,6 +18,8 @@ pub struct EnvThroughput {
     pub reach_env_steps_per_s_0_02: f64,
     /// The 10 × 0.004 s task on the joint-space backend (`physics=articulated`).
     pub reach_env_steps_per_s_articulated: f64,
+    /// The task at panda-gym's own resolution, 20 × 2 ms, on the joint-space backend.
+    pub reach_env_steps_per_s_articulated_2ms: f64,
     /// `PandaReach-v0` on its defaults.
     pub panda_reach_v0_steps_per_s: f64,
     /// The reach task, reset-based simulation.
@@ -41,6 +43,10 @@ impl EnvThroughput {
             (
                 "reach_env_steps_per_s_articulated",
                 self.reach_env_steps_per_s_articulated,
+            ),
+            (
+                "reach_env_steps_per_s_articulated_2ms",
+                self.reach_env_steps_per_s_articulated_2ms,
             ),
             (
                 "panda_reach_v0_steps_per_s",
@@ -111,6 +117,10 @@ pub fn env_throughput(steps: usize) -> Result<EnvThroughput, EnvError> {
     let mut joint_space_cfg = reach.to_vec();
     joint_space_cfg.push("physics=articulated");
     let mut joint_space = make("PandaTargetEnv-v0", &parse_pairs(&joint_space_cfg)?)?;
+    let mut fine_cfg = joint_space_cfg.clone();
+    fine_cfg.retain(|p| !p.starts_with("timestep=") && !p.starts_with("frame_skip="));
+    fine_cfg.extend(["timestep=0.002", "frame_skip=20"]);
+    let mut fine = make("PandaTargetEnv-v0", &parse_pairs(&fine_cfg)?)?;
     let mut ee = make("PandaReach-v0", &[])?;
     let mut rbs_cfg = reach.to_vec();
     rbs_cfg.push("sim=reset-based");
@@ -142,6 +152,7 @@ pub fn env_throughput(steps: usize) -> Result<EnvThroughput, EnvError> {
         reach_env_steps_per_s: steps_per_second(dynamic.as_mut(), n, 1)?,
         reach_env_steps_per_s_0_02: steps_per_second(coarse.as_mut(), n * 4, 1)?,
         reach_env_steps_per_s_articulated: steps_per_second(joint_space.as_mut(), n * 4, 1)?,
+        reach_env_steps_per_s_articulated_2ms: steps_per_second(fine.as_mut(), n * 2, 1)?,
         panda_reach_v0_steps_per_s: steps_per_second(ee.as_mut(), n * 4, 1)?,
         reach_env_steps_per_s_reset_based: steps_per_second(rbs.as_mut(), n * 20, 2)?,
         vector4_steps_per_s_1_thread: vec_sps(1)?,
