@@ -12,6 +12,13 @@ use serde::de::DeserializeOwned;
 
 use crate::ReportError;
 
+/// Why an unsigned integer setting cannot be saved, if it cannot: `config.txt` is TOML,
+/// whose integers are signed 64-bit, so values from 2⁶³ up are refused.
+pub fn integer_problem(value: u64) -> Option<&'static str> {
+    (value > i64::MAX as u64)
+        .then_some("must be below 2^63 (config.txt stores it as a TOML integer)")
+}
+
 /// The config as TOML text.
 pub fn to_text<T: Serialize>(config: &T) -> Result<String, ReportError> {
     toml::to_string(config).map_err(|e| ReportError::BadConfig {

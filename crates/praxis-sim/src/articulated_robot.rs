@@ -22,6 +22,8 @@
 use nalgebra::{DMatrix, DVector, Point3, Vector3};
 use praxis_robot::{Frame, InverseDynamics, Jacobian, LinkId, RobotModel};
 
+use crate::error::{check_length, check_vector};
+use crate::joint_controller::effort_scale;
 use crate::{Coupling, JointController, SimError};
 
 /// How [`ArticulatedRobot::step_controlled`] integrates a step (the torques held over it).
@@ -257,20 +259,7 @@ impl ArticulatedRobot {
         controller: &JointController,
     ) -> Result<f64, SimError> {
         let n = self.q.len();
-        if targets.len() != n {
-            return Err(SimError::WrongLength {
-                what: "targets",
-                expected: n,
-                got: targets.len(),
-            });
-        }
-        if let Some((index, &value)) = targets.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-            return Err(SimError::NotFinite {
-                what: "targets",
-                index,
-                value,
-            });
-        }
+        check_vector("targets", targets, n)?;
         let dt = self.timestep;
         let bias = self.dynamics.mass_matrix_and_bias(
             &self.q,
@@ -311,14 +300,11 @@ impl ArticulatedRobot {
                     let zero = vec![0.0; n];
                     self.dynamics.torques(&self.q, &self.v, &zero, &g)?
                 };
-                let mut scale = 1.0f64;
-                for i in (0..n).filter(|&i| accel[i].is_some()) {
-                    let (m, h, limit) = (inertial[i], controller_bias[i], self.max_effort[i]);
-                    if h.abs() < limit && m != 0.0 {
-                        let room = if m > 0.0 { limit - h } else { -limit - h };
-                        scale = scale.min(room / m);
-                    }
-                }
+                let scale = effort_scale(
+                    (0..n)
+                        .filter(|&i| accel[i].is_some())
+                        .map(|i| (inertial[i], controller_bias[i], self.max_effort[i])),
+                );
                 for i in 0..n {
                     tau[i] = match accel[i] {
                         Some(_) => controller_bias[i] + scale * inertial[i],
@@ -369,19 +355,28 @@ impl ArticulatedRobot {
         for (i, t) in tau.iter().enumerate() {
             work += t * (self.q[i] - self.q_prev[i]);
             self.work_abs += (t * (self.q[i] - self.q_prev[i])).abs();
+        }
+        self.torques.copy_from_slice(&tau);
+        self.finish_step()?;
+        Ok(work)
+    }
+
+    /// After a step's integration: joints past a position limit stop on it (when limits are
+    /// on), and a non-finite state is a blow-up.
+    fn finish_step(&mut self) -> Result<(), SimError> {
+        for i in 0..self.q.len() {
             if self.limits_on && (self.q[i] < self.lower[i] || self.q[i] > self.upper[i]) {
                 self.q[i] = self.q[i].clamp(self.lower[i], self.upper[i]);
                 self.v[i] = 0.0;
             }
         }
-        self.torques.copy_from_slice(&tau);
-        if let Some(i) = (0..n).find(|&i| !(self.q[i].is_finite() && self.v[i].is_finite())) {
-            return Err(SimError::NonFinite {
+        match (0..self.q.len()).find(|&i| !(self.q[i].is_finite() && self.v[i].is_finite())) {
+            Some(i) => Err(SimError::NonFinite {
                 joint: format!("joint {i}"),
                 steps: 0,
-            });
+            }),
+            None => Ok(()),
         }
-        Ok(work)
     }
 
     /// Add (or remove) the compliant ground.
@@ -432,18 +427,8 @@ impl ArticulatedRobot {
     /// Place the robot (as PyBullet's `resetJointState`): positions and velocities.
     pub fn set_state(&mut self, q: &[f64], v: &[f64]) -> Result<(), SimError> {
         let n = self.q.len();
-        for (what, x) in [("positions", q), ("velocities", v)] {
-            if x.len() != n {
-                return Err(SimError::WrongLength {
-                    what,
-                    expected: n,
-                    got: x.len(),
-                });
-            }
-            if let Some((index, &value)) = x.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-                return Err(SimError::NotFinite { what, index, value });
-            }
-        }
+        check_vector("positions", q, n)?;
+        check_vector("velocities", v, n)?;
         self.q.copy_from_slice(q);
         self.q_prev.copy_from_slice(q);
         self.v.copy_from_slice(v);
@@ -456,22 +441,8 @@ impl ArticulatedRobot {
     /// step, Σ |τ·ω·Δt| (J).
     pub fn step(&mut self, targets: &[f64], motors: &VelocityMotors) -> Result<f64, SimError> {
         let n = self.q.len();
-        for (what, x) in [("targets", targets), ("max_force", &motors.max_force[..])] {
-            if x.len() != n {
-                return Err(SimError::WrongLength {
-                    what,
-                    expected: n,
-                    got: x.len(),
-                });
-            }
-        }
-        if let Some((index, &value)) = targets.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-            return Err(SimError::NotFinite {
-                what: "targets",
-                index,
-                value,
-            });
-        }
+        check_vector("targets", targets, n)?;
+        check_length("max_force", &motors.max_force, n)?;
         let dt = self.timestep;
         let bias = self.dynamics.mass_matrix_and_bias(
             &self.q,
@@ -480,12 +451,7 @@ impl ArticulatedRobot {
             &mut self.frames,
             &mut self.mass,
         )?;
-        let Some(chol) = self.mass.clone().cholesky() else {
-            return Err(SimError::NonFinite {
-                joint: "mass matrix (not positive definite)".into(),
-                steps: 0,
-            });
-        };
+        let chol = cholesky(self.mass.clone())?;
         // Free motion v_free = v − Δt M⁻¹ bias; torques τ add Δt M⁻¹ τ.
         let v_free =
             DVector::from_column_slice(&self.v) - chol.solve(&DVector::from_vec(bias)) * dt;
@@ -524,19 +490,10 @@ impl ArticulatedRobot {
         for i in 0..n {
             self.v[i] = v_new[i];
             self.q[i] += dt * v_new[i];
-            if self.limits_on && (self.q[i] < self.lower[i] || self.q[i] > self.upper[i]) {
-                self.q[i] = self.q[i].clamp(self.lower[i], self.upper[i]);
-                self.v[i] = 0.0;
-            }
             self.torques[i] = tau[i];
             energy += (tau[i] * v_new[i] * dt).abs();
         }
-        if let Some(i) = (0..n).find(|&i| !(self.q[i].is_finite() && self.v[i].is_finite())) {
-            return Err(SimError::NonFinite {
-                joint: format!("joint {i}"),
-                steps: 0,
-            });
-        }
+        self.finish_step()?;
         Ok(energy)
     }
 }
@@ -674,6 +631,15 @@ impl ArticulatedRobot {
     }
 }
 
+/// The Cholesky factor of a mass matrix; one that is not positive definite (a physics
+/// blow-up) is an error.
+fn cholesky(m: DMatrix<f64>) -> Result<nalgebra::Cholesky<f64, nalgebra::Dyn>, SimError> {
+    m.cholesky().ok_or_else(|| SimError::NonFinite {
+        joint: "mass matrix (not positive definite)".into(),
+        steps: 0,
+    })
+}
+
 /// Joint accelerations M⁻¹(τ − bias) with the locked joints held still: the unlocked
 /// joints' block of M solved alone, the locked joints' accelerations zero.
 fn solve_unlocked(
@@ -685,12 +651,7 @@ fn solve_unlocked(
     let free: Vec<usize> = (0..tau.len()).filter(|&i| !locked[i]).collect();
     let m = DMatrix::from_fn(free.len(), free.len(), |r, c| mass[(free[r], free[c])]);
     let rhs = DVector::from_iterator(free.len(), free.iter().map(|&i| tau[i] - bias[i]));
-    let Some(chol) = m.cholesky() else {
-        return Err(SimError::NonFinite {
-            joint: "mass matrix (not positive definite)".into(),
-            steps: 0,
-        });
-    };
+    let chol = cholesky(m)?;
     let a = chol.solve(&rhs);
     let mut out = DVector::zeros(tau.len());
     for (r, &i) in free.iter().enumerate() {

@@ -68,3 +68,24 @@ impl From<praxis_robot::ModelError> for SimError {
         SimError::Model(Box::new(e))
     }
 }
+
+/// `x` must hold `expected` values (the error names it as `what`).
+pub(crate) fn check_length(what: &'static str, x: &[f64], expected: usize) -> Result<(), SimError> {
+    if x.len() != expected {
+        return Err(SimError::WrongLength {
+            what,
+            expected,
+            got: x.len(),
+        });
+    }
+    Ok(())
+}
+
+/// `x` must hold `expected` finite values.
+pub(crate) fn check_vector(what: &'static str, x: &[f64], expected: usize) -> Result<(), SimError> {
+    check_length(what, x, expected)?;
+    if let Some((index, &value)) = x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        return Err(SimError::NotFinite { what, index, value });
+    }
+    Ok(())
+}

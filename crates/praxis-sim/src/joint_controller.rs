@@ -116,3 +116,18 @@ impl JointController {
         Some(discrete(self.bandwidth) * (v - qd))
     }
 }
+
+/// The largest s ≤ 1 for which τ = bias + s·(M a*) keeps every joint within its effort
+/// limit, from each joint's (inertial torque M a*, bias torque, limit): the computed-torque
+/// law scales the whole commanded acceleration, so it keeps its direction in joint space.
+/// A joint whose bias alone exceeds its limit does not constrain s (it saturates anyway).
+pub(crate) fn effort_scale(joints: impl Iterator<Item = (f64, f64, f64)>) -> f64 {
+    joints.fold(1.0f64, |scale, (m, h, limit)| {
+        if h.abs() < limit && m != 0.0 {
+            let room = if m > 0.0 { limit - h } else { -limit - h };
+            scale.min(room / m)
+        } else {
+            scale
+        }
+    })
+}

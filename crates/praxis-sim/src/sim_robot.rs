@@ -6,6 +6,8 @@ use praxis_robot::collision::{parry_shape, to_pose};
 use praxis_robot::{DofMask, Frame, InverseDynamics, JointKind, KinematicTree, RobotModel};
 use rapier3d::prelude::*;
 
+use crate::error::check_vector;
+use crate::joint_controller::effort_scale;
 use crate::{Coupling, JointController, SimError, World};
 
 /// Index of a robot in its [`crate::Scene`].
@@ -383,20 +385,7 @@ impl SimRobot {
 
     /// Set the controller's targets (positions, velocities or torques of the enabled joints).
     pub fn set_targets(&mut self, targets: &[f64]) -> Result<(), SimError> {
-        if targets.len() != self.joints.len() {
-            return Err(SimError::WrongLength {
-                what: "joint targets",
-                expected: self.joints.len(),
-                got: targets.len(),
-            });
-        }
-        if let Some((index, &value)) = targets.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            return Err(SimError::NotFinite {
-                what: "joint targets",
-                index,
-                value,
-            });
-        }
+        check_vector("joint targets", targets, self.joints.len())?;
         self.targets.copy_from_slice(targets);
         Ok(())
     }
@@ -409,18 +398,8 @@ impl SimRobot {
     /// Teleport the enabled joints to positions `q` with velocities `qd` (no dynamics), and
     /// reset the energy counters. Position targets are set to `q` (hold).
     pub fn set_state(&mut self, world: &mut World, q: &[f64], qd: &[f64]) -> Result<(), SimError> {
-        for (what, v) in [("joint positions", q), ("joint velocities", qd)] {
-            if v.len() != self.joints.len() {
-                return Err(SimError::WrongLength {
-                    what,
-                    expected: self.joints.len(),
-                    got: v.len(),
-                });
-            }
-            if let Some((index, &value)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-                return Err(SimError::NotFinite { what, index, value });
-            }
-        }
+        check_vector("joint positions", q, self.joints.len())?;
+        check_vector("joint velocities", qd, self.joints.len())?;
         let physics = &mut world.physics;
         if let Some(first) = self.joints.first() {
             let Some((mb, _)) = physics.multibody_joints.get_mut(first.handle) else {
@@ -520,14 +499,11 @@ impl SimRobot {
                         // direction in joint space. Clamping joints one by one instead would
                         // leave the others' coupling torques computed for accelerations the
                         // clamped joint cannot reach, and drive them away.
-                        let mut scale = 1.0f64;
-                        for j in &self.joints {
-                            let (m, h, limit) = (inertial[j.index], bias[j.index], j.max_effort);
-                            if h.abs() < limit && m != 0.0 {
-                                let room = if m > 0.0 { limit - h } else { -limit - h };
-                                scale = scale.min(room / m);
-                            }
-                        }
+                        let scale = effort_scale(
+                            self.joints
+                                .iter()
+                                .map(|j| (inertial[j.index], bias[j.index], j.max_effort)),
+                        );
                         for (k, j) in self.joints.iter().enumerate() {
                             self.state.torque[k] = bias[j.index] + scale * inertial[j.index];
                         }

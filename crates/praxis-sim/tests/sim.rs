@@ -13,8 +13,16 @@ fn panda_scene(
     controller: JointController,
     limits: bool,
 ) -> (Scene, RobotHandle) {
-    let world = WorldBuilder::new().gravity(gravity).build().unwrap();
-    let mut scene = Scene::new(world);
+    panda_scene_in(WorldBuilder::new().gravity(gravity), controller, limits)
+}
+
+/// The bundled Panda alone in the world `world` describes.
+fn panda_scene_in(
+    world: WorldBuilder,
+    controller: JointController,
+    limits: bool,
+) -> (Scene, RobotHandle) {
+    let mut scene = Scene::new(world.build().unwrap());
     let panda = bundled::panda();
     let robot = scene
         .add_robot(
@@ -384,23 +392,15 @@ fn articulated_and_rapier_agree_without_contacts() {
     let dynamics = InverseDynamics::new(&panda);
     let mut worst = Vec::new();
     for (dt, tol) in [(0.001, 0.03), (1.0 / 240.0, 0.13)] {
-        let world = WorldBuilder::new()
-            .gravity([0.0, 0.0, -9.81])
-            .timestep(dt)
-            .build()
-            .unwrap();
-        let mut scene = Scene::new(world);
         let torque_mode = JointController {
             mode: ControlMode::Torque,
             ..Default::default()
         };
-        let robot = scene
-            .add_robot(
-                SimRobotBuilder::new(&panda)
-                    .controller(torque_mode)
-                    .joint_limits(false),
-            )
-            .unwrap();
+        let (mut scene, robot) = panda_scene_in(
+            WorldBuilder::new().gravity([0.0, 0.0, -9.81]).timestep(dt),
+            torque_mode,
+            false,
+        );
         let mut arm = ArticulatedRobot::new(&panda, dt, G).unwrap();
         arm.set_limits(false);
         let steps = (1.0 / dt).round() as usize;

@@ -244,11 +244,8 @@ impl PpoConfig {
         if self.hidden.is_empty() || self.hidden.contains(&0) {
             return bad("hidden", "needs at least one positive layer size");
         }
-        if self.seed > i64::MAX as u64 {
-            return bad(
-                "seed",
-                "must be below 2^63 (config.txt stores it as a TOML integer)",
-            );
+        if let Some(why) = praxis_report::config_codec::integer_problem(self.seed) {
+            return bad("seed", why);
         }
         Ok(())
     }
