@@ -183,7 +183,6 @@ enum Arm {
     Articulated {
         arm: Box<ArticulatedRobot>,
         motors: VelocityMotors,
-        start: Vec<f64>,
     },
     Rapier {
         scene: Box<Scene>,
@@ -301,7 +300,6 @@ impl PandaReach {
             ReachPhysics::Articulated => Arm::Articulated {
                 arm: Box::new(panda_gym_arm(&model, timestep)?),
                 motors: VelocityMotors::bullet(REACH_MOTOR_FORCES.to_vec()),
-                start: rest.clone(),
             },
             ReachPhysics::Rapier => {
                 let world = WorldBuilder::new()
@@ -475,9 +473,10 @@ impl Env for PandaReach {
             self.rng = ChaCha8Rng::seed_from_u64(s);
         }
         match &mut self.arm {
-            Arm::Articulated { arm, start, .. } => {
-                let zero = vec![0.0; start.len()];
-                arm.set_state(start, &zero)?;
+            Arm::Articulated { arm, .. } => {
+                // At rest in the neutral pose.
+                let zero = vec![0.0; self.neutral.len()];
+                arm.set_state(&self.neutral, &zero)?;
             }
             Arm::Rapier { scene, start, .. } => scene.restore(start),
         }
