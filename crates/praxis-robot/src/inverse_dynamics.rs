@@ -8,8 +8,9 @@
 
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
+use crate::dynamics_workspace::{BodyWorld, DynamicsWorkspace, LinkState};
 use crate::error::LookupError;
-use crate::kinematics::{Frame, KinematicTree};
+use crate::kinematics::KinematicTree;
 use crate::model::{JointKind, RobotModel};
 
 #[derive(Debug, Clone)]
@@ -37,18 +38,10 @@ pub struct InverseDynamics {
     kinematics: KinematicTree,
     bodies: Vec<BodyInertia>,
     joints: Vec<JointInfo>,
+    /// Per joint with a joint-vector entry: itself and the joints with entries on its path
+    /// to the root, nearest first (the pairs the CRBA visits).
+    ancestors: Vec<Vec<usize>>,
     dof: usize,
-}
-
-/// Per-link scratch of one RNEA pass.
-#[derive(Debug, Clone, Default)]
-struct LinkState {
-    omega: Vector3<f64>,
-    alpha: Vector3<f64>,
-    /// Linear acceleration of the link-frame origin.
-    acc: Vector3<f64>,
-    force: Vector3<f64>,
-    moment: Vector3<f64>,
 }
 
 impl InverseDynamics {
@@ -89,13 +82,83 @@ impl InverseDynamics {
                     (_, None) => index_of(ji).map(|s| (s, 1.0, 0.0)),
                 },
             })
+            .collect::<Vec<JointInfo>>();
+        let mut parent_joint = vec![None; model.links().len()];
+        for (ji, j) in joints.iter().enumerate() {
+            parent_joint[j.child] = Some(ji);
+        }
+        let ancestors = (0..joints.len())
+            .map(|ji| {
+                let mut path = Vec::new();
+                let mut k = Some(ji);
+                while let Some(ki) = k {
+                    if joints[ki].source.is_some() {
+                        path.push(ki);
+                    }
+                    k = parent_joint[joints[ki].parent];
+                }
+                path
+            })
             .collect();
         InverseDynamics {
             kinematics: KinematicTree::new(model),
             bodies,
             joints,
+            ancestors,
             dof: model.dof(),
         }
+    }
+
+    /// A workspace made for another robot is refused.
+    fn check_workspace(&self, ws: &DynamicsWorkspace) -> Result<(), LookupError> {
+        if ws.frames.len() != self.bodies.len() || ws.zero.len() != self.dof {
+            return Err(LookupError::WrongLength {
+                expected: self.bodies.len(),
+                got: ws.frames.len(),
+            });
+        }
+        Ok(())
+    }
+
+    /// Scratch buffers for [`InverseDynamics::mass_matrix_and_bias`].
+    pub fn workspace(&self) -> DynamicsWorkspace {
+        DynamicsWorkspace::new(self.bodies.len(), self.joints.len(), self.dof)
+    }
+
+    /// Forward kinematics of `q` into the workspace and each body's world-axis mass
+    /// properties.
+    fn prepare(&self, q: &[f64], ws: &mut DynamicsWorkspace) -> Result<(), LookupError> {
+        self.kinematics.forward(q, &mut ws.frames)?;
+        for ((b, f), w) in self.bodies.iter().zip(&ws.frames).zip(&mut ws.bodies) {
+            *w = BodyWorld {
+                com: f.rotation * b.com,
+                inertia: f.rotation * b.inertia * f.rotation.transpose(),
+            };
+        }
+        for ((j, axis), twist) in self.joints.iter().zip(&mut ws.axes).zip(&mut ws.twists) {
+            let f = &ws.frames[j.child];
+            *axis = f.rotation * j.axis;
+            *twist = match j.kind {
+                JointKind::Prismatic => (Vector3::zeros(), *axis),
+                _ => (*axis, f.translation.cross(axis)),
+            };
+        }
+        Ok(())
+    }
+
+    /// RNEA at `q` into a fresh workspace (the allocating entry points).
+    fn rnea_at(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        gravity: &Vector3<f64>,
+    ) -> Result<Vec<f64>, LookupError> {
+        let mut ws = self.workspace();
+        self.prepare(q, &mut ws)?;
+        let mut tau = vec![0.0; self.dof];
+        self.rnea(&mut ws, qd, qdd, gravity, &mut tau);
+        Ok(tau)
     }
 
     fn check(&self, v: &[f64]) -> Result<(), LookupError> {
@@ -120,9 +183,7 @@ impl InverseDynamics {
         self.check(q)?;
         self.check(qd)?;
         self.check(qdd)?;
-        let mut frames = self.kinematics.frames_buffer();
-        self.kinematics.forward(q, &mut frames)?;
-        Ok(self.rnea(&frames, qd, qdd, gravity))
+        self.rnea_at(q, qd, qdd, gravity)
     }
 
     /// The two parts of [`InverseDynamics::torques`], from one forward-kinematics pass:
@@ -138,11 +199,13 @@ impl InverseDynamics {
         self.check(q)?;
         self.check(qd)?;
         self.check(qdd)?;
-        let mut frames = self.kinematics.frames_buffer();
-        self.kinematics.forward(q, &mut frames)?;
+        let mut ws = self.workspace();
+        self.prepare(q, &mut ws)?;
         let zero = vec![0.0; self.dof];
-        let inertial = self.rnea(&frames, &zero, qdd, &Vector3::zeros());
-        let bias = self.rnea(&frames, qd, &zero, gravity);
+        let mut inertial = vec![0.0; self.dof];
+        let mut bias = vec![0.0; self.dof];
+        self.rnea(&mut ws, &zero, qdd, &Vector3::zeros(), &mut inertial);
+        self.rnea(&mut ws, qd, &zero, gravity, &mut bias);
         Ok((inertial, bias))
     }
 
@@ -159,43 +222,71 @@ impl InverseDynamics {
     /// The joint-space mass matrix M(q) (dof × dof, symmetric positive definite).
     pub fn mass_matrix(&self, q: &[f64]) -> Result<DMatrix<f64>, LookupError> {
         self.check(q)?;
-        let mut frames = self.kinematics.frames_buffer();
-        self.kinematics.forward(q, &mut frames)?;
+        let mut ws = self.workspace();
+        self.prepare(q, &mut ws)?;
         let zero = vec![0.0; self.dof];
         let mut m = DMatrix::zeros(self.dof, self.dof);
         let mut e = vec![0.0; self.dof];
+        let mut col = vec![0.0; self.dof];
         for k in 0..self.dof {
             e[k] = 1.0;
-            let col = self.rnea(&frames, &zero, &e, &Vector3::zeros());
-            m.set_column(k, &nalgebra::DVector::from_vec(col));
+            self.rnea(&mut ws, &zero, &e, &Vector3::zeros(), &mut col);
+            m.set_column(k, &nalgebra::DVector::from_column_slice(&col));
             e[k] = 0.0;
         }
         Ok(m)
     }
 
-    /// The mass matrix M(q) and the bias torques C(q, q̇) q̇ + g(q) from one
-    /// forward-kinematics pass into `frames` (a [`KinematicTree::frames_buffer`]): what a
-    /// forward-dynamics step needs, M(q) q̈ = τ − bias.
+    /// The mass matrix M(q) into `mass` and the bias torques C(q, q̇) q̇ + g(q) into `bias`
+    /// from one forward-kinematics pass into the workspace (which then holds the frames of
+    /// `q`): what a forward-dynamics step needs, M(q) q̈ = τ − bias. Allocates nothing.
     pub fn mass_matrix_and_bias(
         &self,
         q: &[f64],
         qd: &[f64],
         gravity: &Vector3<f64>,
-        frames: &mut [Frame],
+        ws: &mut DynamicsWorkspace,
         mass: &mut DMatrix<f64>,
-    ) -> Result<Vec<f64>, LookupError> {
+        bias: &mut [f64],
+    ) -> Result<(), LookupError> {
         self.check(q)?;
         self.check(qd)?;
+        self.check(bias)?;
         if mass.nrows() != self.dof || mass.ncols() != self.dof {
             return Err(LookupError::WrongLength {
                 expected: self.dof,
                 got: mass.nrows(),
             });
         }
-        self.kinematics.forward(q, frames)?;
-        self.crba(frames, mass);
-        let zero = vec![0.0; self.dof];
-        Ok(self.rnea(frames, qd, &zero, gravity))
+        self.check_workspace(ws)?;
+        self.prepare(q, ws)?;
+        self.crba(ws, mass);
+        let zero = std::mem::take(&mut ws.zero);
+        self.rnea(ws, qd, &zero, gravity, bias);
+        ws.zero = zero;
+        Ok(())
+    }
+
+    /// The bias torques C(q, q̇) q̇ + g(q) (RNEA at zero acceleration) into `out`, using the
+    /// workspace's buffers: allocates nothing. With `qd` zero they are the gravity torques,
+    /// with `gravity` zero the velocity terms alone.
+    pub fn bias_into(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        gravity: &Vector3<f64>,
+        ws: &mut DynamicsWorkspace,
+        out: &mut [f64],
+    ) -> Result<(), LookupError> {
+        self.check(q)?;
+        self.check(qd)?;
+        self.check(out)?;
+        self.check_workspace(ws)?;
+        self.prepare(q, ws)?;
+        let zero = std::mem::take(&mut ws.zero);
+        self.rnea(ws, qd, &zero, gravity, out);
+        ws.zero = zero;
+        Ok(())
     }
 
     /// The kinematic tree this uses (for a caller's frames buffer).
@@ -228,23 +319,18 @@ impl InverseDynamics {
     /// body's subtree inertia (mass, first moment Σ m c, rotational inertia about the world
     /// origin), then M[i][j] = S_jᵀ (I_subtree(i) S_i) for every joint j on the path from
     /// joint i to the root, S the joints' twists.
-    fn crba(&self, frames: &[Frame], mass: &mut DMatrix<f64>) {
-        let n = frames.len();
-        // (mass, first moment, rotational inertia about the world origin) per subtree.
-        let mut sub: Vec<(f64, Vector3<f64>, Matrix3<f64>)> = self
+    fn crba(&self, ws: &mut DynamicsWorkspace, mass: &mut DMatrix<f64>) {
+        let frames = &ws.frames;
+        let sub = &mut ws.subtree;
+        for ((b, (f, w)), s) in self
             .bodies
             .iter()
-            .zip(frames)
-            .map(|(b, f)| {
-                let c = f.rotation * b.com + f.translation;
-                let ic = f.rotation * b.inertia * f.rotation.transpose();
-                let cx = c.cross_matrix();
-                (b.mass, b.mass * c, ic - b.mass * cx * cx)
-            })
-            .collect();
-        let mut parent_joint = vec![None; n];
-        for (ji, j) in self.joints.iter().enumerate() {
-            parent_joint[j.child] = Some(ji);
+            .zip(frames.iter().zip(&ws.bodies))
+            .zip(sub.iter_mut())
+        {
+            let c = w.com + f.translation;
+            let cx = c.cross_matrix();
+            *s = (b.mass, b.mass * c, w.inertia - b.mass * cx * cx);
         }
         for j in self.joints.iter().rev() {
             let (m, h, i) = sub[j.child];
@@ -253,51 +339,49 @@ impl InverseDynamics {
             p.1 += h;
             p.2 += i;
         }
-        // A joint's twist (angular, linear velocity of the point at the world origin).
-        let twist = |j: &JointInfo| -> (Vector3<f64>, Vector3<f64>) {
-            let f = &frames[j.child];
-            let a = f.rotation * j.axis;
-            match j.kind {
-                JointKind::Prismatic => (Vector3::zeros(), a),
-                _ => (a, f.translation.cross(&a)),
-            }
-        };
         mass.fill(0.0);
         for (ji, j) in self.joints.iter().enumerate() {
             let Some((si, mi, _)) = j.source else {
                 continue;
             };
-            let (w, v) = twist(j);
+            let (w, v) = ws.twists[ji];
             let (m, h, i) = sub[j.child];
             // The subtree's momentum for the unit twist: angular about the origin, linear.
             let ang = i * w + h.cross(&v);
             let lin = m * v - h.cross(&w);
-            let mut k = Some(ji);
-            while let Some(ki) = k {
-                let jk = &self.joints[ki];
-                if let Some((sk, mk, _)) = jk.source {
-                    let (wk, vk) = twist(jk);
-                    let e = mi * mk * (wk.dot(&ang) + vk.dot(&lin));
-                    mass[(sk, si)] += e;
-                    if ki != ji {
-                        mass[(si, sk)] += e;
-                    }
+            for &ki in &self.ancestors[ji] {
+                let Some((sk, mk, _)) = self.joints[ki].source else {
+                    continue;
+                };
+                let (wk, vk) = ws.twists[ki];
+                let e = mi * mk * (wk.dot(&ang) + vk.dot(&lin));
+                mass[(sk, si)] += e;
+                if ki != ji {
+                    mass[(si, sk)] += e;
                 }
-                k = parent_joint[jk.parent];
             }
         }
     }
 
-    fn rnea(&self, frames: &[Frame], qd: &[f64], qdd: &[f64], gravity: &Vector3<f64>) -> Vec<f64> {
-        let n = frames.len();
-        let mut s = vec![LinkState::default(); n];
+    /// RNEA on the workspace's frames and body properties (see
+    /// [`InverseDynamics::prepare`]) into `tau`.
+    fn rnea(
+        &self,
+        ws: &mut DynamicsWorkspace,
+        qd: &[f64],
+        qdd: &[f64],
+        gravity: &Vector3<f64>,
+        tau: &mut [f64],
+    ) {
+        let frames = &ws.frames;
+        let s = &mut ws.links;
+        s.fill(LinkState::default());
         // Gravity as an upward acceleration of the base.
         s[0].acc = -gravity;
-        for j in &self.joints {
+        for (j, &axis) in self.joints.iter().zip(&ws.axes) {
             let (p, c) = (j.parent, j.child);
             let (w_p, al_p, a_p) = (s[p].omega, s[p].alpha, s[p].acc);
             let r = frames[c].translation - frames[p].translation;
-            let axis = frames[c].rotation * j.axis;
             let (v, a) = j
                 .source
                 .map_or((0.0, 0.0), |(i, m, _)| (m * qd[i], m * qdd[i]));
@@ -322,9 +406,7 @@ impl InverseDynamics {
             }
         }
         for (i, b) in self.bodies.iter().enumerate() {
-            let f = &frames[i];
-            let c = f.rotation * b.com;
-            let inertia = f.rotation * b.inertia * f.rotation.transpose();
+            let (c, inertia) = (ws.bodies[i].com, ws.bodies[i].inertia);
             let st = &mut s[i];
             let a_c = st.acc + st.alpha.cross(&c) + st.omega.cross(&st.omega.cross(&c));
             let force = b.mass * a_c;
@@ -332,13 +414,12 @@ impl InverseDynamics {
             st.moment =
                 inertia * st.alpha + st.omega.cross(&(inertia * st.omega)) + c.cross(&force);
         }
-        let mut tau = vec![0.0; self.dof];
-        for j in self.joints.iter().rev() {
+        tau.fill(0.0);
+        for (j, axis) in self.joints.iter().zip(&ws.axes).rev() {
             let (p, c) = (j.parent, j.child);
             let r = frames[c].translation - frames[p].translation;
             let (fc, nc) = (s[c].force, s[c].moment);
             if let Some((i, m, _)) = j.source {
-                let axis = frames[c].rotation * j.axis;
                 let t = match j.kind {
                     JointKind::Prismatic => axis.dot(&fc),
                     _ => axis.dot(&nc),
@@ -348,6 +429,5 @@ impl InverseDynamics {
             s[p].force += fc;
             s[p].moment += nc + r.cross(&fc);
         }
-        tau
     }
 }

@@ -27,6 +27,7 @@
 pub use self::collision::{CollisionChecker, CollisionReport, Contact};
 pub use self::damped_pose_ik::DampedPoseIk;
 pub use self::dof_mask::DofMask;
+pub use self::dynamics_workspace::DynamicsWorkspace;
 pub use self::error::{LookupError, ModelError, SourceLocation};
 pub use self::ids::{JointId, LinkId};
 pub use self::ik::{IkError, IkSolution, IkSolver, IkSolverBuilder, IkTarget};
@@ -43,6 +44,7 @@ pub mod bundled;
 pub mod collision;
 pub mod damped_pose_ik;
 mod dof_mask;
+mod dynamics_workspace;
 mod error;
 mod ids;
 pub mod ik;

@@ -1135,13 +1135,14 @@ fn crba_mass_matrix_and_bias_equal_rnea() {
         from_str(&massive).unwrap(),
     ] {
         let dynamics = praxis_robot::InverseDynamics::new(&m);
-        let mut frames = dynamics.kinematics().frames_buffer();
+        let mut ws = dynamics.workspace();
         let mut crba = nalgebra::DMatrix::zeros(m.dof(), m.dof());
+        let mut bias = vec![0.0; m.dof()];
         for _ in 0..10 {
             let q = random_pose(&m, &mut rng);
             let qd: Vec<f64> = (0..m.dof()).map(|_| rng.random_range(-1.0..1.0)).collect();
-            let bias = dynamics
-                .mass_matrix_and_bias(&q, &qd, &G, &mut frames, &mut crba)
+            dynamics
+                .mass_matrix_and_bias(&q, &qd, &G, &mut ws, &mut crba, &mut bias)
                 .unwrap();
             let rnea = dynamics.mass_matrix(&q).unwrap();
             let scale = rnea.abs().max();

@@ -19,8 +19,11 @@
 //! projected Gauss–Seidel, as PyBullet does (up to 50 sweeps, warm-started). An env that needs
 //! other contacts checks collisions kinematically.
 
+// The step's dense linear algebra indexes several per-joint vectors by the same joint.
+#![allow(clippy::needless_range_loop)]
+
 use nalgebra::{DMatrix, DVector, Point3, Vector3};
-use praxis_robot::{Frame, InverseDynamics, Jacobian, LinkId, RobotModel};
+use praxis_robot::{DynamicsWorkspace, InverseDynamics, Jacobian, LinkId, RobotModel};
 
 use crate::error::{check_length, check_vector};
 use crate::joint_controller::effort_scale;
@@ -91,10 +94,13 @@ const CONTACT_SWEEPS: usize = 50;
 const CONTACT_RESIDUAL: f64 = 1e-7;
 
 /// One row of the contact solve: v' · j = target (with compliance `cfm`), force in
-/// `[lo, hi]` (for friction rows: ± μ times the force of row `normal`).
+/// `[lo, hi]` (for friction rows: ± μ times the force of row `normal`); `aj` = A jᵀ is the
+/// joint-space response to a unit force and `w` = j·A jᵀ its inverse effective mass.
 #[derive(Debug, Clone)]
 struct Row {
     j: DVector<f64>,
+    aj: DVector<f64>,
+    w: f64,
     target: f64,
     cfm: f64,
     lo: f64,
@@ -102,11 +108,78 @@ struct Row {
     friction_of: Option<(usize, f64)>,
 }
 
+impl Row {
+    fn new(n: usize) -> Row {
+        Row {
+            j: DVector::zeros(n),
+            aj: DVector::zeros(n),
+            w: 0.0,
+            target: 0.0,
+            cfm: 0.0,
+            lo: 0.0,
+            hi: 0.0,
+            friction_of: None,
+        }
+    }
+}
+
+/// The buffers of a step, made once so that a step allocates nothing.
+#[derive(Debug, Clone)]
+struct Scratch {
+    /// Bias torques C(q, q̇) q̇ + g(q) of the step's state.
+    bias: Vec<f64>,
+    /// The motors' wanted velocities v*.
+    wanted: Vec<f64>,
+    /// Velocity change over the step, v' − v.
+    delta: Vec<f64>,
+    tau: Vec<f64>,
+    /// Joints whose motor pushes with its full force.
+    clamped: Vec<bool>,
+    /// Joint indices of a sub-problem.
+    idx: Vec<usize>,
+    /// A k × k symmetric positive definite sub-matrix and its Cholesky factor (row-major).
+    sub: Vec<f64>,
+    rhs: Vec<f64>,
+    /// A = Δt M⁻¹ (for the contact solve).
+    inverse: DMatrix<f64>,
+    v_free: DVector<f64>,
+    v_new: DVector<f64>,
+    /// Commanded accelerations of the joint controller (`None`: a torque command).
+    accel: Vec<Option<f64>>,
+    /// Per-joint vectors of the controller and of the Runge–Kutta stages.
+    work: [Vec<f64>; 4],
+    stages: [Vec<f64>; 4],
+    zero: Vec<f64>,
+}
+
+impl Scratch {
+    fn new(n: usize) -> Scratch {
+        let z = || vec![0.0; n];
+        Scratch {
+            bias: z(),
+            wanted: z(),
+            delta: z(),
+            tau: z(),
+            clamped: vec![false; n],
+            idx: Vec::with_capacity(n),
+            sub: vec![0.0; n * n],
+            rhs: z(),
+            inverse: DMatrix::zeros(n, n),
+            v_free: DVector::zeros(n),
+            v_new: DVector::zeros(n),
+            accel: vec![None; n],
+            work: [z(), z(), z(), z()],
+            stages: [z(), z(), z(), z()],
+            zero: z(),
+        }
+    }
+}
+
 /// A fixed-base robot on its joint coordinates; see the module documentation.
 #[derive(Debug, Clone)]
 pub struct ArticulatedRobot {
     dynamics: InverseDynamics,
-    frames: Vec<Frame>,
+    ws: DynamicsWorkspace,
     mass: DMatrix<f64>,
     q: Vec<f64>,
     v: Vec<f64>,
@@ -133,7 +206,11 @@ pub struct ArticulatedRobot {
     ground: Option<GroundContact>,
     /// Contact forces of the last step, per `ground.points` entry (normal, two tangents).
     contact_forces: Vec<[f64; 3]>,
+    /// The contact rows of each `ground.points` entry, and the entries touching this step.
+    contact_rows: Vec<[Row; 3]>,
+    touching: Vec<usize>,
     jacobian: Jacobian,
+    scratch: Scratch,
 }
 
 impl ArticulatedRobot {
@@ -183,7 +260,7 @@ impl ArticulatedRobot {
             limits_on: true,
             locked: vec![false; n],
             integrator: Integrator::default(),
-            frames: dynamics.kinematics().frames_buffer(),
+            ws: dynamics.workspace(),
             dynamics,
             mass: DMatrix::zeros(n, n),
             q: model.rest_pose().to_vec(),
@@ -197,7 +274,10 @@ impl ArticulatedRobot {
             work_abs: 0.0,
             ground: None,
             contact_forces: Vec::new(),
+            contact_rows: Vec::new(),
+            touching: Vec::new(),
             jacobian: Jacobian::zeros(n),
+            scratch: Scratch::new(n),
         })
     }
 
@@ -223,21 +303,17 @@ impl ArticulatedRobot {
         self.integrator = integrator;
     }
 
-    /// Joint accelerations M(q)⁻¹(τ − bias(q, v)) (forward dynamics).
-    fn forward_dynamics(
-        &mut self,
-        q: &[f64],
-        v: &[f64],
-        tau: &[f64],
-    ) -> Result<DVector<f64>, SimError> {
-        let bias = self.dynamics.mass_matrix_and_bias(
+    /// M(q) and the bias torques of state (q, v) into `self.mass` and the scratch.
+    fn dynamics_at(&mut self, q: &[f64], v: &[f64]) -> Result<(), SimError> {
+        self.dynamics.mass_matrix_and_bias(
             q,
             v,
             &self.gravity,
-            &mut self.frames,
+            &mut self.ws,
             &mut self.mass,
+            &mut self.scratch.bias,
         )?;
-        solve_unlocked(&self.mass, &self.locked, tau, &bias)
+        Ok(())
     }
 
     /// Kinetic plus potential energy of the current state (J; potential zero at the base).
@@ -252,7 +328,8 @@ impl ArticulatedRobot {
     /// limit; the bias holds gravity only with `gravity_compensation`) or gᵢ + Mᵢᵢ(rest)·a*ᵢ
     /// (independent loops); in torque mode the targets are the torques, held over the step
     /// and integrated by the chosen [`Integrator`]. Returns the step's signed joint work
-    /// Σ τ·Δq (J; for semi-implicit Euler Σ τ·ω·Δt with the step's final ω).
+    /// Σ τ·Δq (J; for semi-implicit Euler Σ τ·ω·Δt with the step's final ω). Allocates
+    /// nothing.
     pub fn step_controlled(
         &mut self,
         targets: &[f64],
@@ -261,104 +338,132 @@ impl ArticulatedRobot {
         let n = self.q.len();
         check_vector("targets", targets, n)?;
         let dt = self.timestep;
-        let bias = self.dynamics.mass_matrix_and_bias(
-            &self.q,
-            &self.v,
-            &self.gravity,
-            &mut self.frames,
-            &mut self.mass,
-        )?;
-        let accel: Vec<Option<f64>> = (0..n)
-            .map(|i| {
-                controller.acceleration(targets[i], self.q[i], self.v[i], self.max_velocity[i], dt)
-            })
-            .collect();
+        let q = std::mem::take(&mut self.q);
+        let v = std::mem::take(&mut self.v);
+        let done = self.dynamics_at(&q, &v);
+        self.q = q;
+        self.v = v;
+        done?;
+        let s = &mut self.scratch;
+        for i in 0..n {
+            s.accel[i] =
+                controller.acceleration(targets[i], self.q[i], self.v[i], self.max_velocity[i], dt);
+        }
         let g = if controller.gravity_compensation {
             self.gravity
         } else {
             Vector3::zeros()
         };
-        let mut tau = vec![0.0; n];
+        let [held, inertial, _, _] = &mut s.work;
         match controller.coupling {
-            _ if accel.iter().all(Option::is_none) => tau.copy_from_slice(targets),
+            _ if s.accel.iter().all(Option::is_none) => s.tau.copy_from_slice(targets),
             Coupling::Independent => {
-                let gravity = if controller.gravity_compensation {
-                    self.dynamics.gravity_torques(&self.q, &g)?
+                if controller.gravity_compensation {
+                    self.dynamics
+                        .bias_into(&self.q, &s.zero, &g, &mut self.ws, held)?;
                 } else {
-                    vec![0.0; n]
-                };
+                    held.fill(0.0);
+                }
                 for i in 0..n {
-                    tau[i] = accel[i].map_or(targets[i], |a| gravity[i] + self.rest_inertia[i] * a);
+                    s.tau[i] =
+                        s.accel[i].map_or(targets[i], |a| held[i] + self.rest_inertia[i] * a);
                 }
             }
             Coupling::ComputedTorque => {
-                let a = DVector::from_iterator(n, accel.iter().map(|a| a.unwrap_or(0.0)));
-                let inertial = &self.mass * a;
-                let controller_bias = if controller.gravity_compensation {
-                    bias.clone()
+                for i in 0..n {
+                    inertial[i] = (0..n)
+                        .map(|k| self.mass[(i, k)] * s.accel[k].unwrap_or(0.0))
+                        .sum();
+                }
+                if controller.gravity_compensation {
+                    held.copy_from_slice(&s.bias);
                 } else {
-                    let zero = vec![0.0; n];
-                    self.dynamics.torques(&self.q, &self.v, &zero, &g)?
-                };
+                    self.dynamics
+                        .bias_into(&self.q, &self.v, &g, &mut self.ws, held)?;
+                }
                 let scale = effort_scale(
                     (0..n)
-                        .filter(|&i| accel[i].is_some())
-                        .map(|i| (inertial[i], controller_bias[i], self.max_effort[i])),
+                        .filter(|&i| s.accel[i].is_some())
+                        .map(|i| (inertial[i], held[i], self.max_effort[i])),
                 );
                 for i in 0..n {
-                    tau[i] = match accel[i] {
-                        Some(_) => controller_bias[i] + scale * inertial[i],
+                    s.tau[i] = match s.accel[i] {
+                        Some(_) => held[i] + scale * inertial[i],
                         None => targets[i],
                     };
                 }
             }
         }
-        for (t, limit) in tau.iter_mut().zip(&self.max_effort) {
+        for (t, limit) in s.tau.iter_mut().zip(&self.max_effort) {
             *t = t.clamp(-limit, *limit);
         }
         self.q_prev.copy_from_slice(&self.q);
         match self.integrator {
             Integrator::SemiImplicitEuler => {
-                let accel = solve_unlocked(&self.mass, &self.locked, &tau, &bias)?;
+                self.scratch.solve_unlocked(&self.mass, &self.locked, 0)?;
+                let accel = &self.scratch.stages[0];
                 for i in 0..n {
                     self.v[i] += dt * accel[i];
                     self.q[i] += dt * self.v[i];
                 }
             }
-            Integrator::RungeKutta4 => {
-                let (q0, v0) = (self.q.clone(), self.v.clone());
-                let shift = |x: &[f64], d: &[f64], h: f64| -> Vec<f64> {
-                    x.iter().zip(d).map(|(a, b)| a + h * b).collect()
-                };
-                let a1 = self.forward_dynamics(&q0, &v0, &tau)?;
-                let (q1, v1) = (
-                    shift(&q0, &v0, dt / 2.0),
-                    shift(&v0, a1.as_slice(), dt / 2.0),
-                );
-                let a2 = self.forward_dynamics(&q1, &v1, &tau)?;
-                let (q2, v2) = (
-                    shift(&q0, &v1, dt / 2.0),
-                    shift(&v0, a2.as_slice(), dt / 2.0),
-                );
-                let a3 = self.forward_dynamics(&q2, &v2, &tau)?;
-                let (q3, v3) = (shift(&q0, &v2, dt), shift(&v0, a3.as_slice(), dt));
-                let a4 = self.forward_dynamics(&q3, &v3, &tau)?;
-                for i in 0..n {
-                    self.q[i] = q0[i] + dt / 6.0 * (v0[i] + 2.0 * v1[i] + 2.0 * v2[i] + v3[i]);
-                    self.v[i] = v0[i] + dt / 6.0 * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i]);
-                }
-            }
+            Integrator::RungeKutta4 => self.runge_kutta(dt)?,
         }
         // The work of torques held over the step: τ·Δq, exact for either integrator.
         let mut work = 0.0;
         self.work_abs = 0.0;
-        for (i, t) in tau.iter().enumerate() {
+        for (i, t) in self.scratch.tau.iter().enumerate() {
             work += t * (self.q[i] - self.q_prev[i]);
             self.work_abs += (t * (self.q[i] - self.q_prev[i])).abs();
         }
-        self.torques.copy_from_slice(&tau);
+        self.torques.copy_from_slice(&self.scratch.tau);
         self.finish_step()?;
         Ok(work)
+    }
+
+    /// Classic fourth-order Runge–Kutta from (q, v) under the scratch's torques: stage k's
+    /// accelerations in `stages[k]`.
+    fn runge_kutta(&mut self, dt: f64) -> Result<(), SimError> {
+        let n = self.q.len();
+        let mut qs = std::mem::take(&mut self.scratch.work[0]);
+        let mut vs = std::mem::take(&mut self.scratch.work[1]);
+        let mut sum = std::mem::take(&mut self.scratch.work[2]);
+        qs.copy_from_slice(&self.q);
+        vs.copy_from_slice(&self.v);
+        sum.fill(0.0);
+        let mut result = Ok(());
+        for stage in 0..4 {
+            // Stage k's state: q + c·v_{k−1}, v + c·a_{k−1} (c = Δt/2, Δt/2, Δt).
+            if stage > 0 {
+                let c = if stage == 3 { dt } else { dt / 2.0 };
+                let a = &self.scratch.stages[stage - 1];
+                for i in 0..n {
+                    qs[i] = self.q[i] + c * vs[i];
+                    vs[i] = self.v[i] + c * a[i];
+                }
+            }
+            result = self
+                .dynamics_at(&qs, &vs)
+                .and_then(|()| self.scratch.solve_unlocked(&self.mass, &self.locked, stage));
+            if result.is_err() {
+                break;
+            }
+            let weight = if stage == 1 || stage == 2 { 2.0 } else { 1.0 };
+            for i in 0..n {
+                sum[i] += weight * vs[i];
+            }
+        }
+        if result.is_ok() {
+            let a = &self.scratch.stages;
+            for i in 0..n {
+                self.q[i] += dt / 6.0 * sum[i];
+                self.v[i] += dt / 6.0 * (a[0][i] + 2.0 * a[1][i] + 2.0 * a[2][i] + a[3][i]);
+            }
+        }
+        self.scratch.work[0] = qs;
+        self.scratch.work[1] = vs;
+        self.scratch.work[2] = sum;
+        result
     }
 
     /// After a step's integration: joints past a position limit stop on it (when limits are
@@ -381,7 +486,13 @@ impl ArticulatedRobot {
 
     /// Add (or remove) the compliant ground.
     pub fn set_ground(&mut self, ground: Option<GroundContact>) {
-        self.contact_forces = vec![[0.0; 3]; ground.as_ref().map_or(0, |g| g.points.len())];
+        let entries = ground.as_ref().map_or(0, |g| g.points.len());
+        let n = self.q.len();
+        self.contact_forces = vec![[0.0; 3]; entries];
+        self.contact_rows = (0..entries)
+            .map(|_| [Row::new(n), Row::new(n), Row::new(n)])
+            .collect();
+        self.touching = Vec::with_capacity(entries);
         self.ground = ground;
     }
 
@@ -438,78 +549,115 @@ impl ArticulatedRobot {
     }
 
     /// One step with the motors driving towards `targets`; returns the joint work of the
-    /// step, Σ |τ·ω·Δt| (J).
+    /// step, Σ |τ·ω·Δt| (J). Allocates nothing.
     pub fn step(&mut self, targets: &[f64], motors: &VelocityMotors) -> Result<f64, SimError> {
         let n = self.q.len();
         check_vector("targets", targets, n)?;
         check_length("max_force", &motors.max_force, n)?;
         let dt = self.timestep;
-        let bias = self.dynamics.mass_matrix_and_bias(
-            &self.q,
-            &self.v,
-            &self.gravity,
-            &mut self.frames,
-            &mut self.mass,
-        )?;
-        let chol = cholesky(self.mass.clone())?;
-        // Free motion v_free = v − Δt M⁻¹ bias; torques τ add Δt M⁻¹ τ.
-        let v_free =
-            DVector::from_column_slice(&self.v) - chol.solve(&DVector::from_vec(bias)) * dt;
-        let wanted: Vec<f64> = (0..n)
-            .map(|i| {
-                let target = targets[i].clamp(self.lower[i], self.upper[i]);
-                motors.position_gain * (target - self.q[i]) / dt + self.v[i]
-                    - motors.velocity_gain * self.v[i]
-            })
-            .collect();
-        let contacts = self.contact_rows(dt)?;
-        let wanted_v = DVector::from_column_slice(&wanted);
-        // Every motor within its force (the usual case): τ = M (wanted − v_free)/Δt and the
-        // joints reach `wanted` exactly; otherwise the box-constrained solve.
-        let all_free = &self.mass * (&wanted_v - &v_free) / dt;
-        let within = all_free
-            .iter()
-            .zip(&motors.max_force)
-            .all(|(t, l)| t.abs() <= *l);
-        let (tau, v_new) = if contacts.is_empty() && within {
+        let q = std::mem::take(&mut self.q);
+        let v = std::mem::take(&mut self.v);
+        let done = self.dynamics_at(&q, &v);
+        self.q = q;
+        self.v = v;
+        done?;
+        for i in 0..n {
+            let target = targets[i].clamp(self.lower[i], self.upper[i]);
+            self.scratch.wanted[i] = motors.position_gain * (target - self.q[i]) / dt + self.v[i]
+                - motors.velocity_gain * self.v[i];
+        }
+        self.find_contacts(dt)?;
+        if self.touching.is_empty() {
             self.contact_forces.iter_mut().for_each(|f| *f = [0.0; 3]);
-            (all_free, wanted_v)
+            self.solve_motors(&motors.max_force, dt)?;
         } else {
-            let a = chol.inverse() * dt;
-            if contacts.is_empty() {
-                let tau = box_solve(&a, &v_free, &wanted, &motors.max_force);
-                let v_new = &v_free + &a * &tau;
-                self.contact_forces.iter_mut().for_each(|f| *f = [0.0; 3]);
-                (tau, v_new)
-            } else {
-                self.solve_with_contacts(&a, v_free, &wanted, &motors.max_force, contacts)
-            }
-        };
+            self.solve_with_contacts(&motors.max_force, dt)?;
+        }
         let mut energy = 0.0;
         self.q_prev.copy_from_slice(&self.q);
+        let s = &self.scratch;
         for i in 0..n {
-            self.v[i] = v_new[i];
-            self.q[i] += dt * v_new[i];
-            self.torques[i] = tau[i];
-            energy += (tau[i] * v_new[i] * dt).abs();
+            self.v[i] = s.v_new[i];
+            self.q[i] += dt * s.v_new[i];
+            self.torques[i] = s.tau[i];
+            energy += (s.tau[i] * s.v_new[i] * dt).abs();
         }
         self.finish_step()?;
         Ok(energy)
     }
-}
 
-impl ArticulatedRobot {
-    /// The ground's contact rows for the current state: per touching link, its lowest
-    /// candidate point's normal row and two friction rows. Returns (link entry, rows).
-    fn contact_rows(&mut self, dt: f64) -> Result<Vec<(usize, [Row; 3])>, SimError> {
+    /// The motors alone: the torques τ, |τᵢ| ≤ limitᵢ, with which every joint whose torque
+    /// stays within its limit reaches its wanted velocity and the others push with their full
+    /// force, into the scratch's `tau` and `v_new`. On the joint-space equations
+    /// M(v' − v)/Δt + bias = τ: with the clamped joints C known by their torque and the
+    /// others F by their velocity, M_CC Δv_C = Δt(τ_C − bias_C) − M_CF Δv_F, then
+    /// τ_F = (M Δv)_F/Δt + bias_F. Active set: solve, fix the joint furthest beyond its
+    /// limit at that limit, repeat (at most n times; usually no joint is clamped).
+    fn solve_motors(&mut self, limit: &[f64], dt: f64) -> Result<(), SimError> {
+        let n = self.q.len();
+        let m = &self.mass;
+        let s = &mut self.scratch;
+        s.clamped.fill(false);
+        for i in 0..n {
+            s.delta[i] = s.wanted[i] - self.v[i];
+        }
+        for _ in 0..=n {
+            s.idx.clear();
+            s.idx.extend((0..n).filter(|&i| s.clamped[i]));
+            let k = s.idx.len();
+            if k > 0 {
+                for (r, &i) in s.idx.iter().enumerate() {
+                    let mut rhs = dt * (s.tau[i] - s.bias[i]);
+                    for j in (0..n).filter(|&j| !s.clamped[j]) {
+                        rhs -= m[(i, j)] * s.delta[j];
+                    }
+                    s.rhs[r] = rhs;
+                    for (c, &j) in s.idx.iter().enumerate() {
+                        s.sub[r * k + c] = m[(i, j)];
+                    }
+                }
+                spd_solve(&mut s.sub[..k * k], k, &mut s.rhs[..k])?;
+                for (r, &i) in s.idx.iter().enumerate() {
+                    s.delta[i] = s.rhs[r];
+                }
+            }
+            let mut worst = None;
+            let mut worst_ratio = 1.0;
+            for i in (0..n).filter(|&i| !s.clamped[i]) {
+                let t = (0..n).map(|j| m[(i, j)] * s.delta[j]).sum::<f64>() / dt + s.bias[i];
+                s.tau[i] = t;
+                let ratio = t.abs() / limit[i];
+                if ratio > worst_ratio {
+                    worst = Some(i);
+                    worst_ratio = ratio;
+                }
+            }
+            match worst {
+                None => break,
+                Some(i) => {
+                    s.tau[i] = limit[i].copysign(s.tau[i]);
+                    s.clamped[i] = true;
+                }
+            }
+        }
+        for i in 0..n {
+            s.v_new[i] = self.v[i] + s.delta[i];
+        }
+        Ok(())
+    }
+
+    /// The ground's contact rows for the current state, into `contact_rows`: per touching
+    /// link (listed in `touching`), its lowest candidate point's normal row and two
+    /// friction rows.
+    fn find_contacts(&mut self, dt: f64) -> Result<(), SimError> {
+        self.touching.clear();
         let Some(g) = &self.ground else {
-            return Ok(Vec::new());
+            return Ok(());
         };
         let kinematics = self.dynamics.kinematics();
-        let mut out = Vec::new();
         for (entry, (link, candidates)) in g.points.iter().enumerate() {
             // The link frames of the current positions (left by the mass-matrix pass).
-            let frame = self.frames[link.index()];
+            let frame = self.ws.frames()[link.index()];
             let lowest = candidates
                 .iter()
                 .map(|p| (p, frame.transform_point(p)))
@@ -522,70 +670,93 @@ impl ArticulatedRobot {
             if !inside || penetration <= 0.0 {
                 continue;
             }
-            kinematics.jacobian(&self.q, *link, local, &mut self.frames, &mut self.jacobian)?;
-            let n = self.q.len();
-            let jac = &self.jacobian;
-            let row = |dir: Vector3<f64>| DVector::from_fn(n, |c, _| jac.linear(c).dot(&dir));
+            kinematics.jacobian(
+                &self.q,
+                *link,
+                local,
+                self.ws.frames_mut(),
+                &mut self.jacobian,
+            )?;
             // Friction per horizontal world axis (on panda-gym's sliding fingertips this
             // agrees better with PyBullet than Bullet's own sliding-direction frame did here).
-            let (t1, t2) = (Vector3::x(), Vector3::y());
             // Implicit spring–damper: v_n' + f/(k·Δt + d) = k·penetration/(k·Δt + d).
             let soft = g.stiffness * dt + g.damping;
-            let normal = Row {
-                j: row(Vector3::z()),
-                target: g.stiffness * penetration / soft,
-                cfm: 1.0 / soft,
-                lo: 0.0,
-                hi: f64::INFINITY,
-                friction_of: None,
-            };
-            let tangent = |dir| Row {
-                j: row(dir),
-                target: 0.0,
-                cfm: 0.0,
-                lo: 0.0,
-                hi: 0.0,
-                friction_of: Some((0, g.friction)),
-            };
-            out.push((entry, [normal, tangent(t1), tangent(t2)]));
+            let rows = &mut self.contact_rows[entry];
+            for (k, (row, dir)) in rows
+                .iter_mut()
+                .zip([Vector3::z(), Vector3::x(), Vector3::y()])
+                .enumerate()
+            {
+                for c in 0..self.q.len() {
+                    row.j[c] = self.jacobian.linear(c).dot(&dir);
+                }
+                if k == 0 {
+                    row.target = g.stiffness * penetration / soft;
+                    row.cfm = 1.0 / soft;
+                    row.lo = 0.0;
+                    row.hi = f64::INFINITY;
+                    row.friction_of = None;
+                } else {
+                    row.target = 0.0;
+                    row.cfm = 0.0;
+                    row.friction_of = Some((0, g.friction));
+                }
+            }
+            self.touching.push(entry);
         }
-        Ok(out)
+        Ok(())
     }
 
     /// Motors and contacts together by projected Gauss–Seidel (motor rows, then each
-    /// contact's normal and friction rows), warm-started from the last step's solution.
-    fn solve_with_contacts(
-        &mut self,
-        a: &DMatrix<f64>,
-        v_free: DVector<f64>,
-        wanted: &[f64],
-        limit: &[f64],
-        contacts: Vec<(usize, [Row; 3])>,
-    ) -> (DVector<f64>, DVector<f64>) {
-        let n = wanted.len();
-        let mut tau = DVector::from_column_slice(&self.torques);
-        for i in 0..n {
-            tau[i] = tau[i].clamp(-limit[i], limit[i]);
+    /// contact's normal and friction rows) on A = Δt M⁻¹, warm-started from the last step's
+    /// solution; into the scratch's `tau` and `v_new`.
+    fn solve_with_contacts(&mut self, limit: &[f64], dt: f64) -> Result<(), SimError> {
+        let n = self.q.len();
+        let s = &mut self.scratch;
+        // A = Δt M⁻¹ column by column from one Cholesky factor, and the free motion
+        // v_free = v − A·bias.
+        for r in 0..n {
+            for c in 0..n {
+                s.sub[r * n + c] = self.mass[(r, c)];
+            }
         }
-        let mut forces: Vec<[f64; 3]> = contacts
-            .iter()
-            .map(|(e, _)| self.contact_forces[*e])
-            .collect();
-        // Joint-space response of each contact row: A jᵀ, and its effective inverse mass.
-        let responses: Vec<[(DVector<f64>, f64); 3]> = contacts
-            .iter()
-            .map(|(_, rows)| {
-                rows.clone().map(|r| {
-                    let aj = a * &r.j;
-                    let w = r.j.dot(&aj);
-                    (aj, w)
-                })
-            })
-            .collect();
-        let mut v = &v_free + a * &tau;
-        for (f, resp) in forces.iter().zip(&responses) {
-            for k in 0..3 {
-                v.axpy(f[k], &resp[k].0, 1.0);
+        spd_factor(&mut s.sub, n)?;
+        for c in 0..n {
+            s.rhs.fill(0.0);
+            s.rhs[c] = 1.0;
+            spd_substitute(&s.sub, n, &mut s.rhs);
+            for r in 0..n {
+                s.inverse[(r, c)] = dt * s.rhs[r];
+            }
+        }
+        let a = &s.inverse;
+        for r in 0..n {
+            s.v_free[r] = self.v[r] - (0..n).map(|c| a[(r, c)] * s.bias[c]).sum::<f64>();
+        }
+        for &e in &self.touching {
+            for row in &mut self.contact_rows[e] {
+                row.aj.gemv(1.0, a, &row.j, 0.0);
+                row.w = row.j.dot(&row.aj);
+            }
+        }
+        for i in 0..n {
+            s.tau[i] = self.torques[i].clamp(-limit[i], limit[i]);
+        }
+        let v = &mut s.v_new;
+        v.copy_from(&s.v_free);
+        for i in 0..n {
+            v.axpy(s.tau[i], &a.column(i), 1.0);
+        }
+        // Forces of entries not touching now are zero; the others start from the last step's.
+        for (e, f) in self.contact_forces.iter_mut().enumerate() {
+            if !self.touching.contains(&e) {
+                *f = [0.0; 3];
+            }
+        }
+        for &e in &self.touching {
+            let f = self.contact_forces[e];
+            for (k, row) in self.contact_rows[e].iter().enumerate() {
+                v.axpy(f[k], &row.aj, 1.0);
             }
         }
         for _ in 0..CONTACT_SWEEPS {
@@ -593,29 +764,28 @@ impl ArticulatedRobot {
             let mut change: f64 = 0.0;
             for i in 0..n {
                 let w = a[(i, i)];
-                let new = (tau[i] + (wanted[i] - v[i]) / w).clamp(-limit[i], limit[i]);
-                let d = new - tau[i];
+                let new = (s.tau[i] + (s.wanted[i] - v[i]) / w).clamp(-limit[i], limit[i]);
+                let d = new - s.tau[i];
                 if d != 0.0 {
                     v.axpy(d, &a.column(i), 1.0);
-                    tau[i] = new;
+                    s.tau[i] = new;
                     change = change.max((d * w).abs());
                 }
             }
-            for ((_, rows), (f, resp)) in contacts.iter().zip(forces.iter_mut().zip(&responses)) {
-                for k in 0..3 {
-                    let r = &rows[k];
+            for &e in &self.touching {
+                let f = &mut self.contact_forces[e];
+                for (k, r) in self.contact_rows[e].iter().enumerate() {
                     let (lo, hi) = match r.friction_of {
                         Some((normal, mu)) => (-mu * f[normal], mu * f[normal]),
                         None => (r.lo, r.hi),
                     };
-                    let u = r.j.dot(&v);
-                    let new =
-                        (f[k] + (r.target - u - r.cfm * f[k]) / (resp[k].1 + r.cfm)).clamp(lo, hi);
+                    let u = r.j.dot(v);
+                    let new = (f[k] + (r.target - u - r.cfm * f[k]) / (r.w + r.cfm)).clamp(lo, hi);
                     let d = new - f[k];
                     if d != 0.0 {
-                        v.axpy(d, &resp[k].0, 1.0);
+                        v.axpy(d, &r.aj, 1.0);
                         f[k] = new;
-                        change = change.max((d * resp[k].1).abs());
+                        change = change.max((d * r.w).abs());
                     }
                 }
             }
@@ -623,92 +793,89 @@ impl ArticulatedRobot {
                 break;
             }
         }
-        self.contact_forces.iter_mut().for_each(|f| *f = [0.0; 3]);
-        for ((e, _), f) in contacts.iter().zip(&forces) {
-            self.contact_forces[*e] = *f;
-        }
-        (tau, v)
+        Ok(())
     }
 }
 
-/// The Cholesky factor of a mass matrix; one that is not positive definite (a physics
-/// blow-up) is an error.
-fn cholesky(m: DMatrix<f64>) -> Result<nalgebra::Cholesky<f64, nalgebra::Dyn>, SimError> {
-    m.cholesky().ok_or_else(|| SimError::NonFinite {
-        joint: "mass matrix (not positive definite)".into(),
-        steps: 0,
-    })
+impl Scratch {
+    /// Joint accelerations M⁻¹(τ − bias) of the scratch's torques and bias into
+    /// `stages[out]`, the locked joints held still: the unlocked joints' block of M solved
+    /// alone, the locked joints' accelerations zero.
+    fn solve_unlocked(
+        &mut self,
+        mass: &DMatrix<f64>,
+        locked: &[bool],
+        out: usize,
+    ) -> Result<(), SimError> {
+        self.idx.clear();
+        self.idx.extend((0..locked.len()).filter(|&i| !locked[i]));
+        let k = self.idx.len();
+        for (r, &i) in self.idx.iter().enumerate() {
+            self.rhs[r] = self.tau[i] - self.bias[i];
+            for (c, &j) in self.idx.iter().enumerate() {
+                self.sub[r * k + c] = mass[(i, j)];
+            }
+        }
+        spd_solve(&mut self.sub[..k * k], k, &mut self.rhs[..k])?;
+        let a = &mut self.stages[out];
+        a.fill(0.0);
+        for (r, &i) in self.idx.iter().enumerate() {
+            a[i] = self.rhs[r];
+        }
+        Ok(())
+    }
 }
 
-/// Joint accelerations M⁻¹(τ − bias) with the locked joints held still: the unlocked
-/// joints' block of M solved alone, the locked joints' accelerations zero.
-fn solve_unlocked(
-    mass: &DMatrix<f64>,
-    locked: &[bool],
-    tau: &[f64],
-    bias: &[f64],
-) -> Result<DVector<f64>, SimError> {
-    let free: Vec<usize> = (0..tau.len()).filter(|&i| !locked[i]).collect();
-    let m = DMatrix::from_fn(free.len(), free.len(), |r, c| mass[(free[r], free[c])]);
-    let rhs = DVector::from_iterator(free.len(), free.iter().map(|&i| tau[i] - bias[i]));
-    let chol = cholesky(m)?;
-    let a = chol.solve(&rhs);
-    let mut out = DVector::zeros(tau.len());
-    for (r, &i) in free.iter().enumerate() {
-        out[i] = a[r];
+/// Cholesky factor L (Lᵀ L = A, lower triangle, row-major) of a k × k symmetric positive
+/// definite matrix in place; a matrix that is not (a physics blow-up) is an error.
+fn spd_factor(a: &mut [f64], k: usize) -> Result<(), SimError> {
+    for j in 0..k {
+        let mut d = a[j * k + j];
+        for p in 0..j {
+            d -= a[j * k + p] * a[j * k + p];
+        }
+        if !(d > 0.0 && d.is_finite()) {
+            return Err(SimError::NonFinite {
+                joint: "mass matrix (not positive definite)".into(),
+                steps: 0,
+            });
+        }
+        let d = d.sqrt();
+        a[j * k + j] = d;
+        for i in j + 1..k {
+            let mut x = a[i * k + j];
+            for p in 0..j {
+                x -= a[i * k + p] * a[j * k + p];
+            }
+            a[i * k + j] = x / d;
+        }
     }
-    Ok(out)
+    Ok(())
 }
 
-/// The torques τ, |τᵢ| ≤ limitᵢ, for which v_free + A τ reaches `wanted` on every joint whose
-/// torque is within its limit; the others are held at ± their limit. Active set: solve for
-/// all free joints, fix the one furthest beyond its limit at that limit, repeat.
-fn box_solve(
-    a: &DMatrix<f64>,
-    v_free: &DVector<f64>,
-    wanted: &[f64],
-    limit: &[f64],
-) -> DVector<f64> {
-    let n = wanted.len();
-    let mut tau = DVector::zeros(n);
-    let mut free = vec![true; n];
-    for _ in 0..=n {
-        let idx: Vec<usize> = (0..n).filter(|&i| free[i]).collect();
-        if idx.is_empty() {
-            break;
+/// Solve L Lᵀ x = b in place with the factor of [`spd_factor`].
+fn spd_substitute(l: &[f64], k: usize, b: &mut [f64]) {
+    for i in 0..k {
+        let mut x = b[i];
+        for p in 0..i {
+            x -= l[i * k + p] * b[p];
         }
-        // A_ff τ_f = wanted_f − v_free_f − A_fc τ_c
-        let mut m = DMatrix::zeros(idx.len(), idx.len());
-        let mut rhs = DVector::zeros(idx.len());
-        for (r, &i) in idx.iter().enumerate() {
-            rhs[r] = wanted[i] - v_free[i];
-            for k in (0..n).filter(|&k| !free[k]) {
-                rhs[r] -= a[(i, k)] * tau[k];
-            }
-            for (c, &k) in idx.iter().enumerate() {
-                m[(r, c)] = a[(i, k)];
-            }
-        }
-        let Some(sol) = m.lu().solve(&rhs) else {
-            break;
-        };
-        for (r, &i) in idx.iter().enumerate() {
-            tau[i] = sol[r];
-        }
-        let worst = idx
-            .iter()
-            .copied()
-            .filter(|&i| tau[i].abs() > limit[i])
-            .max_by(|&i, &k| (tau[i].abs() / limit[i]).total_cmp(&(tau[k].abs() / limit[k])));
-        match worst {
-            None => break,
-            Some(i) => {
-                tau[i] = limit[i].copysign(tau[i]);
-                free[i] = false;
-            }
-        }
+        b[i] = x / l[i * k + i];
     }
-    tau
+    for i in (0..k).rev() {
+        let mut x = b[i];
+        for p in i + 1..k {
+            x -= l[p * k + i] * b[p];
+        }
+        b[i] = x / l[i * k + i];
+    }
+}
+
+/// Solve A x = b in place for a symmetric positive definite A (overwritten by its factor).
+fn spd_solve(a: &mut [f64], k: usize, b: &mut [f64]) -> Result<(), SimError> {
+    spd_factor(a, k)?;
+    spd_substitute(a, k, b);
+    Ok(())
 }
 
 #[cfg(test)]

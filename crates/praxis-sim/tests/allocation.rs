@@ -1,0 +1,139 @@
+//! The joint-space backend's steps allocate nothing: a counting global allocator (in this
+//! test binary only) sees no allocation during the steps, for the PyBullet motors with
+//! saturated joints and a touching ground, and for the joint controller in every coupling
+//! and integrator.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use nalgebra::{Point3, Vector3};
+use praxis_robot::bundled;
+use praxis_sim::{
+    ArticulatedRobot, ControlMode, Coupling, GroundContact, Integrator, JointController,
+    VelocityMotors,
+};
+
+thread_local! {
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+struct Counting;
+
+// SAFETY: every call is forwarded to the system allocator unchanged; the counter is a
+// thread-local cell touched without allocating.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        count();
+        // SAFETY: forwarded with the caller's layout.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: `ptr` came from `System.alloc` with this layout.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        count();
+        // SAFETY: forwarded unchanged.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+fn count() {
+    let _ = COUNTING.try_with(|on| {
+        if on.get() {
+            ALLOCATIONS.with(|n| n.set(n.get() + 1));
+        }
+    });
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Allocations made on this thread while `f` runs.
+fn allocations(f: impl FnOnce()) -> usize {
+    ALLOCATIONS.with(|n| n.set(0));
+    COUNTING.with(|on| on.set(true));
+    f();
+    COUNTING.with(|on| on.set(false));
+    ALLOCATIONS.with(|n| n.get())
+}
+
+const G: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);
+
+#[test]
+fn motor_steps_with_saturation_and_ground_contact_allocate_nothing() {
+    let panda = bundled::panda_gym();
+    let tip = panda.link_id("panda_leftfinger").unwrap();
+    let mut arm = ArticulatedRobot::new(&panda, 0.002, G).unwrap();
+    let mut q = arm.positions().to_vec();
+    q[..7].copy_from_slice(&[0.0, 0.41, 0.0, -1.85, 0.0, 2.26, 0.79]);
+    arm.set_state(&q, &[0.0; 9]).unwrap();
+    arm.set_ground(Some(GroundContact {
+        height: 0.2,
+        x: (-1.0, 1.0),
+        y: (-1.0, 1.0),
+        points: vec![(tip, vec![Point3::new(0.0, 0.01, 0.0548)])],
+        stiffness: 30000.0,
+        damping: 1000.0,
+        friction: 0.5,
+    }));
+    let motors = VelocityMotors::bullet(vec![
+        87.0, 87.0, 87.0, 87.0, 12.0, 120.0, 120.0, 170.0, 170.0,
+    ]);
+    // A target far away (every motor saturates) pressing the fingertip down into the ground.
+    let mut far = q.clone();
+    far[1] += 0.8;
+    far[3] += 0.8;
+    arm.step(&far, &motors).unwrap();
+    let n = allocations(|| {
+        for _ in 0..200 {
+            arm.step(&far, &motors).unwrap();
+        }
+    });
+    assert!(
+        arm.ground_forces()[0] > 0.0,
+        "the fingertip should touch the ground"
+    );
+    assert!(
+        arm.torques().iter().zip(&motors.max_force).any(|(t, l)| t.abs() == *l),
+        "some motor should saturate: {:?}",
+        arm.torques()
+    );
+    assert_eq!(n, 0, "allocations in 200 motor steps");
+}
+
+#[test]
+fn controlled_steps_allocate_nothing_in_any_coupling_or_integrator() {
+    let panda = bundled::panda();
+    for integrator in [Integrator::SemiImplicitEuler, Integrator::RungeKutta4] {
+        for coupling in [Coupling::ComputedTorque, Coupling::Independent] {
+            for gravity_compensation in [true, false] {
+                for mode in [ControlMode::Position, ControlMode::Velocity, ControlMode::Torque] {
+                    let controller = JointController {
+                        mode,
+                        coupling,
+                        gravity_compensation,
+                        ..Default::default()
+                    };
+                    let mut arm = ArticulatedRobot::new(&panda, 0.001, G).unwrap();
+                    arm.set_integrator(integrator);
+                    let mut flags = vec![true; 9];
+                    flags[8] = false;
+                    arm.lock_disabled(&praxis_robot::DofMask::from_flags(flags));
+                    let targets: Vec<f64> = arm.positions().iter().map(|q| q + 0.3).collect();
+                    arm.step_controlled(&targets, &controller).unwrap();
+                    let n = allocations(|| {
+                        for _ in 0..100 {
+                            arm.step_controlled(&targets, &controller).unwrap();
+                        }
+                    });
+                    assert_eq!(
+                        n, 0,
+                        "{integrator:?} {coupling:?} compensation {gravity_compensation} {mode:?}"
+                    );
+                }
+            }
+        }
+    }
+}
