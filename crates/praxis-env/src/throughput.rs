@@ -10,11 +10,12 @@ use crate::{BoxSpace, Env, EnvError, ResetOptions, VectorEnv, make, parse_pairs}
 pub struct EnvThroughput {
     /// Env steps per measurement (the base of each one's step count).
     pub steps: usize,
-    /// 1/240 s world steps of the 9-DoF Panda under position control, per second.
+    /// 1/240 s world steps of the 9-DoF Panda under position control on rapier
+    /// (`physics=rapier`), per second.
     pub physics_steps_per_s: f64,
-    /// The 7-DoF reach task at 0.04 s per env step (10 × 0.004 s physics steps).
+    /// The 7-DoF reach task at 0.04 s per env step (10 × 0.004 s physics steps) on rapier.
     pub reach_env_steps_per_s: f64,
-    /// The same task on 2 × 0.02 s physics steps.
+    /// The same task on 2 × 0.02 s physics steps (rapier).
     pub reach_env_steps_per_s_0_02: f64,
     /// The 10 × 0.004 s task on the joint-space backend (`physics=articulated`).
     pub reach_env_steps_per_s_articulated: f64,
@@ -98,7 +99,12 @@ pub fn steps_per_second(env: &mut dyn Env, steps: usize, seed: u64) -> Result<f6
 pub fn env_throughput(steps: usize) -> Result<EnvThroughput, EnvError> {
     let n = steps.max(10);
     // Physics alone: one env step = one 1/240 s world step (PyBullet's default).
-    let physics_cfg = parse_pairs(&["control=position", "frame_skip=1", "max_episode_steps=0"])?;
+    let physics_cfg = parse_pairs(&[
+        "control=position",
+        "frame_skip=1",
+        "max_episode_steps=0",
+        "physics=rapier",
+    ])?;
     let mut physics = make("PandaTargetEnv-v0", &physics_cfg)?;
     // A reach task with panda-gym's 0.04 s per step (PandaReachJoints-v3: 20 × 1/500 s).
     let reach = [
@@ -107,10 +113,12 @@ pub fn env_throughput(steps: usize) -> Result<EnvThroughput, EnvError> {
         "dof=SHOULDER_ROT,SHOULDER,ELBOW_START_ROT,ELBOW,ELBOW_END_ROT,WRIST,WRIST_ROT",
         "max_episode_steps=50",
     ];
-    let mut dynamic = make("PandaTargetEnv-v0", &parse_pairs(&reach)?)?;
+    let mut rapier_cfg = reach.to_vec();
+    rapier_cfg.push("physics=rapier");
+    let mut dynamic = make("PandaTargetEnv-v0", &parse_pairs(&rapier_cfg)?)?;
     // The same task on two 0.02 s physics steps (the controller's gains are discretised
     // exactly, so the response hardly depends on the step).
-    let mut coarse_cfg = reach.to_vec();
+    let mut coarse_cfg = rapier_cfg.clone();
     coarse_cfg.retain(|p| !p.starts_with("timestep=") && !p.starts_with("frame_skip="));
     coarse_cfg.extend(["timestep=0.02", "frame_skip=2"]);
     let mut coarse = make("PandaTargetEnv-v0", &parse_pairs(&coarse_cfg)?)?;

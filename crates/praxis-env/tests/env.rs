@@ -329,7 +329,9 @@ fn bad_actions_are_clear_errors() {
 
 #[test]
 fn a_physics_blow_up_ends_the_episode_with_info() {
-    let mut env = target_env(&["control=velocity"]);
+    // rapier's multibody blows up from absurd velocities; the joint-space backend stops
+    // every joint on its limit instead (its stops are inelastic).
+    let mut env = target_env(&["control=velocity", "physics=rapier"]);
     let options = ResetOptions {
         initial_velocities: Some(vec![1e30; 9]),
         ..Default::default()

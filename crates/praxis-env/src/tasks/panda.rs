@@ -70,8 +70,10 @@ pub struct PandaConfig {
     pub control: ControlMode,
     /// `dynamic` or `reset-based` (key `sim`).
     pub sim: SimMode,
-    /// The dynamic simulation's backend (key `physics`): `rapier` (default) or
-    /// `articulated` (praxis's joint-space dynamics, the same controller, no rapier).
+    /// The dynamic simulation's backend (key `physics`): `articulated` (default: praxis's
+    /// joint-space dynamics, allocation-free, several times faster) or `rapier` (rapier's
+    /// multibody under the same controller). The scene holds only the robot, the floor and
+    /// the target, so both give the same observations, rewards, termination and info.
     pub physics: Physics,
     /// `box` or `reachable` (key `targets`); `None`: box with all DoFs, reachable otherwise.
     pub targets: Option<TargetMode>,
@@ -114,7 +116,7 @@ impl Default for PandaConfig {
             dof: None,
             control: ControlMode::Position,
             sim: SimMode::Dynamic,
-            physics: Physics::Rapier,
+            physics: Physics::Articulated,
             targets: None,
             reward: Reward::Distance,
             timestep: 1.0 / 240.0,
