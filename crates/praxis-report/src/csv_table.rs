@@ -73,10 +73,62 @@ pub fn write_records<T: Serialize + DeserializeOwned>(
     write_atomic(path, &data)
 }
 
+/// Append typed records to `path` (made with the header when it does not exist or is
+/// empty), flushed to disk before returning. A kill during the append can leave a torn
+/// last line, which [`read_records_torn_tail`] drops.
+pub fn append_records<T: Serialize + DeserializeOwned>(
+    path: &Path,
+    rows: &[T],
+) -> Result<(), ReportError> {
+    use std::io::Write;
+    let bad = |why: String| ReportError::BadCsv {
+        path: path.to_owned(),
+        line: None,
+        why,
+    };
+    let io = |e: std::io::Error| ReportError::Io {
+        path: path.to_owned(),
+        source: e,
+    };
+    let mut file = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(path)
+        .map_err(io)?;
+    let fresh = file.metadata().map_err(io)?.len() == 0;
+    let mut w = csv::WriterBuilder::new()
+        .has_headers(false)
+        .from_writer(Vec::new());
+    if fresh {
+        w.write_record(header_of::<T>())
+            .map_err(|e| bad(e.to_string()))?;
+    }
+    for r in rows {
+        w.serialize(r).map_err(|e| bad(e.to_string()))?;
+    }
+    let data = w.into_inner().map_err(|e| bad(e.to_string()))?;
+    file.write_all(&data).map_err(io)?;
+    file.sync_data().map_err(io)
+}
+
 /// Read typed records written by [`write_records`]: the header must be exactly the
 /// record's field names and every row must parse. Errors name the file, the line and the
 /// column; a missing file is an error too.
 pub fn read_records<T: DeserializeOwned>(path: &Path) -> Result<Vec<T>, ReportError> {
+    read_records_with(path, false)
+}
+
+/// [`read_records`] for a file grown by [`append_records`]: a last line that does not
+/// parse (an append cut short by a kill) is dropped; anything else that does not parse is
+/// an error as there.
+pub fn read_records_torn_tail<T: DeserializeOwned>(path: &Path) -> Result<Vec<T>, ReportError> {
+    read_records_with(path, true)
+}
+
+fn read_records_with<T: DeserializeOwned>(
+    path: &Path,
+    torn_tail: bool,
+) -> Result<Vec<T>, ReportError> {
     let bad = |line: Option<u64>, why: String| ReportError::BadCsv {
         path: path.to_owned(),
         line,
@@ -102,10 +154,19 @@ pub fn read_records<T: DeserializeOwned>(path: &Path) -> Result<Vec<T>, ReportEr
         ));
     }
     let mut rows = Vec::new();
-    for record in reader.records() {
-        let record = record.map_err(|e| bad(None, e.to_string()))?;
+    let mut records = reader.records().peekable();
+    while let Some(record) = records.next() {
+        let last = records.peek().is_none();
+        let record = match record {
+            Err(_) if torn_tail && last => break,
+            r => r.map_err(|e| bad(None, e.to_string()))?,
+        };
         let line = record.position().map(|p| p.line());
-        let row = record.deserialize(Some(&found)).map_err(|e| {
+        let row = record.deserialize(Some(&found));
+        if row.is_err() && torn_tail && last {
+            break;
+        }
+        let row = row.map_err(|e| {
             let why = match e.kind() {
                 csv::ErrorKind::Deserialize { err, .. } => match err.field() {
                     Some(f) => format!(

@@ -96,7 +96,10 @@ fn motor_steps_with_saturation_and_ground_contact_allocate_nothing() {
         "the fingertip should touch the ground"
     );
     assert!(
-        arm.torques().iter().zip(&motors.max_force).any(|(t, l)| t.abs() == *l),
+        arm.torques()
+            .iter()
+            .zip(&motors.max_force)
+            .any(|(t, l)| t.abs() == *l),
         "some motor should saturate: {:?}",
         arm.torques()
     );
@@ -109,7 +112,11 @@ fn controlled_steps_allocate_nothing_in_any_coupling_or_integrator() {
     for integrator in [Integrator::SemiImplicitEuler, Integrator::RungeKutta4] {
         for coupling in [Coupling::ComputedTorque, Coupling::Independent] {
             for gravity_compensation in [true, false] {
-                for mode in [ControlMode::Position, ControlMode::Velocity, ControlMode::Torque] {
+                for mode in [
+                    ControlMode::Position,
+                    ControlMode::Velocity,
+                    ControlMode::Torque,
+                ] {
                     let controller = JointController {
                         mode,
                         coupling,

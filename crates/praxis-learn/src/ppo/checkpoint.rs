@@ -102,7 +102,8 @@ pub fn load(
 }
 
 /// The rows of `path` (a run's `metrics.csv` or `episodes.csv`) of updates before
-/// `updates`, kept when resuming. A missing or malformed file is an error, and with
+/// `updates`, kept when resuming. A missing or malformed file is an error (but for a torn
+/// last line of `episodes.csv`, an append cut short by a kill after the checkpoint), and with
 /// `one_per_update` (metrics.csv) every update before `updates` must have its row, in
 /// order: a run cannot resume with part of its history silently gone.
 pub fn read_history<T: serde::de::DeserializeOwned>(
@@ -111,7 +112,12 @@ pub fn read_history<T: serde::de::DeserializeOwned>(
     one_per_update: bool,
     update_of: impl Fn(&T) -> usize,
 ) -> Result<Vec<T>, PpoError> {
-    let rows: Vec<T> = praxis_report::read_records::<T>(path)?
+    let read = if one_per_update {
+        praxis_report::read_records::<T>
+    } else {
+        praxis_report::read_records_torn_tail::<T>
+    };
+    let rows: Vec<T> = read(path)?
         .into_iter()
         .filter(|r| update_of(r) < updates)
         .collect();

@@ -136,13 +136,16 @@ fn train_on_worker(
         critic: adam(ac.critic.num_params()),
         log_std: adam(act_dim),
     };
+    // The finished training episodes since the last checkpoint: `episodes.csv` grows by
+    // appends at each checkpoint, so memory does not grow with the run's length.
+    let mut episodes: Vec<EpisodeRecord> = Vec::new();
     let History {
         mut rows,
-        mut episodes,
         updates: start_update,
     } = if resume {
         resume_from(&run, &mut ac, &mut opt)?
     } else {
+        run.write_records::<EpisodeRecord>("episodes.csv", &[])?;
         History::default()
     };
 
@@ -223,8 +226,11 @@ fn train_on_worker(
         });
         on_update(&rows[rows.len() - 1]);
         if update + 1 == updates || (update + 1) % CHECKPOINT_EVERY == 0 {
+            // Records first, then the checkpoint: a kill in between leaves records past the
+            // checkpoint, which a resume drops.
             run.write_records("metrics.csv", &rows)?;
-            run.write_records("episodes.csv", &episodes)?;
+            praxis_report::append_records(&run.file("episodes.csv"), &episodes)?;
+            episodes.clear();
             let ck = run.file("checkpoint");
             super::checkpoint::save(&ck, &ac, &opt.actor, &opt.critic, &opt.log_std, update + 1)?;
         }
@@ -239,7 +245,7 @@ fn train_on_worker(
         space.high(),
     )?;
     run.write_records("metrics.csv", &rows)?;
-    run.write_records("episodes.csv", &episodes)?;
+    praxis_report::append_records(&run.file("episodes.csv"), &episodes)?;
     plot_metrics(&run, &rows, &config.env)?;
     run.mark_complete()?;
     Ok(PpoReport {
@@ -254,13 +260,13 @@ fn train_on_worker(
 #[derive(Default)]
 struct History {
     rows: Vec<UpdateMetrics>,
-    episodes: Vec<EpisodeRecord>,
     /// Updates done.
     updates: usize,
 }
 
-/// The checkpoint's weights and Adam states into `ac` and `opt`, and the run's records up
-/// to it; a checkpoint of another shape, or records that do not reach it, are refused.
+/// The checkpoint's weights and Adam states into `ac` and `opt`, and the run's update
+/// records up to it; `episodes.csv` is cut back to the episodes before it. A checkpoint of
+/// another shape, or records that do not reach it, are refused.
 fn resume_from(
     run: &RunDir,
     ac: &mut ActorCritic,
@@ -295,9 +301,9 @@ fn resume_from(
         false,
         |r: &EpisodeRecord| r.update,
     )?;
+    run.write_records("episodes.csv", &episodes)?;
     Ok(History {
         rows,
-        episodes,
         updates: update,
     })
 }

@@ -181,13 +181,30 @@ fn same_run_for_any_thread_count() {
 }
 
 /// Interrupted after 10 updates and resumed, the run's next updates equal those of an
-/// uninterrupted run.
+/// uninterrupted run, and so does its `episodes.csv` (appended at each checkpoint) — also
+/// when the run was killed while appending the episodes after its checkpoint (rows past
+/// it and a torn last line, which the resume drops).
 #[test]
 fn resuming_a_checkpoint_gives_the_same_next_update() {
-    let whole = train(&point(12 * 400, 5), &scratch("whole"), false, |_| {}).unwrap();
+    let whole_dir = scratch("whole");
+    let whole = train(&point(12 * 400, 5), &whole_dir, false, |_| {}).unwrap();
     let dir = scratch("resumed");
     train(&point(10 * 400, 5), &dir, false, |_| {}).unwrap();
+    let episodes = dir.join("episodes.csv");
+    let mut text = std::fs::read_to_string(&episodes).unwrap();
+    text.push_str("10,4400,1.5,0,-0.2,7,true,0.01\n10,44");
+    std::fs::write(&episodes, text).unwrap();
     let resumed = train(&point(12 * 400, 5), &dir, true, |_| {}).unwrap();
+    let without_time = |path: &std::path::Path| -> Vec<String> {
+        praxis_report::read_records::<EpisodeRecord>(path)
+            .unwrap()
+            .into_iter()
+            .map(|e| format!("{:?}", EpisodeRecord { seconds: 0.0, ..e }))
+            .collect()
+    };
+    let all = without_time(&whole_dir.join("episodes.csv"));
+    assert!(all.iter().any(|e| e.contains("update: 11")), "{all:?}");
+    assert_eq!(all, without_time(&episodes));
     assert_eq!(resumed.rows.len(), 12);
     for u in 10..12 {
         assert_eq!(
