@@ -27,9 +27,9 @@ peer = json.load(open(f"{d}/peers_env.json"))
 phys = ours["physics_steps_per_s"] / peer["pybullet_physics_steps_per_s"]
 reach = ours["reach_env_steps_per_s"] / peer["panda_gym_reach_joints_steps_per_s"]
 rbs = ours["reach_env_steps_per_s_reset_based"] / peer["panda_gym_reach_joints_steps_per_s"]
-print(f"physics steps/s at 1/240 s: praxis {ours['physics_steps_per_s']:.0f} vs PyBullet "
+print(f"physics steps/s at 1/240 s: praxis on rapier {ours['physics_steps_per_s']:.0f} vs PyBullet "
       f"{peer['pybullet_physics_steps_per_s']:.0f} = {phys:.2f}x")
-print(f"reach env steps/s (0.04 s per step): praxis dynamic {ours['reach_env_steps_per_s']:.0f} vs panda-gym "
+print(f"reach env steps/s (0.04 s per step): praxis dynamic on rapier {ours['reach_env_steps_per_s']:.0f} vs panda-gym "
       f"PandaReachJoints-v3 {peer['panda_gym_reach_joints_steps_per_s']:.0f} = {reach:.2f}x (target >= 20x); "
       f"praxis reset-based = {rbs:.0f}x")
 coarse = ours["reach_env_steps_per_s_0_02"] / peer["panda_gym_reach_joints_steps_per_s"]
@@ -40,7 +40,7 @@ print(f"  the 10 x 0.004 s task on the joint-space backend (physics=articulated)
 fine = ours["reach_env_steps_per_s_articulated_2ms"] / peer["panda_gym_reach_joints_steps_per_s"]
 print(f"  at panda-gym's own resolution, 20 x 2 ms, joint-space backend: praxis {ours['reach_env_steps_per_s_articulated_2ms']:.0f} = {fine:.1f}x (target >= 20x)")
 print(f"PandaReach-v0 vs panda-gym PandaReachDense-v3 (end-effector actions): praxis "
-      f"{ours['panda_reach_v0_steps_per_s']:.0f} vs {peer['panda_gym_reach_dense_steps_per_s']:.0f} = {ee:.1f}x")
+      f"{ours['panda_reach_v0_steps_per_s']:.0f} vs {peer['panda_gym_reach_dense_steps_per_s']:.0f} = {ee:.1f}x (target >= 20x)")
 print(f"reset-based vs dynamic: {ours['reset_based_speedup']:.0f}x; vector env 2 threads vs 1: "
       f"{ours['vector_scaling_2_threads']:.2f}x")
 json.dump({"praxis": ours, "peers": peer, "physics_ratio": phys, "reach_ratio": reach, "reach_ratio_0_02": coarse,

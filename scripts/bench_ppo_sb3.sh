@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Side-by-side PPO: praxis's `reach` preset (PandaReach-v0 on rapier) vs Stable-Baselines3 on
+# Side-by-side PPO: praxis's `reach` preset (PandaReach-v0: panda-gym's motion, 20 × 2 ms of PyBullet's motors on the joint-space backend) vs Stable-Baselines3 on
 # panda-gym's PandaReachDense-v3, same settings, same machine, same run, one after the other.
 # Both stop counting at 95 % success over the last 100 training episodes. Installs SB3 and
 # panda-gym into a virtualenv of their own (target/bench-venv), never into praxis.
