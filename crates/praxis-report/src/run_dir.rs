@@ -10,7 +10,8 @@ pub struct RunDir {
     path: PathBuf,
 }
 
-/// The file that says whether a run finished: `running` while it works, `complete` after.
+/// The file that says whether a run finished: `running` while it works (and after a kill),
+/// `interrupted` after Ctrl-C or SIGTERM, `complete` after it finished.
 pub const STATUS_FILE: &str = "status.txt";
 
 impl RunDir {
@@ -79,6 +80,20 @@ impl RunDir {
     /// Record that the run finished (`status.txt`: `complete`).
     pub fn mark_complete(&self) -> Result<(), ReportError> {
         self.set_status("complete")
+    }
+
+    /// Record that the run in `path` was interrupted (`status.txt`: `interrupted`), if it
+    /// says `running`; returns whether it did. Called from a signal handler, so it only
+    /// reads and writes the one file.
+    pub fn mark_interrupted(path: &Path) -> Result<bool, ReportError> {
+        let status = path.join(STATUS_FILE);
+        match std::fs::read_to_string(&status) {
+            Ok(text) if text.trim() == "running" => {
+                write_atomic(&status, b"interrupted\n")?;
+                Ok(true)
+            }
+            _ => Ok(false),
+        }
     }
 
     fn set_status(&self, status: &str) -> Result<(), ReportError> {

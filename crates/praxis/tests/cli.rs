@@ -1336,3 +1336,76 @@ fn issue_17_interrupted_dataset_generation_leaves_nothing_behind() {
         assert!(!out.exists(), "no file under the final name");
     }
 }
+
+/// Issue 17: Ctrl-C or SIGTERM on a training command that stops at once marks its run
+/// folder `interrupted`, says how to resume where it can (`rl train`), exits 130, and the
+/// half-done run is not taken for finished.
+#[test]
+fn issue_17_an_interrupted_run_is_marked_interrupted() {
+    let dir = scratch_dir("interrupted-run");
+    let runs: [(&str, Vec<String>, Option<&str>); 2] = [
+        (
+            "blackbox",
+            ["blackbox", "train", "--budget-seconds", "600"]
+                .map(String::from)
+                .to_vec(),
+            None,
+        ),
+        (
+            "rl",
+            [
+                "rl",
+                "train",
+                "--preset",
+                "point",
+                "--total-timesteps",
+                "100000000",
+            ]
+            .map(String::from)
+            .to_vec(),
+            Some("praxis rl train --resume --out"),
+        ),
+    ];
+    for (signal, (name, args, resume)) in ["-INT", "-TERM"].iter().zip(runs) {
+        let out = dir.join(name);
+        let child = Command::new(env!("CARGO_BIN_EXE_praxis"))
+            .args(&args)
+            .arg("--out")
+            .arg(&out)
+            .stderr(std::process::Stdio::piped())
+            .stdout(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        let status = out.join("status.txt");
+        let started = std::time::Instant::now();
+        while !status.exists() && started.elapsed().as_secs() < 60 {
+            std::thread::sleep(std::time::Duration::from_millis(50));
+        }
+        assert!(status.exists(), "{name}: the run started");
+        std::thread::sleep(std::time::Duration::from_millis(500));
+        let killed = Command::new("kill")
+            .args([*signal, &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(killed.success());
+        let o = child.wait_with_output().unwrap();
+        assert_eq!(o.status.code(), Some(130), "{name}: {}", stderr(&o));
+        assert_eq!(
+            std::fs::read_to_string(&status).unwrap().trim(),
+            "interrupted",
+            "{name}"
+        );
+        assert!(stderr(&o).contains("marked interrupted"), "{}", stderr(&o));
+        if let Some(r) = resume {
+            assert!(stderr(&o).contains(r), "{}", stderr(&o));
+        }
+    }
+    // A half-done pitching run is refused by the report.
+    let pitch = dir.join("pitch");
+    std::fs::create_dir_all(&pitch).unwrap();
+    std::fs::write(pitch.join("config.txt"), "seed = 0\n").unwrap();
+    std::fs::write(pitch.join("status.txt"), "interrupted\n").unwrap();
+    let o = praxis(&["pitch", "report", pitch.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("interrupted"), "{}", stderr(&o));
+}

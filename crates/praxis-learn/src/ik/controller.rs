@@ -302,8 +302,10 @@ impl IkController {
 
     /// Load a trained controller from a run folder or its `model/` folder; the robot is the
     /// one `controller.txt` names (a bundled robot or a URDF path).
+    /// A run folder whose `status.txt` says it did not finish is refused.
     pub fn load_run(path: &Path) -> Result<IkController, IkLearnError> {
         let dir = if path.join("model").is_dir() {
+            praxis_report::RunDir::open_complete(path)?;
             path.join("model")
         } else {
             path.to_owned()

@@ -47,16 +47,41 @@ pub static STOP: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::
 /// once (exit 130), as without a handler.
 pub static INTERRUPTIBLE: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 
+/// The run folder the running command writes, and how to continue it: what the interrupt
+/// handler marks `interrupted` and names.
+static RUN_FOLDER: std::sync::Mutex<Option<(std::path::PathBuf, Option<String>)>> =
+    std::sync::Mutex::new(None);
+
+/// Tell the interrupt handler which run folder this command writes and, where it can be
+/// resumed, the command that resumes it.
+pub fn watch_run(out: &std::path::Path, resume: Option<String>) {
+    if let Ok(mut slot) = RUN_FOLDER.lock() {
+        *slot = Some((out.to_owned(), resume));
+    }
+}
+
 /// Install the Ctrl-C / SIGTERM handler: a command that watches [`STOP`] is asked to stop
-/// (a second signal ends the process); any other command ends at once with exit code 130.
+/// (a second signal ends the process); any other command ends at once with exit code 130,
+/// after marking its run folder `interrupted` (so no eval or report takes it for finished)
+/// and saying how to resume it where it can be.
 pub fn install_interrupt_handler() {
     use std::sync::atomic::Ordering;
     let _ = ctrlc::set_handler(|| {
         if INTERRUPTIBLE.load(Ordering::SeqCst) && !STOP.swap(true, Ordering::SeqCst) {
             eprintln!("\ninterrupted: stopping cleanly (again to quit at once)");
-        } else {
-            std::process::exit(130);
+            return;
         }
+        let run = RUN_FOLDER.try_lock().ok().and_then(|slot| slot.clone());
+        if let Some((dir, resume)) = run
+            && praxis_report::RunDir::mark_interrupted(&dir).unwrap_or(false)
+        {
+            eprintln!(
+                "\ninterrupted: {} is marked interrupted (status.txt){}",
+                dir.display(),
+                resume.map_or(String::new(), |r| format!("; continue it with `{r}`"))
+            );
+        }
+        std::process::exit(130);
     });
 }
 
@@ -64,6 +89,7 @@ pub fn install_interrupt_handler() {
 /// refuse a folder that holds one at once (the libraries refuse it too; this says so
 /// before any work).
 pub fn prepare_run_dir(out: &std::path::Path, overwrite: bool) -> anyhow::Result<()> {
+    watch_run(out, None);
     if overwrite {
         praxis_report::RunDir::remove_run(out)?;
     } else if praxis_report::holds_run(out) {

@@ -106,6 +106,10 @@ fn train(a: TrainArgs) -> Result<()> {
     if !a.resume {
         super::prepare_run_dir(&out, a.overwrite)?;
     }
+    super::watch_run(
+        &out,
+        Some(format!("praxis rl train --resume --out {}", out.display())),
+    );
     let mut c = if a.resume { read_config(&out)? } else { fresh };
     if a.resume {
         // The run's own config; only the length of the run may change.
