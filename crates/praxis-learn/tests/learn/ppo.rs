@@ -374,3 +374,47 @@ fn a_policy_folder_is_enough_to_run_the_policy_elsewhere() {
         assert!((a - b).abs() < 1e-5, "files {mine:?} vs policy {theirs:?}");
     }
 }
+
+/// Resume verifies the checkpoint against its manifest: weights from another save or a
+/// bogus update count are refused; a kill between the checkpoint's two renames (only
+/// `checkpoint.new/` left) still resumes, to the same updates as an uninterrupted run.
+#[test]
+fn resume_verifies_the_checkpoint() {
+    let dir = scratch("verified");
+    let other = scratch("other-save");
+    train(&point(10 * 400, 3), &dir, false, |_| {}).unwrap();
+    train(&point(10 * 400, 4), &other, false, |_| {}).unwrap();
+    let ck = dir.join("checkpoint");
+    let resume = || train(&point(11 * 400, 3), &dir, true, |_| {});
+    let weights = ck.join("actor/weights.safetensors");
+    let good = std::fs::read(&weights).unwrap();
+    std::fs::copy(other.join("checkpoint/actor/weights.safetensors"), &weights).unwrap();
+    let e = resume().unwrap_err().to_string();
+    assert!(
+        e.contains("actor/weights.safetensors") && e.contains("SHA-256"),
+        "{e}"
+    );
+    std::fs::write(&weights, &good).unwrap();
+    std::fs::write(ck.join("updates.txt"), "7\n").unwrap();
+    let e = resume().unwrap_err().to_string();
+    assert!(
+        e.contains("updates.txt") && e.contains("cannot resume"),
+        "{e}"
+    );
+    std::fs::write(ck.join("updates.txt"), "10\n").unwrap();
+    std::fs::rename(&ck, dir.join("checkpoint.new")).unwrap();
+    let resumed = resume().unwrap();
+    let whole = train(
+        &point(11 * 400, 3),
+        &scratch("verified-whole"),
+        false,
+        |_| {},
+    )
+    .unwrap();
+    assert_eq!(
+        deterministic(&resumed.rows[10]),
+        deterministic(&whole.rows[10])
+    );
+    assert!(ck.join("manifest.txt").is_file());
+    assert!(!dir.join("checkpoint.new").exists());
+}
