@@ -20,6 +20,7 @@
 #![warn(missing_docs)]
 
 pub mod blackbox;
+pub mod checkpoint_dir;
 pub mod dbn;
 pub mod ik;
 pub mod pitch;

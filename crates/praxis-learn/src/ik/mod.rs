@@ -73,6 +73,15 @@ pub enum IkLearnError {
     /// Report errors.
     #[error(transparent)]
     Report(#[from] praxis_report::ReportError),
+    /// A checkpoint folder that cannot be written or verified.
+    #[error(transparent)]
+    Checkpoint(#[from] crate::checkpoint_dir::CheckpointError),
+    /// Training stopped at a signal after writing its checkpoint (resume it).
+    #[error("{out}: interrupted; its checkpoint is saved")]
+    Interrupted {
+        /// The run folder.
+        out: std::path::PathBuf,
+    },
     /// Dataset errors.
     #[error(transparent)]
     Data(#[from] praxis_data::DataError),

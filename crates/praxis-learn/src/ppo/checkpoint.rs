@@ -1,20 +1,18 @@
 //! Checkpoints that resume exactly: the actor-critic, the three Adam states and the
 //! number of updates done (every random draw of an update derives from the seed and the
 //! update's index, so nothing else is needed).
-//!
-//! A checkpoint is written whole into `checkpoint.new/`, its `manifest.txt` (the update
-//! count and the SHA-256 of every file) last, then swapped in for `checkpoint/` by two
-//! renames; a kill at any point leaves one complete checkpoint (`checkpoint/`, or
-//! `checkpoint.new/` between the renames), and [`load`] verifies the manifest, so weights,
-//! optimiser states and update count from different saves are refused.
+//! Written and verified as a [`crate::checkpoint_dir`].
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
+
+use crate::checkpoint_dir;
 
 use praxis_nn::Adam;
 
 use super::{ActorCritic, PpoError};
 
-fn adam_bytes(a: &Adam) -> Vec<u8> {
+/// An Adam state as bytes (step count, length, m, v; little-endian).
+pub(crate) fn adam_bytes(a: &Adam) -> Vec<u8> {
     let (m, v, t) = a.state();
     let mut out = Vec::with_capacity(16 + 8 * m.len());
     out.extend_from_slice(&t.to_le_bytes());
@@ -25,7 +23,8 @@ fn adam_bytes(a: &Adam) -> Vec<u8> {
     out
 }
 
-fn adam_from(path: &Path, bytes: &[u8], a: &mut Adam) -> Result<(), PpoError> {
+/// Restore an Adam state written by [`adam_bytes`] into `a` (of the same size).
+pub(crate) fn adam_from(path: &Path, bytes: &[u8], a: &mut Adam) -> Result<(), PpoError> {
     let bad = |why: &str| PpoError::BadPolicy {
         path: path.to_owned(),
         why: why.into(),
@@ -52,52 +51,8 @@ fn adam_from(path: &Path, bytes: &[u8], a: &mut Adam) -> Result<(), PpoError> {
     Ok(())
 }
 
-/// The manifest of a checkpoint: what [`load`] checks before using one.
-const MANIFEST: &str = "manifest.txt";
-
-fn io_error(path: &Path, e: std::io::Error) -> PpoError {
-    PpoError::BadPolicy {
-        path: path.to_owned(),
-        why: e.to_string(),
-    }
-}
-
-/// The files under `dir` (relative paths, sorted), but the manifest.
-fn files_under(dir: &Path) -> Result<Vec<PathBuf>, PpoError> {
-    let mut out = Vec::new();
-    let mut stack = vec![PathBuf::new()];
-    while let Some(rel) = stack.pop() {
-        let entries =
-            std::fs::read_dir(dir.join(&rel)).map_err(|e| io_error(&dir.join(&rel), e))?;
-        for entry in entries {
-            let entry = entry.map_err(|e| io_error(dir, e))?;
-            let name = rel.join(entry.file_name());
-            if entry.path().is_dir() {
-                stack.push(name);
-            } else if name != Path::new(MANIFEST) {
-                out.push(name);
-            }
-        }
-    }
-    out.sort();
-    Ok(out)
-}
-
-/// `manifest.txt`: `updates = N`, then one `sha256 path` line per file.
-fn manifest_text(dir: &Path, updates: usize) -> Result<String, PpoError> {
-    let mut text = format!("updates = {updates}\n");
-    for rel in files_under(dir)? {
-        let bytes = std::fs::read(dir.join(&rel)).map_err(|e| io_error(&dir.join(&rel), e))?;
-        text.push_str(&format!(
-            "{} {}\n",
-            praxis_robot::sha256_hex(&bytes),
-            rel.to_string_lossy()
-        ));
-    }
-    Ok(text)
-}
-
-/// Write a checkpoint as `dir` (see the module documentation).
+/// Write a checkpoint as `dir` (written whole beside it and swapped in, see
+/// [`crate::checkpoint_dir`]).
 pub fn save(
     dir: &Path,
     ac: &ActorCritic,
@@ -106,105 +61,37 @@ pub fn save(
     log_std: &Adam,
     updates: usize,
 ) -> Result<(), PpoError> {
-    let fresh = sibling(dir, "new");
-    if fresh.exists() {
-        std::fs::remove_dir_all(&fresh).map_err(|e| io_error(&fresh, e))?;
-    }
-    ac.save(&fresh)?;
-    for (name, a) in [
-        ("adam_actor.bin", actor),
-        ("adam_critic.bin", critic),
-        ("adam_log_std.bin", log_std),
-    ] {
-        praxis_report::write_atomic(&fresh.join(name), &adam_bytes(a))?;
-    }
-    praxis_report::write_atomic(
-        &fresh.join("updates.txt"),
-        format!("{updates}\n").as_bytes(),
-    )?;
-    let manifest = manifest_text(&fresh, updates)?;
-    praxis_report::write_atomic(&fresh.join(MANIFEST), manifest.as_bytes())?;
-    let old = sibling(dir, "old");
-    if old.exists() {
-        std::fs::remove_dir_all(&old).map_err(|e| io_error(&old, e))?;
-    }
-    if dir.exists() {
-        std::fs::rename(dir, &old).map_err(|e| io_error(dir, e))?;
-    }
-    std::fs::rename(&fresh, dir).map_err(|e| io_error(&fresh, e))?;
-    if old.exists() {
-        std::fs::remove_dir_all(&old).map_err(|e| io_error(&old, e))?;
-    }
-    Ok(())
-}
-
-/// `checkpoint.new` or `checkpoint.old` beside `checkpoint`.
-fn sibling(dir: &Path, suffix: &str) -> PathBuf {
-    let mut name = dir.file_name().unwrap_or_default().to_owned();
-    name.push(format!(".{suffix}"));
-    dir.with_file_name(name)
-}
-
-/// The checkpoint to resume from: `dir`, or, when a kill came between [`save`]'s two
-/// renames, the complete `dir.new` (then `dir.old`).
-fn complete_checkpoint(dir: &Path) -> PathBuf {
-    if dir.join(MANIFEST).is_file() {
-        return dir.to_owned();
-    }
-    for suffix in ["new", "old"] {
-        let other = sibling(dir, suffix);
-        if other.join(MANIFEST).is_file() {
-            return other;
+    checkpoint_dir::commit(dir, updates, |fresh| {
+        ac.save(fresh)?;
+        for (name, a) in [
+            ("adam_actor.bin", actor),
+            ("adam_critic.bin", critic),
+            ("adam_log_std.bin", log_std),
+        ] {
+            praxis_report::write_atomic(&fresh.join(name), &adam_bytes(a))?;
         }
-    }
-    dir.to_owned()
+        praxis_report::write_atomic(
+            &fresh.join("updates.txt"),
+            format!("{updates}\n").as_bytes(),
+        )?;
+        Ok(())
+    })
 }
 
-/// Check `dir` against its manifest: every file present with its hash, nothing else, and
-/// the update count the manifest's. Returns the update count.
+/// Check a checkpoint against its manifest (see [`crate::checkpoint_dir::verify`]) and its
+/// `updates.txt` against the manifest's count. Returns the update count.
 pub fn verify(dir: &Path) -> Result<usize, PpoError> {
-    let path = dir.join(MANIFEST);
-    let bad = |why: String| PpoError::BadPolicy {
-        path: path.clone(),
-        why: format!("{why}; cannot resume from this checkpoint"),
-    };
-    let text = std::fs::read_to_string(&path)
-        .map_err(|e| bad(format!("no manifest ({e}): not a complete checkpoint")))?;
-    let mut lines = text.lines();
-    let updates: usize = lines
-        .next()
-        .and_then(|l| l.strip_prefix("updates = "))
-        .and_then(|n| n.trim().parse().ok())
-        .ok_or_else(|| bad("the first line is not `updates = N`".into()))?;
-    let mut listed = Vec::new();
-    for line in lines {
-        let (hash, rel) = line
-            .split_once(' ')
-            .ok_or_else(|| bad(format!("malformed line '{line}'")))?;
-        let file = dir.join(rel);
-        let bytes = std::fs::read(&file).map_err(|e| bad(format!("{rel}: {e}")))?;
-        if praxis_robot::sha256_hex(&bytes) != hash {
-            return Err(bad(format!(
-                "{rel} is not the file this checkpoint saved (its SHA-256 differs)"
-            )));
-        }
-        listed.push(PathBuf::from(rel));
-    }
-    listed.sort();
-    let present = files_under(dir)?;
-    if let Some(extra) = present.iter().find(|f| !listed.contains(f)) {
-        return Err(bad(format!(
-            "{} is not part of this checkpoint",
-            extra.display()
-        )));
-    }
+    let updates = checkpoint_dir::verify(dir)?;
     let count = std::fs::read_to_string(dir.join("updates.txt"))
         .ok()
         .and_then(|s| s.trim().parse::<usize>().ok());
     if count != Some(updates) {
-        return Err(bad(format!(
-            "updates.txt says {count:?}, the manifest {updates}"
-        )));
+        return Err(PpoError::BadPolicy {
+            path: dir.join("updates.txt"),
+            why: format!(
+                "says {count:?}, the manifest {updates}; cannot resume from this checkpoint"
+            ),
+        });
     }
     Ok(updates)
 }
@@ -217,7 +104,7 @@ pub fn load(
     critic: &mut Adam,
     log_std: &mut Adam,
 ) -> Result<(ActorCritic, usize), PpoError> {
-    let dir = &complete_checkpoint(dir);
+    let dir = &checkpoint_dir::resolve(dir);
     verify(dir)?;
     let ac = ActorCritic::load(dir)?;
     *actor = Adam::new(ac.actor.num_params(), actor.lr).with_eps(actor.eps);

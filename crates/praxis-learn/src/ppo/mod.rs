@@ -50,6 +50,9 @@ pub enum PpoError {
     /// Report errors.
     #[error(transparent)]
     Report(#[from] praxis_report::ReportError),
+    /// A checkpoint folder that cannot be written or verified.
+    #[error(transparent)]
+    Checkpoint(#[from] crate::checkpoint_dir::CheckpointError),
     /// Writing a recording failed.
     #[error("recording: {0}")]
     Io(#[from] std::io::Error),

@@ -1,0 +1,158 @@
+//! Checkpoint folders shared by the learners: written whole into `NAME.new/`, a
+//! `manifest.txt` (the learner's step count and the SHA-256 of every file) last, then
+//! swapped in for `NAME/` by two renames, so a kill at any point leaves one complete
+//! checkpoint (`NAME/`, or `NAME.new/` between the renames); a resume verifies the manifest,
+//! so files from different saves are refused.
+
+use std::path::{Path, PathBuf};
+
+/// A checkpoint folder that cannot be written or is not a complete, consistent one.
+#[derive(Debug, thiserror::Error)]
+#[error("{path}: {why}")]
+pub struct CheckpointError {
+    /// The file or folder.
+    pub path: PathBuf,
+    /// What is wrong.
+    pub why: String,
+}
+
+/// The manifest of a checkpoint: what [`load`] checks before using one.
+const MANIFEST: &str = "manifest.txt";
+
+fn io_error(path: &Path, e: std::io::Error) -> CheckpointError {
+    CheckpointError {
+        path: path.to_owned(),
+        why: e.to_string(),
+    }
+}
+
+/// The files under `dir` (relative paths, sorted), but the manifest.
+fn files_under(dir: &Path) -> Result<Vec<PathBuf>, CheckpointError> {
+    let mut out = Vec::new();
+    let mut stack = vec![PathBuf::new()];
+    while let Some(rel) = stack.pop() {
+        let entries =
+            std::fs::read_dir(dir.join(&rel)).map_err(|e| io_error(&dir.join(&rel), e))?;
+        for entry in entries {
+            let entry = entry.map_err(|e| io_error(dir, e))?;
+            let name = rel.join(entry.file_name());
+            if entry.path().is_dir() {
+                stack.push(name);
+            } else if name != Path::new(MANIFEST) {
+                out.push(name);
+            }
+        }
+    }
+    out.sort();
+    Ok(out)
+}
+
+/// `manifest.txt`: `step = N`, then one `sha256 path` line per file.
+fn manifest_text(dir: &Path, step: usize) -> Result<String, CheckpointError> {
+    let mut text = format!("step = {step}\n");
+    for rel in files_under(dir)? {
+        let bytes = std::fs::read(dir.join(&rel)).map_err(|e| io_error(&dir.join(&rel), e))?;
+        text.push_str(&format!(
+            "{} {}\n",
+            praxis_robot::sha256_hex(&bytes),
+            rel.to_string_lossy()
+        ));
+    }
+    Ok(text)
+}
+
+/// Write a checkpoint as `dir`: `write` fills a fresh folder beside it (`dir.new`), the
+/// manifest (with `step`, the learner's progress count) is written last, then the fresh
+/// folder replaces `dir` by two renames.
+pub fn commit<E: From<CheckpointError>>(
+    dir: &Path,
+    step: usize,
+    write: impl FnOnce(&Path) -> Result<(), E>,
+) -> Result<(), E> {
+    let fresh = sibling(dir, "new");
+    if fresh.exists() {
+        std::fs::remove_dir_all(&fresh).map_err(|e| io_error(&fresh, e))?;
+    }
+    std::fs::create_dir_all(&fresh).map_err(|e| io_error(&fresh, e))?;
+    write(&fresh)?;
+    let manifest = manifest_text(&fresh, step)?;
+    praxis_report::write_atomic(&fresh.join(MANIFEST), manifest.as_bytes()).map_err(|e| {
+        CheckpointError {
+            path: fresh.join(MANIFEST),
+            why: e.to_string(),
+        }
+    })?;
+    let old = sibling(dir, "old");
+    if old.exists() {
+        std::fs::remove_dir_all(&old).map_err(|e| io_error(&old, e))?;
+    }
+    if dir.exists() {
+        std::fs::rename(dir, &old).map_err(|e| io_error(dir, e))?;
+    }
+    std::fs::rename(&fresh, dir).map_err(|e| io_error(&fresh, e))?;
+    if old.exists() {
+        std::fs::remove_dir_all(&old).map_err(|e| io_error(&old, e))?;
+    }
+    Ok(())
+}
+
+/// `checkpoint.new` or `checkpoint.old` beside `checkpoint`.
+fn sibling(dir: &Path, suffix: &str) -> PathBuf {
+    let mut name = dir.file_name().unwrap_or_default().to_owned();
+    name.push(format!(".{suffix}"));
+    dir.with_file_name(name)
+}
+
+/// The checkpoint to resume from: `dir`, or, when a kill came between [`commit`]'s two
+/// renames, the complete `dir.new` (then `dir.old`).
+pub fn resolve(dir: &Path) -> PathBuf {
+    if dir.join(MANIFEST).is_file() {
+        return dir.to_owned();
+    }
+    for suffix in ["new", "old"] {
+        let other = sibling(dir, suffix);
+        if other.join(MANIFEST).is_file() {
+            return other;
+        }
+    }
+    dir.to_owned()
+}
+
+/// Check `dir` against its manifest: every file present with its hash and nothing else.
+/// Returns the manifest's step count.
+pub fn verify(dir: &Path) -> Result<usize, CheckpointError> {
+    let path = dir.join(MANIFEST);
+    let bad = |why: String| CheckpointError {
+        path: path.clone(),
+        why: format!("{why}; cannot resume from this checkpoint"),
+    };
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| bad(format!("no manifest ({e}): not a complete checkpoint")))?;
+    let mut lines = text.lines();
+    let step: usize = lines
+        .next()
+        .and_then(|l| l.strip_prefix("step = "))
+        .and_then(|n| n.trim().parse().ok())
+        .ok_or_else(|| bad("the first line is not `step = N`".into()))?;
+    let mut listed = Vec::new();
+    for line in lines {
+        let (hash, rel) = line
+            .split_once(' ')
+            .ok_or_else(|| bad(format!("malformed line '{line}'")))?;
+        let bytes = std::fs::read(dir.join(rel)).map_err(|e| bad(format!("{rel}: {e}")))?;
+        if praxis_robot::sha256_hex(&bytes) != hash {
+            return Err(bad(format!(
+                "{rel} is not the file this checkpoint saved (its SHA-256 differs)"
+            )));
+        }
+        listed.push(PathBuf::from(rel));
+    }
+    listed.sort();
+    if let Some(extra) = files_under(dir)?.iter().find(|f| !listed.contains(f)) {
+        return Err(bad(format!(
+            "{} is not part of this checkpoint",
+            extra.display()
+        )));
+    }
+    Ok(step)
+}
