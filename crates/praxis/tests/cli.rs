@@ -1409,3 +1409,68 @@ fn issue_17_an_interrupted_run_is_marked_interrupted() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("interrupted"), "{}", stderr(&o));
 }
+
+/// Issue 17: Ctrl-C on `ik train` stops at the end of the epoch with a checkpoint (exit
+/// 130, status `interrupted`, the resume command printed); `--resume` refuses new
+/// hyperparameters and ends with exactly the uninterrupted run's network.
+#[test]
+fn issue_17_ik_train_resumes_after_ctrl_c_to_the_uninterrupted_result() {
+    let dir = scratch_dir("ik-resume");
+    let data = dir.join("d.h5");
+    let o = praxis(&[
+        "dataset",
+        "generate",
+        "--samples",
+        "3000",
+        "--out",
+        data.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let train = |out: &std::path::Path| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_praxis"));
+        c.args(["ik", "train", "--epochs", "150", "--hidden", "32", "32"])
+            .arg("--data")
+            .arg(&data)
+            .arg("--out")
+            .arg(out)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped());
+        c
+    };
+    let whole = dir.join("whole");
+    let o = train(&whole).output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = dir.join("stopped");
+    let child = train(&out).spawn().unwrap();
+    let metrics = out.join("checkpoint/manifest.txt");
+    let started = std::time::Instant::now();
+    while !metrics.exists() && started.elapsed().as_secs() < 120 {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    assert!(metrics.exists(), "the first checkpoint was written");
+    Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("praxis ik train --resume --out"),
+        "{}",
+        stderr(&o)
+    );
+    let status = || std::fs::read_to_string(out.join("status.txt")).unwrap();
+    assert_eq!(status().trim(), "interrupted");
+    let out_s = out.to_str().unwrap();
+    let o = praxis(&["ik", "train", "--resume", "--out", out_s, "--epochs", "10"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--epochs"), "{}", stderr(&o));
+    let o = praxis(&["ik", "train", "--resume", "--out", out_s]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(status().trim(), "complete");
+    assert_eq!(
+        std::fs::read(whole.join("model/weights.safetensors")).unwrap(),
+        std::fs::read(out.join("model/weights.safetensors")).unwrap(),
+        "the resumed run's network differs from the uninterrupted one"
+    );
+}

@@ -14,6 +14,7 @@
 //! One epoch is a shuffled pass over the training split in batches of `batch` samples.
 
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use praxis_data::Dataset;
@@ -25,6 +26,7 @@ use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
 
 use super::{Accuracy, IkController, IkLearnError, OutputMap, PoseErrors, sample_targets};
+use crate::checkpoint_dir;
 
 /// What the network is trained to match.
 #[derive(
@@ -393,8 +395,60 @@ pub fn train(
     data: &Dataset,
     data_path: &Path,
     out: &Path,
+    on_epoch: impl FnMut(usize, f64, f64),
+) -> Result<SupervisedReport, IkLearnError> {
+    train_with(
+        config,
+        model,
+        data,
+        (data_path, out),
+        TrainControl::default(),
+        on_epoch,
+    )
+}
+
+/// How a supervised run is driven: continued from its checkpoint, and stopped at a flag.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct TrainControl<'a> {
+    /// Continue the run in `out` from its `checkpoint/` (written every
+    /// [`CHECKPOINT_EPOCHS`] epochs and when stopped): the same epochs follow, bit for bit,
+    /// as in an uninterrupted run of the same config (unless a wall-clock budget ends it).
+    pub resume: bool,
+    /// Checked after every epoch: once set, the run writes its checkpoint and returns
+    /// [`IkLearnError::Interrupted`].
+    pub stop: Option<&'a AtomicBool>,
+}
+
+/// Epochs between checkpoints of a supervised run.
+pub const CHECKPOINT_EPOCHS: usize = 20;
+
+/// The training loop's state at a checkpoint, beside the network and Adam's moments.
+#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
+struct LoopState {
+    epoch: usize,
+    learning_rate: f64,
+    /// Training losses since the last plateau decay.
+    history: Vec<f64>,
+    /// Whether the loss had switched from the warm-up's joint loss to the configured one.
+    switched: bool,
+    /// Position of the shuffling stream (ChaCha8 word position, decimal).
+    rng_word_pos: String,
+    seconds: f64,
+    train_loss: f64,
+    test_loss: f64,
+}
+
+/// [`train`] with a [`TrainControl`]; `paths` are the dataset's (named in errors) and the
+/// run folder.
+pub fn train_with(
+    config: &SupervisedConfig,
+    model: &RobotModel,
+    data: &Dataset,
+    paths: (&Path, &Path),
+    control: TrainControl<'_>,
     mut on_epoch: impl FnMut(usize, f64, f64),
 ) -> Result<SupervisedReport, IkLearnError> {
+    let (data_path, out) = paths;
     config.check()?;
     dataset_mask(model, data, data_path)?;
     // 1. The controller: inputs normalised over the dataset's bounding box, outputs linear
@@ -423,7 +477,11 @@ pub fn train(
     .with_input_box(low, high)
     .with_output(output);
     let n = controller.mask().count();
-    let run = RunDir::create(out)?;
+    let run = if control.resume {
+        RunDir::resume(out)?
+    } else {
+        RunDir::create(out)?
+    };
     run.write_config(&SupervisedRun {
         dataset: data_path.to_owned(),
         dof: data.meta.dof_names.clone(),
@@ -479,10 +537,123 @@ pub fn train(
     let mut rows: Vec<EpochMetrics> = Vec::new();
     let mut history: Vec<f64> = Vec::new();
     let errors = PoseErrors::new(&controller)?;
-    let start = Instant::now();
+    let mut start = Instant::now();
     let mut epoch = 0;
     let (mut train_loss, mut test_loss) = (f64::NAN, f64::NAN);
     let mut perm: Vec<usize> = (0..train_t.len()).collect();
+    let checkpoint = run.file("checkpoint");
+    if control.resume {
+        let dir = checkpoint_dir::resolve(&checkpoint);
+        let step = checkpoint_dir::verify(&dir)?;
+        let state_path = dir.join("state.toml");
+        let text =
+            std::fs::read_to_string(&state_path).map_err(|e| checkpoint_dir::CheckpointError {
+                path: state_path.clone(),
+                why: e.to_string(),
+            })?;
+        let state: LoopState =
+            praxis_report::config_codec::from_text(&text, &state_path.display().to_string())?;
+        if state.epoch != step {
+            return Err(checkpoint_dir::CheckpointError {
+                path: state_path,
+                why: format!("epoch {} against the manifest's {step}", state.epoch),
+            }
+            .into());
+        }
+        net = praxis_nn::Mlp::load(&dir.join("net"))?;
+        if net.num_params() != grads.len() {
+            return Err(checkpoint_dir::CheckpointError {
+                path: dir.join("net"),
+                why: "a network of another shape than this run's".into(),
+            }
+            .into());
+        }
+        let adam_path = dir.join("adam.bin");
+        let bytes = std::fs::read(&adam_path).map_err(|e| checkpoint_dir::CheckpointError {
+            path: adam_path.clone(),
+            why: e.to_string(),
+        })?;
+        checkpoint_dir::adam_from(&adam_path, &bytes, &mut adam)?;
+        let pos: u128 =
+            state
+                .rng_word_pos
+                .parse()
+                .map_err(|_| checkpoint_dir::CheckpointError {
+                    path: dir.join("state.toml"),
+                    why: "rng_word_pos is not a number".into(),
+                })?;
+        rng.set_word_pos(pos);
+        // The shuffle permutes the previous epoch's order in place, so the order is state too.
+        let perm_path = dir.join("order.bin");
+        let bytes = std::fs::read(&perm_path).map_err(|e| checkpoint_dir::CheckpointError {
+            path: perm_path.clone(),
+            why: e.to_string(),
+        })?;
+        let order: Vec<usize> = bytes
+            .chunks_exact(8)
+            .map(|c| u64::from_le_bytes(c.try_into().unwrap_or_default()) as usize)
+            .collect();
+        let mut seen = vec![false; perm.len()];
+        if order.len() != perm.len()
+            || order
+                .iter()
+                .any(|&i| i >= seen.len() || std::mem::replace(&mut seen[i], true))
+        {
+            return Err(checkpoint_dir::CheckpointError {
+                path: perm_path,
+                why: format!("not an order of this run's {} training samples", perm.len()),
+            }
+            .into());
+        }
+        perm = order;
+        rows = praxis_report::read_records::<EpochMetrics>(&run.file("metrics.csv"))?
+            .into_iter()
+            .filter(|r| r.epoch < state.epoch)
+            .collect();
+        if rows.len() != state.epoch || rows.iter().enumerate().any(|(k, r)| r.epoch != k) {
+            return Err(checkpoint_dir::CheckpointError {
+                path: run.file("metrics.csv"),
+                why: format!(
+                    "holds {} rows for epochs 0..{}; cannot resume",
+                    rows.len(),
+                    state.epoch
+                ),
+            }
+            .into());
+        }
+        if state.switched || config.warmup_epochs == 0 {
+            loss_fn.kind = config.loss;
+        }
+        lr = state.learning_rate;
+        adam.lr = lr as f32;
+        history = state.history;
+        epoch = state.epoch;
+        (train_loss, test_loss) = (state.train_loss, state.test_loss);
+        start = Instant::now()
+            .checked_sub(std::time::Duration::from_secs_f64(state.seconds))
+            .unwrap_or(start);
+    }
+    let save_checkpoint = |net: &praxis_nn::Mlp,
+                           adam: &Adam,
+                           perm: &[usize],
+                           state: LoopState|
+     -> Result<(), IkLearnError> {
+        checkpoint_dir::commit(&checkpoint, state.epoch, |fresh| {
+            net.save(&fresh.join("net"))?;
+            let order: Vec<u8> = perm
+                .iter()
+                .flat_map(|&i| (i as u64).to_le_bytes())
+                .collect();
+            praxis_report::write_atomic(&fresh.join("order.bin"), &order)?;
+            praxis_report::write_atomic(
+                &fresh.join("adam.bin"),
+                &checkpoint_dir::adam_bytes(adam),
+            )?;
+            let text = praxis_report::config_codec::to_text(&state)?;
+            praxis_report::write_atomic(&fresh.join("state.toml"), text.as_bytes())?;
+            Ok::<(), IkLearnError>(())
+        })
+    };
     while epoch < config.epochs {
         if epoch == config.warmup_epochs && loss_fn.kind != config.loss {
             loss_fn.kind = config.loss;
@@ -540,8 +711,30 @@ pub fn train(
                 history.push(train_loss);
             }
         }
-        if epoch % 20 == 0 {
+        let stopping = control.stop.is_some_and(|s| s.load(Ordering::SeqCst));
+        if epoch % CHECKPOINT_EPOCHS == 0 || stopping {
             run.write_records("metrics.csv", &rows)?;
+            save_checkpoint(
+                &net,
+                &adam,
+                &perm,
+                LoopState {
+                    epoch,
+                    learning_rate: lr,
+                    history: history.clone(),
+                    switched: loss_fn.kind == config.loss,
+                    rng_word_pos: rng.get_word_pos().to_string(),
+                    seconds: start.elapsed().as_secs_f64(),
+                    train_loss,
+                    test_loss,
+                },
+            )?;
+            if stopping {
+                RunDir::mark_interrupted(out)?;
+                return Err(IkLearnError::Interrupted {
+                    out: out.to_owned(),
+                });
+            }
         }
         if lr < config.min_learning_rate
             || config

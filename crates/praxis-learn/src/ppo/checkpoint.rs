@@ -5,51 +5,11 @@
 
 use std::path::Path;
 
-use crate::checkpoint_dir;
+use crate::checkpoint_dir::{self, adam_bytes, adam_from};
 
 use praxis_nn::Adam;
 
 use super::{ActorCritic, PpoError};
-
-/// An Adam state as bytes (step count, length, m, v; little-endian).
-pub(crate) fn adam_bytes(a: &Adam) -> Vec<u8> {
-    let (m, v, t) = a.state();
-    let mut out = Vec::with_capacity(16 + 8 * m.len());
-    out.extend_from_slice(&t.to_le_bytes());
-    out.extend_from_slice(&(m.len() as u64).to_le_bytes());
-    for x in m.iter().chain(v) {
-        out.extend_from_slice(&x.to_le_bytes());
-    }
-    out
-}
-
-/// Restore an Adam state written by [`adam_bytes`] into `a` (of the same size).
-pub(crate) fn adam_from(path: &Path, bytes: &[u8], a: &mut Adam) -> Result<(), PpoError> {
-    let bad = |why: &str| PpoError::BadPolicy {
-        path: path.to_owned(),
-        why: why.into(),
-    };
-    if bytes.len() < 16 {
-        return Err(bad("truncated optimiser state"));
-    }
-    let t = u64::from_le_bytes(bytes[0..8].try_into().map_err(|_| bad("header"))?);
-    let n = u64::from_le_bytes(bytes[8..16].try_into().map_err(|_| bad("header"))?) as usize;
-    if bytes.len() != 16 + 8 * n || n != a.state().0.len() {
-        return Err(bad("optimiser state of the wrong size"));
-    }
-    let f = |k: usize| {
-        f32::from_le_bytes([
-            bytes[16 + 4 * k],
-            bytes[17 + 4 * k],
-            bytes[18 + 4 * k],
-            bytes[19 + 4 * k],
-        ])
-    };
-    let m = (0..n).map(f).collect();
-    let v = (n..2 * n).map(f).collect();
-    a.set_state(m, v, t);
-    Ok(())
-}
 
 /// Write a checkpoint as `dir` (written whole beside it and swapped in, see
 /// [`crate::checkpoint_dir`]).

@@ -403,3 +403,92 @@ fn a_urdf_robot_model_folder_names_its_file_and_hash() {
     let e = IkController::load_run(&dir).unwrap_err().to_string();
     assert!(e.contains("has changed since the model was trained"), "{e}");
 }
+
+/// Issue 17: a supervised run stopped by its flag writes a checkpoint and says so
+/// (`Interrupted`, status `interrupted`); resumed, it ends with exactly the uninterrupted
+/// run's network and per-epoch losses. Both losses with a warm-up switch and plateau decay
+/// in between, and a checkpoint that does not match its manifest is refused.
+#[test]
+fn an_interrupted_supervised_run_resumes_to_the_uninterrupted_result() {
+    use praxis_learn::ik::supervised::{TrainControl, train_with};
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let dir = scratch("resume");
+    let (data, path) = dataset(&dir, &["SHOULDER", "ELBOW"], 3000, 4);
+    let model = bundled::panda();
+    let config = SupervisedConfig {
+        warmup_epochs: 10,
+        schedule: Schedule::Plateau,
+        plateau_epochs: 3,
+        plateau_delta: 1e-4,
+        min_learning_rate: 1e-30,
+        ..quick(LossKind::TaskSpace, 40)
+    };
+    let whole = dir.join("whole");
+    train(&config, &model, &data, &path, &whole, |_, _, _| {}).unwrap();
+    let out = dir.join("stopped");
+    let stop = AtomicBool::new(false);
+    let control = TrainControl {
+        resume: false,
+        stop: Some(&stop),
+    };
+    let e = train_with(
+        &config,
+        &model,
+        &data,
+        (&path, &out),
+        control,
+        |epoch, _, _| {
+            if epoch == 26 {
+                stop.store(true, Ordering::SeqCst);
+            }
+        },
+    )
+    .unwrap_err();
+    assert!(matches!(e, IkLearnError::Interrupted { .. }), "{e}");
+    assert_eq!(
+        std::fs::read_to_string(out.join("status.txt"))
+            .unwrap()
+            .trim(),
+        "interrupted"
+    );
+    // A tampered checkpoint is refused.
+    let state = out.join("checkpoint/state.toml");
+    let good = std::fs::read_to_string(&state).unwrap();
+    std::fs::write(&state, good.replace("epoch = 27", "epoch = 20")).unwrap();
+    let resume = TrainControl {
+        resume: true,
+        stop: None,
+    };
+    let e = train_with(&config, &model, &data, (&path, &out), resume, |_, _, _| {})
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("state.toml") && e.contains("SHA-256"), "{e}");
+    std::fs::write(&state, good).unwrap();
+    train_with(&config, &model, &data, (&path, &out), resume, |_, _, _| {}).unwrap();
+    assert_eq!(
+        std::fs::read(whole.join("model/weights.safetensors")).unwrap(),
+        std::fs::read(out.join("model/weights.safetensors")).unwrap(),
+        "the resumed network differs"
+    );
+    let losses = |run: &std::path::Path| -> Vec<String> {
+        praxis_report::read_records::<praxis_learn::ik::supervised::EpochMetrics>(
+            &run.join("metrics.csv"),
+        )
+        .unwrap()
+        .iter()
+        .map(|r| {
+            format!(
+                "{} {} {} {}",
+                r.epoch, r.learning_rate, r.train_loss, r.test_loss
+            )
+        })
+        .collect()
+    };
+    assert_eq!(losses(&whole), losses(&out));
+    assert_eq!(
+        std::fs::read_to_string(out.join("status.txt"))
+            .unwrap()
+            .trim(),
+        "complete"
+    );
+}

@@ -3,7 +3,7 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand};
 use praxis_data::Dataset;
 use praxis_learn::ik::supervised::{self, SupervisedConfig};
@@ -60,12 +60,17 @@ pub struct MorphologyArgs {
 /// Arguments of `ik train` (the fields of `SupervisedConfig`).
 #[derive(Debug, Args)]
 pub struct TrainArgs {
-    /// Dataset file (from `praxis dataset generate` or `efficient`).
-    #[arg(long)]
-    pub data: PathBuf,
+    /// Dataset file (from `praxis dataset generate` or `efficient`; with `--resume`, the
+    /// run's own).
+    #[arg(long, required_unless_present = "resume")]
+    pub data: Option<PathBuf>,
     /// Run folder (the network is saved in its model/ folder).
     #[arg(long)]
     pub out: PathBuf,
+    /// Continue the run in `--out` from its checkpoint (written every 20 epochs and on
+    /// Ctrl-C) with its own config.txt and dataset; the result is the uninterrupted run's.
+    #[arg(long)]
+    pub resume: bool,
     /// Replace a run already in the run folder (by default a folder holding one is refused).
     #[arg(long)]
     pub overwrite: bool,
@@ -134,17 +139,68 @@ pub fn run(cmd: IkCommand) -> Result<()> {
 }
 
 fn train(a: TrainArgs) -> Result<()> {
-    let config = a.hp.config()?;
-    super::prepare_run_dir(&a.out, a.overwrite)?;
-    let data = Dataset::read(&a.data)?;
+    let (config, data_path) = if a.resume {
+        if a.overwrite {
+            bail!(
+                "--resume continues the run in {}; --overwrite would delete it",
+                a.out.display()
+            );
+        }
+        let given = a.hp.given();
+        if !given.is_empty() {
+            bail!(
+                "--resume continues the run with its own config.txt; {} cannot change on resume",
+                given.join(", ")
+            );
+        }
+        let run: supervised::SupervisedRun =
+            praxis_report::config_codec::read_file(&a.out.join("config.txt"))?;
+        if let Some(d) = &a.data
+            && d != &run.dataset
+        {
+            bail!(
+                "--data {}: the run in {} trained on {}",
+                d.display(),
+                a.out.display(),
+                run.dataset.display()
+            );
+        }
+        (run.training, run.dataset)
+    } else {
+        super::prepare_run_dir(&a.out, a.overwrite)?;
+        let data = a.data.clone().context("--data is required")?;
+        (a.hp.config()?, data)
+    };
+    super::watch_run(&a.out, None);
+    let data = Dataset::read(&data_path)?;
     let model = super::robot::load_robot(a.robot.as_deref().unwrap_or(&data.meta.robot))
         .context("the dataset's robot (pass --robot for a URDF file)")?;
     let bar = super::progress_bar(config.epochs as u64, "epochs");
-    let report = supervised::train(&config, &model, &data, &a.data, &a.out, |_, train, test| {
-        bar.set_message(format!("train {train:.3e} test {test:.3e}"));
-        bar.inc(1);
-    })?;
+    super::INTERRUPTIBLE.store(true, std::sync::atomic::Ordering::SeqCst);
+    let control = supervised::TrainControl {
+        resume: a.resume,
+        stop: Some(&super::STOP),
+    };
+    let result = supervised::train_with(
+        &config,
+        &model,
+        &data,
+        (&data_path, &a.out),
+        control,
+        |_, train, test| {
+            bar.set_message(format!("train {train:.3e} test {test:.3e}"));
+            bar.inc(1);
+        },
+    );
+    super::INTERRUPTIBLE.store(false, std::sync::atomic::Ordering::SeqCst);
     bar.finish_and_clear();
+    if let Err(praxis_learn::ik::IkLearnError::Interrupted { out }) = &result {
+        eprintln!(
+            "interrupted: checkpoint saved; continue with `praxis ik train --resume --out {}`",
+            out.display()
+        );
+    }
+    let report = result?;
     let mut o = std::io::stdout().lock();
     writeln!(
         o,

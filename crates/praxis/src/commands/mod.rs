@@ -15,6 +15,9 @@ pub fn exit_code(err: &anyhow::Error) -> u8 {
     if err
         .downcast_ref::<praxis_data::DataError>()
         .is_some_and(|e| matches!(e, praxis_data::DataError::Interrupted { .. }))
+        || err
+            .downcast_ref::<praxis_learn::ik::IkLearnError>()
+            .is_some_and(|e| matches!(e, praxis_learn::ik::IkLearnError::Interrupted { .. }))
     {
         return 130;
     }
