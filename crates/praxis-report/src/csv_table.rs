@@ -50,12 +50,12 @@ pub fn header_of<T: DeserializeOwned>() -> &'static [&'static str] {
     probe.0
 }
 
-/// Write typed records (a serde struct per row; its field names are the header) to `path`
-/// atomically.
-pub fn write_records<T: Serialize + DeserializeOwned>(
+/// The CSV text of `rows` (with the header line first when `header`); errors name `path`.
+fn encode<T: Serialize + DeserializeOwned>(
     path: &Path,
     rows: &[T],
-) -> Result<(), ReportError> {
+    header: bool,
+) -> Result<Vec<u8>, ReportError> {
     let bad = |why: String| ReportError::BadCsv {
         path: path.to_owned(),
         line: None,
@@ -64,13 +64,23 @@ pub fn write_records<T: Serialize + DeserializeOwned>(
     let mut w = csv::WriterBuilder::new()
         .has_headers(false)
         .from_writer(Vec::new());
-    w.write_record(header_of::<T>())
-        .map_err(|e| bad(e.to_string()))?;
+    if header {
+        w.write_record(header_of::<T>())
+            .map_err(|e| bad(e.to_string()))?;
+    }
     for r in rows {
         w.serialize(r).map_err(|e| bad(e.to_string()))?;
     }
-    let data = w.into_inner().map_err(|e| bad(e.to_string()))?;
-    write_atomic(path, &data)
+    w.into_inner().map_err(|e| bad(e.to_string()))
+}
+
+/// Write typed records (a serde struct per row; its field names are the header) to `path`
+/// atomically.
+pub fn write_records<T: Serialize + DeserializeOwned>(
+    path: &Path,
+    rows: &[T],
+) -> Result<(), ReportError> {
+    write_atomic(path, &encode(path, rows, true)?)
 }
 
 /// Append typed records to `path` (made with the header when it does not exist or is
@@ -81,11 +91,6 @@ pub fn append_records<T: Serialize + DeserializeOwned>(
     rows: &[T],
 ) -> Result<(), ReportError> {
     use std::io::Write;
-    let bad = |why: String| ReportError::BadCsv {
-        path: path.to_owned(),
-        line: None,
-        why,
-    };
     let io = |e: std::io::Error| ReportError::Io {
         path: path.to_owned(),
         source: e,
@@ -96,17 +101,7 @@ pub fn append_records<T: Serialize + DeserializeOwned>(
         .open(path)
         .map_err(io)?;
     let fresh = file.metadata().map_err(io)?.len() == 0;
-    let mut w = csv::WriterBuilder::new()
-        .has_headers(false)
-        .from_writer(Vec::new());
-    if fresh {
-        w.write_record(header_of::<T>())
-            .map_err(|e| bad(e.to_string()))?;
-    }
-    for r in rows {
-        w.serialize(r).map_err(|e| bad(e.to_string()))?;
-    }
-    let data = w.into_inner().map_err(|e| bad(e.to_string()))?;
+    let data = encode(path, rows, fresh)?;
     file.write_all(&data).map_err(io)?;
     file.sync_data().map_err(io)
 }

@@ -146,21 +146,6 @@ impl InverseDynamics {
         Ok(())
     }
 
-    /// RNEA at `q` into a fresh workspace (the allocating entry points).
-    fn rnea_at(
-        &self,
-        q: &[f64],
-        qd: &[f64],
-        qdd: &[f64],
-        gravity: &Vector3<f64>,
-    ) -> Result<Vec<f64>, LookupError> {
-        let mut ws = self.workspace();
-        self.prepare(q, &mut ws)?;
-        let mut tau = vec![0.0; self.dof];
-        self.rnea(&mut ws, qd, qdd, gravity, &mut tau);
-        Ok(tau)
-    }
-
     fn check(&self, v: &[f64]) -> Result<(), LookupError> {
         if v.len() != self.dof {
             return Err(LookupError::WrongLength {
@@ -183,7 +168,11 @@ impl InverseDynamics {
         self.check(q)?;
         self.check(qd)?;
         self.check(qdd)?;
-        self.rnea_at(q, qd, qdd, gravity)
+        let mut ws = self.workspace();
+        self.prepare(q, &mut ws)?;
+        let mut tau = vec![0.0; self.dof];
+        self.rnea(&mut ws, qd, qdd, gravity, &mut tau);
+        Ok(tau)
     }
 
     /// The two parts of [`InverseDynamics::torques`], from one forward-kinematics pass:

@@ -316,6 +316,16 @@ impl ArticulatedRobot {
         Ok(())
     }
 
+    /// [`ArticulatedRobot::dynamics_at`] of the current state.
+    fn dynamics_now(&mut self) -> Result<(), SimError> {
+        let q = std::mem::take(&mut self.q);
+        let v = std::mem::take(&mut self.v);
+        let done = self.dynamics_at(&q, &v);
+        self.q = q;
+        self.v = v;
+        done
+    }
+
     /// Kinetic plus potential energy of the current state (J; potential zero at the base).
     pub fn energy(&self) -> Result<f64, SimError> {
         Ok(self.dynamics.kinetic_energy(&self.q, &self.v)?
@@ -338,12 +348,7 @@ impl ArticulatedRobot {
         let n = self.q.len();
         check_vector("targets", targets, n)?;
         let dt = self.timestep;
-        let q = std::mem::take(&mut self.q);
-        let v = std::mem::take(&mut self.v);
-        let done = self.dynamics_at(&q, &v);
-        self.q = q;
-        self.v = v;
-        done?;
+        self.dynamics_now()?;
         let s = &mut self.scratch;
         for i in 0..n {
             s.accel[i] =
@@ -555,12 +560,7 @@ impl ArticulatedRobot {
         check_vector("targets", targets, n)?;
         check_length("max_force", &motors.max_force, n)?;
         let dt = self.timestep;
-        let q = std::mem::take(&mut self.q);
-        let v = std::mem::take(&mut self.v);
-        let done = self.dynamics_at(&q, &v);
-        self.q = q;
-        self.v = v;
-        done?;
+        self.dynamics_now()?;
         for i in 0..n {
             let target = targets[i].clamp(self.lower[i], self.upper[i]);
             self.scratch.wanted[i] = motors.position_gain * (target - self.q[i]) / dt + self.v[i]
