@@ -7,6 +7,8 @@
 use std::path::{Path, PathBuf};
 
 use praxis_nn::Adam;
+use praxis_report::ReportError;
+use serde::de::DeserializeOwned;
 
 /// A checkpoint folder that cannot be written or is not a complete, consistent one.
 #[derive(Debug, thiserror::Error)]
@@ -18,7 +20,7 @@ pub struct CheckpointError {
     pub why: String,
 }
 
-/// The manifest of a checkpoint: what [`load`] checks before using one.
+/// The manifest of a checkpoint: what [`verify`] checks before a resume uses one.
 const MANIFEST: &str = "manifest.txt";
 
 fn io_error(path: &Path, e: std::io::Error) -> CheckpointError {
@@ -26,6 +28,11 @@ fn io_error(path: &Path, e: std::io::Error) -> CheckpointError {
         path: path.to_owned(),
         why: e.to_string(),
     }
+}
+
+/// The bytes of a checkpoint's file; a missing or unreadable one is an error naming it.
+pub fn read(path: &Path) -> Result<Vec<u8>, CheckpointError> {
+    std::fs::read(path).map_err(|e| io_error(path, e))
 }
 
 /// The files under `dir` (relative paths, sorted), but the manifest.
@@ -171,8 +178,9 @@ pub fn adam_bytes(a: &Adam) -> Vec<u8> {
     out
 }
 
-/// Restore an Adam state written by [`adam_bytes`] into `a` (of the same size).
-pub fn adam_from(path: &Path, bytes: &[u8], a: &mut Adam) -> Result<(), CheckpointError> {
+/// Restore the Adam state [`adam_bytes`] wrote to `path` into `a` (of the same size).
+pub fn load_adam(path: &Path, a: &mut Adam) -> Result<(), CheckpointError> {
+    let bytes = read(path)?;
     let bad = |why: &str| CheckpointError {
         path: path.to_owned(),
         why: why.into(),
@@ -197,4 +205,43 @@ pub fn adam_from(path: &Path, bytes: &[u8], a: &mut Adam) -> Result<(), Checkpoi
     let v = (n..2 * n).map(f).collect();
     a.set_state(m, v, t);
     Ok(())
+}
+
+/// A run's records (`metrics.csv`, `episodes.csv`) of the steps before `steps`, the
+/// checkpoint's count, kept when resuming. A missing or malformed file is an error (but for
+/// the torn last line of a file grown by appends, `one_per_step` false: an append cut short
+/// by a kill after the checkpoint), and with `one_per_step` every step before `steps` must
+/// have its row, in order: a run cannot resume with part of its history silently gone.
+pub fn read_history<T, E>(
+    path: &Path,
+    steps: usize,
+    one_per_step: bool,
+    step_of: impl Fn(&T) -> usize,
+) -> Result<Vec<T>, E>
+where
+    T: DeserializeOwned,
+    E: From<ReportError> + From<CheckpointError>,
+{
+    let read = if one_per_step {
+        praxis_report::read_records::<T>
+    } else {
+        praxis_report::read_records_torn_tail::<T>
+    };
+    let rows: Vec<T> = read(path)?
+        .into_iter()
+        .filter(|r| step_of(r) < steps)
+        .collect();
+    if one_per_step
+        && (rows.len() != steps || rows.iter().enumerate().any(|(k, r)| step_of(r) != k))
+    {
+        return Err(CheckpointError {
+            path: path.to_owned(),
+            why: format!(
+                "the checkpoint is at step {steps} but the file holds {} rows for steps 0..{steps}; cannot resume",
+                rows.len()
+            ),
+        }
+        .into());
+    }
+    Ok(rows)
 }

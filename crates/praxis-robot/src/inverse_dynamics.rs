@@ -38,9 +38,9 @@ pub struct InverseDynamics {
     kinematics: KinematicTree,
     bodies: Vec<BodyInertia>,
     joints: Vec<JointInfo>,
-    /// Per joint with a joint-vector entry: itself and the joints with entries on its path
-    /// to the root, nearest first (the pairs the CRBA visits).
-    ancestors: Vec<Vec<usize>>,
+    /// Per joint: itself and the joints on its path to the root that have a joint-vector
+    /// entry, nearest first, as (joint, entry, gear) — the pairs the CRBA visits.
+    ancestors: Vec<Vec<(usize, usize, f64)>>,
     dof: usize,
 }
 
@@ -92,8 +92,8 @@ impl InverseDynamics {
                 let mut path = Vec::new();
                 let mut k = Some(ji);
                 while let Some(ki) = k {
-                    if joints[ki].source.is_some() {
-                        path.push(ki);
+                    if let Some((sk, mk, _)) = joints[ki].source {
+                        path.push((ki, sk, mk));
                     }
                     k = parent_joint[joints[ki].parent];
                 }
@@ -238,21 +238,14 @@ impl InverseDynamics {
         mass: &mut DMatrix<f64>,
         bias: &mut [f64],
     ) -> Result<(), LookupError> {
-        self.check(q)?;
-        self.check(qd)?;
-        self.check(bias)?;
         if mass.nrows() != self.dof || mass.ncols() != self.dof {
             return Err(LookupError::WrongLength {
                 expected: self.dof,
                 got: mass.nrows(),
             });
         }
-        self.check_workspace(ws)?;
-        self.prepare(q, ws)?;
+        self.bias_into(q, qd, gravity, ws, bias)?;
         self.crba(ws, mass);
-        let zero = std::mem::take(&mut ws.zero);
-        self.rnea(ws, qd, &zero, gravity, bias);
-        ws.zero = zero;
         Ok(())
     }
 
@@ -338,10 +331,7 @@ impl InverseDynamics {
             // The subtree's momentum for the unit twist: angular about the origin, linear.
             let ang = i * w + h.cross(&v);
             let lin = m * v - h.cross(&w);
-            for &ki in &self.ancestors[ji] {
-                let Some((sk, mk, _)) = self.joints[ki].source else {
-                    continue;
-                };
+            for &(ki, sk, mk) in &self.ancestors[ji] {
                 let (wk, vk) = ws.twists[ki];
                 let e = mi * mk * (wk.dot(&ang) + vk.dot(&lin));
                 mass[(sk, si)] += e;

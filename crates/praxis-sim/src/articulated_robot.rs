@@ -147,7 +147,7 @@ struct Scratch {
     /// Commanded accelerations of the joint controller (`None`: a torque command).
     accel: Vec<Option<f64>>,
     /// Per-joint vectors of the controller and of the Runge–Kutta stages.
-    work: [Vec<f64>; 4],
+    work: [Vec<f64>; 3],
     stages: [Vec<f64>; 4],
     zero: Vec<f64>,
 }
@@ -168,7 +168,7 @@ impl Scratch {
             v_free: DVector::zeros(n),
             v_new: DVector::zeros(n),
             accel: vec![None; n],
-            work: [z(), z(), z(), z()],
+            work: [z(), z(), z()],
             stages: [z(), z(), z(), z()],
             zero: z(),
         }
@@ -359,7 +359,7 @@ impl ArticulatedRobot {
         } else {
             Vector3::zeros()
         };
-        let [held, inertial, _, _] = &mut s.work;
+        let [held, inertial, _] = &mut s.work;
         match controller.coupling {
             _ if s.accel.iter().all(Option::is_none) => s.tau.copy_from_slice(targets),
             Coupling::Independent => {

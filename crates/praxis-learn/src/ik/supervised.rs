@@ -429,8 +429,6 @@ struct LoopState {
     learning_rate: f64,
     /// Training losses since the last plateau decay.
     history: Vec<f64>,
-    /// Whether the loss had switched from the warm-up's joint loss to the configured one.
-    switched: bool,
     /// Position of the shuffling stream (ChaCha8 word position, decimal).
     rng_word_pos: String,
     seconds: f64,
@@ -546,18 +544,19 @@ pub fn train_with(
         let dir = checkpoint_dir::resolve(&checkpoint);
         let step = checkpoint_dir::verify(&dir)?;
         let state_path = dir.join("state.toml");
-        let text =
-            std::fs::read_to_string(&state_path).map_err(|e| checkpoint_dir::CheckpointError {
-                path: state_path.clone(),
-                why: e.to_string(),
-            })?;
+        let bad = |why: String| checkpoint_dir::CheckpointError {
+            path: state_path.clone(),
+            why,
+        };
+        let text = String::from_utf8(checkpoint_dir::read(&state_path)?)
+            .map_err(|e| bad(e.to_string()))?;
         let state: LoopState =
             praxis_report::config_codec::from_text(&text, &state_path.display().to_string())?;
         if state.epoch != step {
-            return Err(checkpoint_dir::CheckpointError {
-                path: state_path,
-                why: format!("epoch {} against the manifest's {step}", state.epoch),
-            }
+            return Err(bad(format!(
+                "epoch {} against the manifest's {step}",
+                state.epoch
+            ))
             .into());
         }
         net = praxis_nn::Mlp::load(&dir.join("net"))?;
@@ -568,28 +567,15 @@ pub fn train_with(
             }
             .into());
         }
-        let adam_path = dir.join("adam.bin");
-        let bytes = std::fs::read(&adam_path).map_err(|e| checkpoint_dir::CheckpointError {
-            path: adam_path.clone(),
-            why: e.to_string(),
-        })?;
-        checkpoint_dir::adam_from(&adam_path, &bytes, &mut adam)?;
-        let pos: u128 =
-            state
-                .rng_word_pos
-                .parse()
-                .map_err(|_| checkpoint_dir::CheckpointError {
-                    path: dir.join("state.toml"),
-                    why: "rng_word_pos is not a number".into(),
-                })?;
+        checkpoint_dir::load_adam(&dir.join("adam.bin"), &mut adam)?;
+        let pos: u128 = state
+            .rng_word_pos
+            .parse()
+            .map_err(|_| bad("rng_word_pos is not a number".into()))?;
         rng.set_word_pos(pos);
         // The shuffle permutes the previous epoch's order in place, so the order is state too.
         let perm_path = dir.join("order.bin");
-        let bytes = std::fs::read(&perm_path).map_err(|e| checkpoint_dir::CheckpointError {
-            path: perm_path.clone(),
-            why: e.to_string(),
-        })?;
-        let order: Vec<usize> = bytes
+        let order: Vec<usize> = checkpoint_dir::read(&perm_path)?
             .chunks_exact(8)
             .map(|c| u64::from_le_bytes(c.try_into().unwrap_or_default()) as usize)
             .collect();
@@ -606,22 +592,15 @@ pub fn train_with(
             .into());
         }
         perm = order;
-        rows = praxis_report::read_records::<EpochMetrics>(&run.file("metrics.csv"))?
-            .into_iter()
-            .filter(|r| r.epoch < state.epoch)
-            .collect();
-        if rows.len() != state.epoch || rows.iter().enumerate().any(|(k, r)| r.epoch != k) {
-            return Err(checkpoint_dir::CheckpointError {
-                path: run.file("metrics.csv"),
-                why: format!(
-                    "holds {} rows for epochs 0..{}; cannot resume",
-                    rows.len(),
-                    state.epoch
-                ),
-            }
-            .into());
-        }
-        if state.switched || config.warmup_epochs == 0 {
+        rows = checkpoint_dir::read_history::<_, IkLearnError>(
+            &run.file("metrics.csv"),
+            state.epoch,
+            true,
+            |r: &EpochMetrics| r.epoch,
+        )?;
+        // The warm-up's joint loss gives way to the configured one at the start of epoch
+        // `warmup_epochs`, so a checkpoint after it was taken with the configured loss.
+        if state.epoch > config.warmup_epochs {
             loss_fn.kind = config.loss;
         }
         lr = state.learning_rate;
@@ -722,7 +701,6 @@ pub fn train_with(
                     epoch,
                     learning_rate: lr,
                     history: history.clone(),
-                    switched: loss_fn.kind == config.loss,
                     rng_word_pos: rng.get_word_pos().to_string(),
                     seconds: start.elapsed().as_secs_f64(),
                     train_loss,

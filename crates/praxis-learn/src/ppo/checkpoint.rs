@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use crate::checkpoint_dir::{self, adam_bytes, adam_from};
+use crate::checkpoint_dir::{self, adam_bytes, load_adam};
 
 use praxis_nn::Adam;
 
@@ -65,7 +65,7 @@ pub fn load(
     log_std: &mut Adam,
 ) -> Result<(ActorCritic, usize), PpoError> {
     let dir = &checkpoint_dir::resolve(dir);
-    verify(dir)?;
+    let updates = verify(dir)?;
     let ac = ActorCritic::load(dir)?;
     *actor = Adam::new(ac.actor.num_params(), actor.lr).with_eps(actor.eps);
     *critic = Adam::new(ac.critic.num_params(), critic.lr).with_eps(critic.eps);
@@ -75,54 +75,7 @@ pub fn load(
         ("adam_critic.bin", critic),
         ("adam_log_std.bin", log_std),
     ] {
-        let path = dir.join(name);
-        let bytes = std::fs::read(&path).map_err(|e| PpoError::BadPolicy {
-            path: path.clone(),
-            why: e.to_string(),
-        })?;
-        adam_from(&path, &bytes, a)?;
+        load_adam(&dir.join(name), a)?;
     }
-    let path = dir.join("updates.txt");
-    let updates = std::fs::read_to_string(&path)
-        .ok()
-        .and_then(|s| s.trim().parse().ok())
-        .ok_or_else(|| PpoError::BadPolicy {
-            path,
-            why: "no update count".into(),
-        })?;
     Ok((ac, updates))
-}
-
-/// The rows of `path` (a run's `metrics.csv` or `episodes.csv`) of updates before
-/// `updates`, kept when resuming. A missing or malformed file is an error (but for a torn
-/// last line of `episodes.csv`, an append cut short by a kill after the checkpoint), and with
-/// `one_per_update` (metrics.csv) every update before `updates` must have its row, in
-/// order: a run cannot resume with part of its history silently gone.
-pub fn read_history<T: serde::de::DeserializeOwned>(
-    path: &Path,
-    updates: usize,
-    one_per_update: bool,
-    update_of: impl Fn(&T) -> usize,
-) -> Result<Vec<T>, PpoError> {
-    let read = if one_per_update {
-        praxis_report::read_records::<T>
-    } else {
-        praxis_report::read_records_torn_tail::<T>
-    };
-    let rows: Vec<T> = read(path)?
-        .into_iter()
-        .filter(|r| update_of(r) < updates)
-        .collect();
-    if one_per_update
-        && (rows.len() != updates || rows.iter().enumerate().any(|(k, r)| update_of(r) != k))
-    {
-        return Err(PpoError::BadPolicy {
-            path: path.to_owned(),
-            why: format!(
-                "the checkpoint is at update {updates} but the file holds {} rows for updates 0..{updates}; cannot resume",
-                rows.len()
-            ),
-        });
-    }
-    Ok(rows)
 }

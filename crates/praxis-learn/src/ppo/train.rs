@@ -288,14 +288,14 @@ fn resume_from(
         });
     }
     *ac = loaded;
-    use super::checkpoint::read_history;
-    let rows = read_history(
+    use crate::checkpoint_dir::read_history;
+    let rows = read_history::<_, PpoError>(
         &run.file("metrics.csv"),
         update,
         true,
         |r: &UpdateMetrics| r.update,
     )?;
-    let episodes = read_history(
+    let episodes = read_history::<_, PpoError>(
         &run.file("episodes.csv"),
         update,
         false,
