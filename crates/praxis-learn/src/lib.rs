@@ -25,3 +25,6 @@ pub mod dbn;
 pub mod ik;
 pub mod pitch;
 pub mod ppo;
+mod train_control;
+
+pub use train_control::TrainControl;

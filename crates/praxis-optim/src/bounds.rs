@@ -1,7 +1,7 @@
 use crate::OptimError;
 
 /// A box of the search space, `low[i] ≤ x[i] ≤ high[i]`.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Bounds {
     /// Lower bounds.
     pub low: Vec<f64>,

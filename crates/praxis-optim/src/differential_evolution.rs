@@ -7,7 +7,7 @@ use crate::{Bounds, OptimError, Optimizer};
 
 /// Configuration of differential evolution; the defaults are SciPy's
 /// `differential_evolution` defaults (the thesis's setting).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DeConfig {
     /// Population = `popsize × dim` (SciPy: 15), unless `population` is set.
     pub popsize: usize,
@@ -60,7 +60,7 @@ pub fn best1bin_trial(
 /// redrawn uniformly, greedy one-to-one selection. Updating is *deferred* (a whole
 /// generation of trials is evaluated together, as SciPy does with `workers`), so it
 /// evaluates in parallel and is deterministic for a seed.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct DifferentialEvolution {
     config: DeConfig,
     bounds: Bounds,

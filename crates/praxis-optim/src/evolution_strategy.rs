@@ -7,7 +7,7 @@ use crate::optimizer::check_costs;
 use crate::{OptimError, Optimizer};
 
 /// Configuration of the evolution strategy.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EsConfig {
     /// Antithetic pairs per generation (population = 2 × pairs).
     pub pairs: usize,
@@ -37,10 +37,13 @@ impl Default for EsConfig {
 /// candidates `θ ± σ εₖ` (antithetic), costs turned into centred ranks in [−0.5, 0.5],
 /// search gradient `ĝ = Σₖ (r⁺ₖ − r⁻ₖ) εₖ / (2 n σ)`, and an Adam step on θ. Memory is
 /// O(dim · pairs); no covariance matrix.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct EvolutionStrategy {
     config: EsConfig,
     theta: Vec<f64>,
+    /// The last `ask`'s noise, used by the `tell` that follows it (not kept in a saved
+    /// state: the next `ask` draws it anew).
+    #[serde(skip)]
     eps: Vec<Vec<f64>>,
     m: Vec<f64>,
     v: Vec<f64>,

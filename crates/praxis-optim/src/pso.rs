@@ -5,7 +5,7 @@ use crate::optimizer::check_costs;
 use crate::{Bounds, OptimError, Optimizer};
 
 /// Configuration of the inertia-weight particle swarm.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PsoConfig {
     /// Swarm size (the pitching paper uses 3).
     pub particles: usize,
@@ -45,7 +45,7 @@ impl Default for PsoConfig {
 /// Inertia-weight PSO (pitching paper §III.B): velocity Eq 7
 /// `v ← ω v + C1 r1 (pbest − x) + C2 r2 (gbest − x)`, position Eq 6 `x ← x + v`,
 /// inertia Eq 8 `ω ← 0.95 ω`; velocities and positions clamped to the bounds.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Pso {
     config: PsoConfig,
     bounds: Bounds,

@@ -1344,13 +1344,7 @@ fn issue_17_interrupted_dataset_generation_leaves_nothing_behind() {
 fn issue_17_an_interrupted_run_is_marked_interrupted() {
     let dir = scratch_dir("interrupted-run");
     let runs: [(&str, Vec<String>, Option<&str>); 2] = [
-        (
-            "blackbox",
-            ["blackbox", "train", "--budget-seconds", "600"]
-                .map(String::from)
-                .to_vec(),
-            None,
-        ),
+        ("pitch", ["pitch", "train"].map(String::from).to_vec(), None),
         (
             "rl",
             [
@@ -1410,12 +1404,86 @@ fn issue_17_an_interrupted_run_is_marked_interrupted() {
     assert!(stderr(&o).contains("interrupted"), "{}", stderr(&o));
 }
 
+/// Run `args --out DIR` twice: once whole, once stopped by SIGINT after `wait_for` (a
+/// path under the run folder) appears. The stopped run exits 130 naming its resume
+/// command and is marked `interrupted`; `resume --out DIR FLAG` is refused naming the
+/// flag; `resume --out DIR` completes it, and every file of `same` is byte-equal to the
+/// uninterrupted run's.
+fn resumes_after_ctrl_c(
+    name: &str,
+    args: &[&str],
+    wait_for: &str,
+    resume: &[&str],
+    refused_flag: &[&str],
+    same: &[&str],
+) {
+    let dir = scratch_dir(name);
+    let train = |out: &std::path::Path| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_praxis"));
+        c.args(args)
+            .arg("--out")
+            .arg(out)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped());
+        c
+    };
+    let whole = dir.join("whole");
+    let o = train(&whole).output().unwrap();
+    assert!(o.status.success(), "{name}: {}", stderr(&o));
+    let out = dir.join("stopped");
+    let child = train(&out).spawn().unwrap();
+    let marker = out.join(wait_for);
+    let started = std::time::Instant::now();
+    while !marker.exists() && started.elapsed().as_secs() < 120 {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    assert!(marker.exists(), "{name}: {wait_for} was written");
+    Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(130), "{name}: {}", stderr(&o));
+    let command = format!("{} --out", resume.join(" "));
+    assert!(
+        stderr(&o).contains(&format!("praxis {command}")),
+        "{name}: {}",
+        stderr(&o)
+    );
+    let status = || std::fs::read_to_string(out.join("status.txt")).unwrap();
+    assert_eq!(status().trim(), "interrupted", "{name}");
+    let out_s = out.to_str().unwrap();
+    let with = |extra: &[&str]| {
+        let mut a: Vec<&str> = resume.to_vec();
+        a.extend(["--out", out_s]);
+        a.extend(extra);
+        praxis(&a)
+    };
+    let o = with(refused_flag);
+    assert_eq!(o.status.code(), Some(2), "{name}");
+    assert!(
+        stderr(&o).contains(refused_flag[0]),
+        "{name}: {}",
+        stderr(&o)
+    );
+    let o = with(&[]);
+    assert!(o.status.success(), "{name}: {}", stderr(&o));
+    assert_eq!(status().trim(), "complete", "{name}");
+    for f in same {
+        assert_eq!(
+            std::fs::read(whole.join(f)).unwrap(),
+            std::fs::read(out.join(f)).unwrap(),
+            "{name}: the resumed run's {f} differs from the uninterrupted one"
+        );
+    }
+}
+
 /// Issue 17: Ctrl-C on `ik train` stops at the end of the epoch with a checkpoint (exit
 /// 130, status `interrupted`, the resume command printed); `--resume` refuses new
 /// hyperparameters and ends with exactly the uninterrupted run's network.
 #[test]
 fn issue_17_ik_train_resumes_after_ctrl_c_to_the_uninterrupted_result() {
-    let dir = scratch_dir("ik-resume");
+    let dir = scratch_dir("ik-resume-data");
     let data = dir.join("d.h5");
     let o = praxis(&[
         "dataset",
@@ -1426,51 +1494,44 @@ fn issue_17_ik_train_resumes_after_ctrl_c_to_the_uninterrupted_result() {
         data.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let train = |out: &std::path::Path| {
-        let mut c = Command::new(env!("CARGO_BIN_EXE_praxis"));
-        c.args(["ik", "train", "--epochs", "150", "--hidden", "32", "32"])
-            .arg("--data")
-            .arg(&data)
-            .arg("--out")
-            .arg(out)
-            .stdout(std::process::Stdio::null())
-            .stderr(std::process::Stdio::piped());
-        c
-    };
-    let whole = dir.join("whole");
-    let o = train(&whole).output().unwrap();
-    assert!(o.status.success(), "{}", stderr(&o));
-    let out = dir.join("stopped");
-    let child = train(&out).spawn().unwrap();
-    let metrics = out.join("checkpoint/manifest.txt");
-    let started = std::time::Instant::now();
-    while !metrics.exists() && started.elapsed().as_secs() < 120 {
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
-    assert!(metrics.exists(), "the first checkpoint was written");
-    Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    let o = child.wait_with_output().unwrap();
-    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
-    assert!(
-        stderr(&o).contains("praxis ik train --resume --out"),
-        "{}",
-        stderr(&o)
+    let data = data.to_str().unwrap();
+    resumes_after_ctrl_c(
+        "ik-resume",
+        &[
+            "ik", "train", "--epochs", "150", "--hidden", "32", "32", "--data", data,
+        ],
+        "checkpoint/manifest.txt",
+        &["ik", "train", "--resume"],
+        &["--epochs", "10"],
+        &["model/weights.safetensors"],
     );
-    let status = || std::fs::read_to_string(out.join("status.txt")).unwrap();
-    assert_eq!(status().trim(), "interrupted");
-    let out_s = out.to_str().unwrap();
-    let o = praxis(&["ik", "train", "--resume", "--out", out_s, "--epochs", "10"]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("--epochs"), "{}", stderr(&o));
-    let o = praxis(&["ik", "train", "--resume", "--out", out_s]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!(status().trim(), "complete");
-    assert_eq!(
-        std::fs::read(whole.join("model/weights.safetensors")).unwrap(),
-        std::fs::read(out.join("model/weights.safetensors")).unwrap(),
-        "the resumed run's network differs from the uninterrupted one"
+}
+
+/// Issue 17: the same for `blackbox train`: a checkpoint every 200 episodes and on Ctrl-C;
+/// `--resume` ends with the uninterrupted run's network and learning curve.
+#[test]
+fn issue_17_blackbox_train_resumes_after_ctrl_c_to_the_uninterrupted_result() {
+    resumes_after_ctrl_c(
+        "blackbox-resume",
+        &[
+            "blackbox",
+            "train",
+            "--dof",
+            "SHOULDER",
+            "--hidden",
+            "16",
+            "--episodes",
+            "600",
+            "--es-pairs",
+            "8",
+            "--targets-per-episode",
+            "10",
+            "--eval-targets",
+            "50",
+        ],
+        "checkpoint/manifest.txt",
+        &["blackbox", "train", "--resume"],
+        &["--seed", "3"],
+        &["model/weights.safetensors"],
     );
 }

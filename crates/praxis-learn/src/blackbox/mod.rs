@@ -7,7 +7,9 @@
 
 pub use self::config::{BlackboxConfig, OptimizerKind};
 pub use self::objective::IkObjective;
-pub use self::train::{GenerationMetrics, TrainReport, ValidationRecord, train};
+pub use self::train::{
+    CHECKPOINT_GENERATIONS, GenerationMetrics, TrainReport, ValidationRecord, train, train_with,
+};
 pub use crate::ik::{Accuracy, IkController, evaluate, sample_targets};
 
 mod config;

@@ -10,6 +10,7 @@ use praxis_robot::bundled;
 
 use super::{BlackboxConfig, BlackboxError, IkObjective, OptimizerKind};
 use crate::ik::{Accuracy, IkController, TargetStream, evaluate, sample_targets};
+use crate::{TrainControl, checkpoint_dir};
 
 /// What a training run produced.
 #[derive(Debug, Clone, PartialEq)]
@@ -35,13 +36,44 @@ pub struct TrainReport {
 pub fn train(
     config: &BlackboxConfig,
     out: &Path,
+    on_generation: impl FnMut(usize, usize, f64),
+) -> Result<TrainReport, BlackboxError> {
+    train_with(config, out, TrainControl::default(), on_generation)
+}
+
+/// Generations between checkpoints of a black-box run.
+pub const CHECKPOINT_GENERATIONS: usize = 200;
+
+/// The loop's state at a checkpoint, beside the optimiser's (`search.bin`).
+#[derive(Debug, Clone, Default, serde::Serialize, serde::Deserialize)]
+struct LoopState {
+    generation: usize,
+    evaluations: usize,
+    seconds: f64,
+    /// Position of the training-target stream (ChaCha8 word position, decimal).
+    episodes_word_pos: String,
+}
+
+/// [`train`] with a [`TrainControl`]: with `resume`, the run in `out` continues from its
+/// `checkpoint/` (written every [`CHECKPOINT_GENERATIONS`] generations and when stopped)
+/// with the same generations, bit for bit, as an uninterrupted run of the same config
+/// (unless a wall-clock budget ends it); once `stop` is set, the run writes its checkpoint
+/// after the current generation and returns [`BlackboxError::Interrupted`].
+pub fn train_with(
+    config: &BlackboxConfig,
+    out: &Path,
+    control: TrainControl<'_>,
     mut on_generation: impl FnMut(usize, usize, f64),
 ) -> Result<TrainReport, BlackboxError> {
     config.check()?;
     let model = bundled::panda();
     let mut controller = IkController::new(&model, &config.dof, &config.hidden, config.seed)?;
     // The folder is made only once the configuration has been accepted.
-    let run = RunDir::create(out)?;
+    let run = if control.resume {
+        RunDir::resume(out)?
+    } else {
+        RunDir::create(out)?
+    };
     run.write_config(config)?;
     let init: Vec<f64> = controller.net.params().iter().map(|&v| v as f64).collect();
     let dim = init.len();
@@ -57,7 +89,7 @@ pub fn train(
                 seed: config.seed,
             },
         )?)),
-        OptimizerKind::De => Search::Other(Box::new(DifferentialEvolution::new(
+        OptimizerKind::De => Search::De(Box::new(DifferentialEvolution::new(
             Bounds::uniform(dim, -config.weight_bound, config.weight_bound)?,
             DeConfig {
                 population: config.population,
@@ -65,7 +97,7 @@ pub fn train(
                 ..Default::default()
             },
         )?)),
-        OptimizerKind::Pso => Search::Other(Box::new(Pso::new(
+        OptimizerKind::Pso => Search::Pso(Box::new(Pso::new(
             Bounds::uniform(dim, -config.weight_bound, config.weight_bound)?,
             PsoConfig {
                 particles: config.population.unwrap_or(50),
@@ -85,10 +117,91 @@ pub fn train(
     let validation = sample_targets(&controller, 200, config.seed.wrapping_add(7))?;
     let validate_every = (config.episodes / 100).clamp(5, 50);
     let mut validation_rows: Vec<ValidationRecord> = Vec::new();
-    let start = Instant::now();
+    let mut start = Instant::now();
     let mut rows: Vec<GenerationMetrics> = Vec::new();
     let mut evaluations = 0;
     let mut generation = 0;
+    let checkpoint = run.file("checkpoint");
+    if control.resume {
+        let dir = checkpoint_dir::resolve(&checkpoint);
+        let step = checkpoint_dir::verify(&dir)?;
+        let state_path = dir.join("state.toml");
+        let bad = |path: &Path, why: String| checkpoint_dir::CheckpointError {
+            path: path.to_owned(),
+            why,
+        };
+        let text = String::from_utf8(checkpoint_dir::read(&state_path)?)
+            .map_err(|e| bad(&state_path, e.to_string()))?;
+        let state: LoopState =
+            praxis_report::config_codec::from_text(&text, &state_path.display().to_string())?;
+        if state.generation != step {
+            return Err(bad(
+                &state_path,
+                format!(
+                    "generation {} against the manifest's {step}",
+                    state.generation
+                ),
+            )
+            .into());
+        }
+        let search_path = dir.join("search.bin");
+        let saved: Search = postcard::from_bytes(&checkpoint_dir::read(&search_path)?)
+            .map_err(|e| bad(&search_path, format!("not an optimiser state ({e})")))?;
+        if saved.get_ref().name() != config.optimizer.as_str() || saved.get_ref().dim() != dim {
+            return Err(bad(
+                &search_path,
+                format!(
+                    "a {} state over {} parameters, this run is {} over {dim}",
+                    saved.get_ref().name(),
+                    saved.get_ref().dim(),
+                    config.optimizer.as_str()
+                ),
+            )
+            .into());
+        }
+        search = saved;
+        let pos: u128 = state
+            .episodes_word_pos
+            .parse()
+            .map_err(|_| bad(&state_path, "episodes_word_pos is not a number".into()))?;
+        episodes.set_word_pos(pos);
+        rows = checkpoint_dir::read_history::<_, BlackboxError>(
+            &run.file("metrics.csv"),
+            step,
+            true,
+            |r: &GenerationMetrics| r.generation,
+        )?;
+        validation_rows = checkpoint_dir::read_history::<_, BlackboxError>(
+            &run.file("validation.csv"),
+            step,
+            false,
+            |r: &ValidationRecord| r.generation,
+        )?;
+        generation = step;
+        evaluations = state.evaluations;
+        start = Instant::now()
+            .checked_sub(std::time::Duration::from_secs_f64(state.seconds))
+            .unwrap_or(start);
+    }
+    let save_checkpoint = |search: &Search,
+                           state: LoopState,
+                           rows: &[GenerationMetrics],
+                           validation_rows: &[ValidationRecord]|
+     -> Result<(), BlackboxError> {
+        run.write_records("metrics.csv", rows)?;
+        run.write_records("validation.csv", validation_rows)?;
+        checkpoint_dir::commit(&checkpoint, state.generation, |fresh| {
+            let bytes =
+                postcard::to_stdvec(search).map_err(|e| checkpoint_dir::CheckpointError {
+                    path: fresh.join("search.bin"),
+                    why: e.to_string(),
+                })?;
+            praxis_report::write_atomic(&fresh.join("search.bin"), &bytes)?;
+            let text = praxis_report::config_codec::to_text(&state)?;
+            praxis_report::write_atomic(&fresh.join("state.toml"), text.as_bytes())?;
+            Ok::<(), BlackboxError>(())
+        })
+    };
     while generation < config.episodes {
         if config
             .budget_seconds
@@ -134,8 +247,21 @@ pub fn train(
             });
         }
         generation += 1;
-        if generation % 200 == 0 {
-            run.write_records("metrics.csv", &rows)?;
+        let stopping = control.stopping();
+        if generation % CHECKPOINT_GENERATIONS == 0 || stopping {
+            let state = LoopState {
+                generation,
+                evaluations,
+                seconds: start.elapsed().as_secs_f64(),
+                episodes_word_pos: episodes.word_pos().to_string(),
+            };
+            save_checkpoint(&search, state, &rows, &validation_rows)?;
+            if stopping {
+                RunDir::mark_interrupted(out)?;
+                return Err(BlackboxError::Interrupted {
+                    out: out.to_owned(),
+                });
+            }
         }
     }
     let seconds = start.elapsed().as_secs_f64();
@@ -249,17 +375,29 @@ pub struct ValidationRecord {
     pub validation_loss: f64,
 }
 
-/// The optimiser of a run: ES is kept typed for its learning-rate schedule.
+/// The optimiser of a run, typed: ES for its learning-rate schedule, all three for the
+/// checkpoint (`search.bin`, postcard).
+#[derive(serde::Serialize, serde::Deserialize)]
 enum Search {
     Es(Box<EvolutionStrategy>),
-    Other(Box<dyn Optimizer>),
+    De(Box<DifferentialEvolution>),
+    Pso(Box<Pso>),
 }
 
 impl Search {
     fn get(&mut self) -> &mut dyn Optimizer {
         match self {
             Search::Es(e) => e.as_mut(),
-            Search::Other(o) => o.as_mut(),
+            Search::De(o) => o.as_mut(),
+            Search::Pso(o) => o.as_mut(),
+        }
+    }
+
+    fn get_ref(&self) -> &dyn Optimizer {
+        match self {
+            Search::Es(e) => e.as_ref(),
+            Search::De(o) => o.as_ref(),
+            Search::Pso(o) => o.as_ref(),
         }
     }
 }

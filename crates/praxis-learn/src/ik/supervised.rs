@@ -14,7 +14,6 @@
 //! One epoch is a shuffled pass over the training split in batches of `batch` samples.
 
 use std::path::Path;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use praxis_data::Dataset;
@@ -407,17 +406,7 @@ pub fn train(
     )
 }
 
-/// How a supervised run is driven: continued from its checkpoint, and stopped at a flag.
-#[derive(Debug, Default, Clone, Copy)]
-pub struct TrainControl<'a> {
-    /// Continue the run in `out` from its `checkpoint/` (written every
-    /// [`CHECKPOINT_EPOCHS`] epochs and when stopped): the same epochs follow, bit for bit,
-    /// as in an uninterrupted run of the same config (unless a wall-clock budget ends it).
-    pub resume: bool,
-    /// Checked after every epoch: once set, the run writes its checkpoint and returns
-    /// [`IkLearnError::Interrupted`].
-    pub stop: Option<&'a AtomicBool>,
-}
+pub use crate::TrainControl;
 
 /// Epochs between checkpoints of a supervised run.
 pub const CHECKPOINT_EPOCHS: usize = 20;
@@ -690,7 +679,7 @@ pub fn train_with(
                 history.push(train_loss);
             }
         }
-        let stopping = control.stop.is_some_and(|s| s.load(Ordering::SeqCst));
+        let stopping = control.stopping();
         if epoch % CHECKPOINT_EPOCHS == 0 || stopping {
             run.write_records("metrics.csv", &rows)?;
             save_checkpoint(

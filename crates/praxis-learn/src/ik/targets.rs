@@ -31,6 +31,16 @@ impl TargetStream {
         })
     }
 
+    /// The stream's position (ChaCha8 word position), to save in a checkpoint.
+    pub fn word_pos(&self) -> u128 {
+        self.rng.get_word_pos()
+    }
+
+    /// Continue the stream from a position [`TargetStream::word_pos`] returned.
+    pub fn set_word_pos(&mut self, pos: u128) {
+        self.rng.set_word_pos(pos);
+    }
+
     /// The next `n` targets.
     pub fn take(&mut self, n: usize) -> Result<Vec<[f64; 3]>, IkLearnError> {
         let mut out = Vec::with_capacity(n);

@@ -147,3 +147,83 @@ fn bad_inputs_are_errors() {
     assert!(train(&cfg, &temp("bad"), |_, _, _| {}).is_err());
     assert!(IkController::load(&panda, &temp("nowhere")).is_err());
 }
+
+/// Issue 17: a black-box run stopped by its flag writes a checkpoint (optimiser, target
+/// stream, histories) and says so; resumed, it ends with exactly the uninterrupted run's
+/// network and per-generation losses, for each optimiser. A checkpoint of another
+/// optimiser's run is refused.
+#[test]
+fn an_interrupted_blackbox_run_resumes_to_the_uninterrupted_result() {
+    use praxis_learn::TrainControl;
+    use praxis_learn::blackbox::{GenerationMetrics, train_with};
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let losses = |run: &std::path::Path| -> Vec<String> {
+        praxis_report::read_records::<GenerationMetrics>(&run.join("metrics.csv"))
+            .unwrap()
+            .iter()
+            .map(|r| {
+                format!(
+                    "{} {} {} {}",
+                    r.generation, r.evaluations, r.loss_mean, r.loss_best
+                )
+            })
+            .collect()
+    };
+    for kind in [OptimizerKind::Es, OptimizerKind::De, OptimizerKind::Pso] {
+        let mut config = tiny(kind, 5);
+        config.episodes = 260;
+        let whole = temp(&format!("whole-{}", kind.as_str()));
+        let _ = std::fs::remove_dir_all(&whole);
+        train(&config, &whole, |_, _, _| {}).unwrap();
+        let out = temp(&format!("stopped-{}", kind.as_str()));
+        let _ = std::fs::remove_dir_all(&out);
+        let stop = AtomicBool::new(false);
+        let control = TrainControl {
+            resume: false,
+            stop: Some(&stop),
+        };
+        // Stopped past the first periodic checkpoint (200), so the resume replaces it.
+        let e = train_with(&config, &out, control, |g, _, _| {
+            if g == 230 {
+                stop.store(true, Ordering::SeqCst);
+            }
+        })
+        .unwrap_err();
+        assert!(
+            matches!(e, praxis_learn::ik::IkLearnError::Interrupted { .. }),
+            "{e}"
+        );
+        let status = std::fs::read_to_string(out.join("status.txt")).unwrap();
+        assert_eq!(status.trim(), "interrupted");
+        assert!(!out.join("model").exists(), "no model before the run ends");
+        let resume = TrainControl {
+            resume: true,
+            stop: None,
+        };
+        if kind == OptimizerKind::Pso {
+            // The checkpoint of a PSO run does not resume an ES config.
+            let mut other = config.clone();
+            other.optimizer = OptimizerKind::Es;
+            let e = train_with(&other, &out, resume, |_, _, _| {})
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains("search.bin") && e.contains("a pso state"), "{e}");
+        }
+        let mut first = None;
+        let r = train_with(&config, &out, resume, |g, _, _| {
+            first.get_or_insert(g);
+        })
+        .unwrap();
+        assert_eq!(first, Some(231), "{}", kind.as_str());
+        assert_eq!(r.generations, 260);
+        assert_eq!(
+            std::fs::read(whole.join("model/weights.safetensors")).unwrap(),
+            std::fs::read(out.join("model/weights.safetensors")).unwrap(),
+            "{}: the resumed network differs",
+            kind.as_str()
+        );
+        assert_eq!(losses(&whole), losses(&out), "{}", kind.as_str());
+        let status = std::fs::read_to_string(out.join("status.txt")).unwrap();
+        assert_eq!(status.trim(), "complete");
+    }
+}

@@ -1,9 +1,9 @@
 //! `praxis blackbox …`: black-box optimisation of the IK network (thesis Algorithm 3.2).
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-use anyhow::Result;
+use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand};
 use praxis_learn::blackbox::{self, BlackboxConfig};
 
@@ -29,8 +29,13 @@ pub struct TrainArgs {
     #[command(flatten)]
     pub hp: Overrides<BlackboxConfig>,
     /// Run folder (default runs/blackbox-OPTIMIZER-DOF-seedS-TIMESTAMP).
-    #[arg(long)]
+    #[arg(long, required_if_eq("resume", "true"))]
     pub out: Option<PathBuf>,
+    /// Continue the run in `--out` from its checkpoint (written every 200 episodes and on
+    /// Ctrl-C) with its own config.txt; the result is the uninterrupted run's (unless a
+    /// wall-clock budget ends it).
+    #[arg(long, conflicts_with = "overwrite")]
+    pub resume: bool,
     /// Replace a run already in the run folder (by default a folder holding one is refused).
     #[arg(long)]
     pub overwrite: bool,
@@ -58,6 +63,9 @@ pub fn run(cmd: BlackboxCommand) -> Result<()> {
 }
 
 fn train(a: TrainArgs) -> Result<()> {
+    if a.resume {
+        return resume(a);
+    }
     let mut config = a.hp.config()?;
     // A wall-clock budget given alone governs the run: the default episode count does not
     // cut it short. With both, the first reached ends it.
@@ -67,7 +75,7 @@ fn train(a: TrainArgs) -> Result<()> {
     if budget_only {
         config.episodes = EPISODES_UNTIL_BUDGET;
     }
-    let out = a.out.unwrap_or_else(|| {
+    let out = a.out.clone().unwrap_or_else(|| {
         PathBuf::from(format!(
             "runs/blackbox-{}-{}-seed{}-{}",
             config.optimizer.as_str(),
@@ -77,16 +85,57 @@ fn train(a: TrainArgs) -> Result<()> {
         ))
     });
     super::prepare_run_dir(&out, a.overwrite)?;
+    run_training(&config, &out, false)
+}
+
+/// `blackbox train --resume --out DIR`: the run's own config.txt, no flag that would
+/// change it.
+fn resume(a: TrainArgs) -> Result<()> {
+    let out = a.out.context("--resume needs --out DIR")?;
+    let given = a.hp.given();
+    if !given.is_empty() {
+        bail!(
+            "--resume continues the run with its own config.txt; {} cannot change on resume",
+            given.join(", ")
+        );
+    }
+    let config: BlackboxConfig = praxis_report::config_codec::read_file(&out.join("config.txt"))?;
+    run_training(&config, &out, true)
+}
+
+/// Train (or continue) the run in `out`, stopping cleanly on Ctrl-C, and print its report.
+fn run_training(config: &BlackboxConfig, out: &Path, resume: bool) -> Result<()> {
+    let budget_only = config.episodes == EPISODES_UNTIL_BUDGET;
     let bar = if budget_only {
         super::spinner()
     } else {
         super::progress_bar(config.episodes as u64, "episodes")
     };
-    let report = blackbox::train(&config, &out, |_, _, loss| {
+    super::watch_run(out, None);
+    super::INTERRUPTIBLE.store(true, std::sync::atomic::Ordering::SeqCst);
+    let control = praxis_learn::TrainControl {
+        resume,
+        stop: Some(&super::STOP),
+    };
+    let mut first = true;
+    let result = blackbox::train_with(config, out, control, |generation, _, loss| {
+        if first {
+            // A resumed bar starts where the run stands.
+            bar.set_position(generation as u64);
+            first = false;
+        }
         bar.set_message(format!("loss {loss:.4} m"));
         bar.inc(1);
-    })?;
+    });
+    super::INTERRUPTIBLE.store(false, std::sync::atomic::Ordering::SeqCst);
     bar.finish_and_clear();
+    if let Err(praxis_learn::ik::IkLearnError::Interrupted { out }) = &result {
+        eprintln!(
+            "interrupted: checkpoint saved; continue with `praxis blackbox train --resume --out {}`",
+            out.display()
+        );
+    }
+    let report = result?;
     let mut o = std::io::stdout().lock();
     writeln!(
         o,
