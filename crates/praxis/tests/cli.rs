@@ -1507,6 +1507,49 @@ fn issue_17_ik_train_resumes_after_ctrl_c_to_the_uninterrupted_result() {
     );
 }
 
+/// Issue 17: `pitch train` checkpoints after every stage; Ctrl-C ends it at once (exit
+/// 130, the resume command printed) and `--resume` runs the remaining stages to the
+/// uninterrupted run's results.
+#[test]
+fn issue_17_pitch_train_resumes_after_ctrl_c_to_the_uninterrupted_result() {
+    resumes_after_ctrl_c(
+        "pitch-resume",
+        &[
+            "pitch",
+            "train",
+            "--seed",
+            "2",
+            "--noise-angle-deg",
+            "0.02",
+            "--noise-velocity",
+            "0.0005",
+            "--finetune-epochs",
+            "20000",
+            "--accept-distance",
+            "0.05",
+            "--pso-iterations",
+            "10",
+            "--random-points",
+            "10",
+            "--curve-runs",
+            "1",
+            "--curve-epochs",
+            "30",
+            "--baselines",
+            "false",
+        ],
+        "checkpoint/manifest.txt",
+        &["pitch", "train", "--resume"],
+        &["--seed", "3"],
+        &[
+            "final_test.csv",
+            "random_test.csv",
+            "learning_curves.csv",
+            "metrics.csv",
+        ],
+    );
+}
+
 /// Issue 17: the same for `blackbox train`: a checkpoint every 200 episodes and on Ctrl-C;
 /// `--resume` ends with the uninterrupted run's network and learning curve.
 #[test]

@@ -25,7 +25,7 @@ use super::{
 };
 
 /// What a comparison did.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BaselineResult {
     /// The method.
     pub name: String,

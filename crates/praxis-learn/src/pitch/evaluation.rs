@@ -9,7 +9,7 @@ use rand_chacha::ChaCha8Rng;
 use super::{PitchError, PitchRecord, Stage, System1};
 
 /// One test pitch.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TestPitch {
     /// The target.
     pub target: [f64; 2],
@@ -24,7 +24,7 @@ pub struct TestPitch {
 }
 
 /// The result of a test.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TestResult {
     /// The test's name.
     pub name: String,

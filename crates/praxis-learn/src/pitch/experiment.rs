@@ -13,6 +13,8 @@ use praxis_report::{
 
 use super::baselines::{self, BaselineResult};
 use super::records::{BaselineRow, CurvePoint, PitchRow, PsoIteration, RunMetrics, TrainingSample};
+use crate::{TrainControl, checkpoint_dir};
+
 use super::{
     HitRule, NetworkKind, PitchConfig, PitchError, System1, TestResult, board_targets,
     grid_targets, random_targets, test_targets, train,
@@ -190,13 +192,150 @@ pub fn run_experiment(
     dir: &Path,
     progress: &mut dyn FnMut(&str, u64),
 ) -> Result<ExperimentSummary, PitchError> {
+    run_experiment_with(cfg, dir, TrainControl::default(), progress)
+}
+
+/// The stages finished so far, as `checkpoint/` holds them (`stages.bin`, postcard, and
+/// the trained System 1 in `system1/`): training, the tests, the learning curves, then
+/// each comparison. A resumed run takes these and runs the rest.
+#[derive(Default, serde::Serialize, serde::Deserialize)]
+struct Stages {
+    training: Option<TrainingStage>,
+    tests: Option<[TestResult; 3]>,
+    /// Per network (ANN, DBN), per run, the RMSE after each epoch.
+    curves: Option<[Vec<Vec<f64>>; 2]>,
+    baselines: Vec<BaselineResult>,
+    #[serde(skip)]
+    system1: Option<System1>,
+}
+
+/// What the cognition loop produced, but System 1 (saved as a model), and the world's
+/// noise state after it (the tests continue it).
+#[derive(serde::Serialize, serde::Deserialize)]
+struct TrainingStage {
+    data: Vec<super::Experience>,
+    log: Vec<super::PitchRecord>,
+    episodes: Vec<(u8, super::System2Episode)>,
+    pitches: u64,
+    rounds: usize,
+    completed: bool,
+    world: praxis_env::tasks::pitch::NoiseState,
+}
+
+impl Stages {
+    /// How many stages are done: the checkpoint's step.
+    fn done(&self) -> usize {
+        usize::from(self.training.is_some())
+            + usize::from(self.tests.is_some())
+            + usize::from(self.curves.is_some())
+            + self.baselines.len()
+    }
+
+    fn load(checkpoint: &Path) -> Result<Stages, PitchError> {
+        let dir = checkpoint_dir::resolve(checkpoint);
+        let step = checkpoint_dir::verify(&dir)?;
+        let path = dir.join("stages.bin");
+        let mut stages: Stages =
+            postcard::from_bytes(&checkpoint_dir::read(&path)?).map_err(|e| {
+                checkpoint_dir::CheckpointError {
+                    path: path.clone(),
+                    why: format!("not the stages of a pitching run ({e})"),
+                }
+            })?;
+        if stages.done() != step {
+            return Err(checkpoint_dir::CheckpointError {
+                path,
+                why: format!("{} stages against the manifest's {step}", stages.done()),
+            }
+            .into());
+        }
+        if stages.training.is_some() {
+            stages.system1 = Some(System1::load(&dir.join("system1"))?.0);
+        }
+        Ok(stages)
+    }
+
+    fn commit(&self, cfg: &PitchConfig, checkpoint: &Path) -> Result<(), PitchError> {
+        checkpoint_dir::commit(checkpoint, self.done(), |fresh| {
+            let bytes = postcard::to_stdvec(self).map_err(|e| checkpoint_dir::CheckpointError {
+                path: fresh.join("stages.bin"),
+                why: e.to_string(),
+            })?;
+            praxis_report::write_atomic(&fresh.join("stages.bin"), &bytes)?;
+            if let Some(s1) = &self.system1 {
+                s1.save(cfg, &fresh.join("system1"))?;
+            }
+            Ok::<(), PitchError>(())
+        })
+    }
+}
+
+/// [`run_experiment`] with a [`TrainControl`]: a checkpoint after every stage (training,
+/// tests, learning curves, each comparison); with `resume`, the run in `dir` continues
+/// after its last finished stage and ends with the uninterrupted run's results; once
+/// `stop` is set, the run returns [`PitchError::Interrupted`] after the current stage.
+pub fn run_experiment_with(
+    cfg: &PitchConfig,
+    dir: &Path,
+    control: TrainControl<'_>,
+    progress: &mut dyn FnMut(&str, u64),
+) -> Result<ExperimentSummary, PitchError> {
     cfg.validate()?;
-    let run = RunDir::create(dir)?;
+    let run = if control.resume {
+        RunDir::resume(dir)?
+    } else {
+        RunDir::create(dir)?
+    };
     run.write_config(cfg)?;
+    let checkpoint = run.file("checkpoint");
+    let mut stages = if control.resume {
+        Stages::load(&checkpoint)?
+    } else {
+        Stages::default()
+    };
+    // After each stage: the checkpoint, then a stop if one was asked for.
+    let finish_stage = |stages: &Stages| -> Result<(), PitchError> {
+        stages.commit(cfg, &checkpoint)?;
+        if control.stopping() {
+            RunDir::mark_interrupted(dir)?;
+            return Err(PitchError::Interrupted {
+                out: dir.to_owned(),
+            });
+        }
+        Ok(())
+    };
     let mut world = PitchWorld::new(cfg.world())?;
 
     // Training: the cognition loop.
-    let training = train(cfg, &mut world, &mut |n| progress("training", n))?;
+    let training = match (&stages.training, &stages.system1) {
+        (Some(t), Some(s1)) => {
+            world.set_noise_state(t.world.clone());
+            super::Training {
+                system1: s1.clone(),
+                data: t.data.clone(),
+                log: t.log.clone(),
+                episodes: t.episodes.clone(),
+                pitches: t.pitches,
+                rounds: t.rounds,
+                completed: t.completed,
+            }
+        }
+        _ => {
+            let t = train(cfg, &mut world, &mut |n| progress("training", n))?;
+            stages.training = Some(TrainingStage {
+                data: t.data.clone(),
+                log: t.log.clone(),
+                episodes: t.episodes.clone(),
+                pitches: t.pitches,
+                rounds: t.rounds,
+                completed: t.completed,
+                world: world.noise_state(),
+            });
+            stages.system1 = Some(t.system1.clone());
+            finish_stage(&stages)?;
+            t
+        }
+    };
     training.system1.save(cfg, &run.file("model"))?;
     let rows: Vec<PitchRow> = training.log.iter().map(PitchRow::from).collect();
     run.write_records("training_pitches.csv", &rows)?;
@@ -233,24 +372,33 @@ pub fn run_experiment(
 
     // Final and finer tests: System 1 alone.
     progress("testing", world.pitches());
-    let s1 = &training.system1;
-    let final_test = test_targets("final", s1, &mut world, &board_targets(), HitRule::Board)?;
+    let [final_test, grid, random] = match stages.tests.clone() {
+        Some(t) => t,
+        None => {
+            let s1 = &training.system1;
+            let final_test =
+                test_targets("final", s1, &mut world, &board_targets(), HitRule::Board)?;
+            let grid = test_targets(
+                "grid",
+                s1,
+                &mut world,
+                &grid_targets(5),
+                HitRule::Radius(cfg.hit_radius),
+            )?;
+            let random = test_targets(
+                "random",
+                s1,
+                &mut world,
+                &random_targets(cfg.random_points, cfg.seed ^ 0xF00D),
+                HitRule::Radius(cfg.hit_radius),
+            )?;
+            stages.tests = Some([final_test.clone(), grid.clone(), random.clone()]);
+            finish_stage(&stages)?;
+            [final_test, grid, random]
+        }
+    };
     write_test(&run, TESTS[0].0, TESTS[0].1, &final_test)?;
-    let grid = test_targets(
-        "grid",
-        s1,
-        &mut world,
-        &grid_targets(5),
-        HitRule::Radius(cfg.hit_radius),
-    )?;
     write_test(&run, TESTS[1].0, TESTS[1].1, &grid)?;
-    let random = test_targets(
-        "random",
-        s1,
-        &mut world,
-        &random_targets(cfg.random_points, cfg.seed ^ 0xF00D),
-        HitRule::Radius(cfg.hit_radius),
-    )?;
     write_test(&run, TESTS[2].0, TESTS[2].1, &random)?;
 
     // Fig 11: ANN vs DBN on the experience System 1 was trained with.
@@ -259,14 +407,23 @@ pub fn run_experiment(
         .into_iter()
         .filter(|&c| c <= cfg.curve_epochs)
         .collect();
-    let mut curves = [Vec::new(), Vec::new()];
-    for r in 0..cfg.curve_runs {
-        for (k, kind) in [NetworkKind::Ann, NetworkKind::Dbn].into_iter().enumerate() {
-            let seed = cfg.seed.wrapping_add(1000 + r as u64);
-            let (_, curve) = System1::fit(cfg, kind, &training.data, cfg.curve_epochs, seed);
-            curves[k].push(curve);
+    let curves = match stages.curves.clone() {
+        Some(c) => c,
+        None => {
+            let mut curves = [Vec::new(), Vec::new()];
+            for r in 0..cfg.curve_runs {
+                for (k, kind) in [NetworkKind::Ann, NetworkKind::Dbn].into_iter().enumerate() {
+                    let seed = cfg.seed.wrapping_add(1000 + r as u64);
+                    let (_, curve) =
+                        System1::fit(cfg, kind, &training.data, cfg.curve_epochs, seed);
+                    curves[k].push(curve);
+                }
+            }
+            stages.curves = Some(curves.clone());
+            finish_stage(&stages)?;
+            curves
         }
-    }
+    };
     let mut curve_rows = Vec::new();
     for e in 0..cfg.curve_epochs {
         let at = |k: usize| -> (f64, f64) {
@@ -318,16 +475,32 @@ pub fn run_experiment(
             ("System 1 on random pitches", baselines::random_system1),
             ("ballistics + residual", baselines::ballistic_residual),
         ];
-        for (name, method) in methods {
+        for (k, (name, method)) in methods.into_iter().enumerate() {
+            if k < stages.baselines.len() {
+                continue;
+            }
             progress(name, 0);
             let mut w = PitchWorld::new(cfg.world())?;
-            results.push(method(cfg, &mut w)?);
+            stages.baselines.push(method(cfg, &mut w)?);
+            finish_stage(&stages)?;
         }
-        if cfg.ppo_pitches > 0 {
+        if cfg.ppo_pitches > 0 && stages.baselines.len() == methods.len() {
             progress("PPO on Pitch-v0", 0);
             let mut w = PitchWorld::new(cfg.world())?;
-            results.push(baselines::ppo_pitch(cfg, &mut w, &run.file("ppo_pitch"))?);
+            // A PPO run cut short by the interruption starts again.
+            let ppo_dir = run.file("ppo_pitch");
+            if ppo_dir.exists() {
+                std::fs::remove_dir_all(&ppo_dir).map_err(|e| praxis_report::ReportError::Io {
+                    path: ppo_dir.clone(),
+                    source: e,
+                })?;
+            }
+            stages
+                .baselines
+                .push(baselines::ppo_pitch(cfg, &mut w, &ppo_dir)?);
+            finish_stage(&stages)?;
         }
+        results = stages.baselines.clone();
         let rows: Vec<BaselineRow> = results
             .iter()
             .map(|r| BaselineRow {

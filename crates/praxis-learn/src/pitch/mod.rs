@@ -16,7 +16,9 @@ pub use self::evaluation::{
     HitRule, TestPitch, TestResult, board_targets, grid_targets, random_targets, read_targets,
     test_policy, test_targets,
 };
-pub use self::experiment::{ExperimentSummary, redraw, run_experiment, write_test};
+pub use self::experiment::{
+    ExperimentSummary, redraw, run_experiment, run_experiment_with, write_test,
+};
 pub use self::pitch_record::{PitchRecord, Stage};
 pub use self::system1::{Experience, NetworkKind, System1};
 pub use self::system2::{System2Episode, accepted, remember, system2};
@@ -77,6 +79,15 @@ pub enum PitchError {
     /// An error of the PPO comparison.
     #[error(transparent)]
     Ppo(#[from] Box<crate::ppo::PpoError>),
+    /// A checkpoint that cannot be written or resumed from.
+    #[error(transparent)]
+    Checkpoint(#[from] crate::checkpoint_dir::CheckpointError),
+    /// The experiment stopped at a flag after its checkpoint (resume it).
+    #[error("{out}: interrupted; its checkpoint is saved")]
+    Interrupted {
+        /// The run folder.
+        out: PathBuf,
+    },
 }
 
 impl From<crate::ppo::PpoError> for PitchError {

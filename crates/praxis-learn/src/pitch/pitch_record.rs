@@ -29,7 +29,7 @@ impl Stage {
 }
 
 /// One pitch as the experiment logs it.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PitchRecord {
     /// The pitch's number in the world's count.
     pub pitch: u64,

@@ -9,7 +9,7 @@ use super::{PitchConfig, PitchError};
 use crate::dbn::{Dbn, DbnConfig};
 
 /// One training pair: where a reasonable pitch landed, and the parameters that threw it.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Experience {
     /// Landing point (square coordinates).
     pub landed: [f64; 2],

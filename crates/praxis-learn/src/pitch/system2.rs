@@ -7,7 +7,7 @@ use praxis_optim::{Bounds, Optimizer, Pso, PsoConfig};
 use super::{Experience, PitchConfig, PitchError, PitchRecord, Stage};
 
 /// What one System 2 episode did.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct System2Episode {
     /// The target (square coordinates).
     pub target: [f64; 2],

@@ -215,3 +215,70 @@ fn readme_headline_pitching_result() {
     assert_eq!((s.random_hits, s.random_total), (96, 100));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Issue 17: the experiment checkpoints after every stage; stopped after training (with
+/// actuator noise, so the tests depend on the world's noise state carried over) and
+/// resumed, it writes exactly the uninterrupted run's tests, curves and model.
+#[test]
+fn an_interrupted_experiment_resumes_to_the_uninterrupted_result() {
+    use praxis_learn::TrainControl;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let cfg = PitchConfig {
+        noise_angle_deg: 0.02,
+        noise_velocity: 0.0005,
+        random_points: 10,
+        curve_runs: 1,
+        curve_epochs: 30,
+        baselines: false,
+        ..tiny(4)
+    };
+    let whole = temp("resume-whole");
+    let _ = std::fs::remove_dir_all(&whole);
+    pitch::run_experiment(&cfg, &whole, &mut |_, _| {}).unwrap();
+    let out = temp("resume-stopped");
+    let _ = std::fs::remove_dir_all(&out);
+    let stop = AtomicBool::new(false);
+    let control = TrainControl {
+        resume: false,
+        stop: Some(&stop),
+    };
+    let e = pitch::run_experiment_with(&cfg, &out, control, &mut |stage, _| {
+        if stage == "training" {
+            stop.store(true, Ordering::SeqCst);
+        }
+    })
+    .unwrap_err();
+    assert!(matches!(e, PitchError::Interrupted { .. }), "{e}");
+    let status = || std::fs::read_to_string(out.join("status.txt")).unwrap();
+    assert_eq!(status().trim(), "interrupted");
+    assert!(
+        !out.join("final_test.csv").exists(),
+        "the tests did not run"
+    );
+    let resume = TrainControl {
+        resume: true,
+        stop: None,
+    };
+    let mut stages = Vec::new();
+    pitch::run_experiment_with(&cfg, &out, resume, &mut |stage, _| {
+        stages.push(stage.to_string())
+    })
+    .unwrap();
+    assert!(!stages.iter().any(|s| s == "training"), "{stages:?}");
+    assert_eq!(status().trim(), "complete");
+    for f in [
+        "training_pitches.csv",
+        "final_test.csv",
+        "grid_test.csv",
+        "random_test.csv",
+        "learning_curves.csv",
+        "metrics.csv",
+        "model/weights.safetensors",
+    ] {
+        assert_eq!(
+            std::fs::read(whole.join(f)).unwrap(),
+            std::fs::read(out.join(f)).unwrap(),
+            "{f} differs from the uninterrupted run's"
+        );
+    }
+}

@@ -37,8 +37,13 @@ pub struct TrainArgs {
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub set: Vec<String>,
     /// Run folder (default runs/pitch-<timestamp>).
-    #[arg(long)]
+    #[arg(long, required_if_eq("resume", "true"))]
     pub out: Option<PathBuf>,
+    /// Continue the run in `--out` after its last finished stage (training, tests,
+    /// learning curves, each comparison: a checkpoint after each) with its own config.txt;
+    /// the results are the uninterrupted run's.
+    #[arg(long, conflicts_with_all = ["overwrite", "config"])]
+    pub resume: bool,
     /// Replace a run already in the run folder (by default a folder holding one is refused).
     #[arg(long)]
     pub overwrite: bool,
@@ -116,14 +121,44 @@ fn resolve(a: &TrainArgs) -> Result<PitchConfig> {
 }
 
 fn experiment(a: TrainArgs) -> Result<()> {
-    let cfg = resolve(&a)?;
-    let out = a
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from(format!("runs/pitch-{}", praxis_report::timestamp())));
-    super::prepare_run_dir(&out, a.overwrite)?;
+    let (cfg, out) = if a.resume {
+        let out = a.out.clone().context("--resume needs --out DIR")?;
+        let mut given = a.hp.given();
+        if !a.set.is_empty() {
+            given.insert(0, "--set".into());
+        }
+        if !given.is_empty() {
+            anyhow::bail!(
+                "--resume continues the run with its own config.txt; {} cannot change on resume",
+                given.join(", ")
+            );
+        }
+        let cfg: PitchConfig = praxis_report::config_codec::read_file(&out.join("config.txt"))?;
+        cfg.validate()?;
+        (cfg, out)
+    } else {
+        let cfg = resolve(&a)?;
+        let out = a
+            .out
+            .clone()
+            .unwrap_or_else(|| PathBuf::from(format!("runs/pitch-{}", praxis_report::timestamp())));
+        super::prepare_run_dir(&out, a.overwrite)?;
+        (cfg, out)
+    };
+    // A signal ends the run at once: every finished stage is in its checkpoint already.
+    super::watch_run(
+        &out,
+        Some(format!(
+            "praxis pitch train --resume --out {}",
+            out.display()
+        )),
+    );
     let bar = super::spinner();
-    let summary = pitch::run_experiment(&cfg, &out, &mut |stage, n| {
+    let control = praxis_learn::TrainControl {
+        resume: a.resume,
+        stop: None,
+    };
+    let summary = pitch::run_experiment_with(&cfg, &out, control, &mut |stage, n| {
         bar.set_message(format!("{stage}: {n} pitches"));
         bar.tick();
     })?;

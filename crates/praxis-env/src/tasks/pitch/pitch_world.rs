@@ -128,6 +128,14 @@ impl PitchWorldConfig {
     }
 }
 
+/// The part of a [`PitchWorld`]'s state that carries from one pitch to the next (opaque;
+/// serde for checkpoints).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct NoiseState {
+    rng: ChaCha8Rng,
+    pitches: u64,
+}
+
 /// What one pitch did, measured as the paper measures it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PitchOutcome {
@@ -250,6 +258,21 @@ impl PitchWorld {
     /// Re-seed the actuator noise.
     pub fn reseed(&mut self, seed: u64) {
         self.rng = ChaCha8Rng::seed_from_u64(seed);
+    }
+
+    /// The state the next pitches depend on (the actuator noise stream and the pitch
+    /// count), to save in a checkpoint; everything else is reset before each pitch.
+    pub fn noise_state(&self) -> NoiseState {
+        NoiseState {
+            rng: self.rng.clone(),
+            pitches: self.pitches,
+        }
+    }
+
+    /// Continue from a state [`PitchWorld::noise_state`] returned.
+    pub fn set_noise_state(&mut self, state: NoiseState) {
+        self.rng = state.rng;
+        self.pitches = state.pitches;
     }
 
     /// Pitch with parameters in motor units. The motors execute them with actuator noise.
