@@ -127,6 +127,12 @@ pub fn resolve(dir: &Path) -> PathBuf {
     dir.to_owned()
 }
 
+/// Whether a checkpoint was committed as `dir` (it, or a kill between [`commit`]'s
+/// renames left it as `dir.new` or `dir.old`); [`verify`] says whether it is intact.
+pub fn exists(dir: &Path) -> bool {
+    resolve(dir).join(MANIFEST).is_file()
+}
+
 /// Check `dir` against its manifest: every file present with its hash and nothing else.
 /// Returns the manifest's step count.
 pub fn verify(dir: &Path) -> Result<usize, CheckpointError> {

@@ -1550,6 +1550,38 @@ fn issue_17_pitch_train_resumes_after_ctrl_c_to_the_uninterrupted_result() {
     );
 }
 
+/// Issue 17: `ik morphology` checkpoints after every cell and its trainings checkpoint
+/// their epochs; Ctrl-C stops the current training at its next epoch (exit 130, the
+/// resume command printed) and `--resume` ends with the uninterrupted run's networks.
+#[test]
+fn issue_17_ik_morphology_resumes_after_ctrl_c_to_the_uninterrupted_result() {
+    resumes_after_ctrl_c(
+        "morphology-resume",
+        &[
+            "ik",
+            "morphology",
+            "--max-dof",
+            "2",
+            "--samples",
+            "20000",
+            "--energy-samples",
+            "200",
+            "--epochs",
+            "30",
+            "--eval-targets",
+            "50",
+        ],
+        "checkpoint/manifest.txt",
+        &["ik", "morphology", "--resume"],
+        &["--seed", "3"],
+        &[
+            "dof2_plain/model/weights.safetensors",
+            "dof2_task-space/model/weights.safetensors",
+            "datasets/dof2_efficient.h5",
+        ],
+    );
+}
+
 /// Issue 17: the same for `blackbox train`: a checkpoint every 200 episodes and on Ctrl-C;
 /// `--resume` ends with the uninterrupted run's network and learning curve.
 #[test]

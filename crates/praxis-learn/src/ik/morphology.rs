@@ -10,6 +10,7 @@
 //! a rotation is added, and (2) no better.
 
 use std::path::Path;
+use std::sync::atomic::AtomicBool;
 
 use praxis_data::{Dataset, EnergyConfig, GeneratorBuilder, efficient};
 use praxis_nn::Activation;
@@ -18,6 +19,7 @@ use praxis_robot::RobotModel;
 
 use super::supervised::{self, EpochMetrics, LossKind, Schedule, SupervisedConfig};
 use super::{IkController, IkLearnError, numeric_ik, sample_targets};
+use crate::{TrainControl, checkpoint_dir};
 
 /// The Panda's arm joints in the order the benchmark enables them: the two pitch joints that
 /// do not overlap, then the base rotation, then the rest.
@@ -111,6 +113,65 @@ pub fn morphology(
     config: &MorphologyConfig,
     model: &RobotModel,
     out: &Path,
+    on_step: impl FnMut(&str),
+) -> Result<Vec<MorphologyRow>, IkLearnError> {
+    morphology_with(config, model, out, TrainControl::default(), on_step)
+}
+
+/// The cells finished so far (one row each, in order: per DoF count plain, efficient,
+/// task-space, numeric) and the loss curves of Fig 3.9 / 3.10: `checkpoint/cells.bin`
+/// (postcard), committed after every cell.
+#[derive(Default, serde::Serialize, serde::Deserialize)]
+struct Progress {
+    rows: Vec<MorphologyRow>,
+    /// Loss curves per DoF count of the plain and the efficient runs.
+    curves: [Vec<(usize, Curve)>; 2],
+}
+
+impl Progress {
+    fn load(checkpoint: &Path) -> Result<Progress, IkLearnError> {
+        let dir = checkpoint_dir::resolve(checkpoint);
+        let step = checkpoint_dir::verify(&dir)?;
+        let path = dir.join("cells.bin");
+        let p: Progress = postcard::from_bytes(&checkpoint_dir::read(&path)?).map_err(|e| {
+            checkpoint_dir::CheckpointError {
+                path: path.clone(),
+                why: format!("not the cells of a morphology run ({e})"),
+            }
+        })?;
+        if p.rows.len() != step {
+            return Err(checkpoint_dir::CheckpointError {
+                path,
+                why: format!("{} cells against the manifest's {step}", p.rows.len()),
+            }
+            .into());
+        }
+        Ok(p)
+    }
+
+    fn commit(&self, checkpoint: &Path) -> Result<(), IkLearnError> {
+        checkpoint_dir::commit(checkpoint, self.rows.len(), |fresh| {
+            let bytes = postcard::to_stdvec(self).map_err(|e| checkpoint_dir::CheckpointError {
+                path: fresh.join("cells.bin"),
+                why: e.to_string(),
+            })?;
+            praxis_report::write_atomic(&fresh.join("cells.bin"), &bytes)?;
+            Ok::<(), IkLearnError>(())
+        })
+    }
+}
+
+/// [`morphology`] with a [`TrainControl`]: a checkpoint after every cell (DoF set ×
+/// method), and each supervised run checkpoints its own epochs. With `resume`, the run in
+/// `out` keeps its finished cells and datasets, continues an interrupted training from its
+/// checkpoint, and ends with the uninterrupted run's accuracy figures; once `stop` is set,
+/// the current training stops at its next epoch with a checkpoint and the benchmark returns
+/// [`IkLearnError::Interrupted`].
+pub fn morphology_with(
+    config: &MorphologyConfig,
+    model: &RobotModel,
+    out: &Path,
+    control: TrainControl<'_>,
     mut on_step: impl FnMut(&str),
 ) -> Result<Vec<MorphologyRow>, IkLearnError> {
     if config.max_dof == 0 || config.max_dof > DOF_ORDER.len() {
@@ -119,36 +180,77 @@ pub fn morphology(
             why: format!("must lie in 1..={}", DOF_ORDER.len()),
         });
     }
-    let run = RunDir::create(out)?;
+    let run = if control.resume {
+        RunDir::resume(out)?
+    } else {
+        RunDir::create(out)?
+    };
     run.write_config(config)?;
-    let mut rows = Vec::new();
-    // Loss curves per DoF count of the plain and the efficient runs (Fig 3.9 and 3.10).
-    let mut curves: [Vec<(usize, Curve)>; 2] = [Vec::new(), Vec::new()];
+    let checkpoint = run.file("checkpoint");
+    let mut progress = if control.resume {
+        Progress::load(&checkpoint)?
+    } else {
+        Progress::default()
+    };
+    let interrupted = || -> Result<Vec<MorphologyRow>, IkLearnError> {
+        RunDir::mark_interrupted(out)?;
+        Err(IkLearnError::Interrupted {
+            out: out.to_owned(),
+        })
+    };
+    // Dataset generation stops at the same flag.
+    let never = AtomicBool::new(false);
+    let stop = control.stop.unwrap_or(&never);
     for k in 1..=config.max_dof {
+        // This DoF count's cells are rows 4(k−1) … 4k−1.
+        let first_cell = 4 * (k - 1);
+        if progress.rows.len() >= first_cell + 4 {
+            continue;
+        }
         let dof: Vec<String> = DOF_ORDER[..k].iter().map(|s| s.to_string()).collect();
         let tag = format!("dof{k}");
         let seed = config.seed.wrapping_add(k as u64);
         on_step(&format!("{k} DoF: datasets"));
+        // Datasets are written whole under their final names (a temp file renamed), so one
+        // found there on resume is complete and, being seeded, the one this run makes.
         let plain_path = run.file(&format!("datasets/{tag}_plain.h5"));
-        GeneratorBuilder::new(model)
-            .dof(&dof)
-            .samples(config.samples)
-            .seed(seed)
-            .build()?
-            .run(&plain_path, |_| {})?;
+        if !plain_path.is_file() {
+            let made = GeneratorBuilder::new(model)
+                .dof(&dof)
+                .samples(config.samples)
+                .seed(seed)
+                .build()?
+                .run_until(&plain_path, |_| {}, stop);
+            if let Err(praxis_data::DataError::Interrupted { .. }) = made {
+                return interrupted();
+            }
+            made?;
+        }
         let plain = Dataset::read(&plain_path)?;
-        let energy_path = run.file(&format!("datasets/{tag}_energy.h5"));
-        GeneratorBuilder::new(model)
-            .dof(&dof)
-            .samples(config.energy_samples)
-            .chunk(64)
-            .seed(seed.wrapping_add(1000))
-            .energy(Some(EnergyConfig::default()))
-            .build()?
-            .run(&energy_path, |_| {})?;
-        let (eff, _) = efficient(&Dataset::read(&energy_path)?, config.epsilon, seed)?;
         let eff_path = run.file(&format!("datasets/{tag}_efficient.h5"));
-        eff.write(&eff_path)?;
+        if !eff_path.is_file() {
+            let energy_path = run.file(&format!("datasets/{tag}_energy.h5"));
+            if !energy_path.is_file() {
+                let made = GeneratorBuilder::new(model)
+                    .dof(&dof)
+                    .samples(config.energy_samples)
+                    .chunk(64)
+                    .seed(seed.wrapping_add(1000))
+                    .energy(Some(EnergyConfig::default()))
+                    .build()?
+                    .run_until(&energy_path, |_| {}, stop);
+                if let Err(praxis_data::DataError::Interrupted { .. }) = made {
+                    return interrupted();
+                }
+                made?;
+            }
+            let (eff, _) = efficient(&Dataset::read(&energy_path)?, config.epsilon, seed)?;
+            eff.write(&eff_path)?;
+        }
+        let eff = Dataset::read(&eff_path)?;
+        if control.stopping() {
+            return interrupted();
+        }
 
         let controller = IkController::new(model, &dof, &[1], 0)?;
         let targets = sample_targets(
@@ -161,7 +263,10 @@ pub fn morphology(
             ("efficient", &config.joint, &eff, &eff_path),
             ("task-space", &config.task, &plain, &plain_path),
         ];
-        for (method, cfg, data, path) in methods {
+        for (m, (method, cfg, data, path)) in methods.into_iter().enumerate() {
+            if progress.rows.len() > first_cell + m {
+                continue;
+            }
             on_step(&format!("{k} DoF: {method} ({} samples)", data.len()));
             // Every learner gets the same number of Adam steps as the plain one: a small
             // efficient dataset runs more epochs (at most 100×).
@@ -176,15 +281,35 @@ pub fn morphology(
                 ..cfg.clone()
             };
             let dir = run.file(&format!("{tag}_{method}"));
-            let report = supervised::train(&cfg, model, data, path, &dir, |_, _, _| {})?;
+            // A training cut short continues from its own checkpoint; one that had none
+            // yet starts again.
+            let resume_cell = checkpoint_dir::exists(&dir.join("checkpoint"));
+            if !resume_cell && praxis_report::holds_run(&dir) {
+                RunDir::remove_run(&dir)?;
+            }
+            let cell_control = TrainControl {
+                resume: resume_cell,
+                stop: control.stop,
+            };
+            let report = match supervised::train_with(
+                &cfg,
+                model,
+                data,
+                (path, &dir),
+                cell_control,
+                |_, _, _| {},
+            ) {
+                Err(IkLearnError::Interrupted { .. }) => return interrupted(),
+                r => r?,
+            };
             match method {
-                "plain" => curves[0].push((k, report.curve.clone())),
-                "efficient" => curves[1].push((k, report.curve.clone())),
+                "plain" => progress.curves[0].push((k, report.curve.clone())),
+                "efficient" => progress.curves[1].push((k, report.curve.clone())),
                 _ => {}
             }
             let trained = IkController::load(model, &dir.join("model"))?;
             let (acc, us) = supervised::evaluate_timed(&trained, &targets)?;
-            rows.push(MorphologyRow {
+            progress.rows.push(MorphologyRow {
                 dof: k,
                 method: method.into(),
                 samples: data.len(),
@@ -195,10 +320,14 @@ pub fn morphology(
                 train_seconds: report.seconds,
                 us_per_query: us,
             });
+            progress.commit(&checkpoint)?;
+            if control.stopping() {
+                return interrupted();
+            }
         }
         on_step(&format!("{k} DoF: numeric IK"));
         let n = numeric_ik(&controller, &targets, seed)?;
-        rows.push(MorphologyRow {
+        progress.rows.push(MorphologyRow {
             dof: k,
             method: "numeric".into(),
             samples: 0,
@@ -209,7 +338,9 @@ pub fn morphology(
             train_seconds: 0.0,
             us_per_query: 1e3 * n.ms_per_query,
         });
-        write_outputs(&run, &rows)?;
+        progress.commit(&checkpoint)?;
+        write_outputs(&run, &progress.rows)?;
+        let curves = &progress.curves;
         for (file, title, c) in [
             (
                 "fig3_9_plain_losses.png",
@@ -249,7 +380,7 @@ pub fn morphology(
         }
     }
     run.mark_complete()?;
-    Ok(rows)
+    Ok(progress.rows)
 }
 
 /// A run's per-epoch metrics.

@@ -25,36 +25,58 @@ pub enum IkCommand {
     Morphology(MorphologyArgs),
 }
 
-/// Arguments of `ik morphology`.
+/// Arguments of `ik morphology` (each setting defaults to `MorphologyConfig::default()`).
 #[derive(Debug, Args)]
 pub struct MorphologyArgs {
-    /// Largest DoF count (1–7).
-    #[arg(long, default_value_t = 7)]
-    pub max_dof: usize,
-    /// Draws of each plain dataset.
-    #[arg(long, default_value_t = 100_000)]
-    pub samples: u64,
-    /// Draws of each energy dataset (input of the efficient dataset).
-    #[arg(long, default_value_t = 10_000)]
-    pub energy_samples: u64,
-    /// ε of Algorithm 3.1 (m).
-    #[arg(long, default_value_t = 0.02)]
-    pub epsilon: f64,
-    /// Epochs of every training.
-    #[arg(long, default_value_t = 30)]
-    pub epochs: usize,
-    /// Held-out targets per DoF set.
-    #[arg(long, default_value_t = 500)]
-    pub eval_targets: usize,
-    /// Seed.
-    #[arg(long, default_value_t = 0)]
-    pub seed: u64,
-    /// Output folder (default runs/ik-morphology-TIMESTAMP).
+    /// Largest DoF count (1–7) [default: 7].
     #[arg(long)]
+    pub max_dof: Option<usize>,
+    /// Draws of each plain dataset [default: 100000].
+    #[arg(long)]
+    pub samples: Option<u64>,
+    /// Draws of each energy dataset (input of the efficient dataset) [default: 10000].
+    #[arg(long)]
+    pub energy_samples: Option<u64>,
+    /// ε of Algorithm 3.1 (m) [default: 0.02].
+    #[arg(long)]
+    pub epsilon: Option<f64>,
+    /// Epochs of every training [default: 30].
+    #[arg(long)]
+    pub epochs: Option<usize>,
+    /// Held-out targets per DoF set [default: 500].
+    #[arg(long)]
+    pub eval_targets: Option<usize>,
+    /// Seed [default: 0].
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Output folder (default runs/ik-morphology-TIMESTAMP).
+    #[arg(long, required_if_eq("resume", "true"))]
     pub out: Option<PathBuf>,
+    /// Continue the benchmark in `--out` with its own config.txt: finished cells and
+    /// datasets are kept, an interrupted training continues from its checkpoint.
+    #[arg(long, conflicts_with = "overwrite")]
+    pub resume: bool,
     /// Replace a run already in the run folder (by default a folder holding one is refused).
     #[arg(long)]
     pub overwrite: bool,
+}
+
+impl MorphologyArgs {
+    /// The settings flags given, by their `--name`.
+    fn given(&self) -> Vec<&'static str> {
+        [
+            ("--max-dof", self.max_dof.is_some()),
+            ("--samples", self.samples.is_some()),
+            ("--energy-samples", self.energy_samples.is_some()),
+            ("--epsilon", self.epsilon.is_some()),
+            ("--epochs", self.epochs.is_some()),
+            ("--eval-targets", self.eval_targets.is_some()),
+            ("--seed", self.seed.is_some()),
+        ]
+        .into_iter()
+        .filter_map(|(name, given)| given.then_some(name))
+        .collect()
+    }
 }
 
 /// Arguments of `ik train` (the fields of `SupervisedConfig`).
@@ -292,32 +314,58 @@ fn solve(a: SolveArgs) -> Result<()> {
 }
 
 fn morphology(a: MorphologyArgs) -> Result<()> {
-    use praxis_learn::ik::morphology::{MorphologyConfig, morphology};
-    let d = MorphologyConfig::default();
-    let out = a.out.clone().unwrap_or_else(|| {
-        PathBuf::from(format!("runs/ik-morphology-{}", praxis_report::timestamp()))
-    });
-    super::prepare_run_dir(&out, a.overwrite)?;
-    let config = MorphologyConfig {
-        max_dof: a.max_dof,
-        samples: a.samples,
-        energy_samples: a.energy_samples,
-        epsilon: a.epsilon,
-        joint: SupervisedConfig {
-            epochs: a.epochs,
-            ..d.joint
-        },
-        task: SupervisedConfig {
-            epochs: a.epochs,
-            ..d.task
-        },
-        eval_targets: a.eval_targets,
-        seed: a.seed,
+    use praxis_learn::ik::morphology::{MorphologyConfig, morphology_with};
+    let (config, out) = if a.resume {
+        let out = a.out.clone().context("--resume needs --out DIR")?;
+        let given = a.given();
+        if !given.is_empty() {
+            bail!(
+                "--resume continues the run with its own config.txt; {} cannot change on resume",
+                given.join(", ")
+            );
+        }
+        let config: MorphologyConfig =
+            praxis_report::config_codec::read_file(&out.join("config.txt"))?;
+        (config, out)
+    } else {
+        let out = a.out.clone().unwrap_or_else(|| {
+            PathBuf::from(format!("runs/ik-morphology-{}", praxis_report::timestamp()))
+        });
+        super::prepare_run_dir(&out, a.overwrite)?;
+        let d = MorphologyConfig::default();
+        let epochs = a.epochs.unwrap_or(d.joint.epochs);
+        let config = MorphologyConfig {
+            max_dof: a.max_dof.unwrap_or(d.max_dof),
+            samples: a.samples.unwrap_or(d.samples),
+            energy_samples: a.energy_samples.unwrap_or(d.energy_samples),
+            epsilon: a.epsilon.unwrap_or(d.epsilon),
+            joint: SupervisedConfig { epochs, ..d.joint },
+            task: SupervisedConfig { epochs, ..d.task },
+            eval_targets: a.eval_targets.unwrap_or(d.eval_targets),
+            seed: a.seed.unwrap_or(d.seed),
+        };
+        (config, out)
     };
+    super::watch_run(&out, None);
     let model = praxis_robot::bundled::panda();
     let bar = super::spinner();
-    let rows = morphology(&config, &model, &out, |m| bar.set_message(m.to_owned()))?;
+    super::INTERRUPTIBLE.store(true, std::sync::atomic::Ordering::SeqCst);
+    let control = praxis_learn::TrainControl {
+        resume: a.resume,
+        stop: Some(&super::STOP),
+    };
+    let result = morphology_with(&config, &model, &out, control, |m| {
+        bar.set_message(m.to_owned())
+    });
+    super::INTERRUPTIBLE.store(false, std::sync::atomic::Ordering::SeqCst);
     bar.finish_and_clear();
+    if let Err(praxis_learn::ik::IkLearnError::Interrupted { out }) = &result {
+        eprintln!(
+            "interrupted: checkpoint saved; continue with `praxis ik morphology --resume --out {}`",
+            out.display()
+        );
+    }
+    let rows = result?;
     let mut o = std::io::stdout().lock();
     write!(o, "{}", praxis_learn::ik::morphology::markdown_table(&rows))?;
     writeln!(o, "report: {}", out.join("summary.md").display())?;
