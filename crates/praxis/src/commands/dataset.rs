@@ -142,8 +142,23 @@ fn efficient_cmd(a: EfficientArgs) -> Result<()> {
     if data.energy.is_none() {
         return Err(praxis_data::DataError::NoEnergy { path: a.input }.into());
     }
+    // Ctrl-C stops before the output is written (the selection is deterministic: a rerun
+    // makes the same file); once writing began, it completes, so neither a partial file
+    // nor a file under the final name is left half-written.
+    use std::sync::atomic::Ordering;
+    super::INTERRUPTIBLE.store(true, Ordering::SeqCst);
     let (out, report) = efficient(&data, a.epsilon, a.seed)?;
+    if super::STOP.load(Ordering::SeqCst) {
+        return Err(praxis_data::DataError::Interrupted { path: a.out }.into());
+    }
     out.write(&a.out)?;
+    super::INTERRUPTIBLE.store(false, Ordering::SeqCst);
+    if super::STOP.load(Ordering::SeqCst) {
+        eprintln!(
+            "interrupted while writing: {} was completed first",
+            a.out.display()
+        );
+    }
     writeln!(
         std::io::stdout().lock(),
         "kept {} of {} samples ({:.2} %, ε = {} m, largest cluster {}) in {:.3} s\nwrote {}",
