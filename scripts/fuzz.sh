@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Coverage-guided fuzzing (cargo fuzz / libFuzzer, on the stable toolchain: no sanitizer)
 # of every parser of user input: urdf, config (TOML run configs and env key=value pairs),
-# hdf5 (the dataset reader), csv (run records, pitch targets), weights (safetensors model
+# hdf5 (the dataset reader), csv (run records, pitch targets, the number tables of
+# `robot fk --input` and `env replay --actions`), weights (safetensors model
 # folders). Seeds: fuzz/seeds/<target>/ (valid files and known-bad cases; urdf also takes
 # the URDF test corpus and the bundled robots); new inputs go to fuzz/corpus/<target>/,
 # crashes to fuzz/artifacts/<target>/. Each finding gets a regression test in the crate

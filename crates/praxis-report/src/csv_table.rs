@@ -180,3 +180,100 @@ fn read_records_with<T: DeserializeOwned>(
     }
     Ok(rows)
 }
+
+/// One row of a table of numbers ([`read_number_rows`]), with its line in the file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NumberRow {
+    /// The row's line (1-based).
+    pub line: usize,
+    /// Its values, one per column.
+    pub values: Vec<f64>,
+}
+
+/// Read a table of numbers a person wrote (joint vectors, actions, targets): one
+/// comma-separated row per line, blank lines and lines starting with `#` skipped.
+///
+/// The header rule: the first row is a header when one of its cells is not a number, or
+/// when `is_header(cells)` says so (a row of the columns' names, say), so a file without a
+/// header loses no row. Every other row must hold one finite number per name in `columns`
+/// (the names appear in the messages). Refused, naming the file and the line: a row of
+/// another width, a cell that is not a finite number, rows separated by `;` or tabs, and a
+/// table without rows.
+pub fn read_number_rows(
+    path: &Path,
+    columns: &[String],
+    is_header: impl Fn(&[&str]) -> bool,
+) -> Result<Vec<NumberRow>, ReportError> {
+    let bad = |line: Option<usize>, why: String| ReportError::BadCsv {
+        path: path.to_owned(),
+        line: line.map(|l| l as u64),
+        why,
+    };
+    let bytes = std::fs::read(path).map_err(|e| ReportError::Io {
+        path: path.to_owned(),
+        source: e,
+    })?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let line = 1 + e.as_bytes()[..e.utf8_error().valid_up_to()]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count();
+        bad(Some(line), "not UTF-8 text".into())
+    })?;
+    let mut rows = Vec::new();
+    let mut first = true;
+    for (n, raw) in text.lines().enumerate() {
+        let line = n + 1;
+        let row = raw.trim();
+        if row.is_empty() || row.starts_with('#') {
+            continue;
+        }
+        if !row.contains(',') && (row.contains(';') || row.contains('\t')) && columns.len() > 1
+        {
+            return Err(bad(
+                Some(line),
+                "rows are comma-separated; this one uses ';' or tabs".into(),
+            ));
+        }
+        let cells: Vec<&str> = row.split(',').map(str::trim).collect();
+        if std::mem::take(&mut first)
+            && (cells.iter().any(|c| c.parse::<f64>().is_err()) || is_header(&cells))
+        {
+            continue;
+        }
+        if cells.len() != columns.len() {
+            return Err(bad(
+                Some(line),
+                format!(
+                    "expected {} values ({}), got {}",
+                    columns.len(),
+                    columns.join(", "),
+                    cells.len()
+                ),
+            ));
+        }
+        let values = cells
+            .iter()
+            .zip(columns)
+            .enumerate()
+            .map(|(k, (c, name))| match c.parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                _ => Err(bad(
+                    Some(line),
+                    format!("value {} ({name}): '{c}' is not a finite number", k + 1),
+                )),
+            })
+            .collect::<Result<Vec<f64>, ReportError>>()?;
+        rows.push(NumberRow { line, values });
+    }
+    if rows.is_empty() {
+        return Err(bad(
+            None,
+            format!(
+                "no rows of {} (only a header, or empty)",
+                columns.join(", ")
+            ),
+        ));
+    }
+    Ok(rows)
+}

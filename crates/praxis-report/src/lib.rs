@@ -13,7 +13,8 @@
 use std::path::{Path, PathBuf};
 
 pub use self::csv_table::{
-    append_records, header_of, read_records, read_records_torn_tail, write_records,
+    NumberRow, append_records, header_of, read_number_rows, read_records, read_records_torn_tail,
+    write_records,
 };
 pub use self::plot::{
     BoxGroup, ErrorSeries, HitMap, HitMark, Series, box_plot, error_bar_plot, hit_map, line_plot,

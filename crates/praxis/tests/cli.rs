@@ -121,7 +121,7 @@ fn robot_fk_batch_reports_file_and_line_of_a_bad_row() {
     assert_eq!(o.status.code(), Some(2));
     let err = stderr(&o);
     assert!(err.contains("bad.csv:2"), "{err}");
-    assert!(err.contains("'abc' is not a number"), "{err}");
+    assert!(err.contains("'abc' is not a finite number"), "{err}");
     assert!(err.contains("panda_joint4"), "{err}");
 }
 
@@ -944,7 +944,7 @@ fn papercuts_negative_exponents_robot_flag_lists_and_csv_headers() {
         csv.to_str().unwrap(),
     ]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("no joint rows"), "{}", stderr(&o));
+    assert!(stderr(&o).contains("no rows of"), "{}", stderr(&o));
     let o = praxis(&["ik", "solve", "--model", "/nonexistent"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
 }

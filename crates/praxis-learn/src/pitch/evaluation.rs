@@ -147,48 +147,18 @@ pub fn random_targets(n: usize, seed: u64) -> Vec<[f64; 2]> {
 
 /// Read `x,y` targets (square coordinates) from a CSV with a header row.
 pub fn read_targets(path: &Path) -> Result<Vec<[f64; 2]>, PitchError> {
-    let text = std::fs::read_to_string(path).map_err(|e| PitchError::BadTargets {
-        path: path.to_owned(),
-        line: 0,
-        why: e.to_string(),
-    })?;
-    let mut out = Vec::new();
-    let mut first = true;
-    for (i, line) in text.lines().enumerate() {
-        let line = line.trim();
-        if line.is_empty() {
-            continue;
-        }
-        // The header rule: the first row is a header when one of its cells is not a
-        // number (so a file without a header loses no target).
-        if std::mem::take(&mut first) && line.split(',').any(|c| c.trim().parse::<f64>().is_err()) {
-            continue;
-        }
-        let bad = |why: String| PitchError::BadTargets {
-            path: path.to_owned(),
-            line: i + 1,
+    let columns = ["x".to_string(), "y".to_string()];
+    let rows = praxis_report::read_number_rows(path, &columns, |_| false).map_err(|e| match e {
+        praxis_report::ReportError::BadCsv { path, line, why } => PitchError::BadTargets {
+            path,
+            line: line.unwrap_or(0) as usize,
             why,
-        };
-        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
-        if cells.len() != 2 {
-            return Err(bad(format!("expected 'x,y', got '{line}'")));
-        }
-        let mut xy = [0.0; 2];
-        for k in 0..2 {
-            xy[k] = cells[k]
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| bad(format!("'{}' is not a finite number", cells[k])))?;
-        }
-        out.push(xy);
-    }
-    if out.is_empty() {
-        return Err(PitchError::BadTargets {
+        },
+        e => PitchError::BadTargets {
             path: path.to_owned(),
             line: 0,
-            why: "no targets (a header row, then one 'x,y' per line)".into(),
-        });
-    }
-    Ok(out)
+            why: e.to_string(),
+        },
+    })?;
+    Ok(rows.iter().map(|r| [r.values[0], r.values[1]]).collect())
 }

@@ -109,43 +109,12 @@ pub fn run(cmd: EnvCommand) -> Result<()> {
     }
 }
 
-/// Read a CSV of numbers: one row of `width` values per line, an optional header row.
+/// Read the actions of a replay: one row of `width` values (`act_0`, …) per line, by the
+/// header rule of [`praxis_report::read_number_rows`].
 fn read_actions(path: &std::path::Path, width: usize) -> Result<Vec<Vec<f64>>> {
-    let mut reader = csv::ReaderBuilder::new()
-        .has_headers(false)
-        .trim(csv::Trim::All)
-        .from_path(path)
-        .with_context(|| format!("cannot read {}", path.display()))?;
-    let mut rows = Vec::new();
-    for (n, record) in reader.records().enumerate() {
-        let record = record.with_context(|| format!("{}", path.display()))?;
-        let line = record.position().map_or(n + 1, |p| p.line() as usize);
-        let at = || format!("{}:{line}", path.display());
-        if n == 0 && record.iter().any(|f| f.parse::<f64>().is_err()) {
-            continue; // header row
-        }
-        if record.len() != width {
-            bail!(
-                "{}: {} values, the action space has {width}",
-                at(),
-                record.len()
-            );
-        }
-        let row = record
-            .iter()
-            .enumerate()
-            .map(|(k, f)| match f.parse::<f64>() {
-                Ok(v) if v.is_finite() => Ok(v),
-                _ => Err(anyhow::anyhow!(
-                    "{}: value {} ('{f}') is not a finite number",
-                    at(),
-                    k + 1
-                )),
-            })
-            .collect::<Result<Vec<_>>>()?;
-        rows.push(row);
-    }
-    Ok(rows)
+    let columns: Vec<String> = (0..width).map(|k| format!("act_{k}")).collect();
+    let rows = praxis_report::read_number_rows(path, &columns, |_| false)?;
+    Ok(rows.into_iter().map(|r| r.values).collect())
 }
 
 fn replay(a: &ReplayArgs) -> Result<()> {

@@ -361,49 +361,25 @@ fn fk(a: &FkArgs) -> Result<()> {
         }
         Some(path) => {
             let mask = dof_mask(&model, &a.joints.dof)?;
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("cannot read {}", path.display()))?;
-            let mut full = vec![0.0; model.dof()];
-            let mut rows = 0usize;
-            let mut header_seen = false;
-            for (n, line) in text.lines().enumerate() {
-                let line = line.trim();
-                if line.is_empty() || line.starts_with('#') {
-                    continue;
-                }
-                if !line.contains(',') && (line.contains(';') || line.contains('\t')) {
-                    bail!(
-                        "{}:{}: rows are comma-separated; this one uses ';' or tabs",
-                        path.display(),
-                        n + 1
-                    );
-                }
-                // The header rule: the first row is a header when a cell is not a number,
-                // or when its cells are the enabled joints' names or aliases.
-                let cells: Vec<&str> = line.split(',').map(str::trim).collect();
-                let names_joints = cells.len() == mask.count()
+            // The enabled joints' names are the columns; a first row of their names or
+            // aliases is a header too.
+            let names: Vec<String> = mask
+                .indices()
+                .iter()
+                .map(|&i| model.actuated_joint(i).name.clone())
+                .collect();
+            let names_joints = |cells: &[&str]| {
+                cells.len() == mask.count()
                     && cells.iter().zip(mask.indices()).all(|(c, &i)| {
                         let j = model.actuated_joint(i);
                         *c == j.name || j.alias.as_deref() == Some(*c)
-                    });
-                if rows == 0
-                    && !header_seen
-                    && (cells.iter().any(|c| c.parse::<f64>().is_err()) || names_joints)
-                {
-                    header_seen = true;
-                    continue;
-                }
-                rows += 1;
-                let reduced = parse_row(&model, &mask, line)
-                    .with_context(|| format!("{}:{}", path.display(), n + 1))?;
-                mask.expand(&reduced, model.rest_pose(), &mut full)?;
+                    })
+            };
+            let rows = praxis_report::read_number_rows(path, &names, names_joints)?;
+            let mut full = vec![0.0; model.dof()];
+            for row in rows {
+                mask.expand(&row.values, model.rest_pose(), &mut full)?;
                 emit(&full, &mut out)?;
-            }
-            if rows == 0 {
-                bail!(
-                    "{}: no joint rows (only a header, or empty)",
-                    path.display()
-                );
             }
         }
     }
