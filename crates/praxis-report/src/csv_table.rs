@@ -228,8 +228,7 @@ pub fn read_number_rows(
         if row.is_empty() || row.starts_with('#') {
             continue;
         }
-        if !row.contains(',') && (row.contains(';') || row.contains('\t')) && columns.len() > 1
-        {
+        if !row.contains(',') && (row.contains(';') || row.contains('\t')) && columns.len() > 1 {
             return Err(bad(
                 Some(line),
                 "rows are comma-separated; this one uses ';' or tabs".into(),

@@ -1417,6 +1417,20 @@ fn resumes_after_ctrl_c(
     refused_flag: &[&str],
     same: &[&str],
 ) {
+    resumes_after_signal("-INT", name, args, wait_for, resume, refused_flag, same);
+}
+
+/// [`resumes_after_ctrl_c`] with another signal: after SIGKILL the folder still says
+/// `running` (nothing could mark it) and the resume starts from the last checkpoint.
+fn resumes_after_signal(
+    signal: &str,
+    name: &str,
+    args: &[&str],
+    wait_for: &str,
+    resume: &[&str],
+    refused_flag: &[&str],
+    same: &[&str],
+) {
     let dir = scratch_dir(name);
     let train = |out: &std::path::Path| {
         let mut c = Command::new(env!("CARGO_BIN_EXE_praxis"));
@@ -1439,19 +1453,24 @@ fn resumes_after_ctrl_c(
     }
     assert!(marker.exists(), "{name}: {wait_for} was written");
     Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
+        .args([signal, &child.id().to_string()])
         .status()
         .unwrap();
     let o = child.wait_with_output().unwrap();
-    assert_eq!(o.status.code(), Some(130), "{name}: {}", stderr(&o));
-    let command = format!("{} --out", resume.join(" "));
-    assert!(
-        stderr(&o).contains(&format!("praxis {command}")),
-        "{name}: {}",
-        stderr(&o)
-    );
     let status = || std::fs::read_to_string(out.join("status.txt")).unwrap();
-    assert_eq!(status().trim(), "interrupted", "{name}");
+    if signal == "-KILL" {
+        assert_eq!(o.status.code(), None, "{name}: killed");
+        assert_eq!(status().trim(), "running", "{name}");
+    } else {
+        assert_eq!(o.status.code(), Some(130), "{name}: {}", stderr(&o));
+        let command = format!("{} --out", resume.join(" "));
+        assert!(
+            stderr(&o).contains(&format!("praxis {command}")),
+            "{name}: {}",
+            stderr(&o)
+        );
+        assert_eq!(status().trim(), "interrupted", "{name}");
+    }
     let out_s = out.to_str().unwrap();
     let with = |extra: &[&str]| {
         let mut a: Vec<&str> = resume.to_vec();
@@ -1555,8 +1574,20 @@ fn issue_17_pitch_train_resumes_after_ctrl_c_to_the_uninterrupted_result() {
 /// resume command printed) and `--resume` ends with the uninterrupted run's networks.
 #[test]
 fn issue_17_ik_morphology_resumes_after_ctrl_c_to_the_uninterrupted_result() {
-    resumes_after_ctrl_c(
-        "morphology-resume",
+    morphology_resumes_after("-INT");
+}
+
+/// Issue 17: after SIGKILL in the middle of a cell, `ik morphology --resume` continues it
+/// (from its training's checkpoint, or from its start) to the same networks.
+#[test]
+fn issue_17_ik_morphology_resumes_after_sigkill_to_the_uninterrupted_result() {
+    morphology_resumes_after("-KILL");
+}
+
+fn morphology_resumes_after(signal: &str) {
+    resumes_after_signal(
+        signal,
+        &format!("morphology-resume{signal}"),
         &[
             "ik",
             "morphology",
@@ -1586,8 +1617,20 @@ fn issue_17_ik_morphology_resumes_after_ctrl_c_to_the_uninterrupted_result() {
 /// `--resume` ends with the uninterrupted run's network and learning curve.
 #[test]
 fn issue_17_blackbox_train_resumes_after_ctrl_c_to_the_uninterrupted_result() {
-    resumes_after_ctrl_c(
-        "blackbox-resume",
+    blackbox_resumes_after("-INT");
+}
+
+/// Issue 17: after SIGKILL `blackbox train --resume` continues from the last periodic
+/// checkpoint to the same result.
+#[test]
+fn issue_17_blackbox_train_resumes_after_sigkill_to_the_uninterrupted_result() {
+    blackbox_resumes_after("-KILL");
+}
+
+fn blackbox_resumes_after(signal: &str) {
+    resumes_after_signal(
+        signal,
+        &format!("blackbox-resume{signal}"),
         &[
             "blackbox",
             "train",
