@@ -21,6 +21,7 @@
 
 pub mod blackbox;
 pub mod checkpoint_dir;
+pub mod cognition;
 pub mod dbn;
 pub mod ik;
 pub mod pitch;

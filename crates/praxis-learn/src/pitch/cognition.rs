@@ -1,12 +1,16 @@
-//! The cognition learning loop (Fig 1, Fig 2): System 1 proposes, System 2 corrects and
+//! The pitching game's cognition learning (Fig 1, Fig 2) on the shared loop of
+//! [`crate::cognition`]: System 1 (the DBN) proposes, System 2 (the PSO) corrects and
 //! teaches.
 
-use praxis_env::tasks::pitch::{PitchWorld, TargetSquare, fitness, in_centre_column, waist_agrees};
+use praxis_env::tasks::pitch::{
+    PitchOutcome, PitchWorld, TargetSquare, in_centre_column, waist_agrees,
+};
 
+use super::system2::{PitchAttempts, system2_config};
 use super::{
     Experience, NetworkKind, PitchConfig, PitchError, PitchRecord, Stage, System1, System2Episode,
-    accepted, remember, system2,
 };
+use crate::cognition::{Attempt, Attempts, CognitionTask, Who, learn};
 
 /// What training did.
 #[derive(Debug, Clone)]
@@ -39,98 +43,112 @@ pub fn train(
     progress: &mut dyn FnMut(u64),
 ) -> Result<Training, PitchError> {
     cfg.validate()?;
-    let targets: Vec<(u8, [f64; 2])> = cfg
+    let boards: Vec<(u8, [f64; 2])> = cfg
         .training_targets
         .iter()
         .filter_map(|&b| TargetSquare::board_center(b).map(|c| (b, c)))
         .collect();
+    let targets: Vec<[f64; 2]> = boards.iter().map(|b| b.1).collect();
     let start = world.pitches();
-    let mut s1 = System1::untrained(cfg, cfg.seed);
     let mut data = Vec::new();
     let mut log = Vec::new();
-    let mut episodes = Vec::new();
-    let mut done = vec![false; targets.len()];
-    let mut failures = vec![0u32; targets.len()];
-    let mut rounds = 0;
-    let mut retrains = 0u64;
-    while rounds < cfg.max_rounds && done.iter().any(|d| !d) {
-        rounds += 1;
-        for (i, &(board, target)) in targets.iter().enumerate() {
-            if done[i] {
-                continue;
-            }
-            let x = s1.predict(target);
-            let o = world.pitch_normalized(&x)?;
-            let d = o.distance_to(target);
-            let ok = accepted(cfg, target, d, o.on_square, o.waist_angle);
-            log.push(PitchRecord::new(
-                world.pitches(),
-                Stage::System1,
-                target,
-                x,
-                &o,
-                fitness(d, o.waist_angle),
-                ok,
-            ));
-            progress(world.pitches() - start);
-            if ok {
-                remember(
-                    &mut data,
-                    Experience {
-                        landed: o.square,
-                        params: x,
-                    },
-                    cfg.accept_distance,
-                );
-                done[i] = true;
-                continue;
-            }
-            let seed = cfg.seed ^ (0x5EED_0000 + episodes.len() as u64);
-            // After each failed episode for a side target whose waist System 1 does not yet
-            // turn toward it, System 2 starts from a wider vicinity of System 1's waist
-            // angle (see `PitchConfig::waist_spread_growth`).
-            let mut spread = [cfg.spread; 4];
-            let turned = !in_centre_column(target[0])
-                && waist_agrees(target[0], o.waist_angle)
-                && o.waist_angle.abs() >= 1f64.to_radians();
-            if !turned {
-                spread[1] =
-                    (cfg.spread * cfg.waist_spread_growth.powi(failures[i] as i32)).min(0.5);
-            }
-            let ep = system2(
-                cfg,
-                spread,
-                world,
-                target,
-                x,
-                seed,
-                Stage::System2,
-                &mut data,
-                &mut log,
-            )?;
-            if ep.solution.is_none() {
-                failures[i] += 1;
-            }
-            episodes.push((board, ep));
-            retrains += 1;
-            s1 = System1::fit(
-                cfg,
-                NetworkKind::Dbn,
-                &data,
-                cfg.finetune_epochs,
-                cfg.seed.wrapping_add(retrains),
-            )
-            .0;
-            progress(world.pitches() - start);
-        }
-    }
+    let mut task = PitchTask {
+        s1: System1::untrained(cfg, cfg.seed),
+        start,
+        attempts: PitchAttempts {
+            cfg,
+            world,
+            data: &mut data,
+            log: &mut log,
+            system2_stage: Stage::System2,
+        },
+    };
+    let learned = learn(
+        &mut task,
+        &targets,
+        &system2_config(cfg),
+        cfg.max_rounds,
+        cfg.seed,
+        progress,
+    )?;
+    let s1 = task.s1;
+    let pitches = world.pitches() - start;
     Ok(Training {
         system1: s1,
         data,
         log,
-        episodes,
-        pitches: world.pitches() - start,
-        rounds,
-        completed: done.iter().all(|d| *d),
+        episodes: learned
+            .episodes
+            .into_iter()
+            .map(|(i, ep)| (boards[i].0, System2Episode::of(boards[i].1, ep)))
+            .collect(),
+        pitches,
+        rounds: learned.rounds,
+        completed: learned.completed,
     })
+}
+
+/// The pitching game as a cognition learning task: System 1 the DBN over motor
+/// parameters, attempts pitches in the world.
+struct PitchTask<'a> {
+    s1: System1,
+    start: u64,
+    attempts: PitchAttempts<'a>,
+}
+
+impl Attempts for PitchTask<'_> {
+    type Target = [f64; 2];
+    type Outcome = PitchOutcome;
+    type Error = PitchError;
+
+    fn attempt(
+        &mut self,
+        target: [f64; 2],
+        x: &[f64],
+        who: Who,
+    ) -> Result<(Attempt, PitchOutcome), PitchError> {
+        self.attempts.attempt(target, x, who)
+    }
+
+    fn remember(&mut self, x: &[f64], outcome: &PitchOutcome) {
+        self.attempts.remember(x, outcome);
+    }
+}
+
+impl CognitionTask for PitchTask<'_> {
+    fn propose(&mut self, target: [f64; 2]) -> Vec<f64> {
+        self.s1.predict(target).to_vec()
+    }
+
+    /// After each failed episode for a side target whose waist System 1 does not yet turn
+    /// toward it, System 2 starts from a wider vicinity of System 1's waist angle (see
+    /// `PitchConfig::waist_spread_growth`).
+    fn spread(&self, _: usize, target: [f64; 2], o: &PitchOutcome, failures: u32) -> Vec<f64> {
+        let cfg = self.attempts.cfg;
+        let mut spread = vec![cfg.spread; 4];
+        let turned = !in_centre_column(target[0])
+            && waist_agrees(target[0], o.waist_angle)
+            && o.waist_angle.abs() >= 1f64.to_radians();
+        if !turned {
+            spread[1] = (cfg.spread * cfg.waist_spread_growth.powi(failures as i32)).min(0.5);
+        }
+        spread
+    }
+
+    fn retrain(&mut self, retrains: u64) -> Result<(), PitchError> {
+        let cfg = self.attempts.cfg;
+        self.s1 = System1::fit(
+            cfg,
+            NetworkKind::Dbn,
+            self.attempts.data,
+            cfg.finetune_epochs,
+            cfg.seed.wrapping_add(retrains),
+        )
+        .0;
+        Ok(())
+    }
+
+    fn attempts(&self) -> u64 {
+        self.attempts.world.pitches() - self.start
+    }
 }

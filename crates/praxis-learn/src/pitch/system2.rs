@@ -1,8 +1,9 @@
 //! System 2: the inertia-weight PSO that takes over from System 1 for one target (§III.E,
 //! Fig 7). Every particle evaluation is a pitch.
 
-use praxis_env::tasks::pitch::{PitchWorld, fitness};
-use praxis_optim::{Bounds, Optimizer, Pso, PsoConfig};
+use praxis_env::tasks::pitch::{PitchOutcome, PitchWorld, fitness};
+
+use crate::cognition::{Attempt, Attempts, Episode, System2Config, Who, system2_episode};
 
 use super::{Experience, PitchConfig, PitchError, PitchRecord, Stage};
 
@@ -44,11 +45,103 @@ pub fn remember(data: &mut Vec<Experience>, e: Experience, accept_distance: f64)
     data.push(e);
 }
 
+/// The pitching world as cognition learning's [`Attempts`]: every attempt is a pitch,
+/// scored by Eq 9 and [`accepted`], and logged; an accepted one is remembered with its
+/// landing point.
+pub(super) struct PitchAttempts<'a> {
+    pub(super) cfg: &'a PitchConfig,
+    pub(super) world: &'a mut PitchWorld,
+    pub(super) data: &'a mut Vec<Experience>,
+    pub(super) log: &'a mut Vec<PitchRecord>,
+    /// The stage System 2's pitches are logged under.
+    pub(super) system2_stage: Stage,
+}
+
+impl Attempts for PitchAttempts<'_> {
+    type Target = [f64; 2];
+    type Outcome = PitchOutcome;
+    type Error = PitchError;
+
+    fn attempt(
+        &mut self,
+        target: [f64; 2],
+        x: &[f64],
+        who: Who,
+    ) -> Result<(Attempt, PitchOutcome), PitchError> {
+        let p: [f64; 4] = std::array::from_fn(|i| x[i]);
+        let o = self.world.pitch_normalized(&p)?;
+        let d = o.distance_to(target);
+        let f = fitness(d, o.waist_angle);
+        let ok = accepted(self.cfg, target, d, o.on_square, o.waist_angle);
+        let stage = match who {
+            Who::System1 => Stage::System1,
+            Who::System2 => self.system2_stage,
+        };
+        self.log.push(PitchRecord::new(
+            self.world.pitches(),
+            stage,
+            target,
+            p,
+            &o,
+            f,
+            ok,
+        ));
+        Ok((
+            Attempt {
+                fitness: f,
+                accepted: ok,
+            },
+            o,
+        ))
+    }
+
+    fn remember(&mut self, x: &[f64], o: &PitchOutcome) {
+        remember(
+            self.data,
+            Experience {
+                landed: o.square,
+                params: std::array::from_fn(|i| x[i]),
+            },
+            self.cfg.accept_distance,
+        );
+    }
+}
+
+/// System 2's settings from the pitching config.
+pub(super) fn system2_config(cfg: &PitchConfig) -> System2Config {
+    System2Config {
+        particles: cfg.particles,
+        c1: cfg.c1,
+        c2: cfg.c2,
+        inertia: cfg.inertia,
+        inertia_decay: cfg.inertia_decay,
+        max_velocity: cfg.max_velocity,
+        iterations: cfg.pso_iterations,
+        stall: cfg.pso_stall,
+    }
+}
+
+impl System2Episode {
+    /// A generic episode for `target` in the pitching record's terms.
+    pub(super) fn of(target: [f64; 2], ep: Episode) -> System2Episode {
+        let arr = |v: &[f64]| -> [f64; 4] { std::array::from_fn(|i| v[i]) };
+        System2Episode {
+            target,
+            best_fitness: ep.best_fitness,
+            mean_fitness: ep.mean_fitness,
+            solution: ep.solution.as_deref().map(arr),
+            best: arr(&ep.best),
+            pitches: ep.attempts,
+        }
+    }
+}
+
 /// Run System 2 from System 1's output `start`, its swarm drawn uniformly within
-/// `start ± spread` (per motor parameter, in [0, 1] units). The episode's solution (its first accepted
-/// pitch: accurate and reasonable) joins `data` with its landing point (see [`remember`]); every pitch is logged
-/// in `log`. Stops at an accepted pitch, when the best fitness has not improved for
-/// `pso_stall` iterations, or after `pso_iterations`.
+/// `start ± spread` (per motor parameter, in [0, 1] units), through the shared
+/// [`system2_episode`]. The episode's solution (its first accepted pitch: accurate and
+/// reasonable) joins `data` with its landing point (see [`remember`]); every pitch is
+/// logged in `log` under `stage`. Stops at an accepted pitch, when the best fitness has not
+/// improved for `pso_stall` iterations, or after `pso_iterations`.
 #[allow(clippy::too_many_arguments)]
 pub fn system2(
     cfg: &PitchConfig,
@@ -61,82 +154,20 @@ pub fn system2(
     data: &mut Vec<Experience>,
     log: &mut Vec<PitchRecord>,
 ) -> Result<System2Episode, PitchError> {
-    let bounds = Bounds::uniform(4, 0.0, 1.0)?;
-    let mut pso = Pso::new(
-        bounds,
-        PsoConfig {
-            particles: cfg.particles,
-            c1: cfg.c1,
-            c2: cfg.c2,
-            inertia: cfg.inertia,
-            inertia_decay: cfg.inertia_decay,
-            max_velocity: cfg.max_velocity,
-            start: Some((start.to_vec(), spread.to_vec())),
-            seed,
-        },
-    )?;
-    let before = world.pitches();
-    let mut ep = System2Episode {
-        target,
-        best_fitness: Vec::new(),
-        mean_fitness: Vec::new(),
-        solution: None,
-        best: start,
-        pitches: 0,
+    let mut attempts = PitchAttempts {
+        cfg,
+        world,
+        data,
+        log,
+        system2_stage: stage,
     };
-    let mut best_f = f64::NEG_INFINITY;
-    let mut stall = 0;
-    for _ in 0..cfg.pso_iterations {
-        let xs = pso.ask();
-        let mut costs = Vec::with_capacity(xs.len());
-        let mut sum = 0.0;
-        for x in &xs {
-            let p: [f64; 4] = std::array::from_fn(|i| x[i]);
-            let o = world.pitch_normalized(&p)?;
-            let d = o.distance_to(target);
-            let f = fitness(d, o.waist_angle);
-            let ok = accepted(cfg, target, d, o.on_square, o.waist_angle);
-            if ok && ep.solution.is_none() {
-                remember(
-                    data,
-                    Experience {
-                        landed: o.square,
-                        params: p,
-                    },
-                    cfg.accept_distance,
-                );
-            }
-            log.push(PitchRecord::new(
-                world.pitches(),
-                stage,
-                target,
-                p,
-                &o,
-                f,
-                ok,
-            ));
-            if ok && ep.solution.is_none() {
-                ep.solution = Some(p);
-            }
-            if f > best_f + 1e-9 {
-                best_f = f;
-                ep.best = p;
-                stall = 0;
-            }
-            sum += f;
-            costs.push(-f);
-        }
-        pso.tell(&costs)?;
-        ep.best_fitness.push(best_f);
-        ep.mean_fitness.push(sum / xs.len() as f64);
-        if ep.solution.is_some() {
-            break;
-        }
-        stall += 1;
-        if stall > cfg.pso_stall {
-            break;
-        }
-    }
-    ep.pitches = world.pitches() - before;
-    Ok(ep)
+    let ep = system2_episode(
+        &mut attempts,
+        &system2_config(cfg),
+        target,
+        &start,
+        &spread,
+        seed,
+    )?;
+    Ok(System2Episode::of(target, ep))
 }
