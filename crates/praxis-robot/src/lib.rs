@@ -24,7 +24,7 @@
 //! ```
 #![warn(missing_docs)]
 
-pub use self::collision::{CollisionChecker, CollisionReport, Contact};
+pub use self::collision::{CollisionChecker, CollisionReport, CollisionScratch, Contact};
 pub use self::damped_pose_ik::DampedPoseIk;
 pub use self::dof_mask::DofMask;
 pub use self::dynamics_workspace::DynamicsWorkspace;

@@ -10,6 +10,9 @@
 //!   95th percentile, MSE of Eq 3.1, crash rate); [`numeric_ik`] scores the numeric IK
 //!   solver on the same targets.
 //!
+//! - [`cognition`]: seed 000's cognition learning on the arm (System 1 this network,
+//!   System 2 the PSO over the joints, every reach counted).
+//!
 //! The black-box learner ([`crate::blackbox`]) trains the same controller.
 
 pub use self::accuracy::{Accuracy, PoseErrors, evaluate};
@@ -18,6 +21,7 @@ pub use self::numeric::{NumericIkReport, numeric_ik};
 pub use self::targets::{TargetStream, sample_targets};
 
 mod accuracy;
+pub mod cognition;
 mod controller;
 pub mod morphology;
 mod numeric;

@@ -43,6 +43,12 @@ impl TargetStream {
 
     /// The next `n` targets.
     pub fn take(&mut self, n: usize) -> Result<Vec<[f64; 3]>, IkLearnError> {
+        Ok(self.take_reached(n)?.into_iter().map(|(t, _)| t).collect())
+    }
+
+    /// The next `n` targets with the full joint vectors that reach them (a random
+    /// reachable dataset).
+    pub fn take_reached(&mut self, n: usize) -> Result<Vec<([f64; 3], Vec<f64>)>, IkLearnError> {
         let mut out = Vec::with_capacity(n);
         for _ in 0..n {
             let rng = &mut self.rng;
@@ -50,7 +56,7 @@ impl TargetStream {
                 .sampler
                 .sample(&mut |lo, hi| rng.random_range(lo..hi))?
             {
-                Some((t, _)) => out.push([t.x, t.y, t.z]),
+                Some((t, q)) => out.push(([t.x, t.y, t.z], q)),
                 None => {
                     return Err(IkLearnError::NoTargets {
                         dof: self.dof.clone(),

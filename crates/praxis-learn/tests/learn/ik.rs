@@ -579,3 +579,73 @@ fn an_interrupted_supervised_run_resumes_to_the_uninterrupted_result() {
         "complete"
     );
 }
+
+/// Issue 16: cognition learning on the arm with a tiny budget: System 1 alone ends up
+/// reaching every training target (the loop's goal), beats the untrained network on
+/// held-out targets by far, every reach is counted, and the run folder has every file.
+#[test]
+fn cognition_learning_on_the_arm_reaches_its_training_targets() {
+    use praxis_learn::ik::cognition::{CognitionPoint, ReachCognitionConfig, train};
+    let dir = scratch("cognition");
+    let config = ReachCognitionConfig {
+        targets: 12,
+        eval_targets: 100,
+        accept_distance: 0.02,
+        hidden: vec![32, 32],
+        retrain_epochs: 60,
+        final_epochs: 200,
+        seed: 3,
+        ..ReachCognitionConfig::default()
+    };
+    let mut last = 0;
+    let r = train(&config, &bundled::panda(), &dir, &mut |n| last = n).unwrap();
+    assert!(r.completed, "{}", r.text());
+    assert_eq!(last, r.reaches, "progress counts every reach");
+    assert!(r.reaches > 12, "System 2 ran: {}", r.text());
+    assert!(r.episodes > 0 && r.samples >= 12, "{}", r.text());
+    assert!(
+        r.trained.mean_error < 0.2 * r.untrained.mean_error,
+        "{}",
+        r.text()
+    );
+    for f in [
+        "config.txt",
+        "curve.csv",
+        "error_vs_reaches.svg",
+        "accuracy.txt",
+        "model/weights.safetensors",
+        "random_data_model/weights.safetensors",
+    ] {
+        assert!(dir.join(f).is_file(), "missing {f}");
+    }
+    let curve: Vec<CognitionPoint> = praxis_report::read_records(&dir.join("curve.csv")).unwrap();
+    // The untrained network, one point per retrain (= System 2 episode), the final fit.
+    assert_eq!(curve.len(), r.episodes + 2);
+    assert!(curve.windows(2).all(|w| w[1].reaches >= w[0].reaches));
+    assert_eq!(curve.last().unwrap().reaches, r.reaches);
+    // The same seed gives the same run.
+    let again = train(
+        &config,
+        &bundled::panda(),
+        &scratch("cognition-again"),
+        &mut |_| {},
+    )
+    .unwrap();
+    assert_eq!(
+        (again.reaches, again.trained.mean_error),
+        (r.reaches, r.trained.mean_error)
+    );
+    // Bad settings name the field.
+    let bad = ReachCognitionConfig {
+        accept_distance: -1.0,
+        ..config
+    };
+    let e = train(
+        &bad,
+        &bundled::panda(),
+        &scratch("cognition-bad"),
+        &mut |_| {},
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("accept_distance"), "{e}");
+}

@@ -23,6 +23,24 @@ pub enum IkCommand {
     /// The morphology benchmark: DoF sets growing one at a time, plain / efficient /
     /// task-space training beside numeric IK.
     Morphology(MorphologyArgs),
+    /// Cognition learning on the arm (seed 000 §V): the IK network as System 1, the PSO
+    /// over the joints as System 2, every simulated reach counted, beside the same network
+    /// trained on a random dataset of as many samples.
+    Cognition(CognitionArgs),
+}
+
+/// Arguments of `ik cognition`: `ReachCognitionConfig`'s fields and the run folder.
+#[derive(Debug, Args)]
+pub struct CognitionArgs {
+    /// The settings.
+    #[command(flatten)]
+    pub hp: Overrides<praxis_learn::ik::cognition::ReachCognitionConfig>,
+    /// Run folder (default runs/ik-cognition-DOF-seedS-TIMESTAMP).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Replace a run already in the run folder (by default a folder holding one is refused).
+    #[arg(long)]
+    pub overwrite: bool,
 }
 
 /// Arguments of `ik morphology` (each setting defaults to `MorphologyConfig::default()`).
@@ -157,6 +175,7 @@ pub fn run(cmd: IkCommand) -> Result<()> {
         IkCommand::Eval(a) => eval(a),
         IkCommand::Solve(a) => solve(a),
         IkCommand::Morphology(a) => morphology(a),
+        IkCommand::Cognition(a) => cognition(a),
     }
 }
 
@@ -369,5 +388,35 @@ fn morphology(a: MorphologyArgs) -> Result<()> {
     let mut o = std::io::stdout().lock();
     write!(o, "{}", praxis_learn::ik::morphology::markdown_table(&rows))?;
     writeln!(o, "report: {}", out.join("summary.md").display())?;
+    Ok(())
+}
+
+fn cognition(a: CognitionArgs) -> Result<()> {
+    let config = a.hp.config()?;
+    let out = a.out.clone().unwrap_or_else(|| {
+        PathBuf::from(format!(
+            "runs/ik-cognition-{}-seed{}-{}",
+            config.dof.join("_"),
+            config.seed,
+            praxis_report::timestamp()
+        ))
+    });
+    super::prepare_run_dir(&out, a.overwrite)?;
+    let model = praxis_robot::bundled::panda();
+    let bar = super::spinner();
+    let report = praxis_learn::ik::cognition::train(&config, &model, &out, &mut |reaches| {
+        bar.set_message(format!("{reaches} reaches"));
+        bar.tick();
+    })?;
+    bar.finish_and_clear();
+    let mut o = std::io::stdout().lock();
+    writeln!(
+        o,
+        "cognition learning on the arm, DoF {}: {} training targets",
+        config.dof.join(","),
+        config.targets
+    )?;
+    write!(o, "{}", report.text())?;
+    writeln!(o, "run folder: {}", out.display())?;
     Ok(())
 }
