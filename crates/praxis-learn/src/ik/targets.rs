@@ -6,6 +6,9 @@ use rand_chacha::ChaCha8Rng;
 
 use super::{IkController, IkLearnError, TARGET_HIGH, TARGET_LOW};
 
+/// A reachable target and the full joint vector that reaches it.
+pub type Reached = ([f64; 3], Vec<f64>);
+
 /// Targets the enabled joints reach collision-free in the box of Eq 2.4, drawn from their
 /// own ChaCha stream.
 #[derive(Debug, Clone)]
@@ -48,7 +51,7 @@ impl TargetStream {
 
     /// The next `n` targets with the full joint vectors that reach them (a random
     /// reachable dataset).
-    pub fn take_reached(&mut self, n: usize) -> Result<Vec<([f64; 3], Vec<f64>)>, IkLearnError> {
+    pub fn take_reached(&mut self, n: usize) -> Result<Vec<Reached>, IkLearnError> {
         let mut out = Vec::with_capacity(n);
         for _ in 0..n {
             let rng = &mut self.rng;
