@@ -19,6 +19,7 @@
 //! row types (`ppo::UpdateMetrics`, `ik::supervised::EpochMetrics`, …).
 #![warn(missing_docs)]
 
+pub mod benchmark;
 pub mod blackbox;
 pub mod checkpoint_dir;
 pub mod cognition;

@@ -55,6 +55,9 @@ enum Command {
     /// Throughput measurements (compared with peers by the scripts in scripts/).
     #[command(subcommand)]
     Bench(commands::bench::BenchCommand),
+    /// The thesis's comparison: every learner per DoF set on the same held-out targets —
+    /// accuracy, resource efficiency, morphology — with cognition learning among them.
+    Benchmark(commands::benchmark::BenchmarkArgs),
 }
 
 fn main() -> ExitCode {
@@ -64,6 +67,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Some(Command::Robot(cmd)) => commands::robot::run(cmd),
         Some(Command::Bench(cmd)) => commands::bench::run(cmd),
+        Some(Command::Benchmark(a)) => commands::benchmark::run(a),
         Some(Command::Env(cmd)) => commands::env::run(cmd),
         Some(Command::Blackbox(cmd)) => commands::blackbox::run(cmd),
         Some(Command::Dataset(cmd)) => commands::dataset::run(cmd),

@@ -1653,3 +1653,171 @@ fn blackbox_resumes_after(signal: &str) {
         &["model/weights.safetensors"],
     );
 }
+
+/// The tiny grid of the benchmark tests: one DoF set, every learner, budgets of seconds.
+const TINY_BENCHMARK: [&str; 27] = [
+    "benchmark",
+    "--dof-sets",
+    "SHOULDER,ELBOW",
+    "--eval-targets",
+    "40",
+    "--target-seed",
+    "5",
+    "--set",
+    "samples=3000",
+    "--set",
+    "energy_samples=200",
+    "--set",
+    "epochs=3",
+    "--set",
+    "es_episodes=30",
+    "--set",
+    "de_episodes=10",
+    "--set",
+    "de_population=8",
+    "--set",
+    "ppo_timesteps=2048",
+    "--set",
+    "cognition_targets=5",
+    "--set",
+    "cognition_final_epochs=20",
+    "--set",
+    "energy_targets=3",
+];
+
+/// Issue 16: `praxis benchmark` on a tiny grid writes every file with every column; its
+/// accuracy figures agree with `ik eval` and `blackbox eval` on the same targets; a run
+/// resumed after losing cells equals the uninterrupted one; bad options exit 2 naming
+/// the option.
+#[test]
+fn issue_16_benchmark_tiny_grid_files_agreement_resume_and_errors() {
+    let dir = scratch_dir("benchmark");
+    let whole = dir.join("whole");
+    let mut args: Vec<&str> = TINY_BENCHMARK.to_vec();
+    args.extend(["--out", whole.to_str().unwrap()]);
+    let o = praxis(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in [
+        "config.txt",
+        "results.csv",
+        "report.md",
+        "accuracy_vs_dof.svg",
+        "accuracy_vs_cpu.svg",
+        "energy_per_reach.svg",
+        "status.txt",
+    ] {
+        assert!(whole.join(f).is_file(), "missing {f}");
+    }
+    let rows: Vec<praxis_learn::benchmark::CellRow> =
+        praxis_report::read_records(&whole.join("results.csv")).unwrap();
+    assert_eq!(rows.len(), 8, "one row per learner");
+    for r in &rows {
+        assert_eq!(r.targets, 40);
+        assert!(r.mean_mm.is_finite() && r.energy_j.is_finite(), "{r:?}");
+        if r.learner != "numeric" {
+            assert!(r.parameters > 0 && r.train_cpu_s >= 0.0, "{r:?}");
+        }
+    }
+    let numeric = rows.iter().find(|r| r.learner == "numeric").unwrap();
+    assert!(numeric.mean_mm < 1.0, "{numeric:?}");
+    let report = std::fs::read_to_string(whole.join("report.md")).unwrap();
+    for section in [
+        "## Accuracy",
+        "## Resource efficiency",
+        "## Morphology",
+        "## Conclusions",
+    ] {
+        assert!(report.contains(section), "{report}");
+    }
+    // The standalone evaluations of the same models on the same targets agree.
+    for (learner, cmd) in [
+        ("supervised-joint", "ik"),
+        ("es", "blackbox"),
+        ("cognition", "ik"),
+    ] {
+        let model = whole.join(format!("cells/dof1-{learner}/run"));
+        let o = praxis(&[
+            cmd,
+            "eval",
+            "--model",
+            model.to_str().unwrap(),
+            "--targets",
+            "40",
+            "--seed",
+            "5",
+        ]);
+        assert!(o.status.success(), "{learner}: {}", stderr(&o));
+        let out = stdout(&o);
+        let mean_m: f64 = out
+            .split("mean error ")
+            .nth(1)
+            .and_then(|s| s.split(' ').next())
+            .and_then(|s| s.parse().ok())
+            .unwrap_or_else(|| panic!("{learner}: {out}"));
+        let row = rows.iter().find(|r| r.learner == learner).unwrap();
+        assert!(
+            (1e3 * mean_m - row.mean_mm).abs() < 0.05,
+            "{learner}: eval {mean_m} m, benchmark {} mm",
+            row.mean_mm
+        );
+    }
+    // A run that lost its last cells (killed) resumes with only those, to the same figures.
+    let part = dir.join("part");
+    let mut args: Vec<&str> = TINY_BENCHMARK.to_vec();
+    args.extend(["--out", part.to_str().unwrap()]);
+    assert!(praxis(&args).status.success());
+    let csv = std::fs::read_to_string(part.join("results.csv")).unwrap();
+    let kept: Vec<&str> = csv.lines().take(4).collect();
+    std::fs::write(part.join("results.csv"), kept.join("\n") + "\n").unwrap();
+    std::fs::write(part.join("status.txt"), "running\n").unwrap();
+    let o = praxis(&[
+        "benchmark",
+        "--resume",
+        "--out",
+        part.to_str().unwrap(),
+        "--seed",
+        "2",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--seed"), "{}", stderr(&o));
+    let o = praxis(&["benchmark", "--resume", "--out", part.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let resumed: Vec<praxis_learn::benchmark::CellRow> =
+        praxis_report::read_records(&part.join("results.csv")).unwrap();
+    let accuracy = |rows: &[praxis_learn::benchmark::CellRow]| -> Vec<String> {
+        rows.iter()
+            .map(|r| {
+                format!(
+                    "{} {} {} {} {}",
+                    r.learner, r.mse_m2, r.mean_mm, r.crash_rate, r.energy_j
+                )
+            })
+            .collect()
+    };
+    assert_eq!(accuracy(&rows), accuracy(&resumed));
+    // Bad options.
+    for (flag, value) in [
+        ("--learners", "nope"),
+        ("--budget", "huge"),
+        ("--eval-targets", "0"),
+        ("--morphology-threshold", "-1"),
+        ("--set", "ppo_timesteps=0"),
+        ("--set", "bogus=1"),
+    ] {
+        let o = praxis(&[
+            "benchmark",
+            flag,
+            value,
+            "--out",
+            dir.join("bad").to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{flag} {value}");
+        let e = stderr(&o);
+        let named = flag.trim_start_matches("--");
+        let key = value.split('=').next().unwrap();
+        assert!(
+            e.contains(named) || e.contains(key) || e.contains(&named.replace('-', "_")),
+            "{flag} {value}: {e}"
+        );
+    }
+}

@@ -790,6 +790,7 @@ impl PandaEnv {
         };
         info.number("energy", energy);
         info.vector("gripper", gripper.to_vec());
+        info.vector("joints", self.q.clone());
         let reward = match self.config.reward {
             Reward::Lift { w_max, k } => {
                 let p = Self::energy_penalty(energy, w_max, k);

@@ -17,6 +17,8 @@ pub struct NumericIkReport {
     pub ms_per_query: f64,
     /// Targets whose solve did not reach the 0.1 mm tolerance.
     pub not_converged: usize,
+    /// The full joint vector found for each target.
+    pub poses: Vec<Vec<f64>>,
 }
 
 /// Solve every target numerically for the joints `controller` drives (its robot and DoF
@@ -56,5 +58,6 @@ pub fn numeric_ik(
         accuracy: Accuracy::from_errors(&e),
         ms_per_query,
         not_converged,
+        poses: qs,
     })
 }

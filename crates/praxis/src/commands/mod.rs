@@ -1,6 +1,7 @@
 //! The subcommands, one module each.
 
 pub mod bench;
+pub mod benchmark;
 pub mod blackbox;
 pub mod dataset;
 pub mod env;

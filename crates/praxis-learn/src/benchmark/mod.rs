@@ -1,0 +1,348 @@
+//! The thesis's comparison (Chapter 3) as one experiment: every motor controller, per DoF
+//! set, on the same seeded held-out reachable targets, each command executed the same way
+//! (FK of the end effector and the collision check; for PPO the episode's final pose),
+//! scored on the thesis's three benchmarks:
+//!
+//! - **accuracy**: MSE (Eq 3.1), mean / median / p95 distance, success within 1 and 5 cm,
+//!   crash rate;
+//! - **resource efficiency**: training wall time, CPU seconds and peak resident memory
+//!   (from the OS), what training consumed (dataset samples, FK evaluations, env steps,
+//!   reaches), parameters, inference time per target, and the energy (Eq 3.9) of the move
+//!   to each reached pose, measured by one meter for all (the dynamic simulation from rest,
+//!   as the energy dataset's);
+//! - **morphology**: per learner, the most DoFs it handles within a threshold, DoF sets
+//!   enabled one at a time.
+//!
+//! [`run`] writes `config.txt`, `results.csv` (one row per learner × DoF set), `report.md`
+//! (the tables and conclusions generated from the numbers) and the figures; a finished cell
+//! is kept, so a killed benchmark resumes with the missing cells only.
+
+mod cell;
+mod report;
+mod resource_meter;
+
+use std::path::Path;
+
+use praxis_report::RunDir;
+use praxis_robot::RobotModel;
+
+pub use self::cell::{CellRow, run_cell};
+pub use self::report::{morphology, report_markdown};
+pub use self::resource_meter::{ResourceMeter, Resources};
+use crate::ik::IkLearnError;
+
+/// Errors of the benchmark: those of the learners it runs, named as they name them.
+#[derive(Debug, thiserror::Error)]
+pub enum BenchmarkError {
+    /// A bad setting, or an error of an IK learner.
+    #[error(transparent)]
+    Ik(#[from] IkLearnError),
+    /// An error of PPO.
+    #[error(transparent)]
+    Ppo(#[from] Box<crate::ppo::PpoError>),
+    /// An error of an env.
+    #[error(transparent)]
+    Env(#[from] praxis_env::EnvError),
+    /// An error of a dataset.
+    #[error(transparent)]
+    Data(#[from] praxis_data::DataError),
+    /// An error writing the run folder.
+    #[error(transparent)]
+    Report(#[from] praxis_report::ReportError),
+}
+
+/// A learner of the comparison.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize, clap::ValueEnum,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum Learner {
+    /// Supervised MLP, the thesis's joint loss, on a plain dataset (§3.1).
+    SupervisedJoint,
+    /// The same on the energy-efficient dataset (Algorithm 3.1).
+    SupervisedEfficient,
+    /// Supervised MLP with praxis's task-space loss on a plain dataset.
+    SupervisedTask,
+    /// Black-box evolution strategy on the network's weights (Algorithm 3.2).
+    Es,
+    /// Black-box differential evolution, as the thesis ran it.
+    De,
+    /// PPO with the trial presets' settings (§3.3).
+    Ppo,
+    /// Cognition learning (seed 000): System 1 the network, System 2 the PSO.
+    Cognition,
+    /// Numeric IK (damped least squares): the non-learned reference.
+    Numeric,
+}
+
+impl Learner {
+    /// Every learner, in the report's order.
+    pub const ALL: [Learner; 8] = [
+        Learner::SupervisedJoint,
+        Learner::SupervisedEfficient,
+        Learner::SupervisedTask,
+        Learner::Es,
+        Learner::De,
+        Learner::Ppo,
+        Learner::Cognition,
+        Learner::Numeric,
+    ];
+
+    /// The CLI and CSV spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Learner::SupervisedJoint => "supervised-joint",
+            Learner::SupervisedEfficient => "supervised-efficient",
+            Learner::SupervisedTask => "supervised-task",
+            Learner::Es => "es",
+            Learner::De => "de",
+            Learner::Ppo => "ppo",
+            Learner::Cognition => "cognition",
+            Learner::Numeric => "numeric",
+        }
+    }
+}
+
+/// A named set of training budgets.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, clap::ValueEnum,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum BudgetKind {
+    /// The whole default grid in about 15 minutes on a 2-core machine.
+    Quick,
+    /// The budgets behind the README's tables (hours).
+    Paper,
+}
+
+/// Every learner's training budget (written to `config.txt`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Budgets {
+    /// Draws of the plain dataset (supervised-joint, supervised-task).
+    pub samples: u64,
+    /// Draws of the energy dataset (the efficient dataset's input).
+    pub energy_samples: u64,
+    /// ε of Algorithm 3.1 (m).
+    pub epsilon: f64,
+    /// Supervised epochs (the efficient learner gets as many Adam steps as the plain one).
+    pub epochs: usize,
+    /// Episodes of the evolution strategy.
+    pub es_episodes: usize,
+    /// Episodes of differential evolution.
+    pub de_episodes: usize,
+    /// Population of differential evolution.
+    pub de_population: usize,
+    /// PPO timesteps.
+    pub ppo_timesteps: u64,
+    /// Training targets of cognition learning.
+    pub cognition_targets: usize,
+    /// Most rounds of cognition learning.
+    pub cognition_rounds: usize,
+    /// Epochs of cognition learning's final fit.
+    pub cognition_final_epochs: usize,
+    /// Reached poses whose move energy is metered per cell.
+    pub energy_targets: usize,
+}
+
+impl Budgets {
+    /// The budgets of `kind`.
+    pub fn of(kind: BudgetKind) -> Budgets {
+        match kind {
+            BudgetKind::Quick => Budgets {
+                samples: 50_000,
+                energy_samples: 2_000,
+                epsilon: 0.02,
+                epochs: 15,
+                es_episodes: 300,
+                de_episodes: 100,
+                de_population: 30,
+                ppo_timesteps: 50_000,
+                cognition_targets: 30,
+                cognition_rounds: 5,
+                cognition_final_epochs: 300,
+                energy_targets: 20,
+            },
+            BudgetKind::Paper => Budgets {
+                samples: 1_000_000,
+                energy_samples: 20_000,
+                epsilon: 0.02,
+                epochs: 50,
+                es_episodes: 20_000,
+                de_episodes: 2_000,
+                de_population: 60,
+                ppo_timesteps: 1_000_000,
+                cognition_targets: 200,
+                cognition_rounds: 20,
+                cognition_final_epochs: 1_000,
+                energy_targets: 100,
+            },
+        }
+    }
+}
+
+impl Default for Budgets {
+    fn default() -> Self {
+        Budgets::of(BudgetKind::Quick)
+    }
+}
+
+/// The benchmark's settings (`config.txt`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct BenchmarkConfig {
+    /// The DoF sets, each a list of joint names or aliases, in the order they grow.
+    pub dof_sets: Vec<Vec<String>>,
+    /// The learners.
+    pub learners: Vec<Learner>,
+    /// Which budgets (`budgets` holds their values).
+    pub budget: BudgetKind,
+    /// Every learner's budget.
+    pub budgets: Budgets,
+    /// Held-out reachable targets per DoF set.
+    pub eval_targets: usize,
+    /// Seed of the held-out targets (as `ik eval --seed`, so the figures agree).
+    pub target_seed: u64,
+    /// A learner handles a DoF set when its mean error is at most this (m).
+    pub morphology_threshold: f64,
+    /// Seed of every learner.
+    pub seed: u64,
+}
+
+impl Default for BenchmarkConfig {
+    fn default() -> Self {
+        let set = |names: &[&str]| names.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        BenchmarkConfig {
+            dof_sets: vec![
+                set(&["SHOULDER"]),
+                set(&["SHOULDER", "ELBOW"]),
+                set(&["SHOULDER", "ELBOW", "WRIST"]),
+                praxis_robot::bundled::PANDA_ARM
+                    .iter()
+                    .map(|s| s.to_string())
+                    .collect(),
+            ],
+            learners: Learner::ALL.to_vec(),
+            budget: BudgetKind::Quick,
+            budgets: Budgets::default(),
+            eval_targets: 300,
+            target_seed: 1,
+            morphology_threshold: 0.02,
+            seed: 0,
+        }
+    }
+}
+
+impl BenchmarkConfig {
+    /// Check the settings; the error names the first bad one.
+    pub fn check(&self) -> Result<(), IkLearnError> {
+        let bad = |field: &'static str, why: &str| {
+            Err(IkLearnError::Config {
+                field,
+                why: why.into(),
+            })
+        };
+        if self.dof_sets.is_empty() || self.dof_sets.iter().any(|s| s.is_empty()) {
+            return bad("dof_sets", "needs at least one non-empty DoF set");
+        }
+        if self.learners.is_empty() {
+            return bad("learners", "needs at least one learner");
+        }
+        if self.eval_targets == 0 {
+            return bad("eval_targets", "must be at least 1");
+        }
+        if !(self.morphology_threshold.is_finite() && self.morphology_threshold > 0.0) {
+            return bad(
+                "morphology_threshold",
+                "must be a positive number of metres",
+            );
+        }
+        let b = &self.budgets;
+        for (field, v) in [
+            ("budgets.samples", b.samples as usize),
+            ("budgets.energy_samples", b.energy_samples as usize),
+            ("budgets.epochs", b.epochs),
+            ("budgets.es_episodes", b.es_episodes),
+            ("budgets.de_episodes", b.de_episodes),
+            ("budgets.de_population", b.de_population),
+            ("budgets.ppo_timesteps", b.ppo_timesteps as usize),
+            ("budgets.cognition_targets", b.cognition_targets),
+            ("budgets.cognition_rounds", b.cognition_rounds),
+        ] {
+            if v == 0 {
+                return bad(field, "must be at least 1");
+            }
+        }
+        if !(b.epsilon.is_finite() && b.epsilon > 0.0) {
+            return bad("budgets.epsilon", "must be a positive number of metres");
+        }
+        Ok(())
+    }
+
+    /// The grid's cells in order: (DoF set index, learner).
+    pub fn cells(&self) -> Vec<(usize, Learner)> {
+        (0..self.dof_sets.len())
+            .flat_map(|d| self.learners.iter().map(move |&l| (d, l)))
+            .collect()
+    }
+}
+
+/// Run the benchmark into `out` (see the module documentation). With `resume`, the rows
+/// already in `results.csv` are kept and only the missing cells run (a cell cut short
+/// starts again). `progress(done, total, cell)` is told before each cell.
+pub fn run(
+    config: &BenchmarkConfig,
+    model: &RobotModel,
+    out: &Path,
+    resume: bool,
+    progress: &mut dyn FnMut(usize, usize, &str),
+) -> Result<Vec<CellRow>, BenchmarkError> {
+    config.check()?;
+    let run = if resume {
+        RunDir::resume(out)?
+    } else {
+        RunDir::create(out)?
+    };
+    run.write_config(config)?;
+    let results = run.file("results.csv");
+    let mut rows: Vec<CellRow> = if resume && results.is_file() {
+        praxis_report::read_records(&results)?
+    } else {
+        Vec::new()
+    };
+    let cells = config.cells();
+    for (k, &(d, learner)) in cells.iter().enumerate() {
+        let dof = config.dof_sets[d].join(",");
+        if rows
+            .iter()
+            .any(|r| r.dof == dof && r.learner == learner.as_str())
+        {
+            continue;
+        }
+        let tag = format!("dof{}-{}", d + 1, learner.as_str());
+        progress(k, cells.len(), &tag);
+        let dir = run.file(&format!("cells/{tag}"));
+        if dir.exists() {
+            std::fs::remove_dir_all(&dir).map_err(|e| praxis_report::ReportError::Io {
+                path: dir.clone(),
+                source: e,
+            })?;
+        }
+        let row = run_cell(config, model, d, learner, &dir)?;
+        rows.push(row);
+        // The rows in the grid's order, whatever order they were run in.
+        rows.sort_by_key(|r| {
+            cells
+                .iter()
+                .position(|&(d, l)| {
+                    config.dof_sets[d].join(",") == r.dof && l.as_str() == r.learner
+                })
+                .unwrap_or(usize::MAX)
+        });
+        run.write_records("results.csv", &rows)?;
+    }
+    progress(cells.len(), cells.len(), "report");
+    report::write(config, &run, &rows)?;
+    run.mark_complete()?;
+    Ok(rows)
+}
