@@ -133,12 +133,37 @@ pub fn run_cell(
     })
 }
 
-/// A trained IK controller's poses for `targets` and its batched inference time (µs).
-fn controller_poses(c: &IkController, targets: &[[f64; 3]]) -> (Vec<Vec<f64>>, f64) {
+/// What training consumed, beside its resources.
+#[derive(Default)]
+struct Consumed {
+    dataset_samples: u64,
+    fk_evaluations: u64,
+    reaches: u64,
+}
+
+/// The cell of a learner that trained an IK controller into `run/model`: its poses for
+/// `targets` (one batched forward pass, timed per target) and its parameters.
+fn controller_cell(
+    model: &RobotModel,
+    dir: &Path,
+    targets: &[[f64; 3]],
+    resources: Resources,
+    consumed: Consumed,
+) -> Result<Trained, BenchmarkError> {
+    let c = IkController::load(model, &dir.join("run/model"))?;
     let start = Instant::now();
     let poses = c.solve_batch(targets);
     let us = 1e6 * start.elapsed().as_secs_f64() / targets.len().max(1) as f64;
-    (poses, us)
+    Ok(Trained {
+        poses,
+        resources,
+        dataset_samples: consumed.dataset_samples,
+        fk_evaluations: consumed.fk_evaluations,
+        env_steps: 0,
+        reaches: consumed.reaches,
+        parameters: c.net.num_params(),
+        inference_us: us,
+    })
 }
 
 fn train(
@@ -167,20 +192,13 @@ fn train(
                            meter: ResourceMeter|
      -> Result<Trained, BenchmarkError> {
         let path = dir.join("dataset.h5");
-        let report = supervised::train(&cfg, model, data, &path, &dir.join("run"), |_, _, _| {})?;
-        let resources = meter.stop();
-        let c = IkController::load(model, &dir.join("run/model"))?;
-        let (poses, us) = controller_poses(&c, targets);
-        Ok(Trained {
-            poses,
-            resources,
+        supervised::train(&cfg, model, data, &path, &dir.join("run"), |_, _, _| {})?;
+        let consumed = Consumed {
             dataset_samples: data.len() as u64,
             fk_evaluations: drawn,
-            env_steps: 0,
             reaches: 0,
-            parameters: report.num_params,
-            inference_us: us,
-        })
+        };
+        controller_cell(model, dir, targets, meter.stop(), consumed)
     };
     let morph = MorphologyConfig::default();
     match learner {
@@ -248,19 +266,11 @@ fn train(
             };
             let meter = ResourceMeter::start();
             let report = blackbox::train(&cfg, &dir.join("run"), |_, _, _| {})?;
-            let resources = meter.stop();
-            let c = IkController::load(model, &dir.join("run/model"))?;
-            let (poses, us) = controller_poses(&c, targets);
-            Ok(Trained {
-                poses,
-                resources,
-                dataset_samples: 0,
+            let consumed = Consumed {
                 fk_evaluations: (report.evaluations * cfg.targets_per_episode) as u64,
-                env_steps: 0,
-                reaches: 0,
-                parameters: report.num_params,
-                inference_us: us,
-            })
+                ..Consumed::default()
+            };
+            controller_cell(model, dir, targets, meter.stop(), consumed)
         }
         Learner::Cognition => {
             let cfg = cognition::ReachCognitionConfig {
@@ -274,19 +284,12 @@ fn train(
             };
             let meter = ResourceMeter::start();
             let report = cognition::train(&cfg, model, &dir.join("run"), &mut |_| {})?;
-            let resources = meter.stop();
-            let c = IkController::load(model, &dir.join("run/model"))?;
-            let (poses, us) = controller_poses(&c, targets);
-            Ok(Trained {
-                poses,
-                resources,
+            let consumed = Consumed {
                 dataset_samples: report.samples as u64,
                 fk_evaluations: report.reaches,
-                env_steps: 0,
                 reaches: report.reaches,
-                parameters: c.net.num_params(),
-                inference_us: us,
-            })
+            };
+            controller_cell(model, dir, targets, meter.stop(), consumed)
         }
         Learner::Numeric => {
             let probe = IkController::new(model, dof, &[1], 0)?;

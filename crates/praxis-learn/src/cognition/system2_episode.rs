@@ -8,18 +8,8 @@ use super::{Attempts, Who};
 /// System 2's settings (the paper's: 3 particles, C1 = C2 = 2, ω decaying by 0.95).
 #[derive(Debug, Clone, PartialEq)]
 pub struct System2Config {
-    /// Swarm size.
-    pub particles: usize,
-    /// Cognitive coefficient C1.
-    pub c1: f64,
-    /// Social coefficient C2.
-    pub c2: f64,
-    /// Initial inertia weight ω₀.
-    pub inertia: f64,
-    /// Inertia decay per iteration (Eq 8).
-    pub inertia_decay: f64,
-    /// Velocity clamp (fraction of each coordinate's range).
-    pub max_velocity: f64,
+    /// The swarm (its `start` and `seed` are each episode's own).
+    pub swarm: PsoConfig,
     /// Most iterations of an episode.
     pub iterations: usize,
     /// An episode also stops after this many iterations without a better fitness.
@@ -57,14 +47,9 @@ pub fn system2_episode<T: Attempts + ?Sized>(
     let mut pso = Pso::new(
         Bounds::uniform(n, 0.0, 1.0)?,
         PsoConfig {
-            particles: config.particles,
-            c1: config.c1,
-            c2: config.c2,
-            inertia: config.inertia,
-            inertia_decay: config.inertia_decay,
-            max_velocity: config.max_velocity,
             start: Some((start.to_vec(), spread.to_vec())),
             seed,
+            ..config.swarm.clone()
         },
     )?;
     let mut ep = Episode {

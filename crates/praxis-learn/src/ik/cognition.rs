@@ -181,12 +181,16 @@ impl ReachCognitionConfig {
 
     fn system2(&self) -> System2Config {
         System2Config {
-            particles: self.particles,
-            c1: self.c1,
-            c2: self.c2,
-            inertia: self.inertia,
-            inertia_decay: self.inertia_decay,
-            max_velocity: self.max_velocity,
+            swarm: praxis_optim::PsoConfig {
+                particles: self.particles,
+                c1: self.c1,
+                c2: self.c2,
+                inertia: self.inertia,
+                inertia_decay: self.inertia_decay,
+                max_velocity: self.max_velocity,
+                start: None,
+                seed: 0,
+            },
             iterations: self.pso_iterations,
             stall: self.pso_stall,
         }

@@ -110,12 +110,16 @@ impl Attempts for PitchAttempts<'_> {
 /// System 2's settings from the pitching config.
 pub(super) fn system2_config(cfg: &PitchConfig) -> System2Config {
     System2Config {
-        particles: cfg.particles,
-        c1: cfg.c1,
-        c2: cfg.c2,
-        inertia: cfg.inertia,
-        inertia_decay: cfg.inertia_decay,
-        max_velocity: cfg.max_velocity,
+        swarm: praxis_optim::PsoConfig {
+            particles: cfg.particles,
+            c1: cfg.c1,
+            c2: cfg.c2,
+            inertia: cfg.inertia,
+            inertia_decay: cfg.inertia_decay,
+            max_velocity: cfg.max_velocity,
+            start: None,
+            seed: 0,
+        },
         iterations: cfg.pso_iterations,
         stall: cfg.pso_stall,
     }

@@ -4,7 +4,7 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use clap::Args;
 use praxis_learn::benchmark::{self, BenchmarkConfig, BudgetKind, Budgets, Learner};
 
@@ -119,12 +119,7 @@ pub fn run(a: BenchmarkArgs) -> Result<()> {
     let (config, out) = if a.resume {
         let out = a.out.clone().context("--resume needs --out DIR")?;
         let given = a.given();
-        if !given.is_empty() {
-            bail!(
-                "--resume continues the benchmark with its own config.txt; {} cannot change on resume",
-                given.join(", ")
-            );
-        }
+        super::refuse_on_resume(&given)?;
         let config: BenchmarkConfig =
             praxis_report::config_codec::read_file(&out.join("config.txt"))?;
         (config, out)

@@ -3,7 +3,7 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use clap::{Args, Subcommand};
 use praxis_learn::blackbox::{self, BlackboxConfig};
 
@@ -93,12 +93,7 @@ fn train(a: TrainArgs) -> Result<()> {
 fn resume(a: TrainArgs) -> Result<()> {
     let out = a.out.context("--resume needs --out DIR")?;
     let given = a.hp.given();
-    if !given.is_empty() {
-        bail!(
-            "--resume continues the run with its own config.txt; {} cannot change on resume",
-            given.join(", ")
-        );
-    }
+    super::refuse_on_resume(&given)?;
     let config: BlackboxConfig = praxis_report::config_codec::read_file(&out.join("config.txt"))?;
     run_training(&config, &out, true)
 }

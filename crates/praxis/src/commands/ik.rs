@@ -188,12 +188,7 @@ fn train(a: TrainArgs) -> Result<()> {
             );
         }
         let given = a.hp.given();
-        if !given.is_empty() {
-            bail!(
-                "--resume continues the run with its own config.txt; {} cannot change on resume",
-                given.join(", ")
-            );
-        }
+        super::refuse_on_resume(&given)?;
         let run: supervised::SupervisedRun =
             praxis_report::config_codec::read_file(&a.out.join("config.txt"))?;
         if let Some(d) = &a.data
@@ -337,12 +332,7 @@ fn morphology(a: MorphologyArgs) -> Result<()> {
     let (config, out) = if a.resume {
         let out = a.out.clone().context("--resume needs --out DIR")?;
         let given = a.given();
-        if !given.is_empty() {
-            bail!(
-                "--resume continues the run with its own config.txt; {} cannot change on resume",
-                given.join(", ")
-            );
-        }
+        super::refuse_on_resume(&given)?;
         let config: MorphologyConfig =
             praxis_report::config_codec::read_file(&out.join("config.txt"))?;
         (config, out)

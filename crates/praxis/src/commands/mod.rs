@@ -89,6 +89,19 @@ pub fn install_interrupt_handler() {
     });
 }
 
+/// `--resume` continues a run with its own `config.txt`: refuse the settings flags `given`
+/// (by their `--name`) that would change it.
+pub fn refuse_on_resume<S: AsRef<str>>(given: &[S]) -> anyhow::Result<()> {
+    if given.is_empty() {
+        return Ok(());
+    }
+    let names: Vec<&str> = given.iter().map(AsRef::as_ref).collect();
+    anyhow::bail!(
+        "--resume continues the run with its own config.txt; {} cannot change on resume",
+        names.join(", ")
+    )
+}
+
 /// Before a run starts in `out`: with `--overwrite`, delete the run already there; without,
 /// refuse a folder that holds one at once (the libraries refuse it too; this says so
 /// before any work).

@@ -127,12 +127,7 @@ fn experiment(a: TrainArgs) -> Result<()> {
         if !a.set.is_empty() {
             given.insert(0, "--set".into());
         }
-        if !given.is_empty() {
-            anyhow::bail!(
-                "--resume continues the run with its own config.txt; {} cannot change on resume",
-                given.join(", ")
-            );
-        }
+        super::refuse_on_resume(&given)?;
         let cfg: PitchConfig = praxis_report::config_codec::read_file(&out.join("config.txt"))?;
         cfg.validate()?;
         (cfg, out)
