@@ -1502,7 +1502,18 @@ fn resumes_after_signal(
 /// hyperparameters and ends with exactly the uninterrupted run's network.
 #[test]
 fn issue_17_ik_train_resumes_after_ctrl_c_to_the_uninterrupted_result() {
-    let dir = scratch_dir("ik-resume-data");
+    ik_train_resumes_after("-INT");
+}
+
+/// Issue 17: after SIGKILL, `ik train --resume` continues from the last periodic
+/// checkpoint to the same network.
+#[test]
+fn issue_17_ik_train_resumes_after_sigkill_to_the_uninterrupted_result() {
+    ik_train_resumes_after("-KILL");
+}
+
+fn ik_train_resumes_after(signal: &str) {
+    let dir = scratch_dir(&format!("ik-resume-data{signal}"));
     let data = dir.join("d.h5");
     let o = praxis(&[
         "dataset",
@@ -1514,8 +1525,9 @@ fn issue_17_ik_train_resumes_after_ctrl_c_to_the_uninterrupted_result() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let data = data.to_str().unwrap();
-    resumes_after_ctrl_c(
-        "ik-resume",
+    resumes_after_signal(
+        signal,
+        &format!("ik-resume{signal}"),
         &[
             "ik", "train", "--epochs", "150", "--hidden", "32", "32", "--data", data,
         ],
@@ -1531,8 +1543,20 @@ fn issue_17_ik_train_resumes_after_ctrl_c_to_the_uninterrupted_result() {
 /// uninterrupted run's results.
 #[test]
 fn issue_17_pitch_train_resumes_after_ctrl_c_to_the_uninterrupted_result() {
-    resumes_after_ctrl_c(
-        "pitch-resume",
+    pitch_resumes_after("-INT");
+}
+
+/// Issue 17: after SIGKILL, `pitch train --resume` keeps the finished stages and ends with
+/// the same results.
+#[test]
+fn issue_17_pitch_train_resumes_after_sigkill_to_the_uninterrupted_result() {
+    pitch_resumes_after("-KILL");
+}
+
+fn pitch_resumes_after(signal: &str) {
+    resumes_after_signal(
+        signal,
+        &format!("pitch-resume{signal}"),
         &[
             "pitch",
             "train",
