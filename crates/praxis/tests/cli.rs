@@ -1845,3 +1845,22 @@ fn issue_16_benchmark_tiny_grid_files_agreement_resume_and_errors() {
         );
     }
 }
+
+/// Issues 16 and 17: Ctrl-C on `praxis benchmark` ends it at once with the finished cells
+/// kept (exit 130, the resume command printed); `--resume` runs the missing cells to the
+/// uninterrupted run's models.
+#[test]
+fn issue_17_benchmark_resumes_after_ctrl_c_to_the_uninterrupted_result() {
+    resumes_after_ctrl_c(
+        "benchmark-resume",
+        &TINY_BENCHMARK,
+        "results.csv",
+        &["benchmark", "--resume"],
+        &["--seed", "2"],
+        &[
+            "cells/dof1-supervised-task/run/model/weights.safetensors",
+            "cells/dof1-cognition/run/model/weights.safetensors",
+            "cells/dof1-ppo/run/policy/actor/weights.safetensors",
+        ],
+    );
+}
