@@ -3,6 +3,8 @@ each checked against the CLI."""
 
 from __future__ import annotations
 
+import re
+
 import h5py
 import numpy as np
 import pytest
@@ -120,7 +122,9 @@ def test_datasets_compressed_by_h5py_train_as_the_original(cli, tmp_path, compre
     for path in (plain, packed):
         out = cli("ik", "train", "--data", path, "--out", tmp_path / f"run-{path.stem}", "--epochs", 2,
                   "--eval-targets", 20)
-        runs.append([line for line in out.stdout.splitlines() if "loss" in line or "held-out" in line])
+        # The losses and accuracy, without the wall time ("2 epochs in 0.1 s").
+        runs.append([re.sub(r" in [0-9.]+ s", "", line) for line in out.stdout.splitlines()
+                     if "loss" in line or "held-out" in line])
     assert runs[0] == runs[1] and runs[0]
 
 
