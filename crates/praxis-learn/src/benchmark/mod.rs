@@ -150,17 +150,17 @@ impl Budgets {
     pub fn of(kind: BudgetKind) -> Budgets {
         match kind {
             BudgetKind::Quick => Budgets {
-                samples: 50_000,
-                energy_samples: 2_000,
+                samples: 100_000,
+                energy_samples: 5_000,
                 epsilon: 0.02,
-                epochs: 15,
-                es_episodes: 300,
-                de_episodes: 100,
+                epochs: 30,
+                es_episodes: 1_000,
+                de_episodes: 300,
                 de_population: 30,
-                ppo_timesteps: 50_000,
-                cognition_targets: 30,
-                cognition_rounds: 5,
-                cognition_final_epochs: 300,
+                ppo_timesteps: 200_000,
+                cognition_targets: 50,
+                cognition_rounds: 10,
+                cognition_final_epochs: 500,
                 energy_targets: 20,
             },
             BudgetKind::Paper => Budgets {

@@ -262,9 +262,27 @@ fn conclusions(
             .collect();
         (!v.is_empty()).then(|| v.iter().sum())
     };
-    if let (Some(de), Some(sj)) = (cpu(Learner::De), cpu(Learner::SupervisedJoint)) {
+    let mean_all = |l: Learner| -> Option<f64> {
+        let v: Vec<f64> = rows
+            .iter()
+            .filter(|r| r.learner == l.as_str())
+            .map(|r| r.mean_mm)
+            .collect();
+        (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+    };
+    for bb in [Learner::Es, Learner::De] {
+        let (Some(c), Some(sc), Some(m), Some(sm)) = (
+            cpu(bb),
+            cpu(Learner::SupervisedJoint),
+            mean_all(bb),
+            mean_all(Learner::SupervisedJoint),
+        ) else {
+            continue;
+        };
         out.push(format!(
-            "Thesis: black-box optimisation costs the most computing for its accuracy — differential evolution spent {de:.0} CPU s in all against {sj:.0} for the supervised MLP."
+            "Thesis: black-box optimisation needs more computing than the supervised MLP for a less accurate controller — {} spent {c:.0} CPU s in all for {m:.1} mm on average, the joint-loss MLP {sc:.0} CPU s for {sm:.1} mm ({}).",
+            bb.as_str(),
+            if c > sc && m > sm { "holds" } else { "does not hold here" }
         ));
     }
     out.join(" ")

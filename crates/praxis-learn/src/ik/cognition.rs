@@ -93,6 +93,10 @@ pub struct ReachCognitionConfig {
     /// Fitness penalty of a colliding reach (m).
     #[arg(long)]
     pub crash_penalty: f64,
+    /// The held-out accuracy level reported: the reaches spent before System 1 alone first
+    /// had a mean error at most this (m).
+    #[arg(long)]
+    pub target_error: f64,
     /// Seed of everything.
     #[arg(long)]
     pub seed: u64,
@@ -122,6 +126,7 @@ impl Default for ReachCognitionConfig {
             learning_rate: 3e-3,
             batch: 32,
             crash_penalty: 1.0,
+            target_error: 0.02,
             seed: 0,
         }
     }
@@ -150,6 +155,7 @@ impl ReachCognitionConfig {
         }
         for (field, v) in [
             ("accept_distance", self.accept_distance),
+            ("target_error", self.target_error),
             ("inertia_decay", self.inertia_decay),
             ("max_velocity", self.max_velocity),
             ("spread", self.spread),
@@ -250,6 +256,11 @@ pub struct ReachCognitionReport {
     pub random_data_success: f64,
     /// System 1 on the held-out targets after each retrain.
     pub curve: Vec<CognitionPoint>,
+    /// The reaches spent before System 1 alone first had a held-out mean error within
+    /// `target_error` (`None`: it never did).
+    pub reaches_to_target: Option<u64>,
+    /// `target_error` (m).
+    pub target_error: f64,
 }
 
 /// The arm as cognition learning's task.
@@ -577,6 +588,12 @@ pub fn train(
         untrained,
         random_data,
         random_data_success,
+        reaches_to_target: task
+            .curve
+            .iter()
+            .find(|p| p.mean_error_mm <= 1e3 * config.target_error)
+            .map(|p| p.reaches),
+        target_error: config.target_error,
         curve: task.curve,
     };
     praxis_report::write_atomic(&run.file("accuracy.txt"), report.text().as_bytes())?;
@@ -589,6 +606,7 @@ impl ReachCognitionReport {
     pub fn text(&self) -> String {
         format!(
             "reaches = {}\nsystem2_episodes = {}\nrounds = {}\ncompleted = {}\nsamples = {}\nseconds = {:.3}\n\
+             reaches before System 1 alone's held-out mean error was within {:.0} mm: {}\n\
              cognition learning (System 1 alone): {} ; success {:.3}\n\
              random dataset of {} samples: {} ; success {:.3}\n\
              untrained network: {}\n",
@@ -598,6 +616,9 @@ impl ReachCognitionReport {
             self.completed,
             self.samples,
             self.seconds,
+            1e3 * self.target_error,
+            self.reaches_to_target
+                .map_or("not within this run".to_string(), |n| n.to_string()),
             self.trained,
             self.trained_success,
             self.reaches,

@@ -594,6 +594,7 @@ fn cognition_learning_on_the_arm_reaches_its_training_targets() {
         hidden: vec![32, 32],
         retrain_epochs: 60,
         final_epochs: 200,
+        target_error: 0.2,
         seed: 3,
         ..ReachCognitionConfig::default()
     };
@@ -623,6 +624,16 @@ fn cognition_learning_on_the_arm_reaches_its_training_targets() {
     assert_eq!(curve.len(), r.episodes + 2);
     assert!(curve.windows(2).all(|w| w[1].reaches >= w[0].reaches));
     assert_eq!(curve.last().unwrap().reaches, r.reaches);
+    // The reaches before System 1 alone first met the accuracy level, read off the curve.
+    let first = curve
+        .iter()
+        .find(|p| p.mean_error_mm <= 200.0)
+        .map(|p| p.reaches);
+    assert!(
+        first.is_some() && first == r.reaches_to_target,
+        "{}",
+        r.text()
+    );
     // The same seed gives the same run.
     let again = train(
         &config,
