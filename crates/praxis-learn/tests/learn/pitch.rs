@@ -198,10 +198,10 @@ fn ballistics_with_a_residual_reaches_nine_of_nine() {
 
 /// The README's headline result: `praxis pitch` on its bundled defaults (noise on,
 /// acceptance 0.015, seed 0) — 3328 training pitches, 9/9 boards, 25/25 and 96/100 on the
-/// denser grids. About 90 s in release: ignored by `cargo test`, run by `.ci/run` with
-/// `cargo test --release -- --ignored`.
+/// denser grids. About 4 minutes in the test profile on 2 cores: ignored by `cargo test`,
+/// run by `.ci/run` with `cargo test -- --ignored`.
 #[test]
-#[ignore = "the full experiment: ~90 s in release (run by .ci/run)"]
+#[ignore = "the full experiment: ~4 min (run by .ci/run)"]
 fn readme_headline_pitching_result() {
     let dir = temp("headline");
     let _ = std::fs::remove_dir_all(&dir);
