@@ -21,7 +21,7 @@ pub use self::adam::Adam;
 pub use self::error::NnError;
 pub use self::gemm::{gemm, scale, sum_squares};
 pub use self::mlp::{Mlp, Workspace};
-pub use self::schedule::cosine_decay;
+pub use self::schedule::{LrSchedule, cosine_decay};
 
 mod activation;
 mod adam;

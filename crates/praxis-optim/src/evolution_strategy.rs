@@ -98,37 +98,50 @@ impl EvolutionStrategy {
         }
     }
 
+    /// Adam's current learning rate.
+    pub fn learning_rate(&self) -> f64 {
+        self.config.learning_rate
+    }
+
     /// The current search centre θ.
     pub fn center(&self) -> &[f64] {
         &self.theta
     }
-}
 
-impl Optimizer for EvolutionStrategy {
-    fn name(&self) -> &'static str {
-        "es"
+    /// The next generation's noise seeds, one per antithetic pair (what `ask` draws first).
+    /// With [`EvolutionStrategy::candidates`] and [`EvolutionStrategy::tell_seeds`] a
+    /// generation is split across processes that each hold a copy of the strategy: only
+    /// these seeds, the learning rate and the costs need to travel (Salimans et al.), and
+    /// the result equals `ask`/`tell`'s bit for bit.
+    pub fn draw_seeds(&mut self) -> Vec<u64> {
+        (0..self.config.pairs).map(|_| self.rng.random()).collect()
     }
-    fn dim(&self) -> usize {
-        self.theta.len()
+
+    /// The candidates `θ + σε, θ − σε` of the pairs with the given noise seeds, in `ask`'s
+    /// order (two per seed).
+    pub fn candidates(&self, seeds: &[u64]) -> Vec<Vec<f64>> {
+        self.perturb(&noise(seeds, self.theta.len()))
     }
-    fn ask(&mut self) -> Vec<Vec<f64>> {
-        let d = self.theta.len();
-        // One seeded stream per pair, drawn in parallel: the same noise for any thread count.
-        let seeds: Vec<u64> = (0..self.config.pairs).map(|_| self.rng.random()).collect();
-        self.eps = seeds
-            .par_iter()
-            .map(|&s| {
-                let mut rng = ChaCha8Rng::seed_from_u64(s);
-                (0..d)
-                    .map(|_| rng.sample::<f64, _>(StandardNormal))
-                    .collect()
-            })
-            .collect();
+
+    /// `tell` for a generation drawn by [`EvolutionStrategy::draw_seeds`]: `costs` holds two
+    /// per seed, in [`EvolutionStrategy::candidates`]' order.
+    pub fn tell_seeds(&mut self, seeds: &[u64], costs: &[f64]) -> Result<(), OptimError> {
+        if seeds.len() != self.config.pairs {
+            return Err(OptimError::InvalidConfig {
+                field: "seeds",
+                value: seeds.len() as f64,
+                why: "need one noise seed per antithetic pair",
+            });
+        }
+        self.eps = noise(seeds, self.theta.len());
+        self.asked = 2 * seeds.len();
+        self.tell(costs)
+    }
+
+    fn perturb(&self, eps: &[Vec<f64>]) -> Vec<Vec<f64>> {
         let s = self.config.sigma;
         let theta = &self.theta;
-        let out: Vec<Vec<f64>> = self
-            .eps
-            .par_iter()
+        eps.par_iter()
             .flat_map_iter(|e| {
                 [
                     theta
@@ -143,7 +156,35 @@ impl Optimizer for EvolutionStrategy {
                         .collect::<Vec<f64>>(),
                 ]
             })
-            .collect();
+            .collect()
+    }
+}
+
+/// The noise of each pair: one seeded stream per pair, drawn in parallel (the same noise
+/// for any thread count).
+fn noise(seeds: &[u64], d: usize) -> Vec<Vec<f64>> {
+    seeds
+        .par_iter()
+        .map(|&s| {
+            let mut rng = ChaCha8Rng::seed_from_u64(s);
+            (0..d)
+                .map(|_| rng.sample::<f64, _>(StandardNormal))
+                .collect()
+        })
+        .collect()
+}
+
+impl Optimizer for EvolutionStrategy {
+    fn name(&self) -> &'static str {
+        "es"
+    }
+    fn dim(&self) -> usize {
+        self.theta.len()
+    }
+    fn ask(&mut self) -> Vec<Vec<f64>> {
+        let seeds = self.draw_seeds();
+        self.eps = noise(&seeds, self.theta.len());
+        let out = self.perturb(&self.eps);
         self.asked = out.len();
         out
     }

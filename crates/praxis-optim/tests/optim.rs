@@ -282,3 +282,33 @@ fn issue_3_three_particle_pso_with_the_eq_8_schedule_converges() {
     costs.sort_by(f64::total_cmp);
     assert!(costs[4] < 0.5, "median {costs:?}");
 }
+
+/// A generation split across copies of the strategy by its noise seeds (what travels to
+/// distributed workers) equals `ask`/`tell` bit for bit.
+#[test]
+fn es_split_by_seeds_equals_ask_and_tell() {
+    let obj = Rosenbrock(50);
+    let mut whole = es(50, 0.02);
+    let mut driver = es(50, 0.02);
+    let mut workers = [es(50, 0.02), es(50, 0.02)];
+    for _ in 0..30 {
+        let costs: Vec<f64> = whole.ask().iter().map(|x| obj.evaluate(x)).collect();
+        whole.tell(&costs).unwrap();
+
+        let seeds = driver.draw_seeds();
+        let (a, b) = seeds.split_at(7);
+        let mut split: Vec<f64> = Vec::new();
+        for (w, part) in workers.iter().zip([a, b]) {
+            split.extend(w.candidates(part).iter().map(|x| obj.evaluate(x)));
+        }
+        assert_eq!(split, costs);
+        driver.tell_seeds(&seeds, &split).unwrap();
+        for w in &mut workers {
+            w.tell_seeds(&seeds, &split).unwrap();
+        }
+    }
+    assert_eq!(driver.center(), whole.center());
+    assert_eq!(workers[1].center(), whole.center());
+    assert_eq!(driver.best(), whole.best());
+    assert!(driver.tell_seeds(&[1, 2], &[0.0; 4]).is_err());
+}

@@ -6,13 +6,16 @@
 //! commanded pose hits the floor or the arm itself.
 
 pub use self::config::{BlackboxConfig, OptimizerKind};
+pub use self::distributed::{EsGeneration, EsReplica, EsWorkers, LocalWorkers, worker_pairs};
 pub use self::objective::IkObjective;
 pub use self::train::{
-    CHECKPOINT_GENERATIONS, GenerationMetrics, TrainReport, ValidationRecord, train, train_with,
+    CHECKPOINT_GENERATIONS, GenerationMetrics, TrainReport, ValidationRecord, train,
+    train_distributed, train_with,
 };
 pub use crate::ik::{Accuracy, IkController, evaluate, sample_targets};
 
 mod config;
+pub mod distributed;
 mod objective;
 mod train;
 

@@ -8,6 +8,7 @@ use praxis_optim::{
 use praxis_report::{RunDir, Series, line_plot};
 use praxis_robot::bundled;
 
+use super::distributed::{EsGeneration, EsWorkers};
 use super::{BlackboxConfig, BlackboxError, IkObjective, OptimizerKind};
 use crate::ik::{Accuracy, IkController, TargetStream, evaluate, sample_targets};
 use crate::{TrainControl, checkpoint_dir};
@@ -63,6 +64,38 @@ pub fn train_with(
     config: &BlackboxConfig,
     out: &Path,
     control: TrainControl<'_>,
+    on_generation: impl FnMut(usize, usize, f64),
+) -> Result<TrainReport, BlackboxError> {
+    run_loop(config, out, control, None, on_generation)
+}
+
+/// [`train_with`] for an ES run whose generations `workers` evaluate (each holding a copy
+/// of the search, see [`super::distributed`]): the run folder, checkpoints and results
+/// are those of [`train_with`] for the same config, bit for bit.
+pub fn train_distributed(
+    config: &BlackboxConfig,
+    out: &Path,
+    control: TrainControl<'_>,
+    workers: &mut dyn EsWorkers,
+    on_generation: impl FnMut(usize, usize, f64),
+) -> Result<TrainReport, BlackboxError> {
+    if config.optimizer != OptimizerKind::Es {
+        return Err(BlackboxError::Config {
+            field: "optimizer",
+            why: format!(
+                "distributed runs use the evolution strategy (es), not {}",
+                config.optimizer.as_str()
+            ),
+        });
+    }
+    run_loop(config, out, control, Some(workers), on_generation)
+}
+
+fn run_loop(
+    config: &BlackboxConfig,
+    out: &Path,
+    control: TrainControl<'_>,
+    mut workers: Option<&mut dyn EsWorkers>,
     mut on_generation: impl FnMut(usize, usize, f64),
 ) -> Result<TrainReport, BlackboxError> {
     config.check()?;
@@ -110,8 +143,11 @@ pub fn train_with(
             },
         )?)),
     };
-    let episode_seed = config.seed ^ 0x005E_ED0F_E915_0DE5;
-    let mut episodes = TargetStream::new(&model, controller.mask().clone(), episode_seed)?;
+    let mut episodes = TargetStream::new(
+        &model,
+        controller.mask().clone(),
+        super::distributed::episode_seed(config),
+    )?;
     // A fixed validation set scores the optimiser's current answer every few generations:
     // the learning curve (episode losses are noisy and, for ES, of perturbed networks).
     let validation = sample_targets(&controller, 200, config.seed.wrapping_add(7))?;
@@ -202,6 +238,11 @@ pub fn train_with(
             Ok::<(), BlackboxError>(())
         })
     };
+    if let (Some(w), Search::Es(e)) = (workers.as_deref_mut(), &search) {
+        let state = postcard::to_stdvec(e.as_ref())
+            .map_err(|e| BlackboxError::Workers(format!("ES state: {e}")))?;
+        w.start(config, &state)?;
+    }
     while generation < config.episodes {
         if config
             .budget_seconds
@@ -209,6 +250,7 @@ pub fn train_with(
         {
             break;
         }
+        let targets_word_pos = episodes.word_pos();
         objective.set_targets(episodes.take(config.targets_per_episode)?);
         if let Search::Es(e) = &mut search {
             let progress = (generation as f64 / config.episodes as f64)
@@ -221,11 +263,28 @@ pub fn train_with(
             let (a, b) = (config.es_learning_rate, config.es_learning_rate_final);
             e.set_learning_rate(praxis_nn::cosine_decay(a, b, progress));
         }
-        let optimizer = search.get();
-        let candidates = optimizer.ask();
-        let costs = objective.evaluate_population(&candidates);
-        optimizer.tell(&costs)?;
-        evaluations += candidates.len();
+        let costs = match (workers.as_deref_mut(), &mut search) {
+            (Some(w), Search::Es(e)) => {
+                let plan = EsGeneration {
+                    generation,
+                    seeds: e.draw_seeds(),
+                    learning_rate: e.learning_rate(),
+                    targets_word_pos,
+                };
+                let costs = w.evaluate(&plan)?;
+                e.tell_seeds(&plan.seeds, &costs)?;
+                w.tell(&plan, &costs)?;
+                costs
+            }
+            _ => {
+                let optimizer = search.get();
+                let candidates = optimizer.ask();
+                let costs = objective.evaluate_population(&candidates);
+                optimizer.tell(&costs)?;
+                costs
+            }
+        };
+        evaluations += costs.len();
         let mean = costs.iter().sum::<f64>() / costs.len().max(1) as f64;
         let best = costs.iter().copied().fold(f64::INFINITY, f64::min);
         rows.push(GenerationMetrics {

@@ -80,6 +80,9 @@ pub enum IkLearnError {
     /// A checkpoint folder that cannot be written or verified.
     #[error(transparent)]
     Checkpoint(#[from] crate::checkpoint_dir::CheckpointError),
+    /// The workers of a distributed evolution strategy failed (`blackbox::EsWorkers`).
+    #[error("distributed ES workers: {0}")]
+    Workers(String),
     /// Training stopped at a signal after writing its checkpoint (resume it).
     #[error("{out}: interrupted; its checkpoint is saved")]
     Interrupted {

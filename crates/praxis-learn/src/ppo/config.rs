@@ -26,6 +26,10 @@ pub struct PpoConfig {
     /// Adam's learning rate (Table 3.1: 3e-4).
     #[arg(long)]
     pub learning_rate: f64,
+    /// How the learning rate changes over the run: `constant`, `linear` (to 0 at the
+    /// end, as Stable-Baselines3's `linear_schedule`) or `cosine` (to 0).
+    #[arg(long)]
+    pub lr_schedule: praxis_nn::LrSchedule,
     /// Minibatch size (Table 3.1: 64).
     #[arg(long)]
     pub batch_size: usize,
@@ -81,6 +85,7 @@ impl Default for PpoConfig {
             n_steps: 256,
             total_timesteps: 100_000,
             learning_rate: 3e-4,
+            lr_schedule: praxis_nn::LrSchedule::Constant,
             batch_size: 64,
             n_epochs: 10,
             gamma: 0.95,

@@ -11,7 +11,7 @@ pub use self::config::{PpoConfig, Preset};
 pub use self::evaluate::{Evaluation, evaluate};
 pub use self::policy::{ActorCritic, POLICY_META, PolicyMeta};
 pub use self::records::{EpisodeRecord, UpdateMetrics};
-pub use self::train::{CHECKPOINT_EVERY, PpoReport, make_envs, train};
+pub use self::train::{CHECKPOINT_EVERY, PpoReport, make_envs, train, train_with};
 
 mod checkpoint;
 mod config;
@@ -56,4 +56,10 @@ pub enum PpoError {
     /// Writing a recording failed.
     #[error("recording: {0}")]
     Io(#[from] std::io::Error),
+    /// The run was stopped (`TrainControl::stop`) after writing its checkpoint.
+    #[error("interrupted: the run in {out} continues with --resume")]
+    Interrupted {
+        /// The run folder.
+        out: std::path::PathBuf,
+    },
 }

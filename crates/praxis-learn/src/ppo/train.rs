@@ -32,6 +32,7 @@ use super::gae::{StepEnd, gae};
 use super::loss::{clipped_surrogate, entropy, log_prob};
 use super::records::{EpisodeRecord, UpdateMetrics, plot_metrics};
 use super::{ActorCritic, PpoConfig, PpoError};
+use crate::TrainControl;
 
 /// What a run produced.
 #[derive(Debug, Clone, PartialEq)]
@@ -94,20 +95,33 @@ pub fn train(
     config: &PpoConfig,
     out: &Path,
     resume: bool,
+    on_update: impl FnMut(&UpdateMetrics) + Send,
+) -> Result<PpoReport, PpoError> {
+    let control = TrainControl { resume, stop: None };
+    train_with(config, out, control, on_update)
+}
+
+/// [`train`] with a [`TrainControl`]: once `stop` is set, the run writes its checkpoint
+/// after the current update and returns [`PpoError::Interrupted`].
+pub fn train_with(
+    config: &PpoConfig,
+    out: &Path,
+    control: TrainControl<'_>,
     mut on_update: impl FnMut(&UpdateMetrics) + Send,
 ) -> Result<PpoReport, PpoError> {
     // Run the loop on a rayon worker: its joins and parallel env steps then hand work to the
     // other workers through their deques, not through the global injector, which costs a
     // futex wake-up per call (a tenth of the time with 2 threads).
-    rayon::scope(|_| train_on_worker(config, out, resume, &mut on_update))
+    rayon::scope(|_| train_on_worker(config, out, control, &mut on_update))
 }
 
 fn train_on_worker(
     config: &PpoConfig,
     out: &Path,
-    resume: bool,
+    control: TrainControl<'_>,
     on_update: &mut (dyn FnMut(&UpdateMetrics) + Send),
 ) -> Result<PpoReport, PpoError> {
+    let resume = control.resume;
     config.check()?;
     let mut envs = make_envs(config)?;
     let (obs_dim, act_dim) = (envs.obs_dim(), envs.act_dim());
@@ -155,6 +169,13 @@ fn train_on_worker(
     let seconds_before = rows.last().map_or(0.0, |r: &UpdateMetrics| r.seconds);
     for update in start_update..updates {
         let t0 = Instant::now();
+        // The schedule's rate at the update's start (a function of its index: exact resume).
+        let lr = config
+            .lr_schedule
+            .rate(config.learning_rate, update as f64 / updates as f64) as f32;
+        for adam in [&mut opt.actor, &mut opt.critic, &mut opt.log_std] {
+            adam.lr = lr;
+        }
         let rollout_start = seconds_before + started.elapsed().as_secs_f64();
         // 1–2. Rollout from freshly seeded episodes.
         envs.reset(Some(derive(config.seed, update, SALT_RESETS)))?;
@@ -225,7 +246,8 @@ fn train_on_worker(
             epochs_run,
         });
         on_update(&rows[rows.len() - 1]);
-        if update + 1 == updates || (update + 1) % CHECKPOINT_EVERY == 0 {
+        let stopping = control.stopping();
+        if update + 1 == updates || (update + 1) % CHECKPOINT_EVERY == 0 || stopping {
             // Records first, then the checkpoint: a kill in between leaves records past the
             // checkpoint, which a resume drops.
             run.write_records("metrics.csv", &rows)?;
@@ -233,6 +255,12 @@ fn train_on_worker(
             episodes.clear();
             let ck = run.file("checkpoint");
             super::checkpoint::save(&ck, &ac, &opt.actor, &opt.critic, &opt.log_std, update + 1)?;
+            if stopping && update + 1 < updates {
+                RunDir::mark_interrupted(out)?;
+                return Err(PpoError::Interrupted {
+                    out: out.to_owned(),
+                });
+            }
         }
     }
     ac.save(&run.file("policy"))?;

@@ -227,3 +227,59 @@ fn an_interrupted_blackbox_run_resumes_to_the_uninterrupted_result() {
         assert_eq!(status.trim(), "complete");
     }
 }
+
+/// ES with its generations evaluated by 3 in-process workers (the protocol the Ray actors
+/// use: seeds out, costs back) gives the single-process run bit for bit, also across a
+/// stop and resume; DE is refused.
+#[test]
+fn distributed_es_equals_the_single_process_run() {
+    use praxis_learn::TrainControl;
+    use praxis_learn::blackbox::{LocalWorkers, train_distributed};
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let mut config = tiny(OptimizerKind::Es, 3);
+    config.episodes = 230;
+    let whole = temp("dist-whole");
+    let _ = std::fs::remove_dir_all(&whole);
+    let single = train(&config, &whole, |_, _, _| {}).unwrap();
+    let out = temp("dist-split");
+    let _ = std::fs::remove_dir_all(&out);
+    let stop = AtomicBool::new(false);
+    let control = TrainControl {
+        resume: false,
+        stop: Some(&stop),
+    };
+    let mut workers = LocalWorkers::new(3);
+    train_distributed(&config, &out, control, &mut workers, |g, _, _| {
+        if g == 210 {
+            stop.store(true, Ordering::SeqCst);
+        }
+    })
+    .unwrap_err();
+    let resume = TrainControl {
+        resume: true,
+        stop: None,
+    };
+    let mut workers = LocalWorkers::new(2);
+    let split = train_distributed(&config, &out, resume, &mut workers, |_, _, _| {}).unwrap();
+    assert_eq!(split.trained, single.trained);
+    assert_eq!(split.evaluations, single.evaluations);
+    assert_eq!(
+        std::fs::read(whole.join("model/weights.safetensors")).unwrap(),
+        std::fs::read(out.join("model/weights.safetensors")).unwrap(),
+        "the distributed network differs"
+    );
+    let de = tiny(OptimizerKind::De, 3);
+    let e = train_distributed(
+        &de,
+        &temp("dist-de"),
+        TrainControl::default(),
+        &mut workers,
+        |_, _, _| {},
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("optimizer") && e.contains("de"), "{e}");
+    for d in [whole, out] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}

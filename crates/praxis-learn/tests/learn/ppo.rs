@@ -418,3 +418,49 @@ fn resume_verifies_the_checkpoint() {
     assert!(ck.join("manifest.txt").is_file());
     assert!(!dir.join("checkpoint.new").exists());
 }
+
+/// A linear learning-rate schedule changes the updates (its rate falls to 0), and a run
+/// stopped by `TrainControl` and resumed equals the uninterrupted one under it.
+#[test]
+fn a_scheduled_run_stops_and_resumes_to_the_uninterrupted_result() {
+    use praxis_learn::TrainControl;
+    use praxis_learn::ppo::train_with;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let config = PpoConfig {
+        lr_schedule: praxis_nn::LrSchedule::Linear,
+        ..point(6 * 400, 4)
+    };
+    let constant = train(&point(6 * 400, 4), &scratch("constant"), false, |_| {}).unwrap();
+    let whole = train(&config, &scratch("linear"), false, |_| {}).unwrap();
+    assert_eq!(
+        deterministic(&whole.rows[0]),
+        deterministic(&constant.rows[0])
+    );
+    assert_ne!(
+        deterministic(&whole.rows[5]),
+        deterministic(&constant.rows[5])
+    );
+    let dir = scratch("linear-stopped");
+    let stop = AtomicBool::new(false);
+    let control = TrainControl {
+        resume: false,
+        stop: Some(&stop),
+    };
+    let e = train_with(&config, &dir, control, |m| {
+        if m.update == 2 {
+            stop.store(true, Ordering::SeqCst);
+        }
+    })
+    .unwrap_err();
+    assert!(matches!(e, PpoError::Interrupted { .. }), "{e}");
+    let status = std::fs::read_to_string(dir.join("status.txt")).unwrap();
+    assert_eq!(status.trim(), "interrupted");
+    let resumed = train(&config, &dir, true, |_| {}).unwrap();
+    for u in 0..6 {
+        assert_eq!(
+            deterministic(&resumed.rows[u]),
+            deterministic(&whole.rows[u]),
+            "update {u}"
+        );
+    }
+}
