@@ -19,7 +19,9 @@ namespace::
 Also here: :class:`Robot` (FK, Jacobians, IK, collision checks on NumPy),
 :func:`generate_dataset` (the CLI's HDF5 datasets), :func:`load_ik_controller` and
 :func:`load_policy` (trained models from their run folders), and ``praxis.sb3`` (a
-Stable-Baselines3 ``VecEnv``). Errors: bad arguments raise ``ValueError`` (a bad URDF
+Stable-Baselines3 ``VecEnv``), :func:`train` (every learner's Rust training loop with a
+progress callback and resume) and ``praxis.ray`` (Ray Tune sweeps, distributed evolution
+strategies). Errors: bad arguments raise ``ValueError`` (a bad URDF
 :class:`UrdfError`, a subclass), anything else :class:`PraxisError`.
 """
 
@@ -35,6 +37,7 @@ from . import _praxis
 from ._praxis import PraxisError, UrdfError
 from .env import ENV_CLASSES, PraxisEnv
 from .robot import Robot, batched
+from .training import evaluate_policy, train
 from .vector import PraxisVectorEnv, vector_entry_point
 
 __version__ = _praxis.__version__
@@ -46,9 +49,11 @@ __all__ = [
     "Robot",
     "UrdfError",
     "env_ids",
+    "evaluate_policy",
     "generate_dataset",
     "load_ik_controller",
     "load_policy",
+    "train",
 ]
 
 

@@ -1,0 +1,551 @@
+//! praxis's training loops from Python, for drivers such as Ray Tune (`praxis.ray`): each
+//! runs the learner's own Rust loop into a run folder (the CLI's layout, with its
+//! checkpoints), calls a Python callback with every update's metrics, stops cleanly when
+//! the callback raises, and resumes from the folder's checkpoint. Configs travel as JSON
+//! objects of the learner's config struct (the keys of its `config.txt`), laid over the
+//! defaults or a preset; an unknown key is a `ValueError` naming it.
+//!
+//! The black-box evolution strategy also runs with its generations evaluated elsewhere:
+//! [`PyEsReplica`] is what a worker holds, and `train(..., workers=obj)` drives any Python
+//! object with `start`, `evaluate` and `tell` (Ray actors in `praxis.ray.es`).
+
+use std::path::PathBuf;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use praxis_learn::TrainControl;
+use praxis_learn::blackbox::{self, BlackboxConfig, EsGeneration, EsReplica, EsWorkers};
+use praxis_learn::ik::{Accuracy, IkLearnError};
+use praxis_learn::{benchmark, ik, pitch, ppo};
+use pyo3::prelude::*;
+use pyo3::types::{PyBytes, PyDict, PyList};
+
+use crate::{PraxisError, guard, model_err, value_err};
+
+/// The learners `train` runs.
+pub const LEARNERS: [&str; 5] = ["ppo", "ik", "blackbox", "pitch", "benchmark"];
+
+/// `base` with the JSON object `overrides` laid over it, as the learner's config type.
+fn merged<T: serde::Serialize + serde::de::DeserializeOwned>(
+    learner: &str,
+    base: T,
+    overrides: &serde_json::Map<String, serde_json::Value>,
+) -> PyResult<T> {
+    let mut value = serde_json::to_value(base).map_err(|e| PraxisError::new_err(e.to_string()))?;
+    if let serde_json::Value::Object(map) = &mut value {
+        for (k, v) in overrides {
+            map.insert(k.clone(), v.clone());
+        }
+    }
+    serde_json::from_value(value).map_err(|e| value_err(format!("config of {learner}: {e}")))
+}
+
+/// A serde value as a Python object; `null` (how serde_json writes NaN) becomes NaN.
+fn to_py<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
+    use serde_json::Value as V;
+    Ok(match v {
+        V::Null => f64::NAN.into_pyobject(py)?.into_any(),
+        V::Bool(b) => pyo3::types::PyBool::new(py, *b).to_owned().into_any(),
+        V::Number(n) => match (n.as_u64(), n.as_i64()) {
+            (Some(u), _) => u.into_pyobject(py)?.into_any(),
+            (None, Some(i)) => i.into_pyobject(py)?.into_any(),
+            _ => n.as_f64().unwrap_or(f64::NAN).into_pyobject(py)?.into_any(),
+        },
+        V::String(s) => s.into_pyobject(py)?.into_any(),
+        V::Array(a) => {
+            let items = a
+                .iter()
+                .map(|x| to_py(py, x))
+                .collect::<PyResult<Vec<_>>>()?;
+            PyList::new(py, items)?.into_any()
+        }
+        V::Object(m) => {
+            let d = PyDict::new(py);
+            for (k, x) in m {
+                d.set_item(k, to_py(py, x)?)?;
+            }
+            d.into_any()
+        }
+    })
+}
+
+fn serialized<T: serde::Serialize>(x: &T) -> PyResult<serde_json::Value> {
+    serde_json::to_value(x).map_err(|e| PraxisError::new_err(e.to_string()))
+}
+
+fn accuracy_json(a: &Accuracy) -> serde_json::Value {
+    serde_json::json!({
+        "targets": a.targets,
+        "mean_error": a.mean_error,
+        "median_error": a.median_error,
+        "p95_error": a.p95_error,
+        "crash_rate": a.crash_rate,
+        "mse": a.mse,
+    })
+}
+
+/// The callback's side of a run: calls it with the GIL, keeps the first exception it
+/// raises and asks the loop to stop.
+struct Callback<'a> {
+    f: Option<Py<PyAny>>,
+    stop: &'a AtomicBool,
+    error: &'a Mutex<Option<PyErr>>,
+}
+
+impl Callback<'_> {
+    fn call(&self, metrics: serde_json::Value) {
+        if self.stop.load(Ordering::SeqCst) {
+            return;
+        }
+        let outcome = Python::attach(|py| -> PyResult<()> {
+            py.check_signals()?;
+            if let Some(f) = &self.f {
+                f.call1(py, (to_py(py, &metrics)?,))?;
+            }
+            Ok(())
+        });
+        if let Err(e) = outcome {
+            self.fail(e);
+        }
+    }
+
+    fn fail(&self, e: PyErr) {
+        if let Ok(mut slot) = self.error.lock() {
+            slot.get_or_insert(e);
+        }
+        self.stop.store(true, Ordering::SeqCst);
+    }
+}
+
+/// A Python object with `start(config_json, state)`, `evaluate(generation) -> costs` and
+/// `tell(generation, costs)` as the workers of a distributed ES run.
+struct PyWorkers<'a> {
+    obj: Py<PyAny>,
+    callback: &'a Callback<'a>,
+}
+
+impl PyWorkers<'_> {
+    fn call<T>(
+        &self,
+        what: &str,
+        f: impl FnOnce(Python<'_>, &Bound<'_, PyAny>) -> PyResult<T>,
+    ) -> Result<T, IkLearnError> {
+        Python::attach(|py| f(py, self.obj.bind(py))).map_err(|e| {
+            let msg = format!("{what}: {e}");
+            self.callback.fail(e);
+            IkLearnError::Workers(msg)
+        })
+    }
+}
+
+fn generation_dict<'py>(py: Python<'py>, g: &EsGeneration) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("generation", g.generation)?;
+    d.set_item("seeds", g.seeds.clone())?;
+    d.set_item("learning_rate", g.learning_rate)?;
+    d.set_item("targets_word_pos", g.targets_word_pos)?;
+    Ok(d)
+}
+
+fn generation_of(d: &Bound<'_, PyDict>) -> PyResult<EsGeneration> {
+    let get = |k: &str| {
+        d.get_item(k)?
+            .ok_or_else(|| value_err(format!("generation: missing key `{k}`")))
+    };
+    Ok(EsGeneration {
+        generation: get("generation")?.extract()?,
+        seeds: get("seeds")?.extract()?,
+        learning_rate: get("learning_rate")?.extract()?,
+        targets_word_pos: get("targets_word_pos")?.extract()?,
+    })
+}
+
+impl EsWorkers for PyWorkers<'_> {
+    fn start(&mut self, config: &BlackboxConfig, state: &[u8]) -> Result<(), IkLearnError> {
+        let text =
+            serde_json::to_string(config).map_err(|e| IkLearnError::Workers(e.to_string()))?;
+        self.call("start", |py, o| {
+            o.call_method1("start", (text, PyBytes::new(py, state)))?;
+            Ok(())
+        })
+    }
+    fn evaluate(&mut self, g: &EsGeneration) -> Result<Vec<f64>, IkLearnError> {
+        self.call("evaluate", |py, o| {
+            o.call_method1("evaluate", (generation_dict(py, g)?,))?
+                .extract()
+        })
+    }
+    fn tell(&mut self, g: &EsGeneration, costs: &[f64]) -> Result<(), IkLearnError> {
+        self.call("tell", |py, o| {
+            o.call_method1("tell", (generation_dict(py, g)?, costs.to_vec()))?;
+            Ok(())
+        })
+    }
+}
+
+fn learn_err(e: IkLearnError) -> PyErr {
+    match e {
+        IkLearnError::Config { .. } | IkLearnError::Lookup(_) => value_err(e.to_string()),
+        other => PraxisError::new_err(other.to_string()),
+    }
+}
+
+/// Run learner `learner` (`ppo`, `ik`, `blackbox`, `pitch` or `benchmark`) into the run
+/// folder `out`, as the CLI's `rl train`, `ik train`, `blackbox train`, `pitch train` and
+/// `benchmark` do. `config` is a JSON object over the defaults (for `ppo`, over `preset`;
+/// for `ik`, also `data`, the dataset, and optionally `robot`). `on_progress(metrics)`
+/// sees every update (PPO), epoch (IK), generation (black-box), stage (pitching) or cell
+/// (benchmark); if it raises, the run writes its checkpoint and stops, and the exception
+/// propagates. With `resume`, the run in `out` continues from its checkpoint. `workers`
+/// (black-box ES only) evaluates the generations. Returns the run's final figures.
+#[pyfunction]
+#[pyo3(signature = (learner, config="{}", out=None, resume=false, on_progress=None, preset=None, workers=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn train<'py>(
+    py: Python<'py>,
+    learner: &str,
+    config: &str,
+    out: Option<PathBuf>,
+    resume: bool,
+    on_progress: Option<Py<PyAny>>,
+    preset: Option<&str>,
+    workers: Option<Py<PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    guard(|| {
+        let out = out.ok_or_else(|| value_err("out: the run folder is required"))?;
+        let overrides: serde_json::Map<String, serde_json::Value> =
+            match serde_json::from_str(config) {
+                Ok(serde_json::Value::Object(m)) => m,
+                Ok(_) => return Err(value_err("config: must be a JSON object")),
+                Err(e) => return Err(value_err(format!("config: not JSON ({e})"))),
+            };
+        if preset.is_some() && learner != "ppo" {
+            return Err(value_err(format!(
+                "preset: only ppo has presets, not {learner}"
+            )));
+        }
+        if workers.is_some() && learner != "blackbox" {
+            return Err(value_err(format!(
+                "workers: only blackbox runs on workers, not {learner}"
+            )));
+        }
+        if resume && !out.join("config.txt").exists() {
+            return Err(value_err(format!(
+                "resume: {} holds no run to resume",
+                out.display()
+            )));
+        }
+        let stop = AtomicBool::new(false);
+        let error = Mutex::new(None);
+        let callback = Callback {
+            f: on_progress,
+            stop: &stop,
+            error: &error,
+        };
+        let control = TrainControl {
+            resume,
+            stop: Some(&stop),
+        };
+        let result: PyResult<serde_json::Value> = match learner {
+            "ppo" => {
+                let cfg = merged("ppo", ppo_base(preset)?, &overrides)?;
+                cfg.check().map_err(|e| value_err(e.to_string()))?;
+                py.detach(|| {
+                    ppo::train_with(&cfg, &out, control, |m| match serialized(m) {
+                        Ok(v) => callback.call(v),
+                        Err(e) => callback.fail(e),
+                    })
+                })
+                .map_err(|e| PraxisError::new_err(e.to_string()))
+                .and_then(|r| {
+                    let mut v = serialized(&r.rows.last().cloned())?;
+                    if let serde_json::Value::Object(m) = &mut v {
+                        m.insert("updates".into(), r.updates.into());
+                    }
+                    Ok(v)
+                })
+            }
+            "ik" => {
+                let mut overrides = overrides.clone();
+                let data_path: PathBuf = match overrides.remove("data") {
+                    Some(serde_json::Value::String(s)) => s.into(),
+                    _ => {
+                        return Err(value_err(
+                            "config of ik: `data` (the dataset's path) is required",
+                        ));
+                    }
+                };
+                let robot = match overrides.remove("robot") {
+                    None => None,
+                    Some(serde_json::Value::String(s)) => Some(s),
+                    Some(_) => return Err(value_err("config of ik: `robot` must be a string")),
+                };
+                let cfg: ik::supervised::SupervisedConfig =
+                    merged("ik", Default::default(), &overrides)?;
+                let data = praxis_data::Dataset::read(&data_path)
+                    .map_err(|e| value_err(format!("data: {e}")))?;
+                let model =
+                    praxis_robot::bundled::load(robot.as_deref().unwrap_or(&data.meta.robot))
+                        .map_err(model_err)?;
+                py.detach(|| {
+                    ik::supervised::train_with(
+                        &cfg,
+                        &model,
+                        &data,
+                        (&data_path, &out),
+                        control,
+                        |epoch, train, test| {
+                            callback.call(serde_json::json!({
+                                "epoch": epoch, "train_loss": train, "test_loss": test
+                            }))
+                        },
+                    )
+                })
+                .map_err(learn_err)
+                .map(|r| {
+                    serde_json::json!({
+                        "num_params": r.num_params,
+                        "epochs": r.epochs,
+                        "train_loss": r.train_loss,
+                        "test_loss": r.test_loss,
+                        "seconds": r.seconds,
+                        "accuracy": accuracy_json(&r.accuracy),
+                    })
+                })
+            }
+            "blackbox" => {
+                let cfg: BlackboxConfig = merged("blackbox", Default::default(), &overrides)?;
+                cfg.check().map_err(learn_err)?;
+                let on_generation = |g: usize, evaluations: usize, loss: f64| {
+                    callback.call(serde_json::json!({
+                        "generation": g, "evaluations": evaluations, "loss_mean": loss
+                    }))
+                };
+                let report = match workers {
+                    None => py.detach(|| blackbox::train_with(&cfg, &out, control, on_generation)),
+                    Some(obj) => {
+                        let mut w = PyWorkers {
+                            obj,
+                            callback: &callback,
+                        };
+                        py.detach(|| {
+                            blackbox::train_distributed(&cfg, &out, control, &mut w, on_generation)
+                        })
+                    }
+                };
+                report.map_err(learn_err).map(|r| {
+                    serde_json::json!({
+                        "num_params": r.num_params,
+                        "generations": r.generations,
+                        "evaluations": r.evaluations,
+                        "seconds": r.seconds,
+                        "trained": accuracy_json(&r.trained),
+                        "random": accuracy_json(&r.random),
+                    })
+                })
+            }
+            "pitch" => {
+                let cfg: pitch::PitchConfig = merged("pitch", Default::default(), &overrides)?;
+                let mut progress = |stage: &str, count: u64| {
+                    callback.call(serde_json::json!({"stage": stage, "count": count}))
+                };
+                py.detach(|| pitch::run_experiment_with(&cfg, &out, control, &mut progress))
+                    .map_err(|e| match e {
+                        pitch::PitchError::Config { .. } => value_err(e.to_string()),
+                        other => PraxisError::new_err(other.to_string()),
+                    })
+                    .map(|s| {
+                        serde_json::json!({
+                            "final_hits": s.final_hits,
+                            "training_pitches": s.training_pitches,
+                            "completed": s.completed,
+                            "grid_hits": s.grid_hits,
+                            "random_hits": s.random_hits,
+                            "random_total": s.random_total,
+                        })
+                    })
+            }
+            "benchmark" => {
+                let cfg: benchmark::BenchmarkConfig =
+                    merged("benchmark", Default::default(), &overrides)?;
+                cfg.check().map_err(learn_err)?;
+                let model = praxis_robot::bundled::panda();
+                let mut progress = |cell: usize, cells: usize, name: &str| {
+                    callback.call(serde_json::json!({"cell": cell, "cells": cells, "name": name}))
+                };
+                py.detach(|| benchmark::run(&cfg, &model, &out, resume, &mut progress))
+                    .map_err(|e| PraxisError::new_err(e.to_string()))
+                    .and_then(|rows| Ok(serde_json::json!({ "cells": serialized(&rows)? })))
+            }
+            other => {
+                return Err(value_err(format!(
+                    "learner: unknown `{other}` (one of {})",
+                    LEARNERS.join(", ")
+                )));
+            }
+        };
+        // The callback's exception (or a signal) stopped the run: raise it.
+        if let Some(e) = error.lock().ok().and_then(|mut e| e.take()) {
+            return Err(e);
+        }
+        Ok(to_py(py, &result?)?)
+    })
+}
+
+/// A worker's copy of a distributed ES run (`praxis.ray.es`): the objective and the
+/// strategy, rebuilt from the run's config (JSON) and the strategy's state.
+#[pyclass(name = "EsReplica", module = "praxis._praxis")]
+pub struct PyEsReplica {
+    inner: EsReplica,
+}
+
+#[pymethods]
+impl PyEsReplica {
+    #[new]
+    fn new(config: &str, state: &[u8]) -> PyResult<Self> {
+        guard(|| {
+            let cfg: BlackboxConfig = serde_json::from_str(config)
+                .map_err(|e| value_err(format!("config of blackbox: {e}")))?;
+            Ok(PyEsReplica {
+                inner: EsReplica::new(&cfg, state).map_err(learn_err)?,
+            })
+        })
+    }
+
+    /// The costs of pairs `start..end` of the generation (two per pair).
+    fn evaluate(
+        &mut self,
+        py: Python<'_>,
+        generation: &Bound<'_, PyDict>,
+        start: usize,
+        end: usize,
+    ) -> PyResult<Vec<f64>> {
+        guard(|| {
+            let g = generation_of(generation)?;
+            let inner = &mut self.inner;
+            py.detach(|| inner.evaluate(&g, start..end))
+                .map_err(learn_err)
+        })
+    }
+
+    /// Apply the whole generation's costs.
+    fn tell(&mut self, generation: &Bound<'_, PyDict>, costs: Vec<f64>) -> PyResult<()> {
+        guard(|| {
+            let g = generation_of(generation)?;
+            self.inner.tell(&g, &costs).map_err(learn_err)
+        })
+    }
+
+    /// The copy's search centre.
+    fn center(&self) -> Vec<f64> {
+        self.inner.center().to_vec()
+    }
+}
+
+/// The pairs `(start, end)` of worker `k` of `workers` for a generation of `pairs`.
+#[pyfunction]
+pub fn worker_pairs(pairs: usize, workers: usize, k: usize) -> (usize, usize) {
+    let r = blackbox::worker_pairs(pairs, workers, k);
+    (r.start, r.end)
+}
+
+/// Evaluate the PPO policy of run folder `run` as `praxis rl eval` does: `episodes`
+/// deterministic episodes of the run's env, reset with seeds `seed, seed + 1, …`.
+#[pyfunction]
+#[pyo3(signature = (run, episodes=100, seed=1_000_000))]
+pub fn evaluate_policy<'py>(
+    py: Python<'py>,
+    run: PathBuf,
+    episodes: usize,
+    seed: u64,
+) -> PyResult<Bound<'py, PyAny>> {
+    guard(|| {
+        let (config, ac) = ppo::ActorCritic::load_run(&run)
+            .map_err(|e| value_err(format!("{}: {e}", run.display())))?;
+        let mut env = praxis_env::make(&config.env, &config.env_config).map_err(crate::env_err)?;
+        let r = py
+            .detach(|| ppo::evaluate(&ac, env.as_mut(), episodes.max(1), seed, |_| Ok(())))
+            .map_err(|e| PraxisError::new_err(e.to_string()))?;
+        to_py(
+            py,
+            &serde_json::json!({
+                "episodes": episodes.max(1),
+                "success_rate": r.success_rate,
+                "mean_distance": r.mean_distance,
+                "mean_energy": r.mean_energy,
+                "mean_return": r.mean_return,
+            }),
+        )
+    })
+}
+
+/// Draw lines with error bars (SVG or PNG by the extension) with praxis's plotting:
+/// `series` is a list of `(label, [(x, y, error), …])`.
+#[pyfunction]
+#[pyo3(signature = (path, title, x_label, y_label, series, log_y=false))]
+pub fn error_bar_plot(
+    path: PathBuf,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: Vec<(String, Vec<(f64, f64, f64)>)>,
+    log_y: bool,
+) -> PyResult<()> {
+    guard(|| {
+        let series: Vec<praxis_report::ErrorSeries> = series
+            .into_iter()
+            .map(|(label, points)| praxis_report::ErrorSeries {
+                label,
+                points,
+                bar_every: 1,
+            })
+            .collect();
+        praxis_report::error_bar_plot(&path, title, x_label, y_label, &series, log_y)
+            .map_err(|e| PraxisError::new_err(e.to_string()))
+    })
+}
+
+/// The defaults of learner `learner`'s config (for `ppo`, of `preset`), as `train`'s
+/// `config` takes them.
+#[pyfunction]
+#[pyo3(signature = (learner, preset=None))]
+pub fn default_config<'py>(
+    py: Python<'py>,
+    learner: &str,
+    preset: Option<&str>,
+) -> PyResult<Bound<'py, PyAny>> {
+    guard(|| {
+        if preset.is_some() && learner != "ppo" {
+            return Err(value_err(format!(
+                "preset: only ppo has presets, not {learner}"
+            )));
+        }
+        let v = match learner {
+            "ppo" => serialized(&ppo_base(preset)?)?,
+            "ik" => serialized(&ik::supervised::SupervisedConfig::default())?,
+            "blackbox" => serialized(&BlackboxConfig::default())?,
+            "pitch" => serialized(&pitch::PitchConfig::default())?,
+            "benchmark" => serialized(&benchmark::BenchmarkConfig::default())?,
+            other => {
+                return Err(value_err(format!(
+                    "learner: unknown `{other}` (one of {})",
+                    LEARNERS.join(", ")
+                )));
+            }
+        };
+        to_py(py, &v)
+    })
+}
+
+/// PPO's defaults, or preset `preset`'s.
+fn ppo_base(preset: Option<&str>) -> PyResult<ppo::PpoConfig> {
+    match preset {
+        None => Ok(ppo::PpoConfig::default()),
+        Some(p) => ppo::Preset::parse(p).map(|p| p.config()).ok_or_else(|| {
+            value_err(format!(
+                "preset: unknown `{p}` (one of {})",
+                ppo::Preset::ALL.map(|p| p.as_str()).join(", ")
+            ))
+        }),
+    }
+}
