@@ -37,7 +37,7 @@ from . import _praxis
 from ._praxis import PraxisError, UrdfError
 from .env import ENV_CLASSES, PraxisEnv
 from .robot import Robot, batched
-from .training import evaluate_policy, train
+from .training import default_config, evaluate_policy, train
 from .vector import PraxisVectorEnv, vector_entry_point
 
 __version__ = _praxis.__version__
@@ -48,6 +48,7 @@ __all__ = [
     "PraxisVectorEnv",
     "Robot",
     "UrdfError",
+    "default_config",
     "env_ids",
     "evaluate_policy",
     "generate_dataset",

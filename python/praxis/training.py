@@ -28,7 +28,7 @@ def train(
     ``pitch``: ``pitch train``, ``benchmark``: ``praxis benchmark``).
 
     ``config`` holds keys of the learner's ``config.txt`` over its defaults (for ``ppo``
-    over ``preset``, e.g. ``"t75"``; for ``ik`` also ``data``, the dataset's path). An unknown
+    over ``preset``, e.g. ``"75"``; for ``ik`` also ``data``, the dataset's path). An unknown
     key raises ``ValueError`` naming it. ``on_progress(metrics)`` is called after every
     update, epoch, generation, stage or cell; an exception it raises stops the run after its
     checkpoint is written and propagates. ``resume=True`` continues the run in ``out`` from

@@ -38,7 +38,7 @@ def main(argv=None) -> int:
     sub = p.add_subparsers(dest="command", required=True)
     s = sub.add_parser("sweep", help="a grid sweep of a learner on Ray Tune with ASHA")
     s.add_argument("--learner", default="ppo", help="ppo, ik, blackbox, pitch or benchmark [ppo]")
-    s.add_argument("--preset", default="t75", help="PPO preset [t75]")
+    s.add_argument("--preset", default="75", help="PPO preset [75]")
     s.add_argument("--grid", action="append", metavar="KEY=V1,V2", help="a swept key (repeatable) [the example grid]")
     s.add_argument("--set", action="append", metavar="KEY=VALUE", help="a fixed key (repeatable)")
     s.add_argument("--metric", default="success_rate", help="ASHA's metric, maximised [success_rate]")

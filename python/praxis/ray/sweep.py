@@ -73,7 +73,7 @@ def sweep(
     out: Union[str, os.PathLike],
     *,
     learner: str = "ppo",
-    preset: Optional[str] = "t75",
+    preset: Optional[str] = "75",
     grid: Optional[dict] = None,
     fixed: Optional[dict] = None,
     metric: str = "success_rate",

@@ -50,7 +50,7 @@ def trainable(config: dict) -> None:
     """Run one praxis learner as a Tune trial.
 
     ``config`` holds ``learner`` (default ``ppo``), optionally ``preset`` (PPO, e.g.
-    ``t75``), ``eval_episodes`` / ``eval_seed`` (PPO: the deterministic evaluation at the
+    ``75``), ``eval_episodes`` / ``eval_seed`` (PPO: the deterministic evaluation at the
     end, as ``praxis rl eval``; default 100 episodes from seed 1 000 000), ``threads``
     (rayon threads of this trial, default its CPUs), and any key of the learner's
     ``config.txt``. The run folder is ``run/`` in the trial's folder; each new praxis
