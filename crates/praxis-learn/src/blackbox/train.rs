@@ -272,8 +272,10 @@ fn run_loop(
                     targets_word_pos,
                 };
                 let costs = w.evaluate(&plan)?;
-                e.tell_seeds(&plan.seeds, &costs)?;
+                // The workers' step first, so a transport that sends it without waiting
+                // (Ray) overlaps it with the driver's own.
                 w.tell(&plan, &costs)?;
+                e.tell_seeds(&plan.seeds, &costs)?;
                 costs
             }
             _ => {
