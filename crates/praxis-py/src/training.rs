@@ -388,7 +388,7 @@ pub fn train<'py>(
         if let Some(e) = error.lock().ok().and_then(|mut e| e.take()) {
             return Err(e);
         }
-        Ok(to_py(py, &result?)?)
+        to_py(py, &result?)
     })
 }
 
@@ -479,6 +479,9 @@ pub fn evaluate_policy<'py>(
     })
 }
 
+/// A series of `error_bar_plot`: its label and its `(x, y, error)` points.
+type LabelledPoints = (String, Vec<(f64, f64, f64)>);
+
 /// Draw lines with error bars (SVG or PNG by the extension) with praxis's plotting:
 /// `series` is a list of `(label, [(x, y, error), …])`.
 #[pyfunction]
@@ -488,7 +491,7 @@ pub fn error_bar_plot(
     title: &str,
     x_label: &str,
     y_label: &str,
-    series: Vec<(String, Vec<(f64, f64, f64)>)>,
+    series: Vec<LabelledPoints>,
     log_y: bool,
 ) -> PyResult<()> {
     guard(|| {

@@ -1710,7 +1710,7 @@ const TINY_BENCHMARK: [&str; 27] = [
 ];
 
 /// Issue 16: `praxis benchmark` on a tiny grid writes every file with every column; its
-/// accuracy figures agree with `ik eval` and `blackbox eval` on the same targets; a run
+/// accuracy figures agree with `ik eval`, `blackbox eval` and `rl eval` on the same targets; a run
 /// resumed after losing cells equals the uninterrupted one; bad options exit 2 naming
 /// the option.
 #[test]
@@ -1785,6 +1785,46 @@ fn issue_16_benchmark_tiny_grid_files_agreement_resume_and_errors() {
             row.mean_mm
         );
     }
+    // `rl eval` of the PPO cell's policy on the cell's targets (`targets.csv`, the
+    // benchmark's seed 0) gives the benchmark's mean error.
+    let cell = whole.join("cells/dof1-ppo");
+    let o = praxis(&[
+        "rl",
+        "eval",
+        "--policy",
+        cell.join("run").to_str().unwrap(),
+        "--targets",
+        cell.join("targets.csv").to_str().unwrap(),
+        "--seed",
+        "0",
+    ]);
+    assert!(o.status.success(), "ppo: {}", stderr(&o));
+    let out = stdout(&o);
+    let mean_m: f64 = out
+        .split("mean final distance: ")
+        .nth(1)
+        .and_then(|s| s.split(' ').next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("ppo: {out}"));
+    assert!(out.contains("(40 episodes of"), "{out}");
+    let row = rows.iter().find(|r| r.learner == "ppo").unwrap();
+    assert!(
+        (1e3 * mean_m - row.mean_mm).abs() < 0.05,
+        "ppo: rl eval {mean_m} m, benchmark {} mm",
+        row.mean_mm
+    );
+    let o = praxis(&[
+        "rl",
+        "eval",
+        "--policy",
+        cell.join("run").to_str().unwrap(),
+        "--targets",
+        cell.join("targets.csv").to_str().unwrap(),
+        "--episodes",
+        "3",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--targets"), "{}", stderr(&o));
     // A run that lost its last cells (killed) resumes with only those, to the same figures.
     let part = dir.join("part");
     let mut args: Vec<&str> = TINY_BENCHMARK.to_vec();

@@ -91,6 +91,16 @@ pub fn run_cell(
         path: dir.to_owned(),
         source: e,
     })?;
+    // The held-out targets beside the cell's outputs (`rl eval --targets` reads them).
+    let rows: Vec<TargetRow> = targets
+        .iter()
+        .map(|t| TargetRow {
+            x: t[0],
+            y: t[1],
+            z: t[2],
+        })
+        .collect();
+    praxis_report::write_records(&dir.join("targets.csv"), &rows)?;
     let t = train(config, model, dof, learner, dir, &targets)?;
     let errors = PoseErrors::new(&probe)?.of_poses(&probe, &t.poses, &targets);
     let acc = Accuracy::from_errors(&errors);
@@ -341,6 +351,14 @@ fn train(
             })
         }
     }
+}
+
+/// One held-out target (`targets.csv` of a cell).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+struct TargetRow {
+    x: f64,
+    y: f64,
+    z: f64,
 }
 
 /// The final full joint vector of one deterministic episode per target (the env's

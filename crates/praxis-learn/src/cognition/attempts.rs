@@ -54,6 +54,18 @@ pub trait CognitionTask: Attempts {
         outcome: &Self::Outcome,
         failures: u32,
     ) -> Vec<f64>;
+    /// A System 2 of the task's own for `target`, started from System 1's proposal
+    /// `start` (episode seed `seed`), run instead of the PSO; `None` (the default): the
+    /// PSO. The arm's numeric IK is one (`ik::cognition`, `system2 = "numeric"`).
+    fn own_system2(
+        &mut self,
+        target: Self::Target,
+        start: &[f64],
+        seed: u64,
+    ) -> Option<Result<super::Episode, Self::Error>> {
+        let _ = (target, start, seed);
+        None
+    }
     /// Retrain System 1 on its data (the `retrains`-th time, from 1).
     fn retrain(&mut self, retrains: u64) -> Result<(), Self::Error>;
     /// Attempts executed so far (for progress).

@@ -15,7 +15,8 @@ pub struct Learned {
 
 /// Cognition learning on `targets`: each round visits every unfinished target; System 1
 /// proposes and the robot executes; an accepted attempt joins the data and finishes the
-/// target; otherwise System 2 runs from System 1's proposal (episode `k` seeded
+/// target; otherwise System 2 (the PSO, or the task's own: [`CognitionTask::own_system2`])
+/// runs from System 1's proposal (episode `k` seeded
 /// `seed ^ (0x5EED_0000 + k)`), its accepted correction joins the data, and System 1 is
 /// retrained. Rounds repeat until every target is finished or `max_rounds`. `progress`
 /// is told the task's attempt count after each target's turn.
@@ -48,7 +49,10 @@ pub fn learn<T: CognitionTask + ?Sized>(
             }
             let spread = task.spread(i, target, &outcome, failures[i]);
             let episode_seed = seed ^ (0x5EED_0000 + episodes.len() as u64);
-            let ep = system2_episode(task, system2, target, &x, &spread, episode_seed)?;
+            let ep = match task.own_system2(target, &x, episode_seed) {
+                Some(ep) => ep?,
+                None => system2_episode(task, system2, target, &x, &spread, episode_seed)?,
+            };
             if ep.solution.is_none() {
                 failures[i] += 1;
             }

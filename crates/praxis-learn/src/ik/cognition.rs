@@ -16,13 +16,15 @@ use std::time::Instant;
 
 use praxis_nn::{Activation, Adam};
 use praxis_report::{RunDir, Series, line_plot};
-use praxis_robot::{CollisionChecker, KinematicTree, RobotModel};
+use praxis_robot::{
+    CollisionChecker, IkError, IkSolverBuilder, IkTarget, KinematicTree, RobotModel,
+};
 use rand::SeedableRng;
 use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
 
 use super::{Accuracy, IkController, IkLearnError, OutputMap, TargetStream, evaluate};
-use crate::cognition::{Attempt, Attempts, CognitionTask, System2Config, Who, learn};
+use crate::cognition::{Attempt, Attempts, CognitionTask, Episode, System2Config, Who, learn};
 
 /// Every setting of a cognition learning run on the arm; the CLI's flags and the saved
 /// `config.txt`.
@@ -44,6 +46,11 @@ pub struct ReachCognitionConfig {
     /// A reach is accepted within this distance of its target, collision-free (m).
     #[arg(long)]
     pub accept_distance: f64,
+    /// System 2: `pso` (seed 000's inertia-weight swarm, every particle a simulated reach)
+    /// or `numeric` (damped-least-squares IK from System 1's proposal, one reach per
+    /// episode: the deliberate solver with the robot's Jacobian, to compare).
+    #[arg(long, value_enum)]
+    pub system2: System2Kind,
     /// System 2's swarm size.
     #[arg(long)]
     pub particles: usize,
@@ -110,6 +117,7 @@ impl Default for ReachCognitionConfig {
             targets: 50,
             eval_targets: 500,
             accept_distance: 0.01,
+            system2: System2Kind::Pso,
             particles: 10,
             c1: 2.0,
             c2: 2.0,
@@ -201,6 +209,28 @@ impl ReachCognitionConfig {
             stall: self.pso_stall,
         }
     }
+}
+
+/// Which System 2 corrects System 1's missed reaches.
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    serde::Serialize,
+    serde::Deserialize,
+    clap::ValueEnum,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum System2Kind {
+    /// The inertia-weight PSO of seed 000 (each particle a simulated reach).
+    #[default]
+    Pso,
+    /// Numeric IK (damped least squares with restarts) from System 1's proposal: one
+    /// simulated reach per episode, its iterations on the kinematic model.
+    Numeric,
 }
 
 /// One training pair of System 1: where the hand went, and the enabled joints' values that
@@ -309,6 +339,55 @@ impl ReachTask<'_> {
     }
 }
 
+impl ReachTask<'_> {
+    /// Numeric IK as System 2: solve from System 1's proposal on the kinematic model, then
+    /// execute the solution once (the episode's one simulated reach).
+    fn numeric_episode(
+        &mut self,
+        target: [f64; 3],
+        start: &[f64],
+        seed: u64,
+    ) -> Result<Episode, IkLearnError> {
+        let model = self.controller.model();
+        let mask = self.controller.mask().clone();
+        let mut q0 = model.rest_pose().to_vec();
+        mask.expand(&self.joints_of(start), model.rest_pose(), &mut q0)?;
+        let mut solver = IkSolverBuilder::new(model)
+            .dof_mask(mask.clone())
+            .seed(seed)
+            .build();
+        let goal = IkTarget::Position(nalgebra::Vector3::new(target[0], target[1], target[2]));
+        let q = match solver.solve_from(&goal, &q0) {
+            Ok(s) => s.q,
+            Err(IkError::NotConverged { best, .. }) => best,
+            Err(IkError::TargetNotFinite) => {
+                return Err(IkLearnError::Config {
+                    field: "targets",
+                    why: "a target is not finite".into(),
+                });
+            }
+            Err(IkError::Lookup(e)) => return Err(e.into()),
+        };
+        let x: Vec<f64> = mask
+            .indices()
+            .iter()
+            .zip(&self.ranges)
+            .map(|(&i, (lo, hi))| ((q[i] - lo) / (hi - lo)).clamp(0.0, 1.0))
+            .collect();
+        let (a, outcome) = self.attempt(target, &x, Who::System2)?;
+        if a.accepted {
+            self.remember(&x, &outcome);
+        }
+        Ok(Episode {
+            best_fitness: vec![a.fitness],
+            mean_fitness: vec![a.fitness],
+            solution: a.accepted.then(|| x.clone()),
+            best: x,
+            attempts: 1,
+        })
+    }
+}
+
 impl Attempts for ReachTask<'_> {
     type Target = [f64; 3];
     type Outcome = Reached;
@@ -376,6 +455,18 @@ impl CognitionTask for ReachTask<'_> {
     fn spread(&self, _: usize, _: [f64; 3], _: &Reached, failures: u32) -> Vec<f64> {
         let s = (self.config.spread * self.config.spread_growth.powi(failures as i32)).min(0.5);
         vec![s; self.ranges.len()]
+    }
+
+    fn own_system2(
+        &mut self,
+        target: [f64; 3],
+        start: &[f64],
+        seed: u64,
+    ) -> Option<Result<Episode, IkLearnError>> {
+        if self.config.system2 != System2Kind::Numeric {
+            return None;
+        }
+        Some(self.numeric_episode(target, start, seed))
     }
 
     fn retrain(&mut self, retrains: u64) -> Result<(), IkLearnError> {

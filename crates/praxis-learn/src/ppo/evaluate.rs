@@ -25,13 +25,40 @@ pub fn evaluate(
     env: &mut dyn Env,
     episodes: usize,
     seed: u64,
+    on_frame: impl FnMut(&mut dyn Env) -> Result<(), PpoError>,
+) -> Result<Evaluation, PpoError> {
+    run_episodes(ac, env, episodes, seed, None, on_frame)
+}
+
+/// [`evaluate`] with one episode per given target (`ResetOptions::target`), episode `k`
+/// seeded `seed + k`: the episodes `praxis benchmark` scores a PPO policy on.
+pub fn evaluate_targets(
+    ac: &ActorCritic,
+    env: &mut dyn Env,
+    targets: &[[f64; 3]],
+    seed: u64,
+    on_frame: impl FnMut(&mut dyn Env) -> Result<(), PpoError>,
+) -> Result<Evaluation, PpoError> {
+    run_episodes(ac, env, targets.len(), seed, Some(targets), on_frame)
+}
+
+fn run_episodes(
+    ac: &ActorCritic,
+    env: &mut dyn Env,
+    episodes: usize,
+    seed: u64,
+    targets: Option<&[[f64; 3]]>,
     mut on_frame: impl FnMut(&mut dyn Env) -> Result<(), PpoError>,
 ) -> Result<Evaluation, PpoError> {
     let mut ws = Workspace::default();
     let (mut ok, mut dist, mut energy, mut ret) = (0usize, 0.0, 0.0, 0.0);
     let space = env.action_space().clone();
     for k in 0..episodes {
-        let (mut obs, _) = env.reset(Some(seed.wrapping_add(k as u64)), &Default::default())?;
+        let options = praxis_env::ResetOptions {
+            target: targets.map(|t| t[k]),
+            ..Default::default()
+        };
+        let (mut obs, _) = env.reset(Some(seed.wrapping_add(k as u64)), &options)?;
         on_frame(env)?;
         loop {
             let o32 = ac.encode(&obs);

@@ -8,7 +8,7 @@
 //! - [`gae`] and [`loss`]: the pieces the tests check by hand and by finite differences.
 
 pub use self::config::{PpoConfig, Preset};
-pub use self::evaluate::{Evaluation, evaluate};
+pub use self::evaluate::{Evaluation, evaluate, evaluate_targets};
 pub use self::policy::{ActorCritic, POLICY_META, PolicyMeta};
 pub use self::records::{EpisodeRecord, UpdateMetrics};
 pub use self::train::{CHECKPOINT_EVERY, PpoReport, make_envs, train, train_with};

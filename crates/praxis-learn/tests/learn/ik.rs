@@ -646,6 +646,33 @@ fn cognition_learning_on_the_arm_reaches_its_training_targets() {
         (again.reaches, again.trained.mean_error),
         (r.reaches, r.trained.mean_error)
     );
+    // Numeric IK as System 2 (one reach per episode) completes the same targets with
+    // fewer reaches than the swarm.
+    let numeric_config = ReachCognitionConfig {
+        system2: praxis_learn::ik::cognition::System2Kind::Numeric,
+        ..config.clone()
+    };
+    let numeric = train(
+        &numeric_config,
+        &bundled::panda(),
+        &scratch("cognition-numeric"),
+        &mut |_| {},
+    )
+    .unwrap();
+    assert!(numeric.completed, "{}", numeric.text());
+    assert!(numeric.episodes > 0, "{}", numeric.text());
+    assert!(
+        numeric.reaches <= 12 * numeric.rounds as u64 + numeric.episodes as u64,
+        "one reach per System 1 proposal and per numeric episode: {}",
+        numeric.text()
+    );
+    assert!(
+        numeric.reaches < r.reaches,
+        "{} vs {}",
+        numeric.text(),
+        r.text()
+    );
+    assert!(numeric.trained.mean_error < 0.2 * numeric.untrained.mean_error);
     // Bad settings name the field.
     let bad = ReachCognitionConfig {
         accept_distance: -1.0,

@@ -49,9 +49,14 @@ pub struct EvalArgs {
     /// A run folder (or its policy/ or checkpoint/ folder).
     #[arg(long)]
     pub policy: PathBuf,
-    /// Episodes.
-    #[arg(long, default_value_t = 100)]
-    pub episodes: usize,
+    /// Episodes [default: 100; with --targets, one per target].
+    #[arg(long)]
+    pub episodes: Option<usize>,
+    /// One episode per target of this file (`x,y,z` rows, a header line allowed): the
+    /// episodes `praxis benchmark` scores a PPO cell on (its `cells/*/targets.csv`, with
+    /// `--seed` the benchmark's).
+    #[arg(long, value_name = "CSV")]
+    pub targets: Option<PathBuf>,
     /// Seed of the first episode (episode k uses seed + k).
     #[arg(long, default_value_t = 1_000_000)]
     pub seed: u64,
@@ -196,7 +201,28 @@ fn eval(a: EvalArgs) -> Result<()> {
     }
     let mut recorder: Option<GifRecorder> = None;
     let record = a.record.clone();
-    let result = ppo::evaluate(&ac, env.as_mut(), a.episodes.max(1), a.seed, |e| {
+    let targets = match &a.targets {
+        None => None,
+        Some(path) => {
+            if a.episodes.is_some() {
+                bail!("--episodes and --targets: --targets runs one episode per target");
+            }
+            let columns = ["x", "y", "z"].map(String::from);
+            let rows = praxis_report::read_number_rows(path, &columns, |_| false)?;
+            if rows.is_empty() {
+                bail!("{}: no targets", path.display());
+            }
+            Some(
+                rows.iter()
+                    .map(|r| [r.values[0], r.values[1], r.values[2]])
+                    .collect::<Vec<[f64; 3]>>(),
+            )
+        }
+    };
+    let episodes = targets
+        .as_ref()
+        .map_or(a.episodes.unwrap_or(100).max(1), Vec::len);
+    let on_frame = |e: &mut dyn praxis_env::Env| {
         if let Some(path) = &record
             && let Some(img) = e.render()?
         {
@@ -213,7 +239,11 @@ fn eval(a: EvalArgs) -> Result<()> {
             }
         }
         Ok(())
-    })?;
+    };
+    let result = match &targets {
+        None => ppo::evaluate(&ac, env.as_mut(), episodes, a.seed, on_frame)?,
+        Some(t) => ppo::evaluate_targets(&ac, env.as_mut(), t, a.seed, on_frame)?,
+    };
     let mut o = std::io::stdout().lock();
     writeln!(o, "success rate: {:.2}", result.success_rate)?;
     writeln!(o, "mean final distance: {:.4} m", result.mean_distance)?;
@@ -221,9 +251,7 @@ fn eval(a: EvalArgs) -> Result<()> {
     writeln!(
         o,
         "mean return: {:.4} ({} episodes of {})",
-        result.mean_return,
-        a.episodes.max(1),
-        config.env
+        result.mean_return, episodes, config.env
     )?;
     if let Some(r) = recorder {
         let frames = r.frames();
