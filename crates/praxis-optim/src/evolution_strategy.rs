@@ -120,21 +120,38 @@ impl EvolutionStrategy {
     /// The candidates `θ + σε, θ − σε` of the pairs with the given noise seeds, in `ask`'s
     /// order (two per seed).
     pub fn candidates(&self, seeds: &[u64]) -> Vec<Vec<f64>> {
-        self.perturb(&noise(seeds, self.theta.len()))
+        self.perturb(&self.noise(seeds))
+    }
+
+    /// The noise ε of each seed's pair (what `candidates` perturbs θ by).
+    pub fn noise(&self, seeds: &[u64]) -> Vec<Vec<f64>> {
+        noise(seeds, self.theta.len())
+    }
+
+    /// The candidates of pairs whose noise is given ([`EvolutionStrategy::noise`]).
+    pub fn candidates_from_noise(&self, eps: &[Vec<f64>]) -> Vec<Vec<f64>> {
+        self.perturb(eps)
     }
 
     /// `tell` for a generation drawn by [`EvolutionStrategy::draw_seeds`]: `costs` holds two
     /// per seed, in [`EvolutionStrategy::candidates`]' order.
     pub fn tell_seeds(&mut self, seeds: &[u64], costs: &[f64]) -> Result<(), OptimError> {
-        if seeds.len() != self.config.pairs {
+        let eps = self.noise(seeds);
+        self.tell_noise(eps, costs)
+    }
+
+    /// [`EvolutionStrategy::tell_seeds`] with the generation's noise already drawn (one
+    /// vector per pair, in order): a worker reuses the noise of the pairs it evaluated.
+    pub fn tell_noise(&mut self, eps: Vec<Vec<f64>>, costs: &[f64]) -> Result<(), OptimError> {
+        if eps.len() != self.config.pairs || eps.iter().any(|e| e.len() != self.theta.len()) {
             return Err(OptimError::InvalidConfig {
                 field: "seeds",
-                value: seeds.len() as f64,
-                why: "need one noise seed per antithetic pair",
+                value: eps.len() as f64,
+                why: "need one noise seed (vector of the centre's length) per antithetic pair",
             });
         }
-        self.eps = noise(seeds, self.theta.len());
-        self.asked = 2 * seeds.len();
+        self.eps = eps;
+        self.asked = 2 * self.eps.len();
         self.tell(costs)
     }
 

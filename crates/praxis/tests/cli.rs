@@ -1678,6 +1678,15 @@ fn blackbox_resumes_after(signal: &str) {
     );
 }
 
+/// The number that follows `marker` in `text` (a figure of a command's output).
+fn number_after(text: &str, marker: &str) -> f64 {
+    text.split(marker)
+        .nth(1)
+        .and_then(|s| s.split(' ').next())
+        .and_then(|s| s.trim().parse().ok())
+        .unwrap_or_else(|| panic!("no number after {marker:?} in: {text}"))
+}
+
 /// The tiny grid of the benchmark tests: one DoF set, every learner, budgets of seconds.
 const TINY_BENCHMARK: [&str; 27] = [
     "benchmark",
@@ -1771,13 +1780,7 @@ fn issue_16_benchmark_tiny_grid_files_agreement_resume_and_errors() {
             "5",
         ]);
         assert!(o.status.success(), "{learner}: {}", stderr(&o));
-        let out = stdout(&o);
-        let mean_m: f64 = out
-            .split("mean error ")
-            .nth(1)
-            .and_then(|s| s.split(' ').next())
-            .and_then(|s| s.parse().ok())
-            .unwrap_or_else(|| panic!("{learner}: {out}"));
+        let mean_m = number_after(&stdout(&o), "mean error ");
         let row = rows.iter().find(|r| r.learner == learner).unwrap();
         assert!(
             (1e3 * mean_m - row.mean_mm).abs() < 0.05,
@@ -1800,12 +1803,7 @@ fn issue_16_benchmark_tiny_grid_files_agreement_resume_and_errors() {
     ]);
     assert!(o.status.success(), "ppo: {}", stderr(&o));
     let out = stdout(&o);
-    let mean_m: f64 = out
-        .split("mean final distance: ")
-        .nth(1)
-        .and_then(|s| s.split(' ').next())
-        .and_then(|s| s.parse().ok())
-        .unwrap_or_else(|| panic!("ppo: {out}"));
+    let mean_m = number_after(&out, "mean final distance: ");
     assert!(out.contains("(40 episodes of"), "{out}");
     let row = rows.iter().find(|r| r.learner == "ppo").unwrap();
     assert!(

@@ -48,6 +48,9 @@ pub struct EsReplica {
     objective: IkObjective,
     targets: TargetStream,
     targets_per_episode: usize,
+    /// The noise of the pairs this copy last evaluated (generation, first pair, noise):
+    /// `tell` regenerates only the others'.
+    evaluated: Option<(usize, usize, Vec<Vec<f64>>)>,
 }
 
 impl std::fmt::Debug for EsReplica {
@@ -62,15 +65,7 @@ impl EsReplica {
     /// A worker's copy for `config` (an ES run), the strategy restored from `state`.
     pub fn new(config: &BlackboxConfig, state: &[u8]) -> Result<EsReplica, BlackboxError> {
         config.check()?;
-        if config.optimizer != OptimizerKind::Es {
-            return Err(BlackboxError::Config {
-                field: "optimizer",
-                why: format!(
-                    "distributed runs use the evolution strategy, not {}",
-                    config.optimizer.as_str()
-                ),
-            });
-        }
+        require_es(config)?;
         let model = bundled::panda();
         let controller = IkController::new(&model, &config.dof, &config.hidden, config.seed)?;
         let es: EvolutionStrategy = postcard::from_bytes(state)
@@ -88,6 +83,7 @@ impl EsReplica {
             objective: IkObjective::new(controller, config.crash_penalty)?,
             targets,
             targets_per_episode: config.targets_per_episode,
+            evaluated: None,
         })
     }
 
@@ -106,7 +102,9 @@ impl EsReplica {
         self.targets.set_word_pos(generation.targets_word_pos);
         self.objective
             .set_targets(self.targets.take(self.targets_per_episode)?);
-        let candidates = self.es.candidates(seeds);
+        let eps = self.es.noise(seeds);
+        let candidates = self.es.candidates_from_noise(&eps);
+        self.evaluated = Some((generation.generation, pairs.start, eps));
         Ok(praxis_optim::Objective::evaluate_population(
             &self.objective,
             &candidates,
@@ -116,8 +114,21 @@ impl EsReplica {
     /// Apply the whole generation's costs (the driver's `tell`).
     pub fn tell(&mut self, generation: &EsGeneration, costs: &[f64]) -> Result<(), BlackboxError> {
         self.es.set_learning_rate(generation.learning_rate);
+        let seeds = &generation.seeds;
+        let eps = match self.evaluated.take() {
+            Some((g, start, mine))
+                if g == generation.generation && start + mine.len() <= seeds.len() =>
+            {
+                let end = start + mine.len();
+                let mut eps = self.es.noise(&seeds[..start]);
+                eps.extend(mine);
+                eps.extend(self.es.noise(&seeds[end..]));
+                eps
+            }
+            _ => self.es.noise(seeds),
+        };
         self.es
-            .tell_seeds(&generation.seeds, costs)
+            .tell_noise(eps, costs)
             .map_err(|e| BlackboxError::Workers(e.to_string()))
     }
 
@@ -174,6 +185,20 @@ impl EsWorkers for LocalWorkers {
             .iter_mut()
             .try_for_each(|r| r.tell(generation, costs))
     }
+}
+
+/// Distributed runs use the evolution strategy: any other optimiser is refused, naming it.
+pub(super) fn require_es(config: &BlackboxConfig) -> Result<(), BlackboxError> {
+    if config.optimizer == OptimizerKind::Es {
+        return Ok(());
+    }
+    Err(BlackboxError::Config {
+        field: "optimizer",
+        why: format!(
+            "distributed runs use the evolution strategy (es), not {}",
+            config.optimizer.as_str()
+        ),
+    })
 }
 
 /// The seed of a run's training-target stream (the driver's and every worker's).

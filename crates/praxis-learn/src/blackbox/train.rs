@@ -79,15 +79,7 @@ pub fn train_distributed(
     workers: &mut dyn EsWorkers,
     on_generation: impl FnMut(usize, usize, f64),
 ) -> Result<TrainReport, BlackboxError> {
-    if config.optimizer != OptimizerKind::Es {
-        return Err(BlackboxError::Config {
-            field: "optimizer",
-            why: format!(
-                "distributed runs use the evolution strategy (es), not {}",
-                config.optimizer.as_str()
-            ),
-        });
-    }
+    super::distributed::require_es(config)?;
     run_loop(config, out, control, Some(workers), on_generation)
 }
 
