@@ -174,10 +174,14 @@ def _victim_alive() -> bool:
     return any(n["Alive"] and n["Resources"].get("victim") for n in ray.nodes())
 
 
+#: Updates of the killed trial: long enough (about 20 s in CI) that the kill lands mid-run.
+UPDATES = 400
+
+
 def test_a_trial_whose_node_is_killed_resumes_from_its_checkpoint(cluster, tmp_path):
     from praxis.ray import trainable
 
-    cfg = {"total_timesteps": 100 * 400, "n_steps": 100, "num_envs": 4, "hidden": [32, 32], "seed": 5}
+    cfg = {"total_timesteps": UPDATES * 400, "n_steps": 100, "num_envs": 4, "hidden": [32, 32], "seed": 5}
     victim = _start_victim(cluster)
     replacement = None
     try:
@@ -199,16 +203,19 @@ def test_a_trial_whose_node_is_killed_resumes_from_its_checkpoint(cluster, tmp_p
         results = {}
         fit = threading.Thread(target=lambda: results.setdefault("grid", tuner.fit()))
         fit.start()
-        # Kill the node once Tune has registered the trial's first praxis checkpoint (sent
-        # with update 10's report): the driver has written the report after it.
-        def reported() -> int:
-            return sum(len(p.read_text().splitlines()) for p in storage.glob("kill/*/result.json"))
+        # Kill the node once the trial's praxis run has passed its third checkpoint: the
+        # first (update 10) went to Tune with update 10's report, which returned before the
+        # run went on, and 20 updates later the driver has registered it.
+        from praxis.ray.trainable import checkpoint_step
+
+        def step() -> int:
+            return max([checkpoint_step(p) or 0 for p in storage.glob("kill/*/run")] + [0])
 
         deadline = time.time() + 120
-        while reported() < 12 and time.time() < deadline:
-            time.sleep(0.05)
+        while step() < 30 and time.time() < deadline:
+            time.sleep(0.02)
         assert list(storage.glob("kill/*/checkpoint_*")), "no checkpoint reported"
-        assert reported() < 100, "the trial ended before the kill"
+        assert 30 <= step() < UPDATES, f"the kill came at step {step()}"
         _kill_session(victim.pid)
         victim.wait(timeout=30)
         deadline = time.time() + 60
@@ -226,7 +233,7 @@ def test_a_trial_whose_node_is_killed_resumes_from_its_checkpoint(cluster, tmp_p
     result = grid[0]
     m = result.metrics
     assert m["finished"] and m["resumed"], m
-    assert m["timesteps"] == 100 * 400
+    assert m["timesteps"] == UPDATES * 400
 
     ref_dir = tmp_path / "reference"
     ref = praxis.train("ppo", cfg, ref_dir, preset="reach")
