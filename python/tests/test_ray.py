@@ -101,6 +101,17 @@ def test_train_names_bad_keys_learners_and_presets(tmp_path):
     assert praxis.default_config("ppo", "75")["total_timesteps"] > 0
 
 
+def test_the_ray_command_names_a_bad_key_and_exits_2(tmp_path):
+    p = subprocess.run(
+        [sys.executable, "-m", "praxis.ray", "sweep", "--grid", "learning_rat=1,2", "--out", str(tmp_path / "s")],
+        capture_output=True,
+        text=True,
+    )
+    assert p.returncode == 2, p.stderr
+    assert "learning_rat" in p.stderr and "learning_rate" in p.stderr, p.stderr
+    assert not (tmp_path / "s" / "tune").exists()
+
+
 # --- Ray Tune ------------------------------------------------------------------------------
 
 

@@ -114,7 +114,8 @@ def sweep(
     for key, values in grid.items():
         if not isinstance(values, (list, tuple)) or not values:
             raise ValueError(f"grid: {key!r} needs a non-empty list of values")
-    known = set(default_config(learner, preset)) | set(TRAINABLE_KEYS) | {"data", "robot", "target_kl"}
+    known = set(default_config(learner, preset)) | set(TRAINABLE_KEYS)
+    known |= {"data", "robot"} if learner == "ik" else {"target_kl"} if learner == "ppo" else set()
     for key in list(grid) + list(fixed):
         if key not in known:
             raise ValueError(f"unknown key {key!r} for learner {learner} (known: {', '.join(sorted(known))})")
