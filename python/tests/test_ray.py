@@ -29,7 +29,11 @@ RAY = str(Path(sys.executable).with_name("ray"))
 
 @pytest.fixture(scope="module")
 def cluster():
-    """The cluster's address: PRAXIS_RAY_ADDRESS, or a two-node cluster started here."""
+    """The cluster's address: PRAXIS_RAY_ADDRESS, or a two-node cluster started here.
+    The cluster's token (Ray's token authentication) is the file RAY_AUTH_TOKEN_PATH names,
+    by default the one scripts/ray_cluster.sh makes in this virtualenv; the nodes the tests
+    start inherit it."""
+    os.environ.setdefault("RAY_AUTH_TOKEN_PATH", os.path.join(sys.prefix, "ray-auth-token"))
     address = os.environ.get("PRAXIS_RAY_ADDRESS")
     started = False
     if not address:
