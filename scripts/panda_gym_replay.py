@@ -5,7 +5,7 @@ Sequences (each 50 steps from the neutral pose, the goal fixed per sequence):
   constant-x     a = (1, 0, 0) every step
   constant-down  a = (0, 0, -1): into the z >= 0 clip of the target
   small          a = (0.2, -0.1, 0.1): small steps (the motors' response differs by size)
-  random         seeded uniform actions in [-1, 1]^3
+  random         seeded uniform actions in [-1, 1]^3 (seed 7; --seeds N adds random-1 … random-N)
   p-gain-1       a = clip(1.0 (goal - ee) / 0.05): a proportional controller
   p-gain-0.3     the same at gain 0.3
 
@@ -39,6 +39,9 @@ def controller(name):
         return lambda obs: np.array([0.2, -0.1, 0.1])
     if name == "random":
         return lambda obs: rng.uniform(-1.0, 1.0, 3)
+    if name.startswith("random-"):
+        other = np.random.default_rng(int(name.removeprefix("random-")))
+        return lambda obs: other.uniform(-1.0, 1.0, 3)
     if name.startswith("p-gain-"):
         k = float(name.removeprefix("p-gain-"))
         return lambda obs: np.clip(k * (obs[6:9] - obs[0:3]) / 0.05, -1.0, 1.0)
@@ -93,12 +96,13 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--record", help="write panda-gym's trajectories as CSV fixtures here")
     ap.add_argument("--out", default="target/bench/panda_gym_replay.json")
+    ap.add_argument("--seeds", type=int, default=0, help="also replay random sequences of seeds 1..N")
     args = ap.parse_args()
     pg = panda_gym_env()
     results = {}
-    for name in NAMES:
+    for name in NAMES + [f"random-{k}" for k in range(1, args.seeds + 1)]:
         ee_pg, acts, rew_pg = run_panda_gym(pg, name)
-        if args.record:
+        if args.record and name in NAMES:
             os.makedirs(args.record, exist_ok=True)
             with open(os.path.join(args.record, f"{name}.csv"), "w", newline="") as f:
                 w = csv.writer(f)

@@ -798,10 +798,11 @@ fn panda_reach_dof_limits_the_joints_ik_moves() {
     for _ in 0..5 {
         moved = two.step(&[1.0, 0.0, 0.0]).unwrap().obs;
     }
-    // SHOULDER and ELBOW move in the arm's vertical plane: no sideways motion (y), but the
+    // SHOULDER and ELBOW move in the arm's vertical plane: no sideways motion (y) beyond
+    // the few µm that PyBullet's iterative motor solve lets the held joints drift, but the
     // end effector does move.
     assert!(
-        (moved[1] - start[1]).abs() < 1e-6,
+        (moved[1] - start[1]).abs() < 1e-4,
         "y moved: {start:?} -> {moved:?}"
     );
     assert!((moved[0] - start[0]).abs() + (moved[2] - start[2]).abs() > 0.01);

@@ -2,9 +2,8 @@
 //! end-effector trajectories of `tests/fixtures/panda_gym_reach/*.csv` (panda-gym 3.0.7 on
 //! PyBullet 3.2.7, written by `scripts/panda_gym_replay.py --record`) replayed action by
 //! action. Tolerance: 5 mm per step and the same reward within that distance, over all 50
-//! steps — pressing straight down onto panda-gym's table included — except for the random
-//! sequence, compared until its fingertips first slide over the table (step 27; see
-//! docs/env.md).
+//! steps of every sequence — pressing straight down onto panda-gym's table, and the random
+//! sequence's fingertips sliding over it, included (see docs/env.md).
 
 use std::path::Path;
 
@@ -80,7 +79,7 @@ fn constant_small_random_proportional_and_downward_actions_move_the_end_effector
     for (name, steps) in [
         ("constant-x", 50),
         ("small", 50),
-        ("random", 27),
+        ("random", 50),
         ("p-gain-1", 50),
         ("p-gain-0.3", 50),
         ("constant-down", 50),

@@ -6,18 +6,18 @@
 //! Its actuators are [`VelocityMotors`], the position motors of PyBullet
 //! (`POSITION_CONTROL`), which panda-gym drives: each step every motor asks for the joint
 //! velocity v* = k_p (q_target − q)/Δt + v + k_d (0 − v) (PyBullet's k_p = 0.1, k_d = 1,
-//! the target clamped into the joint limits) with a torque no larger than its force limit,
-//! and the torques are the solution of that box-constrained problem: the joints whose
-//! torque stays within its limit reach v* exactly, the others push with their full force.
-//! (PyBullet reaches the same solution iteratively; checked to ≈0.1 mm of end-effector
-//! position per 0.04 s env step by `scripts/panda_gym_replay.py`.)
+//! the target clamped into the joint limits) with a torque no larger than its force limit.
+//! The torques come from PyBullet's own iterative solve (projected Gauss–Seidel, up to 50
+//! sweeps from zero; see `solve_pgs`), not from the exact solution of that box-constrained
+//! problem: where motors saturate the two differ, and the difference grows into millimetres
+//! of end effector over an episode, so praxis follows PyBullet's iterations (checked
+//! against recorded panda-gym trajectories by `crates/praxis-env/tests/panda_gym_reach.rs`).
 //!
 //! Joint position limits are inelastic stops: a joint that would pass one stops on it.
 //! The only contact is an optional compliant [`GroundContact`] (a table top touched at given
 //! points of the links, as PyBullet's soft contacts with stiffness, damping and Coulomb
-//! friction); while a point touches it, motors and contacts are solved together by
-//! projected Gauss–Seidel, as PyBullet does (up to 50 sweeps, warm-started). An env that needs
-//! other contacts checks collisions kinematically.
+//! friction on PyBullet's friction cone); motors and contacts are solved together in the same
+//! sweeps. An env that needs other contacts checks collisions kinematically.
 
 // The step's dense linear algebra indexes several per-joint vectors by the same joint.
 #![allow(clippy::needless_range_loop)]
@@ -68,7 +68,8 @@ impl VelocityMotors {
 /// (robot base frame) within the rectangle `x` × `y`, touched at the lowest of each link's
 /// candidate points. The normal force is the implicit spring–damper
 /// f = k·(penetration after the step) − d·(normal velocity) ≥ 0, friction is Coulomb's
-/// (|fₜ| ≤ μ f along each horizontal axis, a box approximation as PyBullet's).
+/// on the cone |fₜ| ≤ μ f (the two horizontal axes solved together, as PyBullet's
+/// implicit cone friction).
 #[derive(Debug, Clone, PartialEq)]
 pub struct GroundContact {
     /// Height of the surface (m).
@@ -87,15 +88,15 @@ pub struct GroundContact {
     pub friction: f64,
 }
 
-/// Projected Gauss–Seidel sweeps while a contact is active (PyBullet's default).
-const CONTACT_SWEEPS: usize = 50;
-/// The sweeps stop early once no row's velocity changes by more than this (m/s or rad/s;
-/// PyBullet's default `solverResidualThreshold`).
-const CONTACT_RESIDUAL: f64 = 1e-7;
+/// Projected Gauss–Seidel sweeps per step at most (PyBullet's default `numSolverIterations`).
+const PGS_SWEEPS: usize = 50;
+/// The sweeps stop once the largest squared velocity change of a row in a sweep is at most
+/// this ((m/s)² or (rad/s)²; PyBullet's default `solverResidualThreshold`, which Bullet
+/// compares with the squared change).
+const PGS_RESIDUAL: f64 = 1e-7;
 
-/// One row of the contact solve: v' · j = target (with compliance `cfm`), force in
-/// `[lo, hi]` (for friction rows: ± μ times the force of row `normal`); `aj` = A jᵀ is the
-/// joint-space response to a unit force and `w` = j·A jᵀ its inverse effective mass.
+/// One contact row: v' · j = target (with compliance `cfm`); `aj` = A jᵀ is the joint-space
+/// response to a unit force and `w` = j·A jᵀ its inverse effective mass.
 #[derive(Debug, Clone)]
 struct Row {
     j: DVector<f64>,
@@ -103,9 +104,6 @@ struct Row {
     w: f64,
     target: f64,
     cfm: f64,
-    lo: f64,
-    hi: f64,
-    friction_of: Option<(usize, f64)>,
 }
 
 impl Row {
@@ -116,9 +114,6 @@ impl Row {
             w: 0.0,
             target: 0.0,
             cfm: 0.0,
-            lo: 0.0,
-            hi: 0.0,
-            friction_of: None,
         }
     }
 }
@@ -130,11 +125,7 @@ struct Scratch {
     bias: Vec<f64>,
     /// The motors' wanted velocities v*.
     wanted: Vec<f64>,
-    /// Velocity change over the step, v' − v.
-    delta: Vec<f64>,
     tau: Vec<f64>,
-    /// Joints whose motor pushes with its full force.
-    clamped: Vec<bool>,
     /// Joint indices of a sub-problem.
     idx: Vec<usize>,
     /// A k × k symmetric positive definite sub-matrix and its Cholesky factor (row-major).
@@ -158,9 +149,7 @@ impl Scratch {
         Scratch {
             bias: z(),
             wanted: z(),
-            delta: z(),
             tau: z(),
-            clamped: vec![false; n],
             idx: Vec::with_capacity(n),
             sub: vec![0.0; n * n],
             rhs: z(),
@@ -567,12 +556,7 @@ impl ArticulatedRobot {
                 - motors.velocity_gain * self.v[i];
         }
         self.find_contacts(dt)?;
-        if self.touching.is_empty() {
-            self.contact_forces.iter_mut().for_each(|f| *f = [0.0; 3]);
-            self.solve_motors(&motors.max_force, dt)?;
-        } else {
-            self.solve_with_contacts(&motors.max_force, dt)?;
-        }
+        self.solve_pgs(&motors.max_force, dt)?;
         let mut energy = 0.0;
         self.q_prev.copy_from_slice(&self.q);
         let s = &self.scratch;
@@ -584,66 +568,6 @@ impl ArticulatedRobot {
         }
         self.finish_step()?;
         Ok(energy)
-    }
-
-    /// The motors alone: the torques τ, |τᵢ| ≤ limitᵢ, with which every joint whose torque
-    /// stays within its limit reaches its wanted velocity and the others push with their full
-    /// force, into the scratch's `tau` and `v_new`. On the joint-space equations
-    /// M(v' − v)/Δt + bias = τ: with the clamped joints C known by their torque and the
-    /// others F by their velocity, M_CC Δv_C = Δt(τ_C − bias_C) − M_CF Δv_F, then
-    /// τ_F = (M Δv)_F/Δt + bias_F. Active set: solve, fix the joint furthest beyond its
-    /// limit at that limit, repeat (at most n times; usually no joint is clamped).
-    fn solve_motors(&mut self, limit: &[f64], dt: f64) -> Result<(), SimError> {
-        let n = self.q.len();
-        let m = &self.mass;
-        let s = &mut self.scratch;
-        s.clamped.fill(false);
-        for i in 0..n {
-            s.delta[i] = s.wanted[i] - self.v[i];
-        }
-        for _ in 0..=n {
-            s.idx.clear();
-            s.idx.extend((0..n).filter(|&i| s.clamped[i]));
-            let k = s.idx.len();
-            if k > 0 {
-                for (r, &i) in s.idx.iter().enumerate() {
-                    let mut rhs = dt * (s.tau[i] - s.bias[i]);
-                    for j in (0..n).filter(|&j| !s.clamped[j]) {
-                        rhs -= m[(i, j)] * s.delta[j];
-                    }
-                    s.rhs[r] = rhs;
-                    for (c, &j) in s.idx.iter().enumerate() {
-                        s.sub[r * k + c] = m[(i, j)];
-                    }
-                }
-                spd_solve(&mut s.sub[..k * k], k, &mut s.rhs[..k])?;
-                for (r, &i) in s.idx.iter().enumerate() {
-                    s.delta[i] = s.rhs[r];
-                }
-            }
-            let mut worst = None;
-            let mut worst_ratio = 1.0;
-            for i in (0..n).filter(|&i| !s.clamped[i]) {
-                let t = (0..n).map(|j| m[(i, j)] * s.delta[j]).sum::<f64>() / dt + s.bias[i];
-                s.tau[i] = t;
-                let ratio = t.abs() / limit[i];
-                if ratio > worst_ratio {
-                    worst = Some(i);
-                    worst_ratio = ratio;
-                }
-            }
-            match worst {
-                None => break,
-                Some(i) => {
-                    s.tau[i] = limit[i].copysign(s.tau[i]);
-                    s.clamped[i] = true;
-                }
-            }
-        }
-        for i in 0..n {
-            s.v_new[i] = self.v[i] + s.delta[i];
-        }
-        Ok(())
     }
 
     /// The ground's contact rows for the current state, into `contact_rows`: per touching
@@ -677,8 +601,8 @@ impl ArticulatedRobot {
                 self.ws.frames_mut(),
                 &mut self.jacobian,
             )?;
-            // Friction per horizontal world axis (on panda-gym's sliding fingertips this
-            // agrees better with PyBullet than Bullet's own sliding-direction frame did here).
+            // Friction along the world's horizontal axes (PyBullet's frame for a horizontal
+            // contact normal).
             // Implicit spring–damper: v_n' + f/(k·Δt + d) = k·penetration/(k·Δt + d).
             let soft = g.stiffness * dt + g.damping;
             let rows = &mut self.contact_rows[entry];
@@ -693,13 +617,9 @@ impl ArticulatedRobot {
                 if k == 0 {
                     row.target = g.stiffness * penetration / soft;
                     row.cfm = 1.0 / soft;
-                    row.lo = 0.0;
-                    row.hi = f64::INFINITY;
-                    row.friction_of = None;
                 } else {
                     row.target = 0.0;
                     row.cfm = 0.0;
-                    row.friction_of = Some((0, g.friction));
                 }
             }
             self.touching.push(entry);
@@ -707,10 +627,16 @@ impl ArticulatedRobot {
         Ok(())
     }
 
-    /// Motors and contacts together by projected Gauss–Seidel (motor rows, then each
-    /// contact's normal and friction rows) on A = Δt M⁻¹, warm-started from the last step's
-    /// solution; into the scratch's `tau` and `v_new`.
-    fn solve_with_contacts(&mut self, limit: &[f64], dt: f64) -> Result<(), SimError> {
+    /// Motors and contacts together by PyBullet's projected Gauss–Seidel (Bullet's
+    /// `btMultiBodyConstraintSolver`), into the scratch's `tau` and `v_new`, on A = Δt M⁻¹
+    /// from zero forces: per sweep the motor rows (in reverse joint order on even sweeps,
+    /// forward on odd ones), then every contact's normal row, then its two friction rows
+    /// together, projected onto the friction cone |fₜ| ≤ μ fₙ (Bullet's implicit cone
+    /// friction: forces outside it scaled onto it); at most [`PGS_SWEEPS`] sweeps, ending
+    /// once no row's velocity changes by more than √[`PGS_RESIDUAL`] in a sweep. Not the exact solution of the
+    /// box-constrained problem: PyBullet's, to its iterations (panda-gym's motion depends on
+    /// them).
+    fn solve_pgs(&mut self, limit: &[f64], dt: f64) -> Result<(), SimError> {
         let n = self.q.len();
         let s = &mut self.scratch;
         // A = Δt M⁻¹ column by column from one Cholesky factor, and the free motion
@@ -739,57 +665,60 @@ impl ArticulatedRobot {
                 row.w = row.j.dot(&row.aj);
             }
         }
-        for i in 0..n {
-            s.tau[i] = self.torques[i].clamp(-limit[i], limit[i]);
-        }
+        let mu = self.ground.as_ref().map_or(0.0, |g| g.friction);
+        s.tau.fill(0.0);
+        self.contact_forces.iter_mut().for_each(|f| *f = [0.0; 3]);
         let v = &mut s.v_new;
         v.copy_from(&s.v_free);
-        for i in 0..n {
-            v.axpy(s.tau[i], &a.column(i), 1.0);
-        }
-        // Forces of entries not touching now are zero; the others start from the last step's.
-        for (e, f) in self.contact_forces.iter_mut().enumerate() {
-            if !self.touching.contains(&e) {
-                *f = [0.0; 3];
-            }
-        }
-        for &e in &self.touching {
-            let f = self.contact_forces[e];
-            for (k, row) in self.contact_rows[e].iter().enumerate() {
-                v.axpy(f[k], &row.aj, 1.0);
-            }
-        }
-        for _ in 0..CONTACT_SWEEPS {
-            // The largest velocity change of a row in this sweep.
-            let mut change: f64 = 0.0;
-            for i in 0..n {
+        for sweep in 0..PGS_SWEEPS {
+            // The largest squared velocity change of a row in this sweep.
+            let mut residual: f64 = 0.0;
+            for k in 0..n {
+                let i = if sweep % 2 == 1 { k } else { n - 1 - k };
                 let w = a[(i, i)];
                 let new = (s.tau[i] + (s.wanted[i] - v[i]) / w).clamp(-limit[i], limit[i]);
                 let d = new - s.tau[i];
                 if d != 0.0 {
                     v.axpy(d, &a.column(i), 1.0);
                     s.tau[i] = new;
-                    change = change.max((d * w).abs());
+                    residual = residual.max((d * w).powi(2));
                 }
             }
             for &e in &self.touching {
                 let f = &mut self.contact_forces[e];
-                for (k, r) in self.contact_rows[e].iter().enumerate() {
-                    let (lo, hi) = match r.friction_of {
-                        Some((normal, mu)) => (-mu * f[normal], mu * f[normal]),
-                        None => (r.lo, r.hi),
-                    };
-                    let u = r.j.dot(v);
-                    let new = (f[k] + (r.target - u - r.cfm * f[k]) / (r.w + r.cfm)).clamp(lo, hi);
-                    let d = new - f[k];
-                    if d != 0.0 {
-                        v.axpy(d, &r.aj, 1.0);
-                        f[k] = new;
-                        change = change.max((d * r.w).abs());
-                    }
+                let r = &self.contact_rows[e][0];
+                let u = r.j.dot(v);
+                let new = (f[0] + (r.target - u - r.cfm * f[0]) / (r.w + r.cfm)).max(0.0);
+                let d = new - f[0];
+                if d != 0.0 {
+                    v.axpy(d, &r.aj, 1.0);
+                    f[0] = new;
+                    residual = residual.max((d * r.w).powi(2));
                 }
             }
-            if change < CONTACT_RESIDUAL {
+            for &e in &self.touching {
+                let f = &mut self.contact_forces[e];
+                let [_, ra, rb] = &self.contact_rows[e];
+                // Both rows' unprojected forces from the same velocities, then the cone.
+                let sum_a = f[1] + (ra.target - ra.j.dot(v)) / ra.w;
+                let sum_b = f[2] + (rb.target - rb.j.dot(v)) / rb.w;
+                let limit = mu * f[0];
+                let norm = sum_a.hypot(sum_b);
+                let (fa, fb) = if norm <= limit {
+                    (sum_a, sum_b)
+                } else if limit > 0.0 {
+                    (sum_a * limit / norm, sum_b * limit / norm)
+                } else {
+                    (0.0, 0.0)
+                };
+                let (da, db) = (fa - f[1], fb - f[2]);
+                v.axpy(da, &ra.aj, 1.0);
+                v.axpy(db, &rb.aj, 1.0);
+                f[1] = fa;
+                f[2] = fb;
+                residual = residual.max((da * ra.w + db * rb.w).powi(2));
+            }
+            if residual <= PGS_RESIDUAL {
                 break;
             }
         }
@@ -885,32 +814,41 @@ mod tests {
 
     const G: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);
 
+    /// What PyBullet's sweeps leave of a row's velocity error: they stop once a sweep changes
+    /// no row's velocity by more than √PGS_RESIDUAL (≈ 3·10⁻⁴ rad/s).
+    const PGS_TOLERANCE: f64 = 1e-3;
+
     #[test]
     fn unsaturated_motors_close_the_position_gain_of_the_error_each_step() {
         let panda = bundled::panda();
         let mut arm = ArticulatedRobot::new(&panda, 0.002, G).unwrap();
         let q0 = arm.positions().to_vec();
         let motors = VelocityMotors::bullet(vec![1e6; 9]);
-        // Holding still, the motor torques are gravity's (RNEA).
+        // Holding still, the motor torques are gravity's (RNEA), to the sweeps' tolerance.
         arm.step(&q0, &motors).unwrap();
         let g = InverseDynamics::new(&panda)
             .gravity_torques(&q0, &G)
             .unwrap();
         for (t, g) in arm.torques().iter().zip(&g) {
-            assert!((t - g).abs() < 1e-9 * (1.0 + g.abs()), "{t} vs {g}");
+            assert!((t - g).abs() < 0.1, "{t} vs {g}");
         }
-        for (q, q0) in arm.positions().iter().zip(&q0) {
-            assert!((q - q0).abs() < 1e-15);
+        for v in arm.velocities() {
+            assert!(v.abs() < PGS_TOLERANCE, "{v}");
         }
         let q0 = arm.positions().to_vec();
+        let v0 = arm.velocities().to_vec();
         let mut target = q0.clone();
         target[3] += 0.001;
         arm.step(&target, &motors).unwrap();
-        // Every joint reaches v* exactly: joint 4 moves 10 % of its error, the rest hold still
-        // against gravity.
-        for (i, (&q, &q0)) in arm.positions().iter().zip(&q0).enumerate() {
-            let expect = if i == 3 { 0.0001 } else { 0.0 };
-            assert!((q - q0 - expect).abs() < 1e-12, "joint {i}: {}", q - q0);
+        // Every joint reaches v* = k_p·error/Δt + v − k_d·v: joint 4 moves 10 % of its error,
+        // the rest hold still against gravity.
+        for (i, &v) in arm.velocities().iter().enumerate() {
+            let wanted = 0.1 * (target[i] - q0[i]) / 0.002;
+            assert!(
+                (v - wanted).abs() < PGS_TOLERANCE,
+                "joint {i}: {v} vs {wanted} (was {})",
+                v0[i]
+            );
         }
     }
 
@@ -927,7 +865,7 @@ mod tests {
         assert!(arm.velocities()[0] > 0.0 && arm.velocities()[0] < 0.1 / 0.002);
         for i in 1..9 {
             assert!(
-                arm.velocities()[i].abs() < 1e-9,
+                arm.velocities()[i].abs() < PGS_TOLERANCE,
                 "joint {i}: {}",
                 arm.velocities()[i]
             );
