@@ -86,6 +86,10 @@ pub struct GroundContact {
     pub damping: f64,
     /// Friction coefficient μ.
     pub friction: f64,
+    /// Gap (m) within which a point above the surface is already a contact: a speculative
+    /// one, whose normal force only stops it from closing more than the gap in one step
+    /// (Bullet's contact breaking threshold; 0: only touching points are contacts).
+    pub speculative: f64,
 }
 
 /// Projected Gauss–Seidel sweeps per step at most (PyBullet's default `numSolverIterations`).
@@ -591,7 +595,7 @@ impl ArticulatedRobot {
             };
             let inside = (g.x.0..=g.x.1).contains(&world.x) && (g.y.0..=g.y.1).contains(&world.y);
             let penetration = g.height - world.z;
-            if !inside || penetration <= 0.0 {
+            if !inside || penetration <= -g.speculative.max(0.0) {
                 continue;
             }
             kinematics.jacobian(
@@ -603,7 +607,8 @@ impl ArticulatedRobot {
             )?;
             // Friction along the world's horizontal axes (PyBullet's frame for a horizontal
             // contact normal).
-            // Implicit spring–damper: v_n' + f/(k·Δt + d) = k·penetration/(k·Δt + d).
+            // Implicit spring–damper: v_n' + f/(k·Δt + d) = k·penetration/(k·Δt + d); a point
+            // still above the surface by a gap h: v_n' + f/(k·Δt + d) = −h/Δt (as Bullet).
             let soft = g.stiffness * dt + g.damping;
             let rows = &mut self.contact_rows[entry];
             for (k, (row, dir)) in rows
@@ -615,7 +620,11 @@ impl ArticulatedRobot {
                     row.j[c] = self.jacobian.linear(c).dot(&dir);
                 }
                 if k == 0 {
-                    row.target = g.stiffness * penetration / soft;
+                    row.target = if penetration > 0.0 {
+                        g.stiffness * penetration / soft
+                    } else {
+                        penetration / dt
+                    };
                     row.cfm = 1.0 / soft;
                 } else {
                     row.target = 0.0;
@@ -920,6 +929,7 @@ mod tests {
             stiffness: k,
             damping: 1000.0,
             friction: 0.5,
+            speculative: 0.0,
         }));
         // The motors hold the pose against the ground 3 mm into the fingertip: at rest the
         // contact force is the spring's, k × penetration.
@@ -946,5 +956,66 @@ mod tests {
         // Without the ground there is no force.
         arm.set_ground(None);
         assert!(arm.ground_forces().is_empty());
+    }
+
+    #[test]
+    fn a_speculative_contact_brakes_a_point_closing_fast_and_leaves_one_at_rest_alone() {
+        let panda = bundled::panda_gym();
+        let tip = panda.link_id("panda_leftfinger").unwrap();
+        let point = Point3::new(0.0, 0.01, 0.0548);
+        let fk = praxis_robot::KinematicTree::new(&panda);
+        let mut frames = fk.frames_buffer();
+        let q = vec![0.0, 0.41, 0.0, -1.85, 0.0, 2.26, 0.79, 0.0, 0.0];
+        let z = |q: &[f64], frames: &mut Vec<_>| {
+            fk.forward_link(q, tip, frames)
+                .unwrap()
+                .transform_point(&point)
+                .z
+        };
+        let start = z(&q, &mut frames);
+        // The fingertip's vertical speed per rad/s of joint 4 (the elbow).
+        let mut ahead = q.clone();
+        ahead[3] += 1e-4;
+        let rate = (z(&ahead, &mut frames) - start) / 1e-4;
+        assert!(rate.abs() > 0.1, "{rate}");
+        let gap = 0.0005;
+        let ground = |speculative| GroundContact {
+            height: start - gap,
+            x: (-1.0, 1.0),
+            y: (-1.0, 1.0),
+            points: vec![(tip, vec![point])],
+            stiffness: 30000.0,
+            damping: 1000.0,
+            friction: 0.5,
+            speculative,
+        };
+        // One step from 0.5 mm above the surface, coasting (motors too weak to matter)
+        // towards it at 2 m/s: the depth reached and the normal force.
+        let mut v = vec![0.0; 9];
+        v[3] = -2.0 / rate;
+        let coast = |speculative, v: &[f64], frames: &mut Vec<_>| {
+            let mut arm = ArticulatedRobot::new(&panda, 0.002, G).unwrap();
+            arm.set_ground(Some(ground(speculative)));
+            arm.set_state(&q, v).unwrap();
+            arm.step(&q, &VelocityMotors::bullet(vec![1e-9; 9]))
+                .unwrap();
+            (
+                start - gap - z(arm.positions(), frames),
+                arm.ground_forces()[0],
+            )
+        };
+        // Without a speculative contact the point is not a contact until it is below: 3.5 mm
+        // in after the step, no force yet.
+        let (depth, force) = coast(0.0, &v, &mut frames);
+        assert!(
+            (depth - 0.0035).abs() < 3e-4 && force == 0.0,
+            "{depth} {force}"
+        );
+        // Within the 1.25 mm gap it is one: braked (by the soft contact) already in this step.
+        let (braked, force) = coast(0.00125, &v, &mut frames);
+        assert!(force > 100.0 && braked < depth - 0.001, "{braked} {force}");
+        // At rest it is a contact that pushes nothing.
+        let (_, force) = coast(0.00125, &[0.0; 9], &mut frames);
+        assert_eq!(force, 0.0);
     }
 }

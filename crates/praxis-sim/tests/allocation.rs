@@ -77,6 +77,7 @@ fn motor_steps_with_saturation_and_ground_contact_allocate_nothing() {
         stiffness: 30000.0,
         damping: 1000.0,
         friction: 0.5,
+        speculative: 0.00125,
     }));
     let motors = VelocityMotors::bullet(vec![
         87.0, 87.0, 87.0, 87.0, 12.0, 120.0, 120.0, 170.0, 170.0,

@@ -61,6 +61,11 @@ const FINGERTIP_CORNERS: [[f64; 3]; 4] = [
 /// friction of finger (1.0) on table (0.5), PyBullet's product of the two.
 const FINGER_CONTACT: (f64, f64, f64) = (30000.0, 1000.0, 0.5);
 
+/// Bullet's contact breaking threshold for a fingertip (m): 0.02 × the angular motion disc of
+/// `finger.obj` (its bounding sphere's radius plus the sphere centre's distance from the link
+/// origin, ≈ 62 mm). A fingertip that close above the table is already a contact.
+const FINGER_CONTACT_THRESHOLD: f64 = 0.00125;
+
 /// panda-gym's motor force limits (N·m for the arm, N for the fingers).
 pub const REACH_MOTOR_FORCES: [f64; 9] = [87.0, 87.0, 87.0, 87.0, 12.0, 120.0, 120.0, 170.0, 170.0];
 
@@ -247,6 +252,7 @@ fn panda_gym_arm(model: &RobotModel, timestep: f64) -> Result<ArticulatedRobot, 
         stiffness,
         damping,
         friction,
+        speculative: FINGER_CONTACT_THRESHOLD,
     }));
     Ok(arm)
 }
