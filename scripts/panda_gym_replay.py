@@ -141,8 +141,10 @@ def main():
         json.dump(results, f, indent=2)
     worst = max(r["open_loop_max_mm"] for r in results.values())
     before = max(r["max_mm_before_table"] for r in results.values())
+    within = sum(1 for r in results.values() if r["open_loop_max_mm"] <= 5.0)
     print(f"worst per-step deviation: {worst:.3f} mm over all {STEPS} steps, {before:.3f} mm before a "
-          f"sequence's first contact with the table (target <= 5 mm)")
+          f"sequence's first contact with the table; {within} of {len(results)} sequences within "
+          f"5 mm at every step (target <= 5 mm)")
     return 0 if worst <= 5.0 else 1
 
 
