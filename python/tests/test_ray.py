@@ -163,6 +163,24 @@ def test_a_tiny_sweep_completes_and_a_restart_skips_finished_trials(cluster, tmp
     assert [r["eval_success_rate"] for r in again] == [r["eval_success_rate"] for r in rows]
 
 
+def test_asha_stops_trials_only_below_the_budget_and_evaluates_those_that_pass(cluster, tmp_path):
+    from praxis.ray import sweep
+
+    grid = {"learning_rate": [1e-4, 3e-4, 1e-3], "seed": [0, 1]}
+    rows = sweep(tmp_path / "asha", preset="point", grid=grid, fixed=TINY, eval_episodes=5, verbose=0)
+    assert len(rows) == 6
+    done = [r for r in rows if r["finished"]]
+    assert done, "ASHA stopped every trial"
+    for r in rows:
+        assert r["error"] == "", r
+        if r["finished"]:
+            # Past the last rung (90 % of the budget): run to the end and evaluated.
+            assert r["timesteps"] == 8 * 400 and 0.0 <= r["eval_success_rate"] <= 1.0, r
+        else:
+            # Stopped at a rung (10 % or 30 % or 90 % of the budget), never at the budget.
+            assert r["timesteps"] < 8 * 400, r
+
+
 def _kill_session(sid: int) -> None:
     """SIGKILL every process of session `sid`: a node's raylet, agents and workers."""
     for proc in Path("/proc").iterdir():

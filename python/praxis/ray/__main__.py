@@ -43,7 +43,7 @@ def main(argv=None) -> int:
     s.add_argument("--set", action="append", metavar="KEY=VALUE", help="a fixed key (repeatable)")
     s.add_argument("--metric", default="success_rate", help="ASHA's metric, maximised [success_rate]")
     s.add_argument("--no-asha", action="store_true", help="run every trial to the end")
-    s.add_argument("--grace", type=int, help="ASHA's first rung (progress units) [max_t / 9]")
+    s.add_argument("--grace", type=int, help="ASHA's first rung (progress units) [max_t / 10]")
     s.add_argument("--cpus-per-trial", type=int, default=1)
     s.add_argument("--max-failures", type=int, default=3, help="restarts of a failed trial from its checkpoint [3]")
     s.add_argument("--eval-episodes", type=int, default=100, help="PPO: deterministic episodes at the end [100]")

@@ -100,7 +100,9 @@ def sweep(
       grid's last key, e.g. seeds) against the first key, one line per value of the second.
 
     ASHA (``asha=True``) stops trials whose ``metric`` trails at its rungs, measured in the
-    learner's progress counter (PPO: timesteps) from ``grace`` to ``max_t``. A trial whose
+    learner's progress counter (PPO: timesteps) from ``grace`` (default ``max_t / 10``) by
+    factors of 3 below ``max_t``; a trial that passes them all runs to its end and is
+    evaluated. A trial whose
     worker or node dies is restarted up to ``max_failures`` times from its last checkpoint.
     Returns the rows of ``results.csv``."""
     if learner not in LEARNERS:
@@ -123,7 +125,10 @@ def sweep(
     out.mkdir(parents=True, exist_ok=True)
     time_attr = TIME_ATTR[learner]
     max_t = int(max_t or _max_t(learner, preset, fixed))
-    grace = int(grace or max(1, max_t // 9))
+    # Rungs at grace · 3^k below the budget (max_t / 10: 10 %, 30 %, 90 %), none at the
+    # budget itself, so that a trial which passes them all runs to its end and reports its
+    # evaluation; ASHA stops nothing at max_t (stop_last_trials=False).
+    grace = int(grace or max(1, max_t // 10))
     settings = {
         "learner": learner,
         "preset": preset or "",
@@ -154,7 +159,13 @@ def sweep(
     storage = out / "tune"
     name = "trials"
     scheduler = (
-        ASHAScheduler(time_attr=time_attr, max_t=max_t, grace_period=grace, reduction_factor=3)
+        ASHAScheduler(
+            time_attr=time_attr,
+            max_t=max_t,
+            grace_period=grace,
+            reduction_factor=3,
+            stop_last_trials=False,
+        )
         if asha
         else None
     )
