@@ -20,6 +20,7 @@ def main():
     p.add_argument("--episodes", type=int, default=60)
     p.add_argument("--pairs", type=int, default=25)
     p.add_argument("--dof", default="SHOULDER,ELBOW")
+    p.add_argument("--targets", type=int, default=10, help="targets per episode (the evaluation's cost)")
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--cpus", type=int, default=os.cpu_count())
@@ -32,7 +33,8 @@ def main():
 
     ray.init(address=os.environ.get("RAY_ADDRESS") or None, num_cpus=None if os.environ.get("RAY_ADDRESS") else a.cpus,
              include_dashboard=False, log_to_driver=False)
-    cfg = {"dof": a.dof.split(","), "episodes": a.episodes, "es_pairs": a.pairs, "eval_targets": 100, "seed": 1}
+    cfg = {"dof": a.dof.split(","), "episodes": a.episodes, "es_pairs": a.pairs, "targets_per_episode": a.targets,
+           "eval_targets": 100, "seed": 1}
     times = {"in-process": [], "1 actor": [], f"{a.workers} actors": []}
     with tempfile.TemporaryDirectory() as tmp:
         for r in range(a.repeats):
