@@ -29,9 +29,11 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
         num_envs: number of sub-envs.
         max_episode_steps: the time limit of each sub-env (``None``: the registry's).
         autoreset_mode: ``AutoresetMode.NEXT_STEP`` (default) or ``AutoresetMode.SAME_STEP``.
-        copy: return copies of the observation, reward and flag arrays. By default
-            (``False``) every ``step``/``reset`` returns the same arrays, overwritten by the
-            next call: copy what you keep.
+        copy: return fresh observation, reward and flag arrays from every call (``True``,
+            the default, as Gymnasium's vector envs). ``False`` returns the same arrays each
+            time, overwritten by the next call, and saves the copies: only for a caller that
+            copies what it keeps (a learner that stores the returned arrays, as RLlib's env
+            runner does, learns from overwritten data).
         **config: the env's config keys, as for ``gymnasium.make``.
 
     Sub-env ``i`` is seeded ``seed + i`` by ``reset(seed=seed)``; a list of seeds gives one
@@ -45,7 +47,7 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
         max_episode_steps: Optional[int] = None,
         autoreset_mode: Union[str, AutoresetMode] = AutoresetMode.NEXT_STEP,
         render_mode: Optional[str] = None,
-        copy: bool = False,
+        copy: bool = True,
         **config: Any,
     ) -> None:
         if render_mode is not None:

@@ -40,16 +40,21 @@ def test_make_vec_returns_the_native_vector_env():
     envs.close()
 
 
-def test_arrays_are_preallocated_and_reused():
+def test_arrays_are_fresh_by_default_and_reused_with_copy_false():
+    # As Gymnasium's vector envs (copy=True): what a caller keeps is never overwritten.
     envs = make_native(n=3)
     obs0, _ = envs.reset(seed=0)
-    obs1, r1, *_ = envs.step(np.zeros((3, 2)))
-    obs2, r2, *_ = envs.step(np.zeros((3, 2)))
-    assert obs1 is obs2 and r1 is r2 and obs0 is obs1
-    copying = praxis.PraxisVectorEnv("PointReach-v0", num_envs=3, copy=True)
-    a, _ = copying.reset(seed=0)
-    b, *_ = copying.step(np.zeros((3, 2)))
-    assert a is not b
+    kept = obs0.copy()
+    obs1, r1, *_ = envs.step(np.ones((3, 2)))
+    obs2, r2, *_ = envs.step(np.ones((3, 2)))
+    assert obs0 is not obs1 and obs1 is not obs2 and r1 is not r2
+    np.testing.assert_array_equal(obs0, kept)
+    assert not np.array_equal(obs1, obs2)
+    reusing = praxis.PraxisVectorEnv("PointReach-v0", num_envs=3, copy=False)
+    a, _ = reusing.reset(seed=0)
+    b, r, *_ = reusing.step(np.ones((3, 2)))
+    c, s, *_ = reusing.step(np.ones((3, 2)))
+    assert a is b is c and r is s
 
 
 def run_pair(native, reference, steps, seed=3):
