@@ -682,13 +682,19 @@ impl ArticulatedRobot {
         for sweep in 0..PGS_SWEEPS {
             // The largest squared velocity change of a row in this sweep.
             let mut residual: f64 = 0.0;
+            // A's columns as slices (column-major storage): the hot loop on plain arrays.
+            let columns = a.as_slice();
+            let vs = v.as_mut_slice();
             for k in 0..n {
                 let i = if sweep % 2 == 1 { k } else { n - 1 - k };
-                let w = a[(i, i)];
-                let new = (s.tau[i] + (s.wanted[i] - v[i]) / w).clamp(-limit[i], limit[i]);
+                let column = &columns[i * n..(i + 1) * n];
+                let w = column[i];
+                let new = (s.tau[i] + (s.wanted[i] - vs[i]) / w).clamp(-limit[i], limit[i]);
                 let d = new - s.tau[i];
                 if d != 0.0 {
-                    v.axpy(d, &a.column(i), 1.0);
+                    for (x, c) in vs.iter_mut().zip(column) {
+                        *x += d * c;
+                    }
                     s.tau[i] = new;
                     residual = residual.max((d * w).powi(2));
                 }
