@@ -86,7 +86,10 @@ def test_the_issue_example_makes_a_two_dof_reach_env():
     obs, _ = env.reset(seed=0)
     for _ in range(3):
         obs2, *_ = env.step(np.array([1.0, 0.0, 0.0]))
-    assert abs(obs2[1] - obs[1]) < 1e-6  # SHOULDER and ELBOW cannot move sideways
+    # SHOULDER and ELBOW cannot move sideways, beyond the few µm that PyBullet's iterative
+    # motor solve lets the held joints drift.
+    assert abs(obs2[1] - obs[1]) < 1e-4
+    assert abs(obs2[0] - obs[0]) + abs(obs2[2] - obs[2]) > 0.01
     assert env.render().shape == (240, 320, 3)
 
 
