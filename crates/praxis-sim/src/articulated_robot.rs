@@ -642,9 +642,9 @@ impl ArticulatedRobot {
     /// forward on odd ones), then every contact's normal row, then its two friction rows
     /// together, projected onto the friction cone |fₜ| ≤ μ fₙ (Bullet's implicit cone
     /// friction: forces outside it scaled onto it); at most [`PGS_SWEEPS`] sweeps, ending
-    /// once no row's velocity changes by more than √[`PGS_RESIDUAL`] in a sweep. Not the exact solution of the
-    /// box-constrained problem: PyBullet's, to its iterations (panda-gym's motion depends on
-    /// them).
+    /// once no row's velocity changes by more than √[`PGS_RESIDUAL`] in a sweep. Not the
+    /// exact solution of the box-constrained problem: PyBullet's, to its iterations
+    /// (panda-gym's motion depends on them).
     fn solve_pgs(&mut self, limit: &[f64], dt: f64) -> Result<(), SimError> {
         let n = self.q.len();
         let s = &mut self.scratch;

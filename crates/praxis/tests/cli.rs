@@ -1791,16 +1791,20 @@ fn issue_16_benchmark_tiny_grid_files_agreement_resume_and_errors() {
     // `rl eval` of the PPO cell's policy on the cell's targets (`targets.csv`, the
     // benchmark's seed 0) gives the benchmark's mean error.
     let cell = whole.join("cells/dof1-ppo");
-    let o = praxis(&[
-        "rl",
-        "eval",
-        "--policy",
-        cell.join("run").to_str().unwrap(),
-        "--targets",
-        cell.join("targets.csv").to_str().unwrap(),
-        "--seed",
-        "0",
-    ]);
+    let (policy, targets) = (cell.join("run"), cell.join("targets.csv"));
+    let eval_on_targets = |extra: &[&str]| {
+        let mut args = vec![
+            "rl",
+            "eval",
+            "--policy",
+            policy.to_str().unwrap(),
+            "--targets",
+            targets.to_str().unwrap(),
+        ];
+        args.extend(extra);
+        praxis(&args)
+    };
+    let o = eval_on_targets(&["--seed", "0"]);
     assert!(o.status.success(), "ppo: {}", stderr(&o));
     let out = stdout(&o);
     let mean_m = number_after(&out, "mean final distance: ");
@@ -1811,16 +1815,7 @@ fn issue_16_benchmark_tiny_grid_files_agreement_resume_and_errors() {
         "ppo: rl eval {mean_m} m, benchmark {} mm",
         row.mean_mm
     );
-    let o = praxis(&[
-        "rl",
-        "eval",
-        "--policy",
-        cell.join("run").to_str().unwrap(),
-        "--targets",
-        cell.join("targets.csv").to_str().unwrap(),
-        "--episodes",
-        "3",
-    ]);
+    let o = eval_on_targets(&["--episodes", "3"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("--targets"), "{}", stderr(&o));
     // A run that lost its last cells (killed) resumes with only those, to the same figures.

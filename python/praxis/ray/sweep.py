@@ -102,8 +102,8 @@ def sweep(
     ASHA (``asha=True``) stops trials whose ``metric`` trails at its rungs, measured in the
     learner's progress counter (PPO: timesteps) from ``grace`` (default ``max_t / 10``) by
     factors of 3 below ``max_t``; a trial that passes them all runs to its end and is
-    evaluated. A trial whose
-    worker or node dies is restarted up to ``max_failures`` times from its last checkpoint.
+    evaluated. A trial whose worker or node dies is restarted up to ``max_failures`` times
+    from its last checkpoint.
     Returns the rows of ``results.csv``."""
     if learner not in LEARNERS:
         raise ValueError(f"learner: unknown {learner!r} (one of {', '.join(LEARNERS)})")
