@@ -203,24 +203,60 @@ fn conclusions(
         )),
         None => {}
     }
-    // The thesis's findings, checked.
-    let mean_over = |l: Learner, small: bool| -> Option<f64> {
-        let v: Vec<f64> = rows
-            .iter()
-            .filter(|r| r.learner == l.as_str() && (r.dof_count <= 2) == small)
-            .map(|r| r.mean_mm)
-            .collect();
-        (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+    out.extend(thesis_checks(config, rows, morph));
+    out.join(" ")
+}
+
+/// The thesis's findings (§3.1.5 and the conclusion of Chapter 4), each checked against
+/// `rows`: the finding, the figures that test it, and whether it holds here.
+fn thesis_checks(
+    config: &BenchmarkConfig,
+    rows: &[CellRow],
+    morph: &[(Learner, Option<usize>)],
+) -> Vec<String> {
+    let verdict = |holds: bool| if holds { "holds" } else { "does not hold here" };
+    let of = |l: Learner| rows.iter().filter(move |r| r.learner == l.as_str());
+    let mean = |v: Vec<f64>| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
+    let mean_mm = |l: Learner| mean(of(l).map(|r| r.mean_mm).collect());
+    let cpu = |l: Learner| -> Option<f64> {
+        let v: Vec<f64> = of(l).map(|r| r.train_cpu_s).collect();
+        (!v.is_empty()).then(|| v.iter().sum())
+    };
+    let mut out = Vec::new();
+
+    // "Systems trained end-to-end, like supervised learning ones, are much faster to train."
+    let others: Vec<(Learner, f64)> = [Learner::Es, Learner::De, Learner::Ppo]
+        .into_iter()
+        .filter_map(|l| Some((l, cpu(l)?)))
+        .collect();
+    if let (Some(sc), false) = (cpu(Learner::SupervisedJoint), others.is_empty()) {
+        out.push(format!(
+            "Thesis, Chapter 4: supervised learning is much faster to train — the joint-loss MLP spent {sc:.0} CPU s over all DoF sets, {} ({}).",
+            others
+                .iter()
+                .map(|(l, c)| format!("{} {c:.0}", l.as_str()))
+                .collect::<Vec<_>>()
+                .join(", "),
+            verdict(others.iter().all(|(_, c)| *c > sc))
+        ));
+    }
+
+    // "… but their performance drops drastically as soon as there are overlapping DoFs."
+    let small_large = |l: Learner, small: bool| {
+        mean(
+            of(l)
+                .filter(|r| (r.dof_count <= 2) == small)
+                .map(|r| r.mean_mm)
+                .collect(),
+        )
     };
     if let (Some(a), Some(b)) = (
-        mean_over(Learner::SupervisedJoint, true),
-        mean_over(Learner::SupervisedJoint, false),
+        small_large(Learner::SupervisedJoint, true),
+        small_large(Learner::SupervisedJoint, false),
     ) {
         out.push(format!(
-            "Thesis, §3.1.5: the joint-loss MLP is good while the DoFs do not overlap and poor once they do — here {:.1} mm on average with ≤ 2 DoF against {:.1} mm with more ({}).",
-            a,
-            b,
-            if b > 2.0 * a { "holds" } else { "does not hold here" }
+            "Thesis, §3.1.5 and Chapter 4: the joint-loss MLP is good while the DoFs do not overlap and drops drastically once they do — here {a:.1} mm on average with ≤ 2 DoF against {b:.1} mm with more ({}).",
+            verdict(b > 2.0 * a)
         ));
     }
     let pairs: Vec<(f64, f64)> = config
@@ -237,9 +273,60 @@ fn conclusions(
     if !pairs.is_empty() {
         let better = pairs.iter().filter(|(p, e)| e < p).count();
         out.push(format!(
-            "Thesis: the efficient dataset is no better than the plain one — it is better on {better} of {} DoF sets ({}).",
+            "Thesis, §3.1.5: the efficient dataset does not make the MLP handle overlapping DoFs — it is better than the plain dataset on {better} of {} DoF sets ({}).",
             pairs.len(),
-            if better * 2 <= pairs.len() { "holds" } else { "does not hold here" }
+            verdict(better * 2 <= pairs.len())
+        ));
+    }
+
+    // "Black box optimisation has proven to be extremely resource-consuming."
+    for bb in [Learner::Es, Learner::De] {
+        let (Some(c), Some(sc), Some(m), Some(sm)) = (
+            cpu(bb),
+            cpu(Learner::SupervisedJoint),
+            mean_mm(bb),
+            mean_mm(Learner::SupervisedJoint),
+        ) else {
+            continue;
+        };
+        out.push(format!(
+            "Thesis, Chapter 4: black-box optimisation is extremely resource-consuming — {} spent {c:.0} CPU s in all for {m:.1} mm on average, the joint-loss MLP {sc:.0} CPU s for {sm:.1} mm ({}).",
+            bb.as_str(),
+            verdict(c > sc && m > sm)
+        ));
+    }
+
+    // "Reinforcement learning has provided the best performance, but also at a very
+    // noticeable cost", among the thesis's three methods.
+    let mut ppo_best = 0;
+    let mut sets = 0;
+    for set in &config.dof_sets {
+        let d = set.join(",");
+        let Some(p) = row(rows, &d, Learner::Ppo) else {
+            continue;
+        };
+        let others: Vec<f64> = [Learner::SupervisedJoint, Learner::Es, Learner::De]
+            .iter()
+            .filter_map(|&l| Some(row(rows, &d, l)?.mean_mm))
+            .collect();
+        if others.is_empty() {
+            continue;
+        }
+        sets += 1;
+        ppo_best += usize::from(others.iter().all(|&m| p.mean_mm < m));
+    }
+    if sets > 0 {
+        out.push(format!(
+            "Thesis, Chapter 4: reinforcement learning performs best of its three methods — PPO is more accurate than the joint-loss MLP and black-box optimisation on {ppo_best} of {sets} DoF sets ({}).",
+            verdict(ppo_best * 2 > sets)
+        ));
+    }
+    if let (Some(pc), Some(sc)) = (cpu(Learner::Ppo), cpu(Learner::SupervisedJoint)) {
+        let steps: u64 = of(Learner::Ppo).map(|r| r.env_steps).sum();
+        out.push(format!(
+            "Thesis, Chapter 4: … at a very noticeable cost — PPO spent {pc:.0} CPU s and {steps} simulated env steps in all, {:.1}× the joint-loss MLP's CPU time ({}).",
+            pc / sc.max(1e-9),
+            verdict(pc > 2.0 * sc)
         ));
     }
     let handled = |l: Learner| morph.iter().find(|(m, _)| *m == l).and_then(|(_, n)| *n);
@@ -248,44 +335,45 @@ fn conclusions(
     {
         let (p, s) = (handled(Learner::Ppo), handled(Learner::SupervisedJoint));
         out.push(format!(
-            "Thesis, Chapter 4: PPO handles more DoFs than the supervised MLP — {} against {} ({}).",
+            "Thesis, §3.3.3: PPO handles more DoFs than the supervised MLP — {} against {} ({}).",
             p.map_or("none".into(), |n| n.to_string()),
             s.map_or("none".into(), |n| n.to_string()),
-            if p.unwrap_or(0) > s.unwrap_or(0) { "holds" } else { "does not hold here" }
+            verdict(p.unwrap_or(0) > s.unwrap_or(0))
         ));
     }
-    let cpu = |l: Learner| -> Option<f64> {
-        let v: Vec<f64> = rows
+
+    // "Methods with a higher sample efficiency would … reduce the resources spent on
+    // training": cognition learning (seed 000) against PPO, DoF set by DoF set.
+    let mut cheaper = Vec::new();
+    for set in &config.dof_sets {
+        let d = set.join(",");
+        if let (Some(c), Some(p)) = (
+            row(rows, &d, Learner::Cognition),
+            row(rows, &d, Learner::Ppo),
+        ) {
+            cheaper.push((set.len(), c, p));
+        }
+    }
+    if !cheaper.is_empty() {
+        let wins = cheaper
             .iter()
-            .filter(|r| r.learner == l.as_str())
-            .map(|r| r.train_cpu_s)
-            .collect();
-        (!v.is_empty()).then(|| v.iter().sum())
-    };
-    let mean_all = |l: Learner| -> Option<f64> {
-        let v: Vec<f64> = rows
-            .iter()
-            .filter(|r| r.learner == l.as_str())
-            .map(|r| r.mean_mm)
-            .collect();
-        (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
-    };
-    for bb in [Learner::Es, Learner::De] {
-        let (Some(c), Some(sc), Some(m), Some(sm)) = (
-            cpu(bb),
-            cpu(Learner::SupervisedJoint),
-            mean_all(bb),
-            mean_all(Learner::SupervisedJoint),
-        ) else {
-            continue;
-        };
+            .filter(|(_, c, p)| c.mean_mm <= p.mean_mm && c.train_cpu_s < p.train_cpu_s)
+            .count();
         out.push(format!(
-            "Thesis: black-box optimisation needs more computing than the supervised MLP for a less accurate controller — {} spent {c:.0} CPU s in all for {m:.1} mm on average, the joint-loss MLP {sc:.0} CPU s for {sm:.1} mm ({}).",
-            bb.as_str(),
-            if c > sc && m > sm { "holds" } else { "does not hold here" }
+            "Thesis, Chapter 4: a more sample-efficient method would spend less on training — cognition learning is at least as accurate as PPO for less CPU time on {wins} of {} DoF sets: {} ({}).",
+            cheaper.len(),
+            cheaper
+                .iter()
+                .map(|(n, c, p)| format!(
+                    "{n} DoF: {:.1} mm from {} reaches in {:.0} CPU s against {:.1} mm from {} env steps in {:.0}",
+                    c.mean_mm, c.reaches, c.train_cpu_s, p.mean_mm, p.env_steps, p.train_cpu_s
+                ))
+                .collect::<Vec<_>>()
+                .join("; "),
+            verdict(wins * 2 > cheaper.len())
         ));
     }
-    out.join(" ")
+    out
 }
 
 /// Write `report.md` and the figures into the run folder.
@@ -338,4 +426,107 @@ pub(super) fn write(
         true,
     )?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cell(dof: &[&str], learner: Learner, mean_mm: f64, cpu: f64) -> CellRow {
+        CellRow {
+            dof: dof.join(","),
+            dof_count: dof.len(),
+            learner: learner.as_str().into(),
+            targets: 10,
+            mse_m2: (mean_mm / 1e3).powi(2),
+            mean_mm,
+            median_mm: mean_mm,
+            p95_mm: mean_mm,
+            success_1cm: f64::from(u8::from(mean_mm < 10.0)),
+            success_5cm: 1.0,
+            crash_rate: 0.0,
+            train_wall_s: cpu,
+            train_cpu_s: cpu,
+            peak_rss_mb: 10.0,
+            dataset_samples: 0,
+            fk_evaluations: 0,
+            env_steps: if learner == Learner::Ppo { 1000 } else { 0 },
+            reaches: if learner == Learner::Cognition {
+                100
+            } else {
+                0
+            },
+            parameters: 1,
+            inference_us: 1.0,
+            energy_j: 1.0,
+            energy_settled: 1.0,
+        }
+    }
+
+    fn grid(ppo_mm: [f64; 2]) -> (BenchmarkConfig, Vec<CellRow>) {
+        let sets: [&[&str]; 2] = [&["SHOULDER"], &["SHOULDER", "ELBOW", "WRIST"]];
+        let config = BenchmarkConfig {
+            dof_sets: sets
+                .iter()
+                .map(|s| s.iter().map(|j| j.to_string()).collect())
+                .collect(),
+            learners: vec![
+                Learner::SupervisedJoint,
+                Learner::SupervisedEfficient,
+                Learner::Es,
+                Learner::Ppo,
+                Learner::Cognition,
+            ],
+            ..BenchmarkConfig::default()
+        };
+        let mut rows = Vec::new();
+        for (k, s) in sets.iter().enumerate() {
+            rows.push(cell(s, Learner::SupervisedJoint, [2.0, 60.0][k], 10.0));
+            rows.push(cell(s, Learner::SupervisedEfficient, [5.0, 80.0][k], 5.0));
+            rows.push(cell(s, Learner::Es, [8.0, 120.0][k], 100.0));
+            rows.push(cell(s, Learner::Ppo, ppo_mm[k], 400.0));
+            rows.push(cell(s, Learner::Cognition, [1.0, 15.0][k], 20.0));
+        }
+        (config, rows)
+    }
+
+    fn checks(ppo_mm: [f64; 2]) -> Vec<String> {
+        let (config, rows) = grid(ppo_mm);
+        thesis_checks(&config, &rows, &morphology(&config, &rows))
+    }
+
+    fn find<'a>(checks: &'a [String], key: &str) -> &'a str {
+        checks
+            .iter()
+            .find(|c| c.contains(key))
+            .unwrap_or_else(|| panic!("no check on {key:?} in {checks:#?}"))
+    }
+
+    /// Every finding of the thesis's conclusion is checked, with its figures from the rows,
+    /// and the verdict follows the numbers.
+    #[test]
+    fn the_thesis_conclusion_is_checked_point_by_point_from_the_numbers() {
+        let c = checks([1.5, 18.0]);
+        assert!(
+            find(&c, "much faster to train").contains("20 CPU s"),
+            "{c:#?}"
+        );
+        assert!(find(&c, "much faster to train").ends_with("(holds)."));
+        assert!(find(&c, "drops drastically").contains("2.0 mm"));
+        assert!(find(&c, "drops drastically").ends_with("(holds)."));
+        assert!(find(&c, "efficient dataset").contains("0 of 2"));
+        assert!(find(&c, "extremely resource-consuming").ends_with("(holds)."));
+        assert!(find(&c, "performs best").contains("2 of 2"));
+        assert!(find(&c, "performs best").ends_with("(holds)."));
+        assert!(find(&c, "noticeable cost").contains("2000 simulated env steps"));
+        assert!(find(&c, "more DoFs than the supervised MLP").contains("3 against 1"));
+        assert!(find(&c, "sample-efficient").contains("2 of 2"));
+        assert!(find(&c, "sample-efficient").ends_with("(holds)."));
+
+        // PPO worse than the MLP everywhere: the same checks now fail, by the numbers.
+        let c = checks([3.0, 70.0]);
+        assert!(find(&c, "performs best").contains("0 of 2"));
+        assert!(find(&c, "performs best").ends_with("(does not hold here)."));
+        assert!(find(&c, "more DoFs than the supervised MLP").ends_with("(does not hold here)."));
+    }
 }
