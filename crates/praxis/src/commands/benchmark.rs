@@ -139,8 +139,9 @@ pub fn run(a: BenchmarkArgs) -> Result<()> {
     let model = praxis_robot::bundled::panda();
     let bar = super::progress_bar(config.cells().len() as u64, "cells");
     let rows = benchmark::run(&config, &model, &out, a.resume, &mut |done, _, cell| {
-        bar.set_position(done as u64);
+        // The message first: a plain line printed on the position names the cell starting.
         bar.set_message(cell.to_string());
+        bar.set_position(done as u64);
     })?;
     bar.finish_and_clear();
     let mut o = std::io::stdout().lock();
