@@ -137,7 +137,7 @@ pub fn run(a: BenchmarkArgs) -> Result<()> {
         Some(format!("praxis benchmark --resume --out {}", out.display())),
     );
     let model = praxis_robot::bundled::panda();
-    let bar = super::progress_bar(config.cells().len() as u64, "cells");
+    let bar = super::progress_bar(config.cells().len() as u64, "cells").with_heartbeat();
     let rows = benchmark::run(&config, &model, &out, a.resume, &mut |done, _, cell| {
         // The message first: a plain line printed on the position names the cell starting.
         bar.set_message(cell.to_string());

@@ -188,7 +188,7 @@ const PLAIN_EVERY_SECONDS: u64 = 10;
 /// notebook) a plain line every ten seconds, as SB3's logger prints, and one at the end.
 pub struct Progress {
     bar: indicatif::ProgressBar,
-    plain: Option<std::sync::Mutex<Plain>>,
+    plain: Option<std::sync::Arc<std::sync::Mutex<Plain>>>,
 }
 
 /// The state of the plain lines.
@@ -202,6 +202,14 @@ struct Plain {
 }
 
 impl Plain {
+    /// Print the line if the last one is ten seconds old.
+    fn print_if_due(&mut self) {
+        if self.printed.elapsed().as_secs() >= PLAIN_EVERY_SECONDS {
+            self.printed = std::time::Instant::now();
+            eprintln!("{}", self.line());
+        }
+    }
+
     fn line(&self) -> String {
         let secs = self.started.elapsed().as_secs();
         let done = match self.len {
@@ -224,14 +232,14 @@ impl Progress {
         use std::io::IsTerminal;
         let plain = (!std::io::stderr().is_terminal()).then(|| {
             let now = std::time::Instant::now();
-            std::sync::Mutex::new(Plain {
+            std::sync::Arc::new(std::sync::Mutex::new(Plain {
                 len,
                 unit: unit.to_owned(),
                 position: 0,
                 message: String::new(),
                 started: now,
                 printed: now,
-            })
+            }))
         });
         Progress { bar, plain }
     }
@@ -241,11 +249,29 @@ impl Progress {
             && let Ok(mut p) = p.lock()
         {
             f(&mut p);
-            if p.printed.elapsed().as_secs() >= PLAIN_EVERY_SECONDS {
-                p.printed = std::time::Instant::now();
-                eprintln!("{}", p.line());
-            }
+            p.print_if_due();
         }
+    }
+
+    /// Keep the elapsed time moving through long steps that report nothing (a benchmark
+    /// cell): the bar redraws every second, and off a terminal the plain line still comes
+    /// every ten seconds. The ticking ends with the progress.
+    pub fn with_heartbeat(self) -> Progress {
+        self.bar
+            .enable_steady_tick(std::time::Duration::from_secs(1));
+        if let Some(p) = &self.plain {
+            let weak = std::sync::Arc::downgrade(p);
+            std::thread::spawn(move || {
+                while let Some(p) = weak.upgrade() {
+                    if let Ok(mut p) = p.lock() {
+                        p.print_if_due();
+                    }
+                    drop(p);
+                    std::thread::sleep(std::time::Duration::from_secs(1));
+                }
+            });
+        }
+        self
     }
 
     /// Set the position (of the bar's length).
