@@ -19,6 +19,55 @@ pub fn integer_problem(value: u64) -> Option<&'static str> {
         .then_some("must be below 2^63 (config.txt stores it as a TOML integer)")
 }
 
+/// A setting outside its range: the field, its value as written, and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SettingProblem {
+    /// The config field.
+    pub field: &'static str,
+    /// Its value.
+    pub value: String,
+    /// The rule it breaks.
+    pub why: &'static str,
+}
+
+fn first_breaking<T: Copy + ToString>(
+    fields: &[(&'static str, T)],
+    ok: impl Fn(T) -> bool,
+    why: &'static str,
+) -> Result<(), SettingProblem> {
+    match fields.iter().find(|(_, v)| !ok(*v)) {
+        Some(&(field, v)) => Err(SettingProblem {
+            field,
+            value: v.to_string(),
+            why,
+        }),
+        None => Ok(()),
+    }
+}
+
+/// Every one of `fields` a finite number above zero; else the first that is not.
+pub fn check_positive(fields: &[(&'static str, f64)]) -> Result<(), SettingProblem> {
+    first_breaking(
+        fields,
+        |v| v.is_finite() && v > 0.0,
+        "must be a positive number",
+    )
+}
+
+/// Every one of `fields` a finite number at or above zero; else the first that is not.
+pub fn check_non_negative(fields: &[(&'static str, f64)]) -> Result<(), SettingProblem> {
+    first_breaking(
+        fields,
+        |v| v.is_finite() && v >= 0.0,
+        "must be a number ≥ 0",
+    )
+}
+
+/// Every one of the counts `fields` at least 1; else the first that is not.
+pub fn check_at_least_one(fields: &[(&'static str, usize)]) -> Result<(), SettingProblem> {
+    first_breaking(fields, |v| v >= 1, "must be at least 1")
+}
+
 /// The config as TOML text.
 pub fn to_text<T: Serialize>(config: &T) -> Result<String, ReportError> {
     toml::to_string(config).map_err(|e| ReportError::BadConfig {
@@ -234,5 +283,31 @@ pub mod pairs {
             }
         }
         d.deserialize_map(V)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The range checks pass good settings and name the first bad one, with its value.
+    #[test]
+    fn range_checks_name_the_first_setting_out_of_range() {
+        assert_eq!(check_positive(&[("a", 1.0), ("b", 1e-9)]), Ok(()));
+        let p = check_positive(&[("a", 1.0), ("b", 0.0), ("c", -1.0)]).unwrap_err();
+        assert_eq!(
+            (p.field, p.value.as_str(), p.why),
+            ("b", "0", "must be a positive number")
+        );
+        assert_eq!(
+            check_positive(&[("nan", f64::NAN)]).unwrap_err().field,
+            "nan"
+        );
+        assert_eq!(check_non_negative(&[("a", 0.0)]), Ok(()));
+        let p = check_non_negative(&[("a", 0.0), ("inf", f64::INFINITY)]).unwrap_err();
+        assert_eq!((p.field, p.why), ("inf", "must be a number ≥ 0"));
+        assert_eq!(check_at_least_one(&[("n", 1)]), Ok(()));
+        let p = check_at_least_one(&[("n", 1), ("m", 0)]).unwrap_err();
+        assert_eq!((p.field, p.value.as_str()), ("m", "0"));
     }
 }

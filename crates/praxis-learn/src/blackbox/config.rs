@@ -125,16 +125,13 @@ impl BlackboxConfig {
                 why: why.into(),
             })
         };
-        for (field, v) in [
+        praxis_report::config_codec::check_at_least_one(&[
             ("targets_per_episode", self.targets_per_episode),
             ("episodes", self.episodes),
             ("es_pairs", self.es_pairs),
             ("eval_targets", self.eval_targets),
-        ] {
-            if v == 0 {
-                return bad(field, "must be at least 1");
-            }
-        }
+        ])
+        .or_else(|p| bad(p.field, p.why))?;
         if self.population == Some(0) {
             return bad("population", "must be at least 1");
         }
@@ -143,27 +140,21 @@ impl BlackboxConfig {
         {
             return bad("budget_seconds", "must be a positive number of seconds");
         }
-        for (field, v) in [
+        praxis_report::config_codec::check_positive(&[
             ("es_sigma", self.es_sigma),
             ("es_learning_rate", self.es_learning_rate),
             ("pso_max_velocity", self.pso_max_velocity),
             ("pso_inertia_decay", self.pso_inertia_decay),
             ("weight_bound", self.weight_bound),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return bad(field, "must be a positive number");
-            }
-        }
-        for (field, v) in [
+        ])
+        .or_else(|p| bad(p.field, p.why))?;
+        praxis_report::config_codec::check_non_negative(&[
             ("crash_penalty", self.crash_penalty),
             ("es_learning_rate_final", self.es_learning_rate_final),
             ("pso_inertia", self.pso_inertia),
             ("pso_start_spread", self.pso_start_spread),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return bad(field, "must be a number ≥ 0");
-            }
-        }
+        ])
+        .or_else(|p| bad(p.field, p.why))?;
         if self.hidden.is_empty() || self.hidden.contains(&0) {
             return bad("hidden", "needs at least one positive layer size");
         }

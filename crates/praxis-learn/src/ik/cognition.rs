@@ -149,19 +149,16 @@ impl ReachCognitionConfig {
                 why: why.into(),
             })
         };
-        for (field, v) in [
+        praxis_report::config_codec::check_at_least_one(&[
             ("targets", self.targets),
             ("eval_targets", self.eval_targets),
             ("particles", self.particles),
             ("pso_iterations", self.pso_iterations),
             ("max_rounds", self.max_rounds),
             ("batch", self.batch),
-        ] {
-            if v == 0 {
-                return bad(field, "must be at least 1");
-            }
-        }
-        for (field, v) in [
+        ])
+        .or_else(|p| bad(p.field, p.why))?;
+        praxis_report::config_codec::check_positive(&[
             ("accept_distance", self.accept_distance),
             ("target_error", self.target_error),
             ("inertia_decay", self.inertia_decay),
@@ -169,21 +166,15 @@ impl ReachCognitionConfig {
             ("spread", self.spread),
             ("spread_growth", self.spread_growth),
             ("learning_rate", self.learning_rate),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return bad(field, "must be a positive number");
-            }
-        }
-        for (field, v) in [
+        ])
+        .or_else(|p| bad(p.field, p.why))?;
+        praxis_report::config_codec::check_non_negative(&[
             ("c1", self.c1),
             ("c2", self.c2),
             ("inertia", self.inertia),
             ("crash_penalty", self.crash_penalty),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return bad(field, "must be a number ≥ 0");
-            }
-        }
+        ])
+        .or_else(|p| bad(p.field, p.why))?;
         if self.hidden.is_empty() || self.hidden.contains(&0) {
             return bad("hidden", "needs at least one positive layer size");
         }

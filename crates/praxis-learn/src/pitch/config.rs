@@ -182,7 +182,7 @@ impl PitchConfig {
             value,
             why: why.into(),
         };
-        for (key, v) in [
+        praxis_report::config_codec::check_positive(&[
             ("pretrain_learning_rate", self.pretrain_learning_rate),
             ("finetune_learning_rate", self.finetune_learning_rate),
             ("accept_distance", self.accept_distance),
@@ -192,12 +192,9 @@ impl PitchConfig {
             ("inertia_decay", self.inertia_decay),
             ("max_velocity", self.max_velocity),
             ("waist_spread_growth", self.waist_spread_growth),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(bad(key, v.to_string(), "must be a positive number"));
-            }
-        }
-        for (key, v) in [
+        ])
+        .map_err(|p| bad(p.field, p.value, p.why))?;
+        praxis_report::config_codec::check_non_negative(&[
             ("noise_angle_deg", self.noise_angle_deg),
             ("noise_velocity", self.noise_velocity),
             ("square_bottom", self.square_bottom),
@@ -205,23 +202,17 @@ impl PitchConfig {
             ("c2", self.c2),
             ("inertia", self.inertia),
             ("spread", self.spread),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(bad(key, v.to_string(), "must be a non-negative number"));
-            }
-        }
-        for (key, v) in [
+        ])
+        .map_err(|p| bad(p.field, p.value, p.why))?;
+        praxis_report::config_codec::check_at_least_one(&[
             ("particles", self.particles),
             ("cd_k", self.cd_k),
             ("pso_iterations", self.pso_iterations),
             ("max_rounds", self.max_rounds),
             ("finetune_epochs", self.finetune_epochs),
             ("curve_epochs", self.curve_epochs),
-        ] {
-            if v == 0 {
-                return Err(bad(key, "0".into(), "must be at least 1"));
-            }
-        }
+        ])
+        .map_err(|p| bad(p.field, p.value, p.why))?;
         if self.hidden.is_empty() || self.hidden.contains(&0) {
             return Err(bad(
                 "hidden",
