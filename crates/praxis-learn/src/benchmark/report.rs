@@ -35,6 +35,29 @@ pub fn morphology(config: &BenchmarkConfig, rows: &[CellRow]) -> Vec<(Learner, O
         .collect()
 }
 
+/// A learner × DoF-set table of `cell` (– where a cell is missing).
+fn learner_table(
+    md: &mut String,
+    config: &BenchmarkConfig,
+    rows: &[CellRow],
+    cell: impl Fn(&CellRow) -> String,
+) {
+    let _ = write!(md, "| learner |");
+    for set in &config.dof_sets {
+        let _ = write!(md, " {} DoF |", set.len());
+    }
+    let _ = writeln!(md);
+    let _ = writeln!(md, "|---|{}", "---|".repeat(config.dof_sets.len()));
+    for &l in &config.learners {
+        let _ = write!(md, "| {} |", l.as_str());
+        for set in &config.dof_sets {
+            let text = row(rows, &set.join(","), l).map_or("–".into(), &cell);
+            let _ = write!(md, " {text} |");
+        }
+        let _ = writeln!(md);
+    }
+}
+
 fn row<'a>(rows: &'a [CellRow], dof: &str, l: Learner) -> Option<&'a CellRow> {
     rows.iter()
         .find(|r| r.dof == dof && r.learner == l.as_str())
@@ -60,30 +83,14 @@ pub fn report_markdown(config: &BenchmarkConfig, rows: &[CellRow]) -> String {
         config.budgets.energy_targets
     );
     let _ = writeln!(md, "## Accuracy (mean distance, mm; success within 1 cm)\n");
-    let _ = write!(md, "| learner |");
-    for set in &config.dof_sets {
-        let _ = write!(md, " {} DoF |", set.len());
-    }
-    let _ = writeln!(md);
-    let _ = writeln!(md, "|---|{}", "---|".repeat(config.dof_sets.len()));
-    for &l in &config.learners {
-        let _ = write!(md, "| {} |", l.as_str());
-        for set in &config.dof_sets {
-            match row(rows, &set.join(","), l) {
-                Some(r) => {
-                    let _ = write!(
-                        md,
-                        " {:.1} ({:.2}; crash {:.2}) |",
-                        r.mean_mm, r.success_1cm, r.crash_rate
-                    );
-                }
-                None => {
-                    let _ = write!(md, " – |");
-                }
-            }
-        }
-        let _ = writeln!(md);
-    }
+    learner_table(&mut md, config, rows, |r| {
+        format!(
+            "{} ({:.2}; crash {:.2})",
+            mm(r.mean_mm),
+            r.success_1cm,
+            r.crash_rate
+        )
+    });
     let _ = writeln!(
         md,
         "\nDoF sets: {}.\n",
@@ -95,6 +102,29 @@ pub fn report_markdown(config: &BenchmarkConfig, rows: &[CellRow]) -> String {
             .join("; ")
     );
     let _ = writeln!(md, "## Resource efficiency\n");
+    let _ = writeln!(md, "Training CPU seconds (and what training consumed):\n");
+    learner_table(&mut md, config, rows, |r| {
+        let consumed = if r.env_steps > 0 {
+            format!("{} steps", r.env_steps)
+        } else if r.reaches > 0 {
+            format!("{} reaches", r.reaches)
+        } else if r.dataset_samples > 0 {
+            format!("{} samples", r.dataset_samples)
+        } else if r.fk_evaluations > 0 {
+            format!("{} FK evaluations", r.fk_evaluations)
+        } else {
+            "–".into()
+        };
+        format!("{:.0} ({consumed})", r.train_cpu_s)
+    });
+    let _ = writeln!(
+        md,
+        "\nThe trained controller: energy of the move to the reached pose (J, Eq 3.9) and inference time per target:\n"
+    );
+    learner_table(&mut md, config, rows, |r| {
+        format!("{:.2} J, {:.0} µs", r.energy_j, r.inference_us)
+    });
+    let _ = writeln!(md, "\nEvery figure per cell:\n");
     let _ = writeln!(
         md,
         "| DoF | learner | train wall s | train CPU s | peak RSS MB | dataset samples | FK evaluations | env steps | reaches | parameters | µs per target | energy J |"
@@ -163,10 +193,10 @@ fn conclusions(
             .filter(|r| r.mean_mm <= 2.0 * best.mean_mm)
             .min_by(|a, b| a.train_cpu_s.total_cmp(&b.train_cpu_s));
         let mut s = format!(
-            "With {} DoF the most accurate learned controller is {} ({:.1} mm mean, {:.0} % within 1 cm)",
+            "With {} DoF the most accurate learned controller is {} ({} mm mean, {:.0} % within 1 cm)",
             set.len(),
             best.learner,
-            best.mean_mm,
+            mm(best.mean_mm),
             100.0 * best.success_1cm
         );
         if let Some(c) = cheapest
@@ -187,24 +217,49 @@ fn conclusions(
         }
         out.push(s + ".");
     }
-    let learned_morph = morph
+    let most = morph
         .iter()
         .filter(|(l, _)| *l != Learner::Numeric)
-        .max_by_key(|(_, m)| m.unwrap_or(0));
-    match learned_morph {
-        Some((l, Some(n))) => out.push(format!(
-            "The learned controller that handles the most DoFs within {:.0} mm is {} ({n}).",
-            1e3 * config.morphology_threshold,
-            l.as_str()
-        )),
-        Some(_) => out.push(format!(
-            "No learned controller handles even the first DoF set within {:.0} mm at this budget.",
-            1e3 * config.morphology_threshold
+        .filter_map(|(_, m)| *m)
+        .max();
+    let threshold = 1e3 * config.morphology_threshold;
+    match most {
+        Some(n) => {
+            let winners: Vec<&str> = morph
+                .iter()
+                .filter(|(l, m)| *l != Learner::Numeric && *m == Some(n))
+                .map(|(l, _)| l.as_str())
+                .collect();
+            out.push(format!(
+                "The learned {} that handle{} the most DoFs within {threshold:.0} mm: {} ({n}).",
+                if winners.len() == 1 { "controller" } else { "controllers" },
+                if winners.len() == 1 { "s" } else { "" },
+                winners.join(", ")
+            ));
+        }
+        None if morph.iter().any(|(l, _)| *l != Learner::Numeric) => out.push(format!(
+            "No learned controller handles even the first DoF set within {threshold:.0} mm at this budget."
         )),
         None => {}
     }
-    out.extend(thesis_checks(config, rows, morph));
-    out.join(" ")
+    let mut text = out.join(" ");
+    let checks = thesis_checks(config, rows, morph);
+    if !checks.is_empty() {
+        text.push_str("\n\nThe thesis's findings, checked against these numbers:\n\n");
+        for c in checks {
+            let _ = writeln!(text, "- {c}");
+        }
+    }
+    text
+}
+
+/// A distance in mm, with two decimals below 1 mm.
+fn mm(x: f64) -> String {
+    if x < 1.0 {
+        format!("{x:.2}")
+    } else {
+        format!("{x:.1}")
+    }
 }
 
 /// The thesis's findings (§3.1.5 and the conclusion of Chapter 4), each checked against
@@ -255,7 +310,9 @@ fn thesis_checks(
         small_large(Learner::SupervisedJoint, false),
     ) {
         out.push(format!(
-            "Thesis, §3.1.5 and Chapter 4: the joint-loss MLP is good while the DoFs do not overlap and drops drastically once they do — here {a:.1} mm on average with ≤ 2 DoF against {b:.1} mm with more ({}).",
+            "Thesis, §3.1.5 and Chapter 4: the joint-loss MLP is good while the DoFs do not overlap and drops drastically once they do — here {} mm on average with ≤ 2 DoF against {} mm with more ({}).",
+            mm(a),
+            mm(b),
             verdict(b > 2.0 * a)
         ));
     }
@@ -290,8 +347,10 @@ fn thesis_checks(
             continue;
         };
         out.push(format!(
-            "Thesis, Chapter 4: black-box optimisation is extremely resource-consuming — {} spent {c:.0} CPU s in all for {m:.1} mm on average, the joint-loss MLP {sc:.0} CPU s for {sm:.1} mm ({}).",
+            "Thesis, Chapter 4: black-box optimisation is extremely resource-consuming — {} spent {c:.0} CPU s in all for {} mm on average, the joint-loss MLP {sc:.0} CPU s for {} mm ({}).",
             bb.as_str(),
+            mm(m),
+            mm(sm),
             verdict(c > sc && m > sm)
         ));
     }
@@ -324,7 +383,7 @@ fn thesis_checks(
     if let (Some(pc), Some(sc)) = (cpu(Learner::Ppo), cpu(Learner::SupervisedJoint)) {
         let steps: u64 = of(Learner::Ppo).map(|r| r.env_steps).sum();
         out.push(format!(
-            "Thesis, Chapter 4: … at a very noticeable cost — PPO spent {pc:.0} CPU s and {steps} simulated env steps in all, {:.1}× the joint-loss MLP's CPU time ({}).",
+            "Thesis, Chapter 4: reinforcement learning's performance comes at a very noticeable cost — PPO spent {pc:.0} CPU s and {steps} simulated env steps in all, {:.1}× the joint-loss MLP's CPU time ({}).",
             pc / sc.max(1e-9),
             verdict(pc > 2.0 * sc)
         ));
@@ -365,8 +424,8 @@ fn thesis_checks(
             cheaper
                 .iter()
                 .map(|(n, c, p)| format!(
-                    "{n} DoF: {:.1} mm from {} reaches in {:.0} CPU s against {:.1} mm from {} env steps in {:.0}",
-                    c.mean_mm, c.reaches, c.train_cpu_s, p.mean_mm, p.env_steps, p.train_cpu_s
+                    "{n} DoF: {} mm from {} reaches in {:.0} CPU s against {} mm from {} env steps in {:.0}",
+                    mm(c.mean_mm), c.reaches, c.train_cpu_s, mm(p.mean_mm), p.env_steps, p.train_cpu_s
                 ))
                 .collect::<Vec<_>>()
                 .join("; "),
@@ -522,6 +581,18 @@ mod tests {
         assert!(find(&c, "more DoFs than the supervised MLP").contains("3 against 1"));
         assert!(find(&c, "sample-efficient").contains("2 of 2"));
         assert!(find(&c, "sample-efficient").ends_with("(holds)."));
+
+        // The paragraph names every learner tied for the most DoFs; the checks follow as a list.
+        let (config, rows) = grid([1.5, 18.0]);
+        let text = conclusions(&config, &rows, &morphology(&config, &rows));
+        assert!(
+            text.contains("controllers that handle the most DoFs within 20 mm: ppo, cognition (3)"),
+            "{text}"
+        );
+        assert!(
+            text.contains("\n- Thesis, Chapter 4: supervised learning"),
+            "{text}"
+        );
 
         // PPO worse than the MLP everywhere: the same checks now fail, by the numbers.
         let c = checks([3.0, 70.0]);
