@@ -336,7 +336,8 @@ fn thesis_checks(
         ));
     }
 
-    // "Black box optimisation has proven to be extremely resource-consuming."
+    // "Black box optimisation has proven to be extremely resource-consuming": more than
+    // twice the joint-loss MLP's CPU time (the accuracies are given beside).
     for bb in [Learner::Es, Learner::De] {
         let (Some(c), Some(sc), Some(m), Some(sm)) = (
             cpu(bb),
@@ -351,7 +352,7 @@ fn thesis_checks(
             bb.as_str(),
             mm(m),
             mm(sm),
-            verdict(c > sc && m > sm)
+            verdict(c > 2.0 * sc)
         ));
     }
 
