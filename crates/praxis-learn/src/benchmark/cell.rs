@@ -289,6 +289,7 @@ fn train(
                 max_rounds: b.cognition_rounds,
                 final_epochs: b.cognition_final_epochs,
                 eval_targets: 1,
+                random_baseline: false,
                 seed,
                 ..cognition::ReachCognitionConfig::default()
             };

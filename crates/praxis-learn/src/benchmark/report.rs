@@ -115,7 +115,7 @@ pub fn report_markdown(config: &BenchmarkConfig, rows: &[CellRow]) -> String {
         } else {
             "–".into()
         };
-        format!("{:.0} ({consumed})", r.train_cpu_s)
+        format!("{} ({consumed})", cpu_s(r.train_cpu_s))
     });
     let _ = writeln!(
         md,
@@ -251,6 +251,15 @@ fn conclusions(
         }
     }
     text
+}
+
+/// CPU seconds as the tables print them: one decimal below 10 s.
+fn cpu_s(x: f64) -> String {
+    if x < 10.0 {
+        format!("{x:.1}")
+    } else {
+        format!("{x:.0}")
+    }
 }
 
 /// A distance in mm, with two decimals below 1 mm.
@@ -425,8 +434,8 @@ fn thesis_checks(
             cheaper
                 .iter()
                 .map(|(n, c, p)| format!(
-                    "{n} DoF: {} mm from {} reaches in {:.0} CPU s against {} mm from {} env steps in {:.0}",
-                    mm(c.mean_mm), c.reaches, c.train_cpu_s, mm(p.mean_mm), p.env_steps, p.train_cpu_s
+                    "{n} DoF: {} mm from {} reaches in {} CPU s against {} mm from {} env steps in {}",
+                    mm(c.mean_mm), c.reaches, cpu_s(c.train_cpu_s), mm(p.mean_mm), p.env_steps, cpu_s(p.train_cpu_s)
                 ))
                 .collect::<Vec<_>>()
                 .join("; "),

@@ -104,6 +104,12 @@ pub struct ReachCognitionConfig {
     /// had a mean error at most this (m).
     #[arg(long)]
     pub target_error: f64,
+    /// Also train the same network on a random reachable dataset of as many samples as
+    /// reaches were spent, for `final_epochs`, and report it beside (the baseline of
+    /// seed 000's comparison). `praxis benchmark` turns it off: its supervised learners are
+    /// the comparison there, and the baseline's training is not cognition learning's cost.
+    #[arg(long, action = clap::ArgAction::Set)]
+    pub random_baseline: bool,
     /// Seed of everything.
     #[arg(long)]
     pub seed: u64,
@@ -135,6 +141,7 @@ impl Default for ReachCognitionConfig {
             batch: 32,
             crash_penalty: 1.0,
             target_error: 0.02,
+            random_baseline: true,
             seed: 0,
         }
     }
@@ -271,10 +278,9 @@ pub struct ReachCognitionReport {
     /// The untrained network on the same targets.
     pub untrained: Accuracy,
     /// The same network trained on a random reachable dataset of `reaches` samples (the
-    /// same epochs as the final fit), on the same targets.
-    pub random_data: Accuracy,
-    /// Its held-out success rate within `accept_distance`.
-    pub random_data_success: f64,
+    /// same epochs as the final fit), on the same targets, and its held-out success rate
+    /// within `accept_distance` (`None`: `random_baseline` was off).
+    pub random_data: Option<(Accuracy, f64)>,
     /// System 1 on the held-out targets after each retrain.
     pub curve: Vec<CognitionPoint>,
     /// The reaches spent before System 1 alone first had a held-out mean error within
@@ -543,7 +549,8 @@ fn success_rate(
 /// Run cognition learning on the arm into the run folder `out`: `config.txt`,
 /// `curve.csv` (System 1 on the held-out targets after each retrain, against the reaches
 /// spent), `error_vs_reaches.svg` (that curve beside the random-data baseline),
-/// `accuracy.txt`, `model/` (System 1) and `random_data_model/` (the baseline).
+/// `accuracy.txt`, `model/` (System 1) and, with `random_baseline`, `random_data_model/`
+/// (the baseline).
 /// `progress(reaches)` is told the reaches so far.
 pub fn train(
     config: &ReachCognitionConfig,
@@ -609,44 +616,34 @@ pub fn train(
     let trained_success = success_rate(&task.controller, &held_out, config.accept_distance)?;
     let untrained = evaluate(&init, init.net.params(), &held_out)?;
 
-    // The baseline: a random reachable dataset of as many samples as reaches were spent.
-    let mut stream = TargetStream::new(model, mask.clone(), config.seed.wrapping_add(555))?;
-    let random: Vec<ReachSample> = stream
-        .take_reached(task.reaches as usize)?
-        .into_iter()
-        .map(|(reached, q)| ReachSample {
-            reached,
-            joints: mask.indices().iter().map(|&i| q[i]).collect(),
-        })
-        .collect();
-    let mut baseline = init.clone();
-    fit(
-        &mut baseline,
-        &random,
-        config.final_epochs,
-        config,
-        config.seed ^ 0xF1_0A1,
-    )?;
-    let random_data = evaluate(&baseline, baseline.net.params(), &held_out)?;
-    let random_data_success = success_rate(&baseline, &held_out, config.accept_distance)?;
-
     task.controller.save(&run.file("model"))?;
-    baseline.save(&run.file("random_data_model"))?;
+    let random_data = if config.random_baseline {
+        Some(random_baseline(
+            config,
+            model,
+            &init,
+            task.reaches,
+            &held_out,
+            &run,
+        )?)
+    } else {
+        None
+    };
     run.write_records("curve.csv", &task.curve)?;
-    let series = vec![
-        Series {
-            label: "cognition learning: System 1 alone after each retrain".into(),
-            points: task
-                .curve
-                .iter()
-                .map(|p| (p.reaches.max(1) as f64, p.mean_error_mm.max(1e-3)))
-                .collect(),
-        },
-        Series {
+    let mut series = vec![Series {
+        label: "cognition learning: System 1 alone after each retrain".into(),
+        points: task
+            .curve
+            .iter()
+            .map(|p| (p.reaches.max(1) as f64, p.mean_error_mm.max(1e-3)))
+            .collect(),
+    }];
+    if let Some((random, _)) = &random_data {
+        series.push(Series {
             label: "same network, random dataset of as many samples".into(),
-            points: vec![(task.reaches.max(1) as f64, 1e3 * random_data.mean_error)],
-        },
-    ];
+            points: vec![(task.reaches.max(1) as f64, 1e3 * random.mean_error)],
+        });
+    }
     line_plot(
         &run.file("error_vs_reaches.svg"),
         &format!(
@@ -669,7 +666,6 @@ pub fn train(
         trained_success,
         untrained,
         random_data,
-        random_data_success,
         reaches_to_target: task
             .curve
             .iter()
@@ -690,7 +686,7 @@ impl ReachCognitionReport {
             "reaches = {}\nsystem2_episodes = {}\nrounds = {}\ncompleted = {}\nsamples = {}\nseconds = {:.3}\n\
              reaches before System 1 alone's held-out mean error was within {:.0} mm: {}\n\
              cognition learning (System 1 alone): {} ; success {:.3}\n\
-             random dataset of {} samples: {} ; success {:.3}\n\
+             random dataset of {} samples: {}\n\
              untrained network: {}\n",
             self.reaches,
             self.episodes,
@@ -704,9 +700,45 @@ impl ReachCognitionReport {
             self.trained,
             self.trained_success,
             self.reaches,
-            self.random_data,
-            self.random_data_success,
+            self.random_data.as_ref().map_or(
+                "not trained (random_baseline = false)".to_string(),
+                |(a, s)| { format!("{a} ; success {s:.3}") }
+            ),
             self.untrained
         )
     }
+}
+
+/// The same network as System 1, trained on a random reachable dataset of `samples`
+/// samples for `final_epochs`, scored on `held_out`; saved as `random_data_model/`.
+fn random_baseline(
+    config: &ReachCognitionConfig,
+    model: &RobotModel,
+    init: &IkController,
+    samples: u64,
+    held_out: &[[f64; 3]],
+    run: &RunDir,
+) -> Result<(Accuracy, f64), IkLearnError> {
+    let mask = init.mask().clone();
+    let mut stream = TargetStream::new(model, mask.clone(), config.seed.wrapping_add(555))?;
+    let random: Vec<ReachSample> = stream
+        .take_reached(samples as usize)?
+        .into_iter()
+        .map(|(reached, q)| ReachSample {
+            reached,
+            joints: mask.indices().iter().map(|&i| q[i]).collect(),
+        })
+        .collect();
+    let mut baseline = init.clone();
+    fit(
+        &mut baseline,
+        &random,
+        config.final_epochs,
+        config,
+        config.seed ^ 0xF1_0A1,
+    )?;
+    let accuracy = evaluate(&baseline, baseline.net.params(), held_out)?;
+    let success = success_rate(&baseline, held_out, config.accept_distance)?;
+    baseline.save(&run.file("random_data_model"))?;
+    Ok((accuracy, success))
 }

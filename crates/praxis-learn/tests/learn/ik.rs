@@ -646,19 +646,25 @@ fn cognition_learning_on_the_arm_reaches_its_training_targets() {
         (again.reaches, again.trained.mean_error),
         (r.reaches, r.trained.mean_error)
     );
+    assert!(r.random_data.is_some(), "{}", r.text());
     // Numeric IK as System 2 (one reach per episode) completes the same targets with
-    // fewer reaches than the swarm.
+    // fewer reaches than the swarm; this run skips the random-data baseline.
     let numeric_config = ReachCognitionConfig {
         system2: praxis_learn::ik::cognition::System2Kind::Numeric,
+        random_baseline: false,
         ..config.clone()
     };
+    let numeric_dir = scratch("cognition-numeric");
     let numeric = train(
         &numeric_config,
         &bundled::panda(),
-        &scratch("cognition-numeric"),
+        &numeric_dir,
         &mut |_| {},
     )
     .unwrap();
+    assert!(numeric.random_data.is_none());
+    assert!(!numeric_dir.join("random_data_model").exists());
+    assert!(numeric.text().contains("not trained"), "{}", numeric.text());
     assert!(numeric.completed, "{}", numeric.text());
     assert!(numeric.episodes > 0, "{}", numeric.text());
     assert!(
