@@ -5,7 +5,8 @@
 //! ([`config_codec`]: `config.txt` as TOML through serde) and typed CSV records
 //! ([`write_records`] / [`read_records`]: a serde struct per row, read back by name) — and
 //! plots a person can open — line plots with
-//! optional error bars ([`line_plot`], [`error_bar_plot`]), box plots ([`box_plot`]) and a
+//! optional error bars ([`line_plot`], [`error_bar_plot`]), tagged scatter plots
+//! ([`scatter_plot`]), box plots ([`box_plot`]) and a
 //! target-square hit map ([`hit_map`]) — as SVG or PNG by the file's extension (PNG text is
 //! drawn with the embedded DejaVu Sans font, so no system fonts are needed).
 #![warn(missing_docs)]
@@ -17,7 +18,8 @@ pub use self::csv_table::{
     write_records,
 };
 pub use self::plot::{
-    BoxGroup, ErrorSeries, HitMap, HitMark, Series, box_plot, error_bar_plot, hit_map, line_plot,
+    BoxGroup, ErrorSeries, HitMap, HitMark, ScatterSeries, Series, box_plot, error_bar_plot,
+    hit_map, line_plot, scatter_plot,
 };
 pub use self::run_dir::{RunDir, STATUS_FILE, holds_run, timestamp};
 
@@ -111,6 +113,22 @@ mod tests {
         assert_eq!(format_tick(50000.0), "50000");
         assert_eq!(format_tick(0.125), "0.125");
         assert_eq!(format_tick(1e-5), "1.00e-5");
+    }
+
+    #[test]
+    fn the_legend_goes_where_the_data_is_not() {
+        use crate::plot::{legend_position, unit};
+        use plotters::chart::SeriesLabelPosition as P;
+        // Nothing drawn: the upper right.
+        assert_eq!(legend_position(std::iter::empty()), P::UpperRight);
+        // A cloud in the upper right and one in the middle right: the upper left.
+        let right = (0..20).map(|k| (0.7 + 0.01 * k as f64, 0.4 + 0.03 * k as f64));
+        assert_eq!(legend_position(right), P::UpperLeft);
+        // Everything on the top half: a lower corner.
+        let top = (0..50).map(|k| (k as f64 / 50.0, 0.9));
+        assert_eq!(legend_position(top), P::LowerRight);
+        assert!((unit(10.0, 1.0, 100.0, true) - 0.5).abs() < 1e-12);
+        assert!((unit(25.0, 0.0, 100.0, false) - 0.25).abs() < 1e-12);
     }
 
     #[test]
@@ -239,5 +257,28 @@ mod tests {
             "{}",
             &svg[..200.min(svg.len())]
         );
+        // A scatter over three decades of x: a marker and a tag per point, a log x axis
+        // (its ticks are powers of ten).
+        let scatter = [ScatterSeries {
+            label: "ppo".into(),
+            points: vec![
+                (0.5, 10.0, "1".into()),
+                (40.0, 18.0, "2".into()),
+                (460.0, 200.0, "7".into()),
+            ],
+        }];
+        scatter_plot(&run.file("s.svg"), "pareto", "CPU s", "mm", &scatter).unwrap();
+        scatter_plot(&run.file("s.png"), "pareto", "CPU s", "mm", &scatter).unwrap();
+        let svg = std::fs::read_to_string(run.file("s.svg")).unwrap();
+        assert_eq!(
+            svg.matches("<circle").count(),
+            4,
+            "three points and the legend's"
+        );
+        // The SVG backend writes each text's content on a line of its own.
+        let texts: Vec<&str> = svg.lines().map(str::trim).collect();
+        assert!(texts.contains(&"7") && texts.contains(&"ppo"), "{svg}");
+        assert!(texts.contains(&"1") && texts.contains(&"10"), "{svg}");
+        assert!(!texts.contains(&"250"), "a linear x axis: {svg}");
     }
 }

@@ -3,7 +3,7 @@
 
 use std::fmt::Write as _;
 
-use praxis_report::{RunDir, Series, line_plot};
+use praxis_report::{RunDir, ScatterSeries, Series, line_plot, scatter_plot};
 
 use super::{BenchmarkConfig, CellRow, Learner};
 use crate::ik::IkLearnError;
@@ -478,13 +478,32 @@ pub(super) fn write(
         &series(|r| r.dof_count as f64, |r| r.mean_mm.max(1e-3)),
         true,
     )?;
-    line_plot(
+    // The Pareto view: a point per cell, tagged with its DoF count; CPU time spans decades.
+    let pareto: Vec<ScatterSeries> = config
+        .learners
+        .iter()
+        .map(|l| ScatterSeries {
+            label: l.as_str().into(),
+            points: rows
+                .iter()
+                .filter(|r| r.learner == l.as_str())
+                .map(|r| {
+                    (
+                        r.train_cpu_s.max(1e-2),
+                        r.mean_mm.max(1e-3),
+                        r.dof_count.to_string(),
+                    )
+                })
+                .collect(),
+        })
+        .filter(|s| !s.points.is_empty())
+        .collect();
+    scatter_plot(
         &run.file("accuracy_vs_cpu.svg"),
-        "accuracy against training CPU time (each point a DoF set)",
+        "accuracy against training CPU time (each point a DoF set, tagged with its DoF count)",
         "training CPU s",
         "mean distance (mm)",
-        &series(|r| r.train_cpu_s.max(1e-3), |r| r.mean_mm.max(1e-3)),
-        true,
+        &pareto,
     )?;
     line_plot(
         &run.file("energy_per_reach.svg"),

@@ -5,7 +5,7 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{COLORS, Figure, extent, format_tick, render};
+use super::{COLORS, Figure, extent, format_tick, legend_position, render, unit};
 use crate::ReportError;
 
 /// One line of a plot.
@@ -99,6 +99,27 @@ impl Figure for LinePlot<'_> {
             let pad = 0.03 * (y1 - y0);
             (y0, y1) = (y0 - pad, y1 + pad);
         }
+        // The legend goes where the lines pass least (each segment sampled along its length).
+        let legend = legend_position(self.series.iter().flat_map(|s| {
+            let at = |p: &(f64, f64, f64)| (unit(p.0, x0, x1, false), unit(p.1, y0, y1, log));
+            s.points
+                .windows(2)
+                .filter(|w| w.iter().all(|p| p.0.is_finite() && p.1.is_finite()))
+                .flat_map(move |w| {
+                    let (a, b) = (at(&w[0]), at(&w[1]));
+                    (0..=16).map(move |k| {
+                        let t = k as f64 / 16.0;
+                        (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1))
+                    })
+                })
+                .chain(
+                    s.points
+                        .iter()
+                        .filter(|p| p.0.is_finite() && p.1.is_finite())
+                        .map(at),
+                )
+                .collect::<Vec<_>>()
+        }));
         let mut builder = ChartBuilder::on(root);
         builder
             .caption(self.title, ("sans-serif", 22))
@@ -151,6 +172,7 @@ impl Figure for LinePlot<'_> {
                 }
                 chart
                     .configure_series_labels()
+                    .position(legend.clone())
                     .background_style(WHITE.mix(0.8))
                     .border_style(BLACK)
                     .draw()

@@ -4,10 +4,12 @@
 pub use self::box_plot::{BoxGroup, box_plot};
 pub use self::hit_map::{HitMap, HitMark, hit_map};
 pub use self::line_plot::{ErrorSeries, Series, error_bar_plot, line_plot};
+pub use self::scatter_plot::{ScatterSeries, scatter_plot};
 
 mod box_plot;
 mod hit_map;
 mod line_plot;
+mod scatter_plot;
 
 use std::path::Path;
 use std::sync::Once;
@@ -23,14 +25,18 @@ pub(crate) trait Figure {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String>;
 }
 
-/// The series colours, in order.
-pub(crate) const COLORS: [RGBColor; 6] = [
+/// The series colours, in order: ten that stay apart (a plot of every learner has eight).
+pub(crate) const COLORS: [RGBColor; 10] = [
     RGBColor(214, 39, 40),
     RGBColor(31, 119, 180),
     RGBColor(44, 160, 44),
     RGBColor(148, 103, 189),
     RGBColor(255, 127, 14),
     RGBColor(0, 0, 0),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(23, 190, 207),
 ];
 
 static FONTS: Once = Once::new();
@@ -123,5 +129,43 @@ pub(crate) fn format_tick(v: f64) -> String {
         }
     } else {
         format!("{v:.2e}")
+    }
+}
+
+/// The legend's corner or edge that covers the fewest of `points` (each in the unit square
+/// of the plotting area, y up): the legend box spans about a third of the width and half of
+/// the height.
+pub(crate) fn legend_position(points: impl Iterator<Item = (f64, f64)>) -> SeriesLabelPosition {
+    use SeriesLabelPosition::*;
+    // (position, x range, y range) of the box each position draws.
+    let boxes = [
+        (UpperRight, (0.65, 1.0), (0.5, 1.0)),
+        (UpperLeft, (0.0, 0.35), (0.5, 1.0)),
+        (LowerRight, (0.65, 1.0), (0.0, 0.5)),
+        (LowerLeft, (0.0, 0.35), (0.0, 0.5)),
+        (MiddleRight, (0.65, 1.0), (0.25, 0.75)),
+        (MiddleLeft, (0.0, 0.35), (0.25, 0.75)),
+        (UpperMiddle, (0.33, 0.67), (0.5, 1.0)),
+        (LowerMiddle, (0.33, 0.67), (0.0, 0.5)),
+    ];
+    let mut counts = [0usize; 8];
+    for (x, y) in points {
+        for (k, (_, xr, yr)) in boxes.iter().enumerate() {
+            if (xr.0..=xr.1).contains(&x) && (yr.0..=yr.1).contains(&y) {
+                counts[k] += 1;
+            }
+        }
+    }
+    // The first of the least covered, in the order above (upper right when all are empty).
+    let best = (0..boxes.len()).min_by_key(|&k| counts[k]).unwrap_or(0);
+    boxes[best].0.clone()
+}
+
+/// Where `v` lies along the axis `lo..hi` (0 to 1), on a log scale when `log`.
+pub(crate) fn unit(v: f64, lo: f64, hi: f64, log: bool) -> f64 {
+    if log {
+        (v.max(f64::MIN_POSITIVE).ln() - lo.ln()) / (hi.ln() - lo.ln())
+    } else {
+        (v - lo) / (hi - lo)
     }
 }
