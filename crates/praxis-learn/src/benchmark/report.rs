@@ -357,10 +357,11 @@ fn thesis_checks(
             continue;
         };
         out.push(format!(
-            "Thesis, Chapter 4: black-box optimisation is extremely resource-consuming — {} spent {c:.0} CPU s in all for {} mm on average, the joint-loss MLP {sc:.0} CPU s for {} mm ({}).",
+            "Thesis, Chapter 4: black-box optimisation is extremely resource-consuming — {} spent {c:.0} CPU s in all for {} mm on average, the joint-loss MLP {sc:.0} CPU s for {} mm: {:.2}× its CPU time, against more than 2× asked ({}).",
             bb.as_str(),
             mm(m),
             mm(sm),
+            c / sc.max(1e-9),
             verdict(c > 2.0 * sc)
         ));
     }
@@ -393,7 +394,7 @@ fn thesis_checks(
     if let (Some(pc), Some(sc)) = (cpu(Learner::Ppo), cpu(Learner::SupervisedJoint)) {
         let steps: u64 = of(Learner::Ppo).map(|r| r.env_steps).sum();
         out.push(format!(
-            "Thesis, Chapter 4: reinforcement learning's performance comes at a very noticeable cost — PPO spent {pc:.0} CPU s and {steps} simulated env steps in all, {:.1}× the joint-loss MLP's CPU time ({}).",
+            "Thesis, Chapter 4: reinforcement learning's performance comes at a very noticeable cost — PPO spent {pc:.0} CPU s and {steps} simulated env steps in all, {:.2}× the joint-loss MLP's CPU time, against more than 2× asked ({}).",
             pc / sc.max(1e-9),
             verdict(pc > 2.0 * sc)
         ));
@@ -607,6 +608,10 @@ mod tests {
         assert!(find(&c, "performs best").contains("2 of 2"));
         assert!(find(&c, "performs best").ends_with("(holds)."));
         assert!(find(&c, "noticeable cost").contains("2000 simulated env steps"));
+        assert!(
+            find(&c, "noticeable cost")
+                .contains("× the joint-loss MLP's CPU time, against more than 2× asked")
+        );
         assert!(find(&c, "more DoFs than the supervised MLP").contains("3 against 1"));
         assert!(find(&c, "sample-efficient").contains("2 of 2"));
         assert!(find(&c, "sample-efficient").ends_with("(holds)."));
