@@ -282,8 +282,13 @@ fn train(
             };
             controller_cell(model, dir, targets, meter.stop(), consumed)
         }
-        Learner::Cognition => {
+        Learner::Cognition | Learner::CognitionNumeric => {
             let cfg = cognition::ReachCognitionConfig {
+                system2: if learner == Learner::CognitionNumeric {
+                    cognition::System2Kind::Numeric
+                } else {
+                    cognition::System2Kind::Pso
+                },
                 dof: dof.to_vec(),
                 targets: b.cognition_targets,
                 max_rounds: b.cognition_rounds,

@@ -71,13 +71,16 @@ pub enum Learner {
     Ppo,
     /// Cognition learning (seed 000): System 1 the network, System 2 the PSO.
     Cognition,
+    /// Cognition learning with numeric IK as System 2 (one reach per episode; the
+    /// deliberate solver with the robot's Jacobian, to compare with the swarm).
+    CognitionNumeric,
     /// Numeric IK (damped least squares): the non-learned reference.
     Numeric,
 }
 
 impl Learner {
     /// Every learner, in the report's order.
-    pub const ALL: [Learner; 8] = [
+    pub const ALL: [Learner; 9] = [
         Learner::SupervisedJoint,
         Learner::SupervisedEfficient,
         Learner::SupervisedTask,
@@ -85,6 +88,7 @@ impl Learner {
         Learner::De,
         Learner::Ppo,
         Learner::Cognition,
+        Learner::CognitionNumeric,
         Learner::Numeric,
     ];
 
@@ -98,6 +102,7 @@ impl Learner {
             Learner::De => "de",
             Learner::Ppo => "ppo",
             Learner::Cognition => "cognition",
+            Learner::CognitionNumeric => "cognition-numeric",
             Learner::Numeric => "numeric",
         }
     }
