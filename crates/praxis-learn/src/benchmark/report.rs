@@ -456,19 +456,29 @@ pub(super) fn write(
         &run.file("report.md"),
         report_markdown(config, rows).as_bytes(),
     )?;
-    let series = |x: fn(&CellRow) -> f64, y: fn(&CellRow) -> f64| -> Vec<Series> {
+    // Each learner's cells as one series of points.
+    let per_learner = |point: &dyn Fn(&CellRow) -> (f64, f64, String)| {
         config
             .learners
             .iter()
-            .map(|l| Series {
-                label: l.as_str().into(),
-                points: rows
+            .map(|l| {
+                let points: Vec<_> = rows
                     .iter()
                     .filter(|r| r.learner == l.as_str())
-                    .map(|r| (x(r), y(r)))
-                    .collect(),
+                    .map(point)
+                    .collect();
+                (l.as_str().to_string(), points)
             })
-            .filter(|s| !s.points.is_empty())
+            .filter(|(_, points)| !points.is_empty())
+            .collect::<Vec<_>>()
+    };
+    let series = |y: fn(&CellRow) -> f64| -> Vec<Series> {
+        per_learner(&|r| (r.dof_count as f64, y(r), String::new()))
+            .into_iter()
+            .map(|(label, points)| Series {
+                label,
+                points: points.into_iter().map(|(x, y, _)| (x, y)).collect(),
+            })
             .collect()
     };
     line_plot(
@@ -476,29 +486,20 @@ pub(super) fn write(
         "accuracy per learner and DoF count (held-out targets)",
         "enabled DoFs",
         "mean distance (mm)",
-        &series(|r| r.dof_count as f64, |r| r.mean_mm.max(1e-3)),
+        &series(|r| r.mean_mm.max(1e-3)),
         true,
     )?;
     // The Pareto view: a point per cell, tagged with its DoF count; CPU time spans decades.
-    let pareto: Vec<ScatterSeries> = config
-        .learners
-        .iter()
-        .map(|l| ScatterSeries {
-            label: l.as_str().into(),
-            points: rows
-                .iter()
-                .filter(|r| r.learner == l.as_str())
-                .map(|r| {
-                    (
-                        r.train_cpu_s.max(1e-2),
-                        r.mean_mm.max(1e-3),
-                        r.dof_count.to_string(),
-                    )
-                })
-                .collect(),
-        })
-        .filter(|s| !s.points.is_empty())
-        .collect();
+    let pareto: Vec<ScatterSeries> = per_learner(&|r| {
+        (
+            r.train_cpu_s.max(1e-2),
+            r.mean_mm.max(1e-3),
+            r.dof_count.to_string(),
+        )
+    })
+    .into_iter()
+    .map(|(label, points)| ScatterSeries { label, points })
+    .collect();
     scatter_plot(
         &run.file("accuracy_vs_cpu.svg"),
         "accuracy against training CPU time (each point a DoF set, tagged with its DoF count)",
@@ -511,7 +512,7 @@ pub(super) fn write(
         "energy of the move to the reached pose (Eq 3.9)",
         "enabled DoFs",
         "energy (J)",
-        &series(|r| r.dof_count as f64, |r| r.energy_j.max(1e-3)),
+        &series(|r| r.energy_j.max(1e-3)),
         true,
     )?;
     Ok(())

@@ -5,7 +5,7 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{COLORS, Figure, extent, format_tick, legend_position, render, unit};
+use super::{COLORS, Figure, extent, format_tick, legend_position, render, unit, xy_frame};
 use crate::ReportError;
 
 /// One line of a plot.
@@ -120,23 +120,11 @@ impl Figure for LinePlot<'_> {
                 )
                 .collect::<Vec<_>>()
         }));
-        let mut builder = ChartBuilder::on(root);
-        builder
-            .caption(self.title, ("sans-serif", 22))
-            .margin(15)
-            .x_label_area_size(45)
-            .y_label_area_size(70);
+        let mut builder = xy_frame(root, self.title);
         macro_rules! draw {
             ($chart:expr) => {{
                 let mut chart = $chart.map_err(|e| e.to_string())?;
-                chart
-                    .configure_mesh()
-                    .x_desc(self.x_label)
-                    .y_desc(self.y_label)
-                    .x_label_formatter(&|v| format_tick(*v))
-                    .y_label_formatter(&|v| format_tick(*v))
-                    .draw()
-                    .map_err(|e| e.to_string())?;
+                xy_axes!(chart, self.x_label, self.y_label);
                 for (i, s) in self.series.iter().enumerate() {
                     let c = COLORS[i % COLORS.len()];
                     let ok = |y: f64| y.is_finite() && (!log || y > 0.0);
@@ -170,13 +158,7 @@ impl Figure for LinePlot<'_> {
                         chart.draw_series(bars).map_err(|e| e.to_string())?;
                     }
                 }
-                chart
-                    .configure_series_labels()
-                    .position(legend.clone())
-                    .background_style(WHITE.mix(0.8))
-                    .border_style(BLACK)
-                    .draw()
-                    .map_err(|e| e.to_string())?;
+                boxed_legend!(chart, legend.clone());
             }};
         }
         if log {

@@ -1,6 +1,34 @@
 //! Plots, drawn once for any plotters backend and written as SVG or PNG by the file's
 //! extension.
 
+/// Draw the mesh of an x–y chart (`$chart`, any coordinate kind) with the axis labels and
+/// short tick labels; the line and scatter plots share it.
+macro_rules! xy_axes {
+    ($chart:expr, $x_label:expr, $y_label:expr) => {
+        $chart
+            .configure_mesh()
+            .x_desc($x_label)
+            .y_desc($y_label)
+            .x_label_formatter(&|v| format_tick(*v))
+            .y_label_formatter(&|v| format_tick(*v))
+            .draw()
+            .map_err(|e| e.to_string())?
+    };
+}
+
+/// Draw the legend of `$chart` at `$position`, boxed on a translucent white.
+macro_rules! boxed_legend {
+    ($chart:expr, $position:expr) => {
+        $chart
+            .configure_series_labels()
+            .position($position)
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| e.to_string())?
+    };
+}
+
 pub use self::box_plot::{BoxGroup, box_plot};
 pub use self::hit_map::{HitMap, HitMark, hit_map};
 pub use self::line_plot::{ErrorSeries, Series, error_bar_plot, line_plot};
@@ -18,6 +46,20 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::{ReportError, write_atomic};
+
+/// The frame of an x–y chart: its caption, margins and label areas.
+pub(crate) fn xy_frame<'a, 'b, DB: DrawingBackend>(
+    root: &'a DrawingArea<DB, Shift>,
+    title: &str,
+) -> ChartBuilder<'a, 'b, DB> {
+    let mut builder = ChartBuilder::on(root);
+    builder
+        .caption(title, ("sans-serif", 22))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(70);
+    builder
+}
 
 /// Something drawable on any backend.
 pub(crate) trait Figure {

@@ -5,7 +5,7 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{COLORS, Figure, extent, format_tick, legend_position, render, unit};
+use super::{COLORS, Figure, extent, format_tick, legend_position, render, unit, xy_frame};
 use crate::ReportError;
 
 /// One series of a scatter plot.
@@ -67,23 +67,11 @@ impl Figure for ScatterPlot<'_> {
         let (y0, y1, log_y) = axis(pts().map(|p| p.1));
         let legend =
             legend_position(pts().map(|p| (unit(p.0, x0, x1, log_x), unit(p.1, y0, y1, log_y))));
-        let mut builder = ChartBuilder::on(root);
-        builder
-            .caption(self.title, ("sans-serif", 22))
-            .margin(15)
-            .x_label_area_size(45)
-            .y_label_area_size(70);
+        let mut builder = xy_frame(root, self.title);
         macro_rules! draw {
             ($chart:expr) => {{
                 let mut chart = $chart.map_err(|e| e.to_string())?;
-                chart
-                    .configure_mesh()
-                    .x_desc(self.x_label)
-                    .y_desc(self.y_label)
-                    .x_label_formatter(&|v| format_tick(*v))
-                    .y_label_formatter(&|v| format_tick(*v))
-                    .draw()
-                    .map_err(|e| e.to_string())?;
+                xy_axes!(chart, self.x_label, self.y_label);
                 for (i, s) in self.series.iter().enumerate() {
                     let c = COLORS[i % COLORS.len()];
                     let marks = s
@@ -102,13 +90,7 @@ impl Figure for ScatterPlot<'_> {
                         .label(s.label.clone())
                         .legend(move |(x, y)| Circle::new((x + 10, y), 5, c.filled()));
                 }
-                chart
-                    .configure_series_labels()
-                    .position(legend.clone())
-                    .background_style(WHITE.mix(0.8))
-                    .border_style(BLACK)
-                    .draw()
-                    .map_err(|e| e.to_string())?;
+                boxed_legend!(chart, legend.clone());
             }};
         }
         match (log_x, log_y) {
