@@ -1767,6 +1767,7 @@ fn issue_16_benchmark_tiny_grid_files_agreement_resume_and_errors() {
         ("supervised-joint", "ik"),
         ("es", "blackbox"),
         ("cognition", "ik"),
+        ("cognition-numeric", "ik"),
     ] {
         let model = whole.join(format!("cells/dof1-{learner}/run"));
         let o = praxis(&[
