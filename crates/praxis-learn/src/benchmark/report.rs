@@ -446,6 +446,28 @@ fn thesis_checks(
     out
 }
 
+/// Each learner's cells as one labelled series of `point(cell)`, in the config's learner
+/// order; learners without a cell are left out.
+fn per_learner<T>(
+    config: &BenchmarkConfig,
+    rows: &[CellRow],
+    point: impl Fn(&CellRow) -> T,
+) -> Vec<(String, Vec<T>)> {
+    config
+        .learners
+        .iter()
+        .map(|l| {
+            let points: Vec<T> = rows
+                .iter()
+                .filter(|r| r.learner == l.as_str())
+                .map(&point)
+                .collect();
+            (l.as_str().to_string(), points)
+        })
+        .filter(|(_, points)| !points.is_empty())
+        .collect()
+}
+
 /// Write `report.md` and the figures into the run folder.
 pub(super) fn write(
     config: &BenchmarkConfig,
@@ -456,29 +478,10 @@ pub(super) fn write(
         &run.file("report.md"),
         report_markdown(config, rows).as_bytes(),
     )?;
-    // Each learner's cells as one series of points.
-    let per_learner = |point: &dyn Fn(&CellRow) -> (f64, f64, String)| {
-        config
-            .learners
-            .iter()
-            .map(|l| {
-                let points: Vec<_> = rows
-                    .iter()
-                    .filter(|r| r.learner == l.as_str())
-                    .map(point)
-                    .collect();
-                (l.as_str().to_string(), points)
-            })
-            .filter(|(_, points)| !points.is_empty())
-            .collect::<Vec<_>>()
-    };
     let series = |y: fn(&CellRow) -> f64| -> Vec<Series> {
-        per_learner(&|r| (r.dof_count as f64, y(r), String::new()))
+        per_learner(config, rows, |r| (r.dof_count as f64, y(r)))
             .into_iter()
-            .map(|(label, points)| Series {
-                label,
-                points: points.into_iter().map(|(x, y, _)| (x, y)).collect(),
-            })
+            .map(|(label, points)| Series { label, points })
             .collect()
     };
     line_plot(
@@ -490,7 +493,7 @@ pub(super) fn write(
         true,
     )?;
     // The Pareto view: a point per cell, tagged with its DoF count; CPU time spans decades.
-    let pareto: Vec<ScatterSeries> = per_learner(&|r| {
+    let pareto: Vec<ScatterSeries> = per_learner(config, rows, |r| {
         (
             r.train_cpu_s.max(1e-2),
             r.mean_mm.max(1e-3),
