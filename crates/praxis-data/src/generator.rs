@@ -237,7 +237,14 @@ impl Generator {
         })
     }
 
-    fn draw_chunk(&self, k: usize, tools: &mut Tools) -> Result<Chunk, DataError> {
+    /// Draw chunk `k`; `None` once `stop` is set (checked at every sample: an energy
+    /// move takes a simulated 4 s at most, so a stop is seen within milliseconds).
+    fn draw_chunk(
+        &self,
+        k: usize,
+        tools: &mut Tools,
+        stop: &AtomicBool,
+    ) -> Result<Option<Chunk>, DataError> {
         let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
         rng.set_stream(k as u64);
         let start = k as u64 * self.chunk as u64;
@@ -251,6 +258,9 @@ impl Generator {
             ..Chunk::default()
         };
         for _ in 0..drawn {
+            if stop.load(Ordering::Relaxed) {
+                return Ok(None);
+            }
             self.mask.sample(&self.model, &mut rng, &mut q);
             match tools.checker.check_with(&q, &mut scratch)? {
                 Some(Contact::Floor { .. }) => {
@@ -276,7 +286,7 @@ impl Generator {
             out.cartesian.push([p.x, p.y, p.z]);
             out.joints.extend_from_slice(&row);
         }
-        Ok(out)
+        Ok(Some(out))
     }
 
     /// Generate the dataset into `out` (HDF5, written under a temporary name and renamed
@@ -326,7 +336,12 @@ impl Generator {
                         if k >= chunks {
                             return;
                         }
-                        let chunk = self.draw_chunk(k, &mut tools).map(|c| (k, c));
+                        let chunk = match self.draw_chunk(k, &mut tools, stop) {
+                            Ok(Some(c)) => Ok((k, c)),
+                            // Stopped: the writer sees the flag too.
+                            Ok(None) => return,
+                            Err(e) => Err(e),
+                        };
                         let failed = chunk.is_err();
                         // A closed channel means the writer stopped: stop too.
                         if tx.send(chunk).is_err() || failed {
@@ -343,12 +358,20 @@ impl Generator {
             let mut pending = BTreeMap::new();
             let mut expected = 0usize;
             let mut received = || -> Result<(), DataError> {
-                for message in &rx {
+                loop {
+                    // The flag is looked at while waiting too: a stop is not held up by a
+                    // slow chunk.
+                    let message = rx.recv_timeout(std::time::Duration::from_millis(20));
                     if stop.load(Ordering::Relaxed) {
                         return Err(DataError::Interrupted {
                             path: out.to_owned(),
                         });
                     }
+                    let message = match message {
+                        Ok(m) => m,
+                        Err(mpsc::RecvTimeoutError::Timeout) => continue,
+                        Err(mpsc::RecvTimeoutError::Disconnected) => break,
+                    };
                     let (k, chunk) = message?;
                     pending.insert(k, chunk);
                     while let Some(chunk) = pending.remove(&expected) {

@@ -54,7 +54,7 @@ impl std::fmt::Debug for DatasetWriter {
 }
 
 /// The temporary name a dataset is written under before it is complete.
-pub(crate) fn partial_path(path: &Path) -> PathBuf {
+pub fn partial_path(path: &Path) -> PathBuf {
     let mut tmp = path.as_os_str().to_owned();
     tmp.push(".partial");
     PathBuf::from(tmp)

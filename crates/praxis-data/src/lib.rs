@@ -24,7 +24,7 @@ pub use self::energy_sim::{EnergyConfig, EnergySim};
 pub use self::generator::{
     DEFAULT_CHUNK, DEFAULT_ENERGY_CHUNK, GenerateReport, Generator, GeneratorBuilder,
 };
-pub use self::hdf5_io::DatasetWriter;
+pub use self::hdf5_io::{DatasetWriter, partial_path};
 
 mod dataset;
 mod efficient;

@@ -133,6 +133,55 @@ pub fn exists(dir: &Path) -> bool {
     resolve(dir).join(MANIFEST).is_file()
 }
 
+/// The checkpoint a resume continues from: `None` when none was committed yet (a run
+/// stopped or killed before its first checkpoint, which then starts again from its
+/// beginning); otherwise the complete one ([`resolve`]) and its step count, verified.
+pub fn latest(dir: &Path) -> Result<Option<(PathBuf, usize)>, CheckpointError> {
+    if !exists(dir) {
+        return Ok(None);
+    }
+    let dir = resolve(dir);
+    let step = verify(&dir)?;
+    Ok(Some((dir, step)))
+}
+
+/// Write a checkpoint's typed state as `dir/name` (TOML through the config codec).
+pub fn write_state<S: serde::Serialize>(
+    dir: &Path,
+    name: &str,
+    state: &S,
+) -> Result<(), CheckpointError> {
+    let path = dir.join(name);
+    let text = praxis_report::config_codec::to_text(state).map_err(|e| CheckpointError {
+        path: path.clone(),
+        why: e.to_string(),
+    })?;
+    praxis_report::write_atomic(&path, text.as_bytes()).map_err(|e| CheckpointError {
+        path,
+        why: e.to_string(),
+    })
+}
+
+/// Read the typed state [`write_state`] wrote as `dir/name`; a missing or malformed file
+/// is an error naming it.
+pub fn read_state<S>(dir: &Path, name: &str) -> Result<S, CheckpointError>
+where
+    S: serde::Serialize + DeserializeOwned + Default,
+{
+    let path = dir.join(name);
+    let bytes = read(&path)?;
+    let text = String::from_utf8(bytes).map_err(|e| CheckpointError {
+        path: path.clone(),
+        why: e.to_string(),
+    })?;
+    praxis_report::config_codec::from_text(&text, &path.display().to_string()).map_err(|e| {
+        CheckpointError {
+            path: path.clone(),
+            why: e.to_string(),
+        }
+    })
+}
+
 /// Check `dir` against its manifest: every file present with its hash and nothing else.
 /// Returns the manifest's step count.
 pub fn verify(dir: &Path) -> Result<usize, CheckpointError> {

@@ -29,4 +29,4 @@ pub mod pitch;
 pub mod ppo;
 mod train_control;
 
-pub use train_control::TrainControl;
+pub use train_control::{RunMode, TrainControl};

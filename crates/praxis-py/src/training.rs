@@ -98,7 +98,6 @@ impl Callback<'_> {
             return;
         }
         let outcome = Python::attach(|py| -> PyResult<()> {
-            py.check_signals()?;
             if let Some(f) = &self.f {
                 f.call1(py, (to_py(py, &metrics)?,))?;
             }
@@ -114,6 +113,58 @@ impl Callback<'_> {
             slot.get_or_insert(e);
         }
         self.stop.store(true, Ordering::SeqCst);
+    }
+}
+
+/// Run `work` (a learner's loop) on a thread of its own while this thread — Python's main
+/// thread, the only one where Python sees signals — checks them every 20 ms with the GIL
+/// released in between: a Ctrl-C (or any signal handler's exception) is kept and asks the
+/// loop to stop, which then writes its checkpoint and returns; `train` raises the
+/// exception once it has.
+fn watched<T: Send>(py: Python<'_>, callback: &Callback<'_>, work: impl FnOnce() -> T + Send) -> T {
+    std::thread::scope(|s| {
+        let handle = s.spawn(work);
+        while !handle.is_finished() {
+            py.detach(|| std::thread::sleep(std::time::Duration::from_millis(20)));
+            if let Err(e) = py.check_signals() {
+                callback.fail(e);
+            }
+        }
+        handle
+            .join()
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+    })
+}
+
+/// The config of the run in `out` that `train(..., resume=True)` continues: its
+/// `config.txt` with the keys given laid over it (`merge`); a key that changes it (but for
+/// `may_change`) is a `ValueError` naming it, as the CLI refuses the flag.
+fn resume_config<T>(
+    out: &std::path::Path,
+    may_change: &[&str],
+    merge: impl FnOnce(T) -> PyResult<T>,
+) -> PyResult<T>
+where
+    T: serde::Serialize + serde::de::DeserializeOwned + Default + Clone,
+{
+    praxis_report::resume_config::<T, ResumeError>(out, may_change, |stored| {
+        merge(stored).map_err(ResumeError::Py)
+    })
+    .map_err(|e| match e {
+        ResumeError::Py(e) => e,
+        ResumeError::Report(e) => value_err(format!("resume: {e}")),
+    })
+}
+
+/// An error of [`resume_config`]: the merge's, or the run folder's.
+enum ResumeError {
+    Py(PyErr),
+    Report(praxis_report::ReportError),
+}
+
+impl From<praxis_report::ReportError> for ResumeError {
+    fn from(e: praxis_report::ReportError) -> Self {
+        ResumeError::Report(e)
     }
 }
 
@@ -235,6 +286,7 @@ pub fn train<'py>(
                 out.display()
             )));
         }
+        let mode = praxis_learn::RunMode::resume_if(resume);
         let stop = AtomicBool::new(false);
         let error = Mutex::new(None);
         let callback = Callback {
@@ -242,15 +294,23 @@ pub fn train<'py>(
             stop: &stop,
             error: &error,
         };
-        let control = TrainControl {
-            resume,
-            stop: Some(&stop),
-        };
+        let control = TrainControl::new(mode, Some(&stop));
         let result: PyResult<serde_json::Value> = match learner {
             "ppo" => {
-                let cfg = merged("ppo", ppo_base(preset)?, &overrides)?;
+                let cfg = if resume {
+                    // A preset other than the run's own is a change, refused as such.
+                    resume_config(&out, &["total_timesteps"], |s: ppo::PpoConfig| {
+                        let mut c = merged("ppo", s, &overrides)?;
+                        if let Some(p) = preset {
+                            c.preset = Some(ppo_base(Some(p))?.preset.unwrap_or_default());
+                        }
+                        Ok(c)
+                    })?
+                } else {
+                    merged("ppo", ppo_base(preset)?, &overrides)?
+                };
                 cfg.check().map_err(|e| value_err(e.to_string()))?;
-                py.detach(|| {
+                watched(py, &callback, || {
                     ppo::train_with(&cfg, &out, control, |m| match serialized(m) {
                         Ok(v) => callback.call(v),
                         Err(e) => callback.fail(e),
@@ -267,8 +327,9 @@ pub fn train<'py>(
             }
             "ik" => {
                 let mut overrides = overrides.clone();
-                let data_path: PathBuf = match overrides.remove("data") {
-                    Some(serde_json::Value::String(s)) => s.into(),
+                let data_path: Option<PathBuf> = match overrides.remove("data") {
+                    Some(serde_json::Value::String(s)) => Some(s.into()),
+                    None if resume => None,
                     _ => {
                         return Err(value_err(
                             "config of ik: `data` (the dataset's path) is required",
@@ -280,14 +341,34 @@ pub fn train<'py>(
                     Some(serde_json::Value::String(s)) => Some(s),
                     Some(_) => return Err(value_err("config of ik: `robot` must be a string")),
                 };
-                let cfg: ik::supervised::SupervisedConfig =
-                    merged("ik", Default::default(), &overrides)?;
+                let (cfg, data_path) = if resume {
+                    let run: ik::supervised::SupervisedRun =
+                        resume_config(&out, &[], |mut run: ik::supervised::SupervisedRun| {
+                            run.training = merged("ik", run.training, &overrides)?;
+                            Ok(run)
+                        })?;
+                    if let Some(d) = &data_path
+                        && d != &run.dataset
+                    {
+                        return Err(value_err(format!(
+                            "data: the run in {} trained on {}, not {}",
+                            out.display(),
+                            run.dataset.display(),
+                            d.display()
+                        )));
+                    }
+                    (run.training, run.dataset)
+                } else {
+                    let cfg: ik::supervised::SupervisedConfig =
+                        merged("ik", Default::default(), &overrides)?;
+                    (cfg, data_path.unwrap_or_default())
+                };
                 let data = praxis_data::Dataset::read(&data_path)
                     .map_err(|e| value_err(format!("data: {e}")))?;
                 let model =
                     praxis_robot::bundled::load(robot.as_deref().unwrap_or(&data.meta.robot))
                         .map_err(model_err)?;
-                py.detach(|| {
+                watched(py, &callback, || {
                     ik::supervised::train_with(
                         &cfg,
                         &model,
@@ -314,7 +395,11 @@ pub fn train<'py>(
                 })
             }
             "blackbox" => {
-                let cfg: BlackboxConfig = merged("blackbox", Default::default(), &overrides)?;
+                let cfg: BlackboxConfig = if resume {
+                    resume_config(&out, &[], |s| merged("blackbox", s, &overrides))?
+                } else {
+                    merged("blackbox", Default::default(), &overrides)?
+                };
                 cfg.check().map_err(learn_err)?;
                 let on_generation = |g: usize, evaluations: usize, loss: f64| {
                     callback.call(serde_json::json!({
@@ -322,13 +407,15 @@ pub fn train<'py>(
                     }))
                 };
                 let report = match workers {
-                    None => py.detach(|| blackbox::train_with(&cfg, &out, control, on_generation)),
+                    None => watched(py, &callback, || {
+                        blackbox::train_with(&cfg, &out, control, on_generation)
+                    }),
                     Some(obj) => {
                         let mut w = PyWorkers {
                             obj,
                             callback: &callback,
                         };
-                        py.detach(|| {
+                        watched(py, &callback, || {
                             blackbox::train_distributed(&cfg, &out, control, &mut w, on_generation)
                         })
                     }
@@ -345,37 +432,48 @@ pub fn train<'py>(
                 })
             }
             "pitch" => {
-                let cfg: pitch::PitchConfig = merged("pitch", Default::default(), &overrides)?;
+                let cfg: pitch::PitchConfig = if resume {
+                    resume_config(&out, &[], |s| merged("pitch", s, &overrides))?
+                } else {
+                    merged("pitch", Default::default(), &overrides)?
+                };
                 let mut progress = |stage: &str, count: u64| {
                     callback.call(serde_json::json!({"stage": stage, "count": count}))
                 };
-                py.detach(|| pitch::run_experiment_with(&cfg, &out, control, &mut progress))
-                    .map_err(|e| match e {
-                        pitch::PitchError::Config { .. } => value_err(e.to_string()),
-                        other => PraxisError::new_err(other.to_string()),
+                watched(py, &callback, || {
+                    pitch::run_experiment_with(&cfg, &out, control, &mut progress)
+                })
+                .map_err(|e| match e {
+                    pitch::PitchError::Config { .. } => value_err(e.to_string()),
+                    other => PraxisError::new_err(other.to_string()),
+                })
+                .map(|s| {
+                    serde_json::json!({
+                        "final_hits": s.final_hits,
+                        "training_pitches": s.training_pitches,
+                        "completed": s.completed,
+                        "grid_hits": s.grid_hits,
+                        "random_hits": s.random_hits,
+                        "random_total": s.random_total,
                     })
-                    .map(|s| {
-                        serde_json::json!({
-                            "final_hits": s.final_hits,
-                            "training_pitches": s.training_pitches,
-                            "completed": s.completed,
-                            "grid_hits": s.grid_hits,
-                            "random_hits": s.random_hits,
-                            "random_total": s.random_total,
-                        })
-                    })
+                })
             }
             "benchmark" => {
-                let cfg: benchmark::BenchmarkConfig =
-                    merged("benchmark", Default::default(), &overrides)?;
-                cfg.check().map_err(learn_err)?;
+                let cfg: benchmark::BenchmarkConfig = if resume {
+                    resume_config(&out, &[], |s| merged("benchmark", s, &overrides))?
+                } else {
+                    merged("benchmark", Default::default(), &overrides)?
+                };
                 let model = praxis_robot::bundled::panda();
+                cfg.check_with(&model).map_err(learn_err)?;
                 let mut progress = |cell: usize, cells: usize, name: &str| {
                     callback.call(serde_json::json!({"cell": cell, "cells": cells, "name": name}))
                 };
-                py.detach(|| benchmark::run(&cfg, &model, &out, resume, &mut progress))
-                    .map_err(|e| PraxisError::new_err(e.to_string()))
-                    .and_then(|rows| Ok(serde_json::json!({ "cells": serialized(&rows)? })))
+                watched(py, &callback, || {
+                    benchmark::run(&cfg, &model, &out, control, &mut progress)
+                })
+                .map_err(|e| PraxisError::new_err(e.to_string()))
+                .and_then(|rows| Ok(serde_json::json!({ "cells": serialized(&rows)? })))
             }
             other => {
                 return Err(value_err(format!(

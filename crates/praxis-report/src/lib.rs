@@ -21,7 +21,10 @@ pub use self::plot::{
     BoxGroup, ErrorSeries, HitMap, HitMark, ScatterSeries, Series, box_plot, error_bar_plot,
     hit_map, line_plot, scatter_plot,
 };
-pub use self::run_dir::{RunDir, STATUS_FILE, holds_run, timestamp};
+pub use self::run_dir::{
+    CONFIG_FILE, ChangedSetting, MANIFEST_FILE, RunDir, RunMode, STATUS_FILE, changed_settings,
+    check_start, holds_run, remove_run, resume_config, timestamp,
+};
 
 pub mod config_codec;
 mod csv_table;
@@ -66,6 +69,28 @@ pub enum ReportError {
     RunExists {
         /// The folder.
         path: PathBuf,
+    },
+    /// `--overwrite` on a folder that holds files its run did not write: nothing is removed.
+    #[error(
+        "{path}: --overwrite removes only the files its run wrote (files.txt), but the folder also holds {}; move them away or choose another --out",
+        names.join(", ")
+    )]
+    ForeignFiles {
+        /// The folder.
+        path: PathBuf,
+        /// The entries that are not the run's.
+        names: Vec<String>,
+    },
+    /// A resume given settings that differ from the run's `config.txt`.
+    #[error(
+        "{path}: a resumed run keeps its own config.txt; {} cannot change on resume",
+        changed.iter().map(ToString::to_string).collect::<Vec<_>>().join(", ")
+    )]
+    ChangedOnResume {
+        /// The run folder.
+        path: PathBuf,
+        /// The settings that differ.
+        changed: Vec<ChangedSetting>,
     },
     /// A run folder whose run did not finish.
     #[error(
@@ -134,7 +159,7 @@ mod tests {
     #[test]
     fn plot_and_run_dir_write_real_files() {
         let dir = std::env::temp_dir().join(format!("praxis-report-{}", std::process::id()));
-        let run = RunDir::create(&dir).unwrap();
+        let run = RunDir::open(&dir, RunMode::New).unwrap();
         #[derive(serde::Serialize)]
         struct Config {
             seed: u64,

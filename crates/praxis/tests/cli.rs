@@ -1178,7 +1178,7 @@ fn bench_out_is_checked_first() {
 }
 
 /// Issue 17: a run folder that holds a run is refused (no mixed folders), `--overwrite`
-/// replaces it whole, `status.txt` tells a finished run from an interrupted one, and output
+/// replaces the run's files (and refuses a folder holding others), `status.txt` tells a finished run from an interrupted one, and output
 /// files are never overwritten unasked or while they are read.
 #[test]
 fn issue_17_no_silent_overwrites() {
@@ -1245,12 +1245,14 @@ fn issue_17_no_silent_overwrites() {
         std::fs::read_to_string(run.join("config.txt")).unwrap(),
         config
     );
+    // A file the run did not write: --overwrite refuses, naming it, and deletes nothing.
+    let o = train(&["--seed", "5", "--overwrite"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("stale.txt"), "{}", stderr(&o));
+    assert!(run.join("stale.txt").is_file() && run.join("model").is_dir());
+    std::fs::remove_file(run.join("stale.txt")).unwrap();
     let o = train(&["--seed", "5", "--overwrite"]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(
-        !run.join("stale.txt").exists(),
-        "--overwrite replaces the whole run"
-    );
     assert!(
         std::fs::read_to_string(run.join("config.txt"))
             .unwrap()

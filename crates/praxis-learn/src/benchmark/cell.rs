@@ -8,6 +8,7 @@ use praxis_data::{Dataset, EnergyConfig, EnergySim, GeneratorBuilder, efficient}
 use praxis_robot::RobotModel;
 
 use super::{BenchmarkConfig, BenchmarkError, Learner, ResourceMeter, Resources};
+use crate::RunMode;
 use crate::blackbox::{self, BlackboxConfig, OptimizerKind};
 use crate::ik::morphology::MorphologyConfig;
 use crate::ik::supervised::{self, SupervisedConfig};
@@ -299,7 +300,8 @@ fn train(
                 ..cognition::ReachCognitionConfig::default()
             };
             let meter = ResourceMeter::start();
-            let report = cognition::train(&cfg, model, &dir.join("run"), &mut |_| {})?;
+            let report =
+                cognition::train(&cfg, model, &dir.join("run"), RunMode::New, &mut |_| {})?;
             let consumed = Consumed {
                 dataset_samples: report.samples as u64,
                 fk_evaluations: report.reaches,

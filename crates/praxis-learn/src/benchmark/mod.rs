@@ -24,6 +24,8 @@ mod resource_meter;
 use std::path::Path;
 
 use praxis_report::RunDir;
+
+use crate::TrainControl;
 use praxis_robot::RobotModel;
 
 pub use self::cell::{CellRow, run_cell};
@@ -37,6 +39,13 @@ pub enum BenchmarkError {
     /// A bad setting, or an error of an IK learner.
     #[error(transparent)]
     Ik(#[from] IkLearnError),
+    /// The run was stopped (`TrainControl::stop`) between two cells; every finished cell
+    /// is in `results.csv`.
+    #[error("interrupted: the finished cells are in {out}; continue with --resume")]
+    Interrupted {
+        /// The run folder.
+        out: std::path::PathBuf,
+    },
     /// An error of PPO.
     #[error(transparent)]
     Ppo(#[from] Box<crate::ppo::PpoError>),
@@ -284,6 +293,19 @@ impl BenchmarkConfig {
         Ok(())
     }
 
+    /// [`BenchmarkConfig::check`], and every DoF set's joints named by `model` (URDF names
+    /// or aliases): the whole grid is checked before its folder is made.
+    pub fn check_with(&self, model: &RobotModel) -> Result<(), IkLearnError> {
+        self.check()?;
+        for set in &self.dof_sets {
+            praxis_robot::DofMask::from_names(model, set).map_err(|e| IkLearnError::Config {
+                field: "dof_sets",
+                why: format!("{}: {e}", set.join(",")),
+            })?;
+        }
+        Ok(())
+    }
+
     /// The grid's cells in order: (DoF set index, learner).
     pub fn cells(&self) -> Vec<(usize, Learner)> {
         (0..self.dof_sets.len())
@@ -292,22 +314,21 @@ impl BenchmarkConfig {
     }
 }
 
-/// Run the benchmark into `out` (see the module documentation). With `resume`, the rows
-/// already in `results.csv` are kept and only the missing cells run (a cell cut short
-/// starts again). `progress(done, total, cell)` is told before each cell.
+/// Run the benchmark into `out` (see the module documentation); `control.mode` says how it
+/// takes the folder. Resuming, the rows already in `results.csv` are kept and only the
+/// missing cells run (a cell cut short starts again); once `control.stop` is set, the run
+/// stops before its next cell with [`BenchmarkError::Interrupted`].
+/// `progress(done, total, cell)` is told before each cell.
 pub fn run(
     config: &BenchmarkConfig,
     model: &RobotModel,
     out: &Path,
-    resume: bool,
+    control: TrainControl<'_>,
     progress: &mut dyn FnMut(usize, usize, &str),
 ) -> Result<Vec<CellRow>, BenchmarkError> {
-    config.check()?;
-    let run = if resume {
-        RunDir::resume(out)?
-    } else {
-        RunDir::create(out)?
-    };
+    config.check_with(model)?;
+    let resume = control.resuming();
+    let run = RunDir::open(out, control.mode)?;
     run.write_config(config)?;
     let results = run.file("results.csv");
     let mut rows: Vec<CellRow> = if resume && results.is_file() {
@@ -323,6 +344,12 @@ pub fn run(
             .any(|r| r.dof == dof && r.learner == learner.as_str())
         {
             continue;
+        }
+        if control.stopping() {
+            RunDir::mark_interrupted(out)?;
+            return Err(BenchmarkError::Interrupted {
+                out: out.to_owned(),
+            });
         }
         let tag = format!("dof{}-{}", d + 1, learner.as_str());
         progress(k, cells.len(), &tag);

@@ -55,7 +55,7 @@ struct LoopState {
     episodes_word_pos: String,
 }
 
-/// [`train`] with a [`TrainControl`]: with `resume`, the run in `out` continues from its
+/// [`train`] with a [`TrainControl`]: resuming, the run in `out` continues from its
 /// `checkpoint/` (written every [`CHECKPOINT_GENERATIONS`] generations and when stopped)
 /// with the same generations, bit for bit, as an uninterrupted run of the same config
 /// (unless a wall-clock budget ends it); once `stop` is set, the run writes its checkpoint
@@ -94,11 +94,7 @@ fn run_loop(
     let model = bundled::panda();
     let mut controller = IkController::new(&model, &config.dof, &config.hidden, config.seed)?;
     // The folder is made only once the configuration has been accepted.
-    let run = if control.resume {
-        RunDir::resume(out)?
-    } else {
-        RunDir::create(out)?
-    };
+    let run = RunDir::open(out, control.mode)?;
     run.write_config(config)?;
     let init: Vec<f64> = controller.net.params().iter().map(|&v| v as f64).collect();
     let dim = init.len();
@@ -150,21 +146,21 @@ fn run_loop(
     let mut evaluations = 0;
     let mut generation = 0;
     let checkpoint = run.file("checkpoint");
-    if control.resume {
-        let dir = checkpoint_dir::resolve(&checkpoint);
-        let step = checkpoint_dir::verify(&dir)?;
-        let state_path = dir.join("state.toml");
-        let bad = |path: &Path, why: String| checkpoint_dir::CheckpointError {
-            path: path.to_owned(),
+    // A resume continues from the checkpoint; one stopped before its first starts anew.
+    let resumed = if control.resuming() {
+        checkpoint_dir::latest(&checkpoint)?
+    } else {
+        None
+    };
+    if let Some((dir, step)) = resumed {
+        let bad = |name: &str, why: String| checkpoint_dir::CheckpointError {
+            path: dir.join(name),
             why,
         };
-        let text = String::from_utf8(checkpoint_dir::read(&state_path)?)
-            .map_err(|e| bad(&state_path, e.to_string()))?;
-        let state: LoopState =
-            praxis_report::config_codec::from_text(&text, &state_path.display().to_string())?;
+        let state: LoopState = checkpoint_dir::read_state(&dir, "state.toml")?;
         if state.generation != step {
             return Err(bad(
-                &state_path,
+                "state.toml",
                 format!(
                     "generation {} against the manifest's {step}",
                     state.generation
@@ -172,12 +168,12 @@ fn run_loop(
             )
             .into());
         }
-        let search_path = dir.join("search.bin");
-        let saved: Search = postcard::from_bytes(&checkpoint_dir::read(&search_path)?)
-            .map_err(|e| bad(&search_path, format!("not an optimiser state ({e})")))?;
+        let saved: Search =
+            postcard::from_bytes(&checkpoint_dir::read(&dir.join("search.bin"))?)
+                .map_err(|e| bad("search.bin", format!("not an optimiser state ({e})")))?;
         if saved.get_ref().name() != config.optimizer.as_str() || saved.get_ref().dim() != dim {
             return Err(bad(
-                &search_path,
+                "search.bin",
                 format!(
                     "a {} state over {} parameters, this run is {} over {dim}",
                     saved.get_ref().name(),
@@ -191,7 +187,7 @@ fn run_loop(
         let pos: u128 = state
             .episodes_word_pos
             .parse()
-            .map_err(|_| bad(&state_path, "episodes_word_pos is not a number".into()))?;
+            .map_err(|_| bad("state.toml", "episodes_word_pos is not a number".into()))?;
         episodes.set_word_pos(pos);
         rows = checkpoint_dir::read_history::<_, BlackboxError>(
             &run.file("metrics.csv"),
@@ -225,8 +221,7 @@ fn run_loop(
                     why: e.to_string(),
                 })?;
             praxis_report::write_atomic(&fresh.join("search.bin"), &bytes)?;
-            let text = praxis_report::config_codec::to_text(&state)?;
-            praxis_report::write_atomic(&fresh.join("state.toml"), text.as_bytes())?;
+            checkpoint_dir::write_state(fresh, "state.toml", &state)?;
             Ok::<(), BlackboxError>(())
         })
     };

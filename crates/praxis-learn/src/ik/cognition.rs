@@ -15,7 +15,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use praxis_nn::{Activation, Adam};
-use praxis_report::{RunDir, Series, line_plot};
+use praxis_report::{RunDir, RunMode, Series, line_plot};
 use praxis_robot::{
     CollisionChecker, IkError, IkSolverBuilder, IkTarget, KinematicTree, RobotModel,
 };
@@ -551,11 +551,14 @@ fn success_rate(
 /// spent), `error_vs_reaches.svg` (that curve beside the random-data baseline),
 /// `accuracy.txt`, `model/` (System 1) and, with `random_baseline`, `random_data_model/`
 /// (the baseline).
-/// `progress(reaches)` is told the reaches so far.
+/// `mode` says how the run takes its folder (new, or replacing the run there: a
+/// cognition run is short and has no checkpoint). `progress(reaches)` is told the reaches
+/// so far.
 pub fn train(
     config: &ReachCognitionConfig,
     model: &RobotModel,
     out: &Path,
+    mode: RunMode,
     progress: &mut dyn FnMut(u64),
 ) -> Result<ReachCognitionReport, IkLearnError> {
     config.check()?;
@@ -567,7 +570,13 @@ pub fn train(
         config.seed,
     )?
     .with_output(OutputMap::Tanh);
-    let run = RunDir::create(out)?;
+    if mode.is_resume() {
+        return Err(IkLearnError::Config {
+            field: "resume",
+            why: "a cognition run has no checkpoint to resume from; start it again".into(),
+        });
+    }
+    let run = RunDir::open(out, mode)?;
     run.write_config(config)?;
     let mask = init.mask().clone();
     let targets = TargetStream::new(model, mask.clone(), config.seed.wrapping_add(11))?

@@ -14,7 +14,7 @@ use std::sync::atomic::AtomicBool;
 
 use praxis_data::{Dataset, EnergyConfig, GeneratorBuilder, efficient};
 use praxis_nn::Activation;
-use praxis_report::{RunDir, Series, line_plot};
+use praxis_report::{RunDir, RunMode, Series, line_plot};
 use praxis_robot::RobotModel;
 
 use super::supervised::{self, EpochMetrics, LossKind, Schedule, SupervisedConfig};
@@ -129,9 +129,11 @@ struct Progress {
 }
 
 impl Progress {
+    /// The progress of the checkpoint; none before the first one.
     fn load(checkpoint: &Path) -> Result<Progress, IkLearnError> {
-        let dir = checkpoint_dir::resolve(checkpoint);
-        let step = checkpoint_dir::verify(&dir)?;
+        let Some((dir, step)) = checkpoint_dir::latest(checkpoint)? else {
+            return Ok(Progress::default());
+        };
         let path = dir.join("cells.bin");
         let p: Progress = postcard::from_bytes(&checkpoint_dir::read(&path)?).map_err(|e| {
             checkpoint_dir::CheckpointError {
@@ -162,7 +164,7 @@ impl Progress {
 }
 
 /// [`morphology`] with a [`TrainControl`]: a checkpoint after every cell (DoF set ×
-/// method), and each supervised run checkpoints its own epochs. With `resume`, the run in
+/// method), and each supervised run checkpoints its own epochs. Resuming, the run in
 /// `out` keeps its finished cells and datasets, continues an interrupted training from its
 /// checkpoint, and ends with the uninterrupted run's accuracy figures; once `stop` is set,
 /// the current training stops at its next epoch with a checkpoint and the benchmark returns
@@ -180,14 +182,10 @@ pub fn morphology_with(
             why: format!("must lie in 1..={}", DOF_ORDER.len()),
         });
     }
-    let run = if control.resume {
-        RunDir::resume(out)?
-    } else {
-        RunDir::create(out)?
-    };
+    let run = RunDir::open(out, control.mode)?;
     run.write_config(config)?;
     let checkpoint = run.file("checkpoint");
-    let mut progress = if control.resume {
+    let mut progress = if control.resuming() {
         Progress::load(&checkpoint)?
     } else {
         Progress::default()
@@ -283,14 +281,12 @@ pub fn morphology_with(
             let dir = run.file(&format!("{tag}_{method}"));
             // A training cut short continues from its own checkpoint; one that had none
             // yet starts again.
-            let resume_cell = checkpoint_dir::exists(&dir.join("checkpoint"));
-            if !resume_cell && praxis_report::holds_run(&dir) {
-                RunDir::remove_run(&dir)?;
-            }
-            let cell_control = TrainControl {
-                resume: resume_cell,
-                stop: control.stop,
+            let mode = if checkpoint_dir::exists(&dir.join("checkpoint")) {
+                RunMode::Resume
+            } else {
+                RunMode::Overwrite
             };
+            let cell_control = TrainControl::new(mode, control.stop);
             let report = match supervised::train_with(
                 &cfg,
                 model,

@@ -464,11 +464,7 @@ pub fn train_with(
     .with_input_box(low, high)
     .with_output(output);
     let n = controller.mask().count();
-    let run = if control.resume {
-        RunDir::resume(out)?
-    } else {
-        RunDir::create(out)?
-    };
+    let run = RunDir::open(out, control.mode)?;
     run.write_config(&SupervisedRun {
         dataset: data_path.to_owned(),
         dof: data.meta.dof_names.clone(),
@@ -529,18 +525,18 @@ pub fn train_with(
     let (mut train_loss, mut test_loss) = (f64::NAN, f64::NAN);
     let mut perm: Vec<usize> = (0..train_t.len()).collect();
     let checkpoint = run.file("checkpoint");
-    if control.resume {
-        let dir = checkpoint_dir::resolve(&checkpoint);
-        let step = checkpoint_dir::verify(&dir)?;
-        let state_path = dir.join("state.toml");
+    // A resume continues from the checkpoint; one stopped before its first starts anew.
+    let resumed = if control.resuming() {
+        checkpoint_dir::latest(&checkpoint)?
+    } else {
+        None
+    };
+    if let Some((dir, step)) = resumed {
         let bad = |why: String| checkpoint_dir::CheckpointError {
-            path: state_path.clone(),
+            path: dir.join("state.toml"),
             why,
         };
-        let text = String::from_utf8(checkpoint_dir::read(&state_path)?)
-            .map_err(|e| bad(e.to_string()))?;
-        let state: LoopState =
-            praxis_report::config_codec::from_text(&text, &state_path.display().to_string())?;
+        let state: LoopState = checkpoint_dir::read_state(&dir, "state.toml")?;
         if state.epoch != step {
             return Err(bad(format!(
                 "epoch {} against the manifest's {step}",
@@ -617,8 +613,7 @@ pub fn train_with(
                 &fresh.join("adam.bin"),
                 &checkpoint_dir::adam_bytes(adam),
             )?;
-            let text = praxis_report::config_codec::to_text(&state)?;
-            praxis_report::write_atomic(&fresh.join("state.toml"), text.as_bytes())?;
+            checkpoint_dir::write_state(fresh, "state.toml", &state)?;
             Ok::<(), IkLearnError>(())
         })
     };

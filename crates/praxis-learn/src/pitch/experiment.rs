@@ -231,9 +231,11 @@ impl Stages {
             + self.baselines.len()
     }
 
+    /// The stages of the checkpoint; none before the first one.
     fn load(checkpoint: &Path) -> Result<Stages, PitchError> {
-        let dir = checkpoint_dir::resolve(checkpoint);
-        let step = checkpoint_dir::verify(&dir)?;
+        let Some((dir, step)) = checkpoint_dir::latest(checkpoint)? else {
+            return Ok(Stages::default());
+        };
         let path = dir.join("stages.bin");
         let mut stages: Stages =
             postcard::from_bytes(&checkpoint_dir::read(&path)?).map_err(|e| {
@@ -271,7 +273,7 @@ impl Stages {
 }
 
 /// [`run_experiment`] with a [`TrainControl`]: a checkpoint after every stage (training,
-/// tests, learning curves, each comparison); with `resume`, the run in `dir` continues
+/// tests, learning curves, each comparison); resuming, the run in `dir` continues
 /// after its last finished stage and ends with the uninterrupted run's results; once
 /// `stop` is set, the run returns [`PitchError::Interrupted`] after the current stage.
 pub fn run_experiment_with(
@@ -281,14 +283,10 @@ pub fn run_experiment_with(
     progress: &mut dyn FnMut(&str, u64),
 ) -> Result<ExperimentSummary, PitchError> {
     cfg.validate()?;
-    let run = if control.resume {
-        RunDir::resume(dir)?
-    } else {
-        RunDir::create(dir)?
-    };
+    let run = RunDir::open(dir, control.mode)?;
     run.write_config(cfg)?;
     let checkpoint = run.file("checkpoint");
-    let mut stages = if control.resume {
+    let mut stages = if control.resuming() {
         Stages::load(&checkpoint)?
     } else {
         Stages::default()

@@ -74,6 +74,11 @@ pub struct PpoConfig {
     /// Seed of everything.
     #[arg(long)]
     pub seed: u64,
+    /// The preset the config started from (`Preset::as_str`), if any: the run's label in
+    /// `rl train`'s output, kept by a resume. Not a hyperparameter.
+    #[arg(skip)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub preset: Option<String>,
 }
 
 impl Default for PpoConfig {
@@ -100,6 +105,7 @@ impl Default for PpoConfig {
             normalize_advantage: true,
             normalize_observation: true,
             seed: 0,
+            preset: None,
         }
     }
 }
@@ -159,6 +165,14 @@ impl Preset {
 
     /// The preset's config (velocity control and reachable targets as in the thesis).
     pub fn config(self) -> PpoConfig {
+        PpoConfig {
+            preset: Some(self.as_str().to_owned()),
+            ..self.hyperparameters()
+        }
+    }
+
+    /// The preset's hyperparameters.
+    fn hyperparameters(self) -> PpoConfig {
         let arm = praxis_robot::bundled::PANDA_ARM.join(",");
         let panda = |dof: &str, reward: &str, steps: u64| {
             let pairs = [

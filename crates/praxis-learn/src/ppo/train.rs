@@ -97,7 +97,7 @@ pub fn train(
     resume: bool,
     on_update: impl FnMut(&UpdateMetrics) + Send,
 ) -> Result<PpoReport, PpoError> {
-    let control = TrainControl { resume, stop: None };
+    let control = TrainControl::new(crate::RunMode::resume_if(resume), None);
     train_with(config, out, control, on_update)
 }
 
@@ -121,15 +121,10 @@ fn train_on_worker(
     control: TrainControl<'_>,
     on_update: &mut (dyn FnMut(&UpdateMetrics) + Send),
 ) -> Result<PpoReport, PpoError> {
-    let resume = control.resume;
     config.check()?;
     let mut envs = make_envs(config)?;
     let (obs_dim, act_dim) = (envs.obs_dim(), envs.act_dim());
-    let run = if resume {
-        RunDir::resume(out)?
-    } else {
-        RunDir::create(out)?
-    };
+    let run = RunDir::open(out, control.mode)?;
     run.write_config(config)?;
 
     // Policy and optimisers: fresh, or from the checkpoint with the run's history.
@@ -156,9 +151,10 @@ fn train_on_worker(
     let History {
         mut rows,
         updates: start_update,
-    } = if resume {
+    } = if control.resuming() && crate::checkpoint_dir::exists(&run.file("checkpoint")) {
         resume_from(&run, &mut ac, &mut opt)?
     } else {
+        // A new run, or one stopped before its first checkpoint: from the beginning.
         run.write_records::<EpisodeRecord>("episodes.csv", &[])?;
         History::default()
     };

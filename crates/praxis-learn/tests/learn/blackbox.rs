@@ -179,7 +179,7 @@ fn an_interrupted_blackbox_run_resumes_to_the_uninterrupted_result() {
         let _ = std::fs::remove_dir_all(&out);
         let stop = AtomicBool::new(false);
         let control = TrainControl {
-            resume: false,
+            mode: praxis_learn::RunMode::New,
             stop: Some(&stop),
         };
         // Stopped past the first periodic checkpoint (200), so the resume replaces it.
@@ -197,7 +197,7 @@ fn an_interrupted_blackbox_run_resumes_to_the_uninterrupted_result() {
         assert_eq!(status.trim(), "interrupted");
         assert!(!out.join("model").exists(), "no model before the run ends");
         let resume = TrainControl {
-            resume: true,
+            mode: praxis_learn::RunMode::Resume,
             stop: None,
         };
         if kind == OptimizerKind::Pso {
@@ -245,7 +245,7 @@ fn distributed_es_equals_the_single_process_run() {
     let _ = std::fs::remove_dir_all(&out);
     let stop = AtomicBool::new(false);
     let control = TrainControl {
-        resume: false,
+        mode: praxis_learn::RunMode::New,
         stop: Some(&stop),
     };
     let mut workers = LocalWorkers::new(3);
@@ -256,7 +256,7 @@ fn distributed_es_equals_the_single_process_run() {
     })
     .unwrap_err();
     let resume = TrainControl {
-        resume: true,
+        mode: praxis_learn::RunMode::Resume,
         stop: None,
     };
     let mut workers = LocalWorkers::new(2);

@@ -9,14 +9,14 @@ use praxis_learn::pitch::PitchConfig;
 use praxis_learn::ppo::{PpoConfig, Preset};
 use praxis_nn::Activation;
 use praxis_report::config_codec::{from_text, read_file};
-use praxis_report::{ReportError, RunDir};
+use praxis_report::{ReportError, RunDir, RunMode};
 
 fn round_trip<T>(name: &str, config: &T) -> T
 where
     T: serde::Serialize + serde::de::DeserializeOwned + Default + PartialEq + std::fmt::Debug,
 {
     let dir = std::env::temp_dir().join(format!("praxis-config-{name}-{}", std::process::id()));
-    let run = RunDir::create(&dir).unwrap();
+    let run = RunDir::open(&dir, RunMode::New).unwrap();
     run.write_config(config).unwrap();
     let back: T = read_file(&run.file("config.txt")).unwrap();
     std::fs::remove_dir_all(&dir).ok();
@@ -76,7 +76,14 @@ fn config_txt_files_of_earlier_versions_still_read() {
                num_envs = 4\nn_steps = 256\ntotal_timesteps = 200000\nlearning_rate = 0.0003\n\
                target_kl = none\nhidden = 128,256,256\nnormalize_advantage = true\nseed = 0\n";
     let c: PpoConfig = from_text(old, "old.txt").unwrap();
-    assert_eq!(c, Preset::T74.config());
+    // The preset's hyperparameters (old files carry no preset label).
+    assert_eq!(
+        c,
+        PpoConfig {
+            preset: None,
+            ..Preset::T74.config()
+        }
+    );
     let old = "optimizer = de\ndof = SHOULDER,ELBOW\npopulation = default\nbudget_seconds = 60\n";
     let c: BlackboxConfig = from_text(old, "old.txt").unwrap();
     assert_eq!(c.optimizer, OptimizerKind::De);

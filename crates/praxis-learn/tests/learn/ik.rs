@@ -350,7 +350,7 @@ fn an_interrupted_morphology_run_resumes_to_the_uninterrupted_result() {
     let out = dir.join("stopped");
     let stop = AtomicBool::new(false);
     let control = TrainControl {
-        resume: false,
+        mode: praxis_learn::RunMode::New,
         stop: Some(&stop),
     };
     // Stopped in the second DoF count's plain training (after its datasets and the first
@@ -366,7 +366,7 @@ fn an_interrupted_morphology_run_resumes_to_the_uninterrupted_result() {
     assert_eq!(status(&out).trim(), "interrupted");
     assert_eq!(status(&out.join("dof2_plain")).trim(), "interrupted");
     let resume = TrainControl {
-        resume: true,
+        mode: praxis_learn::RunMode::Resume,
         stop: None,
     };
     let mut steps = Vec::new();
@@ -484,10 +484,12 @@ fn a_urdf_robot_model_folder_names_its_file_and_hash() {
         meta.contains("urdf_sha256 = \"") && meta.contains("arm.urdf"),
         "{meta}"
     );
-    let back = IkController::load_run(&dir).unwrap();
+    let back = IkController::load_run(&dir.join("model")).unwrap();
     assert_eq!(back.solve([0.1, 0.0, 0.3]), c.solve([0.1, 0.0, 0.3]));
     std::fs::write(&urdf, text.replace("0.1", "0.2")).unwrap();
-    let e = IkController::load_run(&dir).unwrap_err().to_string();
+    let e = IkController::load_run(&dir.join("model"))
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("has changed since the model was trained"), "{e}");
 }
 
@@ -515,7 +517,7 @@ fn an_interrupted_supervised_run_resumes_to_the_uninterrupted_result() {
     let out = dir.join("stopped");
     let stop = AtomicBool::new(false);
     let control = TrainControl {
-        resume: false,
+        mode: praxis_learn::RunMode::New,
         stop: Some(&stop),
     };
     let e = train_with(
@@ -543,7 +545,7 @@ fn an_interrupted_supervised_run_resumes_to_the_uninterrupted_result() {
     let good = std::fs::read_to_string(&state).unwrap();
     std::fs::write(&state, good.replace("epoch = 27", "epoch = 20")).unwrap();
     let resume = TrainControl {
-        resume: true,
+        mode: praxis_learn::RunMode::Resume,
         stop: None,
     };
     let e = train_with(&config, &model, &data, (&path, &out), resume, |_, _, _| {})
@@ -599,7 +601,14 @@ fn cognition_learning_on_the_arm_reaches_its_training_targets() {
         ..ReachCognitionConfig::default()
     };
     let mut last = 0;
-    let r = train(&config, &bundled::panda(), &dir, &mut |n| last = n).unwrap();
+    let r = train(
+        &config,
+        &bundled::panda(),
+        &dir,
+        praxis_learn::RunMode::New,
+        &mut |n| last = n,
+    )
+    .unwrap();
     assert!(r.completed, "{}", r.text());
     assert_eq!(last, r.reaches, "progress counts every reach");
     assert!(r.reaches > 12, "System 2 ran: {}", r.text());
@@ -639,6 +648,7 @@ fn cognition_learning_on_the_arm_reaches_its_training_targets() {
         &config,
         &bundled::panda(),
         &scratch("cognition-again"),
+        praxis_learn::RunMode::New,
         &mut |_| {},
     )
     .unwrap();
@@ -659,6 +669,7 @@ fn cognition_learning_on_the_arm_reaches_its_training_targets() {
         &numeric_config,
         &bundled::panda(),
         &numeric_dir,
+        praxis_learn::RunMode::New,
         &mut |_| {},
     )
     .unwrap();
@@ -688,6 +699,7 @@ fn cognition_learning_on_the_arm_reaches_its_training_targets() {
         &bad,
         &bundled::panda(),
         &scratch("cognition-bad"),
+        praxis_learn::RunMode::New,
         &mut |_| {},
     )
     .unwrap_err();

@@ -239,7 +239,7 @@ fn an_interrupted_experiment_resumes_to_the_uninterrupted_result() {
     let _ = std::fs::remove_dir_all(&out);
     let stop = AtomicBool::new(false);
     let control = TrainControl {
-        resume: false,
+        mode: praxis_learn::RunMode::New,
         stop: Some(&stop),
     };
     let e = pitch::run_experiment_with(&cfg, &out, control, &mut |stage, _| {
@@ -256,7 +256,7 @@ fn an_interrupted_experiment_resumes_to_the_uninterrupted_result() {
         "the tests did not run"
     );
     let resume = TrainControl {
-        resume: true,
+        mode: praxis_learn::RunMode::Resume,
         stop: None,
     };
     let mut stages = Vec::new();

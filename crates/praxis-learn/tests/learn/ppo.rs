@@ -443,7 +443,7 @@ fn a_scheduled_run_stops_and_resumes_to_the_uninterrupted_result() {
     let dir = scratch("linear-stopped");
     let stop = AtomicBool::new(false);
     let control = TrainControl {
-        resume: false,
+        mode: praxis_learn::RunMode::New,
         stop: Some(&stop),
     };
     let e = train_with(&config, &dir, control, |m| {

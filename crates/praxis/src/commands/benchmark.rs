@@ -49,28 +49,14 @@ pub struct BenchmarkArgs {
 }
 
 impl BenchmarkArgs {
-    fn given(&self) -> Vec<&'static str> {
-        [
-            ("--budget", self.budget.is_some()),
-            ("--dof-sets", self.dof_sets.is_some()),
-            ("--learners", self.learners.is_some()),
-            ("--eval-targets", self.eval_targets.is_some()),
-            ("--target-seed", self.target_seed.is_some()),
-            (
-                "--morphology-threshold",
-                self.morphology_threshold.is_some(),
-            ),
-            ("--seed", self.seed.is_some()),
-            ("--set", !self.set.is_empty()),
-        ]
-        .into_iter()
-        .filter_map(|(n, g)| g.then_some(n))
-        .collect()
-    }
-
-    fn config(&self) -> Result<BenchmarkConfig> {
-        let d = BenchmarkConfig::default();
-        let budget = self.budget.unwrap_or(d.budget);
+    /// `base` with the settings given laid over it: `--budget` replaces the budgets by
+    /// that kind's (then `--set` changes single ones), each other flag its setting.
+    fn apply(&self, base: BenchmarkConfig) -> Result<BenchmarkConfig> {
+        let mut c = base;
+        if let Some(kind) = self.budget {
+            c.budget = kind;
+            c.budgets = Budgets::of(kind);
+        }
         let mut text = String::new();
         for s in &self.set {
             let (k, v) = s
@@ -78,11 +64,9 @@ impl BenchmarkArgs {
                 .with_context(|| format!("--set {s}: expected KEY=VALUE"))?;
             text.push_str(&format!("{} = {}\n", k.trim(), v.trim()));
         }
-        let budgets: Budgets =
-            praxis_report::config_codec::overlay(&Budgets::of(budget), &text, "--set")?;
-        let dof_sets = match &self.dof_sets {
-            None => d.dof_sets,
-            Some(s) => s
+        c.budgets = praxis_report::config_codec::overlay(&c.budgets, &text, "--set")?;
+        if let Some(s) = &self.dof_sets {
+            c.dof_sets = s
                 .split(';')
                 .map(|set| {
                     set.split(',')
@@ -90,55 +74,55 @@ impl BenchmarkArgs {
                         .filter(|j| !j.is_empty())
                         .collect::<Vec<_>>()
                 })
-                .collect(),
-        };
-        let config = BenchmarkConfig {
-            dof_sets,
-            learners: self.learners.clone().unwrap_or(d.learners),
-            budget,
-            budgets,
-            eval_targets: self.eval_targets.unwrap_or(d.eval_targets),
-            target_seed: self.target_seed.unwrap_or(d.target_seed),
-            morphology_threshold: self.morphology_threshold.unwrap_or(d.morphology_threshold),
-            seed: self.seed.unwrap_or(d.seed),
-        };
-        config.check().map_err(|e| {
-            anyhow::anyhow!("{e}").context(match &e {
-                praxis_learn::ik::IkLearnError::Config { field, .. } => {
-                    format!("--{}", field.replace(['_', '.'], "-"))
-                }
-                _ => "the benchmark's settings".into(),
-            })
-        })?;
-        Ok(config)
+                .collect();
+        }
+        c.learners = self.learners.clone().unwrap_or(c.learners);
+        c.eval_targets = self.eval_targets.unwrap_or(c.eval_targets);
+        c.target_seed = self.target_seed.unwrap_or(c.target_seed);
+        c.morphology_threshold = self.morphology_threshold.unwrap_or(c.morphology_threshold);
+        c.seed = self.seed.unwrap_or(c.seed);
+        Ok(c)
     }
+}
+
+/// The benchmark's settings checked against the robot, every error naming its flag.
+fn checked(config: BenchmarkConfig, model: &praxis_robot::RobotModel) -> Result<BenchmarkConfig> {
+    config.check_with(model).map_err(|e| {
+        anyhow::anyhow!("{e}").context(match &e {
+            praxis_learn::ik::IkLearnError::Config { field, .. } => {
+                format!("--{}", field.replace(['_', '.'], "-"))
+            }
+            _ => "the benchmark's settings".into(),
+        })
+    })?;
+    Ok(config)
 }
 
 /// Run `praxis benchmark`.
 pub fn run(a: BenchmarkArgs) -> Result<()> {
-    let (config, out) = if a.resume {
-        let out = a.out.clone().context("--resume needs --out DIR")?;
-        let given = a.given();
-        super::refuse_on_resume(&given)?;
-        let config: BenchmarkConfig =
-            praxis_report::config_codec::read_file(&out.join("config.txt"))?;
-        (config, out)
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("runs/benchmark-{}", praxis_report::timestamp())));
+    let mode = super::run_mode(&out, a.resume, a.overwrite)?;
+    let model = praxis_robot::bundled::panda();
+    let config = if a.resume {
+        super::resume_config(&out, &[], &[("budgets.", "--set ")], |stored| {
+            a.apply(stored)
+        })?
     } else {
-        let config = a.config()?;
-        let out = a.out.clone().unwrap_or_else(|| {
-            PathBuf::from(format!("runs/benchmark-{}", praxis_report::timestamp()))
-        });
-        super::prepare_run_dir(&out, a.overwrite)?;
-        (config, out)
+        a.apply(BenchmarkConfig::default())?
     };
+    // Every setting is checked before the folder is made.
+    let config = checked(config, &model)?;
     // A signal ends the run at once: every finished cell is in results.csv already.
     super::watch_run(
         &out,
         Some(format!("praxis benchmark --resume --out {}", out.display())),
     );
-    let model = praxis_robot::bundled::panda();
     let bar = super::progress_bar(config.cells().len() as u64, "cells").with_heartbeat();
-    let rows = benchmark::run(&config, &model, &out, a.resume, &mut |done, _, cell| {
+    let control = praxis_learn::TrainControl::new(mode, None);
+    let rows = benchmark::run(&config, &model, &out, control, &mut |done, _, cell| {
         // The message first: a plain line printed on the position names the cell starting.
         bar.set_message(cell.to_string());
         bar.set_position(done as u64);

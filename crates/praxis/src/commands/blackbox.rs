@@ -84,22 +84,22 @@ fn train(a: TrainArgs) -> Result<()> {
             praxis_report::timestamp()
         ))
     });
-    super::prepare_run_dir(&out, a.overwrite)?;
-    run_training(&config, &out, false)
+    let mode = super::run_mode(&out, false, a.overwrite)?;
+    run_training(&config, &out, mode)
 }
 
 /// `blackbox train --resume --out DIR`: the run's own config.txt, no flag that would
 /// change it.
 fn resume(a: TrainArgs) -> Result<()> {
-    let out = a.out.context("--resume needs --out DIR")?;
-    let given = a.hp.given();
-    super::refuse_on_resume(&given)?;
-    let config: BlackboxConfig = praxis_report::config_codec::read_file(&out.join("config.txt"))?;
-    run_training(&config, &out, true)
+    let out = a.out.clone().context("--resume needs --out DIR")?;
+    let mode = super::run_mode(&out, true, a.overwrite)?;
+    let config: BlackboxConfig =
+        super::resume_config(&out, &[], &[], |stored| Ok(a.hp.apply(stored)?))?;
+    run_training(&config, &out, mode)
 }
 
 /// Train (or continue) the run in `out`, stopping cleanly on Ctrl-C, and print its report.
-fn run_training(config: &BlackboxConfig, out: &Path, resume: bool) -> Result<()> {
+fn run_training(config: &BlackboxConfig, out: &Path, mode: praxis_learn::RunMode) -> Result<()> {
     let budget_only = config.episodes == EPISODES_UNTIL_BUDGET;
     let bar = if budget_only {
         super::spinner()
@@ -108,10 +108,7 @@ fn run_training(config: &BlackboxConfig, out: &Path, resume: bool) -> Result<()>
     };
     super::watch_run(out, None);
     super::INTERRUPTIBLE.store(true, std::sync::atomic::Ordering::SeqCst);
-    let control = praxis_learn::TrainControl {
-        resume,
-        stop: Some(&super::STOP),
-    };
+    let control = praxis_learn::TrainControl::new(mode, Some(&super::STOP));
     let mut first = true;
     let result = blackbox::train_with(config, out, control, |generation, _, loss| {
         if first {

@@ -102,6 +102,7 @@ fn generate(a: GenerateArgs) -> Result<()> {
     }
     let generator = builder.build()?;
     let bar = super::progress_bar(a.samples, "samples");
+    super::watch_partial(&a.out);
     super::INTERRUPTIBLE.store(true, std::sync::atomic::Ordering::SeqCst);
     let report = generator.run_until(&a.out, |drawn| bar.set_position(drawn), &super::STOP);
     bar.finish_and_clear();
@@ -146,6 +147,7 @@ fn efficient_cmd(a: EfficientArgs) -> Result<()> {
     // makes the same file); once writing began, it completes, so neither a partial file
     // nor a file under the final name is left half-written.
     use std::sync::atomic::Ordering;
+    super::watch_partial(&a.out);
     super::INTERRUPTIBLE.store(true, Ordering::SeqCst);
     let (out, report) = efficient(&data, a.epsilon, a.seed)?;
     if super::STOP.load(Ordering::SeqCst) {

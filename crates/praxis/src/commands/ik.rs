@@ -80,20 +80,23 @@ pub struct MorphologyArgs {
 }
 
 impl MorphologyArgs {
-    /// The settings flags given, by their `--name`.
-    fn given(&self) -> Vec<&'static str> {
-        [
-            ("--max-dof", self.max_dof.is_some()),
-            ("--samples", self.samples.is_some()),
-            ("--energy-samples", self.energy_samples.is_some()),
-            ("--epsilon", self.epsilon.is_some()),
-            ("--epochs", self.epochs.is_some()),
-            ("--eval-targets", self.eval_targets.is_some()),
-            ("--seed", self.seed.is_some()),
-        ]
-        .into_iter()
-        .filter_map(|(name, given)| given.then_some(name))
-        .collect()
+    /// `base` with the settings flags given laid over it.
+    fn apply(
+        &self,
+        base: praxis_learn::ik::morphology::MorphologyConfig,
+    ) -> praxis_learn::ik::morphology::MorphologyConfig {
+        let mut c = base;
+        c.max_dof = self.max_dof.unwrap_or(c.max_dof);
+        c.samples = self.samples.unwrap_or(c.samples);
+        c.energy_samples = self.energy_samples.unwrap_or(c.energy_samples);
+        c.epsilon = self.epsilon.unwrap_or(c.epsilon);
+        if let Some(e) = self.epochs {
+            c.joint.epochs = e;
+            c.task.epochs = e;
+        }
+        c.eval_targets = self.eval_targets.unwrap_or(c.eval_targets);
+        c.seed = self.seed.unwrap_or(c.seed);
+        c
     }
 }
 
@@ -180,17 +183,17 @@ pub fn run(cmd: IkCommand) -> Result<()> {
 }
 
 fn train(a: TrainArgs) -> Result<()> {
+    let mode = super::run_mode(&a.out, a.resume, a.overwrite)?;
     let (config, data_path) = if a.resume {
-        if a.overwrite {
-            bail!(
-                "--resume continues the run in {}; --overwrite would delete it",
-                a.out.display()
-            );
-        }
-        let given = a.hp.given();
-        super::refuse_on_resume(&given)?;
-        let run: supervised::SupervisedRun =
-            praxis_report::config_codec::read_file(&a.out.join("config.txt"))?;
+        let run: supervised::SupervisedRun = super::resume_config(
+            &a.out,
+            &[],
+            &[("training.", "--")],
+            |mut run: supervised::SupervisedRun| {
+                run.training = a.hp.apply(run.training)?;
+                Ok(run)
+            },
+        )?;
         if let Some(d) = &a.data
             && d != &run.dataset
         {
@@ -203,7 +206,6 @@ fn train(a: TrainArgs) -> Result<()> {
         }
         (run.training, run.dataset)
     } else {
-        super::prepare_run_dir(&a.out, a.overwrite)?;
         let data = a.data.clone().context("--data is required")?;
         (a.hp.config()?, data)
     };
@@ -213,10 +215,7 @@ fn train(a: TrainArgs) -> Result<()> {
         .context("the dataset's robot (pass --robot for a URDF file)")?;
     let bar = super::progress_bar(config.epochs as u64, "epochs");
     super::INTERRUPTIBLE.store(true, std::sync::atomic::Ordering::SeqCst);
-    let control = supervised::TrainControl {
-        resume: a.resume,
-        stop: Some(&super::STOP),
-    };
+    let control = supervised::TrainControl::new(mode, Some(&super::STOP));
     let result = supervised::train_with(
         &config,
         &model,
@@ -329,40 +328,22 @@ fn solve(a: SolveArgs) -> Result<()> {
 
 fn morphology(a: MorphologyArgs) -> Result<()> {
     use praxis_learn::ik::morphology::{MorphologyConfig, morphology_with};
-    let (config, out) = if a.resume {
-        let out = a.out.clone().context("--resume needs --out DIR")?;
-        let given = a.given();
-        super::refuse_on_resume(&given)?;
-        let config: MorphologyConfig =
-            praxis_report::config_codec::read_file(&out.join("config.txt"))?;
-        (config, out)
+    let out = a.out.clone().unwrap_or_else(|| {
+        PathBuf::from(format!("runs/ik-morphology-{}", praxis_report::timestamp()))
+    });
+    let mode = super::run_mode(&out, a.resume, a.overwrite)?;
+    let config = if a.resume {
+        super::resume_config(&out, &[], &[("joint.", "--"), ("task.", "--")], |stored| {
+            Ok(a.apply(stored))
+        })?
     } else {
-        let out = a.out.clone().unwrap_or_else(|| {
-            PathBuf::from(format!("runs/ik-morphology-{}", praxis_report::timestamp()))
-        });
-        super::prepare_run_dir(&out, a.overwrite)?;
-        let d = MorphologyConfig::default();
-        let epochs = a.epochs.unwrap_or(d.joint.epochs);
-        let config = MorphologyConfig {
-            max_dof: a.max_dof.unwrap_or(d.max_dof),
-            samples: a.samples.unwrap_or(d.samples),
-            energy_samples: a.energy_samples.unwrap_or(d.energy_samples),
-            epsilon: a.epsilon.unwrap_or(d.epsilon),
-            joint: SupervisedConfig { epochs, ..d.joint },
-            task: SupervisedConfig { epochs, ..d.task },
-            eval_targets: a.eval_targets.unwrap_or(d.eval_targets),
-            seed: a.seed.unwrap_or(d.seed),
-        };
-        (config, out)
+        a.apply(MorphologyConfig::default())
     };
     super::watch_run(&out, None);
     let model = praxis_robot::bundled::panda();
     let bar = super::spinner();
     super::INTERRUPTIBLE.store(true, std::sync::atomic::Ordering::SeqCst);
-    let control = praxis_learn::TrainControl {
-        resume: a.resume,
-        stop: Some(&super::STOP),
-    };
+    let control = praxis_learn::TrainControl::new(mode, Some(&super::STOP));
     let result = morphology_with(&config, &model, &out, control, |m| {
         bar.set_message(m.to_owned())
     });
@@ -391,10 +372,10 @@ fn cognition(a: CognitionArgs) -> Result<()> {
             praxis_report::timestamp()
         ))
     });
-    super::prepare_run_dir(&out, a.overwrite)?;
+    let mode = super::run_mode(&out, false, a.overwrite)?;
     let model = praxis_robot::bundled::panda();
     let bar = super::spinner();
-    let report = praxis_learn::ik::cognition::train(&config, &model, &out, &mut |reaches| {
+    let report = praxis_learn::ik::cognition::train(&config, &model, &out, mode, &mut |reaches| {
         bar.set_message(format!("{reaches} reaches"));
         bar.tick();
     })?;

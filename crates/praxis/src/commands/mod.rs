@@ -19,6 +19,9 @@ pub fn exit_code(err: &anyhow::Error) -> u8 {
         || err
             .downcast_ref::<praxis_learn::ik::IkLearnError>()
             .is_some_and(|e| matches!(e, praxis_learn::ik::IkLearnError::Interrupted { .. }))
+        || err
+            .downcast_ref::<praxis_learn::ppo::PpoError>()
+            .is_some_and(|e| matches!(e, praxis_learn::ppo::PpoError::Interrupted { .. }))
     {
         return 130;
     }
@@ -56,6 +59,19 @@ pub static INTERRUPTIBLE: std::sync::atomic::AtomicBool = std::sync::atomic::Ato
 static RUN_FOLDER: std::sync::Mutex<Option<(std::path::PathBuf, Option<String>)>> =
     std::sync::Mutex::new(None);
 
+/// The file being written under a temporary name (`NAME.h5.partial`): removed when a
+/// signal ends the process at once.
+static PARTIAL_FILE: std::sync::Mutex<Option<std::path::PathBuf>> = std::sync::Mutex::new(None);
+
+/// Tell the interrupt handler that this command writes `out` under its temporary name
+/// ([`praxis_data::partial_path`]), which a second Ctrl-C (an exit at once) must not leave
+/// behind.
+pub fn watch_partial(out: &std::path::Path) {
+    if let Ok(mut slot) = PARTIAL_FILE.lock() {
+        *slot = Some(praxis_data::partial_path(out));
+    }
+}
+
 /// Tell the interrupt handler which run folder this command writes and, where it can be
 /// resumed, the command that resumes it.
 pub fn watch_run(out: &std::path::Path, resume: Option<String>) {
@@ -75,6 +91,9 @@ pub fn install_interrupt_handler() {
             eprintln!("\ninterrupted: stopping cleanly (again to quit at once)");
             return;
         }
+        if let Some(partial) = PARTIAL_FILE.try_lock().ok().and_then(|slot| slot.clone()) {
+            let _ = std::fs::remove_file(partial);
+        }
         let run = RUN_FOLDER.try_lock().ok().and_then(|slot| slot.clone());
         if let Some((dir, resume)) = run
             && praxis_report::RunDir::mark_interrupted(&dir).unwrap_or(false)
@@ -89,33 +108,86 @@ pub fn install_interrupt_handler() {
     });
 }
 
-/// `--resume` continues a run with its own `config.txt`: refuse the settings flags `given`
-/// (by their `--name`) that would change it.
-pub fn refuse_on_resume<S: AsRef<str>>(given: &[S]) -> anyhow::Result<()> {
-    if given.is_empty() {
-        return Ok(());
+/// How a run command takes its folder `out`, from its `--resume` and `--overwrite` flags,
+/// checked before any work and writing nothing: a new run refuses a folder that holds one,
+/// `--overwrite` one that holds files its run did not write (naming them), `--resume` one
+/// without a run. The library removes the old run's files only once the new run's
+/// arguments are all checked ([`praxis_report::RunDir::open`]).
+pub fn run_mode(
+    out: &std::path::Path,
+    resume: bool,
+    overwrite: bool,
+) -> anyhow::Result<praxis_report::RunMode> {
+    use praxis_report::RunMode;
+    if resume && overwrite {
+        anyhow::bail!(
+            "--resume continues the run in {}; --overwrite would delete it",
+            out.display()
+        );
     }
-    let names: Vec<&str> = given.iter().map(AsRef::as_ref).collect();
-    anyhow::bail!(
-        "--resume continues the run with its own config.txt; {} cannot change on resume",
-        names.join(", ")
-    )
+    let mode = match (resume, overwrite) {
+        (true, _) => RunMode::Resume,
+        (false, true) => RunMode::Overwrite,
+        (false, false) => RunMode::New,
+    };
+    praxis_report::check_start(out, mode)?;
+    Ok(mode)
 }
 
-/// Before a run starts in `out`: with `--overwrite`, delete the run already there; without,
-/// refuse a folder that holds one at once (the libraries refuse it too; this says so
-/// before any work).
-pub fn prepare_run_dir(out: &std::path::Path, overwrite: bool) -> anyhow::Result<()> {
-    watch_run(out, None);
-    if overwrite {
-        praxis_report::RunDir::remove_run(out)?;
-    } else if praxis_report::holds_run(out) {
-        return Err(praxis_report::ReportError::RunExists {
-            path: out.to_owned(),
+/// The config a `--resume` of the run in `out` continues with: its `config.txt`, with
+/// `apply` laying the flags given over it; a flag that would change it (but for the keys
+/// of `may_change`) is refused, naming the flag and both values. A key `a_b` is given as
+/// `--a-b`; a key of a nested table is given as `tables` says (`("training.", "--")`: the
+/// table's keys are flags; `("budgets.", "--set ")`: they are `--set` keys).
+pub fn resume_config<T>(
+    out: &std::path::Path,
+    may_change: &[&str],
+    tables: &[(&str, &str)],
+    apply: impl FnOnce(T) -> anyhow::Result<T>,
+) -> anyhow::Result<T>
+where
+    T: serde::Serialize + serde::de::DeserializeOwned + Default + Clone,
+{
+    let flag = |key: &str| {
+        let (form, rest) = tables
+            .iter()
+            .find_map(|(prefix, form)| key.strip_prefix(prefix).map(|rest| (*form, rest)))
+            .unwrap_or(("--", key));
+        if form == "--" {
+            format!("--{}", rest.replace('_', "-"))
+        } else {
+            format!("{form}{rest}")
         }
-        .into());
-    }
-    Ok(())
+    };
+    praxis_report::resume_config::<T, anyhow::Error>(out, may_change, apply).map_err(|e| {
+        match e.downcast_ref::<praxis_report::ReportError>() {
+            Some(praxis_report::ReportError::ChangedOnResume { changed, .. }) => {
+                let named: Vec<String> = changed
+                    .iter()
+                    .map(|c| {
+                        format!(
+                            "{} ({} in config.txt, {} given)",
+                            flag(&c.key),
+                            c.stored,
+                            c.given
+                        )
+                    })
+                    .collect();
+                let also = if may_change.is_empty() {
+                    String::new()
+                } else {
+                    let flags: Vec<String> = may_change.iter().map(|k| flag(k)).collect();
+                    format!(" (only {} can)", flags.join(", "))
+                };
+                anyhow::anyhow!(
+                    "--resume continues the run in {} with its own config.txt; {} cannot change on resume{also}",
+                    out.display(),
+                    named.join(", ")
+                )
+            }
+            _ => e,
+        }
+    })
 }
 
 /// Before writing the output file `out`: refuse one that exists unless `overwrite`, and

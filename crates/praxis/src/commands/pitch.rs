@@ -107,6 +107,13 @@ fn resolve(a: &TrainArgs) -> Result<PitchConfig> {
         }
         None => PitchConfig::default(),
     };
+    let cfg = overlay(a, base)?;
+    cfg.validate()?;
+    Ok(cfg)
+}
+
+/// `base` with `--set`, then the flags, laid over it.
+fn overlay(a: &TrainArgs, base: PitchConfig) -> Result<PitchConfig> {
     let mut text = String::new();
     for s in &a.set {
         let (k, v) = s
@@ -115,30 +122,21 @@ fn resolve(a: &TrainArgs) -> Result<PitchConfig> {
         text.push_str(&format!("{} = {}\n", k.trim(), v.trim()));
     }
     let with_set = praxis_report::config_codec::overlay(&base, &text, "--set")?;
-    let cfg = a.hp.apply(with_set)?;
-    cfg.validate()?;
-    Ok(cfg)
+    Ok(a.hp.apply(with_set)?)
 }
 
 fn experiment(a: TrainArgs) -> Result<()> {
-    let (cfg, out) = if a.resume {
-        let out = a.out.clone().context("--resume needs --out DIR")?;
-        let mut given = a.hp.given();
-        if !a.set.is_empty() {
-            given.insert(0, "--set".into());
-        }
-        super::refuse_on_resume(&given)?;
-        let cfg: PitchConfig = praxis_report::config_codec::read_file(&out.join("config.txt"))?;
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("runs/pitch-{}", praxis_report::timestamp())));
+    let mode = super::run_mode(&out, a.resume, a.overwrite)?;
+    let cfg = if a.resume {
+        let cfg: PitchConfig = super::resume_config(&out, &[], &[], |stored| overlay(&a, stored))?;
         cfg.validate()?;
-        (cfg, out)
+        cfg
     } else {
-        let cfg = resolve(&a)?;
-        let out = a
-            .out
-            .clone()
-            .unwrap_or_else(|| PathBuf::from(format!("runs/pitch-{}", praxis_report::timestamp())));
-        super::prepare_run_dir(&out, a.overwrite)?;
-        (cfg, out)
+        resolve(&a)?
     };
     // A signal ends the run at once: every finished stage is in its checkpoint already.
     super::watch_run(
@@ -149,10 +147,7 @@ fn experiment(a: TrainArgs) -> Result<()> {
         )),
     );
     let bar = super::spinner();
-    let control = praxis_learn::TrainControl {
-        resume: a.resume,
-        stop: None,
-    };
+    let control = praxis_learn::TrainControl::new(mode, None);
     let summary = pitch::run_experiment_with(&cfg, &out, control, &mut |stage, n| {
         bar.set_message(format!("{stage}: {n} pitches"));
         bar.tick();

@@ -1,7 +1,7 @@
 //! `praxis rl …`: PPO for reaching (thesis §3.3).
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand};
@@ -23,9 +23,9 @@ pub enum RlCommand {
 #[derive(Debug, Args)]
 pub struct TrainArgs {
     /// Trial preset: point (smoke test), 62, 73, 74, 75 (thesis Table 3.2), arm7, reach
-    /// (panda-gym's PandaReachDense-v3).
-    #[arg(long, default_value = "point")]
-    pub preset: String,
+    /// (panda-gym's PandaReachDense-v3) [default: point; a resume keeps the run's own].
+    #[arg(long)]
+    pub preset: Option<String>,
     /// Run folder (default runs/ppo-PRESET-seedS-TIMESTAMP; `--resume` needs it given).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -73,86 +73,84 @@ pub fn run(cmd: RlCommand) -> Result<()> {
     }
 }
 
-fn read_config(dir: &Path) -> Result<PpoConfig> {
-    let path = dir.join("config.txt");
-    if !path.is_file() {
-        bail!("{}: not a PPO run folder (no config.txt)", dir.display());
-    }
-    Ok(PpoConfig::read(&path)?)
-}
-
 fn train(a: TrainArgs) -> Result<()> {
-    let preset = Preset::parse(&a.preset).with_context(|| {
-        format!(
-            "--preset: unknown '{}' (expected one of {})",
-            a.preset,
-            Preset::ALL.map(|p| p.as_str()).join(", ")
-        )
-    })?;
-    // The preset with the flags given: the run's config, unless it resumes.
-    let fresh = a.hp.apply(preset.config())?;
+    let preset = match &a.preset {
+        None => None,
+        Some(p) => Some(Preset::parse(p).with_context(|| {
+            format!(
+                "--preset: unknown '{p}' (expected one of {})",
+                Preset::ALL.map(|p| p.as_str()).join(", ")
+            )
+        })?),
+    };
     if a.resume && a.out.is_none() {
         bail!("--resume needs --out DIR, the run folder to continue");
     }
+    // The preset with the flags given: the run's config, unless it resumes.
+    let base = preset.unwrap_or(Preset::Point);
+    let fresh = a.hp.apply(base.config())?;
     let out = a.out.clone().unwrap_or_else(|| {
         PathBuf::from(format!(
             "runs/ppo-{}-seed{}-{}",
-            preset.as_str(),
+            base.as_str(),
             fresh.seed,
             praxis_report::timestamp()
         ))
     });
-    if a.resume && a.overwrite {
-        bail!(
-            "--resume continues the run in {}; --overwrite would delete it",
-            out.display()
-        );
-    }
-    if !a.resume {
-        super::prepare_run_dir(&out, a.overwrite)?;
-    }
+    let mode = super::run_mode(&out, a.resume, a.overwrite)?;
+    let with_pairs = |mut c: PpoConfig| -> Result<PpoConfig> {
+        for (k, v) in praxis_env::parse_pairs(&a.env_config)? {
+            c.env_config.retain(|(key, _)| *key != k);
+            c.env_config.push((k, v));
+        }
+        Ok(c)
+    };
+    let c = if a.resume {
+        // The run's own config and label; only the length of the run may change (a
+        // `--preset` other than the run's is a change of its label, refused as such).
+        super::resume_config(&out, &["total_timesteps"], &[], |stored: PpoConfig| {
+            let mut c = with_pairs(a.hp.apply(stored)?)?;
+            if let Some(p) = preset {
+                c.preset = Some(p.as_str().to_owned());
+            }
+            Ok(c)
+        })?
+    } else {
+        with_pairs(fresh)?
+    };
+    c.check()?;
     super::watch_run(
         &out,
         Some(format!("praxis rl train --resume --out {}", out.display())),
     );
-    let mut c = if a.resume { read_config(&out)? } else { fresh };
-    if a.resume {
-        // The run's own config; only the length of the run may change.
-        let contradicting: Vec<String> =
-            a.hp.given()
-                .into_iter()
-                .filter(|f| f != "--total-timesteps")
-                .chain((!a.env_config.is_empty()).then(|| "--env-config".to_owned()))
-                .collect();
-        if !contradicting.is_empty() {
-            bail!(
-                "--resume continues the run with its own config.txt; {} cannot change on \
-                 resume (only --total-timesteps can)",
-                contradicting.join(", ")
-            );
-        }
-        c.total_timesteps = a.hp.apply(c.clone())?.total_timesteps;
-    }
-    for (k, v) in praxis_env::parse_pairs(&a.env_config)? {
-        c.env_config.retain(|(key, _)| *key != k);
-        c.env_config.push((k, v));
-    }
+    let label = c.preset.clone().unwrap_or_else(|| "custom".into());
     let bar = super::progress_bar(c.total_timesteps, "steps");
-    let report = ppo::train(&c, &out, a.resume, |m| {
+    super::INTERRUPTIBLE.store(true, std::sync::atomic::Ordering::SeqCst);
+    let control = praxis_learn::TrainControl::new(mode, Some(&super::STOP));
+    let result = ppo::train_with(&c, &out, control, |m| {
         bar.set_position(m.timesteps);
         bar.set_message(format!(
             "{:.0} SPS, return {:.3}, success {:.2}",
             m.steps_per_second, m.mean_return, m.success_rate
         ));
-    })?;
+    });
+    super::INTERRUPTIBLE.store(false, std::sync::atomic::Ordering::SeqCst);
     bar.finish_and_clear();
+    if let Err(ppo::PpoError::Interrupted { out }) = &result {
+        eprintln!(
+            "interrupted: {} is marked interrupted (status.txt), its checkpoint saved; continue it with `praxis rl train --resume --out {}`",
+            out.display(),
+            out.display()
+        );
+    }
+    let report = result?;
     let mut o = std::io::stdout().lock();
     let last = report.last();
     writeln!(
         o,
         "PPO on {} ({}): {} timesteps, {} updates in {:.1} s ({:.0} steps/s)",
         c.env,
-        preset.as_str(),
+        label,
         report.timesteps,
         report.updates,
         report.seconds,

@@ -1,0 +1,69 @@
+"""praxis.train as a user drives it: a resume refuses a changed setting as the CLI does, and
+Ctrl-C stops a run promptly with its checkpoint written, raising KeyboardInterrupt."""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+import praxis
+
+TINY = {"total_timesteps": 4 * 400, "n_steps": 100, "num_envs": 4, "hidden": [16, 16], "seed": 3}
+
+
+def test_a_resume_refuses_a_changed_setting_and_keeps_the_config(tmp_path):
+    out = tmp_path / "run"
+    praxis.train("ppo", TINY, out, preset="point")
+    config = (out / "config.txt").read_text()
+    with pytest.raises(ValueError, match=r"`seed` \(3 in config.txt, 4 given\)"):
+        praxis.train("ppo", dict(TINY, seed=4), out, resume=True)
+    with pytest.raises(ValueError, match="preset"):
+        praxis.train("ppo", TINY, out, preset="73", resume=True)
+    assert (out / "config.txt").read_text() == config, "config.txt is untouched"
+    # The same settings (and the run's own preset) continue it; the length may grow.
+    done = praxis.train("ppo", dict(TINY, total_timesteps=8 * 400), out, preset="point", resume=True)
+    assert done["updates"] == 8
+    assert "total_timesteps = 3200" in (out / "config.txt").read_text()
+
+
+CHILD = """
+import json, sys, praxis
+cfg = json.loads(sys.argv[2])
+try:
+    praxis.train("ppo", cfg, sys.argv[1], preset="point")
+except KeyboardInterrupt:
+    print("KeyboardInterrupt", flush=True)
+    sys.exit(0)
+print("completed", flush=True)
+"""
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="SIGINT")
+def test_ctrl_c_stops_a_run_with_its_checkpoint_and_raises_keyboard_interrupt(tmp_path):
+    out = tmp_path / "run"
+    cfg = dict(TINY, total_timesteps=400 * 100_000)  # hours, uninterrupted
+    child = subprocess.Popen(
+        [sys.executable, "-c", CHILD, str(out), json.dumps(cfg)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    deadline = time.time() + 60
+    while not (out / "metrics.csv").exists() and time.time() < deadline:
+        time.sleep(0.05)
+    assert (out / "metrics.csv").exists(), "the run started"
+    child.send_signal(signal.SIGINT)
+    try:
+        stdout, stderr = child.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        child.kill()
+        pytest.fail("Ctrl-C did not stop praxis.train within 30 s")
+    assert child.returncode == 0, stderr
+    assert stdout.strip() == "KeyboardInterrupt", (stdout, stderr)
+    assert (out / "status.txt").read_text().strip() == "interrupted"
+    assert (out / "checkpoint" / "manifest.txt").is_file()
