@@ -27,6 +27,7 @@ pub mod dbn;
 pub mod ik;
 pub mod pitch;
 pub mod ppo;
+pub mod salts;
 mod train_control;
 
 pub use train_control::{RunMode, TrainControl};

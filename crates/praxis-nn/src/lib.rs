@@ -28,5 +28,6 @@ mod adam;
 mod error;
 mod gemm;
 mod mlp;
+mod scalar;
 mod schedule;
 mod wide;

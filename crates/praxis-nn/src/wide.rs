@@ -2,7 +2,7 @@
 //! instead of SSE2's 4), picked at run time. Only AVX2, not FMA: every operation rounds as
 //! in the baseline build, so results are bitwise the same on every x86-64 CPU.
 
-use crate::activation::{exp_f32, tanh_f32};
+use crate::scalar::{exp_f32, tanh_f32};
 
 macro_rules! elementwise {
     ($($(#[$doc:meta])* $name:ident($($arg:ident: $ty:ty),*) $body:block)*) => {$(

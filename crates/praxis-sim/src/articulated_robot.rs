@@ -26,7 +26,6 @@ use nalgebra::{DMatrix, DVector, Point3, Vector3};
 use praxis_robot::{DynamicsWorkspace, InverseDynamics, Jacobian, LinkId, RobotModel};
 
 use crate::error::{check_length, check_vector};
-use crate::joint_controller::effort_scale;
 use crate::{Coupling, JointController, SimError};
 
 /// How [`ArticulatedRobot::step_controlled`] integrates a step (the torques held over it).
@@ -353,8 +352,9 @@ impl ArticulatedRobot {
             Vector3::zeros()
         };
         let [held, inertial, _] = &mut s.work;
+        let model_based = s.accel.iter().any(Option::is_some);
         match controller.coupling {
-            _ if s.accel.iter().all(Option::is_none) => s.tau.copy_from_slice(targets),
+            _ if !model_based => {}
             Coupling::Independent => {
                 if controller.gravity_compensation {
                     self.dynamics
@@ -363,8 +363,7 @@ impl ArticulatedRobot {
                     held.fill(0.0);
                 }
                 for i in 0..n {
-                    s.tau[i] =
-                        s.accel[i].map_or(targets[i], |a| held[i] + self.rest_inertia[i] * a);
+                    inertial[i] = self.rest_inertia[i] * s.accel[i].unwrap_or(0.0);
                 }
             }
             Coupling::ComputedTorque => {
@@ -379,22 +378,16 @@ impl ArticulatedRobot {
                     self.dynamics
                         .bias_into(&self.q, &self.v, &g, &mut self.ws, held)?;
                 }
-                let scale = effort_scale(
-                    (0..n)
-                        .filter(|&i| s.accel[i].is_some())
-                        .map(|i| (inertial[i], held[i], self.max_effort[i])),
-                );
-                for i in 0..n {
-                    s.tau[i] = match s.accel[i] {
-                        Some(_) => held[i] + scale * inertial[i],
-                        None => targets[i],
-                    };
-                }
             }
         }
-        for (t, limit) in s.tau.iter_mut().zip(&self.max_effort) {
-            *t = t.clamp(-limit, *limit);
-        }
+        controller.torques(
+            &s.accel,
+            targets,
+            held,
+            inertial,
+            &self.max_effort,
+            &mut s.tau,
+        );
         self.q_prev.copy_from_slice(&self.q);
         match self.integrator {
             Integrator::SemiImplicitEuler => {

@@ -117,11 +117,54 @@ impl JointController {
     }
 }
 
+impl JointController {
+    /// The joint torques of the control law — the one law every backend applies — from
+    /// each joint's commanded acceleration a*ᵢ ([`JointController::acceleration`]; `None`
+    /// in torque mode, where the target is the torque), its held torque hᵢ and its
+    /// inertial torque mᵢ:
+    ///
+    /// - [`Coupling::ComputedTorque`]: h the bias (Coriolis and gravity terms, or without
+    ///   gravity unless `gravity_compensation`), m = (M(q) a*)ᵢ; τ = h + s·m with the
+    ///   largest s ≤ 1 that keeps every joint within its effort limit, so the commanded
+    ///   acceleration keeps its direction in joint space (clamping joints one by one would
+    ///   leave the others' coupling torques computed for accelerations the clamped joint
+    ///   cannot reach, and drive them away);
+    /// - [`Coupling::Independent`]: h = gᵢ(q) with `gravity_compensation` (else 0),
+    ///   m = Mᵢᵢ(rest)·a*ᵢ; τ = h + m.
+    ///
+    /// Every torque is then clamped to its joint's effort limit.
+    pub fn torques(
+        &self,
+        accel: &[Option<f64>],
+        targets: &[f64],
+        held: &[f64],
+        inertial: &[f64],
+        max_effort: &[f64],
+        tau: &mut [f64],
+    ) {
+        let scale = match self.coupling {
+            Coupling::ComputedTorque => effort_scale(
+                (0..accel.len())
+                    .filter(|&i| accel[i].is_some())
+                    .map(|i| (inertial[i], held[i], max_effort[i])),
+            ),
+            Coupling::Independent => 1.0,
+        };
+        for i in 0..tau.len() {
+            let t = match accel[i] {
+                Some(_) => held[i] + scale * inertial[i],
+                None => targets[i],
+            };
+            tau[i] = t.clamp(-max_effort[i], max_effort[i]);
+        }
+    }
+}
+
 /// The largest s ≤ 1 for which τ = bias + s·(M a*) keeps every joint within its effort
 /// limit, from each joint's (inertial torque M a*, bias torque, limit): the computed-torque
 /// law scales the whole commanded acceleration, so it keeps its direction in joint space.
 /// A joint whose bias alone exceeds its limit does not constrain s (it saturates anyway).
-pub(crate) fn effort_scale(joints: impl Iterator<Item = (f64, f64, f64)>) -> f64 {
+fn effort_scale(joints: impl Iterator<Item = (f64, f64, f64)>) -> f64 {
     joints.fold(1.0f64, |scale, (m, h, limit)| {
         if h.abs() < limit && m != 0.0 {
             let room = if m > 0.0 { limit - h } else { -limit - h };

@@ -179,7 +179,7 @@ impl Scene {
         let n = self.world.substeps;
         for s in 0..n {
             for r in &mut self.robots {
-                r.apply_torques(&mut self.world);
+                r.apply_torques(&mut self.world)?;
             }
             for body in self.bodies.iter().filter(|b| b.drag > 0.0) {
                 if let Some(rb) = body

@@ -7,7 +7,6 @@ use praxis_robot::{DofMask, Frame, InverseDynamics, JointKind, KinematicTree, Ro
 use rapier3d::prelude::*;
 
 use crate::error::check_vector;
-use crate::joint_controller::effort_scale;
 use crate::{Coupling, JointController, SimError, World};
 
 /// Index of a robot in its [`crate::Scene`].
@@ -113,6 +112,12 @@ pub struct SimRobot {
     qdd_full: Vec<f64>,
     /// Joint velocities the controller saw at the start of the current substep.
     qd_before: Vec<f64>,
+    /// Per enabled joint: the commanded acceleration, held and inertial torques of the
+    /// control law ([`JointController::torques`]), and the effort limit.
+    accel: Vec<Option<f64>>,
+    held: Vec<f64>,
+    inertial: Vec<f64>,
+    max_effort: Vec<f64>,
     state: RobotState,
 }
 
@@ -325,6 +330,10 @@ impl SimRobot {
             qd_full: vec![0.0; model.dof()],
             qdd_full: vec![0.0; model.dof()],
             qd_before: vec![0.0; n],
+            accel: vec![None; n],
+            held: vec![0.0; n],
+            inertial: vec![0.0; n],
+            max_effort: joints.iter().map(|j| j.max_effort).collect(),
             model,
             mask,
             controller: b.controller,
@@ -449,26 +458,22 @@ impl SimRobot {
         }
     }
 
-    /// Compute and apply the joint torques for the next substep.
-    pub(crate) fn apply_torques(&mut self, world: &mut World) {
+    /// Compute and apply the joint torques for the next substep: the controller's law
+    /// ([`JointController::torques`]) on the robot's dynamics; an error of the dynamics
+    /// pass is returned, never turned into a torque.
+    pub(crate) fn apply_torques(&mut self, world: &mut World) -> Result<(), SimError> {
         self.read(world);
         self.qd_before.copy_from_slice(&self.state.qd);
         let c = self.controller;
         let dt = world.substep_dt();
-        let mut model_based = false;
         for (k, j) in self.joints.iter().enumerate() {
             let (q, qd) = (self.state.q[k], self.state.qd[k]);
             self.q_full[j.index] = q;
             self.qd_full[j.index] = qd;
-            match c.acceleration(self.targets[k], q, qd, j.max_velocity, dt) {
-                Some(a) => {
-                    self.qdd_full[j.index] = a;
-                    model_based = true;
-                }
-                None => self.state.torque[k] = self.targets[k],
-            }
+            self.accel[k] = c.acceleration(self.targets[k], q, qd, j.max_velocity, dt);
+            self.qdd_full[j.index] = self.accel[k].unwrap_or(0.0);
         }
-        if model_based {
+        if self.accel.iter().any(Option::is_some) {
             let g = if c.gravity_compensation {
                 Vector3::from(world.gravity())
             } else {
@@ -478,40 +483,37 @@ impl SimRobot {
                 Coupling::Independent => {
                     // The gravity feed-forward needs an RNEA pass only when it is on.
                     let gravity = if c.gravity_compensation {
-                        self.dynamics.gravity_torques(&self.q_full, &g).ok()
+                        Some(self.dynamics.gravity_torques(&self.q_full, &g)?)
                     } else {
                         None
                     };
                     for (k, j) in self.joints.iter().enumerate() {
-                        let g = gravity.as_ref().map_or(0.0, |t| t[j.index]);
-                        self.state.torque[k] = g + self.inertia[k] * self.qdd_full[j.index];
+                        self.held[k] = gravity.as_ref().map_or(0.0, |t| t[j.index]);
+                        self.inertial[k] = self.inertia[k] * self.qdd_full[j.index];
                     }
                 }
-                Coupling::ComputedTorque => match self.dynamics.torques_split(
-                    &self.q_full,
-                    &self.qd_full,
-                    &self.qdd_full,
-                    &g,
-                ) {
-                    Ok((inertial, bias)) => {
-                        // τ = bias + s·M a*, with the largest s ≤ 1 that keeps every joint
-                        // within its effort limit: the commanded acceleration keeps its
-                        // direction in joint space. Clamping joints one by one instead would
-                        // leave the others' coupling torques computed for accelerations the
-                        // clamped joint cannot reach, and drive them away.
-                        let scale = effort_scale(
-                            self.joints
-                                .iter()
-                                .map(|j| (inertial[j.index], bias[j.index], j.max_effort)),
-                        );
-                        for (k, j) in self.joints.iter().enumerate() {
-                            self.state.torque[k] = bias[j.index] + scale * inertial[j.index];
-                        }
+                Coupling::ComputedTorque => {
+                    let (inertial, bias) = self.dynamics.torques_split(
+                        &self.q_full,
+                        &self.qd_full,
+                        &self.qdd_full,
+                        &g,
+                    )?;
+                    for (k, j) in self.joints.iter().enumerate() {
+                        self.held[k] = bias[j.index];
+                        self.inertial[k] = inertial[j.index];
                     }
-                    Err(_) => self.state.torque.iter_mut().for_each(|t| *t = 0.0),
-                },
+                }
             }
         }
+        c.torques(
+            &self.accel,
+            &self.targets,
+            &self.held,
+            &self.inertial,
+            &self.max_effort,
+            &mut self.state.torque,
+        );
         let bodies = &mut world.physics.bodies;
         for &h in &self.bodies {
             if let Some(rb) = bodies.get_mut(h) {
@@ -520,8 +522,7 @@ impl SimRobot {
             }
         }
         for (k, j) in self.joints.iter().enumerate() {
-            let tau = self.state.torque[k].clamp(-j.max_effort, j.max_effort);
-            self.state.torque[k] = tau;
+            let tau = self.state.torque[k];
             let Some(child) = bodies.get(j.child_body) else {
                 continue;
             };
@@ -538,6 +539,7 @@ impl SimRobot {
                 }
             }
         }
+        Ok(())
     }
 
     /// Account the work of the substep just taken.

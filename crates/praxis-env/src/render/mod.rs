@@ -4,7 +4,7 @@
 
 pub use self::camera::Camera;
 pub use self::gif_recorder::GifRecorder;
-pub use self::primitive::{Primitive, TARGET_COLOR, TARGET_RADIUS};
+pub use self::primitive::{Primitive, TARGET_COLOR};
 pub use self::ray_caster::{render, save_png};
 
 mod camera;

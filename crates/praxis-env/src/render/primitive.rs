@@ -3,9 +3,6 @@ use praxis_robot::{Frame, Geometry};
 /// The colour of a rendered target: opaque, saturated green, unlike the grey floor and
 /// the white and grey arm.
 pub const TARGET_COLOR: [f32; 4] = [0.1, 0.85, 0.15, 1.0];
-/// The radius of a rendered target (m): the success distance of the reach tasks, so the
-/// sphere is the region to reach (about 16 px across at 320 × 240).
-pub const TARGET_RADIUS: f64 = crate::tasks::SUCCESS_DISTANCE;
 
 /// Something to draw: a shape at a pose with a colour (alpha < 1 is translucent).
 #[derive(Debug, Clone, PartialEq)]
@@ -20,12 +17,13 @@ pub struct Primitive {
 
 impl Primitive {
     /// A robot's collision shapes at the link frames `frames` (the model's FK), arm links
-    /// white, hand, fingers and the first and last links dark, plus an optional translucent
-    /// red target sphere.
+    /// white, hand, fingers and the first and last links dark, plus an optional target
+    /// sphere: its centre and radius (a task passes its success distance, so the sphere is
+    /// the region to reach).
     pub fn robot_scene(
         model: &praxis_robot::RobotModel,
         frames: &[Frame],
-        target: Option<[f64; 3]>,
+        target: Option<([f64; 3], f64)>,
     ) -> Vec<Primitive> {
         let mut out = Vec::new();
         for (link, frame) in model.links().iter().zip(frames) {
@@ -44,13 +42,11 @@ impl Primitive {
                 });
             }
         }
-        if let Some(t) = target {
+        if let Some((t, radius)) = target {
             let mut pose = Frame::identity();
             pose.translation = nalgebra::Vector3::from(t);
             out.push(Primitive {
-                geometry: Geometry::Sphere {
-                    radius: TARGET_RADIUS,
-                },
+                geometry: Geometry::Sphere { radius },
                 pose,
                 color: TARGET_COLOR,
             });

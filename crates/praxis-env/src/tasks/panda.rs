@@ -453,7 +453,7 @@ impl PandaEnv {
                 )?;
                 let target_body = scene.add_body(
                     BodyBuilder::new(Geometry::Sphere {
-                        radius: crate::render::TARGET_RADIUS,
+                        radius: super::SUCCESS_DISTANCE,
                     })
                     .kind(BodyKind::Visual)
                     .color(crate::render::TARGET_COLOR),
@@ -840,6 +840,10 @@ impl PandaEnv {
             return Vec::new();
         }
         let target = self.config.with_target.then_some(self.target);
-        Primitive::robot_scene(&self.model, &self.frames, target)
+        Primitive::robot_scene(
+            &self.model,
+            &self.frames,
+            target.map(|t| (t, super::SUCCESS_DISTANCE)),
+        )
     }
 }

@@ -565,7 +565,8 @@ impl Env for PandaReach {
         self.kinematics.forward(&q, &mut self.frames)?;
         // Drawn in the robot's base frame.
         let goal = [0, 1, 2].map(|k| self.goal[k] - REACH_BASE[k]);
-        let scene = Primitive::robot_scene(&self.model, &self.frames, Some(goal));
+        let scene =
+            Primitive::robot_scene(&self.model, &self.frames, Some((goal, SUCCESS_DISTANCE)));
         Ok(Some(render(&self.camera, &scene)))
     }
     fn id(&self) -> &str {

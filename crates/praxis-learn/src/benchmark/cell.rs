@@ -236,7 +236,7 @@ fn train(
                 .dof(dof)
                 .samples(b.energy_samples)
                 .chunk(64)
-                .seed(seed.wrapping_add(1000))
+                .seed(seed.wrapping_add(crate::salts::ENERGY_DATASET))
                 .energy(Some(EnergyConfig::default()))
                 .build()?
                 .run(&energy_path, |_| {})?;

@@ -138,7 +138,11 @@ fn run_loop(
     )?;
     // A fixed validation set scores the optimiser's current answer every few generations:
     // the learning curve (episode losses are noisy and, for ES, of perturbed networks).
-    let validation = sample_targets(&controller, 200, config.seed.wrapping_add(7))?;
+    let validation = sample_targets(
+        &controller,
+        200,
+        config.seed.wrapping_add(crate::salts::BLACKBOX_VALIDATION),
+    )?;
     let validate_every = (config.episodes / 100).clamp(5, 50);
     let mut validation_rows: Vec<ValidationRecord> = Vec::new();
     let mut start = Instant::now();
@@ -318,7 +322,7 @@ fn run_loop(
     let held_out = sample_targets(
         &controller,
         config.eval_targets.max(1),
-        config.seed.wrapping_add(1_000_003),
+        config.seed.wrapping_add(crate::salts::HELD_OUT_TARGETS),
     )?;
     let random = evaluate(&controller, controller.net.params(), &held_out)?;
     let trained = evaluate(&controller, &final_params, &held_out)?;

@@ -579,10 +579,18 @@ pub fn train(
     let run = RunDir::open(out, mode)?;
     run.write_config(config)?;
     let mask = init.mask().clone();
-    let targets = TargetStream::new(model, mask.clone(), config.seed.wrapping_add(11))?
-        .take(config.targets)?;
-    let held_out = TargetStream::new(model, mask.clone(), config.seed.wrapping_add(1_000_003))?
-        .take(config.eval_targets)?;
+    let targets = TargetStream::new(
+        model,
+        mask.clone(),
+        config.seed.wrapping_add(crate::salts::COGNITION_TARGETS),
+    )?
+    .take(config.targets)?;
+    let held_out = TargetStream::new(
+        model,
+        mask.clone(),
+        config.seed.wrapping_add(crate::salts::HELD_OUT_TARGETS),
+    )?
+    .take(config.eval_targets)?;
     let ranges = mask
         .indices()
         .iter()

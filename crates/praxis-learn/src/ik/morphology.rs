@@ -233,7 +233,7 @@ pub fn morphology_with(
                     .dof(&dof)
                     .samples(config.energy_samples)
                     .chunk(64)
-                    .seed(seed.wrapping_add(1000))
+                    .seed(seed.wrapping_add(crate::salts::ENERGY_DATASET))
                     .energy(Some(EnergyConfig::default()))
                     .build()?
                     .run_until(&energy_path, |_| {}, stop);
@@ -254,7 +254,7 @@ pub fn morphology_with(
         let targets = sample_targets(
             &controller,
             config.eval_targets.max(1),
-            seed.wrapping_add(77),
+            seed.wrapping_add(crate::salts::MORPHOLOGY_TARGETS),
         )?;
         let methods: [(&'static str, &SupervisedConfig, &Dataset, &Path); 3] = [
             ("plain", &config.joint, &plain, &plain_path),

@@ -439,7 +439,7 @@ pub fn train_with(
     config.check()?;
     dataset_mask(model, data, data_path)?;
     // 1. The controller: inputs normalised over the dataset's bounding box, outputs linear
-    //    (joint loss, the thesis's) or tanh (task-space loss: always inside the limits).
+    //    for either loss (the thesis's map; cognition learning's System 1 maps by tanh).
     let mut low = [f64::INFINITY; 3];
     let mut high = [f64::NEG_INFINITY; 3];
     for c in &data.cartesian {
@@ -748,7 +748,7 @@ pub fn train_with(
     let targets = sample_targets(
         &controller,
         config.eval_targets.max(1),
-        config.seed.wrapping_add(1_000_003),
+        config.seed.wrapping_add(crate::salts::HELD_OUT_TARGETS),
     )?;
     let (accuracy, us_per_query) = evaluate_timed(&controller, &targets)?;
     let report = SupervisedReport {

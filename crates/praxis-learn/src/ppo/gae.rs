@@ -11,15 +11,12 @@ pub enum StepEnd {
     /// Cut from outside (time limit, end of the rollout): bootstrap from the value of the
     /// final observation, but do not carry later advantages back across it.
     Truncated,
-    /// Not a transition: the vector env's next-step autoreset (its action was ignored).
-    Reset,
 }
 
 /// Advantages of one environment's steps.
 ///
 /// `values[t]` is V(obs_t), `next_values[t]` V of the observation that step `t` returned
 /// (its successor's `values[t + 1]`, or the bootstrap value after the last step).
-/// `Reset` steps get advantage 0 and break the chain.
 pub fn gae(
     rewards: &[f64],
     values: &[f64],
@@ -33,7 +30,6 @@ pub fn gae(
     let mut carry = 0.0;
     for t in (0..n).rev() {
         match ends[t] {
-            StepEnd::Reset => carry = 0.0,
             StepEnd::Terminated => {
                 carry = rewards[t] - values[t];
                 adv[t] = carry;

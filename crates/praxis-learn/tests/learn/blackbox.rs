@@ -110,7 +110,12 @@ fn training_beats_random_weights_and_writes_the_run_folder() {
         // The saved controller reproduces the reported accuracy.
         let panda = bundled::panda();
         let c = IkController::load(&panda, &out.join("model")).unwrap();
-        let targets = sample_targets(&c, 200, 1u64.wrapping_add(1_000_003)).unwrap();
+        let targets = sample_targets(
+            &c,
+            200,
+            1u64.wrapping_add(praxis_learn::salts::HELD_OUT_TARGETS),
+        )
+        .unwrap();
         let acc = praxis_learn::blackbox::evaluate(&c, c.net.params(), &targets).unwrap();
         assert!((acc.mean_error - report.trained.mean_error).abs() < 1e-9);
     }

@@ -90,7 +90,9 @@ fn issue_4_two_dof_network_learns_ik_and_round_trips() {
     let scored = sample_targets(
         &loaded,
         config.eval_targets,
-        config.seed.wrapping_add(1_000_003),
+        config
+            .seed
+            .wrapping_add(praxis_learn::salts::HELD_OUT_TARGETS),
     )
     .unwrap();
     let again = evaluate(&loaded, loaded.net.params(), &scored).unwrap();

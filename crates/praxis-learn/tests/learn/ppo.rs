@@ -14,26 +14,25 @@ fn scratch(name: &str) -> std::path::PathBuf {
 }
 
 /// γ = 0.5, λ = 0.5, worked by hand:
-/// t2 terminated: A2 = r2 − V2 = 1 − 0.5 = 0.5
+/// t2 terminated: A2 = r2 − V2 = 1 − 0.5 = 0.5 (its next value, 9, is not used)
 /// t1 running:    δ1 = 0 + 0.5·0.5 − 1 = −0.75; A1 = −0.75 + 0.25·0.5 = −0.625
 /// t0 running:    δ0 = 1 + 0.5·1 − 2 = −0.5;    A0 = −0.5 + 0.25·(−0.625) = −0.65625
-/// t3 autoreset (not a transition): 0; t4 truncated: δ4 = 2 + 0.5·4 − 1 = 3 (no carry);
-/// t5 running, last step, bootstrap 2: δ5 = 0 + 0.5·2 − 3 = −2.
+/// t3 truncated: δ3 = 2 + 0.5·4 − 1 = 3 (nothing carried back across it);
+/// t4 running, last step, bootstrap 2: δ4 = 0 + 0.5·2 − 3 = −2.
 #[test]
 fn gae_matches_a_hand_computed_example() {
-    let rewards = [1.0, 0.0, 1.0, 0.0, 2.0, 0.0];
-    let values = [2.0, 1.0, 0.5, 9.0, 1.0, 3.0];
-    let next = [1.0, 0.5, 9.0, 1.0, 4.0, 2.0];
+    let rewards = [1.0, 0.0, 1.0, 2.0, 0.0];
+    let values = [2.0, 1.0, 0.5, 1.0, 3.0];
+    let next = [1.0, 0.5, 9.0, 4.0, 2.0];
     let ends = [
         StepEnd::Running,
         StepEnd::Running,
         StepEnd::Terminated,
-        StepEnd::Reset,
         StepEnd::Truncated,
         StepEnd::Running,
     ];
     let a = gae(&rewards, &values, &next, &ends, 0.5, 0.5);
-    let expected = [-0.65625, -0.625, 0.5, 0.0, 3.0, -2.0];
+    let expected = [-0.65625, -0.625, 0.5, 3.0, -2.0];
     for (x, y) in a.iter().zip(expected) {
         assert!((x - y).abs() < 1e-12, "{a:?}");
     }
