@@ -8,7 +8,7 @@
 //! [`SceneSnapshot`] saves and restores a scene for fast resets.
 #![warn(missing_docs)]
 
-pub use self::articulated_robot::{ArticulatedRobot, GroundContact, Integrator, VelocityMotors};
+pub use self::articulated::{ArticulatedRobot, GroundContact, Integrator, VelocityMotors};
 pub use self::body::{Body, BodyBuilder, BodyHandle, BodyKind, air_drag_constant};
 pub use self::error::SimError;
 pub use self::joint_controller::{ControlMode, Coupling, JointController};
@@ -18,7 +18,7 @@ pub use self::sim_robot::{RobotHandle, RobotState, SimRobot, SimRobotBuilder};
 pub use self::throughput::{PhysicsThroughput, physics_throughput};
 pub use self::world::{World, WorldBuilder};
 
-mod articulated_robot;
+mod articulated;
 mod body;
 mod error;
 mod joint_controller;

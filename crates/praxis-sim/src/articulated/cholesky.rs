@@ -81,7 +81,7 @@ pub(super) fn spd_substitute(l: &[f64], k: usize, b: &mut [f64]) {
 }
 
 /// Solve A x = b in place for a symmetric positive definite A (overwritten by its factor).
-fn spd_solve(a: &mut [f64], k: usize, b: &mut [f64]) -> Result<(), SimError> {
+pub(super) fn spd_solve(a: &mut [f64], k: usize, b: &mut [f64]) -> Result<(), SimError> {
     spd_factor(a, k)?;
     spd_substitute(a, k, b);
     Ok(())

@@ -2,12 +2,21 @@
 //! points of the links) and, each step, one normal and two friction rows per touching
 //! link for the solver (`pgs.rs`).
 
-use nalgebra::{DVector, Point3};
-use praxis_robot::{Jacobian, LinkId};
+// The rows index several per-joint vectors by the same joint.
+#![allow(clippy::needless_range_loop)]
+
+use nalgebra::{DVector, Point3, Vector3};
+use praxis_robot::LinkId;
 
 use super::ArticulatedRobot;
 use crate::SimError;
 
+/// A compliant horizontal surface the robot can press on: the half-space below `height`
+/// (robot base frame) within the rectangle `x` × `y`, touched at the lowest of each link's
+/// candidate points. The normal force is the implicit spring–damper
+/// f = k·(penetration after the step) − d·(normal velocity) ≥ 0, friction is Coulomb's
+/// on the cone |fₜ| ≤ μ f (the two horizontal axes solved together, as PyBullet's
+/// implicit cone friction).
 #[derive(Debug, Clone, PartialEq)]
 pub struct GroundContact {
     /// Height of the surface (m).
@@ -30,21 +39,19 @@ pub struct GroundContact {
     pub speculative: f64,
 }
 
-
-
 /// One contact row: v' · j = target (with compliance `cfm`); `aj` = A jᵀ is the joint-space
 /// response to a unit force and `w` = j·A jᵀ its inverse effective mass.
 #[derive(Debug, Clone)]
-struct Row {
-    j: DVector<f64>,
-    aj: DVector<f64>,
-    w: f64,
-    target: f64,
-    cfm: f64,
+pub(super) struct Row {
+    pub(super) j: DVector<f64>,
+    pub(super) aj: DVector<f64>,
+    pub(super) w: f64,
+    pub(super) target: f64,
+    pub(super) cfm: f64,
 }
 
 impl Row {
-    fn new(n: usize) -> Row {
+    pub(super) fn new(n: usize) -> Row {
         Row {
             j: DVector::zeros(n),
             aj: DVector::zeros(n),
@@ -55,12 +62,11 @@ impl Row {
     }
 }
 
-
 impl ArticulatedRobot {
     /// The ground's contact rows for the current state, into `contact_rows`: per touching
     /// link (listed in `touching`), its lowest candidate point's normal row and two
     /// friction rows.
-    fn find_contacts(&mut self, dt: f64) -> Result<(), SimError> {
+    pub(super) fn find_contacts(&mut self, dt: f64) -> Result<(), SimError> {
         self.touching.clear();
         let Some(g) = &self.ground else {
             return Ok(());
@@ -118,14 +124,4 @@ impl ArticulatedRobot {
         }
         Ok(())
     }
-
-    /// Motors and contacts together by PyBullet's projected Gauss–Seidel (Bullet's
-    /// `btMultiBodyConstraintSolver`), into the scratch's `tau` and `v_new`, on A = Δt M⁻¹
-    /// from zero forces: per sweep the motor rows (in reverse joint order on even sweeps,
-    /// forward on odd ones), then every contact's normal row, then its two friction rows
-    /// together, projected onto the friction cone |fₜ| ≤ μ fₙ (Bullet's implicit cone
-    /// friction: forces outside it scaled onto it); at most [`PGS_SWEEPS`] sweeps, ending
-    /// once no row's velocity changes by more than √[`PGS_RESIDUAL`] in a sweep. Not the
-    /// exact solution of the box-constrained problem: PyBullet's, to its iterations
-    /// (panda-gym's motion depends on them).
 }

@@ -18,8 +18,9 @@
 //! points of the links, as PyBullet's soft contacts with stiffness, damping and Coulomb
 //! friction on PyBullet's friction cone); motors and contacts are solved together in the same
 //! sweeps. An env that needs other contacts checks collisions kinematically.
+
 //!
-//! The files: this one the robot, its state and its steps; `contact.rs` the ground's
+//! Its files: this one the robot, its state and its steps; `contact.rs` the ground's
 //! contact rows; `pgs.rs` the projected Gauss–Seidel solve of motors and contacts;
 //! `cholesky.rs` the dense symmetric positive definite kernels.
 
@@ -33,13 +34,14 @@ mod pgs;
 mod tests;
 
 use nalgebra::{DMatrix, DVector, Vector3};
-use praxis_robot::{DynamicsWorkspace, InverseDynamics, RobotModel};
+use praxis_robot::{DynamicsWorkspace, InverseDynamics, Jacobian, RobotModel};
 
 pub use self::contact::GroundContact;
 use self::contact::Row;
 use crate::error::{check_length, check_vector};
 use crate::{Coupling, JointController, SimError};
 
+/// How [`ArticulatedRobot::step_controlled`] integrates a step (the torques held over it).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Integrator {
     /// v ← v + Δt·q̈(q, v), q ← q + Δt·v: one dynamics pass per step; the energy error
@@ -73,13 +75,6 @@ impl VelocityMotors {
         }
     }
 }
-
-/// A compliant horizontal surface the robot can press on: the half-space below `height`
-/// (robot base frame) within the rectangle `x` × `y`, touched at the lowest of each link's
-/// candidate points. The normal force is the implicit spring–damper
-/// f = k·(penetration after the step) − d·(normal velocity) ≥ 0, friction is Coulomb's
-/// on the cone |fₜ| ≤ μ f (the two horizontal axes solved together, as PyBullet's
-/// implicit cone friction).
 
 /// The buffers of a step, made once so that a step allocates nothing.
 #[derive(Debug, Clone)]

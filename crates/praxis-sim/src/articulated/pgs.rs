@@ -9,15 +9,13 @@ use super::cholesky::{spd_factor, spd_substitute};
 use crate::SimError;
 
 /// Projected Gauss–Seidel sweeps per step at most (PyBullet's default `numSolverIterations`).
-const PGS_SWEEPS: usize = 50;
+pub(super) const PGS_SWEEPS: usize = 50;
 /// The sweeps stop once the largest squared velocity change of a row in a sweep is at most
 /// this ((m/s)² or (rad/s)²; PyBullet's default `solverResidualThreshold`, which Bullet
 /// compares with the squared change).
-const PGS_RESIDUAL: f64 = 1e-7;
+pub(super) const PGS_RESIDUAL: f64 = 1e-7;
 
 impl ArticulatedRobot {
-    }
-
     /// Motors and contacts together by PyBullet's projected Gauss–Seidel (Bullet's
     /// `btMultiBodyConstraintSolver`), into the scratch's `tau` and `v_new`, on A = Δt M⁻¹
     /// from zero forces: per sweep the motor rows (in reverse joint order on even sweeps,
@@ -27,7 +25,7 @@ impl ArticulatedRobot {
     /// once no row's velocity changes by more than √[`PGS_RESIDUAL`] in a sweep. Not the
     /// exact solution of the box-constrained problem: PyBullet's, to its iterations
     /// (panda-gym's motion depends on them).
-    fn solve_pgs(&mut self, limit: &[f64], dt: f64) -> Result<(), SimError> {
+    pub(super) fn solve_pgs(&mut self, limit: &[f64], dt: f64) -> Result<(), SimError> {
         let n = self.q.len();
         let s = &mut self.scratch;
         // A = Δt M⁻¹ column by column from one Cholesky factor, and the free motion
@@ -122,4 +120,3 @@ impl ArticulatedRobot {
         Ok(())
     }
 }
-

@@ -1,6 +1,7 @@
 //! Unit tests of the joint-space robot: motors, limits, the ground.
 
 use super::*;
+use nalgebra::Point3;
 use praxis_robot::bundled;
 
 const G: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);

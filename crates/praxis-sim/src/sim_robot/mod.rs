@@ -1,11 +1,15 @@
 //! A robot model inserted into a rapier world as one multibody (reduced coordinates) with a
 //! fixed base, driven by praxis's own joint controller.
 
-use nalgebra::{Isometry3, UnitQuaternion, Vector3};
-use praxis_robot::collision::{parry_shape, to_pose};
-use praxis_robot::{DofMask, Frame, InverseDynamics, JointKind, KinematicTree, RobotModel};
+use nalgebra::{Isometry3, Vector3};
+use praxis_robot::collision::to_pose;
+use praxis_robot::{DofMask, Frame, InverseDynamics, RobotModel};
 use rapier3d::prelude::*;
 
+mod builder;
+mod insert;
+
+pub use self::builder::SimRobotBuilder;
 use crate::error::check_vector;
 use crate::{Coupling, JointController, SimError, World};
 
@@ -25,50 +29,6 @@ struct SimJoint {
     index: usize,
     max_velocity: f64,
     max_effort: f64,
-}
-
-/// Configures the insertion of a robot: which joints are free, the controller, limits.
-#[derive(Debug, Clone)]
-pub struct SimRobotBuilder {
-    model: RobotModel,
-    mask: DofMask,
-    controller: JointController,
-    joint_limits: bool,
-    initial: Option<Vec<f64>>,
-}
-
-impl SimRobotBuilder {
-    /// All actuated joints free, the default controller, URDF position limits on, starting
-    /// at the model's rest pose.
-    pub fn new(model: &RobotModel) -> Self {
-        SimRobotBuilder {
-            mask: DofMask::all(model),
-            model: model.clone(),
-            controller: JointController::default(),
-            joint_limits: true,
-            initial: None,
-        }
-    }
-    /// The free joints; the others are welded at the rest pose (their links merge into one body).
-    pub fn dof_mask(mut self, mask: DofMask) -> Self {
-        self.mask = mask;
-        self
-    }
-    /// The joint controller.
-    pub fn controller(mut self, c: JointController) -> Self {
-        self.controller = c;
-        self
-    }
-    /// Whether the URDF position limits are enforced (as rapier joint limits).
-    pub fn joint_limits(mut self, on: bool) -> Self {
-        self.joint_limits = on;
-        self
-    }
-    /// The initial full joint vector (default: the rest pose).
-    pub fn initial(mut self, q: Vec<f64>) -> Self {
-        self.initial = Some(q);
-        self
-    }
 }
 
 /// The runtime state of a simulated robot, readable after every step.
@@ -139,225 +99,6 @@ fn vec3(v: &Vector3<f64>) -> Vector {
 }
 
 impl SimRobot {
-    pub(crate) fn insert(b: SimRobotBuilder, world: &mut World) -> Result<SimRobot, SimError> {
-        let model = b.model;
-        let mask = b.mask;
-        if mask.dof() != model.dof() {
-            return Err(SimError::WrongLength {
-                what: "dof mask",
-                expected: model.dof(),
-                got: mask.dof(),
-            });
-        }
-        let q0 = b.initial.unwrap_or_else(|| model.rest_pose().to_vec());
-        model.check_joint_vector(&q0, false)?;
-        for j in model.joints() {
-            if j.mimic.is_some() {
-                return Err(SimError::Unsupported {
-                    robot: model.name().to_owned(),
-                    what: format!("mimic joint '{}'", j.name),
-                });
-            }
-        }
-        let live: Vec<Option<usize>> = model
-            .joints()
-            .iter()
-            .enumerate()
-            .map(|(ji, _)| {
-                model
-                    .actuated_joints()
-                    .iter()
-                    .position(|a| a.index() == ji)
-                    .filter(|&i| mask.is_enabled(i))
-            })
-            .collect();
-        // Rigid offsets are taken at the rest pose (disabled joints are welded there).
-        let kin = KinematicTree::new(&model);
-        let mut frames = kin.frames_buffer();
-        kin.forward(model.rest_pose(), &mut frames)?;
-        let mut link_body: Vec<(usize, Frame)> = Vec::with_capacity(model.links().len());
-        let mut heads: Vec<usize> = vec![0];
-        for (l, link) in model.links().iter().enumerate() {
-            match link.parent_joint {
-                None => link_body.push((0, Frame::identity())),
-                Some(j) if live[j.index()].is_some() => {
-                    heads.push(l);
-                    link_body.push((heads.len() - 1, Frame::identity()));
-                }
-                Some(j) => {
-                    let parent = model.joint(j).parent.index();
-                    let group = link_body[parent].0;
-                    let head = frames[heads[group]];
-                    let offset = Frame {
-                        rotation: head.rotation.transpose() * frames[l].rotation,
-                        translation: head.rotation.transpose()
-                            * (frames[l].translation - head.translation),
-                    };
-                    link_body.push((group, offset));
-                }
-            }
-        }
-        let physics = &mut world.physics;
-        let mut bodies = Vec::with_capacity(heads.len());
-        for (g, &head) in heads.iter().enumerate() {
-            let mut mprops = MassProperties::default();
-            let mut mass = 0.0;
-            for (l, link) in model.links().iter().enumerate() {
-                let (lg, offset) = link_body[l];
-                if lg != g {
-                    continue;
-                }
-                if let Some(i) = &link.inertial {
-                    let origin = offset.compose(&Frame::from_isometry(&i.origin));
-                    let r = origin.rotation;
-                    let inertia = r * i.inertia * r.transpose();
-                    let m = rapier3d::glamx::Mat3::from_cols(
-                        vec3(&inertia.column(0).into()),
-                        vec3(&inertia.column(1).into()),
-                        vec3(&inertia.column(2).into()),
-                    );
-                    mprops += MassProperties::with_inertia_matrix(
-                        vec3(&origin.translation),
-                        i.mass as f32,
-                        m,
-                    );
-                    mass += i.mass;
-                }
-            }
-            if g > 0 && mass <= 0.0 {
-                return Err(SimError::Unsupported {
-                    robot: model.name().to_owned(),
-                    what: format!("moving link '{}' without mass", model.links()[head].name),
-                });
-            }
-            let rb = if g == 0 {
-                RigidBodyBuilder::fixed()
-            } else {
-                RigidBodyBuilder::dynamic()
-            }
-            .pose(to_pose(&frames[head]))
-            .can_sleep(false)
-            .additional_mass_properties(mprops)
-            .build();
-            bodies.push(physics.bodies.insert(rb));
-        }
-        for (l, link) in model.links().iter().enumerate() {
-            let (g, offset) = link_body[l];
-            for c in &link.collisions {
-                let Some((shape, extra)) = parry_shape(&c.geometry) else {
-                    return Err(SimError::Unsupported {
-                        robot: model.name().to_owned(),
-                        what: format!("degenerate collision mesh of link '{}'", link.name),
-                    });
-                };
-                let local = offset.compose(&Frame::from_isometry(&(c.origin * extra)));
-                let collider = ColliderBuilder::new(shape)
-                    .position(to_pose(&local))
-                    .density(0.0)
-                    .friction(0.8)
-                    .collision_groups(ROBOT_GROUPS)
-                    .build();
-                physics
-                    .colliders
-                    .insert_with_parent(collider, bodies[g], &mut physics.bodies);
-            }
-        }
-        let mut joints = Vec::new();
-        for (ji, joint) in model.joints().iter().enumerate() {
-            let Some(index) = live[ji] else { continue };
-            let parent_link = joint.parent.index();
-            let (pg, parent_offset) = link_body[parent_link];
-            let cg = link_body[joint.child.index()].0;
-            let axis = joint.axis.into_inner();
-            let align =
-                UnitQuaternion::rotation_between(&Vector3::x(), &axis).unwrap_or_else(|| {
-                    UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI)
-                });
-            let align_iso = Isometry3::from_parts(Default::default(), align);
-            let frame1 = parent_offset.to_isometry() * joint.origin * align_iso;
-            let prismatic = joint.kind == JointKind::Prismatic;
-            let (axes, free) = if prismatic {
-                (JointAxesMask::LOCKED_PRISMATIC_AXES, JointAxis::LinX)
-            } else {
-                (JointAxesMask::LOCKED_REVOLUTE_AXES, JointAxis::AngX)
-            };
-            let mut builder = GenericJointBuilder::new(axes)
-                .local_frame1(iso_to_pose(&frame1))
-                .local_frame2(iso_to_pose(&align_iso));
-            let limits = joint.limits.unwrap_or(praxis_robot::JointLimits {
-                lower: f64::NEG_INFINITY,
-                upper: f64::INFINITY,
-                velocity: f64::INFINITY,
-                effort: f64::INFINITY,
-            });
-            if b.joint_limits && limits.is_bounded() {
-                builder = builder.limits(free, [limits.lower as f32, limits.upper as f32]);
-            }
-            let handle = physics
-                .multibody_joints
-                .insert(bodies[pg], bodies[cg], builder.build(), true)
-                .ok_or_else(|| SimError::Unsupported {
-                    robot: model.name().to_owned(),
-                    what: format!(
-                        "joint '{}' (rapier refused the multibody joint)",
-                        joint.name
-                    ),
-                })?;
-            joints.push(SimJoint {
-                handle,
-                prismatic,
-                axis,
-                parent_body: bodies[pg],
-                child_body: bodies[cg],
-                index,
-                max_velocity: limits.velocity,
-                max_effort: limits.effort,
-            });
-        }
-        // No hidden joint damping: every torque on the joints is praxis's.
-        if let Some(j) = joints.first()
-            && let Some((mb, _)) = physics.multibody_joints.get_mut(j.handle)
-        {
-            mb.damping_mut().fill(0.0);
-        }
-        let dynamics = InverseDynamics::new(&model);
-        let mm = dynamics.mass_matrix(model.rest_pose())?;
-        let inertia = joints.iter().map(|j| mm[(j.index, j.index)]).collect();
-        let n = joints.len();
-        let mut robot = SimRobot {
-            targets: joints.iter().map(|j| q0[j.index]).collect(),
-            q_full: model.rest_pose().to_vec(),
-            qd_full: vec![0.0; model.dof()],
-            qdd_full: vec![0.0; model.dof()],
-            qd_before: vec![0.0; n],
-            accel: vec![None; n],
-            held: vec![0.0; n],
-            inertial: vec![0.0; n],
-            max_effort: joints.iter().map(|j| j.max_effort).collect(),
-            model,
-            mask,
-            controller: b.controller,
-            dynamics,
-            bodies,
-            link_body,
-            joints,
-            inertia,
-            state: RobotState {
-                q: vec![0.0; n],
-                qd: vec![0.0; n],
-                torque: vec![0.0; n],
-                mean_torque: vec![0.0; n],
-                ..Default::default()
-            },
-        };
-        let q_enabled: Vec<f64> = robot.joints.iter().map(|j| q0[j.index]).collect();
-        robot.set_state(world, &q_enabled, &vec![0.0; n])?;
-        if robot.controller.mode != crate::ControlMode::Position {
-            robot.targets.iter_mut().for_each(|t| *t = 0.0);
-        }
-        Ok(robot)
-    }
-
     /// The robot model.
     pub fn model(&self) -> &RobotModel {
         &self.model
