@@ -30,23 +30,21 @@ fuzz_target!(|data: &[u8]| {
         4 => {
             let items: Vec<&str> = text.split_whitespace().collect();
             if let Ok(pairs) = praxis_env::parse_pairs(&items) {
-                let mut c = praxis_env::tasks::PandaConfig::default();
-                for (k, v) in &pairs {
-                    if c.set("PandaTargetEnv-v0", k, v).is_err() {
-                        break;
-                    }
-                }
+                let settings = praxis_env::text_settings(&pairs);
+                let _ = praxis_env::read_config::<praxis_env::tasks::PandaConfig>(
+                    "PandaTargetEnv-v0",
+                    &settings,
+                );
             }
         }
         _ => {
             let items: Vec<&str> = text.split_whitespace().collect();
             if let Ok(pairs) = praxis_env::parse_pairs(&items) {
-                let mut c = praxis_env::tasks::PandaReachConfig::default();
-                for (k, v) in &pairs {
-                    if c.set("PandaReach-v0", k, v).is_err() {
-                        break;
-                    }
-                }
+                let settings = praxis_env::text_settings(&pairs);
+                let _ = praxis_env::read_config::<praxis_env::tasks::PandaReachConfig>(
+                    "PandaReach-v0",
+                    &settings,
+                );
             }
         }
     }

@@ -14,7 +14,7 @@ import numpy as np
 from gymnasium import spaces
 
 from . import _praxis
-from ._config import SEED_LIMIT, config_pairs
+from ._config import SEED_LIMIT
 
 
 
@@ -45,10 +45,10 @@ class PraxisEnv(gym.Env):
             raise ValueError(
                 f"{self.praxis_id}: render_mode={render_mode!r} is not supported (supported: {modes})"
             )
-        pairs = config_pairs(config)
+        settings = dict(config)
         if render_mode is not None:
-            pairs.append(("render_mode", render_mode))
-        self._env = _praxis.Env(self.praxis_id, pairs)
+            settings["render_mode"] = render_mode
+        self._env = _praxis.Env(self.praxis_id, settings)
         self.render_mode = render_mode
         self.metadata = {"render_modes": list(modes), "render_fps": float(self._env.render_fps)}
         low, high = self._env.observation_bounds
@@ -85,7 +85,7 @@ def _class_name(env_id: str) -> str:
 def _make_classes() -> dict[str, type]:
     classes = {}
     for env_id, description, _ in _praxis.registry():
-        probe = _praxis.Env(env_id, [])
+        probe = _praxis.Env(env_id, {})
         meta = {"render_modes": list(probe.render_modes), "render_fps": float(probe.render_fps)}
         probe.close()
         name = _class_name(env_id)

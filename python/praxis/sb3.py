@@ -21,7 +21,6 @@ from stable_baselines3.common.vec_env import VecMonitor
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 
 from . import _praxis
-from ._config import config_pairs
 from .env import ENV_CLASSES
 
 
@@ -49,11 +48,13 @@ class PraxisVecEnv(VecEnv):
         limit = max_episode_steps
         if limit is None:
             limit = next(m for i, _, m in _praxis.registry() if i == env_id)
-        pairs = config_pairs(config)
-        pairs.append(("max_episode_steps", str(int(limit or 0))))
+        settings = dict(config)
+        # The time limit of the Rust envs (none for an id without one, as Pitch-v0).
+        if limit:
+            settings["max_episode_steps"] = int(limit)
         self.praxis_id = env_id
         self.render_mode = None
-        self._venv = _praxis.VectorEnv(env_id, pairs, int(n_envs), True)
+        self._venv = _praxis.VectorEnv(env_id, settings, int(n_envs), True)
         observation_space = spaces.Box(*self._venv.observation_bounds, dtype=np.float64)
         action_space = spaces.Box(*self._venv.action_bounds, dtype=np.float64)
         self._actions: Optional[np.ndarray] = None

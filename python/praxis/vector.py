@@ -17,7 +17,7 @@ from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
 from . import _praxis
-from ._config import SEED_LIMIT, config_pairs
+from ._config import SEED_LIMIT
 
 
 
@@ -59,10 +59,12 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
             raise ValueError(f"autoreset_mode={mode.value!r}: praxis supports NextStep and SameStep")
         if not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
             raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
-        pairs = config_pairs(config)
+        settings = dict(config)
+        if max_episode_steps is None:
+            max_episode_steps = {i: m for i, _, m in _praxis.registry()}.get(env_id)
         if max_episode_steps is not None:
-            pairs.append(("max_episode_steps", str(int(max_episode_steps))))
-        self._env = _praxis.VectorEnv(env_id, pairs, int(num_envs), mode == AutoresetMode.SAME_STEP)
+            settings["max_episode_steps"] = int(max_episode_steps)
+        self._env = _praxis.VectorEnv(env_id, settings, int(num_envs), mode == AutoresetMode.SAME_STEP)
         self.praxis_id = env_id
         self.num_envs = int(num_envs)
         self.autoreset_mode = mode

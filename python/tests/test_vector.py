@@ -146,3 +146,16 @@ def test_bad_arguments():
         envs.step(np.zeros((3, 2)))
     with pytest.raises(ValueError, match="not finite"):
         envs.step(np.full((2, 2), np.nan))
+
+
+def test_a_directly_built_vector_env_has_the_registry_time_limit():
+    from praxis import PraxisVectorEnv
+
+    venv = PraxisVectorEnv("PointReach-v0", num_envs=2)
+    venv.reset(seed=0)
+    still = np.zeros((2,) + venv.single_action_space.shape)
+    for t in range(1, 51):
+        _, _, terminated, truncated, _ = venv.step(still)
+        assert not terminated.any()
+        # PointReach-v0 is registered with 50 steps: standing still, both are cut there.
+        assert truncated.all() == (t == 50), t

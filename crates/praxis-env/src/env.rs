@@ -17,8 +17,9 @@ pub struct Step {
     pub info: Info,
 }
 
-/// How an environment renders.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+/// How an environment renders (config key `render_mode`: `none` or `rgb_array`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum RenderMode {
     /// No rendering.
     None,

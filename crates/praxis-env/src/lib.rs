@@ -19,12 +19,15 @@
 //! ```
 #![warn(missing_docs)]
 
+pub use self::config_value::{ConfigValue, Settings, read_config, text_settings};
 pub use self::env::{Env, Metadata, RenderMode, ResetOptions, Step, check_action};
 pub use self::error::EnvError;
 pub use self::image::RgbImage;
 pub use self::info::{Info, InfoValue};
 pub use self::mt19937::PythonRandom;
-pub use self::registry::{EnvSpec, REGISTRY, make, parse_pairs, spec};
+pub use self::registry::{
+    EntryPoint, EnvSpec, REGISTRY, make, make_unwrapped, make_with, parse_pairs, spec,
+};
 pub use self::replay::{Transition, TransitionKind, replay};
 pub use self::rollout::{EpisodeEnd, Rollout, RolloutPolicy};
 pub use self::spaces::BoxSpace;

@@ -1,11 +1,16 @@
 //! Versioned environment ids and `make` (Gymnasium's registry).
 
+use crate::config_value::{ConfigValue, read_config, text_settings};
+use crate::tasks::pitch::{PitchEnv, PitchEnvConfig};
 use crate::tasks::{PandaConfig, PandaEnv, PandaReach, PandaReachConfig, PointReach};
 use crate::wrappers::TimeLimit;
 use crate::{Env, EnvError};
 
-/// A registered environment.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// An env's constructor: the env, without its time limit, from its settings.
+pub type EntryPoint = fn(&[(String, ConfigValue)]) -> Result<Box<dyn Env>, EnvError>;
+
+/// A registered environment: its id, what it is, its time limit and its constructor.
+#[derive(Debug, Clone, Copy)]
 pub struct EnvSpec {
     /// The versioned id, e.g. `PandaTargetEnv-v0`.
     pub id: &'static str,
@@ -13,6 +18,21 @@ pub struct EnvSpec {
     pub description: &'static str,
     /// The time limit `make` wraps it in (`None`: no limit).
     pub max_episode_steps: Option<usize>,
+    /// Build the env, without its time limit, from its settings (its config struct's keys,
+    /// read by [`read_config`]).
+    pub entry_point: EntryPoint,
+}
+
+fn panda_env(
+    id: &str,
+    with_target: bool,
+    settings: &[(String, ConfigValue)],
+) -> Result<Box<dyn Env>, EnvError> {
+    let config = PandaConfig {
+        with_target,
+        ..read_config(id, settings)?
+    };
+    Ok(Box::new(PandaEnv::new(id, config)?))
 }
 
 /// Every registered environment.
@@ -21,28 +41,47 @@ pub const REGISTRY: &[EnvSpec] = &[
         id: "PandaEnv-v0",
         description: "Franka Panda on the ground; obs (θ, τ) of the enabled joints; reward lift (Eq 3.16)",
         max_episode_steps: Some(100),
+        entry_point: |s| panda_env("PandaEnv-v0", false, s),
     },
     EnvSpec {
         id: "PandaTargetEnv-v0",
         description: "PandaEnv with a target sphere; obs (θ, τ, target); rewards Eq 3.16/3.18/3.19",
         max_episode_steps: Some(100),
+        entry_point: |s| panda_env("PandaTargetEnv-v0", true, s),
     },
     EnvSpec {
         id: "PandaReach-v0",
         description: "panda-gym's PandaReachDense-v3 step for step: end-effector moves, reward -d, success at 5 cm",
         max_episode_steps: Some(50),
+        entry_point: |s| {
+            let config: PandaReachConfig = read_config("PandaReach-v0", s)?;
+            Ok(Box::new(PandaReach::with_config(config)?))
+        },
     },
     EnvSpec {
         id: "Pitch-v0",
         description: "seed 000's pitching world: one pitch per episode; obs the target board, action the 4 motor parameters, reward Eq 9",
         max_episode_steps: None,
+        entry_point: |s| {
+            let config: PitchEnvConfig = read_config("Pitch-v0", s)?;
+            Ok(Box::new(PitchEnv::new(config)?))
+        },
     },
     EnvSpec {
         id: "PointReach-v0",
         description: "a point moving to a goal in the plane: the fast smoke-test env",
         max_episode_steps: Some(50),
+        entry_point: |s| {
+            let NoSettings {} = read_config("PointReach-v0", s)?;
+            Ok(Box::new(PointReach::new()))
+        },
     },
 ];
+
+/// The settings of an env that has none.
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct NoSettings {}
 
 /// The spec of an id.
 pub fn spec(id: &str) -> Result<&'static EnvSpec, EnvError> {
@@ -58,66 +97,40 @@ pub fn spec(id: &str) -> Result<&'static EnvSpec, EnvError> {
 /// Create an environment by id from `key=value` config pairs, wrapped in its time limit
 /// (`max_episode_steps=N` overrides it; `0` removes it).
 pub fn make(id: &str, config: &[(String, String)]) -> Result<Box<dyn Env>, EnvError> {
+    make_with(id, &text_settings(config))
+}
+
+/// [`make`] from settings (text or typed values, as Python's keyword arguments give them).
+pub fn make_with(id: &str, settings: &[(String, ConfigValue)]) -> Result<Box<dyn Env>, EnvError> {
     let spec = spec(id)?;
     let mut limit = spec.max_episode_steps;
-    let mut rest = Vec::new();
-    for (k, v) in config {
+    let mut rest = Vec::with_capacity(settings.len());
+    for (k, v) in settings {
         if k == "max_episode_steps" {
-            let n: usize = v.parse().map_err(|_| EnvError::BadConfigValue {
-                env: id.to_owned(),
-                key: k.clone(),
-                value: v.clone(),
-                why: "expected a non-negative integer".into(),
-            })?;
-            limit = (n > 0).then_some(n);
+            #[derive(serde::Deserialize)]
+            struct Limit {
+                max_episode_steps: usize,
+            }
+            let Limit { max_episode_steps } = read_config(id, &[(k.clone(), v.clone())])?;
+            limit = (max_episode_steps > 0).then_some(max_episode_steps);
         } else {
-            rest.push((k.as_str(), v.as_str()));
+            rest.push((k.clone(), v.clone()));
         }
     }
-    let env: Box<dyn Env> = match id {
-        "PandaEnv-v0" | "PandaTargetEnv-v0" => {
-            let mut c = PandaConfig {
-                with_target: id == "PandaTargetEnv-v0",
-                ..Default::default()
-            };
-            if id == "PandaEnv-v0" {
-                c.reward = crate::tasks::Reward::Lift { w_max: 1.0, k: 1.0 };
-            }
-            for (k, v) in rest {
-                c.set(id, k, v)?;
-            }
-            Box::new(PandaEnv::new(id, c)?)
-        }
-        "PandaReach-v0" => {
-            let mut c = PandaReachConfig::default();
-            for (k, v) in rest {
-                c.set(id, k, v)?;
-            }
-            Box::new(PandaReach::with_config(c)?)
-        }
-        "Pitch-v0" => {
-            let mut c = crate::tasks::pitch::PitchEnvConfig::default();
-            for (k, v) in rest {
-                c.set(id, k, v)?;
-            }
-            Box::new(crate::tasks::pitch::PitchEnv::new(c)?)
-        }
-        other => {
-            if let Some((k, _)) = rest.first() {
-                return Err(EnvError::UnknownConfigKey {
-                    env: id.to_owned(),
-                    key: (*k).to_owned(),
-                    known: "max_episode_steps".into(),
-                });
-            }
-            debug_assert_eq!(other, "PointReach-v0");
-            Box::new(PointReach::new())
-        }
-    };
+    let env = (spec.entry_point)(&rest)?;
     Ok(match limit {
         Some(n) => Box::new(TimeLimit::new(env, n)),
         None => env,
     })
+}
+
+/// The env `id` from its settings without the registry's time limit (Gymnasium applies
+/// its own `TimeLimit`, as `gymnasium.make` does).
+pub fn make_unwrapped(
+    id: &str,
+    settings: &[(String, ConfigValue)],
+) -> Result<Box<dyn Env>, EnvError> {
+    (spec(id)?.entry_point)(settings)
 }
 
 /// Parse `key=value` strings (as the CLI's `--config`) into pairs.

@@ -381,7 +381,8 @@ fn registry_rejects_unknown_ids_keys_and_values() {
         .err()
         .unwrap();
     assert!(
-        e.to_string().contains("expected position or velocity"),
+        e.to_string().contains("control = 'torque-ish'")
+            && e.to_string().contains("expected `position` or `velocity`"),
         "{e}"
     );
     let e = make(

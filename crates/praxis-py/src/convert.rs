@@ -148,3 +148,60 @@ pub fn targets(targets: &PyReadonlyArray2<'_, f64>) -> PyResult<Vec<[f64; 3]>> {
     }
     Ok(s.chunks(3).map(|c| [c[0], c[1], c[2]]).collect())
 }
+
+/// An env's settings from Python: a dict (keyword arguments) or a list of `(key, value)`
+/// pairs, each value a bool, an integer, a float, a string, or a list, tuple or NumPy
+/// array of them — handed to Rust typed (no text round trip).
+pub fn settings(config: &Bound<'_, PyAny>) -> PyResult<praxis_env::Settings> {
+    let items: Vec<(String, Bound<'_, PyAny>)> = match config.cast::<PyDict>() {
+        Ok(d) => d
+            .iter()
+            .map(|(k, v)| Ok((k.str()?.to_string(), v)))
+            .collect::<PyResult<_>>()?,
+        Err(_) => config
+            .try_iter()?
+            .map(|item| item?.extract::<(String, Bound<'_, PyAny>)>())
+            .collect::<PyResult<_>>()?,
+    };
+    items
+        .into_iter()
+        .map(|(k, v)| {
+            let value = setting(&v).ok_or_else(|| {
+                crate::value_err(format!(
+                    "config {k}={}: expected a number, a boolean, a string or a list of them, got {}",
+                    v.repr().map(|r| r.to_string()).unwrap_or_default(),
+                    v.get_type().name().map(|n| n.to_string()).unwrap_or_default()
+                ))
+            })?;
+            Ok((k, value))
+        })
+        .collect()
+}
+
+/// One setting's value, if it is of a kind a config takes.
+fn setting(v: &Bound<'_, PyAny>) -> Option<praxis_env::ConfigValue> {
+    use praxis_env::ConfigValue as C;
+    let type_name = v.get_type().name().ok()?.to_string();
+    if v.is_instance_of::<pyo3::types::PyBool>() || type_name == "bool_" {
+        return v.is_truthy().ok().map(C::Bool);
+    }
+    if v.is_instance_of::<pyo3::types::PyString>() {
+        return v.extract::<String>().ok().map(C::Text);
+    }
+    if v.is_instance_of::<pyo3::types::PyList>()
+        || v.is_instance_of::<pyo3::types::PyTuple>()
+        || type_name == "ndarray"
+    {
+        let items: Option<Vec<C>> = v
+            .try_iter()
+            .ok()?
+            .map(|x| x.ok().and_then(|x| setting(&x)))
+            .collect();
+        return items.map(C::List);
+    }
+    // Integers (Python's and NumPy's) by `__index__`, then real numbers by `__float__`.
+    if let Ok(i) = v.extract::<i64>() {
+        return Some(C::Int(i));
+    }
+    v.extract::<f64>().ok().map(C::Float)
+}

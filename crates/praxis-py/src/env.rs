@@ -25,17 +25,18 @@ pub fn registry() -> Vec<(String, String, Option<usize>)> {
         .collect()
 }
 
-/// Build env `id` from `key=value` pairs, without its time limit (the Python side applies
-/// Gymnasium's `TimeLimit`) unless `max_episode_steps` is among the pairs.
+/// Build env `id` from its settings: without a time limit (Gymnasium applies its own
+/// `TimeLimit`), or in Rust's when the settings give `max_episode_steps` (the native vector
+/// envs, which step in Rust).
 pub(crate) fn make_env(
     id: &str,
-    config: &[(String, String)],
+    settings: &praxis_env::Settings,
 ) -> Result<Box<dyn Env>, praxis_env::EnvError> {
-    let mut pairs = config.to_vec();
-    if !pairs.iter().any(|(k, _)| k == "max_episode_steps") {
-        pairs.push(("max_episode_steps".into(), "0".into()));
+    if settings.iter().any(|(k, _)| k == "max_episode_steps") {
+        praxis_env::make_with(id, settings)
+    } else {
+        praxis_env::make_unwrapped(id, settings)
     }
-    praxis_env::make(id, &pairs)
 }
 
 /// Reset options from a Gymnasium `options` dict (`target`, `initial_joints`,
@@ -110,11 +111,12 @@ impl PyEnv {
 
 #[pymethods]
 impl PyEnv {
-    /// Create env `id` from `(key, value)` string pairs.
+    /// Create env `id` from its settings: a dict, or `(key, value)` pairs, of typed values.
     #[new]
-    fn new(id: &str, config: Vec<(String, String)>) -> PyResult<Self> {
+    fn new(id: &str, config: &Bound<'_, PyAny>) -> PyResult<Self> {
         guard(|| {
-            let env = make_env(id, &config).map_err(env_err)?;
+            let settings = crate::convert::settings(config)?;
+            let env = make_env(id, &settings).map_err(env_err)?;
             let meta = env.metadata();
             Ok(PyEnv {
                 id: id.to_owned(),

@@ -83,7 +83,7 @@ impl PyVectorEnv {
     fn new(
         py: Python<'_>,
         id: &str,
-        config: Vec<(String, String)>,
+        config: &Bound<'_, PyAny>,
         num_envs: usize,
         same_step: bool,
     ) -> PyResult<Self> {
@@ -91,7 +91,8 @@ impl PyVectorEnv {
             if num_envs == 0 {
                 return Err(value_err("num_envs must be at least 1"));
             }
-            let envs = VectorEnv::new(num_envs, |_| make_env(id, &config))
+            let settings = crate::convert::settings(config)?;
+            let envs = VectorEnv::new(num_envs, |_| make_env(id, &settings))
                 .map_err(env_err)?
                 .with_autoreset(if same_step {
                     AutoresetMode::SameStep

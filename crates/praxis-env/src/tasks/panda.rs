@@ -11,26 +11,30 @@ use praxis_sim::{
     Scene, SceneSnapshot, SimError, SimRobotBuilder, WorldBuilder,
 };
 
-use crate::config_value::ConfigValue;
+use super::Physics;
+use crate::config_value::field;
 use crate::env::check_action;
 use crate::mt19937::PythonRandom;
 use crate::render::{Camera, Primitive, render};
 use crate::seeding::splitmix64;
 use crate::{BoxSpace, Env, EnvError, Info, Metadata, RenderMode, ResetOptions, RgbImage, Step};
 
-/// How a step is computed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// How a step is computed (key `sim`: `dynamic` or `reset-based`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum SimMode {
     /// Physics: the controller tracks the action for `frame_skip` world steps.
     Dynamic,
     /// Reset-based simulation (thesis §2.5): the joints are set to the position action
     /// directly and the final state is computed by FK and the collision check, without
     /// stepping (position control only). τ reports the holding (gravity) torques.
+    #[serde(alias = "reset_based", alias = "rbs")]
     ResetBased,
 }
 
-/// Where targets come from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// Where targets come from (key `targets`: `box` or `reachable`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum TargetMode {
     /// Uniform in the box of Eq 2.4: −0.5 ≤ x, y < 0.5, 0 ≤ z < 0.5.
     Box,
@@ -60,13 +64,45 @@ pub enum Reward {
     Distance,
 }
 
-/// The configuration of the Panda environments; every field can be set from `key=value`
-/// pairs ([`PandaConfig::set`]), which is how the registry and the CLI pass them.
-#[derive(Debug, Clone, PartialEq)]
+/// Which reward (key `reward`; the thesis's equation numbers are accepted too).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RewardKind {
+    /// Eq 3.16.
+    #[serde(alias = "3.16")]
+    Lift,
+    /// Eq 3.18.
+    #[serde(alias = "3.18")]
+    DistanceEnergy,
+    /// Eq 3.19.
+    #[serde(alias = "3.19")]
+    Distance,
+}
+
+/// Joint targets the Panda envs take: `position` or `velocity`.
+fn position_or_velocity<'de, D: serde::Deserializer<'de>>(d: D) -> Result<ControlMode, D::Error> {
+    #[derive(serde::Deserialize)]
+    #[serde(rename_all = "lowercase")]
+    enum Control {
+        Position,
+        Velocity,
+    }
+    Ok(match <Control as serde::Deserialize>::deserialize(d)? {
+        Control::Position => ControlMode::Position,
+        Control::Velocity => ControlMode::Velocity,
+    })
+}
+
+/// The configuration of the Panda environments: its keys are the fields, read from
+/// `key=value` pairs or Python's keyword arguments by [`crate::read_config`].
+#[derive(Debug, Clone, PartialEq, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct PandaConfig {
-    /// Enabled joints (names or aliases); `None`: all nine.
+    /// Enabled joints (names or aliases); `None` (`all`): all nine.
+    #[serde(deserialize_with = "field::dof")]
     pub dof: Option<Vec<String>>,
     /// `position` or `velocity` targets (key `control`).
+    #[serde(deserialize_with = "position_or_velocity")]
     pub control: ControlMode,
     /// `dynamic` or `reset-based` (key `sim`).
     pub sim: SimMode,
@@ -77,28 +113,43 @@ pub struct PandaConfig {
     pub physics: Physics,
     /// `box` or `reachable` (key `targets`); `None`: box with all DoFs, reachable otherwise.
     pub targets: Option<TargetMode>,
-    /// `lift` (3.16), `distance-energy` (3.18) or `distance` (3.19) (key `reward`), with
-    /// keys `w_max` and `k` for the energy penalty.
-    pub reward: Reward,
+    /// `lift` (3.16), `distance-energy` (3.18) or `distance` (3.19) (key `reward`);
+    /// `None`: lift without a target, distance with one.
+    pub reward: Option<RewardKind>,
+    /// W_max of the energy penalty (key `w_max`; default 1).
+    #[serde(deserialize_with = "field::positive_opt")]
+    pub w_max: Option<f64>,
+    /// k of the energy penalty (key `k`; default 1).
+    #[serde(deserialize_with = "field::positive_opt")]
+    pub k: Option<f64>,
     /// Physics timestep (s) (key `timestep`).
+    #[serde(deserialize_with = "field::positive")]
     pub timestep: f64,
     /// Controller updates (rapier steps) per timestep (key `substeps`).
+    #[serde(deserialize_with = "field::count")]
     pub substeps: usize,
     /// Rapier solver iterations per rapier step (key `solver_iterations`).
+    #[serde(deserialize_with = "field::count")]
     pub solver_iterations: usize,
     /// Physics timesteps per env step (key `frame_skip`).
+    #[serde(deserialize_with = "field::count")]
     pub frame_skip: usize,
     /// `none` or `rgb_array` (key `render_mode`).
     pub render_mode: RenderMode,
     /// Rendered image size (keys `width`, `height`).
+    #[serde(deserialize_with = "field::image_size")]
     pub width: usize,
     /// Rendered image height.
+    #[serde(deserialize_with = "field::image_size")]
     pub height: usize,
     /// Camera position (key `camera_eye=x,y,z`).
+    #[serde(deserialize_with = "field::point")]
     pub camera_eye: [f64; 3],
     /// Point the camera looks at (key `camera_target=x,y,z`).
+    #[serde(deserialize_with = "field::point")]
     pub camera_target: [f64; 3],
     /// Whether the task has a target (set by the registry: PandaTargetEnv).
+    #[serde(skip)]
     pub with_target: bool,
     /// Append the gripper position and, with a target, target − gripper to the observation
     /// (key `observe_gripper`, `true` or `false`; default false: the thesis's Eq 2.3/2.5).
@@ -118,7 +169,9 @@ impl Default for PandaConfig {
             sim: SimMode::Dynamic,
             physics: Physics::Articulated,
             targets: None,
-            reward: Reward::Distance,
+            reward: None,
+            w_max: None,
+            k: None,
             timestep: 1.0 / 240.0,
             substeps: 1,
             solver_iterations: 1,
@@ -135,145 +188,37 @@ impl Default for PandaConfig {
     }
 }
 
-/// Keys [`PandaConfig::set`] accepts.
-pub const PANDA_CONFIG_KEYS: &[&str] = &[
-    "dof",
-    "control",
-    "sim",
-    "physics",
-    "targets",
-    "reward",
-    "w_max",
-    "k",
-    "timestep",
-    "substeps",
-    "solver_iterations",
-    "frame_skip",
-    "render_mode",
-    "width",
-    "height",
-    "camera_eye",
-    "camera_target",
-    "observe_gripper",
-    "normalize_action",
-];
-
 impl PandaConfig {
-    /// Set one field from text, e.g. `set("PandaTargetEnv-v0", "dof", "SHOULDER,ELBOW")`.
-    pub fn set(&mut self, env: &str, key: &str, value: &str) -> Result<(), EnvError> {
-        let entry = ConfigValue { env, key, value };
-        let bad = |why: &str| entry.bad(why);
-        let number = || entry.positive_number();
-        let count = || entry.positive_count();
-        let (w_max, k) = match self.reward {
-            Reward::Lift { w_max, k } | Reward::DistanceEnergy { w_max, k } => (w_max, k),
-            Reward::Distance => (1.0, 1.0),
-        };
-        match key {
-            "dof" => {
-                self.dof = match value {
-                    "all" => None,
-                    _ => Some(value.split(',').map(|s| s.trim().to_owned()).collect()),
-                }
-            }
-            "control" => {
-                self.control = match value {
-                    "position" => ControlMode::Position,
-                    "velocity" => ControlMode::Velocity,
-                    _ => return Err(bad("expected position or velocity")),
-                }
-            }
-            "sim" => {
-                self.sim = match value {
-                    "dynamic" => SimMode::Dynamic,
-                    "reset-based" | "reset_based" | "rbs" => SimMode::ResetBased,
-                    _ => return Err(bad("expected dynamic or reset-based")),
-                }
-            }
-            "physics" => {
-                self.physics = match value {
-                    "rapier" => Physics::Rapier,
-                    "articulated" => Physics::Articulated,
-                    _ => return Err(bad("expected rapier or articulated")),
-                }
-            }
-            "targets" => {
-                self.targets = Some(match value {
-                    "box" => TargetMode::Box,
-                    "reachable" => TargetMode::Reachable,
-                    _ => return Err(bad("expected box or reachable")),
-                })
-            }
-            "reward" => {
-                self.reward = match value {
-                    "lift" | "3.16" => Reward::Lift { w_max, k },
-                    "distance-energy" | "3.18" => Reward::DistanceEnergy { w_max, k },
-                    "distance" | "3.19" => Reward::Distance,
-                    _ => {
-                        return Err(bad(
-                            "expected lift (3.16), distance-energy (3.18) or distance (3.19)",
-                        ));
-                    }
-                }
-            }
-            "w_max" | "k" => {
-                let v = number()?;
-                let (w, kk) = if key == "w_max" { (v, k) } else { (w_max, v) };
-                self.reward = match self.reward {
-                    Reward::Lift { .. } => Reward::Lift { w_max: w, k: kk },
-                    Reward::DistanceEnergy { .. } => Reward::DistanceEnergy { w_max: w, k: kk },
-                    Reward::Distance => {
-                        return Err(bad(
-                            "the distance reward (3.19) has no energy penalty; set reward first",
-                        ));
-                    }
-                }
-            }
-            "timestep" => self.timestep = number()?,
-            "substeps" => self.substeps = count()?,
-            "solver_iterations" => self.solver_iterations = count()?,
-            "frame_skip" => self.frame_skip = count()?,
-            "observe_gripper" => self.observe_gripper = entry.boolean()?,
-            "normalize_action" => self.normalize_action = entry.boolean()?,
-            "render_mode" => self.render_mode = entry.render_mode()?,
-            "camera_eye" | "camera_target" => {
-                let v: Vec<f64> = value
-                    .split(',')
-                    .map(|x| x.trim().parse::<f64>())
-                    .collect::<Result<_, _>>()
-                    .map_err(|_| bad("expected x,y,z"))?;
-                let p: [f64; 3] = v.try_into().map_err(|_| bad("expected x,y,z"))?;
-                if p.iter().any(|x| !x.is_finite()) {
-                    return Err(bad("expected finite x,y,z"));
-                }
-                if key == "camera_eye" {
-                    self.camera_eye = p;
-                } else {
-                    self.camera_target = p;
-                }
-            }
-            "width" => self.width = entry.image_size()?,
-            "height" => self.height = entry.image_size()?,
-            _ => {
-                return Err(EnvError::UnknownConfigKey {
+    /// The reward the config asks for (its kind, with the energy penalty's W_max and k).
+    pub fn resolved_reward(&self, env: &str) -> Result<Reward, EnvError> {
+        let kind = self.reward.unwrap_or(if self.with_target {
+            RewardKind::Distance
+        } else {
+            RewardKind::Lift
+        });
+        let (w_max, k) = (self.w_max.unwrap_or(1.0), self.k.unwrap_or(1.0));
+        Ok(match kind {
+            RewardKind::Lift => Reward::Lift { w_max, k },
+            RewardKind::DistanceEnergy => Reward::DistanceEnergy { w_max, k },
+            RewardKind::Distance if self.w_max.is_some() || self.k.is_some() => {
+                return Err(EnvError::BadConfigValue {
                     env: env.to_owned(),
-                    key: key.to_owned(),
-                    known: PANDA_CONFIG_KEYS.join(", "),
+                    key: if self.w_max.is_some() { "w_max" } else { "k" }.into(),
+                    value: self.w_max.or(self.k).unwrap_or_default().to_string(),
+                    why: "the distance reward (3.19) has no energy penalty".into(),
                 });
             }
-        }
-        Ok(())
+            RewardKind::Distance => Reward::Distance,
+        })
     }
 }
 
-/// The backend of the dynamic simulation.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Physics {
-    /// rapier's multibody with praxis's joint controller.
-    Rapier,
-    /// praxis's joint-space dynamics (`praxis_sim::ArticulatedRobot`) with the same
-    /// controller; the disabled joints welded as on rapier.
-    Articulated,
+/// What computes a step: the reset-based simulation (FK and the collision check), or the
+/// dynamics on one of the two [`Physics`] backends.
+enum Backend {
+    ResetBased,
+    Articulated(Box<Articulated>),
+    Rapier(Box<Dynamic>),
 }
 
 struct Dynamic {
@@ -298,6 +243,8 @@ struct Articulated {
 pub struct PandaEnv {
     id: String,
     config: PandaConfig,
+    /// The config's reward, resolved.
+    reward: Reward,
     model: RobotModel,
     mask: DofMask,
     target_mode: TargetMode,
@@ -305,9 +252,8 @@ pub struct PandaEnv {
     frames: Vec<praxis_robot::Frame>,
     checker: CollisionChecker,
     reachable: ReachableSampler,
-    articulated: Option<Articulated>,
+    backend: Backend,
     dynamics: InverseDynamics,
-    dynamic: Option<Dynamic>,
     action_space: BoxSpace,
     /// With `normalize_action`: the action range the normalised actions map onto.
     action_range: Option<BoxSpace>,
@@ -355,7 +301,8 @@ impl PandaEnv {
                 "reset-based simulation needs control=position",
             ));
         }
-        if !config.with_target && !matches!(config.reward, Reward::Lift { .. }) {
+        let reward = config.resolved_reward(id)?;
+        if !config.with_target && !matches!(reward, Reward::Lift { .. }) {
             return Err(bad(
                 "reward",
                 "distance",
@@ -418,25 +365,23 @@ impl PandaEnv {
             }
         }
         let observation_space = BoxSpace::new(low, high);
-        let articulated = match (config.sim, config.physics) {
-            (SimMode::Dynamic, Physics::Articulated) => Some(Articulated {
-                arm: Box::new(ArticulatedRobot::new(
-                    &model,
-                    config.timestep / config.substeps as f64,
-                    Vector3::new(0.0, 0.0, -9.81),
-                )?),
-                controller: JointController {
-                    mode: config.control,
-                    ..Default::default()
-                },
-                substeps: config.substeps,
-            }),
-            _ => None,
-        };
-        let dynamic = match config.sim {
-            SimMode::ResetBased => None,
-            SimMode::Dynamic if config.physics == Physics::Articulated => None,
-            SimMode::Dynamic => {
+        let backend = match (config.sim, config.physics) {
+            (SimMode::ResetBased, _) => Backend::ResetBased,
+            (SimMode::Dynamic, Physics::Articulated) => {
+                Backend::Articulated(Box::new(Articulated {
+                    arm: Box::new(ArticulatedRobot::new(
+                        &model,
+                        config.timestep / config.substeps as f64,
+                        Vector3::new(0.0, 0.0, -9.81),
+                    )?),
+                    controller: JointController {
+                        mode: config.control,
+                        ..Default::default()
+                    },
+                    substeps: config.substeps,
+                }))
+            }
+            (SimMode::Dynamic, Physics::Rapier) => {
                 let world = WorldBuilder::new()
                     .timestep(config.timestep)
                     .substeps(config.substeps)
@@ -459,17 +404,18 @@ impl PandaEnv {
                     .color(crate::render::TARGET_COLOR),
                 )?;
                 let rest = scene.snapshot();
-                Some(Dynamic {
+                Backend::Rapier(Box::new(Dynamic {
                     scene,
                     robot,
                     rest,
                     target_body,
-                })
+                }))
             }
         };
         let kinematics = KinematicTree::new(&model);
         Ok(PandaEnv {
             id: id.to_owned(),
+            reward,
             frames: kinematics.frames_buffer(),
             kinematics,
             checker: CollisionChecker::new(&model)?,
@@ -480,8 +426,7 @@ impl PandaEnv {
             mask,
             target_mode,
             model,
-            dynamic,
-            articulated,
+            backend,
             action_space,
             action_range,
             observation_space,
@@ -611,23 +556,21 @@ impl Env for PandaEnv {
                 None => self.sample_target(&mut rng)?,
             };
         }
-        if let Some(a) = &mut self.articulated {
-            let reduced = options
-                .initial_velocities
-                .clone()
-                .unwrap_or_else(|| vec![0.0; self.mask.count()]);
-            let mut velocities = vec![0.0; self.model.dof()];
-            self.mask
-                .expand(&reduced, &vec![0.0; self.model.dof()], &mut velocities)?;
-            a.arm.set_state(&self.q, &velocities)?;
-            a.arm.lock_disabled(&self.mask);
-        }
-        match &mut self.dynamic {
-            _ if self.articulated.is_some() => {
+        match &mut self.backend {
+            Backend::Articulated(a) => {
+                let reduced = options
+                    .initial_velocities
+                    .clone()
+                    .unwrap_or_else(|| vec![0.0; self.mask.count()]);
+                let mut velocities = vec![0.0; self.model.dof()];
+                self.mask
+                    .expand(&reduced, &vec![0.0; self.model.dof()], &mut velocities)?;
+                a.arm.set_state(&self.q, &velocities)?;
+                a.arm.lock_disabled(&self.mask);
                 // No step taken yet: no torque measured, as on rapier after a restore.
                 self.tau = vec![0.0; self.mask.count()];
             }
-            Some(d) => {
+            Backend::Rapier(d) => {
                 d.scene.restore(&d.rest);
                 let reduced = self.mask.reduce(&self.q);
                 let velocities = options
@@ -640,7 +583,7 @@ impl Env for PandaEnv {
                 d.scene.set_body_pose(d.target_body, pose);
                 self.tau = d.scene.robot(d.robot)?.state().mean_torque.clone();
             }
-            None => {
+            Backend::ResetBased => {
                 self.tau = self.holding_torques()?;
             }
         }
@@ -704,9 +647,8 @@ impl PandaEnv {
         let mut info = Info::new();
         let mut energy = 0.0;
         let mut blow_up = None;
-        match &mut self.dynamic {
-            _ if self.articulated.is_some() => {
-                let a = self.articulated.as_mut().expect("checked");
+        match &mut self.backend {
+            Backend::Articulated(a) => {
                 let mut targets = self.model.rest_pose().to_vec();
                 self.mask
                     .expand(action, self.model.rest_pose(), &mut targets)?;
@@ -734,7 +676,7 @@ impl PandaEnv {
                     self.tau = tau_sum.iter().map(|t| t / steps.max(1) as f64).collect();
                 }
             }
-            Some(d) => {
+            Backend::Rapier(d) => {
                 d.scene.robot_mut(d.robot)?.set_targets(action)?;
                 let mut tau_sum = vec![0.0; self.tau.len()];
                 let mut steps = 0;
@@ -760,7 +702,7 @@ impl PandaEnv {
                     self.tau = tau_sum.iter().map(|t| t / steps.max(1) as f64).collect();
                 }
             }
-            None => {
+            Backend::ResetBased => {
                 let joint_space = self.action_range.as_ref().unwrap_or(&self.action_space);
                 let clipped = joint_space.clip(action);
                 self.mask
@@ -791,7 +733,7 @@ impl PandaEnv {
         info.number("energy", energy);
         info.vector("gripper", gripper.to_vec());
         info.vector("joints", self.q.clone());
-        let reward = match self.config.reward {
+        let reward = match self.reward {
             Reward::Lift { w_max, k } => {
                 let p = Self::energy_penalty(energy, w_max, k);
                 info.number("reward_lift", gripper[2])

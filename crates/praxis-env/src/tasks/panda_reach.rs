@@ -28,8 +28,9 @@ use praxis_sim::{
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use super::Physics;
 use super::SUCCESS_DISTANCE;
-use crate::config_value::ConfigValue;
+use crate::config_value::field;
 use crate::env::check_action;
 use crate::render::{Camera, Primitive, render};
 use crate::{BoxSpace, Env, EnvError, Info, Metadata, RenderMode, ResetOptions, RgbImage, Step};
@@ -69,34 +70,32 @@ const FINGER_CONTACT_THRESHOLD: f64 = 0.00125;
 /// panda-gym's motor force limits (N·m for the arm, N for the fingers).
 pub const REACH_MOTOR_FORCES: [f64; 9] = [87.0, 87.0, 87.0, 87.0, 12.0, 120.0, 120.0, 170.0, 170.0];
 
-/// Which physics steps the arm.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ReachPhysics {
-    /// PyBullet's motors on praxis's articulated integrator: panda-gym's motion (default).
-    Articulated,
-    /// praxis's computed-torque controller on rapier.
-    Rapier,
-}
-
 /// The physics and controller settings of [`PandaReach`]; the task itself (goal box,
 /// action scale) is panda-gym's.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct PandaReachConfig {
     /// The joints IK moves (key `dof`, names or aliases; `None` or `all`: the seven arm
     /// joints, as panda-gym). The others stay at the neutral pose.
+    #[serde(deserialize_with = "field::dof")]
     pub dof: Option<Vec<String>>,
     /// Key `physics`: `articulated` (default) or `rapier`.
-    pub physics: ReachPhysics,
+    pub physics: Physics,
     /// Physics timestep (s) (key `timestep`; default 0.002 articulated, 0.02 rapier).
+    #[serde(deserialize_with = "field::positive_opt")]
     pub timestep: Option<f64>,
     /// Controller updates (rapier steps) per timestep (key `substeps`; rapier only).
+    #[serde(deserialize_with = "field::count")]
     pub substeps: usize,
     /// Physics timesteps per env step (key `frame_skip`; default 20 articulated, 2 rapier);
     /// timestep × frame_skip is the simulated time of one env step (0.04 s by default).
+    #[serde(deserialize_with = "field::count_opt")]
     pub frame_skip: Option<usize>,
     /// Position-loop gain of the rapier joint controller (1/s) (key `position_gain`).
+    #[serde(deserialize_with = "field::positive")]
     pub position_gain: f64,
     /// Velocity-loop bandwidth of the rapier joint controller (rad/s) (key `bandwidth`).
+    #[serde(deserialize_with = "field::positive")]
     pub bandwidth: f64,
     /// End the episode when the goal is reached, as panda-gym v3 does (key
     /// `terminate_on_success`, `true` or `false`).
@@ -104,8 +103,10 @@ pub struct PandaReachConfig {
     /// `none` or `rgb_array` (key `render_mode`).
     pub render_mode: RenderMode,
     /// Rendered image size (keys `width`, `height`).
+    #[serde(deserialize_with = "field::image_size")]
     pub width: usize,
     /// Rendered image height.
+    #[serde(deserialize_with = "field::image_size")]
     pub height: usize,
 }
 
@@ -113,7 +114,7 @@ impl Default for PandaReachConfig {
     fn default() -> Self {
         PandaReachConfig {
             dof: None,
-            physics: ReachPhysics::Articulated,
+            physics: Physics::Articulated,
             timestep: None,
             substeps: 1,
             frame_skip: None,
@@ -126,60 +127,6 @@ impl Default for PandaReachConfig {
             width: 320,
             height: 240,
         }
-    }
-}
-
-/// Keys [`PandaReachConfig::set`] accepts.
-pub const PANDA_REACH_CONFIG_KEYS: &[&str] = &[
-    "dof",
-    "physics",
-    "timestep",
-    "substeps",
-    "frame_skip",
-    "position_gain",
-    "bandwidth",
-    "terminate_on_success",
-    "render_mode",
-    "width",
-    "height",
-];
-
-impl PandaReachConfig {
-    /// Set one field from text, e.g. `set("PandaReach-v0", "timestep", "0.004")`.
-    pub fn set(&mut self, env: &str, key: &str, value: &str) -> Result<(), EnvError> {
-        let v = ConfigValue { env, key, value };
-        match key {
-            "dof" => {
-                self.dof = match value {
-                    "all" => None,
-                    _ => Some(value.split(',').map(|s| s.trim().to_owned()).collect()),
-                }
-            }
-            "physics" => {
-                self.physics = match value {
-                    "articulated" => ReachPhysics::Articulated,
-                    "rapier" => ReachPhysics::Rapier,
-                    _ => return Err(v.bad("expected articulated or rapier")),
-                }
-            }
-            "timestep" => self.timestep = Some(v.positive_number()?),
-            "substeps" => self.substeps = v.positive_count()?,
-            "frame_skip" => self.frame_skip = Some(v.positive_count()?),
-            "position_gain" => self.position_gain = v.positive_number()?,
-            "bandwidth" => self.bandwidth = v.positive_number()?,
-            "terminate_on_success" => self.terminate_on_success = v.boolean()?,
-            "render_mode" => self.render_mode = v.render_mode()?,
-            "width" => self.width = v.image_size()?,
-            "height" => self.height = v.image_size()?,
-            _ => {
-                return Err(EnvError::UnknownConfigKey {
-                    env: env.to_owned(),
-                    key: key.to_owned(),
-                    known: PANDA_REACH_CONFIG_KEYS.join(", "),
-                });
-            }
-        }
-        Ok(())
     }
 }
 
@@ -272,8 +219,8 @@ impl PandaReach {
     /// The task with the given physics and controller settings.
     pub fn with_config(config: PandaReachConfig) -> Result<PandaReach, EnvError> {
         let mut model = match config.physics {
-            ReachPhysics::Articulated => bundled::panda_gym(),
-            ReachPhysics::Rapier => bundled::panda(),
+            Physics::Articulated => bundled::panda_gym(),
+            Physics::Rapier => bundled::panda(),
         };
         let mask = match &config.dof {
             None => DofMask::from_names(&model, &bundled::PANDA_ARM)?,
@@ -293,21 +240,21 @@ impl PandaReach {
         rest[8] = 0.0;
         model.set_rest_pose(&rest)?;
         let (timestep, frame_skip) = match config.physics {
-            ReachPhysics::Articulated => (
+            Physics::Articulated => (
                 config.timestep.unwrap_or(0.002),
                 config.frame_skip.unwrap_or(20),
             ),
-            ReachPhysics::Rapier => (
+            Physics::Rapier => (
                 config.timestep.unwrap_or(0.02),
                 config.frame_skip.unwrap_or(2),
             ),
         };
         let arm = match config.physics {
-            ReachPhysics::Articulated => Arm::Articulated {
+            Physics::Articulated => Arm::Articulated {
                 arm: Box::new(panda_gym_arm(&model, timestep)?),
                 motors: VelocityMotors::bullet(REACH_MOTOR_FORCES.to_vec()),
             },
-            ReachPhysics::Rapier => {
+            Physics::Rapier => {
                 let world = WorldBuilder::new()
                     .timestep(timestep)
                     .substeps(config.substeps)

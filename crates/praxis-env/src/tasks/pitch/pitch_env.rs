@@ -5,14 +5,16 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::{K1, PitchWorld, PitchWorldConfig, TargetSquare, fitness};
-use crate::config_value::ConfigValue;
+use crate::config_value::field;
 use crate::env::check_action;
 use crate::seeding::derive_seed;
 use crate::{BoxSpace, Env, EnvError, Info, Metadata, RenderMode, ResetOptions, Step};
 
 /// The settings of [`PitchEnv`]: the world's (square, ball, noise) and where targets come
-/// from.
-#[derive(Debug, Clone, PartialEq)]
+/// from. Read from its keys (`boards`, `noise_angle_deg`, `noise_velocity`) by
+/// [`crate::read_config`].
+#[derive(Debug, Clone, PartialEq, serde::Deserialize)]
+#[serde(from = "PitchEnvKeys")]
 pub struct PitchEnvConfig {
     /// The world. The defaults are the pitching experiment's: actuator noise of 0.1° on
     /// each angle and 0.2 % of the velocity (keys `noise_angle_deg`, `noise_velocity`).
@@ -26,7 +28,7 @@ impl Default for PitchEnvConfig {
     fn default() -> Self {
         PitchEnvConfig {
             world: PitchWorldConfig {
-                noise_angle: 0.1f64.to_radians(),
+                noise_angle: NOISE_ANGLE_DEG.to_radians(),
                 noise_velocity: 0.002,
                 ..PitchWorldConfig::default()
             },
@@ -35,41 +37,56 @@ impl Default for PitchEnvConfig {
     }
 }
 
-/// Keys [`PitchEnvConfig::set`] accepts.
-pub const PITCH_ENV_CONFIG_KEYS: &[&str] = &["boards", "noise_angle_deg", "noise_velocity"];
+/// The default actuator noise on each angle (°), the pitching experiment's.
+const NOISE_ANGLE_DEG: f64 = 0.1;
 
-impl PitchEnvConfig {
-    /// Set one field from text.
-    pub fn set(&mut self, env: &str, key: &str, value: &str) -> Result<(), EnvError> {
-        let v = ConfigValue { env, key, value };
-        let non_negative = || {
-            value
-                .parse::<f64>()
-                .ok()
-                .filter(|x| x.is_finite() && *x >= 0.0)
-                .ok_or_else(|| v.bad("expected a number ≥ 0"))
-        };
-        match key {
-            "boards" => {
-                let boards: Vec<u8> = value
-                    .split(',')
-                    .map(|s| s.trim().parse::<u8>().ok().filter(|b| (1..=9).contains(b)))
-                    .collect::<Option<_>>()
-                    .ok_or_else(|| v.bad("expected board numbers 1-9, comma separated"))?;
-                self.boards = boards;
-            }
-            "noise_angle_deg" => self.world.noise_angle = non_negative()?.to_radians(),
-            "noise_velocity" => self.world.noise_velocity = non_negative()?,
-            _ => {
-                return Err(EnvError::UnknownConfigKey {
-                    env: env.to_owned(),
-                    key: key.to_owned(),
-                    known: PITCH_ENV_CONFIG_KEYS.join(", "),
-                });
-            }
+/// The keys of [`PitchEnvConfig`] as given.
+#[derive(serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
+struct PitchEnvKeys {
+    #[serde(deserialize_with = "boards")]
+    boards: Vec<u8>,
+    #[serde(deserialize_with = "field::non_negative")]
+    noise_angle_deg: f64,
+    #[serde(deserialize_with = "field::non_negative")]
+    noise_velocity: f64,
+}
+
+impl Default for PitchEnvKeys {
+    fn default() -> Self {
+        let c = PitchEnvConfig::default();
+        PitchEnvKeys {
+            boards: c.boards,
+            noise_angle_deg: NOISE_ANGLE_DEG,
+            noise_velocity: c.world.noise_velocity,
         }
-        Ok(())
     }
+}
+
+impl From<PitchEnvKeys> for PitchEnvConfig {
+    fn from(k: PitchEnvKeys) -> Self {
+        let d = PitchEnvConfig::default();
+        PitchEnvConfig {
+            world: PitchWorldConfig {
+                noise_angle: k.noise_angle_deg.to_radians(),
+                noise_velocity: k.noise_velocity,
+                ..d.world
+            },
+            boards: k.boards,
+        }
+    }
+}
+
+/// Board numbers 1–9.
+fn boards<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<u8>, D::Error> {
+    let v = <Vec<u8> as serde::Deserialize>::deserialize(d)
+        .map_err(|_| serde::de::Error::custom("expected board numbers 1-9, comma separated"))?;
+    if v.is_empty() || v.iter().any(|b| !(1..=9).contains(b)) {
+        return Err(serde::de::Error::custom(
+            "expected board numbers 1-9, comma separated",
+        ));
+    }
+    Ok(v)
 }
 
 /// The pitching task of seed 000 as an env: each episode is one pitch.
