@@ -514,7 +514,7 @@ mod pitch {
     }
 
     #[test]
-    fn issue_3_fitness_ranks_an_accurate_small_turn_above_a_miss() {
+    fn fitness_ranks_an_accurate_small_turn_above_a_miss() {
         let deg = |d: f64| d.to_radians();
         // An accurate pitch at a side column (8° turn) beats a straight pitch a board off.
         assert!(fitness(0.01, deg(8.0)) > fitness(0.33, 0.0));
@@ -694,10 +694,10 @@ fn panda_reach_renders_the_arm_and_the_goal() {
     assert!(goal > 10 && white > 50, "goal {goal}, white {white}");
 }
 
-/// PandaReach-v0 (issue 6's `reach` preset): actions move the end effector by about 5 cm
+/// PandaReach-v0 (the `reach` preset): actions move the end effector by about 5 cm
 /// each, a zero action holds it, episodes are 50 steps, reward −d and `is_success` agree.
 #[test]
-fn issue_6_panda_reach_moves_the_end_effector_as_panda_gym() {
+fn panda_reach_moves_the_end_effector_as_panda_gym() {
     let keep_going = [("terminate_on_success".to_owned(), "false".to_owned())];
     let mut env = make("PandaReach-v0", &keep_going).unwrap();
     assert_eq!(
@@ -1009,7 +1009,7 @@ fn rendered_targets_are_visible() {
     }
 }
 
-/// Issue 18: `physics=articulated` runs PandaTargetEnv on praxis's joint-space backend with
+/// `physics=articulated` runs PandaTargetEnv on praxis's joint-space backend with
 /// the same controller: the same actions move the arm as on rapier (joint angles within
 /// 20 mrad after 1 s of position targets; first-order integrators at 1/240 s), the
 /// disabled joints stay welded, and the energy bookkeeping agrees within 10 %.

@@ -236,7 +236,7 @@ fn bad_configs_are_errors() {
 }
 
 #[test]
-fn issue_3_three_particle_pso_with_the_eq_8_schedule_converges() {
+fn a_three_particle_pso_with_the_eq_8_schedule_converges() {
     // The pitching paper's swarm: 3 particles, C1 = C2 = 2, ω decaying ×0.95 per iteration.
     let paper = |seed| {
         Pso::new(

@@ -242,13 +242,13 @@ fn bad_targets_are_errors_not_panics() {
     assert!(WorldBuilder::new().substeps(0).build().is_err());
 }
 
-/// Regression (issue 6): in panda-gym's neutral pose the Panda's joints 1 and 3 are nearly
+/// Regression: in panda-gym's neutral pose the Panda's joints 1 and 3 are nearly
 /// parallel. The old per-joint velocity loops (scaled by the diagonal of M at rest) drove
 /// their light null-space mode unstable: both sat at ±87 N·m against each other and the
 /// arm drifted. With the computed-torque controller the pose holds with small torques,
 /// at the default 1/240 s step and at a coarse 1/60 s step alike.
 #[test]
-fn issue_6_holds_neutral_pose_with_parallel_joints() {
+fn holds_the_neutral_pose_with_nearly_parallel_joints() {
     let mut panda = bundled::panda();
     let neutral = [0.0, 0.41, 0.0, -1.85, 0.0, 2.26, 0.79, 0.0, 0.0];
     panda.set_rest_pose(&neutral).unwrap();

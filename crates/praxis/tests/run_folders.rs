@@ -1,33 +1,15 @@
 //! Run folders as a user meets them: `--overwrite` removes only what its run wrote, bad
-//! arguments write nothing, `--resume` works whenever it is offered (a kill before the
-//! first checkpoint included) and refuses a changed setting, and Ctrl-C leaves no
-//! temporary file behind.
+//! arguments write nothing, every long job survives Ctrl-C, SIGTERM and SIGKILL at any
+//! point (before its first checkpoint included) and resumes to the uninterrupted result,
+//! a resume refuses a changed setting, and Ctrl-C leaves no temporary file behind.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+mod common;
+
+use std::path::Path;
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-fn praxis(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_praxis"))
-        .args(args)
-        .output()
-        .expect("the praxis binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn scratch_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("praxis-runs-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use common::*;
 
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()
@@ -340,4 +322,526 @@ fn ctrl_c_on_dataset_generate_never_leaves_a_partial_file() {
         );
         assert!(!out.exists(), "run {k}: no file under the final name");
     }
+}
+
+/// a run folder that holds a run is refused (no mixed folders), `--overwrite`
+/// replaces the run's files (and refuses a folder holding others), `status.txt` tells a finished run from an interrupted one, and output
+/// files are never overwritten unasked or while they are read.
+#[test]
+fn no_silent_overwrites() {
+    let dir = scratch_dir("overwrite");
+    let data = dir.join("d.h5");
+    let d = data.to_str().unwrap();
+    let generate = |extra: &[&str]| {
+        let mut args = vec![
+            "dataset",
+            "generate",
+            "--dof",
+            "SHOULDER",
+            "--samples",
+            "300",
+            "--out",
+            d,
+        ];
+        args.extend_from_slice(extra);
+        praxis(&args)
+    };
+    assert!(generate(&[]).status.success());
+    let before = std::fs::read(&data).unwrap();
+    let o = generate(&["--seed", "9"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("exists") && stderr(&o).contains("--overwrite"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(
+        std::fs::read(&data).unwrap(),
+        before,
+        "the file is untouched"
+    );
+    let o = generate(&["--seed", "9", "--overwrite"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_ne!(std::fs::read(&data).unwrap(), before);
+    // An output that is its own input is refused even with --overwrite.
+    let o = praxis(&["dataset", "efficient", d, "--out", d, "--overwrite"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("is the input file"), "{}", stderr(&o));
+
+    let run = dir.join("run");
+    let r = run.to_str().unwrap();
+    let train = |extra: &[&str]| {
+        let mut args = vec![
+            "ik", "train", "--data", d, "--out", r, "--epochs", "2", "--hidden", "8",
+        ];
+        args.extend_from_slice(extra);
+        praxis(&args)
+    };
+    let o = train(&[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(run.join("status.txt")).unwrap(),
+        "complete\n"
+    );
+    std::fs::write(run.join("stale.txt"), "from the first run").unwrap();
+    let config = std::fs::read_to_string(run.join("config.txt")).unwrap();
+    let o = train(&["--seed", "5"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("already holds a run"), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(run.join("config.txt")).unwrap(),
+        config
+    );
+    // A file the run did not write: --overwrite refuses, naming it, and deletes nothing.
+    let o = train(&["--seed", "5", "--overwrite"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("stale.txt"), "{}", stderr(&o));
+    assert!(run.join("stale.txt").is_file() && run.join("model").is_dir());
+    std::fs::remove_file(run.join("stale.txt")).unwrap();
+    let o = train(&["--seed", "5", "--overwrite"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        std::fs::read_to_string(run.join("config.txt"))
+            .unwrap()
+            .contains("seed = 5")
+    );
+
+    // rl train: the same refusal; --resume with --overwrite contradicts itself.
+    let ppo = dir.join("ppo");
+    let p = ppo.to_str().unwrap();
+    let rl = |extra: &[&str]| {
+        let mut args = vec![
+            "rl",
+            "train",
+            "--preset",
+            "point",
+            "--total-timesteps",
+            "512",
+            "--out",
+            p,
+        ];
+        args.extend_from_slice(extra);
+        praxis(&args)
+    };
+    assert!(rl(&[]).status.success());
+    assert_eq!(rl(&[]).status.code(), Some(2));
+    let o = rl(&["--resume", "--overwrite"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("--overwrite would delete it"),
+        "{}",
+        stderr(&o)
+    );
+
+    // A run that did not finish is not reported as if it had.
+    let pitch = dir.join("pitch");
+    std::fs::create_dir_all(&pitch).unwrap();
+    std::fs::write(pitch.join("summary.md"), "# partial\n").unwrap();
+    std::fs::write(pitch.join("status.txt"), "running\n").unwrap();
+    let o = praxis(&["pitch", "report", pitch.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stdout(&o));
+    assert!(stderr(&o).contains("did not finish"), "{}", stderr(&o));
+}
+
+/// Ctrl-C (SIGINT) or SIGTERM on `dataset generate` stops it cleanly: exit 130,
+/// no `.partial` file and no file under the final name.
+#[cfg(unix)]
+#[test]
+fn interrupted_dataset_generation_leaves_nothing_behind() {
+    let dir = scratch_dir("interrupt");
+    for signal in ["-INT", "-TERM"] {
+        let out = dir.join(format!("big{signal}.h5"));
+        let child = Command::new(env!("CARGO_BIN_EXE_praxis"))
+            .args([
+                "dataset",
+                "generate",
+                "--dof",
+                "SHOULDER,ELBOW",
+                "--samples",
+                "200000000",
+            ])
+            .arg("--out")
+            .arg(&out)
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        // Wait until it has started writing.
+        let partial = dir.join(format!("big{signal}.h5.partial"));
+        let started = std::time::Instant::now();
+        while !partial.exists() && started.elapsed().as_secs() < 60 {
+            std::thread::sleep(std::time::Duration::from_millis(50));
+        }
+        assert!(partial.exists(), "the generator started");
+        std::thread::sleep(std::time::Duration::from_millis(300));
+        let killed = Command::new("kill")
+            .args([signal, &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(killed.success());
+        let o = child.wait_with_output().unwrap();
+        assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+        assert!(stderr(&o).contains("interrupted"), "{}", stderr(&o));
+        assert!(!partial.exists(), "no partial file left");
+        assert!(!out.exists(), "no file under the final name");
+    }
+}
+
+/// Ctrl-C or SIGTERM on a training command that stops at once marks its run
+/// folder `interrupted`, says how to resume where it can (`rl train`), exits 130, and the
+/// half-done run is not taken for finished.
+#[test]
+fn an_interrupted_run_is_marked_interrupted() {
+    let dir = scratch_dir("interrupted-run");
+    let runs: [(&str, Vec<String>, Option<&str>); 2] = [
+        ("pitch", ["pitch", "train"].map(String::from).to_vec(), None),
+        (
+            "rl",
+            [
+                "rl",
+                "train",
+                "--preset",
+                "point",
+                "--total-timesteps",
+                "100000000",
+            ]
+            .map(String::from)
+            .to_vec(),
+            Some("praxis rl train --resume --out"),
+        ),
+    ];
+    for (signal, (name, args, resume)) in ["-INT", "-TERM"].iter().zip(runs) {
+        let out = dir.join(name);
+        let child = Command::new(env!("CARGO_BIN_EXE_praxis"))
+            .args(&args)
+            .arg("--out")
+            .arg(&out)
+            .stderr(std::process::Stdio::piped())
+            .stdout(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        let status = out.join("status.txt");
+        let started = std::time::Instant::now();
+        while !status.exists() && started.elapsed().as_secs() < 60 {
+            std::thread::sleep(std::time::Duration::from_millis(50));
+        }
+        assert!(status.exists(), "{name}: the run started");
+        std::thread::sleep(std::time::Duration::from_millis(500));
+        let killed = Command::new("kill")
+            .args([*signal, &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(killed.success());
+        let o = child.wait_with_output().unwrap();
+        assert_eq!(o.status.code(), Some(130), "{name}: {}", stderr(&o));
+        assert_eq!(
+            std::fs::read_to_string(&status).unwrap().trim(),
+            "interrupted",
+            "{name}"
+        );
+        assert!(stderr(&o).contains("marked interrupted"), "{}", stderr(&o));
+        if let Some(r) = resume {
+            assert!(stderr(&o).contains(r), "{}", stderr(&o));
+        }
+    }
+    // A half-done pitching run is refused by the report.
+    let pitch = dir.join("pitch");
+    std::fs::create_dir_all(&pitch).unwrap();
+    std::fs::write(pitch.join("config.txt"), "seed = 0\n").unwrap();
+    std::fs::write(pitch.join("status.txt"), "interrupted\n").unwrap();
+    let o = praxis(&["pitch", "report", pitch.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("interrupted"), "{}", stderr(&o));
+}
+
+/// Run `args --out DIR` twice: once whole, once stopped by SIGINT after `wait_for` (a
+/// path under the run folder) appears. The stopped run exits 130 naming its resume
+/// command and is marked `interrupted`; `resume --out DIR FLAG` is refused naming the
+/// flag; `resume --out DIR` completes it, and every file of `same` is byte-equal to the
+/// uninterrupted run's.
+fn resumes_after_ctrl_c(
+    name: &str,
+    args: &[&str],
+    wait_for: &str,
+    resume: &[&str],
+    refused_flag: &[&str],
+    same: &[&str],
+) {
+    resumes_after_signal("-INT", name, args, wait_for, resume, refused_flag, same);
+}
+
+/// [`resumes_after_ctrl_c`] with another signal: after SIGKILL the folder still says
+/// `running` (nothing could mark it) and the resume starts from the last checkpoint.
+fn resumes_after_signal(
+    signal: &str,
+    name: &str,
+    args: &[&str],
+    wait_for: &str,
+    resume: &[&str],
+    refused_flag: &[&str],
+    same: &[&str],
+) {
+    let dir = scratch_dir(name);
+    let train = |out: &std::path::Path| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_praxis"));
+        c.args(args)
+            .arg("--out")
+            .arg(out)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped());
+        c
+    };
+    let whole = dir.join("whole");
+    let o = train(&whole).output().unwrap();
+    assert!(o.status.success(), "{name}: {}", stderr(&o));
+    let out = dir.join("stopped");
+    let child = train(&out).spawn().unwrap();
+    let marker = out.join(wait_for);
+    let started = std::time::Instant::now();
+    while !marker.exists() && started.elapsed().as_secs() < 120 {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    assert!(marker.exists(), "{name}: {wait_for} was written");
+    Command::new("kill")
+        .args([signal, &child.id().to_string()])
+        .status()
+        .unwrap();
+    let o = child.wait_with_output().unwrap();
+    let status = || std::fs::read_to_string(out.join("status.txt")).unwrap();
+    if signal == "-KILL" {
+        assert_eq!(o.status.code(), None, "{name}: killed");
+        assert_eq!(status().trim(), "running", "{name}");
+    } else {
+        assert_eq!(o.status.code(), Some(130), "{name}: {}", stderr(&o));
+        let command = format!("{} --out", resume.join(" "));
+        assert!(
+            stderr(&o).contains(&format!("praxis {command}")),
+            "{name}: {}",
+            stderr(&o)
+        );
+        assert_eq!(status().trim(), "interrupted", "{name}");
+    }
+    let out_s = out.to_str().unwrap();
+    let with = |extra: &[&str]| {
+        let mut a: Vec<&str> = resume.to_vec();
+        a.extend(["--out", out_s]);
+        a.extend(extra);
+        praxis(&a)
+    };
+    let o = with(refused_flag);
+    assert_eq!(o.status.code(), Some(2), "{name}");
+    assert!(
+        stderr(&o).contains(refused_flag[0]),
+        "{name}: {}",
+        stderr(&o)
+    );
+    let o = with(&[]);
+    assert!(o.status.success(), "{name}: {}", stderr(&o));
+    assert_eq!(status().trim(), "complete", "{name}");
+    for f in same {
+        assert_eq!(
+            std::fs::read(whole.join(f)).unwrap(),
+            std::fs::read(out.join(f)).unwrap(),
+            "{name}: the resumed run's {f} differs from the uninterrupted one"
+        );
+    }
+}
+
+/// Ctrl-C on `ik train` stops at the end of the epoch with a checkpoint (exit
+/// 130, status `interrupted`, the resume command printed); `--resume` refuses new
+/// hyperparameters and ends with exactly the uninterrupted run's network.
+#[test]
+fn ik_train_resumes_after_ctrl_c_to_the_uninterrupted_result() {
+    ik_train_resumes_after("-INT");
+}
+
+/// after SIGKILL, `ik train --resume` continues from the last periodic
+/// checkpoint to the same network.
+#[test]
+fn ik_train_resumes_after_sigkill_to_the_uninterrupted_result() {
+    ik_train_resumes_after("-KILL");
+}
+
+fn ik_train_resumes_after(signal: &str) {
+    let dir = scratch_dir(&format!("ik-resume-data{signal}"));
+    let data = dir.join("d.h5");
+    let o = praxis(&[
+        "dataset",
+        "generate",
+        "--samples",
+        "3000",
+        "--out",
+        data.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let data = data.to_str().unwrap();
+    resumes_after_signal(
+        signal,
+        &format!("ik-resume{signal}"),
+        &[
+            "ik", "train", "--epochs", "150", "--hidden", "32", "32", "--data", data,
+        ],
+        "checkpoint/manifest.txt",
+        &["ik", "train", "--resume"],
+        &["--epochs", "10"],
+        &["model/weights.safetensors"],
+    );
+}
+
+/// `pitch train` checkpoints after every stage; Ctrl-C ends it at once (exit
+/// 130, the resume command printed) and `--resume` runs the remaining stages to the
+/// uninterrupted run's results.
+#[test]
+fn pitch_train_resumes_after_ctrl_c_to_the_uninterrupted_result() {
+    pitch_resumes_after("-INT");
+}
+
+/// after SIGKILL, `pitch train --resume` keeps the finished stages and ends with
+/// the same results.
+#[test]
+fn pitch_train_resumes_after_sigkill_to_the_uninterrupted_result() {
+    pitch_resumes_after("-KILL");
+}
+
+fn pitch_resumes_after(signal: &str) {
+    resumes_after_signal(
+        signal,
+        &format!("pitch-resume{signal}"),
+        &[
+            "pitch",
+            "train",
+            "--seed",
+            "2",
+            "--noise-angle-deg",
+            "0.02",
+            "--noise-velocity",
+            "0.0005",
+            "--finetune-epochs",
+            "20000",
+            "--accept-distance",
+            "0.05",
+            "--pso-iterations",
+            "10",
+            "--random-points",
+            "10",
+            "--curve-runs",
+            "1",
+            "--curve-epochs",
+            "30",
+            "--baselines",
+            "false",
+        ],
+        "checkpoint/manifest.txt",
+        &["pitch", "train", "--resume"],
+        &["--seed", "3"],
+        &[
+            "final_test.csv",
+            "random_test.csv",
+            "learning_curves.csv",
+            "metrics.csv",
+        ],
+    );
+}
+
+/// `ik morphology` checkpoints after every cell and its trainings checkpoint
+/// their epochs; Ctrl-C stops the current training at its next epoch (exit 130, the
+/// resume command printed) and `--resume` ends with the uninterrupted run's networks.
+#[test]
+fn ik_morphology_resumes_after_ctrl_c_to_the_uninterrupted_result() {
+    morphology_resumes_after("-INT");
+}
+
+/// after SIGKILL in the middle of a cell, `ik morphology --resume` continues it
+/// (from its training's checkpoint, or from its start) to the same networks.
+#[test]
+fn ik_morphology_resumes_after_sigkill_to_the_uninterrupted_result() {
+    morphology_resumes_after("-KILL");
+}
+
+fn morphology_resumes_after(signal: &str) {
+    resumes_after_signal(
+        signal,
+        &format!("morphology-resume{signal}"),
+        &[
+            "ik",
+            "morphology",
+            "--max-dof",
+            "2",
+            "--samples",
+            "20000",
+            "--energy-samples",
+            "200",
+            "--epochs",
+            "30",
+            "--eval-targets",
+            "50",
+        ],
+        "checkpoint/manifest.txt",
+        &["ik", "morphology", "--resume"],
+        &["--seed", "3"],
+        &[
+            "dof2_plain/model/weights.safetensors",
+            "dof2_task-space/model/weights.safetensors",
+            "datasets/dof2_efficient.h5",
+        ],
+    );
+}
+
+/// the same for `blackbox train`: a checkpoint every 200 episodes and on Ctrl-C;
+/// `--resume` ends with the uninterrupted run's network and learning curve.
+#[test]
+fn blackbox_train_resumes_after_ctrl_c_to_the_uninterrupted_result() {
+    blackbox_resumes_after("-INT");
+}
+
+/// after SIGKILL `blackbox train --resume` continues from the last periodic
+/// checkpoint to the same result.
+#[test]
+fn blackbox_train_resumes_after_sigkill_to_the_uninterrupted_result() {
+    blackbox_resumes_after("-KILL");
+}
+
+fn blackbox_resumes_after(signal: &str) {
+    resumes_after_signal(
+        signal,
+        &format!("blackbox-resume{signal}"),
+        &[
+            "blackbox",
+            "train",
+            "--dof",
+            "SHOULDER",
+            "--hidden",
+            "16",
+            "--episodes",
+            "600",
+            "--es-pairs",
+            "8",
+            "--targets-per-episode",
+            "10",
+            "--eval-targets",
+            "50",
+        ],
+        "checkpoint/manifest.txt",
+        &["blackbox", "train", "--resume"],
+        &["--seed", "3"],
+        &["model/weights.safetensors"],
+    );
+}
+
+/// Issues 16 and 17: Ctrl-C on `praxis benchmark` ends it at once with the finished cells
+/// kept (exit 130, the resume command printed); `--resume` runs the missing cells to the
+/// uninterrupted run's models.
+#[test]
+fn benchmark_resumes_after_ctrl_c_to_the_uninterrupted_result() {
+    resumes_after_ctrl_c(
+        "benchmark-resume",
+        &TINY_BENCHMARK,
+        "results.csv",
+        &["benchmark", "--resume"],
+        &["--seed", "2"],
+        &[
+            "cells/dof1-supervised-task/run/model/weights.safetensors",
+            "cells/dof1-cognition/run/model/weights.safetensors",
+            "cells/dof1-ppo/run/policy/actor/weights.safetensors",
+        ],
+    );
 }

@@ -153,7 +153,7 @@ fn bad_inputs_are_errors() {
     assert!(IkController::load(&panda, &temp("nowhere")).is_err());
 }
 
-/// Issue 17: a black-box run stopped by its flag writes a checkpoint (optimiser, target
+/// a black-box run stopped by its flag writes a checkpoint (optimiser, target
 /// stream, histories) and says so; resumed, it ends with exactly the uninterrupted run's
 /// network and per-generation losses, for each optimiser. A checkpoint of another
 /// optimiser's run is refused.

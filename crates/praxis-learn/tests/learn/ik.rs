@@ -49,7 +49,7 @@ fn quick(loss: LossKind, epochs: usize) -> SupervisedConfig {
 /// box's reachable targets within centimetres; the run folder holds every artefact and the
 /// saved controller reproduces the trained one.
 #[test]
-fn issue_4_two_dof_network_learns_ik_and_round_trips() {
+fn a_two_dof_network_learns_ik_and_round_trips() {
     let dir = scratch("two-dof");
     let (data, path) = dataset(&dir, &["SHOULDER", "ELBOW"], 8000, 1);
     let model = bundled::panda();
@@ -302,7 +302,7 @@ fn morphology_benchmark_writes_its_table_and_figures() {
     ));
 }
 
-/// Issue 17: the morphology benchmark checkpoints after every cell; stopped inside a
+/// the morphology benchmark checkpoints after every cell; stopped inside a
 /// training (which checkpoints its own epochs) and resumed, it keeps its finished cells
 /// and datasets, continues that training, and ends with the uninterrupted run's figures.
 #[test]
@@ -495,7 +495,7 @@ fn a_urdf_robot_model_folder_names_its_file_and_hash() {
     assert!(e.contains("has changed since the model was trained"), "{e}");
 }
 
-/// Issue 17: a supervised run stopped by its flag writes a checkpoint and says so
+/// a supervised run stopped by its flag writes a checkpoint and says so
 /// (`Interrupted`, status `interrupted`); resumed, it ends with exactly the uninterrupted
 /// run's network and per-epoch losses. Both losses with a warm-up switch and plateau decay
 /// in between, and a checkpoint that does not match its manifest is refused.
@@ -584,7 +584,7 @@ fn an_interrupted_supervised_run_resumes_to_the_uninterrupted_result() {
     );
 }
 
-/// Issue 16: cognition learning on the arm with a tiny budget: System 1 alone ends up
+/// cognition learning on the arm with a tiny budget: System 1 alone ends up
 /// reaching every training target (the loop's goal), beats the untrained network on
 /// held-out targets by far, every reach is counted, and the run folder has every file.
 #[test]

@@ -25,7 +25,7 @@ fn temp(name: &str) -> std::path::PathBuf {
 }
 
 #[test]
-fn issue_3_cognition_loop_reaches_nine_of_nine_with_a_tiny_budget() {
+fn the_cognition_loop_reaches_nine_of_nine_with_a_tiny_budget() {
     let cfg = tiny(0);
     let mut world = PitchWorld::new(cfg.world()).unwrap();
     let t = train(&cfg, &mut world, &mut |_| {}).unwrap();
@@ -216,7 +216,7 @@ fn readme_headline_pitching_result() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// Issue 17: the experiment checkpoints after every stage; stopped after training (with
+/// the experiment checkpoints after every stage; stopped after training (with
 /// actuator noise, so the tests depend on the world's noise state carried over) and
 /// resumed, it writes exactly the uninterrupted run's tests, curves and model.
 #[test]

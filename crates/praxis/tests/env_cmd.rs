@@ -1,0 +1,155 @@
+//! The `env` commands: list, run (random policy, GIF, traces, actions), bad configs.
+
+mod common;
+
+use common::*;
+
+#[test]
+fn env_list() {
+    let o = praxis(&["env", "list"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    insta::assert_snapshot!(stdout(&o));
+}
+
+#[test]
+fn env_run_random_policy_and_record_a_gif() {
+    let dir = std::env::temp_dir().join(format!("praxis-cli-env-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let gif = dir.join("episode.gif");
+    let o = praxis(&[
+        "env",
+        "run",
+        "PandaTargetEnv-v0",
+        "--policy",
+        "random",
+        "--episodes",
+        "2",
+        "--seed",
+        "4",
+        "--config",
+        "dof=SHOULDER,ELBOW",
+        "--config",
+        "max_episode_steps=6",
+        "--config",
+        "width=64",
+        "--config",
+        "height=48",
+        "--record",
+        gif.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(
+        out.contains("episode 0: return") && out.contains("episode 1: return"),
+        "{out}"
+    );
+    assert!(out.contains("recorded 12 frames"), "{out}");
+    assert_eq!(&std::fs::read(&gif).unwrap()[..6], b"GIF89a");
+    // Same seed, same returns.
+    let again = praxis(&[
+        "env",
+        "run",
+        "PandaTargetEnv-v0",
+        "--episodes",
+        "2",
+        "--seed",
+        "4",
+        "--config",
+        "dof=SHOULDER,ELBOW",
+        "--config",
+        "max_episode_steps=6",
+    ]);
+    let first: Vec<&str> = out.lines().filter(|l| l.starts_with("episode")).collect();
+    let second = stdout(&again);
+    let second: Vec<&str> = second
+        .lines()
+        .filter(|l| l.starts_with("episode"))
+        .collect();
+    assert_eq!(first, second);
+}
+
+#[test]
+fn env_run_rejects_bad_config() {
+    let o = praxis(&[
+        "env",
+        "run",
+        "PandaTargetEnv-v0",
+        "--config",
+        "control=sideways",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("control = 'sideways'"),
+        "{}",
+        stderr(&o)
+    );
+    let o = praxis(&["env", "run", "Nope-v0"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("unknown environment 'Nope-v0'"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+/// `env run --trace` writes every reset and step; its actions fed back with `--actions`
+/// give the same trace, row for row.
+#[test]
+fn env_run_trace_and_actions_round_trip() {
+    let dir = std::env::temp_dir().join(format!("praxis-cli-trace-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (first, second) = (dir.join("first.csv"), dir.join("second.csv"));
+    let o = praxis(&[
+        "env",
+        "run",
+        "PointReach-v0",
+        "--episodes",
+        "2",
+        "--seed",
+        "5",
+        "--trace",
+        first.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&first).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    for col in [
+        "kind",
+        "act_0",
+        "act_1",
+        "reward",
+        "terminated",
+        "truncated",
+        "obs_0",
+        "info.distance",
+    ] {
+        assert!(header.contains(&col), "{header:?}");
+    }
+    let actions: String = std::iter::once("a0,a1\n".to_owned())
+        .chain(
+            text.lines()
+                .skip(1)
+                .filter(|l| l.starts_with("step,"))
+                .map(|l| {
+                    let c: Vec<&str> = l.split(',').collect();
+                    format!("{},{}\n", c[2], c[3])
+                }),
+        )
+        .collect();
+    let actions_file = dir.join("actions.csv");
+    std::fs::write(&actions_file, actions).unwrap();
+    let o = praxis(&[
+        "env",
+        "run",
+        "PointReach-v0",
+        "--seed",
+        "5",
+        "--actions",
+        actions_file.to_str().unwrap(),
+        "--trace",
+        second.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("episode 1:"), "{}", stdout(&o));
+    assert_eq!(std::fs::read_to_string(&second).unwrap(), text);
+}
