@@ -1,6 +1,6 @@
 //! Helpers shared by the CLI's test binaries: run the binary, read its output, scratch
 //! folders and files, the tiny benchmark grid.
-#![allow(dead_code)]
+#![allow(dead_code)] // each test binary uses some of the helpers
 
 use std::path::PathBuf;
 use std::process::{Command, Output};
