@@ -12,7 +12,16 @@
 //! - [`dbn`]: the pitching paper's System 1 (RBMs by contrastive divergence, stacked,
 //!   fine-tuned) with its ANN baseline;
 //! - [`pitch`]: the pitching paper's cognition loop (System 1 + the PSO as System 2), its
-//!   tests, baselines (PPO on `Pitch-v0` among them) and run folder.
+//!   tests, baselines (PPO on `Pitch-v0` among them) and run folder;
+//! - [`cognition`]: the cognition loop over any task (System 1 proposes, System 2 corrects
+//!   a miss, System 1 is retrained on the accepted corrections), used by the pitching game
+//!   and by cognition learning on the arm (`ik::cognition`);
+//! - [`benchmark`]: the thesis's comparison — every learner per DoF set on the same
+//!   held-out targets, with its report and the thesis's findings checked.
+//!
+//! Shared by all of them: [`TrainControl`] (how a run takes its folder — new, overwrite,
+//! resume — and the stop flag), [`checkpoint_dir`] (the one checkpoint format: written
+//! whole, verified, resumed from the latest) and [`salts`] (the named seed offsets).
 //!
 //! Every learner's hyperparameters are one struct deriving serde and `clap::Args`: the
 //! library's config, the binary's flags and the run's `config.txt`; its metrics are serde

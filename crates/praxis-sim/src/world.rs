@@ -6,7 +6,7 @@ use crate::SimError;
 
 /// A rapier3d world with a fixed timestep split into substeps.
 ///
-/// z is up, as in URDF. Each call of [`World::step`] advances `timestep` seconds in
+/// z is up, as in URDF. Each call of [`Scene::step`](crate::Scene::step) advances `timestep` seconds in
 /// `substeps` equal rapier steps (robots apply their controllers once per substep).
 pub struct World {
     pub(crate) physics: PhysicsWorld,
@@ -58,12 +58,12 @@ impl WorldBuilder {
         self.gravity = g;
         self
     }
-    /// Seconds per [`World::step`].
+    /// Seconds per [`Scene::step`](crate::Scene::step).
     pub fn timestep(mut self, dt: f64) -> Self {
         self.timestep = dt;
         self
     }
-    /// Rapier steps per [`World::step`].
+    /// Rapier steps per [`Scene::step`](crate::Scene::step).
     pub fn substeps(mut self, n: usize) -> Self {
         self.substeps = n;
         self
@@ -114,12 +114,12 @@ impl WorldBuilder {
 }
 
 impl World {
-    /// Seconds per [`World::step`].
+    /// Seconds per [`Scene::step`](crate::Scene::step).
     pub fn timestep(&self) -> f64 {
         self.timestep
     }
 
-    /// Rapier steps per [`World::step`].
+    /// Rapier steps per [`Scene::step`](crate::Scene::step).
     pub fn substeps(&self) -> usize {
         self.substeps
     }
