@@ -2,10 +2,9 @@
 //!
 //! A learner's config struct derives `Serialize`/`Deserialize` with `#[serde(default,
 //! deny_unknown_fields)]`; [`to_text`] writes it and [`from_text`] reads it back, missing
-//! keys keeping their defaults and unknown keys refused. Files written by praxis before
-//! the configs were TOML (`key = value` lines with bare strings and comma-separated
-//! lists, e.g. `hidden = 256,128`) are read too: each bare value is typed by the field's
-//! type in the default config.
+//! keys keeping their defaults and unknown keys refused. The command line's `--set
+//! KEY=VALUE` settings are laid over a config by [`overlay_pairs`], each value read as a
+//! TOML value (`0.5`, `true`, `[4, 4]`), a comma-separated list (`4,4`) or else a string.
 
 use serde::Serialize;
 use serde::de::DeserializeOwned;
@@ -89,8 +88,8 @@ where
     from_text(&text, &path.display().to_string())
 }
 
-/// Read a config written by [`to_text`] (or an older `key = value` file) over the defaults;
-/// `source` names the text in errors (a path, or `--set`).
+/// Read a config written by [`to_text`] (TOML) over the defaults; `source` names the text
+/// in errors (a path).
 pub fn from_text<T>(text: &str, source: &str) -> Result<T, ReportError>
 where
     T: Serialize + DeserializeOwned + Default,
@@ -98,8 +97,8 @@ where
     overlay(&T::default(), text, source)
 }
 
-/// `base` with the keys of `text` (TOML, or `key = value` lines typed by `base`'s values)
-/// replaced: what a config file or `--set key=value` does over the defaults.
+/// `base` with the keys of `text` (TOML) replaced: what a config file does over the
+/// defaults.
 pub fn overlay<T>(base: &T, text: &str, source: &str) -> Result<T, ReportError>
 where
     T: Serialize + DeserializeOwned,
@@ -110,15 +109,9 @@ where
         why: why.trim().to_owned(),
     };
     let mut table = toml::Table::try_from(base).map_err(|e| bad(None, e.to_string()))?;
-    let given = match text.parse::<toml::Table>() {
-        Ok(t) => t,
-        // Not TOML: the older bare `key = value` form.
-        Err(toml_error) => legacy_table(&table, text).map_err(|e| match e {
-            // Neither form: report the TOML error, which names line and column.
-            LegacyError::NotKeyValue => bad(None, toml_error.to_string()),
-            LegacyError::Value { line, why } => bad(Some(line), why),
-        })?,
-    };
+    let given = text
+        .parse::<toml::Table>()
+        .map_err(|e| bad(None, e.to_string()))?;
     for (k, v) in given {
         // A nested table (a section) replaces the keys it names, not the whole section.
         match (table.get_mut(&k), v) {
@@ -157,93 +150,40 @@ fn line_of_key(text: &str, why: &str) -> Option<usize> {
     })
 }
 
-enum LegacyError {
-    NotKeyValue,
-    Value { line: usize, why: String },
-}
-
-/// Convert `key = value` lines into a TOML table, typing each value by the default
-/// config's value for that key: numbers, booleans, strings, comma-separated lists (the
-/// element type from the default's list), whitespace-separated `k=v` pairs for tables.
-/// A key the default leaves out (an optional value that is unset) takes `none`/`default`
-/// as unset, a number as a number, anything else as a string.
-fn legacy_table(defaults: &toml::Table, text: &str) -> Result<toml::Table, LegacyError> {
-    let mut table = toml::Table::new();
-    for (i, raw) in text.lines().enumerate() {
-        let line = raw.split('#').next().unwrap_or("").trim();
-        if line.is_empty() {
-            continue;
-        }
-        let (key, value) = line.split_once('=').ok_or(LegacyError::NotKeyValue)?;
-        let (key, value) = (key.trim(), value.trim());
-        let bad = |why: String| LegacyError::Value {
-            line: i + 1,
-            why: format!("{key}: {why}"),
+/// `base` with the `KEY=VALUE` settings of `pairs` laid over it (`--set`); each value is
+/// a TOML value if it reads as one (`0.5`, `true`, `"x"`, `[4, 4]`), else a comma-separated
+/// list of such values or strings (`4,4`, `SHOULDER,ELBOW`), else a string. `source` names them in errors.
+pub fn overlay_pairs<T>(base: &T, pairs: &[String], source: &str) -> Result<T, ReportError>
+where
+    T: Serialize + DeserializeOwned,
+{
+    let mut text = String::new();
+    for pair in pairs {
+        let (k, v) = pair.split_once('=').ok_or_else(|| ReportError::BadConfig {
+            file: source.to_owned(),
+            line: None,
+            why: format!("{pair}: expected KEY=VALUE"),
+        })?;
+        let (k, v) = (k.trim(), v.trim());
+        let reads = |candidate: &str| format!("x = {candidate}").parse::<toml::Table>().is_ok();
+        let scalar = |item: &str| {
+            if reads(item) {
+                item.to_owned()
+            } else {
+                toml::Value::String(item.to_owned()).to_string()
+            }
         };
-        let typed = match defaults.get(key) {
-            Some(like) => legacy_value(value, like).map_err(bad)?,
-            None if value == "none" || value == "default" => continue,
-            None => scalar_guess(value),
+        let value = if reads(v) {
+            v.to_owned()
+        } else if v.contains(',') {
+            let items: Vec<String> = v.split(',').map(|i| scalar(i.trim())).collect();
+            format!("[{}]", items.join(", "))
+        } else {
+            scalar(v)
         };
-        table.insert(key.to_owned(), typed);
+        text.push_str(&format!("{k} = {value}\n"));
     }
-    Ok(table)
-}
-
-fn legacy_value(value: &str, like: &toml::Value) -> Result<toml::Value, String> {
-    use toml::Value;
-    let num_err = |kind: &str| format!("'{value}' is not {kind}");
-    Ok(match like {
-        Value::String(_) => Value::String(value.to_owned()),
-        Value::Integer(_) => Value::Integer(
-            value
-                .parse::<i64>()
-                .map_err(|_| num_err("a whole number"))?,
-        ),
-        Value::Float(_) => Value::Float(value.parse::<f64>().map_err(|_| num_err("a number"))?),
-        Value::Boolean(_) => Value::Boolean(
-            value
-                .parse::<bool>()
-                .map_err(|_| num_err("true or false"))?,
-        ),
-        Value::Array(items) => {
-            let element = items
-                .first()
-                .cloned()
-                .unwrap_or(Value::String(String::new()));
-            Value::Array(
-                value
-                    .split(',')
-                    .map(str::trim)
-                    .filter(|s| !s.is_empty())
-                    .map(|s| legacy_value(s, &element))
-                    .collect::<Result<_, _>>()?,
-            )
-        }
-        Value::Table(_) => Value::Table(
-            value
-                .split_whitespace()
-                .map(|pair| {
-                    pair.split_once('=')
-                        .map(|(k, v)| (k.to_owned(), Value::String(v.to_owned())))
-                        .ok_or_else(|| format!("'{pair}' is not key=value"))
-                })
-                .collect::<Result<_, _>>()?,
-        ),
-        Value::Datetime(_) => Value::String(value.to_owned()),
-    })
-}
-
-fn scalar_guess(value: &str) -> toml::Value {
-    if let Ok(i) = value.parse::<i64>() {
-        toml::Value::Integer(i)
-    } else if let Ok(x) = value.parse::<f64>() {
-        toml::Value::Float(x)
-    } else if let Ok(b) = value.parse::<bool>() {
-        toml::Value::Boolean(b)
-    } else {
-        toml::Value::String(value.to_owned())
-    }
+    overlay(base, &text, source)
 }
 
 /// Serialise and deserialise `Vec<(String, String)>` (ordered `key=value` pairs, e.g. an

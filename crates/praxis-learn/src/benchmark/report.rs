@@ -271,14 +271,43 @@ fn mm(x: f64) -> String {
     }
 }
 
+/// One of the thesis's findings checked against a benchmark's numbers: where the thesis
+/// says it, what it says, the figures that test it, and whether it holds. Printed as
+/// `source: claim — evidence (holds | does not hold here).`
+#[derive(Debug, Clone, PartialEq)]
+pub struct Finding {
+    /// Where the thesis says it (`Thesis, Chapter 4`).
+    pub source: &'static str,
+    /// What it says.
+    pub claim: &'static str,
+    /// The figures of this benchmark that test it.
+    pub evidence: String,
+    /// Whether the figures bear it out.
+    pub holds: bool,
+}
+
+impl std::fmt::Display for Finding {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let verdict = if self.holds {
+            "holds"
+        } else {
+            "does not hold here"
+        };
+        write!(
+            f,
+            "{}: {} — {} ({verdict}).",
+            self.source, self.claim, self.evidence
+        )
+    }
+}
+
 /// The thesis's findings (§3.1.5 and the conclusion of Chapter 4), each checked against
 /// `rows`: the finding, the figures that test it, and whether it holds here.
 fn thesis_checks(
     config: &BenchmarkConfig,
     rows: &[CellRow],
     morph: &[(Learner, Option<usize>)],
-) -> Vec<String> {
-    let verdict = |holds: bool| if holds { "holds" } else { "does not hold here" };
+) -> Vec<Finding> {
     let of = |l: Learner| rows.iter().filter(move |r| r.learner == l.as_str());
     let mean = |v: Vec<f64>| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
     let mean_mm = |l: Learner| mean(of(l).map(|r| r.mean_mm).collect());
@@ -294,15 +323,19 @@ fn thesis_checks(
         .filter_map(|l| Some((l, cpu(l)?)))
         .collect();
     if let (Some(sc), false) = (cpu(Learner::SupervisedJoint), others.is_empty()) {
-        out.push(format!(
-            "Thesis, Chapter 4: supervised learning is much faster to train — the joint-loss MLP spent {sc:.0} CPU s over all DoF sets, {} ({}).",
-            others
-                .iter()
-                .map(|(l, c)| format!("{} {c:.0}", l.as_str()))
-                .collect::<Vec<_>>()
-                .join(", "),
-            verdict(others.iter().all(|(_, c)| *c > sc))
-        ));
+        out.push(Finding {
+            source: "Thesis, Chapter 4",
+            claim: "supervised learning is much faster to train",
+            evidence: format!(
+                "the joint-loss MLP spent {sc:.0} CPU s over all DoF sets, {}",
+                others
+                    .iter()
+                    .map(|(l, c)| format!("{} {c:.0}", l.as_str()))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            ),
+            holds: others.iter().all(|(_, c)| *c > sc),
+        });
     }
 
     // "… but their performance drops drastically as soon as there are overlapping DoFs."
@@ -318,12 +351,16 @@ fn thesis_checks(
         small_large(Learner::SupervisedJoint, true),
         small_large(Learner::SupervisedJoint, false),
     ) {
-        out.push(format!(
-            "Thesis, §3.1.5 and Chapter 4: the joint-loss MLP is good while the DoFs do not overlap and drops drastically once they do — here {} mm on average with ≤ 2 DoF against {} mm with more ({}).",
-            mm(a),
-            mm(b),
-            verdict(b > 2.0 * a)
-        ));
+        out.push(Finding {
+            source: "Thesis, §3.1.5 and Chapter 4",
+            claim: "the joint-loss MLP is good while the DoFs do not overlap and drops drastically once they do",
+            evidence: format!(
+                "here {} mm on average with ≤ 2 DoF against {} mm with more",
+                mm(a),
+                mm(b),
+            ),
+            holds: b > 2.0 * a,
+        });
     }
     let pairs: Vec<(f64, f64)> = config
         .dof_sets
@@ -338,11 +375,15 @@ fn thesis_checks(
         .collect();
     if !pairs.is_empty() {
         let better = pairs.iter().filter(|(p, e)| e < p).count();
-        out.push(format!(
-            "Thesis, §3.1.5: the efficient dataset does not make the MLP handle overlapping DoFs — it is better than the plain dataset on {better} of {} DoF sets ({}).",
-            pairs.len(),
-            verdict(better * 2 <= pairs.len())
-        ));
+        out.push(Finding {
+            source: "Thesis, §3.1.5",
+            claim: "the efficient dataset does not make the MLP handle overlapping DoFs",
+            evidence: format!(
+                "it is better than the plain dataset on {better} of {} DoF sets",
+                pairs.len(),
+            ),
+            holds: better * 2 <= pairs.len(),
+        });
     }
 
     // "Black box optimisation has proven to be extremely resource-consuming": more than
@@ -356,14 +397,18 @@ fn thesis_checks(
         ) else {
             continue;
         };
-        out.push(format!(
-            "Thesis, Chapter 4: black-box optimisation is extremely resource-consuming — {} spent {c:.0} CPU s in all for {} mm on average, the joint-loss MLP {sc:.0} CPU s for {} mm: {:.2}× its CPU time, against more than 2× asked ({}).",
-            bb.as_str(),
-            mm(m),
-            mm(sm),
-            c / sc.max(1e-9),
-            verdict(c > 2.0 * sc)
-        ));
+        out.push(Finding {
+            source: "Thesis, Chapter 4",
+            claim: "black-box optimisation is extremely resource-consuming",
+            evidence: format!(
+                "{} spent {c:.0} CPU s in all for {} mm on average, the joint-loss MLP {sc:.0} CPU s for {} mm: {:.2}× its CPU time, against more than 2× asked",
+                bb.as_str(),
+                mm(m),
+                mm(sm),
+                c / sc.max(1e-9),
+            ),
+            holds: c > 2.0 * sc,
+        });
     }
 
     // "Reinforcement learning has provided the best performance, but also at a very
@@ -386,30 +431,40 @@ fn thesis_checks(
         ppo_best += usize::from(others.iter().all(|&m| p.mean_mm < m));
     }
     if sets > 0 {
-        out.push(format!(
-            "Thesis, Chapter 4: reinforcement learning performs best of its three methods — PPO is more accurate than the joint-loss MLP and black-box optimisation on {ppo_best} of {sets} DoF sets ({}).",
-            verdict(ppo_best * 2 > sets)
-        ));
+        out.push(Finding {
+            source: "Thesis, Chapter 4",
+            claim: "reinforcement learning performs best of its three methods",
+            evidence: format!("PPO is more accurate than the joint-loss MLP and black-box optimisation on {ppo_best} of {sets} DoF sets"),
+            holds: ppo_best * 2 > sets,
+        });
     }
     if let (Some(pc), Some(sc)) = (cpu(Learner::Ppo), cpu(Learner::SupervisedJoint)) {
         let steps: u64 = of(Learner::Ppo).map(|r| r.env_steps).sum();
-        out.push(format!(
-            "Thesis, Chapter 4: reinforcement learning's performance comes at a very noticeable cost — PPO spent {pc:.0} CPU s and {steps} simulated env steps in all, {:.2}× the joint-loss MLP's CPU time, against more than 2× asked ({}).",
-            pc / sc.max(1e-9),
-            verdict(pc > 2.0 * sc)
-        ));
+        out.push(Finding {
+            source: "Thesis, Chapter 4",
+            claim: "reinforcement learning's performance comes at a very noticeable cost",
+            evidence: format!(
+                "PPO spent {pc:.0} CPU s and {steps} simulated env steps in all, {:.2}× the joint-loss MLP's CPU time, against more than 2× asked",
+                pc / sc.max(1e-9),
+            ),
+            holds: pc > 2.0 * sc,
+        });
     }
     let handled = |l: Learner| morph.iter().find(|(m, _)| *m == l).and_then(|(_, n)| *n);
     if config.learners.contains(&Learner::Ppo)
         && config.learners.contains(&Learner::SupervisedJoint)
     {
         let (p, s) = (handled(Learner::Ppo), handled(Learner::SupervisedJoint));
-        out.push(format!(
-            "Thesis, §3.3.3: PPO handles more DoFs than the supervised MLP — {} against {} ({}).",
-            p.map_or("none".into(), |n| n.to_string()),
-            s.map_or("none".into(), |n| n.to_string()),
-            verdict(p.unwrap_or(0) > s.unwrap_or(0))
-        ));
+        out.push(Finding {
+            source: "Thesis, §3.3.3",
+            claim: "PPO handles more DoFs than the supervised MLP",
+            evidence: format!(
+                "{} against {}",
+                p.map_or("none".into(), |n| n.to_string()),
+                s.map_or("none".into(), |n| n.to_string()),
+            ),
+            holds: p.unwrap_or(0) > s.unwrap_or(0),
+        });
     }
 
     // "Methods with a higher sample efficiency would … reduce the resources spent on
@@ -429,19 +484,23 @@ fn thesis_checks(
             .iter()
             .filter(|(_, c, p)| c.mean_mm <= p.mean_mm && c.train_cpu_s < p.train_cpu_s)
             .count();
-        out.push(format!(
-            "Thesis, Chapter 4: a more sample-efficient method would spend less on training — cognition learning is at least as accurate as PPO for less CPU time on {wins} of {} DoF sets: {} ({}).",
-            cheaper.len(),
-            cheaper
-                .iter()
-                .map(|(n, c, p)| format!(
-                    "{n} DoF: {} mm from {} reaches in {} CPU s against {} mm from {} env steps in {}",
-                    mm(c.mean_mm), c.reaches, cpu_s(c.train_cpu_s), mm(p.mean_mm), p.env_steps, cpu_s(p.train_cpu_s)
-                ))
-                .collect::<Vec<_>>()
-                .join("; "),
-            verdict(wins * 2 > cheaper.len())
-        ));
+        out.push(Finding {
+            source: "Thesis, Chapter 4",
+            claim: "a more sample-efficient method would spend less on training",
+            evidence: format!(
+                "cognition learning is at least as accurate as PPO for less CPU time on {wins} of {} DoF sets: {}",
+                cheaper.len(),
+                cheaper
+                    .iter()
+                    .map(|(n, c, p)| format!(
+                        "{n} DoF: {} mm from {} reaches in {} CPU s against {} mm from {} env steps in {}",
+                        mm(c.mean_mm), c.reaches, cpu_s(c.train_cpu_s), mm(p.mean_mm), p.env_steps, cpu_s(p.train_cpu_s)
+                    ))
+                    .collect::<Vec<_>>()
+                    .join("; "),
+            ),
+            holds: wins * 2 > cheaper.len(),
+        });
     }
     out
 }
@@ -583,15 +642,16 @@ mod tests {
         (config, rows)
     }
 
-    fn checks(ppo_mm: [f64; 2]) -> Vec<String> {
+    fn checks(ppo_mm: [f64; 2]) -> Vec<Finding> {
         let (config, rows) = grid(ppo_mm);
         thesis_checks(&config, &rows, &morphology(&config, &rows))
     }
 
-    fn find<'a>(checks: &'a [String], key: &str) -> &'a str {
+    /// The finding whose claim contains `key`.
+    fn find<'a>(checks: &'a [Finding], key: &str) -> &'a Finding {
         checks
             .iter()
-            .find(|c| c.contains(key))
+            .find(|c| c.claim.contains(key))
             .unwrap_or_else(|| panic!("no check on {key:?} in {checks:#?}"))
     }
 
@@ -600,25 +660,44 @@ mod tests {
     #[test]
     fn the_thesis_conclusion_is_checked_point_by_point_from_the_numbers() {
         let c = checks([1.5, 18.0]);
+        let faster = find(&c, "much faster to train");
         assert!(
-            find(&c, "much faster to train").contains("20 CPU s"),
-            "{c:#?}"
+            faster.evidence.contains("20 CPU s") && faster.holds,
+            "{faster:#?}"
         );
-        assert!(find(&c, "much faster to train").ends_with("(holds)."));
-        assert!(find(&c, "drops drastically").contains("2.0 mm"));
-        assert!(find(&c, "drops drastically").ends_with("(holds)."));
-        assert!(find(&c, "efficient dataset").contains("0 of 2"));
-        assert!(find(&c, "extremely resource-consuming").ends_with("(holds)."));
-        assert!(find(&c, "performs best").contains("2 of 2"));
-        assert!(find(&c, "performs best").ends_with("(holds)."));
-        assert!(find(&c, "noticeable cost").contains("2000 simulated env steps"));
+        assert_eq!(faster.source, "Thesis, Chapter 4");
+        let drops = find(&c, "drops drastically");
         assert!(
-            find(&c, "noticeable cost")
+            drops.evidence.contains("2.0 mm") && drops.holds,
+            "{drops:#?}"
+        );
+        let efficient = find(&c, "efficient dataset");
+        assert!(efficient.evidence.contains("0 of 2") && efficient.holds);
+        let costly: Vec<&Finding> = c
+            .iter()
+            .filter(|f| f.claim.contains("extremely resource-consuming"))
+            .collect();
+        assert_eq!(costly.len(), 1, "only ES is in the grid");
+        assert!(costly[0].holds);
+        let best = find(&c, "performs best");
+        assert!(best.evidence.contains("2 of 2") && best.holds);
+        let cost = find(&c, "noticeable cost");
+        assert!(cost.evidence.contains("2000 simulated env steps"));
+        assert!(
+            cost.evidence
                 .contains("× the joint-loss MLP's CPU time, against more than 2× asked")
         );
-        assert!(find(&c, "more DoFs than the supervised MLP").contains("3 against 1"));
-        assert!(find(&c, "sample-efficient").contains("2 of 2"));
-        assert!(find(&c, "sample-efficient").ends_with("(holds)."));
+        let dofs = find(&c, "more DoFs than the supervised MLP");
+        assert!(dofs.evidence.contains("3 against 1") && dofs.holds);
+        let efficient_method = find(&c, "sample-efficient");
+        assert!(efficient_method.evidence.contains("2 of 2") && efficient_method.holds);
+        // As the report prints it.
+        assert!(
+            faster
+                .to_string()
+                .starts_with("Thesis, Chapter 4: supervised learning is much faster to train — ")
+                && faster.to_string().ends_with(" (holds).")
+        );
 
         // The paragraph names every learner tied for the most DoFs; the checks follow as a list.
         let (config, rows) = grid([1.5, 18.0]);
@@ -634,8 +713,13 @@ mod tests {
 
         // PPO worse than the MLP everywhere: the same checks now fail, by the numbers.
         let c = checks([3.0, 70.0]);
-        assert!(find(&c, "performs best").contains("0 of 2"));
-        assert!(find(&c, "performs best").ends_with("(does not hold here)."));
-        assert!(find(&c, "more DoFs than the supervised MLP").ends_with("(does not hold here)."));
+        let best = find(&c, "performs best");
+        assert!(best.evidence.contains("0 of 2") && !best.holds);
+        assert!(!find(&c, "more DoFs than the supervised MLP").holds);
+        assert!(
+            find(&c, "performs best")
+                .to_string()
+                .ends_with("(does not hold here).")
+        );
     }
 }

@@ -424,23 +424,12 @@ impl Default for ControllerMeta {
 }
 
 impl ControllerMeta {
-    /// Read it (TOML, or the older `key = value` lines, whose `output` line may carry a
-    /// description after the name).
+    /// Read it (TOML).
     fn read(path: &Path) -> Result<ControllerMeta, IkLearnError> {
         let text = std::fs::read_to_string(path).map_err(|e| IkLearnError::BadModel {
             path: path.to_owned(),
             why: format!("not a trained IK model: {e}"),
         })?;
-        let text: String = text
-            .lines()
-            .map(|l| match l.strip_prefix("output = ") {
-                Some(v) if !v.starts_with('"') => {
-                    let name = v.split(|c: char| !c.is_ascii_alphanumeric()).next();
-                    format!("output = {}\n", name.unwrap_or(v))
-                }
-                _ => format!("{l}\n"),
-            })
-            .collect();
         Ok(praxis_report::config_codec::from_text(
             &text,
             &path.display().to_string(),

@@ -243,7 +243,7 @@ impl PitchConfig {
         Ok(praxis_report::config_codec::to_text(self)?)
     }
 
-    /// Read a config (TOML, or the older `key = value` lines) over the defaults; `source`
+    /// Read a config (TOML) over the defaults; `source`
     /// names the text in errors. The result is validated.
     pub fn parse(text: &str, source: &str) -> Result<PitchConfig, PitchError> {
         let c: PitchConfig = praxis_report::config_codec::from_text(text, source)?;

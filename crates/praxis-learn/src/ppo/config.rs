@@ -231,7 +231,7 @@ impl Preset {
 }
 
 impl PpoConfig {
-    /// Read a run's `config.txt` (TOML, or the older `key = value` form).
+    /// Read a run's `config.txt` (TOML).
     pub fn read(path: &std::path::Path) -> Result<PpoConfig, super::PpoError> {
         Ok(praxis_report::config_codec::read_file(path)?)
     }

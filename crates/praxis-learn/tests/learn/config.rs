@@ -1,6 +1,6 @@
 //! Every learner's config goes through the one codec: written as `config.txt` (TOML),
-//! read back to the same struct; the older `key = value` files still read; bad keys and
-//! values are refused naming them.
+//! read back to the same struct; `--set` pairs typed as TOML; bad keys and values are
+//! refused naming them.
 
 use praxis_learn::blackbox::{BlackboxConfig, OptimizerKind};
 use praxis_learn::ik::morphology::MorphologyConfig;
@@ -69,27 +69,36 @@ fn every_learner_config_round_trips_through_config_txt() {
 }
 
 #[test]
-fn config_txt_files_of_earlier_versions_still_read() {
-    // As `rl train` wrote them before config.txt was TOML.
-    let old = "env = PandaTargetEnv-v0\n\
-               env_config = dof=SHOULDER control=velocity reward=distance targets=reachable\n\
-               num_envs = 4\nn_steps = 256\ntotal_timesteps = 200000\nlearning_rate = 0.0003\n\
-               target_kl = none\nhidden = 128,256,256\nnormalize_advantage = true\nseed = 0\n";
-    let c: PpoConfig = from_text(old, "old.txt").unwrap();
-    // The preset's hyperparameters (old files carry no preset label).
+fn set_pairs_are_typed_as_toml_lists_or_strings() {
+    use praxis_report::config_codec::overlay_pairs;
+    let pairs = |items: &[&str]| items.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+    let c: PitchConfig = overlay_pairs(
+        &PitchConfig::default(),
+        &pairs(&["hidden=4,4", "training_targets=[1, 9]", "seed=7"]),
+        "--set",
+    )
+    .unwrap();
     assert_eq!(
-        c,
-        PpoConfig {
-            preset: None,
-            ..Preset::T74.config()
-        }
+        (c.hidden, c.training_targets, c.seed),
+        (vec![4, 4], vec![1, 9], 7)
     );
-    let old = "optimizer = de\ndof = SHOULDER,ELBOW\npopulation = default\nbudget_seconds = 60\n";
-    let c: BlackboxConfig = from_text(old, "old.txt").unwrap();
+    let c: BlackboxConfig = overlay_pairs(
+        &BlackboxConfig::default(),
+        &pairs(&["optimizer=de", "dof=SHOULDER,ELBOW", "budget_seconds=60"]),
+        "--set",
+    )
+    .unwrap();
     assert_eq!(c.optimizer, OptimizerKind::De);
-    assert_eq!((c.population, c.budget_seconds), (None, Some(60.0)));
-    let c = PitchConfig::parse("hidden = 4,4\ntraining_targets = 1,9\n", "old.txt").unwrap();
-    assert_eq!((c.hidden, c.training_targets), (vec![4, 4], vec![1, 9]));
+    assert_eq!(c.dof, ["SHOULDER", "ELBOW"]);
+    assert_eq!(c.budget_seconds, Some(60.0));
+    let e = overlay_pairs(&PitchConfig::default(), &pairs(&["seed=many"]), "--set")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("--set") && e.contains("seed"), "{e}");
+    let e = overlay_pairs(&PitchConfig::default(), &pairs(&["seed"]), "--set")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("expected KEY=VALUE"), "{e}");
 }
 
 #[test]
@@ -99,8 +108,9 @@ fn bad_keys_and_values_are_refused_naming_them() {
     assert!(e.contains("c.toml:2") && e.contains("learning_rat"), "{e}");
     let e = err(from_text("n_steps = \"many\"\n", "c.toml"));
     assert!(e.contains("c.toml") && e.contains("n_steps"), "{e}");
+    // The `key = value` lines of configs older than TOML are refused, naming the line.
     let e = err(from_text("env = X\nn_steps = many\n", "old.txt"));
-    assert!(e.contains("old.txt:2") && e.contains("n_steps"), "{e}");
+    assert!(e.contains("old.txt") && e.contains("line 1"), "{e}");
     let e = PitchConfig::parse("particles = 0\n", "p.txt")
         .unwrap_err()
         .to_string();

@@ -4,7 +4,7 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
 use praxis_learn::benchmark::{self, BenchmarkConfig, BudgetKind, Budgets, Learner};
 
@@ -57,14 +57,7 @@ impl BenchmarkArgs {
             c.budget = kind;
             c.budgets = Budgets::of(kind);
         }
-        let mut text = String::new();
-        for s in &self.set {
-            let (k, v) = s
-                .split_once('=')
-                .with_context(|| format!("--set {s}: expected KEY=VALUE"))?;
-            text.push_str(&format!("{} = {}\n", k.trim(), v.trim()));
-        }
-        c.budgets = praxis_report::config_codec::overlay(&c.budgets, &text, "--set")?;
+        c.budgets = praxis_report::config_codec::overlay_pairs(&c.budgets, &self.set, "--set")?;
         if let Some(s) = &self.dof_sets {
             c.dof_sets = s
                 .split(';')

@@ -29,7 +29,7 @@ pub enum PitchCommand {
 /// The experiment's settings: a config file and `key=value` overrides.
 #[derive(Debug, Args, Default)]
 pub struct TrainArgs {
-    /// A config file (TOML, as a run's `config.txt`; older `key = value` files work too);
+    /// A config file (TOML, as a run's `config.txt`);
     /// defaults otherwise.
     #[arg(long)]
     pub config: Option<PathBuf>,
@@ -114,14 +114,7 @@ fn resolve(a: &TrainArgs) -> Result<PitchConfig> {
 
 /// `base` with `--set`, then the flags, laid over it.
 fn overlay(a: &TrainArgs, base: PitchConfig) -> Result<PitchConfig> {
-    let mut text = String::new();
-    for s in &a.set {
-        let (k, v) = s
-            .split_once('=')
-            .with_context(|| format!("--set {s}: expected KEY=VALUE"))?;
-        text.push_str(&format!("{} = {}\n", k.trim(), v.trim()));
-    }
-    let with_set = praxis_report::config_codec::overlay(&base, &text, "--set")?;
+    let with_set = praxis_report::config_codec::overlay_pairs(&base, &a.set, "--set")?;
     Ok(a.hp.apply(with_set)?)
 }
 
