@@ -17,8 +17,7 @@ from . import _praxis
 from ._config import SEED_LIMIT
 
 
-
-class PraxisEnv(gym.Env):
+class PraxisEnv(gym.Env[np.ndarray, np.ndarray]):
     """A praxis environment (``praxis_id`` names it) with Gymnasium's contract.
 
     * Keyword arguments are the env's config keys (``praxis env list`` and ``docs/python.md``
@@ -42,9 +41,7 @@ class PraxisEnv(gym.Env):
             raise TypeError("use a registered subclass, e.g. gymnasium.make('praxis/PandaReach-v0')")
         modes = type(self).metadata["render_modes"]
         if render_mode is not None and render_mode not in modes:
-            raise ValueError(
-                f"{self.praxis_id}: render_mode={render_mode!r} is not supported (supported: {modes})"
-            )
+            raise ValueError(f"{self.praxis_id}: render_mode={render_mode!r} is not supported (supported: {modes})")
         settings = dict(config)
         if render_mode is not None:
             settings["render_mode"] = render_mode
@@ -83,11 +80,10 @@ def _class_name(env_id: str) -> str:
 
 
 def _make_classes() -> dict[str, type]:
+    """One class per registered id, its metadata from the registry (no env is built)."""
     classes = {}
-    for env_id, description, _ in _praxis.registry():
-        probe = _praxis.Env(env_id, {})
-        meta = {"render_modes": list(probe.render_modes), "render_fps": float(probe.render_fps)}
-        probe.close()
+    for env_id, description, _, render_modes, render_fps in _praxis.registry():
+        meta = {"render_modes": list(render_modes), "render_fps": float(render_fps)}
         name = _class_name(env_id)
         classes[env_id] = type(
             name,

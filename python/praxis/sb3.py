@@ -25,7 +25,7 @@ from .env import ENV_CLASSES
 
 
 def _praxis_id(env_id: str) -> str:
-    return env_id[len("praxis/"):] if env_id.startswith("praxis/") else env_id
+    return env_id[len("praxis/") :] if env_id.startswith("praxis/") else env_id
 
 
 class PraxisVecEnv(VecEnv):
@@ -47,7 +47,7 @@ class PraxisVecEnv(VecEnv):
             raise ValueError(f"unknown praxis env {env_id!r} (registered: {', '.join(ENV_CLASSES)})")
         limit = max_episode_steps
         if limit is None:
-            limit = next(m for i, _, m in _praxis.registry() if i == env_id)
+            limit = next(m for i, _, m, _, _ in _praxis.registry() if i == env_id)
         settings = dict(config)
         # The time limit of the Rust envs (none for an id without one, as Pitch-v0).
         if limit:
@@ -103,9 +103,7 @@ class PraxisVecEnv(VecEnv):
         raise AttributeError(f"praxis sub-envs have no settable attribute {attr_name!r}")
 
     def env_method(self, method_name: str, *method_args, indices=None, **method_kwargs) -> list:
-        raise AttributeError(
-            f"praxis sub-envs run in Rust; {method_name!r} cannot be called on them"
-        )
+        raise AttributeError(f"praxis sub-envs run in Rust; {method_name!r} cannot be called on them")
 
     def env_is_wrapped(self, wrapper_class, indices=None) -> list:
         return [False for _ in self._indices(indices)]
@@ -127,4 +125,3 @@ def make_vec_env(
     if monitor:
         venv = VecMonitor(venv)
     return venv
-

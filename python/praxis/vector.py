@@ -20,7 +20,6 @@ from . import _praxis
 from ._config import SEED_LIMIT
 
 
-
 class PraxisVectorEnv(gym.vector.VectorEnv):
     """``num_envs`` copies of praxis env ``env_id`` stepped together in Rust.
 
@@ -51,9 +50,7 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
         **config: Any,
     ) -> None:
         if render_mode is not None:
-            raise ValueError(
-                f"{env_id}: the native vector env does not render; use gymnasium.make for a single env"
-            )
+            raise ValueError(f"{env_id}: the native vector env does not render; use gymnasium.make for a single env")
         mode = AutoresetMode(autoreset_mode)
         if mode not in (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP):
             raise ValueError(f"autoreset_mode={mode.value!r}: praxis supports NextStep and SameStep")
@@ -61,7 +58,7 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
             raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
         settings = dict(config)
         if max_episode_steps is None:
-            max_episode_steps = {i: m for i, _, m in _praxis.registry()}.get(env_id)
+            max_episode_steps = {i: m for i, _, m, _, _ in _praxis.registry()}.get(env_id)
         if max_episode_steps is not None:
             settings["max_episode_steps"] = int(max_episode_steps)
         self._env = _praxis.VectorEnv(env_id, settings, int(num_envs), mode == AutoresetMode.SAME_STEP)
@@ -89,11 +86,14 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
         options: Optional[dict] = None,
     ):
         if options:
-            raise ValueError(
-                f"the native vector env takes no reset options, got {sorted(options)}"
-            )
+            raise ValueError(f"the native vector env takes no reset options, got {sorted(options)}")
+        if isinstance(seed, (int, np.integer)):
+            # As Gymnasium's vector envs: a seed re-seeds the vector env's own np_random.
+            super().reset(seed=int(seed))
         if seed is None and not self._seeded:
-            seed = int(np.random.SeedSequence().generate_state(1, np.uint64)[0] % SEED_LIMIT)
+            # A first unseeded reset draws its seed from np_random (OS entropy), as
+            # Gymnasium's do.
+            seed = int(self.np_random.integers(0, SEED_LIMIT))
         if seed is None:
             seeds = [None] * self.num_envs
         elif isinstance(seed, (int, np.integer)):
@@ -101,9 +101,7 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
         else:
             seeds = [None if s is None else int(s) for s in seed]
             if len(seeds) != self.num_envs:
-                raise ValueError(
-                    f"{len(seeds)} seeds for num_envs={self.num_envs}: pass one per sub-env"
-                )
+                raise ValueError(f"{len(seeds)} seeds for num_envs={self.num_envs}: pass one per sub-env")
         if any(s is not None and s < 0 for s in seeds):
             raise ValueError(f"seeds must be non-negative, got {seed}")
         if any(s is not None for s in seeds):

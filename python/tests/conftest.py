@@ -19,8 +19,7 @@ def _cli() -> Path:
         if p.exists():
             return p
     raise RuntimeError(
-        "the praxis binary is needed to compare with the Rust side: run `cargo build -p praxis` "
-        "or set PRAXIS_BIN"
+        "the praxis binary is needed to compare with the Rust side: run `cargo build -p praxis` or set PRAXIS_BIN"
     )
 
 

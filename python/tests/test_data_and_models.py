@@ -17,7 +17,20 @@ def test_dataset_is_the_clis_file_and_h5py_reads_it(cli, tmp_path):
     report = praxis.generate_dataset(py_path, 5000, dof=["SHOULDER", "ELBOW"], seed=4, workers=2)
     assert report["drawn"] == 5000 and report["kept"] + report["pruned_floor"] + report["pruned_self_collision"] == 5000
     cli_path = tmp_path / "cli.h5"
-    cli("dataset", "generate", "--samples", 5000, "--dof", "SHOULDER,ELBOW", "--seed", 4, "--workers", 1, "--out", cli_path)
+    cli(
+        "dataset",
+        "generate",
+        "--samples",
+        5000,
+        "--dof",
+        "SHOULDER,ELBOW",
+        "--seed",
+        4,
+        "--workers",
+        1,
+        "--out",
+        cli_path,
+    )
     with h5py.File(py_path, "r") as a, h5py.File(cli_path, "r") as b:
         assert a["cartesian"].shape == (report["kept"], 3)
         assert a["joints"].shape == (report["kept"], 2)  # the enabled joints
@@ -53,7 +66,20 @@ def test_dataset_refuses_to_overwrite_and_bad_settings(tmp_path):
 def ik_run(cli, tmp_path_factory):
     d = tmp_path_factory.mktemp("ik")
     praxis.generate_dataset(d / "data.h5", 4000, seed=1)
-    cli("ik", "train", "--data", d / "data.h5", "--out", d / "run", "--epochs", 3, "--hidden", "32,32", "--eval-targets", 20)
+    cli(
+        "ik",
+        "train",
+        "--data",
+        d / "data.h5",
+        "--out",
+        d / "run",
+        "--epochs",
+        3,
+        "--hidden",
+        "32,32",
+        "--eval-targets",
+        20,
+    )
     return d / "run"
 
 
@@ -72,11 +98,14 @@ def test_ik_controller_loads_and_solves_as_the_cli(cli, ik_run):
     for name, value in printed.items():
         assert q[0][names.index(name)] == pytest.approx(float(value), abs=5e-7)
 
+
 def test_loading_errors(tmp_path):
     with pytest.raises(praxis.PraxisError, match="not a trained IK model"):
         praxis.load_ik_controller(tmp_path)
-    with pytest.raises(praxis.PraxisError, match="nope: no such file or folder"):
+    with pytest.raises(FileNotFoundError, match="nope"):
         praxis.load_policy(tmp_path / "nope")
+    with pytest.raises(FileNotFoundError, match="nope"):
+        praxis.load_ik_controller(tmp_path / "nope")
     with pytest.raises(praxis.PraxisError, match="not a PPO run folder"):
         praxis.load_policy(tmp_path)
 
@@ -120,11 +149,17 @@ def test_datasets_compressed_by_h5py_train_as_the_original(cli, tmp_path, compre
         assert f["joints"].compression == compression
     runs = []
     for path in (plain, packed):
-        out = cli("ik", "train", "--data", path, "--out", tmp_path / f"run-{path.stem}", "--epochs", 2,
-                  "--eval-targets", 20)
+        out = cli(
+            "ik", "train", "--data", path, "--out", tmp_path / f"run-{path.stem}", "--epochs", 2, "--eval-targets", 20
+        )
         # The losses and accuracy, without the wall time ("2 epochs in 0.1 s").
-        runs.append([re.sub(r" in [0-9.]+ s", "", line) for line in out.stdout.splitlines()
-                     if "loss" in line or "held-out" in line])
+        runs.append(
+            [
+                re.sub(r" in [0-9.]+ s", "", line)
+                for line in out.stdout.splitlines()
+                if "loss" in line or "held-out" in line
+            ]
+        )
     assert runs[0] == runs[1] and runs[0]
 
 
@@ -139,8 +174,19 @@ def test_float32_datasets_read_and_other_types_are_named(cli, tmp_path):
             dst.attrs.update(dict(src.attrs))
             for name, d in src.items():
                 dst.create_dataset(name, data=d[...].astype(dtype)).attrs.update(dict(d.attrs))
-        p = cli("ik", "train", "--data", path, "--out", tmp_path / f"run-{dtype}", "--epochs", 1,
-                "--eval-targets", 10, check=False)
+        p = cli(
+            "ik",
+            "train",
+            "--data",
+            path,
+            "--out",
+            tmp_path / f"run-{dtype}",
+            "--epochs",
+            1,
+            "--eval-targets",
+            10,
+            check=False,
+        )
         if ok:
             assert p.returncode == 0, p.stderr
         else:

@@ -38,9 +38,7 @@ def cluster():
     started = False
     if not address:
         script = ROOT / "scripts" / "ray_cluster.sh"
-        out = subprocess.run(
-            ["bash", str(script), "start", sys.prefix], check=True, capture_output=True, text=True
-        )
+        out = subprocess.run(["bash", str(script), "start", sys.prefix], check=True, capture_output=True, text=True)
         address = out.stdout.strip().splitlines()[-1]
         started = True
     ray.init(address=address, include_dashboard=False, log_to_driver=False)
@@ -195,8 +193,20 @@ def _kill_session(sid: int) -> None:
 
 def _start_victim(address: str) -> subprocess.Popen:
     return subprocess.Popen(
-        [RAY, "start", "--address", address, "--node-ip-address", "127.0.0.1", "--num-cpus", "1",
-         "--resources", '{"victim": 1}', "--block", "--disable-usage-stats"],
+        [
+            RAY,
+            "start",
+            "--address",
+            address,
+            "--node-ip-address",
+            "127.0.0.1",
+            "--num-cpus",
+            "1",
+            "--resources",
+            '{"victim": 1}',
+            "--block",
+            "--disable-usage-stats",
+        ],
         start_new_session=True,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,

@@ -68,7 +68,9 @@ def test_jacobian_matches_finite_differences(panda):
 def test_ik_matches_the_cli_and_reaches_the_targets(cli, panda):
     target = np.array([0.4, -0.2, 0.3])
     out = cli("robot", "ik", "--target", *target, "--seed", 3).stdout
-    ref = np.array([float(x) for x in next(l for l in out.splitlines() if l.startswith("joints: "))[8:].split(",")])
+    ref = np.array(
+        [float(x) for x in next(line for line in out.splitlines() if line.startswith("joints: "))[8:].split(",")]
+    )
     q, ok = panda.ik(target, seed=3)
     assert ok
     np.testing.assert_allclose(q, ref, atol=5e-7)  # the CLI prints six decimals

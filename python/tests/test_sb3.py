@@ -10,9 +10,10 @@ import pytest
 
 sb3 = pytest.importorskip("stable_baselines3")
 
+from stable_baselines3.common.env_checker import check_env  # noqa: E402
+
 import praxis  # noqa: E402
 import praxis.sb3  # noqa: E402
-from stable_baselines3.common.env_checker import check_env  # noqa: E402
 
 
 @pytest.mark.parametrize("gid", praxis.env_ids())

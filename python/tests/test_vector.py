@@ -91,9 +91,7 @@ def test_same_results_as_gymnasium_sync_vector_env(mode):
             np.testing.assert_array_equal(ninfo["_final_obs"], rinfo["_final_obs"])
             for i in np.flatnonzero(done):
                 np.testing.assert_array_equal(ninfo["final_obs"][i], rinfo["final_obs"][i])
-            np.testing.assert_array_equal(
-                ninfo["final_info"]["distance"][done], rinfo["final_info"]["distance"][done]
-            )
+            np.testing.assert_array_equal(ninfo["final_info"]["distance"][done], rinfo["final_info"]["distance"][done])
         else:
             assert "final_obs" not in ninfo
 

@@ -4,7 +4,7 @@ use crate::config_value::{ConfigValue, read_config, text_settings};
 use crate::tasks::pitch::{PitchEnv, PitchEnvConfig};
 use crate::tasks::{PandaConfig, PandaEnv, PandaReach, PandaReachConfig, PointReach};
 use crate::wrappers::TimeLimit;
-use crate::{Env, EnvError};
+use crate::{Env, EnvError, RenderMode};
 
 /// An env's constructor: the env, without its time limit, from its settings.
 pub type EntryPoint = fn(&[(String, ConfigValue)]) -> Result<Box<dyn Env>, EnvError>;
@@ -18,6 +18,11 @@ pub struct EnvSpec {
     pub description: &'static str,
     /// The time limit `make` wraps it in (`None`: no limit).
     pub max_episode_steps: Option<usize>,
+    /// The render modes it supports (besides none).
+    pub render_modes: &'static [RenderMode],
+    /// Frames per second of its rendered episodes with the default config (Gymnasium's
+    /// `metadata["render_fps"]`; a config that changes the step's duration changes it).
+    pub render_fps: f64,
     /// Build the env, without its time limit, from its settings (its config struct's keys,
     /// read by [`read_config`]).
     pub entry_point: EntryPoint,
@@ -41,18 +46,24 @@ pub const REGISTRY: &[EnvSpec] = &[
         id: "PandaEnv-v0",
         description: "Franka Panda on the ground; obs (θ, τ) of the enabled joints; reward lift (Eq 3.16)",
         max_episode_steps: Some(100),
+        render_modes: &[RenderMode::RgbArray],
+        render_fps: 24.0,
         entry_point: |s| panda_env("PandaEnv-v0", false, s),
     },
     EnvSpec {
         id: "PandaTargetEnv-v0",
         description: "PandaEnv with a target sphere; obs (θ, τ, target); rewards Eq 3.16/3.18/3.19",
         max_episode_steps: Some(100),
+        render_modes: &[RenderMode::RgbArray],
+        render_fps: 24.0,
         entry_point: |s| panda_env("PandaTargetEnv-v0", true, s),
     },
     EnvSpec {
         id: "PandaReach-v0",
         description: "panda-gym's PandaReachDense-v3 step for step: end-effector moves, reward -d, success at 5 cm",
         max_episode_steps: Some(50),
+        render_modes: &[RenderMode::RgbArray],
+        render_fps: 25.0,
         entry_point: |s| {
             let config: PandaReachConfig = read_config("PandaReach-v0", s)?;
             Ok(Box::new(PandaReach::with_config(config)?))
@@ -62,6 +73,8 @@ pub const REGISTRY: &[EnvSpec] = &[
         id: "Pitch-v0",
         description: "seed 000's pitching world: one pitch per episode; obs the target board, action the 4 motor parameters, reward Eq 9",
         max_episode_steps: None,
+        render_modes: &[],
+        render_fps: 1.0,
         entry_point: |s| {
             let config: PitchEnvConfig = read_config("Pitch-v0", s)?;
             Ok(Box::new(PitchEnv::new(config)?))
@@ -71,6 +84,8 @@ pub const REGISTRY: &[EnvSpec] = &[
         id: "PointReach-v0",
         description: "a point moving to a goal in the plane: the fast smoke-test env",
         max_episode_steps: Some(50),
+        render_modes: &[],
+        render_fps: 10.0,
         entry_point: |s| {
             let NoSettings {} = read_config("PointReach-v0", s)?;
             Ok(Box::new(PointReach::new()))

@@ -172,3 +172,28 @@ fn wrappers_truncate_clip_record_and_normalize() {
     );
     assert!(all.iter().flatten().all(|v| v.abs() <= 5.0));
 }
+
+/// Every registered spec's render metadata is what its env built on the default config
+/// reports (Python registers the ids from the specs without building an env).
+#[test]
+fn every_spec_carries_its_envs_render_metadata() {
+    use praxis_env::{REGISTRY, RenderMode};
+    for spec in REGISTRY {
+        let env = make(spec.id, &[]).unwrap();
+        let meta = env.metadata();
+        let modes: Vec<RenderMode> = meta
+            .render_modes
+            .iter()
+            .copied()
+            .filter(|m| *m != RenderMode::None)
+            .collect();
+        assert_eq!(modes, spec.render_modes, "{}", spec.id);
+        assert!(
+            (meta.render_fps - spec.render_fps).abs() < 1e-9,
+            "{}: {} against the spec's {}",
+            spec.id,
+            meta.render_fps,
+            spec.render_fps
+        );
+    }
+}

@@ -10,9 +10,14 @@ use pyo3::types::{PyDict, PyTuple};
 use crate::convert::info_dict;
 use crate::{env_err, guard, value_err};
 
-/// The registry as `(id, description, max_episode_steps)` tuples.
+/// An entry of the registry as Python sees it: id, description, time limit, render modes
+/// and render fps.
+type RegistryEntry = (String, String, Option<usize>, Vec<String>, f64);
+
+/// The registry as `(id, description, max_episode_steps, render_modes, render_fps)`
+/// tuples: what `import praxis` registers with Gymnasium, without building an env.
 #[pyfunction]
-pub fn registry() -> Vec<(String, String, Option<usize>)> {
+pub fn registry() -> Vec<RegistryEntry> {
     praxis_env::REGISTRY
         .iter()
         .map(|s| {
@@ -20,6 +25,11 @@ pub fn registry() -> Vec<(String, String, Option<usize>)> {
                 s.id.to_owned(),
                 s.description.to_owned(),
                 s.max_episode_steps,
+                s.render_modes
+                    .iter()
+                    .map(|m| m.as_str().to_owned())
+                    .collect(),
+                s.render_fps,
             )
         })
         .collect()

@@ -152,7 +152,8 @@ fn line_of_key(text: &str, why: &str) -> Option<usize> {
 
 /// `base` with the `KEY=VALUE` settings of `pairs` laid over it (`--set`); each value is
 /// a TOML value if it reads as one (`0.5`, `true`, `"x"`, `[4, 4]`), else a comma-separated
-/// list of such values or strings (`4,4`, `SHOULDER,ELBOW`), else a string. `source` names them in errors.
+/// list of such values or strings (`4,4`, `SHOULDER,ELBOW`), else a string; nothing (`KEY=`)
+/// is an empty list. `source` names them in errors.
 pub fn overlay_pairs<T>(base: &T, pairs: &[String], source: &str) -> Result<T, ReportError>
 where
     T: Serialize + DeserializeOwned,
@@ -173,7 +174,10 @@ where
                 toml::Value::String(item.to_owned()).to_string()
             }
         };
-        let value = if reads(v) {
+        let value = if v.is_empty() {
+            // Nothing given: an empty list (`training_targets=`).
+            "[]".to_owned()
+        } else if reads(v) {
             v.to_owned()
         } else if v.contains(',') {
             let items: Vec<String> = v.split(',').map(|i| scalar(i.trim())).collect();

@@ -1,10 +1,10 @@
 """``python -m praxis.ray``: sweeps on Ray Tune and the distributed evolution strategy.
 
-    python -m praxis.ray sweep                       # the example: PPO trial 75, lr × schedule × seed
-    python -m praxis.ray sweep --grid learning_rate=1e-4,3e-4 --set total_timesteps=200000
-    python -m praxis.ray sweep --learner blackbox --grid es_learning_rate=0.01,0.03 --grid seed=0,1
-    python -m praxis.ray es --out runs/es-ray --workers 2 --set episodes=2000
-    python -m praxis.ray sweep --address 10.0.0.5:6379   # an existing cluster (or RAY_ADDRESS)
+python -m praxis.ray sweep                       # the example: PPO trial 75, lr × schedule × seed
+python -m praxis.ray sweep --grid learning_rate=1e-4,3e-4 --set total_timesteps=200000
+python -m praxis.ray sweep --learner blackbox --grid es_learning_rate=0.01,0.03 --grid seed=0,1
+python -m praxis.ray es --out runs/es-ray --workers 2 --set episodes=2000
+python -m praxis.ray sweep --address 10.0.0.5:6379   # an existing cluster (or RAY_ADDRESS)
 """
 
 from __future__ import annotations
@@ -96,7 +96,10 @@ def main(argv=None) -> int:
                 now = time.time()
                 if now - last[0] >= 5:
                     last[0] = now
-                    print(f"generation {m['generation']}  evaluations {m['evaluations']}  loss {m['loss_mean']:.4f}", flush=True)
+                    print(
+                        f"generation {m['generation']}  evaluations {m['evaluations']}  loss {m['loss_mean']:.4f}",
+                        flush=True,
+                    )
 
             r = train_es(
                 _pairs(a.set, "--set", False),

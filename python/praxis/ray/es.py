@@ -68,10 +68,7 @@ class RayEsWorkers:
     def evaluate(self, generation: dict) -> list:
         pairs = len(generation["seeds"])
         n = len(self._actors)
-        refs = [
-            a.evaluate.remote(generation, *_praxis.worker_pairs(pairs, n, k))
-            for k, a in enumerate(self._actors)
-        ]
+        refs = [a.evaluate.remote(generation, *_praxis.worker_pairs(pairs, n, k)) for k, a in enumerate(self._actors)]
         # The previous generation's `tell`s ran before these (an actor runs one caller's
         # calls in order); collecting them here surfaces any failure.
         ray.get(self._pending)

@@ -218,7 +218,9 @@ def sweep(
     return rows
 
 
-def _write_outputs(out: Path, rows: list, keys: Sequence[str], metric: str, time_attr: str, learner: str, preset, seconds: float) -> None:
+def _write_outputs(
+    out: Path, rows: list, keys: Sequence[str], metric: str, time_attr: str, learner: str, preset, seconds: float
+) -> None:
     columns: list = []
     for r in rows:
         for k in r:
@@ -239,14 +241,18 @@ def _write_outputs(out: Path, rows: list, keys: Sequence[str], metric: str, time
 
     shown = [c for c in columns if c != "trial_dir"]
     md = [f"# Sweep: {learner}{' ' + preset if preset else ''} on Ray Tune", ""]
-    md.append(f"{len(rows)} trials, {sum(r['finished'] for r in rows)} run to the end "
-              f"(the others stopped by ASHA or failed); this call took {seconds:.0f} s.")
+    md.append(
+        f"{len(rows)} trials, {sum(r['finished'] for r in rows)} run to the end "
+        f"(the others stopped by ASHA or failed); this call took {seconds:.0f} s."
+    )
     md += ["", "| " + " | ".join(shown) + " |", "|" + "---|" * len(shown)]
     md += ["| " + " | ".join(fmt(r.get(c)) for c in shown) + " |" for r in rows]
-    best = max(rows, key=lambda r: (r["final_success"] if math.isfinite(r["final_success"]) else -1.0), default=None)
+    best = max(rows, key=lambda r: r["final_success"] if math.isfinite(r["final_success"]) else -1.0, default=None)
     if best is not None:
-        md += ["", "Best: " + ", ".join(f"{k} = {best[k]}" for k in keys)
-               + f" (final success {fmt(best['final_success'])})."]
+        md += [
+            "",
+            "Best: " + ", ".join(f"{k} = {best[k]}" for k in keys) + f" (final success {fmt(best['final_success'])}).",
+        ]
     tmp = out / "summary.md.partial"
     tmp.write_text("\n".join(md) + "\n")
     tmp.replace(out / "summary.md")

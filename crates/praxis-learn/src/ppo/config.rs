@@ -67,10 +67,13 @@ pub struct PpoConfig {
     /// Normalise advantages per minibatch.
     #[arg(long, action = clap::ArgAction::Set)]
     pub normalize_advantage: bool,
-    /// Scale observations to [−1, 1] by the observation space's bounds (the Panda's joint
-    /// limits, effort limits and target box; torques of tens of N·m would saturate tanh).
+    /// Scale observations to [−1, 1] by the observation space's static bounds (the Panda's
+    /// joint limits, effort limits and target box; torques of tens of N·m would saturate
+    /// tanh). Not Gymnasium's `NormalizeObservation` (running statistics). Read as
+    /// `normalize_observation` too, its name in earlier runs' `config.txt`.
     #[arg(long, action = clap::ArgAction::Set)]
-    pub normalize_observation: bool,
+    #[serde(alias = "normalize_observation")]
+    pub scale_observation: bool,
     /// Seed of everything.
     #[arg(long)]
     pub seed: u64,
@@ -103,7 +106,7 @@ impl Default for PpoConfig {
             target_kl: None,
             hidden: vec![128, 256, 256],
             normalize_advantage: true,
-            normalize_observation: true,
+            scale_observation: true,
             seed: 0,
             preset: None,
         }
@@ -216,7 +219,7 @@ impl Preset {
             Preset::Reach => PpoConfig {
                 env: "PandaReach-v0".into(),
                 total_timesteps: 100_000,
-                normalize_observation: false,
+                scale_observation: false,
                 ..PpoConfig::default()
             },
             // One pitch per episode: 4 envs × 64 steps = 256 pitches per update.

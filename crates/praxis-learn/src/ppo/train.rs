@@ -135,7 +135,7 @@ fn train_on_worker(
         config.log_std_init,
         config.seed,
     );
-    if config.normalize_observation {
+    if config.scale_observation {
         let space = envs.envs()[0].observation_space();
         ac = ac.with_obs_bounds(space.low(), space.high());
     }

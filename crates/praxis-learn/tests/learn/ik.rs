@@ -105,23 +105,21 @@ fn a_two_dof_network_learns_ik_and_round_trips() {
         report.accuracy.p95_error.to_bits()
     );
     assert_eq!(again.mse.to_bits(), report.accuracy.mse.to_bits());
-    // controller.txt is TOML; a model folder written before (bare key = value lines,
-    // a description after the output map's name) still loads to the same controller.
+    // controller.txt is TOML; the bare `key = value` lines of folders older than TOML are
+    // refused, naming the file.
     let meta = out.join("model/controller.txt");
     let toml_text = std::fs::read_to_string(&meta).unwrap();
     assert!(toml_text.contains("robot = \"panda\""), "{toml_text}");
-    let f = |v: [f64; 3]| format!("{},{},{}", v[0], v[1], v[2]);
     let old = format!(
-        "robot = panda\ndof = {}\ninput_low = {}\ninput_high = {}\noutput = linear: q = clamp(mid + half * y)\n",
-        data.meta.dof_names.join(","),
-        f(loaded.input_low()),
-        f(loaded.input_high())
+        "robot = panda\ndof = {}\noutput = linear: q = clamp(mid + half * y)\n",
+        data.meta.dof_names.join(",")
     );
     std::fs::write(&meta, old).unwrap();
-    let old_loaded = IkController::load(&model, &out.join("model")).unwrap();
-    for t in &targets {
-        assert_eq!(old_loaded.solve(*t), loaded.solve(*t));
-    }
+    let e = IkController::load(&model, &out.join("model"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("controller.txt"), "{e}");
+    std::fs::write(&meta, toml_text).unwrap();
     // An untrained network of the same shape is far worse.
     let random = IkController::new(&model, &data.meta.dof_names, &[64, 64], 0).unwrap();
     let r = evaluate(&random, random.net.params(), &targets).unwrap();

@@ -61,8 +61,17 @@ fn the_cognition_loop_reaches_nine_of_nine_with_a_tiny_budget() {
     assert!(!solved.is_empty());
     let mut searched = 0;
     for (_, e) in solved {
-        // The log is the best fitness so far per iteration (never falls) …
-        assert!(e.best_fitness.windows(2).all(|w| w[1] >= w[0]));
+        // The swarm's mean fitness of an iteration never exceeds the best one found so far …
+        assert_eq!(e.best_fitness.len(), e.mean_fitness.len());
+        assert!(
+            e.best_fitness
+                .iter()
+                .zip(&e.mean_fitness)
+                .all(|(b, m)| m <= b),
+            "{:?} {:?}",
+            e.best_fitness,
+            e.mean_fitness
+        );
         // … and an episode that needed the search ended strictly better than it started.
         if e.best_fitness.len() > 1 {
             assert!(
@@ -105,11 +114,11 @@ fn bad_configs_are_clear_errors() {
     };
     let e = empty.validate().unwrap_err().to_string();
     assert!(e.contains("training_targets") && e.contains("empty"), "{e}");
-    let e = PitchConfig::parse("seed = 1\ntraining_targets = 1, 10\n", "c.txt")
+    let e = PitchConfig::parse("seed = 1\ntraining_targets = [1, 10]\n", "c.txt")
         .unwrap_err()
         .to_string();
     assert!(e.contains("1 to 9"), "{e}");
-    let e = PitchConfig::parse("seed = 1\nparticles = three\n", "c.txt").unwrap_err();
+    let e = PitchConfig::parse("seed = 1\nparticles = \"three\"\n", "c.txt").unwrap_err();
     assert!(
         matches!(
             &e,
@@ -196,9 +205,16 @@ fn ballistics_with_a_residual_reaches_nine_of_nine() {
     assert_eq!(r.pitches, world.pitches());
 }
 
+/// Training pitches of the README's headline result (the figure the README,
+/// docs/pitching.md and the Results table print).
+const HEADLINE_TRAINING_PITCHES: u64 = 3328;
+/// Its hits on the 5×5 grid and on the random points (of 100), as documented.
+const HEADLINE_GRID_HITS: usize = 25;
+const HEADLINE_RANDOM_HITS: usize = 96;
+
 /// The README's headline result: `praxis pitch` on its bundled defaults (noise on,
-/// acceptance 0.015, seed 0) — 3328 training pitches, 9/9 boards, 25/25 and 96/100 on the
-/// denser grids. About 4 minutes in the test profile on 2 cores: ignored by `cargo test`,
+/// acceptance 0.015, seed 0) — the documented figures: 3328 training pitches, 9/9 boards,
+/// 25/25 and 96/100 on the denser grids. About 4 minutes in the test profile on 2 cores: ignored by `cargo test`,
 /// run by `.ci/run` with `cargo test -- --ignored`.
 #[test]
 #[ignore = "the full experiment: ~4 min (run by .ci/run)"]
@@ -210,9 +226,9 @@ fn readme_headline_pitching_result() {
     let s = pitch::run_experiment(&cfg, &dir, &mut |_, _| {}).unwrap();
     assert_eq!(s.final_hits, 9, "final test: hits {}/9", s.final_hits);
     assert!(s.completed);
-    assert_eq!(s.training_pitches, 3328);
-    assert_eq!(s.grid_hits, 25);
-    assert_eq!((s.random_hits, s.random_total), (96, 100));
+    assert_eq!(s.training_pitches, HEADLINE_TRAINING_PITCHES);
+    assert_eq!(s.grid_hits, HEADLINE_GRID_HITS);
+    assert_eq!((s.random_hits, s.random_total), (HEADLINE_RANDOM_HITS, 100));
     let _ = std::fs::remove_dir_all(&dir);
 }
 
