@@ -27,7 +27,7 @@ def checker_warnings(env) -> list:
 
 
 def test_every_registry_id_is_registered():
-    ids = [f"praxis/{i}" for i, _, _ in praxis._praxis.registry()]
+    ids = [f"praxis/{i}" for i, *_ in praxis._praxis.registry()]
     assert ids == praxis.env_ids()
     assert len(ids) >= 4
     for gid in ids:

@@ -69,10 +69,8 @@ pub struct PpoConfig {
     pub normalize_advantage: bool,
     /// Scale observations to [−1, 1] by the observation space's static bounds (the Panda's
     /// joint limits, effort limits and target box; torques of tens of N·m would saturate
-    /// tanh). Not Gymnasium's `NormalizeObservation` (running statistics). Read as
-    /// `normalize_observation` too, its name in earlier runs' `config.txt`.
+    /// tanh). Not Gymnasium's `NormalizeObservation` (running statistics).
     #[arg(long, action = clap::ArgAction::Set)]
-    #[serde(alias = "normalize_observation")]
     pub scale_observation: bool,
     /// Seed of everything.
     #[arg(long)]
