@@ -151,46 +151,13 @@ fn bad_arguments_write_nothing() {
     );
 }
 
-/// SIGKILL before the first checkpoint: the `--resume` the run offers starts it again from
-/// its beginning and ends with the uninterrupted run's result.
-fn resumes_after_an_early_kill(name: &str, args: &[&str], resume: &[&str], same: &str) {
-    let dir = scratch_dir(name);
-    let whole = dir.join("whole");
-    let mut a = args.to_vec();
-    a.extend(["--out", s(&whole)]);
-    let o = praxis(&a);
-    assert!(o.status.success(), "{name}: {}", stderr(&o));
-
-    let out = dir.join("killed");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_praxis"))
-        .args(args)
-        .arg("--out")
-        .arg(&out)
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    assert!(wait_for(&out.join("config.txt")), "{name}: the run started");
-    child.kill().unwrap();
-    child.wait().unwrap();
-    assert!(
-        !out.join("checkpoint/manifest.txt").exists(),
-        "{name}: killed before the first checkpoint"
-    );
-    let mut r = resume.to_vec();
-    r.extend(["--out", s(&out)]);
-    let o = praxis(&r);
-    assert!(o.status.success(), "{name}: {}", stderr(&o));
-    assert_eq!(
-        std::fs::read(whole.join(same)).unwrap(),
-        std::fs::read(out.join(same)).unwrap(),
-        "{name}: the resumed run's {same} differs from the uninterrupted one"
-    );
-}
-
+/// SIGKILL before the first checkpoint (as soon as `config.txt` is written): the
+/// `--resume` the run offers starts it again from its beginning and ends with the
+/// uninterrupted run's result.
 #[test]
 fn rl_train_resumes_after_a_kill_before_its_first_checkpoint() {
-    resumes_after_an_early_kill(
+    resumes_after_signal(
+        "-KILL",
         "rl-early",
         &[
             "rl",
@@ -200,8 +167,10 @@ fn rl_train_resumes_after_a_kill_before_its_first_checkpoint() {
             "--total-timesteps",
             "12288",
         ],
+        "config.txt",
         &["rl", "train", "--resume"],
-        "policy/actor/weights.safetensors",
+        &["--seed", "9"],
+        &["policy/actor/weights.safetensors"],
     );
 }
 
@@ -210,7 +179,8 @@ fn ik_train_resumes_after_a_kill_before_its_first_checkpoint() {
     let dir = scratch_dir("ik-early-data");
     let data = dir.join("d.h5");
     dataset(&data);
-    resumes_after_an_early_kill(
+    resumes_after_signal(
+        "-KILL",
         "ik-early",
         &[
             "ik",
@@ -222,8 +192,10 @@ fn ik_train_resumes_after_a_kill_before_its_first_checkpoint() {
             "--hidden",
             "16",
         ],
+        "config.txt",
         &["ik", "train", "--resume"],
-        "model/weights.safetensors",
+        &["--seed", "9"],
+        &["model/weights.safetensors"],
     );
 }
 
@@ -606,6 +578,12 @@ fn resumes_after_signal(
         .status()
         .unwrap();
     let o = child.wait_with_output().unwrap();
+    if wait_for == "config.txt" {
+        assert!(
+            !out.join("checkpoint/manifest.txt").exists(),
+            "{name}: stopped before the first checkpoint"
+        );
+    }
     let status = || std::fs::read_to_string(out.join("status.txt")).unwrap();
     if signal == "-KILL" {
         assert_eq!(o.status.code(), None, "{name}: killed");
