@@ -23,18 +23,37 @@ def train(
     preset: Optional[str] = None,
     workers=None,
 ) -> dict:
-    """Train ``learner`` into the run folder ``out``, as the CLI does
-    (``ppo``: ``praxis rl train``, ``ik``: ``ik train``, ``blackbox``: ``blackbox train``,
-    ``pitch``: ``pitch train``, ``benchmark``: ``praxis benchmark``).
+    """Train ``learner`` into the run folder ``out``, as the CLI does.
 
-    ``config`` holds keys of the learner's ``config.txt`` over its defaults (for ``ppo``
-    over ``preset``, e.g. ``"75"``; for ``ik`` also ``data``, the dataset's path). An unknown
-    key raises ``ValueError`` naming it. ``on_progress(metrics)`` is called after every
-    update, epoch, generation, stage or cell; an exception it raises stops the run after its
-    checkpoint is written and propagates. ``resume=True`` continues the run in ``out`` from
-    its checkpoint with the same result as an uninterrupted run. ``workers`` (black-box ES)
-    evaluates the generations elsewhere (:class:`praxis.ray.es.RayEsWorkers`). Returns the
-    run's final figures."""
+    ``ppo`` is ``praxis rl train``, ``ik`` is ``ik train``, ``blackbox`` is ``blackbox
+    train``, ``pitch`` is ``pitch train`` and ``benchmark`` is ``praxis benchmark``; the run
+    folder is the CLI's (docs/run-folders.md).
+
+    Args:
+        learner: ``"ppo"``, ``"ik"``, ``"blackbox"``, ``"pitch"`` or ``"benchmark"``.
+        config: keys of the learner's ``config.txt`` over its defaults (for ``ppo`` over
+            ``preset``; for ``ik`` also ``data``, the dataset's path). Resuming, over the
+            run's own ``config.txt``: a key that changes it raises ``ValueError``.
+        out: the run folder.
+        resume: continue the run in ``out`` from its checkpoint (from its beginning if it
+            stopped before the first), to the uninterrupted run's result.
+        on_progress: called with the metrics of every update, epoch, generation, stage or
+            cell; an exception it raises stops the run after its checkpoint and propagates.
+        preset: a PPO preset (``"point"``, ``"73"``, ``"reach"``, …).
+        workers: black-box ES only: evaluates the generations elsewhere
+            (:class:`praxis.ray.es.RayEsWorkers`).
+
+    Returns:
+        The run's final figures (for ``ppo`` the last update's metrics and ``updates``).
+
+    Raises:
+        ValueError: an unknown learner or key, a bad value, or a setting a resume would change.
+        KeyboardInterrupt: Ctrl-C; the run has written its checkpoint and can be resumed.
+
+    Example:
+        >>> praxis.train("ppo", {"total_timesteps": 20_000}, "runs/ppo", preset="point")
+        >>> praxis.train("ppo", {"total_timesteps": 40_000}, "runs/ppo", resume=True)
+    """
     if learner not in LEARNERS:
         raise ValueError(f"learner: unknown {learner!r} (one of {', '.join(LEARNERS)})")
     if out is None:
@@ -54,11 +73,27 @@ def train(
 
 
 def evaluate_policy(run: Union[str, os.PathLike], episodes: int = 100, seed: int = 1_000_000) -> dict:
-    """Deterministic episodes of a PPO run's policy on its env, as ``praxis rl eval``."""
+    """Deterministic episodes of a PPO run's policy on its env, as ``praxis rl eval``.
+
+    Args:
+        run: the run folder (or its ``policy/`` or ``checkpoint/``).
+        episodes: how many episodes.
+        seed: episode ``k`` resets with ``seed + k``.
+
+    Returns:
+        ``episodes``, ``success_rate``, ``mean_distance``, ``mean_energy``, ``mean_return``.
+    """
     return _praxis.evaluate_policy(os.fspath(run), int(episodes), int(seed))
 
 
 def default_config(learner: str, preset: Optional[str] = None) -> dict:
-    """The defaults of ``learner``'s config (for ``ppo``, of ``preset``): the keys
-    :func:`train` takes."""
+    """The defaults of ``learner``'s config: the keys :func:`train` takes.
+
+    Args:
+        learner: as for :func:`train`.
+        preset: for ``ppo``, the preset whose config to return.
+
+    Returns:
+        The config as a dict of its ``config.txt`` keys.
+    """
     return _praxis.default_config(learner, preset)
