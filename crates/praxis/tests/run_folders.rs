@@ -122,6 +122,15 @@ fn bad_arguments_write_nothing() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("FOO"), "{}", stderr(&o));
     assert!(!out.exists(), "nothing was written");
+    let bb = dir.join("bb");
+    let o = praxis(&["blackbox", "train", "--robot", "nope", "--out", s(&bb)]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("unknown robot 'nope'"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!bb.exists(), "nothing was written");
 
     let ppo = dir.join("ppo");
     let rl = |extra: &[&str]| {

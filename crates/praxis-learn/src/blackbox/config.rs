@@ -27,6 +27,9 @@ impl OptimizerKind {
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize, clap::Args)]
 #[serde(default, deny_unknown_fields)]
 pub struct BlackboxConfig {
+    /// The robot: a bundled one (`panda`) or a URDF file.
+    #[arg(long)]
+    pub robot: String,
     /// The optimiser.
     #[arg(long)]
     pub optimizer: OptimizerKind,
@@ -93,6 +96,7 @@ pub struct BlackboxConfig {
 impl Default for BlackboxConfig {
     fn default() -> Self {
         BlackboxConfig {
+            robot: "panda".into(),
             optimizer: OptimizerKind::Es,
             dof: vec!["SHOULDER".into(), "ELBOW".into()],
             hidden: vec![256, 128],

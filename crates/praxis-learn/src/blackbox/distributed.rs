@@ -66,7 +66,7 @@ impl EsReplica {
     pub fn new(config: &BlackboxConfig, state: &[u8]) -> Result<EsReplica, BlackboxError> {
         config.check()?;
         require_es(config)?;
-        let model = bundled::panda();
+        let model = bundled::load(&config.robot)?;
         let controller = IkController::new(&model, &config.dof, &config.hidden, config.seed)?;
         let es: EvolutionStrategy = postcard::from_bytes(state)
             .map_err(|e| BlackboxError::Workers(format!("not an ES state ({e})")))?;

@@ -1,3 +1,10 @@
+//! The black-box learner's loop (thesis Algorithm 3.2): the IK network's weights are the
+//! search space of a gradient-free optimiser (ES, DE or PSO) that sees the arm only through
+//! [`IkObjective`] — a reach per target, scored by FK and the collision check — one
+//! generation per episode of fresh targets; a fixed validation set gives the learning
+//! curve; checkpoints every [`CHECKPOINT_GENERATIONS`] generations resume bit for bit. The
+//! robot is the config's (`robot`: bundled or a URDF file).
+
 use std::path::Path;
 use std::time::Instant;
 
@@ -91,7 +98,7 @@ fn run_loop(
     mut on_generation: impl FnMut(usize, usize, f64),
 ) -> Result<TrainReport, BlackboxError> {
     config.check()?;
-    let model = bundled::panda();
+    let model = bundled::load(&config.robot)?;
     let mut controller = IkController::new(&model, &config.dof, &config.hidden, config.seed)?;
     // The folder is made only once the configuration has been accepted.
     let run = RunDir::open(out, control.mode)?;
