@@ -156,6 +156,30 @@ where
     })
 }
 
+/// A learner's config from `overrides`: over `fresh` for a new run; resuming, over the
+/// run's own `config.txt` through [`resume_config`] (a key that changes it, but for
+/// `may_change`, is refused). `label` lays what is not a key over the result (PPO's preset).
+fn learner_config<T>(
+    learner: &str,
+    out: &std::path::Path,
+    resume: bool,
+    may_change: &[&str],
+    fresh: impl FnOnce() -> PyResult<T>,
+    overrides: &serde_json::Map<String, serde_json::Value>,
+    label: impl FnOnce(T) -> PyResult<T>,
+) -> PyResult<T>
+where
+    T: serde::Serialize + serde::de::DeserializeOwned + Default + Clone,
+{
+    if resume {
+        resume_config(out, may_change, |stored| {
+            label(merged(learner, stored, overrides)?)
+        })
+    } else {
+        merged(learner, fresh()?, overrides)
+    }
+}
+
 /// An error of [`resume_config`]: the merge's, or the run folder's.
 enum ResumeError {
     Py(PyErr),
@@ -297,18 +321,21 @@ pub fn train<'py>(
         let control = TrainControl::new(mode, Some(&stop));
         let result: PyResult<serde_json::Value> = match learner {
             "ppo" => {
-                let cfg = if resume {
-                    // A preset other than the run's own is a change, refused as such.
-                    resume_config(&out, &["total_timesteps"], |s: ppo::PpoConfig| {
-                        let mut c = merged("ppo", s, &overrides)?;
+                // Resuming, a preset other than the run's own is a change, refused as such.
+                let cfg = learner_config(
+                    "ppo",
+                    &out,
+                    resume,
+                    &["total_timesteps"],
+                    || ppo_base(preset),
+                    &overrides,
+                    |mut c: ppo::PpoConfig| {
                         if let Some(p) = preset {
-                            c.preset = Some(ppo_base(Some(p))?.preset.unwrap_or_default());
+                            c.preset = ppo_base(Some(p))?.preset;
                         }
                         Ok(c)
-                    })?
-                } else {
-                    merged("ppo", ppo_base(preset)?, &overrides)?
-                };
+                    },
+                )?;
                 cfg.check().map_err(|e| value_err(e.to_string()))?;
                 watched(py, &callback, || {
                     ppo::train_with(&cfg, &out, control, |m| match serialized(m) {
@@ -395,11 +422,15 @@ pub fn train<'py>(
                 })
             }
             "blackbox" => {
-                let cfg: BlackboxConfig = if resume {
-                    resume_config(&out, &[], |s| merged("blackbox", s, &overrides))?
-                } else {
-                    merged("blackbox", Default::default(), &overrides)?
-                };
+                let cfg: BlackboxConfig = learner_config(
+                    "blackbox",
+                    &out,
+                    resume,
+                    &[],
+                    || Ok(Default::default()),
+                    &overrides,
+                    Ok,
+                )?;
                 cfg.check().map_err(learn_err)?;
                 let on_generation = |g: usize, evaluations: usize, loss: f64| {
                     callback.call(serde_json::json!({
@@ -432,11 +463,15 @@ pub fn train<'py>(
                 })
             }
             "pitch" => {
-                let cfg: pitch::PitchConfig = if resume {
-                    resume_config(&out, &[], |s| merged("pitch", s, &overrides))?
-                } else {
-                    merged("pitch", Default::default(), &overrides)?
-                };
+                let cfg: pitch::PitchConfig = learner_config(
+                    "pitch",
+                    &out,
+                    resume,
+                    &[],
+                    || Ok(Default::default()),
+                    &overrides,
+                    Ok,
+                )?;
                 let mut progress = |stage: &str, count: u64| {
                     callback.call(serde_json::json!({"stage": stage, "count": count}))
                 };
@@ -459,11 +494,15 @@ pub fn train<'py>(
                 })
             }
             "benchmark" => {
-                let cfg: benchmark::BenchmarkConfig = if resume {
-                    resume_config(&out, &[], |s| merged("benchmark", s, &overrides))?
-                } else {
-                    merged("benchmark", Default::default(), &overrides)?
-                };
+                let cfg: benchmark::BenchmarkConfig = learner_config(
+                    "benchmark",
+                    &out,
+                    resume,
+                    &[],
+                    || Ok(Default::default()),
+                    &overrides,
+                    Ok,
+                )?;
                 let model = praxis_robot::bundled::panda();
                 cfg.check_with(&model).map_err(learn_err)?;
                 let mut progress = |cell: usize, cells: usize, name: &str| {

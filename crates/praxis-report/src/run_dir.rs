@@ -74,14 +74,21 @@ impl RunDir {
     /// here on the folder holds a run (a corrected rerun needs `--overwrite` or
     /// `--resume`).
     pub fn open(path: &Path, mode: RunMode) -> Result<RunDir, ReportError> {
-        check_start(path, mode)?;
         let owned = match mode {
-            RunMode::Resume => read_manifest(path)?,
+            RunMode::Resume => {
+                check_start(path, mode)?;
+                read_manifest(path)?
+            }
+            // `remove_run` refuses a folder holding files its run did not write, as
+            // `check_start` does.
             RunMode::Overwrite => {
                 remove_run(path)?;
                 BTreeSet::new()
             }
-            RunMode::New => BTreeSet::new(),
+            RunMode::New => {
+                check_start(path, mode)?;
+                BTreeSet::new()
+            }
         };
         std::fs::create_dir_all(path).map_err(|source| ReportError::Io {
             path: path.to_owned(),
@@ -212,18 +219,8 @@ pub fn check_start(path: &Path, mode: RunMode) -> Result<(), ReportError> {
             path: path.to_owned(),
         }),
         RunMode::New => Ok(()),
-        RunMode::Overwrite => {
-            if holds_run(path) {
-                let foreign = foreign_entries(path, &read_manifest(path)?)?;
-                if !foreign.is_empty() {
-                    return Err(ReportError::ForeignFiles {
-                        path: path.to_owned(),
-                        names: foreign,
-                    });
-                }
-            }
-            Ok(())
-        }
+        RunMode::Overwrite if holds_run(path) => refuse_foreign(path),
+        RunMode::Overwrite => Ok(()),
         RunMode::Resume if !path.join(CONFIG_FILE).is_file() => Err(ReportError::Io {
             path: path.join(CONFIG_FILE),
             source: std::io::Error::new(
@@ -242,14 +239,7 @@ pub fn remove_run(path: &Path) -> Result<(), ReportError> {
     if !holds_run(path) {
         return Ok(());
     }
-    let owned = read_manifest(path)?;
-    let foreign = foreign_entries(path, &owned)?;
-    if !foreign.is_empty() {
-        return Err(ReportError::ForeignFiles {
-            path: path.to_owned(),
-            names: foreign,
-        });
-    }
+    refuse_foreign(path)?;
     for entry in entries(path)? {
         let full = path.join(&entry);
         let removed = if full.is_dir() && !full.is_symlink() {
@@ -260,6 +250,20 @@ pub fn remove_run(path: &Path) -> Result<(), ReportError> {
         removed.map_err(|source| ReportError::Io { path: full, source })?;
     }
     Ok(())
+}
+
+/// Refuse the folder of the run in `path` if it also holds entries the run did not write,
+/// naming them.
+fn refuse_foreign(path: &Path) -> Result<(), ReportError> {
+    let foreign = foreign_entries(path, &read_manifest(path)?)?;
+    if foreign.is_empty() {
+        Ok(())
+    } else {
+        Err(ReportError::ForeignFiles {
+            path: path.to_owned(),
+            names: foreign,
+        })
+    }
 }
 
 /// The names of `path`'s entries, sorted.
