@@ -31,6 +31,15 @@ class PraxisEnv(gym.Env[np.ndarray, np.ndarray]):
       ``initial_velocities`` where the task has them.
     * Time limits are Gymnasium's ``TimeLimit``, applied by ``gymnasium.make`` (the id's
       ``max_episode_steps``).
+
+    Args:
+        render_mode: one of the id's ``metadata["render_modes"]`` (``"rgb_array"`` where
+            the env renders) or ``None``.
+        **config: the env's config keys.
+
+    Raises:
+        ValueError: an unknown config key, a bad value, or an unsupported render mode.
+        TypeError: ``PraxisEnv`` itself built instead of a registered subclass.
     """
 
     praxis_id: str = ""
@@ -55,6 +64,19 @@ class PraxisEnv(gym.Env[np.ndarray, np.ndarray]):
         self._seeded = False
 
     def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+        """Start an episode.
+
+        Args:
+            seed: re-seeds the env (a non-negative integer); ``None`` continues the stream.
+            options: ``target``, ``initial_joints``, ``initial_velocities`` where the task
+                has them.
+
+        Returns:
+            tuple: ``(obs, info)``.
+
+        Raises:
+            ValueError: a negative seed, an unknown option or a bad option value (named).
+        """
         super().reset(seed=seed)
         if seed is None and not self._seeded:
             seed = int(self.np_random.integers(0, SEED_LIMIT))
@@ -65,13 +87,30 @@ class PraxisEnv(gym.Env[np.ndarray, np.ndarray]):
         return self._env.reset(seed, options)
 
     def step(self, action):
+        """Apply one action.
+
+        Args:
+            action: an array of the action space's shape (values outside its bounds are
+                clipped or refused as the env's config says).
+
+        Returns:
+            tuple: ``(obs, reward, terminated, truncated, info)``; ``info["is_success"]``
+            where the task defines success.
+
+        Raises:
+            ValueError: the action has the wrong length or a non-finite value.
+            praxis.PraxisError: ``step`` before ``reset``.
+        """
         a = np.ascontiguousarray(action, dtype=np.float64).reshape(-1)
         return self._env.step(a)
 
     def render(self):
+        """The frame for ``render_mode`` (an ``H × W × 3`` uint8 array for ``rgb_array``),
+        or ``None`` without a render mode."""
         return self._env.render()
 
     def close(self) -> None:
+        """Release the env's resources; a closed env can be garbage-collected."""
         self._env.close()
 
 

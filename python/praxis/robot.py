@@ -45,22 +45,54 @@ class Robot:
 
     @classmethod
     def panda(cls) -> "Robot":
-        """The bundled Franka Panda (7 arm joints, 2 fingers)."""
+        """The bundled Franka Panda (7 arm joints, 2 fingers).
+
+        Returns:
+            Robot: the model ``praxis robot show panda`` prints.
+        """
         return cls(_praxis.Robot.panda())
 
     @classmethod
     def load(cls, spec: str) -> "Robot":
-        """A bundled robot by name (``panda``, ``pitcher``) or a URDF file."""
+        """A bundled robot by name or a robot from a URDF file.
+
+        Args:
+            spec: ``"panda"``, ``"pitcher"``, or a path to a ``.urdf`` file; ``package://``
+                meshes resolve against the file's folder, the folders above it and
+                ``PRAXIS_PACKAGE_PATH`` (read at each call).
+
+        Returns:
+            Robot: the loaded model.
+
+        Raises:
+            FileNotFoundError: ``spec`` names no bundled robot and no file.
+            praxis.UrdfError: the URDF is malformed (file, line and element named).
+
+        Example:
+            >>> Robot.load("pitcher").dof
+            3
+        """
         return cls(_praxis.Robot.load(str(spec)))
 
     @classmethod
     def from_urdf(cls, path: Union[str, os.PathLike]) -> "Robot":
-        """A robot from a URDF file; faults raise :class:`praxis.UrdfError` naming file,
-        line and element."""
+        """A robot from a URDF file.
+
+        Args:
+            path: the ``.urdf`` file; meshes resolve as in :meth:`load`.
+
+        Returns:
+            Robot: the loaded model.
+
+        Raises:
+            FileNotFoundError: no file at ``path``.
+            praxis.UrdfError: the file is malformed (file, line and element named).
+        """
         return cls(_praxis.Robot.from_urdf(os.fspath(path)))
 
     @property
     def name(self) -> str:
+        """The robot's name (the URDF's ``<robot name>``)."""
         return self._robot.name
 
     @property
@@ -70,6 +102,7 @@ class Robot:
 
     @property
     def joint_names(self) -> list:
+        """The actuated joints' URDF names, in joint-vector order."""
         return list(self._robot.joint_names)
 
     @property
@@ -79,14 +112,17 @@ class Robot:
 
     @property
     def link_names(self) -> list:
+        """Every link's name, parents first."""
         return list(self._robot.link_names)
 
     @property
     def end_effector(self) -> str:
+        """The link :meth:`fk` and :meth:`ik` use when no ``link`` is given."""
         return self._robot.end_effector
 
     @property
     def rest_pose(self) -> np.ndarray:
+        """The rest pose (``dof`` values): where disabled joints are held."""
         return self._robot.rest_pose
 
     @property
@@ -96,28 +132,77 @@ class Robot:
 
     @property
     def lower(self) -> np.ndarray:
+        """Lower joint limits (``dof`` values, NaN where a joint has none)."""
         return self.limits[:, 0].copy()
 
     @property
     def upper(self) -> np.ndarray:
+        """Upper joint limits (``dof`` values, NaN where a joint has none)."""
         return self.limits[:, 1].copy()
 
     def dof_mask(self, names: Union[str, Sequence[str]]) -> np.ndarray:
-        """The joints named (URDF names or aliases; ``"SHOULDER,ELBOW"`` or a list) as a
-        boolean mask over :attr:`joint_names`."""
+        """The joints named, as a boolean mask over :attr:`joint_names`.
+
+        Args:
+            names: URDF names or aliases, comma-separated (``"SHOULDER,ELBOW"``) or a list.
+
+        Returns:
+            np.ndarray: ``dof`` booleans.
+
+        Raises:
+            ValueError: a name is no joint of this robot (it is named).
+        """
         return self._robot.dof_mask(_names(names))
 
     def expand(self, q: ArrayLike, dof: Union[str, Sequence[str]]) -> np.ndarray:
-        """Full joint vectors from values of the joints ``dof``; the others at the rest pose."""
+        """Full joint vectors from values of some joints, the others at the rest pose.
+
+        Args:
+            q: values of the joints ``dof`` (one vector or an ``n × len(dof)`` batch).
+            dof: the joints ``q`` holds, as for :meth:`dof_mask`.
+
+        Returns:
+            np.ndarray: ``dof``-long vectors, in the shape of ``q``.
+
+        Raises:
+            ValueError: a bad joint name, or ``q``'s width is not ``len(dof)``.
+        """
         return batched(lambda rows: self._robot.expand(rows, _names(dof)), q, "q")
 
     def fk(self, q: ArrayLike, link: Optional[str] = None, pose: bool = False) -> np.ndarray:
-        """Positions (``… × 3``) of ``link`` (default the end effector), or poses
-        (``… × 7``: x, y, z, qx, qy, qz, qw) with ``pose=True``."""
+        """Forward kinematics.
+
+        Args:
+            q: joint vectors (``dof`` values, or an ``n × dof`` batch).
+            link: the link (default :attr:`end_effector`).
+            pose: answer poses instead of positions.
+
+        Returns:
+            np.ndarray: positions (``… × 3``, m) or poses (``… × 7``: x, y, z, qx, qy,
+            qz, qw) in the robot's base frame, in the shape of ``q``.
+
+        Raises:
+            ValueError: ``q`` has the wrong width or a non-finite value; ``link`` is unknown.
+
+        Example:
+            >>> Robot.panda().fk(Robot.panda().rest_pose).shape
+            (3,)
+        """
         return batched(lambda rows: self._robot.fk(rows, link, pose), q, "q")
 
     def jacobian(self, q: ArrayLike, link: Optional[str] = None) -> np.ndarray:
-        """Geometric Jacobians (``… × 6 × dof``: linear then angular rows, world frame)."""
+        """Geometric Jacobians.
+
+        Args:
+            q: joint vectors (``dof`` values, or an ``n × dof`` batch).
+            link: the link (default :attr:`end_effector`).
+
+        Returns:
+            np.ndarray: ``… × 6 × dof``, linear then angular rows, in the base frame.
+
+        Raises:
+            ValueError: as :meth:`fk`.
+        """
         return batched(lambda rows: self._robot.jacobian(rows, link), q, "q")
 
     def ik(
@@ -130,8 +215,24 @@ class Robot:
         restarts: int = 50,
         tolerance: float = 1e-4,
     ) -> Tuple[np.ndarray, np.ndarray]:
-        """Position IK for targets (``… × 3``): ``(q, converged)``. Target ``i`` uses
-        seed ``seed + i`` (target 0 answers as ``praxis robot ik --seed SEED``)."""
+        """Position IK (damped least squares with seeded random restarts).
+
+        Args:
+            targets: positions (``3`` values, or an ``n × 3`` batch, m).
+            link: the link to place (default :attr:`end_effector`).
+            dof: the joints the solver may move (default all); the others stay at rest.
+            seed: target ``i`` uses seed ``seed + i`` (target 0 answers as
+                ``praxis robot ik --seed SEED``).
+            restarts: random restarts after the first try.
+            tolerance: the position error (m) that counts as converged.
+
+        Returns:
+            tuple: ``(q, converged)``: joint vectors (``… × dof``) and whether each met
+            ``tolerance`` (a bool, or a bool array for a batch).
+
+        Raises:
+            ValueError: a bad target shape, joint or link name.
+        """
         rows, single = _rows(targets, "targets")
         q, ok = self._robot.ik(
             rows, link, None if dof is None else _names(dof), int(seed), int(restarts), float(tolerance)
@@ -139,12 +240,32 @@ class Robot:
         return (q[0], bool(ok[0])) if single else (q, ok)
 
     def check_collision(self, q: ArrayLike):
-        """Whether each pose collides with itself or the floor (a bool, or a bool array)."""
+        """Whether poses collide with the robot itself or the floor.
+
+        Args:
+            q: joint vectors (``dof`` values, or an ``n × dof`` batch).
+
+        Returns:
+            bool or np.ndarray: one answer per pose.
+
+        Raises:
+            ValueError: as :meth:`fk`.
+        """
         out = batched(self._robot.check_collision, q, "q")
         return bool(out) if np.ndim(out) == 0 else out
 
     def contacts(self, q: ArrayLike) -> list:
-        """The contacts of one pose, described as ``praxis robot check`` prints them."""
+        """The contacts of one pose.
+
+        Args:
+            q: one joint vector (``dof`` values).
+
+        Returns:
+            list[str]: each contact as ``praxis robot check`` prints it; empty when free.
+
+        Raises:
+            ValueError: as :meth:`fk`.
+        """
         return list(self._robot.contacts(np.asarray(q, dtype=np.float64).tolist()))
 
     def __repr__(self) -> str:

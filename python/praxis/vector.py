@@ -85,6 +85,20 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
         seed: Optional[Union[int, Sequence[Optional[int]]]] = None,
         options: Optional[dict] = None,
     ):
+        """Reset every sub-env.
+
+        Args:
+            seed: one integer (sub-env ``i`` gets ``seed + i``), one per sub-env (``None``
+                continues that env's stream), or ``None``.
+            options: not supported by the native vector env (must be empty).
+
+        Returns:
+            tuple: ``(obs, infos)``: ``num_envs × obs_dim`` observations and the infos
+            merged as Gymnasium's vector envs merge them.
+
+        Raises:
+            ValueError: options given, a negative seed, or a seed list of the wrong length.
+        """
         if options:
             raise ValueError(f"the native vector env takes no reset options, got {sorted(options)}")
         if isinstance(seed, (int, np.integer)):
@@ -110,6 +124,19 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
         return (obs.copy() if self._copy else obs), infos
 
     def step(self, actions):
+        """Step every sub-env (in Rust, on all cores) and autoreset the finished ones.
+
+        Args:
+            actions: ``num_envs × act_dim`` actions.
+
+        Returns:
+            tuple: ``(obs, rewards, terminated, truncated, infos)``, arrays over the
+            sub-envs; the autoreset mode decides where a finished episode's last
+            observation appears (``infos["final_obs"]`` for same-step).
+
+        Raises:
+            ValueError: the actions have the wrong shape or a non-finite value.
+        """
         a = np.ascontiguousarray(actions, dtype=np.float64).reshape(self.num_envs, -1)
         obs, rewards, terminated, truncated, infos = self._env.step(a)
         if self._copy:
@@ -117,6 +144,7 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
         return obs, rewards, terminated, truncated, infos
 
     def close_extras(self, **kwargs: Any) -> None:
+        """Release the native env (``close()`` calls it)."""
         self._env.close()
 
 

@@ -3,8 +3,8 @@
 //! The learners of praxis:
 //!
 //! - [`ik`]: the IK controller every IK learner trains (target → joints), supervised IK
-//!   (thesis §3.1: joint or task-space loss), evaluation through FK, the morphology
-//!   benchmark;
+//!   (thesis §3.1: joint or task-space loss), evaluation through FK, cognition learning on
+//!   the arm;
 //! - [`blackbox`]: the thesis's Algorithm 3.2 — the IK network's weights adjusted by a
 //!   gradient-free optimiser that only sees the simulated arm (reset-based: FK and the
 //!   collision check) as a black box;
@@ -17,7 +17,9 @@
 //!   a miss, System 1 is retrained on the accepted corrections), used by the pitching game
 //!   and by cognition learning on the arm (`ik::cognition`);
 //! - [`benchmark`]: the thesis's comparison — every learner per DoF set on the same
-//!   held-out targets, with its report and the thesis's findings checked.
+//!   held-out targets, with its report and the thesis's findings checked; its
+//!   supervised-only grid on DoF sets growing one joint at a time is the morphology
+//!   benchmark of §3.1.5.
 //!
 //! Shared by all of them: [`TrainControl`] (how a run takes its folder — new, overwrite,
 //! resume — and the stop flag), [`checkpoint_dir`] (the one checkpoint format: written

@@ -10,8 +10,6 @@ pub const HELD_OUT_TARGETS: u64 = 1_000_003;
 pub const BLACKBOX_VALIDATION: u64 = 7;
 /// Cognition learning's training targets.
 pub const COGNITION_TARGETS: u64 = 11;
-/// The energy dataset beside a plain one (input of the efficient dataset; the morphology
-/// benchmark and the benchmark's efficient cells).
+/// The energy dataset beside a plain one (input of the efficient dataset: the benchmark's
+/// efficient cells).
 pub const ENERGY_DATASET: u64 = 1000;
-/// The morphology benchmark's held-out targets per DoF count.
-pub const MORPHOLOGY_TARGETS: u64 = 77;

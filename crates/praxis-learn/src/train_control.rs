@@ -8,7 +8,7 @@ pub use praxis_report::RunMode;
 /// How a training run is driven: how it takes its folder (new, replacing the run there, or
 /// continuing it from its checkpoint), and a flag that stops it. Used by every learner
 /// whose runs are interruptible (`ppo::train_with`, `ik::supervised::train_with`,
-/// `blackbox::train_with`, `ik::morphology_with`, `pitch::run_experiment_with`,
+/// `blackbox::train_with`, `pitch::run_experiment_with`,
 /// `benchmark::run`).
 #[derive(Debug, Default, Clone, Copy)]
 pub struct TrainControl<'a> {

@@ -47,7 +47,9 @@ pub fn generate_dataset<'py>(
                 path.display()
             )));
         }
-        let model = praxis_robot::bundled::load(robot).map_err(model_err)?;
+        let model = crate::robot::robot_loader()
+            .load(robot)
+            .map_err(model_err)?;
         let dof = dof.unwrap_or_else(|| vec!["SHOULDER".into(), "ELBOW".into()]);
         let mut b = GeneratorBuilder::new(&model)
             .dof(&dof)
@@ -89,10 +91,12 @@ impl PyIkController {
     #[staticmethod]
     fn load(path: PathBuf) -> PyResult<Self> {
         guard(|| {
-            let controller = IkController::load_run(&path).map_err(|e| match e {
-                praxis_learn::ik::IkLearnError::Model(m) => model_err(*m),
-                other => PraxisError::new_err(other.to_string()),
-            })?;
+            let controller = IkController::load_run(&path, &crate::robot::robot_loader()).map_err(
+                |e| match e {
+                    praxis_learn::ik::IkLearnError::Model(m) => model_err(*m),
+                    other => PraxisError::new_err(other.to_string()),
+                },
+            )?;
             Ok(PyIkController { controller })
         })
     }

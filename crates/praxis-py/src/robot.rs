@@ -81,6 +81,14 @@ impl PyRobot {
     }
 }
 
+/// The robot loader of a call from Python: its package folders are those of
+/// `PRAXIS_PACKAGE_PATH` at the time of the call (the environment is read here, at the
+/// edge; the libraries take the loader).
+pub(crate) fn robot_loader() -> praxis_robot::RobotLoader {
+    praxis_robot::RobotLoader::new()
+        .with_path_list(std::env::var_os(praxis_robot::PACKAGE_PATH_VAR).as_deref())
+}
+
 #[pymethods]
 impl PyRobot {
     /// The bundled Franka Panda (9 DoF: 7 arm joints and 2 fingers).
@@ -89,19 +97,24 @@ impl PyRobot {
         PyRobot::new(bundled::panda())
     }
 
-    /// A bundled robot by name (`panda`, `pitcher`) or a URDF file path.
+    /// A bundled robot by name (`panda`, `pitcher`) or a URDF file path
+    /// (`package://` meshes are also looked up in `PRAXIS_PACKAGE_PATH`'s folders).
     #[staticmethod]
     fn load(spec: &str) -> PyResult<PyRobot> {
-        guard(|| Ok(PyRobot::new(bundled::load(spec).map_err(model_err)?)))
+        guard(|| Ok(PyRobot::new(robot_loader().load(spec).map_err(model_err)?)))
     }
 
     /// A robot from a URDF file (`package://` and relative mesh paths resolve against the
-    /// file's folder). Raises `UrdfError` naming file, line and element.
+    /// file's folder, then `PRAXIS_PACKAGE_PATH`'s folders). Raises `UrdfError` naming
+    /// file, line and element.
     #[staticmethod]
     fn from_urdf(path: std::path::PathBuf) -> PyResult<PyRobot> {
         guard(|| {
             Ok(PyRobot::new(
-                RobotModel::from_urdf_file(&path).map_err(model_err)?,
+                robot_loader()
+                    .urdf_file_with_warnings(&path)
+                    .map_err(model_err)?
+                    .0,
             ))
         })
     }

@@ -236,7 +236,12 @@ fn generation_of(d: &Bound<'_, PyDict>) -> PyResult<EsGeneration> {
 }
 
 impl EsWorkers for PyWorkers<'_> {
-    fn start(&mut self, config: &BlackboxConfig, state: &[u8]) -> Result<(), IkLearnError> {
+    fn start(
+        &mut self,
+        config: &BlackboxConfig,
+        _model: &praxis_robot::RobotModel,
+        state: &[u8],
+    ) -> Result<(), IkLearnError> {
         let text =
             serde_json::to_string(config).map_err(|e| IkLearnError::Workers(e.to_string()))?;
         self.call("start", |py, o| {
@@ -392,9 +397,9 @@ pub fn train<'py>(
                 };
                 let data = praxis_data::Dataset::read(&data_path)
                     .map_err(|e| value_err(format!("data: {e}")))?;
-                let model =
-                    praxis_robot::bundled::load(robot.as_deref().unwrap_or(&data.meta.robot))
-                        .map_err(model_err)?;
+                let model = crate::robot::robot_loader()
+                    .load(robot.as_deref().unwrap_or(&data.meta.robot))
+                    .map_err(model_err)?;
                 watched(py, &callback, || {
                     ik::supervised::train_with(
                         &cfg,
@@ -432,6 +437,7 @@ pub fn train<'py>(
                     Ok,
                 )?;
                 cfg.check().map_err(learn_err)?;
+                let loader = crate::robot::robot_loader();
                 let on_generation = |g: usize, evaluations: usize, loss: f64| {
                     callback.call(serde_json::json!({
                         "generation": g, "evaluations": evaluations, "loss_mean": loss
@@ -439,7 +445,7 @@ pub fn train<'py>(
                 };
                 let report = match workers {
                     None => watched(py, &callback, || {
-                        blackbox::train_with(&cfg, &out, control, on_generation)
+                        blackbox::train_with(&cfg, &loader, &out, control, on_generation)
                     }),
                     Some(obj) => {
                         let mut w = PyWorkers {
@@ -447,7 +453,14 @@ pub fn train<'py>(
                             callback: &callback,
                         };
                         watched(py, &callback, || {
-                            blackbox::train_distributed(&cfg, &out, control, &mut w, on_generation)
+                            blackbox::train_distributed(
+                                &cfg,
+                                &loader,
+                                &out,
+                                control,
+                                &mut w,
+                                on_generation,
+                            )
                         })
                     }
                 };
@@ -543,8 +556,11 @@ impl PyEsReplica {
         guard(|| {
             let cfg: BlackboxConfig = serde_json::from_str(config)
                 .map_err(|e| value_err(format!("config of blackbox: {e}")))?;
+            let model = crate::robot::robot_loader()
+                .load(&cfg.robot)
+                .map_err(model_err)?;
             Ok(PyEsReplica {
-                inner: EsReplica::new(&cfg, state).map_err(learn_err)?,
+                inner: EsReplica::new(&cfg, &model, state).map_err(learn_err)?,
             })
         })
     }

@@ -38,6 +38,7 @@ pub use self::model::{
     RobotModel, sha256_hex,
 };
 pub use self::reachable_sampler::{ReachableSampler, TARGET_HIGH, TARGET_LOW};
+pub use self::robot_loader::{PACKAGE_PATH_VAR, RobotLoader};
 pub use self::urdf::UrdfSource;
 
 pub mod bundled;
@@ -52,5 +53,6 @@ pub mod inverse_dynamics;
 pub mod kinematics;
 pub mod model;
 mod reachable_sampler;
+mod robot_loader;
 pub mod survey;
 pub mod urdf;

@@ -6,8 +6,8 @@ use std::path::Path;
 
 use nalgebra::{Point3, Vector3};
 use praxis_robot::{
-    CollisionChecker, Geometry, JointKind, KinematicTree, LookupError, ModelError, RobotModel,
-    bundled,
+    CollisionChecker, Geometry, JointKind, KinematicTree, LookupError, ModelError, RobotLoader,
+    RobotModel, bundled,
 };
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -247,6 +247,50 @@ fn relative_and_package_meshes_become_convex_hulls() {
     std::fs::write(&path, MESH_URDF.replace("MESH", "meshes/cube.dae")).unwrap();
     let e = RobotModel::from_urdf_file(&path).unwrap_err().to_string();
     assert!(e.contains("cube.dae") && e.contains("0 vertices"), "{e}");
+}
+
+/// A package outside the URDF's folder tree is found through the loader's package folders
+/// only: the library reads no environment variable, and a loader without the folder fails
+/// naming every path it tried.
+#[test]
+fn package_folders_are_a_loader_option() {
+    let root = temp_dir("loader");
+    let (robots, packages) = (root.join("robots"), root.join("ws/src"));
+    std::fs::create_dir_all(&robots).unwrap();
+    std::fs::create_dir_all(packages.join("mypkg/meshes")).unwrap();
+    let cube: String = (0..8)
+        .map(|i| format!("v {} {} {}\n", i & 1, (i >> 1) & 1, (i >> 2) & 1))
+        .collect();
+    std::fs::write(packages.join("mypkg/meshes/cube.obj"), cube).unwrap();
+    let urdf = robots.join("r.urdf");
+    std::fs::write(
+        &urdf,
+        MESH_URDF.replace("MESH", "package://mypkg/meshes/cube.obj"),
+    )
+    .unwrap();
+    let spec = urdf.to_str().unwrap();
+    match RobotLoader::new().load(spec).unwrap_err() {
+        ModelError::MissingMesh { tried, .. } => {
+            assert!(!tried.iter().any(|p| p.starts_with(&packages)), "{tried:?}")
+        }
+        other => panic!("{other:?}"),
+    }
+    let loader = RobotLoader::new().with_package_paths([packages.clone()]);
+    let m = loader.load(spec).unwrap();
+    assert!(matches!(
+        m.links()[0].collisions[0].geometry,
+        Geometry::ConvexHull { .. }
+    ));
+    // The file's hash names the model whichever loader found its meshes.
+    assert_eq!(
+        m.source().sha256(),
+        RobotLoader::new()
+            .with_path_list(Some(packages.as_os_str()))
+            .load(spec)
+            .unwrap()
+            .source()
+            .sha256()
+    );
 }
 
 #[test]

@@ -62,7 +62,12 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    praxis_robot::urdf::add_package_paths(&cli.package_path);
+    // The environment is read here, at the edge; the libraries take the loader.
+    commands::set_robot_loader(
+        praxis_robot::RobotLoader::new()
+            .with_package_paths(cli.package_path.iter().cloned())
+            .with_path_list(std::env::var_os(praxis_robot::PACKAGE_PATH_VAR).as_deref()),
+    );
     commands::install_interrupt_handler();
     let result = match cli.command {
         Some(Command::Robot(cmd)) => commands::robot::run(cmd),

@@ -729,48 +729,93 @@ fn pitch_resumes_after(signal: &str) {
     );
 }
 
-/// `ik morphology` checkpoints after every cell and its trainings checkpoint
-/// their epochs; Ctrl-C stops the current training at its next epoch (exit 130, the
-/// resume command printed) and `--resume` ends with the uninterrupted run's networks.
+/// `ik morphology` is the benchmark on DoF sets growing one joint at a time, with the
+/// supervised learners and numeric IK: after SIGKILL, `ik morphology --resume` runs the
+/// missing cells only and ends with the uninterrupted run's networks; the loss figures of
+/// Fig 3.9/3.10 are drawn.
 #[test]
-fn ik_morphology_resumes_after_ctrl_c_to_the_uninterrupted_result() {
-    morphology_resumes_after("-INT");
-}
-
-/// after SIGKILL in the middle of a cell, `ik morphology --resume` continues it
-/// (from its training's checkpoint, or from its start) to the same networks.
-#[test]
-fn ik_morphology_resumes_after_sigkill_to_the_uninterrupted_result() {
-    morphology_resumes_after("-KILL");
-}
-
-fn morphology_resumes_after(signal: &str) {
+fn ik_morphology_is_the_benchmark_grid_and_resumes_after_sigkill() {
     resumes_after_signal(
-        signal,
-        &format!("morphology-resume{signal}"),
+        "-KILL",
+        "morphology-resume",
         &[
             "ik",
             "morphology",
             "--max-dof",
             "2",
-            "--samples",
-            "20000",
-            "--energy-samples",
-            "200",
-            "--epochs",
-            "30",
+            "--set",
+            "samples=3000",
+            "--set",
+            "energy_samples=200",
+            "--set",
+            "epochs=3",
+            "--set",
+            "energy_targets=2",
             "--eval-targets",
-            "50",
+            "40",
         ],
-        "checkpoint/manifest.txt",
+        "results.csv",
         &["ik", "morphology", "--resume"],
         &["--seed", "3"],
         &[
-            "dof2_plain/model/weights.safetensors",
-            "dof2_task-space/model/weights.safetensors",
-            "datasets/dof2_efficient.h5",
+            "cells/dof2-supervised-joint/run/model/weights.safetensors",
+            "cells/dof2-supervised-efficient/run/model/weights.safetensors",
+            "cells/dof2-supervised-task/run/model/weights.safetensors",
         ],
     );
+    let whole = std::env::temp_dir()
+        .join(format!(
+            "praxis-cli-morphology-resume-{}",
+            std::process::id()
+        ))
+        .join("whole");
+    let rows: Vec<praxis_learn::benchmark::CellRow> =
+        praxis_report::read_records(&whole.join("results.csv")).unwrap();
+    let cells: Vec<String> = rows
+        .iter()
+        .map(|r| format!("{} {}", r.dof_count, r.learner))
+        .collect();
+    assert_eq!(
+        cells,
+        [
+            "1 supervised-joint",
+            "1 supervised-efficient",
+            "1 supervised-task",
+            "1 numeric",
+            "2 supervised-joint",
+            "2 supervised-efficient",
+            "2 supervised-task",
+            "2 numeric"
+        ]
+    );
+    for f in [
+        "fig3_9_joint_losses.svg",
+        "fig3_10_efficient_losses.svg",
+        "report.md",
+    ] {
+        assert!(whole.join(f).is_file(), "missing {f}");
+    }
+    // `--max-dof` stands for the DoF sets: with `--dof-sets` it is refused.
+    let o = praxis(&[
+        "ik",
+        "morphology",
+        "--max-dof",
+        "2",
+        "--dof-sets",
+        "SHOULDER",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--max-dof"), "{}", stderr(&o));
+    let o = praxis(&[
+        "ik",
+        "morphology",
+        "--max-dof",
+        "9",
+        "--out",
+        "/nonexistent/x",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("max-dof"), "{}", stderr(&o));
 }
 
 /// the same for `blackbox train`: a checkpoint every 200 episodes and on Ctrl-C;

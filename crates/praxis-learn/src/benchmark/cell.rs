@@ -10,8 +10,7 @@ use praxis_robot::RobotModel;
 use super::{BenchmarkConfig, BenchmarkError, Learner, ResourceMeter, Resources};
 use crate::RunMode;
 use crate::blackbox::{self, BlackboxConfig, OptimizerKind};
-use crate::ik::morphology::MorphologyConfig;
-use crate::ik::supervised::{self, SupervisedConfig};
+use crate::ik::supervised::{self, LossKind, Schedule, SupervisedConfig};
 use crate::ik::{Accuracy, IkController, PoseErrors, cognition, numeric_ik, sample_targets};
 use crate::ppo::{self, ActorCritic, Preset};
 
@@ -177,6 +176,24 @@ fn controller_cell(
     })
 }
 
+/// The thesis's supervised learner (joint loss, sigmoid 256-128, plateau rule): `SupervisedConfig`'s
+/// defaults.
+fn joint_learner() -> SupervisedConfig {
+    SupervisedConfig::default()
+}
+
+/// praxis's task-space learner: ReLU 256-128 with a cosine schedule.
+fn task_learner() -> SupervisedConfig {
+    SupervisedConfig {
+        loss: LossKind::TaskSpace,
+        activation: praxis_nn::Activation::Relu,
+        schedule: Schedule::Cosine,
+        learning_rate: 1e-3,
+        batch: 256,
+        ..SupervisedConfig::default()
+    }
+}
+
 fn train(
     config: &BenchmarkConfig,
     model: &RobotModel,
@@ -211,15 +228,14 @@ fn train(
         };
         controller_cell(model, dir, targets, meter.stop(), consumed)
     };
-    let morph = MorphologyConfig::default();
     match learner {
         Learner::SupervisedJoint | Learner::SupervisedTask => {
             let meter = ResourceMeter::start();
             let (data, drawn) = plain_dataset()?;
             let base = if learner == Learner::SupervisedJoint {
-                morph.joint
+                joint_learner()
             } else {
-                morph.task
+                task_learner()
             };
             let cfg = SupervisedConfig {
                 epochs: b.epochs,
@@ -243,9 +259,8 @@ fn train(
             let (eff, _) = efficient(&Dataset::read(&energy_path)?, b.epsilon, seed)?;
             let path = dir.join("dataset.h5");
             eff.write(&path)?;
-            // As many Adam steps as the plain learner (at most 100× the epochs), as in the
-            // morphology benchmark.
-            let cfg = morph.joint;
+            // As many Adam steps as the plain learner (at most 100× the epochs).
+            let cfg = joint_learner();
             let steps = |n: u64| (n as usize * 9 / 10).div_ceil(cfg.batch.max(1)).max(1);
             let epochs = (b.epochs * steps(b.samples) / steps(eff.len() as u64))
                 .clamp(b.epochs, 100 * b.epochs);
@@ -276,7 +291,12 @@ fn train(
                 ..BlackboxConfig::default()
             };
             let meter = ResourceMeter::start();
-            let report = blackbox::train(&cfg, &dir.join("run"), |_, _, _| {})?;
+            let report = blackbox::train(
+                &cfg,
+                &praxis_robot::RobotLoader::new(),
+                &dir.join("run"),
+                |_, _, _| {},
+            )?;
             let consumed = Consumed {
                 fk_evaluations: (report.evaluations * cfg.targets_per_episode) as u64,
                 ..Consumed::default()

@@ -16,6 +16,10 @@
 //! [`run`] writes `config.txt`, `results.csv` (one row per learner × DoF set), `report.md`
 //! (the tables and conclusions generated from the numbers) and the figures; a finished cell
 //! is kept, so a killed benchmark resumes with the missing cells only.
+//!
+//! The thesis's morphology benchmark (§3.1.5: DoF sets growing one joint at a time, the
+//! supervised learners beside numeric IK, with the loss curves of Fig 3.9/3.10) is this
+//! benchmark on [`BenchmarkConfig::morphology`]'s grid (`praxis ik morphology`).
 
 mod cell;
 mod report;
@@ -101,6 +105,15 @@ impl Learner {
         Learner::Numeric,
     ];
 
+    /// The learners of the thesis's morphology benchmark (§3.1.5): the supervised network on
+    /// each dataset and loss, beside numeric IK.
+    pub const SUPERVISED: [Learner; 4] = [
+        Learner::SupervisedJoint,
+        Learner::SupervisedEfficient,
+        Learner::SupervisedTask,
+        Learner::Numeric,
+    ];
+
     /// The CLI and CSV spelling.
     pub fn as_str(self) -> &'static str {
         match self {
@@ -116,6 +129,19 @@ impl Learner {
         }
     }
 }
+
+/// The Panda's arm joints in the order the morphology grid enables them
+/// ([`BenchmarkConfig::morphology`]): the two pitch joints that do not overlap, then the base
+/// rotation, then the rest.
+pub const DOF_ORDER: [&str; 7] = [
+    "SHOULDER",
+    "ELBOW",
+    "SHOULDER_ROT",
+    "WRIST",
+    "ELBOW_START_ROT",
+    "ELBOW_END_ROT",
+    "WRIST_ROT",
+];
 
 /// A named set of training budgets.
 #[derive(
@@ -248,6 +274,17 @@ impl Default for BenchmarkConfig {
 }
 
 impl BenchmarkConfig {
+    /// The thesis's morphology benchmark (§3.1.5): the [`Learner::SUPERVISED`] learners on
+    /// the DoF sets of [`DOF_ORDER`] growing one joint at a time up to `max_dof` (1…7), the
+    /// other settings the defaults'.
+    pub fn morphology(max_dof: usize) -> Result<BenchmarkConfig, IkLearnError> {
+        Ok(BenchmarkConfig {
+            dof_sets: growing_dof_sets(max_dof)?,
+            learners: Learner::SUPERVISED.to_vec(),
+            ..BenchmarkConfig::default()
+        })
+    }
+
     /// Check the settings; the error names the first bad one.
     pub fn check(&self) -> Result<(), IkLearnError> {
         let bad = |field: &'static str, why: &str| {
@@ -312,6 +349,20 @@ impl BenchmarkConfig {
             .flat_map(|d| self.learners.iter().map(move |&l| (d, l)))
             .collect()
     }
+}
+
+/// The DoF sets of the morphology grid: the first 1, 2, …, `max_dof` joints of
+/// [`DOF_ORDER`].
+pub fn growing_dof_sets(max_dof: usize) -> Result<Vec<Vec<String>>, IkLearnError> {
+    if max_dof == 0 || max_dof > DOF_ORDER.len() {
+        return Err(IkLearnError::Config {
+            field: "max_dof",
+            why: format!("{max_dof} is not in 1..={}", DOF_ORDER.len()),
+        });
+    }
+    Ok((1..=max_dof)
+        .map(|k| DOF_ORDER[..k].iter().map(|s| s.to_string()).collect())
+        .collect())
 }
 
 /// Run the benchmark into `out` (see the module documentation); `control.mode` says how it

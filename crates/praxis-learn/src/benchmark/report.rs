@@ -7,6 +7,7 @@ use praxis_report::{RunDir, ScatterSeries, Series, line_plot, scatter_plot};
 
 use super::{BenchmarkConfig, CellRow, Learner};
 use crate::ik::IkLearnError;
+use crate::ik::supervised::EpochMetrics;
 
 /// Per learner (in the config's order), the most DoFs it handles: DoF sets in the config's
 /// order, stopping at the first whose mean error exceeds the threshold (the thesis's
@@ -577,6 +578,54 @@ pub(super) fn write(
         &series(|r| r.energy_j.max(1e-3)),
         true,
     )?;
+    loss_figures(config, run)
+}
+
+/// Fig 3.9 and 3.10: the joint-loss learners' train and test loss per epoch, a pair of
+/// curves per DoF set, read from their cells' `metrics.csv` (written when those learners
+/// are in the grid).
+fn loss_figures(config: &BenchmarkConfig, run: &RunDir) -> Result<(), IkLearnError> {
+    for (learner, file, title) in [
+        (
+            Learner::SupervisedJoint,
+            "fig3_9_joint_losses.svg",
+            "joint loss on the plain dataset D (Fig 3.9)",
+        ),
+        (
+            Learner::SupervisedEfficient,
+            "fig3_10_efficient_losses.svg",
+            "joint loss on D_efficient (Fig 3.10)",
+        ),
+    ] {
+        let mut series = Vec::new();
+        for (d, set) in config.dof_sets.iter().enumerate() {
+            let tag = format!("dof{}-{}", d + 1, learner.as_str());
+            let metrics = run.path().join(format!("cells/{tag}/run/metrics.csv"));
+            if !metrics.is_file() {
+                continue;
+            }
+            let curve: Vec<EpochMetrics> = praxis_report::read_records(&metrics)?;
+            let loss = |split: &str, y: fn(&EpochMetrics) -> f64| Series {
+                label: format!("{} DoF {split}", set.len()),
+                points: curve
+                    .iter()
+                    .map(|r| ((r.epoch + 1) as f64, y(r).max(1e-9)))
+                    .collect(),
+            };
+            series.push(loss("train", |r| r.train_loss));
+            series.push(loss("test", |r| r.test_loss));
+        }
+        if !series.is_empty() {
+            line_plot(
+                &run.file(file),
+                title,
+                "epoch",
+                "MSE of normalised joints",
+                &series,
+                true,
+            )?;
+        }
+    }
     Ok(())
 }
 

@@ -11,7 +11,7 @@
 use std::ops::Range;
 
 use praxis_optim::EvolutionStrategy;
-use praxis_robot::bundled;
+use praxis_robot::RobotModel;
 
 use super::{BlackboxConfig, BlackboxError, IkObjective, OptimizerKind};
 use crate::ik::{IkController, TargetStream};
@@ -32,9 +32,15 @@ pub struct EsGeneration {
 
 /// Workers that evaluate an ES run's generations beside the driver (the transport).
 pub trait EsWorkers {
-    /// (Re)start every worker with the run's config and the strategy's state (postcard
-    /// bytes of the `EvolutionStrategy`: the centre and Adam's moments, sent once).
-    fn start(&mut self, config: &BlackboxConfig, state: &[u8]) -> Result<(), BlackboxError>;
+    /// (Re)start every worker with the run's config, its robot (a worker in another
+    /// process loads `config.robot` itself) and the strategy's state (postcard bytes of the
+    /// `EvolutionStrategy`: the centre and Adam's moments, sent once).
+    fn start(
+        &mut self,
+        config: &BlackboxConfig,
+        model: &RobotModel,
+        state: &[u8],
+    ) -> Result<(), BlackboxError>;
     /// The costs of the generation's `2 × pairs` candidates, in `ask`'s order.
     fn evaluate(&mut self, generation: &EsGeneration) -> Result<Vec<f64>, BlackboxError>;
     /// Every worker applies the generation's costs to its copy.
@@ -62,12 +68,16 @@ impl std::fmt::Debug for EsReplica {
 }
 
 impl EsReplica {
-    /// A worker's copy for `config` (an ES run), the strategy restored from `state`.
-    pub fn new(config: &BlackboxConfig, state: &[u8]) -> Result<EsReplica, BlackboxError> {
+    /// A worker's copy for `config` (an ES run) on `model` (the robot `config.robot`
+    /// names), the strategy restored from `state`.
+    pub fn new(
+        config: &BlackboxConfig,
+        model: &RobotModel,
+        state: &[u8],
+    ) -> Result<EsReplica, BlackboxError> {
         config.check()?;
         require_es(config)?;
-        let model = bundled::load(&config.robot)?;
-        let controller = IkController::new(&model, &config.dof, &config.hidden, config.seed)?;
+        let controller = IkController::new(model, &config.dof, &config.hidden, config.seed)?;
         let es: EvolutionStrategy = postcard::from_bytes(state)
             .map_err(|e| BlackboxError::Workers(format!("not an ES state ({e})")))?;
         if es.center().len() != controller.net.num_params() {
@@ -77,7 +87,7 @@ impl EsReplica {
                 controller.net.num_params()
             )));
         }
-        let targets = TargetStream::new(&model, controller.mask().clone(), episode_seed(config))?;
+        let targets = TargetStream::new(model, controller.mask().clone(), episode_seed(config))?;
         Ok(EsReplica {
             es,
             objective: IkObjective::new(controller, config.crash_penalty)?,
@@ -166,9 +176,14 @@ impl LocalWorkers {
 }
 
 impl EsWorkers for LocalWorkers {
-    fn start(&mut self, config: &BlackboxConfig, state: &[u8]) -> Result<(), BlackboxError> {
+    fn start(
+        &mut self,
+        config: &BlackboxConfig,
+        model: &RobotModel,
+        state: &[u8],
+    ) -> Result<(), BlackboxError> {
         self.replicas = (0..self.count)
-            .map(|_| EsReplica::new(config, state))
+            .map(|_| EsReplica::new(config, model, state))
             .collect::<Result<_, _>>()?;
         Ok(())
     }

@@ -17,6 +17,8 @@ pub use crate::ik::{Accuracy, IkController, evaluate, sample_targets};
 mod config;
 pub mod distributed;
 mod objective;
+mod progress;
+mod search;
 mod train;
 
 /// Errors of black-box training and evaluation (those of the IK learners).

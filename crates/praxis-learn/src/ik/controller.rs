@@ -301,9 +301,12 @@ impl IkController {
     }
 
     /// Load a trained controller from a run folder or its `model/` folder; the robot is the
-    /// one `controller.txt` names (a bundled robot or a URDF path).
+    /// one `controller.txt` names (a bundled robot or a URDF path), loaded by `loader`.
     /// A run folder whose `status.txt` says it did not finish is refused.
-    pub fn load_run(path: &Path) -> Result<IkController, IkLearnError> {
+    pub fn load_run(
+        path: &Path,
+        loader: &praxis_robot::RobotLoader,
+    ) -> Result<IkController, IkLearnError> {
         let dir = if path.join("model").is_dir() {
             praxis_report::RunDir::open_complete(path)?;
             path.join("model")
@@ -312,7 +315,7 @@ impl IkController {
         };
         let file = dir.join("controller.txt");
         let meta = ControllerMeta::read(&file)?;
-        let model = praxis_robot::bundled::load(&meta.robot)?;
+        let model = loader.load(&meta.robot)?;
         if let (Some(saved), Some(now)) = (&meta.urdf_sha256, model.source().sha256())
             && saved != now
         {

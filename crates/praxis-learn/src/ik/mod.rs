@@ -23,7 +23,6 @@ pub use self::targets::{TargetStream, sample_targets};
 mod accuracy;
 pub mod cognition;
 mod controller;
-pub mod morphology;
 mod numeric;
 pub mod supervised;
 mod targets;

@@ -1,24 +1,20 @@
 //! The whole experiment of seed 000 in one run folder: training, the final and finer tests,
 //! Fig 11 (ANN vs DBN learning curves), Fig 12 (PSO fitness), Fig 13 (hit map), the
-//! comparisons, CSVs and a Markdown summary.
+//! comparisons, CSVs and a Markdown summary. The stages and their checkpoint are in
+//! `stages`, the figures in `figures`.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use praxis_env::tasks::pitch::PitchWorld;
-use praxis_report::{
-    BoxGroup, ErrorSeries, HitMap, HitMark, RunDir, Series, box_plot, error_bar_plot, hit_map,
-    line_plot, read_records,
-};
+use praxis_report::RunDir;
 
-use super::baselines::{self, BaselineResult};
-use super::records::{BaselineRow, CurvePoint, PitchRow, PsoIteration, RunMetrics, TrainingSample};
-use crate::{TrainControl, checkpoint_dir};
-
-use super::{
-    HitRule, NetworkKind, PitchConfig, PitchError, System1, TestResult, board_targets,
-    grid_targets, random_targets, test_targets, train,
-};
+use super::baselines::BaselineResult;
+use super::figures::{TESTS, box_epochs, write_curves, write_test, write_training};
+use super::records::{BaselineRow, CurvePoint, RunMetrics};
+use super::stages::{StageEnd, Stages};
+use super::{PitchConfig, PitchError, TestResult};
+use crate::TrainControl;
 
 /// The headline numbers of a run.
 #[derive(Debug, Clone, PartialEq)]
@@ -41,151 +37,6 @@ pub struct ExperimentSummary {
     pub baselines: Vec<BaselineResult>,
 }
 
-/// Write a test's pitches (`NAME.csv`) and its hit map (`NAME.png`).
-pub fn write_test(run: &RunDir, name: &str, title: &str, r: &TestResult) -> Result<(), PitchError> {
-    let rows: Vec<PitchRow> = r
-        .pitches
-        .iter()
-        .map(|p| PitchRow::from(&p.record))
-        .collect();
-    run.write_records(&format!("{name}.csv"), &rows)?;
-    let marks = r
-        .pitches
-        .iter()
-        .map(|p| HitMark {
-            target: p.target,
-            landed: p.landed,
-            hit: p.hit,
-        })
-        .collect();
-    draw_hit_map(run, name, title, marks)
-}
-
-/// `NAME.png`: the hit map of a test's pitches.
-fn draw_hit_map(
-    run: &RunDir,
-    name: &str,
-    title: &str,
-    marks: Vec<HitMark>,
-) -> Result<(), PitchError> {
-    let hits = marks.iter().filter(|m| m.hit).count();
-    let map = HitMap {
-        title: format!("{title}: {hits}/{} hits", marks.len()),
-        grid: 3,
-        marks,
-    };
-    hit_map(&run.file(&format!("{name}.png")), &map)?;
-    Ok(())
-}
-
-/// Fig 12 from the rows of `pso_fitness.csv`: per training target, its last System 2
-/// episode (the one that solved it, if any), in board order.
-fn draw_fig12(run: &RunDir, rows: &[PsoIteration]) -> Result<(), PitchError> {
-    /// One board's latest episode.
-    struct Latest {
-        board: u8,
-        episode: usize,
-        solved: bool,
-        points: Vec<(f64, f64)>,
-    }
-    let mut last: Vec<Latest> = Vec::new();
-    for r in rows {
-        let fresh = Latest {
-            board: r.board,
-            episode: r.episode,
-            solved: false,
-            points: Vec::new(),
-        };
-        let k = match last.iter().position(|l| l.board == fresh.board) {
-            Some(k) => {
-                if last[k].episode != fresh.episode {
-                    // A later episode for the same target replaces the earlier one.
-                    last[k] = fresh;
-                }
-                k
-            }
-            None => {
-                last.push(fresh);
-                last.len() - 1
-            }
-        };
-        last[k].solved = r.solved;
-        last[k].points.push((r.iteration as f64, r.best_fitness));
-    }
-    last.sort_by_key(|l| l.board);
-    let series: Vec<Series> = last
-        .into_iter()
-        .map(|l| Series {
-            label: format!(
-                "target {}{}",
-                l.board,
-                if l.solved { "" } else { " (unsolved)" }
-            ),
-            points: l.points,
-        })
-        .collect();
-    line_plot(
-        &run.file("fig12_pso_fitness.png"),
-        "Fig 12: System 2 (PSO) best fitness, last episode per target",
-        "iteration",
-        "fitness (Eq 9)",
-        &series,
-        false,
-    )?;
-    Ok(())
-}
-
-/// Fig 11 (a)–(c) from the rows of `learning_curves.csv`.
-fn draw_fig11(run: &RunDir, rows: &[CurvePoint]) -> Result<(), PitchError> {
-    let bar_every = (rows.len() / 15).max(1);
-    // (epoch, mean, sd) of the ANN (k = 0) or the DBN (k = 1).
-    let col = |k: usize| -> Vec<(f64, f64, f64)> {
-        rows.iter()
-            .map(|r| match k {
-                0 => (r.epoch as f64, r.ann_rmse_mean, r.ann_rmse_sd),
-                _ => (r.epoch as f64, r.dbn_rmse_mean, r.dbn_rmse_sd),
-            })
-            .collect()
-    };
-    let plain = |k: usize, label: &str| Series {
-        label: label.into(),
-        points: col(k).iter().map(|p| (p.0, p.1)).collect(),
-    };
-    line_plot(
-        &run.file("fig11a_learning_curves.png"),
-        "Fig 11(a): mean RMSE",
-        "epoch",
-        "RMSE",
-        &[plain(0, "ANN"), plain(1, "DBN")],
-        true,
-    )?;
-    for (k, file, title, label) in [
-        (0, "fig11b_ann.png", "Fig 11(b): ANN, mean ± 1 sd", "ANN"),
-        (1, "fig11c_dbn.png", "Fig 11(c): DBN, mean ± 1 sd", "DBN"),
-    ] {
-        error_bar_plot(
-            &run.file(file),
-            title,
-            "epoch",
-            "RMSE",
-            &[ErrorSeries {
-                label: label.into(),
-                points: col(k),
-                bar_every,
-            }],
-            false,
-        )?;
-    }
-    Ok(())
-}
-
-fn mean_sd(xs: &[f64]) -> (f64, f64) {
-    let n = xs.len().max(1) as f64;
-    let m = xs.iter().sum::<f64>() / n;
-    let v = xs.iter().map(|x| (x - m).powi(2)).sum::<f64>() / n;
-    (m, v.sqrt())
-}
-
 /// Run everything into `dir`; `progress(stage, pitches)` is told what is going on.
 pub fn run_experiment(
     cfg: &PitchConfig,
@@ -193,83 +44,6 @@ pub fn run_experiment(
     progress: &mut dyn FnMut(&str, u64),
 ) -> Result<ExperimentSummary, PitchError> {
     run_experiment_with(cfg, dir, TrainControl::default(), progress)
-}
-
-/// The stages finished so far, as `checkpoint/` holds them (`stages.bin`, postcard, and
-/// the trained System 1 in `system1/`): training, the tests, the learning curves, then
-/// each comparison. A resumed run takes these and runs the rest.
-#[derive(Default, serde::Serialize, serde::Deserialize)]
-struct Stages {
-    training: Option<TrainingStage>,
-    tests: Option<[TestResult; 3]>,
-    /// Per network (ANN, DBN), per run, the RMSE after each epoch.
-    curves: Option<[Vec<Vec<f64>>; 2]>,
-    baselines: Vec<BaselineResult>,
-    #[serde(skip)]
-    system1: Option<System1>,
-}
-
-/// What the cognition loop produced, but System 1 (saved as a model), and the world's
-/// noise state after it (the tests continue it).
-#[derive(serde::Serialize, serde::Deserialize)]
-struct TrainingStage {
-    data: Vec<super::Experience>,
-    log: Vec<super::PitchRecord>,
-    episodes: Vec<(u8, super::System2Episode)>,
-    pitches: u64,
-    rounds: usize,
-    completed: bool,
-    world: praxis_env::tasks::pitch::NoiseState,
-}
-
-impl Stages {
-    /// How many stages are done: the checkpoint's step.
-    fn done(&self) -> usize {
-        usize::from(self.training.is_some())
-            + usize::from(self.tests.is_some())
-            + usize::from(self.curves.is_some())
-            + self.baselines.len()
-    }
-
-    /// The stages of the checkpoint; none before the first one.
-    fn load(checkpoint: &Path) -> Result<Stages, PitchError> {
-        let Some((dir, step)) = checkpoint_dir::latest(checkpoint)? else {
-            return Ok(Stages::default());
-        };
-        let path = dir.join("stages.bin");
-        let mut stages: Stages =
-            postcard::from_bytes(&checkpoint_dir::read(&path)?).map_err(|e| {
-                checkpoint_dir::CheckpointError {
-                    path: path.clone(),
-                    why: format!("not the stages of a pitching run ({e})"),
-                }
-            })?;
-        if stages.done() != step {
-            return Err(checkpoint_dir::CheckpointError {
-                path,
-                why: format!("{} stages against the manifest's {step}", stages.done()),
-            }
-            .into());
-        }
-        if stages.training.is_some() {
-            stages.system1 = Some(System1::load(&dir.join("system1"))?.0);
-        }
-        Ok(stages)
-    }
-
-    fn commit(&self, cfg: &PitchConfig, checkpoint: &Path) -> Result<(), PitchError> {
-        checkpoint_dir::commit(checkpoint, self.done(), |fresh| {
-            let bytes = postcard::to_stdvec(self).map_err(|e| checkpoint_dir::CheckpointError {
-                path: fresh.join("stages.bin"),
-                why: e.to_string(),
-            })?;
-            praxis_report::write_atomic(&fresh.join("stages.bin"), &bytes)?;
-            if let Some(s1) = &self.system1 {
-                s1.save(cfg, &fresh.join("system1"))?;
-            }
-            Ok::<(), PitchError>(())
-        })
-    }
 }
 
 /// [`run_experiment`] with a [`TrainControl`]: a checkpoint after every stage (training,
@@ -285,220 +59,40 @@ pub fn run_experiment_with(
     cfg.validate()?;
     let run = RunDir::open(dir, control.mode)?;
     run.write_config(cfg)?;
-    let checkpoint = run.file("checkpoint");
+    let end = StageEnd {
+        cfg,
+        checkpoint: run.file("checkpoint"),
+        dir,
+        control,
+    };
     let mut stages = if control.resuming() {
-        Stages::load(&checkpoint)?
+        Stages::load(&end.checkpoint)?
     } else {
         Stages::default()
     };
-    // After each stage: the checkpoint, then a stop if one was asked for.
-    let finish_stage = |stages: &Stages| -> Result<(), PitchError> {
-        stages.commit(cfg, &checkpoint)?;
-        if control.stopping() {
-            RunDir::mark_interrupted(dir)?;
-            return Err(PitchError::Interrupted {
-                out: dir.to_owned(),
-            });
-        }
-        Ok(())
-    };
     let mut world = PitchWorld::new(cfg.world())?;
 
-    // Training: the cognition loop.
-    let training = match (&stages.training, &stages.system1) {
-        (Some(t), Some(s1)) => {
-            world.set_noise_state(t.world.clone());
-            super::Training {
-                system1: s1.clone(),
-                data: t.data.clone(),
-                log: t.log.clone(),
-                episodes: t.episodes.clone(),
-                pitches: t.pitches,
-                rounds: t.rounds,
-                completed: t.completed,
-            }
-        }
-        _ => {
-            let t = train(cfg, &mut world, &mut |n| progress("training", n))?;
-            stages.training = Some(TrainingStage {
-                data: t.data.clone(),
-                log: t.log.clone(),
-                episodes: t.episodes.clone(),
-                pitches: t.pitches,
-                rounds: t.rounds,
-                completed: t.completed,
-                world: world.noise_state(),
-            });
-            stages.system1 = Some(t.system1.clone());
-            finish_stage(&stages)?;
-            t
-        }
-    };
+    // Training: the cognition loop, then its records and Fig 12.
+    let training = stages.training(&end, &mut world, progress)?;
     training.system1.save(cfg, &run.file("model"))?;
-    let rows: Vec<PitchRow> = training.log.iter().map(PitchRow::from).collect();
-    run.write_records("training_pitches.csv", &rows)?;
-    let rows: Vec<TrainingSample> = training
-        .data
-        .iter()
-        .map(|e| TrainingSample {
-            landed_x: e.landed[0],
-            landed_y: e.landed[1],
-            velocity: e.params[0],
-            waist: e.params[1],
-            release: e.params[2],
-            elbow: e.params[3],
-        })
-        .collect();
-    run.write_records("training_data.csv", &rows)?;
+    write_training(&run, &training)?;
 
-    // Fig 12: PSO fitness per iteration, every System 2 episode.
-    let mut rows = Vec::new();
-    for (e, (board, ep)) in training.episodes.iter().enumerate() {
-        for (i, (b, m)) in ep.best_fitness.iter().zip(&ep.mean_fitness).enumerate() {
-            rows.push(PsoIteration {
-                episode: e,
-                board: *board,
-                iteration: i + 1,
-                best_fitness: *b,
-                mean_fitness: *m,
-                solved: ep.solution.is_some(),
-            });
-        }
-    }
-    run.write_records("pso_fitness.csv", &rows)?;
-    draw_fig12(&run, &rows)?;
-
-    // Final and finer tests: System 1 alone.
+    // Final and finer tests: System 1 alone, on the same world.
     progress("testing", world.pitches());
-    let [final_test, grid, random] = match stages.tests.clone() {
-        Some(t) => t,
-        None => {
-            let s1 = &training.system1;
-            let final_test =
-                test_targets("final", s1, &mut world, &board_targets(), HitRule::Board)?;
-            let grid = test_targets(
-                "grid",
-                s1,
-                &mut world,
-                &grid_targets(5),
-                HitRule::Radius(cfg.hit_radius),
-            )?;
-            let random = test_targets(
-                "random",
-                s1,
-                &mut world,
-                &random_targets(cfg.random_points, cfg.seed ^ 0xF00D),
-                HitRule::Radius(cfg.hit_radius),
-            )?;
-            stages.tests = Some([final_test.clone(), grid.clone(), random.clone()]);
-            finish_stage(&stages)?;
-            [final_test, grid, random]
-        }
-    };
-    write_test(&run, TESTS[0].0, TESTS[0].1, &final_test)?;
-    write_test(&run, TESTS[1].0, TESTS[1].1, &grid)?;
-    write_test(&run, TESTS[2].0, TESTS[2].1, &random)?;
+    let [final_test, grid, random] = stages.tests(&end, &mut world, &training.system1)?;
+    for ((name, title), test) in TESTS.into_iter().zip([&final_test, &grid, &random]) {
+        write_test(&run, name, title, test)?;
+    }
 
     // Fig 11: ANN vs DBN on the experience System 1 was trained with.
     progress("learning curves", world.pitches());
-    let checkpoints: Vec<usize> = [200, 500, 1000, 1500]
-        .into_iter()
-        .filter(|&c| c <= cfg.curve_epochs)
-        .collect();
-    let curves = match stages.curves.clone() {
-        Some(c) => c,
-        None => {
-            let mut curves = [Vec::new(), Vec::new()];
-            for r in 0..cfg.curve_runs {
-                for (k, kind) in [NetworkKind::Ann, NetworkKind::Dbn].into_iter().enumerate() {
-                    let seed = cfg.seed.wrapping_add(1000 + r as u64);
-                    let (_, curve) =
-                        System1::fit(cfg, kind, &training.data, cfg.curve_epochs, seed);
-                    curves[k].push(curve);
-                }
-            }
-            stages.curves = Some(curves.clone());
-            finish_stage(&stages)?;
-            curves
-        }
-    };
-    let mut curve_rows = Vec::new();
-    for e in 0..cfg.curve_epochs {
-        let at = |k: usize| -> (f64, f64) {
-            let xs: Vec<f64> = curves[k].iter().filter_map(|c| c.get(e).copied()).collect();
-            mean_sd(&xs)
-        };
-        let ((ann_rmse_mean, ann_rmse_sd), (dbn_rmse_mean, dbn_rmse_sd)) = (at(0), at(1));
-        curve_rows.push(CurvePoint {
-            epoch: e + 1,
-            ann_rmse_mean,
-            ann_rmse_sd,
-            dbn_rmse_mean,
-            dbn_rmse_sd,
-        });
-    }
-    if !training.data.is_empty() && cfg.curve_runs > 0 {
-        run.write_records("learning_curves.csv", &curve_rows)?;
-        draw_fig11(&run, &curve_rows)?;
-        let groups: Vec<BoxGroup> = checkpoints
-            .iter()
-            .map(|&c| BoxGroup {
-                label: format!("epoch {c}"),
-                samples: (0..2)
-                    .map(|k| {
-                        curves[k]
-                            .iter()
-                            .filter_map(|cv| cv.get(c - 1).copied())
-                            .collect()
-                    })
-                    .collect(),
-            })
-            .collect();
-        box_plot(
-            &run.file("fig11_boxplots.png"),
-            "Fig 11: RMSE at checkpoint epochs",
-            "",
-            "RMSE",
-            &["ANN", "DBN"],
-            &groups,
-        )?;
-    }
+    let curves = stages.curves(&end, &training)?;
+    let curve_rows = write_curves(&run, cfg, &training, &curves)?;
 
     // Beyond the paper: the same world and seed for every method.
     let mut results = Vec::new();
     if cfg.baselines {
-        type Method = fn(&PitchConfig, &mut PitchWorld) -> Result<BaselineResult, PitchError>;
-        let methods: [(&str, Method); 3] = [
-            ("PSO alone", baselines::pso_alone),
-            ("System 1 on random pitches", baselines::random_system1),
-            ("ballistics + residual", baselines::ballistic_residual),
-        ];
-        for (k, (name, method)) in methods.into_iter().enumerate() {
-            if k < stages.baselines.len() {
-                continue;
-            }
-            progress(name, 0);
-            let mut w = PitchWorld::new(cfg.world())?;
-            stages.baselines.push(method(cfg, &mut w)?);
-            finish_stage(&stages)?;
-        }
-        if cfg.ppo_pitches > 0 && stages.baselines.len() == methods.len() {
-            progress("PPO on Pitch-v0", 0);
-            let mut w = PitchWorld::new(cfg.world())?;
-            // A PPO run cut short by the interruption starts again.
-            let ppo_dir = run.file("ppo_pitch");
-            if ppo_dir.exists() {
-                std::fs::remove_dir_all(&ppo_dir).map_err(|e| praxis_report::ReportError::Io {
-                    path: ppo_dir.clone(),
-                    source: e,
-                })?;
-            }
-            stages
-                .baselines
-                .push(baselines::ppo_pitch(cfg, &mut w, &ppo_dir)?);
-            finish_stage(&stages)?;
-        }
-        results = stages.baselines.clone();
+        results = stages.baselines(&end, &run.file("ppo_pitch"), progress)?;
         let rows: Vec<BaselineRow> = results
             .iter()
             .map(|r| BaselineRow {
@@ -521,42 +115,38 @@ pub fn run_experiment_with(
         random_total: random.len(),
         baselines: results,
     };
+    let tests = [&final_test, &grid, &random];
     let md = summary_markdown(
         cfg,
         &training,
-        &final_test,
-        &grid,
-        &random,
+        tests,
         &curve_rows,
-        &checkpoints,
+        &box_epochs(cfg),
         &summary,
     );
     praxis_report::write_atomic(&run.file("summary.md"), md.as_bytes())?;
-    run.write_records(
-        "metrics.csv",
-        &[RunMetrics {
-            final_hits: summary.final_hits,
-            training_pitches: summary.training_pitches,
-            completed: summary.completed,
-            grid_hits: summary.grid_hits,
-            random_hits: summary.random_hits,
-            random_total: summary.random_total,
-            final_mean_distance: final_test.mean_distance(),
-            grid_mean_distance: grid.mean_distance(),
-            random_mean_distance: random.mean_distance(),
-        }],
-    )?;
+    let metrics = RunMetrics {
+        final_hits: summary.final_hits,
+        training_pitches: summary.training_pitches,
+        completed: summary.completed,
+        grid_hits: summary.grid_hits,
+        random_hits: summary.random_hits,
+        random_total: summary.random_total,
+        final_mean_distance: final_test.mean_distance(),
+        grid_mean_distance: grid.mean_distance(),
+        random_mean_distance: random.mean_distance(),
+    };
+    run.write_records("metrics.csv", &[metrics])?;
     run.mark_complete()?;
     Ok(summary)
 }
 
-#[allow(clippy::too_many_arguments)]
+/// `summary.md`: the headline figures against the paper's, the tests (final, grid,
+/// random), Fig 11's checkpoints and the comparisons.
 fn summary_markdown(
     cfg: &PitchConfig,
     training: &super::Training,
-    final_test: &TestResult,
-    grid: &TestResult,
-    random: &TestResult,
+    [final_test, grid, random]: [&TestResult; 3],
     curve_rows: &[CurvePoint],
     checkpoints: &[usize],
     s: &ExperimentSummary,
@@ -662,46 +252,4 @@ fn summary_markdown(
         "Files: `config.txt`, `model/`, `training_pitches.csv`, `training_data.csv`, `pso_fitness.csv`, `final_test.csv`, `grid_test.csv`, `random_test.csv`, `learning_curves.csv`, `baselines.csv`, `metrics.csv`, `fig11a_learning_curves.png`, `fig11b_ann.png`, `fig11c_dbn.png`, `fig11_boxplots.png`, `fig12_pso_fitness.png`, `final_test.png`, `grid_test.png`, `random_test.png`."
     );
     md
-}
-
-/// The tests a run writes: file name and hit-map title.
-const TESTS: [(&str, &str); 3] = [
-    ("final_test", "Final test (Fig 13)"),
-    ("grid_test", "5 x 5 grid"),
-    ("random_test", "Random points"),
-];
-
-/// Redraw a run's figures from its CSVs (hit maps, Fig 11 a–c, Fig 12) and return its
-/// `summary.md`. Files a run did not write (e.g. no learning curves) are skipped.
-pub fn redraw(dir: &Path) -> Result<String, PitchError> {
-    let summary_path = dir.join("summary.md");
-    let summary = std::fs::read_to_string(&summary_path).map_err(|e| PitchError::BadModel {
-        path: summary_path.clone(),
-        why: format!("{e} (is this a `praxis pitch` run folder?)"),
-    })?;
-    let run = RunDir::open_complete(dir)?;
-    for (name, title) in TESTS {
-        let path = run.file(&format!("{name}.csv"));
-        if !path.exists() {
-            continue;
-        }
-        let marks: Vec<HitMark> = read_records::<PitchRow>(&path)?
-            .iter()
-            .map(|r| HitMark {
-                target: [r.target_x, r.target_y],
-                landed: [r.landed_x, r.landed_y],
-                hit: r.accepted,
-            })
-            .collect();
-        draw_hit_map(&run, name, title, marks)?;
-    }
-    let curves = run.file("learning_curves.csv");
-    if curves.exists() {
-        draw_fig11(&run, &read_records(&curves)?)?;
-    }
-    let pso = run.file("pso_fitness.csv");
-    if pso.exists() {
-        draw_fig12(&run, &read_records(&pso)?)?;
-    }
-    Ok(summary)
 }

@@ -16,9 +16,8 @@ pub use self::evaluation::{
     HitRule, TestPitch, TestResult, board_targets, grid_targets, random_targets, read_targets,
     test_policy, test_targets,
 };
-pub use self::experiment::{
-    ExperimentSummary, redraw, run_experiment, run_experiment_with, write_test,
-};
+pub use self::experiment::{ExperimentSummary, run_experiment, run_experiment_with};
+pub use self::figures::{redraw, write_test};
 pub use self::pitch_record::{PitchRecord, Stage};
 pub use self::system1::{Experience, NetworkKind, System1};
 pub use self::system2::{System2Episode, accepted, remember, system2};
@@ -28,8 +27,10 @@ mod cognition;
 mod config;
 mod evaluation;
 mod experiment;
+mod figures;
 mod pitch_record;
 pub mod records;
+mod stages;
 mod system1;
 mod system2;
 

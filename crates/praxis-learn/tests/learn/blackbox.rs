@@ -5,7 +5,7 @@ use praxis_learn::blackbox::{
     BlackboxConfig, IkController, IkObjective, OptimizerKind, sample_targets, train,
 };
 use praxis_optim::Objective;
-use praxis_robot::{CollisionChecker, KinematicTree, bundled};
+use praxis_robot::{CollisionChecker, KinematicTree, RobotLoader, bundled};
 
 fn dof(names: &[&str]) -> Vec<String> {
     names.iter().map(|s| s.to_string()).collect()
@@ -85,7 +85,7 @@ fn temp(name: &str) -> std::path::PathBuf {
 fn training_beats_random_weights_and_writes_the_run_folder() {
     for kind in [OptimizerKind::Es, OptimizerKind::De, OptimizerKind::Pso] {
         let out = temp(kind.as_str());
-        let report = train(&tiny(kind, 1), &out, |_, _, _| {}).unwrap();
+        let report = train(&tiny(kind, 1), &RobotLoader::new(), &out, |_, _, _| {}).unwrap();
         assert_eq!(report.generations, 300);
         assert!(
             report.trained.mean_error < 0.6 * report.random.mean_error,
@@ -131,7 +131,7 @@ fn training_is_deterministic_across_thread_counts() {
         let out = temp(&format!("det{threads}"));
         let mut cfg = tiny(OptimizerKind::Es, 3);
         cfg.episodes = 30;
-        let r = pool.install(|| train(&cfg, &out, |_, _, _| {}).unwrap());
+        let r = pool.install(|| train(&cfg, &RobotLoader::new(), &out, |_, _, _| {}).unwrap());
         let csv = std::fs::read_to_string(out.join("metrics.csv")).unwrap();
         let losses: Vec<String> = csv
             .lines()
@@ -149,7 +149,7 @@ fn bad_inputs_are_errors() {
     assert!(IkController::new(&panda, &dof(&["SHOULDER"]), &[8, 0], 0).is_err());
     let mut cfg = tiny(OptimizerKind::Es, 0);
     cfg.episodes = 0;
-    assert!(train(&cfg, &temp("bad"), |_, _, _| {}).is_err());
+    assert!(train(&cfg, &RobotLoader::new(), &temp("bad"), |_, _, _| {}).is_err());
     assert!(IkController::load(&panda, &temp("nowhere")).is_err());
 }
 
@@ -179,7 +179,7 @@ fn an_interrupted_blackbox_run_resumes_to_the_uninterrupted_result() {
         config.episodes = 260;
         let whole = temp(&format!("whole-{}", kind.as_str()));
         let _ = std::fs::remove_dir_all(&whole);
-        train(&config, &whole, |_, _, _| {}).unwrap();
+        train(&config, &RobotLoader::new(), &whole, |_, _, _| {}).unwrap();
         let out = temp(&format!("stopped-{}", kind.as_str()));
         let _ = std::fs::remove_dir_all(&out);
         let stop = AtomicBool::new(false);
@@ -188,7 +188,7 @@ fn an_interrupted_blackbox_run_resumes_to_the_uninterrupted_result() {
             stop: Some(&stop),
         };
         // Stopped past the first periodic checkpoint (200), so the resume replaces it.
-        let e = train_with(&config, &out, control, |g, _, _| {
+        let e = train_with(&config, &RobotLoader::new(), &out, control, |g, _, _| {
             if g == 230 {
                 stop.store(true, Ordering::SeqCst);
             }
@@ -209,13 +209,13 @@ fn an_interrupted_blackbox_run_resumes_to_the_uninterrupted_result() {
             // The checkpoint of a PSO run does not resume an ES config.
             let mut other = config.clone();
             other.optimizer = OptimizerKind::Es;
-            let e = train_with(&other, &out, resume, |_, _, _| {})
+            let e = train_with(&other, &RobotLoader::new(), &out, resume, |_, _, _| {})
                 .unwrap_err()
                 .to_string();
             assert!(e.contains("search.bin") && e.contains("a pso state"), "{e}");
         }
         let mut first = None;
-        let r = train_with(&config, &out, resume, |g, _, _| {
+        let r = train_with(&config, &RobotLoader::new(), &out, resume, |g, _, _| {
             first.get_or_insert(g);
         })
         .unwrap();
@@ -245,7 +245,7 @@ fn distributed_es_equals_the_single_process_run() {
     config.episodes = 230;
     let whole = temp("dist-whole");
     let _ = std::fs::remove_dir_all(&whole);
-    let single = train(&config, &whole, |_, _, _| {}).unwrap();
+    let single = train(&config, &RobotLoader::new(), &whole, |_, _, _| {}).unwrap();
     let out = temp("dist-split");
     let _ = std::fs::remove_dir_all(&out);
     let stop = AtomicBool::new(false);
@@ -254,18 +254,33 @@ fn distributed_es_equals_the_single_process_run() {
         stop: Some(&stop),
     };
     let mut workers = LocalWorkers::new(3);
-    train_distributed(&config, &out, control, &mut workers, |g, _, _| {
-        if g == 210 {
-            stop.store(true, Ordering::SeqCst);
-        }
-    })
+    train_distributed(
+        &config,
+        &RobotLoader::new(),
+        &out,
+        control,
+        &mut workers,
+        |g, _, _| {
+            if g == 210 {
+                stop.store(true, Ordering::SeqCst);
+            }
+        },
+    )
     .unwrap_err();
     let resume = TrainControl {
         mode: praxis_learn::RunMode::Resume,
         stop: None,
     };
     let mut workers = LocalWorkers::new(2);
-    let split = train_distributed(&config, &out, resume, &mut workers, |_, _, _| {}).unwrap();
+    let split = train_distributed(
+        &config,
+        &RobotLoader::new(),
+        &out,
+        resume,
+        &mut workers,
+        |_, _, _| {},
+    )
+    .unwrap();
     assert_eq!(split.trained, single.trained);
     assert_eq!(split.evaluations, single.evaluations);
     assert_eq!(
@@ -276,6 +291,7 @@ fn distributed_es_equals_the_single_process_run() {
     let de = tiny(OptimizerKind::De, 3);
     let e = train_distributed(
         &de,
+        &RobotLoader::new(),
         &temp("dist-de"),
         TrainControl::default(),
         &mut workers,

@@ -2,8 +2,8 @@
 //! read back to the same struct; `--set` pairs typed as TOML; bad keys and values are
 //! refused naming them.
 
+use praxis_learn::benchmark::BenchmarkConfig;
 use praxis_learn::blackbox::{BlackboxConfig, OptimizerKind};
-use praxis_learn::ik::morphology::MorphologyConfig;
 use praxis_learn::ik::supervised::{LossKind, Schedule, SupervisedConfig, SupervisedRun};
 use praxis_learn::pitch::PitchConfig;
 use praxis_learn::ppo::{PpoConfig, Preset};
@@ -54,10 +54,7 @@ fn every_learner_config_round_trips_through_config_txt() {
         },
     };
     assert_eq!(round_trip("supervised", &c), c);
-    let c = MorphologyConfig {
-        max_dof: 3,
-        ..MorphologyConfig::default()
-    };
+    let c = BenchmarkConfig::morphology(3).unwrap();
     assert_eq!(round_trip("morphology", &c), c);
     let c = PitchConfig {
         seed: 9,

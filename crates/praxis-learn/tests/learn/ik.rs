@@ -234,159 +234,6 @@ fn numeric_ik_baseline_is_sub_millimetre_on_reachable_targets() {
     assert!(n.ms_per_query > 0.0);
 }
 
-#[test]
-fn morphology_benchmark_writes_its_table_and_figures() {
-    use praxis_learn::ik::morphology::{MorphologyConfig, morphology};
-    let dir = scratch("morphology");
-    let d = MorphologyConfig::default();
-    let config = MorphologyConfig {
-        max_dof: 2,
-        samples: 2000,
-        energy_samples: 60,
-        epsilon: 0.05,
-        joint: SupervisedConfig {
-            epochs: 2,
-            hidden: vec![16],
-            ..d.joint
-        },
-        task: SupervisedConfig {
-            epochs: 2,
-            hidden: vec![16],
-            ..d.task
-        },
-        eval_targets: 20,
-        seed: 1,
-    };
-    let mut steps = 0;
-    let rows = morphology(&config, &bundled::panda(), &dir, |_| steps += 1).unwrap();
-    assert_eq!(rows.len(), 8, "4 methods × 2 DoF counts");
-    assert!(steps >= 10);
-    assert!(
-        rows.iter()
-            .filter(|r| r.method == "numeric")
-            .all(|r| r.mean_error_mm < 1.0)
-    );
-    for f in [
-        "summary.md",
-        "morphology.csv",
-        "morphology.png",
-        "fig3_9_plain_losses.png",
-        "fig3_10_efficient_losses.png",
-        "datasets/dof2_efficient.h5",
-        "dof2_task-space/model/controller.txt",
-    ] {
-        assert!(dir.join(f).is_file(), "missing {f}");
-    }
-    let csv = std::fs::read_to_string(dir.join("morphology.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 9);
-    assert!(
-        csv.lines().nth(3).unwrap().starts_with("1,task-space,"),
-        "{csv}"
-    );
-    assert!(matches!(
-        morphology(
-            &MorphologyConfig {
-                max_dof: 8,
-                ..config
-            },
-            &bundled::panda(),
-            &dir.join("x"),
-            |_| {}
-        ),
-        Err(IkLearnError::Config {
-            field: "max_dof",
-            ..
-        })
-    ));
-}
-
-/// the morphology benchmark checkpoints after every cell; stopped inside a
-/// training (which checkpoints its own epochs) and resumed, it keeps its finished cells
-/// and datasets, continues that training, and ends with the uninterrupted run's figures.
-#[test]
-fn an_interrupted_morphology_run_resumes_to_the_uninterrupted_result() {
-    use praxis_learn::TrainControl;
-    use praxis_learn::ik::morphology::{MorphologyConfig, MorphologyRow, morphology_with};
-    use std::sync::atomic::{AtomicBool, Ordering};
-    let dir = scratch("morphology-resume");
-    let d = MorphologyConfig::default();
-    let config = MorphologyConfig {
-        max_dof: 2,
-        samples: 2000,
-        energy_samples: 60,
-        epsilon: 0.05,
-        joint: SupervisedConfig {
-            epochs: 25,
-            hidden: vec![16],
-            ..d.joint
-        },
-        task: SupervisedConfig {
-            epochs: 3,
-            hidden: vec![16],
-            ..d.task
-        },
-        eval_targets: 20,
-        seed: 1,
-    };
-    let model = bundled::panda();
-    let accuracy = |rows: &[MorphologyRow]| -> Vec<String> {
-        rows.iter()
-            .map(|r| {
-                format!(
-                    "{} {} {} {} {} {}",
-                    r.dof, r.method, r.samples, r.mean_error_mm, r.p95_error_mm, r.crash_rate
-                )
-            })
-            .collect()
-    };
-    let whole = morphology_with(
-        &config,
-        &model,
-        &dir.join("whole"),
-        TrainControl::default(),
-        |_| {},
-    )
-    .unwrap();
-    let out = dir.join("stopped");
-    let stop = AtomicBool::new(false);
-    let control = TrainControl {
-        mode: praxis_learn::RunMode::New,
-        stop: Some(&stop),
-    };
-    // Stopped in the second DoF count's plain training (after its datasets and the first
-    // DoF count's four cells).
-    let e = morphology_with(&config, &model, &out, control, |m| {
-        if m.starts_with("2 DoF: plain") {
-            stop.store(true, Ordering::SeqCst);
-        }
-    })
-    .unwrap_err();
-    assert!(matches!(e, IkLearnError::Interrupted { .. }), "{e}");
-    let status = |p: &std::path::Path| std::fs::read_to_string(p.join("status.txt")).unwrap();
-    assert_eq!(status(&out).trim(), "interrupted");
-    assert_eq!(status(&out.join("dof2_plain")).trim(), "interrupted");
-    let resume = TrainControl {
-        mode: praxis_learn::RunMode::Resume,
-        stop: None,
-    };
-    let mut steps = Vec::new();
-    let rows =
-        morphology_with(&config, &model, &out, resume, |m| steps.push(m.to_owned())).unwrap();
-    assert!(!steps.iter().any(|m| m.starts_with("1 DoF")), "{steps:?}");
-    assert_eq!(accuracy(&whole), accuracy(&rows));
-    assert_eq!(status(&out).trim(), "complete");
-    for f in [
-        "dof2_plain/model/weights.safetensors",
-        "datasets/dof2_efficient.h5",
-    ] {
-        assert_eq!(
-            std::fs::read(dir.join("whole").join(f)).unwrap(),
-            std::fs::read(out.join(f)).unwrap(),
-            "{f} differs"
-        );
-    }
-}
-
 /// A saved IK model folder stands alone: from `weights.safetensors`, `config.json` and
 /// `controller.txt` only (no praxis, no robot model), the joint values are recomputed as
 /// the controller commands them, for both output maps and a continuous-free DoF set.
@@ -484,10 +331,11 @@ fn a_urdf_robot_model_folder_names_its_file_and_hash() {
         meta.contains("urdf_sha256 = \"") && meta.contains("arm.urdf"),
         "{meta}"
     );
-    let back = IkController::load_run(&dir.join("model")).unwrap();
+    let back =
+        IkController::load_run(&dir.join("model"), &praxis_robot::RobotLoader::new()).unwrap();
     assert_eq!(back.solve([0.1, 0.0, 0.3]), c.solve([0.1, 0.0, 0.3]));
     std::fs::write(&urdf, text.replace("0.1", "0.2")).unwrap();
-    let e = IkController::load_run(&dir.join("model"))
+    let e = IkController::load_run(&dir.join("model"), &praxis_robot::RobotLoader::new())
         .unwrap_err()
         .to_string();
     assert!(e.contains("has changed since the model was trained"), "{e}");

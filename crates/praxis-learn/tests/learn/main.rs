@@ -1,6 +1,7 @@
 //! The integration tests of praxis-learn, one binary: black-box IK, the DBN, the pitching
 //! game.
 
+mod benchmark;
 mod blackbox;
 mod config;
 mod dbn;

@@ -78,6 +78,7 @@ fn build_panda() -> Result<RobotModel, Box<dyn std::error::Error>> {
         text: PANDA_URDF,
         name: "<bundled panda>".into(),
         base_dir: None,
+        package_paths: Vec::new(),
     })?;
     for (joint, alias) in PANDA_ALIASES {
         m.set_alias(joint, alias)?;
@@ -235,6 +236,7 @@ fn build_pitcher() -> Result<RobotModel, Box<dyn std::error::Error>> {
         text: PITCHER_URDF,
         name: "<bundled pitcher>".into(),
         base_dir: None,
+        package_paths: Vec::new(),
     })?;
     for (joint, alias) in [
         ("pitcher_waist", "WAIST"),
@@ -258,27 +260,10 @@ pub fn by_name(name: &str) -> Option<RobotModel> {
     }
 }
 
-/// A bundled robot by name, or else the URDF file at that path.
+/// A bundled robot by name, or else the URDF file at that path (no package folders: see
+/// [`crate::RobotLoader`]).
 pub fn load(spec: &str) -> Result<RobotModel, ModelError> {
-    Ok(load_with_warnings(spec)?.0)
-}
-
-/// [`load`], with the URDF faults repaired or skipped as PyBullet does (none for a bundled
-/// robot).
-pub fn load_with_warnings(
-    spec: &str,
-) -> Result<(RobotModel, Vec<crate::urdf::UrdfWarning>), ModelError> {
-    if let Some(m) = by_name(spec) {
-        return Ok((m, Vec::new()));
-    }
-    let path = std::path::Path::new(spec);
-    if !path.exists() {
-        return Err(ModelError::UnknownRobot {
-            spec: spec.to_owned(),
-            known: NAMES.join(", "),
-        });
-    }
-    RobotModel::from_urdf_file_with_warnings(path)
+    crate::RobotLoader::new().load(spec)
 }
 
 #[cfg(test)]

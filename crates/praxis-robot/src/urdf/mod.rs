@@ -27,12 +27,16 @@ pub struct UrdfSource<'a> {
     pub name: String,
     /// Folder that `package://` and relative mesh paths resolve against (`None`: meshes are an error).
     pub base_dir: Option<PathBuf>,
+    /// Folders holding ROS packages, searched for `package://PKG/rest` as `DIR/PKG/rest`
+    /// after `base_dir` and the folders above it (see [`crate::RobotLoader`]).
+    pub package_paths: Vec<PathBuf>,
 }
 
 impl RobotModel {
     /// Load a robot from a URDF file; meshes resolve against the file's folder (made
     /// absolute, so `package://` paths find the package above it whether the file was
-    /// named by a relative or an absolute path).
+    /// named by a relative or an absolute path). No package folders are searched: a
+    /// [`crate::RobotLoader`] gives them.
     pub fn from_urdf_file(path: impl AsRef<Path>) -> Result<RobotModel, ModelError> {
         Ok(RobotModel::from_urdf_file_with_warnings(path)?.0)
     }
@@ -42,31 +46,7 @@ impl RobotModel {
     pub fn from_urdf_file_with_warnings(
         path: impl AsRef<Path>,
     ) -> Result<(RobotModel, Vec<UrdfWarning>), ModelError> {
-        let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| ModelError::Io {
-            path: path.to_owned(),
-            source,
-        })?;
-        let base_dir = path
-            .parent()
-            .map(|p| {
-                if p.as_os_str().is_empty() {
-                    Path::new(".")
-                } else {
-                    p
-                }
-            })
-            .map(|p| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf()));
-        let (mut model, warnings) = RobotModel::from_urdf_with_warnings(&UrdfSource {
-            text: &text,
-            name: path.display().to_string(),
-            base_dir,
-        })?;
-        model.source = crate::ModelSource::UrdfFile {
-            path: std::fs::canonicalize(path).unwrap_or_else(|_| path.to_owned()),
-            sha256: crate::sha256_hex(text.as_bytes()),
-        };
-        Ok((model, warnings))
+        crate::RobotLoader::new().urdf_file_with_warnings(path.as_ref())
     }
 
     /// Load a robot from URDF text.
@@ -85,6 +65,7 @@ impl RobotModel {
             text: &text,
             name: src.name.clone(),
             base_dir: src.base_dir.clone(),
+            package_paths: src.package_paths.clone(),
         };
         // Well-formedness first, for an error message with line and column.
         let doc = roxmltree::Document::parse(src.text).map_err(|e| ModelError::Parse {
@@ -585,7 +566,11 @@ impl Builder<'_, '_> {
                     for &v in scale.iter() {
                         self.positive(&at, "mesh scale", v)?;
                     }
-                    let resolved = resolve_mesh_path(filename, self.src.base_dir.as_deref());
+                    let resolved = resolve_mesh_path(
+                        filename,
+                        self.src.base_dir.as_deref(),
+                        &self.src.package_paths,
+                    );
                     let Some(path) = resolved.iter().find(|p| p.is_file()) else {
                         return Err(ModelError::MissingMesh {
                             at: at(),
@@ -622,34 +607,17 @@ pub fn pose_to_isometry(pose: &urdf_rs::Pose) -> Isometry3<f64> {
     )
 }
 
-/// Package folders added by the program (`praxis --package-path`).
-static PACKAGE_PATHS: std::sync::RwLock<Vec<PathBuf>> = std::sync::RwLock::new(Vec::new());
-
-/// Add folders that hold ROS packages: `package://PKG/rest` is also looked up as
-/// `DIR/PKG/rest` in each, after the URDF's own folder and those above it. The folders of
-/// the `PRAXIS_PACKAGE_PATH` environment variable (colon-separated) are searched too.
-pub fn add_package_paths(dirs: &[PathBuf]) {
-    if let Ok(mut p) = PACKAGE_PATHS.write() {
-        p.extend(dirs.iter().cloned());
-    }
-}
-
-/// The package folders to search: those added, then `PRAXIS_PACKAGE_PATH`'s.
-fn package_paths() -> Vec<PathBuf> {
-    let mut dirs = PACKAGE_PATHS.read().map(|p| p.clone()).unwrap_or_default();
-    if let Some(v) = std::env::var_os("PRAXIS_PACKAGE_PATH") {
-        dirs.extend(std::env::split_paths(&v).filter(|p| !p.as_os_str().is_empty()));
-    }
-    dirs
-}
-
 /// Candidate files for a URDF mesh reference, most likely first.
 ///
 /// `package://PKG/rest` is looked up as `BASE/PKG/rest`, `BASE/rest`, then `rest` and
 /// `PKG/rest` in each folder above `BASE` (the usual `PKG/urdf/robot.urdf` layout);
 /// `file://` paths are taken as they are; relative paths resolve against `BASE`; then the
-/// package folders of [`add_package_paths`] and `PRAXIS_PACKAGE_PATH` (`DIR/PKG/rest`).
-pub fn resolve_mesh_path(filename: &str, base_dir: Option<&Path>) -> Vec<PathBuf> {
+/// `package_paths` (`DIR/PKG/rest`).
+pub fn resolve_mesh_path(
+    filename: &str,
+    base_dir: Option<&Path>,
+    package_paths: &[PathBuf],
+) -> Vec<PathBuf> {
     if let Some(abs) = filename.strip_prefix("file://") {
         return vec![PathBuf::from(abs)];
     }
@@ -671,7 +639,7 @@ pub fn resolve_mesh_path(filename: &str, base_dir: Option<&Path>) -> Vec<PathBuf
             out.push(anc.join(after_pkg));
             out.push(anc.join(rest));
         }
-        out.extend(package_paths().iter().map(|d| d.join(rest)));
+        out.extend(package_paths.iter().map(|d| d.join(rest)));
         return out;
     }
     let p = Path::new(filename);
@@ -716,9 +684,19 @@ mod tests {
 
     #[test]
     fn package_paths_try_the_urdf_folder_first() {
-        let c = resolve_mesh_path("package://pkg/meshes/a.stl", Some(Path::new("/x/pkg/urdf")));
+        let dirs = [PathBuf::from("/ros/share")];
+        let c = resolve_mesh_path(
+            "package://pkg/meshes/a.stl",
+            Some(Path::new("/x/pkg/urdf")),
+            &dirs,
+        );
         assert_eq!(c[0], PathBuf::from("/x/pkg/urdf/pkg/meshes/a.stl"));
         assert_eq!(c[1], PathBuf::from("/x/pkg/urdf/meshes/a.stl"));
         assert!(c.contains(&PathBuf::from("/x/pkg/meshes/a.stl")));
+        // The package folders come last.
+        assert_eq!(
+            c.last(),
+            Some(&PathBuf::from("/ros/share/pkg/meshes/a.stl"))
+        );
     }
 }

@@ -17,6 +17,7 @@ pub fn from_str(text: &str) -> Result<RobotModel, ModelError> {
         text,
         name: "test.urdf".into(),
         base_dir: None,
+        package_paths: Vec::new(),
     })
 }
 

@@ -93,10 +93,16 @@ fn checked(config: BenchmarkConfig, model: &praxis_robot::RobotModel) -> Result<
 
 /// Run `praxis benchmark`.
 pub fn run(a: BenchmarkArgs) -> Result<()> {
+    run_from(a, BenchmarkConfig::default(), "benchmark")
+}
+
+/// Run the benchmark with the flags laid over `base` (a resume lays them over the run's
+/// own config); the run folder defaults to `runs/NAME-TIMESTAMP`.
+pub fn run_from(a: BenchmarkArgs, base: BenchmarkConfig, name: &str) -> Result<()> {
     let out = a
         .out
         .clone()
-        .unwrap_or_else(|| PathBuf::from(format!("runs/benchmark-{}", praxis_report::timestamp())));
+        .unwrap_or_else(|| PathBuf::from(format!("runs/{name}-{}", praxis_report::timestamp())));
     let mode = super::run_mode(&out, a.resume, a.overwrite)?;
     let model = praxis_robot::bundled::panda();
     let config = if a.resume {
@@ -104,7 +110,7 @@ pub fn run(a: BenchmarkArgs) -> Result<()> {
             a.apply(stored)
         })?
     } else {
-        a.apply(BenchmarkConfig::default())?
+        a.apply(base)?
     };
     // Every setting is checked before the folder is made.
     let config = checked(config, &model)?;

@@ -110,15 +110,21 @@ fn run_training(config: &BlackboxConfig, out: &Path, mode: praxis_learn::RunMode
     super::INTERRUPTIBLE.store(true, std::sync::atomic::Ordering::SeqCst);
     let control = praxis_learn::TrainControl::new(mode, Some(&super::STOP));
     let mut first = true;
-    let result = blackbox::train_with(config, out, control, |generation, _, loss| {
-        if first {
-            // A resumed bar starts where the run stands.
-            bar.set_position(generation as u64);
-            first = false;
-        }
-        bar.set_message(format!("loss {loss:.4} m"));
-        bar.inc(1);
-    });
+    let result = blackbox::train_with(
+        config,
+        super::robot_loader(),
+        out,
+        control,
+        |generation, _, loss| {
+            if first {
+                // A resumed bar starts where the run stands.
+                bar.set_position(generation as u64);
+                first = false;
+            }
+            bar.set_message(format!("loss {loss:.4} m"));
+            bar.inc(1);
+        },
+    );
     super::INTERRUPTIBLE.store(false, std::sync::atomic::Ordering::SeqCst);
     bar.finish_and_clear();
     if let Err(praxis_learn::ik::IkLearnError::Interrupted { out }) = &result {

@@ -20,8 +20,9 @@ pub enum IkCommand {
     Eval(EvalArgs),
     /// The joint values a trained network commands for one target.
     Solve(SolveArgs),
-    /// The morphology benchmark: DoF sets growing one at a time, plain / efficient /
-    /// task-space training beside numeric IK.
+    /// The morphology benchmark (thesis §3.1.5): `praxis benchmark` with the supervised
+    /// learners and numeric IK on DoF sets growing one joint at a time (same flags, run
+    /// folder and `--resume`).
     Morphology(MorphologyArgs),
     /// Cognition learning on the arm (seed 000 §V): the IK network as System 1, the PSO
     /// over the joints as System 2, every simulated reach counted, beside the same network
@@ -43,61 +44,17 @@ pub struct CognitionArgs {
     pub overwrite: bool,
 }
 
-/// Arguments of `ik morphology` (each setting defaults to `MorphologyConfig::default()`).
+/// Arguments of `ik morphology`: `praxis benchmark`'s, on the morphology grid.
 #[derive(Debug, Args)]
 pub struct MorphologyArgs {
-    /// Largest DoF count (1–7) [default: 7].
-    #[arg(long)]
+    /// Largest DoF count (1–7): the DoF sets are the first 1, 2, … of SHOULDER, ELBOW,
+    /// SHOULDER_ROT, WRIST, ELBOW_START_ROT, ELBOW_END_ROT, WRIST_ROT [default: 7].
+    #[arg(long, conflicts_with = "dof_sets")]
     pub max_dof: Option<usize>,
-    /// Draws of each plain dataset [default: 100000].
-    #[arg(long)]
-    pub samples: Option<u64>,
-    /// Draws of each energy dataset (input of the efficient dataset) [default: 10000].
-    #[arg(long)]
-    pub energy_samples: Option<u64>,
-    /// ε of Algorithm 3.1 (m) [default: 0.02].
-    #[arg(long)]
-    pub epsilon: Option<f64>,
-    /// Epochs of every training [default: 30].
-    #[arg(long)]
-    pub epochs: Option<usize>,
-    /// Held-out targets per DoF set [default: 500].
-    #[arg(long)]
-    pub eval_targets: Option<usize>,
-    /// Seed [default: 0].
-    #[arg(long)]
-    pub seed: Option<u64>,
-    /// Output folder (default runs/ik-morphology-TIMESTAMP).
-    #[arg(long, required_if_eq("resume", "true"))]
-    pub out: Option<PathBuf>,
-    /// Continue the benchmark in `--out` with its own config.txt: finished cells and
-    /// datasets are kept, an interrupted training continues from its checkpoint.
-    #[arg(long, conflicts_with = "overwrite")]
-    pub resume: bool,
-    /// Replace a run already in the run folder (by default a folder holding one is refused).
-    #[arg(long)]
-    pub overwrite: bool,
-}
-
-impl MorphologyArgs {
-    /// `base` with the settings flags given laid over it.
-    fn apply(
-        &self,
-        base: praxis_learn::ik::morphology::MorphologyConfig,
-    ) -> praxis_learn::ik::morphology::MorphologyConfig {
-        let mut c = base;
-        c.max_dof = self.max_dof.unwrap_or(c.max_dof);
-        c.samples = self.samples.unwrap_or(c.samples);
-        c.energy_samples = self.energy_samples.unwrap_or(c.energy_samples);
-        c.epsilon = self.epsilon.unwrap_or(c.epsilon);
-        if let Some(e) = self.epochs {
-            c.joint.epochs = e;
-            c.task.epochs = e;
-        }
-        c.eval_targets = self.eval_targets.unwrap_or(c.eval_targets);
-        c.seed = self.seed.unwrap_or(c.seed);
-        c
-    }
+    /// The benchmark's flags (learners default to supervised-joint, supervised-efficient,
+    /// supervised-task and numeric).
+    #[command(flatten)]
+    pub benchmark: super::benchmark::BenchmarkArgs,
 }
 
 /// Arguments of `ik train` (the fields of `SupervisedConfig`).
@@ -263,7 +220,7 @@ fn train(a: TrainArgs) -> Result<()> {
 
 /// Load a trained controller from a run folder or its model/ folder.
 pub fn load(p: &Path) -> Result<IkController> {
-    Ok(IkController::load_run(p)?)
+    Ok(IkController::load_run(p, super::robot_loader())?)
 }
 
 fn eval(a: EvalArgs) -> Result<()> {
@@ -326,40 +283,27 @@ fn solve(a: SolveArgs) -> Result<()> {
     Ok(())
 }
 
+/// `ik morphology`: the benchmark on the morphology grid (`BenchmarkConfig::morphology`).
 fn morphology(a: MorphologyArgs) -> Result<()> {
-    use praxis_learn::ik::morphology::{MorphologyConfig, morphology_with};
-    let out = a.out.clone().unwrap_or_else(|| {
-        PathBuf::from(format!("runs/ik-morphology-{}", praxis_report::timestamp()))
-    });
-    let mode = super::run_mode(&out, a.resume, a.overwrite)?;
-    let config = if a.resume {
-        super::resume_config(&out, &[], &[("joint.", "--"), ("task.", "--")], |stored| {
-            Ok(a.apply(stored))
-        })?
-    } else {
-        a.apply(MorphologyConfig::default())
-    };
-    super::watch_run(&out, None);
-    let model = praxis_robot::bundled::panda();
-    let bar = super::spinner();
-    super::INTERRUPTIBLE.store(true, std::sync::atomic::Ordering::SeqCst);
-    let control = praxis_learn::TrainControl::new(mode, Some(&super::STOP));
-    let result = morphology_with(&config, &model, &out, control, |m| {
-        bar.set_message(m.to_owned())
-    });
-    super::INTERRUPTIBLE.store(false, std::sync::atomic::Ordering::SeqCst);
-    bar.finish_and_clear();
-    if let Err(praxis_learn::ik::IkLearnError::Interrupted { out }) = &result {
-        eprintln!(
-            "interrupted: checkpoint saved; continue with `praxis ik morphology --resume --out {}`",
-            out.display()
+    use praxis_learn::benchmark::{BenchmarkConfig, growing_dof_sets};
+    let max_dof = a
+        .max_dof
+        .unwrap_or(praxis_learn::benchmark::DOF_ORDER.len());
+    let base = BenchmarkConfig::morphology(max_dof).context("--max-dof")?;
+    let mut b = a.benchmark;
+    if b.resume
+        && let Some(k) = a.max_dof
+    {
+        // On resume `--max-dof` is the DoF sets it stands for, refused if they change.
+        let sets = growing_dof_sets(k).context("--max-dof")?;
+        b.dof_sets = Some(
+            sets.iter()
+                .map(|s| s.join(","))
+                .collect::<Vec<_>>()
+                .join(";"),
         );
     }
-    let rows = result?;
-    let mut o = std::io::stdout().lock();
-    write!(o, "{}", praxis_learn::ik::morphology::markdown_table(&rows))?;
-    writeln!(o, "report: {}", out.join("summary.md").display())?;
-    Ok(())
+    super::benchmark::run_from(b, base, "ik-morphology")
 }
 
 fn cognition(a: CognitionArgs) -> Result<()> {

@@ -11,6 +11,20 @@ pub mod pitch;
 pub mod rl;
 pub mod robot;
 
+/// The robot loader of this process: `--package-path` and `PRAXIS_PACKAGE_PATH`, set once
+/// by `main` before a command runs.
+static ROBOT_LOADER: std::sync::OnceLock<praxis_robot::RobotLoader> = std::sync::OnceLock::new();
+
+/// Set the loader every command loads robots with (`main`, once).
+pub fn set_robot_loader(loader: praxis_robot::RobotLoader) {
+    let _ = ROBOT_LOADER.set(loader);
+}
+
+/// The loader of [`set_robot_loader`] (one without package folders before it is set).
+pub fn robot_loader() -> &'static praxis_robot::RobotLoader {
+    ROBOT_LOADER.get_or_init(praxis_robot::RobotLoader::new)
+}
+
 /// Exit code of an error: 1 when a solver ran and found no solution, 2 for bad input.
 pub fn exit_code(err: &anyhow::Error) -> u8 {
     if err

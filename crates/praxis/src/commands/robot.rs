@@ -162,7 +162,7 @@ pub fn run(cmd: RobotCommand) -> Result<()> {
 
 /// Load a bundled robot by name or a URDF file.
 pub fn load_robot(spec: &str) -> Result<RobotModel> {
-    let (model, warnings) = bundled::load_with_warnings(spec)?;
+    let (model, warnings) = super::robot_loader().load_with_warnings(spec)?;
     for w in warnings {
         eprintln!("{w}");
     }
