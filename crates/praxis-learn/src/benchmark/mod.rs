@@ -22,6 +22,8 @@
 //! benchmark on [`BenchmarkConfig::morphology`]'s grid (`praxis ik morphology`).
 
 mod cell;
+mod figures;
+mod findings;
 mod report;
 mod resource_meter;
 
