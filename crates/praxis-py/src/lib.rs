@@ -10,7 +10,8 @@
 //! * [`robot::PyRobot`]: joint tables, batched FK, Jacobians, IK and collision checks.
 //! * [`learners`]: dataset generation, trained IK controllers and PPO policies.
 //! * [`training`]: every learner's training loop with a progress callback and resume
-//!   (Ray Tune's trainables), and the replicas of a distributed evolution strategy.
+//!   (Ray Tune's trainables).
+//! * [`es`]: the distributed evolution strategy's workers and replicas (`praxis.ray.es`).
 //!
 //! Errors become Python exceptions: bad input `ValueError` (URDF faults `UrdfError`, a
 //! subclass naming file and line), everything else `PraxisError`; a Rust panic is caught
@@ -24,6 +25,7 @@ use pyo3::prelude::*;
 
 mod convert;
 pub mod env;
+pub mod es;
 pub mod learners;
 pub mod robot;
 pub mod training;
@@ -104,9 +106,9 @@ fn _praxis(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<learners::PyPolicy>()?;
     m.add_function(wrap_pyfunction!(env::registry, m)?)?;
     m.add_function(wrap_pyfunction!(learners::generate_dataset, m)?)?;
-    m.add_class::<training::PyEsReplica>()?;
+    m.add_class::<es::PyEsReplica>()?;
     m.add_function(wrap_pyfunction!(training::train, m)?)?;
-    m.add_function(wrap_pyfunction!(training::worker_pairs, m)?)?;
+    m.add_function(wrap_pyfunction!(es::worker_pairs, m)?)?;
     m.add_function(wrap_pyfunction!(training::evaluate_policy, m)?)?;
     m.add_function(wrap_pyfunction!(training::default_config, m)?)?;
     m.add_function(wrap_pyfunction!(training::error_bar_plot, m)?)?;

@@ -6,19 +6,19 @@
 //! defaults or a preset; an unknown key is a `ValueError` naming it.
 //!
 //! The black-box evolution strategy also runs with its generations evaluated elsewhere:
-//! [`PyEsReplica`] is what a worker holds, and `train(..., workers=obj)` drives any Python
-//! object with `start`, `evaluate` and `tell` (Ray actors in `praxis.ray.es`).
+//! [`crate::es::PyEsReplica`] is what a worker holds, and `train(..., workers=obj)` drives
+//! any Python object with `start`, `evaluate` and `tell` (Ray actors in `praxis.ray.es`).
 
 use std::path::PathBuf;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use praxis_learn::TrainControl;
-use praxis_learn::blackbox::{self, BlackboxConfig, EsGeneration, EsReplica, EsWorkers};
+use praxis_learn::blackbox::{self, BlackboxConfig};
 use praxis_learn::ik::{Accuracy, IkLearnError};
 use praxis_learn::{benchmark, ik, pitch, ppo};
 use pyo3::prelude::*;
-use pyo3::types::{PyBytes, PyDict, PyList};
+use pyo3::types::{PyDict, PyList};
 
 use crate::{PraxisError, guard, model_err, value_err};
 
@@ -86,7 +86,7 @@ fn accuracy_json(a: &Accuracy) -> serde_json::Value {
 
 /// The callback's side of a run: calls it with the GIL, keeps the first exception it
 /// raises and asks the loop to stop.
-struct Callback<'a> {
+pub(crate) struct Callback<'a> {
     f: Option<Py<PyAny>>,
     stop: &'a AtomicBool,
     error: &'a Mutex<Option<PyErr>>,
@@ -108,7 +108,7 @@ impl Callback<'_> {
         }
     }
 
-    fn fail(&self, e: PyErr) {
+    pub(crate) fn fail(&self, e: PyErr) {
         if let Ok(mut slot) = self.error.lock() {
             slot.get_or_insert(e);
         }
@@ -192,78 +192,7 @@ impl From<praxis_report::ReportError> for ResumeError {
     }
 }
 
-/// A Python object with `start(config_json, state)`, `evaluate(generation) -> costs` and
-/// `tell(generation, costs)` as the workers of a distributed ES run.
-struct PyWorkers<'a> {
-    obj: Py<PyAny>,
-    callback: &'a Callback<'a>,
-}
-
-impl PyWorkers<'_> {
-    fn call<T>(
-        &self,
-        what: &str,
-        f: impl FnOnce(Python<'_>, &Bound<'_, PyAny>) -> PyResult<T>,
-    ) -> Result<T, IkLearnError> {
-        Python::attach(|py| f(py, self.obj.bind(py))).map_err(|e| {
-            let msg = format!("{what}: {e}");
-            self.callback.fail(e);
-            IkLearnError::Workers(msg)
-        })
-    }
-}
-
-fn generation_dict<'py>(py: Python<'py>, g: &EsGeneration) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item("generation", g.generation)?;
-    d.set_item("seeds", g.seeds.clone())?;
-    d.set_item("learning_rate", g.learning_rate)?;
-    d.set_item("targets_word_pos", g.targets_word_pos)?;
-    Ok(d)
-}
-
-fn generation_of(d: &Bound<'_, PyDict>) -> PyResult<EsGeneration> {
-    let get = |k: &str| {
-        d.get_item(k)?
-            .ok_or_else(|| value_err(format!("generation: missing key `{k}`")))
-    };
-    Ok(EsGeneration {
-        generation: get("generation")?.extract()?,
-        seeds: get("seeds")?.extract()?,
-        learning_rate: get("learning_rate")?.extract()?,
-        targets_word_pos: get("targets_word_pos")?.extract()?,
-    })
-}
-
-impl EsWorkers for PyWorkers<'_> {
-    fn start(
-        &mut self,
-        config: &BlackboxConfig,
-        _model: &praxis_robot::RobotModel,
-        state: &[u8],
-    ) -> Result<(), IkLearnError> {
-        let text =
-            serde_json::to_string(config).map_err(|e| IkLearnError::Workers(e.to_string()))?;
-        self.call("start", |py, o| {
-            o.call_method1("start", (text, PyBytes::new(py, state)))?;
-            Ok(())
-        })
-    }
-    fn evaluate(&mut self, g: &EsGeneration) -> Result<Vec<f64>, IkLearnError> {
-        self.call("evaluate", |py, o| {
-            o.call_method1("evaluate", (generation_dict(py, g)?,))?
-                .extract()
-        })
-    }
-    fn tell(&mut self, g: &EsGeneration, costs: &[f64]) -> Result<(), IkLearnError> {
-        self.call("tell", |py, o| {
-            o.call_method1("tell", (generation_dict(py, g)?, costs.to_vec()))?;
-            Ok(())
-        })
-    }
-}
-
-fn learn_err(e: IkLearnError) -> PyErr {
+pub(crate) fn learn_err(e: IkLearnError) -> PyErr {
     match e {
         IkLearnError::Config { .. } | IkLearnError::Lookup(_) => value_err(e.to_string()),
         other => PraxisError::new_err(other.to_string()),
@@ -448,7 +377,7 @@ pub fn train<'py>(
                         blackbox::train_with(&cfg, &loader, &out, control, on_generation)
                     }),
                     Some(obj) => {
-                        let mut w = PyWorkers {
+                        let mut w = crate::es::PyWorkers {
                             obj,
                             callback: &callback,
                         };
@@ -540,66 +469,6 @@ pub fn train<'py>(
         }
         to_py(py, &result?)
     })
-}
-
-/// A worker's copy of a distributed ES run (`praxis.ray.es`): the objective and the
-/// strategy, rebuilt from the run's config (JSON) and the strategy's state.
-#[pyclass(name = "EsReplica", module = "praxis._praxis")]
-pub struct PyEsReplica {
-    inner: EsReplica,
-}
-
-#[pymethods]
-impl PyEsReplica {
-    #[new]
-    fn new(config: &str, state: &[u8]) -> PyResult<Self> {
-        guard(|| {
-            let cfg: BlackboxConfig = serde_json::from_str(config)
-                .map_err(|e| value_err(format!("config of blackbox: {e}")))?;
-            let model = crate::robot::robot_loader()
-                .load(&cfg.robot)
-                .map_err(model_err)?;
-            Ok(PyEsReplica {
-                inner: EsReplica::new(&cfg, &model, state).map_err(learn_err)?,
-            })
-        })
-    }
-
-    /// The costs of pairs `start..end` of the generation (two per pair).
-    fn evaluate(
-        &mut self,
-        py: Python<'_>,
-        generation: &Bound<'_, PyDict>,
-        start: usize,
-        end: usize,
-    ) -> PyResult<Vec<f64>> {
-        guard(|| {
-            let g = generation_of(generation)?;
-            let inner = &mut self.inner;
-            py.detach(|| inner.evaluate(&g, start..end))
-                .map_err(learn_err)
-        })
-    }
-
-    /// Apply the whole generation's costs.
-    fn tell(&mut self, generation: &Bound<'_, PyDict>, costs: Vec<f64>) -> PyResult<()> {
-        guard(|| {
-            let g = generation_of(generation)?;
-            self.inner.tell(&g, &costs).map_err(learn_err)
-        })
-    }
-
-    /// The copy's search centre.
-    fn center(&self) -> Vec<f64> {
-        self.inner.center().to_vec()
-    }
-}
-
-/// The pairs `(start, end)` of worker `k` of `workers` for a generation of `pairs`.
-#[pyfunction]
-pub fn worker_pairs(pairs: usize, workers: usize, k: usize) -> (usize, usize) {
-    let r = blackbox::worker_pairs(pairs, workers, k);
-    (r.start, r.end)
 }
 
 /// Evaluate the PPO policy of run folder `run` as `praxis rl eval` does: `episodes`
