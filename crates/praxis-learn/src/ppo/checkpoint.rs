@@ -1,15 +1,17 @@
 //! Checkpoints that resume exactly: the actor-critic, the three Adam states and the
 //! number of updates done (every random draw of an update derives from the seed and the
 //! update's index, so nothing else is needed).
-//! Written and verified as a [`crate::checkpoint_dir`].
+//! Written and verified as a [`crate::checkpoint_dir`]; `resume_from` reads one back with
+//! the run's records up to it.
 
 use std::path::Path;
 
-use crate::checkpoint_dir::{self, adam_bytes, load_adam};
-
 use praxis_nn::Adam;
+use praxis_report::RunDir;
 
+use super::records::{EpisodeRecord, UpdateMetrics};
 use super::{ActorCritic, PpoError};
+use crate::checkpoint_dir::{self, adam_bytes, load_adam, read_history};
 
 /// Write a checkpoint as `dir` (written whole beside it and swapped in, see
 /// [`crate::checkpoint_dir`]).
@@ -78,4 +80,62 @@ pub fn load(
         load_adam(&dir.join(name), a)?;
     }
     Ok((ac, updates))
+}
+
+/// Adam states of the three parameter groups.
+pub(super) struct Optimisers {
+    pub(super) actor: Adam,
+    pub(super) critic: Adam,
+    pub(super) log_std: Adam,
+}
+
+/// A run's records up to its checkpoint.
+#[derive(Default)]
+pub(super) struct History {
+    /// The update records up to the checkpoint.
+    pub(super) rows: Vec<UpdateMetrics>,
+    /// Updates done.
+    pub(super) updates: usize,
+}
+
+/// The checkpoint's weights and Adam states into `ac` and `opt`, and the run's update
+/// records up to it; `episodes.csv` is cut back to the episodes before it. A checkpoint of
+/// another shape, or records that do not reach it, are refused.
+pub(super) fn resume_from(
+    run: &RunDir,
+    ac: &mut ActorCritic,
+    opt: &mut Optimisers,
+) -> Result<History, PpoError> {
+    let ck = run.file("checkpoint");
+    let (loaded, update) = load(&ck, &mut opt.actor, &mut opt.critic, &mut opt.log_std)?;
+    if loaded.obs_dim() != ac.obs_dim() || loaded.act_dim() != ac.act_dim() {
+        return Err(PpoError::BadPolicy {
+            path: ck,
+            why: format!(
+                "the checkpoint maps {} → {}, the env {} → {}",
+                loaded.obs_dim(),
+                loaded.act_dim(),
+                ac.obs_dim(),
+                ac.act_dim()
+            ),
+        });
+    }
+    *ac = loaded;
+    let rows = read_history::<_, PpoError>(
+        &run.file("metrics.csv"),
+        update,
+        true,
+        |r: &UpdateMetrics| r.update,
+    )?;
+    let episodes = read_history::<_, PpoError>(
+        &run.file("episodes.csv"),
+        update,
+        false,
+        |r: &EpisodeRecord| r.update,
+    )?;
+    run.write_records("episodes.csv", &episodes)?;
+    Ok(History {
+        rows,
+        updates: update,
+    })
 }

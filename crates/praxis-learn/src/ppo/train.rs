@@ -28,6 +28,7 @@ use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
+use super::checkpoint::{History, Optimisers, resume_from};
 use super::gae::{StepEnd, gae};
 use super::loss::{clipped_surrogate, entropy, log_prob};
 use super::records::{EpisodeRecord, UpdateMetrics, plot_metrics};
@@ -79,13 +80,6 @@ pub fn make_envs(config: &PpoConfig) -> Result<VectorEnv, PpoError> {
         Ok(Box::new(RecordEpisodeStatistics::new(e)) as Box<dyn praxis_env::Env>)
     };
     Ok(VectorEnv::new(config.num_envs, env)?.with_autoreset(AutoresetMode::SameStep))
-}
-
-/// Adam states of the three parameter groups.
-struct Optimisers {
-    actor: Adam,
-    critic: Adam,
-    log_std: Adam,
 }
 
 /// Train with PPO into the run folder `out` (`config.txt`, `metrics.csv`, `episodes.csv`,
@@ -277,58 +271,6 @@ fn train_on_worker(
         timesteps: updates as u64 * steps_per_update,
         seconds: started.elapsed().as_secs_f64(),
         rows,
-    })
-}
-
-/// A run's records up to its checkpoint.
-#[derive(Default)]
-struct History {
-    rows: Vec<UpdateMetrics>,
-    /// Updates done.
-    updates: usize,
-}
-
-/// The checkpoint's weights and Adam states into `ac` and `opt`, and the run's update
-/// records up to it; `episodes.csv` is cut back to the episodes before it. A checkpoint of
-/// another shape, or records that do not reach it, are refused.
-fn resume_from(
-    run: &RunDir,
-    ac: &mut ActorCritic,
-    opt: &mut Optimisers,
-) -> Result<History, PpoError> {
-    let ck = run.file("checkpoint");
-    let (loaded, update) =
-        super::checkpoint::load(&ck, &mut opt.actor, &mut opt.critic, &mut opt.log_std)?;
-    if loaded.obs_dim() != ac.obs_dim() || loaded.act_dim() != ac.act_dim() {
-        return Err(PpoError::BadPolicy {
-            path: ck,
-            why: format!(
-                "the checkpoint maps {} → {}, the env {} → {}",
-                loaded.obs_dim(),
-                loaded.act_dim(),
-                ac.obs_dim(),
-                ac.act_dim()
-            ),
-        });
-    }
-    *ac = loaded;
-    use crate::checkpoint_dir::read_history;
-    let rows = read_history::<_, PpoError>(
-        &run.file("metrics.csv"),
-        update,
-        true,
-        |r: &UpdateMetrics| r.update,
-    )?;
-    let episodes = read_history::<_, PpoError>(
-        &run.file("episodes.csv"),
-        update,
-        false,
-        |r: &EpisodeRecord| r.update,
-    )?;
-    run.write_records("episodes.csv", &episodes)?;
-    Ok(History {
-        rows,
-        updates: update,
     })
 }
 
