@@ -55,6 +55,20 @@ pub enum SimError {
         /// The handle's index.
         index: usize,
     },
+    /// An object handle that does not belong to this world.
+    #[error("no object with handle {index} in this world")]
+    UnknownObject {
+        /// The handle's index.
+        index: usize,
+    },
+    /// An object's state became non-finite (a blow-up).
+    #[error("physics blow-up: non-finite state of object '{object}' after {steps} steps")]
+    ObjectBlowUp {
+        /// The object.
+        object: String,
+        /// Steps taken.
+        steps: u64,
+    },
     /// An error of the robot model (boxed: it is large and rare).
     #[error(transparent)]
     Model(Box<praxis_robot::ModelError>),

@@ -14,6 +14,9 @@
 //!   contacts solved together by Bullet's projected Gauss–Seidel (`articulated/`: the
 //!   robot, its contact rows, the solver and the Cholesky kernels in files of their own).
 //!
+//! - objects on the table ([`ObjectWorld`], `objects/`): free rigid bodies and fixed ones,
+//!   contacts from parry3d's narrow phase solved by Bullet's projected Gauss–Seidel.
+//!
 //! [`physics_throughput`] measures both (`praxis bench physics`).
 #![warn(missing_docs)]
 
@@ -21,6 +24,10 @@ pub use self::articulated::{ArticulatedRobot, GroundContact, Integrator, Velocit
 pub use self::body::{Body, BodyBuilder, BodyHandle, BodyKind, air_drag_constant};
 pub use self::error::SimError;
 pub use self::joint_controller::{ControlMode, Coupling, JointController};
+pub use self::objects::{
+    ContactPoint, Material, Object, ObjectBuilder, ObjectHandle, ObjectSet, ObjectShape,
+    ObjectWorld, ObjectWorldSettings,
+};
 pub use self::scene::Scene;
 pub use self::scene_snapshot::SceneSnapshot;
 pub use self::sim_robot::{RobotHandle, RobotState, SimRobot, SimRobotBuilder};
@@ -31,6 +38,7 @@ mod articulated;
 mod body;
 mod error;
 mod joint_controller;
+mod objects;
 mod scene;
 mod scene_snapshot;
 mod sim_robot;

@@ -1,7 +1,7 @@
 //! The joint-space backend's steps allocate nothing: a counting global allocator (in this
 //! test binary only) sees no allocation during the steps, for the PyBullet motors with
 //! saturated joints and a touching ground, and for the joint controller in every coupling
-//! and integrator.
+//! and integrator, and for objects sliding, stacked and touching on the table.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -10,7 +10,7 @@ use nalgebra::{Point3, Vector3};
 use praxis_robot::bundled;
 use praxis_sim::{
     ArticulatedRobot, ControlMode, Coupling, GroundContact, Integrator, JointController,
-    VelocityMotors,
+    ObjectBuilder, ObjectWorld, ObjectWorldSettings, VelocityMotors,
 };
 
 thread_local! {
@@ -144,4 +144,47 @@ fn controlled_steps_allocate_nothing_in_any_coupling_or_integrator() {
             }
         }
     }
+}
+
+#[test]
+fn object_steps_allocate_nothing_once_every_pair_has_touched() {
+    let mut w = ObjectWorld::new(ObjectWorldSettings::default()).unwrap();
+    let table = ObjectBuilder::cuboid(Vector3::new(0.55, 0.35, 0.2)).translation(-0.3, 0.0, -0.2);
+    w.insert(table.build().unwrap());
+    let cube = |z| {
+        ObjectBuilder::cuboid(Vector3::repeat(0.02))
+            .mass(1.0)
+            .translation(0.0, 0.0, z)
+            .build()
+            .unwrap()
+    };
+    let low = w.insert(cube(0.02));
+    w.insert(cube(0.06));
+    w.insert(
+        ObjectBuilder::cylinder(0.03, 0.015)
+            .mass(1.0)
+            .translation(0.2, 0.0, 0.03)
+            .build()
+            .unwrap(),
+    );
+    w.insert(
+        ObjectBuilder::ball(0.02)
+            .mass(0.1)
+            .translation(-0.2, 0.0, 0.02)
+            .build()
+            .unwrap(),
+    );
+    for _ in 0..300 {
+        w.step().unwrap();
+    }
+    w.set_velocity(low, Vector3::new(0.3, 0.0, 0.0), Vector3::zeros())
+        .unwrap();
+    w.step().unwrap();
+    let n = allocations(|| {
+        for _ in 0..200 {
+            w.step().unwrap();
+        }
+    });
+    assert!(w.contacts().len() >= 10, "contacts: {}", w.contacts().len());
+    assert_eq!(n, 0, "allocations in 200 object steps");
 }

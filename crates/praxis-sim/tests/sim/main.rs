@@ -455,3 +455,5 @@ fn articulated_steps_are_bitwise_deterministic() {
     };
     assert_eq!(run(), run());
 }
+
+mod objects;

@@ -1,0 +1,139 @@
+//! The objects' collision detection: a broad phase by AABB over every pair that can touch
+//! (not two fixed objects, not a ghost), then each overlapping pair's contact manifold
+//! (`narrow_phase.rs`, from parry3d's pieces), speculative within `margin`.
+//!
+//! parry computes in f32: each pair's relative pose is formed in f64 first, so the
+//! manifold's points are exact to f32 at the objects' own scale (≈ 1e-9 m for a 4 cm
+//! cube), then taken back to the world frame in f64.
+
+use nalgebra::{Isometry3, Vector3};
+use parry3d::bounding_volume::BoundingVolume;
+use parry3d::math::{Pose, Rot3, Vector};
+use parry3d::query::ContactManifold;
+
+use super::narrow_phase;
+
+use super::object::Object;
+
+/// One contact point between objects `a` and `b`: the world points on each surface, the
+/// unit normal pointing from `b` into `a` (the direction a positive impulse pushes `a`),
+/// and the signed distance (m, negative when they overlap).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactPoint {
+    /// The first object's index.
+    pub a: usize,
+    /// The second object's index.
+    pub b: usize,
+    /// The point on `a`'s surface (world).
+    pub point_a: Vector3<f64>,
+    /// The point on `b`'s surface (world).
+    pub point_b: Vector3<f64>,
+    /// Unit normal from `b` towards `a`.
+    pub normal: Vector3<f64>,
+    /// Signed distance between the two points along the normal (m).
+    pub distance: f64,
+    /// Whether it is the first point of its pair (spinning and rolling friction act once
+    /// per pair).
+    pub first_of_pair: bool,
+}
+
+/// Contact points per pair at most that the buffers are sized for up front (parry's
+/// polygon clipping gives up to 8 for two boxes).
+pub(crate) const MAX_POINTS: usize = 8;
+
+/// The narrow phase's persistent buffers: one manifold per pair of objects (reused, so a
+/// step allocates nothing once every pair has met).
+#[derive(Debug, Default, Clone)]
+pub(crate) struct CollisionScratch {
+    manifolds: Vec<ContactManifold<(), ()>>,
+    objects: usize,
+    epa: narrow_phase::Epa,
+}
+
+impl CollisionScratch {
+    /// Size the buffers for `n` objects (anew when that number changed).
+    fn size(&mut self, n: usize) {
+        if self.objects != n {
+            self.manifolds = (0..n * n)
+                .map(|_| {
+                    let mut m = ContactManifold::new();
+                    m.points.reserve(MAX_POINTS);
+                    m
+                })
+                .collect();
+            self.objects = n;
+        }
+    }
+}
+
+/// A world pose as parry's f32 pose.
+fn to_pose(p: &Isometry3<f64>) -> Pose {
+    let t = p.translation.vector;
+    let q = p.rotation.quaternion();
+    Pose::from_parts(
+        Vector::new(t.x as f32, t.y as f32, t.z as f32),
+        Rot3::from_xyzw(q.i as f32, q.j as f32, q.k as f32, q.w as f32),
+    )
+}
+
+fn to_f64(v: Vector) -> Vector3<f64> {
+    Vector3::new(v.x as f64, v.y as f64, v.z as f64)
+}
+
+/// Every contact point of the objects within `margin`, appended to `out` (cleared first),
+/// pairs in index order.
+pub(crate) fn find_contacts(
+    objects: &[Object],
+    margin: f64,
+    scratch: &mut CollisionScratch,
+    out: &mut Vec<ContactPoint>,
+) {
+    out.clear();
+    let n = objects.len();
+    for a in 0..n {
+        for b in a + 1..n {
+            let (oa, ob) = (&objects[a], &objects[b]);
+            if !oa.collides || !ob.collides || (oa.is_fixed() && ob.is_fixed()) {
+                continue;
+            }
+            let pa = oa.pose * oa.collider_offset;
+            let pb = ob.pose * ob.collider_offset;
+            let box_a = oa
+                .collider
+                .compute_aabb(&to_pose(&pa))
+                .loosened(margin as f32);
+            let box_b = ob.collider.compute_aabb(&to_pose(&pb));
+            if !box_a.intersects(&box_b) {
+                continue;
+            }
+            scratch.size(n);
+            let manifold = &mut scratch.manifolds[a * n + b];
+            // The relative pose in f64, then to f32.
+            let pos12 = to_pose(&(pa.inverse() * pb));
+            let known = narrow_phase::manifold(
+                &pos12,
+                oa.collider.as_ref(),
+                ob.collider.as_ref(),
+                margin as f32,
+                manifold,
+                &mut scratch.epa,
+            );
+            if !known || manifold.points.is_empty() {
+                continue;
+            }
+            // parry's normal is a's outward normal (towards b); ours points into a.
+            let normal = -(pa.rotation * to_f64(manifold.local_n1));
+            for (k, c) in manifold.points.iter().enumerate() {
+                out.push(ContactPoint {
+                    a,
+                    b,
+                    point_a: pa.transform_point(&to_f64(c.local_p1).into()).coords,
+                    point_b: pb.transform_point(&to_f64(c.local_p2).into()).coords,
+                    normal,
+                    distance: c.dist as f64,
+                    first_of_pair: k == 0,
+                });
+            }
+        }
+    }
+}

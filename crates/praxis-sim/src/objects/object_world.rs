@@ -1,0 +1,263 @@
+//! [`ObjectWorld`]: free rigid bodies on fixed ones under gravity, stepped as PyBullet
+//! steps a floating-base `btMultiBody` with no links (what `createMultiBody` makes for
+//! panda-gym's cube): collision detection on the current poses, the free velocities
+//! (gravity, PyBullet's default damping, the gyroscopic term), the contact rows solved on
+//! them by projected Gauss–Seidel, then the poses integrated with the new velocities.
+
+use nalgebra::{UnitQuaternion, Vector3};
+
+use super::collision::{CollisionScratch, ContactPoint, MAX_POINTS, find_contacts};
+use super::contact_rows::{RowSettings, Rows};
+use super::object::Object;
+use super::object_set::{ObjectHandle, ObjectSet};
+use super::solver::solve;
+use crate::SimError;
+
+/// The world's constants, each from PyBullet (`PhysicsServerCommandProcessor`'s world
+/// setup and `btMultiBody`'s constructor) unless said otherwise.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ObjectWorldSettings {
+    /// Gravity (m/s²; panda-gym: (0, 0, −9.81)).
+    pub gravity: Vector3<f64>,
+    /// Timestep (s; panda-gym: 1/500).
+    pub timestep: f64,
+    /// Contact ERP: the fraction of an overlap removed per step (`m_erp2` = 0.08).
+    pub contact_erp: f64,
+    /// Added to every contact distance (`m_linearSlop` = 1e-5 m).
+    pub linear_slop: f64,
+    /// Distance within which a gap is already a (speculative) contact (Bullet's
+    /// `gContactBreakingThreshold` = 0.02 m).
+    pub contact_margin: f64,
+    /// Gauss–Seidel sweeps at most (`m_numIterations` = 50).
+    pub sweeps: usize,
+    /// Sweeps stop once no row's squared velocity change ((m/s)²) in a sweep exceeds
+    /// this. 1e-12, not PyBullet's `m_leastSquaresResidualThreshold` = 1e-7: at 1e-7 the
+    /// sweeps stop with velocity errors of ≈ 1e-5 m/s and a cube at rest on the table
+    /// creeps 22 µm per 1 000 steps (tilting 0.3 mrad); at 1e-12 it takes 14 sweeps instead
+    /// of 6 and moves 0.14 µm.
+    pub residual: f64,
+    /// Linear damping k: acceleration −k·(1 + |v|)·v (`btMultiBody::m_linearDamping` = 0.04,
+    /// used as both of Bullet's damping constants).
+    pub linear_damping: f64,
+    /// Angular damping, the same on ω (`m_angularDamping` = 0.04).
+    pub angular_damping: f64,
+}
+
+impl Default for ObjectWorldSettings {
+    fn default() -> Self {
+        ObjectWorldSettings {
+            gravity: Vector3::new(0.0, 0.0, -9.81),
+            timestep: 1.0 / 500.0,
+            contact_erp: 0.08,
+            linear_slop: 1e-5,
+            contact_margin: 0.02,
+            sweeps: 50,
+            residual: 1e-12,
+            linear_damping: 0.04,
+            angular_damping: 0.04,
+        }
+    }
+}
+
+/// Objects and the buffers of their steps (kept, so a step allocates nothing once every
+/// pair of objects has been in contact).
+#[derive(Debug, Clone)]
+pub struct ObjectWorld {
+    settings: ObjectWorldSettings,
+    objects: ObjectSet,
+    contacts: Vec<ContactPoint>,
+    rows: Rows,
+    vel: Vec<[f64; 6]>,
+    collision: CollisionScratch,
+    steps: u64,
+    last_sweeps: usize,
+}
+
+impl ObjectWorld {
+    /// A world with these settings and no objects; the settings checked.
+    pub fn new(settings: ObjectWorldSettings) -> Result<ObjectWorld, SimError> {
+        let bad = |field, value, why| Err(SimError::InvalidParameter { field, value, why });
+        let s = settings;
+        if !(s.timestep.is_finite() && s.timestep > 0.0) {
+            return bad("timestep", s.timestep, "must be positive");
+        }
+        for (f, v) in [
+            ("contact_erp", s.contact_erp),
+            ("linear_slop", s.linear_slop),
+            ("contact_margin", s.contact_margin),
+            ("residual", s.residual),
+            ("linear_damping", s.linear_damping),
+            ("angular_damping", s.angular_damping),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return bad(f, v, "must be finite and ≥ 0");
+            }
+        }
+        if s.sweeps == 0 {
+            return bad("sweeps", 0.0, "must be at least 1");
+        }
+        if let Some(&g) = s.gravity.iter().find(|g| !g.is_finite()) {
+            return bad("gravity", g, "must be finite");
+        }
+        Ok(ObjectWorld {
+            settings,
+            objects: ObjectSet::new(),
+            contacts: Vec::new(),
+            rows: Rows::default(),
+            vel: Vec::new(),
+            collision: CollisionScratch::default(),
+            steps: 0,
+            last_sweeps: 0,
+        })
+    }
+
+    /// Its settings.
+    pub fn settings(&self) -> &ObjectWorldSettings {
+        &self.settings
+    }
+    /// Add an object; its handle.
+    pub fn insert(&mut self, object: Object) -> ObjectHandle {
+        self.vel.push([0.0; 6]);
+        // Room for every pair's points and rows, so that steps never grow a buffer.
+        let n = self.vel.len();
+        let points = n * (n - 1) / 2 * MAX_POINTS;
+        self.contacts
+            .reserve(points.saturating_sub(self.contacts.len()));
+        self.rows.reserve(points, n * (n - 1) / 2);
+        self.objects.insert(object)
+    }
+    /// Its objects.
+    pub fn objects(&self) -> &ObjectSet {
+        &self.objects
+    }
+    /// The object of `handle`.
+    pub fn object(&self, handle: ObjectHandle) -> Result<&Object, SimError> {
+        self.objects.get(handle).ok_or(SimError::UnknownObject {
+            index: handle.index(),
+        })
+    }
+    /// Place an object (PyBullet's `resetBasePositionAndOrientation`): pose set, velocities
+    /// zero.
+    pub fn set_pose(
+        &mut self,
+        handle: ObjectHandle,
+        position: Vector3<f64>,
+        rotation: UnitQuaternion<f64>,
+    ) -> Result<(), SimError> {
+        if let Some((index, &value)) = position.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(SimError::NotFinite {
+                what: "object position",
+                index,
+                value,
+            });
+        }
+        let o = self.object_mut(handle)?;
+        o.pose.translation.vector = position;
+        o.pose.rotation = rotation;
+        o.linear_velocity = Vector3::zeros();
+        o.angular_velocity = Vector3::zeros();
+        Ok(())
+    }
+    /// Set an object's velocities (PyBullet's `resetBaseVelocity`; ignored for a fixed one).
+    pub fn set_velocity(
+        &mut self,
+        handle: ObjectHandle,
+        linear: Vector3<f64>,
+        angular: Vector3<f64>,
+    ) -> Result<(), SimError> {
+        if let Some((index, &value)) = linear
+            .iter()
+            .chain(angular.iter())
+            .enumerate()
+            .find(|(_, v)| !v.is_finite())
+        {
+            return Err(SimError::NotFinite {
+                what: "object velocity",
+                index,
+                value,
+            });
+        }
+        let o = self.object_mut(handle)?;
+        if !o.is_fixed() {
+            o.linear_velocity = linear;
+            o.angular_velocity = angular;
+        }
+        Ok(())
+    }
+    fn object_mut(&mut self, handle: ObjectHandle) -> Result<&mut Object, SimError> {
+        self.objects
+            .objects
+            .get_mut(handle.index())
+            .ok_or(SimError::UnknownObject {
+                index: handle.index(),
+            })
+    }
+    /// The contact points found in the last step.
+    pub fn contacts(&self) -> &[ContactPoint] {
+        &self.contacts
+    }
+    /// The Gauss–Seidel sweeps the last step took.
+    pub fn last_sweeps(&self) -> usize {
+        self.last_sweeps
+    }
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// One timestep. A non-finite state afterwards (a blow-up) is an error naming the
+    /// object.
+    pub fn step(&mut self) -> Result<(), SimError> {
+        let s = self.settings;
+        let dt = s.timestep;
+        let objects = &mut self.objects.objects;
+        find_contacts(
+            objects,
+            s.contact_margin,
+            &mut self.collision,
+            &mut self.contacts,
+        );
+        // The free velocities: gravity, damping and the gyroscopic term, explicitly.
+        for (o, v) in objects.iter().zip(self.vel.iter_mut()) {
+            if o.is_fixed() {
+                *v = [0.0; 6];
+                continue;
+            }
+            let lin = o.linear_velocity;
+            let ang = o.angular_velocity;
+            let lin_acc = s.gravity - lin * (s.linear_damping * (1.0 + lin.norm()));
+            let gyro = o.inverse_inertia_world() * (-ang.cross(&(o.inertia_world() * ang)));
+            let ang_acc = gyro - ang * (s.angular_damping * (1.0 + ang.norm()));
+            let (l, a) = (lin + lin_acc * dt, ang + ang_acc * dt);
+            *v = [l.x, l.y, l.z, a.x, a.y, a.z];
+        }
+        let settings = RowSettings {
+            dt,
+            erp: s.contact_erp,
+            linear_slop: s.linear_slop,
+        };
+        self.rows
+            .build(objects, &self.vel, &self.contacts, settings);
+        self.last_sweeps = solve(&mut self.rows, &mut self.vel, s.sweeps, s.residual);
+        self.steps += 1;
+        for (o, v) in objects.iter_mut().zip(&self.vel) {
+            if o.is_fixed() {
+                continue;
+            }
+            o.linear_velocity = Vector3::new(v[0], v[1], v[2]);
+            o.angular_velocity = Vector3::new(v[3], v[4], v[5]);
+            o.pose.translation.vector += o.linear_velocity * dt;
+            let turn = UnitQuaternion::from_scaled_axis(o.angular_velocity * dt);
+            o.pose.rotation = turn * o.pose.rotation;
+            let finite = o.pose.translation.vector.iter().all(|x| x.is_finite())
+                && v.iter().all(|x| x.is_finite());
+            if !finite {
+                return Err(SimError::ObjectBlowUp {
+                    object: o.name.clone(),
+                    steps: self.steps,
+                });
+            }
+        }
+        Ok(())
+    }
+}

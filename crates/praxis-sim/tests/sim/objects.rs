@@ -1,0 +1,252 @@
+//! Objects on the table: rest, friction, stacking, ghosts, determinism and bad input, in
+//! panda-gym's scene (its table, its 4 cm 1 kg cube, Slide's cylinder).
+
+use nalgebra::{UnitQuaternion, Vector3};
+use praxis_sim::{ObjectBuilder, ObjectHandle, ObjectWorld, ObjectWorldSettings, SimError};
+
+/// panda-gym's Push table (1.1 × 0.7 × 0.4 m, top at z = 0, centred at x = −0.3) in a
+/// world of PyBullet's defaults.
+fn table_world() -> ObjectWorld {
+    let mut w = ObjectWorld::new(ObjectWorldSettings::default()).unwrap();
+    w.insert(
+        ObjectBuilder::cuboid(Vector3::new(0.55, 0.35, 0.2))
+            .name("table")
+            .translation(-0.3, 0.0, -0.2)
+            .build()
+            .unwrap(),
+    );
+    w
+}
+
+fn cube(w: &mut ObjectWorld, z: f64) -> ObjectHandle {
+    w.insert(
+        ObjectBuilder::cuboid(Vector3::repeat(0.02))
+            .name("object")
+            .mass(1.0)
+            .translation(0.0, 0.0, z)
+            .build()
+            .unwrap(),
+    )
+}
+
+fn steps(w: &mut ObjectWorld, n: usize) {
+    for _ in 0..n {
+        w.step().unwrap();
+    }
+}
+
+fn z(w: &ObjectWorld, h: ObjectHandle) -> f64 {
+    w.object(h).unwrap().position().z
+}
+
+#[test]
+fn a_dropped_cube_settles_on_the_table_and_stays() {
+    let mut w = table_world();
+    let c = cube(&mut w, 0.03);
+    steps(&mut w, 500);
+    let rest = w.object(c).unwrap().position();
+    assert!((rest.z - 0.02).abs() < 5e-4, "rests at z = {}", rest.z);
+    assert!(rest.xy().norm() < 1e-4, "slid to {rest:?}");
+    steps(&mut w, 1000);
+    let later = w.object(c).unwrap().position();
+    let moved = (later - rest).norm();
+    let tilt = w.object(c).unwrap().pose().rotation.angle();
+    println!(
+        "rest z = {:.6} m, moved {moved:.2e} m in 1000 steps, tilt {tilt:.1e} rad",
+        rest.z
+    );
+    assert!(moved < 1e-6, "moved {moved} m at rest");
+    assert!(tilt < 1e-4, "tilted by {tilt} rad");
+    assert_eq!(w.contacts().len(), 4, "a face on the table: four corners");
+}
+
+#[test]
+fn a_pushed_cube_stops_where_its_friction_says() {
+    let mut w = table_world();
+    let c = cube(&mut w, 0.02);
+    steps(&mut w, 200);
+    let start = w.object(c).unwrap().position();
+    let v0 = 0.5;
+    w.set_velocity(c, Vector3::new(v0, 0.0, 0.0), Vector3::zeros())
+        .unwrap();
+    steps(&mut w, 500);
+    let o = w.object(c).unwrap();
+    assert!(
+        o.linear_velocity().norm() < 1e-4,
+        "still moving: {:?}",
+        o.linear_velocity()
+    );
+    // Coulomb: d = v0² / (2 μ g), μ = 0.5 · 0.5 (Bullet multiplies the two frictions).
+    let predicted = v0 * v0 / (2.0 * 0.25 * 9.81);
+    let slid = o.position().x - start.x;
+    println!("slid {slid:.5} m, friction predicts {predicted:.5} m");
+    assert!(
+        (slid - predicted).abs() < 0.05 * predicted,
+        "slid {slid} m, friction predicts {predicted} m"
+    );
+    assert!((o.position().y - start.y).abs() < 1e-4 && (o.position().z - 0.02).abs() < 5e-4);
+}
+
+#[test]
+fn slides_cylinder_falls_to_its_half_height_and_slides_far() {
+    let mut w = table_world();
+    // Slide's puck: radius 3 cm, height 3 cm, friction 0.04, placed at z = 3 cm.
+    let puck = w.insert(
+        ObjectBuilder::cylinder(0.03, 0.015)
+            .mass(1.0)
+            .lateral_friction(0.04)
+            .translation(0.0, 0.0, 0.03)
+            .build()
+            .unwrap(),
+    );
+    steps(&mut w, 500);
+    assert!(
+        (z(&w, puck) - 0.015).abs() < 5e-4,
+        "rests at {}",
+        z(&w, puck)
+    );
+    w.set_velocity(puck, Vector3::new(0.3, 0.0, 0.0), Vector3::zeros())
+        .unwrap();
+    let x0 = w.object(puck).unwrap().position().x;
+    steps(&mut w, 1000);
+    // μ = 0.04 · 0.5: d = v0² / (2 μ g) = 0.229 m (≈ 0.23 s to stop).
+    let slid = w.object(puck).unwrap().position().x - x0;
+    assert!((slid - 0.229).abs() < 0.02, "slid {slid} m");
+}
+
+#[test]
+fn a_cube_rests_on_a_cube() {
+    let mut w = table_world();
+    let low = cube(&mut w, 0.02);
+    let high = cube(&mut w, 0.065);
+    steps(&mut w, 1500);
+    assert!((z(&w, low) - 0.02).abs() < 5e-4);
+    assert!(
+        (z(&w, high) - 0.06).abs() < 1e-3,
+        "top cube at {}",
+        z(&w, high)
+    );
+    let drift = w.object(high).unwrap().position().xy().norm();
+    assert!(drift < 1e-4, "top cube drifted {drift} m");
+}
+
+#[test]
+fn a_ghost_falls_through_and_a_sphere_rolls_on() {
+    let mut w = table_world();
+    let ghost = w.insert(
+        ObjectBuilder::cuboid(Vector3::repeat(0.02))
+            .mass(1.0)
+            .ghost()
+            .translation(0.0, 0.2, 0.02)
+            .build()
+            .unwrap(),
+    );
+    let ball = w.insert(
+        ObjectBuilder::ball(0.02)
+            .mass(0.1)
+            .translation(-0.3, 0.0, 0.02)
+            .build()
+            .unwrap(),
+    );
+    w.set_velocity(ball, Vector3::new(0.2, 0.0, 0.0), Vector3::zeros())
+        .unwrap();
+    steps(&mut w, 250);
+    assert!(
+        z(&w, ghost) < -0.2,
+        "the ghost did not fall: {}",
+        z(&w, ghost)
+    );
+    let b = w.object(ball).unwrap();
+    // Sliding friction turns the slide into rolling (v = 5/7 v0 for a solid ball), which
+    // no friction then slows (rolling friction 0) beyond PyBullet's damping.
+    assert!((b.position().z - 0.02).abs() < 5e-4);
+    let v = b.linear_velocity().x;
+    assert!((v - 0.2 * 5.0 / 7.0).abs() < 0.01, "rolls at {v} m/s");
+    let w_rolling = b.angular_velocity().y * 0.02;
+    assert!((w_rolling - v).abs() < 1e-3, "ω r = {w_rolling}, v = {v}");
+}
+
+#[test]
+fn the_same_world_steps_to_the_same_bits() {
+    let run = || {
+        let mut w = table_world();
+        let c = cube(&mut w, 0.05);
+        w.set_velocity(c, Vector3::new(0.3, 0.1, 0.0), Vector3::new(1.0, 2.0, 3.0))
+            .unwrap();
+        steps(&mut w, 400);
+        let o = w.object(c).unwrap();
+        (o.position(), o.pose().rotation, o.linear_velocity())
+    };
+    assert_eq!(run(), run());
+}
+
+#[test]
+fn bad_objects_and_states_are_named_errors() {
+    let e = ObjectBuilder::cuboid(Vector3::new(0.02, -1.0, 0.02))
+        .build()
+        .unwrap_err();
+    assert!(e.to_string().contains("half_extents.y"), "{e}");
+    let e = ObjectBuilder::ball(0.02)
+        .mass(f64::NAN)
+        .build()
+        .unwrap_err();
+    assert!(e.to_string().contains("mass"), "{e}");
+    let e = ObjectBuilder::ball(0.02)
+        .lateral_friction(-0.1)
+        .build()
+        .unwrap_err();
+    assert!(e.to_string().contains("lateral_friction"), "{e}");
+    let mut w = table_world();
+    let c = cube(&mut w, 0.02);
+    let e = w.set_pose(
+        c,
+        Vector3::new(0.0, f64::INFINITY, 0.0),
+        UnitQuaternion::identity(),
+    );
+    assert!(
+        matches!(e, Err(SimError::NotFinite { index: 1, .. })),
+        "{e:?}"
+    );
+    let e = w.set_velocity(c, Vector3::zeros(), Vector3::new(0.0, 0.0, f64::NAN));
+    assert!(
+        matches!(e, Err(SimError::NotFinite { index: 5, .. })),
+        "{e:?}"
+    );
+    assert!(matches!(
+        w.object(ObjectHandle::from_index(9)),
+        Err(SimError::UnknownObject { index: 9 })
+    ));
+    let bad = ObjectWorldSettings {
+        timestep: 0.0,
+        ..ObjectWorldSettings::default()
+    };
+    assert!(
+        ObjectWorld::new(bad)
+            .unwrap_err()
+            .to_string()
+            .contains("timestep")
+    );
+}
+
+#[test]
+fn a_copy_of_the_world_steps_as_the_world_does() {
+    let mut w = table_world();
+    let c = cube(&mut w, 0.05);
+    let puck = w.insert(
+        ObjectBuilder::cylinder(0.03, 0.015)
+            .mass(1.0)
+            .translation(0.1, 0.0, 0.02)
+            .build()
+            .unwrap(),
+    );
+    w.set_velocity(c, Vector3::new(0.4, 0.0, 0.0), Vector3::zeros())
+        .unwrap();
+    steps(&mut w, 150);
+    // A copy carries no contact history: the next steps depend on the state alone.
+    let mut copy = w.clone();
+    steps(&mut w, 300);
+    steps(&mut copy, 300);
+    for h in [c, puck] {
+        assert_eq!(w.object(h).unwrap().pose(), copy.object(h).unwrap().pose());
+    }
+}
