@@ -8,7 +8,7 @@
 //! velocity v* = k_p (q_target − q)/Δt + v + k_d (0 − v) (PyBullet's k_p = 0.1, k_d = 1,
 //! the target clamped into the joint limits) with a torque no larger than its force limit.
 //! The torques come from PyBullet's own iterative solve (projected Gauss–Seidel, up to 50
-//! sweeps from zero; see `solve_pgs`), not from the exact solution of that box-constrained
+//! sweeps from zero; see `pgs.rs`), not from the exact solution of that box-constrained
 //! problem: where motors saturate the two differ, and the difference grows into millimetres
 //! of end effector over an episode, so praxis follows PyBullet's iterations (checked
 //! against recorded panda-gym trajectories by `crates/praxis-env/tests/panda_gym_reach.rs`).
@@ -38,6 +38,7 @@ use praxis_robot::{DynamicsWorkspace, InverseDynamics, Jacobian, RobotModel};
 
 pub use self::contact::GroundContact;
 use self::contact::Row;
+pub(crate) use self::pgs::{PGS_RESIDUAL, PGS_SWEEPS};
 use crate::error::{check_length, check_vector};
 use crate::{Coupling, JointController, SimError};
 
@@ -497,6 +498,22 @@ impl ArticulatedRobot {
     /// One step with the motors driving towards `targets`; returns the joint work of the
     /// step, Σ |τ·ω·Δt| (J). Allocates nothing.
     pub fn step(&mut self, targets: &[f64], motors: &VelocityMotors) -> Result<f64, SimError> {
+        self.begin_motor_step(targets, motors)?;
+        for sweep in 0..PGS_SWEEPS {
+            if self.pgs_sweep(sweep, &motors.max_force) <= PGS_RESIDUAL {
+                break;
+            }
+        }
+        self.end_motor_step()
+    }
+
+    /// A motor step up to its solve: the dynamics of the current state, the motors' wanted
+    /// velocities, the ground's contact rows and the solver's set-up (`pgs_prepare`).
+    pub(crate) fn begin_motor_step(
+        &mut self,
+        targets: &[f64],
+        motors: &VelocityMotors,
+    ) -> Result<(), SimError> {
         let n = self.q.len();
         check_vector("targets", targets, n)?;
         check_length("max_force", &motors.max_force, n)?;
@@ -508,7 +525,13 @@ impl ArticulatedRobot {
                 - motors.velocity_gain * self.v[i];
         }
         self.find_contacts(dt)?;
-        self.solve_pgs(&motors.max_force, dt)?;
+        self.pgs_prepare(dt)
+    }
+
+    /// A motor step after its solve: the solved velocities integrated; the joint work.
+    pub(crate) fn end_motor_step(&mut self) -> Result<f64, SimError> {
+        let n = self.q.len();
+        let dt = self.timestep;
         let mut energy = 0.0;
         self.q_prev.copy_from_slice(&self.q);
         let s = &self.scratch;
