@@ -26,7 +26,7 @@ pub use self::error::SimError;
 pub use self::joint_controller::{ControlMode, Coupling, JointController};
 pub use self::objects::{
     ContactPoint, Material, Object, ObjectBuilder, ObjectHandle, ObjectSet, ObjectShape,
-    ObjectWorld, ObjectWorldSettings,
+    ObjectWorld, ObjectWorldSettings, WorldRobot,
 };
 pub use self::scene::Scene;
 pub use self::scene_snapshot::SceneSnapshot;

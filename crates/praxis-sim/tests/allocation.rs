@@ -188,3 +188,61 @@ fn object_steps_allocate_nothing_once_every_pair_has_touched() {
     assert!(w.contacts().len() >= 10, "contacts: {}", w.contacts().len());
     assert_eq!(n, 0, "allocations in 200 object steps");
 }
+
+#[test]
+fn robot_and_object_steps_allocate_nothing() {
+    use praxis_sim::{Material, WorldRobot};
+    let model = bundled::panda_gym();
+    let mut arm = ArticulatedRobot::new(&model, 0.002, G).unwrap();
+    // The gripper down at z = 2 cm beside a cube (found by the push test's IK).
+    let mut w = ObjectWorld::new(ObjectWorldSettings::default()).unwrap();
+    let table = ObjectBuilder::cuboid(Vector3::new(0.55, 0.35, 0.2)).translation(-0.3, 0.0, -0.2);
+    w.insert(table.build().unwrap());
+    let neutral = [0.0, 0.41, 0.0, -1.85, 0.0, 2.26, 0.79, 0.0, 0.0];
+    arm.set_state(&neutral, &[0.0; 9]).unwrap();
+    let finger = Material {
+        lateral_friction: 1.0,
+        spinning_friction: 0.001,
+        ..Material::default()
+    };
+    let robot = WorldRobot::new(arm, &model, Vector3::new(-0.6, 0.0, 0.0))
+        .unwrap()
+        .link_material("panda_leftfinger", finger)
+        .unwrap()
+        .link_compliance("panda_leftfinger", 30000.0, 1000.0)
+        .unwrap();
+    w.set_robot(robot).unwrap();
+    // A pillar from the table up to the fingertips, and a cube on the table.
+    let q = w.robot().unwrap().arm().positions().to_vec();
+    let tree = praxis_robot::KinematicTree::new(&model);
+    let mut frames = tree.frames_buffer();
+    let tip = tree
+        .forward_link(&q, model.end_effector(), &mut frames)
+        .unwrap();
+    let top = tip.translation.z - 0.005;
+    let pillar = ObjectBuilder::cuboid(Vector3::new(0.02, 0.02, top / 2.0))
+        .mass(0.5)
+        .translation(tip.translation.x - 0.6, tip.translation.y, top / 2.0);
+    w.insert(pillar.build().unwrap());
+    w.insert(
+        ObjectBuilder::cuboid(Vector3::repeat(0.02))
+            .mass(1.0)
+            .translation(0.0, 0.0, 0.02)
+            .build()
+            .unwrap(),
+    );
+    let motors = VelocityMotors::bullet(vec![
+        87.0, 87.0, 87.0, 87.0, 12.0, 120.0, 120.0, 170.0, 170.0,
+    ]);
+    for _ in 0..100 {
+        w.step_robot(&neutral, &motors).unwrap();
+    }
+    let n = allocations(|| {
+        for _ in 0..200 {
+            w.step_robot(&neutral, &motors).unwrap();
+        }
+    });
+    let touching = w.contacts().iter().filter(|c| c.robot.is_some()).count();
+    assert!(touching > 0, "the fingertips should press on the pillar");
+    assert_eq!(n, 0, "allocations in 200 robot-and-object steps");
+}

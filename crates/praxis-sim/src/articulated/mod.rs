@@ -33,8 +33,9 @@ mod pgs;
 #[cfg(test)]
 mod tests;
 
+use nalgebra::Point3;
 use nalgebra::{DMatrix, DVector, Vector3};
-use praxis_robot::{DynamicsWorkspace, InverseDynamics, Jacobian, RobotModel};
+use praxis_robot::{DynamicsWorkspace, Frame, InverseDynamics, Jacobian, LinkId, RobotModel};
 
 pub use self::contact::GroundContact;
 use self::contact::Row;
@@ -526,6 +527,35 @@ impl ArticulatedRobot {
         }
         self.find_contacts(dt)?;
         self.pgs_prepare(dt)
+    }
+
+    /// The link frames (base frame) of the current positions, as the step's dynamics left
+    /// them (valid between `begin_motor_step` and `end_motor_step`).
+    pub(crate) fn link_frames(&self) -> &[Frame] {
+        self.ws.frames()
+    }
+
+    /// The Jacobian (base frame) of the point `local` fixed in `link`, at the current
+    /// positions.
+    pub(crate) fn point_jacobian(
+        &mut self,
+        link: LinkId,
+        local: &Point3<f64>,
+    ) -> Result<&Jacobian, SimError> {
+        self.dynamics.kinematics().jacobian(
+            &self.q,
+            link,
+            local,
+            self.ws.frames_mut(),
+            &mut self.jacobian,
+        )?;
+        Ok(&self.jacobian)
+    }
+
+    /// The solve's A = Δt M⁻¹ and the velocities being solved (between
+    /// `begin_motor_step` and `end_motor_step`).
+    pub(crate) fn solver_state(&mut self) -> (&DMatrix<f64>, &mut DVector<f64>) {
+        (&self.scratch.inverse, &mut self.scratch.v_new)
     }
 
     /// A motor step after its solve: the solved velocities integrated; the joint work.

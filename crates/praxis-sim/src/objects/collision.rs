@@ -6,12 +6,14 @@
 //! manifold's points are exact to f32 at the objects' own scale (≈ 1e-9 m for a 4 cm
 //! cube), then taken back to the world frame in f64.
 
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::{Isometry3, Point3, Vector3};
 use parry3d::bounding_volume::BoundingVolume;
 use parry3d::math::{Pose, Rot3, Vector};
 use parry3d::query::ContactManifold;
+use praxis_robot::LinkId;
 
 use super::narrow_phase;
+use super::world_robot::WorldRobot;
 
 use super::object::Object;
 
@@ -35,6 +37,9 @@ pub struct ContactPoint {
     /// Whether it is the first point of its pair (spinning and rolling friction act once
     /// per pair).
     pub first_of_pair: bool,
+    /// Where side `a` is a link of the world's robot (then `a` equals `b`, the object): the
+    /// link and the point in the link's frame.
+    pub robot: Option<(LinkId, Point3<f64>)>,
 }
 
 /// Contact points per pair at most that the buffers are sized for up front (parry's
@@ -48,9 +53,24 @@ pub(crate) struct CollisionScratch {
     manifolds: Vec<ContactManifold<(), ()>>,
     objects: usize,
     epa: narrow_phase::Epa,
+    /// One manifold per (link collider, object) pair.
+    robot_manifolds: Vec<ContactManifold<(), ()>>,
 }
 
 impl CollisionScratch {
+    /// Size the robot's buffers for `colliders` × `n` pairs.
+    fn size_robot(&mut self, colliders: usize, n: usize) {
+        if self.robot_manifolds.len() != colliders * n {
+            self.robot_manifolds = (0..colliders * n)
+                .map(|_| {
+                    let mut m = ContactManifold::new();
+                    m.points.reserve(MAX_POINTS);
+                    m
+                })
+                .collect();
+        }
+    }
+
     /// Size the buffers for `n` objects (anew when that number changed).
     fn size(&mut self, n: usize) {
         if self.objects != n {
@@ -132,6 +152,70 @@ pub(crate) fn find_contacts(
                     normal,
                     distance: c.dist as f64,
                     first_of_pair: k == 0,
+                    robot: None,
+                });
+            }
+        }
+    }
+}
+
+/// The contact points of the robot's links with the objects that move (its contacts with
+/// fixed objects are the arm's own ground contact), appended to `out`.
+pub(crate) fn find_robot_contacts(
+    robot: &WorldRobot,
+    objects: &[Object],
+    margin: f64,
+    scratch: &mut CollisionScratch,
+    out: &mut Vec<ContactPoint>,
+) {
+    let n = objects.len();
+    scratch.size_robot(robot.colliders.len(), n);
+    let frames = robot.arm.link_frames();
+    for (k, col) in robot.colliders.iter().enumerate() {
+        let f = &frames[col.link.index()];
+        let link_pose = Isometry3::from_parts(
+            f.translation.into(),
+            nalgebra::UnitQuaternion::from_matrix(&f.rotation),
+        );
+        let link_world = robot.base * link_pose;
+        let pa = link_world * col.local;
+        let box_a = col
+            .shape
+            .compute_aabb(&to_pose(&pa))
+            .loosened(margin as f32);
+        for (b, ob) in objects.iter().enumerate() {
+            if !ob.collides || ob.is_fixed() {
+                continue;
+            }
+            let pb = ob.pose * ob.collider_offset;
+            if !box_a.intersects(&ob.collider.compute_aabb(&to_pose(&pb))) {
+                continue;
+            }
+            let manifold = &mut scratch.robot_manifolds[k * n + b];
+            let pos12 = to_pose(&(pa.inverse() * pb));
+            let known = narrow_phase::manifold(
+                &pos12,
+                col.shape.as_ref(),
+                ob.collider.as_ref(),
+                margin as f32,
+                manifold,
+                &mut scratch.epa,
+            );
+            if !known || manifold.points.is_empty() {
+                continue;
+            }
+            let normal = -(pa.rotation * to_f64(manifold.local_n1));
+            for (i, c) in manifold.points.iter().enumerate() {
+                let on_link = col.local.transform_point(&to_f64(c.local_p1).into());
+                out.push(ContactPoint {
+                    a: b,
+                    b,
+                    point_a: link_world.transform_point(&on_link).coords,
+                    point_b: pb.transform_point(&to_f64(c.local_p2).into()).coords,
+                    normal,
+                    distance: c.dist as f64,
+                    first_of_pair: i == 0,
+                    robot: Some((col.link, on_link)),
                 });
             }
         }

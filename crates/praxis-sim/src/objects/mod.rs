@@ -10,6 +10,7 @@ pub use self::object::{Material, Object, ObjectShape};
 pub use self::object_builder::ObjectBuilder;
 pub use self::object_set::{ObjectHandle, ObjectSet};
 pub use self::object_world::{ObjectWorld, ObjectWorldSettings};
+pub use self::world_robot::WorldRobot;
 
 mod collision;
 mod contact_rows;
@@ -19,3 +20,4 @@ mod object_builder;
 mod object_set;
 mod object_world;
 mod solver;
+mod world_robot;

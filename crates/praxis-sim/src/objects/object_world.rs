@@ -6,12 +6,17 @@
 
 use nalgebra::{UnitQuaternion, Vector3};
 
-use super::collision::{CollisionScratch, ContactPoint, MAX_POINTS, find_contacts};
+use super::collision::{
+    CollisionScratch, ContactPoint, MAX_POINTS, find_contacts, find_robot_contacts,
+};
 use super::contact_rows::{RowSettings, Rows};
 use super::object::Object;
 use super::object_set::{ObjectHandle, ObjectSet};
-use super::solver::solve;
+use super::solver::{solve, sweep};
+use super::world_robot::WorldRobot;
 use crate::SimError;
+use crate::VelocityMotors;
+use crate::articulated::{PGS_RESIDUAL, PGS_SWEEPS};
 
 /// The world's constants, each from PyBullet (`PhysicsServerCommandProcessor`'s world
 /// setup and `btMultiBody`'s constructor) unless said otherwise.
@@ -71,6 +76,7 @@ pub struct ObjectWorld {
     collision: CollisionScratch,
     steps: u64,
     last_sweeps: usize,
+    robot: Option<WorldRobot>,
 }
 
 impl ObjectWorld {
@@ -108,7 +114,31 @@ impl ObjectWorld {
             collision: CollisionScratch::default(),
             steps: 0,
             last_sweeps: 0,
+            robot: None,
         })
+    }
+
+    /// Put a robot in the world (replacing any); its timestep must be the world's.
+    pub fn set_robot(&mut self, robot: WorldRobot) -> Result<(), SimError> {
+        let dt = robot.arm.timestep();
+        if dt != self.settings.timestep {
+            return Err(SimError::InvalidParameter {
+                field: "robot timestep",
+                value: dt,
+                why: "must equal the world's timestep",
+            });
+        }
+        self.robot = Some(robot);
+        self.reserve_buffers();
+        Ok(())
+    }
+    /// The world's robot, if it has one.
+    pub fn robot(&self) -> Option<&WorldRobot> {
+        self.robot.as_ref()
+    }
+    /// The world's robot, to place it.
+    pub fn robot_mut(&mut self) -> Option<&mut WorldRobot> {
+        self.robot.as_mut()
     }
 
     /// Its settings.
@@ -118,13 +148,28 @@ impl ObjectWorld {
     /// Add an object; its handle.
     pub fn insert(&mut self, object: Object) -> ObjectHandle {
         self.vel.push([0.0; 6]);
-        // Room for every pair's points and rows, so that steps never grow a buffer.
+        let handle = self.objects.insert(object);
+        self.reserve_buffers();
+        handle
+    }
+
+    /// Room for every pair's points and rows (object pairs, and each link shape of the
+    /// robot with each object), so that steps never grow a buffer.
+    fn reserve_buffers(&mut self) {
         let n = self.vel.len();
-        let points = n * (n - 1) / 2 * MAX_POINTS;
+        let colliders = self.robot.as_ref().map_or(0, |r| r.colliders.len());
+        let robot_pairs = colliders * n;
+        let pairs = n * n.saturating_sub(1) / 2 + robot_pairs;
+        let points = pairs * MAX_POINTS;
         self.contacts
             .reserve(points.saturating_sub(self.contacts.len()));
-        self.rows.reserve(points, n * (n - 1) / 2);
-        self.objects.insert(object)
+        self.rows.reserve(points, pairs);
+        if let Some(r) = &self.robot {
+            // Per robot contact point: a normal and two friction rows, and per pair three
+            // torsion rows.
+            let rows = robot_pairs * (3 * MAX_POINTS + 3);
+            self.rows.robot.reserve(rows, r.arm.positions().len());
+        }
     }
     /// Its objects.
     pub fn objects(&self) -> &ObjectSet {
@@ -205,9 +250,71 @@ impl ObjectWorld {
         self.steps
     }
 
-    /// One timestep. A non-finite state afterwards (a blow-up) is an error naming the
-    /// object.
+    /// One timestep of the objects; a world with a robot is stepped by
+    /// [`ObjectWorld::step_robot`]. A non-finite state afterwards (a blow-up) is an error
+    /// naming the object.
     pub fn step(&mut self) -> Result<(), SimError> {
+        if self.robot.is_some() {
+            return Err(SimError::InvalidParameter {
+                field: "step",
+                value: 0.0,
+                why: "the world has a robot: step it with step_robot and its motor targets",
+            });
+        }
+        self.begin_step(None)?;
+        let s = self.settings;
+        self.last_sweeps = solve(&mut self.rows, &mut self.vel, s.sweeps, s.residual);
+        self.end_step()
+    }
+
+    /// One timestep of robot and objects together: the robot's PyBullet motors drive
+    /// towards `targets` while its links, the objects and the table touch, every row in one
+    /// projected Gauss–Seidel loop (the robot's motor and table rows, then the objects'
+    /// rows, per sweep), until neither part changes a velocity by more than its threshold
+    /// (the robot's PyBullet one, the objects' own) or 50 sweeps. Returns the robot's
+    /// joint work of the step (J).
+    pub fn step_robot(
+        &mut self,
+        targets: &[f64],
+        motors: &VelocityMotors,
+    ) -> Result<f64, SimError> {
+        let mut robot = self.robot.take().ok_or(SimError::InvalidParameter {
+            field: "step_robot",
+            value: 0.0,
+            why: "the world has no robot",
+        })?;
+        let done = self.step_with(&mut robot, targets, motors);
+        self.robot = Some(robot);
+        done
+    }
+
+    fn step_with(
+        &mut self,
+        robot: &mut WorldRobot,
+        targets: &[f64],
+        motors: &VelocityMotors,
+    ) -> Result<f64, SimError> {
+        robot.arm.begin_motor_step(targets, motors)?;
+        self.begin_step(Some(robot))?;
+        let s = self.settings;
+        let sweeps = s.sweeps.max(PGS_SWEEPS);
+        self.last_sweeps = sweeps;
+        for k in 0..sweeps {
+            let robot_change = robot.arm.pgs_sweep(k, &motors.max_force);
+            let (_, qd) = robot.arm.solver_state();
+            let object_change = sweep(&mut self.rows, &mut self.vel, qd.as_mut_slice());
+            if robot_change <= PGS_RESIDUAL && object_change <= s.residual {
+                self.last_sweeps = k + 1;
+                break;
+            }
+        }
+        let energy = robot.arm.end_motor_step()?;
+        self.end_step()?;
+        Ok(energy)
+    }
+
+    /// A step up to its solve: contacts, free velocities, rows.
+    fn begin_step(&mut self, robot: Option<&mut WorldRobot>) -> Result<(), SimError> {
         let s = self.settings;
         let dt = s.timestep;
         let objects = &mut self.objects.objects;
@@ -217,6 +324,15 @@ impl ObjectWorld {
             &mut self.collision,
             &mut self.contacts,
         );
+        if let Some(robot) = robot.as_deref() {
+            find_robot_contacts(
+                robot,
+                objects,
+                s.contact_margin,
+                &mut self.collision,
+                &mut self.contacts,
+            );
+        }
         // The free velocities: gravity, damping and the gyroscopic term, explicitly.
         for (o, v) in objects.iter().zip(self.vel.iter_mut()) {
             if o.is_fixed() {
@@ -237,10 +353,14 @@ impl ObjectWorld {
             linear_slop: s.linear_slop,
         };
         self.rows
-            .build(objects, &self.vel, &self.contacts, settings);
-        self.last_sweeps = solve(&mut self.rows, &mut self.vel, s.sweeps, s.residual);
+            .build(objects, &self.vel, &self.contacts, settings, robot)
+    }
+
+    /// A step after its solve: the objects' poses integrated.
+    fn end_step(&mut self) -> Result<(), SimError> {
+        let dt = self.settings.timestep;
         self.steps += 1;
-        for (o, v) in objects.iter_mut().zip(&self.vel) {
+        for (o, v) in self.objects.objects.iter_mut().zip(&self.vel) {
             if o.is_fixed() {
                 continue;
             }

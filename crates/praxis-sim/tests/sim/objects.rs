@@ -250,3 +250,170 @@ fn a_copy_of_the_world_steps_as_the_world_does() {
         assert_eq!(w.object(h).unwrap().pose(), copy.object(h).unwrap().pose());
     }
 }
+
+/// panda-gym's Panda on joint coordinates, its base at (−0.6, 0, 0), in the table world
+/// with its fingers' surface and compliance (friction 1.0, stiffness 30 000 N/m, damping
+/// 1 000 N·s/m), and a cube at `cube_xy`.
+fn panda_push_world(cube_xy: (f64, f64)) -> (ObjectWorld, ObjectHandle, praxis_robot::RobotModel) {
+    use praxis_sim::{ArticulatedRobot, Material, WorldRobot};
+    let model = praxis_robot::bundled::panda_gym();
+    let mut arm = ArticulatedRobot::new(&model, 0.002, Vector3::new(0.0, 0.0, -9.81)).unwrap();
+    let neutral = [0.0, 0.41, 0.0, -1.85, 0.0, 2.26, 0.79, 0.0, 0.0];
+    arm.set_state(&neutral, &[0.0; 9]).unwrap();
+    let finger = Material {
+        lateral_friction: 1.0,
+        spinning_friction: 0.001,
+        ..Material::default()
+    };
+    let mut robot = WorldRobot::new(arm, &model, Vector3::new(-0.6, 0.0, 0.0)).unwrap();
+    for name in ["panda_leftfinger", "panda_rightfinger"] {
+        robot = robot
+            .link_material(name, finger)
+            .unwrap()
+            .link_compliance(name, 30000.0, 1000.0)
+            .unwrap();
+    }
+    let mut w = table_world();
+    w.set_robot(robot).unwrap();
+    let c = w.insert(
+        ObjectBuilder::cuboid(Vector3::repeat(0.02))
+            .mass(1.0)
+            .translation(cube_xy.0, cube_xy.1, 0.02)
+            .build()
+            .unwrap(),
+    );
+    (w, c, model)
+}
+
+/// Drive the end effector (panda-gym's `panda_grasptarget`) to `goal` (world) with the
+/// gripper down and the fingers closed, as panda-gym's controller does: per 0.04 s
+/// control step the pose IK from the current joints, then 20 physics steps of the motors;
+/// returns the deepest overlap of a robot–object contact seen (m).
+fn drive(
+    w: &mut ObjectWorld,
+    model: &praxis_robot::RobotModel,
+    goal: Vector3<f64>,
+    control_steps: usize,
+) -> f64 {
+    use nalgebra::Quaternion;
+    use praxis_sim::VelocityMotors;
+    let mut ik = praxis_robot::DampedPoseIk::new(model, model.end_effector());
+    let down = UnitQuaternion::from_quaternion(Quaternion::new(0.0, 1.0, 0.0, 0.0));
+    let motors = VelocityMotors::bullet(vec![
+        87.0, 87.0, 87.0, 87.0, 12.0, 120.0, 120.0, 170.0, 170.0,
+    ]);
+    let mut deepest: f64 = 0.0;
+    for _ in 0..control_steps {
+        let q = w.robot().unwrap().arm().positions().to_vec();
+        let mut target = ik
+            .solve(&q, &(goal - Vector3::new(-0.6, 0.0, 0.0)), &down)
+            .unwrap();
+        target[7] = 0.0;
+        target[8] = 0.0;
+        for _ in 0..20 {
+            w.step_robot(&target, &motors).unwrap();
+            for c in w.contacts().iter().filter(|c| c.robot.is_some()) {
+                deepest = deepest.max(-c.distance);
+            }
+        }
+    }
+    deepest
+}
+
+/// The end effector's world position at joints `q`.
+fn ee_position(model: &praxis_robot::RobotModel, q: &[f64]) -> Vector3<f64> {
+    let tree = praxis_robot::KinematicTree::new(model);
+    let mut frames = tree.frames_buffer();
+    let f = tree
+        .forward_link(q, model.end_effector(), &mut frames)
+        .unwrap();
+    f.translation + Vector3::new(-0.6, 0.0, 0.0)
+}
+
+/// Turn the Panda's base joint from where it stands by `dtheta` per 0.04 s control step
+/// (20 physics steps of the motors), the other joints held; returns the deepest overlap of
+/// a robot–object contact seen (m).
+fn turn_base(w: &mut ObjectWorld, dtheta: f64, control_steps: usize) -> f64 {
+    let motors = praxis_sim::VelocityMotors::bullet(vec![
+        87.0, 87.0, 87.0, 87.0, 12.0, 120.0, 120.0, 170.0, 170.0,
+    ]);
+    let mut target = w.robot().unwrap().arm().positions().to_vec();
+    target[7] = 0.0;
+    target[8] = 0.0;
+    let mut deepest: f64 = 0.0;
+    for _ in 0..control_steps {
+        target[0] += dtheta;
+        for _ in 0..20 {
+            w.step_robot(&target, &motors).unwrap();
+            for c in w.contacts().iter().filter(|c| c.robot.is_some()) {
+                deepest = deepest.max(-c.distance);
+            }
+        }
+    }
+    deepest
+}
+
+#[test]
+fn the_panda_pushes_a_cube_along_the_table() {
+    // The gripper down at the cube's centre height 5 cm beside it, then swept sideways
+    // by the base joint at 1 cm per control step (0.25 m/s) through where it stood.
+    let (mut w, c, model) = panda_push_world((-0.07, 0.05));
+    drive(&mut w, &model, Vector3::new(-0.07, 0.0, 0.02), 40);
+    let before = w.object(c).unwrap().position();
+    assert!(
+        (before - Vector3::new(-0.07, 0.05, 0.02)).norm() < 1e-3,
+        "touched on the way: {before:?}"
+    );
+    let q = w.robot().unwrap().arm().positions().to_vec();
+    let reach = (ee_position(&model, &q) - Vector3::new(-0.6, 0.0, 0.0))
+        .xy()
+        .norm();
+    let deepest = turn_base(&mut w, 0.01 / reach, 12);
+    let after = w.object(c).unwrap().position();
+    let q = w.robot().unwrap().arm().positions().to_vec();
+    let ee = ee_position(&model, &q);
+    println!(
+        "cube {before:?} → {after:?}; gripper at {ee:?}; deepest robot overlap {deepest:.4} m"
+    );
+    // The fingers end 12 cm along the arc; the cube ahead of them, on the table.
+    assert!(
+        after.y > ee.y + 0.015,
+        "the cube should be ahead of the fingers: {after:?}, {ee:?}"
+    );
+    assert!(
+        after.y < ee.y + 0.06,
+        "the cube flew ahead: {after:?}, {ee:?}"
+    );
+    assert!((after.z - 0.02).abs() < 2e-3, "{after:?}");
+    assert!(
+        deepest < 0.005,
+        "the fingers sank {deepest} m into the cube"
+    );
+}
+
+#[test]
+fn a_world_with_a_robot_is_stepped_with_its_targets() {
+    let (mut w, _, _) = panda_push_world((0.0, 0.0));
+    assert!(w.step().unwrap_err().to_string().contains("step_robot"));
+    let mut plain = table_world();
+    let motors = praxis_sim::VelocityMotors::bullet(vec![1.0; 9]);
+    assert!(
+        plain
+            .step_robot(&[0.0; 9], &motors)
+            .unwrap_err()
+            .to_string()
+            .contains("no robot")
+    );
+    let e = w.step_robot(&[0.0; 8], &motors).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            SimError::WrongLength {
+                expected: 9,
+                got: 8,
+                ..
+            }
+        ),
+        "{e}"
+    );
+}
