@@ -1,6 +1,6 @@
 //! The environment contract (Gymnasium's `Env`, typed).
 
-use crate::{BoxSpace, EnvError, Info, RgbImage};
+use crate::{BoxSpace, EnvError, GoalEnv, Info, RgbImage};
 
 /// The result of [`Env::step`].
 #[derive(Debug, Clone, PartialEq)]
@@ -93,6 +93,11 @@ pub trait Env: Send {
     fn close(&mut self) {}
     /// The registered id, e.g. `PandaTargetEnv-v0`.
     fn id(&self) -> &str;
+    /// The goal-conditioned side, for envs whose observation is `observation`,
+    /// `achieved_goal` and `desired_goal` ([`GoalEnv`]); wrappers pass it through.
+    fn goal(&self) -> Option<&dyn GoalEnv> {
+        None
+    }
 }
 
 /// Check an action against a space's shape and finiteness.
@@ -143,5 +148,8 @@ impl Env for Box<dyn Env> {
     }
     fn id(&self) -> &str {
         (**self).id()
+    }
+    fn goal(&self) -> Option<&dyn GoalEnv> {
+        (**self).goal()
     }
 }

@@ -49,6 +49,32 @@ pub enum EnvError {
         /// Its value.
         value: f64,
     },
+    /// Goals of the wrong length for `compute_reward`.
+    #[error("{what}: expected {expected} values, got {got}")]
+    GoalShape {
+        /// `achieved_goal` or `desired_goal`.
+        what: &'static str,
+        /// Values expected.
+        expected: usize,
+        /// Values given.
+        got: usize,
+    },
+    /// A NaN or infinite goal value.
+    #[error("{what}[{index}] is not finite: {value}")]
+    GoalNotFinite {
+        /// `achieved_goal` or `desired_goal`.
+        what: &'static str,
+        /// The entry.
+        index: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// A goal-conditioned call on an env that is not goal-conditioned.
+    #[error("{env} is not goal-conditioned (no achieved_goal / desired_goal)")]
+    NotGoalConditioned {
+        /// The env's id.
+        env: String,
+    },
     /// A vector env reset with a seed list of the wrong length.
     #[error("{got} seeds for {expected} environments")]
     SeedCount {

@@ -22,6 +22,7 @@
 pub use self::config_value::{ConfigValue, Settings, read_config, text_settings};
 pub use self::env::{Env, Metadata, RenderMode, ResetOptions, Step, check_action};
 pub use self::error::EnvError;
+pub use self::goal_env::{GOAL_KEYS, GoalEnv, goal_rows};
 pub use self::image::RgbImage;
 pub use self::info::{Info, InfoValue};
 pub use self::mt19937::PythonRandom;
@@ -30,12 +31,13 @@ pub use self::registry::{
 };
 pub use self::replay::{Transition, TransitionKind, replay};
 pub use self::rollout::{EpisodeEnd, Rollout, RolloutPolicy};
-pub use self::spaces::BoxSpace;
+pub use self::spaces::{BoxSpace, DictSpace};
 pub use self::vector_env::{AutoresetMode, VectorEnv, VectorStep};
 
 mod config_value;
 mod env;
 mod error;
+mod goal_env;
 mod image;
 mod info;
 mod mt19937;

@@ -20,6 +20,7 @@ pub enum Physics {
 }
 
 mod panda;
+mod panda_gym;
 mod panda_reach;
 pub mod pitch;
 mod point_reach;

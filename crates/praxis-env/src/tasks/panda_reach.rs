@@ -19,17 +19,18 @@
 //! Config `physics=rapier` runs the same IK on rapier with praxis's computed-torque
 //! controller instead (by default 2 × 0.02 s per step): faster, not panda-gym's motion.
 
-use nalgebra::{Point3, Quaternion, UnitQuaternion, Vector3};
+use nalgebra::Vector3;
 use praxis_robot::{DampedPoseIk, DofMask, Frame, Jacobian, KinematicTree, RobotModel, bundled};
 use praxis_sim::{
-    ArticulatedRobot, ControlMode, GroundContact, JointController, RobotHandle, Scene,
-    SceneSnapshot, SimRobotBuilder, VelocityMotors, WorldBuilder,
+    ArticulatedRobot, ControlMode, JointController, RobotHandle, Scene, SceneSnapshot,
+    SimRobotBuilder, VelocityMotors, WorldBuilder,
 };
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::Physics;
 use super::SUCCESS_DISTANCE;
+use super::panda_gym::arm::{REACH_MOTOR_FORCES, ee_state, gripper_down, panda_gym_arm};
 use crate::config_value::field;
 use crate::env::check_action;
 use crate::render::{Camera, Primitive, render};
@@ -45,30 +46,6 @@ pub const REACH_GOAL_CENTRE: [f64; 3] = [0.0, 0.0, 0.15];
 pub const REACH_GOAL_HALF: [f64; 3] = [0.15, 0.15, 0.15];
 /// End-effector displacement per unit action (m).
 pub const REACH_ACTION_SCALE: f64 = 0.05;
-/// panda-gym's table (world frame): its top at z = 0, x ∈ [−0.85, 0.25], y ∈ ±0.35.
-pub const REACH_TABLE: ([f64; 2], [f64; 2], f64) = ([-0.85, 0.25], [-0.35, 0.35], 0.0);
-
-/// The corners of a Panda fingertip's flat end in the left finger's frame (m): PyBullet's
-/// collision mesh `finger.obj` with its 1 mm collision margin. The right finger's mesh is
-/// turned by π about z, so its corners are these with x and y negated.
-const FINGERTIP_CORNERS: [[f64; 3]; 4] = [
-    [0.0058, 0.0143, 0.0548],
-    [-0.0053, 0.0143, 0.0548],
-    [-0.0055, 0.0, 0.0548],
-    [0.0061, 0.0, 0.0548],
-];
-
-/// The fingers' contact stiffness and damping in PyBullet's Panda (N/m, N·s/m), and the
-/// friction of finger (1.0) on table (0.5), PyBullet's product of the two.
-const FINGER_CONTACT: (f64, f64, f64) = (30000.0, 1000.0, 0.5);
-
-/// Bullet's contact breaking threshold for a fingertip (m): 0.02 × the angular motion disc of
-/// `finger.obj` (its bounding sphere's radius plus the sphere centre's distance from the link
-/// origin, ≈ 62 mm). A fingertip that close above the table is already a contact.
-const FINGER_CONTACT_THRESHOLD: f64 = 0.00125;
-
-/// panda-gym's motor force limits (N·m for the arm, N for the fingers).
-pub const REACH_MOTOR_FORCES: [f64; 9] = [87.0, 87.0, 87.0, 87.0, 12.0, 120.0, 120.0, 170.0, 170.0];
 
 /// The physics and controller settings of [`PandaReach`]; the task itself (goal box,
 /// action scale) is panda-gym's.
@@ -175,39 +152,6 @@ impl std::fmt::Debug for PandaReach {
             .field("goal", &self.goal)
             .finish_non_exhaustive()
     }
-}
-
-/// The arm on joint coordinates with panda-gym's table under the fingertips.
-fn panda_gym_arm(model: &RobotModel, timestep: f64) -> Result<ArticulatedRobot, EnvError> {
-    let mut arm = ArticulatedRobot::new(model, timestep, Vector3::new(0.0, 0.0, -9.81))?;
-    let corners = |sign: f64| -> Vec<Point3<f64>> {
-        FINGERTIP_CORNERS
-            .iter()
-            .map(|c| Point3::new(sign * c[0], sign * c[1], c[2]))
-            .collect()
-    };
-    let (x, y, height) = REACH_TABLE;
-    let (stiffness, damping, friction) = FINGER_CONTACT;
-    arm.set_ground(Some(GroundContact {
-        height: height - REACH_BASE[2],
-        x: (x[0] - REACH_BASE[0], x[1] - REACH_BASE[0]),
-        y: (y[0] - REACH_BASE[1], y[1] - REACH_BASE[1]),
-        points: vec![
-            (model.link_id("panda_leftfinger")?, corners(1.0)),
-            (model.link_id("panda_rightfinger")?, corners(-1.0)),
-        ],
-        stiffness,
-        damping,
-        friction,
-        speculative: FINGER_CONTACT_THRESHOLD,
-    }));
-    Ok(arm)
-}
-
-/// panda-gym's end-effector orientation target, (x, y, z, w) = (1, 0, 0, 0): the gripper
-/// pointing down.
-fn gripper_down() -> UnitQuaternion<f64> {
-    UnitQuaternion::from_quaternion(Quaternion::new(0.0, 1.0, 0.0, 0.0))
 }
 
 impl PandaReach {
@@ -334,29 +278,13 @@ impl PandaReach {
     fn read_state(&mut self) -> Result<(), EnvError> {
         let ee = self.model.end_effector();
         let (p, v) = match &self.arm {
-            Arm::Articulated { arm, .. } => {
-                // As PyBullet reports them (its cached link transforms lag one physics step):
-                // the position from the joint positions before the last physics step; the
-                // velocity of the current state, in the link frame, turned into the world
-                // by that earlier rotation.
-                let tip = self.kinematics.jacobian(
-                    arm.positions(),
-                    ee,
-                    &Point3::origin(),
-                    &mut self.frames,
-                    &mut self.jacobian,
-                )?;
-                let mut v = Vector3::zeros();
-                for (c, w) in arm.velocities().iter().enumerate() {
-                    v += self.jacobian.linear(c) * *w;
-                }
-                let before =
-                    self.kinematics
-                        .forward_link(arm.previous_positions(), ee, &mut self.frames)?;
-                let v = before.rotation * (tip.rotation.transpose() * v);
-                let p = before.translation;
-                ([p.x, p.y, p.z], [v.x, v.y, v.z])
-            }
+            Arm::Articulated { arm, .. } => ee_state(
+                &self.kinematics,
+                &mut self.frames,
+                &mut self.jacobian,
+                arm,
+                ee,
+            )?,
             Arm::Rapier { scene, robot, .. } => scene
                 .robot(*robot)?
                 .link_point_state(scene.world(), ee, [0.0; 3])

@@ -34,6 +34,9 @@ macro_rules! forward_env {
         fn id(&self) -> &str {
             self.env.id()
         }
+        fn goal(&self) -> Option<&dyn crate::GoalEnv> {
+            self.env.goal()
+        }
     };
 }
 pub(crate) use forward_env;

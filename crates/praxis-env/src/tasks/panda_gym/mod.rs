@@ -1,0 +1,3 @@
+//! panda-gym's tasks on praxis's physics.
+
+pub(crate) mod arm;
