@@ -55,6 +55,9 @@ pub struct ResetOptions {
     pub initial_joints: Option<Vec<f64>>,
     /// Start with these joint velocities of the enabled joints (robot tasks, dynamic mode).
     pub initial_velocities: Option<Vec<f64>>,
+    /// Place the task's object here (its centre, world frame) instead of sampling it
+    /// (tasks with an object).
+    pub object: Option<[f64; 3]>,
 }
 
 /// A reinforcement-learning environment with Gymnasium's contract.

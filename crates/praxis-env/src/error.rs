@@ -75,6 +75,16 @@ pub enum EnvError {
         /// The env's id.
         env: String,
     },
+    /// A reset option the env does not take, or out of its range.
+    #[error("{env}: reset option `{option}`: {why}")]
+    BadResetOption {
+        /// The env's id.
+        env: String,
+        /// The option.
+        option: &'static str,
+        /// What is wrong.
+        why: String,
+    },
     /// A vector env reset with a seed list of the wrong length.
     #[error("{got} seeds for {expected} environments")]
     SeedCount {

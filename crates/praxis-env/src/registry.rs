@@ -2,7 +2,10 @@
 
 use crate::config_value::{ConfigValue, read_config, text_settings};
 use crate::tasks::pitch::{PitchEnv, PitchEnvConfig};
-use crate::tasks::{PandaConfig, PandaEnv, PandaReach, PandaReachConfig, PointReach};
+use crate::tasks::{
+    Control, PandaConfig, PandaEnv, PandaReach, PandaReachConfig, PandaTask, PandaTaskConfig,
+    PointReach, RewardType, TaskKind,
+};
 use crate::wrappers::TimeLimit;
 use crate::{Env, EnvError, RenderMode};
 
@@ -40,6 +43,39 @@ fn panda_env(
     Ok(Box::new(PandaEnv::new(id, config)?))
 }
 
+fn panda_task(
+    id: &str,
+    kind: TaskKind,
+    control: Control,
+    reward: RewardType,
+    settings: &[(String, ConfigValue)],
+) -> Result<Box<dyn Env>, EnvError> {
+    let config: PandaTaskConfig = read_config(id, settings)?;
+    Ok(Box::new(PandaTask::new(kind, control, reward, config)?))
+}
+
+/// The spec of one panda-gym task id (time limit 50, as panda-gym registers them).
+macro_rules! panda_task_spec {
+    ($id:literal, $kind:ident, $control:ident, $reward:ident, $what:literal) => {
+        EnvSpec {
+            id: $id,
+            description: $what,
+            max_episode_steps: Some(50),
+            render_modes: &[RenderMode::RgbArray],
+            render_fps: 25.0,
+            entry_point: |s| {
+                panda_task(
+                    $id,
+                    TaskKind::$kind,
+                    Control::$control,
+                    RewardType::$reward,
+                    s,
+                )
+            },
+        }
+    };
+}
+
 /// Every registered environment.
 pub const REGISTRY: &[EnvSpec] = &[
     EnvSpec {
@@ -69,6 +105,90 @@ pub const REGISTRY: &[EnvSpec] = &[
             Ok(Box::new(PandaReach::with_config(config)?))
         },
     },
+    panda_task_spec!(
+        "PandaReach-v3",
+        Reach,
+        EndEffector,
+        Sparse,
+        "panda-gym's PandaReach-v3, goal-conditioned: end-effector moves, sparse reward"
+    ),
+    panda_task_spec!(
+        "PandaReachDense-v3",
+        Reach,
+        EndEffector,
+        Dense,
+        "panda-gym's PandaReachDense-v3, goal-conditioned: end-effector moves, reward -d"
+    ),
+    panda_task_spec!(
+        "PandaReachJoints-v3",
+        Reach,
+        Joints,
+        Sparse,
+        "panda-gym's PandaReachJoints-v3, goal-conditioned: joint moves, sparse reward"
+    ),
+    panda_task_spec!(
+        "PandaReachJointsDense-v3",
+        Reach,
+        Joints,
+        Dense,
+        "panda-gym's PandaReachJointsDense-v3, goal-conditioned: joint moves, reward -d"
+    ),
+    panda_task_spec!(
+        "PandaPush-v3",
+        Push,
+        EndEffector,
+        Sparse,
+        "panda-gym's PandaPush-v3: push the 4 cm cube to the goal; end-effector moves, sparse reward"
+    ),
+    panda_task_spec!(
+        "PandaPushDense-v3",
+        Push,
+        EndEffector,
+        Dense,
+        "panda-gym's PandaPushDense-v3: push the cube; end-effector moves, reward -d"
+    ),
+    panda_task_spec!(
+        "PandaPushJoints-v3",
+        Push,
+        Joints,
+        Sparse,
+        "panda-gym's PandaPushJoints-v3: push the cube; joint moves, sparse reward"
+    ),
+    panda_task_spec!(
+        "PandaPushJointsDense-v3",
+        Push,
+        Joints,
+        Dense,
+        "panda-gym's PandaPushJointsDense-v3: push the cube; joint moves, reward -d"
+    ),
+    panda_task_spec!(
+        "PandaSlide-v3",
+        Slide,
+        EndEffector,
+        Sparse,
+        "panda-gym's PandaSlide-v3: slide the puck to a goal beyond reach; end-effector moves, sparse reward"
+    ),
+    panda_task_spec!(
+        "PandaSlideDense-v3",
+        Slide,
+        EndEffector,
+        Dense,
+        "panda-gym's PandaSlideDense-v3: slide the puck; end-effector moves, reward -d"
+    ),
+    panda_task_spec!(
+        "PandaSlideJoints-v3",
+        Slide,
+        Joints,
+        Sparse,
+        "panda-gym's PandaSlideJoints-v3: slide the puck; joint moves, sparse reward"
+    ),
+    panda_task_spec!(
+        "PandaSlideJointsDense-v3",
+        Slide,
+        Joints,
+        Dense,
+        "panda-gym's PandaSlideJointsDense-v3: slide the puck; joint moves, reward -d"
+    ),
     EnvSpec {
         id: "Pitch-v0",
         description: "seed 000's pitching world: one pitch per episode; obs the target board, action the 4 motor parameters, reward Eq 9",

@@ -53,4 +53,45 @@ impl Primitive {
         }
         out
     }
+
+    /// An object at its pose, shifted by `offset` (into the drawing's frame).
+    pub fn object(
+        object: &praxis_sim::Object,
+        offset: nalgebra::Vector3<f64>,
+        color: [f32; 4],
+    ) -> Primitive {
+        let mut pose = Frame::from_isometry(object.pose());
+        pose.translation += offset;
+        Primitive {
+            geometry: geometry_of(object.shape()),
+            pose,
+            color,
+        }
+    }
+
+    /// A shape at `position`, unrotated: a goal marker.
+    pub fn ghost(shape: praxis_sim::ObjectShape, position: [f64; 3], color: [f32; 4]) -> Primitive {
+        let mut pose = Frame::identity();
+        pose.translation = nalgebra::Vector3::from(position);
+        Primitive {
+            geometry: geometry_of(shape),
+            pose,
+            color,
+        }
+    }
+}
+
+/// An object's shape as a URDF geometry (cylinders along z in both).
+fn geometry_of(shape: praxis_sim::ObjectShape) -> Geometry {
+    match shape {
+        praxis_sim::ObjectShape::Box { half_extents } => Geometry::Box { half_extents },
+        praxis_sim::ObjectShape::Sphere { radius } => Geometry::Sphere { radius },
+        praxis_sim::ObjectShape::Cylinder {
+            radius,
+            half_height,
+        } => Geometry::Cylinder {
+            radius,
+            length: 2.0 * half_height,
+        },
+    }
 }

@@ -1,6 +1,7 @@
 //! The environments praxis registers.
 
 pub use self::panda::{PandaConfig, PandaEnv, Reward, RewardKind, SimMode, TargetMode};
+pub use self::panda_gym::{Control, PandaTask, PandaTaskConfig, RewardType, TaskKind};
 pub use self::panda_reach::{PandaReach, PandaReachConfig};
 pub use self::point_reach::PointReach;
 
@@ -20,7 +21,7 @@ pub enum Physics {
 }
 
 mod panda;
-mod panda_gym;
+pub mod panda_gym;
 mod panda_reach;
 pub mod pitch;
 mod point_reach;
