@@ -185,10 +185,11 @@ fn write_trace(
 
 fn list() -> Result<()> {
     let mut out = std::io::stdout().lock();
-    writeln!(out, "{:<20} {:>9}  description", "id", "max steps")?;
+    let width = REGISTRY.iter().map(|s| s.id.len()).max().unwrap_or(2);
+    writeln!(out, "{:<width$} {:>9}  description", "id", "max steps")?;
     for s in REGISTRY {
         let steps = s.max_episode_steps.map_or("-".into(), |n| n.to_string());
-        writeln!(out, "{:<20} {:>9}  {}", s.id, steps, s.description)?;
+        writeln!(out, "{:<width$} {:>9}  {}", s.id, steps, s.description)?;
     }
     Ok(())
 }

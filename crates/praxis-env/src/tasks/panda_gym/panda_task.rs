@@ -235,10 +235,10 @@ impl PandaTask {
             ready: false,
             render_mode: config.render_mode,
             camera: Camera {
-                // panda-gym's view: 1.4 m from the world's origin, 45° yaw, 30° down (the
-                // robot's base frame).
-                eye: [0.6 + 0.86, -0.86, 0.7],
-                target: [0.6, 0.0, 0.0],
+                // From the front right and above, looking at the table's middle (the
+                // robot's base frame: the world's origin is at x = 0.6).
+                eye: [1.4, 0.75, 0.7],
+                target: [0.45, 0.0, 0.12],
                 width: config.width,
                 height: config.height,
                 ..Camera::default()
@@ -510,6 +510,7 @@ impl Env for PandaTask {
     }
 }
 
-/// panda-gym's colours: the object green (0.1, 0.9, 0.1), its goal the same, lighter.
+/// panda-gym's colours: the object green (0.1, 0.9, 0.1), its goal the same, translucent
+/// (alpha 0.3 in panda-gym; 0.45 here, to stay visible on the checkered floor).
 const OBJECT_COLOR: [f32; 4] = [0.1, 0.9, 0.1, 1.0];
-const GOAL_COLOR: [f32; 4] = [0.55, 0.95, 0.55, 1.0];
+const GOAL_COLOR: [f32; 4] = [0.1, 0.9, 0.1, 0.45];
