@@ -15,6 +15,7 @@ from gymnasium import spaces
 
 from . import _praxis
 from ._config import SEED_LIMIT
+from ._goal import dict_space, goal_call, split
 
 
 class PraxisEnv(gym.Env[np.ndarray, np.ndarray]):
@@ -24,11 +25,15 @@ class PraxisEnv(gym.Env[np.ndarray, np.ndarray]):
       list them), typed as Python values: ``dof=["SHOULDER", "ELBOW"]``, ``timestep=0.02``,
       ``observe_gripper=True``. An unknown key or a bad value raises ``ValueError`` naming it.
     * Observations and actions are ``float64`` ``Box`` spaces: what the Rust env produces.
+      A goal-conditioned env (``PandaPush-v3`` and the other panda-gym tasks) observes a
+      ``Dict`` of ``observation``, ``achieved_goal`` and ``desired_goal`` (``float32``, as
+      panda-gym) and has ``compute_reward``, ``compute_terminated`` and
+      ``compute_truncated`` over goal pairs, as gymnasium-robotics' ``GoalEnv``.
     * ``reset(seed=s)`` re-seeds the env; later unseeded resets continue that stream. A first
       reset without a seed draws one from ``self.np_random`` (seeded from OS entropy, as
       Gymnasium does).
-    * ``reset(options=…)`` takes ``target`` (x, y, z), ``initial_joints`` and
-      ``initial_velocities`` where the task has them.
+    * ``reset(options=…)`` takes ``target`` (x, y, z), ``object`` (x, y, z),
+      ``initial_joints`` and ``initial_velocities`` where the task has them.
     * Time limits are Gymnasium's ``TimeLimit``, applied by ``gymnasium.make`` (the id's
       ``max_episode_steps``).
 
@@ -58,7 +63,11 @@ class PraxisEnv(gym.Env[np.ndarray, np.ndarray]):
         self.render_mode = render_mode
         self.metadata = {"render_modes": list(modes), "render_fps": float(self._env.render_fps)}
         low, high = self._env.observation_bounds
-        self.observation_space = spaces.Box(low, high, dtype=np.float64)
+        self._layout = self._env.goal_layout
+        if self._layout is None:
+            self.observation_space = spaces.Box(low, high, dtype=np.float64)
+        else:
+            self.observation_space = dict_space(self._layout, low, high)
         low, high = self._env.action_bounds
         self.action_space = spaces.Box(low, high, dtype=np.float64)
         self._seeded = False
@@ -68,8 +77,8 @@ class PraxisEnv(gym.Env[np.ndarray, np.ndarray]):
 
         Args:
             seed: re-seeds the env (a non-negative integer); ``None`` continues the stream.
-            options: ``target``, ``initial_joints``, ``initial_velocities`` where the task
-                has them.
+            options: ``target``, ``object``, ``initial_joints``, ``initial_velocities``
+                where the task has them.
 
         Returns:
             tuple: ``(obs, info)``.
@@ -84,7 +93,8 @@ class PraxisEnv(gym.Env[np.ndarray, np.ndarray]):
             if seed < 0:
                 raise ValueError(f"seed must be non-negative, got {seed}")
             self._seeded = True
-        return self._env.reset(seed, options)
+        obs, info = self._env.reset(seed, options)
+        return self._obs(obs), info
 
     def step(self, action):
         """Apply one action.
@@ -102,7 +112,36 @@ class PraxisEnv(gym.Env[np.ndarray, np.ndarray]):
             praxis.PraxisError: ``step`` before ``reset``.
         """
         a = np.ascontiguousarray(action, dtype=np.float64).reshape(-1)
-        return self._env.step(a)
+        obs, reward, terminated, truncated, info = self._env.step(a)
+        return self._obs(obs), reward, terminated, truncated, info
+
+    def _obs(self, flat: np.ndarray):
+        return flat if self._layout is None else split(self._layout, flat)
+
+    def compute_reward(self, achieved_goal, desired_goal, info=None) -> np.ndarray:
+        """The reward of reaching ``achieved_goal`` when ``desired_goal`` was the goal.
+
+        Args:
+            achieved_goal: goals of shape ``(…, 3)``.
+            desired_goal: the same shape.
+            info: ignored (the reward depends on the goals alone), as panda-gym's.
+
+        Returns:
+            np.ndarray: ``float32`` rewards of the leading shape (0-d for one pair).
+
+        Raises:
+            ValueError: not a goal-conditioned env, shapes that differ, or non-finite goals.
+        """
+        return goal_call(self._env, "compute_reward", achieved_goal, desired_goal, np.float32)
+
+    def compute_terminated(self, achieved_goal, desired_goal, info=None) -> np.ndarray:
+        """Whether reaching ``achieved_goal`` ends the episode (``bool``, the leading shape)."""
+        return goal_call(self._env, "compute_terminated", achieved_goal, desired_goal, bool)
+
+    def compute_truncated(self, achieved_goal, desired_goal, info=None) -> np.ndarray:
+        """Whether the goal pair cuts the episode short: never (the time limit is
+        Gymnasium's ``TimeLimit``)."""
+        return goal_call(self._env, "compute_truncated", achieved_goal, desired_goal, bool)
 
     def render(self):
         """The frame for ``render_mode`` (an ``H × W × 3`` uint8 array for ``rgb_array``),

@@ -21,6 +21,7 @@ from stable_baselines3.common.vec_env import VecMonitor
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 
 from . import _praxis
+from ._goal import dict_space, goal_call, split
 from .env import ENV_CLASSES
 
 
@@ -55,7 +56,12 @@ class PraxisVecEnv(VecEnv):
         self.praxis_id = env_id
         self.render_mode = None
         self._venv = _praxis.VectorEnv(env_id, settings, int(n_envs), True)
-        observation_space = spaces.Box(*self._venv.observation_bounds, dtype=np.float64)
+        self._layout = self._venv.goal_layout
+        if self._layout is None:
+            observation_space = spaces.Box(*self._venv.observation_bounds, dtype=np.float64)
+        else:
+            # Goal-conditioned: SB3's Dict observations (MultiInputPolicy, HerReplayBuffer).
+            observation_space = dict_space(self._layout, *self._venv.observation_bounds)
         action_space = spaces.Box(*self._venv.action_bounds, dtype=np.float64)
         self._actions: Optional[np.ndarray] = None
         self._seeded = False
@@ -72,7 +78,10 @@ class PraxisVecEnv(VecEnv):
         self.reset_infos = [{} for _ in range(self.num_envs)]
         self._reset_seeds()
         self._reset_options()
-        return obs.copy()
+        return self._obs(obs)
+
+    def _obs(self, flat: np.ndarray):
+        return flat.copy() if self._layout is None else split(self._layout, flat)
 
     def step_async(self, actions: np.ndarray) -> None:
         self._actions = np.ascontiguousarray(actions, dtype=np.float64).reshape(self.num_envs, -1)
@@ -82,9 +91,9 @@ class PraxisVecEnv(VecEnv):
         for i, info in enumerate(infos):
             info["TimeLimit.truncated"] = bool(truncated[i] and not terminated[i])
             if "final_obs" in info:
-                info["terminal_observation"] = info.pop("final_obs")
+                info["terminal_observation"] = self._obs(info.pop("final_obs"))
         dones = np.logical_or(terminated, truncated)
-        return obs.copy(), rewards.astype(np.float32), dones, infos
+        return self._obs(obs), rewards.astype(np.float32), dones, infos
 
     def close(self) -> None:
         self._venv.close()
@@ -103,6 +112,13 @@ class PraxisVecEnv(VecEnv):
         raise AttributeError(f"praxis sub-envs have no settable attribute {attr_name!r}")
 
     def env_method(self, method_name: str, *method_args, indices=None, **method_kwargs) -> list:
+        """Only the goal-conditioned ``compute_reward(achieved_goal, desired_goal, infos)``
+        (what ``HerReplayBuffer`` calls): the sub-envs are copies of one env, so one call
+        serves every index."""
+        if method_name == "compute_reward" and self._layout is not None:
+            achieved, desired = method_args[0], method_args[1]
+            rewards = goal_call(self._venv, "compute_reward", achieved, desired, np.float32)
+            return [rewards for _ in self._indices(indices)]
         raise AttributeError(f"praxis sub-envs run in Rust; {method_name!r} cannot be called on them")
 
     def env_is_wrapped(self, wrapper_class, indices=None) -> list:

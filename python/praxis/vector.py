@@ -18,6 +18,7 @@ from gymnasium.vector.utils import batch_space
 
 from . import _praxis
 from ._config import SEED_LIMIT
+from ._goal import dict_space, goal_call, split
 
 
 class PraxisVectorEnv(gym.vector.VectorEnv):
@@ -37,6 +38,10 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
 
     Sub-env ``i`` is seeded ``seed + i`` by ``reset(seed=seed)``; a list of seeds gives one
     per sub-env. Results do not depend on the number of threads.
+
+    A goal-conditioned env's observations are a dict of ``num_envs × k`` ``float32`` arrays
+    (``observation``, ``achieved_goal``, ``desired_goal``; allocated once where
+    ``copy=False``), and ``compute_reward`` / ``compute_terminated`` score goal pairs.
     """
 
     def __init__(
@@ -67,7 +72,13 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
         self.autoreset_mode = mode
         self.render_mode = None
         self._copy = copy
-        self.single_observation_space = spaces.Box(*self._env.observation_bounds, dtype=np.float64)
+        self._layout = self._env.goal_layout
+        if self._layout is None:
+            self.single_observation_space = spaces.Box(*self._env.observation_bounds, dtype=np.float64)
+            self._dict_obs = None
+        else:
+            self.single_observation_space = dict_space(self._layout, *self._env.observation_bounds)
+            self._dict_obs = {key: np.zeros((self.num_envs, b - a), dtype=np.float32) for key, a, b in self._layout}
         self.single_action_space = spaces.Box(*self._env.action_bounds, dtype=np.float64)
         self.metadata = {
             "render_modes": [],
@@ -93,8 +104,9 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
             options: not supported by the native vector env (must be empty).
 
         Returns:
-            tuple: ``(obs, infos)``: ``num_envs × obs_dim`` observations and the infos
-            merged as Gymnasium's vector envs merge them.
+            tuple: ``(obs, infos)``: ``num_envs × obs_dim`` observations (a dict of them
+            for a goal-conditioned env) and the infos merged as Gymnasium's vector envs
+            merge them.
 
         Raises:
             ValueError: options given, a negative seed, or a seed list of the wrong length.
@@ -121,7 +133,7 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
         if any(s is not None for s in seeds):
             self._seeded = True
         obs, infos = self._env.reset(seeds)
-        return (obs.copy() if self._copy else obs), infos
+        return self._obs(obs), infos
 
     def step(self, actions):
         """Step every sub-env (in Rust, on all cores) and autoreset the finished ones.
@@ -139,9 +151,26 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
         """
         a = np.ascontiguousarray(actions, dtype=np.float64).reshape(self.num_envs, -1)
         obs, rewards, terminated, truncated, infos = self._env.step(a)
+        if self._layout is not None and "final_obs" in infos:
+            infos["final_obs"] = np.array(
+                [None if o is None else split(self._layout, o) for o in infos["final_obs"]], dtype=object
+            )
         if self._copy:
-            return obs.copy(), rewards.copy(), terminated.copy(), truncated.copy(), infos
-        return obs, rewards, terminated, truncated, infos
+            return self._obs(obs), rewards.copy(), terminated.copy(), truncated.copy(), infos
+        return self._obs(obs), rewards, terminated, truncated, infos
+
+    def _obs(self, flat: np.ndarray):
+        if self._layout is None:
+            return flat.copy() if self._copy else flat
+        return split(self._layout, flat, None if self._copy else self._dict_obs)
+
+    def compute_reward(self, achieved_goal, desired_goal, info=None) -> np.ndarray:
+        """The sub-envs' reward for goal pairs of shape ``(…, 3)`` (``float32``)."""
+        return goal_call(self._env, "compute_reward", achieved_goal, desired_goal, np.float32)
+
+    def compute_terminated(self, achieved_goal, desired_goal, info=None) -> np.ndarray:
+        """Whether each goal pair ends an episode."""
+        return goal_call(self._env, "compute_terminated", achieved_goal, desired_goal, bool)
 
     def close_extras(self, **kwargs: Any) -> None:
         """Release the native env (``close()`` calls it)."""

@@ -72,3 +72,37 @@ def test_ppo_trains_on_the_adapter():
     model.learn(512)
     assert len(model.ep_info_buffer) > 0
     assert len(model.ep_success_buffer) > 0
+
+
+def test_goal_env_adapter_gives_dict_observations_and_her_rewards():
+    venv = praxis.sb3.PraxisVecEnv("PandaPush-v3", n_envs=2, max_episode_steps=3)
+    assert isinstance(venv.observation_space, gym.spaces.Dict)
+    venv.seed(0)
+    obs = venv.reset()
+    assert obs["observation"].shape == (2, 18) and obs["observation"].dtype == np.float32
+    for _ in range(3):
+        venv.step_async(np.zeros((2, 3)))
+        obs, rewards, dones, infos = venv.step_wait()
+    assert dones.all()
+    assert set(infos[0]["terminal_observation"]) == {"observation", "achieved_goal", "desired_goal"}
+    # What HerReplayBuffer calls: one reward per relabelled transition.
+    rewards = venv.env_method("compute_reward", obs["achieved_goal"], obs["desired_goal"], infos, indices=[0])[0]
+    assert rewards.shape == (2,) and rewards.dtype == np.float32
+
+
+def test_sac_with_her_trains_on_a_goal_env():
+    from stable_baselines3 import SAC, HerReplayBuffer
+
+    venv = praxis.sb3.make_vec_env("PandaReach-v3", n_envs=1, seed=0)
+    model = SAC(
+        "MultiInputPolicy",
+        venv,
+        replay_buffer_class=HerReplayBuffer,
+        replay_buffer_kwargs={"n_sampled_goal": 4, "goal_selection_strategy": "future"},
+        learning_starts=100,
+        batch_size=32,
+        seed=0,
+        device="cpu",
+    )
+    model.learn(300)
+    assert model.replay_buffer.size() > 0

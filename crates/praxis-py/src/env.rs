@@ -2,12 +2,13 @@
 
 use std::sync::Mutex;
 
-use numpy::{PyArray1, PyArray3, PyArrayMethods, PyReadonlyArray1};
+use numpy::{PyArray1, PyArray3, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
 use praxis_env::{Env, RenderMode, ResetOptions};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
 use crate::convert::info_dict;
+use crate::goal::{GoalLayout, GoalQuery, compute, layout};
 use crate::{env_err, guard, value_err};
 
 /// An entry of the registry as Python sees it: id, description, time limit, render modes
@@ -49,7 +50,7 @@ pub(crate) fn make_env(
     }
 }
 
-/// Reset options from a Gymnasium `options` dict (`target`, `initial_joints`,
+/// Reset options from a Gymnasium `options` dict (`target`, `object`, `initial_joints`,
 /// `initial_velocities`); an unknown key is a `ValueError` naming it.
 pub(crate) fn reset_options(options: Option<&Bound<'_, PyDict>>) -> PyResult<ResetOptions> {
     let mut o = ResetOptions::default();
@@ -79,9 +80,16 @@ pub(crate) fn reset_options(options: Option<&Bound<'_, PyDict>>) -> PyResult<Res
             }
             "initial_joints" => o.initial_joints = Some(numbers("initial_joints")?),
             "initial_velocities" => o.initial_velocities = Some(numbers("initial_velocities")?),
+            "object" => {
+                let t = numbers("object")?;
+                o.object =
+                    Some(t.try_into().map_err(|_| {
+                        value_err("options['object']: expected 3 numbers (x, y, z)")
+                    })?);
+            }
             other => {
                 return Err(value_err(format!(
-                    "unknown reset option '{other}' (known: target, initial_joints, initial_velocities)"
+                    "unknown reset option '{other}' (known: target, object, initial_joints, initial_velocities)"
                 )));
             }
         }
@@ -101,6 +109,7 @@ pub struct PyEnv {
     act_high: Vec<f64>,
     render_modes: Vec<String>,
     render_fps: f64,
+    goal_layout: GoalLayout,
 }
 
 impl PyEnv {
@@ -141,6 +150,7 @@ impl PyEnv {
                     .map(|m| m.as_str().to_owned())
                     .collect(),
                 render_fps: meta.render_fps,
+                goal_layout: layout(env.as_ref()),
                 env: Mutex::new(Some(env)),
             })
         })
@@ -174,6 +184,43 @@ impl PyEnv {
             PyArray1::from_slice(py, &self.act_low),
             PyArray1::from_slice(py, &self.act_high),
         )
+    }
+
+    /// `[(key, start, end)]` of `observation`, `achieved_goal` and `desired_goal` in the
+    /// flat observation for a goal-conditioned env; `None` otherwise.
+    #[getter]
+    fn goal_layout(&self) -> GoalLayout {
+        self.goal_layout.clone()
+    }
+
+    /// The reward of each goal pair (rows of `achieved` and `desired`, `float64`).
+    fn compute_reward<'py>(
+        &self,
+        py: Python<'py>,
+        achieved: PyReadonlyArray2<'py, f64>,
+        desired: PyReadonlyArray2<'py, f64>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        guard(|| self.with_env(|e| compute(py, e, &achieved, &desired, GoalQuery::Reward)))
+    }
+
+    /// Whether each goal pair ends the episode.
+    fn compute_terminated<'py>(
+        &self,
+        py: Python<'py>,
+        achieved: PyReadonlyArray2<'py, f64>,
+        desired: PyReadonlyArray2<'py, f64>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        guard(|| self.with_env(|e| compute(py, e, &achieved, &desired, GoalQuery::Terminated)))
+    }
+
+    /// Whether each goal pair cuts the episode short (the time limit is Gymnasium's).
+    fn compute_truncated<'py>(
+        &self,
+        py: Python<'py>,
+        achieved: PyReadonlyArray2<'py, f64>,
+        desired: PyReadonlyArray2<'py, f64>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        guard(|| self.with_env(|e| compute(py, e, &achieved, &desired, GoalQuery::Truncated)))
     }
 
     /// Render modes other than none (`["rgb_array"]` or `[]`).

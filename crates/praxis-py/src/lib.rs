@@ -26,6 +26,7 @@ use pyo3::prelude::*;
 mod convert;
 pub mod env;
 pub mod es;
+mod goal;
 pub mod learners;
 pub mod robot;
 pub mod training;
@@ -72,6 +73,10 @@ pub(crate) fn env_err(e: praxis_env::EnvError) -> PyErr {
         | E::ActionShape { .. }
         | E::ActionNotFinite { .. }
         | E::RenderMode { .. }
+        | E::GoalShape { .. }
+        | E::GoalNotFinite { .. }
+        | E::BadResetOption { .. }
+        | E::NotGoalConditioned { .. }
         | E::Lookup(_) => PyValueError::new_err(e.to_string()),
         E::Model(m) => model_err(*m),
         other => PraxisError::new_err(other.to_string()),

@@ -10,6 +10,7 @@ use pyo3::types::PyTuple;
 
 use crate::convert::{fill, merge_infos};
 use crate::env::make_env;
+use crate::goal::{GoalLayout, GoalQuery, compute, layout};
 use crate::{env_err, guard, value_err};
 
 struct Inner {
@@ -32,6 +33,7 @@ pub struct PyVectorEnv {
     act_bounds: (Vec<f64>, Vec<f64>),
     render_fps: f64,
     same_step: bool,
+    goal_layout: GoalLayout,
     obs: Py<PyArray2<f64>>,
     rewards: Py<PyArray1<f64>>,
     terminated: Py<PyArray1<bool>>,
@@ -106,6 +108,7 @@ impl PyVectorEnv {
                 bounds(first.action_space()),
             );
             let render_fps = first.metadata().render_fps;
+            let goal_layout = layout(first.as_ref());
             let obs_dim = envs.obs_dim();
             Ok(PyVectorEnv {
                 inner: Mutex::new(Inner {
@@ -117,6 +120,7 @@ impl PyVectorEnv {
                 act_bounds,
                 render_fps,
                 same_step,
+                goal_layout,
                 obs: PyArray2::zeros(py, [num_envs, obs_dim], false).unbind(),
                 rewards: PyArray1::zeros(py, num_envs, false).unbind(),
                 terminated: PyArray1::from_vec(py, vec![false; num_envs]).unbind(),
@@ -159,6 +163,47 @@ impl PyVectorEnv {
     #[getter]
     fn render_fps(&self) -> f64 {
         self.render_fps
+    }
+
+    /// `[(key, start, end)]` of the goal-conditioned observation's parts; `None` for an env
+    /// that is not goal-conditioned.
+    #[getter]
+    fn goal_layout(&self) -> GoalLayout {
+        self.goal_layout.clone()
+    }
+
+    /// The reward of each goal pair (rows of `achieved` and `desired`), as every sub-env
+    /// computes it (they are copies of one env).
+    fn compute_reward<'py>(
+        &self,
+        py: Python<'py>,
+        achieved: PyReadonlyArray2<'py, f64>,
+        desired: PyReadonlyArray2<'py, f64>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        guard(|| {
+            let inner = self.lock()?;
+            compute(
+                py,
+                inner.envs.envs()[0].as_ref(),
+                &achieved,
+                &desired,
+                GoalQuery::Reward,
+            )
+        })
+    }
+
+    /// Whether each goal pair ends the episode.
+    fn compute_terminated<'py>(
+        &self,
+        py: Python<'py>,
+        achieved: PyReadonlyArray2<'py, f64>,
+        desired: PyReadonlyArray2<'py, f64>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        guard(|| {
+            let inner = self.lock()?;
+            let env = inner.envs.envs()[0].as_ref();
+            compute(py, env, &achieved, &desired, GoalQuery::Terminated)
+        })
     }
 
     /// Whether autoreset happens within the ending step.
