@@ -97,6 +97,10 @@ pub struct BenchArgs {
     /// Also write the figures as JSON.
     #[arg(long, value_name = "FILE.json")]
     pub out: Option<PathBuf>,
+    /// Instead of the standard measurements: env steps/s of each of these ids (comma
+    /// separated), random actions, one thread, on their defaults.
+    #[arg(long, value_delimiter = ',', value_name = "ID,…")]
+    pub ids: Vec<String>,
 }
 
 /// Run an env subcommand.
@@ -356,6 +360,9 @@ fn bench(a: &BenchArgs) -> Result<()> {
     if let Some(out) = &a.out {
         super::check_writable(out)?;
     }
+    if !a.ids.is_empty() {
+        return bench_ids(a);
+    }
     let t = praxis_env::throughput::env_throughput(a.steps)?;
     let (n, figures) = (t.steps, t.figures());
     let mut out = std::io::stdout().lock();
@@ -381,6 +388,31 @@ fn bench(a: &BenchArgs) -> Result<()> {
     )?;
     for (k, v) in &figures {
         writeln!(out, "  {k:<36} {v:.1}")?;
+    }
+    if let Some(path) = &a.out {
+        super::write_json_figures(path, &figures)?;
+    }
+    Ok(())
+}
+
+/// `env bench --ids`: each env's steps/s under seeded random actions (resets counted).
+fn bench_ids(a: &BenchArgs) -> Result<()> {
+    // Every id is checked before anything is measured.
+    for id in &a.ids {
+        praxis_env::spec(id)?;
+    }
+    let mut out = std::io::stdout().lock();
+    writeln!(
+        out,
+        "praxis env bench: {} env steps of each, random actions, one thread",
+        a.steps
+    )?;
+    let mut figures: Vec<(&'static str, f64)> = Vec::new();
+    for id in &a.ids {
+        let mut env = make(id, &[])?;
+        let rate = praxis_env::throughput::steps_per_second(env.as_mut(), a.steps.max(1), 0)?;
+        writeln!(out, "  {id:<28} {rate:.1}")?;
+        figures.push((praxis_env::spec(id)?.id, rate));
     }
     if let Some(path) = &a.out {
         super::write_json_figures(path, &figures)?;
