@@ -126,8 +126,6 @@ def run_praxis(task, obj, goal, ctl, actions=None):
 
 
 def success_rate(make, seeds):
-    import gymnasium as gym
-
     wins = 0
     for s in seeds:
         env = make()
