@@ -170,24 +170,35 @@ pub(crate) fn find_robot_contacts(
 ) {
     let n = objects.len();
     scratch.size_robot(robot.colliders.len(), n);
+    let movable = |o: &Object| o.collides && !o.is_fixed();
+    if !objects.iter().any(movable) {
+        return;
+    }
     let frames = robot.arm.link_frames();
     for (k, col) in robot.colliders.iter().enumerate() {
         let f = &frames[col.link.index()];
-        let link_pose = Isometry3::from_parts(
-            f.translation.into(),
-            nalgebra::UnitQuaternion::from_matrix(&f.rotation),
+        // The link's frame in the world.
+        let link_world = Isometry3::from_parts(
+            (robot.base.translation.vector + robot.base.rotation * f.translation).into(),
+            robot.base.rotation
+                * nalgebra::UnitQuaternion::from_rotation_matrix(
+                    &nalgebra::Rotation3::from_matrix_unchecked(f.rotation),
+                ),
         );
-        let link_world = robot.base * link_pose;
-        let pa = link_world * col.local;
-        let box_a = col
-            .shape
-            .compute_aabb(&to_pose(&pa))
-            .loosened(margin as f32);
+        let centre = link_world.transform_point(&col.sphere.0.into());
+        let mut pa = None;
         for (b, ob) in objects.iter().enumerate() {
-            if !ob.collides || ob.is_fixed() {
+            if !movable(ob) {
                 continue;
             }
+            // Spheres first: the link shape's and the object's, apart by more than the margin.
+            let reach = col.sphere.1 + ob.shape.bounding_radius() + margin;
+            if (centre.coords - ob.position()).norm_squared() > reach * reach {
+                continue;
+            }
+            let pa = *pa.get_or_insert_with(|| link_world * col.local);
             let pb = ob.pose * ob.collider_offset;
+            let box_a = col.shape.compute_aabb(&to_pose(&pa)).loosened(margin as f32);
             if !box_a.intersects(&ob.collider.compute_aabb(&to_pose(&pb))) {
                 continue;
             }

@@ -17,6 +17,9 @@ pub(crate) struct LinkCollider {
     pub(crate) link: LinkId,
     pub(crate) shape: SharedShape,
     pub(crate) local: Isometry3<f64>,
+    /// A sphere around the shape (centre in the link frame, radius): the broad phase's
+    /// first, cheap test.
+    pub(crate) sphere: (Vector3<f64>, f64),
 }
 
 /// A robot on its joint coordinates, its base placed in the world.
@@ -60,10 +63,19 @@ impl WorldRobot {
                         robot: model.name().to_string(),
                         what: format!("a degenerate collision shape of link '{}'", link.name),
                     })?;
+                let local = c.origin * offset;
+                let ball = shape.compute_local_bounding_sphere();
+                let centre = ball.center();
+                let centre = local.transform_point(&nalgebra::Point3::new(
+                    centre.x as f64,
+                    centre.y as f64,
+                    centre.z as f64,
+                ));
                 colliders.push(LinkCollider {
                     link: model.link_id(&link.name)?,
                     shape,
-                    local: c.origin * offset,
+                    local,
+                    sphere: (centre.coords, ball.radius() as f64),
                 });
             }
         }
