@@ -51,7 +51,8 @@ pub(crate) fn sweep(rows: &mut Rows, vel: &mut [[f64; 6]], qd: &mut [f64]) -> f6
         // Both rows' unprojected impulses from the same velocities, then the cone.
         let sa = ra.impulse + (ra.target - ra.velocity(vel, qd, robot)) / ra.w;
         let sb = rb.impulse + (rb.target - rb.velocity(vel, qd, robot)) / rb.w;
-        let norm = sa.hypot(sb);
+        // sqrt(a² + b²), not libm's slower `hypot`: impulses are far from overflow.
+        let norm = (sa * sa + sb * sb).sqrt();
         let (fa, fb) = if norm <= limit {
             (sa, sb)
         } else if limit > 0.0 {
