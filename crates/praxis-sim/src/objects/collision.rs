@@ -198,7 +198,10 @@ pub(crate) fn find_robot_contacts(
             }
             let pa = *pa.get_or_insert_with(|| link_world * col.local);
             let pb = ob.pose * ob.collider_offset;
-            let box_a = col.shape.compute_aabb(&to_pose(&pa)).loosened(margin as f32);
+            let box_a = col
+                .shape
+                .compute_aabb(&to_pose(&pa))
+                .loosened(margin as f32);
             if !box_a.intersects(&ob.collider.compute_aabb(&to_pose(&pb))) {
                 continue;
             }
