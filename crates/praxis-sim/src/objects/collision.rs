@@ -10,6 +10,7 @@ use nalgebra::{Isometry3, Point3, Vector3};
 use parry3d::bounding_volume::BoundingVolume;
 use parry3d::math::{Pose, Rot3, Vector};
 use parry3d::query::ContactManifold;
+use parry3d::shape::SharedShape;
 use praxis_robot::LinkId;
 
 use super::narrow_phase;
@@ -100,6 +101,32 @@ fn to_f64(v: Vector) -> Vector3<f64> {
     Vector3::new(v.x as f64, v.y as f64, v.z as f64)
 }
 
+/// The manifold of the shapes `a` and `b` at their world poses within `margin`, when
+/// their AABBs (`a`'s loosened by the margin) meet and it has points.
+fn pair_manifold<'m>(
+    (pa, sa): (&Isometry3<f64>, &SharedShape),
+    (pb, sb): (&Isometry3<f64>, &SharedShape),
+    margin: f64,
+    manifold: &'m mut ContactManifold<(), ()>,
+    epa: &mut narrow_phase::Epa,
+) -> Option<&'m ContactManifold<(), ()>> {
+    let box_a = sa.compute_aabb(&to_pose(pa)).loosened(margin as f32);
+    if !box_a.intersects(&sb.compute_aabb(&to_pose(pb))) {
+        return None;
+    }
+    // The relative pose in f64, then to f32.
+    let pos12 = to_pose(&(pa.inverse() * pb));
+    let known = narrow_phase::manifold(
+        &pos12,
+        sa.as_ref(),
+        sb.as_ref(),
+        margin as f32,
+        manifold,
+        epa,
+    );
+    (known && !manifold.points.is_empty()).then_some(&*manifold)
+}
+
 /// Every contact point of the objects within `margin`, appended to `out` (cleared first),
 /// pairs in index order.
 pub(crate) fn find_contacts(
@@ -118,29 +145,17 @@ pub(crate) fn find_contacts(
             }
             let pa = oa.pose * oa.collider_offset;
             let pb = ob.pose * ob.collider_offset;
-            let box_a = oa
-                .collider
-                .compute_aabb(&to_pose(&pa))
-                .loosened(margin as f32);
-            let box_b = ob.collider.compute_aabb(&to_pose(&pb));
-            if !box_a.intersects(&box_b) {
-                continue;
-            }
             scratch.size(n);
             let manifold = &mut scratch.manifolds[a * n + b];
-            // The relative pose in f64, then to f32.
-            let pos12 = to_pose(&(pa.inverse() * pb));
-            let known = narrow_phase::manifold(
-                &pos12,
-                oa.collider.as_ref(),
-                ob.collider.as_ref(),
-                margin as f32,
+            let Some(manifold) = pair_manifold(
+                (&pa, &oa.collider),
+                (&pb, &ob.collider),
+                margin,
                 manifold,
                 &mut scratch.epa,
-            );
-            if !known || manifold.points.is_empty() {
+            ) else {
                 continue;
-            }
+            };
             // parry's normal is a's outward normal (towards b); ours points into a.
             let normal = -(pa.rotation * to_f64(manifold.local_n1));
             for (k, c) in manifold.points.iter().enumerate() {
@@ -198,26 +213,16 @@ pub(crate) fn find_robot_contacts(
             }
             let pa = *pa.get_or_insert_with(|| link_world * col.local);
             let pb = ob.pose * ob.collider_offset;
-            let box_a = col
-                .shape
-                .compute_aabb(&to_pose(&pa))
-                .loosened(margin as f32);
-            if !box_a.intersects(&ob.collider.compute_aabb(&to_pose(&pb))) {
-                continue;
-            }
             let manifold = &mut scratch.robot_manifolds[k * n + b];
-            let pos12 = to_pose(&(pa.inverse() * pb));
-            let known = narrow_phase::manifold(
-                &pos12,
-                col.shape.as_ref(),
-                ob.collider.as_ref(),
-                margin as f32,
+            let Some(manifold) = pair_manifold(
+                (&pa, &col.shape),
+                (&pb, &ob.collider),
+                margin,
                 manifold,
                 &mut scratch.epa,
-            );
-            if !known || manifold.points.is_empty() {
+            ) else {
                 continue;
-            }
+            };
             let normal = -(pa.rotation * to_f64(manifold.local_n1));
             for (i, c) in manifold.points.iter().enumerate() {
                 let on_link = col.local.transform_point(&to_f64(c.local_p1).into());
