@@ -153,3 +153,55 @@ fn env_run_trace_and_actions_round_trip() {
     assert!(stdout(&o).contains("episode 1:"), "{}", stdout(&o));
     assert_eq!(std::fs::read_to_string(&second).unwrap(), text);
 }
+
+/// panda-gym's tasks from the CLI: an episode recorded as a GIF, and actions replayed into
+/// a trace that holds the goal-conditioned observation and the task's info.
+#[test]
+fn the_panda_gym_tasks_run_record_and_replay() {
+    let dir = std::env::temp_dir().join(format!("praxis-cli-tasks-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let gif = dir.join("push.gif");
+    let o = praxis(&[
+        "env",
+        "run",
+        "PandaPush-v3",
+        "--episodes",
+        "1",
+        "--seed",
+        "2",
+        "--config",
+        "width=64",
+        "--config",
+        "height=48",
+        "--record",
+        gif.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("recorded 50 frames"), "{}", stdout(&o));
+    assert_eq!(&std::fs::read(&gif).unwrap()[..6], b"GIF89a");
+    let actions = dir.join("actions.csv");
+    std::fs::write(&actions, "a0,a1,a2\n1,0,-1\n0,0.5,0\n").unwrap();
+    let trace = dir.join("trace.csv");
+    let o = praxis(&[
+        "env",
+        "replay",
+        "PandaSlideDense-v3",
+        "--actions",
+        actions.to_str().unwrap(),
+        "--seed",
+        "3",
+        "--out",
+        trace.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&trace).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    // 18 observation entries, the achieved and the desired goal: obs_0 … obs_23.
+    assert!(
+        header.contains(&"obs_23") && !header.contains(&"obs_24"),
+        "{header:?}"
+    );
+    assert!(header.contains(&"info.is_success") && header.contains(&"info.distance"));
+    assert_eq!(text.lines().count(), 4, "a reset and two steps");
+    let _ = std::fs::remove_dir_all(&dir);
+}
