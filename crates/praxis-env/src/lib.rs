@@ -5,9 +5,12 @@
 //! clipping, episode statistics, observation normalisation), a registry of versioned ids
 //! ([`make`]), a parallel [`VectorEnv`] with the on-policy [`VectorEnv::rollout`],
 //! [`replay`] (an env driven by given actions), throughput measurements, and
-//! the tasks: `PandaEnv-v0`, `PandaTargetEnv-v0` (thesis §2.3, with reset-based simulation
-//! §2.5), `PandaReach-v0` (panda-gym's PandaReachDense-v3), the smoke-test `PointReach-v0`,
-//! and the pitching world of seed 000 ([`tasks::pitch`]).
+//! the goal-conditioned contract ([`GoalEnv`], [`DictSpace`]), and the tasks:
+//! `PandaEnv-v0`, `PandaTargetEnv-v0` (thesis §2.3, with reset-based simulation §2.5),
+//! `PandaReach-v0` (panda-gym's PandaReachDense-v3, flat observations), panda-gym's
+//! goal-conditioned Reach, Push and Slide in their four variants
+//! ([`tasks::panda_gym`]: `PandaPush-v3` …), the smoke-test `PointReach-v0`, and the
+//! pitching world of seed 000 ([`tasks::pitch`]).
 //!
 //! ```
 //! use praxis_env::{make, Env, ResetOptions};
