@@ -9,6 +9,7 @@
 //!   gradient-free optimiser that only sees the simulated arm (reset-based: FK and the
 //!   collision check) as a black box;
 //! - [`ppo`]: PPO (thesis §3.3) on any env of the registry, through the env contract only;
+//! - [`replay`]: the off-policy learners' replay buffer and Hindsight Experience Replay;
 //! - [`dbn`]: the pitching paper's System 1 (RBMs by contrastive divergence, stacked,
 //!   fine-tuned) with its ANN baseline;
 //! - [`pitch`]: the pitching paper's cognition loop (System 1 + the PSO as System 2), its
@@ -38,6 +39,7 @@ pub mod dbn;
 pub mod ik;
 pub mod pitch;
 pub mod ppo;
+pub mod replay;
 pub mod salts;
 mod train_control;
 

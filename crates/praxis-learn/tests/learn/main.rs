@@ -8,6 +8,7 @@ mod dbn;
 mod ik;
 mod pitch;
 mod ppo;
+mod replay;
 
 /// The output of the MLP saved as `weights` (`layers.L.weight`, in × out, and
 /// `layers.L.bias`, float32) for input `x`, computed from the file alone in f64, with
