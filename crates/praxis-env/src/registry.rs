@@ -211,6 +211,17 @@ pub const REGISTRY: &[EnvSpec] = &[
             Ok(Box::new(PointReach::new()))
         },
     },
+    EnvSpec {
+        id: "PointGoal-v0",
+        description: "PointReach goal-conditioned: observation, achieved and desired goal, sparse reward (the HER smoke test)",
+        max_episode_steps: Some(50),
+        render_modes: &[],
+        render_fps: 10.0,
+        entry_point: |s| {
+            let NoSettings {} = read_config("PointGoal-v0", s)?;
+            Ok(Box::new(PointReach::goal_conditioned()))
+        },
+    },
 ];
 
 /// The settings of an env that has none.

@@ -197,3 +197,39 @@ fn every_spec_carries_its_envs_render_metadata() {
         );
     }
 }
+
+/// PointGoal-v0, the goal-conditioned smoke env: observation, achieved and desired goal
+/// end to end, the sparse reward as its `compute_reward`, success ending the episode.
+#[test]
+fn point_goal_is_point_reach_goal_conditioned() {
+    let mut env = praxis_env::make("PointGoal-v0", &[]).unwrap();
+    let d = env.goal().unwrap().observation_dict().clone();
+    assert_eq!(d.flat_dim(), 6);
+    let (obs, _) = env
+        .reset(
+            Some(1),
+            &ResetOptions {
+                target: Some([0.3, 0.0, 0.0]),
+                ..Default::default()
+            },
+        )
+        .unwrap();
+    assert_eq!(&obs[0..2], &obs[2..4], "the achieved goal is the position");
+    assert_eq!(&obs[4..6], &[0.3, 0.0]);
+    let mut last = None;
+    for _ in 0..40 {
+        let (p, g) = (&last.as_ref().unwrap_or(&obs)[2..4], [0.3, 0.0]);
+        let a = [(g[0] - p[0]) * 10.0, (g[1] - p[1]) * 10.0].map(|x: f64| x.clamp(-1.0, 1.0));
+        let step = env.step(&a).unwrap();
+        let goal = env.goal().unwrap();
+        let r = goal.compute_reward(&step.obs[2..4], &step.obs[4..6], &step.info);
+        assert_eq!(step.reward, r);
+        if step.terminated {
+            assert_eq!(step.reward, 0.0);
+            return;
+        }
+        assert_eq!(step.reward, -1.0);
+        last = Some(step.obs);
+    }
+    panic!("the proportional controller never reached the goal");
+}

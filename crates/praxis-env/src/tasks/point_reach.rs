@@ -1,19 +1,26 @@
 //! `PointReach-v0`: a point in the plane that moves towards a goal. The trivial, fast
-//! environment for smoke-testing learners (microseconds per step, solvable in seconds).
+//! environment for smoke-testing learners (microseconds per step, solvable in seconds);
+//! `PointGoal-v0` is its goal-conditioned variant (sparse reward, [`GoalEnv`]), the smoke
+//! test of Hindsight Experience Replay.
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::env::check_action;
-use crate::{BoxSpace, Env, EnvError, Info, Metadata, RenderMode, ResetOptions, Step};
+use crate::{
+    BoxSpace, DictSpace, Env, EnvError, GoalEnv, Info, Metadata, RenderMode, ResetOptions, Step,
+};
 
 /// A point at `p ∈ [−1, 1]²` moved by actions `a ∈ [−1, 1]²` (`p += 0.1·a`); the goal `g`
 /// is drawn uniformly in the square. Observation `(p, g)`, reward `−|p − g|`, terminated
-/// when `|p − g| < 0.05`.
+/// when `|p − g| < 0.05`. Goal-conditioned ([`PointReach::goal_conditioned`]): observation
+/// `p`, achieved goal `p`, desired goal `g`, reward −1 until `|p − g| < 0.05`, then 0.
 #[derive(Debug, Clone)]
 pub struct PointReach {
     action_space: BoxSpace,
     observation_space: BoxSpace,
+    /// The goal-conditioned variant's observation dict.
+    dict: Option<DictSpace>,
     rng: ChaCha8Rng,
     p: [f64; 2],
     g: [f64; 2],
@@ -32,6 +39,7 @@ impl PointReach {
         PointReach {
             action_space: BoxSpace::uniform(2, -1.0, 1.0),
             observation_space: BoxSpace::uniform(4, -1.0, 1.0),
+            dict: None,
             rng: ChaCha8Rng::seed_from_u64(0),
             p: [0.0; 2],
             g: [0.0; 2],
@@ -39,8 +47,28 @@ impl PointReach {
         }
     }
 
+    /// `PointGoal-v0`: the goal-conditioned variant.
+    pub fn goal_conditioned() -> PointReach {
+        let square = || BoxSpace::uniform(2, -1.0, 1.0);
+        let dict = DictSpace::new(vec![
+            ("observation".into(), square()),
+            ("achieved_goal".into(), square()),
+            ("desired_goal".into(), square()),
+        ]);
+        PointReach {
+            observation_space: dict.flat(),
+            dict: Some(dict),
+            ..PointReach::new()
+        }
+    }
+
     fn obs(&self) -> Vec<f64> {
-        vec![self.p[0], self.p[1], self.g[0], self.g[1]]
+        match self.dict {
+            None => vec![self.p[0], self.p[1], self.g[0], self.g[1]],
+            Some(_) => vec![
+                self.p[0], self.p[1], self.p[0], self.p[1], self.g[0], self.g[1],
+            ],
+        }
     }
 
     fn distance(&self) -> f64 {
@@ -93,9 +121,13 @@ impl Env for PointReach {
         info.number("distance", d)
             .number("reward_distance", -d)
             .flag("is_success", terminated);
+        let reward = match self.dict {
+            None => -d,
+            Some(_) => self.compute_reward(&self.p, &self.g, &info),
+        };
         Ok(Step {
             obs: self.obs(),
-            reward: -d,
+            reward,
             terminated,
             truncated: false,
             info,
@@ -112,7 +144,10 @@ impl Env for PointReach {
         &self.observation_space
     }
     fn reward_range(&self) -> (f64, f64) {
-        (-(8.0f64).sqrt(), 0.0)
+        match self.dict {
+            None => (-(8.0f64).sqrt(), 0.0),
+            Some(_) => (-1.0, 0.0),
+        }
     }
     fn metadata(&self) -> Metadata {
         Metadata {
@@ -121,6 +156,33 @@ impl Env for PointReach {
         }
     }
     fn id(&self) -> &str {
-        "PointReach-v0"
+        match self.dict {
+            None => "PointReach-v0",
+            Some(_) => "PointGoal-v0",
+        }
+    }
+    fn goal(&self) -> Option<&dyn GoalEnv> {
+        self.dict.as_ref().map(|_| self as &dyn GoalEnv)
+    }
+}
+
+impl GoalEnv for PointReach {
+    fn observation_dict(&self) -> &DictSpace {
+        // Only reached through `Env::goal`, which the goal-conditioned variant answers.
+        static NONE: std::sync::OnceLock<DictSpace> = std::sync::OnceLock::new();
+        self.dict
+            .as_ref()
+            .unwrap_or_else(|| NONE.get_or_init(|| DictSpace::new(Vec::new())))
+    }
+    fn compute_reward(&self, achieved: &[f64], desired: &[f64], info: &Info) -> f64 {
+        if self.compute_terminated(achieved, desired, info) {
+            0.0
+        } else {
+            -1.0
+        }
+    }
+    fn compute_terminated(&self, achieved: &[f64], desired: &[f64], _info: &Info) -> bool {
+        let d = ((achieved[0] - desired[0]).powi(2) + (achieved[1] - desired[1]).powi(2)).sqrt();
+        d < super::SUCCESS_DISTANCE
     }
 }
