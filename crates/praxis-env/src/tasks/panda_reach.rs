@@ -19,7 +19,6 @@
 //! Config `physics=rapier` runs the same IK on rapier with praxis's computed-torque
 //! controller instead (by default 2 × 0.02 s per step): faster, not panda-gym's motion.
 
-use nalgebra::Vector3;
 use praxis_robot::{DampedPoseIk, DofMask, Frame, Jacobian, KinematicTree, RobotModel, bundled};
 use praxis_sim::{
     ArticulatedRobot, ControlMode, JointController, RobotHandle, Scene, SceneSnapshot,
@@ -30,7 +29,7 @@ use rand_chacha::ChaCha8Rng;
 
 use super::Physics;
 use super::SUCCESS_DISTANCE;
-use super::panda_gym::arm::{REACH_MOTOR_FORCES, ee_state, gripper_down, panda_gym_arm};
+use super::panda_gym::arm::{REACH_MOTOR_FORCES, ee_action_targets, ee_state, panda_gym_arm};
 use crate::config_value::field;
 use crate::env::check_action;
 use crate::render::{Camera, Primitive, render};
@@ -324,12 +323,7 @@ impl PandaReach {
     /// effector (only the enabled joints move), the fingers closed.
     fn joint_targets(&mut self, a: &[f64]) -> Result<Vec<f64>, EnvError> {
         let q = self.positions()?;
-        let mut goal = Vector3::from(self.ee) + REACH_ACTION_SCALE * Vector3::new(a[0], a[1], a[2]);
-        goal.z = goal.z.max(0.0);
-        let goal = goal - Vector3::from(REACH_BASE);
-        let ik = self
-            .ik
-            .solve_masked(&q, &goal, &gripper_down(), &self.mask)?;
+        let ik = ee_action_targets(&mut self.ik, &q, self.ee, a, &self.mask)?;
         Ok((0..q.len())
             .map(|i| {
                 if i >= 7 {

@@ -4,10 +4,10 @@
 //! PyBullet reports it, and the gripper-down orientation of panda-gym's IK.
 
 use nalgebra::{Point3, Quaternion, UnitQuaternion, Vector3};
-use praxis_robot::{Frame, Jacobian, KinematicTree, LinkId, RobotModel};
+use praxis_robot::{DampedPoseIk, DofMask, Frame, Jacobian, KinematicTree, LinkId, RobotModel};
 use praxis_sim::{ArticulatedRobot, GroundContact};
 
-use super::super::panda_reach::REACH_BASE;
+use super::super::panda_reach::{REACH_ACTION_SCALE, REACH_BASE};
 use crate::EnvError;
 
 /// panda-gym's Reach and Push table (`create_table(length=1.1, width=0.7, height=0.4,
@@ -91,7 +91,7 @@ pub fn panda_gym_arm_on(
 
 /// panda-gym's end-effector orientation target, (x, y, z, w) = (1, 0, 0, 0): the gripper
 /// pointing down.
-pub fn gripper_down() -> UnitQuaternion<f64> {
+fn gripper_down() -> UnitQuaternion<f64> {
     UnitQuaternion::from_quaternion(Quaternion::new(0.0, 1.0, 0.0, 0.0))
 }
 
@@ -115,4 +115,20 @@ pub fn ee_state(
     let v = before.rotation * (tip.rotation.transpose() * v);
     let p = before.translation;
     Ok(([p.x, p.y, p.z], [v.x, v.y, v.z]))
+}
+
+/// panda-gym's end-effector action: the target is the end effector's position `ee`
+/// (world frame) + 0.05·a with its z kept ≥ 0, turned into joints by PyBullet's pose IK
+/// from `q` with the gripper down, moving the joints `mask` enables.
+pub fn ee_action_targets(
+    ik: &mut DampedPoseIk,
+    q: &[f64],
+    ee: [f64; 3],
+    a: &[f64],
+    mask: &DofMask,
+) -> Result<Vec<f64>, EnvError> {
+    let mut goal = Vector3::from(ee) + REACH_ACTION_SCALE * Vector3::new(a[0], a[1], a[2]);
+    goal.z = goal.z.max(0.0);
+    let goal = goal - Vector3::from(REACH_BASE);
+    Ok(ik.solve_masked(q, &goal, &gripper_down(), mask)?)
 }

@@ -24,7 +24,9 @@ use praxis_sim::{
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::arm::{FINGER_CONTACT, REACH_MOTOR_FORCES, ee_state, gripper_down, panda_gym_arm_on};
+use super::arm::{
+    FINGER_CONTACT, REACH_MOTOR_FORCES, ee_action_targets, ee_state, panda_gym_arm_on,
+};
 use super::task::TaskKind;
 use crate::config_value::field;
 use crate::env::check_action;
@@ -343,14 +345,7 @@ impl PandaTask {
     fn joint_targets(&mut self, a: &[f64]) -> Result<Vec<f64>, EnvError> {
         let q = self.positions();
         let mut target = match self.control {
-            Control::EndEffector => {
-                let mut goal =
-                    Vector3::from(self.ee) + REACH_ACTION_SCALE * Vector3::new(a[0], a[1], a[2]);
-                goal.z = goal.z.max(0.0);
-                let goal = goal - Vector3::from(REACH_BASE);
-                self.ik
-                    .solve_masked(&q, &goal, &gripper_down(), &self.mask)?
-            }
+            Control::EndEffector => ee_action_targets(&mut self.ik, &q, self.ee, a, &self.mask)?,
             Control::Joints => {
                 let mut t = q.clone();
                 for (k, x) in a.iter().enumerate() {
