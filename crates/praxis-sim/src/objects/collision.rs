@@ -137,6 +137,7 @@ pub(crate) fn find_contacts(
 ) {
     out.clear();
     let n = objects.len();
+    scratch.size(n);
     for a in 0..n {
         for b in a + 1..n {
             let (oa, ob) = (&objects[a], &objects[b]);
@@ -145,7 +146,6 @@ pub(crate) fn find_contacts(
             }
             let pa = oa.pose * oa.collider_offset;
             let pb = ob.pose * ob.collider_offset;
-            scratch.size(n);
             let manifold = &mut scratch.manifolds[a * n + b];
             let Some(manifold) = pair_manifold(
                 (&pa, &oa.collider),

@@ -8,7 +8,7 @@
 //! `b`, the negative of the same about its own centre. `m = M⁻¹Jᵀ` is the response of the
 //! velocities to a unit impulse and `w = J·M⁻¹Jᵀ` its inverse effective mass.
 
-use nalgebra::{Point3, Vector3};
+use nalgebra::{Matrix3, Point3, Vector3};
 use praxis_robot::LinkId;
 
 use super::collision::ContactPoint;
@@ -86,6 +86,15 @@ pub(crate) struct Rows {
     pub(crate) robot: RobotRows,
 }
 
+/// The objects as the rows read them: their state, the free velocities and each one's
+/// world inverse inertia at the step's poses.
+#[derive(Clone, Copy)]
+pub(crate) struct Bodies<'a> {
+    pub(crate) objects: &'a [Object],
+    pub(crate) vel: &'a [[f64; 6]],
+    pub(crate) inv_inertia: &'a [Matrix3<f64>],
+}
+
 /// Bullet's contact settings (PyBullet's defaults, `PhysicsServerCommandProcessor`'s
 /// world setup): the contact ERP, the linear slop added to every distance.
 #[derive(Debug, Clone, Copy)]
@@ -135,13 +144,17 @@ impl Rows {
     /// velocities `vel`, and the robot's where a contact is one of its links'.
     pub(crate) fn build(
         &mut self,
-        objects: &[Object],
-        vel: &[[f64; 6]],
+        bodies: Bodies<'_>,
         contacts: &[ContactPoint],
         s: RowSettings,
         mut robot: Option<&mut WorldRobot>,
     ) -> Result<(), SimError> {
         self.clear();
+        let Bodies {
+            objects,
+            vel,
+            inv_inertia,
+        } = bodies;
         for c in contacts {
             let ob = &objects[c.b];
             let (mat_a, compliance) = match (c.robot, robot.as_deref()) {
@@ -185,7 +198,7 @@ impl Rows {
                 } else {
                     (-d, -rb.cross(&d))
                 };
-                *row = object_side(c.b, ob, lb, ab, false);
+                *row = object_side(c.b, ob, &inv_inertia[c.b], lb, ab, false);
                 match (c.robot, robot.as_deref_mut()) {
                     (Some(_), Some(_)) => {}
                     _ => {
@@ -196,7 +209,7 @@ impl Rows {
                         } else {
                             (d, ra.cross(&d))
                         };
-                        let side = object_side(c.a, oa, la, aa, true);
+                        let side = object_side(c.a, oa, &inv_inertia[c.a], la, aa, true);
                         row.a = c.a;
                         row.ja = side.ja;
                         row.ma = side.ma;
@@ -307,10 +320,17 @@ pub(crate) fn dot6(x: &[f64; 6], y: &[f64; 6]) -> f64 {
     x.iter().zip(y).map(|(a, b)| a * b).sum()
 }
 
-/// One object's side of a row of Jacobian (l, a): [l, a] and its response M⁻¹[l, a]ᵀ;
-/// as side `a` (`first`) or `b`.
-fn object_side(index: usize, o: &Object, l: Vector3<f64>, a: Vector3<f64>, first: bool) -> Row {
-    let w = o.inverse_inertia_world() * a;
+/// One object's side of a row of Jacobian (l, a): [l, a] and its response M⁻¹[l, a]ᵀ
+/// (`inv_inertia`: its world inverse inertia); as side `a` (`first`) or `b`.
+fn object_side(
+    index: usize,
+    o: &Object,
+    inv_inertia: &Matrix3<f64>,
+    l: Vector3<f64>,
+    a: Vector3<f64>,
+    first: bool,
+) -> Row {
+    let w = inv_inertia * a;
     let m = o.inverse_mass();
     let j = [l.x, l.y, l.z, a.x, a.y, a.z];
     let r = [l.x * m, l.y * m, l.z * m, w.x, w.y, w.z];

@@ -4,12 +4,12 @@
 //! (gravity, PyBullet's default damping, the gyroscopic term), the contact rows solved on
 //! them by projected Gauss–Seidel, then the poses integrated with the new velocities.
 
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 use super::collision::{
     CollisionScratch, ContactPoint, MAX_POINTS, find_contacts, find_robot_contacts,
 };
-use super::contact_rows::{RowSettings, Rows};
+use super::contact_rows::{Bodies, RowSettings, Rows};
 use super::object::Object;
 use super::object_set::{ObjectHandle, ObjectSet};
 use super::solver::{solve, sweep};
@@ -73,6 +73,9 @@ pub struct ObjectWorld {
     contacts: Vec<ContactPoint>,
     rows: Rows,
     vel: Vec<[f64; 6]>,
+    /// Each object's inverse inertia in world coordinates at the step's poses (zero for a
+    /// fixed one), computed once per step for the free motion and the rows.
+    inv_inertia: Vec<Matrix3<f64>>,
     collision: CollisionScratch,
     steps: u64,
     last_sweeps: usize,
@@ -111,6 +114,7 @@ impl ObjectWorld {
             contacts: Vec::new(),
             rows: Rows::default(),
             vel: Vec::new(),
+            inv_inertia: Vec::new(),
             collision: CollisionScratch::default(),
             steps: 0,
             last_sweeps: 0,
@@ -148,6 +152,7 @@ impl ObjectWorld {
     /// Add an object; its handle.
     pub fn insert(&mut self, object: Object) -> ObjectHandle {
         self.vel.push([0.0; 6]);
+        self.inv_inertia.push(Matrix3::zeros());
         let handle = self.objects.insert(object);
         self.reserve_buffers();
         handle
@@ -334,7 +339,12 @@ impl ObjectWorld {
             );
         }
         // The free velocities: gravity, damping and the gyroscopic term, explicitly.
-        for (o, v) in objects.iter().zip(self.vel.iter_mut()) {
+        for ((o, v), inv) in objects
+            .iter()
+            .zip(self.vel.iter_mut())
+            .zip(self.inv_inertia.iter_mut())
+        {
+            *inv = o.inverse_inertia_world();
             if o.is_fixed() {
                 *v = [0.0; 6];
                 continue;
@@ -342,7 +352,7 @@ impl ObjectWorld {
             let lin = o.linear_velocity;
             let ang = o.angular_velocity;
             let lin_acc = s.gravity - lin * (s.linear_damping * (1.0 + lin.norm()));
-            let gyro = o.inverse_inertia_world() * (-ang.cross(&(o.inertia_world() * ang)));
+            let gyro = *inv * (-ang.cross(&(o.inertia_world() * ang)));
             let ang_acc = gyro - ang * (s.angular_damping * (1.0 + ang.norm()));
             let (l, a) = (lin + lin_acc * dt, ang + ang_acc * dt);
             *v = [l.x, l.y, l.z, a.x, a.y, a.z];
@@ -352,8 +362,12 @@ impl ObjectWorld {
             erp: s.contact_erp,
             linear_slop: s.linear_slop,
         };
-        self.rows
-            .build(objects, &self.vel, &self.contacts, settings, robot)
+        let bodies = Bodies {
+            objects,
+            vel: &self.vel,
+            inv_inertia: &self.inv_inertia,
+        };
+        self.rows.build(bodies, &self.contacts, settings, robot)
     }
 
     /// A step after its solve: the objects' poses integrated.
