@@ -10,20 +10,8 @@ import time
 import gymnasium as gym
 import numpy as np
 
-
-def single(env_id, n, seed):
-    env = gym.make(env_id)
-    env.reset(seed=seed)
-    env.action_space.seed(seed)
-    actions = [env.action_space.sample() for _ in range(n)]
-    t = time.perf_counter()
-    for a in actions:
-        _, _, terminated, truncated, _ = env.step(a)
-        if terminated or truncated:
-            env.reset()
-    dt = time.perf_counter() - t
-    env.close()
-    return n / dt
+# The same env loop as scripts/bench_env.sh's peers, for any registered id.
+from bench_env_peers import panda_gym_steps
 
 
 def vector(envs, n, seed):
@@ -50,8 +38,8 @@ def main():
 
     fig = {}
     for task in ["PandaReach-v3", "PandaPush-v3", "PandaSlide-v3"]:
-        fig[f"panda_gym {task}"] = single(task, a.env_steps, a.seed)
-        fig[f"praxis python {task}"] = single(f"praxis/{task}", a.env_steps, a.seed)
+        fig[f"panda_gym {task}"] = panda_gym_steps(a.env_steps, a.seed, task)
+        fig[f"praxis python {task}"] = panda_gym_steps(a.env_steps, a.seed, f"praxis/{task}")
     fig["panda_gym AsyncVectorEnv(16) PandaPush-v3"] = vector(
         gym.vector.AsyncVectorEnv([lambda: gym.make("PandaPush-v3") for _ in range(16)]), a.vector_steps, a.seed
     )
