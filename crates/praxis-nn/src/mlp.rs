@@ -109,6 +109,22 @@ impl Mlp {
         }
     }
 
+    /// Re-initialise every layer as PyTorch's `nn.Linear` does (what Stable-Baselines3's
+    /// off-policy networks start from): weights and biases uniform in ±1/√fan_in (Kaiming
+    /// uniform with a = √5), seeded.
+    pub fn init_fan_in_uniform(&mut self, seed: u64) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut offset = 0;
+        for w in self.sizes.windows(2) {
+            let n = layer_params(w[0], w[1]);
+            let bound = 1.0 / (w[0] as f32).sqrt();
+            self.params[offset..offset + n]
+                .iter_mut()
+                .for_each(|p| *p = rng.random_range(-bound..bound));
+            offset += n;
+        }
+    }
+
     /// Layer sizes, input first.
     pub fn sizes(&self) -> &[usize] {
         &self.sizes
@@ -212,9 +228,41 @@ impl Mlp {
     /// # Panics
     /// When the lengths do not match the last forward pass.
     pub fn backward(&self, ws: &mut Workspace, grad_out: &[f32], grads: &mut [f32]) {
+        self.backprop(ws, grad_out, Some(grads), None);
+    }
+
+    /// Backward pass after [`Mlp::forward`] that also (or only) gives `dL/dx`, the
+    /// gradient with respect to the input batch (`batch × input_dim`, overwritten): what an
+    /// actor needs of a critic's `∂Q/∂a`. With `grads` `None` the weight gradients are not
+    /// computed at all.
+    ///
+    /// # Panics
+    /// When the lengths do not match the last forward pass.
+    pub fn backward_input(
+        &self,
+        ws: &mut Workspace,
+        grad_out: &[f32],
+        grads: Option<&mut [f32]>,
+        grad_in: &mut [f32],
+    ) {
+        self.backprop(ws, grad_out, grads, Some(grad_in));
+    }
+
+    fn backprop(
+        &self,
+        ws: &mut Workspace,
+        grad_out: &[f32],
+        mut grads: Option<&mut [f32]>,
+        grad_in: Option<&mut [f32]>,
+    ) {
         let layers = self.sizes.len() - 1;
         let batch = ws.batch;
-        assert_eq!(grads.len(), self.params.len(), "gradient vector length");
+        if let Some(g) = &grads {
+            assert_eq!(g.len(), self.params.len(), "gradient vector length");
+        }
+        if let Some(g) = &grad_in {
+            assert_eq!(g.len(), batch * self.input_dim(), "input gradient length");
+        }
         assert_eq!(
             grad_out.len(),
             batch * self.output_dim(),
@@ -228,27 +276,25 @@ impl Mlp {
         ws.delta.clear();
         ws.delta.extend_from_slice(grad_out);
         self.output.backprop(&ws.acts[layers], &mut ws.delta);
-        let mut offsets = Vec::with_capacity(layers);
-        let mut off = 0;
-        for l in 0..layers {
-            offsets.push(off);
-            off += layer_params(self.sizes[l], self.sizes[l + 1]);
-        }
+        let mut off = self.params.len();
+        let want_input = grad_in.is_some();
         for l in (0..layers).rev() {
             let (i, o) = (self.sizes[l], self.sizes[l + 1]);
-            let off = offsets[l];
-            let (gw, rest) = grads[off..off + i * o + o].split_at_mut(i * o);
-            // dW = Xᵀ δ
-            gemm(i, batch, o, &ws.acts[l], true, &ws.delta, false, 0.0, gw);
-            // db = Σ_batch δ
-            rest.iter_mut().for_each(|g| *g = 0.0);
-            for row in ws.delta.chunks_exact(o) {
-                for (g, d) in rest.iter_mut().zip(row) {
-                    *g += d;
+            off -= layer_params(i, o);
+            if let Some(grads) = grads.as_deref_mut() {
+                let (gw, rest) = grads[off..off + i * o + o].split_at_mut(i * o);
+                // dW = Xᵀ δ
+                gemm(i, batch, o, &ws.acts[l], true, &ws.delta, false, 0.0, gw);
+                // db = Σ_batch δ
+                rest.iter_mut().for_each(|g| *g = 0.0);
+                for row in ws.delta.chunks_exact(o) {
+                    for (g, d) in rest.iter_mut().zip(row) {
+                        *g += d;
+                    }
                 }
             }
-            if l > 0 {
-                // δ_prev = δ Wᵀ ⊙ act'(a_l)
+            if l > 0 || want_input {
+                // δ_prev = δ Wᵀ (⊙ act'(a_l) below the first layer)
                 let w = &self.params[off..off + i * o];
                 ws.delta_prev.clear();
                 ws.delta_prev.resize(batch * i, 0.0);
@@ -263,9 +309,14 @@ impl Mlp {
                     0.0,
                     &mut ws.delta_prev,
                 );
-                self.hidden.backprop(&ws.acts[l], &mut ws.delta_prev);
+                if l > 0 {
+                    self.hidden.backprop(&ws.acts[l], &mut ws.delta_prev);
+                }
                 std::mem::swap(&mut ws.delta, &mut ws.delta_prev);
             }
+        }
+        if let Some(g) = grad_in {
+            g.copy_from_slice(&ws.delta);
         }
     }
 

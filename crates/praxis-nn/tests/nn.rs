@@ -280,3 +280,58 @@ fn saved_weights_are_byte_reproducible() {
     assert_eq!(t.tensor("layers.1.bias").unwrap().shape(), &[2]);
     let _ = std::fs::remove_dir_all(base);
 }
+
+#[test]
+fn input_gradients_match_central_differences_and_leave_weights_alone() {
+    let net = Mlp::new(&[4, 6, 3], Activation::Tanh, Activation::Identity, 3);
+    let batch = 3;
+    let x: Vec<f32> = (0..batch * 4).map(|i| (i as f32 * 0.53).sin()).collect();
+    let t: Vec<f32> = (0..batch * 3).map(|i| (i as f32 * 0.29).cos()).collect();
+    let mut ws = Workspace::default();
+    let y = net.forward(&x, batch, &mut ws).to_vec();
+    let grad_out: Vec<f32> = y.iter().zip(&t).map(|(a, b)| a - b).collect();
+    let mut grad_in = vec![0.0; x.len()];
+    let mut grads = vec![0.0; net.num_params()];
+    net.backward_input(&mut ws, &grad_out, Some(&mut grads), &mut grad_in);
+    // The weight gradients are those of `backward`.
+    let y2 = net.forward(&x, batch, &mut ws).to_vec();
+    assert_eq!(y, y2);
+    let mut plain = vec![0.0; net.num_params()];
+    net.backward(&mut ws, &grad_out, &mut plain);
+    assert_eq!(grads, plain);
+    // Input gradients alone (no weight gradients) are the same numbers.
+    net.forward(&x, batch, &mut ws);
+    let mut only = vec![0.0; x.len()];
+    net.backward_input(&mut ws, &grad_out, None, &mut only);
+    assert_eq!(only, grad_in);
+    let h = 1e-3f32;
+    for k in 0..x.len() {
+        let mut xp = x.clone();
+        xp[k] += h;
+        let lp = loss(&net, net.params(), &xp, &t, batch);
+        xp[k] -= 2.0 * h;
+        let lm = loss(&net, net.params(), &xp, &t, batch);
+        let fd = (lp - lm) / (2.0 * h as f64);
+        assert!(
+            (grad_in[k] as f64 - fd).abs() < 2e-3 * (1.0 + fd.abs()),
+            "input {k}: backprop {} vs fd {fd}",
+            grad_in[k]
+        );
+    }
+}
+
+#[test]
+fn fan_in_uniform_init_is_bounded_and_seeded() {
+    let mut a = Mlp::new(&[16, 8, 2], Activation::Relu, Activation::Identity, 0);
+    let mut b = a.clone();
+    a.init_fan_in_uniform(5);
+    b.init_fan_in_uniform(5);
+    assert_eq!(a, b);
+    let first = &a.params()[..16 * 8 + 8];
+    assert!(first.iter().all(|w| w.abs() <= 0.25), "1/√16 bounds layer 0");
+    assert!(first.iter().any(|w| w.abs() > 0.2));
+    let second = &a.params()[16 * 8 + 8..];
+    assert!(second.iter().all(|w| w.abs() <= 1.0 / 8f32.sqrt()));
+    b.init_fan_in_uniform(6);
+    assert_ne!(a, b);
+}
