@@ -9,6 +9,7 @@
 //!   gradient-free optimiser that only sees the simulated arm (reset-based: FK and the
 //!   collision check) as a black box;
 //! - [`ppo`]: PPO (thesis §3.3) on any env of the registry, through the env contract only;
+//! - [`offpolicy`]: SAC, TD3 and TQC (+ HER) on any env of the registry;
 //! - [`replay`]: the off-policy learners' replay buffer and Hindsight Experience Replay;
 //! - [`dbn`]: the pitching paper's System 1 (RBMs by contrastive divergence, stacked,
 //!   fine-tuned) with its ANN baseline;
@@ -37,6 +38,7 @@ pub mod checkpoint_dir;
 pub mod cognition;
 pub mod dbn;
 pub mod ik;
+pub mod offpolicy;
 pub mod pitch;
 pub mod ppo;
 pub mod replay;

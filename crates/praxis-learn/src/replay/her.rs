@@ -45,16 +45,8 @@ pub fn sample_her(
     batch: usize,
     rng: &mut impl Rng,
 ) -> Result<Batch, ReplayError> {
-    let valid: Vec<usize> = (0..buffer.len())
-        .filter(|&s| buffer.ep_length[s] > 0)
-        .collect();
-    if valid.is_empty() {
-        return Err(ReplayError::Empty);
-    }
+    let picks = buffer.sample_complete(batch, rng)?;
     let her_ratio = 1.0 - 1.0 / (k as f64 + 1.0);
-    let picks: Vec<usize> = (0..batch)
-        .map(|_| valid[rng.random_range(0..valid.len())])
-        .collect();
     let virtual_: Vec<bool> = (0..batch)
         .map(|_| rng.random::<f64>() < her_ratio)
         .collect();

@@ -29,6 +29,9 @@ pub enum ReplayError {
         /// Values given.
         got: usize,
     },
+    /// A saved buffer that cannot be read back.
+    #[error("replay buffer file: {0}")]
+    BadFile(String),
     /// Sampled before a (complete) transition was stored.
     #[error("replay buffer: nothing to sample yet")]
     Empty,

@@ -4,6 +4,7 @@
 //! episode known once the episode has ended (what HER relabels from).
 
 use rand::Rng;
+use safetensors::tensor::{Dtype, SafeTensors, TensorView};
 
 use super::ReplayError;
 
@@ -24,7 +25,7 @@ pub struct Batch {
 }
 
 /// Transitions of `n_envs` envs, the oldest overwritten once `capacity` is reached.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct ReplayBuffer {
     rows: usize,
     n_envs: usize,
@@ -186,6 +187,42 @@ impl ReplayBuffer {
         Ok(self.gather(&picks))
     }
 
+    /// `batch` slots drawn uniformly (with replacement) among the transitions of complete
+    /// episodes: a uniform slot is redrawn while its episode is still running (the running
+    /// episodes are at most `n_envs` of many, so this ends fast), and only after 64 misses
+    /// in a row is the whole buffer scanned. The draws are those of the uniform
+    /// distribution over complete-episode slots either way.
+    pub(crate) fn sample_complete(
+        &self,
+        batch: usize,
+        rng: &mut impl Rng,
+    ) -> Result<Vec<usize>, ReplayError> {
+        let slots = self.len();
+        if slots == 0 {
+            return Err(ReplayError::Empty);
+        }
+        let mut picks = Vec::with_capacity(batch);
+        let mut valid: Option<Vec<usize>> = None;
+        'draws: for _ in 0..batch {
+            if valid.is_none() {
+                for _ in 0..64 {
+                    let s = rng.random_range(0..slots);
+                    if self.ep_length[s] > 0 {
+                        picks.push(s);
+                        continue 'draws;
+                    }
+                }
+                valid = Some((0..slots).filter(|&s| self.ep_length[s] > 0).collect());
+            }
+            let v = valid.as_deref().unwrap_or_default();
+            if v.is_empty() {
+                return Err(ReplayError::Empty);
+            }
+            picks.push(v[rng.random_range(0..v.len())]);
+        }
+        Ok(picks)
+    }
+
     /// The transitions of these slots.
     pub(crate) fn gather(&self, slots: &[usize]) -> Batch {
         let (d, a) = (self.obs_dim, self.act_dim);
@@ -211,5 +248,155 @@ impl ReplayBuffer {
     /// Slot of env `e` at row `r`.
     pub(crate) fn slot(&self, row: usize, e: usize) -> usize {
         row * self.n_envs + e
+    }
+
+    /// The buffer as safetensors bytes (what a checkpoint keeps): the filled rows of
+    /// `obs`, `next_obs`, `actions` (F32), `rewards` (F32), `terminated` (U8),
+    /// `ep_start`/`ep_length` (U64) and `current_start` (U64, per env), the layout and
+    /// position in the header metadata. Readable by `safetensors.numpy.load_file`.
+    pub fn to_safetensors(&self) -> Result<Vec<u8>, ReplayError> {
+        let filled = if self.full { self.rows } else { self.pos } * self.n_envs;
+        let (d, a) = (self.obs_dim, self.act_dim);
+        let f32s = |x: &[f32]| x.iter().flat_map(|v| v.to_le_bytes()).collect::<Vec<u8>>();
+        let u64s = |x: &[usize]| {
+            x.iter()
+                .flat_map(|&v| (v as u64).to_le_bytes())
+                .collect::<Vec<u8>>()
+        };
+        let tensors: Vec<(&str, Dtype, Vec<usize>, Vec<u8>)> = vec![
+            ("obs", Dtype::F32, vec![filled, d], f32s(&self.obs[..filled * d])),
+            ("next_obs", Dtype::F32, vec![filled, d], f32s(&self.next_obs[..filled * d])),
+            ("actions", Dtype::F32, vec![filled, a], f32s(&self.actions[..filled * a])),
+            ("rewards", Dtype::F32, vec![filled], f32s(&self.rewards[..filled])),
+            (
+                "terminated",
+                Dtype::U8,
+                vec![filled],
+                self.terminated[..filled].iter().map(|&t| u8::from(t)).collect(),
+            ),
+            ("ep_start", Dtype::U64, vec![filled], u64s(&self.ep_start[..filled])),
+            ("ep_length", Dtype::U64, vec![filled], u64s(&self.ep_length[..filled])),
+            ("current_start", Dtype::U64, vec![self.n_envs], u64s(&self.current_start)),
+        ];
+        let bad = |e: safetensors::SafeTensorError| ReplayError::BadFile(e.to_string());
+        let views = tensors
+            .iter()
+            .map(|(n, t, s, b)| TensorView::new(*t, s.clone(), b).map(|v| (n.to_string(), v)))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(bad)?;
+        let meta: std::collections::HashMap<String, String> = [
+            ("format", "praxis-replay-v1".to_owned()),
+            ("rows", self.rows.to_string()),
+            ("n_envs", self.n_envs.to_string()),
+            ("obs_dim", d.to_string()),
+            ("act_dim", a.to_string()),
+            ("pos", self.pos.to_string()),
+            ("full", self.full.to_string()),
+        ]
+        .into_iter()
+        .map(|(k, v)| (k.to_owned(), v))
+        .collect();
+        safetensors::serialize(views, Some(meta)).map_err(bad)
+    }
+
+    /// A buffer [`ReplayBuffer::to_safetensors`] wrote, of the given layout (capacity,
+    /// envs, observation and action lengths): a file of another layout is refused.
+    pub fn from_safetensors(
+        bytes: &[u8],
+        capacity: usize,
+        n_envs: usize,
+        obs_dim: usize,
+        act_dim: usize,
+    ) -> Result<ReplayBuffer, ReplayError> {
+        let mut buf = ReplayBuffer::new(capacity, n_envs, obs_dim, act_dim)?;
+        let bad = |why: String| ReplayError::BadFile(why);
+        let (_, header) = SafeTensors::read_metadata(bytes).map_err(|e| bad(e.to_string()))?;
+        let meta = header.metadata().clone().unwrap_or_default();
+        let get = |k: &str| -> Result<String, ReplayError> {
+            meta.get(k)
+                .cloned()
+                .ok_or_else(|| bad(format!("header metadata lacks '{k}'")))
+        };
+        let num = |k: &str| -> Result<usize, ReplayError> {
+            get(k)?
+                .parse::<usize>()
+                .map_err(|_| bad(format!("header '{k}' is not a count")))
+        };
+        for (k, want) in [
+            ("rows", buf.rows),
+            ("n_envs", n_envs),
+            ("obs_dim", obs_dim),
+            ("act_dim", act_dim),
+        ] {
+            let got = num(k)?;
+            if got != want {
+                return Err(bad(format!(
+                    "saved with {k} {got}, this run's buffer has {want}"
+                )));
+            }
+        }
+        buf.pos = num("pos")?;
+        buf.full = get("full")? == "true";
+        if buf.pos >= buf.rows {
+            return Err(bad(format!("position {} past {} rows", buf.pos, buf.rows)));
+        }
+        let filled = if buf.full { buf.rows } else { buf.pos } * n_envs;
+        let tensors = SafeTensors::deserialize(bytes).map_err(|e| bad(e.to_string()))?;
+        let raw = |name: &str, dtype: Dtype, len: usize| -> Result<Vec<u8>, ReplayError> {
+            let t = tensors
+                .tensor(name)
+                .map_err(|e| bad(format!("{name}: {e}")))?;
+            let width = match dtype {
+                Dtype::U8 => 1,
+                Dtype::F32 => 4,
+                _ => 8,
+            };
+            if t.dtype() != dtype || t.data().len() != len * width {
+                return Err(bad(format!(
+                    "{name}: expected {len} values of {dtype:?}, found {:?} {:?}",
+                    t.dtype(),
+                    t.shape()
+                )));
+            }
+            Ok(t.data().to_vec())
+        };
+        let f32s = |name: &str, len: usize| -> Result<Vec<f32>, ReplayError> {
+            Ok(raw(name, Dtype::F32, len)?
+                .chunks_exact(4)
+                .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+                .collect())
+        };
+        let u64s = |name: &str, len: usize| -> Result<Vec<usize>, ReplayError> {
+            Ok(raw(name, Dtype::U64, len)?
+                .chunks_exact(8)
+                .map(|c| {
+                    u64::from_le_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]]) as usize
+                })
+                .collect())
+        };
+        buf.obs[..filled * obs_dim].copy_from_slice(&f32s("obs", filled * obs_dim)?);
+        buf.next_obs[..filled * obs_dim].copy_from_slice(&f32s("next_obs", filled * obs_dim)?);
+        buf.actions[..filled * act_dim].copy_from_slice(&f32s("actions", filled * act_dim)?);
+        buf.rewards[..filled].copy_from_slice(&f32s("rewards", filled)?);
+        for (t, &v) in buf.terminated[..filled]
+            .iter_mut()
+            .zip(&raw("terminated", Dtype::U8, filled)?)
+        {
+            *t = v != 0;
+        }
+        buf.ep_start[..filled].copy_from_slice(&u64s("ep_start", filled)?);
+        buf.ep_length[..filled].copy_from_slice(&u64s("ep_length", filled)?);
+        buf.current_start = u64s("current_start", n_envs)?;
+        let rows = buf.rows;
+        if buf
+            .ep_start
+            .iter()
+            .chain(&buf.current_start)
+            .any(|&s| s >= rows)
+            || buf.ep_length.iter().any(|&l| l > rows)
+        {
+            return Err(bad("episode bookkeeping points past the buffer".into()));
+        }
+        Ok(buf)
     }
 }

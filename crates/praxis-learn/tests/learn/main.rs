@@ -6,6 +6,7 @@ mod blackbox;
 mod config;
 mod dbn;
 mod ik;
+mod offpolicy;
 mod pitch;
 mod ppo;
 mod replay;

@@ -1,0 +1,91 @@
+//! TD3's gradient step (Fujimoto et al. 2018, "Addressing Function Approximation Error in
+//! Actor-Critic Methods"), in the order of Stable-Baselines3's `TD3.train`:
+//!
+//! 1. the target `y = r + γ(1 − d) min_i Q̄_i(s', clip(μ̄(s') + clip(ε, ±c), ±1))`,
+//!    ε ~ N(0, σ̃²) (target policy smoothing);
+//! 2. each critic one Adam step on `Σ_i mean (Q_i(s, a) − y)²`;
+//! 3. every `policy_delay`-th step: the actor one Adam step on `−mean Q_1(s, μ(s))`, then
+//!    the critic and actor targets by Polyak averaging.
+
+use praxis_nn::Workspace;
+use rand::Rng;
+use rand_distr::{Distribution, StandardNormal};
+
+use super::OffPolicyConfig;
+use super::networks::{Networks, Optimisers, critic_input, polyak};
+use super::steps::{Losses, Minibatch, critic_steps, forward_all};
+
+/// One TD3 gradient step on `mb`; `n_updates` is the count of steps including this one.
+pub fn update(
+    nets: &mut Networks,
+    opt: &mut Optimisers,
+    mb: &Minibatch,
+    config: &OffPolicyConfig,
+    n_updates: u64,
+    rng: &mut impl Rng,
+) -> Losses {
+    let (b, od, ad) = (mb.rows, nets.obs_dim(), nets.act_dim);
+    let gamma = config.gamma as f32;
+    let clip = config.target_noise_clip as f32;
+    // 1. Smoothed target actions and the clipped double-Q target.
+    let Some(actor_target) = nets.actor_target.as_ref() else {
+        unreachable!("TD3 networks have a target actor");
+    };
+    let sigma = config.target_policy_noise as f32;
+    let mut next_a = actor_target
+        .forward(&mb.next_obs, b, &mut Workspace::default())
+        .to_vec();
+    for a in &mut next_a {
+        let e: f32 = StandardNormal.sample(rng);
+        *a = (*a + (sigma * e).clamp(-clip, clip)).clamp(-1.0, 1.0);
+    }
+    let next_q = forward_all(&nets.critic_targets, &critic_input(&mb.next_obs, &next_a, od, ad), b);
+    let y: Vec<f32> = (0..b)
+        .map(|k| {
+            let min_q = next_q.iter().map(|q| q[k]).fold(f32::INFINITY, f32::min);
+            mb.rewards[k] + gamma * mb.not_done[k] * min_q
+        })
+        .collect();
+    // 2. Critics: Σ_i mean (Q_i − y)².
+    let x = critic_input(&mb.obs, &mb.actions, od, ad);
+    let critic = critic_steps(&mut nets.critics, &mut opt.critics, &x, b, |_, q, d| {
+        let mut loss = 0.0;
+        for k in 0..b {
+            let e = q[k] - y[k];
+            loss += (e * e) as f64 / b as f64;
+            d[k] = 2.0 * e / b as f32;
+        }
+        loss
+    });
+    // 3. Delayed actor and target updates.
+    let mut actor = f64::NAN;
+    if n_updates % config.policy_delay as u64 == 0 {
+        let mut aws = Workspace::default();
+        let a = nets.actor.forward(&mb.obs, b, &mut aws).to_vec();
+        let xa = critic_input(&mb.obs, &a, od, ad);
+        let mut cws = Workspace::default();
+        let q = nets.critics[0].forward(&xa, b, &mut cws).to_vec();
+        actor = -q.iter().map(|&v| v as f64).sum::<f64>() / b as f64;
+        let dq = vec![-1.0 / b as f32; b];
+        let mut gx = vec![0.0f32; xa.len()];
+        nets.critics[0].backward_input(&mut cws, &dq, None, &mut gx);
+        let d_a: Vec<f32> = (0..b)
+            .flat_map(|k| gx[k * (od + ad) + od..(k + 1) * (od + ad)].to_vec())
+            .collect();
+        let mut g = vec![0.0f32; nets.actor.num_params()];
+        nets.actor.backward(&mut aws, &d_a, &mut g);
+        opt.actor.step(nets.actor.params_mut(), &g);
+        let tau = config.tau as f32;
+        for (c, t) in nets.critics.iter().zip(nets.critic_targets.iter_mut()) {
+            polyak(c, t, tau);
+        }
+        if let Some(t) = nets.actor_target.as_mut() {
+            polyak(&nets.actor, t, tau);
+        }
+    }
+    Losses {
+        critic,
+        actor,
+        ent_coef: f64::NAN,
+    }
+}
