@@ -64,6 +64,9 @@ pub enum OffPolicyError {
     /// A checkpoint folder that cannot be written or verified.
     #[error(transparent)]
     Checkpoint(#[from] crate::checkpoint_dir::CheckpointError),
+    /// Writing a recording failed.
+    #[error("recording: {0}")]
+    Io(#[from] std::io::Error),
     /// The run was stopped (`TrainControl::stop`) after writing its checkpoint.
     #[error("interrupted: the run in {out} continues with --resume")]
     Interrupted {

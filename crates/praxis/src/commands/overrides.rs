@@ -103,3 +103,141 @@ impl<T: Args + serde::Serialize + Default, const D: bool> Args for Overrides<T, 
         Self::augment_args(cmd)
     }
 }
+
+/// The flags of two config types on one command line (`rl train`: PPO's and the
+/// off-policy learners'), a flag both declare appearing once, each under a help heading
+/// that says whose it is. [`MergedOverrides::first`] and [`MergedOverrides::second`] apply
+/// them to either config; [`MergedOverrides::foreign`] names the flags a config lacks.
+#[derive(Debug, Clone)]
+pub struct MergedOverrides<A, B> {
+    matches: Option<ArgMatches>,
+    _configs: PhantomData<(A, B)>,
+}
+
+/// Help headings of [`MergedOverrides`]: (both, only the first, only the second).
+pub trait MergedHeadings {
+    /// The three headings.
+    const HEADINGS: [&'static str; 3];
+    /// What the two configs are called where a shared flag's help tells both meanings.
+    const NAMES: [&'static str; 2];
+}
+
+impl<A, B> Default for MergedOverrides<A, B> {
+    fn default() -> Self {
+        MergedOverrides {
+            matches: None,
+            _configs: PhantomData,
+        }
+    }
+}
+
+fn ids_of<T: Args>() -> Vec<String> {
+    T::augment_args_for_update(Command::new("probe"))
+        .get_arguments()
+        .map(|a| a.get_id().to_string())
+        .collect()
+}
+
+impl<A, B> MergedOverrides<A, B>
+where
+    A: Args + FromArgMatches + serde::Serialize + Default,
+    B: Args + FromArgMatches + serde::Serialize + Default,
+{
+    /// The flags as the first config's overrides.
+    pub fn first(&self) -> Overrides<A, false> {
+        Overrides {
+            matches: self.matches.clone(),
+            _config: PhantomData,
+        }
+    }
+
+    /// The flags as the second config's overrides.
+    pub fn second(&self) -> Overrides<B, false> {
+        Overrides {
+            matches: self.matches.clone(),
+            _config: PhantomData,
+        }
+    }
+
+    /// The flags given on the command line that config `T` (one of the two) does not have.
+    pub fn foreign<T: Args>(&self) -> Vec<String> {
+        let Some(m) = &self.matches else {
+            return Vec::new();
+        };
+        let own = ids_of::<T>();
+        let mut all = ids_of::<A>();
+        all.extend(ids_of::<B>());
+        all.sort();
+        all.dedup();
+        all.into_iter()
+            .filter(|id| !own.contains(id))
+            .filter(|id| {
+                m.try_contains_id(id).unwrap_or(false)
+                    && m.value_source(id) == Some(ValueSource::CommandLine)
+            })
+            .map(|id| format!("--{}", id.replace('_', "-")))
+            .collect()
+    }
+}
+
+impl<A, B> FromArgMatches for MergedOverrides<A, B> {
+    fn from_arg_matches(matches: &ArgMatches) -> Result<Self, clap::Error> {
+        Ok(MergedOverrides {
+            matches: Some(matches.clone()),
+            _configs: PhantomData,
+        })
+    }
+    fn update_from_arg_matches(&mut self, matches: &ArgMatches) -> Result<(), clap::Error> {
+        self.matches = Some(matches.clone());
+        Ok(())
+    }
+}
+
+impl<A: Args, B: Args> Args for MergedOverrides<A, B>
+where
+    (A, B): MergedHeadings,
+{
+    fn augment_args(cmd: Command) -> Command {
+        let [both, only_a, only_b] = <(A, B) as MergedHeadings>::HEADINGS;
+        let a = ids_of::<A>();
+        let mut cmd = cmd;
+        let firsts: Vec<clap::Arg> = A::augment_args_for_update(Command::new("a"))
+            .get_arguments()
+            .cloned()
+            .collect();
+        let seconds: Vec<clap::Arg> = B::augment_args_for_update(Command::new("b"))
+            .get_arguments()
+            .cloned()
+            .collect();
+        for arg in firsts {
+            let id = arg.get_id().to_string();
+            let arg = match seconds.iter().find(|o| o.get_id() == id.as_str()) {
+                None => arg.help_heading(only_a),
+                Some(other) => {
+                    // One flag, two meanings where the docs differ: say both.
+                    let (ha, hb) = (
+                        arg.get_help().map(ToString::to_string).unwrap_or_default(),
+                        other.get_help().map(ToString::to_string).unwrap_or_default(),
+                    );
+                    let help = if ha == hb {
+                        ha
+                    } else {
+                        let [na, nb] = <(A, B) as MergedHeadings>::NAMES;
+                        format!("{na}: {ha}; {nb}: {hb}")
+                    };
+                    arg.help(help).help_heading(both)
+                }
+            };
+            cmd = cmd.arg(arg);
+        }
+        for arg in seconds {
+            if !a.contains(&arg.get_id().to_string()) {
+                cmd = cmd.arg(arg.help_heading(only_b));
+            }
+        }
+        cmd
+    }
+    fn augment_args_for_update(cmd: Command) -> Command {
+        Self::augment_args(cmd)
+    }
+}

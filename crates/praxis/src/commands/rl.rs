@@ -1,4 +1,5 @@
-//! `praxis rl …`: PPO for reaching (thesis §3.3).
+//! `praxis rl …`: PPO (thesis §3.3) and the off-policy learners (SAC, TD3, TQC, with HER
+//! on goal-conditioned envs): one `rl train` whose flags are both configs' fields.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -6,14 +7,24 @@ use std::path::PathBuf;
 use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand};
 use praxis_env::render::GifRecorder;
+use praxis_learn::offpolicy::{self, Algo, OffPolicyConfig, OffPolicyPolicy, OffPolicyPreset};
 use praxis_learn::ppo::{self, ActorCritic, PpoConfig, Preset};
 
-use super::overrides::Overrides;
+use super::overrides::{MergedHeadings, MergedOverrides};
+
+impl MergedHeadings for (PpoConfig, OffPolicyConfig) {
+    const HEADINGS: [&'static str; 3] = [
+        "Hyperparameters of every learner (default: the preset's)",
+        "PPO hyperparameters",
+        "SAC, TD3 and TQC hyperparameters",
+    ];
+    const NAMES: [&'static str; 2] = ["PPO", "SAC, TD3, TQC"];
+}
 
 /// RL subcommands.
 #[derive(Debug, Subcommand)]
 pub enum RlCommand {
-    /// Train a PPO policy (a preset, with any hyperparameter overridden).
+    /// Train a policy with PPO, SAC, TD3 or TQC (a preset, any hyperparameter overridden).
     Train(Box<TrainArgs>),
     /// Evaluate a trained policy: success rate, final distance, energy.
     Eval(EvalArgs),
@@ -22,11 +33,16 @@ pub enum RlCommand {
 /// Arguments of `rl train`. Every hyperparameter defaults to the preset's value.
 #[derive(Debug, Args)]
 pub struct TrainArgs {
-    /// Trial preset: point (smoke test), 62, 73, 74, 75 (thesis Table 3.2), arm7, reach
-    /// (panda-gym's PandaReachDense-v3) [default: point; a resume keeps the run's own].
+    /// The learner: ppo, sac, td3 or tqc [default: ppo; a resume keeps the run's own].
+    #[arg(long)]
+    pub algo: Option<String>,
+    /// Preset. PPO: point (smoke test), 62, 73, 74, 75 (thesis Table 3.2), arm7, reach
+    /// (panda-gym's PandaReachDense-v3), pitch. SAC/TD3/TQC: point, point-goal (HER), reach
+    /// and push (RL Zoo's TQC + HER recipes for PandaReach-v3 and PandaPush-v3)
+    /// [default: point; a resume keeps the run's own].
     #[arg(long)]
     pub preset: Option<String>,
-    /// Run folder (default runs/ppo-PRESET-seedS-TIMESTAMP; `--resume` needs it given).
+    /// Run folder (default runs/ALGO-PRESET-seedS-TIMESTAMP; `--resume` needs it given).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Replace a run already in the run folder (by default a folder holding one is refused).
@@ -38,9 +54,10 @@ pub struct TrainArgs {
     /// Environment config pairs added to the preset's (`key=value`).
     #[arg(long = "env-config", value_name = "KEY=VALUE")]
     pub env_config: Vec<String>,
-    /// The hyperparameters (`PpoConfig`'s fields), each over the preset's value.
-    #[command(flatten, next_help_heading = "Hyperparameters (default: the preset's)")]
-    pub hp: Overrides<PpoConfig, false>,
+    /// The hyperparameters (`PpoConfig`'s and `OffPolicyConfig`'s fields), each over the
+    /// preset's value.
+    #[command(flatten)]
+    pub hp: MergedOverrides<PpoConfig, OffPolicyConfig>,
 }
 
 /// Arguments of `rl eval`.
@@ -73,7 +90,43 @@ pub fn run(cmd: RlCommand) -> Result<()> {
     }
 }
 
+/// The learner of `rl train`: `--algo`, else the resumed run's, else PPO.
+fn learner_of(a: &TrainArgs) -> Result<Option<Algo>> {
+    match a.algo.as_deref() {
+        Some("ppo") => Ok(None),
+        Some(s) => Algo::parse(s).map(Some).with_context(|| {
+            format!("--algo: unknown '{s}' (expected ppo, sac, td3 or tqc)")
+        }),
+        None => {
+            let config = a.out.as_ref().map(|o| o.join("config.txt"));
+            match config {
+                Some(c) if a.resume && c.is_file() => Ok(OffPolicyConfig::read(&c).ok().map(|c| c.algo)),
+                _ => Ok(None),
+            }
+        }
+    }
+}
+
 fn train(a: TrainArgs) -> Result<()> {
+    let algo = learner_of(&a)?;
+    let (learner, foreign) = match algo {
+        None => ("ppo", a.hp.foreign::<PpoConfig>()),
+        Some(algo) => (algo.as_str(), a.hp.foreign::<OffPolicyConfig>()),
+    };
+    if !foreign.is_empty() {
+        bail!(
+            "{} {} not a setting of --algo {learner}",
+            foreign.join(", "),
+            if foreign.len() == 1 { "is" } else { "are" }
+        );
+    }
+    match algo {
+        None => train_ppo(a),
+        Some(algo) => train_offpolicy(a, algo),
+    }
+}
+
+fn train_ppo(a: TrainArgs) -> Result<()> {
     let preset = match &a.preset {
         None => None,
         Some(p) => Some(Preset::parse(p).with_context(|| {
@@ -88,7 +141,8 @@ fn train(a: TrainArgs) -> Result<()> {
     }
     // The preset with the flags given: the run's config, unless it resumes.
     let base = preset.unwrap_or(Preset::Point);
-    let fresh = a.hp.apply(base.config())?;
+    let hp = a.hp.first();
+    let fresh = hp.apply(base.config())?;
     let out = a.out.clone().unwrap_or_else(|| {
         PathBuf::from(format!(
             "runs/ppo-{}-seed{}-{}",
@@ -109,7 +163,7 @@ fn train(a: TrainArgs) -> Result<()> {
         // The run's own config and label; only the length of the run may change (a
         // `--preset` other than the run's is a change of its label, refused as such).
         super::resume_config(&out, &["total_timesteps"], &[], |stored: PpoConfig| {
-            let mut c = with_pairs(a.hp.apply(stored)?)?;
+            let mut c = with_pairs(hp.apply(stored)?)?;
             if let Some(p) = preset {
                 c.preset = Some(p.as_str().to_owned());
             }
@@ -166,7 +220,201 @@ fn train(a: TrainArgs) -> Result<()> {
     Ok(())
 }
 
+fn train_offpolicy(a: TrainArgs, algo: Algo) -> Result<()> {
+    let preset = match &a.preset {
+        None => None,
+        Some(p) => Some(OffPolicyPreset::parse(p).with_context(|| {
+            format!(
+                "--preset: unknown '{p}' for --algo {} (expected one of {})",
+                algo.as_str(),
+                OffPolicyPreset::ALL.map(|p| p.as_str()).join(", ")
+            )
+        })?),
+    };
+    if a.resume && a.out.is_none() {
+        bail!("--resume needs --out DIR, the run folder to continue");
+    }
+    let base = preset.unwrap_or(OffPolicyPreset::Point);
+    let hp = a.hp.second();
+    let fresh = hp.apply(base.config(algo))?;
+    let out = a.out.clone().unwrap_or_else(|| {
+        PathBuf::from(format!(
+            "runs/{}-{}-seed{}-{}",
+            algo.as_str(),
+            base.as_str(),
+            fresh.seed,
+            praxis_report::timestamp()
+        ))
+    });
+    let mode = super::run_mode(&out, a.resume, a.overwrite)?;
+    let with_pairs = |mut c: OffPolicyConfig| -> Result<OffPolicyConfig> {
+        for (k, v) in praxis_env::parse_pairs(&a.env_config)? {
+            c.env_config.retain(|(key, _)| *key != k);
+            c.env_config.push((k, v));
+        }
+        Ok(c)
+    };
+    let c = if a.resume {
+        super::resume_config(&out, &["total_timesteps"], &[], |stored: OffPolicyConfig| {
+            let mut c = with_pairs(hp.apply(stored)?)?;
+            c.algo = algo;
+            if let Some(p) = preset {
+                c.preset = Some(p.as_str().to_owned());
+            }
+            Ok(c)
+        })?
+    } else {
+        with_pairs(fresh)?
+    };
+    c.check()?;
+    let resume_line = format!(
+        "praxis rl train --algo {} --resume --out {}",
+        algo.as_str(),
+        out.display()
+    );
+    super::watch_run(&out, Some(resume_line.clone()));
+    let label = c.preset.clone().unwrap_or_else(|| "custom".into());
+    let bar = super::progress_bar(c.total_timesteps, "steps");
+    super::INTERRUPTIBLE.store(true, std::sync::atomic::Ordering::SeqCst);
+    let control = praxis_learn::TrainControl::new(mode, Some(&super::STOP));
+    let result = offpolicy::train_with(&c, &out, control, |m| {
+        bar.set_position(m.timesteps);
+        bar.set_message(format!(
+            "{:.0} SPS, success {:.2}, eval {:.2}",
+            m.steps_per_second, m.success_rate, m.eval_success_rate
+        ));
+    });
+    super::INTERRUPTIBLE.store(false, std::sync::atomic::Ordering::SeqCst);
+    bar.finish_and_clear();
+    if let Err(offpolicy::OffPolicyError::Interrupted { out }) = &result {
+        eprintln!(
+            "interrupted: {} is marked interrupted (status.txt); `{resume_line}` continues it from its last checkpoint",
+            out.display()
+        );
+    }
+    let report = result?;
+    let mut o = std::io::stdout().lock();
+    let last = report.rows.last();
+    writeln!(
+        o,
+        "{} on {} ({}): {} timesteps, {} gradient steps in {:.1} s ({:.0} steps/s)",
+        algo.as_str().to_uppercase(),
+        c.env,
+        label,
+        report.timesteps,
+        report.gradient_steps,
+        report.seconds,
+        report.timesteps as f64 / report.seconds.max(1e-9)
+    )?;
+    writeln!(
+        o,
+        "last round: training success {:.2}, evaluation success {:.2} (mean return {:.3})",
+        last.map_or(f64::NAN, |r| r.success_rate),
+        last.map_or(f64::NAN, |r| r.eval_success_rate),
+        last.map_or(f64::NAN, |r| r.eval_mean_return)
+    )?;
+    writeln!(o, "run folder: {}", out.display())?;
+    Ok(())
+}
+
+/// The hook `evaluate` calls after every reset and step: with `record`, each rendered
+/// frame goes into the GIF recorder (created at the first frame's size).
+fn frame_hook<'a, E>(
+    record: &'a Option<PathBuf>,
+    recorder: &'a mut Option<GifRecorder>,
+) -> impl FnMut(&mut dyn praxis_env::Env) -> Result<(), E> + 'a
+where
+    E: From<praxis_env::EnvError> + From<std::io::Error>,
+{
+    move |e: &mut dyn praxis_env::Env| {
+        if let Some(path) = record
+            && let Some(img) = e.render()?
+        {
+            if recorder.is_none() {
+                *recorder = Some(GifRecorder::create(
+                    path,
+                    img.width,
+                    img.height,
+                    e.metadata().render_fps,
+                )?);
+            }
+            if let Some(r) = recorder.as_mut() {
+                r.push(&img)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Make the env a policy was trained on (rendering when recording), checked against the
+/// policy's observation and action lengths.
+fn env_for(
+    env: &str,
+    env_config: &[(String, String)],
+    record: bool,
+    dims: (usize, usize),
+) -> Result<Box<dyn praxis_env::Env>> {
+    let mut pairs = env_config.to_vec();
+    if record {
+        pairs.push(("render_mode".into(), "rgb_array".into()));
+    }
+    let e = praxis_env::make(env, &pairs).with_context(|| {
+        if record {
+            format!("{env} cannot render, so --record is not available")
+        } else {
+            format!("cannot create {env}")
+        }
+    })?;
+    if (e.observation_space().dim(), e.action_space().dim()) != dims {
+        bail!(
+            "the policy maps {} observations to {} actions; {env} has {} and {}",
+            dims.0,
+            dims.1,
+            e.observation_space().dim(),
+            e.action_space().dim()
+        );
+    }
+    Ok(e)
+}
+
+fn eval_offpolicy(a: EvalArgs) -> Result<()> {
+    if a.targets.is_some() {
+        bail!("--targets scores PPO policies on the benchmark's targets; this is an off-policy policy");
+    }
+    let policy = OffPolicyPolicy::load(&a.policy)?;
+    let mut env = env_for(
+        &policy.env,
+        &policy.env_config,
+        a.record.is_some(),
+        (policy.obs_dim(), policy.act_dim()),
+    )?;
+    let episodes = a.episodes.unwrap_or(100).max(1);
+    let mut recorder: Option<GifRecorder> = None;
+    let on_frame = frame_hook(&a.record, &mut recorder);
+    let result = offpolicy::evaluate(&policy, env.as_mut(), episodes, a.seed, on_frame)?;
+    let mut o = std::io::stdout().lock();
+    writeln!(o, "success rate: {:.2}", result.success_rate)?;
+    writeln!(o, "mean episode length: {:.1}", result.mean_length)?;
+    writeln!(
+        o,
+        "mean return: {:.4} ({} episodes of {}, {})",
+        result.mean_return,
+        episodes,
+        policy.env,
+        policy.algo.as_str().to_uppercase()
+    )?;
+    if let Some(r) = recorder {
+        let frames = r.frames();
+        let path = r.finish()?;
+        writeln!(o, "recorded {frames} frames to {}", path.display())?;
+    }
+    Ok(())
+}
+
 fn eval(a: EvalArgs) -> Result<()> {
+    if OffPolicyPolicy::is_at(&a.policy) {
+        return eval_offpolicy(a);
+    }
     if !a.policy.join("policy").is_dir() && a.policy.join("config.txt").is_file() {
         bail!(
             "{}: a run folder without policy/ (a run still training, or stopped before its \
@@ -176,27 +424,12 @@ fn eval(a: EvalArgs) -> Result<()> {
         );
     }
     let (config, ac) = ActorCritic::load_run(&a.policy)?;
-    let mut env_config = config.env_config.clone();
-    if a.record.is_some() {
-        env_config.push(("render_mode".into(), "rgb_array".into()));
-    }
-    let mut env = praxis_env::make(&config.env, &env_config).with_context(|| {
-        if a.record.is_some() {
-            format!("{} cannot render, so --record is not available", config.env)
-        } else {
-            format!("cannot create {}", config.env)
-        }
-    })?;
-    if env.observation_space().dim() != ac.obs_dim() || env.action_space().dim() != ac.act_dim() {
-        bail!(
-            "the policy maps {} observations to {} actions; {} has {} and {}",
-            ac.obs_dim(),
-            ac.act_dim(),
-            config.env,
-            env.observation_space().dim(),
-            env.action_space().dim()
-        );
-    }
+    let mut env = env_for(
+        &config.env,
+        &config.env_config,
+        a.record.is_some(),
+        (ac.obs_dim(), ac.act_dim()),
+    )?;
     let mut recorder: Option<GifRecorder> = None;
     let record = a.record.clone();
     let targets = match &a.targets {
@@ -220,24 +453,7 @@ fn eval(a: EvalArgs) -> Result<()> {
     let episodes = targets
         .as_ref()
         .map_or(a.episodes.unwrap_or(100).max(1), Vec::len);
-    let on_frame = |e: &mut dyn praxis_env::Env| {
-        if let Some(path) = &record
-            && let Some(img) = e.render()?
-        {
-            if recorder.is_none() {
-                recorder = Some(GifRecorder::create(
-                    path,
-                    img.width,
-                    img.height,
-                    e.metadata().render_fps,
-                )?);
-            }
-            if let Some(r) = recorder.as_mut() {
-                r.push(&img)?;
-            }
-        }
-        Ok(())
-    };
+    let on_frame = frame_hook(&record, &mut recorder);
     let result = match &targets {
         None => ppo::evaluate(&ac, env.as_mut(), episodes, a.seed, on_frame)?,
         Some(t) => ppo::evaluate_targets(&ac, env.as_mut(), t, a.seed, on_frame)?,
