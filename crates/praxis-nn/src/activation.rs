@@ -63,11 +63,11 @@ impl Activation {
                 .zip(y)
                 .for_each(|(g, y)| *g *= y * (1.0 - y)),
             Activation::Tanh => crate::wide::tanh_backprop(y, grad),
-            Activation::Relu => grad.iter_mut().zip(y).for_each(|(g, y)| {
-                if *y <= 0.0 {
-                    *g = 0.0
-                }
-            }),
+            // A select, not a branch, so the loop vectorises.
+            Activation::Relu => grad
+                .iter_mut()
+                .zip(y)
+                .for_each(|(g, y)| *g = if *y > 0.0 { *g } else { 0.0 }),
         }
     }
 }

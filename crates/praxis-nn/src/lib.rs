@@ -20,6 +20,7 @@ pub use self::activation::Activation;
 pub use self::adam::Adam;
 pub use self::error::NnError;
 pub use self::gemm::{gemm, scale, sum_squares};
+pub use self::loss::quantile_huber;
 pub use self::mlp::{Mlp, Workspace};
 pub use self::schedule::{LrSchedule, cosine_decay};
 
@@ -27,6 +28,7 @@ mod activation;
 mod adam;
 mod error;
 mod gemm;
+mod loss;
 mod mlp;
 mod scalar;
 mod schedule;

@@ -59,4 +59,39 @@ elementwise! {
             }
         }
     }
+    /// The quantile Huber loss (κ = 1) of `currents` (M quantiles, τ_m = (m + ½)/M)
+    /// against `atoms`: `out[m] ← ∂/∂current_m of Σ_atoms`, `loss[0] += Σ_m Σ_atoms`, each
+    /// quantile's sum over the atoms in eight lanes (fixed order: fixed result).
+    quantile_huber(currents: &[f32], atoms: &[f32], out: &mut [f32], loss: &mut [f32]) {
+        let m = currents.len();
+        for (q, (&current, o)) in currents.iter().zip(out.iter_mut()).enumerate() {
+            let tau = (q as f32 + 0.5) / m as f32;
+            let (mut l, mut g) = ([0.0f32; 8], [0.0f32; 8]);
+            let mut chunks = atoms.chunks_exact(8);
+            for c in &mut chunks {
+                for j in 0..8 {
+                    let delta = c[j] - current;
+                    let w = if delta < 0.0 { 1.0 - tau } else { tau };
+                    let a = delta.abs();
+                    let huber = if a > 1.0 { a - 0.5 } else { 0.5 * delta * delta };
+                    l[j] += w * huber;
+                    g[j] -= w * delta.max(-1.0).min(1.0);
+                }
+            }
+            let (mut ls, mut gs) = (0.0f32, 0.0f32);
+            for j in 0..8 {
+                ls += l[j];
+                gs += g[j];
+            }
+            for &t in chunks.remainder() {
+                let delta = t - current;
+                let w = if delta < 0.0 { 1.0 - tau } else { tau };
+                let a = delta.abs();
+                ls += w * if a > 1.0 { a - 0.5 } else { 0.5 * delta * delta };
+                gs -= w * delta.max(-1.0).min(1.0);
+            }
+            *o = gs;
+            loss[0] += ls;
+        }
+    }
 }

@@ -64,24 +64,9 @@ pub fn update(
         let mut loss = 0.0f64;
         for k in 0..b {
             let atoms = &target[k * kept..(k + 1) * kept];
-            for q in 0..m {
-                let tau = (q as f32 + 0.5) / m as f32;
-                let current = z[k * m + q];
-                let mut grad = 0.0f32;
-                for &t in atoms {
-                    let delta = t - current;
-                    let w = (tau - if delta < 0.0 { 1.0 } else { 0.0 }).abs();
-                    let huber = if delta.abs() > 1.0 {
-                        delta.abs() - 0.5
-                    } else {
-                        0.5 * delta * delta
-                    };
-                    loss += (w * huber) as f64;
-                    // ∂huber/∂current = −clip(δ, −1, 1).
-                    grad -= w * delta.clamp(-1.0, 1.0);
-                }
-                d[k * m + q] = grad / denom;
-            }
+            let grad = &mut d[k * m..(k + 1) * m];
+            loss += praxis_nn::quantile_huber(&z[k * m..(k + 1) * m], atoms, grad) as f64;
+            grad.iter_mut().for_each(|g| *g /= denom);
         }
         loss / denom as f64
     });
@@ -105,3 +90,4 @@ pub fn update(
         ent_coef: alpha as f64,
     }
 }
+
