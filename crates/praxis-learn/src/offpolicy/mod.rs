@@ -16,7 +16,7 @@ pub use self::normalizer::{Normalizer, RunningMeanStd};
 pub use self::policy::{OffPolicyPolicy, POLICY_FILE};
 pub use self::records::{OffPolicyEpisode, RoundMetrics};
 pub use self::steps::{Losses, Minibatch};
-pub use self::train::{Evaluation, OffPolicyReport, evaluate, train, train_with};
+pub use self::train::{Evaluation, OffPolicyReport, evaluate, gradient_step, train, train_with};
 
 mod checkpoint;
 mod config;

@@ -2,8 +2,8 @@
 //! `VecNormalize` with its defaults (what RL Zoo's `normalize: true` wraps an env in):
 //! per-entry running mean and variance of the observations (Chan et al.'s parallel update,
 //! prior count 1e-4), observations normalised as `clip((o − μ) / √(σ² + 1e-8), ±10)`;
-//! rewards divided by the running standard deviation of the discounted return
-//! (γ = 0.99, `VecNormalize`'s default whatever the learner's γ) and clipped to ±10.
+//! rewards divided by the running standard deviation of the discounted return (with the
+//! learner's γ, as RL Zoo passes its `gamma` to `VecNormalize`) and clipped to ±10.
 //! The replay buffer keeps raw values; each minibatch is normalised with the statistics of
 //! the moment, as SB3 does for off-policy learners.
 
@@ -53,8 +53,6 @@ impl RunningMeanStd {
 pub const CLIP: f64 = 10.0;
 /// The variance epsilon (`VecNormalize`'s `epsilon`).
 pub const EPSILON: f64 = 1e-8;
-/// The discount of the reward statistics (`VecNormalize`'s default `gamma`).
-pub const RETURN_GAMMA: f64 = 0.99;
 
 /// Observation and reward normalisation of a run (see the module documentation).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize, Default)]
@@ -65,15 +63,19 @@ pub struct Normalizer {
     pub ret: RunningMeanStd,
     /// Per env: the running discounted return.
     pub returns: Vec<f64>,
+    /// The discount of the returns.
+    pub gamma: f64,
 }
 
 impl Normalizer {
-    /// Fresh statistics for `n_envs` envs of `obs_dim` observations.
-    pub fn new(obs_dim: usize, n_envs: usize) -> Normalizer {
+    /// Fresh statistics for `n_envs` envs of `obs_dim` observations, returns discounted
+    /// by `gamma`.
+    pub fn new(obs_dim: usize, n_envs: usize, gamma: f64) -> Normalizer {
         Normalizer {
             obs: RunningMeanStd::new(obs_dim),
             ret: RunningMeanStd::new(1),
             returns: vec![0.0; n_envs],
+            gamma,
         }
     }
 
@@ -82,7 +84,7 @@ impl Normalizer {
     pub fn observe_step(&mut self, obs: &[f64], rewards: &[f64], done: &[bool]) {
         self.obs.update(obs);
         for (r, &x) in self.returns.iter_mut().zip(rewards) {
-            *r = *r * RETURN_GAMMA + x;
+            *r = *r * self.gamma + x;
         }
         let returns = self.returns.clone();
         self.ret.update(&returns);
@@ -134,7 +136,7 @@ mod tests {
 
     #[test]
     fn observations_are_standardised_and_clipped() {
-        let mut n = Normalizer::new(1, 1);
+        let mut n = Normalizer::new(1, 1, 0.99);
         n.obs.mean = vec![2.0];
         n.obs.var = vec![4.0];
         let mut x = [4.0f32, 2.0, 1000.0];

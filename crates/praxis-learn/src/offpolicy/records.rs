@@ -16,6 +16,9 @@ pub struct RoundMetrics {
     pub timesteps: u64,
     /// The run's wall time after it (s), across resumes, evaluation included.
     pub seconds: f64,
+    /// The run's training time after it (s), across resumes: collection and updates,
+    /// without evaluation (what a comparison of learners times).
+    pub train_seconds: f64,
     /// Training environment steps per second in this round (collection and updates).
     pub steps_per_second: f64,
     /// Gradient steps after it.

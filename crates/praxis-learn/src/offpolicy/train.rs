@@ -160,7 +160,7 @@ fn train_on_worker(
         let learner = Learner {
             buffer: ReplayBuffer::new(config.buffer_size, n, od, ad)?,
             state: State {
-                normalizer: Normalizer::new(od, n),
+                normalizer: Normalizer::new(od, n, config.gamma),
                 log_ent_coef: nets.log_ent_coef as f64,
                 ..State::default()
             },
@@ -248,11 +248,7 @@ fn train_on_worker(
                     };
                     let mb = prepare(raw, config.normalize.then_some(&l.state.normalizer));
                     l.state.gradient_steps += 1;
-                    let losses = match config.algo {
-                        Algo::Sac => super::sac::update(&mut l.nets, &mut l.opt, &mb, config, target_entropy, &mut rng),
-                        Algo::Tqc => super::tqc::update(&mut l.nets, &mut l.opt, &mb, config, target_entropy, &mut rng),
-                        Algo::Td3 => super::td3::update(&mut l.nets, &mut l.opt, &mb, config, l.state.gradient_steps, &mut rng),
-                    };
+                    let losses = gradient_step(&mut l.nets, &mut l.opt, &mb, config, target_entropy, l.state.gradient_steps, &mut rng);
                     sum.critic += losses.critic;
                     if losses.actor.is_finite() {
                         sum.actor += losses.actor;
@@ -288,6 +284,7 @@ fn train_on_worker(
             round,
             timesteps: l.state.timesteps,
             seconds: seconds_before + started.elapsed().as_secs_f64(),
+            train_seconds: rows.last().map_or(0.0, |r: &RoundMetrics| r.train_seconds) + train_seconds,
             steps_per_second: ((round_end - round * steps_per_round) * n) as f64 / train_seconds.max(1e-9),
             gradient_steps: l.state.gradient_steps,
             episodes: ended.len(),
@@ -328,6 +325,24 @@ fn train_on_worker(
         seconds: started.elapsed().as_secs_f64(),
         rows,
     })
+}
+
+/// One gradient step of the config's learner on `mb`; `n_updates` counts the steps
+/// including this one (TD3 updates its actor every `policy_delay`-th).
+pub fn gradient_step(
+    nets: &mut Networks,
+    opt: &mut super::Optimisers,
+    mb: &Minibatch,
+    config: &OffPolicyConfig,
+    target_entropy: f64,
+    n_updates: u64,
+    rng: &mut impl Rng,
+) -> Losses {
+    match config.algo {
+        Algo::Sac => super::sac::update(nets, opt, mb, config, target_entropy, rng),
+        Algo::Tqc => super::tqc::update(nets, opt, mb, config, target_entropy, rng),
+        Algo::Td3 => super::td3::update(nets, opt, mb, config, n_updates, rng),
+    }
 }
 
 /// The behaviour policy's actions in [−1, 1] for the current observations.

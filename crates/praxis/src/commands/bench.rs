@@ -18,6 +18,39 @@ pub enum BenchCommand {
     /// Physics steps/s of the 9-DoF Panda under computed-torque position control: the
     /// joint-space backend (semi-implicit Euler, RK4) and rapier, one thread.
     Physics(PhysicsBenchArgs),
+    /// Gradient steps/s of SAC, TD3 or TQC on random minibatches of given shapes (no env,
+    /// no sampling): the NN core's cost of one update, which `scripts/bench_her_sb3.sh`
+    /// sets beside PyTorch's.
+    Offpolicy(OffPolicyBenchArgs),
+}
+
+/// Arguments of `bench offpolicy`.
+#[derive(Debug, Args)]
+pub struct OffPolicyBenchArgs {
+    /// The learner: sac, td3 or tqc.
+    #[arg(long, default_value = "tqc")]
+    pub algo: String,
+    /// Observation length (PandaPush-v3's flat observation: 25).
+    #[arg(long, default_value_t = 25)]
+    pub obs_dim: usize,
+    /// Action length.
+    #[arg(long, default_value_t = 4)]
+    pub act_dim: usize,
+    /// Hidden layers of the actor and of each critic.
+    #[arg(long, value_delimiter = ',', num_args = 1.., default_value = "512,512,512")]
+    pub hidden: Vec<usize>,
+    /// Critics.
+    #[arg(long, default_value_t = 2)]
+    pub n_critics: usize,
+    /// Minibatch sizes, each timed.
+    #[arg(long, value_delimiter = ',', num_args = 1.., default_value = "256,2048")]
+    pub batch_size: Vec<usize>,
+    /// Gradient steps timed per batch size (after 2 untimed).
+    #[arg(long, default_value_t = 20)]
+    pub updates: usize,
+    /// Also write the figures as JSON.
+    #[arg(long, value_name = "FILE.json")]
+    pub out: Option<PathBuf>,
 }
 
 /// Arguments of `bench physics`.
@@ -78,7 +111,74 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
         BenchCommand::Kinematics(a) => kinematics(&a),
         BenchCommand::Ik(a) => ik(&a),
         BenchCommand::Physics(a) => physics(&a),
+        BenchCommand::Offpolicy(a) => offpolicy(&a),
     }
+}
+
+fn offpolicy(a: &OffPolicyBenchArgs) -> Result<()> {
+    use praxis_learn::offpolicy::{Algo, Minibatch, Networks, OffPolicyConfig, gradient_step};
+    use rand::{Rng, SeedableRng};
+    if let Some(out) = &a.out {
+        super::check_writable(out)?;
+    }
+    let algo = Algo::parse(&a.algo)
+        .ok_or_else(|| anyhow::anyhow!("--algo: unknown '{}' (expected sac, td3 or tqc)", a.algo))?;
+    let mut out = std::io::stdout().lock();
+    writeln!(
+        out,
+        "praxis bench offpolicy: {} gradient steps, obs {} act {}, hidden {:?}, {} critics, {} threads",
+        algo.as_str().to_uppercase(),
+        a.obs_dim,
+        a.act_dim,
+        a.hidden,
+        a.n_critics,
+        rayon::current_num_threads()
+    )?;
+    let mut rows = Vec::new();
+    for &batch in &a.batch_size {
+        let config = OffPolicyConfig {
+            algo,
+            hidden: a.hidden.clone(),
+            n_critics: a.n_critics,
+            batch_size: batch,
+            ..OffPolicyConfig::default()
+        };
+        config.check()?;
+        let mut nets = Networks::new(&config, a.obs_dim, a.act_dim);
+        let mut opt = nets.optimisers(config.learning_rate);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0);
+        let mut draw = |n: usize, lo: f32, hi: f32| -> Vec<f32> {
+            (0..n).map(|_| rng.random_range(lo..hi)).collect()
+        };
+        let mb = Minibatch {
+            rows: batch,
+            obs: draw(batch * a.obs_dim, -1.0, 1.0),
+            actions: draw(batch * a.act_dim, -1.0, 1.0),
+            rewards: draw(batch, -1.0, 0.0),
+            next_obs: draw(batch * a.obs_dim, -1.0, 1.0),
+            not_done: vec![1.0; batch],
+        };
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        let mut timed = std::time::Duration::ZERO;
+        for k in 0..a.updates + 2 {
+            let t = std::time::Instant::now();
+            gradient_step(&mut nets, &mut opt, &mb, &config, -(a.act_dim as f64), k as u64 + 1, &mut rng);
+            if k >= 2 {
+                timed += t.elapsed();
+            }
+        }
+        let per = timed.as_secs_f64() / a.updates.max(1) as f64;
+        writeln!(out, "  batch {batch:>5}: {:>9.2} ms per gradient step ({:.1} steps/s)", per * 1e3, 1.0 / per)?;
+        rows.push(serde_json::json!({"batch_size": batch, "seconds_per_update": per}));
+    }
+    if let Some(path) = &a.out {
+        let doc = serde_json::json!({
+            "algo": algo.as_str(), "obs_dim": a.obs_dim, "act_dim": a.act_dim,
+            "hidden": a.hidden, "n_critics": a.n_critics, "rows": rows,
+        });
+        praxis_report::write_atomic(path, serde_json::to_string_pretty(&doc)?.as_bytes())?;
+    }
+    Ok(())
 }
 
 fn physics(a: &PhysicsBenchArgs) -> Result<()> {
