@@ -89,3 +89,94 @@ fn bad_configs_are_refused_naming_the_key() {
         let _ = std::fs::remove_dir_all(&out);
     }
 }
+
+/// The fields of a metrics row that do not depend on the clock.
+fn deterministic(r: &offpolicy::RoundMetrics) -> String {
+    format!(
+        "{} {} {} {} {:?} {:?} {:?} {:?} {:?} {:?} {:?}",
+        r.round,
+        r.timesteps,
+        r.gradient_steps,
+        r.episodes,
+        r.mean_return,
+        r.success_rate,
+        r.critic_loss,
+        r.actor_loss,
+        r.ent_coef,
+        r.eval_success_rate,
+        r.eval_mean_return
+    )
+}
+
+#[test]
+fn a_stopped_run_resumes_to_the_uninterrupted_result() {
+    use praxis_learn::TrainControl;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    // HER, the normaliser, TQC's quantiles and a learned α: every piece of state a
+    // checkpoint must carry.
+    let config = OffPolicyConfig {
+        total_timesteps: 3_000,
+        learning_starts: 300,
+        eval_freq: 500,
+        checkpoint_freq: 1_000,
+        eval_episodes: 3,
+        normalize: true,
+        batch_size: 64,
+        hidden: vec![32, 32],
+        ..OffPolicyPreset::PointGoal.config(Algo::Tqc)
+    };
+    let whole_dir = tmp("whole");
+    let whole = offpolicy::train(&config, &whole_dir, false, |_| {}).unwrap();
+    let dir = tmp("stopped");
+    let stop = AtomicBool::new(false);
+    let control = TrainControl {
+        mode: praxis_learn::RunMode::New,
+        stop: Some(&stop),
+    };
+    // Stopped at the end of round 3: the checkpoint is that of round 1's end (2 rounds).
+    let e = offpolicy::train_with(&config, &dir, control, |m| {
+        if m.round == 3 {
+            stop.store(true, Ordering::SeqCst);
+        }
+    })
+    .unwrap_err();
+    assert!(matches!(e, OffPolicyError::Interrupted { .. }), "{e}");
+    let status = std::fs::read_to_string(dir.join("status.txt")).unwrap();
+    assert_eq!(status.trim(), "interrupted");
+    let resumed = offpolicy::train(&config, &dir, true, |_| {}).unwrap();
+    assert_eq!(resumed.rows.len(), whole.rows.len());
+    for (a, b) in resumed.rows.iter().zip(&whole.rows) {
+        assert_eq!(deterministic(a), deterministic(b), "round {}", a.round);
+    }
+    for f in ["policy/weights.safetensors", "policy/offpolicy.toml", "checkpoint/replay.safetensors"] {
+        let (a, b) = (std::fs::read(dir.join(f)).unwrap(), std::fs::read(whole_dir.join(f)).unwrap());
+        if f.ends_with("replay.safetensors") {
+            // The header's metadata order is the crate's; the tensors must match.
+            let (ta, tb) = (
+                safetensors::SafeTensors::deserialize(&a).unwrap(),
+                safetensors::SafeTensors::deserialize(&b).unwrap(),
+            );
+            for name in ta.names() {
+                assert_eq!(ta.tensor(name).unwrap().data(), tb.tensor(name).unwrap().data(), "{name}");
+            }
+        } else {
+            assert!(a == b, "{f} differs between the resumed and the uninterrupted run");
+        }
+    }
+    let episodes = |d: &std::path::Path| std::fs::read_to_string(d.join("episodes.csv")).unwrap();
+    assert_eq!(episodes(&dir), episodes(&whole_dir));
+    for d in [dir, whole_dir] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+#[test]
+fn her_needs_a_goal_env_and_the_actor_bounds() {
+    let config = OffPolicyConfig {
+        her: true,
+        ..OffPolicyPreset::Point.config(Algo::Sac)
+    };
+    let out = tmp("her-flat");
+    let e = offpolicy::train(&config, &out, false, |_| {}).unwrap_err();
+    assert!(e.to_string().contains("her") && e.to_string().contains("PointReach-v0"), "{e}");
+}

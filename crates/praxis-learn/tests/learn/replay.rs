@@ -182,3 +182,37 @@ fn bad_settings_and_shapes_are_named() {
         Err(ReplayError::Empty)
     ));
 }
+
+#[test]
+fn a_saved_buffer_reads_back_equal_and_samples_the_same() {
+    let env = LineGoal::new();
+    let layout = GoalLayout::of(&env).unwrap();
+    let mut buf = ReplayBuffer::new(8, 1, 3, 1).unwrap();
+    add_episode(&mut buf, &[0.1, 0.2, 0.3], 1.0);
+    add_episode(&mut buf, &[0.5, 0.6, 0.7, 0.8], 2.0);
+    // Past the capacity: the first episode is overwritten and removed, the ring wrapped.
+    add_episode(&mut buf, &[0.9, 1.0], 3.0);
+    let bytes = buf.to_safetensors().unwrap();
+    let back = ReplayBuffer::from_safetensors(&bytes, 8, 1, 3, 1).unwrap();
+    assert_eq!(back, buf);
+    let sample = |b: &ReplayBuffer| {
+        sample_her(b, &env, &layout, 4, 32, &mut ChaCha8Rng::seed_from_u64(3)).unwrap()
+    };
+    assert_eq!(sample(&back), sample(&buf));
+    // Readable as plain safetensors: the filled rows of each array.
+    let t = safetensors::SafeTensors::deserialize(&bytes).unwrap();
+    assert_eq!(t.tensor("obs").unwrap().shape(), &[8, 3]);
+    // Another layout, or a damaged file, is refused with a reason.
+    let e = ReplayBuffer::from_safetensors(&bytes, 16, 1, 3, 1).unwrap_err();
+    assert!(e.to_string().contains("rows"), "{e}");
+    let e = ReplayBuffer::from_safetensors(&bytes[..bytes.len() / 2], 8, 1, 3, 1).unwrap_err();
+    assert!(matches!(e, ReplayError::BadFile(_)), "{e}");
+    // A partly filled buffer saves only its rows.
+    let mut small = ReplayBuffer::new(100, 1, 3, 1).unwrap();
+    add_episode(&mut small, &[0.1, 0.2], 1.0);
+    let t2 = small.to_safetensors().unwrap();
+    let back = ReplayBuffer::from_safetensors(&t2, 100, 1, 3, 1).unwrap();
+    assert_eq!(back, small);
+    let t2 = safetensors::SafeTensors::deserialize(&t2).unwrap();
+    assert_eq!(t2.tensor("rewards").unwrap().shape(), &[2]);
+}
