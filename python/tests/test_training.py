@@ -67,3 +67,45 @@ def test_ctrl_c_stops_a_run_with_its_checkpoint_and_raises_keyboard_interrupt(tm
     assert stdout.strip() == "KeyboardInterrupt", (stdout, stderr)
     assert (out / "status.txt").read_text().strip() == "interrupted"
     assert (out / "checkpoint" / "manifest.txt").is_file()
+
+
+OFF = {
+    "total_timesteps": 1500,
+    "learning_starts": 200,
+    "eval_freq": 500,
+    "checkpoint_freq": 500,
+    "eval_episodes": 2,
+    "batch_size": 32,
+    "hidden": [16, 16],
+    "seed": 2,
+}
+
+
+@pytest.mark.parametrize("learner", ["sac", "td3", "tqc"])
+def test_off_policy_learners_train_evaluate_and_resume(tmp_path, learner):
+    out = tmp_path / learner
+    rows = []
+    done = praxis.train(learner, OFF, out, preset="point", on_progress=rows.append)
+    assert [r["round"] for r in rows] == [0, 1, 2]
+    assert done["gradient_steps"] == 1300 and done["timesteps"] == 1500
+    assert (out / "checkpoint" / "replay.safetensors").is_file()
+    ev = praxis.evaluate_policy(out, episodes=3)
+    assert ev["episodes"] == 3 and 0.0 <= ev["success_rate"] <= 1.0
+    with pytest.raises(ValueError, match="batch_size"):
+        praxis.train(learner, dict(OFF, batch_size=64), out, resume=True)
+    longer = praxis.train(learner, dict(OFF, total_timesteps=2000), out, resume=True)
+    assert longer["gradient_steps"] == 1800
+
+
+def test_off_policy_configs_and_bad_keys(tmp_path):
+    reach = praxis.default_config("tqc", "reach")
+    assert (reach["env"], reach["her"], reach["hidden"], reach["n_critics"]) == ("PandaReach-v3", True, [64, 64], 1)
+    assert reach["algo"] == "tqc"
+    with pytest.raises(ValueError, match="her"):
+        praxis.train("sac", dict(OFF, her=True), tmp_path / "a", preset="point")
+    with pytest.raises(ValueError, match="buffer_size"):
+        praxis.train("td3", dict(OFF, buffer_size=10), tmp_path / "b", preset="point")
+    with pytest.raises(ValueError, match="n_stepz"):
+        praxis.train("sac", dict(OFF, n_stepz=3), tmp_path / "c", preset="point")
+    with pytest.raises(ValueError, match="preset"):
+        praxis.train("tqc", OFF, tmp_path / "d", preset="73")

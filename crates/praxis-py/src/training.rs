@@ -16,14 +16,26 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use praxis_learn::TrainControl;
 use praxis_learn::blackbox::{self, BlackboxConfig};
 use praxis_learn::ik::{Accuracy, IkLearnError};
-use praxis_learn::{benchmark, ik, pitch, ppo};
+use praxis_learn::{benchmark, ik, offpolicy, pitch, ppo};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use crate::{PraxisError, guard, model_err, value_err};
 
 /// The learners `train` runs.
-pub const LEARNERS: [&str; 5] = ["ppo", "ik", "blackbox", "pitch", "benchmark"];
+pub const LEARNERS: [&str; 8] = [
+    "ppo",
+    "sac",
+    "td3",
+    "tqc",
+    "ik",
+    "blackbox",
+    "pitch",
+    "benchmark",
+];
+
+/// Learners with presets.
+const WITH_PRESETS: [&str; 4] = ["ppo", "sac", "td3", "tqc"];
 
 /// `base` with the JSON object `overrides` laid over it, as the learner's config type.
 fn merged<T: serde::Serialize + serde::de::DeserializeOwned>(
@@ -228,9 +240,9 @@ pub fn train<'py>(
                 Ok(_) => return Err(value_err("config: must be a JSON object")),
                 Err(e) => return Err(value_err(format!("config: not JSON ({e})"))),
             };
-        if preset.is_some() && learner != "ppo" {
+        if preset.is_some() && !WITH_PRESETS.contains(&learner) {
             return Err(value_err(format!(
-                "preset: only ppo has presets, not {learner}"
+                "preset: only ppo, sac, td3 and tqc have presets, not {learner}"
             )));
         }
         if workers.is_some() && learner != "blackbox" {
@@ -282,6 +294,48 @@ pub fn train<'py>(
                     let mut v = serialized(&r.rows.last().cloned())?;
                     if let serde_json::Value::Object(m) = &mut v {
                         m.insert("updates".into(), r.updates.into());
+                    }
+                    Ok(v)
+                })
+            }
+            "sac" | "td3" | "tqc" => {
+                let algo = offpolicy::Algo::parse(learner).unwrap_or_default();
+                let cfg = learner_config(
+                    learner,
+                    &out,
+                    resume,
+                    &["total_timesteps"],
+                    || offpolicy_base(algo, preset),
+                    &overrides,
+                    |mut c: offpolicy::OffPolicyConfig| {
+                        if let Some(p) = preset {
+                            c.preset = offpolicy_base(algo, Some(p))?.preset;
+                        }
+                        if c.algo != algo {
+                            return Err(value_err(format!(
+                                "resume: the run in {} is {}, not {learner}",
+                                out.display(),
+                                c.algo.as_str()
+                            )));
+                        }
+                        Ok(c)
+                    },
+                )?;
+                cfg.check().map_err(|e| value_err(e.to_string()))?;
+                watched(py, &callback, || {
+                    offpolicy::train_with(&cfg, &out, control, |m| match serialized(m) {
+                        Ok(v) => callback.call(v),
+                        Err(e) => callback.fail(e),
+                    })
+                })
+                .map_err(|e| match e {
+                    offpolicy::OffPolicyError::Config { .. } => value_err(e.to_string()),
+                    other => PraxisError::new_err(other.to_string()),
+                })
+                .and_then(|r| {
+                    let mut v = serialized(&r.rows.last().cloned())?;
+                    if let serde_json::Value::Object(m) = &mut v {
+                        m.insert("gradient_steps".into(), r.gradient_steps.into());
                     }
                     Ok(v)
                 })
@@ -471,7 +525,8 @@ pub fn train<'py>(
     })
 }
 
-/// Evaluate the PPO policy of run folder `run` as `praxis rl eval` does: `episodes`
+/// Evaluate the policy (PPO's or an off-policy learner's) of run folder `run` as
+/// `praxis rl eval` does: `episodes`
 /// deterministic episodes of the run's env, reset with seeds `seed, seed + 1, …`.
 #[pyfunction]
 #[pyo3(signature = (run, episodes=100, seed=1_000_000))]
@@ -482,6 +537,26 @@ pub fn evaluate_policy<'py>(
     seed: u64,
 ) -> PyResult<Bound<'py, PyAny>> {
     guard(|| {
+        if offpolicy::OffPolicyPolicy::is_at(&run) {
+            let policy = offpolicy::OffPolicyPolicy::load(&run)
+                .map_err(|e| value_err(format!("{}: {e}", run.display())))?;
+            let mut env =
+                praxis_env::make(&policy.env, &policy.env_config).map_err(crate::env_err)?;
+            let r = py
+                .detach(|| {
+                    offpolicy::evaluate(&policy, env.as_mut(), episodes.max(1), seed, |_| Ok(()))
+                })
+                .map_err(|e| PraxisError::new_err(e.to_string()))?;
+            return to_py(
+                py,
+                &serde_json::json!({
+                    "episodes": episodes.max(1),
+                    "success_rate": r.success_rate,
+                    "mean_return": r.mean_return,
+                    "mean_length": r.mean_length,
+                }),
+            );
+        }
         let (config, ac) = ppo::ActorCritic::load_run(&run)
             .map_err(|e| value_err(format!("{}: {e}", run.display())))?;
         let mut env = praxis_env::make(&config.env, &config.env_config).map_err(crate::env_err)?;
@@ -540,13 +615,17 @@ pub fn default_config<'py>(
     preset: Option<&str>,
 ) -> PyResult<Bound<'py, PyAny>> {
     guard(|| {
-        if preset.is_some() && learner != "ppo" {
+        if preset.is_some() && !WITH_PRESETS.contains(&learner) {
             return Err(value_err(format!(
-                "preset: only ppo has presets, not {learner}"
+                "preset: only ppo, sac, td3 and tqc have presets, not {learner}"
             )));
         }
         let v = match learner {
             "ppo" => serialized(&ppo_base(preset)?)?,
+            "sac" | "td3" | "tqc" => serialized(&offpolicy_base(
+                offpolicy::Algo::parse(learner).unwrap_or_default(),
+                preset,
+            )?)?,
             "ik" => serialized(&ik::supervised::SupervisedConfig::default())?,
             "blackbox" => serialized(&BlackboxConfig::default())?,
             "pitch" => serialized(&pitch::PitchConfig::default())?,
@@ -573,4 +652,21 @@ fn ppo_base(preset: Option<&str>) -> PyResult<ppo::PpoConfig> {
             ))
         }),
     }
+}
+
+/// An off-policy learner's defaults: its `point` preset, or preset `preset`'s.
+fn offpolicy_base(
+    algo: offpolicy::Algo,
+    preset: Option<&str>,
+) -> PyResult<offpolicy::OffPolicyConfig> {
+    let p = preset.unwrap_or("point");
+    offpolicy::OffPolicyPreset::parse(p)
+        .map(|p| p.config(algo))
+        .ok_or_else(|| {
+            value_err(format!(
+                "preset: unknown `{p}` for {} (one of {})",
+                algo.as_str(),
+                offpolicy::OffPolicyPreset::ALL.map(|p| p.as_str()).join(", ")
+            ))
+        })
 }

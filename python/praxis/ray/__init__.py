@@ -4,7 +4,7 @@ across Ray actors, and the cluster-side pieces the RLlib script uses.
 Needs ``ray[tune]`` (``pip install "ray[tune]"``); praxis itself does not depend on Ray.
 
 * :func:`trainable` — a Tune function trainable running praxis's Rust training loop
-  (``learner``: ``ppo``, ``ik``, ``blackbox``, ``pitch`` or ``benchmark``), reporting every
+  (``learner``: ``ppo``, ``sac``, ``td3``, ``tqc``, ``ik``, ``blackbox``, ``pitch`` or ``benchmark``), reporting every
   update with ``tune.report`` and each praxis checkpoint as a Tune checkpoint, resuming from
   it when Tune restarts the trial.
 * :func:`sweep` — a grid over a learner's config with ASHA early stopping, ending in

@@ -13,6 +13,9 @@ from ray import tune
 
 from ..training import LEARNERS, evaluate_policy, train
 
+#: The off-policy learners (their config has an ``eval_episodes`` of its own).
+OFF_POLICY = ("sac", "td3", "tqc")
+
 #: Keys of a trial's config that are the trainable's, not the learner's.
 TRAINABLE_KEYS = ("learner", "preset", "eval_episodes", "eval_seed", "threads")
 
@@ -49,9 +52,11 @@ def _report(metrics: dict, run: Path, with_checkpoint: bool) -> None:
 def trainable(config: dict) -> None:
     """Run one praxis learner as a Tune trial.
 
-    ``config`` holds ``learner`` (default ``ppo``), optionally ``preset`` (PPO, e.g.
-    ``75``), ``eval_episodes`` / ``eval_seed`` (PPO: the deterministic evaluation at the
-    end, as ``praxis rl eval``; default 100 episodes from seed 1 000 000), ``threads``
+    ``config`` holds ``learner`` (default ``ppo``; ``sac``, ``td3`` and ``tqc`` too),
+    optionally ``preset`` (e.g. PPO's ``75``, TQC's ``reach``), ``eval_episodes`` /
+    ``eval_seed`` (PPO and the off-policy learners: the deterministic evaluation at the
+    end, as ``praxis rl eval``; default 100 episodes from seed 1 000 000; an off-policy
+    learner's own per-round evaluation takes the ``eval_episodes`` given too), ``threads``
     (rayon threads of this trial, default its CPUs), and any key of the learner's
     ``config.txt``. The run folder is ``run/`` in the trial's folder; each new praxis
     checkpoint is reported as a Tune checkpoint (a copy of the folder) and a restarted
@@ -61,7 +66,11 @@ def trainable(config: dict) -> None:
     if learner not in LEARNERS:
         raise ValueError(f"learner: unknown {learner!r} (one of {', '.join(LEARNERS)})")
     preset = cfg.pop("preset", None)
-    eval_episodes = int(cfg.pop("eval_episodes", 100))
+    if learner in OFF_POLICY and "eval_episodes" in cfg:
+        cfg["eval_episodes"] = int(cfg["eval_episodes"])
+        eval_episodes = cfg["eval_episodes"]
+    else:
+        eval_episodes = int(cfg.pop("eval_episodes", 100))
     eval_seed = int(cfg.pop("eval_seed", 1_000_000))
     threads = cfg.pop("threads", None)
     if threads is None:
@@ -90,7 +99,7 @@ def trainable(config: dict) -> None:
 
     final = train(learner, cfg, run, resume=resume, on_progress=on_progress, preset=preset)
     metrics = dict(final or {}, resumed=resume, finished=True)
-    if learner == "ppo" and eval_episodes > 0:
+    if (learner == "ppo" or learner in OFF_POLICY) and eval_episodes > 0:
         ev = evaluate_policy(run, eval_episodes, eval_seed)
         metrics.update({f"eval_{k}": v for k, v in ev.items()})
     _report(metrics, run, True)
