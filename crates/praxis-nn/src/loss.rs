@@ -38,7 +38,11 @@ mod tests {
                 for &t in &atoms {
                     let d = (t - z) as f64;
                     let w = (tau - if d < 0.0 { 1.0 } else { 0.0 }).abs();
-                    total += w * if d.abs() > 1.0 { d.abs() - 0.5 } else { 0.5 * d * d };
+                    total += w * if d.abs() > 1.0 {
+                        d.abs() - 0.5
+                    } else {
+                        0.5 * d * d
+                    };
                 }
             }
             total

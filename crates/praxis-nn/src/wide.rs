@@ -75,7 +75,7 @@ elementwise! {
                     let a = delta.abs();
                     let huber = if a > 1.0 { a - 0.5 } else { 0.5 * delta * delta };
                     l[j] += w * huber;
-                    g[j] -= w * delta.max(-1.0).min(1.0);
+                    g[j] -= w * delta.clamp(-1.0, 1.0);
                 }
             }
             let (mut ls, mut gs) = (0.0f32, 0.0f32);
@@ -88,7 +88,7 @@ elementwise! {
                 let w = if delta < 0.0 { 1.0 - tau } else { tau };
                 let a = delta.abs();
                 ls += w * if a > 1.0 { a - 0.5 } else { 0.5 * delta * delta };
-                gs -= w * delta.max(-1.0).min(1.0);
+                gs -= w * delta.clamp(-1.0, 1.0);
             }
             *o = gs;
             loss[0] += ls;

@@ -328,7 +328,10 @@ fn fan_in_uniform_init_is_bounded_and_seeded() {
     b.init_fan_in_uniform(5);
     assert_eq!(a, b);
     let first = &a.params()[..16 * 8 + 8];
-    assert!(first.iter().all(|w| w.abs() <= 0.25), "1/√16 bounds layer 0");
+    assert!(
+        first.iter().all(|w| w.abs() <= 0.25),
+        "1/√16 bounds layer 0"
+    );
     assert!(first.iter().any(|w| w.abs() > 0.2));
     let second = &a.params()[16 * 8 + 8..];
     assert!(second.iter().all(|w| w.abs() <= 1.0 / 8f32.sqrt()));

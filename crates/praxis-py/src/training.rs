@@ -666,7 +666,9 @@ fn offpolicy_base(
             value_err(format!(
                 "preset: unknown `{p}` for {} (one of {})",
                 algo.as_str(),
-                offpolicy::OffPolicyPreset::ALL.map(|p| p.as_str()).join(", ")
+                offpolicy::OffPolicyPreset::ALL
+                    .map(|p| p.as_str())
+                    .join(", ")
             ))
         })
 }

@@ -697,3 +697,107 @@ fn benchmark_tiny_grid_files_agreement_resume_and_errors() {
         );
     }
 }
+
+#[test]
+fn rl_train_off_policy_eval_and_errors() {
+    let dir = scratch_dir("rl-offpolicy");
+    let run = dir.join("sac");
+    let run_s = run.to_str().unwrap();
+    let o = praxis(&[
+        "rl",
+        "train",
+        "--algo",
+        "sac",
+        "--total-timesteps",
+        "1500",
+        "--learning-starts",
+        "200",
+        "--eval-freq",
+        "500",
+        "--checkpoint-freq",
+        "500",
+        "--eval-episodes",
+        "2",
+        "--hidden",
+        "16,16",
+        "--batch-size",
+        "32",
+        "--out",
+        run_s,
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(
+        text.contains("SAC on PointReach-v0 (point): 1500 timesteps, 1300 gradient steps"),
+        "{text}"
+    );
+    for f in [
+        "config.txt",
+        "metrics.csv",
+        "episodes.csv",
+        "success.png",
+        "policy/offpolicy.toml",
+        "checkpoint/replay.safetensors",
+    ] {
+        assert!(run.join(f).is_file(), "{f}");
+    }
+    assert!(
+        std::fs::read_to_string(run.join("config.txt"))
+            .unwrap()
+            .contains("algo = \"sac\"")
+    );
+    let o = praxis(&["rl", "eval", "--policy", run_s, "--episodes", "3"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("success rate:")
+            && stdout(&o).contains("3 episodes of PointReach-v0, SAC"),
+        "{}",
+        stdout(&o)
+    );
+    // A resume is the run's own learner without --algo.
+    let o = praxis(&[
+        "rl",
+        "train",
+        "--resume",
+        "--out",
+        run_s,
+        "--total-timesteps",
+        "2000",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("SAC on PointReach-v0 (point): 2000 timesteps"),
+        "{}",
+        stdout(&o)
+    );
+    // Bad input: exit 2, naming the flag.
+    let cases: [(&[&str], &str); 6] = [
+        (
+            &["--algo", "sac", "--n-steps", "5"],
+            "--n-steps is not a setting of --algo sac",
+        ),
+        (
+            &["--algo", "ppo", "--tau", "0.1"],
+            "--tau is not a setting of --algo ppo",
+        ),
+        (&["--algo", "dqn"], "--algo: unknown 'dqn'"),
+        (
+            &["--algo", "tqc", "--preset", "73"],
+            "--preset: unknown '73' for --algo tqc",
+        ),
+        (
+            &["--algo", "td3", "--buffer-size", "10"],
+            "invalid buffer_size",
+        ),
+        (&["--algo", "sac", "--her"], "invalid her"),
+    ];
+    for (args, message) in cases {
+        let mut a = vec!["rl", "train"];
+        a.extend(args);
+        let out = dir.join(format!("bad{}", args.join("")));
+        a.extend(["--out", out.to_str().unwrap()]);
+        let o = praxis(&a);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(message), "{args:?}: {}", stderr(&o));
+    }
+}

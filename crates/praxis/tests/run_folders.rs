@@ -877,3 +877,50 @@ fn benchmark_resumes_after_ctrl_c_to_the_uninterrupted_result() {
         ],
     );
 }
+
+/// The off-policy learners checkpoint every `--checkpoint-freq` steps with the replay
+/// buffer; Ctrl-C ends the run at its next round (exit 130, the resume command printed)
+/// and `--resume` continues from the last checkpoint to the uninterrupted run's policy.
+#[test]
+fn sac_train_resumes_after_ctrl_c_to_the_uninterrupted_result() {
+    offpolicy_resumes_after("-INT");
+}
+
+/// after SIGKILL, `rl train --algo tqc --resume` continues from the last checkpoint
+/// (replay buffer included) to the same policy.
+#[test]
+fn tqc_train_resumes_after_sigkill_to_the_uninterrupted_result() {
+    offpolicy_resumes_after("-KILL");
+}
+
+fn offpolicy_resumes_after(signal: &str) {
+    let algo = if signal == "-INT" { "sac" } else { "tqc" };
+    resumes_after_signal(
+        signal,
+        &format!("offpolicy-resume{signal}"),
+        &[
+            "rl",
+            "train",
+            "--algo",
+            algo,
+            "--preset",
+            "point-goal",
+            "--total-timesteps",
+            "8000",
+            "--eval-freq",
+            "500",
+            "--checkpoint-freq",
+            "1000",
+            "--eval-episodes",
+            "2",
+            "--hidden",
+            "32,32",
+            "--batch-size",
+            "64",
+        ],
+        "checkpoint/manifest.txt",
+        &["rl", "train", "--algo", algo, "--resume"],
+        &["--tau", "0.01"],
+        &["policy/weights.safetensors", "policy/offpolicy.toml"],
+    );
+}

@@ -39,7 +39,11 @@ pub(super) struct Learner {
 }
 
 /// Write a checkpoint as `dir`; `policy` is the actor as [`OffPolicyPolicy`] saves it.
-pub(super) fn save(dir: &Path, l: &Learner, policy: &OffPolicyPolicy) -> Result<(), OffPolicyError> {
+pub(super) fn save(
+    dir: &Path,
+    l: &Learner,
+    policy: &OffPolicyPolicy,
+) -> Result<(), OffPolicyError> {
     checkpoint_dir::commit(dir, l.state.rounds, |fresh| {
         let nets = &l.nets;
         nets.actor.save(&fresh.join("actor"))?;
@@ -50,15 +54,17 @@ pub(super) fn save(dir: &Path, l: &Learner, policy: &OffPolicyPolicy) -> Result<
             c.save(&fresh.join(format!("critic_{i}")))?;
             t.save(&fresh.join(format!("critic_target_{i}")))?;
         }
-        let write = |name: String, a: &Adam| {
-            praxis_report::write_atomic(&fresh.join(name), &adam_bytes(a))
-        };
+        let write =
+            |name: String, a: &Adam| praxis_report::write_atomic(&fresh.join(name), &adam_bytes(a));
         write("adam_actor.bin".into(), &l.opt.actor)?;
         write("adam_ent_coef.bin".into(), &l.opt.ent_coef)?;
         for (i, a) in l.opt.critics.iter().enumerate() {
             write(format!("adam_critic_{i}.bin"), a)?;
         }
-        praxis_report::write_atomic(&fresh.join("replay.safetensors"), &l.buffer.to_safetensors()?)?;
+        praxis_report::write_atomic(
+            &fresh.join("replay.safetensors"),
+            &l.buffer.to_safetensors()?,
+        )?;
         let state = State {
             log_ent_coef: nets.log_ent_coef as f64,
             ..l.state.clone()

@@ -4,7 +4,15 @@
 
 /// Which off-policy learner.
 #[derive(
-    Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize, clap::ValueEnum,
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    serde::Serialize,
+    serde::Deserialize,
+    clap::ValueEnum,
 )]
 #[serde(rename_all = "lowercase")]
 pub enum Algo {
@@ -348,7 +356,10 @@ impl OffPolicyConfig {
         if self.buffer_size < self.num_envs {
             return bad(
                 "buffer_size",
-                format!("{} cannot hold one step of {} envs", self.buffer_size, self.num_envs),
+                format!(
+                    "{} cannot hold one step of {} envs",
+                    self.buffer_size, self.num_envs
+                ),
             );
         }
         if !(0.0..=1.0).contains(&self.gamma) {
@@ -358,7 +369,10 @@ impl OffPolicyConfig {
             return bad("tau", format!("{} is not in (0, 1]", self.tau));
         }
         if !positive(self.learning_rate) {
-            return bad("learning_rate", format!("{} is not positive", self.learning_rate));
+            return bad(
+                "learning_rate",
+                format!("{} is not positive", self.learning_rate),
+            );
         }
         if self.train_freq == 0 {
             return bad("train_freq", "must be positive".into());
@@ -373,7 +387,10 @@ impl OffPolicyConfig {
             return bad("hidden", "needs at least one positive layer size".into());
         }
         if self.her && self.n_sampled_goal == 0 {
-            return bad("n_sampled_goal", "HER needs at least one relabelled goal".into());
+            return bad(
+                "n_sampled_goal",
+                "HER needs at least one relabelled goal".into(),
+            );
         }
         if let Some(a) = self.ent_coef
             && !(a.is_finite() && a >= 0.0)
@@ -381,7 +398,10 @@ impl OffPolicyConfig {
             return bad("ent_coef", format!("{a} is not a non-negative number"));
         }
         if !positive(self.ent_coef_init) {
-            return bad("ent_coef_init", format!("{} is not positive", self.ent_coef_init));
+            return bad(
+                "ent_coef_init",
+                format!("{} is not positive", self.ent_coef_init),
+            );
         }
         if let Some(h) = self.target_entropy
             && !h.is_finite()
@@ -420,7 +440,7 @@ impl OffPolicyConfig {
         if self.eval_freq == 0 {
             return bad("eval_freq", "must be positive".into());
         }
-        if self.checkpoint_freq == 0 || self.checkpoint_freq % self.eval_freq != 0 {
+        if self.checkpoint_freq == 0 || !self.checkpoint_freq.is_multiple_of(self.eval_freq) {
             return bad(
                 "checkpoint_freq",
                 format!(

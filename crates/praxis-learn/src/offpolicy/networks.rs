@@ -208,7 +208,8 @@ impl SquashedSample {
                 let a = self.actions[k];
                 let one_minus = 1.0 - a * a;
                 // ∂/∂u of a = tanh u and of −log(1 − a² + ε) in log π.
-                let du = d_actions[k] * one_minus + c * 2.0 * a * one_minus / (one_minus + TANH_EPS);
+                let du =
+                    d_actions[k] * one_minus + c * 2.0 * a * one_minus / (one_minus + TANH_EPS);
                 g[b * 2 * d + j] = du;
                 // u = μ + σε: ∂u/∂log σ = σε; log π has −log σ directly.
                 g[b * 2 * d + d + j] = if self.inside[k] {
@@ -236,7 +237,12 @@ mod tests {
         let loss = |o: &[f32]| {
             let s = SquashedSample::draw(o, 2, &mut ChaCha8Rng::seed_from_u64(9));
             let lp: f64 = s.log_prob.iter().zip(&w).map(|(l, w)| (l * w) as f64).sum();
-            lp + s.actions.iter().zip(&v).map(|(a, v)| (a * v) as f64).sum::<f64>()
+            lp + s
+                .actions
+                .iter()
+                .zip(&v)
+                .map(|(a, v)| (a * v) as f64)
+                .sum::<f64>()
         };
         let s = SquashedSample::draw(&out, 2, &mut ChaCha8Rng::seed_from_u64(9));
         let g = s.backward(&w, &v);
@@ -245,7 +251,11 @@ mod tests {
             p[k] += 1e-3;
             m[k] -= 1e-3;
             let fd = (loss(&p) - loss(&m)) / 2e-3;
-            assert!((g[k] as f64 - fd).abs() < 2e-2 * (1.0 + fd.abs()), "{k}: {} vs {fd}", g[k]);
+            assert!(
+                (g[k] as f64 - fd).abs() < 2e-2 * (1.0 + fd.abs()),
+                "{k}: {} vs {fd}",
+                g[k]
+            );
         }
     }
 }

@@ -119,7 +119,9 @@ mod tests {
 
     #[test]
     fn running_statistics_equal_the_batch_statistics() {
-        let data: Vec<f64> = (0..300).map(|i| ((i * 37 % 101) as f64) * 0.1 - 3.0).collect();
+        let data: Vec<f64> = (0..300)
+            .map(|i| ((i * 37 % 101) as f64) * 0.1 - 3.0)
+            .collect();
         let mut rms = RunningMeanStd::new(3);
         for chunk in data.chunks(3 * 7) {
             rms.update(chunk);

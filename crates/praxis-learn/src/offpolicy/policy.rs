@@ -134,10 +134,15 @@ impl OffPolicyPolicy {
             path: dir.join(POLICY_FILE),
             why,
         };
-        let algo = Algo::parse(&meta.algo).ok_or_else(|| bad(format!("unknown algo '{}'", meta.algo)))?;
+        let algo =
+            Algo::parse(&meta.algo).ok_or_else(|| bad(format!("unknown algo '{}'", meta.algo)))?;
         let actor = Mlp::load(&dir)?;
         let act_dim = meta.act_low.len();
-        let out = if algo == Algo::Td3 { act_dim } else { 2 * act_dim };
+        let out = if algo == Algo::Td3 {
+            act_dim
+        } else {
+            2 * act_dim
+        };
         if meta.act_high.len() != act_dim || actor.output_dim() != out {
             return Err(bad(format!(
                 "{act_dim} action bounds do not fit an actor of {} outputs",
@@ -145,9 +150,15 @@ impl OffPolicyPolicy {
             )));
         }
         let obs_stats = match (meta.obs_mean, meta.obs_var) {
-            (Some(m), Some(v)) if m.len() == actor.input_dim() && v.len() == m.len() => Some((m, v)),
+            (Some(m), Some(v)) if m.len() == actor.input_dim() && v.len() == m.len() => {
+                Some((m, v))
+            }
             (None, None) => None,
-            _ => return Err(bad("observation statistics do not fit the actor's input".into())),
+            _ => {
+                return Err(bad(
+                    "observation statistics do not fit the actor's input".into()
+                ));
+            }
         };
         Ok(OffPolicyPolicy {
             algo,

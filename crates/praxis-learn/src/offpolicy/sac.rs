@@ -15,7 +15,9 @@ use rand::Rng;
 
 use super::OffPolicyConfig;
 use super::networks::{Networks, Optimisers, SquashedSample, critic_input, polyak};
-use super::steps::{Losses, Minibatch, critic_steps, entropy_step, forward_all, gaussian_actor_step};
+use super::steps::{
+    Losses, Minibatch, critic_steps, entropy_step, forward_all, gaussian_actor_step,
+};
 
 /// One SAC gradient step on `mb`.
 pub fn update(

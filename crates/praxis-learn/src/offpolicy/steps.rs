@@ -112,7 +112,9 @@ pub fn gaussian_actor_step(
     let (od, ad) = (nets.obs_dim(), nets.act_dim);
     let rows = pi.log_prob.len();
     let x = critic_input(obs, &pi.actions, od, ad);
-    let mut wss: Vec<Workspace> = (0..nets.critics.len()).map(|_| Workspace::default()).collect();
+    let mut wss: Vec<Workspace> = (0..nets.critics.len())
+        .map(|_| Workspace::default())
+        .collect();
     let qs: Vec<Vec<f32>> = nets
         .critics
         .par_iter()

@@ -39,7 +39,11 @@ pub fn update(
         let e: f32 = StandardNormal.sample(rng);
         *a = (*a + (sigma * e).clamp(-clip, clip)).clamp(-1.0, 1.0);
     }
-    let next_q = forward_all(&nets.critic_targets, &critic_input(&mb.next_obs, &next_a, od, ad), b);
+    let next_q = forward_all(
+        &nets.critic_targets,
+        &critic_input(&mb.next_obs, &next_a, od, ad),
+        b,
+    );
     let y: Vec<f32> = (0..b)
         .map(|k| {
             let min_q = next_q.iter().map(|q| q[k]).fold(f32::INFINITY, f32::min);
@@ -59,7 +63,7 @@ pub fn update(
     });
     // 3. Delayed actor and target updates.
     let mut actor = f64::NAN;
-    if n_updates % config.policy_delay as u64 == 0 {
+    if n_updates.is_multiple_of(config.policy_delay as u64) {
         let mut aws = Workspace::default();
         let a = nets.actor.forward(&mb.obs, b, &mut aws).to_vec();
         let xa = critic_input(&mb.obs, &a, od, ad);

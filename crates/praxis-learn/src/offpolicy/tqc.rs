@@ -17,7 +17,9 @@ use rand::Rng;
 
 use super::OffPolicyConfig;
 use super::networks::{Networks, Optimisers, SquashedSample, critic_input, polyak};
-use super::steps::{Losses, Minibatch, critic_steps, entropy_step, forward_all, gaussian_actor_step};
+use super::steps::{
+    Losses, Minibatch, critic_steps, entropy_step, forward_all, gaussian_actor_step,
+};
 
 /// One TQC gradient step on `mb`.
 pub fn update(
@@ -55,7 +57,11 @@ pub fn update(
         atoms.sort_by(f32::total_cmp);
         let scale = gamma * mb.not_done[k];
         let bonus = alpha * next.log_prob[k];
-        target.extend(atoms[..kept].iter().map(|z| mb.rewards[k] + scale * (z - bonus)));
+        target.extend(
+            atoms[..kept]
+                .iter()
+                .map(|z| mb.rewards[k] + scale * (z - bonus)),
+        );
     }
     // 3. Quantile Huber loss, mean over (batch, critic, quantile, atom).
     let x = critic_input(&mb.obs, &mb.actions, od, ad);
@@ -90,4 +96,3 @@ pub fn update(
         ent_coef: alpha as f64,
     }
 }
-

@@ -119,22 +119,32 @@ fn train_on_worker(
     let mut envs = make_envs(config)?;
     let (od, ad, n) = (envs.obs_dim(), envs.act_dim(), config.num_envs);
     let layout = if config.her {
-        let goal = envs.envs()[0].goal().ok_or_else(|| OffPolicyError::Config {
-            key: "her",
-            why: format!(
-                "{} is not goal-conditioned (no achieved_goal/desired_goal to relabel)",
-                config.env
-            ),
-        })?;
+        let goal = envs.envs()[0]
+            .goal()
+            .ok_or_else(|| OffPolicyError::Config {
+                key: "her",
+                why: format!(
+                    "{} is not goal-conditioned (no achieved_goal/desired_goal to relabel)",
+                    config.env
+                ),
+            })?;
         Some(GoalLayout::of(goal)?)
     } else {
         None
     };
     let space = envs.envs()[0].action_space().clone();
-    if space.low().iter().chain(space.high()).any(|b| !b.is_finite()) {
+    if space
+        .low()
+        .iter()
+        .chain(space.high())
+        .any(|b| !b.is_finite())
+    {
         return Err(OffPolicyError::Config {
             key: "env",
-            why: format!("{}'s action space is unbounded; the actor's tanh needs bounds", config.env),
+            why: format!(
+                "{}'s action space is unbounded; the actor's tanh needs bounds",
+                config.env
+            ),
         });
     }
     let mut eval_env = match config.eval_episodes {
@@ -146,29 +156,40 @@ fn train_on_worker(
     let target_entropy = config.target_entropy.unwrap_or(-(ad as f64));
 
     // The learner: fresh, or the checkpoint's with the run's records up to it.
-    let (mut l, mut rows) = if control.resuming() && crate::checkpoint_dir::exists(&run.file("checkpoint")) {
-        let l = checkpoint::load(&run.file("checkpoint"), config, od, ad)?;
-        let rounds = l.state.rounds;
-        let rows = read_history::<_, OffPolicyError>(&run.file("metrics.csv"), rounds, true, |r: &RoundMetrics| r.round)?;
-        let episodes = read_history::<_, OffPolicyError>(&run.file("episodes.csv"), rounds, false, |r: &OffPolicyEpisode| r.round)?;
-        run.write_records("episodes.csv", &episodes)?;
-        (l, rows)
-    } else {
-        run.write_records::<OffPolicyEpisode>("episodes.csv", &[])?;
-        let nets = Networks::new(config, od, ad);
-        let opt = nets.optimisers(config.learning_rate);
-        let learner = Learner {
-            buffer: ReplayBuffer::new(config.buffer_size, n, od, ad)?,
-            state: State {
-                normalizer: Normalizer::new(od, n, config.gamma),
-                log_ent_coef: nets.log_ent_coef as f64,
-                ..State::default()
-            },
-            nets,
-            opt,
+    let (mut l, mut rows) =
+        if control.resuming() && crate::checkpoint_dir::exists(&run.file("checkpoint")) {
+            let l = checkpoint::load(&run.file("checkpoint"), config, od, ad)?;
+            let rounds = l.state.rounds;
+            let rows = read_history::<_, OffPolicyError>(
+                &run.file("metrics.csv"),
+                rounds,
+                true,
+                |r: &RoundMetrics| r.round,
+            )?;
+            let episodes = read_history::<_, OffPolicyError>(
+                &run.file("episodes.csv"),
+                rounds,
+                false,
+                |r: &OffPolicyEpisode| r.round,
+            )?;
+            run.write_records("episodes.csv", &episodes)?;
+            (l, rows)
+        } else {
+            run.write_records::<OffPolicyEpisode>("episodes.csv", &[])?;
+            let nets = Networks::new(config, od, ad);
+            let opt = nets.optimisers(config.learning_rate);
+            let learner = Learner {
+                buffer: ReplayBuffer::new(config.buffer_size, n, od, ad)?,
+                state: State {
+                    normalizer: Normalizer::new(od, n, config.gamma),
+                    log_ent_coef: nets.log_ent_coef as f64,
+                    ..State::default()
+                },
+                nets,
+                opt,
+            };
+            (learner, Vec::new())
         };
-        (learner, Vec::new())
-    };
 
     let steps_per_round = config.eval_freq.div_ceil(n as u64) as usize;
     let total_steps = config.total_timesteps.div_ceil(n as u64) as usize;
@@ -231,10 +252,21 @@ fn train_on_worker(
                     });
                 }
             }
-            l.buffer.add(&obs, &actions, &vstep.rewards, &next, &vstep.terminated, &truncated)?;
+            l.buffer.add(
+                &obs,
+                &actions,
+                &vstep.rewards,
+                &next,
+                &vstep.terminated,
+                &truncated,
+            )?;
             if config.normalize {
-                let done: Vec<bool> = (0..n).map(|e| vstep.terminated[e] || vstep.truncated[e]).collect();
-                l.state.normalizer.observe_step(&vstep.obs, &vstep.rewards, &done);
+                let done: Vec<bool> = (0..n)
+                    .map(|e| vstep.terminated[e] || vstep.truncated[e])
+                    .collect();
+                l.state
+                    .normalizer
+                    .observe_step(&vstep.obs, &vstep.rewards, &done);
             }
             std::mem::swap(&mut obs, &mut vstep.obs);
             l.state.timesteps += n as u64;
@@ -243,12 +275,27 @@ fn train_on_worker(
                 for _ in 0..config.gradient_steps_per_phase() {
                     let goal = envs.envs()[0].goal();
                     let raw = match (&layout, goal) {
-                        (Some(layout), Some(g)) => sample_her(&l.buffer, g, layout, config.n_sampled_goal, config.batch_size, &mut rng)?,
+                        (Some(layout), Some(g)) => sample_her(
+                            &l.buffer,
+                            g,
+                            layout,
+                            config.n_sampled_goal,
+                            config.batch_size,
+                            &mut rng,
+                        )?,
                         _ => l.buffer.sample(config.batch_size, &mut rng)?,
                     };
                     let mb = prepare(raw, config.normalize.then_some(&l.state.normalizer));
                     l.state.gradient_steps += 1;
-                    let losses = gradient_step(&mut l.nets, &mut l.opt, &mb, config, target_entropy, l.state.gradient_steps, &mut rng);
+                    let losses = gradient_step(
+                        &mut l.nets,
+                        &mut l.opt,
+                        &mb,
+                        config,
+                        target_entropy,
+                        l.state.gradient_steps,
+                        &mut rng,
+                    );
                     sum.critic += losses.critic;
                     if losses.actor.is_finite() {
                         sum.actor += losses.actor;
@@ -284,8 +331,10 @@ fn train_on_worker(
             round,
             timesteps: l.state.timesteps,
             seconds: seconds_before + started.elapsed().as_secs_f64(),
-            train_seconds: rows.last().map_or(0.0, |r: &RoundMetrics| r.train_seconds) + train_seconds,
-            steps_per_second: ((round_end - round * steps_per_round) * n) as f64 / train_seconds.max(1e-9),
+            train_seconds: rows.last().map_or(0.0, |r: &RoundMetrics| r.train_seconds)
+                + train_seconds,
+            steps_per_second: ((round_end - round * steps_per_round) * n) as f64
+                / train_seconds.max(1e-9),
             gradient_steps: l.state.gradient_steps,
             episodes: ended.len(),
             mean_return: mean(&|e| e.episode_return),
@@ -294,7 +343,9 @@ fn train_on_worker(
             actor_loss: avg(sum.actor, actor_updates),
             ent_coef: match config.algo {
                 Algo::Td3 => f64::NAN,
-                _ => config.ent_coef.unwrap_or((l.nets.log_ent_coef as f64).exp()),
+                _ => config
+                    .ent_coef
+                    .unwrap_or((l.nets.log_ent_coef as f64).exp()),
             },
             eval_success_rate: eval.map_or(f64::NAN, |e| e.success_rate),
             eval_mean_return: eval.map_or(f64::NAN, |e| e.mean_return),
@@ -310,7 +361,9 @@ fn train_on_worker(
         }
         if control.stopping() && round + 1 < rounds {
             RunDir::mark_interrupted(out)?;
-            return Err(OffPolicyError::Interrupted { out: out.to_owned() });
+            return Err(OffPolicyError::Interrupted {
+                out: out.to_owned(),
+            });
         }
     }
     let policy = snapshot(&l, config, &space);
@@ -346,11 +399,19 @@ pub fn gradient_step(
 }
 
 /// The behaviour policy's actions in [−1, 1] for the current observations.
-fn explore(l: &Learner, config: &OffPolicyConfig, obs: &[f64], rng: &mut ChaCha8Rng, ws: &mut Workspace) -> Vec<f64> {
+fn explore(
+    l: &Learner,
+    config: &OffPolicyConfig,
+    obs: &[f64],
+    rng: &mut ChaCha8Rng,
+    ws: &mut Workspace,
+) -> Vec<f64> {
     let ad = l.nets.act_dim;
     let rows = obs.len() / l.nets.obs_dim().max(1);
     if l.state.timesteps < config.learning_starts {
-        return (0..rows * ad).map(|_| rng.random_range(-1.0..1.0)).collect();
+        return (0..rows * ad)
+            .map(|_| rng.random_range(-1.0..1.0))
+            .collect();
     }
     let mut x: Vec<f32> = obs.iter().map(|&v| v as f32).collect();
     if config.normalize {
@@ -400,7 +461,11 @@ fn prepare(b: Batch, normalizer: Option<&Normalizer>) -> Minibatch {
 }
 
 /// The current actor as a policy.
-fn snapshot(l: &Learner, config: &OffPolicyConfig, space: &praxis_env::BoxSpace) -> OffPolicyPolicy {
+fn snapshot(
+    l: &Learner,
+    config: &OffPolicyConfig,
+    space: &praxis_env::BoxSpace,
+) -> OffPolicyPolicy {
     let norm = &l.state.normalizer.obs;
     OffPolicyPolicy {
         algo: config.algo,
@@ -409,7 +474,9 @@ fn snapshot(l: &Learner, config: &OffPolicyConfig, space: &praxis_env::BoxSpace)
         env_config: config.env_config.clone(),
         act_low: space.low().to_vec(),
         act_high: space.high().to_vec(),
-        obs_stats: config.normalize.then(|| (norm.mean.clone(), norm.var.clone())),
+        obs_stats: config
+            .normalize
+            .then(|| (norm.mean.clone(), norm.var.clone())),
     }
 }
 

@@ -264,19 +264,57 @@ impl ReplayBuffer {
                 .collect::<Vec<u8>>()
         };
         let tensors: Vec<(&str, Dtype, Vec<usize>, Vec<u8>)> = vec![
-            ("obs", Dtype::F32, vec![filled, d], f32s(&self.obs[..filled * d])),
-            ("next_obs", Dtype::F32, vec![filled, d], f32s(&self.next_obs[..filled * d])),
-            ("actions", Dtype::F32, vec![filled, a], f32s(&self.actions[..filled * a])),
-            ("rewards", Dtype::F32, vec![filled], f32s(&self.rewards[..filled])),
+            (
+                "obs",
+                Dtype::F32,
+                vec![filled, d],
+                f32s(&self.obs[..filled * d]),
+            ),
+            (
+                "next_obs",
+                Dtype::F32,
+                vec![filled, d],
+                f32s(&self.next_obs[..filled * d]),
+            ),
+            (
+                "actions",
+                Dtype::F32,
+                vec![filled, a],
+                f32s(&self.actions[..filled * a]),
+            ),
+            (
+                "rewards",
+                Dtype::F32,
+                vec![filled],
+                f32s(&self.rewards[..filled]),
+            ),
             (
                 "terminated",
                 Dtype::U8,
                 vec![filled],
-                self.terminated[..filled].iter().map(|&t| u8::from(t)).collect(),
+                self.terminated[..filled]
+                    .iter()
+                    .map(|&t| u8::from(t))
+                    .collect(),
             ),
-            ("ep_start", Dtype::U64, vec![filled], u64s(&self.ep_start[..filled])),
-            ("ep_length", Dtype::U64, vec![filled], u64s(&self.ep_length[..filled])),
-            ("current_start", Dtype::U64, vec![self.n_envs], u64s(&self.current_start)),
+            (
+                "ep_start",
+                Dtype::U64,
+                vec![filled],
+                u64s(&self.ep_start[..filled]),
+            ),
+            (
+                "ep_length",
+                Dtype::U64,
+                vec![filled],
+                u64s(&self.ep_length[..filled]),
+            ),
+            (
+                "current_start",
+                Dtype::U64,
+                vec![self.n_envs],
+                u64s(&self.current_start),
+            ),
         ];
         let bad = |e: safetensors::SafeTensorError| ReplayError::BadFile(e.to_string());
         let views = tensors
@@ -378,9 +416,10 @@ impl ReplayBuffer {
         buf.next_obs[..filled * obs_dim].copy_from_slice(&f32s("next_obs", filled * obs_dim)?);
         buf.actions[..filled * act_dim].copy_from_slice(&f32s("actions", filled * act_dim)?);
         buf.rewards[..filled].copy_from_slice(&f32s("rewards", filled)?);
-        for (t, &v) in buf.terminated[..filled]
-            .iter_mut()
-            .zip(&raw("terminated", Dtype::U8, filled)?)
+        for (t, &v) in
+            buf.terminated[..filled]
+                .iter_mut()
+                .zip(&raw("terminated", Dtype::U8, filled)?)
         {
             *t = v != 0;
         }

@@ -1,7 +1,9 @@
 //! SAC, TD3 and TQC (+ HER) on the smoke envs: each learns in seconds; a resumed run is the
 //! uninterrupted one; bad configs are refused naming the key.
 
-use praxis_learn::offpolicy::{self, Algo, OffPolicyConfig, OffPolicyError, OffPolicyPolicy, OffPolicyPreset};
+use praxis_learn::offpolicy::{
+    self, Algo, OffPolicyConfig, OffPolicyError, OffPolicyPolicy, OffPolicyPreset,
+};
 
 fn tmp(name: &str) -> std::path::PathBuf {
     let d = std::env::temp_dir().join(format!("praxis-offpolicy-{name}-{}", std::process::id()));
@@ -64,16 +66,57 @@ fn tqc_with_her_learns_the_sparse_goal_task() {
 fn bad_configs_are_refused_naming_the_key() {
     let base = OffPolicyPreset::Point.config(Algo::Sac);
     let cases: Vec<(OffPolicyConfig, &str)> = vec![
-        (OffPolicyConfig { buffer_size: 100, batch_size: 256, ..base.clone() }, "buffer_size"),
-        (OffPolicyConfig { tau: -0.1, ..base.clone() }, "tau"),
-        (OffPolicyConfig { gamma: 1.5, ..base.clone() }, "gamma"),
-        (OffPolicyConfig { gradient_steps: -2, ..base.clone() }, "gradient_steps"),
-        (OffPolicyConfig { checkpoint_freq: 1_500, ..base.clone() }, "checkpoint_freq"),
         (
-            OffPolicyConfig { algo: Algo::Tqc, top_quantiles_to_drop_per_net: 25, ..base.clone() },
+            OffPolicyConfig {
+                buffer_size: 100,
+                batch_size: 256,
+                ..base.clone()
+            },
+            "buffer_size",
+        ),
+        (
+            OffPolicyConfig {
+                tau: -0.1,
+                ..base.clone()
+            },
+            "tau",
+        ),
+        (
+            OffPolicyConfig {
+                gamma: 1.5,
+                ..base.clone()
+            },
+            "gamma",
+        ),
+        (
+            OffPolicyConfig {
+                gradient_steps: -2,
+                ..base.clone()
+            },
+            "gradient_steps",
+        ),
+        (
+            OffPolicyConfig {
+                checkpoint_freq: 1_500,
+                ..base.clone()
+            },
+            "checkpoint_freq",
+        ),
+        (
+            OffPolicyConfig {
+                algo: Algo::Tqc,
+                top_quantiles_to_drop_per_net: 25,
+                ..base.clone()
+            },
             "top_quantiles_to_drop_per_net",
         ),
-        (OffPolicyConfig { her: true, ..base.clone() }, "her"),
+        (
+            OffPolicyConfig {
+                her: true,
+                ..base.clone()
+            },
+            "her",
+        ),
     ];
     for (config, key) in cases {
         let out = tmp(&format!("bad-{key}"));
@@ -85,7 +128,10 @@ fn bad_configs_are_refused_naming_the_key() {
             }
             other => panic!("{key}: expected a config error, got {other:?}"),
         }
-        assert!(!out.join("config.txt").exists(), "{key}: refused before the run folder is written");
+        assert!(
+            !out.join("config.txt").exists(),
+            "{key}: refused before the run folder is written"
+        );
         let _ = std::fs::remove_dir_all(&out);
     }
 }
@@ -148,8 +194,15 @@ fn a_stopped_run_resumes_to_the_uninterrupted_result() {
     for (a, b) in resumed.rows.iter().zip(&whole.rows) {
         assert_eq!(deterministic(a), deterministic(b), "round {}", a.round);
     }
-    for f in ["policy/weights.safetensors", "policy/offpolicy.toml", "checkpoint/replay.safetensors"] {
-        let (a, b) = (std::fs::read(dir.join(f)).unwrap(), std::fs::read(whole_dir.join(f)).unwrap());
+    for f in [
+        "policy/weights.safetensors",
+        "policy/offpolicy.toml",
+        "checkpoint/replay.safetensors",
+    ] {
+        let (a, b) = (
+            std::fs::read(dir.join(f)).unwrap(),
+            std::fs::read(whole_dir.join(f)).unwrap(),
+        );
         if f.ends_with("replay.safetensors") {
             // The header's metadata order is the crate's; the tensors must match.
             let (ta, tb) = (
@@ -157,10 +210,17 @@ fn a_stopped_run_resumes_to_the_uninterrupted_result() {
                 safetensors::SafeTensors::deserialize(&b).unwrap(),
             );
             for name in ta.names() {
-                assert_eq!(ta.tensor(name).unwrap().data(), tb.tensor(name).unwrap().data(), "{name}");
+                assert_eq!(
+                    ta.tensor(name).unwrap().data(),
+                    tb.tensor(name).unwrap().data(),
+                    "{name}"
+                );
             }
         } else {
-            assert!(a == b, "{f} differs between the resumed and the uninterrupted run");
+            assert!(
+                a == b,
+                "{f} differs between the resumed and the uninterrupted run"
+            );
         }
     }
     let episodes = |d: &std::path::Path| std::fs::read_to_string(d.join("episodes.csv")).unwrap();
@@ -178,5 +238,8 @@ fn her_needs_a_goal_env_and_the_actor_bounds() {
     };
     let out = tmp("her-flat");
     let e = offpolicy::train(&config, &out, false, |_| {}).unwrap_err();
-    assert!(e.to_string().contains("her") && e.to_string().contains("PointReach-v0"), "{e}");
+    assert!(
+        e.to_string().contains("her") && e.to_string().contains("PointReach-v0"),
+        "{e}"
+    );
 }

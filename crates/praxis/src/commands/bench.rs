@@ -121,8 +121,9 @@ fn offpolicy(a: &OffPolicyBenchArgs) -> Result<()> {
     if let Some(out) = &a.out {
         super::check_writable(out)?;
     }
-    let algo = Algo::parse(&a.algo)
-        .ok_or_else(|| anyhow::anyhow!("--algo: unknown '{}' (expected sac, td3 or tqc)", a.algo))?;
+    let algo = Algo::parse(&a.algo).ok_or_else(|| {
+        anyhow::anyhow!("--algo: unknown '{}' (expected sac, td3 or tqc)", a.algo)
+    })?;
     let mut out = std::io::stdout().lock();
     writeln!(
         out,
@@ -162,13 +163,26 @@ fn offpolicy(a: &OffPolicyBenchArgs) -> Result<()> {
         let mut timed = std::time::Duration::ZERO;
         for k in 0..a.updates + 2 {
             let t = std::time::Instant::now();
-            gradient_step(&mut nets, &mut opt, &mb, &config, -(a.act_dim as f64), k as u64 + 1, &mut rng);
+            gradient_step(
+                &mut nets,
+                &mut opt,
+                &mb,
+                &config,
+                -(a.act_dim as f64),
+                k as u64 + 1,
+                &mut rng,
+            );
             if k >= 2 {
                 timed += t.elapsed();
             }
         }
         let per = timed.as_secs_f64() / a.updates.max(1) as f64;
-        writeln!(out, "  batch {batch:>5}: {:>9.2} ms per gradient step ({:.1} steps/s)", per * 1e3, 1.0 / per)?;
+        writeln!(
+            out,
+            "  batch {batch:>5}: {:>9.2} ms per gradient step ({:.1} steps/s)",
+            per * 1e3,
+            1.0 / per
+        )?;
         rows.push(serde_json::json!({"batch_size": batch, "seconds_per_update": per}));
     }
     if let Some(path) = &a.out {

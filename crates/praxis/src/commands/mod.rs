@@ -36,6 +36,14 @@ pub fn exit_code(err: &anyhow::Error) -> u8 {
         || err
             .downcast_ref::<praxis_learn::ppo::PpoError>()
             .is_some_and(|e| matches!(e, praxis_learn::ppo::PpoError::Interrupted { .. }))
+        || err
+            .downcast_ref::<praxis_learn::offpolicy::OffPolicyError>()
+            .is_some_and(|e| {
+                matches!(
+                    e,
+                    praxis_learn::offpolicy::OffPolicyError::Interrupted { .. }
+                )
+            })
     {
         return 130;
     }

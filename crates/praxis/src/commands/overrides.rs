@@ -217,7 +217,10 @@ where
                     // One flag, two meanings where the docs differ: say both.
                     let (ha, hb) = (
                         arg.get_help().map(ToString::to_string).unwrap_or_default(),
-                        other.get_help().map(ToString::to_string).unwrap_or_default(),
+                        other
+                            .get_help()
+                            .map(ToString::to_string)
+                            .unwrap_or_default(),
                     );
                     let help = if ha == hb {
                         ha

@@ -94,13 +94,15 @@ pub fn run(cmd: RlCommand) -> Result<()> {
 fn learner_of(a: &TrainArgs) -> Result<Option<Algo>> {
     match a.algo.as_deref() {
         Some("ppo") => Ok(None),
-        Some(s) => Algo::parse(s).map(Some).with_context(|| {
-            format!("--algo: unknown '{s}' (expected ppo, sac, td3 or tqc)")
-        }),
+        Some(s) => Algo::parse(s)
+            .map(Some)
+            .with_context(|| format!("--algo: unknown '{s}' (expected ppo, sac, td3 or tqc)")),
         None => {
             let config = a.out.as_ref().map(|o| o.join("config.txt"));
             match config {
-                Some(c) if a.resume && c.is_file() => Ok(OffPolicyConfig::read(&c).ok().map(|c| c.algo)),
+                Some(c) if a.resume && c.is_file() => {
+                    Ok(OffPolicyConfig::read(&c).ok().map(|c| c.algo))
+                }
                 _ => Ok(None),
             }
         }
@@ -255,14 +257,19 @@ fn train_offpolicy(a: TrainArgs, algo: Algo) -> Result<()> {
         Ok(c)
     };
     let c = if a.resume {
-        super::resume_config(&out, &["total_timesteps"], &[], |stored: OffPolicyConfig| {
-            let mut c = with_pairs(hp.apply(stored)?)?;
-            c.algo = algo;
-            if let Some(p) = preset {
-                c.preset = Some(p.as_str().to_owned());
-            }
-            Ok(c)
-        })?
+        super::resume_config(
+            &out,
+            &["total_timesteps"],
+            &[],
+            |stored: OffPolicyConfig| {
+                let mut c = with_pairs(hp.apply(stored)?)?;
+                c.algo = algo;
+                if let Some(p) = preset {
+                    c.preset = Some(p.as_str().to_owned());
+                }
+                Ok(c)
+            },
+        )?
     } else {
         with_pairs(fresh)?
     };
@@ -379,7 +386,9 @@ fn env_for(
 
 fn eval_offpolicy(a: EvalArgs) -> Result<()> {
     if a.targets.is_some() {
-        bail!("--targets scores PPO policies on the benchmark's targets; this is an off-policy policy");
+        bail!(
+            "--targets scores PPO policies on the benchmark's targets; this is an off-policy policy"
+        );
     }
     let policy = OffPolicyPolicy::load(&a.policy)?;
     let mut env = env_for(
