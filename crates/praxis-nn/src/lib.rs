@@ -23,6 +23,7 @@ pub use self::gemm::{gemm, scale, sum_squares};
 pub use self::loss::quantile_huber;
 pub use self::mlp::{Mlp, Workspace};
 pub use self::schedule::{LrSchedule, cosine_decay};
+pub use self::sharded::ShardedWorkspace;
 
 mod activation;
 mod adam;
@@ -32,4 +33,5 @@ mod loss;
 mod mlp;
 mod scalar;
 mod schedule;
+mod sharded;
 mod wide;

@@ -247,9 +247,9 @@ impl OffPolicyPreset {
         };
         match self {
             // Small nets, a short buffer and an early start: SAC, TD3 and TQC each reach
-            // the goal in a few thousand steps (the CI smoke tests).
+            // every goal of the deterministic evaluation by about 7 000 steps (the CI smoke tests).
             OffPolicyPreset::Point => OffPolicyConfig {
-                total_timesteps: 6_000,
+                total_timesteps: 8_000,
                 buffer_size: 20_000,
                 learning_starts: 500,
                 learning_rate: 1e-3,

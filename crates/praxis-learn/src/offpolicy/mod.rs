@@ -15,7 +15,7 @@ pub use self::networks::{Networks, Optimisers};
 pub use self::normalizer::{Normalizer, RunningMeanStd};
 pub use self::policy::{OffPolicyPolicy, POLICY_FILE};
 pub use self::records::{OffPolicyEpisode, RoundMetrics};
-pub use self::steps::{Losses, Minibatch};
+pub use self::steps::{Losses, Minibatch, Scratch};
 pub use self::train::{Evaluation, OffPolicyReport, evaluate, gradient_step, train, train_with};
 
 mod checkpoint;

@@ -10,13 +10,13 @@
 //!    updated critics;
 //! 5. the targets `Q̄ ← τ Q + (1 − τ) Q̄`.
 
-use praxis_nn::Workspace;
 use rand::Rng;
 
 use super::OffPolicyConfig;
 use super::networks::{Networks, Optimisers, SquashedSample, critic_input, polyak};
 use super::steps::{
-    Losses, Minibatch, critic_steps, entropy_step, forward_all, gaussian_actor_step,
+    Losses, Minibatch, Scratch, critic_steps, entropy_step, forward, forward_all,
+    gaussian_actor_step,
 };
 
 /// One SAC gradient step on `mb`.
@@ -26,20 +26,27 @@ pub fn update(
     mb: &Minibatch,
     config: &OffPolicyConfig,
     target_entropy: f64,
+    scratch: &mut Scratch,
     rng: &mut impl Rng,
 ) -> Losses {
+    scratch.fit(nets.critics.len());
+    let Scratch {
+        actor: actor_ws,
+        actor_next: next_ws,
+        critics: critic_ws,
+        targets: target_ws,
+        critics_pi: pi_ws,
+    } = scratch;
     let (b, od, ad) = (mb.rows, nets.obs_dim(), nets.act_dim);
     let gamma = config.gamma as f32;
     // 1. π(·|s) and α.
-    let mut actor_ws = Workspace::default();
-    let pi = SquashedSample::draw(nets.actor.forward(&mb.obs, b, &mut actor_ws), ad, rng);
+    let pi = SquashedSample::draw(forward(&nets.actor, &mb.obs, b, actor_ws), ad, rng);
     let (alpha, _) = entropy_step(nets, opt, &pi.log_prob, target_entropy, config.ent_coef);
     // 2. The soft target from the target critics.
-    let mut next_ws = Workspace::default();
-    let next_out = nets.actor.forward(&mb.next_obs, b, &mut next_ws);
+    let next_out = forward(&nets.actor, &mb.next_obs, b, next_ws);
     let next = SquashedSample::draw(next_out, ad, rng);
     let next_x = critic_input(&mb.next_obs, &next.actions, od, ad);
-    let next_q = forward_all(&nets.critic_targets, &next_x, b);
+    let next_q = forward_all(&nets.critic_targets, &next_x, b, target_ws);
     let y: Vec<f32> = (0..b)
         .map(|k| {
             let min_q = next_q.iter().map(|q| q[k]).fold(f32::INFINITY, f32::min);
@@ -48,17 +55,24 @@ pub fn update(
         .collect();
     // 3. Critics: ½ Σ_i mean (Q_i − y)².
     let x = critic_input(&mb.obs, &mb.actions, od, ad);
-    let critic = critic_steps(&mut nets.critics, &mut opt.critics, &x, b, |_, q, d| {
-        let mut loss = 0.0;
-        for k in 0..b {
-            let e = q[k] - y[k];
-            loss += 0.5 * (e * e) as f64 / b as f64;
-            d[k] = e / b as f32;
-        }
-        loss
-    });
+    let critic = critic_steps(
+        &mut nets.critics,
+        &mut opt.critics,
+        &x,
+        b,
+        critic_ws,
+        |_, q, d| {
+            let mut loss = 0.0;
+            for k in 0..b {
+                let e = q[k] - y[k];
+                loss += 0.5 * (e * e) as f64 / b as f64;
+                d[k] = e / b as f32;
+            }
+            loss
+        },
+    );
     // 4. Actor through the updated critics: the minimum critic per row takes the gradient.
-    let actor = gaussian_actor_step(nets, opt, &mb.obs, &mut actor_ws, &pi, alpha, |qs, dq| {
+    let actor = gaussian_actor_step(nets, opt, &mb.obs, actor_ws, pi_ws, &pi, alpha, |qs, dq| {
         let mut loss = 0.0;
         for k in 0..b {
             let (i, q) = qs

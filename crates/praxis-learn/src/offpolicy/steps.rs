@@ -3,10 +3,59 @@
 //! depend on the thread count), the entropy coefficient's step, and the squashed-Gaussian
 //! actor's step through the critics.
 
-use praxis_nn::{Mlp, Workspace};
+use praxis_nn::{Mlp, ShardedWorkspace};
 use rayon::prelude::*;
 
 use super::networks::{Networks, Optimisers, SquashedSample, critic_input};
+
+/// Rows per shard of every network pass over a minibatch: the shards run on the rayon
+/// pool, so a minibatch of a few hundred rows uses every core; fixed, so the numbers never
+/// depend on the thread count.
+pub const SHARD_ROWS: usize = 128;
+
+/// A forward pass of `net` over `rows` rows in shards of [`SHARD_ROWS`].
+pub fn forward<'w>(net: &Mlp, x: &[f32], rows: usize, ws: &'w mut ShardedWorkspace) -> &'w [f32] {
+    net.forward_sharded(x, rows, SHARD_ROWS, ws)
+}
+
+/// A forward pass of one of `n` critics, which run side by side: shards `n` times as
+/// large, so that the critics and their shards together make about as many tasks as one
+/// network's shards (more would only add the pool's overhead).
+fn forward_critic<'w>(
+    net: &Mlp,
+    n: usize,
+    x: &[f32],
+    rows: usize,
+    ws: &'w mut ShardedWorkspace,
+) -> &'w [f32] {
+    net.forward_sharded(x, rows, SHARD_ROWS * n.max(1), ws)
+}
+
+/// The workspaces of a learner's passes, kept across gradient steps (no allocation once
+/// warm): the actor's at s and at s', and per critic those of its own step, of its
+/// target and of the actor's step through it.
+#[derive(Debug, Clone, Default)]
+pub struct Scratch {
+    /// The actor at s.
+    pub actor: ShardedWorkspace,
+    /// The actor (or TD3's target actor) at s'.
+    pub actor_next: ShardedWorkspace,
+    /// Per critic: its own step.
+    pub critics: Vec<ShardedWorkspace>,
+    /// Per critic: its target at s'.
+    pub targets: Vec<ShardedWorkspace>,
+    /// Per critic: the actor's step through it.
+    pub critics_pi: Vec<ShardedWorkspace>,
+}
+
+impl Scratch {
+    /// Room for `n` critics.
+    pub fn fit(&mut self, n: usize) {
+        for v in [&mut self.critics, &mut self.targets, &mut self.critics_pi] {
+            v.resize_with(n, ShardedWorkspace::default);
+        }
+    }
+}
 
 /// A minibatch as the networks read it: normalised observations, actions in [−1, 1],
 /// rewards (normalised with `normalize`), and 1 − terminated.
@@ -38,10 +87,17 @@ pub struct Losses {
 }
 
 /// Every critic's outputs for input rows `x` (`rows × (obs + act)`), one critic per task.
-pub fn forward_all(critics: &[Mlp], x: &[f32], rows: usize) -> Vec<Vec<f32>> {
+pub fn forward_all(
+    critics: &[Mlp],
+    x: &[f32],
+    rows: usize,
+    wss: &mut [ShardedWorkspace],
+) -> Vec<Vec<f32>> {
+    let n = critics.len();
     critics
         .par_iter()
-        .map(|c| c.forward(x, rows, &mut Workspace::default()).to_vec())
+        .zip(wss.par_iter_mut())
+        .map(|(c, ws)| forward_critic(c, n, x, rows, ws).to_vec())
         .collect()
 }
 
@@ -53,19 +109,21 @@ pub fn critic_steps(
     optimisers: &mut [praxis_nn::Adam],
     x: &[f32],
     rows: usize,
+    wss: &mut [ShardedWorkspace],
     grad: impl Fn(usize, &[f32], &mut [f32]) -> f64 + Sync,
 ) -> f64 {
+    let n = critics.len();
     let losses: Vec<f64> = critics
         .par_iter_mut()
         .zip(optimisers.par_iter_mut())
+        .zip(wss.par_iter_mut())
         .enumerate()
-        .map(|(i, (c, adam))| {
-            let mut ws = Workspace::default();
-            let q = c.forward(x, rows, &mut ws).to_vec();
+        .map(|(i, ((c, adam), ws))| {
+            let q = forward_critic(c, n, x, rows, ws).to_vec();
             let mut d = vec![0.0f32; q.len()];
             let loss = grad(i, &q, &mut d);
             let mut g = vec![0.0f32; c.num_params()];
-            c.backward(&mut ws, &d, &mut g);
+            c.backward_sharded(ws, &d, Some(&mut g), None);
             adam.step(c.params_mut(), &g);
             loss
         })
@@ -104,7 +162,8 @@ pub fn gaussian_actor_step(
     nets: &mut Networks,
     opt: &mut Optimisers,
     obs: &[f32],
-    actor_ws: &mut Workspace,
+    actor_ws: &mut ShardedWorkspace,
+    wss: &mut [ShardedWorkspace],
     pi: &SquashedSample,
     alpha: f32,
     q_grad: impl Fn(&[Vec<f32>], &mut [Vec<f32>]) -> f64,
@@ -112,14 +171,12 @@ pub fn gaussian_actor_step(
     let (od, ad) = (nets.obs_dim(), nets.act_dim);
     let rows = pi.log_prob.len();
     let x = critic_input(obs, &pi.actions, od, ad);
-    let mut wss: Vec<Workspace> = (0..nets.critics.len())
-        .map(|_| Workspace::default())
-        .collect();
+    let n = nets.critics.len();
     let qs: Vec<Vec<f32>> = nets
         .critics
         .par_iter()
         .zip(wss.par_iter_mut())
-        .map(|(c, ws)| c.forward(&x, rows, ws).to_vec())
+        .map(|(c, ws)| forward_critic(c, n, &x, rows, ws).to_vec())
         .collect();
     let mut dq: Vec<Vec<f32>> = qs.iter().map(|q| vec![0.0; q.len()]).collect();
     let q_loss = q_grad(&qs, &mut dq);
@@ -131,7 +188,7 @@ pub fn gaussian_actor_step(
         .zip(dq.par_iter())
         .map(|((c, ws), d)| {
             let mut g = vec![0.0f32; x.len()];
-            c.backward_input(ws, d, None, &mut g);
+            c.backward_sharded(ws, d, None, Some(&mut g));
             g
         })
         .collect();
@@ -147,7 +204,8 @@ pub fn gaussian_actor_step(
     let d_log_prob = vec![c; rows];
     let d_out = pi.backward(&d_log_prob, &d_actions);
     let mut g = vec![0.0f32; nets.actor.num_params()];
-    nets.actor.backward(actor_ws, &d_out, &mut g);
+    nets.actor
+        .backward_sharded(actor_ws, &d_out, Some(&mut g), None);
     opt.actor.step(nets.actor.params_mut(), &g);
     let entropy_part = pi.log_prob.iter().map(|&l| l as f64).sum::<f64>() * alpha as f64;
     entropy_part / rows as f64 + q_loss

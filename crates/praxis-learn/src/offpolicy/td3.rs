@@ -7,13 +7,12 @@
 //! 3. every `policy_delay`-th step: the actor one Adam step on `−mean Q_1(s, μ(s))`, then
 //!    the critic and actor targets by Polyak averaging.
 
-use praxis_nn::Workspace;
 use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};
 
 use super::OffPolicyConfig;
 use super::networks::{Networks, Optimisers, critic_input, polyak};
-use super::steps::{Losses, Minibatch, critic_steps, forward_all};
+use super::steps::{Losses, Minibatch, Scratch, critic_steps, forward, forward_all};
 
 /// One TD3 gradient step on `mb`; `n_updates` is the count of steps including this one.
 pub fn update(
@@ -22,8 +21,17 @@ pub fn update(
     mb: &Minibatch,
     config: &OffPolicyConfig,
     n_updates: u64,
+    scratch: &mut Scratch,
     rng: &mut impl Rng,
 ) -> Losses {
+    scratch.fit(nets.critics.len());
+    let Scratch {
+        actor: actor_ws,
+        actor_next: next_ws,
+        critics: critic_ws,
+        targets: target_ws,
+        critics_pi: pi_ws,
+    } = scratch;
     let (b, od, ad) = (mb.rows, nets.obs_dim(), nets.act_dim);
     let gamma = config.gamma as f32;
     let clip = config.target_noise_clip as f32;
@@ -32,9 +40,7 @@ pub fn update(
         unreachable!("TD3 networks have a target actor");
     };
     let sigma = config.target_policy_noise as f32;
-    let mut next_a = actor_target
-        .forward(&mb.next_obs, b, &mut Workspace::default())
-        .to_vec();
+    let mut next_a = forward(actor_target, &mb.next_obs, b, next_ws).to_vec();
     for a in &mut next_a {
         let e: f32 = StandardNormal.sample(rng);
         *a = (*a + (sigma * e).clamp(-clip, clip)).clamp(-1.0, 1.0);
@@ -43,6 +49,7 @@ pub fn update(
         &nets.critic_targets,
         &critic_input(&mb.next_obs, &next_a, od, ad),
         b,
+        target_ws,
     );
     let y: Vec<f32> = (0..b)
         .map(|k| {
@@ -52,32 +59,39 @@ pub fn update(
         .collect();
     // 2. Critics: Σ_i mean (Q_i − y)².
     let x = critic_input(&mb.obs, &mb.actions, od, ad);
-    let critic = critic_steps(&mut nets.critics, &mut opt.critics, &x, b, |_, q, d| {
-        let mut loss = 0.0;
-        for k in 0..b {
-            let e = q[k] - y[k];
-            loss += (e * e) as f64 / b as f64;
-            d[k] = 2.0 * e / b as f32;
-        }
-        loss
-    });
+    let critic = critic_steps(
+        &mut nets.critics,
+        &mut opt.critics,
+        &x,
+        b,
+        critic_ws,
+        |_, q, d| {
+            let mut loss = 0.0;
+            for k in 0..b {
+                let e = q[k] - y[k];
+                loss += (e * e) as f64 / b as f64;
+                d[k] = 2.0 * e / b as f32;
+            }
+            loss
+        },
+    );
     // 3. Delayed actor and target updates.
     let mut actor = f64::NAN;
     if n_updates.is_multiple_of(config.policy_delay as u64) {
-        let mut aws = Workspace::default();
-        let a = nets.actor.forward(&mb.obs, b, &mut aws).to_vec();
+        let a = forward(&nets.actor, &mb.obs, b, actor_ws).to_vec();
         let xa = critic_input(&mb.obs, &a, od, ad);
-        let mut cws = Workspace::default();
-        let q = nets.critics[0].forward(&xa, b, &mut cws).to_vec();
+        let cws = &mut pi_ws[0];
+        let q = forward(&nets.critics[0], &xa, b, cws).to_vec();
         actor = -q.iter().map(|&v| v as f64).sum::<f64>() / b as f64;
         let dq = vec![-1.0 / b as f32; b];
         let mut gx = vec![0.0f32; xa.len()];
-        nets.critics[0].backward_input(&mut cws, &dq, None, &mut gx);
+        nets.critics[0].backward_sharded(cws, &dq, None, Some(&mut gx));
         let d_a: Vec<f32> = (0..b)
             .flat_map(|k| gx[k * (od + ad) + od..(k + 1) * (od + ad)].to_vec())
             .collect();
         let mut g = vec![0.0f32; nets.actor.num_params()];
-        nets.actor.backward(&mut aws, &d_a, &mut g);
+        nets.actor
+            .backward_sharded(actor_ws, &d_a, Some(&mut g), None);
         opt.actor.step(nets.actor.params_mut(), &g);
         let tau = config.tau as f32;
         for (c, t) in nets.critics.iter().zip(nets.critic_targets.iter_mut()) {

@@ -33,7 +33,7 @@ use rand_distr::{Distribution, StandardNormal};
 use super::checkpoint::{self, Learner, State};
 use super::networks::{Networks, SquashedSample};
 use super::records::{OffPolicyEpisode, RoundMetrics, plot_metrics};
-use super::steps::{Losses, Minibatch};
+use super::steps::{Losses, Minibatch, Scratch};
 use super::{Algo, Normalizer, OffPolicyConfig, OffPolicyError, OffPolicyPolicy};
 use crate::TrainControl;
 use crate::checkpoint_dir::read_history;
@@ -201,6 +201,7 @@ fn train_on_worker(
     let (mut obs, mut rng) = (Vec::new(), ChaCha8Rng::seed_from_u64(0));
     let mut vstep = VectorStep::default();
     let mut ws = Workspace::default();
+    let mut scratch = Scratch::default();
     let start_round = l.state.rounds;
     for round in start_round..rounds {
         let t0 = Instant::now();
@@ -294,6 +295,7 @@ fn train_on_worker(
                         config,
                         target_entropy,
                         l.state.gradient_steps,
+                        &mut scratch,
                         &mut rng,
                     );
                     sum.critic += losses.critic;
@@ -381,7 +383,8 @@ fn train_on_worker(
 }
 
 /// One gradient step of the config's learner on `mb`; `n_updates` counts the steps
-/// including this one (TD3 updates its actor every `policy_delay`-th).
+/// including this one (TD3 updates its actor every `policy_delay`-th); `scratch` holds
+/// the passes' workspaces from one step to the next.
 pub fn gradient_step(
     nets: &mut Networks,
     opt: &mut super::Optimisers,
@@ -389,12 +392,13 @@ pub fn gradient_step(
     config: &OffPolicyConfig,
     target_entropy: f64,
     n_updates: u64,
+    scratch: &mut Scratch,
     rng: &mut impl Rng,
 ) -> Losses {
     match config.algo {
-        Algo::Sac => super::sac::update(nets, opt, mb, config, target_entropy, rng),
-        Algo::Tqc => super::tqc::update(nets, opt, mb, config, target_entropy, rng),
-        Algo::Td3 => super::td3::update(nets, opt, mb, config, n_updates, rng),
+        Algo::Sac => super::sac::update(nets, opt, mb, config, target_entropy, scratch, rng),
+        Algo::Tqc => super::tqc::update(nets, opt, mb, config, target_entropy, scratch, rng),
+        Algo::Td3 => super::td3::update(nets, opt, mb, config, n_updates, scratch, rng),
     }
 }
 

@@ -243,3 +243,35 @@ fn her_needs_a_goal_env_and_the_actor_bounds() {
         "{e}"
     );
 }
+
+#[test]
+fn the_same_seed_gives_the_same_run_for_any_thread_count() {
+    let config = OffPolicyConfig {
+        total_timesteps: 1_000,
+        learning_starts: 200,
+        eval_freq: 500,
+        checkpoint_freq: 500,
+        eval_episodes: 2,
+        // Two shards per pass, two critics side by side.
+        batch_size: 200,
+        hidden: vec![16, 16],
+        ..OffPolicyPreset::PointGoal.config(Algo::Sac)
+    };
+    let run = |threads: usize| {
+        let out = tmp(&format!("threads{threads}"));
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let report = pool
+            .install(|| offpolicy::train(&config, &out, false, |_| {}))
+            .unwrap();
+        let weights = std::fs::read(out.join("policy/weights.safetensors")).unwrap();
+        let _ = std::fs::remove_dir_all(&out);
+        (
+            report.rows.iter().map(deterministic).collect::<Vec<_>>(),
+            weights,
+        )
+    };
+    assert!(run(1) == run(3), "1 and 3 threads give different runs");
+}

@@ -116,7 +116,9 @@ pub fn run(cmd: BenchCommand) -> Result<()> {
 }
 
 fn offpolicy(a: &OffPolicyBenchArgs) -> Result<()> {
-    use praxis_learn::offpolicy::{Algo, Minibatch, Networks, OffPolicyConfig, gradient_step};
+    use praxis_learn::offpolicy::{
+        Algo, Minibatch, Networks, OffPolicyConfig, Scratch, gradient_step,
+    };
     use rand::{Rng, SeedableRng};
     if let Some(out) = &a.out {
         super::check_writable(out)?;
@@ -160,22 +162,29 @@ fn offpolicy(a: &OffPolicyBenchArgs) -> Result<()> {
             not_done: vec![1.0; batch],
         };
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
-        let mut timed = std::time::Duration::ZERO;
-        for k in 0..a.updates + 2 {
-            let t = std::time::Instant::now();
-            gradient_step(
-                &mut nets,
-                &mut opt,
-                &mb,
-                &config,
-                -(a.act_dim as f64),
-                k as u64 + 1,
-                &mut rng,
-            );
-            if k >= 2 {
-                timed += t.elapsed();
+        // On a rayon worker, as training runs (a pass's shards then reach the other workers
+        // through their deques, not the global injector).
+        let mut scratch = Scratch::default();
+        let timed = rayon::scope(|_| {
+            let mut timed = std::time::Duration::ZERO;
+            for k in 0..a.updates + 2 {
+                let t = std::time::Instant::now();
+                gradient_step(
+                    &mut nets,
+                    &mut opt,
+                    &mb,
+                    &config,
+                    -(a.act_dim as f64),
+                    k as u64 + 1,
+                    &mut scratch,
+                    &mut rng,
+                );
+                if k >= 2 {
+                    timed += t.elapsed();
+                }
             }
-        }
+            timed
+        });
         let per = timed.as_secs_f64() / a.updates.max(1) as f64;
         writeln!(
             out,
