@@ -322,6 +322,11 @@ impl OffPolicyConfig {
         Ok(praxis_report::config_codec::read_file(path)?)
     }
 
+    /// The learned α's target entropy for `act_dim` action dimensions.
+    pub fn target_entropy_for(&self, act_dim: usize) -> f64 {
+        self.target_entropy.unwrap_or(-(act_dim as f64))
+    }
+
     /// Gradient steps of one training phase.
     pub fn gradient_steps_per_phase(&self) -> usize {
         if self.gradient_steps < 0 {

@@ -25,7 +25,6 @@ pub fn update(
     opt: &mut Optimisers,
     mb: &Minibatch,
     config: &OffPolicyConfig,
-    target_entropy: f64,
     scratch: &mut Scratch,
     rng: &mut impl Rng,
 ) -> Losses {
@@ -38,6 +37,7 @@ pub fn update(
         critics_pi: pi_ws,
     } = scratch;
     let (b, od, ad) = (mb.rows, nets.obs_dim(), nets.act_dim);
+    let target_entropy = config.target_entropy_for(ad);
     let gamma = config.gamma as f32;
     // 1. π(·|s) and α.
     let pi = SquashedSample::draw(forward(&nets.actor, &mb.obs, b, actor_ws), ad, rng);
@@ -72,19 +72,27 @@ pub fn update(
         },
     );
     // 4. Actor through the updated critics: the minimum critic per row takes the gradient.
-    let actor = gaussian_actor_step(nets, opt, &mb.obs, actor_ws, pi_ws, &pi, alpha, |qs, dq| {
-        let mut loss = 0.0;
-        for k in 0..b {
-            let (i, q) = qs
-                .iter()
-                .enumerate()
-                .map(|(i, q)| (i, q[k]))
-                .fold((0, f32::INFINITY), |m, c| if c.1 < m.1 { c } else { m });
-            loss -= q as f64 / b as f64;
-            dq[i][k] = -1.0 / b as f32;
-        }
-        loss
-    });
+    let actor = gaussian_actor_step(
+        nets,
+        opt,
+        &mb.obs,
+        (actor_ws, pi_ws),
+        &pi,
+        alpha,
+        |qs, dq| {
+            let mut loss = 0.0;
+            for k in 0..b {
+                let (i, q) = qs
+                    .iter()
+                    .enumerate()
+                    .map(|(i, q)| (i, q[k]))
+                    .fold((0, f32::INFINITY), |m, c| if c.1 < m.1 { c } else { m });
+                loss -= q as f64 / b as f64;
+                dq[i][k] = -1.0 / b as f32;
+            }
+            loss
+        },
+    );
     // 5. Targets.
     for (c, t) in nets.critics.iter().zip(nets.critic_targets.iter_mut()) {
         polyak(c, t, config.tau as f32);

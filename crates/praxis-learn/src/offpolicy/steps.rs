@@ -157,13 +157,12 @@ pub fn entropy_step(
 /// The squashed-Gaussian actor's step: `mean(α log π(ã|s) + q_loss(Q(s, ã)))` through the
 /// (already updated) critics, where `q_grad(outputs, d_outputs)` gives the Q part's loss
 /// and its gradient with respect to every critic's outputs. `actor_ws` holds the actor's
-/// forward pass that drew `pi`. Returns the actor loss.
+/// forward pass that drew `pi`, `wss` the critics' workspaces of this step. Returns the actor loss.
 pub fn gaussian_actor_step(
     nets: &mut Networks,
     opt: &mut Optimisers,
     obs: &[f32],
-    actor_ws: &mut ShardedWorkspace,
-    wss: &mut [ShardedWorkspace],
+    (actor_ws, wss): (&mut ShardedWorkspace, &mut [ShardedWorkspace]),
     pi: &SquashedSample,
     alpha: f32,
     q_grad: impl Fn(&[Vec<f32>], &mut [Vec<f32>]) -> f64,

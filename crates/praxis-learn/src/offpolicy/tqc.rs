@@ -29,7 +29,6 @@ pub fn update(
     opt: &mut Optimisers,
     mb: &Minibatch,
     config: &OffPolicyConfig,
-    target_entropy: f64,
     scratch: &mut Scratch,
     rng: &mut impl Rng,
 ) -> Losses {
@@ -42,6 +41,7 @@ pub fn update(
         critics_pi: pi_ws,
     } = scratch;
     let (b, od, ad) = (mb.rows, nets.obs_dim(), nets.act_dim);
+    let target_entropy = config.target_entropy_for(ad);
     let (n, m) = (nets.critics.len(), config.n_quantiles);
     let kept = n * m - config.top_quantiles_to_drop_per_net * n;
     let gamma = config.gamma as f32;
@@ -103,15 +103,23 @@ pub fn update(
         },
     );
     // 4. Actor on the mean of all quantiles of the updated critics.
-    let actor = gaussian_actor_step(nets, opt, &mb.obs, actor_ws, pi_ws, &pi, alpha, |zs, dz| {
-        let each = 1.0 / (b * n * m) as f32;
-        let mut loss = 0.0f64;
-        for (z, d) in zs.iter().zip(dz.iter_mut()) {
-            loss -= z.iter().map(|&v| v as f64).sum::<f64>() * each as f64;
-            d.iter_mut().for_each(|g| *g = -each);
-        }
-        loss
-    });
+    let actor = gaussian_actor_step(
+        nets,
+        opt,
+        &mb.obs,
+        (actor_ws, pi_ws),
+        &pi,
+        alpha,
+        |zs, dz| {
+            let each = 1.0 / (b * n * m) as f32;
+            let mut loss = 0.0f64;
+            for (z, d) in zs.iter().zip(dz.iter_mut()) {
+                loss -= z.iter().map(|&v| v as f64).sum::<f64>() * each as f64;
+                d.iter_mut().for_each(|g| *g = -each);
+            }
+            loss
+        },
+    );
     // 5. Targets.
     for (c, t) in nets.critics.iter().zip(nets.critic_targets.iter_mut()) {
         polyak(c, t, config.tau as f32);

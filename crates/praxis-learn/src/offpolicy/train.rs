@@ -153,7 +153,6 @@ fn train_on_worker(
     };
     let run = RunDir::open(out, control.mode)?;
     run.write_config(config)?;
-    let target_entropy = config.target_entropy.unwrap_or(-(ad as f64));
 
     // The learner: fresh, or the checkpoint's with the run's records up to it.
     let (mut l, mut rows) =
@@ -293,7 +292,6 @@ fn train_on_worker(
                         &mut l.opt,
                         &mb,
                         config,
-                        target_entropy,
                         l.state.gradient_steps,
                         &mut scratch,
                         &mut rng,
@@ -390,14 +388,13 @@ pub fn gradient_step(
     opt: &mut super::Optimisers,
     mb: &Minibatch,
     config: &OffPolicyConfig,
-    target_entropy: f64,
     n_updates: u64,
     scratch: &mut Scratch,
     rng: &mut impl Rng,
 ) -> Losses {
     match config.algo {
-        Algo::Sac => super::sac::update(nets, opt, mb, config, target_entropy, scratch, rng),
-        Algo::Tqc => super::tqc::update(nets, opt, mb, config, target_entropy, scratch, rng),
+        Algo::Sac => super::sac::update(nets, opt, mb, config, scratch, rng),
+        Algo::Tqc => super::tqc::update(nets, opt, mb, config, scratch, rng),
         Algo::Td3 => super::td3::update(nets, opt, mb, config, n_updates, scratch, rng),
     }
 }

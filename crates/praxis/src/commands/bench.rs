@@ -174,7 +174,6 @@ fn offpolicy(a: &OffPolicyBenchArgs) -> Result<()> {
                     &mut opt,
                     &mb,
                     &config,
-                    -(a.act_dim as f64),
                     k as u64 + 1,
                     &mut scratch,
                     &mut rng,
