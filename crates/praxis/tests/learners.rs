@@ -561,7 +561,7 @@ fn benchmark_tiny_grid_files_agreement_resume_and_errors() {
     }
     let rows: Vec<praxis_learn::benchmark::CellRow> =
         praxis_report::read_records(&whole.join("results.csv")).unwrap();
-    assert_eq!(rows.len(), 9, "one row per learner");
+    assert_eq!(rows.len(), 10, "one row per learner");
     for r in &rows {
         assert_eq!(r.targets, 40);
         assert!(r.mean_mm.is_finite() && r.energy_j.is_finite(), "{r:?}");

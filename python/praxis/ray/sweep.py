@@ -31,6 +31,9 @@ EXAMPLE_GRID = {
 #: The progress counter ASHA measures each learner's trials by.
 TIME_ATTR = {
     "ppo": "timesteps",
+    "sac": "timesteps",
+    "td3": "timesteps",
+    "tqc": "timesteps",
     "ik": "epoch",
     "blackbox": "generation",
     "pitch": "training_iteration",
@@ -40,7 +43,7 @@ TIME_ATTR = {
 
 def _max_t(learner: str, preset: Optional[str], fixed: dict) -> int:
     base = dict(default_config(learner, preset), **fixed)
-    if learner == "ppo":
+    if learner in ("ppo", "sac", "td3", "tqc"):
         return int(base["total_timesteps"])
     if learner == "ik":
         return int(base["epochs"])
@@ -107,7 +110,7 @@ def sweep(
     Returns the rows of ``results.csv``."""
     if learner not in LEARNERS:
         raise ValueError(f"learner: unknown {learner!r} (one of {', '.join(LEARNERS)})")
-    if learner != "ppo":
+    if learner not in ("ppo", "sac", "td3", "tqc"):
         preset = None
     grid = dict(EXAMPLE_GRID if grid is None and learner == "ppo" else (grid or {}))
     fixed = dict(fixed or {})

@@ -350,6 +350,7 @@ fn train(
                 inference_us: 1e3 * n.ms_per_query,
             })
         }
+        Learner::Sac => sac_cell(dof, b, seed, dir, targets),
         Learner::Ppo => {
             // Trial 75's settings (the thesis's multi-DoF trial) on this DoF set.
             let mut cfg = Preset::T75.config();
@@ -365,7 +366,10 @@ fn train(
             let resources = meter.stop();
             let (cfg, ac) = ActorCritic::load_run(&dir.join("run")).map_err(Box::new)?;
             let start = Instant::now();
-            let poses = ppo_final_poses(&cfg, &ac, targets, seed)?;
+            let space = praxis_env::make(&cfg.env, &cfg.env_config)?.action_space().clone();
+            let mut ws = praxis_nn::Workspace::default();
+            let act = |obs: &[f64]| space.clip(&ac.means(&ac.encode(obs), &mut ws));
+            let poses = final_poses(&cfg.env, &cfg.env_config, act, targets, seed)?;
             let us = 1e6 * start.elapsed().as_secs_f64() / targets.len().max(1) as f64;
             Ok(Trained {
                 poses,
@@ -381,6 +385,56 @@ fn train(
     }
 }
 
+/// The SAC cell: PPO's env (trial 75's settings on this DoF set) and γ (Table 3.1's
+/// 0.95), Stable-Baselines3's SAC otherwise, with running observation normalisation (the
+/// observation holds torques of tens of N·m, which PPO scales by the space's bounds).
+fn sac_cell(
+    dof: &[String],
+    b: &super::Budgets,
+    seed: u64,
+    dir: &Path,
+    targets: &[[f64; 3]],
+) -> Result<Trained, BenchmarkError> {
+    use crate::offpolicy::{Algo, OffPolicyConfig, OffPolicyPolicy};
+    let mut env_config = Preset::T75.config().env_config;
+    for (k, v) in &mut env_config {
+        if k == "dof" {
+            *v = dof.join(",");
+        }
+    }
+    let cfg = OffPolicyConfig {
+        algo: Algo::Sac,
+        env: Preset::T75.config().env,
+        env_config,
+        total_timesteps: b.sac_timesteps,
+        buffer_size: (b.sac_timesteps as usize).max(256),
+        gamma: 0.95,
+        normalize: true,
+        seed,
+        ..OffPolicyConfig::default()
+    };
+    let meter = ResourceMeter::start();
+    let report =
+        crate::offpolicy::train(&cfg, &dir.join("run"), false, |_| {}).map_err(Box::new)?;
+    let resources = meter.stop();
+    let policy = OffPolicyPolicy::load(&dir.join("run")).map_err(Box::new)?;
+    let start = Instant::now();
+    let mut ws = praxis_nn::Workspace::default();
+    let act = |obs: &[f64]| policy.act(obs, &mut ws);
+    let poses = final_poses(&cfg.env, &cfg.env_config, act, targets, seed)?;
+    let us = 1e6 * start.elapsed().as_secs_f64() / targets.len().max(1) as f64;
+    Ok(Trained {
+        poses,
+        resources,
+        dataset_samples: 0,
+        fk_evaluations: 0,
+        env_steps: report.timesteps,
+        reaches: 0,
+        parameters: policy.actor.num_params(),
+        inference_us: us,
+    })
+}
+
 /// One held-out target (`targets.csv` of a cell).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 struct TargetRow {
@@ -390,16 +444,15 @@ struct TargetRow {
 }
 
 /// The final full joint vector of one deterministic episode per target (the env's
-/// `info["joints"]` at its last step).
-fn ppo_final_poses(
-    cfg: &ppo::PpoConfig,
-    ac: &ActorCritic,
+/// `info["joints"]` at its last step), `act` the policy.
+fn final_poses(
+    env_id: &str,
+    env_config: &[(String, String)],
+    mut act: impl FnMut(&[f64]) -> Vec<f64>,
     targets: &[[f64; 3]],
     seed: u64,
 ) -> Result<Vec<Vec<f64>>, BenchmarkError> {
-    let mut env = praxis_env::make(&cfg.env, &cfg.env_config)?;
-    let space = env.action_space().clone();
-    let mut ws = praxis_nn::Workspace::default();
+    let mut env = praxis_env::make(env_id, env_config)?;
     let mut poses = Vec::with_capacity(targets.len());
     for (k, t) in targets.iter().enumerate() {
         let options = praxis_env::ResetOptions {
@@ -408,8 +461,7 @@ fn ppo_final_poses(
         };
         let (mut obs, _) = env.reset(Some(seed.wrapping_add(k as u64)), &options)?;
         loop {
-            let a = space.clip(&ac.means(&ac.encode(&obs), &mut ws));
-            let s = env.step(&a)?;
+            let s = env.step(&act(&obs))?;
             obs = s.obs;
             if s.terminated || s.truncated {
                 let q = s
@@ -419,7 +471,7 @@ fn ppo_final_poses(
                     .ok_or_else(|| {
                         BenchmarkError::Ik(crate::ik::IkLearnError::Config {
                             field: "env",
-                            why: format!("{} reports no info[\"joints\"]", cfg.env),
+                            why: format!("{env_id} reports no info[\"joints\"]"),
                         })
                     })?;
                 poses.push(q);

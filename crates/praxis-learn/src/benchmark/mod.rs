@@ -55,6 +55,9 @@ pub enum BenchmarkError {
     /// An error of PPO.
     #[error(transparent)]
     Ppo(#[from] Box<crate::ppo::PpoError>),
+    /// SAC's.
+    #[error(transparent)]
+    OffPolicy(#[from] Box<crate::offpolicy::OffPolicyError>),
     /// An error of an env.
     #[error(transparent)]
     Env(#[from] praxis_env::EnvError),
@@ -84,6 +87,9 @@ pub enum Learner {
     De,
     /// PPO with the trial presets' settings (§3.3).
     Ppo,
+    /// SAC (off-policy, Stable-Baselines3's defaults) on the same env as PPO: the
+    /// thesis's "higher sample efficiency" line.
+    Sac,
     /// Cognition learning (seed 000): System 1 the network, System 2 the PSO.
     Cognition,
     /// Cognition learning with numeric IK as System 2 (one reach per episode; the
@@ -95,13 +101,14 @@ pub enum Learner {
 
 impl Learner {
     /// Every learner, in the report's order.
-    pub const ALL: [Learner; 9] = [
+    pub const ALL: [Learner; 10] = [
         Learner::SupervisedJoint,
         Learner::SupervisedEfficient,
         Learner::SupervisedTask,
         Learner::Es,
         Learner::De,
         Learner::Ppo,
+        Learner::Sac,
         Learner::Cognition,
         Learner::CognitionNumeric,
         Learner::Numeric,
@@ -125,6 +132,7 @@ impl Learner {
             Learner::Es => "es",
             Learner::De => "de",
             Learner::Ppo => "ppo",
+            Learner::Sac => "sac",
             Learner::Cognition => "cognition",
             Learner::CognitionNumeric => "cognition-numeric",
             Learner::Numeric => "numeric",
@@ -177,6 +185,8 @@ pub struct Budgets {
     pub de_population: usize,
     /// PPO timesteps.
     pub ppo_timesteps: u64,
+    /// SAC timesteps.
+    pub sac_timesteps: u64,
     /// Training targets of cognition learning.
     pub cognition_targets: usize,
     /// Most rounds of cognition learning.
@@ -200,6 +210,7 @@ impl Budgets {
                 de_episodes: 300,
                 de_population: 30,
                 ppo_timesteps: 200_000,
+                sac_timesteps: 30_000,
                 cognition_targets: 50,
                 cognition_rounds: 10,
                 cognition_final_epochs: 500,
@@ -214,6 +225,7 @@ impl Budgets {
                 de_episodes: 2_000,
                 de_population: 60,
                 ppo_timesteps: 1_000_000,
+                sac_timesteps: 200_000,
                 cognition_targets: 200,
                 cognition_rounds: 20,
                 cognition_final_epochs: 1_000,
@@ -319,6 +331,7 @@ impl BenchmarkConfig {
             ("budgets.de_episodes", b.de_episodes),
             ("budgets.de_population", b.de_population),
             ("budgets.ppo_timesteps", b.ppo_timesteps as usize),
+            ("budgets.sac_timesteps", b.sac_timesteps as usize),
             ("budgets.cognition_targets", b.cognition_targets),
             ("budgets.cognition_rounds", b.cognition_rounds),
         ] {

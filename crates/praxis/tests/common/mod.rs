@@ -45,7 +45,7 @@ pub fn number_after(text: &str, marker: &str) -> f64 {
 }
 
 /// The tiny grid of the benchmark tests: one DoF set, every learner, budgets of seconds.
-pub const TINY_BENCHMARK: [&str; 27] = [
+pub const TINY_BENCHMARK: [&str; 29] = [
     "benchmark",
     "--dof-sets",
     "SHOULDER,ELBOW",
@@ -67,6 +67,8 @@ pub const TINY_BENCHMARK: [&str; 27] = [
     "de_population=8",
     "--set",
     "ppo_timesteps=2048",
+    "--set",
+    "sac_timesteps=1500",
     "--set",
     "cognition_targets=5",
     "--set",
