@@ -13,6 +13,7 @@ Zoo's recipes (hyperparams/tqc.yml), on the CPU with the same thread count as pr
 
 Run through scripts/bench_her_sb3.sh, which also runs praxis and prints the ratios.
 """
+
 import argparse
 import json
 import time
@@ -65,18 +66,27 @@ def reach(args):
                         ok += bool(info.get("is_success", False))
                         break
             rate = ok / args.eval_episodes
-            evals.append({"timesteps": self.num_timesteps, "train_seconds": self.train_seconds,
-                          "eval_success_rate": rate})
-            print(f"  sb3 {self.num_timesteps} steps, {self.train_seconds:.1f} s: eval success {rate:.2f}",
-                  flush=True)
+            evals.append(
+                {"timesteps": self.num_timesteps, "train_seconds": self.train_seconds, "eval_success_rate": rate}
+            )
+            print(f"  sb3 {self.num_timesteps} steps, {self.train_seconds:.1f} s: eval success {rate:.2f}", flush=True)
             self.mark = time.perf_counter()
             return not (args.stop_at_95 and rate >= 0.95)
 
     model = TQC(
-        "MultiInputPolicy", env, buffer_size=1_000_000, ent_coef="auto", batch_size=256,
-        gamma=0.95, learning_rate=1e-3, learning_starts=1000,
-        policy_kwargs=dict(net_arch=[64, 64], n_critics=1), device="cpu", seed=args.seed,
-        verbose=0, **her_kwargs(),
+        "MultiInputPolicy",
+        env,
+        buffer_size=1_000_000,
+        ent_coef="auto",
+        batch_size=256,
+        gamma=0.95,
+        learning_rate=1e-3,
+        learning_starts=1000,
+        policy_kwargs=dict(net_arch=[64, 64], n_critics=1),
+        device="cpu",
+        seed=args.seed,
+        verbose=0,
+        **her_kwargs(),
     )
     cb = Eval()
     model.learn(total_timesteps=args.max_timesteps, callback=cb)
@@ -100,9 +110,18 @@ def push(args):
 
     torch.set_num_threads(args.threads)
     model = TQC(
-        "MultiInputPolicy", gym.make("PandaPush-v3"), buffer_size=1_000_000, batch_size=2048,
-        gamma=0.95, learning_rate=1e-3, tau=0.05, policy_kwargs=dict(net_arch=[512, 512, 512], n_critics=2),
-        device="cpu", seed=args.seed, verbose=0, **her_kwargs(),
+        "MultiInputPolicy",
+        gym.make("PandaPush-v3"),
+        buffer_size=1_000_000,
+        batch_size=2048,
+        gamma=0.95,
+        learning_rate=1e-3,
+        tau=0.05,
+        policy_kwargs=dict(net_arch=[512, 512, 512], n_critics=2),
+        device="cpu",
+        seed=args.seed,
+        verbose=0,
+        **her_kwargs(),
     )
     start = time.perf_counter()
     model.learn(total_timesteps=args.timesteps)
@@ -124,9 +143,16 @@ def update(args):
 
     rows = []
     for batch in args.batch_size:
-        model = TQC("MlpPolicy", Shapes(), buffer_size=10_000, batch_size=batch,
-                    policy_kwargs=dict(net_arch=args.hidden, n_critics=args.n_critics),
-                    device="cpu", seed=0, verbose=0)
+        model = TQC(
+            "MlpPolicy",
+            Shapes(),
+            buffer_size=10_000,
+            batch_size=batch,
+            policy_kwargs=dict(net_arch=args.hidden, n_critics=args.n_critics),
+            device="cpu",
+            seed=0,
+            verbose=0,
+        )
         from stable_baselines3.common.logger import configure
 
         model.set_logger(configure(None, []))
@@ -136,7 +162,10 @@ def update(args):
                 rng.uniform(-1, 1, (1, args.obs_dim)).astype(np.float32),
                 rng.uniform(-1, 1, (1, args.obs_dim)).astype(np.float32),
                 rng.uniform(-1, 1, (1, args.act_dim)).astype(np.float32),
-                rng.uniform(-1, 0, (1,)).astype(np.float32), np.zeros(1), [{}])
+                rng.uniform(-1, 0, (1,)).astype(np.float32),
+                np.zeros(1),
+                [{}],
+            )
         model.train(gradient_steps=2, batch_size=batch)
         start = time.perf_counter()
         model.train(gradient_steps=args.updates, batch_size=batch)

@@ -296,10 +296,24 @@ def test_a_trial_whose_node_is_killed_resumes_from_its_checkpoint(cluster, tmp_p
 def test_a_sweep_of_an_off_policy_learner(cluster, tmp_path):
     from praxis.ray import sweep
 
-    fixed = {"total_timesteps": 1000, "learning_starts": 200, "eval_freq": 500, "checkpoint_freq": 500,
-             "batch_size": 32, "hidden": [16, 16]}
-    rows = sweep(tmp_path / "s", learner="tqc", preset="point-goal", grid={"seed": [0, 1]}, fixed=fixed,
-                 asha=False, eval_episodes=3, verbose=0)
+    fixed = {
+        "total_timesteps": 1000,
+        "learning_starts": 200,
+        "eval_freq": 500,
+        "checkpoint_freq": 500,
+        "batch_size": 32,
+        "hidden": [16, 16],
+    }
+    rows = sweep(
+        tmp_path / "s",
+        learner="tqc",
+        preset="point-goal",
+        grid={"seed": [0, 1]},
+        fixed=fixed,
+        asha=False,
+        eval_episodes=3,
+        verbose=0,
+    )
     assert len(rows) == 2
     for r in rows:
         assert r["finished"] and r["error"] == "" and r["timesteps"] == 1000, r
