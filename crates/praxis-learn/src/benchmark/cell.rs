@@ -366,7 +366,9 @@ fn train(
             let resources = meter.stop();
             let (cfg, ac) = ActorCritic::load_run(&dir.join("run")).map_err(Box::new)?;
             let start = Instant::now();
-            let space = praxis_env::make(&cfg.env, &cfg.env_config)?.action_space().clone();
+            let space = praxis_env::make(&cfg.env, &cfg.env_config)?
+                .action_space()
+                .clone();
             let mut ws = praxis_nn::Workspace::default();
             let act = |obs: &[f64]| space.clip(&ac.means(&ac.encode(obs), &mut ws));
             let poses = final_poses(&cfg.env, &cfg.env_config, act, targets, seed)?;

@@ -212,15 +212,18 @@ pub enum OffPolicyPreset {
     Reach,
     /// `PandaPush-v3` (sparse) with HER: RL Zoo's `her-defaults` (FetchPush) recipe.
     Push,
+    /// `PandaPush-v3` (sparse) with HER, sized for a 2-core CPU (docs/rl.md).
+    PushCpu,
 }
 
 impl OffPolicyPreset {
     /// Every preset.
-    pub const ALL: [OffPolicyPreset; 4] = [
+    pub const ALL: [OffPolicyPreset; 5] = [
         OffPolicyPreset::Point,
         OffPolicyPreset::PointGoal,
         OffPolicyPreset::Reach,
         OffPolicyPreset::Push,
+        OffPolicyPreset::PushCpu,
     ];
 
     /// The CLI spelling.
@@ -230,6 +233,7 @@ impl OffPolicyPreset {
             OffPolicyPreset::PointGoal => "point-goal",
             OffPolicyPreset::Reach => "reach",
             OffPolicyPreset::Push => "push",
+            OffPolicyPreset::PushCpu => "push-cpu",
         }
     }
 
@@ -307,6 +311,25 @@ impl OffPolicyPreset {
                 checkpoint_freq: 50_000,
                 ..base
             },
+            // The zoo's Push recipe sized for 2 cores (docs/rl.md, "Push on a CPU"): its
+            // [512]×3 nets and batch 2048 cost 256 ms per gradient step here (51 h for 1 M
+            // steps); [256]×3 and batch 256 cost 10.5 ms. Four envs with one gradient step
+            // per vector step (an update-to-data ratio of 0.25, as the HER paper's 0.4 is of
+            // that order), observations normalised as the HER paper's, learning after 1000
+            // steps; the zoo's γ 0.95, τ 0.05, lr 1e-3, HER future k = 4 and 2 critics.
+            OffPolicyPreset::PushCpu => OffPolicyConfig {
+                num_envs: 4,
+                total_timesteps: 200_000,
+                hidden: vec![256, 256, 256],
+                batch_size: 256,
+                learning_starts: 1_000,
+                normalize: true,
+                eval_freq: 20_000,
+                eval_episodes: 50,
+                checkpoint_freq: 100_000,
+                ..OffPolicyPreset::Push.config(algo)
+            }
+            .labelled(self),
         }
     }
 }

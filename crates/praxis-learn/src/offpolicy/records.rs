@@ -59,7 +59,8 @@ pub struct OffPolicyEpisode {
     pub success: bool,
 }
 
-/// Draw `success.png`, `return.png` and `losses.png` from the rows.
+/// Draw `success.png` (against environment steps), `success_time.png` (against training
+/// seconds), `return.png` and `losses.png` from the rows.
 pub fn plot_metrics(
     run: &RunDir,
     rows: &[RoundMetrics],
@@ -103,5 +104,24 @@ pub fn plot_metrics(
     for (file, y, s) in plots {
         line_plot(&run.file(file), title, "timesteps", y, &s, false)?;
     }
+    let by_time = |label: &str, y: fn(&RoundMetrics) -> f64| Series {
+        label: label.into(),
+        points: rows
+            .iter()
+            .filter(|r| y(r).is_finite())
+            .map(|r| (r.train_seconds, y(r)))
+            .collect(),
+    };
+    line_plot(
+        &run.file("success_time.png"),
+        title,
+        "training seconds (collection and updates, without evaluation)",
+        "success rate (info[\"is_success\"])",
+        &[
+            by_time("training episodes", |r| r.success_rate),
+            by_time("evaluation (deterministic)", |r| r.eval_success_rate),
+        ],
+        false,
+    )?;
     Ok(())
 }

@@ -275,3 +275,50 @@ fn the_same_seed_gives_the_same_run_for_any_thread_count() {
     };
     assert!(run(1) == run(3), "1 and 3 threads give different runs");
 }
+
+#[test]
+fn every_preset_is_valid_for_every_learner_and_round_trips_through_config_txt() {
+    for algo in Algo::ALL {
+        for p in OffPolicyPreset::ALL {
+            let c = p.config(algo);
+            c.check()
+                .unwrap_or_else(|e| panic!("{} {}: {e}", algo.as_str(), p.as_str()));
+            assert_eq!(c.algo, algo);
+            assert_eq!(c.preset.as_deref(), Some(p.as_str()));
+            let text = praxis_report::config_codec::to_text(&c).unwrap();
+            let back: OffPolicyConfig =
+                praxis_report::config_codec::from_text(&text, "config.txt").unwrap();
+            assert_eq!(back, c, "{}", p.as_str());
+        }
+    }
+    // The zoo's numbers where the presets say they come from.
+    let reach = OffPolicyPreset::Reach.config(Algo::Tqc);
+    assert_eq!(
+        (
+            reach.batch_size,
+            reach.gamma,
+            reach.learning_rate,
+            reach.learning_starts
+        ),
+        (256, 0.95, 1e-3, 1000)
+    );
+    assert_eq!(
+        (
+            reach.hidden.clone(),
+            reach.n_critics,
+            reach.n_sampled_goal,
+            reach.normalize
+        ),
+        (vec![64, 64], 1, 4, true)
+    );
+    let push = OffPolicyPreset::Push.config(Algo::Tqc);
+    assert_eq!(
+        (
+            push.batch_size,
+            push.tau,
+            push.hidden.clone(),
+            push.total_timesteps
+        ),
+        (2048, 0.05, vec![512; 3], 1_000_000)
+    );
+}
