@@ -44,7 +44,7 @@ def train(
             raises stops the run (after a checkpoint; the off-policy learners resume from
             their last one) and propagates.
         preset: a PPO preset (``"point"``, ``"73"``, ``"reach"``, …) or an off-policy one
-            (``"point"``, ``"point-goal"``, ``"reach"``, ``"push"``).
+            (``"point"``, ``"point-goal"``, ``"reach"``, ``"push"``, ``"push-cpu"``).
         workers: black-box ES only: evaluates the generations elsewhere
             (:class:`praxis.ray.es.RayEsWorkers`).
 

@@ -38,7 +38,8 @@ pub struct TrainArgs {
     pub algo: Option<String>,
     /// Preset. PPO: point (smoke test), 62, 73, 74, 75 (thesis Table 3.2), arm7, reach
     /// (panda-gym's PandaReachDense-v3), pitch. SAC/TD3/TQC: point, point-goal (HER), reach
-    /// and push (RL Zoo's TQC + HER recipes for PandaReach-v3 and PandaPush-v3)
+    /// and push (RL Zoo's TQC + HER recipes for PandaReach-v3 and PandaPush-v3), push-cpu (Push
+    /// sized for a 2-core CPU)
     /// [default: point; a resume keeps the run's own].
     #[arg(long)]
     pub preset: Option<String>,
