@@ -202,6 +202,7 @@ fn train_on_worker(
     let mut ws = Workspace::default();
     let mut scratch = Scratch::default();
     let start_round = l.state.rounds;
+    let title = format!("{} on {}", config.algo.as_str().to_uppercase(), config.env);
     for round in start_round..rounds {
         let t0 = Instant::now();
         let segment = round / rounds_per_segment;
@@ -357,6 +358,8 @@ fn train_on_worker(
             run.write_records("metrics.csv", &rows)?;
             praxis_report::append_records(&run.file("episodes.csv"), &episodes)?;
             episodes.clear();
+            // The figures so far (a long run has current ones), then the checkpoint.
+            plot_metrics(&run, &rows, &title)?;
             checkpoint::save(&run.file("checkpoint"), &l, &policy)?;
         }
         if control.stopping() && round + 1 < rounds {
@@ -369,7 +372,6 @@ fn train_on_worker(
     let policy = snapshot(&l, config, &space);
     policy.save(&run.file("policy"))?;
     run.write_records("metrics.csv", &rows)?;
-    let title = format!("{} on {}", config.algo.as_str().to_uppercase(), config.env);
     plot_metrics(&run, &rows, &title)?;
     run.mark_complete()?;
     Ok(OffPolicyReport {

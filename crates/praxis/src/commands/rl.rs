@@ -185,11 +185,12 @@ fn train_ppo(a: TrainArgs) -> Result<()> {
     super::INTERRUPTIBLE.store(true, std::sync::atomic::Ordering::SeqCst);
     let control = praxis_learn::TrainControl::new(mode, Some(&super::STOP));
     let result = ppo::train_with(&c, &out, control, |m| {
-        bar.set_position(m.timesteps);
+        // The message first: a plain (non-terminal) line is printed as the position moves.
         bar.set_message(format!(
             "{:.0} SPS, return {:.3}, success {:.2}",
             m.steps_per_second, m.mean_return, m.success_rate
         ));
+        bar.set_position(m.timesteps);
     });
     super::INTERRUPTIBLE.store(false, std::sync::atomic::Ordering::SeqCst);
     bar.finish_and_clear();
@@ -286,11 +287,11 @@ fn train_offpolicy(a: TrainArgs, algo: Algo) -> Result<()> {
     super::INTERRUPTIBLE.store(true, std::sync::atomic::Ordering::SeqCst);
     let control = praxis_learn::TrainControl::new(mode, Some(&super::STOP));
     let result = offpolicy::train_with(&c, &out, control, |m| {
-        bar.set_position(m.timesteps);
         bar.set_message(format!(
             "{:.0} SPS, success {:.2}, eval {:.2}",
             m.steps_per_second, m.success_rate, m.eval_success_rate
         ));
+        bar.set_position(m.timesteps);
     });
     super::INTERRUPTIBLE.store(false, std::sync::atomic::Ordering::SeqCst);
     bar.finish_and_clear();
