@@ -304,16 +304,18 @@ fn train_offpolicy(a: TrainArgs, algo: Algo) -> Result<()> {
     let report = result?;
     let mut o = std::io::stdout().lock();
     let last = report.rows.last();
+    // The run's training time across resumes (not this call's), evaluation excluded.
+    let trained = last.map_or(report.seconds, |r| r.train_seconds);
     writeln!(
         o,
-        "{} on {} ({}): {} timesteps, {} gradient steps in {:.1} s ({:.0} steps/s)",
+        "{} on {} ({}): {} timesteps, {} gradient steps in {:.1} s of training ({:.0} steps/s)",
         algo.as_str().to_uppercase(),
         c.env,
         label,
         report.timesteps,
         report.gradient_steps,
-        report.seconds,
-        report.timesteps as f64 / report.seconds.max(1e-9)
+        trained,
+        report.timesteps as f64 / trained.max(1e-9)
     )?;
     writeln!(
         o,
