@@ -37,8 +37,10 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m praxis.ray", description=__doc__.split("\n\n")[0])
     sub = p.add_subparsers(dest="command", required=True)
     s = sub.add_parser("sweep", help="a grid sweep of a learner on Ray Tune with ASHA")
-    s.add_argument("--learner", default="ppo", help="ppo, ik, blackbox, pitch or benchmark [ppo]")
-    s.add_argument("--preset", default="75", help="PPO preset [75]")
+    s.add_argument(
+        "--learner", default="ppo", help="ppo, sac, td3, tqc, ik, blackbox, pitch or benchmark [ppo]"
+    )
+    s.add_argument("--preset", help="a preset of ppo (e.g. 75) or of sac/td3/tqc (e.g. reach) [ppo: 75; others: point]")
     s.add_argument("--grid", action="append", metavar="KEY=V1,V2", help="a swept key (repeatable) [the example grid]")
     s.add_argument("--set", action="append", metavar="KEY=VALUE", help="a fixed key (repeatable)")
     s.add_argument("--metric", default="success_rate", help="ASHA's metric, maximised [success_rate]")
@@ -46,7 +48,9 @@ def main(argv=None) -> int:
     s.add_argument("--grace", type=int, help="ASHA's first rung (progress units) [max_t / 10]")
     s.add_argument("--cpus-per-trial", type=int, default=1)
     s.add_argument("--max-failures", type=int, default=3, help="restarts of a failed trial from its checkpoint [3]")
-    s.add_argument("--eval-episodes", type=int, default=100, help="PPO: deterministic episodes at the end [100]")
+    s.add_argument(
+        "--eval-episodes", type=int, default=100, help="PPO, SAC, TD3, TQC: deterministic episodes at the end [100]"
+    )
     s.add_argument("--address", help="an existing Ray cluster (also RAY_ADDRESS) [a local Ray]")
     s.add_argument("--out", type=Path, help="the run folder; an existing one is resumed [runs/sweep-<time>]")
     e = sub.add_parser("es", help="black-box ES with each generation split across Ray actors")
@@ -74,7 +78,7 @@ def main(argv=None) -> int:
             rows = sweep(
                 out,
                 learner=a.learner,
-                preset=a.preset,
+                preset=a.preset or ("75" if a.learner == "ppo" else None),
                 grid=grid,
                 fixed=_pairs(a.set, "--set", False),
                 metric=a.metric,
