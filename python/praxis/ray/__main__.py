@@ -37,9 +37,7 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m praxis.ray", description=__doc__.split("\n\n")[0])
     sub = p.add_subparsers(dest="command", required=True)
     s = sub.add_parser("sweep", help="a grid sweep of a learner on Ray Tune with ASHA")
-    s.add_argument(
-        "--learner", default="ppo", help="ppo, sac, td3, tqc, ik, blackbox, pitch or benchmark [ppo]"
-    )
+    s.add_argument("--learner", default="ppo", help="ppo, sac, td3, tqc, ik, blackbox, pitch or benchmark [ppo]")
     s.add_argument("--preset", help="a preset of ppo (e.g. 75) or of sac/td3/tqc (e.g. reach) [ppo: 75; others: point]")
     s.add_argument("--grid", action="append", metavar="KEY=V1,V2", help="a swept key (repeatable) [the example grid]")
     s.add_argument("--set", action="append", metavar="KEY=VALUE", help="a fixed key (repeatable)")
