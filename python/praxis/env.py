@@ -118,8 +118,24 @@ class PraxisEnv(gym.Env[np.ndarray, np.ndarray]):
     def _obs(self, flat: np.ndarray):
         return flat if self._layout is None else split(self._layout, flat)
 
-    def compute_reward(self, achieved_goal, desired_goal, info=None) -> np.ndarray:
-        """The reward of reaching ``achieved_goal`` when ``desired_goal`` was the goal.
+    # The goal functions exist only on goal-conditioned envs: on a flat one the attribute
+    # lookup raises AttributeError, so ``hasattr(env, "compute_reward")`` (how
+    # Stable-Baselines3's checker and HER tell a goal env) is False there.
+    def _goal_method(self, name: str):
+        if self._layout is None:
+            raise AttributeError(f"{self.praxis_id} is not goal-conditioned: it has no {name}")
+        return getattr(self, f"_{name}")
+
+    compute_reward = property(lambda self: self._goal_method("compute_reward"))
+    compute_reward.__doc__ = "The goal-conditioned env's reward function (see ``_compute_reward``)."
+    compute_terminated = property(lambda self: self._goal_method("compute_terminated"))
+    compute_terminated.__doc__ = "The goal-conditioned env's termination (see ``_compute_terminated``)."
+    compute_truncated = property(lambda self: self._goal_method("compute_truncated"))
+    compute_truncated.__doc__ = "The goal-conditioned env's truncation (see ``_compute_truncated``)."
+
+    def _compute_reward(self, achieved_goal, desired_goal, info=None) -> np.ndarray:
+        """``compute_reward``: the reward of reaching ``achieved_goal`` when ``desired_goal``
+        was the goal.
 
         Args:
             achieved_goal: goals of shape ``(…, 3)``.
@@ -130,17 +146,18 @@ class PraxisEnv(gym.Env[np.ndarray, np.ndarray]):
             np.ndarray: ``float32`` rewards of the leading shape (0-d for one pair).
 
         Raises:
-            ValueError: not a goal-conditioned env, shapes that differ, or non-finite goals.
+            ValueError: shapes that differ, or non-finite goals.
         """
         return goal_call(self._env, "compute_reward", achieved_goal, desired_goal, np.float32)
 
-    def compute_terminated(self, achieved_goal, desired_goal, info=None) -> np.ndarray:
-        """Whether reaching ``achieved_goal`` ends the episode (``bool``, the leading shape)."""
+    def _compute_terminated(self, achieved_goal, desired_goal, info=None) -> np.ndarray:
+        """``compute_terminated``: whether reaching ``achieved_goal`` ends the episode
+        (``bool``, the leading shape)."""
         return goal_call(self._env, "compute_terminated", achieved_goal, desired_goal, bool)
 
-    def compute_truncated(self, achieved_goal, desired_goal, info=None) -> np.ndarray:
-        """Whether the goal pair cuts the episode short: never (the time limit is
-        Gymnasium's ``TimeLimit``)."""
+    def _compute_truncated(self, achieved_goal, desired_goal, info=None) -> np.ndarray:
+        """``compute_truncated``: whether the goal pair cuts the episode short: never (the
+        time limit is Gymnasium's ``TimeLimit``)."""
         return goal_call(self._env, "compute_truncated", achieved_goal, desired_goal, bool)
 
     def render(self):

@@ -69,6 +69,17 @@ def test_goal_pairs_are_checked():
         gym.make("praxis/PandaReach-v0").unwrapped._env.compute_reward(np.zeros((1, 3)), np.zeros((1, 3)))
 
 
+def test_only_goal_conditioned_envs_have_the_goal_functions():
+    # hasattr(env, "compute_reward") is how Stable-Baselines3's checker and HER tell a goal env.
+    flat, goal = gym.make("praxis/PointReach-v0"), gym.make("praxis/PointGoal-v0")
+    for name in ("compute_reward", "compute_terminated", "compute_truncated"):
+        assert not hasattr(flat.unwrapped, name), name
+        assert callable(getattr(goal.unwrapped, name)), name
+    with pytest.raises(AttributeError, match="PointReach-v0 is not goal-conditioned"):
+        flat.unwrapped.compute_reward(np.zeros(2), np.zeros(2))
+    assert goal.get_wrapper_attr("compute_reward")(np.zeros(2), np.zeros(2)) == 0.0
+
+
 def test_reset_options_place_the_goal_and_the_object():
     env = gym.make("praxis/PandaPush-v3")
     obs, _ = env.reset(seed=0, options={"target": [0.1, -0.1, 0.02], "object": [-0.1, 0.05, 0.02]})

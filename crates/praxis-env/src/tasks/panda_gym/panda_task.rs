@@ -376,7 +376,8 @@ impl GoalEnv for PandaTask {
         let d = distance(achieved, desired);
         match self.reward {
             RewardType::Sparse => -f64::from(u8::from(d > self.threshold)),
-            RewardType::Dense => -d,
+            // A float32, as panda-gym's `-d.astype(np.float32)`.
+            RewardType::Dense => -f64::from(d as f32),
         }
     }
     fn compute_terminated(&self, achieved: &[f64], desired: &[f64], _info: &Info) -> bool {
@@ -442,7 +443,11 @@ impl Env for PandaTask {
         let achieved = self.achieved()?;
         let info = self.info(&achieved, energy);
         let terminated = self.compute_terminated(&achieved, &self.goal, &info);
-        let reward = self.compute_reward(&achieved, &self.goal, &info);
+        // The reward of the goals as observed (float32, the observation's dtype): what
+        // `compute_reward` gives for this step's observation, exactly, as HER and SB3's
+        // checker expect of a goal env.
+        let observed = |g: &[f64]| g.iter().map(|&x| f64::from(x as f32)).collect::<Vec<_>>();
+        let reward = self.compute_reward(&observed(&achieved), &observed(&self.goal), &info);
         self.ready = !terminated;
         Ok(Step {
             obs: self.obs()?,
