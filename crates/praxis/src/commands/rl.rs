@@ -110,7 +110,21 @@ fn learner_of(a: &TrainArgs) -> Result<Option<Algo>> {
     }
 }
 
+impl TrainArgs {
+    /// `--env-config` pairs laid over a config's: a key given replaces the config's.
+    fn lay_env_config(&self, pairs: &mut Vec<(String, String)>) -> Result<()> {
+        for (k, v) in praxis_env::parse_pairs(&self.env_config)? {
+            pairs.retain(|(key, _)| *key != k);
+            pairs.push((k, v));
+        }
+        Ok(())
+    }
+}
+
 fn train(a: TrainArgs) -> Result<()> {
+    if a.resume && a.out.is_none() {
+        bail!("--resume needs --out DIR, the run folder to continue");
+    }
     let algo = learner_of(&a)?;
     let (learner, foreign) = match algo {
         None => ("ppo", a.hp.foreign::<PpoConfig>()),
@@ -139,9 +153,6 @@ fn train_ppo(a: TrainArgs) -> Result<()> {
             )
         })?),
     };
-    if a.resume && a.out.is_none() {
-        bail!("--resume needs --out DIR, the run folder to continue");
-    }
     // The preset with the flags given: the run's config, unless it resumes.
     let base = preset.unwrap_or(Preset::Point);
     let hp = a.hp.first();
@@ -156,10 +167,7 @@ fn train_ppo(a: TrainArgs) -> Result<()> {
     });
     let mode = super::run_mode(&out, a.resume, a.overwrite)?;
     let with_pairs = |mut c: PpoConfig| -> Result<PpoConfig> {
-        for (k, v) in praxis_env::parse_pairs(&a.env_config)? {
-            c.env_config.retain(|(key, _)| *key != k);
-            c.env_config.push((k, v));
-        }
+        a.lay_env_config(&mut c.env_config)?;
         Ok(c)
     };
     let c = if a.resume {
@@ -235,9 +243,6 @@ fn train_offpolicy(a: TrainArgs, algo: Algo) -> Result<()> {
             )
         })?),
     };
-    if a.resume && a.out.is_none() {
-        bail!("--resume needs --out DIR, the run folder to continue");
-    }
     let base = preset.unwrap_or(OffPolicyPreset::Point);
     let hp = a.hp.second();
     let fresh = hp.apply(base.config(algo))?;
@@ -252,10 +257,7 @@ fn train_offpolicy(a: TrainArgs, algo: Algo) -> Result<()> {
     });
     let mode = super::run_mode(&out, a.resume, a.overwrite)?;
     let with_pairs = |mut c: OffPolicyConfig| -> Result<OffPolicyConfig> {
-        for (k, v) in praxis_env::parse_pairs(&a.env_config)? {
-            c.env_config.retain(|(key, _)| *key != k);
-            c.env_config.push((k, v));
-        }
+        a.lay_env_config(&mut c.env_config)?;
         Ok(c)
     };
     let c = if a.resume {
