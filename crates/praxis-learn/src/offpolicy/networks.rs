@@ -5,7 +5,7 @@
 //! clamped to [−20, 2], a = tanh(u), the tanh correction with ε = 1e-6) and its backward
 //! pass by the reparameterisation trick.
 
-use praxis_nn::{Activation, Adam, Mlp, Workspace};
+use praxis_nn::{Activation, Adam, Mlp};
 use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};
 
@@ -114,21 +114,6 @@ impl Networks {
     /// The observation width.
     pub fn obs_dim(&self) -> usize {
         self.actor.input_dim()
-    }
-
-    /// The deterministic actions of normalised observation rows, in [−1, 1]:
-    /// tanh(μ) (SAC, TQC) or the actor's output (TD3).
-    pub fn deterministic(&self, obs: &[f32], rows: usize, ws: &mut Workspace) -> Vec<f32> {
-        let out = self.actor.forward(obs, rows, ws);
-        match self.algo {
-            Algo::Td3 => out.to_vec(),
-            Algo::Sac | Algo::Tqc => {
-                let d = self.act_dim;
-                out.chunks_exact(2 * d)
-                    .flat_map(|r| r[..d].iter().map(|m| m.tanh()))
-                    .collect()
-            }
-        }
     }
 }
 

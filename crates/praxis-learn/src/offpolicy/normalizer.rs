@@ -54,6 +54,11 @@ pub const CLIP: f64 = 10.0;
 /// The variance epsilon (`VecNormalize`'s `epsilon`).
 pub const EPSILON: f64 = 1e-8;
 
+/// One observation entry normalised: `clip((x − mean) / √(var + ε), ±CLIP)`.
+pub fn standardize(x: f64, mean: f64, var: f64) -> f64 {
+    ((x - mean) / (var + EPSILON).sqrt()).clamp(-CLIP, CLIP)
+}
+
 /// Observation and reward normalisation of a run (see the module documentation).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize, Default)]
 pub struct Normalizer {
@@ -100,7 +105,7 @@ impl Normalizer {
         let d = self.obs.mean.len().max(1);
         for row in x.chunks_exact_mut(d) {
             for ((v, m), s) in row.iter_mut().zip(&self.obs.mean).zip(&self.obs.var) {
-                *v = ((*v as f64 - m) / (s + EPSILON).sqrt()).clamp(-CLIP, CLIP) as f32;
+                *v = standardize(*v as f64, *m, *s) as f32;
             }
         }
     }

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use praxis_nn::{Mlp, Workspace};
 use serde::{Deserialize, Serialize};
 
-use super::normalizer::{CLIP, EPSILON};
+use super::normalizer::standardize;
 use super::{Algo, OffPolicyError};
 
 /// The file beside the actor's weights that makes a folder an off-policy policy.
@@ -69,9 +69,10 @@ impl OffPolicyPolicy {
                 let d = mean.len().max(1);
                 obs.chunks(d)
                     .flat_map(|row| {
-                        row.iter().zip(mean).zip(var).map(|((x, m), v)| {
-                            ((x - m) / (v + EPSILON).sqrt()).clamp(-CLIP, CLIP) as f32
-                        })
+                        row.iter()
+                            .zip(mean)
+                            .zip(var)
+                            .map(|((&x, &m), &v)| standardize(x, m, v) as f32)
                     })
                     .collect()
             }
