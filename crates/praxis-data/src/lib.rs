@@ -14,11 +14,14 @@
 //!   for any worker count.
 //! - [`EnergySim`]: the work Σ|τ·ω·Δt| of a move from rest to a pose.
 //! - [`efficient`]: Algorithm 3.1, the minimum-energy sample of each ε-cluster.
+//! - [`DemoWriter`], [`record_demos`]: demonstrations (a scripted expert's episodes) in
+//!   robomimic's HDF5 layout.
 #![warn(missing_docs)]
 
 use std::path::PathBuf;
 
 pub use self::dataset::{Dataset, DatasetKind, DatasetMeta};
+pub use self::demos::{Demo, DemoPolicy, DemoReport, DemoWriter, record_demos};
 pub use self::efficient::{EfficientReport, efficient};
 pub use self::energy_sim::{EnergyConfig, EnergySim};
 pub use self::generator::{
@@ -27,6 +30,7 @@ pub use self::generator::{
 pub use self::hdf5_io::{DatasetWriter, partial_path};
 
 mod dataset;
+mod demos;
 mod efficient;
 mod energy_sim;
 mod generator;
@@ -91,6 +95,9 @@ pub enum DataError {
         /// The file (or "<memory>").
         path: PathBuf,
     },
+    /// The environment a recording drives failed.
+    #[error(transparent)]
+    Env(#[from] praxis_env::EnvError),
     /// A bad parameter.
     #[error("invalid {field}: {why}")]
     Config {

@@ -58,6 +58,10 @@ pub struct ResetOptions {
     /// Place the task's object here (its centre, world frame) instead of sampling it
     /// (tasks with an object).
     pub object: Option<[f64; 3]>,
+    /// Place the task's second object here (Stack's `object2`).
+    pub object2: Option<[f64; 3]>,
+    /// The goal orientation, a unit quaternion (x, y, z, w), instead of sampling it (Flip).
+    pub goal_quaternion: Option<[f64; 4]>,
 }
 
 /// A reinforcement-learning environment with Gymnasium's contract.

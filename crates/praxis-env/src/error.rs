@@ -69,6 +69,16 @@ pub enum EnvError {
         /// Its value.
         value: f64,
     },
+    /// An observation a scripted expert cannot read: the wrong length, or not finite.
+    #[error("the {task} expert reads a flat observation of {expected} finite values: {why}")]
+    ExpertObservation {
+        /// The task (`PickAndPlace`, …).
+        task: &'static str,
+        /// Values expected.
+        expected: usize,
+        /// What is wrong.
+        why: String,
+    },
     /// A goal-conditioned call on an env that is not goal-conditioned.
     #[error("{env} is not goal-conditioned (no achieved_goal / desired_goal)")]
     NotGoalConditioned {

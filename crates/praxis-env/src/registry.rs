@@ -1,10 +1,10 @@
 //! Versioned environment ids and `make` (Gymnasium's registry).
 
 use crate::config_value::{ConfigValue, read_config, text_settings};
+use crate::tasks::panda_gym::parse_task_id;
 use crate::tasks::pitch::{PitchEnv, PitchEnvConfig};
 use crate::tasks::{
-    Control, PandaConfig, PandaEnv, PandaReach, PandaReachConfig, PandaTask, PandaTaskConfig,
-    PointReach, RewardType, TaskKind,
+    PandaConfig, PandaEnv, PandaReach, PandaReachConfig, PandaTask, PandaTaskConfig, PointReach,
 };
 use crate::wrappers::TimeLimit;
 use crate::{Env, EnvError, RenderMode};
@@ -43,35 +43,25 @@ fn panda_env(
     Ok(Box::new(PandaEnv::new(id, config)?))
 }
 
-fn panda_task(
-    id: &str,
-    kind: TaskKind,
-    control: Control,
-    reward: RewardType,
-    settings: &[(String, ConfigValue)],
-) -> Result<Box<dyn Env>, EnvError> {
+fn panda_task(id: &str, settings: &[(String, ConfigValue)]) -> Result<Box<dyn Env>, EnvError> {
+    let (kind, control, reward) = parse_task_id(id).ok_or_else(|| EnvError::UnknownEnv {
+        id: id.to_owned(),
+        known: "the panda-gym task ids".into(),
+    })?;
     let config: PandaTaskConfig = read_config(id, settings)?;
     Ok(Box::new(PandaTask::new(kind, control, reward, config)?))
 }
 
-/// The spec of one panda-gym task id (time limit 50, as panda-gym registers them).
+/// The spec of one panda-gym task id, with panda-gym's time limit (50; Stack 100).
 macro_rules! panda_task_spec {
-    ($id:literal, $kind:ident, $control:ident, $reward:ident, $what:literal) => {
+    ($id:literal, $limit:literal, $what:literal) => {
         EnvSpec {
             id: $id,
             description: $what,
-            max_episode_steps: Some(50),
+            max_episode_steps: Some($limit),
             render_modes: &[RenderMode::RgbArray],
             render_fps: 25.0,
-            entry_point: |s| {
-                panda_task(
-                    $id,
-                    TaskKind::$kind,
-                    Control::$control,
-                    RewardType::$reward,
-                    s,
-                )
-            },
+            entry_point: |s| panda_task($id, s),
         }
     };
 }
@@ -107,87 +97,123 @@ pub const REGISTRY: &[EnvSpec] = &[
     },
     panda_task_spec!(
         "PandaReach-v3",
-        Reach,
-        EndEffector,
-        Sparse,
+        50,
         "panda-gym's PandaReach-v3, goal-conditioned: end-effector moves, sparse reward"
     ),
     panda_task_spec!(
         "PandaReachDense-v3",
-        Reach,
-        EndEffector,
-        Dense,
+        50,
         "panda-gym's PandaReachDense-v3, goal-conditioned: end-effector moves, reward -d"
     ),
     panda_task_spec!(
         "PandaReachJoints-v3",
-        Reach,
-        Joints,
-        Sparse,
+        50,
         "panda-gym's PandaReachJoints-v3, goal-conditioned: joint moves, sparse reward"
     ),
     panda_task_spec!(
         "PandaReachJointsDense-v3",
-        Reach,
-        Joints,
-        Dense,
+        50,
         "panda-gym's PandaReachJointsDense-v3, goal-conditioned: joint moves, reward -d"
     ),
     panda_task_spec!(
         "PandaPush-v3",
-        Push,
-        EndEffector,
-        Sparse,
+        50,
         "panda-gym's PandaPush-v3: push the 4 cm cube to the goal; end-effector moves, sparse reward"
     ),
     panda_task_spec!(
         "PandaPushDense-v3",
-        Push,
-        EndEffector,
-        Dense,
+        50,
         "panda-gym's PandaPushDense-v3: push the cube; end-effector moves, reward -d"
     ),
     panda_task_spec!(
         "PandaPushJoints-v3",
-        Push,
-        Joints,
-        Sparse,
+        50,
         "panda-gym's PandaPushJoints-v3: push the cube; joint moves, sparse reward"
     ),
     panda_task_spec!(
         "PandaPushJointsDense-v3",
-        Push,
-        Joints,
-        Dense,
+        50,
         "panda-gym's PandaPushJointsDense-v3: push the cube; joint moves, reward -d"
     ),
     panda_task_spec!(
         "PandaSlide-v3",
-        Slide,
-        EndEffector,
-        Sparse,
+        50,
         "panda-gym's PandaSlide-v3: slide the puck to a goal beyond reach; end-effector moves, sparse reward"
     ),
     panda_task_spec!(
         "PandaSlideDense-v3",
-        Slide,
-        EndEffector,
-        Dense,
+        50,
         "panda-gym's PandaSlideDense-v3: slide the puck; end-effector moves, reward -d"
     ),
     panda_task_spec!(
         "PandaSlideJoints-v3",
-        Slide,
-        Joints,
-        Sparse,
+        50,
         "panda-gym's PandaSlideJoints-v3: slide the puck; joint moves, sparse reward"
     ),
     panda_task_spec!(
         "PandaSlideJointsDense-v3",
-        Slide,
-        Joints,
-        Dense,
+        50,
         "panda-gym's PandaSlideJointsDense-v3: slide the puck; joint moves, reward -d"
+    ),
+    panda_task_spec!(
+        "PandaPickAndPlace-v3",
+        50,
+        "panda-gym's PandaPickAndPlace-v3: pick the 4 cm cube and place it on a goal, in the air 70 % of the time; end-effector moves and the gripper, sparse reward"
+    ),
+    panda_task_spec!(
+        "PandaPickAndPlaceDense-v3",
+        50,
+        "panda-gym's PandaPickAndPlaceDense-v3: pick the 4 cm cube and place it on a goal, in the air 70 % of the time; end-effector moves and the gripper, reward -d"
+    ),
+    panda_task_spec!(
+        "PandaPickAndPlaceJoints-v3",
+        50,
+        "panda-gym's PandaPickAndPlaceJoints-v3: pick the 4 cm cube and place it on a goal, in the air 70 % of the time; joint moves and the gripper, sparse reward"
+    ),
+    panda_task_spec!(
+        "PandaPickAndPlaceJointsDense-v3",
+        50,
+        "panda-gym's PandaPickAndPlaceJointsDense-v3: pick the 4 cm cube and place it on a goal, in the air 70 % of the time; joint moves and the gripper, reward -d"
+    ),
+    panda_task_spec!(
+        "PandaStack-v3",
+        100,
+        "panda-gym's PandaStack-v3: stack two cubes (2 kg, 1 kg) on two goals; end-effector moves and the gripper, sparse reward"
+    ),
+    panda_task_spec!(
+        "PandaStackDense-v3",
+        100,
+        "panda-gym's PandaStackDense-v3: stack two cubes (2 kg, 1 kg) on two goals; end-effector moves and the gripper, reward -d"
+    ),
+    panda_task_spec!(
+        "PandaStackJoints-v3",
+        100,
+        "panda-gym's PandaStackJoints-v3: stack two cubes (2 kg, 1 kg) on two goals; joint moves and the gripper, sparse reward"
+    ),
+    panda_task_spec!(
+        "PandaStackJointsDense-v3",
+        100,
+        "panda-gym's PandaStackJointsDense-v3: stack two cubes (2 kg, 1 kg) on two goals; joint moves and the gripper, reward -d"
+    ),
+    panda_task_spec!(
+        "PandaFlip-v3",
+        50,
+        "panda-gym's PandaFlip-v3: turn the cube to a goal orientation; end-effector moves and the gripper, sparse reward"
+    ),
+    panda_task_spec!(
+        "PandaFlipDense-v3",
+        50,
+        "panda-gym's PandaFlipDense-v3: turn the cube to a goal orientation; end-effector moves and the gripper, reward -d"
+    ),
+    panda_task_spec!(
+        "PandaFlipJoints-v3",
+        50,
+        "panda-gym's PandaFlipJoints-v3: turn the cube to a goal orientation; joint moves and the gripper, sparse reward"
+    ),
+    panda_task_spec!(
+        "PandaFlipJointsDense-v3",
+        50,
+        "panda-gym's PandaFlipJointsDense-v3: turn the cube to a goal orientation; joint moves and the gripper, reward -d"
     ),
     EnvSpec {
         id: "Pitch-v0",

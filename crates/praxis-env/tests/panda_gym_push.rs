@@ -77,36 +77,37 @@ fn straight_pushes_follow_panda_gym_within_a_centimetre_at_every_step() {
     }
 }
 
-/// An off-centre push turns the cube, and a flick sends the puck sliding alone: there the
-/// contact's outcome is sensitive to the impact, and the two simulators part once the
-/// object moves on its own (docs/env.md). What holds: the end effector within 5 mm, the
-/// object within 1 cm until the impact, and within 4 cm after it.
+/// An off-centre push turns the cube; with the fingers' collision meshes as PyBullet's
+/// (convex hulls with Bullet's 1 mm margin) it follows panda-gym within 1 cm at every step
+/// too (9.2 mm at worst; 22.7 mm with the bundled URDF's finger boxes).
 #[test]
-fn an_oblique_push_and_a_flick_part_only_after_the_impact() {
-    for (name, task, object, goal, impact) in [
-        (
-            "push-oblique",
-            "PandaPush-v3",
-            [-0.05, 0.05, 0.02],
-            [0.1, -0.05, 0.02],
-            7,
-        ),
-        (
-            "slide-flick",
-            "PandaSlide-v3",
-            [-0.05, 0.0, 0.03],
-            [0.4, 0.0, 0.03],
-            8,
-        ),
-    ] {
-        let (obj, ee, parted) = replay(name, task, object, goal);
-        assert!(ee < 0.005, "{name}: the end effector parts by {ee} m");
-        assert!(
-            parted.is_none_or(|t| t > impact),
-            "{name}: parted at step {parted:?}"
-        );
-        assert!(obj < 0.04, "{name}: the object parts by {obj} m");
-    }
+fn an_oblique_push_follows_panda_gym_within_a_centimetre() {
+    let (obj, ee, parted) = replay(
+        "push-oblique",
+        "PandaPush-v3",
+        [-0.05, 0.05, 0.02],
+        [0.1, -0.05, 0.02],
+    );
+    assert!(ee < 0.005, "the end effector parts by {ee} m");
+    assert!(obj < 0.01 && parted.is_none(), "the cube parts by {obj} m");
+}
+
+/// A flick sends the puck sliding alone: its outcome is the impact's momentum transfer,
+/// which is chaotic (moving the puck's start by 1e-9 m moves its end by 1.5 cm;
+/// docs/env.md). What holds: the end effector within 5 mm and the puck within 1 cm up to
+/// the step after the impact (the fingers reach the puck at step 6); after it the two
+/// slide apart at about 1 cm per step, 9 cm at the episode's end.
+#[test]
+fn a_flick_parts_only_after_the_impact() {
+    let (obj, ee, parted) = replay(
+        "slide-flick",
+        "PandaSlide-v3",
+        [-0.05, 0.0, 0.03],
+        [0.4, 0.0, 0.03],
+    );
+    assert!(ee < 0.005, "the end effector parts by {ee} m");
+    assert!(parted.is_none_or(|t| t > 7), "parted at step {parted:?}");
+    assert!(obj < 0.1, "the puck parts by {obj} m");
 }
 
 /// The scripted pusher of `scripts/panda_gym_push_replay.py`, step for step.

@@ -50,8 +50,8 @@ pub(crate) fn make_env(
     }
 }
 
-/// Reset options from a Gymnasium `options` dict (`target`, `object`, `initial_joints`,
-/// `initial_velocities`); an unknown key is a `ValueError` naming it.
+/// Reset options from a Gymnasium `options` dict (`target`, `object`, `object2`,
+/// `goal_quaternion`, `initial_joints`, `initial_velocities`); an unknown key is a `ValueError` naming it.
 pub(crate) fn reset_options(options: Option<&Bound<'_, PyDict>>) -> PyResult<ResetOptions> {
     let mut o = ResetOptions::default();
     let Some(d) = options else {
@@ -87,9 +87,22 @@ pub(crate) fn reset_options(options: Option<&Bound<'_, PyDict>>) -> PyResult<Res
                         value_err("options['object']: expected 3 numbers (x, y, z)")
                     })?);
             }
+            "object2" => {
+                let t = numbers("object2")?;
+                o.object2 =
+                    Some(t.try_into().map_err(|_| {
+                        value_err("options['object2']: expected 3 numbers (x, y, z)")
+                    })?);
+            }
+            "goal_quaternion" => {
+                let t = numbers("goal_quaternion")?;
+                o.goal_quaternion = Some(t.try_into().map_err(|_| {
+                    value_err("options['goal_quaternion']: expected 4 numbers (x, y, z, w)")
+                })?);
+            }
             other => {
                 return Err(value_err(format!(
-                    "unknown reset option '{other}' (known: target, object, initial_joints, initial_velocities)"
+                    "unknown reset option '{other}' (known: target, object, object2, goal_quaternion, initial_joints, initial_velocities)"
                 )));
             }
         }

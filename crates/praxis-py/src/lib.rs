@@ -11,6 +11,7 @@
 //! * [`learners`]: dataset generation, trained IK controllers and PPO policies.
 //! * [`training`]: every learner's training loop with a progress callback and resume
 //!   (Ray Tune's trainables).
+//! * [`expert`]: the panda-gym tasks' scripted experts (`praxis.experts`).
 //! * [`es`]: the distributed evolution strategy's workers and replicas (`praxis.ray.es`).
 //!
 //! Errors become Python exceptions: bad input `ValueError` (URDF faults `UrdfError`, a
@@ -26,6 +27,7 @@ use pyo3::prelude::*;
 mod convert;
 pub mod env;
 pub mod es;
+pub mod expert;
 mod goal;
 pub mod learners;
 pub mod robot;
@@ -77,6 +79,7 @@ pub(crate) fn env_err(e: praxis_env::EnvError) -> PyErr {
         | E::GoalNotFinite { .. }
         | E::BadResetOption { .. }
         | E::NotGoalConditioned { .. }
+        | E::ExpertObservation { .. }
         | E::Lookup(_) => PyValueError::new_err(e.to_string()),
         E::Model(m) => model_err(*m),
         other => PraxisError::new_err(other.to_string()),
@@ -112,6 +115,7 @@ fn _praxis(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(env::registry, m)?)?;
     m.add_function(wrap_pyfunction!(learners::generate_dataset, m)?)?;
     m.add_class::<es::PyEsReplica>()?;
+    m.add_class::<expert::PyExpert>()?;
     m.add_function(wrap_pyfunction!(training::train, m)?)?;
     m.add_function(wrap_pyfunction!(es::worker_pairs, m)?)?;
     m.add_function(wrap_pyfunction!(training::evaluate_policy, m)?)?;

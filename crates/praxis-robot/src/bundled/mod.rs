@@ -1,8 +1,8 @@
 //! Robots compiled into praxis, so every command works from any folder.
 
-use nalgebra::{Isometry3, Matrix3, Vector3};
+use nalgebra::{Isometry3, Matrix3, Point3, Vector3};
 
-use crate::{Inertial, ModelError, RobotModel, UrdfSource};
+use crate::{CollisionShape, Geometry, Inertial, ModelError, RobotModel, UrdfSource};
 
 /// The bundled Panda URDF text (see the comment at its top for where each number comes from).
 pub const PANDA_URDF: &str = include_str!("panda.urdf");
@@ -201,9 +201,37 @@ pub const PANDA_GYM_MASS_PROPERTIES: [(&str, f64, [f64; 3], [f64; 3]); 10] = [
     ),
 ];
 
+/// The 18 vertices of the convex hull of PyBullet's Panda finger collision mesh
+/// (`pybullet_data/franka_panda/meshes/collision/finger.obj`, 96 vertices; the hull by
+/// scipy's Qhull), in the left finger's frame (m). PyBullet collides a URDF mesh as the
+/// convex hull of its vertices; the right finger's collision is the same mesh turned by π
+/// about z (`rpy="0 0 3.14159265359"`): these points with x and y negated.
+pub const PANDA_FINGER_HULL: [[f64; 3]; 18] = [
+    [0.010360, 0.026403, 0.000155],
+    [0.010449, 0.002583, 0.000147],
+    [-0.010387, 0.002534, 0.000132],
+    [-0.010479, 0.016102, 0.018988],
+    [-0.008730, -0.000024, 0.036165],
+    [0.010401, 0.025253, 0.019037],
+    [0.005840, 0.014274, 0.053803],
+    [-0.010401, 0.026309, 0.000167],
+    [0.008616, 0.013989, 0.051328],
+    [0.010495, 0.015103, 0.018436],
+    [0.008693, -0.000133, 0.050166],
+    [-0.008623, -0.000057, 0.050953],
+    [-0.010389, 0.025220, 0.019188],
+    [-0.007778, 0.014218, 0.052366],
+    [-0.005481, -0.000091, 0.053725],
+    [-0.008841, 0.013918, 0.050589],
+    [0.006138, -0.000021, 0.053578],
+    [-0.005278, 0.014293, 0.053849],
+];
+
 /// The bundled Panda with the mass properties panda-gym's PyBullet gives it
-/// ([`PANDA_GYM_MASS_PROPERTIES`]), for `PandaReach-v0`: the kinematics (the same URDF
-/// numbers) are [`panda`]'s, the dynamics panda-gym's.
+/// ([`PANDA_GYM_MASS_PROPERTIES`]) and its fingers' collision meshes as PyBullet collides
+/// them ([`PANDA_FINGER_HULL`], instead of the bundled URDF's boxes), for `PandaReach-v0`
+/// and the panda-gym tasks: the kinematics (the same URDF numbers) are [`panda`]'s, the
+/// dynamics and the fingers' surfaces panda-gym's.
 pub fn panda_gym() -> RobotModel {
     let mut m = panda();
     let listed: Vec<&str> = PANDA_GYM_MASS_PROPERTIES.iter().map(|p| p.0).collect();
@@ -220,6 +248,18 @@ pub fn panda_gym() -> RobotModel {
         };
         m.set_inertial(link, Some(inertial))
             .expect("the listed links are the bundled Panda's");
+    }
+    for (link, sign) in [("panda_leftfinger", 1.0), ("panda_rightfinger", -1.0)] {
+        let points = PANDA_FINGER_HULL
+            .iter()
+            .map(|p| Point3::new(sign * p[0], sign * p[1], p[2]))
+            .collect();
+        let hull = CollisionShape {
+            origin: Isometry3::identity(),
+            geometry: Geometry::ConvexHull { points },
+        };
+        m.set_collisions(link, vec![hull])
+            .expect("the fingers are the bundled Panda's");
     }
     m
 }

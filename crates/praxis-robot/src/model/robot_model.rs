@@ -254,6 +254,17 @@ impl RobotModel {
         Ok(())
     }
 
+    /// Replace the collision shapes of a link (by name).
+    pub fn set_collisions(
+        &mut self,
+        link: &str,
+        collisions: Vec<super::CollisionShape>,
+    ) -> Result<(), LookupError> {
+        let id = self.link_id(link)?;
+        self.links[id.0].collisions = collisions;
+        Ok(())
+    }
+
     /// Set the default end-effector link.
     pub fn set_end_effector(&mut self, link: &str) -> Result<(), LookupError> {
         self.end_effector = self.link_id(link)?;

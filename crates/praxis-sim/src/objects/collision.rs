@@ -217,22 +217,26 @@ pub(crate) fn find_robot_contacts(
             let Some(manifold) = pair_manifold(
                 (&pa, &col.shape),
                 (&pb, &ob.collider),
-                margin,
+                margin + col.margin,
                 manifold,
                 &mut scratch.epa,
             ) else {
                 continue;
             };
-            let normal = -(pa.rotation * to_f64(manifold.local_n1));
+            // The link's surface lies `col.margin` outside its shape, along the outward
+            // normal n1 (in the shape's frame).
+            let n1 = to_f64(manifold.local_n1);
+            let normal = -(pa.rotation * n1);
             for (i, c) in manifold.points.iter().enumerate() {
-                let on_link = col.local.transform_point(&to_f64(c.local_p1).into());
+                let on_shape = to_f64(c.local_p1) + n1 * col.margin;
+                let on_link = col.local.transform_point(&on_shape.into());
                 out.push(ContactPoint {
                     a: b,
                     b,
                     point_a: link_world.transform_point(&on_link).coords,
                     point_b: pb.transform_point(&to_f64(c.local_p2).into()).coords,
                     normal,
-                    distance: c.dist as f64,
+                    distance: c.dist as f64 - col.margin,
                     first_of_pair: i == 0,
                     robot: Some((col.link, on_link)),
                 });

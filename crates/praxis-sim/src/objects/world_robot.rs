@@ -20,7 +20,14 @@ pub(crate) struct LinkCollider {
     /// A sphere around the shape (centre in the link frame, radius): the broad phase's
     /// first, cheap test.
     pub(crate) sphere: (Vector3<f64>, f64),
+    /// Bullet's collision margin of the shape (m): the surface lies this far outside it
+    /// (a convex hull's; a primitive's margin is inside its surface, so 0 here).
+    pub(crate) margin: f64,
 }
+
+/// Bullet's collision margin of a URDF mesh's convex hull (m): PyBullet's URDF importer
+/// sets `gUrdfDefaultCollisionMargin` = 0.001 on every mesh shape it builds.
+pub const CONVEX_HULL_MARGIN: f64 = 0.001;
 
 /// A robot on its joint coordinates, its base placed in the world.
 #[derive(Debug, Clone)]
@@ -71,11 +78,16 @@ impl WorldRobot {
                     centre.y as f64,
                     centre.z as f64,
                 ));
+                let margin = match c.geometry {
+                    praxis_robot::Geometry::ConvexHull { .. } => CONVEX_HULL_MARGIN,
+                    _ => 0.0,
+                };
                 colliders.push(LinkCollider {
                     link: model.link_id(&link.name)?,
                     shape,
                     local,
-                    sphere: (centre.coords, ball.radius() as f64),
+                    sphere: (centre.coords, ball.radius() as f64 + margin),
+                    margin,
                 });
             }
         }

@@ -1,19 +1,23 @@
-//! [`PandaTask`]: panda-gym's `RobotTaskEnv` for Reach, Push and Slide — the Panda (its
-//! base at (−0.6, 0, 0), gripper blocked), the task's table and object in one
-//! [`ObjectWorld`], goal-conditioned observations and rewards — registered as
-//! `Panda{Reach,Push,Slide}{,Joints}{,Dense}-v3`.
+//! [`PandaTask`]: panda-gym's `RobotTaskEnv` for its six tasks — the Panda (its base at
+//! (−0.6, 0, 0)), the task's table and objects in one [`ObjectWorld`], goal-conditioned
+//! observations and rewards — registered as
+//! `Panda{Reach,Push,Slide,PickAndPlace,Stack,Flip}{,Joints}{,Dense}-v3`.
 //!
 //! One step as panda-gym's: the action (end-effector displacement 0.05·a with the target's
 //! z kept ≥ 0 and PyBullet's pose IK with the gripper down, or joint displacements
-//! 0.05·a of the seven arm joints), the fingers' targets 0, then 20 physics steps of 2 ms
-//! of PyBullet's motors with the robot, the object and the table solved together. The
+//! 0.05·a of the seven arm joints; then, where the gripper is free, the fingers' width
+//! changed by 0.2·a of the last entry, each finger's target half of it; where it is
+//! blocked — Reach, Push, Slide — the fingers' targets 0), then 20 physics steps of 2 ms
+//! of PyBullet's motors with the robot, the objects and the table solved together. The
 //! observation's `observation` is the end effector's position and velocity (as PyBullet
-//! reports them), then for Push and Slide the object's position, orientation (PyBullet's
-//! Euler angles), linear and angular velocity; `achieved_goal` is the end effector's
-//! (Reach) or the object's position; `desired_goal` the goal. The reward is −[d > 0.05]
-//! (sparse) or −d (dense); success (`info["is_success"]`) is d < 0.05 and terminates the
-//! episode; the registry's time limit is 50 steps. An object pushed off the table falls
-//! onto panda-gym's floor 0.4 m below and the episode goes on, as in panda-gym.
+//! reports them), the fingers' width where the gripper is free, then per object its
+//! position, orientation (PyBullet's Euler angles; Flip: the quaternion x, y, z, w), linear
+//! and angular velocity; `achieved_goal` is the end effector's (Reach), the object's (the
+//! two objects' for Stack) position or Flip's object's quaternion; `desired_goal` the goal.
+//! The reward is −[d > threshold] (sparse) or −d (dense), d the goal distance (Flip:
+//! 1 − ⟨q, q*⟩²); success (`info["is_success"]`) is d < threshold and terminates the
+//! episode; the registry's time limit is 50 steps (Stack 100). An object pushed off the
+//! table falls onto panda-gym's floor 0.4 m below and the episode goes on, as in panda-gym.
 
 use nalgebra::{UnitQuaternion, Vector3};
 use praxis_robot::{DampedPoseIk, DofMask, Frame, Jacobian, KinematicTree, RobotModel, bundled};
@@ -21,13 +25,13 @@ use praxis_sim::{
     Material, ObjectBuilder, ObjectHandle, ObjectWorld, ObjectWorldSettings, VelocityMotors,
     WorldRobot,
 };
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use super::arm::{
     FINGER_CONTACT, REACH_MOTOR_FORCES, ee_action_targets, ee_state, panda_gym_arm_on,
 };
-use super::task::TaskKind;
+use super::task::{GoalKind, TaskKind, uniform};
 use crate::config_value::field;
 use crate::env::check_action;
 use crate::render::{Camera, Primitive, render};
@@ -40,9 +44,9 @@ use crate::{
 /// How the agent moves the arm (the ids' `Joints` suffix).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Control {
-    /// End-effector displacements through IK (3 actions).
+    /// End-effector displacements through IK (3 actions, + 1 for a free gripper).
     EndEffector,
-    /// Joint displacements of the seven arm joints (7 actions).
+    /// Joint displacements of the seven arm joints (7 actions, + 1 for a free gripper).
     Joints,
 }
 
@@ -59,9 +63,10 @@ pub enum RewardType {
 #[derive(Debug, Clone, PartialEq, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PandaTaskConfig {
-    /// Success distance (m; key `distance_threshold`, panda-gym's 0.05).
-    #[serde(deserialize_with = "field::positive")]
-    pub distance_threshold: f64,
+    /// Success threshold (key `distance_threshold`; panda-gym's: 0.05 m, Stack 0.1, Flip
+    /// 0.2 of its angle distance); unset, the task's own.
+    #[serde(deserialize_with = "field::positive_opt")]
+    pub distance_threshold: Option<f64>,
     /// `none` or `rgb_array` (key `render_mode`).
     pub render_mode: RenderMode,
     /// Rendered image width (key `width`).
@@ -75,7 +80,7 @@ pub struct PandaTaskConfig {
 impl Default for PandaTaskConfig {
     fn default() -> Self {
         PandaTaskConfig {
-            distance_threshold: 0.05,
+            distance_threshold: None,
             render_mode: RenderMode::None,
             width: 480,
             height: 320,
@@ -88,6 +93,8 @@ const TIMESTEP: f64 = 0.002;
 const FRAME_SKIP: usize = 20;
 /// The bounds of every observation entry (panda-gym: ±10).
 const OBS_BOUND: f64 = 10.0;
+/// The largest change of the fingers' width per step (m; `robots/panda.py`: `action[-1] * 0.2`).
+pub const FINGER_ACTION_SCALE: f64 = 0.2;
 
 /// One panda-gym task; see the module documentation.
 pub struct PandaTask {
@@ -103,14 +110,14 @@ pub struct PandaTask {
     frames: Vec<Frame>,
     jacobian: Jacobian,
     world: ObjectWorld,
-    object: Option<ObjectHandle>,
+    objects: Vec<ObjectHandle>,
     motors: VelocityMotors,
     neutral: Vec<f64>,
     action_space: BoxSpace,
     observation_space: BoxSpace,
     dict: DictSpace,
     rng: ChaCha8Rng,
-    goal: [f64; 3],
+    goal: Vec<f64>,
     ee: [f64; 3],
     ee_velocity: [f64; 3],
     ready: bool,
@@ -143,6 +150,20 @@ pub fn task_id(kind: TaskKind, control: Control, reward: RewardType) -> String {
             ""
         },
     )
+}
+
+/// The task, control and reward of a panda-gym id (`PandaPickAndPlaceJointsDense-v3` …).
+pub fn parse_task_id(id: &str) -> Option<(TaskKind, Control, RewardType)> {
+    let rest = id.strip_prefix("Panda")?.strip_suffix("-v3")?;
+    let (rest, reward) = match rest.strip_suffix("Dense") {
+        Some(r) => (r, RewardType::Dense),
+        None => (rest, RewardType::Sparse),
+    };
+    let (rest, control) = match rest.strip_suffix("Joints") {
+        Some(r) => (r, Control::Joints),
+        None => (rest, Control::EndEffector),
+    };
+    Some((TaskKind::from_name(rest)?, control, reward))
 }
 
 impl PandaTask {
@@ -190,25 +211,35 @@ impl PandaTask {
                 .translation(centre.x, centre.y, centre.z)
                 .build()?,
         );
-        let object = match kind.object() {
-            Some(b) => {
-                let (lo, _) = kind.object_range().unwrap_or(([0.0; 3], [0.0; 3]));
-                let o = b.name("object").translation(0.0, 0.0, lo[2]).build()?;
-                Some(world.insert(o))
-            }
-            None => None,
-        };
+        // Placed apart until the first reset places them.
+        let mut objects = Vec::new();
+        for (i, (name, b)) in kind.objects().into_iter().enumerate() {
+            let (lo, _) = kind.object_range(i);
+            let o = b
+                .name(name)
+                .translation(0.5 * i as f64, 0.0, lo[2])
+                .build()?;
+            objects.push(world.insert(o));
+        }
         world.set_robot(robot)?;
-        let n_act = match control {
-            Control::EndEffector => 3,
-            Control::Joints => 7,
+        let gripper = usize::from(!kind.gripper_blocked());
+        let n_act = gripper
+            + match control {
+                Control::EndEffector => 3,
+                Control::Joints => 7,
+            };
+        let per_object = if kind.quaternion_observation() {
+            13
+        } else {
+            12
         };
-        let n_obs = if object.is_some() { 18 } else { 6 };
+        let n_obs = 6 + gripper + per_object * objects.len();
         let bounded = |n| BoxSpace::uniform(n, -OBS_BOUND, OBS_BOUND);
+        let goal_dim = kind.goal_kind().dim();
         let dict = DictSpace::new(vec![
             ("observation".into(), bounded(n_obs)),
-            ("achieved_goal".into(), bounded(3)),
-            ("desired_goal".into(), bounded(3)),
+            ("achieved_goal".into(), bounded(goal_dim)),
+            ("desired_goal".into(), bounded(goal_dim)),
         ]);
         let kinematics = KinematicTree::new(&model);
         let mut env = PandaTask {
@@ -216,7 +247,9 @@ impl PandaTask {
             kind,
             control,
             reward,
-            threshold: config.distance_threshold,
+            threshold: config
+                .distance_threshold
+                .unwrap_or(kind.distance_threshold()),
             mask: DofMask::from_names(&model, &bundled::PANDA_ARM)?,
             ik: DampedPoseIk::new(&model, model.end_effector()),
             frames: kinematics.frames_buffer(),
@@ -224,14 +257,14 @@ impl PandaTask {
             kinematics,
             model,
             world,
-            object,
+            objects,
             motors: VelocityMotors::bullet(REACH_MOTOR_FORCES.to_vec()),
             neutral,
             action_space: BoxSpace::uniform(n_act, -1.0, 1.0),
             observation_space: dict.flat(),
             dict,
             rng: ChaCha8Rng::seed_from_u64(0),
-            goal: [0.0; 3],
+            goal: vec![0.0; goal_dim],
             ee: [0.0; 3],
             ee_velocity: [0.0; 3],
             ready: false,
@@ -248,6 +281,22 @@ impl PandaTask {
         };
         env.read_state()?;
         Ok(env)
+    }
+
+    /// The task.
+    pub fn kind(&self) -> TaskKind {
+        self.kind
+    }
+
+    /// The world: the robot, the table, the floor and the objects.
+    pub fn world(&self) -> &ObjectWorld {
+        &self.world
+    }
+
+    /// The handles of the task's objects in [`PandaTask::world`] (Stack: `object1`,
+    /// `object2`).
+    pub fn objects(&self) -> &[ObjectHandle] {
+        &self.objects
     }
 
     /// The end effector's position and velocity, in the world frame.
@@ -274,35 +323,61 @@ impl PandaTask {
             .map_or_else(|| self.neutral.clone(), |r| r.arm().positions().to_vec())
     }
 
-    /// The achieved goal: the end effector (Reach) or the object's centre.
-    fn achieved(&self) -> Result<[f64; 3], EnvError> {
-        match self.object {
-            None => Ok(self.ee),
-            Some(h) => {
-                let p = self.world.object(h)?.position();
-                Ok([p.x, p.y, p.z])
+    /// The distance between the fingers (m): the sum of the two finger joints.
+    fn fingers_width(&self) -> f64 {
+        let q = self
+            .world
+            .robot()
+            .map_or(&self.neutral[..], |r| r.arm().positions());
+        q[7] + q[8]
+    }
+
+    /// The achieved goal: the end effector (Reach), the objects' centres, or Flip's
+    /// object's quaternion (x, y, z, w).
+    fn achieved(&self) -> Result<Vec<f64>, EnvError> {
+        if self.objects.is_empty() {
+            return Ok(self.ee.to_vec());
+        }
+        let mut a = Vec::with_capacity(self.goal.len());
+        for &h in &self.objects {
+            let o = self.world.object(h)?;
+            if self.kind.goal_kind() == GoalKind::Orientation {
+                let q = o.pose().rotation;
+                a.extend([q.i, q.j, q.k, q.w]);
+            } else {
+                a.extend(o.position().iter());
             }
         }
+        Ok(a)
     }
 
     fn obs(&self) -> Result<Vec<f64>, EnvError> {
-        let mut o = self.ee.to_vec();
+        let mut o = Vec::with_capacity(self.observation_space.dim());
+        o.extend(self.ee);
         o.extend(self.ee_velocity);
-        if let Some(h) = self.object {
+        if !self.kind.gripper_blocked() {
+            o.push(self.fingers_width());
+        }
+        for &h in &self.objects {
             let b = self.world.object(h)?;
-            let (roll, pitch, yaw) = b.pose().rotation.euler_angles();
+            let r = b.pose().rotation;
             o.extend(b.position().iter());
-            o.extend([roll, pitch, yaw]);
+            if self.kind.quaternion_observation() {
+                o.extend([r.i, r.j, r.k, r.w]);
+            } else {
+                let (roll, pitch, yaw) = r.euler_angles();
+                o.extend([roll, pitch, yaw]);
+            }
             o.extend(b.linear_velocity().iter());
             o.extend(b.angular_velocity().iter());
         }
         o.extend(self.achieved()?);
-        o.extend(self.goal);
+        o.extend(&self.goal);
         Ok(o)
     }
 
-    fn info(&self, achieved: &[f64; 3], energy: f64) -> Info {
-        let d = distance(achieved, &self.goal);
+    fn info(&self, achieved: &[f64], energy: f64) -> Info {
+        let d = self.kind.goal_kind().distance(achieved, &self.goal);
         let mut info = Info::new();
         info.number("distance", d)
             .number("energy", energy)
@@ -310,8 +385,15 @@ impl PandaTask {
         info
     }
 
-    /// A goal or object position from the options, checked against its range, or drawn
-    /// uniformly in it.
+    fn bad_option(&self, option: &'static str, why: String) -> EnvError {
+        EnvError::BadResetOption {
+            env: self.id.clone(),
+            option,
+            why,
+        }
+    }
+
+    /// A position from the options, checked against its range, or drawn uniformly in it.
     fn place(
         &mut self,
         option: &'static str,
@@ -323,49 +405,80 @@ impl PandaTask {
                 let inside = (0..3)
                     .all(|k| p[k].is_finite() && p[k] >= lo[k] - 1e-9 && p[k] <= hi[k] + 1e-9);
                 if !inside {
-                    return Err(EnvError::BadResetOption {
-                        env: self.id.clone(),
+                    return Err(self.bad_option(
                         option,
-                        why: format!("{p:?} is outside the range {lo:?} to {hi:?}"),
-                    });
+                        format!("{p:?} is outside the range {lo:?} to {hi:?}"),
+                    ));
                 }
                 Ok(p)
             }
-            None => Ok([0, 1, 2].map(|k| {
-                if hi[k] > lo[k] {
-                    self.rng.random_range(lo[k]..hi[k])
-                } else {
-                    lo[k]
-                }
-            })),
+            None => Ok(uniform(&mut self.rng, lo, hi)),
         }
     }
 
-    /// The joint targets of a clipped action; the fingers' targets 0 (gripper blocked).
+    /// The goal: from the options (`target`: the goal's point, Stack's bottom one;
+    /// `goal_quaternion`: Flip's), checked, or drawn as panda-gym draws it.
+    fn reset_goal(&mut self, options: &ResetOptions) -> Result<Vec<f64>, EnvError> {
+        let orientation = self.kind.goal_kind() == GoalKind::Orientation;
+        if options.target.is_some() && orientation {
+            return Err(self.bad_option(
+                "target",
+                "Flip's goal is an orientation: give goal_quaternion (x, y, z, w)".into(),
+            ));
+        }
+        if options.goal_quaternion.is_some() && !orientation {
+            return Err(self.bad_option(
+                "goal_quaternion",
+                "only Flip's goal is an orientation (the others take target)".into(),
+            ));
+        }
+        if let Some(q) = options.goal_quaternion {
+            let norm = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+            if !(q.iter().all(|x| x.is_finite()) && (norm - 1.0).abs() < 1e-6) {
+                return Err(self.bad_option(
+                    "goal_quaternion",
+                    format!("{q:?} is not a unit quaternion (x, y, z, w): its norm is {norm}"),
+                ));
+            }
+            return Ok(q.to_vec());
+        }
+        match (options.target, self.kind.goal_range()) {
+            (Some(t), Some(range)) => {
+                let p = self.place("target", Some(t), range)?;
+                let mut goal = p.to_vec();
+                if self.kind == TaskKind::Stack {
+                    goal.extend([p[0], p[1], p[2] + super::task::CUBE]);
+                }
+                Ok(goal)
+            }
+            _ => Ok(self.kind.sample_goal(&mut self.rng)),
+        }
+    }
+
+    /// The joint targets of a clipped action: the arm's from the action, the fingers'
+    /// half the width asked for, or 0 where the gripper is blocked.
     fn joint_targets(&mut self, a: &[f64]) -> Result<Vec<f64>, EnvError> {
         let q = self.positions();
         let mut target = match self.control {
             Control::EndEffector => ee_action_targets(&mut self.ik, &q, self.ee, a, &self.mask)?,
             Control::Joints => {
                 let mut t = q.clone();
-                for (k, x) in a.iter().enumerate() {
+                for (k, x) in a.iter().take(7).enumerate() {
                     t[k] += REACH_ACTION_SCALE * x;
                 }
                 t
             }
         };
-        target[7] = 0.0;
-        target[8] = 0.0;
+        let half_width = if self.kind.gripper_blocked() {
+            0.0
+        } else {
+            let last = a[a.len() - 1];
+            (q[7] + q[8] + FINGER_ACTION_SCALE * last) / 2.0
+        };
+        target[7] = half_width;
+        target[8] = half_width;
         Ok(target)
     }
-}
-
-fn distance(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).powi(2))
-        .sum::<f64>()
-        .sqrt()
 }
 
 impl GoalEnv for PandaTask {
@@ -373,7 +486,7 @@ impl GoalEnv for PandaTask {
         &self.dict
     }
     fn compute_reward(&self, achieved: &[f64], desired: &[f64], _info: &Info) -> f64 {
-        let d = distance(achieved, desired);
+        let d = self.kind.goal_kind().distance(achieved, desired);
         match self.reward {
             RewardType::Sparse => -f64::from(u8::from(d > self.threshold)),
             // A float32, as panda-gym's `-d.astype(np.float32)`.
@@ -381,7 +494,7 @@ impl GoalEnv for PandaTask {
         }
     }
     fn compute_terminated(&self, achieved: &[f64], desired: &[f64], _info: &Info) -> bool {
-        distance(achieved, desired) < self.threshold
+        self.kind.goal_kind().distance(achieved, desired) < self.threshold
     }
 }
 
@@ -392,33 +505,43 @@ impl Env for PandaTask {
         options: &ResetOptions,
     ) -> Result<(Vec<f64>, Info), EnvError> {
         if options.initial_joints.is_some() || options.initial_velocities.is_some() {
-            return Err(EnvError::BadResetOption {
-                env: self.id.clone(),
-                option: "initial_joints",
-                why: "the panda-gym tasks start from the neutral pose (options: target, object)"
+            return Err(self.bad_option(
+                "initial_joints",
+                "the panda-gym tasks start from the neutral pose (options: target, object, \
+                 object2, goal_quaternion)"
                     .into(),
-            });
+            ));
         }
-        if options.object.is_some() && self.object.is_none() {
-            return Err(EnvError::BadResetOption {
-                env: self.id.clone(),
-                option: "object",
-                why: "this task has no object".into(),
-            });
+        if options.object.is_some() && self.objects.is_empty() {
+            return Err(self.bad_option("object", "this task has no object".into()));
+        }
+        if options.object2.is_some() && self.objects.len() < 2 {
+            return Err(self.bad_option(
+                "object2",
+                "this task has no second object (Stack has)".into(),
+            ));
         }
         if let Some(s) = seed {
             self.rng = ChaCha8Rng::seed_from_u64(s);
         }
-        // As panda-gym: the robot to its neutral pose, then the goal, then the object.
+        // As panda-gym: the robot to its neutral pose, then the goal, then the objects.
         let zero = vec![0.0; self.neutral.len()];
         if let Some(r) = self.world.robot_mut() {
             r.arm_mut().set_state(&self.neutral, &zero)?;
         }
-        self.goal = self.place("target", options.target, self.kind.goal_range())?;
-        if let (Some(h), Some(range)) = (self.object, self.kind.object_range()) {
-            let p = self.place("object", options.object, range)?;
-            self.world
-                .set_pose(h, Vector3::from(p), UnitQuaternion::identity())?;
+        self.goal = self.reset_goal(options)?;
+        for i in 0..self.objects.len() {
+            let (given, option) = if i == 0 {
+                (options.object, "object")
+            } else {
+                (options.object2, "object2")
+            };
+            let p = self.place(option, given, self.kind.object_range(i))?;
+            self.world.set_pose(
+                self.objects[i],
+                Vector3::from(p),
+                UnitQuaternion::identity(),
+            )?;
         }
         self.read_state()?;
         self.ready = true;
@@ -485,20 +608,45 @@ impl Env for PandaTask {
         }
         let q = self.positions();
         self.kinematics.forward(&q, &mut self.frames)?;
-        // Drawn in the robot's base frame: the arm, the object, the goal as a marker.
+        // Drawn in the robot's base frame: the arm, the objects, their goals as markers.
         let base = Vector3::from(REACH_BASE);
-        let goal = [0, 1, 2].map(|k| self.goal[k] - REACH_BASE[k]);
+        let local = |p: &[f64]| [0, 1, 2].map(|k| p[k] - REACH_BASE[k]);
         let mut scene = Primitive::robot_scene(&self.model, &self.frames, None);
-        if let Some(h) = self.object {
-            let o = self.world.object(h)?;
-            scene.push(Primitive::object(o, -base, OBJECT_COLOR));
-            scene.push(Primitive::ghost(o.shape(), goal, GOAL_COLOR));
-        } else {
+        if self.objects.is_empty() {
             scene.push(Primitive::ghost(
                 praxis_sim::ObjectShape::Sphere { radius: 0.02 },
-                goal,
-                GOAL_COLOR,
+                local(&self.goal),
+                GOAL_COLOR[0],
             ));
+        }
+        for (i, &h) in self.objects.iter().enumerate() {
+            let o = self.world.object(h)?;
+            let colour = i.min(OBJECT_COLOR.len() - 1);
+            scene.push(Primitive::object(o, -base, OBJECT_COLOR[colour]));
+            let mut ghost = if self.kind.goal_kind() == GoalKind::Orientation {
+                // Flip's goal: the cube turned to the goal, 4 cm above the table's middle
+                // (panda-gym's `target` at (0, 0, 0.06)).
+                let g = &self.goal;
+                let mut p = Primitive::ghost(
+                    o.shape(),
+                    local(&[0.0, 0.0, 1.5 * super::task::CUBE]),
+                    GOAL_COLOR[colour],
+                );
+                p.pose.rotation = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                    g[3], g[0], g[1], g[2],
+                ))
+                .to_rotation_matrix()
+                .into_inner();
+                p
+            } else {
+                Primitive::ghost(
+                    o.shape(),
+                    local(&self.goal[3 * i..3 * i + 3]),
+                    GOAL_COLOR[colour],
+                )
+            };
+            ghost.color[3] = GOAL_COLOR[colour][3];
+            scene.push(ghost);
         }
         Ok(Some(render(&self.camera, &scene)))
     }
@@ -510,7 +658,9 @@ impl Env for PandaTask {
     }
 }
 
-/// panda-gym's colours: the object green (0.1, 0.9, 0.1), its goal the same, translucent
-/// (alpha 0.3 in panda-gym; 0.45 here, to stay visible on the checkered floor).
-const OBJECT_COLOR: [f32; 4] = [0.1, 0.9, 0.1, 1.0];
-const GOAL_COLOR: [f32; 4] = [0.1, 0.9, 0.1, 0.45];
+/// panda-gym's colours: the object green (0.1, 0.9, 0.1); Stack's `object1` blue
+/// (0.1, 0.1, 0.9) and `object2` green.
+const OBJECT_COLOR: [[f32; 4]; 2] = [[0.1, 0.9, 0.1, 1.0], [0.1, 0.1, 0.9, 1.0]];
+/// Their goals the same colours, translucent (alpha 0.3 in panda-gym; 0.45 here, to stay
+/// visible on the checkered floor).
+const GOAL_COLOR: [[f32; 4]; 2] = [[0.1, 0.9, 0.1, 0.45], [0.1, 0.1, 0.9, 0.45]];
