@@ -18,6 +18,8 @@ pub enum EnvCommand {
     Run(RunArgs),
     /// Drive an env with actions from a CSV file and write every state it passes through.
     Replay(ReplayArgs),
+    /// Record episodes of a policy as demonstrations in robomimic's HDF5 layout.
+    Record(RecordArgs),
     /// Measure physics steps/s, env steps/s (dynamic and reset-based) and vector-env scaling.
     Bench(BenchArgs),
 }
@@ -45,6 +47,29 @@ pub struct ReplayArgs {
     pub out: Option<PathBuf>,
 }
 
+/// Arguments of `env record`.
+#[derive(Debug, Args)]
+pub struct RecordArgs {
+    /// The environment id (see `praxis env list`).
+    pub id: String,
+    /// The policy (`expert` for the panda-gym tasks' scripted experts).
+    #[arg(long, value_enum, default_value_t = SimplePolicy::Expert)]
+    pub policy: SimplePolicy,
+    /// Episodes to record.
+    #[arg(long, default_value_t = 10)]
+    pub episodes: usize,
+    /// Seed of the first reset (the others continue its stream) and of the random policy.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Environment config as key=value (repeatable).
+    #[arg(long = "config", value_name = "KEY=VALUE")]
+    pub config: Vec<String>,
+    /// The HDF5 file to write (`data/demo_<i>/{obs, next_obs, actions, rewards, dones}`,
+    /// attributes `total` and `env_args`); an existing file is refused, never overwritten.
+    #[arg(long, value_name = "FILE.h5")]
+    pub out: PathBuf,
+}
+
 /// A policy that needs no learning.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum SimplePolicy {
@@ -54,6 +79,9 @@ pub enum SimplePolicy {
     Zero,
     /// The middle of the action space (the rest pose's neighbourhood for position control).
     Mid,
+    /// The task's scripted expert (the panda-gym tasks: `praxis_env::tasks::panda_gym::Expert`),
+    /// acting on the observation alone.
+    Expert,
 }
 
 /// Arguments of `env run`.
@@ -109,6 +137,7 @@ pub fn run(cmd: EnvCommand) -> Result<()> {
         EnvCommand::List => list(),
         EnvCommand::Run(a) => run_episodes(&a),
         EnvCommand::Replay(a) => replay(&a),
+        EnvCommand::Record(a) => record(&a),
         EnvCommand::Bench(a) => bench(&a),
     }
 }
@@ -227,24 +256,16 @@ fn run_episodes(a: &RunArgs) -> Result<()> {
     let (mut total, mut steps_total) = (0.0, 0usize);
     let mut taken: Vec<Vec<f64>> = Vec::new();
     let start = Instant::now();
+    let mut policy = Policy::new(a.policy, &a.id)?;
     for ep in 0..a.episodes {
         let seed = (ep == 0).then_some(a.seed);
-        env.reset(seed, &ResetOptions::default())?;
+        let (mut obs, _) = env.reset(seed, &ResetOptions::default())?;
+        policy.reset();
         let (mut ret, mut len) = (0.0, 0usize);
         loop {
-            let action = match a.policy {
-                SimplePolicy::Random => env.action_space_mut().sample(),
-                SimplePolicy::Zero => vec![0.0; env.action_space().dim()],
-                SimplePolicy::Mid => {
-                    let s = env.action_space();
-                    s.low()
-                        .iter()
-                        .zip(s.high())
-                        .map(|(l, h)| 0.5 * (l + h))
-                        .collect()
-                }
-            };
+            let action = policy.action(env.as_mut(), &obs)?;
             let s = env.step(&action)?;
+            obs.clone_from(&s.obs);
             taken.push(action);
             ret += s.reward;
             len += 1;
@@ -308,6 +329,115 @@ fn run_episodes(a: &RunArgs) -> Result<()> {
             path.display()
         )?;
     }
+    Ok(())
+}
+
+/// A [`SimplePolicy`] ready to act (the expert built for its id).
+enum Policy {
+    Simple(SimplePolicy),
+    Expert(praxis_env::tasks::panda_gym::Expert),
+}
+
+impl Policy {
+    fn new(kind: SimplePolicy, id: &str) -> Result<Policy> {
+        Ok(match kind {
+            SimplePolicy::Expert => Policy::Expert(
+                praxis_env::tasks::panda_gym::Expert::new(id).with_context(|| {
+                    format!(
+                        "--policy expert: {id} has no scripted expert (the panda-gym tasks have)"
+                    )
+                })?,
+            ),
+            other => Policy::Simple(other),
+        })
+    }
+    fn reset(&mut self) {
+        if let Policy::Expert(e) = self {
+            e.reset();
+        }
+    }
+    fn action(&mut self, env: &mut dyn Env, obs: &[f64]) -> Result<Vec<f64>, praxis_env::EnvError> {
+        Ok(match self {
+            Policy::Expert(e) => e.act(obs)?,
+            Policy::Simple(SimplePolicy::Random) => env.action_space_mut().sample(),
+            Policy::Simple(SimplePolicy::Zero) => vec![0.0; env.action_space().dim()],
+            Policy::Simple(_) => {
+                let s = env.action_space();
+                s.low()
+                    .iter()
+                    .zip(s.high())
+                    .map(|(l, h)| 0.5 * (l + h))
+                    .collect()
+            }
+        })
+    }
+}
+
+/// A policy with the env whose action space the random policy samples.
+struct Recording {
+    policy: Policy,
+    sampler: Box<dyn Env>,
+}
+
+impl praxis_data::DemoPolicy for Recording {
+    fn reset(&mut self) {
+        self.policy.reset();
+    }
+    fn act(&mut self, obs: &[f64]) -> Result<Vec<f64>, praxis_env::EnvError> {
+        self.policy.action(self.sampler.as_mut(), obs)
+    }
+}
+
+/// `env record`: episodes of the policy as robomimic demonstrations.
+fn record(a: &RecordArgs) -> Result<()> {
+    let config = parse_pairs(&a.config)?;
+    let mut env = make(&a.id, &config)?;
+    // The random policy samples from a second copy's action space (seeded): the recorded
+    // env's own stream stays the episodes'.
+    let mut sampler = make(&a.id, &config)?;
+    sampler.action_space_mut().seed(a.seed);
+    let mut policy = Recording {
+        policy: Policy::new(a.policy, &a.id)?,
+        sampler,
+    };
+    let max_steps = praxis_env::spec(&a.id)?.max_episode_steps.unwrap_or(1000);
+    let mut writer = praxis_data::DemoWriter::create(&a.out)?;
+    let mut out = std::io::stdout().lock();
+    let report = praxis_data::record_demos(
+        env.as_mut(),
+        &mut policy,
+        a.episodes,
+        a.seed,
+        max_steps,
+        &mut writer,
+        &mut |ep, len, success| {
+            let _ = writeln!(out, "demo {ep}: {len} steps, success {success}");
+        },
+    )?;
+    let kwargs: serde_json::Map<String, serde_json::Value> = config
+        .iter()
+        .map(|(k, v)| (k.clone(), serde_json::Value::String(v.clone())))
+        .collect();
+    let env_args = serde_json::json!({
+        "env_name": format!("praxis/{}", a.id),
+        "env_type": 2,
+        "env_kwargs": kwargs,
+        "praxis": {
+            "policy": format!("{:?}", a.policy).to_lowercase(),
+            "seed": a.seed,
+            "version": env!("CARGO_PKG_VERSION"),
+        },
+    });
+    let path = writer.finish(&env_args.to_string())?;
+    writeln!(
+        std::io::stdout(),
+        "{} demonstrations of {} ({} samples, {} successful) written to {}",
+        report.episodes,
+        a.id,
+        report.samples,
+        report.successes,
+        path.display()
+    )?;
     Ok(())
 }
 
