@@ -15,14 +15,14 @@ import praxis
 GOAL_IDS = [g for g in praxis.env_ids() if g.endswith("-v3")]
 
 
-def test_the_twelve_panda_gym_ids_are_registered():
-    assert len(GOAL_IDS) == 12
-    for task in ["Reach", "Push", "Slide"]:
+def test_the_twenty_four_panda_gym_ids_are_registered():
+    assert len(GOAL_IDS) == 24
+    for task in ["Reach", "Push", "Slide", "PickAndPlace", "Stack", "Flip"]:
         for control in ["", "Joints"]:
             for reward in ["", "Dense"]:
                 gid = f"praxis/Panda{task}{control}{reward}-v3"
                 assert gid in GOAL_IDS
-                assert gym.registry[gid].max_episode_steps == 50
+                assert gym.registry[gid].max_episode_steps == (100 if task == "Stack" else 50)
 
 
 @pytest.mark.parametrize("gid", GOAL_IDS)
@@ -34,10 +34,19 @@ def test_dict_observations_and_rewards_of_goal_pairs(gid):
     assert all(s.dtype == np.float32 and s.low.min() == -10 and s.high.max() == 10 for s in space.spaces.values())
     obs, info = env.reset(seed=0)
     assert obs in space and "is_success" in info
-    n_obs = 6 if "Reach" in gid else 18
-    assert obs["observation"].shape == (n_obs,)
+    task = gid.split("Panda")[1].split("Joints")[0].split("Dense")[0].split("-")[0]
+    n_obs, n_goal = {
+        "Reach": (6, 3),
+        "Push": (18, 3),
+        "Slide": (18, 3),
+        "PickAndPlace": (19, 3),
+        "Stack": (31, 6),
+        "Flip": (20, 4),
+    }[task]
+    assert obs["observation"].shape == (n_obs,) and obs["desired_goal"].shape == (n_goal,)
     act = env.action_space.sample()
-    assert act.shape == ((7,) if "Joints" in gid else (3,))
+    gripper = 0 if task in ("Reach", "Push", "Slide") else 1
+    assert act.shape == ((7 if "Joints" in gid else 3) + gripper,)
     obs, reward, terminated, truncated, info = env.step(act)
     goal_env = env.unwrapped
     r = goal_env.compute_reward(obs["achieved_goal"], obs["desired_goal"], info)
@@ -50,7 +59,7 @@ def test_dict_observations_and_rewards_of_goal_pairs(gid):
     desired = np.stack([obs["desired_goal"], obs["desired_goal"]])
     rewards = goal_env.compute_reward(achieved, desired, [info, info])
     assert rewards.shape == (2,) and rewards.dtype == np.float32
-    assert rewards[1] == 0.0
+    assert rewards[1] == pytest.approx(0.0, abs=1e-6)  # Flip: 1 - <q, q>^2 of a float32 q
     if "Dense" not in gid:
         assert set(np.unique(rewards)) <= {-1.0, 0.0}
     # A leading shape of (2, 1) keeps its shape.
