@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # praxis's panda-gym tasks against panda-gym itself, side by side in one run: env steps/s
-# of Reach, Push and Slide (random actions, each pinned to one core), and from Python one
+# of Reach, Push, Slide, PickAndPlace, Stack and Flip (random actions, each pinned to one core), and from Python one
 # env and a vector env of 16 (praxis's native one against Gymnasium's AsyncVectorEnv over
 # panda-gym; both use both cores). Installs its peers (pybullet, panda-gym) into a
 # virtualenv of its own (target/bench-venv) with praxis built into it; never into praxis.
@@ -19,7 +19,7 @@ fi
 cargo build --profile dist -q -p praxis
 pin=""
 if command -v taskset >/dev/null; then pin="taskset -c 0"; fi
-ids=PandaReach-v3,PandaPush-v3,PandaSlide-v3
+ids=PandaReach-v3,PandaPush-v3,PandaSlide-v3,PandaPickAndPlace-v3,PandaStack-v3,PandaFlip-v3
 $pin target/dist/praxis env bench --ids "$ids" --steps "$steps" --out "$out/praxis_tasks.json"
 "$venv/bin/python" scripts/bench_tasks_peers.py --env-steps "$steps" --out "$out/peers_tasks.json" 2>/dev/null \
   | grep -v -e "^pybullet build time" -e "^argv" || true

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Peer side of `scripts/bench_tasks.sh`: env steps/s of panda-gym's Reach, Push and Slide
+"""Peer side of `scripts/bench_tasks.sh`: env steps/s of panda-gym's six tasks
 (random actions, one process), and from Python the same tasks of praxis — one env through
 `gymnasium.make`, and 16 in praxis's native vector env against 16 panda-gym envs in
 Gymnasium's `AsyncVectorEnv`. Prints the figures and writes them as JSON."""
@@ -37,7 +37,10 @@ def main():
     import praxis
 
     fig = {}
-    for task in ["PandaReach-v3", "PandaPush-v3", "PandaSlide-v3"]:
+    from panda_gym_grasp import ensure_flip_texture
+
+    ensure_flip_texture()  # panda-gym 3.0.7's wheel lacks Flip's texture file
+    for task in ["PandaReach-v3", "PandaPush-v3", "PandaSlide-v3", "PandaPickAndPlace-v3", "PandaStack-v3", "PandaFlip-v3"]:
         fig[f"panda_gym {task}"] = panda_gym_steps(a.env_steps, a.seed, task)
         fig[f"praxis python {task}"] = panda_gym_steps(a.env_steps, a.seed, f"praxis/{task}")
     fig["panda_gym AsyncVectorEnv(16) PandaPush-v3"] = vector(
