@@ -335,7 +335,7 @@ fn run_episodes(a: &RunArgs) -> Result<()> {
 /// A [`SimplePolicy`] ready to act (the expert built for its id).
 enum Policy {
     Simple(SimplePolicy),
-    Expert(praxis_env::tasks::panda_gym::Expert),
+    Expert(Box<praxis_env::tasks::panda_gym::Expert>),
 }
 
 impl Policy {
