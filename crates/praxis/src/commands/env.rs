@@ -341,13 +341,13 @@ enum Policy {
 impl Policy {
     fn new(kind: SimplePolicy, id: &str) -> Result<Policy> {
         Ok(match kind {
-            SimplePolicy::Expert => Policy::Expert(
+            SimplePolicy::Expert => Policy::Expert(Box::new(
                 praxis_env::tasks::panda_gym::Expert::new(id).with_context(|| {
                     format!(
                         "--policy expert: {id} has no scripted expert (the panda-gym tasks have)"
                     )
                 })?,
-            ),
+            )),
             other => Policy::Simple(other),
         })
     }
