@@ -23,6 +23,7 @@ import os
 import sys
 
 import numpy as np
+from panda_gym_push_replay import flat  # the goal dict as one flat vector
 
 # name: (task, object, goal, steps)
 SEQUENCES = {
@@ -63,10 +64,6 @@ def ensure_flip_texture():
     png += chunk(b"IDAT", zlib.compress(rows)) + chunk(b"IEND", b"")
     with open(path, "wb") as f:
         f.write(png)
-
-
-def flat(o):
-    return np.concatenate([o["observation"], o["achieved_goal"], o["desired_goal"]]).astype(float)
 
 
 def run_panda_gym(task, obj, goal, steps):

@@ -37,6 +37,9 @@ fn dist(a: &[f64], b: &[f64]) -> f64 {
 
 #[test]
 fn every_task_has_panda_gyms_layout_and_time_limit() {
+    for kind in TaskKind::ALL {
+        assert_eq!(kind.object_count(), kind.objects().len(), "{kind:?}");
+    }
     for id in ids() {
         let mut env = make(&id, &[]).unwrap();
         let d = env

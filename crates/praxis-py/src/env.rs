@@ -70,30 +70,19 @@ pub(crate) fn reset_options(options: Option<&Bound<'_, PyDict>>) -> PyResult<Res
             }
             Ok(x)
         };
+        let point = |what: &str| -> PyResult<Option<[f64; 3]>> {
+            let t = numbers(what)?;
+            let p = t.try_into().map_err(|_| {
+                value_err(format!("options['{what}']: expected 3 numbers (x, y, z)"))
+            })?;
+            Ok(Some(p))
+        };
         match key.as_str() {
-            "target" => {
-                let t = numbers("target")?;
-                o.target =
-                    Some(t.try_into().map_err(|_| {
-                        value_err("options['target']: expected 3 numbers (x, y, z)")
-                    })?);
-            }
+            "target" => o.target = point("target")?,
+            "object" => o.object = point("object")?,
+            "object2" => o.object2 = point("object2")?,
             "initial_joints" => o.initial_joints = Some(numbers("initial_joints")?),
             "initial_velocities" => o.initial_velocities = Some(numbers("initial_velocities")?),
-            "object" => {
-                let t = numbers("object")?;
-                o.object =
-                    Some(t.try_into().map_err(|_| {
-                        value_err("options['object']: expected 3 numbers (x, y, z)")
-                    })?);
-            }
-            "object2" => {
-                let t = numbers("object2")?;
-                o.object2 =
-                    Some(t.try_into().map_err(|_| {
-                        value_err("options['object2']: expected 3 numbers (x, y, z)")
-                    })?);
-            }
             "goal_quaternion" => {
                 let t = numbers("goal_quaternion")?;
                 o.goal_quaternion = Some(t.try_into().map_err(|_| {

@@ -35,8 +35,9 @@ use crate::env::check_action;
 use crate::render::{Camera, Primitive, render};
 use crate::{BoxSpace, Env, EnvError, Info, Metadata, RenderMode, ResetOptions, RgbImage, Step};
 
-/// panda-gym's neutral pose of the arm joints.
-pub const REACH_NEUTRAL: [f64; 7] = [0.0, 0.41, 0.0, -1.85, 0.0, 2.26, 0.79];
+/// panda-gym's neutral pose: the seven arm joints, the fingers closed
+/// (`robots/panda.py`: `neutral_joint_values`).
+pub const REACH_NEUTRAL: [f64; 9] = [0.0, 0.41, 0.0, -1.85, 0.0, 2.26, 0.79, 0.0, 0.0];
 /// Where panda-gym places the robot's base in its world frame (m).
 pub const REACH_BASE: [f64; 3] = [-0.6, 0.0, 0.0];
 /// Centre of the goal box (m, world frame).
@@ -177,10 +178,7 @@ impl PandaReach {
                 why: "enable at least one joint".into(),
             });
         }
-        let mut rest = model.rest_pose().to_vec();
-        rest[..7].copy_from_slice(&REACH_NEUTRAL);
-        rest[7] = 0.0;
-        rest[8] = 0.0;
+        let rest = REACH_NEUTRAL.to_vec();
         model.set_rest_pose(&rest)?;
         let (timestep, frame_skip) = match config.physics {
             Physics::Articulated => (

@@ -7,7 +7,9 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand};
 use praxis_env::render::GifRecorder;
-use praxis_env::{Env, InfoValue, REGISTRY, ResetOptions, TransitionKind, make, parse_pairs};
+use praxis_env::{
+    BoxSpace, Env, InfoValue, REGISTRY, ResetOptions, TransitionKind, make, parse_pairs,
+};
 
 /// Environment subcommands.
 #[derive(Debug, Subcommand)]
@@ -263,7 +265,7 @@ fn run_episodes(a: &RunArgs) -> Result<()> {
         policy.reset();
         let (mut ret, mut len) = (0.0, 0usize);
         loop {
-            let action = policy.action(env.as_mut(), &obs)?;
+            let action = policy.action(env.action_space_mut(), &obs)?;
             let s = env.step(&action)?;
             obs.clone_from(&s.obs);
             taken.push(action);
@@ -356,13 +358,18 @@ impl Policy {
             e.reset();
         }
     }
-    fn action(&mut self, env: &mut dyn Env, obs: &[f64]) -> Result<Vec<f64>, praxis_env::EnvError> {
+    /// The action for `obs`; the random policy samples `space` (its own seeded stream).
+    fn action(
+        &mut self,
+        space: &mut BoxSpace,
+        obs: &[f64],
+    ) -> Result<Vec<f64>, praxis_env::EnvError> {
         Ok(match self {
             Policy::Expert(e) => e.act(obs)?,
-            Policy::Simple(SimplePolicy::Random) => env.action_space_mut().sample(),
-            Policy::Simple(SimplePolicy::Zero) => vec![0.0; env.action_space().dim()],
+            Policy::Simple(SimplePolicy::Random) => space.sample(),
+            Policy::Simple(SimplePolicy::Zero) => vec![0.0; space.dim()],
             Policy::Simple(_) => {
-                let s = env.action_space();
+                let s = space;
                 s.low()
                     .iter()
                     .zip(s.high())
@@ -373,10 +380,10 @@ impl Policy {
     }
 }
 
-/// A policy with the env whose action space the random policy samples.
+/// A policy with the action space the random policy samples.
 struct Recording {
     policy: Policy,
-    sampler: Box<dyn Env>,
+    space: BoxSpace,
 }
 
 impl praxis_data::DemoPolicy for Recording {
@@ -384,7 +391,7 @@ impl praxis_data::DemoPolicy for Recording {
         self.policy.reset();
     }
     fn act(&mut self, obs: &[f64]) -> Result<Vec<f64>, praxis_env::EnvError> {
-        self.policy.action(self.sampler.as_mut(), obs)
+        self.policy.action(&mut self.space, obs)
     }
 }
 
@@ -392,13 +399,12 @@ impl praxis_data::DemoPolicy for Recording {
 fn record(a: &RecordArgs) -> Result<()> {
     let config = parse_pairs(&a.config)?;
     let mut env = make(&a.id, &config)?;
-    // The random policy samples from a second copy's action space (seeded): the recorded
-    // env's own stream stays the episodes'.
-    let mut sampler = make(&a.id, &config)?;
-    sampler.action_space_mut().seed(a.seed);
+    // The random policy samples a seeded copy of the action space.
+    let mut space = env.action_space().clone();
+    space.seed(a.seed);
     let mut policy = Recording {
         policy: Policy::new(a.policy, &a.id)?,
-        sampler,
+        space,
     };
     let max_steps = praxis_env::spec(&a.id)?.max_episode_steps.unwrap_or(1000);
     let mut writer = praxis_data::DemoWriter::create(&a.out)?;

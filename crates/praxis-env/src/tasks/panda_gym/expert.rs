@@ -130,14 +130,7 @@ impl Expert {
     /// Values of the flat observation it reads: `observation`, `achieved_goal`,
     /// `desired_goal` end to end.
     pub fn observation_dim(&self) -> usize {
-        let per_object = if self.kind.quaternion_observation() {
-            13
-        } else {
-            12
-        };
-        6 + usize::from(!self.kind.gripper_blocked())
-            + per_object * self.kind.objects().len()
-            + 2 * self.kind.goal_kind().dim()
+        self.kind.observation_dim() + 2 * self.kind.goal_kind().dim()
     }
 
     /// Forget the episode (the joint estimate back to the neutral pose).
@@ -182,12 +175,8 @@ impl Expert {
 
     fn view<'a>(&self, obs: &'a [f64]) -> View<'a> {
         let gripper = usize::from(!self.kind.gripper_blocked());
-        let per_object = if self.kind.quaternion_observation() {
-            13
-        } else {
-            12
-        };
-        let n = self.kind.objects().len();
+        let per_object = self.kind.object_observation_dim();
+        let n = self.kind.object_count();
         let start = 6 + gripper;
         let g = self.kind.goal_kind().dim();
         View {
@@ -352,10 +341,7 @@ fn pushing(v: &View, obj: [f64; 3], x_axis: [f64; 2]) -> bool {
 impl JointEstimate {
     fn new() -> Result<JointEstimate, EnvError> {
         let model = bundled::panda_gym();
-        let mut neutral = model.rest_pose().to_vec();
-        neutral[..7].copy_from_slice(&REACH_NEUTRAL);
-        neutral[7] = 0.0;
-        neutral[8] = 0.0;
+        let neutral = REACH_NEUTRAL.to_vec();
         let kinematics = KinematicTree::new(&model);
         let mut frames = kinematics.frames_buffer();
         let ee = kinematics.forward_link(&neutral, model.end_effector(), &mut frames)?;

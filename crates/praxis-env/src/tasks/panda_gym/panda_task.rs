@@ -175,10 +175,7 @@ impl PandaTask {
         config: PandaTaskConfig,
     ) -> Result<PandaTask, EnvError> {
         let mut model = bundled::panda_gym();
-        let mut neutral = model.rest_pose().to_vec();
-        neutral[..7].copy_from_slice(&REACH_NEUTRAL);
-        neutral[7] = 0.0;
-        neutral[8] = 0.0;
+        let neutral = REACH_NEUTRAL.to_vec();
         model.set_rest_pose(&neutral)?;
         let mut arm = panda_gym_arm_on(&model, TIMESTEP, &kind.table_top(), REACH_BASE)?;
         arm.set_state(&neutral, &vec![0.0; neutral.len()])?;
@@ -222,18 +219,12 @@ impl PandaTask {
             objects.push(world.insert(o));
         }
         world.set_robot(robot)?;
-        let gripper = usize::from(!kind.gripper_blocked());
-        let n_act = gripper
+        let n_act = usize::from(!kind.gripper_blocked())
             + match control {
                 Control::EndEffector => 3,
                 Control::Joints => 7,
             };
-        let per_object = if kind.quaternion_observation() {
-            13
-        } else {
-            12
-        };
-        let n_obs = 6 + gripper + per_object * objects.len();
+        let n_obs = kind.observation_dim();
         let bounded = |n| BoxSpace::uniform(n, -OBS_BOUND, OBS_BOUND);
         let goal_dim = kind.goal_kind().dim();
         let dict = DictSpace::new(vec![
@@ -445,11 +436,7 @@ impl PandaTask {
         match (options.target, self.kind.goal_range()) {
             (Some(t), Some(range)) => {
                 let p = self.place("target", Some(t), range)?;
-                let mut goal = p.to_vec();
-                if self.kind == TaskKind::Stack {
-                    goal.extend([p[0], p[1], p[2] + super::task::CUBE]);
-                }
-                Ok(goal)
+                Ok(self.kind.goal_of_point(p))
             }
             _ => Ok(self.kind.sample_goal(&mut self.rng)),
         }

@@ -129,6 +129,32 @@ impl TaskKind {
         self == TaskKind::Flip
     }
 
+    /// How many objects it has (Reach none, Stack two, the others one).
+    pub fn object_count(self) -> usize {
+        match self {
+            TaskKind::Reach => 0,
+            TaskKind::Stack => 2,
+            _ => 1,
+        }
+    }
+
+    /// Values each object adds to the `observation`: position, orientation (PyBullet's
+    /// three Euler angles, or Flip's quaternion), linear and angular velocity.
+    pub fn object_observation_dim(self) -> usize {
+        if self.quaternion_observation() {
+            13
+        } else {
+            12
+        }
+    }
+
+    /// Values of the `observation`: the end effector's position and velocity, the fingers'
+    /// width where the gripper is free, then the objects.
+    pub fn observation_dim(self) -> usize {
+        6 + usize::from(!self.gripper_blocked())
+            + self.object_observation_dim() * self.object_count()
+    }
+
     /// The table: `create_table(length, width=0.7, height=0.4, x_offset)` with length 1.1,
     /// offset −0.3 or, for Slide, length 1.4, offset −0.1: half extents and centre (top at
     /// z = 0).
@@ -218,13 +244,19 @@ impl TaskKind {
                 if self == TaskKind::PickAndPlace && rng.random::<f64>() < 0.3 {
                     p[2] = lo[2];
                 }
-                let mut goal = p.to_vec();
-                if self == TaskKind::Stack {
-                    goal.extend([p[0], p[1], p[2] + CUBE]);
-                }
-                goal
+                self.goal_of_point(p)
             }
         }
+    }
+
+    /// The goal of its (first) point: the point itself, or for Stack the point and the
+    /// top cube's goal 4 cm above it.
+    pub fn goal_of_point(self, p: [f64; 3]) -> Vec<f64> {
+        let mut goal = p.to_vec();
+        if self == TaskKind::Stack {
+            goal.extend([p[0], p[1], p[2] + CUBE]);
+        }
+        goal
     }
 }
 
