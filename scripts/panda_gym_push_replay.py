@@ -142,6 +142,16 @@ def success_rate(make, seeds):
     return wins / len(seeds)
 
 
+def write_results(out, record, results, stats):
+    """The figures as JSON at `out`; with `record`, the statistics as its fixture too."""
+    os.makedirs(os.path.dirname(out) or ".", exist_ok=True)
+    with open(out, "w") as f:
+        json.dump({"replay": results, "statistics": stats}, f, indent=2)
+    if record:
+        with open(os.path.join(record, "statistics.json"), "w") as f:
+            json.dump(stats, f, indent=2)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--record", help="write the fixtures here")
@@ -191,12 +201,7 @@ def main():
     for task, s in stats.items():
         print(f"  scripted pusher, {s['seeds']} seeds, {task}: success panda-gym {s['panda_gym']:.3f}, "
               f"praxis {s['praxis']:.3f} ({100 * abs(s['panda_gym'] - s['praxis']):.1f} points apart; target <= 5)")
-    os.makedirs(os.path.dirname(args.out) or ".", exist_ok=True)
-    with open(args.out, "w") as f:
-        json.dump({"replay": results, "statistics": stats}, f, indent=2)
-    if args.record:
-        with open(os.path.join(args.record, "statistics.json"), "w") as f:
-            json.dump(stats, f, indent=2)
+    write_results(args.out, args.record, results, stats)
     return 0
 
 

@@ -24,6 +24,7 @@ use std::path::{Path, PathBuf};
 use praxis_env::{Env, ResetOptions};
 use rust_hdf5::H5File;
 
+use crate::hdf5_io::{create_parent, hdf5_err};
 use crate::{DataError, partial_path};
 
 /// One demonstration: per step the observation parts, the action, the reward and the end.
@@ -72,13 +73,6 @@ impl std::fmt::Debug for DemoWriter {
     }
 }
 
-fn hdf5(path: &Path) -> impl Fn(rust_hdf5::Hdf5Error) -> DataError + '_ {
-    move |e| DataError::Hdf5 {
-        path: path.to_owned(),
-        why: e.to_string(),
-    }
-}
-
 impl DemoWriter {
     /// Start `path`; an existing file there is an error (never overwritten).
     pub fn create(path: &Path) -> Result<DemoWriter, DataError> {
@@ -91,15 +85,10 @@ impl DemoWriter {
                 ),
             });
         }
-        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir).map_err(|source| DataError::Io {
-                path: dir.to_owned(),
-                source,
-            })?;
-        }
+        create_parent(path)?;
         let tmp = partial_path(path);
-        let file = H5File::create(&tmp).map_err(hdf5(&tmp))?;
-        file.create_group("data").map_err(hdf5(&tmp))?;
+        let file = H5File::create(&tmp).map_err(hdf5_err(&tmp))?;
+        file.create_group("data").map_err(hdf5_err(&tmp))?;
         Ok(DemoWriter {
             file: Some(file),
             tmp,
@@ -116,7 +105,7 @@ impl DemoWriter {
 
     /// Append `demo` as `data/demo_<i>`.
     pub fn write(&mut self, demo: &Demo) -> Result<(), DataError> {
-        let err = hdf5(&self.tmp);
+        let err = hdf5_err(&self.tmp);
         let Some(file) = &self.file else {
             return Err(DataError::Worker);
         };
@@ -179,7 +168,7 @@ impl DemoWriter {
     /// Write `data`'s attributes (`total`, and `env_args`: a JSON text), close the file and
     /// rename it into place; its path.
     pub fn finish(mut self, env_args: &str) -> Result<PathBuf, DataError> {
-        let err = hdf5(&self.tmp);
+        let err = hdf5_err(&self.tmp);
         let Some(file) = self.file.take() else {
             return Err(DataError::Worker);
         };

@@ -20,7 +20,8 @@ use crate::{DataError, Dataset, DatasetKind, DatasetMeta};
 /// Rows per HDF5 chunk.
 const CHUNK_ROWS: usize = 8192;
 
-fn hdf5_err(path: &Path) -> impl Fn(rust_hdf5::Hdf5Error) -> DataError + '_ {
+/// An HDF5 error of the file at `path` as a [`DataError`].
+pub(crate) fn hdf5_err(path: &Path) -> impl Fn(rust_hdf5::Hdf5Error) -> DataError + '_ {
     move |e| DataError::Hdf5 {
         path: path.to_owned(),
         why: e.to_string(),
@@ -53,6 +54,17 @@ impl std::fmt::Debug for DatasetWriter {
     }
 }
 
+/// Create the folder `path` is to be written in, if missing.
+pub(crate) fn create_parent(path: &Path) -> Result<(), DataError> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|source| DataError::Io {
+            path: dir.to_owned(),
+            source,
+        })?;
+    }
+    Ok(())
+}
+
 /// The temporary name a dataset is written under before it is complete.
 pub fn partial_path(path: &Path) -> PathBuf {
     let mut tmp = path.as_os_str().to_owned();
@@ -67,12 +79,7 @@ impl DatasetWriter {
         meta: &DatasetMeta,
         with_energy: bool,
     ) -> Result<DatasetWriter, DataError> {
-        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir).map_err(|source| DataError::Io {
-                path: dir.to_owned(),
-                source,
-            })?;
-        }
+        create_parent(path)?;
         let tmp = partial_path(path);
         let err = hdf5_err(&tmp);
         let file = H5File::create(&tmp).map_err(&err)?;
