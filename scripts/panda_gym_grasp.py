@@ -18,12 +18,11 @@ object sampling), success rates compared (target: within 5 points).
 
 import argparse
 import csv
-import json
 import os
 import sys
 
 import numpy as np
-from panda_gym_push_replay import flat  # the goal dict as one flat vector
+from panda_gym_push_replay import flat, write_results
 
 # name: (task, object, goal, steps)
 SEQUENCES = {
@@ -147,7 +146,9 @@ def main():
         cube = np.linalg.norm(px[:n, 7:10] - pg[:n, 7:10], axis=1)
         ee = np.linalg.norm(px[:n, 0:3] - pg[:n, 0:3], axis=1)
         width = np.abs(px[:n, 6] - pg[:n, 6])
-        closed = [t for t in range(n) if pg[t, 6] < 0.05]
+        # The fingers start closed: the grasp is their first closing after they opened.
+        opened = next((t for t in range(n) if pg[t, 6] > 0.06), n)
+        closed = [t for t in range(opened, n) if pg[t, 6] < 0.05]
         grasp = closed[0] if closed else n
         carried = [t for t in range(grasp, n) if pg[t, 9] > 0.03]
         results[name] = {
@@ -188,12 +189,7 @@ def main():
               f"cube max {r['cube_max_mm_to_grasp']:.2f} mm to the grasp (target 10), "
               f"{r['cube_max_mm_carried']} mm carried (target 20); end effector max {r['ee_max_mm']:.2f} mm; "
               f"width closed {r['width_closed_panda_gym_mm']} vs {r['width_closed_praxis_mm']} mm")
-    os.makedirs(os.path.dirname(args.out) or ".", exist_ok=True)
-    with open(args.out, "w") as f:
-        json.dump({"replay": results, "statistics": stats}, f, indent=2)
-    if args.record:
-        with open(os.path.join(args.record, "statistics.json"), "w") as f:
-            json.dump(stats, f, indent=2)
+    write_results(args.out, args.record, results, stats)
     return 0
 
 
