@@ -402,3 +402,27 @@ fn bad_options_and_expert_input_are_named_errors() {
     assert!(Expert::new("PandaJuggle-v3").is_err());
     assert_eq!(TaskKind::from_name("Stack"), Some(TaskKind::Stack));
 }
+
+/// PandaStack-v3, seed 172, the expert on float32 observations (as from Python): at step
+/// 52 a finger's hull grazed the second cube and parry's EPA returned a zero normal, which
+/// made a contact row without a direction and the arm's state NaN. The narrow phase now
+/// takes the penetration's own direction there.
+#[test]
+fn a_graze_whose_epa_normal_is_zero_does_not_blow_up() {
+    let id = "PandaStack-v3";
+    let mut env = make(id, &[]).unwrap();
+    let mut expert = Expert::new(id).unwrap();
+    let (mut obs, _) = env.reset(Some(172), &ResetOptions::default()).unwrap();
+    expert.reset();
+    let f32s = |x: &[f64]| x.iter().map(|&v| v as f32 as f64).collect::<Vec<_>>();
+    for t in 0..100 {
+        let a = f32s(&expert.act(&f32s(&obs)).unwrap());
+        let s = env
+            .step(&a)
+            .unwrap_or_else(|e| panic!("step {}: {e}", t + 1));
+        obs = s.obs;
+        if s.terminated {
+            break;
+        }
+    }
+}

@@ -160,6 +160,10 @@ pub struct ArticulatedRobot {
     touching: Vec<usize>,
     jacobian: Jacobian,
     scratch: Scratch,
+    /// The actuated joints' names (for errors).
+    joint_names: Vec<String>,
+    /// Steps since construction or the last `set_state` (for errors).
+    steps: u64,
 }
 
 impl ArticulatedRobot {
@@ -227,6 +231,12 @@ impl ArticulatedRobot {
             touching: Vec::new(),
             jacobian: Jacobian::zeros(n),
             scratch: Scratch::new(n),
+            joint_names: model
+                .actuated_joints()
+                .iter()
+                .map(|&j| model.joint(j).name.clone())
+                .collect(),
+            steps: 0,
         })
     }
 
@@ -417,6 +427,7 @@ impl ArticulatedRobot {
     /// After a step's integration: joints past a position limit stop on it (when limits are
     /// on), and a non-finite state is a blow-up.
     fn finish_step(&mut self) -> Result<(), SimError> {
+        self.steps += 1;
         for i in 0..self.q.len() {
             if self.limits_on && (self.q[i] < self.lower[i] || self.q[i] > self.upper[i]) {
                 self.q[i] = self.q[i].clamp(self.lower[i], self.upper[i]);
@@ -425,8 +436,8 @@ impl ArticulatedRobot {
         }
         match (0..self.q.len()).find(|&i| !(self.q[i].is_finite() && self.v[i].is_finite())) {
             Some(i) => Err(SimError::NonFinite {
-                joint: format!("joint {i}"),
-                steps: 0,
+                joint: self.joint_names[i].clone(),
+                steps: self.steps,
             }),
             None => Ok(()),
         }
@@ -493,6 +504,7 @@ impl ArticulatedRobot {
         self.v.copy_from_slice(v);
         self.torques.fill(0.0);
         self.contact_forces.iter_mut().for_each(|f| *f = [0.0; 3]);
+        self.steps = 0;
         Ok(())
     }
 

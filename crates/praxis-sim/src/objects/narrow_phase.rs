@@ -119,7 +119,16 @@ fn convex_convex(
     simplex.reset(CsoPoint::from_shapes(pos12, p1, p2, dir));
     let result = match gjk::closest_points(pos12, p1, p2, total, true, &mut simplex) {
         GJKResult::Intersection => match epa.0.closest_points(pos12, p1, p2, &simplex) {
-            Some((a, b, n)) => GJKResult::ClosestPoints(a, b, n),
+            // EPA can return a zero normal for a shallow overlap of two polytopes (seen
+            // with a finger's hull on a box face); the penetration's own direction, from
+            // the point on 2 to the point on 1, is the normal then.
+            Some((a, b, n)) => match n.try_normalize() {
+                Some(n) => GJKResult::ClosestPoints(a, b, n),
+                None => match (a - b).try_normalize() {
+                    Some(n) => GJKResult::ClosestPoints(a, b, n),
+                    None => return,
+                },
+            },
             None => return,
         },
         other => other,
@@ -127,6 +136,11 @@ fn convex_convex(
     let GJKResult::ClosestPoints(a, b_in_1, dir) = result else {
         return;
     };
+    // A normal that is still not unit (GJK's closest points coinciding) gives no contact
+    // rather than a row without a direction.
+    if !dir.is_normalized() {
+        return;
+    }
     let local_n1 = dir;
     let local_n2 = pos12.rotation.inverse() * -dir;
     let mut f1 = PolygonalFeature::default();
