@@ -29,6 +29,10 @@ pub(crate) struct Row {
     /// Side `a` is the robot: its joint-space Jacobian row and response in
     /// `RobotRows` at this index (`ja`, `ma` are then zero).
     pub(crate) robot: Option<usize>,
+    /// Whether side `a` (`b`) is an object that moves: a fixed object's velocity stays
+    /// zero and a robot row's `a` side is its joints, so the sweep skips such a side.
+    pub(crate) moves_a: bool,
+    pub(crate) moves_b: bool,
     pub(crate) w: f64,
     pub(crate) target: f64,
     /// Constraint force mixing of a compliant contact (m/s per N·s; 0: rigid).
@@ -242,6 +246,10 @@ impl Rows {
                 None if distance > 0.0 => bounce - distance / s.dt,
                 None => bounce - distance * s.erp / s.dt,
             };
+            for row in &mut made[..wanted] {
+                row.moves_a = row.robot.is_none() && !objects[row.a].is_fixed();
+                row.moves_b = !objects[row.b].is_fixed();
+            }
             let k = self.normal.len();
             self.normal.push(made[0]);
             for f in &mut made[1..3] {
@@ -307,8 +315,15 @@ impl Rows {
 
 impl Row {
     /// u = J·V for the object velocities `vel` and the robot's joint velocities `qd`.
+    /// A side that does not move adds nothing: skipped (the sum is the same to the bit).
+    #[inline]
     pub(crate) fn velocity(&self, vel: &[[f64; 6]], qd: &[f64], robot: &RobotRows) -> f64 {
-        let mut u = dot6(&self.ja, &vel[self.a]) + dot6(&self.jb, &vel[self.b]);
+        let mut u = match (self.moves_a, self.moves_b) {
+            (true, true) => dot6(&self.ja, &vel[self.a]) + dot6(&self.jb, &vel[self.b]),
+            (false, true) => dot6(&self.jb, &vel[self.b]),
+            (true, false) => dot6(&self.ja, &vel[self.a]),
+            (false, false) => 0.0,
+        };
         if let Some(k) = self.robot {
             u += robot.j[k].iter().zip(qd).map(|(j, v)| j * v).sum::<f64>();
         }

@@ -9,12 +9,17 @@
 use super::contact_rows::{RobotRows, Row, Rows};
 
 /// Apply impulse change `d` of `row` to the velocities.
+#[inline]
 fn apply(row: &Row, d: f64, vel: &mut [[f64; 6]], qd: &mut [f64], robot: &RobotRows) {
-    for (x, m) in vel[row.a].iter_mut().zip(&row.ma) {
-        *x += d * m;
+    if row.moves_a {
+        for (x, m) in vel[row.a].iter_mut().zip(&row.ma) {
+            *x += d * m;
+        }
     }
-    for (x, m) in vel[row.b].iter_mut().zip(&row.mb) {
-        *x += d * m;
+    if row.moves_b {
+        for (x, m) in vel[row.b].iter_mut().zip(&row.mb) {
+            *x += d * m;
+        }
     }
     if let Some(k) = row.robot {
         for (x, m) in qd.iter_mut().zip(&robot.aj[k]) {

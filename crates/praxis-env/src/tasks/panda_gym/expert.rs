@@ -36,6 +36,8 @@ use crate::tasks::panda_reach::{REACH_ACTION_SCALE, REACH_BASE, REACH_NEUTRAL};
 const GRASPED_WIDTH: f64 = 0.05;
 /// Open enough to go down around a cube.
 const OPEN_WIDTH: f64 = 0.07;
+/// Below this width the fingers have closed on nothing (a 4 cm cube holds them near 4 cm).
+const HELD_WIDTH: f64 = 0.025;
 /// The height above an object the gripper travels at (m).
 const CLEARANCE: f64 = 0.06;
 
@@ -217,7 +219,10 @@ fn push(v: &View, obj: [f64; 3]) -> [f64; 3] {
 /// once it is there. Returns the motion and the finger command.
 fn pick_and_place(v: &View, i: usize, goal: [f64; 3], release: bool) -> ([f64; 3], f64) {
     let obj = p3(v.objects[i]);
-    let held = v.width < GRASPED_WIDTH && dist(obj, v.ee) < 0.02;
+    // Held: the fingers closed on the cube's width, the cube between them. The closed pair
+    // squeezes with equal saturated forces, so it slides along its axis under the carry's
+    // inertia (by up to 2 cm in PyBullet as here): the cube may be that far off the centre.
+    let held = (HELD_WIDTH..GRASPED_WIDTH).contains(&v.width) && dist(obj, v.ee) < 0.035;
     if held {
         if release && dist(obj, goal) < 0.01 {
             return ([0.0; 3], 1.0);
