@@ -10,7 +10,7 @@ use nalgebra::{Point3, Vector3};
 use praxis_robot::bundled;
 use praxis_sim::{
     ArticulatedRobot, ControlMode, Coupling, GroundContact, Integrator, JointController,
-    ObjectBuilder, ObjectWorld, ObjectWorldSettings, VelocityMotors,
+    ObjectBuilder, ObjectHandle, ObjectWorld, ObjectWorldSettings, VelocityMotors,
 };
 
 thread_local! {
@@ -146,9 +146,9 @@ fn controlled_steps_allocate_nothing_in_any_coupling_or_integrator() {
     }
 }
 
-#[test]
-fn object_steps_allocate_nothing_once_every_pair_has_touched() {
-    let mut w = ObjectWorld::new(ObjectWorldSettings::default()).unwrap();
+/// A table, two stacked cubes, a cylinder and a ball, settled for 300 steps.
+fn settled_objects(settings: ObjectWorldSettings) -> (ObjectWorld, ObjectHandle) {
+    let mut w = ObjectWorld::new(settings).unwrap();
     let table = ObjectBuilder::cuboid(Vector3::new(0.55, 0.35, 0.2)).translation(-0.3, 0.0, -0.2);
     w.insert(table.build().unwrap());
     let cube = |z| {
@@ -177,6 +177,17 @@ fn object_steps_allocate_nothing_once_every_pair_has_touched() {
     for _ in 0..300 {
         w.step().unwrap();
     }
+    (w, low)
+}
+
+#[test]
+fn object_steps_allocate_nothing_once_every_pair_has_touched() {
+    // Sleeping off: every contact solved every step.
+    let awake = ObjectWorldSettings {
+        sleep_steps: 0,
+        ..ObjectWorldSettings::default()
+    };
+    let (mut w, low) = settled_objects(awake);
     w.set_velocity(low, Vector3::new(0.3, 0.0, 0.0), Vector3::zeros())
         .unwrap();
     w.step().unwrap();
@@ -186,6 +197,26 @@ fn object_steps_allocate_nothing_once_every_pair_has_touched() {
         }
     });
     assert!(w.contacts().len() >= 10, "contacts: {}", w.contacts().len());
+    assert_eq!(n, 0, "allocations in 200 object steps");
+}
+
+#[test]
+fn sleeping_and_waking_allocate_nothing() {
+    let (mut w, low) = settled_objects(ObjectWorldSettings::default());
+    let asleep = |w: &ObjectWorld| w.objects().iter().filter(|(_, o)| o.is_asleep()).count();
+    assert_eq!(
+        asleep(&w),
+        4,
+        "all four settled objects asleep after 300 steps"
+    );
+    let n = allocations(|| {
+        // The push wakes the lower cube, whose contacts wake the upper one.
+        w.set_velocity(low, Vector3::new(0.3, 0.0, 0.0), Vector3::zeros())
+            .unwrap();
+        for _ in 0..200 {
+            w.step().unwrap();
+        }
+    });
     assert_eq!(n, 0, "allocations in 200 object steps");
 }
 

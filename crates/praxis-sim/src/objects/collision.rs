@@ -141,7 +141,8 @@ pub(crate) fn find_contacts(
     for a in 0..n {
         for b in a + 1..n {
             let (oa, ob) = (&objects[a], &objects[b]);
-            if !oa.collides || !ob.collides || (oa.is_fixed() && ob.is_fixed()) {
+            // Pairs of which neither moves (fixed or asleep) have no contact to solve.
+            if !oa.collides || !ob.collides || !(oa.moves() || ob.moves()) {
                 continue;
             }
             let pa = oa.pose * oa.collider_offset;

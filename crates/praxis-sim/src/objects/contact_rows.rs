@@ -247,8 +247,8 @@ impl Rows {
                 None => bounce - distance * s.erp / s.dt,
             };
             for row in &mut made[..wanted] {
-                row.moves_a = row.robot.is_none() && !objects[row.a].is_fixed();
-                row.moves_b = !objects[row.b].is_fixed();
+                row.moves_a = row.robot.is_none() && objects[row.a].moves();
+                row.moves_b = objects[row.b].moves();
             }
             let k = self.normal.len();
             self.normal.push(made[0]);
@@ -346,7 +346,7 @@ fn object_side(
     first: bool,
 ) -> Row {
     let w = inv_inertia * a;
-    let m = o.inverse_mass();
+    let m = if o.moves() { o.inverse_mass() } else { 0.0 };
     let j = [l.x, l.y, l.z, a.x, a.y, a.z];
     let r = [l.x * m, l.y * m, l.z * m, w.x, w.y, w.z];
     if first {

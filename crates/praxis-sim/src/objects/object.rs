@@ -111,6 +111,12 @@ pub struct Object {
     pub(crate) pose: Isometry3<f64>,
     pub(crate) linear_velocity: Vector3<f64>,
     pub(crate) angular_velocity: Vector3<f64>,
+    /// Consecutive steps it has been at rest (see [`ObjectWorldSettings::sleep_steps`]).
+    ///
+    /// [`ObjectWorldSettings::sleep_steps`]: super::ObjectWorldSettings::sleep_steps
+    pub(crate) rest_steps: u32,
+    /// Asleep: not moved (nor its contacts solved) until something moving touches it.
+    pub(crate) asleep: bool,
 }
 
 impl Object {
@@ -153,6 +159,23 @@ impl Object {
     /// Its angular velocity in world coordinates (rad/s).
     pub fn angular_velocity(&self) -> Vector3<f64> {
         self.angular_velocity
+    }
+
+    /// Whether it is asleep: at rest long enough that the world stopped moving it until
+    /// something moving touches it (never for a fixed object).
+    pub fn is_asleep(&self) -> bool {
+        self.asleep
+    }
+
+    /// Wake it (the count of its resting steps starts again).
+    pub(crate) fn wake(&mut self) {
+        self.asleep = false;
+        self.rest_steps = 0;
+    }
+
+    /// Whether it moves this step: dynamic and awake.
+    pub(crate) fn moves(&self) -> bool {
+        !self.is_fixed() && !self.asleep
     }
 
     /// 1/m, 0 for a fixed object.

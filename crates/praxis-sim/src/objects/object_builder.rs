@@ -163,6 +163,8 @@ impl ObjectBuilder {
             pose: self.pose,
             linear_velocity: Vector3::zeros(),
             angular_velocity: Vector3::zeros(),
+            rest_steps: 0,
+            asleep: false,
         })
     }
 }

@@ -46,6 +46,18 @@ pub struct ObjectWorldSettings {
     pub linear_damping: f64,
     /// Angular damping, the same on ω (`m_angularDamping` = 0.04).
     pub angular_damping: f64,
+    /// Sleeping (praxis's; PyBullet does not let these bodies sleep): an object whose
+    /// speeds stay below [`sleep_linear`](Self::sleep_linear) and
+    /// [`sleep_angular`](Self::sleep_angular) for this many consecutive steps, touching no
+    /// link of the robot, is frozen exactly and its contacts are no longer solved, until
+    /// the robot or a moving object touches it or it is placed or given a velocity. Its
+    /// rows then no longer keep the robot's sweeps going to the objects' tighter threshold:
+    /// the sweeps stop at the robot's own (PyBullet's). 0: never.
+    pub sleep_steps: u32,
+    /// Speed below which an object counts as at rest (m/s).
+    pub sleep_linear: f64,
+    /// Angular speed below which an object counts as at rest (rad/s).
+    pub sleep_angular: f64,
 }
 
 impl Default for ObjectWorldSettings {
@@ -60,6 +72,9 @@ impl Default for ObjectWorldSettings {
             residual: 1e-12,
             linear_damping: 0.04,
             angular_damping: 0.04,
+            sleep_steps: 50,
+            sleep_linear: 1e-4,
+            sleep_angular: 1e-3,
         }
     }
 }
@@ -97,6 +112,8 @@ impl ObjectWorld {
             ("residual", s.residual),
             ("linear_damping", s.linear_damping),
             ("angular_damping", s.angular_damping),
+            ("sleep_linear", s.sleep_linear),
+            ("sleep_angular", s.sleep_angular),
         ] {
             if !(v.is_finite() && v >= 0.0) {
                 return bad(f, v, "must be finite and ≥ 0");
@@ -206,6 +223,7 @@ impl ObjectWorld {
         o.pose.rotation = rotation;
         o.linear_velocity = Vector3::zeros();
         o.angular_velocity = Vector3::zeros();
+        o.wake();
         Ok(())
     }
     /// Set an object's velocities (PyBullet's `resetBaseVelocity`; ignored for a fixed one).
@@ -231,6 +249,7 @@ impl ObjectWorld {
         if !o.is_fixed() {
             o.linear_velocity = linear;
             o.angular_velocity = angular;
+            o.wake();
         }
         Ok(())
     }
@@ -323,20 +342,27 @@ impl ObjectWorld {
         let s = self.settings;
         let dt = s.timestep;
         let objects = &mut self.objects.objects;
-        find_contacts(
-            objects,
-            s.contact_margin,
-            &mut self.collision,
-            &mut self.contacts,
-        );
-        if let Some(robot) = robot.as_deref() {
-            find_robot_contacts(
-                robot,
+        // The contacts, found again when one wakes a sleeping object (whose contacts with
+        // fixed and sleeping ones were not looked for).
+        loop {
+            find_contacts(
                 objects,
                 s.contact_margin,
                 &mut self.collision,
                 &mut self.contacts,
             );
+            if let Some(robot) = robot.as_deref() {
+                find_robot_contacts(
+                    robot,
+                    objects,
+                    s.contact_margin,
+                    &mut self.collision,
+                    &mut self.contacts,
+                );
+            }
+            if !wake_touched(objects, &self.contacts) {
+                break;
+            }
         }
         // The free velocities: gravity, damping and the gyroscopic term, explicitly.
         for ((o, v), inv) in objects
@@ -344,8 +370,13 @@ impl ObjectWorld {
             .zip(self.vel.iter_mut())
             .zip(self.inv_inertia.iter_mut())
         {
-            *inv = o.inverse_inertia_world();
-            if o.is_fixed() {
+            // A sleeping object is as fixed as the table for the step's rows.
+            *inv = if o.moves() {
+                o.inverse_inertia_world()
+            } else {
+                Matrix3::zeros()
+            };
+            if !o.moves() {
                 *v = [0.0; 6];
                 continue;
             }
@@ -372,10 +403,11 @@ impl ObjectWorld {
 
     /// A step after its solve: the objects' poses integrated.
     fn end_step(&mut self) -> Result<(), SimError> {
-        let dt = self.settings.timestep;
+        let s = self.settings;
+        let dt = s.timestep;
         self.steps += 1;
-        for (o, v) in self.objects.objects.iter_mut().zip(&self.vel) {
-            if o.is_fixed() {
+        for (i, (o, v)) in self.objects.objects.iter_mut().zip(&self.vel).enumerate() {
+            if !o.moves() {
                 continue;
             }
             o.linear_velocity = Vector3::new(v[0], v[1], v[2]);
@@ -391,7 +423,45 @@ impl ObjectWorld {
                     steps: self.steps,
                 });
             }
+            let resting = o.linear_velocity.norm() < s.sleep_linear
+                && o.angular_velocity.norm() < s.sleep_angular
+                && !self.contacts.iter().any(|c| c.robot.is_some() && c.b == i);
+            o.rest_steps = if resting {
+                o.rest_steps.saturating_add(1)
+            } else {
+                0
+            };
+            if s.sleep_steps > 0 && o.rest_steps >= s.sleep_steps {
+                o.asleep = true;
+                o.linear_velocity = Vector3::zeros();
+                o.angular_velocity = Vector3::zeros();
+            }
         }
         Ok(())
     }
+}
+
+/// Wake every sleeping object that a contact joins to the robot or to an active object
+/// (one that moved in the last step, or that the robot touches, or that was just woken or
+/// placed); whether any woke. A resting object touching a sleeping one leaves it asleep,
+/// so that a resting stack falls asleep piece by piece.
+fn wake_touched(objects: &mut [Object], contacts: &[ContactPoint]) -> bool {
+    let mut woke = false;
+    for c in contacts.iter().filter(|c| c.robot.is_some()) {
+        let o = &mut objects[c.b];
+        woke |= o.asleep;
+        o.wake();
+    }
+    let active = |o: &Object| o.moves() && o.rest_steps == 0;
+    for c in contacts.iter().filter(|c| c.robot.is_none()) {
+        let (a, b) = (c.a, c.b);
+        if objects[b].asleep && active(&objects[a]) {
+            objects[b].wake();
+            woke = true;
+        } else if objects[a].asleep && active(&objects[b]) {
+            objects[a].wake();
+            woke = true;
+        }
+    }
+    woke
 }

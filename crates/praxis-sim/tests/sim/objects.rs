@@ -39,9 +39,27 @@ fn z(w: &ObjectWorld, h: ObjectHandle) -> f64 {
     w.object(h).unwrap().position().z
 }
 
+/// The world of [`table_world`] with sleeping off.
+fn table_world_awake() -> ObjectWorld {
+    let mut w = ObjectWorld::new(ObjectWorldSettings {
+        sleep_steps: 0,
+        ..ObjectWorldSettings::default()
+    })
+    .unwrap();
+    w.insert(
+        ObjectBuilder::cuboid(Vector3::new(0.55, 0.35, 0.2))
+            .name("table")
+            .translation(-0.3, 0.0, -0.2)
+            .build()
+            .unwrap(),
+    );
+    w
+}
+
+/// Rest without sleeping: the solve's own precision (its 1e-12 threshold) holds the cube.
 #[test]
 fn a_dropped_cube_settles_on_the_table_and_stays() {
-    let mut w = table_world();
+    let mut w = table_world_awake();
     let c = cube(&mut w, 0.03);
     steps(&mut w, 500);
     let rest = w.object(c).unwrap().position();
@@ -58,6 +76,58 @@ fn a_dropped_cube_settles_on_the_table_and_stays() {
     assert!(moved < 1e-6, "moved {moved} m at rest");
     assert!(tilt < 1e-4, "tilted by {tilt} rad");
     assert_eq!(w.contacts().len(), 4, "a face on the table: four corners");
+    assert!(!w.object(c).unwrap().is_asleep());
+}
+
+/// With sleeping (the default) the settled cube falls asleep and then does not move at
+/// all; a cube dropped onto it wakes it, and the two settle and sleep again.
+#[test]
+fn a_settled_cube_sleeps_and_a_falling_cube_wakes_it() {
+    let mut w = table_world();
+    let low = cube(&mut w, 0.03);
+    steps(&mut w, 500);
+    assert!(w.object(low).unwrap().is_asleep(), "asleep after 500 steps");
+    assert!(
+        w.contacts().is_empty(),
+        "a sleeping cube's contacts are not looked for"
+    );
+    let rest = *w.object(low).unwrap().pose();
+    steps(&mut w, 1000);
+    assert_eq!(
+        *w.object(low).unwrap().pose(),
+        rest,
+        "asleep, it does not move"
+    );
+    let high = w.insert(
+        ObjectBuilder::cuboid(Vector3::repeat(0.02))
+            .mass(1.0)
+            .translation(0.005, 0.0, 0.1)
+            .build()
+            .unwrap(),
+    );
+    // The falling cube reaches the contact margin (2 cm above the lower cube) at once.
+    let mut woke = None;
+    for k in 0..200 {
+        w.step().unwrap();
+        if woke.is_none() && !w.object(low).unwrap().is_asleep() {
+            woke = Some(k);
+        }
+    }
+    let woke = woke.expect("the impact wakes the lower cube");
+    assert!(woke < 100, "woke at step {woke}");
+    assert!(
+        (z(&w, high) - 0.06).abs() < 1e-3,
+        "the top cube rests on it at {}",
+        z(&w, high)
+    );
+    steps(&mut w, 500);
+    assert!(w.object(low).unwrap().is_asleep() && w.object(high).unwrap().is_asleep());
+    // Given a velocity, a sleeper wakes and slides.
+    w.set_velocity(low, Vector3::new(0.3, 0.0, 0.0), Vector3::zeros())
+        .unwrap();
+    w.step().unwrap();
+    assert!(!w.object(low).unwrap().is_asleep());
+    assert!(w.object(low).unwrap().linear_velocity().x > 0.1);
 }
 
 #[test]
