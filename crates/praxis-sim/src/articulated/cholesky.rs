@@ -80,6 +80,28 @@ pub(super) fn spd_substitute(l: &[f64], k: usize, b: &mut [f64]) {
     }
 }
 
+/// Column `c` of A⁻¹ into `b` with the factor of [`spd_factor`]: [`spd_substitute`] of the
+/// unit vector e_c, its forward pass started at row c (above it the unit vector's zeros
+/// stay zeros, and below it they add nothing: the same values as the full pass).
+pub(super) fn spd_inverse_column(l: &[f64], k: usize, c: usize, b: &mut [f64]) {
+    b[..k].fill(0.0);
+    b[c] = 1.0;
+    for i in c..k {
+        let mut x = b[i];
+        for p in c..i {
+            x -= l[i * k + p] * b[p];
+        }
+        b[i] = x / l[i * k + i];
+    }
+    for i in (0..k).rev() {
+        let mut x = b[i];
+        for p in i + 1..k {
+            x -= l[p * k + i] * b[p];
+        }
+        b[i] = x / l[i * k + i];
+    }
+}
+
 /// Solve A x = b in place for a symmetric positive definite A (overwritten by its factor).
 pub(super) fn spd_solve(a: &mut [f64], k: usize, b: &mut [f64]) -> Result<(), SimError> {
     spd_factor(a, k)?;

@@ -14,7 +14,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::ArticulatedRobot;
-use super::cholesky::{spd_factor, spd_substitute};
+use super::cholesky::{spd_factor, spd_inverse_column};
 use crate::SimError;
 
 /// Projected Gauss–Seidel sweeps per step at most (PyBullet's default `numSolverIterations`).
@@ -39,9 +39,7 @@ impl ArticulatedRobot {
         }
         spd_factor(&mut s.sub, n)?;
         for c in 0..n {
-            s.rhs.fill(0.0);
-            s.rhs[c] = 1.0;
-            spd_substitute(&s.sub, n, &mut s.rhs);
+            spd_inverse_column(&s.sub, n, c, &mut s.rhs);
             for r in 0..n {
                 s.inverse[(r, c)] = dt * s.rhs[r];
             }
