@@ -28,7 +28,8 @@ import json, sys
 d = sys.argv[1]
 ours = json.load(open(f"{d}/praxis_tasks.json"))
 peer = json.load(open(f"{d}/peers_tasks.json"))
-targets = {"PandaReach-v3": 20, "PandaPush-v3": 20, "PandaSlide-v3": 10}
+targets = {"PandaReach-v3": 20, "PandaPush-v3": 20, "PandaSlide-v3": 10,
+           "PandaPickAndPlace-v3": 10, "PandaStack-v3": 10, "PandaFlip-v3": 10}
 ratios = {}
 for task, target in targets.items():
     r = ours[task] / peer[f"panda_gym {task}"]
