@@ -199,26 +199,6 @@ fn a_grasped_cube_is_held_by_friction_alone_and_falls_when_the_fingers_open() {
     assert!((o[9] - 0.02).abs() < 2e-3, "the cube is at z = {}", o[9]);
 }
 
-fn success_rate(id: &str, seeds: u64) -> f64 {
-    let mut wins = 0;
-    let mut env = make(id, &[]).unwrap();
-    let mut expert = Expert::new(id).unwrap();
-    let limit = spec(id).unwrap().max_episode_steps.unwrap();
-    for seed in 0..seeds {
-        let (mut obs, _) = env.reset(Some(seed), &ResetOptions::default()).unwrap();
-        expert.reset();
-        for _ in 0..limit {
-            let s = env.step(&expert.act(&obs).unwrap()).unwrap();
-            obs = s.obs;
-            if s.terminated {
-                wins += 1;
-                break;
-            }
-        }
-    }
-    wins as f64 / seeds as f64
-}
-
 /// The experts as a smoke test of the tasks (their statistics against panda-gym's are in
 /// `panda_gym_grasp.rs`): each solves its task most of the time on praxis, from the
 /// observation alone.
@@ -232,7 +212,7 @@ fn the_scripted_experts_solve_their_tasks() {
         ("PandaPickAndPlaceJoints-v3", 0.85),
         ("PandaStack-v3", 0.6),
     ] {
-        let rate = success_rate(id, 20);
+        let rate = common::expert_success_rate(id, 20, false);
         assert!(rate >= at_least, "{id}: {rate}");
     }
 }

@@ -4,10 +4,11 @@
 //! replayed action by action, and the expert's success rates over 200 seeds against
 //! panda-gym's recorded ones (`statistics.json`). docs/env.md reads the figures.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
-use praxis_env::tasks::panda_gym::Expert;
-use praxis_env::{Env, ResetOptions, make, spec};
+use praxis_env::{Env, ResetOptions, make};
 
 #[derive(Debug, serde::Deserialize)]
 struct Row {
@@ -102,50 +103,15 @@ fn a_grasp_lift_carry_follows_panda_gym_within_a_centimetre_then_two() {
     }
 }
 
-/// The expert's success rate on `id` over seeds 0..`seeds`, as Python runs it: float32
-/// observations in, float32 actions out.
-fn success_rate(id: &str, seeds: u64) -> f64 {
-    let mut env = make(id, &[]).unwrap();
-    let mut expert = Expert::new(id).unwrap();
-    let limit = spec(id).unwrap().max_episode_steps.unwrap();
-    let f32s = |x: &[f64]| x.iter().map(|&v| v as f32 as f64).collect::<Vec<_>>();
-    let mut wins = 0;
-    for seed in 0..seeds {
-        let (mut obs, _) = env.reset(Some(seed), &ResetOptions::default()).unwrap();
-        expert.reset();
-        for _ in 0..limit {
-            let step = env.step(&f32s(&expert.act(&f32s(&obs)).unwrap())).unwrap();
-            obs = step.obs;
-            if step.terminated {
-                wins += 1;
-                break;
-            }
-        }
-    }
-    wins as f64 / seeds as f64
-}
-
 /// Within 5 points of panda-gym on PickAndPlace and Stack (end-effector control, as the
 /// issue names them), and within one episode of the Python run that recorded the figures.
 /// Flip's expert turns the cube about z only and so succeeds on few goals on both; its
 /// rates and the joint-control variants' are in docs/env.md, not checked here (CI time).
 #[test]
 fn the_experts_succeed_as_often_as_in_panda_gym() {
-    let stats: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(fixtures().join("statistics.json")).unwrap())
-            .unwrap();
-    for task in ["PandaPickAndPlace-v3", "PandaStack-v3"] {
-        let theirs = stats[task]["panda_gym"].as_f64().unwrap();
-        let recorded = stats[task]["praxis"].as_f64().unwrap();
-        let seeds = stats[task]["seeds"].as_u64().unwrap();
-        let ours = success_rate(task, seeds);
-        assert!(
-            (ours - recorded).abs() <= 1.0 / seeds as f64 + 1e-9,
-            "{task}: {ours} here, {recorded} in the recording run"
-        );
-        assert!(
-            (ours - theirs).abs() <= 0.05 + 1e-9,
-            "{task}: praxis {ours}, panda-gym {theirs}"
-        );
-    }
+    common::check_recorded_statistics(
+        &fixtures().join("statistics.json"),
+        &[("PandaPickAndPlace-v3", 0.05), ("PandaStack-v3", 0.05)],
+        |task, seeds| common::expert_success_rate(task, seeds, true),
+    );
 }

@@ -4,6 +4,8 @@
 //! pusher's success rate over 200 seeds against panda-gym's recorded one
 //! (`statistics.json`). docs/env.md reads the figures.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use praxis_env::{Env, ResetOptions, make};
@@ -167,28 +169,14 @@ fn success_rate(task: &str, seeds: u64) -> f64 {
     wins as f64 / seeds as f64
 }
 
-/// The target is 5 points. Push holds it (1 point apart); Slide is at its edge: 5.0 points
-/// in the Python run that recorded the fixture and 5.5 here, where the pusher's arithmetic
-/// in f64 instead of NumPy's flips one of the 200 episodes (a flick's outcome is that
-/// sensitive), so Slide is checked at 6 points and the gap is reported in docs/env.md.
+/// Within 5 points of panda-gym (Push 1.5 apart, Slide 2.5 in the recording run), and
+/// within one episode of that run (the pusher's arithmetic here is f64, NumPy's there: a
+/// flick's outcome is sensitive enough that one of the 200 episodes may flip).
 #[test]
 fn a_scripted_pusher_succeeds_as_often_as_in_panda_gym() {
-    let stats: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(fixtures().join("statistics.json")).unwrap())
-            .unwrap();
-    for (task, points) in [("PandaPush-v3", 0.05), ("PandaSlide-v3", 0.06)] {
-        let theirs = stats[task]["panda_gym"].as_f64().unwrap();
-        let seeds = stats[task]["seeds"].as_u64().unwrap();
-        let ours = success_rate(task, seeds);
-        // Within one episode of the Python run that recorded the fixture.
-        let recorded = stats[task]["praxis"].as_f64().unwrap();
-        assert!(
-            (ours - recorded).abs() <= 1.0 / seeds as f64 + 1e-9,
-            "{task}: {ours} vs {recorded}"
-        );
-        assert!(
-            (ours - theirs).abs() <= points + 1e-9,
-            "{task}: praxis {ours}, panda-gym {theirs}"
-        );
-    }
+    common::check_recorded_statistics(
+        &fixtures().join("statistics.json"),
+        &[("PandaPush-v3", 0.05), ("PandaSlide-v3", 0.05)],
+        success_rate,
+    );
 }

@@ -64,20 +64,8 @@ pub(super) fn spd_factor(a: &mut [f64], k: usize) -> Result<(), SimError> {
 
 /// Solve L Lᵀ x = b in place with the factor of [`spd_factor`].
 pub(super) fn spd_substitute(l: &[f64], k: usize, b: &mut [f64]) {
-    for i in 0..k {
-        let mut x = b[i];
-        for p in 0..i {
-            x -= l[i * k + p] * b[p];
-        }
-        b[i] = x / l[i * k + i];
-    }
-    for i in (0..k).rev() {
-        let mut x = b[i];
-        for p in i + 1..k {
-            x -= l[p * k + i] * b[p];
-        }
-        b[i] = x / l[i * k + i];
-    }
+    forward_from(l, k, 0, b);
+    backward(l, k, b);
 }
 
 /// Column `c` of A⁻¹ into `b` with the factor of [`spd_factor`]: [`spd_substitute`] of the
@@ -86,13 +74,23 @@ pub(super) fn spd_substitute(l: &[f64], k: usize, b: &mut [f64]) {
 pub(super) fn spd_inverse_column(l: &[f64], k: usize, c: usize, b: &mut [f64]) {
     b[..k].fill(0.0);
     b[c] = 1.0;
-    for i in c..k {
+    forward_from(l, k, c, b);
+    backward(l, k, b);
+}
+
+/// L y = b in place, where b's entries above row `from` are zero.
+fn forward_from(l: &[f64], k: usize, from: usize, b: &mut [f64]) {
+    for i in from..k {
         let mut x = b[i];
-        for p in c..i {
+        for p in from..i {
             x -= l[i * k + p] * b[p];
         }
         b[i] = x / l[i * k + i];
     }
+}
+
+/// Lᵀ x = y in place.
+fn backward(l: &[f64], k: usize, b: &mut [f64]) {
     for i in (0..k).rev() {
         let mut x = b[i];
         for p in i + 1..k {

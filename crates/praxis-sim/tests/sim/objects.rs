@@ -7,7 +7,12 @@ use praxis_sim::{ObjectBuilder, ObjectHandle, ObjectWorld, ObjectWorldSettings, 
 /// panda-gym's Push table (1.1 × 0.7 × 0.4 m, top at z = 0, centred at x = −0.3) in a
 /// world of PyBullet's defaults.
 fn table_world() -> ObjectWorld {
-    let mut w = ObjectWorld::new(ObjectWorldSettings::default()).unwrap();
+    table_world_with(ObjectWorldSettings::default())
+}
+
+/// The table in a world of these settings.
+fn table_world_with(settings: ObjectWorldSettings) -> ObjectWorld {
+    let mut w = ObjectWorld::new(settings).unwrap();
     w.insert(
         ObjectBuilder::cuboid(Vector3::new(0.55, 0.35, 0.2))
             .name("table")
@@ -39,27 +44,13 @@ fn z(w: &ObjectWorld, h: ObjectHandle) -> f64 {
     w.object(h).unwrap().position().z
 }
 
-/// The world of [`table_world`] with sleeping off.
-fn table_world_awake() -> ObjectWorld {
-    let mut w = ObjectWorld::new(ObjectWorldSettings {
-        sleep_steps: 0,
-        ..ObjectWorldSettings::default()
-    })
-    .unwrap();
-    w.insert(
-        ObjectBuilder::cuboid(Vector3::new(0.55, 0.35, 0.2))
-            .name("table")
-            .translation(-0.3, 0.0, -0.2)
-            .build()
-            .unwrap(),
-    );
-    w
-}
-
 /// Rest without sleeping: the solve's own precision (its 1e-12 threshold) holds the cube.
 #[test]
 fn a_dropped_cube_settles_on_the_table_and_stays() {
-    let mut w = table_world_awake();
+    let mut w = table_world_with(ObjectWorldSettings {
+        sleep_steps: 0,
+        ..ObjectWorldSettings::default()
+    });
     let c = cube(&mut w, 0.03);
     steps(&mut w, 500);
     let rest = w.object(c).unwrap().position();
