@@ -110,6 +110,7 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
 
         Raises:
             ValueError: options given, a negative seed, or a seed list of the wrong length.
+            praxis.PraxisError: the vector env is closed.
         """
         if options:
             raise ValueError(f"the native vector env takes no reset options, got {sorted(options)}")
@@ -147,9 +148,13 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
             observation appears (``infos["final_obs"]`` for same-step).
 
         Raises:
-            ValueError: the actions have the wrong shape or a non-finite value.
+            ValueError: the actions are not of shape ``(num_envs, act_dim)`` (nothing is
+                flattened or broadcast) or have a non-finite value.
+            praxis.PraxisError: the vector env is closed.
         """
-        a = np.ascontiguousarray(actions, dtype=np.float64).reshape(self.num_envs, -1)
+        a = np.ascontiguousarray(actions, dtype=np.float64)
+        if a.shape != self.action_space.shape:
+            raise ValueError(f"actions have shape {a.shape}, expected {self.action_space.shape} (num_envs, act_dim)")
         obs, rewards, terminated, truncated, infos = self._env.step(a)
         if self._layout is not None and "final_obs" in infos:
             infos["final_obs"] = np.array(

@@ -146,6 +146,31 @@ def test_bad_arguments():
         envs.step(np.full((2, 2), np.nan))
 
 
+@pytest.mark.parametrize("shape", [(12,), (1, 12), (12, 1), (3, 4), (4, 3, 1)])
+def test_actions_of_another_shape_are_refused_not_flattened(shape):
+    envs = praxis.PraxisVectorEnv("PandaReach-v0", num_envs=4)
+    envs.reset(seed=0)
+    with pytest.raises(ValueError, match=r"expected \(4, 3\)"):
+        envs.step(np.zeros(shape))
+    envs.step(np.zeros((4, 3)))
+
+
+def test_a_closed_vector_env_raises_as_the_single_env_does():
+    envs = praxis.PraxisVectorEnv("PointReach-v0", num_envs=2)
+    envs.reset(seed=0)
+    envs.close()
+    with pytest.raises(praxis.PraxisError, match="closed"):
+        envs.step(np.zeros((2, 2)))
+    with pytest.raises(praxis.PraxisError, match="closed"):
+        envs.reset(seed=0)
+    envs.close()
+    single = gym.make("praxis/PointReach-v0")
+    single.reset(seed=0)
+    single.close()
+    with pytest.raises(praxis.PraxisError, match="closed"):
+        single.step(np.zeros(2))
+
+
 def test_a_directly_built_vector_env_has_the_registry_time_limit():
     from praxis import PraxisVectorEnv
 

@@ -16,6 +16,8 @@ use crate::{env_err, guard, value_err};
 struct Inner {
     envs: VectorEnv,
     step: VectorStep,
+    /// Closed: `step` and `reset` raise, as the single env's do.
+    closed: bool,
 }
 
 /// `num_envs` copies of one registered env (`praxis._praxis.VectorEnv(id, config,
@@ -45,6 +47,17 @@ impl PyVectorEnv {
         self.inner
             .lock()
             .map_err(|_| crate::PraxisError::new_err("the vector environment is poisoned"))
+    }
+
+    /// [`lock`](Self::lock), an error once closed.
+    fn lock_open(&self) -> PyResult<std::sync::MutexGuard<'_, Inner>> {
+        let g = self.lock()?;
+        if g.closed {
+            return Err(crate::PraxisError::new_err(
+                "the vector environment is closed",
+            ));
+        }
+        Ok(g)
     }
 
     /// `(obs, rewards, terminated, truncated, infos)` over the preallocated arrays.
@@ -114,6 +127,7 @@ impl PyVectorEnv {
                 inner: Mutex::new(Inner {
                     envs,
                     step: VectorStep::default(),
+                    closed: false,
                 }),
                 num_envs,
                 obs_bounds,
@@ -221,7 +235,7 @@ impl PyVectorEnv {
     ) -> PyResult<Bound<'py, PyTuple>> {
         guard(|| {
             let (obs, infos) = py.detach(|| {
-                let mut g = self.lock()?;
+                let mut g = self.lock_open()?;
                 g.envs.reset_each(&seeds).map_err(env_err)
             })?;
             self.write_obs(py, &obs)?;
@@ -262,7 +276,7 @@ impl PyVectorEnv {
                 .as_slice()
                 .map_err(|e| value_err(e.to_string()))?
                 .to_vec();
-            let mut g = self.lock()?;
+            let mut g = self.lock_open()?;
             let inner = &mut *g;
             py.detach(|| inner.envs.step_into(&a, &mut inner.step))
                 .map_err(env_err)?;
@@ -314,11 +328,14 @@ impl PyVectorEnv {
         })
     }
 
-    /// Free the envs. Closing twice is allowed.
+    /// Free the envs; `step` and `reset` raise afterwards. Closing twice is allowed.
     fn close(&self) -> PyResult<()> {
         let mut g = self.lock()?;
-        for e in g.envs.envs_mut() {
-            e.close();
+        if !g.closed {
+            for e in g.envs.envs_mut() {
+                e.close();
+            }
+            g.closed = true;
         }
         Ok(())
     }
