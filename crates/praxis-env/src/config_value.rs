@@ -69,12 +69,24 @@ pub fn read_config<T: DeserializeOwned>(
             key,
             known: known.join(", "),
         },
-        None => EnvError::BadConfigValue {
-            env: env.to_owned(),
-            key: e.key.unwrap_or_else(|| "config".into()),
-            value: e.value.unwrap_or_default(),
-            why: e.why,
-        },
+        None => {
+            let key = e.key.unwrap_or_else(|| "config".into());
+            // A key given twice: its values, all of them.
+            let value = e.value.unwrap_or_else(|| {
+                let given: Vec<String> = settings
+                    .iter()
+                    .filter(|(k, _)| *k == key)
+                    .map(|(_, v)| v.to_string())
+                    .collect();
+                given.join("' and '")
+            });
+            EnvError::BadConfigValue {
+                env: env.to_owned(),
+                key,
+                value,
+                why: e.why,
+            }
+        }
     })
 }
 
@@ -109,6 +121,13 @@ impl de::Error for ConfigError {
         ConfigError {
             unknown: Some((field.to_owned(), expected)),
             ..de::Error::custom(format!("unknown key {field}"))
+        }
+    }
+
+    fn duplicate_field(field: &'static str) -> Self {
+        ConfigError {
+            key: Some(field.to_owned()),
+            ..de::Error::custom("given more than once (give each key once)")
         }
     }
 }

@@ -277,8 +277,17 @@ pub fn make_with(id: &str, settings: &[(String, ConfigValue)]) -> Result<Box<dyn
     let spec = spec(id)?;
     let mut limit = spec.max_episode_steps;
     let mut rest = Vec::with_capacity(settings.len());
+    let mut limit_given = false;
     for (k, v) in settings {
         if k == "max_episode_steps" {
+            if std::mem::replace(&mut limit_given, true) {
+                return Err(EnvError::BadConfigValue {
+                    env: id.to_owned(),
+                    key: k.clone(),
+                    value: v.to_string(),
+                    why: "given more than once (give each key once)".into(),
+                });
+            }
             #[derive(serde::Deserialize)]
             struct Limit {
                 max_episode_steps: usize,

@@ -90,6 +90,31 @@ fn env_run_rejects_bad_config() {
         "{}",
         stderr(&o)
     );
+    // A key given twice is an error naming both values, the time limit's too.
+    for (key, a, b) in [
+        ("dof", "SHOULDER", "ELBOW"),
+        ("max_episode_steps", "3", "4"),
+    ] {
+        let (first, second) = (format!("{key}={a}"), format!("{key}={b}"));
+        let o = praxis(&[
+            "env",
+            "run",
+            "PandaEnv-v0",
+            "--config",
+            &first,
+            "--config",
+            &second,
+        ]);
+        assert_eq!(o.status.code(), Some(2));
+        assert!(
+            stderr(&o).contains(&format!("{key} = ")) && stderr(&o).contains("more than once"),
+            "{}",
+            stderr(&o)
+        );
+    }
+    let o = praxis(&["env", "bench", "--steps", "0"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("at least 10"), "{}", stderr(&o));
 }
 
 /// `env run --trace` writes every reset and step; its actions fed back with `--actions`

@@ -220,6 +220,8 @@ fn summary_markdown(
             );
         }
         let _ = writeln!(md);
+    } else if cfg.curve_runs == 0 {
+        let _ = writeln!(md, "## Fig 11: not run (`curve_runs = 0`)\n");
     }
     if !s.baselines.is_empty() {
         let _ = writeln!(

@@ -217,6 +217,10 @@ pub(super) fn write_curves(
     training: &Training,
     curves: &[Vec<Vec<f64>>; 2],
 ) -> Result<Vec<CurvePoint>, PitchError> {
+    if cfg.curve_runs == 0 {
+        // No curves asked for: no rows (a mean over no runs is no figure).
+        return Ok(Vec::new());
+    }
     let mut curve_rows = Vec::new();
     for e in 0..cfg.curve_epochs {
         let at = |k: usize| -> (f64, f64) {
@@ -232,7 +236,7 @@ pub(super) fn write_curves(
             dbn_rmse_sd,
         });
     }
-    if training.data.is_empty() || cfg.curve_runs == 0 {
+    if training.data.is_empty() {
         return Ok(curve_rows);
     }
     run.write_records("learning_curves.csv", &curve_rows)?;

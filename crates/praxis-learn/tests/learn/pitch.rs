@@ -298,3 +298,28 @@ fn an_interrupted_experiment_resumes_to_the_uninterrupted_result() {
         );
     }
 }
+
+/// `curve_runs = 0` runs no learning curves: no curve file, and the summary says so
+/// instead of a table of means over no runs ("-0.0000 ± -0.0000").
+#[test]
+fn no_curve_runs_write_no_curves() {
+    let cfg = PitchConfig {
+        random_points: 5,
+        curve_runs: 0,
+        baselines: false,
+        finetune_epochs: 500,
+        max_rounds: 2,
+        ..tiny(2)
+    };
+    let dir = temp("no-curves");
+    let _ = std::fs::remove_dir_all(&dir);
+    pitch::run_experiment(&cfg, &dir, &mut |_, _| {}).unwrap();
+    assert!(!dir.join("learning_curves.csv").exists());
+    let summary = std::fs::read_to_string(dir.join("summary.md")).unwrap();
+    assert!(
+        summary.contains("Fig 11: not run (`curve_runs = 0`)"),
+        "{summary}"
+    );
+    assert!(!summary.contains("-0.0000"), "{summary}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

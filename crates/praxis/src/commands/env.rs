@@ -121,7 +121,7 @@ pub struct RunArgs {
 /// Arguments of `env bench`.
 #[derive(Debug, Args)]
 pub struct BenchArgs {
-    /// Env steps per measurement.
+    /// Env steps per measurement (at least 10).
     #[arg(long, default_value_t = 2000)]
     pub steps: usize,
     /// Also write the figures as JSON.
@@ -493,6 +493,12 @@ fn run_actions(a: &RunArgs, path: &std::path::Path) -> Result<()> {
 }
 
 fn bench(a: &BenchArgs) -> Result<()> {
+    if a.steps < 10 {
+        bail!(
+            "--steps {}: a measurement takes at least 10 env steps",
+            a.steps
+        );
+    }
     if let Some(out) = &a.out {
         super::check_writable(out)?;
     }
@@ -546,7 +552,7 @@ fn bench_ids(a: &BenchArgs) -> Result<()> {
     let mut figures: Vec<(&'static str, f64)> = Vec::new();
     for id in &a.ids {
         let mut env = make(id, &[])?;
-        let rate = praxis_env::throughput::steps_per_second(env.as_mut(), a.steps.max(1), 0)?;
+        let rate = praxis_env::throughput::steps_per_second(env.as_mut(), a.steps, 0)?;
         writeln!(out, "  {id:<28} {rate:.1}")?;
         figures.push((praxis_env::spec(id)?.id, rate));
     }
