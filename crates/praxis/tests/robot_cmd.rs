@@ -35,6 +35,20 @@ fn robot_fk_with_dof_subset_and_link() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     insta::assert_snapshot!(stdout(&o));
+    // The joints separated by spaces, as a user may type them: the same.
+    let spaced = praxis(&[
+        "robot",
+        "fk",
+        "--dof",
+        "SHOULDER",
+        "ELBOW",
+        "--joints",
+        "0.3,-1.2",
+        "--link",
+        "panda_hand",
+    ]);
+    assert!(spaced.status.success(), "{}", stderr(&spaced));
+    assert_eq!(stdout(&spaced), stdout(&o));
 }
 
 /// The batch form reproduces PyBullet's grasp-target positions from the FK fixture.

@@ -25,7 +25,7 @@ pub struct GenerateArgs {
     #[arg(long, default_value = "panda")]
     pub robot: String,
     /// Enabled joints (names or aliases); the others stay at rest.
-    #[arg(long, value_delimiter = ',', default_value = "SHOULDER,ELBOW")]
+    #[arg(long, value_delimiter = ',', num_args = 1.., default_value = "SHOULDER,ELBOW")]
     pub dof: Vec<String>,
     /// Joint vectors to draw (pruned ones included).
     #[arg(long, default_value_t = 1_000_000)]

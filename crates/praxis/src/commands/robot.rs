@@ -69,7 +69,7 @@ pub struct JointsArg {
     #[arg(long, allow_hyphen_values = true, value_name = "Q1,Q2,…|rest")]
     pub joints: Option<String>,
     /// Enabled joints (URDF names or aliases such as SHOULDER,ELBOW); default all.
-    #[arg(long, value_delimiter = ',', value_name = "JOINT,…")]
+    #[arg(long, value_delimiter = ',', num_args = 1.., value_name = "JOINT,…")]
     pub dof: Option<Vec<String>>,
 }
 
@@ -107,7 +107,7 @@ pub struct IkArgs {
     #[arg(long, value_name = "NAME")]
     pub link: Option<String>,
     /// Joints IK may move (names or aliases); default all.
-    #[arg(long, value_delimiter = ',', value_name = "JOINT,…")]
+    #[arg(long, value_delimiter = ',', num_args = 1.., value_name = "JOINT,…")]
     pub dof: Option<Vec<String>>,
     /// Seed of the random restarts.
     #[arg(long, default_value_t = 0)]
