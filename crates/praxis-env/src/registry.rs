@@ -298,11 +298,27 @@ pub fn make_with(id: &str, settings: &[(String, ConfigValue)]) -> Result<Box<dyn
             rest.push((k.clone(), v.clone()));
         }
     }
-    let env = (spec.entry_point)(&rest)?;
+    let env = (spec.entry_point)(&rest).map_err(with_time_limit_key)?;
     Ok(match limit {
         Some(n) => Box::new(TimeLimit::new(env, n)),
         None => env,
     })
+}
+
+/// An unknown-key error's known keys with the registry's own, `max_episode_steps`.
+fn with_time_limit_key(e: EnvError) -> EnvError {
+    match e {
+        EnvError::UnknownConfigKey { env, key, known } => EnvError::UnknownConfigKey {
+            env,
+            key,
+            known: if known.is_empty() {
+                "max_episode_steps".into()
+            } else {
+                format!("{known}, max_episode_steps")
+            },
+        },
+        e => e,
+    }
 }
 
 /// The env `id` from its settings without the registry's time limit (Gymnasium applies

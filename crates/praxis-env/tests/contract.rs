@@ -119,6 +119,12 @@ fn registry_rejects_unknown_ids_keys_and_values() {
         .err()
         .unwrap();
     assert!(matches!(e, EnvError::UnknownConfigKey { .. }), "{e}");
+    // The registry's own key is among the known ones, for every env.
+    assert!(e.to_string().contains("max_episode_steps"), "{e}");
+    let e = make("PointReach-v0", &pairs(&["colour=red"]))
+        .err()
+        .unwrap();
+    assert!(e.to_string().contains("(known: max_episode_steps)"), "{e}");
     let e = make("PandaTargetEnv-v0", &pairs(&["control=torque-ish"]))
         .err()
         .unwrap();
