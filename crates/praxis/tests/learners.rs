@@ -77,6 +77,10 @@ fn blackbox_train_then_eval() {
         "20",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
+    // It says what ended it.
+    assert!(stdout(&o).contains("3 epochs in"), "{}", stdout(&o));
+    assert!(stdout(&o).contains("(all of them)"), "{}", stdout(&o));
+    assert!(stderr(&o).contains("3/3 epochs") || !stderr(&o).contains("(stopped)"));
     let e = praxis(&[
         "blackbox",
         "eval",

@@ -553,3 +553,31 @@ fn cognition_learning_on_the_arm_reaches_its_training_targets() {
     .unwrap_err();
     assert!(e.to_string().contains("accept_distance"), "{e}");
 }
+
+/// The report says what ended a run: all its epochs, or the learning-rate floor.
+#[test]
+fn a_supervised_run_says_what_ended_it() {
+    let dir = scratch("ended-by");
+    let (data, path) = dataset(&dir, &["SHOULDER"], 1000, 4);
+    let model = bundled::panda();
+    let full = quick(LossKind::Joint, 3);
+    let r = train(&full, &model, &data, &path, &dir.join("full"), |_, _, _| {}).unwrap();
+    assert_eq!((r.epochs, r.ended_by), (3, "epochs"));
+    // A floor above the starting learning rate: the first epoch ends it.
+    let floor = SupervisedConfig {
+        min_learning_rate: 1e3,
+        ..quick(LossKind::Joint, 3)
+    };
+    let r = train(
+        &floor,
+        &model,
+        &data,
+        &path,
+        &dir.join("floor"),
+        |_, _, _| {},
+    )
+    .unwrap();
+    assert_eq!((r.epochs, r.ended_by), (1, "min_learning_rate"));
+    let text = std::fs::read_to_string(dir.join("floor/accuracy.txt")).unwrap();
+    assert!(text.contains("ended_by = min_learning_rate"), "{text}");
+}

@@ -393,13 +393,19 @@ impl Progress {
         self.update(|_| {});
     }
 
-    /// Remove the bar; off a terminal, print the last state once.
+    /// Remove the bar; off a terminal, print the last state once: `(done)` where the
+    /// count reached its length (or has none), `(stopped)` where it ended short of it (an
+    /// error, an interruption, an early stop the command reports itself).
     pub fn finish_and_clear(&self) {
         self.bar.finish_and_clear();
         if let Some(p) = &self.plain
             && let Ok(p) = p.lock()
         {
-            eprintln!("{} (done)", p.line());
+            let end = match p.len {
+                Some(len) if p.position < len => "stopped",
+                _ => "done",
+            };
+            eprintln!("{} ({end})", p.line());
         }
     }
 }

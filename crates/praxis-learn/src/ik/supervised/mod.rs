@@ -62,6 +62,9 @@ pub struct SupervisedReport {
     pub us_per_query: f64,
     /// Every epoch's metrics (as in `metrics.csv`).
     pub curve: Vec<EpochMetrics>,
+    /// What ended the training: `"epochs"` (all of them), `"min_learning_rate"` (the
+    /// learning rate fell below its floor) or `"budget_seconds"` (the time budget).
+    pub ended_by: &'static str,
 }
 
 /// Check that `data` was generated for `model` and return its DoF mask.
@@ -234,6 +237,13 @@ pub fn train_with(
         }
     }
     let seconds = start.elapsed().as_secs_f64();
+    let ended_by = if t.epoch >= config.epochs {
+        "epochs"
+    } else if t.lr < config.min_learning_rate {
+        "min_learning_rate"
+    } else {
+        "budget_seconds"
+    };
 
     // 4. Save, plot, evaluate on held-out reachable targets.
     controller.net = t.net;
@@ -246,6 +256,7 @@ pub fn train_with(
         seconds,
         train_samples: split.train.targets.len(),
         test_samples: split.test_len,
+        ended_by,
     };
     let report = report::write(&run, config, data, &controller, trained)?;
     run.mark_complete()?;

@@ -16,6 +16,7 @@ pub(super) struct Trained {
     pub(super) seconds: f64,
     pub(super) train_samples: usize,
     pub(super) test_samples: usize,
+    pub(super) ended_by: &'static str,
 }
 
 /// Write `metrics.csv`, `loss.png` (as Fig 3.9/3.10), `error.png` and `accuracy.txt` (the
@@ -79,9 +80,10 @@ pub(super) fn write(
         accuracy,
         us_per_query,
         curve: rows,
+        ended_by: t.ended_by,
     };
     let text = format!(
-        "num_params = {}\ntrain_samples = {}\ntest_samples = {}\nepochs = {}\ntrain_loss = {}\ntest_loss = {}\nseconds = {:.3}\nus_per_query = {:.3}\nheld-out reachable targets: {}\n",
+        "num_params = {}\ntrain_samples = {}\ntest_samples = {}\nepochs = {}\ntrain_loss = {}\ntest_loss = {}\nseconds = {:.3}\nus_per_query = {:.3}\nended_by = {}\nheld-out reachable targets: {}\n",
         report.num_params,
         report.train_samples,
         report.test_samples,
@@ -90,6 +92,7 @@ pub(super) fn write(
         report.test_loss,
         report.seconds,
         report.us_per_query,
+        report.ended_by,
         report.accuracy
     );
     praxis_report::write_atomic(&run.file("accuracy.txt"), text.as_bytes())?;
