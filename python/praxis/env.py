@@ -34,6 +34,9 @@ class PraxisEnv(gym.Env[np.ndarray, np.ndarray]):
       Gymnasium does).
     * ``reset(options=…)`` takes ``target`` (x, y, z), ``object`` (x, y, z),
       ``initial_joints`` and ``initial_velocities`` where the task has them.
+      ``PandaEnv-v0`` and ``PandaTargetEnv-v0`` start at the rest pose, at rest, for every
+      seed (``PandaEnv-v0``'s reset observation does not depend on it); those two options
+      give a varied start.
     * Time limits are Gymnasium's ``TimeLimit``, applied by ``gymnasium.make`` (the id's
       ``max_episode_steps``).
 

@@ -304,3 +304,21 @@ fn articulated_physics_moves_the_arm_as_rapier() {
     };
     assert!(e.to_string().contains("physics"), "{e}");
 }
+
+/// PandaEnv-v0 starts at rest at the rest pose whatever the seed; `initial_joints` varies
+/// the start.
+#[test]
+fn panda_env_starts_at_rest_for_every_seed_and_initial_joints_vary_it() {
+    let mut env = make("PandaEnv-v0", &[]).unwrap();
+    let (a, _) = env.reset(Some(1), &ResetOptions::default()).unwrap();
+    let (b, _) = env.reset(Some(2), &ResetOptions::default()).unwrap();
+    assert_eq!(a, b);
+    let mut q = praxis_robot::bundled::panda().rest_pose().to_vec();
+    q[0] += 0.3;
+    let options = ResetOptions {
+        initial_joints: Some(q),
+        ..Default::default()
+    };
+    let (c, _) = env.reset(Some(1), &options).unwrap();
+    assert_ne!(a, c);
+}

@@ -49,6 +49,12 @@ struct Articulated {
 /// `PandaTargetEnv-v0` adds the target (Eq 2.5). Episodes terminate when the arm hits the
 /// floor or itself (`info["collision"]` names the pair) or the physics blows up
 /// (`info["physics_blow_up"]`).
+///
+/// Every episode starts at the rest pose, at rest, as the thesis's envs do: `PandaEnv-v0`'s
+/// reset observation is the same for every seed (the seed drives `PandaTargetEnv-v0`'s
+/// target, and the action space's own sampling). For a varied start, pass the reset
+/// options `initial_joints` (a full joint vector, e.g. drawn within the joint limits) and,
+/// in the dynamic simulation, `initial_velocities`.
 pub struct PandaEnv {
     id: String,
     config: PandaConfig,
