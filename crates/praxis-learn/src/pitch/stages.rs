@@ -223,7 +223,10 @@ impl Stages {
             }
             progress(name, 0);
             let mut w = PitchWorld::new(cfg.world())?;
-            self.baselines.push(method(cfg, &mut w)?);
+            let result = method(cfg, &mut w)?;
+            // The stage's own count once it is done (it runs on a world of its own).
+            progress(name, result.pitches);
+            self.baselines.push(result);
             end.finish(self)?;
         }
         if cfg.ppo_pitches > 0 && self.baselines.len() == methods.len() {
@@ -236,8 +239,9 @@ impl Stages {
                     source: e,
                 })?;
             }
-            self.baselines
-                .push(baselines::ppo_pitch(cfg, &mut w, ppo_dir)?);
+            let result = baselines::ppo_pitch(cfg, &mut w, ppo_dir)?;
+            progress("PPO on Pitch-v0", result.pitches);
+            self.baselines.push(result);
             end.finish(self)?;
         }
         Ok(self.baselines.clone())

@@ -323,3 +323,31 @@ fn no_curve_runs_write_no_curves() {
     assert!(!summary.contains("-0.0000"), "{summary}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Each comparison beyond the paper reports its own pitch count when it is done (the
+/// progress line said "0 pitches" for every one).
+#[test]
+fn the_baselines_report_their_pitches_to_the_progress() {
+    let cfg = PitchConfig {
+        random_points: 5,
+        curve_runs: 0,
+        baselines: true,
+        ppo_pitches: 0,
+        finetune_epochs: 200,
+        max_rounds: 2,
+        pso_iterations: 5,
+        ..tiny(2)
+    };
+    let dir = temp("baseline-progress");
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut seen: Vec<(String, u64)> = Vec::new();
+    let s = pitch::run_experiment(&cfg, &dir, &mut |stage, n| seen.push((stage.to_owned(), n)))
+        .unwrap();
+    assert_eq!(s.baselines.len(), 3);
+    // Per comparison: its start (0 so far), then its count.
+    let tail: Vec<u64> = seen[seen.len() - 6..].iter().map(|(_, n)| *n).collect();
+    let counts: Vec<u64> = s.baselines.iter().map(|b| b.pitches).collect();
+    assert_eq!(tail, [0, counts[0], 0, counts[1], 0, counts[2]], "{seen:?}");
+    assert!(counts.iter().all(|&n| n > 0), "{counts:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
