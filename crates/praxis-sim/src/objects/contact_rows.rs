@@ -346,7 +346,7 @@ fn object_side(
     first: bool,
 ) -> Row {
     let w = inv_inertia * a;
-    let m = if o.moves() { o.inverse_mass() } else { 0.0 };
+    let m = o.inverse_mass();
     let j = [l.x, l.y, l.z, a.x, a.y, a.z];
     let r = [l.x * m, l.y * m, l.z * m, w.x, w.y, w.z];
     if first {

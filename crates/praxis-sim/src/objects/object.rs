@@ -178,18 +178,16 @@ impl Object {
         !self.is_fixed() && !self.asleep
     }
 
-    /// 1/m, 0 for a fixed object.
+    /// 1/m, 0 for an object that does not move (fixed, or asleep: as fixed as the table
+    /// for a step's rows).
     pub(crate) fn inverse_mass(&self) -> f64 {
-        if self.is_fixed() {
-            0.0
-        } else {
-            1.0 / self.mass
-        }
+        if !self.moves() { 0.0 } else { 1.0 / self.mass }
     }
 
-    /// The inverse inertia tensor in world coordinates (zero for a fixed object).
+    /// The inverse inertia tensor in world coordinates (zero for an object that does not
+    /// move).
     pub(crate) fn inverse_inertia_world(&self) -> Matrix3<f64> {
-        if self.is_fixed() {
+        if !self.moves() {
             return Matrix3::zeros();
         }
         let r = self.pose.rotation.to_rotation_matrix();

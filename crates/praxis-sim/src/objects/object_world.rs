@@ -370,12 +370,7 @@ impl ObjectWorld {
             .zip(self.vel.iter_mut())
             .zip(self.inv_inertia.iter_mut())
         {
-            // A sleeping object is as fixed as the table for the step's rows.
-            *inv = if o.moves() {
-                o.inverse_inertia_world()
-            } else {
-                Matrix3::zeros()
-            };
+            *inv = o.inverse_inertia_world();
             if !o.moves() {
                 *v = [0.0; 6];
                 continue;
