@@ -275,28 +275,19 @@ pub fn make(id: &str, config: &[(String, String)]) -> Result<Box<dyn Env>, EnvEr
 /// [`make`] from settings (text or typed values, as Python's keyword arguments give them).
 pub fn make_with(id: &str, settings: &[(String, ConfigValue)]) -> Result<Box<dyn Env>, EnvError> {
     let spec = spec(id)?;
+    let (given, rest): (Vec<_>, Vec<_>) = settings
+        .iter()
+        .cloned()
+        .partition(|(k, _)| k == "max_episode_steps");
     let mut limit = spec.max_episode_steps;
-    let mut rest = Vec::with_capacity(settings.len());
-    let mut limit_given = false;
-    for (k, v) in settings {
-        if k == "max_episode_steps" {
-            if std::mem::replace(&mut limit_given, true) {
-                return Err(EnvError::BadConfigValue {
-                    env: id.to_owned(),
-                    key: k.clone(),
-                    value: v.to_string(),
-                    why: "given more than once (give each key once)".into(),
-                });
-            }
-            #[derive(serde::Deserialize)]
-            struct Limit {
-                max_episode_steps: usize,
-            }
-            let Limit { max_episode_steps } = read_config(id, &[(k.clone(), v.clone())])?;
-            limit = (max_episode_steps > 0).then_some(max_episode_steps);
-        } else {
-            rest.push((k.clone(), v.clone()));
+    if !given.is_empty() {
+        // Read as every config is (a key given twice is the codec's error, naming both).
+        #[derive(serde::Deserialize)]
+        struct Limit {
+            max_episode_steps: usize,
         }
+        let Limit { max_episode_steps } = read_config(id, &given)?;
+        limit = (max_episode_steps > 0).then_some(max_episode_steps);
     }
     let env = (spec.entry_point)(&rest).map_err(with_time_limit_key)?;
     Ok(match limit {
