@@ -562,7 +562,7 @@ fn a_supervised_run_says_what_ended_it() {
     let model = bundled::panda();
     let full = quick(LossKind::Joint, 3);
     let r = train(&full, &model, &data, &path, &dir.join("full"), |_, _, _| {}).unwrap();
-    assert_eq!((r.epochs, r.ended_by), (3, "epochs"));
+    assert_eq!((r.epochs, r.ended_by.as_str()), (3, "epochs"));
     // A floor above the starting learning rate: the first epoch ends it.
     let floor = SupervisedConfig {
         min_learning_rate: 1e3,
@@ -577,7 +577,7 @@ fn a_supervised_run_says_what_ended_it() {
         |_, _, _| {},
     )
     .unwrap();
-    assert_eq!((r.epochs, r.ended_by), (1, "min_learning_rate"));
+    assert_eq!((r.epochs, r.ended_by.as_str()), (1, "min_learning_rate"));
     let text = std::fs::read_to_string(dir.join("floor/accuracy.txt")).unwrap();
     assert!(text.contains("ended_by = min_learning_rate"), "{text}");
 }

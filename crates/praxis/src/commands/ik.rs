@@ -208,11 +208,7 @@ fn train(a: TrainArgs) -> Result<()> {
         "{} epochs in {:.1} s ({}): train loss {:.4e}, test loss {:.4e}",
         report.epochs,
         report.seconds,
-        match report.ended_by {
-            "min_learning_rate" => "ended early: the learning rate fell below min_learning_rate",
-            "budget_seconds" => "ended early: the time budget budget_seconds ran out",
-            _ => "all of them",
-        },
+        report.ended_by.describe(),
         report.train_loss,
         report.test_loss
     )?;

@@ -62,9 +62,41 @@ pub struct SupervisedReport {
     pub us_per_query: f64,
     /// Every epoch's metrics (as in `metrics.csv`).
     pub curve: Vec<EpochMetrics>,
-    /// What ended the training: `"epochs"` (all of them), `"min_learning_rate"` (the
-    /// learning rate fell below its floor) or `"budget_seconds"` (the time budget).
-    pub ended_by: &'static str,
+    /// What ended the training.
+    pub ended_by: EndedBy,
+}
+
+/// What ended a supervised run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EndedBy {
+    /// All its epochs ran.
+    Epochs,
+    /// The learning rate fell below `min_learning_rate`.
+    MinLearningRate,
+    /// The time budget `budget_seconds` ran out.
+    BudgetSeconds,
+}
+
+impl EndedBy {
+    /// The name written to `accuracy.txt` (the config key that ended the run).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            EndedBy::Epochs => "epochs",
+            EndedBy::MinLearningRate => "min_learning_rate",
+            EndedBy::BudgetSeconds => "budget_seconds",
+        }
+    }
+
+    /// In words, for the command's output.
+    pub fn describe(self) -> &'static str {
+        match self {
+            EndedBy::Epochs => "all of them",
+            EndedBy::MinLearningRate => {
+                "ended early: the learning rate fell below min_learning_rate"
+            }
+            EndedBy::BudgetSeconds => "ended early: the time budget budget_seconds ran out",
+        }
+    }
 }
 
 /// Check that `data` was generated for `model` and return its DoF mask.
@@ -238,11 +270,11 @@ pub fn train_with(
     }
     let seconds = start.elapsed().as_secs_f64();
     let ended_by = if t.epoch >= config.epochs {
-        "epochs"
+        EndedBy::Epochs
     } else if t.lr < config.min_learning_rate {
-        "min_learning_rate"
+        EndedBy::MinLearningRate
     } else {
-        "budget_seconds"
+        EndedBy::BudgetSeconds
     };
 
     // 4. Save, plot, evaluate on held-out reachable targets.

@@ -16,7 +16,7 @@ pub(super) struct Trained {
     pub(super) seconds: f64,
     pub(super) train_samples: usize,
     pub(super) test_samples: usize,
-    pub(super) ended_by: &'static str,
+    pub(super) ended_by: super::EndedBy,
 }
 
 /// Write `metrics.csv`, `loss.png` (as Fig 3.9/3.10), `error.png` and `accuracy.txt` (the
@@ -92,7 +92,7 @@ pub(super) fn write(
         report.test_loss,
         report.seconds,
         report.us_per_query,
-        report.ended_by,
+        report.ended_by.as_str(),
         report.accuracy
     );
     praxis_report::write_atomic(&run.file("accuracy.txt"), text.as_bytes())?;
