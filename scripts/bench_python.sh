@@ -10,9 +10,9 @@ cd "$(dirname "$0")/.."
 out=target/bench
 mkdir -p "$out"
 venv=target/bench-python-venv
-if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c "import stable_baselines3, panda_gym, torch, h5py, pytest" 2>/dev/null; then
+if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c "import stable_baselines3, panda_gym, torch, h5py, pytest, moviepy" 2>/dev/null; then
   python3 -m venv "$venv"
-  "$venv/bin/pip" install --quiet torch stable-baselines3 panda-gym gymnasium h5py pytest
+  "$venv/bin/pip" install --quiet torch stable-baselines3 panda-gym gymnasium h5py pytest moviepy
 fi
 echo "== building the package (release) into $venv"
 MATURIN_PEP517_ARGS="--profile dist" "$venv/bin/pip" install --quiet --force-reinstall --no-deps ./python

@@ -33,7 +33,9 @@ class PraxisVecEnv(VecEnv):
     """``n_envs`` copies of praxis env ``env_id`` as one SB3 ``VecEnv``.
 
     ``max_episode_steps`` defaults to the registry's limit; ``**config`` are the env's
-    config keys. Sub-env ``i`` gets seed ``seed + i`` from :meth:`seed`.
+    config keys. Sub-env ``i`` gets seed ``seed + i`` from :meth:`seed`. With
+    ``render_mode="rgb_array"`` every sub-env renders: :meth:`get_images` returns their
+    frames and SB3's ``render()`` tiles them (what ``VecVideoRecorder`` records).
     """
 
     def __init__(
@@ -41,11 +43,17 @@ class PraxisVecEnv(VecEnv):
         env_id: str,
         n_envs: int = 1,
         max_episode_steps: Optional[int] = None,
+        render_mode: Optional[str] = None,
         **config: Any,
     ) -> None:
         env_id = _praxis_id(env_id)
         if env_id not in ENV_CLASSES:
             raise ValueError(f"unknown praxis env {env_id!r} (registered: {', '.join(ENV_CLASSES)})")
+        meta = ENV_CLASSES[env_id].metadata
+        if render_mode is not None and render_mode not in meta["render_modes"]:
+            raise ValueError(
+                f"{env_id}: render_mode={render_mode!r} is not supported (supported: {meta['render_modes']})"
+            )
         limit = max_episode_steps
         if limit is None:
             limit = next(m for i, _, m, _, _ in _praxis.registry() if i == env_id)
@@ -53,8 +61,10 @@ class PraxisVecEnv(VecEnv):
         # The time limit of the Rust envs (none for an id without one, as Pitch-v0).
         if limit:
             settings["max_episode_steps"] = int(limit)
+        if render_mode is not None:
+            settings["render_mode"] = render_mode
         self.praxis_id = env_id
-        self.render_mode = None
+        self.render_mode = render_mode
         self._venv = _praxis.VectorEnv(env_id, settings, int(n_envs), True)
         self._layout = self._venv.goal_layout
         if self._layout is None:
@@ -66,6 +76,9 @@ class PraxisVecEnv(VecEnv):
         self._actions: Optional[np.ndarray] = None
         self._seeded = False
         super().__init__(int(n_envs), observation_space, action_space)
+        # SB3's VecEnv sets the render modes; the frame rate is the env's
+        # (VecVideoRecorder's video runs at it).
+        self.metadata["render_fps"] = meta["render_fps"]
 
     def reset(self):
         seeds = list(self._seeds)
@@ -97,6 +110,13 @@ class PraxisVecEnv(VecEnv):
 
     def close(self) -> None:
         self._venv.close()
+
+    def get_images(self) -> Sequence[Optional[np.ndarray]]:
+        """Each sub-env's current frame (``H × W × 3`` uint8), ``None`` without a render
+        mode."""
+        if self.render_mode != "rgb_array":
+            return [None for _ in range(self.num_envs)]
+        return self._venv.render()
 
     def _indices(self, indices) -> Sequence[int]:
         if indices is None:

@@ -29,6 +29,8 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
         num_envs: number of sub-envs.
         max_episode_steps: the time limit of each sub-env (``None``: the registry's).
         autoreset_mode: ``AutoresetMode.NEXT_STEP`` (default) or ``AutoresetMode.SAME_STEP``.
+        render_mode: ``"rgb_array"`` (where the env renders): :meth:`render` returns each
+            sub-env's frame, as Gymnasium's ``SyncVectorEnv``; or ``None``.
         copy: return fresh observation, reward and flag arrays from every call (``True``,
             the default, as Gymnasium's vector envs). ``False`` returns the same arrays each
             time, overwritten by the next call, and saves the copies: only for a caller that
@@ -54,8 +56,9 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
         copy: bool = True,
         **config: Any,
     ) -> None:
-        if render_mode is not None:
-            raise ValueError(f"{env_id}: the native vector env does not render; use gymnasium.make for a single env")
+        modes = [m for i, _, _, ms, _ in _praxis.registry() if i == env_id for m in ms]
+        if render_mode is not None and render_mode not in modes:
+            raise ValueError(f"{env_id}: render_mode={render_mode!r} is not supported (supported: {modes})")
         mode = AutoresetMode(autoreset_mode)
         if mode not in (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP):
             raise ValueError(f"autoreset_mode={mode.value!r}: praxis supports NextStep and SameStep")
@@ -66,11 +69,13 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
             max_episode_steps = {i: m for i, _, m, _, _ in _praxis.registry()}.get(env_id)
         if max_episode_steps is not None:
             settings["max_episode_steps"] = int(max_episode_steps)
+        if render_mode is not None:
+            settings["render_mode"] = render_mode
         self._env = _praxis.VectorEnv(env_id, settings, int(num_envs), mode == AutoresetMode.SAME_STEP)
         self.praxis_id = env_id
         self.num_envs = int(num_envs)
         self.autoreset_mode = mode
-        self.render_mode = None
+        self.render_mode = render_mode
         self._copy = copy
         self._layout = self._env.goal_layout
         if self._layout is None:
@@ -81,7 +86,7 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
             self._dict_obs = {key: np.zeros((self.num_envs, b - a), dtype=np.float32) for key, a, b in self._layout}
         self.single_action_space = spaces.Box(*self._env.action_bounds, dtype=np.float64)
         self.metadata = {
-            "render_modes": [],
+            "render_modes": modes,
             "render_fps": float(self._env.render_fps),
             "autoreset_mode": mode,
         }
@@ -176,6 +181,11 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
     def compute_terminated(self, achieved_goal, desired_goal, info=None) -> np.ndarray:
         """Whether each goal pair ends an episode."""
         return goal_call(self._env, "compute_terminated", achieved_goal, desired_goal, bool)
+
+    def render(self) -> tuple:
+        """Each sub-env's current frame (``H × W × 3`` uint8; ``None`` without a render
+        mode), as ``SyncVectorEnv.render``."""
+        return tuple(self._env.render())
 
     def close_extras(self, **kwargs: Any) -> None:
         """Release the native env (``close()`` calls it)."""

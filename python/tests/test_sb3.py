@@ -106,3 +106,31 @@ def test_sac_with_her_trains_on_a_goal_env():
     )
     model.learn(300)
     assert model.replay_buffer.size() > 0
+
+
+def test_vec_video_recorder_records_the_praxis_vec_env(tmp_path):
+    # SB3's own recorder on the adapter: it needs render_mode "rgb_array", the frame rate
+    # and the tiled frames of get_images().
+    pytest.importorskip("moviepy")
+    from stable_baselines3.common.vec_env import VecVideoRecorder
+
+    venv = praxis.sb3.make_vec_env("PandaReach-v0", n_envs=2, seed=0, render_mode="rgb_array")
+    assert venv.render_mode == "rgb_array"
+    frames = venv.get_images()
+    assert len(frames) == 2 and frames[0].dtype == np.uint8
+    recorder = VecVideoRecorder(
+        venv, str(tmp_path), record_video_trigger=lambda step: step == 0, video_length=10, name_prefix="reach"
+    )
+    recorder.reset()
+    for _ in range(12):
+        recorder.step(np.zeros((2, 3)))
+    recorder.close()
+    videos = list(tmp_path.glob("reach*.mp4"))
+    assert len(videos) == 1 and videos[0].stat().st_size > 1000
+    from stable_baselines3.common.vec_env.base_vec_env import tile_images
+
+    tiled = praxis.sb3.make_vec_env("PandaReach-v0", n_envs=2, seed=1, render_mode="rgb_array")
+    tiled.reset()
+    np.testing.assert_array_equal(tiled.render(), tile_images(tiled.get_images()))
+    with pytest.raises(ValueError, match="render_mode"):
+        praxis.sb3.make_vec_env("PandaReach-v0", render_mode="human")

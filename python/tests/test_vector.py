@@ -74,26 +74,44 @@ def run_pair(native, reference, steps, seed=3):
     assert ended > 0, "no episode ended: the test would not check autoreset"
 
 
+def assert_same_infos(native, reference, where=""):
+    """The same keys (no extras on either side), masks and values, nested infos included."""
+    assert sorted(native) == sorted(reference), where
+    for key, value in reference.items():
+        if isinstance(value, dict):
+            assert_same_infos(native[key], value, f"{where}[{key!r}]")
+        elif key == "final_obs":
+            mask = reference["_final_obs"]
+            for i in np.flatnonzero(mask):
+                np.testing.assert_array_equal(native[key][i], value[i], err_msg=f"{where}{key}[{i}]")
+        else:
+            assert native[key].dtype == value.dtype, f"{where}{key}: {native[key].dtype} vs {value.dtype}"
+            np.testing.assert_array_equal(native[key], value, err_msg=f"{where}{key}")
+
+
+@pytest.mark.parametrize("env_id", ["praxis/PointReach-v0", "praxis/PandaReach-v0"])
 @pytest.mark.parametrize("mode", [AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP])
-def test_same_results_as_gymnasium_sync_vector_env(mode):
+def test_same_results_and_infos_as_gymnasium_sync_vector_env(mode, env_id):
+    # Over episode boundaries in both autoreset modes: the native env's info is
+    # SyncVectorEnv's exactly (no "autoreset" or "TimeLimit.truncated" keys of its own).
     n = 4
-    native = make_native("praxis/PointReach-v0", n=n, mode=mode, max_episode_steps=20)
+    native = make_native(env_id, n=n, mode=mode, max_episode_steps=20)
     reference = SyncVectorEnv(
-        [lambda: gym.make("praxis/PointReach-v0", max_episode_steps=20) for _ in range(n)],
+        [lambda: gym.make(env_id, max_episode_steps=20) for _ in range(n)],
         autoreset_mode=mode,
     )
-    for (_, _, te, tr, ninfo), (_, _, _, _, rinfo) in run_pair(native, reference, 120):
-        np.testing.assert_array_equal(ninfo["distance"], rinfo["distance"])
-        np.testing.assert_array_equal(ninfo["_distance"], rinfo["_distance"])
-        if mode == AutoresetMode.SAME_STEP and (te | tr).any():
-            done = te | tr
-            np.testing.assert_array_equal(ninfo["_final_obs"], done)
-            np.testing.assert_array_equal(ninfo["_final_obs"], rinfo["_final_obs"])
-            for i in np.flatnonzero(done):
-                np.testing.assert_array_equal(ninfo["final_obs"][i], rinfo["final_obs"][i])
-            np.testing.assert_array_equal(ninfo["final_info"]["distance"][done], rinfo["final_info"]["distance"][done])
+    assert sorted(native.reset(seed=1)[1]) == sorted(reference.reset(seed=1)[1])
+    boundaries = 0
+    for t, ((_, _, te, tr, ninfo), (_, _, _, _, rinfo)) in enumerate(run_pair(native, reference, 70)):
+        assert_same_infos(ninfo, rinfo, f"step {t}: ")
+        assert "autoreset" not in ninfo and "TimeLimit.truncated" not in ninfo
+        if (te | tr).any():
+            boundaries += 1
+            if mode == AutoresetMode.SAME_STEP:
+                assert "final_info" in ninfo and ninfo["_final_obs"].tolist() == (te | tr).tolist()
         else:
             assert "final_obs" not in ninfo
+    assert boundaries >= 3
 
 
 def test_next_step_autoreset_contract():
@@ -182,3 +200,22 @@ def test_a_directly_built_vector_env_has_the_registry_time_limit():
         assert not terminated.any()
         # PointReach-v0 is registered with 50 steps: standing still, both are cut there.
         assert truncated.all() == (t == 50), t
+
+
+def test_rgb_array_frames_are_sync_vector_envs():
+    native = make_native("praxis/PandaReach-v0", n=2, render_mode="rgb_array")
+    reference = SyncVectorEnv([lambda: gym.make("praxis/PandaReach-v0", render_mode="rgb_array") for _ in range(2)])
+    assert native.render_mode == "rgb_array" and "rgb_array" in native.metadata["render_modes"]
+    native.reset(seed=2)
+    reference.reset(seed=2)
+    a = np.full((2, 3), 0.5)
+    native.step(a)
+    reference.step(a)
+    frames, expected = native.render(), reference.render()
+    assert len(frames) == 2 and frames[0].dtype == np.uint8 and frames[0].ndim == 3
+    for f, g in zip(frames, expected):
+        np.testing.assert_array_equal(f, g)
+    assert not np.array_equal(frames[0], frames[1]), "two seeds, two targets"
+    assert make_native(n=2).render() == (None, None)
+    with pytest.raises(ValueError, match="render_mode='human'"):
+        make_native("praxis/PandaReach-v0", n=2, render_mode="human")

@@ -19,6 +19,10 @@ pub struct VectorStep {
     pub truncated: Vec<bool>,
     /// Infos.
     pub infos: Vec<Info>,
+    /// Next-step autoreset only: whether each environment was reset in this step (its
+    /// action ignored, reward 0; its info is the reset's). Gymnasium's vector envs report
+    /// this in no info key, so neither does praxis.
+    pub autoreset: Vec<bool>,
     /// Same-step autoreset only: the last observation of each episode that ended in this
     /// step (`obs` then holds the first observation of the next episode).
     pub final_obs: Vec<Option<Vec<f64>>>,
@@ -31,7 +35,7 @@ pub struct VectorStep {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum AutoresetMode {
     /// Gymnasium's default: the *next* step resets it (its action is ignored; reward 0, not
-    /// terminated, `info["autoreset"]`).
+    /// terminated, [`VectorStep::autoreset`]).
     #[default]
     NextStep,
     /// Reset within the ending step, as Stable-Baselines3's vector envs do: every step is a
@@ -44,7 +48,7 @@ pub enum AutoresetMode {
 ///
 /// Autoreset is Gymnasium's *next-step* mode by default: the step after an episode ended
 /// resets that environment (its action is ignored; reward 0, not terminated, and
-/// `info["autoreset"]`); [`AutoresetMode::SameStep`] resets within the ending step.
+/// [`VectorStep::autoreset`]); [`AutoresetMode::SameStep`] resets within the ending step.
 /// Environment `i` is seeded with `seed + i`, so results are identical for any number of
 /// threads.
 pub struct VectorEnv {
@@ -183,8 +187,7 @@ impl VectorEnv {
         let step_one =
             |e: &mut Box<dyn Env>, reset: bool, a: &[f64]| -> Result<Result1, EnvError> {
                 if reset {
-                    let (obs, mut info) = e.reset(None, &ResetOptions::default())?;
-                    info.flag("autoreset", true);
+                    let (obs, info) = e.reset(None, &ResetOptions::default())?;
                     Ok((
                         Step {
                             obs,
@@ -222,9 +225,11 @@ impl VectorEnv {
         out.terminated.clear();
         out.truncated.clear();
         out.infos.clear();
+        out.autoreset.clear();
         out.final_obs.clear();
         out.reset_infos.clear();
         for (i, (s, last)) in results.into_iter().enumerate() {
+            out.autoreset.push(self.needs_reset[i]);
             self.needs_reset[i] = !same_step && (s.terminated || s.truncated);
             let (last_obs, reset_info) = last.unzip();
             out.final_obs.push(last_obs);

@@ -33,7 +33,7 @@ fn vector_env_is_identical_for_one_and_two_threads() {
                 let s = v.step(&space.sample()).unwrap();
                 out.extend(&s.obs);
                 out.extend(&s.rewards);
-                resets += s.infos.iter().filter(|i| i.contains("autoreset")).count();
+                resets += s.autoreset.iter().filter(|&&r| r).count();
             }
             (out, resets)
         })
@@ -77,13 +77,17 @@ fn same_step_autoreset_returns_the_final_observation() {
             }
             assert_ne!(s.obs, n.obs);
             let r = next.step(&a).unwrap();
-            assert!(r.infos.iter().all(|i| i.contains("autoreset")));
+            assert!(r.autoreset.iter().all(|&x| x));
+            assert!(
+                r.infos.iter().all(|i| !i.contains("autoreset")),
+                "no info key"
+            );
             assert_eq!(r.obs, s.obs, "both reset to the same next episode");
         }
     }
     // The next step of same-step mode is a real transition.
     let s = same.step(&a).unwrap();
-    assert!(s.infos.iter().all(|i| !i.contains("autoreset")));
+    assert!(s.autoreset.iter().all(|&x| !x));
 }
 
 /// A deterministic policy whose row i depends only on observation i, with one extra.

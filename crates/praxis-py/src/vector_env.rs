@@ -3,7 +3,9 @@
 
 use std::sync::Mutex;
 
-use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{
+    PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods,
+};
 use praxis_env::{AutoresetMode, VectorEnv, VectorStep};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
@@ -325,6 +327,33 @@ impl PyVectorEnv {
                 d.set_item("_final_info", PyArray1::from_vec(py, ended))?;
             }
             self.step_result(py, d.into_any())
+        })
+    }
+
+    /// The current frame of each env (`H × W × 3` `uint8` arrays), `None` for an env
+    /// built without a render mode (the config key `render_mode`). The frames are drawn
+    /// one env after another with the GIL released.
+    fn render<'py>(&self, py: Python<'py>) -> PyResult<Vec<Option<Bound<'py, PyArray3<u8>>>>> {
+        guard(|| {
+            let frames = py.detach(|| {
+                let mut g = self.lock_open()?;
+                g.envs
+                    .envs_mut()
+                    .iter_mut()
+                    .map(|e| e.render())
+                    .collect::<Result<Vec<_>, _>>()
+                    .map_err(env_err)
+            })?;
+            frames
+                .into_iter()
+                .map(|img| match img {
+                    None => Ok(None),
+                    Some(img) => {
+                        let flat = PyArray1::from_vec(py, img.data);
+                        Ok(Some(flat.reshape([img.height, img.width, 3])?))
+                    }
+                })
+                .collect()
         })
     }
 

@@ -1,8 +1,8 @@
 use super::forward_env;
 use crate::{BoxSpace, Env, EnvError, Info, ResetOptions, Step};
 
-/// Truncates episodes after `max_episode_steps` steps (`truncated = true`, and
-/// `info["TimeLimit.truncated"]`), as Gymnasium's `TimeLimit`.
+/// Truncates episodes after `max_episode_steps` steps (`truncated = true`), as Gymnasium
+/// 1.x's `TimeLimit` (which, like this one, adds no info key).
 #[derive(Debug)]
 pub struct TimeLimit<E> {
     env: E,
@@ -43,7 +43,6 @@ impl<E: Env> Env for TimeLimit<E> {
         self.elapsed += 1;
         if self.elapsed >= self.max_episode_steps && !s.terminated {
             s.truncated = true;
-            s.info.flag("TimeLimit.truncated", true);
         }
         Ok(s)
     }
