@@ -269,3 +269,46 @@ def test_python_steps_exactly_as_the_rust_env(cli, tmp_path, env_id, config):
         assert (rk, rte, rtr) == (pk, pte, ptr)
         np.testing.assert_array_equal(ro, po)
         assert rr == pr
+
+
+CLEANRL_STACK = """
+import gymnasium as gym, numpy as np
+
+def make_env(env_id, gamma=0.99):
+    # CleanRL's ppo_continuous_action.make_env with the one Gymnasium 1.x edit
+    # (TransformObservation's observation space).
+    def thunk():
+        env = gym.make(env_id)
+        env = gym.wrappers.FlattenObservation(env)
+        env = gym.wrappers.RecordEpisodeStatistics(env)
+        env = gym.wrappers.ClipAction(env)
+        env = gym.wrappers.NormalizeObservation(env)
+        env = gym.wrappers.TransformObservation(env, lambda obs: np.clip(obs, -10, 10), env.observation_space)
+        env = gym.wrappers.NormalizeReward(env, gamma=gamma)
+        env = gym.wrappers.TransformReward(env, lambda reward: np.clip(reward, -10, 10))
+        return env
+    return thunk
+
+envs = gym.vector.SyncVectorEnv([make_env("praxis:praxis/PandaReach-v3") for _ in range(2)])
+obs, _ = envs.reset(seed=1)
+assert obs.shape == (2, 12), obs.shape
+returns = []
+for _ in range(120):
+    obs, reward, term, trunc, infos = envs.step(envs.action_space.sample())
+    # The second edit: episode statistics from the merged info, not final_info.
+    for i in np.flatnonzero(infos.get("_episode", [])):
+        returns.append((float(infos["episode"]["r"][i]), int(infos["episode"]["l"][i])))
+assert len(returns) >= 2 and all(l == 50 for _, l in returns), returns
+print("episodes", len(returns))
+"""
+
+
+def test_cleanrl_wrapper_stack_with_the_module_prefix_from_a_fresh_interpreter():
+    # gym.make("praxis:praxis/<id>") imports praxis itself: what a script that only gets
+    # an id string (CleanRL's --env-id) relies on.
+    import subprocess
+    import sys
+
+    out = subprocess.run([sys.executable, "-c", CLEANRL_STACK], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert "episodes" in out.stdout
