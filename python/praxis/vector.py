@@ -192,11 +192,20 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
         self._env.close()
 
 
-def vector_entry_point(env_id: str):
+class _VectorEntryPoint:
+    """``gymnasium.make_vec``'s constructor for one id: a module-level class, so that an
+    env's spec (which holds it) pickles."""
+
+    def __init__(self, env_id: str) -> None:
+        self.env_id = env_id
+
+    def __call__(self, num_envs: int = 1, **kwargs: Any) -> PraxisVectorEnv:
+        return PraxisVectorEnv(self.env_id, num_envs=num_envs, **kwargs)
+
+    def __repr__(self) -> str:
+        return f"praxis.vector_entry_point({self.env_id!r})"
+
+
+def vector_entry_point(env_id: str) -> _VectorEntryPoint:
     """The ``vector_entry_point`` Gymnasium registers for ``praxis/<env_id>``."""
-
-    def make(num_envs: int = 1, **kwargs: Any) -> PraxisVectorEnv:
-        return PraxisVectorEnv(env_id, num_envs=num_envs, **kwargs)
-
-    make.__name__ = f"make_vec_{env_id.replace('-', '_')}"
-    return make
+    return _VectorEntryPoint(env_id)

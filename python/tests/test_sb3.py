@@ -134,3 +134,22 @@ def test_vec_video_recorder_records_the_praxis_vec_env(tmp_path):
     np.testing.assert_array_equal(tiled.render(), tile_images(tiled.get_images()))
     with pytest.raises(ValueError, match="render_mode"):
         praxis.sb3.make_vec_env("PandaReach-v0", render_mode="human")
+
+
+def test_the_sb3_adapter_pickles_mid_episode():
+    import pickle
+
+    venv = praxis.sb3.PraxisVecEnv("PandaPush-v3", n_envs=2)
+    venv.seed(3)
+    venv.reset()
+    for _ in range(5):
+        venv.step(np.full((2, 3), 0.2))
+    twin = pickle.loads(pickle.dumps(venv))
+    rng = np.random.default_rng(0)
+    for _ in range(60):  # past the 50-step limit: autoreset on both
+        a = rng.uniform(-1, 1, (2, 3))
+        (o1, r1, d1, _), (o2, r2, d2, _) = venv.step(a), twin.step(a)
+        for k in o1:
+            np.testing.assert_array_equal(o1[k], o2[k])
+        np.testing.assert_array_equal(r1, r2)
+        np.testing.assert_array_equal(d1, d2)

@@ -114,6 +114,11 @@ impl VectorEnv {
         self.act_dim
     }
 
+    /// The current observations, `num_envs × obs_dim` (`None` before the first reset).
+    pub fn observations(&self) -> Option<&[f64]> {
+        self.obs.as_deref()
+    }
+
     /// The environments.
     pub fn envs(&self) -> &[Box<dyn Env>] {
         &self.envs

@@ -7,6 +7,7 @@ use praxis_env::{Env, RenderMode, ResetOptions};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 
+use crate::call_log::CallLog;
 use crate::convert::info_dict;
 use crate::goal::{GoalLayout, GoalQuery, compute, layout};
 use crate::{env_err, guard, value_err};
@@ -101,10 +102,15 @@ pub(crate) fn reset_options(options: Option<&Bound<'_, PyDict>>) -> PyResult<Res
 
 /// A praxis environment (`praxis._praxis.Env(id, config)`); `praxis.PraxisEnv` is the
 /// Gymnasium class around it.
+///
+/// It pickles and deep-copies as its id, config and the calls since its last seeded reset
+/// (see `call_log`): the copy replays them and continues exactly where the original is.
 #[pyclass(name = "Env", module = "praxis._praxis")]
 pub struct PyEnv {
-    env: Mutex<Option<Box<dyn Env>>>,
+    env: Mutex<Option<Live>>,
     id: String,
+    /// The config as given, for pickling.
+    config: Py<PyAny>,
     obs_low: Vec<f64>,
     obs_high: Vec<f64>,
     act_low: Vec<f64>,
@@ -114,19 +120,49 @@ pub struct PyEnv {
     goal_layout: GoalLayout,
 }
 
+/// An open env and the calls that made its state.
+struct Live {
+    env: Box<dyn Env>,
+    log: CallLog,
+}
+
 impl PyEnv {
-    fn with_env<T>(&self, f: impl FnOnce(&mut dyn Env) -> PyResult<T>) -> PyResult<T> {
+    fn with_live<T>(&self, f: impl FnOnce(&mut Live) -> PyResult<T>) -> PyResult<T> {
         let mut g = self
             .env
             .lock()
             .map_err(|_| crate::PraxisError::new_err("the environment is poisoned"))?;
         match g.as_mut() {
-            Some(e) => f(e.as_mut()),
+            Some(live) => f(live),
             None => Err(crate::PraxisError::new_err(format!(
                 "{}: the environment is closed",
                 self.id
             ))),
         }
+    }
+
+    fn with_env<T>(&self, f: impl FnOnce(&mut dyn Env) -> PyResult<T>) -> PyResult<T> {
+        self.with_live(|live| f(live.env.as_mut()))
+    }
+
+    fn do_reset(
+        &self,
+        seed: Option<u64>,
+        options: &ResetOptions,
+    ) -> PyResult<(Vec<f64>, praxis_env::Info)> {
+        self.with_live(|live| {
+            let r = live.env.reset(seed, options).map_err(env_err)?;
+            live.log.reset(&[seed], options);
+            Ok(r)
+        })
+    }
+
+    fn do_step(&self, action: &[f64]) -> PyResult<praxis_env::Step> {
+        self.with_live(|live| {
+            let s = live.env.step(action).map_err(env_err)?;
+            live.log.step(action);
+            Ok(s)
+        })
     }
 }
 
@@ -136,6 +172,7 @@ impl PyEnv {
     #[new]
     fn new(id: &str, config: &Bound<'_, PyAny>) -> PyResult<Self> {
         guard(|| {
+            let given = config.clone().unbind();
             let settings = crate::convert::settings(config)?;
             let env = make_env(id, &settings).map_err(env_err)?;
             let meta = env.metadata();
@@ -153,7 +190,11 @@ impl PyEnv {
                     .collect(),
                 render_fps: meta.render_fps,
                 goal_layout: layout(env.as_ref()),
-                env: Mutex::new(Some(env)),
+                env: Mutex::new(Some(Live {
+                    env,
+                    log: CallLog::default(),
+                })),
+                config: given,
             })
         })
     }
@@ -248,8 +289,7 @@ impl PyEnv {
     ) -> PyResult<Bound<'py, PyTuple>> {
         guard(|| {
             let options = reset_options(options)?;
-            let (obs, info) =
-                py.detach(|| self.with_env(|e| e.reset(seed, &options).map_err(env_err)))?;
+            let (obs, info) = py.detach(|| self.do_reset(seed, &options))?;
             PyTuple::new(
                 py,
                 [
@@ -272,7 +312,7 @@ impl PyEnv {
                 .as_slice()
                 .map_err(|e| value_err(e.to_string()))?
                 .to_vec();
-            let s = py.detach(|| self.with_env(|e| e.step(&a).map_err(env_err)))?;
+            let s = py.detach(|| self.do_step(&a))?;
             PyTuple::new(
                 py,
                 [
@@ -310,10 +350,66 @@ impl PyEnv {
             .env
             .lock()
             .map_err(|_| crate::PraxisError::new_err("the environment is poisoned"))?;
-        if let Some(mut e) = g.take() {
-            e.close();
+        if let Some(mut live) = g.take() {
+            live.env.close();
         }
         Ok(())
+    }
+
+    /// Keep at most `limit` action numbers in the replay log (for tests of the limit).
+    fn _limit_log(&self, limit: usize) -> PyResult<()> {
+        self.with_live(|live| {
+            live.log.set_limit(limit);
+            Ok(())
+        })
+    }
+
+    /// Pickling: `(Env, (id, config), state)`, the state the calls since the last seeded
+    /// reset (`__setstate__` replays them).
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
+        let py = slf.py();
+        let this = slf.borrow();
+        let g = this
+            .env
+            .lock()
+            .map_err(|_| crate::PraxisError::new_err("the environment is poisoned"))?;
+        let what = format!("{} (praxis env)", this.id);
+        let state = match g.as_ref() {
+            Some(live) => live.log.to_py(py, &what, false)?,
+            None => CallLog::default().to_py(py, &what, true)?,
+        };
+        let args = PyTuple::new(
+            py,
+            [
+                this.id.clone().into_pyobject(py)?.into_any(),
+                this.config.bind(py).clone(),
+            ],
+        )?;
+        PyTuple::new(
+            py,
+            [slf.get_type().into_any(), args.into_any(), state.into_any()],
+        )
+    }
+
+    /// Replay a pickled state (what `__reduce__` wrote) on this freshly built env.
+    fn __setstate__(&self, py: Python<'_>, state: &Bound<'_, PyAny>) -> PyResult<()> {
+        guard(|| {
+            let closed = CallLog::replay(
+                state,
+                |seeds, options| match seeds {
+                    [seed] => py.detach(|| self.do_reset(*seed, options)).map(|_| ()),
+                    _ => Err(value_err(format!(
+                        "not a pickled praxis env state: a reset with {} seeds for one env",
+                        seeds.len()
+                    ))),
+                },
+                |a| py.detach(|| self.do_step(a)).map(|_| ()),
+            )?;
+            if closed {
+                self.close()?;
+            }
+            Ok(())
+        })
     }
 
     /// `<praxis._praxis.Env ID>`.

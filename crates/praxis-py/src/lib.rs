@@ -24,6 +24,7 @@ use pyo3::create_exception;
 use pyo3::exceptions::{PyException, PyValueError};
 use pyo3::prelude::*;
 
+mod call_log;
 mod convert;
 pub mod env;
 pub mod es;

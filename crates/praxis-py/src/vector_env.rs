@@ -10,6 +10,7 @@ use praxis_env::{AutoresetMode, VectorEnv, VectorStep};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
+use crate::call_log::CallLog;
 use crate::convert::{fill, merge_infos};
 use crate::env::make_env;
 use crate::goal::{GoalLayout, GoalQuery, compute, layout};
@@ -18,6 +19,8 @@ use crate::{env_err, guard, value_err};
 struct Inner {
     envs: VectorEnv,
     step: VectorStep,
+    /// The calls since the last reset that seeded every env (for pickling).
+    log: CallLog,
     /// Closed: `step` and `reset` raise, as the single env's do.
     closed: bool,
 }
@@ -26,10 +29,15 @@ struct Inner {
 /// num_envs, same_step)`); `praxis.PraxisVectorEnv` is the Gymnasium class around it.
 ///
 /// `step` and `reset` return the same observation, reward and flag arrays every call,
-/// overwritten in place (copy them to keep them); the info dict is new each call.
+/// overwritten in place (copy them to keep them); the info dict is new each call. It
+/// pickles and deep-copies as the single env does (id, config, the calls since the last
+/// fully seeded reset, replayed by the copy).
 #[pyclass(name = "VectorEnv", module = "praxis._praxis")]
 pub struct PyVectorEnv {
     inner: Mutex<Inner>,
+    id: String,
+    /// The config as given, for pickling.
+    config: Py<PyAny>,
     num_envs: usize,
     /// `(low, high)` of one env's observation space.
     obs_bounds: (Vec<f64>, Vec<f64>),
@@ -108,6 +116,7 @@ impl PyVectorEnv {
             if num_envs == 0 {
                 return Err(value_err("num_envs must be at least 1"));
             }
+            let given = config.clone().unbind();
             let settings = crate::convert::settings(config)?;
             let envs = VectorEnv::new(num_envs, |_| make_env(id, &settings))
                 .map_err(env_err)?
@@ -129,8 +138,11 @@ impl PyVectorEnv {
                 inner: Mutex::new(Inner {
                     envs,
                     step: VectorStep::default(),
+                    log: CallLog::default(),
                     closed: false,
                 }),
+                id: id.to_owned(),
+                config: given,
                 num_envs,
                 obs_bounds,
                 act_bounds,
@@ -238,7 +250,9 @@ impl PyVectorEnv {
         guard(|| {
             let (obs, infos) = py.detach(|| {
                 let mut g = self.lock_open()?;
-                g.envs.reset_each(&seeds).map_err(env_err)
+                let r = g.envs.reset_each(&seeds).map_err(env_err)?;
+                g.log.reset(&seeds, &praxis_env::ResetOptions::default());
+                PyResult::Ok(r)
             })?;
             self.write_obs(py, &obs)?;
             let d = merge_infos(py, infos.iter().enumerate(), self.num_envs)?;
@@ -282,6 +296,7 @@ impl PyVectorEnv {
             let inner = &mut *g;
             py.detach(|| inner.envs.step_into(&a, &mut inner.step))
                 .map_err(env_err)?;
+            inner.log.step(&a);
             let s = &inner.step;
             self.write_obs(py, &s.obs)?;
             fill(self.rewards.bind(py), &s.rewards)?;
@@ -367,6 +382,76 @@ impl PyVectorEnv {
             g.closed = true;
         }
         Ok(())
+    }
+
+    /// Pickling: `(VectorEnv, (id, config, num_envs, same_step), state)`, the state the
+    /// calls since the last fully seeded reset (`__setstate__` replays them).
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
+        let py = slf.py();
+        let this = slf.borrow();
+        let g = this.lock()?;
+        let what = format!("{} × {} (praxis vector env)", this.num_envs, this.id);
+        let state = g.log.to_py(py, &what, g.closed)?;
+        let args = (
+            this.id.clone(),
+            this.config.bind(py).clone(),
+            this.num_envs,
+            this.same_step,
+        )
+            .into_pyobject(py)?;
+        PyTuple::new(
+            py,
+            [slf.get_type().into_any(), args.into_any(), state.into_any()],
+        )
+    }
+
+    /// Replay a pickled state (what `__reduce__` wrote) on this freshly built vector env.
+    fn __setstate__(&self, py: Python<'_>, state: &Bound<'_, PyAny>) -> PyResult<()> {
+        guard(|| {
+            let n = self.num_envs;
+            let closed = CallLog::replay(
+                state,
+                |seeds, _| {
+                    if seeds.len() != n {
+                        return Err(value_err(format!(
+                            "not a pickled praxis env state: a reset with {} seeds for {n} envs",
+                            seeds.len()
+                        )));
+                    }
+                    py.detach(|| {
+                        let mut g = self.lock_open()?;
+                        g.envs.reset_each(seeds).map_err(env_err)?;
+                        g.log.reset(seeds, &praxis_env::ResetOptions::default());
+                        PyResult::Ok(())
+                    })
+                },
+                |a| {
+                    py.detach(|| {
+                        let mut g = self.lock_open()?;
+                        let inner = &mut *g;
+                        inner.envs.step_into(a, &mut inner.step).map_err(env_err)?;
+                        inner.log.step(a);
+                        PyResult::Ok(())
+                    })
+                },
+            )?;
+            // The arrays the original last returned.
+            let g = self.lock()?;
+            if let Some(obs) = g.envs.observations() {
+                self.write_obs(py, obs)?;
+            }
+            let s = &g.step;
+            if !s.rewards.is_empty() {
+                fill(self.rewards.bind(py), &s.rewards)?;
+                fill(self.terminated.bind(py), &s.terminated)?;
+                fill(self.truncated.bind(py), &s.truncated)?;
+            }
+            drop(g);
+            if closed {
+                self.close()?;
+            }
+            Ok(())
+        })
     }
 
     /// `<praxis._praxis.VectorEnv N × obs_dim>`.
