@@ -131,6 +131,12 @@ fn bad_arguments_write_nothing() {
         stderr(&o)
     );
     assert!(!bb.exists(), "nothing was written");
+    // A joint the robot lacks is the only thing said: no progress line before it.
+    let o = praxis(&["blackbox", "train", "--dof", "FOO", "--out", s(&bb)]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("unknown joint 'FOO'"), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("episodes"), "{}", stderr(&o));
+    assert!(!bb.exists(), "nothing was written");
 
     let ppo = dir.join("ppo");
     let rl = |extra: &[&str]| {

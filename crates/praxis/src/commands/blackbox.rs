@@ -101,32 +101,36 @@ fn resume(a: TrainArgs) -> Result<()> {
 /// Train (or continue) the run in `out`, stopping cleanly on Ctrl-C, and print its report.
 fn run_training(config: &BlackboxConfig, out: &Path, mode: praxis_learn::RunMode) -> Result<()> {
     let budget_only = config.episodes == EPISODES_UNTIL_BUDGET;
-    let bar = if budget_only {
-        super::spinner()
-    } else {
-        super::progress_bar(config.episodes as u64, "episodes")
-    };
+    // The bar starts with the first generation: a config or robot the run refuses is
+    // reported alone, without a progress line before it.
+    let mut bar = None;
     super::watch_run(out, None);
     super::INTERRUPTIBLE.store(true, std::sync::atomic::Ordering::SeqCst);
     let control = praxis_learn::TrainControl::new(mode, Some(&super::STOP));
-    let mut first = true;
     let result = blackbox::train_with(
         config,
         super::robot_loader(),
         out,
         control,
         |generation, _, loss| {
-            if first {
+            let bar = bar.get_or_insert_with(|| {
+                let b = if budget_only {
+                    super::spinner()
+                } else {
+                    super::progress_bar(config.episodes as u64, "episodes")
+                };
                 // A resumed bar starts where the run stands.
-                bar.set_position(generation as u64);
-                first = false;
-            }
+                b.set_position(generation as u64);
+                b
+            });
             bar.set_message(format!("loss {loss:.4} m"));
             bar.inc(1);
         },
     );
     super::INTERRUPTIBLE.store(false, std::sync::atomic::Ordering::SeqCst);
-    bar.finish_and_clear();
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
     if let Err(praxis_learn::ik::IkLearnError::Interrupted { out }) = &result {
         eprintln!(
             "interrupted: checkpoint saved; continue with `praxis blackbox train --resume --out {}`",
