@@ -662,6 +662,12 @@ fn benchmark_tiny_grid_files_agreement_resume_and_errors() {
     assert!(stderr(&o).contains("--seed"), "{}", stderr(&o));
     let o = praxis(&["benchmark", "--resume", "--out", part.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
+    // A line per cell off a terminal, counting the three cells it kept.
+    let err = stderr(&o);
+    for done in 3..rows.len() {
+        assert!(err.contains(&format!("{done}/{} cells", rows.len())), "{err}");
+    }
+    assert!(!err.contains(&format!(" 2/{} cells", rows.len())), "{err}");
     let resumed: Vec<praxis_learn::benchmark::CellRow> =
         praxis_report::read_records(&part.join("results.csv")).unwrap();
     let accuracy = |rows: &[praxis_learn::benchmark::CellRow]| -> Vec<String> {

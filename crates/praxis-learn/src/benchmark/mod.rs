@@ -384,7 +384,8 @@ pub fn growing_dof_sets(max_dof: usize) -> Result<Vec<Vec<String>>, IkLearnError
 /// takes the folder. Resuming, the rows already in `results.csv` are kept and only the
 /// missing cells run (a cell cut short starts again); once `control.stop` is set, the run
 /// stops before its next cell with [`BenchmarkError::Interrupted`].
-/// `progress(done, total, cell)` is told before each cell.
+/// `progress(done, total, cell)` is told before each cell, `done` the cells finished
+/// (those a resumed run keeps included).
 pub fn run(
     config: &BenchmarkConfig,
     model: &RobotModel,
@@ -403,7 +404,7 @@ pub fn run(
         Vec::new()
     };
     let cells = config.cells();
-    for (k, &(d, learner)) in cells.iter().enumerate() {
+    for &(d, learner) in &cells {
         let dof = config.dof_sets[d].join(",");
         if rows
             .iter()
@@ -418,7 +419,7 @@ pub fn run(
             });
         }
         let tag = format!("dof{}-{}", d + 1, learner.as_str());
-        progress(k, cells.len(), &tag);
+        progress(rows.len(), cells.len(), &tag);
         let dir = run.file(&format!("cells/{tag}"));
         if dir.exists() {
             std::fs::remove_dir_all(&dir).map_err(|e| praxis_report::ReportError::Io {

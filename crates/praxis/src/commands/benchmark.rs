@@ -121,10 +121,15 @@ pub fn run_from(a: BenchmarkArgs, base: BenchmarkConfig, name: &str) -> Result<(
     );
     let bar = super::progress_bar(config.cells().len() as u64, "cells").with_heartbeat();
     let control = praxis_learn::TrainControl::new(mode, None);
-    let rows = benchmark::run(&config, &model, &out, control, &mut |done, _, cell| {
+    let rows = benchmark::run(&config, &model, &out, control, &mut |done, total, cell| {
         // The message first: a plain line printed on the position names the cell starting.
         bar.set_message(cell.to_string());
         bar.set_position(done as u64);
+        // Off a terminal, a line per cell (cells take minutes): a resumed run starts from
+        // the cells it keeps.
+        if done < total {
+            bar.print_now();
+        }
     })?;
     bar.finish_and_clear();
     let mut o = std::io::stdout().lock();

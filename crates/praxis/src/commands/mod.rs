@@ -387,6 +387,17 @@ impl Progress {
         self.bar.set_message(msg);
     }
 
+    /// Off a terminal, print the plain line now (a step long enough to deserve its own
+    /// line, as a benchmark cell starting); on a terminal the bar already shows it.
+    pub fn print_now(&self) {
+        if let Some(p) = &self.plain
+            && let Ok(mut p) = p.lock()
+        {
+            p.printed = std::time::Instant::now();
+            eprintln!("{}", p.line());
+        }
+    }
+
     /// Redraw a spinner.
     pub fn tick(&self) {
         self.bar.tick();
