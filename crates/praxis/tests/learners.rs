@@ -446,6 +446,14 @@ fn rl_train_eval_resume_and_errors() {
     );
     let metrics = std::fs::read_to_string(out.join("metrics.csv")).unwrap();
     assert_eq!(metrics.lines().count(), 16);
+    // Resuming the complete run trains nothing and reports the run's own figures: its
+    // label and its training time, not this call's fraction of a second.
+    let whole = stdout(&o);
+    let o = praxis(&["rl", "train", "--resume", "--out", o_]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let first = |t: &str| t.lines().next().unwrap_or("").to_owned();
+    assert_eq!(first(&stdout(&o)), first(&whole), "{}", stdout(&o));
+    assert!(first(&whole).contains("s of training ("), "{whole}");
     let o = praxis(&["rl", "train", "--preset", "99"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("unknown '99'"), "{}", stderr(&o));

@@ -212,15 +212,18 @@ fn train_ppo(a: TrainArgs) -> Result<()> {
     let report = result?;
     let mut o = std::io::stdout().lock();
     let last = report.last();
+    // The run's training time across resumes (not this call's: a resumed complete run
+    // trains for no time at all).
+    let trained = last.map_or(report.seconds, |r| r.seconds);
     writeln!(
         o,
-        "PPO on {} ({}): {} timesteps, {} updates in {:.1} s ({:.0} steps/s)",
+        "PPO on {} ({}): {} timesteps, {} updates in {:.1} s of training ({:.0} steps/s)",
         c.env,
         label,
         report.timesteps,
         report.updates,
-        report.seconds,
-        last.map_or(0.0, |r| r.timesteps as f64 / r.seconds.max(1e-9))
+        trained,
+        report.timesteps as f64 / trained.max(1e-9)
     )?;
     writeln!(
         o,
