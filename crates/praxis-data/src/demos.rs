@@ -24,7 +24,7 @@ use std::path::{Path, PathBuf};
 use praxis_env::{Env, ResetOptions};
 use rust_hdf5::H5File;
 
-use crate::hdf5_io::{create_parent, hdf5_err};
+use crate::hdf5_io::{create_parent, hdf5_write_err};
 use crate::{DataError, partial_path};
 
 /// One demonstration: per step the observation parts, the action, the reward and the end.
@@ -87,8 +87,8 @@ impl DemoWriter {
         }
         create_parent(path)?;
         let tmp = partial_path(path);
-        let file = H5File::create(&tmp).map_err(hdf5_err(&tmp))?;
-        file.create_group("data").map_err(hdf5_err(&tmp))?;
+        let file = H5File::create(&tmp).map_err(hdf5_write_err(&tmp))?;
+        file.create_group("data").map_err(hdf5_write_err(&tmp))?;
         Ok(DemoWriter {
             file: Some(file),
             tmp,
@@ -105,7 +105,7 @@ impl DemoWriter {
 
     /// Append `demo` as `data/demo_<i>`.
     pub fn write(&mut self, demo: &Demo) -> Result<(), DataError> {
-        let err = hdf5_err(&self.tmp);
+        let err = hdf5_write_err(&self.tmp);
         let Some(file) = &self.file else {
             return Err(DataError::Worker);
         };
@@ -168,7 +168,7 @@ impl DemoWriter {
     /// Write `data`'s attributes (`total`, and `env_args`: a JSON text), close the file and
     /// rename it into place; its path.
     pub fn finish(mut self, env_args: &str) -> Result<PathBuf, DataError> {
-        let err = hdf5_err(&self.tmp);
+        let err = hdf5_write_err(&self.tmp);
         let Some(file) = self.file.take() else {
             return Err(DataError::Worker);
         };

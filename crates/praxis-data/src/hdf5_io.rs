@@ -20,9 +20,17 @@ use crate::{DataError, Dataset, DatasetKind, DatasetMeta};
 /// Rows per HDF5 chunk.
 const CHUNK_ROWS: usize = 8192;
 
-/// An HDF5 error of the file at `path` as a [`DataError`].
+/// An HDF5 error reading the file at `path` as a [`DataError`].
 pub(crate) fn hdf5_err(path: &Path) -> impl Fn(rust_hdf5::Hdf5Error) -> DataError + '_ {
     move |e| DataError::Hdf5 {
+        path: path.to_owned(),
+        why: e.to_string(),
+    }
+}
+
+/// An HDF5 error writing the file at `path` as a [`DataError`].
+pub(crate) fn hdf5_write_err(path: &Path) -> impl Fn(rust_hdf5::Hdf5Error) -> DataError + '_ {
+    move |e| DataError::Hdf5Write {
         path: path.to_owned(),
         why: e.to_string(),
     }
@@ -81,7 +89,7 @@ impl DatasetWriter {
     ) -> Result<DatasetWriter, DataError> {
         create_parent(path)?;
         let tmp = partial_path(path);
-        let err = hdf5_err(&tmp);
+        let err = hdf5_write_err(&tmp);
         let file = H5File::create(&tmp).map_err(&err)?;
         let dof = meta.dof_names.len();
         let column = |name: &str, width: Option<usize>| {
@@ -158,7 +166,7 @@ impl DatasetWriter {
         if n == 0 {
             return Ok(());
         }
-        let err = hdf5_err(&self.tmp);
+        let err = hdf5_write_err(&self.tmp);
         let flat: Vec<f64> = cartesian.iter().flatten().copied().collect();
         self.cartesian.append(&flat).map_err(&err)?;
         self.joints.append(joints).map_err(&err)?;
@@ -174,7 +182,7 @@ impl DatasetWriter {
         let Some(file) = self.file.take() else {
             return Err(DataError::Worker);
         };
-        let err = hdf5_err(&self.tmp);
+        let err = hdf5_write_err(&self.tmp);
         let names: Vec<&str> = meta.dof_names.iter().map(String::as_str).collect();
         file.set_attr_string("robot", &meta.robot).map_err(&err)?;
         file.set_attr_string_array("dof_names", &names)

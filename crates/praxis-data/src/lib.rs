@@ -55,6 +55,15 @@ pub enum DataError {
         /// What the HDF5 reader reported.
         why: String,
     },
+    /// The HDF5 layer could not write the file (a `.partial` name is the file's own until
+    /// it is complete).
+    #[error("{path}: could not write the HDF5 file: {why}")]
+    Hdf5Write {
+        /// The file being written.
+        path: PathBuf,
+        /// What the HDF5 writer reported.
+        why: String,
+    },
     /// A dataset or attribute the format requires is missing.
     #[error(
         "{path}: missing {what} '{name}' (a praxis dataset has cartesian, joints and the robot/dof_names attributes)"

@@ -673,7 +673,10 @@ fn benchmark_tiny_grid_files_agreement_resume_and_errors() {
     // A line per cell off a terminal, counting the three cells it kept.
     let err = stderr(&o);
     for done in 3..rows.len() {
-        assert!(err.contains(&format!("{done}/{} cells", rows.len())), "{err}");
+        assert!(
+            err.contains(&format!("{done}/{} cells", rows.len())),
+            "{err}"
+        );
     }
     assert!(!err.contains(&format!(" 2/{} cells", rows.len())), "{err}");
     let resumed: Vec<praxis_learn::benchmark::CellRow> =

@@ -83,6 +83,25 @@ print(float(f['cartesian'][1, 1]), float(f['energy'][3]))\n";
     assert_eq!(String::from_utf8_lossy(&out.stdout).trim(), "-0.5 4.0");
 }
 
+/// A file that cannot be written is reported as a failed write of the file being written,
+/// not as an unreadable dataset; nothing is left under the final name.
+#[test]
+fn a_failed_write_is_a_write_error() {
+    let dir = scratch("failed-write");
+    let out = dir.join("blocked.h5");
+    // Its partial name taken by a folder: the HDF5 layer cannot create the file.
+    std::fs::create_dir_all(praxis_data::partial_path(&out)).unwrap();
+    let e = sample().write(&out).unwrap_err();
+    assert!(matches!(e, DataError::Hdf5Write { .. }), "{e}");
+    let msg = e.to_string();
+    assert!(
+        msg.contains("blocked.h5.partial: could not write the HDF5 file"),
+        "{msg}"
+    );
+    assert!(!msg.contains("readable"), "{msg}");
+    assert!(!out.exists());
+}
+
 #[test]
 fn missing_truncated_and_foreign_files_are_clear_errors() {
     let dir = scratch("corrupt");
