@@ -188,6 +188,17 @@ def test_render_returns_uint8_rgb_frames():
         praxis.env.PointReach_v0(render_mode="rgb_array")
 
 
+def test_the_pitching_humanoid_renders_like_the_panda():
+    env = gym.make("praxis/Pitch-v0", render_mode="rgb_array")
+    assert "rgb_array" in env.metadata["render_modes"]
+    env.reset(seed=1)
+    start = env.render()
+    assert start.shape == (240, 320, 3) and start.dtype == np.uint8
+    env.step(np.zeros(4))
+    thrown = env.render()
+    assert thrown.shape == start.shape and not np.array_equal(thrown, start)
+
+
 def test_time_limit_is_gymnasiums():
     env = gym.make("praxis/PointReach-v0", max_episode_steps=5)
     assert isinstance(env, gym.wrappers.TimeLimit) or "TimeLimit" in repr(env)

@@ -219,7 +219,7 @@ pub const REGISTRY: &[EnvSpec] = &[
         id: "Pitch-v0",
         description: "seed 000's pitching world: one pitch per episode; obs the target board, action the 4 motor parameters, reward Eq 9",
         max_episode_steps: None,
-        render_modes: &[],
+        render_modes: &[RenderMode::RgbArray],
         render_fps: 1.0,
         entry_point: |s| {
             let config: PitchEnvConfig = read_config("Pitch-v0", s)?;

@@ -226,3 +226,52 @@ fn pitch_env_contract() {
         .unwrap();
     assert_eq!(obs, vec![0.1, 0.2]);
 }
+
+/// `Pitch-v0` renders: the start shows the pitcher with the ball in hand and the target
+/// board green; the throw adds the flight and its landing point (red). Without a render
+/// mode it draws nothing, and a pitch is the same with or without rendering.
+#[test]
+fn pitch_renders_its_target_the_throw_and_the_landing() {
+    let mut env = make(
+        "Pitch-v0",
+        &pairs(&["render_mode=rgb_array", "width=320", "height=240"]),
+    )
+    .unwrap();
+    let mut plain = make("Pitch-v0", &[]).unwrap();
+    assert!(
+        env.metadata()
+            .render_modes
+            .contains(&praxis_env::RenderMode::RgbArray)
+    );
+    let count = |img: &praxis_env::RgbImage, f: &dyn Fn(i32, i32, i32) -> bool| {
+        img.data
+            .chunks_exact(3)
+            .filter(|p| f(p[0] as i32, p[1] as i32, p[2] as i32))
+            .count()
+    };
+    let green = |r: i32, g: i32, b: i32| g > r + 40 && g > b + 40;
+    let red = |r: i32, g: i32, b: i32| r > g + 90 && r > b + 90 && g < b + 40;
+    let yellow = |r: i32, g: i32, b: i32| r > b + 50 && g > b + 50;
+    env.reset(Some(4), &ResetOptions::default()).unwrap();
+    plain.reset(Some(4), &ResetOptions::default()).unwrap();
+    let start = env.render().unwrap().unwrap();
+    assert_eq!((start.width, start.height), (320, 240));
+    assert!(count(&start, &green) > 20, "the target board");
+    assert!(count(&start, &yellow) > 0, "the ball in the hand");
+    assert_eq!(count(&start, &red), 0, "no landing yet");
+    let a = [0.1, 0.0, 0.2, -0.3];
+    let s = env.step(&a).unwrap();
+    assert_eq!(s, plain.step(&a).unwrap(), "rendering changes no pitch");
+    let thrown = env.render().unwrap().unwrap();
+    // This pitch hits board 2 (not the target): orange, the landing on it red.
+    assert_eq!(s.info.get_number("board"), Some(2.0), "{:?}", s.info);
+    let orange = |r: i32, g: i32, b: i32| r > b + 100 && g > b + 40 && r > g + 40;
+    assert_eq!(count(&start, &orange), 0);
+    assert!(count(&thrown, &orange) > 50, "the board hit");
+    assert!(count(&thrown, &red) > 3, "the landing point");
+    assert!(
+        count(&thrown, &yellow) > count(&start, &yellow),
+        "the flight"
+    );
+    assert!(plain.render().unwrap().is_none());
+}

@@ -43,7 +43,8 @@ fn env_run_random_policy_and_record_a_gif() {
         out.contains("episode 0: return") && out.contains("episode 1: return"),
         "{out}"
     );
-    assert!(out.contains("recorded 12 frames"), "{out}");
+    // Two episodes of six steps, each with its start frame.
+    assert!(out.contains("recorded 14 frames"), "{out}");
     assert_eq!(&std::fs::read(&gif).unwrap()[..6], b"GIF89a");
     // Same seed, same returns.
     let again = praxis(&[
@@ -202,7 +203,21 @@ fn the_panda_gym_tasks_run_record_and_replay() {
         gif.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stdout(&o).contains("recorded 50 frames"), "{}", stdout(&o));
+    assert!(stdout(&o).contains("recorded 51 frames"), "{}", stdout(&o));
+    // The pitching humanoid records like the Panda: each pitch's start and its throw.
+    let pitch_gif = dir.join("pitch.gif");
+    let o = praxis(&[
+        "env",
+        "run",
+        "Pitch-v0",
+        "--episodes",
+        "2",
+        "--record",
+        pitch_gif.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("recorded 4 frames"), "{}", stdout(&o));
+    assert_eq!(&std::fs::read(&pitch_gif).unwrap()[..6], b"GIF89a");
     assert_eq!(&std::fs::read(&gif).unwrap()[..6], b"GIF89a");
     let actions = dir.join("actions.csv");
     std::fs::write(&actions, "a0,a1,a2\n1,0,-1\n0,0.5,0\n").unwrap();

@@ -107,7 +107,9 @@ fn shade(
             hit.normal.y as f64,
             hit.normal.z as f64,
         );
-        let lambert = 0.35 + 0.65 * n.dot(light).max(0.0);
+        // The sun from above plus a little light from the camera, so that faces turned
+        // away from the sun (a vertical board facing the viewer) keep their colour.
+        let lambert = 0.35 + 0.45 * n.dot(light).max(0.0) + 0.25 * (-n.dot(dir)).max(0.0);
         let c = [
             p.color[0] as f64 * lambert,
             p.color[1] as f64 * lambert,

@@ -262,6 +262,13 @@ fn run_episodes(a: &RunArgs) -> Result<()> {
     for ep in 0..a.episodes {
         let seed = (ep == 0).then_some(a.seed);
         let (mut obs, _) = env.reset(seed, &ResetOptions::default())?;
+        // Each episode's first frame is its start, as Gymnasium's RecordVideo records it
+        // (a one-step episode, a pitch, is then its start and its throw).
+        if let Some(rec) = recorder.as_mut()
+            && let Some(img) = env.render()?
+        {
+            rec.push(&img)?;
+        }
         policy.reset();
         let (mut ret, mut len) = (0.0, 0usize);
         loop {

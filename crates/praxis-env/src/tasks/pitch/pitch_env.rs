@@ -4,11 +4,15 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::{K1, PitchWorld, PitchWorldConfig, TargetSquare, fitness};
+use nalgebra::Vector3;
+use praxis_robot::{Frame, Geometry};
+
+use super::{K1, PitchOutcome, PitchWorld, PitchWorldConfig, TargetSquare, fitness};
 use crate::config_value::field;
 use crate::env::check_action;
+use crate::render::{Camera, Primitive, TARGET_COLOR, render};
 use crate::seeding::derive_seed;
-use crate::{BoxSpace, Env, EnvError, Info, Metadata, RenderMode, ResetOptions, Step};
+use crate::{BoxSpace, Env, EnvError, Info, Metadata, RenderMode, ResetOptions, RgbImage, Step};
 
 /// The settings of [`PitchEnv`]: the world's (square, ball, noise) and where targets come
 /// from. Read from its keys (`boards`, `noise_angle_deg`, `noise_velocity`) by
@@ -22,6 +26,12 @@ pub struct PitchEnvConfig {
     /// The boards (1–9) whose centres are the targets, drawn uniformly at each reset (key
     /// `boards`, e.g. `1,3,5,7,9` for the paper's training boards; default all nine).
     pub boards: Vec<u8>,
+    /// `none` or `rgb_array` (key `render_mode`).
+    pub render_mode: RenderMode,
+    /// Rendered image width (key `width`).
+    pub width: usize,
+    /// Rendered image height (key `height`).
+    pub height: usize,
 }
 
 impl Default for PitchEnvConfig {
@@ -33,6 +43,9 @@ impl Default for PitchEnvConfig {
                 ..PitchWorldConfig::default()
             },
             boards: (1..=9).collect(),
+            render_mode: RenderMode::None,
+            width: 320,
+            height: 240,
         }
     }
 }
@@ -50,6 +63,11 @@ struct PitchEnvKeys {
     noise_angle_deg: f64,
     #[serde(deserialize_with = "field::non_negative")]
     noise_velocity: f64,
+    render_mode: RenderMode,
+    #[serde(deserialize_with = "field::image_size")]
+    width: usize,
+    #[serde(deserialize_with = "field::image_size")]
+    height: usize,
 }
 
 impl Default for PitchEnvKeys {
@@ -59,6 +77,9 @@ impl Default for PitchEnvKeys {
             boards: c.boards,
             noise_angle_deg: NOISE_ANGLE_DEG,
             noise_velocity: c.world.noise_velocity,
+            render_mode: c.render_mode,
+            width: c.width,
+            height: c.height,
         }
     }
 }
@@ -73,6 +94,9 @@ impl From<PitchEnvKeys> for PitchEnvConfig {
                 ..d.world
             },
             boards: k.boards,
+            render_mode: k.render_mode,
+            width: k.width,
+            height: k.height,
         }
     }
 }
@@ -101,6 +125,8 @@ fn boards<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<u8>, D::Error> {
 ///   `board` (1–9, 0 off the square), `on_square`, `is_success` (the target's board was
 ///   hit), `reward_accuracy` and `reward_waist` (Eq 9's terms).
 /// * Every step terminates the episode; reset draws the next target.
+/// * Rendering (`render_mode = rgb_array`): the pitcher, the nine boards (the target's
+///   green, the one hit orange), and after the pitch the ball's flight and where it landed.
 pub struct PitchEnv {
     world: PitchWorld,
     boards: Vec<u8>,
@@ -109,6 +135,10 @@ pub struct PitchEnv {
     ready: bool,
     action_space: BoxSpace,
     observation_space: BoxSpace,
+    render_mode: RenderMode,
+    camera: Camera,
+    /// The last pitch of the episode (for rendering; `None` after a reset).
+    last: Option<PitchOutcome>,
 }
 
 impl std::fmt::Debug for PitchEnv {
@@ -139,6 +169,17 @@ impl PitchEnv {
             ready: false,
             action_space: BoxSpace::uniform(4, -1.0, 1.0),
             observation_space: BoxSpace::uniform(2, 0.0, 1.0),
+            render_mode: config.render_mode,
+            camera: Camera {
+                // Behind the pitcher's throwing side and above, looking down the throw at
+                // the square.
+                eye: [-1.5, -2.3, 1.7],
+                target: [0.7, -0.15, 0.75],
+                fov_y_deg: 50.0,
+                width: config.width,
+                height: config.height,
+            },
+            last: None,
         })
     }
 
@@ -171,6 +212,8 @@ impl Env for PitchEnv {
             }
         };
         self.ready = true;
+        self.last = None;
+        self.world.rest();
         let mut info = Info::new();
         info.number(
             "target_board",
@@ -205,6 +248,9 @@ impl Env for PitchEnv {
             .number("reward_accuracy", accuracy)
             .number("reward_waist", reward - accuracy);
         self.ready = false;
+        if self.render_mode != RenderMode::None {
+            self.last = Some(outcome);
+        }
         Ok(Step {
             obs: self.target.to_vec(),
             reward,
@@ -225,11 +271,86 @@ impl Env for PitchEnv {
     }
     fn metadata(&self) -> Metadata {
         Metadata {
-            render_modes: vec![RenderMode::None],
+            render_modes: vec![RenderMode::None, RenderMode::RgbArray],
             render_fps: 1.0,
         }
     }
+    fn render(&mut self) -> Result<Option<RgbImage>, EnvError> {
+        if self.render_mode == RenderMode::None {
+            return Ok(None);
+        }
+        Ok(Some(render(&self.camera, &self.scene()?)))
+    }
     fn id(&self) -> &str {
         "Pitch-v0"
+    }
+}
+
+/// The colour of the board the ball hit.
+const HIT_COLOR: [f32; 4] = [0.95, 0.5, 0.1, 1.0];
+
+impl PitchEnv {
+    /// What [`Env::render`] draws: the pitcher, the boards, the ball (in the hand, or its
+    /// flight and landing point after the pitch).
+    fn scene(&self) -> Result<Vec<Primitive>, EnvError> {
+        let (model, frames) = self.world.robot_frames()?;
+        let mut out = Primitive::robot_scene(model, &frames, None);
+        let square = self.world.config().square;
+        let target = TargetSquare::board_at(self.target);
+        let hit = self.last.as_ref().and_then(|o| o.board);
+        let gap = 0.008;
+        for board in 1..=9u8 {
+            let Some(uv) = TargetSquare::board_center(board) else {
+                continue;
+            };
+            let color = if Some(board) == target {
+                TARGET_COLOR
+            } else if Some(board) == hit {
+                HIT_COLOR
+            } else if board % 2 == 0 {
+                [0.55, 0.6, 0.7, 1.0]
+            } else {
+                [0.8, 0.82, 0.88, 1.0]
+            };
+            let mut pose = Frame::identity();
+            pose.translation = Vector3::from(square.to_world(uv));
+            out.push(Primitive {
+                geometry: Geometry::Box {
+                    half_extents: Vector3::new(
+                        0.01,
+                        square.width / 6.0 - gap,
+                        square.height / 6.0 - gap,
+                    ),
+                },
+                pose,
+                color,
+            });
+        }
+        let radius = self.world.config().ball_diameter / 2.0;
+        let ball = |at: [f64; 3], r: f64, color: [f32; 4]| {
+            let mut pose = Frame::identity();
+            pose.translation = Vector3::from(at);
+            Primitive {
+                geometry: Geometry::Sphere { radius: r },
+                pose,
+                color,
+            }
+        };
+        let yellow = [0.85, 0.95, 0.2, 1.0];
+        match &self.last {
+            None => out.push(ball(self.world.seat_position()?, radius, yellow)),
+            Some(o) => {
+                // The flight as a dotted line of at most 40 balls, the last one where it
+                // landed (larger, red).
+                let every = o.trajectory.len().div_ceil(40).max(1);
+                for p in o.trajectory.iter().step_by(every) {
+                    out.push(ball(*p, radius * 0.5, yellow));
+                }
+                if let Some(last) = o.trajectory.last() {
+                    out.push(ball(*last, radius * 1.3, [0.9, 0.15, 0.1, 1.0]));
+                }
+            }
+        }
+        Ok(out)
     }
 }

@@ -1,6 +1,6 @@
 //! The pitching world: the bundled pitcher, a tennis ball and the target square in rapier.
 
-use praxis_robot::{Geometry, LinkId, RobotModel, bundled};
+use praxis_robot::{Frame, Geometry, LinkId, RobotModel, bundled};
 use praxis_sim::{
     BodyBuilder, BodyHandle, ControlMode, Coupling, JointController, RobotHandle, Scene,
     SceneSnapshot, SimRobotBuilder, WorldBuilder, air_drag_constant,
@@ -509,5 +509,31 @@ impl PitchWorld {
     /// The scene (for rendering).
     pub fn scene(&self) -> &Scene {
         &self.scene
+    }
+
+    /// Put the pitcher back at its start (wound up, at rest): what every pitch starts
+    /// from anyway, so this changes no pitch; a reset shows it.
+    pub fn rest(&mut self) {
+        self.scene.restore(&self.start);
+    }
+
+    /// The pitcher's model and its links' world frames now.
+    pub fn robot_frames(&self) -> Result<(&RobotModel, Vec<Frame>), EnvError> {
+        let robot = self.scene.robot(self.robot)?;
+        Ok((robot.model(), robot.link_frames(self.scene.world())))
+    }
+
+    /// Where the ball sits in the hand now (the ball seat's origin, m).
+    pub fn seat_position(&self) -> Result<[f64; 3], EnvError> {
+        let (_, frames) = self.robot_frames()?;
+        let seat = frames
+            .get(self.seat.index())
+            .ok_or(EnvError::BadConfigValue {
+                env: "Pitch-v0".into(),
+                key: "robot".into(),
+                value: "pitcher".into(),
+                why: "the pitcher has no ball seat frame".into(),
+            })?;
+        Ok(seat.translation.into())
     }
 }
