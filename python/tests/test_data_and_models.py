@@ -191,3 +191,25 @@ def test_float32_datasets_read_and_other_types_are_named(cli, tmp_path):
             assert p.returncode == 0, p.stderr
         else:
             assert p.returncode == 2 and "dataset 'cartesian'" in p.stderr and "float32" in p.stderr, p.stderr
+
+
+def test_the_docs_numpy_recipe_gives_ik_solves_joints(cli, ik_run, capsys):
+    # docs/python.md's "A trained network outside praxis", run as written there: NumPy,
+    # safetensors and tomllib (tomli before 3.11) only, a target the 2-DoF arm reaches.
+    pytest.importorskip("safetensors")
+    import pathlib
+
+    doc = (pathlib.Path(__file__).resolve().parents[2] / "docs" / "python.md").read_text()
+    section = doc[doc.index("## A trained network outside praxis") :]
+    code = section.split("```python\n", 1)[1].split("```", 1)[0]
+    assert "runs/ik-2dof/model" in code
+    scope: dict = {}
+    exec(code.replace("runs/ik-2dof/model", str(ik_run / "model")), scope)
+    target, q = scope["target"], scope["q"]
+    out = cli("ik", "solve", "--model", ik_run, *target).stdout
+    printed = dict(line.split(" = ") for line in out.splitlines() if " = " in line)
+    assert list(printed) == scope["m"]["joints"]
+    np.testing.assert_allclose(q, [float(v) for v in printed.values()], atol=5e-6)
+    # The target lies in the arm's reach: numeric IK on the same two joints gets there.
+    _, converged = praxis.Robot.panda().ik([target], dof="SHOULDER,ELBOW", seed=0)
+    assert converged[0]
