@@ -129,14 +129,19 @@ fn nan_and_negative_limits_are_rejected() {
     assert!(
         matches!(error_of(&text), ModelError::InvalidValue { field: "limit velocity", value, .. } if value == -2.0)
     );
+    // A lower bound above the upper one is Bullet's "no limit": loaded unlimited.
     let text = TWO_LINK.replace(r#"lower="-1" upper="1""#, r#"lower="1" upper="-1""#);
-    assert!(matches!(
-        error_of(&text),
-        ModelError::InvalidValue {
-            why: "is above the upper limit",
-            ..
-        }
-    ));
+    let (model, warnings) = RobotModel::from_urdf_with_warnings(&source(&text)).unwrap();
+    assert!(
+        model
+            .joints()
+            .iter()
+            .any(|j| j.limits.is_some_and(|l| !l.is_bounded()))
+    );
+    assert!(
+        warnings.iter().any(|w| w.message.contains("unlimited")),
+        "{warnings:?}"
+    );
     let text = TWO_LINK.replace(r#"<mass value="1"/>"#, r#"<mass value="-1"/>"#);
     assert!(matches!(
         error_of(&text),
@@ -156,20 +161,16 @@ fn nan_and_negative_limits_are_rejected() {
 }
 
 #[test]
-fn bad_mimic_and_joint_type_are_rejected() {
+fn mimics_of_missing_joints_load_and_zero_axes_are_refused() {
+    // A mimic of a joint the URDF lacks loads (PyBullet reads no mimic), with a warning;
+    // one of itself stays an error.
     let text = TWO_LINK.replace(r#"<mimic joint="slide""#, r#"<mimic joint="nope""#);
-    assert!(matches!(
-        error_of(&text),
-        ModelError::BadMimic {
-            why: "no such joint",
-            ..
-        }
-    ));
-    let text = TWO_LINK.replace(r#"type="continuous""#, r#"type="floating""#);
-    assert!(matches!(
-        error_of(&text),
-        ModelError::UnsupportedJoint { .. }
-    ));
+    let (model, warnings) = RobotModel::from_urdf_with_warnings(&source(&text)).unwrap();
+    assert!(model.joints().iter().all(|j| j.mimic.is_none()));
+    assert!(
+        warnings.iter().any(|w| w.message.contains("'nope'")),
+        "{warnings:?}"
+    );
     let text = TWO_LINK.replace(r#"<axis xyz="0 1 0"/>"#, r#"<axis xyz="0 0 0"/>"#);
     assert!(matches!(error_of(&text), ModelError::ZeroAxis { .. }));
 }
@@ -388,45 +389,97 @@ fn mutated_urdfs_never_panic() {
 #[test]
 fn urdf_corpus_loads_what_pybullet_loads() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/urdf_corpus");
-    // (file, the warning's line and a phrase of it); no warning expected: line 0.
-    let loads: [(&str, usize, &str); 11] = [
-        ("declaration_not_first.urdf", 4, "XML declaration"),
-        ("trailing_nul.urdf", 15, "NUL"),
-        ("commas_in_xyz.urdf", 11, "commas"),
+    // (file, the warning's line, a phrase of it, the DoFs loaded); no warning: line 0.
+    let loads: [(&str, usize, &str, usize); 22] = [
+        ("declaration_not_first.urdf", 4, "XML declaration", 1),
+        ("trailing_nul.urdf", 15, "NUL", 1),
+        ("commas_in_xyz.urdf", 11, "commas", 1),
         (
             "four_element_rpy.urdf",
             11,
             "4 numbers, the first three used",
+            1,
         ),
-        ("duplicate_axis.urdf", 13, "second <axis>"),
+        ("duplicate_axis.urdf", 13, "second <axis>", 1),
         (
             "plane_collision.urdf",
             3,
             "plane collision geometry dropped",
+            1,
         ),
         (
             "mirrored_visual_mesh.urdf",
             6,
             "negative (mirrored) mesh scale",
+            1,
         ),
         (
             "texture_without_filename.urdf",
             6,
             "<texture> without a file name",
+            1,
         ),
         (
             "limit_without_velocity.urdf",
             13,
             "without effort or velocity",
+            1,
         ),
-        ("package_triple_slash.urdf", 0, ""),
-        ("collada_mesh.urdf", 0, ""),
+        ("package_triple_slash.urdf", 0, "", 1),
+        ("collada_mesh.urdf", 0, "", 1),
+        // The 18 files of the PyBullet corpus praxis refused (docs/robot.md).
+        ("mirrored_collision_mesh.urdf", 0, "", 1),
+        (
+            "tiny_negative_inertia.urdf",
+            2,
+            "ixx = -5.4e-20: within 1e-12 of zero, read as 0",
+            1,
+        ),
+        (
+            "trailing_dot_number.urdf",
+            13,
+            "lower=\"-1.57.\" read as \"-1.57\"",
+            1,
+        ),
+        (
+            "xacro_substitution.urdf",
+            11,
+            "unexpanded xacro substitution",
+            1,
+        ),
+        (
+            "verbose_in_collision.urdf",
+            3,
+            "praxis does not read <verbose> here",
+            1,
+        ),
+        (
+            "capsule_in_collision_checking.urdf",
+            4,
+            "lacks the attribute 'radius': praxis does not read <capsule> here",
+            1,
+        ),
+        (
+            "unknown_mimic.urdf",
+            8,
+            "a mimic of 'index_q1', which the URDF lacks",
+            1,
+        ),
+        (
+            "lower_above_upper.urdf",
+            8,
+            "unlimited, as Bullet reads it",
+            1,
+        ),
+        ("spherical_joint.urdf", 8, "a spherical joint", 0),
+        ("floating_joint.urdf", 8, "a floating joint", 0),
+        ("planar_joint.urdf", 8, "a planar joint", 0),
     ];
-    for (file, line, phrase) in loads {
+    for (file, line, phrase, dof) in loads {
         let path = dir.join(file);
         let (model, warnings) = RobotModel::from_urdf_file_with_warnings(&path)
             .unwrap_or_else(|e| panic!("{file}: {e}"));
-        assert_eq!(model.dof(), 1, "{file}");
+        assert_eq!(model.dof(), dof, "{file}");
         if line == 0 {
             assert!(warnings.is_empty(), "{file}: {warnings:?}");
             continue;
@@ -441,6 +494,35 @@ fn urdf_corpus_loads_what_pybullet_loads() {
             "{text}"
         );
     }
+    // What the repairs read: PyBullet's numbers (checked against pybullet 3.2.7).
+    let limits = |file: &str| {
+        let (m, _) = RobotModel::from_urdf_file_with_warnings(dir.join(file)).unwrap();
+        m.joints()
+            .iter()
+            .find_map(|j| j.limits)
+            .map(|l| (l.lower, l.upper))
+    };
+    assert_eq!(limits("trailing_dot_number.urdf"), Some((-1.57, 1.0)));
+    assert_eq!(
+        limits("lower_above_upper.urdf"),
+        Some((f64::NEG_INFINITY, f64::INFINITY))
+    );
+    let (xacro, _) =
+        RobotModel::from_urdf_file_with_warnings(dir.join("xacro_substitution.urdf")).unwrap();
+    let j = &xacro.joints()[0];
+    assert!(j.origin.rotation.angle() < 1e-12, "identity, as PyBullet");
+    let (mirrored, _) =
+        RobotModel::from_urdf_file_with_warnings(dir.join("mirrored_collision_mesh.urdf")).unwrap();
+    let praxis_robot::Geometry::ConvexHull { points } = &mirrored.links()[0].collisions[0].geometry
+    else {
+        panic!("not a hull");
+    };
+    let z = points.iter().map(|p| p.z.abs()).fold(0.0, f64::max);
+    let x = points.iter().map(|p| p.x).fold(f64::MIN, f64::max);
+    assert!(
+        (z - 0.025).abs() < 1e-12 && (x - 0.05).abs() < 1e-12,
+        "{z} {x}"
+    );
     // The COLLADA cube: ±1 scaled by 0.5 and lifted by 4 in its node, centimetres, Y up.
     let (model, _) =
         RobotModel::from_urdf_file_with_warnings(dir.join("collada_mesh.urdf")).unwrap();
@@ -467,15 +549,6 @@ fn urdf_corpus_loads_what_pybullet_loads() {
     }
     // Refused, naming file, line and element.
     for (file, line, element, phrase) in [
-        (
-            "lower_above_upper.urdf",
-            8,
-            "joint 'j1'",
-            "above the upper limit",
-        ),
-        ("spherical_joint.urdf", 8, "joint 'j1'", "spherical"),
-        ("floating_joint.urdf", 8, "joint 'j1'", "floating"),
-        ("planar_joint.urdf", 8, "joint 'j1'", "planar"),
         ("unknown_joint_type.urdf", 8, "joint 'j1'", "'weird'"),
         (
             "link_without_name.urdf",
@@ -495,6 +568,13 @@ fn urdf_corpus_loads_what_pybullet_loads() {
             "joint 'j1'",
             "no <child> element",
         ),
+        (
+            "negative_inertia.urdf",
+            2,
+            "link 'base'",
+            "diagonal inertia must not be negative",
+        ),
+        ("zero_mesh_scale.urdf", 2, "link 'base'", "must not be zero"),
     ] {
         let e = RobotModel::from_urdf_file(dir.join(file))
             .unwrap_err()

@@ -6,7 +6,9 @@ use std::collections::HashMap;
 
 use nalgebra::{Isometry3, Matrix3, Point3, Unit, Vector3};
 
-use super::{UrdfSource, load_mesh_vertices, locate, pose_to_isometry, resolve_mesh_path};
+use super::{
+    UrdfSource, UrdfWarning, load_mesh_vertices, locate, pose_to_isometry, resolve_mesh_path,
+};
 use crate::error::{ModelError, SourceLocation};
 use crate::model::{
     CollisionShape, Geometry, Inertial, Joint, JointKind, JointLimits, Link, Mimic, RobotModel,
@@ -17,9 +19,19 @@ pub(super) struct Builder<'s, 'a> {
     pub(super) src: &'s UrdfSource<'a>,
     /// The text as given (before the repairs), whose hash identifies the model.
     pub(super) original: &'s str,
+    /// What the model loads in a form of its own, as PyBullet loads it (see `lenient`).
+    pub(super) warnings: std::cell::RefCell<Vec<UrdfWarning>>,
 }
 
+/// How far below zero a diagonal inertia may lie and still be read as 0 (kg·m²): numerical
+/// noise of an exporter (iCub's `ixx = -5.4e-20`), not a wrong model.
+pub const INERTIA_TOLERANCE: f64 = 1e-12;
+
 impl Builder<'_, '_> {
+    fn warn(&self, at: SourceLocation, message: String) {
+        self.warnings.borrow_mut().push(UrdfWarning { at, message });
+    }
+
     fn at(&self, kind: &str, name: &str) -> SourceLocation {
         SourceLocation {
             source: self.src.name.clone(),
@@ -157,14 +169,18 @@ impl Builder<'_, '_> {
             let j = &robot.joints[old];
             if let Some(m) = &j.mimic {
                 let at = || self.at("joint", &j.name);
-                let target =
-                    *joint_names
-                        .get(m.joint.as_str())
-                        .ok_or_else(|| ModelError::BadMimic {
-                            at: at(),
-                            joint: m.joint.clone(),
-                            why: "no such joint",
-                        })?;
+                let Some(&target) = joint_names.get(m.joint.as_str()) else {
+                    // PyBullet ignores <mimic>: the joint moves on its own there too.
+                    self.warn(
+                        at(),
+                        format!(
+                            "a mimic of '{}', which the URDF lacks: ignored, the joint moves on \
+                             its own (as in PyBullet, which reads no mimic)",
+                            m.joint
+                        ),
+                    );
+                    continue;
+                };
                 let t = &robot.joints[target];
                 if target == old {
                     return Err(ModelError::BadMimic {
@@ -309,10 +325,17 @@ impl Builder<'_, '_> {
             urdf_rs::JointType::Prismatic => JointKind::Prismatic,
             urdf_rs::JointType::Fixed => JointKind::Fixed,
             ref other => {
-                return Err(ModelError::UnsupportedJoint {
-                    at: at(),
-                    kind: format!("{other:?}").to_lowercase(),
-                });
+                // Spherical, floating and planar joints: the rest of the model loads, the
+                // joint held at its zero position, said once per joint.
+                let kind = format!("{other:?}").to_lowercase();
+                self.warn(
+                    at(),
+                    format!(
+                        "a {kind} joint, which praxis's kinematics cannot move: loaded as \
+                         fixed at its zero position (the rest of the model is whole)"
+                    ),
+                );
+                JointKind::Fixed
             }
         };
         let origin = self.pose(&at, &j.origin)?;
@@ -356,17 +379,23 @@ impl Builder<'_, '_> {
                         effort: unbounded(l.effort),
                     })
                 } else {
-                    if l.lower > l.upper {
-                        return Err(ModelError::InvalidValue {
-                            at: at(),
-                            field: "limit lower",
-                            value: l.lower,
-                            why: "is above the upper limit",
-                        });
-                    }
+                    let (lower, upper) = if l.lower > l.upper {
+                        // Bullet's convention: a lower bound above the upper one is no limit.
+                        self.warn(
+                            at(),
+                            format!(
+                                "limit lower = {} is above upper = {}: unlimited, as Bullet \
+                                 reads it",
+                                l.lower, l.upper
+                            ),
+                        );
+                        (f64::NEG_INFINITY, f64::INFINITY)
+                    } else {
+                        (l.lower, l.upper)
+                    };
                     Some(JointLimits {
-                        lower: l.lower,
-                        upper: l.upper,
+                        lower,
+                        upper,
                         velocity: unbounded(l.velocity),
                         effort: unbounded(l.effort),
                     })
@@ -410,29 +439,38 @@ impl Builder<'_, '_> {
         ] {
             self.finite(&at, field, v)?;
         }
-        for (field, v) in [
-            ("inertia ixx", t.ixx),
-            ("inertia iyy", t.iyy),
-            ("inertia izz", t.izz),
-        ] {
-            if v < 0.0 {
+        let mut diagonal = [t.ixx, t.iyy, t.izz];
+        for (field, v) in ["inertia ixx", "inertia iyy", "inertia izz"]
+            .into_iter()
+            .zip(diagonal.iter_mut())
+        {
+            if *v < -INERTIA_TOLERANCE {
                 return Err(ModelError::InvalidValue {
                     at: at(),
                     field,
-                    value: v,
+                    value: *v,
                     why: "diagonal inertia must not be negative",
                 });
             }
+            if *v < 0.0 {
+                self.warn(
+                    at(),
+                    format!(
+                        "{field} = {:e}: within {INERTIA_TOLERANCE:e} of zero, read as 0",
+                        *v
+                    ),
+                );
+                *v = 0.0;
+            }
         }
+        let [ixx, iyy, izz] = diagonal;
         if mass == 0.0 {
             return Ok(None);
         }
         Ok(Some(Inertial {
             origin: self.pose(&at, &i.origin)?,
             mass,
-            inertia: Matrix3::new(
-                t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz,
-            ),
+            inertia: Matrix3::new(ixx, t.ixy, t.ixz, t.ixy, iyy, t.iyz, t.ixz, t.iyz, izz),
         }))
     }
 
@@ -479,9 +517,20 @@ impl Builder<'_, '_> {
                     Geometry::Sphere { radius: *radius }
                 }
                 urdf_rs::Geometry::Mesh { filename, scale } => {
+                    // A negative scale mirrors the mesh (Talos', Tiago's left and right
+                    // parts share one); its convex hull is the mirrored points' own, so the
+                    // winding needs no fixing. Zero flattens it: refused.
                     let scale = scale.as_ref().map_or([1.0; 3], |s| s.0);
                     for &v in scale.iter() {
-                        self.positive(&at, "mesh scale", v)?;
+                        self.finite(&at, "mesh scale", v)?;
+                        if v == 0.0 {
+                            return Err(ModelError::InvalidValue {
+                                at: at(),
+                                field: "mesh scale",
+                                value: v,
+                                why: "must not be zero",
+                            });
+                        }
                     }
                     let resolved = resolve_mesh_path(
                         filename,

@@ -12,11 +12,20 @@
 //!   `plane`, a negative mesh scale, a `<texture>` without a file name, no geometry) are
 //!   reported;
 //! - `plane` collision geometry (praxis's floor is the z = 0 plane of the collision
-//!   checker), dropped.
+//!   checker), dropped;
+//! - a number with trailing junk (`lower="-1.57."`): read as its longest leading number, as
+//!   PyBullet's stream parser reads it;
+//! - an unexpanded xacro substitution in an `xyz` or `rpy` (`rpy="$(optenv …)"`): zeros, as
+//!   PyBullet keeps the default of a vector it cannot read;
+//! - elements praxis does not read (`<verbose value="Yes">` in a collision, a pinocchio
+//!   `<capsule name="test"/>` in `<collision_checking>`): their faults are reported, not
+//!   refused, since they cannot change the model.
 //!
-//! Refused with file, line and element: a joint type that is not URDF's. Spherical,
-//! floating and planar joints are parsed and then refused by the model builder, naming the
-//! joint and its line.
+//! Refused with file, line and element: a joint type that is not URDF's, and every fault of
+//! an element the model is built from. The model builder then warns about (and loads) what
+//! it cannot represent: spherical, floating and planar joints (fixed), a limit whose lower
+//! bound is above its upper one (unlimited, Bullet's convention), a mimic of a joint the URDF
+//! lacks, and diagonal inertias within 1e-12 kg·m² below zero.
 
 use std::ops::Range;
 
@@ -198,7 +207,16 @@ pub(crate) fn repair(text: &str, source: &str) -> Result<(String, Vec<UrdfWarnin
             }
         }
         if in_model(node) {
-            schema(&r, node)?;
+            if read_by_praxis(node) {
+                let repaired = numbers(&mut r, node);
+                schema(&r, node, &repaired)?;
+            } else if let Err(ModelError::Schema { why, .. }) = schema(&r, node, &[]) {
+                let tag = node.tag_name().name();
+                r.warn(
+                    node,
+                    format!("{why}: praxis does not read <{tag}> here, so it is ignored"),
+                );
+            }
         }
     }
     let (out, mut warnings) = r.apply();
@@ -209,6 +227,10 @@ pub(crate) fn repair(text: &str, source: &str) -> Result<(String, Vec<UrdfWarnin
 /// Commas and extra numbers in a vector attribute.
 fn vector(r: &mut Repair, node: Node, attr: roxmltree::Attribute) {
     let value = attr.value();
+    if value.contains("$(") {
+        // An unexpanded xacro substitution: `numbers` reads it as zeros.
+        return;
+    }
     let parts: Vec<&str> = value
         .split(|c: char| c.is_whitespace() || c == ',')
         .filter(|s| !s.is_empty())
@@ -336,8 +358,91 @@ const NUMERIC: [(&str, usize); 20] = [
     ("damping", 1),
 ];
 
+/// Whether praxis builds its model from `node`: the URDF elements it reads, each where the
+/// specification puts it (a `<capsule>` in a pinocchio `<collision_checking>` is not one).
+fn read_by_praxis(node: Node) -> bool {
+    let parent = node.parent().map(|p| p.tag_name().name()).unwrap_or("");
+    match node.tag_name().name() {
+        "link" | "joint" => parent == "robot",
+        "inertial" | "collision" => parent == "link",
+        "origin" => matches!(parent, "inertial" | "collision" | "joint"),
+        "mass" | "inertia" => parent == "inertial",
+        "geometry" => parent == "collision",
+        "box" | "cylinder" | "capsule" | "sphere" | "mesh" => parent == "geometry",
+        "axis" | "limit" | "mimic" | "dynamics" | "parent" | "child" | "safety_controller"
+        | "calibration" => parent == "joint",
+        _ => false,
+    }
+}
+
+/// The longest leading part of `text` that is a number, as a C++ stream reads `-1.57.`.
+fn leading_number(text: &str) -> Option<&str> {
+    (1..text.len())
+        .rev()
+        .filter(|&k| text.is_char_boundary(k))
+        .map(|k| &text[..k])
+        .find(|p| p.parse::<f64>().is_ok_and(f64::is_finite) && !p.ends_with(['e', 'E']))
+}
+
+/// What PyBullet's number parsing tolerates in an element praxis reads: trailing junk after a
+/// number, and an unexpanded xacro substitution in an `xyz` or `rpy` (read as zeros).
+/// Returns the names of the attributes it repaired.
+fn numbers<'n>(r: &mut Repair, node: Node<'n, '_>) -> Vec<&'n str> {
+    let mut repaired = Vec::new();
+    for attr in node.attributes() {
+        let Some((_, n)) = NUMERIC.iter().find(|(a, _)| *a == attr.name()) else {
+            continue;
+        };
+        let value = attr.value();
+        if matches!(attr.name(), "xyz" | "rpy") && value.contains("$(") {
+            r.warn(
+                node,
+                format!(
+                    "{}=\"{value}\": an unexpanded xacro substitution; read as 0 0 0, as PyBullet \
+                     keeps the default of a vector it cannot read (run xacro first)",
+                    attr.name()
+                ),
+            );
+            r.edits.push((attr.range_value(), "0 0 0".into()));
+            repaired.push(attr.name());
+            continue;
+        }
+        let parts: Vec<&str> = value
+            .split(|c: char| c.is_whitespace() || c == ',')
+            .filter(|s| !s.is_empty())
+            .collect();
+        if parts.len() < *n || parts.iter().all(|p| p.parse::<f64>().is_ok()) {
+            continue;
+        }
+        let read: Option<Vec<&str>> = parts
+            .iter()
+            .take(*n)
+            .map(|p| {
+                if p.parse::<f64>().is_ok() {
+                    Some(*p)
+                } else {
+                    leading_number(p)
+                }
+            })
+            .collect();
+        if let Some(read) = read {
+            let fixed = read.join(" ");
+            r.warn(
+                node,
+                format!(
+                    "{}=\"{value}\" read as \"{fixed}\" (the leading number, as PyBullet's parser reads it)",
+                    attr.name()
+                ),
+            );
+            r.edits.push((attr.range_value(), fixed));
+            repaired.push(attr.name());
+        }
+    }
+    repaired
+}
+
 /// What the schema parser would refuse without saying where: refused here with the line.
-fn schema(r: &Repair, node: Node) -> Result<(), ModelError> {
+fn schema(r: &Repair, node: Node, repaired: &[&str]) -> Result<(), ModelError> {
     let tag = node.tag_name().name();
     let bad = |why: String| ModelError::Schema {
         at: r.at(node, node.range().start),
@@ -369,6 +474,9 @@ fn schema(r: &Repair, node: Node) -> Result<(), ModelError> {
         let Some((_, n)) = NUMERIC.iter().find(|(a, _)| *a == attr.name()) else {
             continue;
         };
+        if repaired.contains(&attr.name()) {
+            continue;
+        }
         // A joint's `type` or a link's `name` are not numbers; only these attributes are.
         let parts: Vec<&str> = attr
             .value()

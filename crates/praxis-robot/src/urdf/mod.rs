@@ -1,6 +1,7 @@
 //! Building a [`RobotModel`] from URDF (parsed by `urdf-rs`), with validation that names
 //! the offending element and line.
 
+pub use self::builder::INERTIA_TOLERANCE;
 pub use self::lenient::UrdfWarning;
 pub use self::mesh::{MAX_MESH_VERTICES, load_mesh_vertices};
 
@@ -84,14 +85,16 @@ impl RobotModel {
             source_name: src.name.clone(),
             message: e.to_string(),
         })?;
-        Ok((
-            Builder {
-                src,
-                original: text_as_given,
-            }
-            .build(&robot)?,
-            warnings,
-        ))
+        let builder = Builder {
+            src,
+            original: text_as_given,
+            warnings: Default::default(),
+        };
+        let model = builder.build(&robot)?;
+        let mut warnings = warnings;
+        warnings.extend(builder.warnings.into_inner());
+        warnings.sort_by_key(|w| w.at.line);
+        Ok((model, warnings))
     }
 }
 
@@ -126,8 +129,11 @@ pub fn resolve_mesh_path(
         // `package:///path` (an empty package name, which PyBullet accepts): the path
         // relative to the URDF's folder and the folders above it.
         if let Some(path) = rest.strip_prefix('/') {
+            // Every folder above the URDF's, as PyBullet searches (Talos' `package:///
+            // example-robot-data/robots/…` lies four levels up), then the package folders.
             let mut out = vec![base.join(path)];
-            out.extend(base.ancestors().skip(1).take(3).map(|a| a.join(path)));
+            out.extend(base.ancestors().skip(1).map(|a| a.join(path)));
+            out.extend(package_paths.iter().map(|d| d.join(path)));
             out.push(PathBuf::from(rest));
             return out;
         }
@@ -178,6 +184,28 @@ mod tests {
         assert_eq!(locate(text, "link", "a"), Some(2));
         assert_eq!(locate(text, "joint", "j"), Some(3));
         assert_eq!(locate(text, "link", "j"), None);
+    }
+
+    #[test]
+    fn a_triple_slash_package_path_is_looked_for_in_every_folder_above() {
+        // Talos' `package:///example-robot-data/robots/…`, from share/example-robot-data/
+        // robots/talos_data/robots: found in share/, four folders up.
+        let base = Path::new("/p/share/example-robot-data/robots/talos_data/robots");
+        let c = resolve_mesh_path(
+            "package:///example-robot-data/robots/talos_data/meshes/a.stl",
+            Some(base),
+            &[PathBuf::from("/ros")],
+        );
+        assert_eq!(
+            c[0],
+            base.join("example-robot-data/robots/talos_data/meshes/a.stl")
+        );
+        assert!(c.contains(&PathBuf::from(
+            "/p/share/example-robot-data/robots/talos_data/meshes/a.stl"
+        )));
+        assert!(c.contains(&PathBuf::from(
+            "/ros/example-robot-data/robots/talos_data/meshes/a.stl"
+        )));
     }
 
     #[test]

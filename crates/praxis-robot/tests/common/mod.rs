@@ -21,6 +21,16 @@ pub fn from_str(text: &str) -> Result<RobotModel, ModelError> {
     })
 }
 
+/// [`from_str`]'s source, for the loaders that also return warnings.
+pub fn source(text: &str) -> UrdfSource<'_> {
+    UrdfSource {
+        text,
+        name: "test.urdf".into(),
+        base_dir: None,
+        package_paths: Vec::new(),
+    }
+}
+
 pub fn temp_dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("praxis-robot-test-{name}-{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
