@@ -323,3 +323,21 @@ def test_cleanrl_wrapper_stack_with_the_module_prefix_from_a_fresh_interpreter()
     out = subprocess.run([sys.executable, "-c", CLEANRL_STACK], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert "episodes" in out.stdout
+
+
+@pytest.mark.parametrize(("name", "ee"), [("ur5", "ee_link"), ("iiwa14", "lbr_iiwa_link_7"), ("xarm6", "link6")])
+def test_your_own_robot_in_the_thesis_env(name, ee):
+    # Three makers' arms from the URDF corpus (crates/praxis-env/tests/fixtures/robots/).
+    from pathlib import Path
+
+    urdf = Path(__file__).resolve().parents[2] / "crates/praxis-env/tests/fixtures/robots" / name / f"{name}.urdf"
+    env = gym.make("praxis/PandaTargetEnv-v0", robot=str(urdf), ee_link=ee, normalize_action=True)
+    check_env(env.unwrapped, skip_render_check=True)
+    dof = praxis.Robot.from_urdf(str(urdf)).dof
+    assert env.action_space.shape == (dof,)
+    obs, info = env.reset(seed=0)
+    assert obs.shape == (2 * dof + 3,)
+    _, _, _, _, info = env.step(env.action_space.sample())
+    assert "distance" in info and "is_success" in info
+    with pytest.raises(ValueError, match="ee_link"):
+        gym.make("praxis/PandaTargetEnv-v0", robot=str(urdf), ee_link="no_such_link")

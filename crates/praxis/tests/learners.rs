@@ -822,3 +822,66 @@ fn rl_train_off_policy_eval_and_errors() {
         assert!(stderr(&o).contains(message), "{args:?}: {}", stderr(&o));
     }
 }
+
+/// The thesis's env on another maker's arm (`robot=` a URDF): PPO and SAC train on it, the
+/// run's config keeps the robot, and `rl eval` runs the policy on the same arm.
+#[test]
+fn rl_trains_on_a_urdf_arm_other_than_the_panda() {
+    let dir = scratch_dir("rl-robot");
+    let urdf = format!(
+        "{}/../praxis-env/tests/fixtures/robots/xarm6/xarm6.urdf",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let robot = format!("robot={urdf}");
+    let ppo = dir.join("ppo");
+    let o = praxis(&[
+        "rl",
+        "train",
+        "--preset",
+        "73",
+        "--env-config",
+        &robot,
+        "--env-config",
+        "dof=joint2,joint3",
+        "--total-timesteps",
+        "2048",
+        "--out",
+        ppo.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let config = std::fs::read_to_string(ppo.join("config.txt")).unwrap();
+    assert!(config.contains("xarm6.urdf"), "{config}");
+    let o = praxis(&[
+        "rl",
+        "eval",
+        "--policy",
+        ppo.to_str().unwrap(),
+        "--episodes",
+        "3",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("success rate"), "{}", stdout(&o));
+    let sac = dir.join("sac");
+    let o = praxis(&[
+        "rl",
+        "train",
+        "--algo",
+        "sac",
+        "--env",
+        "PandaTargetEnv-v0",
+        "--env-config",
+        &robot,
+        "--total-timesteps",
+        "600",
+        "--learning-starts",
+        "200",
+        "--out",
+        sac.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("SAC on PandaTargetEnv-v0"),
+        "{}",
+        stdout(&o)
+    );
+}

@@ -1,6 +1,8 @@
 //! The environments praxis registers.
 
-pub use self::panda::{PandaConfig, PandaEnv, Reward, RewardKind, SimMode, TargetMode};
+pub use self::panda::{
+    PandaConfig, PandaEnv, Reward, RewardKind, SimMode, TargetMode, workspace_box,
+};
 pub use self::panda_gym::{Control, PandaTask, PandaTaskConfig, RewardType, TaskKind};
 pub use self::panda_reach::{PandaReach, PandaReachConfig};
 pub use self::point_reach::PointReach;

@@ -25,7 +25,8 @@ pub enum SimMode {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum TargetMode {
-    /// Uniform in the box of Eq 2.4: −0.5 ≤ x, y < 0.5, 0 ≤ z < 0.5.
+    /// Uniform in the box of Eq 2.4: −0.5 ≤ x, y < 0.5, 0 ≤ z < 0.5 (another robot's
+    /// workspace box, see [`PandaEnv`](super::PandaEnv)).
     Box,
     /// FK of a random joint vector of the enabled DoFs within limits, kept when it lies in
     /// the box and the pose is collision-free (every target can be reached).
@@ -87,7 +88,18 @@ fn position_or_velocity<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Contro
 #[derive(Debug, Clone, PartialEq, serde::Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PandaConfig {
-    /// Enabled joints (names or aliases); `None` (`all`): all nine.
+    /// The robot (key `robot`): a bundled name (`panda`, the default) or a URDF file. Any
+    /// serial arm works: its joints, limits, collision shapes and dynamics come from the
+    /// URDF, and its targets from its own workspace (see `targets`).
+    pub robot: Option<String>,
+    /// The link whose origin reaches for the target (key `ee_link`; default the robot's
+    /// end effector: the bundled Panda's grasp point, a URDF's deepest link).
+    pub ee_link: Option<String>,
+    /// Folders holding ROS packages for a URDF's `package://` meshes, `:`-separated (key
+    /// `package_path`; the URDF's own folder and those above it are searched first).
+    pub package_path: Option<String>,
+    /// Enabled joints (names or aliases); `None` (`all`): every movable joint (the Panda's
+    /// nine).
     #[serde(deserialize_with = "field::dof")]
     pub dof: Option<Vec<String>>,
     /// `position` or `velocity` targets (key `control`).
@@ -153,6 +165,9 @@ pub struct PandaConfig {
 impl Default for PandaConfig {
     fn default() -> Self {
         PandaConfig {
+            robot: None,
+            ee_link: None,
+            package_path: None,
             dof: None,
             control: ControlMode::Position,
             sim: SimMode::Dynamic,

@@ -4,7 +4,7 @@
 use nalgebra::Vector3;
 use praxis_robot::{
     CollisionChecker, DofMask, Geometry, InverseDynamics, KinematicTree, ReachableSampler,
-    RobotModel, TARGET_HIGH, TARGET_LOW, bundled,
+    RobotLoader, RobotModel, TARGET_HIGH, TARGET_LOW, bundled,
 };
 use praxis_sim::{
     ArticulatedRobot, BodyBuilder, BodyHandle, BodyKind, ControlMode, JointController, RobotHandle,
@@ -67,6 +67,8 @@ pub struct PandaEnv {
     frames: Vec<praxis_robot::Frame>,
     checker: CollisionChecker,
     reachable: ReachableSampler,
+    /// Where targets lie: Eq 2.4's box for the Panda, the workspace box for another robot.
+    target_box: ([f64; 3], [f64; 3]),
     backend: Backend,
     dynamics: InverseDynamics,
     action_space: BoxSpace,
@@ -95,16 +97,27 @@ impl std::fmt::Debug for PandaEnv {
 impl PandaEnv {
     /// Build the environment registered as `id` from a configuration.
     pub fn new(id: &str, config: PandaConfig) -> Result<PandaEnv, EnvError> {
-        let model = bundled::panda();
-        let mask = match &config.dof {
-            Some(names) => DofMask::from_names(&model, names)?,
-            None => DofMask::all(&model),
-        };
         let bad = |key: &str, value: &str, why: &str| EnvError::BadConfigValue {
             env: id.to_owned(),
             key: key.to_owned(),
             value: value.to_owned(),
             why: why.to_owned(),
+        };
+        let mut model = match config.robot.as_deref() {
+            None | Some("panda") => bundled::panda(),
+            Some(spec) => RobotLoader::new()
+                .with_path_list(config.package_path.as_deref().map(std::ffi::OsStr::new))
+                .load(spec)
+                .map_err(|e| bad("robot", spec, &e.to_string()))?,
+        };
+        if let Some(link) = &config.ee_link {
+            model
+                .set_end_effector(link)
+                .map_err(|e| bad("ee_link", link, &e.to_string()))?;
+        }
+        let mask = match &config.dof {
+            Some(names) => DofMask::from_names(&model, names)?,
+            None => DofMask::all(&model),
         };
         if mask.count() == 0 {
             return Err(bad("dof", "", "enable at least one joint"));
@@ -124,11 +137,20 @@ impl PandaEnv {
                 "PandaEnv has no target: use reward=lift",
             ));
         }
-        let target_mode = config.targets.unwrap_or(if mask.count() == model.dof() {
-            TargetMode::Box
+        let panda = matches!(config.robot.as_deref(), None | Some("panda"));
+        // The Panda's targets lie in Eq 2.4's box; another robot's in its own workspace.
+        let (target_low, target_high) = if panda {
+            (TARGET_LOW, TARGET_HIGH)
         } else {
-            TargetMode::Reachable
-        });
+            workspace_box(&model, &mask)?
+        };
+        let target_mode = config
+            .targets
+            .unwrap_or(if panda && mask.count() == model.dof() {
+                TargetMode::Box
+            } else {
+                TargetMode::Reachable
+            });
         let limits: Vec<_> = mask
             .indices()
             .iter()
@@ -167,16 +189,25 @@ impl PandaEnv {
         low.extend(limits.iter().map(|l| -l.effort));
         high.extend(limits.iter().map(|l| l.effort));
         if config.with_target {
-            low.extend(TARGET_LOW);
-            high.extend(TARGET_HIGH);
+            low.extend(target_low);
+            high.extend(target_high);
         }
         if config.observe_gripper {
-            // The Panda's reach (≈ 1.2 m) around its base, then the target offset.
-            low.extend([-1.2, -1.2, -0.4]);
-            high.extend([1.2, 1.2, 1.6]);
+            // The Panda's reach (≈ 1.2 m) around its base, then the target offset; another
+            // robot's workspace box grown by as much.
+            let reach = if panda {
+                1.2
+            } else {
+                (0..3)
+                    .map(|k| target_low[k].abs().max(target_high[k].abs()))
+                    .fold(0.0, f64::max)
+                    * 1.5
+            };
+            low.extend([-reach, -reach, -reach / 3.0]);
+            high.extend([reach, reach, reach * 4.0 / 3.0]);
             if config.with_target {
-                low.extend([-2.0; 3]);
-                high.extend([2.0; 3]);
+                low.extend([-2.0 * reach / 1.2; 3]);
+                high.extend([2.0 * reach / 1.2; 3]);
             }
         }
         let observation_space = BoxSpace::new(low, high);
@@ -234,7 +265,8 @@ impl PandaEnv {
             frames: kinematics.frames_buffer(),
             kinematics,
             checker: CollisionChecker::new(&model)?,
-            reachable: ReachableSampler::new(&model, mask.clone(), TARGET_LOW, TARGET_HIGH)?,
+            reachable: ReachableSampler::new(&model, mask.clone(), target_low, target_high)?,
+            target_box: (target_low, target_high),
             dynamics: InverseDynamics::new(&model),
             q: model.rest_pose().to_vec(),
             tau: vec![0.0; mask.count()],
@@ -289,11 +321,14 @@ impl PandaEnv {
 
     fn sample_target(&mut self, rng: &mut PythonRandom) -> Result<[f64; 3], EnvError> {
         match self.target_mode {
-            TargetMode::Box => Ok([
-                rng.uniform(TARGET_LOW[0], TARGET_HIGH[0]),
-                rng.uniform(TARGET_LOW[1], TARGET_HIGH[1]),
-                rng.uniform(TARGET_LOW[2], TARGET_HIGH[2]),
-            ]),
+            TargetMode::Box => {
+                let (lo, hi) = self.target_box;
+                Ok([
+                    rng.uniform(lo[0], hi[0]),
+                    rng.uniform(lo[1], hi[1]),
+                    rng.uniform(lo[2], hi[2]),
+                ])
+            }
             TargetMode::Reachable => match self
                 .reachable
                 .sample(&mut |lo, hi| rng.uniform(lo, hi))?
@@ -303,9 +338,8 @@ impl PandaEnv {
                     env: self.id.clone(),
                     key: "targets".into(),
                     value: "reachable".into(),
-                    why:
-                        "no collision-free reachable target in the box of Eq 2.4 after 100000 draws"
-                            .into(),
+                    why: "no collision-free reachable target in the target box after 100000 draws"
+                        .into(),
                 }),
             },
         }
@@ -603,4 +637,34 @@ impl PandaEnv {
             target.map(|t| (t, super::SUCCESS_DISTANCE)),
         )
     }
+}
+
+/// A robot's workspace as a box: the extent of its end effector over 4096 joint vectors
+/// drawn within the enabled joints' limits (a fixed seed: the box is the robot's, not the
+/// run's), above the floor (z ≥ 0). Targets drawn in it that the arm reaches without a
+/// collision are the `reachable` targets of an arm other than the Panda.
+pub fn workspace_box(model: &RobotModel, mask: &DofMask) -> Result<([f64; 3], [f64; 3]), EnvError> {
+    use rand::SeedableRng;
+    let kin = KinematicTree::new(model);
+    let mut frames = kin.frames_buffer();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0x5eed_b0c5);
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    let mut q = model.rest_pose().to_vec();
+    for _ in 0..4096 {
+        mask.sample(model, &mut rng, &mut q);
+        let f = kin.forward_link(&q, model.end_effector(), &mut frames)?;
+        for k in 0..3 {
+            lo[k] = lo[k].min(f.translation[k]);
+            hi[k] = hi[k].max(f.translation[k]);
+        }
+    }
+    lo[2] = lo[2].max(0.0);
+    // A planar arm's box is flat along an axis: give it 1 cm.
+    for k in 0..3 {
+        if hi[k] <= lo[k] {
+            lo[k] -= 0.005;
+            hi[k] = lo[k] + 0.01;
+        }
+    }
+    Ok((lo, hi))
 }
