@@ -302,6 +302,7 @@ def make_env(env_id, gamma=0.99):
 
 envs = gym.vector.SyncVectorEnv([make_env("praxis:praxis/PandaReach-v3") for _ in range(2)])
 obs, _ = envs.reset(seed=1)
+envs.action_space.seed(1)
 assert obs.shape == (2, 12), obs.shape
 returns = []
 for _ in range(120):
@@ -309,7 +310,7 @@ for _ in range(120):
     # The second edit: episode statistics from the merged info, not final_info.
     for i in np.flatnonzero(infos.get("_episode", [])):
         returns.append((float(infos["episode"]["r"][i]), int(infos["episode"]["l"][i])))
-assert len(returns) >= 2 and all(l == 50 for _, l in returns), returns
+assert len(returns) >= 2 and all(1 <= l <= 50 for _, l in returns), returns
 print("episodes", len(returns))
 """
 

@@ -276,7 +276,7 @@ fn package_meshes_resolve_from_a_relative_urdf_path() {
 }
 
 /// A URDF fault PyBullet tolerates loads with a warning on stderr naming file, line and
-/// element; one praxis cannot model is exit 2 naming them.
+/// element; a broken model is exit 2 naming them.
 #[test]
 fn urdf_faults_warn_or_refuse_naming_the_line() {
     let corpus = concat!(
@@ -292,10 +292,22 @@ fn urdf_faults_warn_or_refuse_naming_the_line() {
         stderr(&o)
     );
     assert!(stdout(&o).contains("actuated DoF: 1"), "{}", stdout(&o));
+    // A spherical joint loads as fixed, said once; a real negative inertia is refused.
     let o = praxis(&["robot", "show", &format!("{corpus}/spherical_joint.urdf")]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        stderr(&o)
+            .matches("spherical_joint.urdf:8: joint 'j1'")
+            .count(),
+        1,
+        "{}",
+        stderr(&o)
+    );
+    assert!(stdout(&o).contains("actuated DoF: 0"), "{}", stdout(&o));
+    let o = praxis(&["robot", "show", &format!("{corpus}/negative_inertia.urdf")]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
-        stderr(&o).contains("spherical_joint.urdf:8: joint 'j1'"),
+        stderr(&o).contains("negative_inertia.urdf:2: link 'base'"),
         "{}",
         stderr(&o)
     );

@@ -159,7 +159,7 @@ pub const DOF_ORDER: [&str; 7] = [
 )]
 #[serde(rename_all = "lowercase")]
 pub enum BudgetKind {
-    /// The whole default grid in about 15 minutes on a 2-core machine.
+    /// The whole default grid at small budgets (the README gives its measured time).
     Quick,
     /// The budgets behind the README's tables (hours).
     Paper,

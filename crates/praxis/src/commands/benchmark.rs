@@ -11,7 +11,8 @@ use praxis_learn::benchmark::{self, BenchmarkConfig, BudgetKind, Budgets, Learne
 /// Arguments of `praxis benchmark`.
 #[derive(Debug, Args)]
 pub struct BenchmarkArgs {
-    /// Budgets: `quick` (the default grid in about 15 min on 2 cores) or `paper`.
+    /// Budgets: `quick` (the default grid at small budgets; the README gives its time) or
+    /// `paper`.
     #[arg(long, value_enum)]
     pub budget: Option<BudgetKind>,
     /// DoF sets, `;`-separated, each a comma-separated list of joints [default:
