@@ -851,6 +851,22 @@ fn rl_trains_on_a_urdf_arm_other_than_the_panda() {
     assert!(o.status.success(), "{}", stderr(&o));
     let config = std::fs::read_to_string(ppo.join("config.txt")).unwrap();
     assert!(config.contains("xarm6.urdf"), "{config}");
+    // Resumed for longer, the run keeps its preset's label (it once said "(point)").
+    let o = praxis(&[
+        "rl",
+        "train",
+        "--resume",
+        "--out",
+        ppo.to_str().unwrap(),
+        "--total-timesteps",
+        "4096",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("PPO on PandaTargetEnv-v0 (73): 4096 timesteps"),
+        "{}",
+        stdout(&o)
+    );
     let o = praxis(&[
         "rl",
         "eval",
