@@ -32,6 +32,30 @@ def loop(env, steps, seed):
     return steps / (time.perf_counter() - t)
 
 
+def drawn_loop(env, steps, seed):
+    """Steps/s of env.step alone: the actions drawn beforehand from the action space (the
+    same distribution as `loop`'s), so Gymnasium's sampler is not timed."""
+    env.action_space.seed(seed)
+    actions = [env.action_space.sample() for _ in range(min(steps, 2000))]
+    env.reset(seed=seed)
+    t = time.perf_counter()
+    for i in range(steps):
+        _, _, te, tr, _ = env.step(actions[i % len(actions)])
+        if te or tr:
+            env.reset()
+    return steps / (time.perf_counter() - t)
+
+
+def sample_us(space, n=5000):
+    """Microseconds of one Gymnasium Box.sample() (what a random-action loop pays per step,
+    on praxis and panda-gym alike)."""
+    space.seed(0)
+    t = time.perf_counter()
+    for _ in range(n):
+        space.sample()
+    return 1e6 * (time.perf_counter() - t) / n
+
+
 def vector_loop(envs, steps, seed):
     envs.reset(seed=seed)
     envs.action_space.seed(seed)
@@ -62,12 +86,36 @@ def main():
     print(f"single env, Python loop of random actions: praxis/PandaReach-v0 {fig['praxis_python_steps_per_s']:.0f} "
           f"steps/s, panda-gym PandaReachDense-v3 {fig['panda_gym_steps_per_s']:.0f} steps/s: "
           f"{fig['single_ratio']:.1f}x (target >= 10x)")
+    space = gym.make("praxis/PandaReach-v0").action_space
+    fig["action_sample_us"] = sample_us(space)
+    fig["gymnasium_box_sample_us"] = sample_us(gym.spaces.Box(space.low, space.high, dtype=space.dtype))
+    fig["praxis_python_drawn_steps_per_s"] = drawn_loop(gym.make("praxis/PandaReach-v0"), a.steps, a.seed)
+    # praxis's own cost per step from Python (the PyO3 call, the arrays and the info dict,
+    # Gymnasium's TimeLimit/OrderEnforcing/PassiveEnvChecker), on an env whose Rust step is
+    # a fraction of a microsecond; and the same with the Rust step subtracted directly.
+    raw = praxis._praxis.Env("PointReach-v0", {})
+    point = gym.make("praxis/PointReach-v0")
+    fig["binding_us_per_step"] = 1e6 / drawn_loop(point, 20 * a.steps, a.seed)
+    raw.reset(a.seed, None)
+    zero = np.zeros(2)
+    t = time.perf_counter()
+    for i in range(20 * a.steps):
+        _, _, te, tr, _ = raw.step(zero)
+        if te or tr or i % 50 == 49:
+            raw.reset(None, None)
+    fig["raw_call_us_per_step"] = 1e6 * (time.perf_counter() - t) / (20 * a.steps)
+    print(f"  action_space.sample(): {fig['action_sample_us']:.1f} us a call (praxis's BoundedBox; Gymnasium's Box, "
+          f"which panda-gym's loop pays: {fig['gymnasium_box_sample_us']:.1f} us); env.step alone (actions drawn "
+          f"first): {fig['praxis_python_drawn_steps_per_s']:.0f} steps/s")
+    print(f"  praxis's Python cost per step (gym.make's PointReach-v0, whose Rust step is < 1 us): "
+          f"{fig['binding_us_per_step']:.2f} us, of which the bare native call {fig['raw_call_us_per_step']:.2f} us "
+          f"(target <= 10 us)")
     if a.rust_sps:
-        over = 1e6 / fig["praxis_python_steps_per_s"] - 1e6 / a.rust_sps
+        over = 1e6 / fig["praxis_python_drawn_steps_per_s"] - 1e6 / a.rust_sps
         fig["rust_steps_per_s"] = a.rust_sps
         fig["python_overhead_us_per_step"] = over
         print(f"  the same env from Rust (praxis env bench): {a.rust_sps:.0f} steps/s; "
-              f"Python's overhead {over:.1f} us per step")
+              f"PandaReach-v0 from Python, actions drawn first: {over:.1f} us per step over it")
 
     native = gym.make_vec("praxis/PandaReach-v0", num_envs=16, vectorization_mode="vector_entry_point")
     fig["praxis_vector16_steps_per_s"] = vector_loop(native, a.vector_steps, a.seed)

@@ -14,6 +14,7 @@ import numpy as np
 from gymnasium import spaces
 
 from . import _praxis
+from ._box import BoundedBox
 from ._config import SEED_LIMIT
 from ._goal import dict_space, goal_call, split
 
@@ -72,7 +73,7 @@ class PraxisEnv(gym.Env[np.ndarray, np.ndarray]):
         else:
             self.observation_space = dict_space(self._layout, low, high)
         low, high = self._env.action_bounds
-        self.action_space = spaces.Box(low, high, dtype=np.float64)
+        self.action_space = BoundedBox(low, high, dtype=np.float64)
         self._seeded = False
 
     def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):

@@ -21,6 +21,7 @@ from stable_baselines3.common.vec_env import VecMonitor
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 
 from . import _praxis
+from ._box import BoundedBox
 from ._goal import dict_space, goal_call, split
 from .env import ENV_CLASSES
 
@@ -72,7 +73,7 @@ class PraxisVecEnv(VecEnv):
         else:
             # Goal-conditioned: SB3's Dict observations (MultiInputPolicy, HerReplayBuffer).
             observation_space = dict_space(self._layout, *self._venv.observation_bounds)
-        action_space = spaces.Box(*self._venv.action_bounds, dtype=np.float64)
+        action_space = BoundedBox(*self._venv.action_bounds, dtype=np.float64)
         self._actions: Optional[np.ndarray] = None
         self._seeded = False
         super().__init__(int(n_envs), observation_space, action_space)

@@ -17,6 +17,7 @@ from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
 from . import _praxis
+from ._box import BoundedBox
 from ._config import SEED_LIMIT
 from ._goal import dict_space, goal_call, split
 
@@ -84,14 +85,16 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
         else:
             self.single_observation_space = dict_space(self._layout, *self._env.observation_bounds)
             self._dict_obs = {key: np.zeros((self.num_envs, b - a), dtype=np.float32) for key, a, b in self._layout}
-        self.single_action_space = spaces.Box(*self._env.action_bounds, dtype=np.float64)
+        self.single_action_space = BoundedBox(*self._env.action_bounds, dtype=np.float64)
         self.metadata = {
             "render_modes": modes,
             "render_fps": float(self._env.render_fps),
             "autoreset_mode": mode,
         }
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
-        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        # batch_space's Box, as a BoundedBox (the same bounds and generator, a fast sample).
+        batched = batch_space(self.single_action_space, self.num_envs)
+        self.action_space = BoundedBox(batched.low, batched.high, dtype=batched.dtype, seed=batched.np_random)
         self._seeded = False
         self._closed = False
 

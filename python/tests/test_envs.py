@@ -342,3 +342,25 @@ def test_your_own_robot_in_the_thesis_env(name, ee):
     assert "distance" in info and "is_success" in info
     with pytest.raises(ValueError, match="ee_link"):
         gym.make("praxis/PandaTargetEnv-v0", robot=str(urdf), ee_link="no_such_link")
+
+
+@pytest.mark.parametrize("gid", ["praxis/PandaReach-v0", "praxis/PandaPush-v3", "praxis/PandaTargetEnv-v0"])
+def test_the_action_space_samples_what_gymnasiums_box_samples(gid):
+    # praxis's BoundedBox draws Box.sample's very values, only faster (benchmarks.md).
+    from gymnasium import spaces
+
+    env = gym.make(gid)
+    mine = env.action_space
+    assert isinstance(mine, spaces.Box) and type(mine).__name__ == "BoundedBox"
+    theirs = spaces.Box(mine.low, mine.high, dtype=mine.dtype)
+    mine.seed(11)
+    theirs.seed(11)
+    for _ in range(500):
+        a, b = mine.sample(), theirs.sample()
+        assert a.dtype == b.dtype and a.shape == b.shape
+        np.testing.assert_array_equal(a, b)
+    venv = gym.make_vec(gid, num_envs=3, vectorization_mode="vector_entry_point")
+    batched = spaces.Box(venv.action_space.low, venv.action_space.high, dtype=venv.action_space.dtype)
+    venv.action_space.seed(2)
+    batched.seed(2)
+    np.testing.assert_array_equal(venv.action_space.sample(), batched.sample())
