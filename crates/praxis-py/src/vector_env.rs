@@ -25,6 +25,24 @@ struct Inner {
     closed: bool,
 }
 
+impl Inner {
+    /// Reset every env (`seeds[i]` for env `i`) and log it; `(obs, infos)`.
+    fn reset(&mut self, seeds: &[Option<u64>]) -> PyResult<(Vec<f64>, Vec<praxis_env::Info>)> {
+        let r = self.envs.reset_each(seeds).map_err(env_err)?;
+        self.log.reset(seeds, &praxis_env::ResetOptions::default());
+        Ok(r)
+    }
+
+    /// Step every env into `self.step` and log it.
+    fn step(&mut self, actions: &[f64]) -> PyResult<()> {
+        self.envs
+            .step_into(actions, &mut self.step)
+            .map_err(env_err)?;
+        self.log.step(actions);
+        Ok(())
+    }
+}
+
 /// `num_envs` copies of one registered env (`praxis._praxis.VectorEnv(id, config,
 /// num_envs, same_step)`); `praxis.PraxisVectorEnv` is the Gymnasium class around it.
 ///
@@ -248,12 +266,7 @@ impl PyVectorEnv {
         seeds: Vec<Option<u64>>,
     ) -> PyResult<Bound<'py, PyTuple>> {
         guard(|| {
-            let (obs, infos) = py.detach(|| {
-                let mut g = self.lock_open()?;
-                let r = g.envs.reset_each(&seeds).map_err(env_err)?;
-                g.log.reset(&seeds, &praxis_env::ResetOptions::default());
-                PyResult::Ok(r)
-            })?;
+            let (obs, infos) = py.detach(|| self.lock_open()?.reset(&seeds))?;
             self.write_obs(py, &obs)?;
             let d = merge_infos(py, infos.iter().enumerate(), self.num_envs)?;
             fill(self.rewards.bind(py), &vec![0.0; self.num_envs])?;
@@ -294,9 +307,7 @@ impl PyVectorEnv {
                 .to_vec();
             let mut g = self.lock_open()?;
             let inner = &mut *g;
-            py.detach(|| inner.envs.step_into(&a, &mut inner.step))
-                .map_err(env_err)?;
-            inner.log.step(&a);
+            py.detach(|| inner.step(&a))?;
             let s = &inner.step;
             self.write_obs(py, &s.obs)?;
             fill(self.rewards.bind(py), &s.rewards)?;
@@ -418,22 +429,9 @@ impl PyVectorEnv {
                             seeds.len()
                         )));
                     }
-                    py.detach(|| {
-                        let mut g = self.lock_open()?;
-                        g.envs.reset_each(seeds).map_err(env_err)?;
-                        g.log.reset(seeds, &praxis_env::ResetOptions::default());
-                        PyResult::Ok(())
-                    })
+                    py.detach(|| self.lock_open()?.reset(seeds).map(|_| ()))
                 },
-                |a| {
-                    py.detach(|| {
-                        let mut g = self.lock_open()?;
-                        let inner = &mut *g;
-                        inner.envs.step_into(a, &mut inner.step).map_err(env_err)?;
-                        inner.log.step(a);
-                        PyResult::Ok(())
-                    })
-                },
+                |a| py.detach(|| self.lock_open()?.step(a)),
             )?;
             // The arrays the original last returned.
             let g = self.lock()?;

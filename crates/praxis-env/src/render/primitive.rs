@@ -43,13 +43,7 @@ impl Primitive {
             }
         }
         if let Some((t, radius)) = target {
-            let mut pose = Frame::identity();
-            pose.translation = nalgebra::Vector3::from(t);
-            out.push(Primitive {
-                geometry: Geometry::Sphere { radius },
-                pose,
-                color: TARGET_COLOR,
-            });
+            out.push(Primitive::at(Geometry::Sphere { radius }, t, TARGET_COLOR));
         }
         out
     }
@@ -69,15 +63,20 @@ impl Primitive {
         }
     }
 
-    /// A shape at `position`, unrotated: a goal marker.
-    pub fn ghost(shape: praxis_sim::ObjectShape, position: [f64; 3], color: [f32; 4]) -> Primitive {
+    /// A geometry centred at `position`, unrotated (a target, a board, a ball).
+    pub fn at(geometry: Geometry, position: [f64; 3], color: [f32; 4]) -> Primitive {
         let mut pose = Frame::identity();
         pose.translation = nalgebra::Vector3::from(position);
         Primitive {
-            geometry: geometry_of(shape),
+            geometry,
             pose,
             color,
         }
+    }
+
+    /// An object's shape at `position`, unrotated: a goal marker.
+    pub fn ghost(shape: praxis_sim::ObjectShape, position: [f64; 3], color: [f32; 4]) -> Primitive {
+        Primitive::at(geometry_of(shape), position, color)
     }
 }
 

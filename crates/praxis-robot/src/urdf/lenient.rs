@@ -224,6 +224,15 @@ pub(crate) fn repair(text: &str, source: &str) -> Result<(String, Vec<UrdfWarnin
     Ok((out, warnings))
 }
 
+/// The numbers of an attribute as text: split at whitespace and commas (PyBullet takes
+/// both as separators).
+fn pieces(value: &str) -> Vec<&str> {
+    value
+        .split(|c: char| c.is_whitespace() || c == ',')
+        .filter(|s| !s.is_empty())
+        .collect()
+}
+
 /// Commas and extra numbers in a vector attribute.
 fn vector(r: &mut Repair, node: Node, attr: roxmltree::Attribute) {
     let value = attr.value();
@@ -231,10 +240,7 @@ fn vector(r: &mut Repair, node: Node, attr: roxmltree::Attribute) {
         // An unexpanded xacro substitution: `numbers` reads it as zeros.
         return;
     }
-    let parts: Vec<&str> = value
-        .split(|c: char| c.is_whitespace() || c == ',')
-        .filter(|s| !s.is_empty())
-        .collect();
+    let parts = pieces(value);
     let commas = value.contains(',');
     if !commas && parts.len() <= 3 {
         return;
@@ -298,7 +304,8 @@ fn visual(r: &mut Repair, node: Node) {
         Some(s) if s.has_tag_name("plane") => Some("plane geometry".to_owned()),
         Some(s) if s.has_tag_name("mesh") => {
             let negative = s.attribute("scale").is_some_and(|v| {
-                v.split(|c: char| c.is_whitespace() || c == ',')
+                pieces(v)
+                    .iter()
                     .filter_map(|x| x.parse::<f64>().ok())
                     .any(|x| x < 0.0)
             });
@@ -407,10 +414,7 @@ fn numbers<'n>(r: &mut Repair, node: Node<'n, '_>) -> Vec<&'n str> {
             repaired.push(attr.name());
             continue;
         }
-        let parts: Vec<&str> = value
-            .split(|c: char| c.is_whitespace() || c == ',')
-            .filter(|s| !s.is_empty())
-            .collect();
+        let parts = pieces(value);
         if parts.len() < *n || parts.iter().all(|p| p.parse::<f64>().is_ok()) {
             continue;
         }
@@ -478,11 +482,7 @@ fn schema(r: &Repair, node: Node, repaired: &[&str]) -> Result<(), ModelError> {
             continue;
         }
         // A joint's `type` or a link's `name` are not numbers; only these attributes are.
-        let parts: Vec<&str> = attr
-            .value()
-            .split(|c: char| c.is_whitespace() || c == ',')
-            .filter(|s| !s.is_empty())
-            .collect();
+        let parts = pieces(attr.value());
         if parts.len() < *n || parts.iter().take(*n).any(|p| p.parse::<f64>().is_err()) {
             return Err(bad(format!(
                 "{}=\"{}\" is not {} number{}",

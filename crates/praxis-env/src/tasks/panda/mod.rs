@@ -103,12 +103,13 @@ impl PandaEnv {
             value: value.to_owned(),
             why: why.to_owned(),
         };
+        let panda = matches!(config.robot.as_deref(), None | Some("panda"));
         let mut model = match config.robot.as_deref() {
-            None | Some("panda") => bundled::panda(),
-            Some(spec) => RobotLoader::new()
+            Some(spec) if !panda => RobotLoader::new()
                 .with_path_list(config.package_path.as_deref().map(std::ffi::OsStr::new))
                 .load(spec)
                 .map_err(|e| bad("robot", spec, &e.to_string()))?,
+            _ => bundled::panda(),
         };
         if let Some(link) = &config.ee_link {
             model
@@ -137,7 +138,6 @@ impl PandaEnv {
                 "PandaEnv has no target: use reward=lift",
             ));
         }
-        let panda = matches!(config.robot.as_deref(), None | Some("panda"));
         // The Panda's targets lie in Eq 2.4's box; another robot's in its own workspace.
         let (target_low, target_high) = if panda {
             (TARGET_LOW, TARGET_HIGH)

@@ -5,7 +5,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use nalgebra::Vector3;
-use praxis_robot::{Frame, Geometry};
+use praxis_robot::Geometry;
 
 use super::{K1, PitchOutcome, PitchWorld, PitchWorldConfig, TargetSquare, fitness};
 use crate::config_value::field;
@@ -312,29 +312,17 @@ impl PitchEnv {
             } else {
                 [0.8, 0.82, 0.88, 1.0]
             };
-            let mut pose = Frame::identity();
-            pose.translation = Vector3::from(square.to_world(uv));
-            out.push(Primitive {
-                geometry: Geometry::Box {
-                    half_extents: Vector3::new(
-                        0.01,
-                        square.width / 6.0 - gap,
-                        square.height / 6.0 - gap,
-                    ),
-                },
-                pose,
+            let half_extents =
+                Vector3::new(0.01, square.width / 6.0 - gap, square.height / 6.0 - gap);
+            out.push(Primitive::at(
+                Geometry::Box { half_extents },
+                square.to_world(uv),
                 color,
-            });
+            ));
         }
         let radius = self.world.config().ball_diameter / 2.0;
         let ball = |at: [f64; 3], r: f64, color: [f32; 4]| {
-            let mut pose = Frame::identity();
-            pose.translation = Vector3::from(at);
-            Primitive {
-                geometry: Geometry::Sphere { radius: r },
-                pose,
-                color,
-            }
+            Primitive::at(Geometry::Sphere { radius: r }, at, color)
         };
         let yellow = [0.85, 0.95, 0.2, 1.0];
         match &self.last {
