@@ -15,7 +15,7 @@ from gymnasium import spaces
 
 from . import _praxis
 from ._box import BoundedBox
-from ._config import SEED_LIMIT
+from ._config import SEED_LIMIT, native_settings
 from ._goal import dict_space, goal_call, split
 
 
@@ -58,11 +58,7 @@ class PraxisEnv(gym.Env[np.ndarray, np.ndarray]):
         if not self.praxis_id:
             raise TypeError("use a registered subclass, e.g. gymnasium.make('praxis/PandaReach-v0')")
         modes = type(self).metadata["render_modes"]
-        if render_mode is not None and render_mode not in modes:
-            raise ValueError(f"{self.praxis_id}: render_mode={render_mode!r} is not supported (supported: {modes})")
-        settings = dict(config)
-        if render_mode is not None:
-            settings["render_mode"] = render_mode
+        settings = native_settings(self.praxis_id, modes, render_mode, config)
         self._env = _praxis.Env(self.praxis_id, settings)
         self.render_mode = render_mode
         self.metadata = {"render_modes": list(modes), "render_fps": float(self._env.render_fps)}

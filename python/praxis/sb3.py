@@ -22,6 +22,7 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 
 from . import _praxis
 from ._box import BoundedBox
+from ._config import native_settings
 from ._goal import dict_space, goal_call, split
 from .env import ENV_CLASSES
 
@@ -51,19 +52,13 @@ class PraxisVecEnv(VecEnv):
         if env_id not in ENV_CLASSES:
             raise ValueError(f"unknown praxis env {env_id!r} (registered: {', '.join(ENV_CLASSES)})")
         meta = ENV_CLASSES[env_id].metadata
-        if render_mode is not None and render_mode not in meta["render_modes"]:
-            raise ValueError(
-                f"{env_id}: render_mode={render_mode!r} is not supported (supported: {meta['render_modes']})"
-            )
+        settings = native_settings(env_id, meta["render_modes"], render_mode, config)
         limit = max_episode_steps
         if limit is None:
             limit = next(m for i, _, m, _, _ in _praxis.registry() if i == env_id)
-        settings = dict(config)
         # The time limit of the Rust envs (none for an id without one, as Pitch-v0).
         if limit:
             settings["max_episode_steps"] = int(limit)
-        if render_mode is not None:
-            settings["render_mode"] = render_mode
         self.praxis_id = env_id
         self.render_mode = render_mode
         self._venv = _praxis.VectorEnv(env_id, settings, int(n_envs), True)

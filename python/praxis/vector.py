@@ -18,7 +18,7 @@ from gymnasium.vector.utils import batch_space
 
 from . import _praxis
 from ._box import BoundedBox
-from ._config import SEED_LIMIT
+from ._config import SEED_LIMIT, native_settings
 from ._goal import dict_space, goal_call, split
 
 
@@ -58,20 +58,16 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
         **config: Any,
     ) -> None:
         modes = [m for i, _, _, ms, _ in _praxis.registry() if i == env_id for m in ms]
-        if render_mode is not None and render_mode not in modes:
-            raise ValueError(f"{env_id}: render_mode={render_mode!r} is not supported (supported: {modes})")
+        settings = native_settings(env_id, modes, render_mode, config)
         mode = AutoresetMode(autoreset_mode)
         if mode not in (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP):
             raise ValueError(f"autoreset_mode={mode.value!r}: praxis supports NextStep and SameStep")
         if not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
             raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
-        settings = dict(config)
         if max_episode_steps is None:
             max_episode_steps = {i: m for i, _, m, _, _ in _praxis.registry()}.get(env_id)
         if max_episode_steps is not None:
             settings["max_episode_steps"] = int(max_episode_steps)
-        if render_mode is not None:
-            settings["render_mode"] = render_mode
         self._env = _praxis.VectorEnv(env_id, settings, int(num_envs), mode == AutoresetMode.SAME_STEP)
         self.praxis_id = env_id
         self.num_envs = int(num_envs)
