@@ -43,7 +43,8 @@ class PraxisEnv(gym.Env[np.ndarray, np.ndarray]):
 
     Args:
         render_mode: one of the id's ``metadata["render_modes"]`` (``"rgb_array"`` where
-            the env renders) or ``None``.
+            the env renders; ``"human"``, a live Rerun viewer, needs ``praxis[viewer]``) or
+            ``None``.
         **config: the env's config keys.
 
     Raises:
@@ -59,7 +60,11 @@ class PraxisEnv(gym.Env[np.ndarray, np.ndarray]):
             raise TypeError("use a registered subclass, e.g. gymnasium.make('praxis/PandaReach-v0')")
         modes = type(self).metadata["render_modes"]
         settings = native_settings(self.praxis_id, modes, render_mode, config)
+        if render_mode == "human":
+            # The native env does not draw: the live viewer shows its views.
+            del settings["render_mode"]
         self._env = _praxis.Env(self.praxis_id, settings)
+        self._human = _open_viewer(self) if render_mode == "human" else None
         self.render_mode = render_mode
         self.metadata = {"render_modes": list(modes), "render_fps": float(self._env.render_fps)}
         low, high = self._env.observation_bounds
@@ -94,6 +99,8 @@ class PraxisEnv(gym.Env[np.ndarray, np.ndarray]):
                 raise ValueError(f"seed must be non-negative, got {seed}")
             self._seeded = True
         obs, info = self._env.reset(seed, options)
+        if self._human is not None:
+            self._human.reset(self.praxis_id, seed, info, None)
         return self._obs(obs), info
 
     def step(self, action):
@@ -113,6 +120,8 @@ class PraxisEnv(gym.Env[np.ndarray, np.ndarray]):
         """
         a = np.ascontiguousarray(action, dtype=np.float64).reshape(-1)
         obs, reward, terminated, truncated, info = self._env.step(a)
+        if self._human is not None:
+            self._human.stepped(reward, info, None)
         return self._obs(obs), reward, terminated, truncated, info
 
     def _obs(self, flat: np.ndarray):
@@ -162,12 +171,33 @@ class PraxisEnv(gym.Env[np.ndarray, np.ndarray]):
 
     def render(self):
         """The frame for ``render_mode`` (an ``H × W × 3`` uint8 array for ``rgb_array``),
-        or ``None`` without a render mode."""
+        or ``None`` without a render mode and in ``human`` mode (whose viewer is updated by
+        every ``reset`` and ``step``)."""
         return self._env.render()
 
     def close(self) -> None:
         """Release the env's resources; a closed env can be garbage-collected."""
+        if self._human is not None:
+            self._human.logger.flush()
         self._env.close()
+
+    def __getstate__(self) -> dict:
+        # A copy does not share or reopen the live viewer.
+        state = dict(self.__dict__)
+        state["_human"] = None
+        return state
+
+
+def _open_viewer(env: PraxisEnv):
+    """``render_mode="human"``: a Rerun viewer (one listening, else one spawned) that every
+    reset and step logs into (``praxis.wrappers``; needs ``praxis[viewer]``)."""
+    from .wrappers import SceneLogger, _import_rerun, _Logged
+
+    rr = _import_rerun()
+    rec = rr.RecordingStream("praxis")
+    rec.send_recording_name(env.praxis_id)
+    rec.spawn()
+    return _Logged(env._env, SceneLogger(rec))
 
 
 def _class_name(env_id: str) -> str:
@@ -178,7 +208,8 @@ def _make_classes() -> dict[str, type]:
     """One class per registered id, its metadata from the registry (no env is built)."""
     classes = {}
     for env_id, description, _, render_modes, render_fps in _praxis.registry():
-        meta = {"render_modes": list(render_modes), "render_fps": float(render_fps)}
+        # "human": a live Rerun viewer (praxis.wrappers), for every id: each has a view.
+        meta = {"render_modes": [*render_modes, "human"], "render_fps": float(render_fps)}
         name = _class_name(env_id)
         classes[env_id] = type(
             name,

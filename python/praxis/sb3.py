@@ -52,7 +52,8 @@ class PraxisVecEnv(VecEnv):
         if env_id not in ENV_CLASSES:
             raise ValueError(f"unknown praxis env {env_id!r} (registered: {', '.join(ENV_CLASSES)})")
         meta = ENV_CLASSES[env_id].metadata
-        settings = native_settings(env_id, meta["render_modes"], render_mode, config)
+        modes = [m for m in meta["render_modes"] if m != "human"]
+        settings = native_settings(env_id, modes, render_mode, config)
         limit = max_episode_steps
         if limit is None:
             limit = next(m for i, _, m, _, _ in _praxis.registry() if i == env_id)

@@ -96,6 +96,11 @@ pub trait Env: Send {
     fn render(&mut self) -> Result<Option<RgbImage>, EnvError> {
         Ok(None)
     }
+    /// What the env shows now, named (the robot, targets, goals, objects, paths): what the
+    /// ray caster draws and a viewer logs. `None` for an env with nothing to show.
+    fn view(&mut self) -> Result<Option<crate::render::View<'_>>, EnvError> {
+        Ok(None)
+    }
     /// Release resources.
     fn close(&mut self) {}
     /// The registered id, e.g. `PandaTargetEnv-v0`.
@@ -149,6 +154,9 @@ impl Env for Box<dyn Env> {
     }
     fn render(&mut self) -> Result<Option<RgbImage>, EnvError> {
         (**self).render()
+    }
+    fn view(&mut self) -> Result<Option<crate::render::View<'_>>, EnvError> {
+        (**self).view()
     }
     fn close(&mut self) {
         (**self).close()

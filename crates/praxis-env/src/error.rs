@@ -131,6 +131,14 @@ pub enum EnvError {
     /// A joint name or vector rejected by the robot model.
     #[error(transparent)]
     Lookup(#[from] praxis_robot::LookupError),
+    /// A wrapper's own work failed (e.g. a viewer's recording could not be written).
+    #[error("{wrapper}: {why}")]
+    Wrapper {
+        /// The wrapper, e.g. `RerunRecorder`.
+        wrapper: &'static str,
+        /// What went wrong.
+        why: String,
+    },
 }
 
 impl From<praxis_robot::ModelError> for EnvError {

@@ -344,6 +344,19 @@ impl PyEnv {
         })
     }
 
+    /// What the env shows now (`praxis.wrappers.RerunRecorder` logs it), as a dict (see
+    /// `view_dict`); with `meshes`, every shape's triangle mesh too. `None` for an env
+    /// with nothing to show.
+    #[pyo3(signature = (meshes=false))]
+    fn view<'py>(&self, py: Python<'py>, meshes: bool) -> PyResult<Option<Bound<'py, PyDict>>> {
+        guard(|| {
+            self.with_env(|e| match e.view().map_err(env_err)? {
+                None => Ok(None),
+                Some(v) => crate::view::view_dict(py, &v, meshes).map(Some),
+            })
+        })
+    }
+
     /// Free the environment; later calls raise. Closing twice is allowed.
     fn close(&self) -> PyResult<()> {
         let mut g = self

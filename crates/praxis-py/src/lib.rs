@@ -34,6 +34,7 @@ pub mod learners;
 pub mod robot;
 pub mod training;
 pub mod vector_env;
+mod view;
 
 create_exception!(
     _praxis,

@@ -38,7 +38,7 @@ enum Command {
         command: Option<commands::pitch::PitchCommand>,
         /// Settings of the whole experiment when no subcommand is given.
         #[command(flatten)]
-        args: commands::pitch::TrainArgs,
+        args: Box<commands::pitch::TrainArgs>,
     },
     /// IK datasets (thesis §3.1.4): the parallel generator, the efficient dataset.
     #[command(subcommand)]
@@ -78,7 +78,7 @@ fn main() -> ExitCode {
         Some(Command::Dataset(cmd)) => commands::dataset::run(cmd),
         Some(Command::Ik(cmd)) => commands::ik::run(cmd),
         Some(Command::Rl(cmd)) => commands::rl::run(cmd),
-        Some(Command::Pitch { command, args }) => commands::pitch::run(command, args),
+        Some(Command::Pitch { command, args }) => commands::pitch::run(command, *args),
         // The main job on bundled defaults: the pitching experiment of seed 000.
         None => commands::pitch::run(None, Default::default()),
     };

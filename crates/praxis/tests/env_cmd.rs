@@ -245,3 +245,44 @@ fn the_panda_gym_tasks_run_record_and_replay() {
     assert_eq!(text.lines().count(), 4, "a reset and two steps");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `--rrd` and `--view`: a recording where praxis has the viewer feature, else a refusal
+/// naming the build that has it (exit 2); never a hang.
+#[test]
+fn env_run_rrd_records_or_names_the_viewer_build() {
+    let dir = scratch_dir("env-rrd");
+    let rrd = dir.join("run.rrd");
+    let o = praxis(&[
+        "env",
+        "run",
+        "PointReach-v0",
+        "--episodes",
+        "1",
+        "--rrd",
+        rrd.to_str().unwrap(),
+    ]);
+    if cfg!(feature = "viewer") {
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert!(stdout(&o).contains("logged to"), "{}", stdout(&o));
+        assert!(std::fs::metadata(&rrd).unwrap().len() > 100);
+    } else {
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        assert!(stderr(&o).contains("--features viewer"), "{}", stderr(&o));
+        assert!(!rrd.exists());
+    }
+    for args in [
+        &["pitch", "test", "--model", "nowhere", "--view"][..],
+        &[
+            "env",
+            "replay",
+            "PointReach-v0",
+            "--actions",
+            "none.csv",
+            "--rrd",
+            "/no/dir/x.rrd",
+        ],
+    ] {
+        let o = praxis(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+    }
+}

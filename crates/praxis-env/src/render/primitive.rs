@@ -4,6 +4,18 @@ use praxis_robot::{Frame, Geometry};
 /// the white and grey arm.
 pub const TARGET_COLOR: [f32; 4] = [0.1, 0.85, 0.15, 1.0];
 
+/// The colour a robot link is drawn in: hand and fingers dark, the first and last links
+/// grey, the others white.
+pub fn link_color(name: &str) -> [f32; 4] {
+    if name.contains("finger") || name.contains("hand") {
+        [0.25, 0.25, 0.28, 1.0]
+    } else if name.ends_with("link0") || name.ends_with("link7") {
+        [0.3, 0.3, 0.32, 1.0]
+    } else {
+        [0.93, 0.93, 0.95, 1.0]
+    }
+}
+
 /// Something to draw: a shape at a pose with a colour (alpha < 1 is translucent).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Primitive {
@@ -27,13 +39,7 @@ impl Primitive {
     ) -> Vec<Primitive> {
         let mut out = Vec::new();
         for (link, frame) in model.links().iter().zip(frames) {
-            let color = if link.name.contains("finger") || link.name.contains("hand") {
-                [0.25, 0.25, 0.28, 1.0]
-            } else if link.name.ends_with("link0") || link.name.ends_with("link7") {
-                [0.3, 0.3, 0.32, 1.0]
-            } else {
-                [0.93, 0.93, 0.95, 1.0]
-            };
+            let color = link_color(&link.name);
             for c in &link.collisions {
                 out.push(Primitive {
                     geometry: c.geometry.clone(),

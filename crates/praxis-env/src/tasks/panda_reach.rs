@@ -32,7 +32,7 @@ use super::SUCCESS_DISTANCE;
 use super::panda_gym::arm::{REACH_MOTOR_FORCES, ee_action_targets, ee_state, panda_gym_arm};
 use crate::config_value::field;
 use crate::env::check_action;
-use crate::render::{Camera, Primitive, render};
+use crate::render::{Camera, Primitive, RobotView, TARGET_COLOR, View, render};
 use crate::{BoxSpace, Env, EnvError, Info, Metadata, RenderMode, ResetOptions, RgbImage, Step};
 
 /// panda-gym's neutral pose: the seven arm joints, the fingers closed
@@ -264,6 +264,38 @@ impl PandaReach {
     }
 
     /// Joint positions of the arm.
+    /// What the env shows, in the robot's base frame (the view's origin is the base in
+    /// panda-gym's world): the arm, the goal as a sphere of the success distance, the end
+    /// effector.
+    fn current_view(&mut self) -> Result<View<'_>, EnvError> {
+        let q = self.positions()?;
+        self.kinematics.forward(&q, &mut self.frames)?;
+        let goal = [0, 1, 2].map(|k| self.goal[k] - REACH_BASE[k]);
+        let mut view = View {
+            origin: REACH_BASE,
+            // The end effector the observation reports (PyBullet's link state, which
+            // lags the drawn links by a physics step, as panda-gym's does).
+            end_effector: Some([0, 1, 2].map(|k| self.ee[k] - REACH_BASE[k])),
+            robot: Some(RobotView {
+                model: &self.model,
+                frames: self.frames.clone(),
+                joints: q,
+            }),
+            ..View::default()
+        };
+        view.push(
+            "goal",
+            Primitive::at(
+                praxis_robot::Geometry::Sphere {
+                    radius: SUCCESS_DISTANCE,
+                },
+                goal,
+                TARGET_COLOR,
+            ),
+        );
+        Ok(view)
+    }
+
     fn positions(&self) -> Result<Vec<f64>, EnvError> {
         Ok(match &self.arm {
             Arm::Articulated { arm, .. } => arm.positions().to_vec(),
@@ -428,13 +460,11 @@ impl Env for PandaReach {
         if self.render_mode == RenderMode::None {
             return Ok(None);
         }
-        let q = self.positions()?;
-        self.kinematics.forward(&q, &mut self.frames)?;
-        // Drawn in the robot's base frame.
-        let goal = [0, 1, 2].map(|k| self.goal[k] - REACH_BASE[k]);
-        let scene =
-            Primitive::robot_scene(&self.model, &self.frames, Some((goal, SUCCESS_DISTANCE)));
-        Ok(Some(render(&self.camera, &scene)))
+        let camera = self.camera;
+        Ok(Some(render(&camera, &self.current_view()?.primitives())))
+    }
+    fn view(&mut self) -> Result<Option<View<'_>>, EnvError> {
+        self.current_view().map(Some)
     }
     fn id(&self) -> &str {
         "PandaReach-v0"

@@ -155,6 +155,36 @@ impl Env for PointReach {
             render_fps: 10.0,
         }
     }
+    fn view(&mut self) -> Result<Option<crate::render::View<'_>>, EnvError> {
+        use crate::render::{Primitive, TARGET_COLOR, View};
+        use praxis_robot::Geometry;
+        // In the plane z = 0: the point (the end effector, its trail the path) and the goal
+        // as a disc of the success radius.
+        let mut view = View {
+            end_effector: Some([self.p[0], self.p[1], 0.0]),
+            ..View::default()
+        };
+        view.push(
+            "goal",
+            Primitive::at(
+                Geometry::Cylinder {
+                    radius: super::SUCCESS_DISTANCE,
+                    length: 0.002,
+                },
+                [self.g[0], self.g[1], 0.0],
+                TARGET_COLOR,
+            ),
+        );
+        view.push(
+            "point",
+            Primitive::at(
+                Geometry::Sphere { radius: 0.02 },
+                [self.p[0], self.p[1], 0.0],
+                [0.2, 0.4, 0.9, 1.0],
+            ),
+        );
+        Ok(Some(view))
+    }
     fn id(&self) -> &str {
         match self.dict {
             None => "PointReach-v0",

@@ -28,6 +28,9 @@ macro_rules! forward_env {
         fn render(&mut self) -> Result<Option<crate::RgbImage>, crate::EnvError> {
             self.env.render()
         }
+        fn view(&mut self) -> Result<Option<crate::render::View<'_>>, crate::EnvError> {
+            self.env.view()
+        }
         fn close(&mut self) {
             self.env.close()
         }

@@ -97,10 +97,29 @@ pub fn test_policy(
     targets: &[[f64; 2]],
     rule: HitRule,
 ) -> Result<TestResult, PitchError> {
+    test_policy_observed(name, policy, world, targets, rule, &mut |_, _, _| Ok(()))
+}
+
+/// What [`test_policy_observed`] shows each pitch to: the world after it, the target and
+/// the outcome.
+pub type PitchObserver<'a> =
+    dyn FnMut(&PitchWorld, [f64; 2], &PitchOutcome) -> Result<(), PitchError> + 'a;
+
+/// [`test_policy`], showing each pitch to `on_pitch` (the world after it, the target and
+/// the outcome): how a viewer logs the test pitches.
+pub fn test_policy_observed(
+    name: &str,
+    policy: &dyn Fn([f64; 2]) -> [f64; 4],
+    world: &mut PitchWorld,
+    targets: &[[f64; 2]],
+    rule: HitRule,
+    on_pitch: &mut PitchObserver<'_>,
+) -> Result<TestResult, PitchError> {
     let mut pitches = Vec::with_capacity(targets.len());
     for &t in targets {
         let x = policy(t);
         let o = world.pitch_normalized(&x)?;
+        on_pitch(world, t, &o)?;
         let d = o.distance_to(t);
         let hit = rule.hit(&o, t);
         let record = PitchRecord::new(

@@ -13,8 +13,8 @@ use std::path::PathBuf;
 pub use self::cognition::{Training, train};
 pub use self::config::PitchConfig;
 pub use self::evaluation::{
-    HitRule, TestPitch, TestResult, board_targets, grid_targets, random_targets, read_targets,
-    test_policy, test_targets,
+    HitRule, PitchObserver, TestPitch, TestResult, board_targets, grid_targets, random_targets,
+    read_targets, test_policy, test_policy_observed, test_targets,
 };
 pub use self::experiment::{ExperimentSummary, run_experiment, run_experiment_with};
 pub use self::figures::{redraw, write_test};

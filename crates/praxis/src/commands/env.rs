@@ -47,6 +47,9 @@ pub struct ReplayArgs {
     /// `info` key as `info.KEY` (empty where a row lacks it).
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
+    /// Show or record the replay in Rerun.
+    #[command(flatten)]
+    pub viewer: super::view::ViewArgs,
 }
 
 /// Arguments of `env record`.
@@ -116,6 +119,9 @@ pub struct RunArgs {
     /// the numeric and flag info terms) to this CSV, as `env replay` does.
     #[arg(long, value_name = "FILE.csv")]
     pub trace: Option<PathBuf>,
+    /// Show or record the episodes in Rerun.
+    #[command(flatten)]
+    pub viewer: super::view::ViewArgs,
 }
 
 /// Arguments of `env bench`.
@@ -154,10 +160,15 @@ fn read_actions(path: &std::path::Path, width: usize) -> Result<Vec<Vec<f64>>> {
 
 fn replay(a: &ReplayArgs) -> Result<()> {
     let config = parse_pairs(&a.config)?;
-    let mut env = make(&a.id, &config)?;
+    let env = make(&a.id, &config)?;
+    let (mut env, viewing) = a.viewer.wrap(env, &a.id)?;
     let actions = read_actions(&a.actions, env.action_space().dim())?;
     let trace = praxis_env::replay(env.as_mut(), Some(a.seed), &actions)?;
-    write_trace(env.as_ref(), &trace, &actions, a.out.as_deref())
+    write_trace(env.as_ref(), &trace, &actions, a.out.as_deref())?;
+    if let Some(v) = viewing {
+        v.finish(&mut std::io::stderr().lock())?;
+    }
+    Ok(())
 }
 
 /// Write a replay's trace as CSV (to `out`, or standard output): one row per reset or step
@@ -254,6 +265,8 @@ fn run_episodes(a: &RunArgs) -> Result<()> {
         }
         None => None,
     };
+    // The viewer's log starts with the episodes (after the GIF's sizing reset above).
+    let (mut env, viewing) = a.viewer.wrap(env, &a.id)?;
     let mut out = std::io::stdout().lock();
     let (mut total, mut steps_total) = (0.0, 0usize);
     let mut taken: Vec<Vec<f64>> = Vec::new();
@@ -324,6 +337,9 @@ fn run_episodes(a: &RunArgs) -> Result<()> {
         let frames = rec.frames();
         let path = rec.finish()?;
         writeln!(out, "recorded {frames} frames to {}", path.display())?;
+    }
+    if let Some(v) = viewing {
+        v.finish(&mut out)?;
     }
     if let Some(path) = &a.trace {
         // The same episodes again from the same seed with the actions taken: the env is
@@ -459,10 +475,14 @@ fn run_actions(a: &RunArgs, path: &std::path::Path) -> Result<()> {
     if a.record.is_some() {
         bail!("--record records policy episodes; with --actions use --trace");
     }
-    let mut env = make(&a.id, &parse_pairs(&a.config)?)?;
+    let env = make(&a.id, &parse_pairs(&a.config)?)?;
+    let (mut env, viewing) = a.viewer.wrap(env, &a.id)?;
     let actions = read_actions(path, env.action_space().dim())?;
     let trace = praxis_env::replay(env.as_mut(), Some(a.seed), &actions)?;
     let mut out = std::io::stdout().lock();
+    if let Some(v) = viewing {
+        v.finish(&mut out)?;
+    }
     let (mut ep, mut ret, mut len) = (0usize, 0.0, 0usize);
     for t in trace.iter().filter(|t| t.kind == TransitionKind::Step) {
         ret += t.reward;

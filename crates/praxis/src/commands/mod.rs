@@ -10,6 +10,7 @@ pub mod overrides;
 pub mod pitch;
 pub mod rl;
 pub mod robot;
+pub mod view;
 
 /// The robot loader of this process: `--package-path` and `PRAXIS_PACKAGE_PATH`, set once
 /// by `main` before a command runs.

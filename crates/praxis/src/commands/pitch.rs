@@ -8,6 +8,7 @@ use anyhow::{Context, Result};
 use clap::{Args, Subcommand};
 
 use super::overrides::Overrides;
+use super::view::ViewArgs;
 use praxis_env::tasks::pitch::PitchWorld;
 use praxis_learn::pitch::{
     self, HitRule, PitchConfig, System1, TestResult, board_targets, read_targets, test_targets,
@@ -47,6 +48,10 @@ pub struct TrainArgs {
     /// Replace a run already in the run folder (by default a folder holding one is refused).
     #[arg(long)]
     pub overwrite: bool,
+    /// Show or record the final test's pitches in Rerun (after the run: its System 1 at
+    /// the nine boards, as `pitch test` pitches them).
+    #[command(flatten)]
+    pub viewer: ViewArgs,
     /// Every setting as a flag (`PitchConfig`'s fields), over the config file and `--set`.
     #[command(flatten, next_help_heading = "Settings")]
     pub hp: Overrides<PitchConfig>,
@@ -61,6 +66,9 @@ pub struct ModelArgs {
     /// Seed of the actuator noise of these pitches (default: the training seed + 1).
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Show or record the pitches in Rerun.
+    #[command(flatten)]
+    pub viewer: ViewArgs,
 }
 
 /// Arguments of `pitch eval`.
@@ -139,6 +147,12 @@ fn experiment(a: TrainArgs) -> Result<()> {
             out.display()
         )),
     );
+    // The viewer opened first: a recording that cannot be made fails before the run.
+    let mut viewer = a
+        .viewer
+        .wanted()
+        .then(|| PitchViewer::open(&a.viewer))
+        .transpose()?;
     let bar = super::spinner();
     let control = praxis_learn::TrainControl::new(mode, None);
     let summary = pitch::run_experiment_with(&cfg, &out, control, &mut |stage, n| {
@@ -170,6 +184,23 @@ fn experiment(a: TrainArgs) -> Result<()> {
         )?;
     }
     writeln!(o, "run folder: {}", out.display())?;
+    if let Some(v) = viewer.as_mut() {
+        let model = ModelArgs {
+            model: out.join("model"),
+            seed: None,
+            viewer: ViewArgs::default(),
+        };
+        let (s1, _, mut world) = load(&model)?;
+        let r = v.test("final", &s1, &mut world, &board_targets(), HitRule::Board)?;
+        writeln!(
+            o,
+            "final test as `pitch test` pitches it: hits {}/9",
+            r.hits()
+        )?;
+    }
+    if let Some(v) = viewer {
+        v.finish(&mut o)?;
+    }
     Ok(())
 }
 
@@ -182,7 +213,14 @@ fn load(a: &ModelArgs) -> Result<(System1, PitchConfig, PitchWorld)> {
 
 fn test(a: ModelArgs) -> Result<()> {
     let (s1, _, mut world) = load(&a)?;
-    let r = test_targets("final", &s1, &mut world, &board_targets(), HitRule::Board)?;
+    let r = tested(
+        &a.viewer,
+        "final",
+        &s1,
+        &mut world,
+        &board_targets(),
+        HitRule::Board,
+    )?;
     let mut o = std::io::stdout().lock();
     for (k, p) in r.pitches.iter().enumerate() {
         writeln!(
@@ -206,10 +244,124 @@ fn eval(a: EvalArgs) -> Result<()> {
         anyhow::bail!("--hit-radius {radius}: must be a positive number");
     }
     let targets = read_targets(&a.targets)?;
-    let r = test_targets("eval", &s1, &mut world, &targets, HitRule::Radius(radius))?;
+    let r = tested(
+        &a.model.viewer,
+        "eval",
+        &s1,
+        &mut world,
+        &targets,
+        HitRule::Radius(radius),
+    )?;
     let mut o = std::io::stdout().lock();
     writeln!(o, "hits: {}/{} (within {radius})", r.hits(), r.len())?;
     errors(&mut o, &r)
+}
+
+/// A test of System 1 at `targets`, shown or recorded when `viewer` asks for it.
+fn tested(
+    viewer: &ViewArgs,
+    name: &str,
+    s1: &System1,
+    world: &mut PitchWorld,
+    targets: &[[f64; 2]],
+    rule: HitRule,
+) -> Result<TestResult> {
+    if !viewer.wanted() {
+        return Ok(test_targets(name, s1, world, targets, rule)?);
+    }
+    let mut v = PitchViewer::open(viewer)?;
+    let r = v.test(name, s1, world, targets, rule)?;
+    v.finish(&mut std::io::stdout().lock())?;
+    Ok(r)
+}
+
+/// Test pitches logged to Rerun: each pitch an episode of one step (the pitcher after
+/// the throw, the boards with the target and the hit, the ball's flight and landing).
+struct PitchViewer {
+    #[cfg(feature = "viewer")]
+    log: praxis_viewer::SceneLog,
+    viewing: super::view::Viewing,
+    #[cfg(feature = "viewer")]
+    pitches: i64,
+}
+
+impl PitchViewer {
+    #[cfg(feature = "viewer")]
+    fn open(viewer: &ViewArgs) -> Result<PitchViewer> {
+        let (log, viewing) = viewer.open("Pitch")?;
+        Ok(PitchViewer {
+            log,
+            viewing,
+            pitches: 0,
+        })
+    }
+
+    #[cfg(not(feature = "viewer"))]
+    fn open(viewer: &ViewArgs) -> Result<PitchViewer> {
+        Err(viewer.refusal())
+    }
+
+    fn test(
+        &mut self,
+        name: &str,
+        s1: &System1,
+        world: &mut PitchWorld,
+        targets: &[[f64; 2]],
+        rule: HitRule,
+    ) -> Result<TestResult> {
+        let policy = |t: [f64; 2]| s1.predict(t);
+        let r =
+            pitch::test_policy_observed(name, &policy, world, targets, rule, &mut |w, t, o| {
+                self.log_pitch(name, w, t, o)
+            })?;
+        Ok(r)
+    }
+
+    #[cfg(feature = "viewer")]
+    fn log_pitch(
+        &mut self,
+        name: &str,
+        world: &PitchWorld,
+        target: [f64; 2],
+        outcome: &praxis_env::tasks::pitch::PitchOutcome,
+    ) -> Result<(), pitch::PitchError> {
+        let wrap = |e: praxis_viewer::ViewerError| praxis_env::EnvError::Wrapper {
+            wrapper: "RerunRecorder",
+            why: e.to_string(),
+        };
+        let k = self.pitches;
+        self.log.set_time(k, k);
+        self.log
+            .new_episode(&format!(
+                "{name} pitch {k}: target ({:.3}, {:.3}), landed ({:.3}, {:.3})",
+                target[0], target[1], outcome.square[0], outcome.square[1]
+            ))
+            .map_err(wrap)?;
+        let view = world.view(target, Some(outcome))?;
+        self.log.log_view(&view).map_err(wrap)?;
+        let mut info = praxis_env::Info::new();
+        info.number("distance", outcome.distance_to(target))
+            .number("board", f64::from(outcome.board.unwrap_or(0)))
+            .flag("on_square", outcome.on_square);
+        self.log.log_numbers(None, &info).map_err(wrap)?;
+        self.pitches += 1;
+        Ok(())
+    }
+
+    #[cfg(not(feature = "viewer"))]
+    fn log_pitch(
+        &mut self,
+        _: &str,
+        _: &PitchWorld,
+        _: [f64; 2],
+        _: &praxis_env::tasks::pitch::PitchOutcome,
+    ) -> Result<(), pitch::PitchError> {
+        Ok(())
+    }
+
+    fn finish(self, out: &mut impl Write) -> Result<()> {
+        self.viewing.finish(out)
+    }
 }
 
 /// The line with a test's mean and largest error.

@@ -81,6 +81,9 @@ pub struct EvalArgs {
     /// Record the episodes as an animated GIF.
     #[arg(long)]
     pub record: Option<PathBuf>,
+    /// Show or record the episodes in Rerun.
+    #[command(flatten)]
+    pub viewer: super::view::ViewArgs,
 }
 
 /// Run an RL subcommand.
@@ -400,12 +403,13 @@ fn eval_offpolicy(a: EvalArgs) -> Result<()> {
         );
     }
     let policy = OffPolicyPolicy::load(&a.policy)?;
-    let mut env = env_for(
+    let env = env_for(
         &policy.env,
         &policy.env_config,
         a.record.is_some(),
         (policy.obs_dim(), policy.act_dim()),
     )?;
+    let (mut env, viewing) = a.viewer.wrap(env, &policy.env)?;
     let episodes = a.episodes.unwrap_or(100).max(1);
     let mut recorder: Option<GifRecorder> = None;
     let on_frame = frame_hook(&a.record, &mut recorder);
@@ -426,6 +430,9 @@ fn eval_offpolicy(a: EvalArgs) -> Result<()> {
         let path = r.finish()?;
         writeln!(o, "recorded {frames} frames to {}", path.display())?;
     }
+    if let Some(v) = viewing {
+        v.finish(&mut o)?;
+    }
     Ok(())
 }
 
@@ -442,12 +449,13 @@ fn eval(a: EvalArgs) -> Result<()> {
         );
     }
     let (config, ac) = ActorCritic::load_run(&a.policy)?;
-    let mut env = env_for(
+    let env = env_for(
         &config.env,
         &config.env_config,
         a.record.is_some(),
         (ac.obs_dim(), ac.act_dim()),
     )?;
+    let (mut env, viewing) = a.viewer.wrap(env, &config.env)?;
     let mut recorder: Option<GifRecorder> = None;
     let record = a.record.clone();
     let targets = match &a.targets {
@@ -489,6 +497,9 @@ fn eval(a: EvalArgs) -> Result<()> {
         let frames = r.frames();
         let path = r.finish()?;
         writeln!(o, "recorded {frames} frames to {}", path.display())?;
+    }
+    if let Some(v) = viewing {
+        v.finish(&mut o)?;
     }
     Ok(())
 }

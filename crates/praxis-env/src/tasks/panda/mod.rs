@@ -14,7 +14,7 @@ use praxis_sim::{
 use super::Physics;
 use crate::env::check_action;
 use crate::mt19937::PythonRandom;
-use crate::render::{Camera, Primitive, render};
+use crate::render::{Camera, Primitive, RobotView, TARGET_COLOR, View, render};
 use crate::seeding::splitmix64;
 use crate::{BoxSpace, Env, EnvError, Info, Metadata, RenderMode, ResetOptions, RgbImage, Step};
 
@@ -483,7 +483,11 @@ impl Env for PandaEnv {
         if self.config.render_mode == RenderMode::None {
             return Ok(None);
         }
-        Ok(Some(render(&self.camera(), &self.primitives())))
+        let camera = self.camera();
+        Ok(Some(render(&camera, &self.current_view()?.primitives())))
+    }
+    fn view(&mut self) -> Result<Option<View<'_>>, EnvError> {
+        self.current_view().map(Some)
     }
     fn id(&self) -> &str {
         &self.id
@@ -624,18 +628,36 @@ impl PandaEnv {
         }
     }
 
-    /// What the renderer draws: every link's collision shapes at the current pose, and the
-    /// target as a translucent red sphere.
-    pub fn primitives(&mut self) -> Vec<Primitive> {
-        if self.kinematics.forward(&self.q, &mut self.frames).is_err() {
-            return Vec::new();
+    /// What the env shows: the arm at its joints, the target (a sphere of the success
+    /// distance) when the task has one, the end effector.
+    fn current_view(&mut self) -> Result<View<'_>, EnvError> {
+        self.kinematics.forward(&self.q, &mut self.frames)?;
+        let mut view = View {
+            end_effector: Some(
+                self.frames[self.model.end_effector().index()]
+                    .translation
+                    .into(),
+            ),
+            robot: Some(RobotView {
+                model: &self.model,
+                frames: self.frames.clone(),
+                joints: self.q.clone(),
+            }),
+            ..View::default()
+        };
+        if self.config.with_target {
+            view.push(
+                "target",
+                Primitive::at(
+                    praxis_robot::Geometry::Sphere {
+                        radius: super::SUCCESS_DISTANCE,
+                    },
+                    self.target,
+                    TARGET_COLOR,
+                ),
+            );
         }
-        let target = self.config.with_target.then_some(self.target);
-        Primitive::robot_scene(
-            &self.model,
-            &self.frames,
-            target.map(|t| (t, super::SUCCESS_DISTANCE)),
-        )
+        Ok(view)
     }
 }
 

@@ -34,7 +34,7 @@ use super::arm::{
 use super::task::{GoalKind, TaskKind, uniform};
 use crate::config_value::field;
 use crate::env::check_action;
-use crate::render::{Camera, Primitive, render};
+use crate::render::{Camera, Primitive, RobotView, View, render};
 use crate::tasks::panda_reach::{REACH_ACTION_SCALE, REACH_BASE, REACH_NEUTRAL};
 use crate::{
     BoxSpace, DictSpace, Env, EnvError, GoalEnv, Info, Metadata, RenderMode, ResetOptions,
@@ -306,6 +306,72 @@ impl PandaTask {
         self.ee = [0, 1, 2].map(|k| p[k] + REACH_BASE[k]);
         self.ee_velocity = v;
         Ok(())
+    }
+
+    /// What the env shows, in the robot's base frame (the view's origin is the base in
+    /// panda-gym's world): the arm, the objects (`object/i`), their goals as translucent
+    /// markers (`goal/i`; Reach's goal `goal`), the end effector.
+    fn current_view(&mut self) -> Result<View<'_>, EnvError> {
+        let q = self.positions();
+        self.kinematics.forward(&q, &mut self.frames)?;
+        // Drawn in the robot's base frame: the arm, the objects, their goals as markers.
+        let base = Vector3::from(REACH_BASE);
+        let local = |p: &[f64]| [0, 1, 2].map(|k| p[k] - REACH_BASE[k]);
+        let mut scene = View {
+            origin: REACH_BASE,
+            // The end effector the observation reports (PyBullet's link state, which
+            // lags the drawn links by a physics step, as panda-gym's does).
+            end_effector: Some([0, 1, 2].map(|k| self.ee[k] - REACH_BASE[k])),
+            robot: Some(RobotView {
+                model: &self.model,
+                frames: self.frames.clone(),
+                joints: q,
+            }),
+            ..View::default()
+        };
+        if self.objects.is_empty() {
+            scene.push(
+                "goal",
+                Primitive::ghost(
+                    praxis_sim::ObjectShape::Sphere { radius: 0.02 },
+                    local(&self.goal),
+                    GOAL_COLOR[0],
+                ),
+            );
+        }
+        for (i, &h) in self.objects.iter().enumerate() {
+            let o = self.world.object(h)?;
+            let colour = i.min(OBJECT_COLOR.len() - 1);
+            scene.push(
+                format!("object/{i}"),
+                Primitive::object(o, -base, OBJECT_COLOR[colour]),
+            );
+            let mut ghost = if self.kind.goal_kind() == GoalKind::Orientation {
+                // Flip's goal: the cube turned to the goal, 4 cm above the table's middle
+                // (panda-gym's `target` at (0, 0, 0.06)).
+                let g = &self.goal;
+                let mut p = Primitive::ghost(
+                    o.shape(),
+                    local(&[0.0, 0.0, 1.5 * super::task::CUBE]),
+                    GOAL_COLOR[colour],
+                );
+                p.pose.rotation = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                    g[3], g[0], g[1], g[2],
+                ))
+                .to_rotation_matrix()
+                .into_inner();
+                p
+            } else {
+                Primitive::ghost(
+                    o.shape(),
+                    local(&self.goal[3 * i..3 * i + 3]),
+                    GOAL_COLOR[colour],
+                )
+            };
+            ghost.color[3] = GOAL_COLOR[colour][3];
+            scene.push(format!("goal/{i}"), ghost);
+        }
+        Ok(scene)
     }
 
     fn positions(&self) -> Vec<f64> {
@@ -593,49 +659,11 @@ impl Env for PandaTask {
         if self.render_mode == RenderMode::None {
             return Ok(None);
         }
-        let q = self.positions();
-        self.kinematics.forward(&q, &mut self.frames)?;
-        // Drawn in the robot's base frame: the arm, the objects, their goals as markers.
-        let base = Vector3::from(REACH_BASE);
-        let local = |p: &[f64]| [0, 1, 2].map(|k| p[k] - REACH_BASE[k]);
-        let mut scene = Primitive::robot_scene(&self.model, &self.frames, None);
-        if self.objects.is_empty() {
-            scene.push(Primitive::ghost(
-                praxis_sim::ObjectShape::Sphere { radius: 0.02 },
-                local(&self.goal),
-                GOAL_COLOR[0],
-            ));
-        }
-        for (i, &h) in self.objects.iter().enumerate() {
-            let o = self.world.object(h)?;
-            let colour = i.min(OBJECT_COLOR.len() - 1);
-            scene.push(Primitive::object(o, -base, OBJECT_COLOR[colour]));
-            let mut ghost = if self.kind.goal_kind() == GoalKind::Orientation {
-                // Flip's goal: the cube turned to the goal, 4 cm above the table's middle
-                // (panda-gym's `target` at (0, 0, 0.06)).
-                let g = &self.goal;
-                let mut p = Primitive::ghost(
-                    o.shape(),
-                    local(&[0.0, 0.0, 1.5 * super::task::CUBE]),
-                    GOAL_COLOR[colour],
-                );
-                p.pose.rotation = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
-                    g[3], g[0], g[1], g[2],
-                ))
-                .to_rotation_matrix()
-                .into_inner();
-                p
-            } else {
-                Primitive::ghost(
-                    o.shape(),
-                    local(&self.goal[3 * i..3 * i + 3]),
-                    GOAL_COLOR[colour],
-                )
-            };
-            ghost.color[3] = GOAL_COLOR[colour][3];
-            scene.push(ghost);
-        }
-        Ok(Some(render(&self.camera, &scene)))
+        let camera = self.camera;
+        Ok(Some(render(&camera, &self.current_view()?.primitives())))
+    }
+    fn view(&mut self) -> Result<Option<View<'_>>, EnvError> {
+        self.current_view().map(Some)
     }
     fn id(&self) -> &str {
         &self.id

@@ -4,13 +4,10 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use nalgebra::Vector3;
-use praxis_robot::Geometry;
-
 use super::{K1, PitchOutcome, PitchWorld, PitchWorldConfig, TargetSquare, fitness};
 use crate::config_value::field;
 use crate::env::check_action;
-use crate::render::{Camera, Primitive, TARGET_COLOR, render};
+use crate::render::{Camera, View, render};
 use crate::seeding::derive_seed;
 use crate::{BoxSpace, Env, EnvError, Info, Metadata, RenderMode, ResetOptions, RgbImage, Step};
 
@@ -248,9 +245,8 @@ impl Env for PitchEnv {
             .number("reward_accuracy", accuracy)
             .number("reward_waist", reward - accuracy);
         self.ready = false;
-        if self.render_mode != RenderMode::None {
-            self.last = Some(outcome);
-        }
+        // Kept for the view (the flight and the hit board), whatever the render mode.
+        self.last = Some(outcome);
         Ok(Step {
             obs: self.target.to_vec(),
             reward,
@@ -279,66 +275,22 @@ impl Env for PitchEnv {
         if self.render_mode == RenderMode::None {
             return Ok(None);
         }
-        Ok(Some(render(&self.camera, &self.scene()?)))
+        Ok(Some(render(
+            &self.camera,
+            &self.current_view()?.primitives(),
+        )))
+    }
+    fn view(&mut self) -> Result<Option<View<'_>>, EnvError> {
+        self.current_view().map(Some)
     }
     fn id(&self) -> &str {
         "Pitch-v0"
     }
 }
 
-/// The colour of the board the ball hit.
-const HIT_COLOR: [f32; 4] = [0.95, 0.5, 0.1, 1.0];
-
 impl PitchEnv {
-    /// What [`Env::render`] draws: the pitcher, the boards, the ball (in the hand, or its
-    /// flight and landing point after the pitch).
-    fn scene(&self) -> Result<Vec<Primitive>, EnvError> {
-        let (model, frames) = self.world.robot_frames()?;
-        let mut out = Primitive::robot_scene(model, &frames, None);
-        let square = self.world.config().square;
-        let target = TargetSquare::board_at(self.target);
-        let hit = self.last.as_ref().and_then(|o| o.board);
-        let gap = 0.008;
-        for board in 1..=9u8 {
-            let Some(uv) = TargetSquare::board_center(board) else {
-                continue;
-            };
-            let color = if Some(board) == target {
-                TARGET_COLOR
-            } else if Some(board) == hit {
-                HIT_COLOR
-            } else if board % 2 == 0 {
-                [0.55, 0.6, 0.7, 1.0]
-            } else {
-                [0.8, 0.82, 0.88, 1.0]
-            };
-            let half_extents =
-                Vector3::new(0.01, square.width / 6.0 - gap, square.height / 6.0 - gap);
-            out.push(Primitive::at(
-                Geometry::Box { half_extents },
-                square.to_world(uv),
-                color,
-            ));
-        }
-        let radius = self.world.config().ball_diameter / 2.0;
-        let ball = |at: [f64; 3], r: f64, color: [f32; 4]| {
-            Primitive::at(Geometry::Sphere { radius: r }, at, color)
-        };
-        let yellow = [0.85, 0.95, 0.2, 1.0];
-        match &self.last {
-            None => out.push(ball(self.world.seat_position()?, radius, yellow)),
-            Some(o) => {
-                // The flight as a dotted line of at most 40 balls, the last one where it
-                // landed (larger, red).
-                let every = o.trajectory.len().div_ceil(40).max(1);
-                for p in o.trajectory.iter().step_by(every) {
-                    out.push(ball(*p, radius * 0.5, yellow));
-                }
-                if let Some(last) = o.trajectory.last() {
-                    out.push(ball(*last, radius * 1.3, [0.9, 0.15, 0.1, 1.0]));
-                }
-            }
-        }
-        Ok(out)
+    /// What the env shows: [`PitchWorld::view`] of the target and the last pitch.
+    fn current_view(&self) -> Result<View<'_>, EnvError> {
+        self.world.view(self.target, self.last.as_ref())
     }
 }

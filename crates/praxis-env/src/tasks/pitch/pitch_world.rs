@@ -11,6 +11,7 @@ use rand_distr::{Distribution, StandardNormal};
 
 use super::{CameraReading, MotorParams, MotorRanges, SquareCameras, TargetSquare};
 use crate::EnvError;
+use crate::render::{Path, Primitive, RobotView, TARGET_COLOR, View};
 
 /// Everything that defines the pitching world.
 #[derive(Debug, Clone, PartialEq)]
@@ -523,6 +524,78 @@ impl PitchWorld {
         Ok((robot.model(), robot.link_frames(self.scene.world())))
     }
 
+    /// What the pitching world shows for a pitch at `target` (square coordinates): the
+    /// pitcher, the nine boards (`board/1`…`board/9`; the target
+    /// green, the hit orange), the ball (`ball`: in the hand, or where it landed after the
+    /// pitch, larger and red) and the last pitch's flight (`ball_flight`), the hand as the
+    /// end effector.
+    pub fn view(
+        &self,
+        target: [f64; 2],
+        last: Option<&PitchOutcome>,
+    ) -> Result<View<'_>, EnvError> {
+        let (model, frames) = self.robot_frames()?;
+        let seat = self.seat_position()?;
+        let mut view = View {
+            end_effector: Some(seat),
+            robot: Some(RobotView {
+                model,
+                frames,
+                joints: self.robot_joints()?,
+            }),
+            ..View::default()
+        };
+        let square = self.config().square;
+        let target = TargetSquare::board_at(target);
+        let hit = last.and_then(|o| o.board);
+        let gap = 0.008;
+        for board in 1..=9u8 {
+            let Some(uv) = TargetSquare::board_center(board) else {
+                continue;
+            };
+            let color = if Some(board) == target {
+                TARGET_COLOR
+            } else if Some(board) == hit {
+                HIT_COLOR
+            } else if board % 2 == 0 {
+                [0.55, 0.6, 0.7, 1.0]
+            } else {
+                [0.8, 0.82, 0.88, 1.0]
+            };
+            let half_extents =
+                nalgebra::Vector3::new(0.01, square.width / 6.0 - gap, square.height / 6.0 - gap);
+            view.push(
+                format!("board/{board}"),
+                Primitive::at(Geometry::Box { half_extents }, square.to_world(uv), color),
+            );
+        }
+        let radius = self.config().ball_diameter / 2.0;
+        let ball = |at: [f64; 3], r: f64, color: [f32; 4]| {
+            Primitive::at(Geometry::Sphere { radius: r }, at, color)
+        };
+        let yellow = [0.85, 0.95, 0.2, 1.0];
+        match last {
+            None => view.push("ball", ball(seat, radius, yellow)),
+            Some(o) => {
+                view.paths.push(Path {
+                    name: "ball_flight".into(),
+                    points: o.trajectory.clone(),
+                    radius: radius * 0.5,
+                    color: yellow,
+                });
+                if let Some(last) = o.trajectory.last() {
+                    view.push("ball", ball(*last, radius * 1.3, [0.9, 0.15, 0.1, 1.0]));
+                }
+            }
+        }
+        Ok(view)
+    }
+
+    /// The pitcher's joint vector now (every actuated joint, disabled ones at rest).
+    pub fn robot_joints(&self) -> Result<Vec<f64>, EnvError> {
+        Ok(self.scene.robot(self.robot)?.full_positions())
+    }
+
     /// Where the ball sits in the hand now (the ball seat's origin, m).
     pub fn seat_position(&self) -> Result<[f64; 3], EnvError> {
         let (_, frames) = self.robot_frames()?;
@@ -537,3 +610,6 @@ impl PitchWorld {
         Ok(seat.translation.into())
     }
 }
+
+/// The colour of the board the ball hit.
+const HIT_COLOR: [f32; 4] = [0.95, 0.5, 0.1, 1.0];
