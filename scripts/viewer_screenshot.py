@@ -136,7 +136,8 @@ def main() -> int:
             print("\n".join(console[-20:]))
         if a.docs:
             Path("docs/figures").mkdir(parents=True, exist_ok=True)
-            Image.open(png).save(Path("docs/figures") / png.name, optimize=True)
+            # A 256-colour palette keeps each page small in the repository.
+            Image.open(png).convert("RGB").quantize(256).save(Path("docs/figures") / png.name, optimize=True)
     return 1 if failed else 0
 
 

@@ -11,6 +11,7 @@ import gymnasium as gym
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
+from gymnasium.utils.passive_env_checker import env_render_passive_checker
 
 import praxis
 
@@ -20,9 +21,19 @@ NORMALIZE_HINT = "we recommend using a symmetric and normalized space"
 
 
 def checker_warnings(env) -> list:
+    """Gymnasium's checker, its render check made on every mode but `human` (which starts a
+    Rerun viewer: tests/test_viewer.py checks it against a headless one)."""
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        check_env(env.unwrapped)
+        check_env(env.unwrapped, skip_render_check=True)
+        spec = env.unwrapped.spec
+        for mode in env.unwrapped.metadata["render_modes"]:
+            if mode == "human":
+                continue
+            other = spec.make(render_mode=mode, **spec.kwargs)
+            other.reset(seed=0)
+            env_render_passive_checker(other)
+            other.close()
     return [str(w.message) for w in caught]
 
 

@@ -185,3 +185,54 @@ def test_cli_view_without_a_viewer_fails_clearly(tmp_path):
     )
     assert p.returncode == 2, p.stderr
     assert "no Rerun viewer" in p.stderr or "built without the viewer" in p.stderr, p.stderr
+
+
+def _needs_viewer_build(p):
+    if p.returncode != 0 and "built without the viewer" in p.stderr:
+        pytest.skip("this praxis binary was built without --features viewer (scripts/test_viewer.sh builds it)")
+    assert p.returncode == 0, p.stderr
+
+
+def test_cli_rl_eval_rrd_logs_every_evaluation_episode(cli, tmp_path):
+    run = tmp_path / "ppo"
+    rrd = tmp_path / "eval.rrd"
+    probe = cli("env", "run", "PointReach-v0", "--episodes", "1", "--rrd", tmp_path / "probe.rrd", check=False)
+    _needs_viewer_build(probe)
+    cli(
+        "rl",
+        "train",
+        "--preset",
+        "point",
+        "--total-timesteps",
+        "800",
+        "--n-steps",
+        "100",
+        "--hidden",
+        "8,8",
+        "--out",
+        run,
+    )
+    p = cli("rl", "eval", "--policy", run, "--episodes", "3", "--rrd", rrd, check=False)
+    _needs_viewer_build(p)
+    table = read_back(rrd)
+    events = present(column(table, "/events", "TextLog:text"))
+    assert len(events) == 3 and all("PointReach-v0" in e[0] for e in events)
+    assert present(column(table, "/world/goal", "Transform3D:translation"))
+    assert len(present(column(table, "/world/end_effector", "Points3D:positions"))) == table.num_rows
+
+
+def test_cli_pitch_test_rrd_logs_one_pitch_per_board(cli, tmp_path):
+    """`praxis pitch test --rrd`: the nine test pitches of a (briefly) trained System 1."""
+    probe = cli("env", "run", "PointReach-v0", "--episodes", "1", "--rrd", tmp_path / "probe.rrd", check=False)
+    _needs_viewer_build(probe)
+    run = tmp_path / "pitch"
+    quick = ["max_rounds=2", "pso_iterations=4", "finetune_epochs=300", "curve_runs=2", "curve_epochs=30"]
+    quick += ["random_points=5", "baselines=false", "accept_distance=0.3"]
+    cli("pitch", "train", "--out", run, "--seed", "2", *[a for q in quick for a in ("--set", q)])
+    rrd = tmp_path / "pitches.rrd"
+    p = cli("pitch", "test", "--model", run, "--rrd", rrd, check=False)
+    _needs_viewer_build(p)
+    table = read_back(rrd)
+    assert table.num_rows == 9
+    assert len(present(column(table, "/world/ball_flight", "LineStrips3D:strips"))) == 9
+    assert len(present(column(table, "/info/distance", "Scalars:scalars"))) == 9
