@@ -29,10 +29,12 @@ use rand_chacha::ChaCha8Rng;
 
 use super::Physics;
 use super::SUCCESS_DISTANCE;
-use super::panda_gym::arm::{REACH_MOTOR_FORCES, ee_action_targets, ee_state, panda_gym_arm};
+use super::panda_gym::arm::{
+    REACH_MOTOR_FORCES, arm_view, ee_action_targets, ee_state, panda_gym_arm,
+};
 use crate::config_value::field;
 use crate::env::check_action;
-use crate::render::{Camera, Primitive, RobotView, TARGET_COLOR, View, render};
+use crate::render::{Camera, Primitive, TARGET_COLOR, View, render};
 use crate::{BoxSpace, Env, EnvError, Info, Metadata, RenderMode, ResetOptions, RgbImage, Step};
 
 /// panda-gym's neutral pose: the seven arm joints, the fingers closed
@@ -271,18 +273,7 @@ impl PandaReach {
         let q = self.positions()?;
         self.kinematics.forward(&q, &mut self.frames)?;
         let goal = [0, 1, 2].map(|k| self.goal[k] - REACH_BASE[k]);
-        let mut view = View {
-            origin: REACH_BASE,
-            // The end effector the observation reports (PyBullet's link state, which
-            // lags the drawn links by a physics step, as panda-gym's does).
-            end_effector: Some([0, 1, 2].map(|k| self.ee[k] - REACH_BASE[k])),
-            robot: Some(RobotView {
-                model: &self.model,
-                frames: self.frames.clone(),
-                joints: q,
-            }),
-            ..View::default()
-        };
+        let mut view = arm_view(&self.model, &self.frames, q, self.ee);
         view.push(
             "goal",
             Primitive::at(

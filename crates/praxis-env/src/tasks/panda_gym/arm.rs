@@ -117,6 +117,28 @@ pub fn ee_state(
     Ok(([p.x, p.y, p.z], [v.x, v.y, v.z]))
 }
 
+/// What panda-gym's arm shows, in the robot's base frame (the view's origin is the base in
+/// panda-gym's world): the links at `frames` (FK of `joints`), and as the end effector the
+/// position the observation reports, `ee` in the world frame (PyBullet's link state, which
+/// lags the drawn links by a physics step, as panda-gym's does).
+pub fn arm_view<'a>(
+    model: &'a RobotModel,
+    frames: &[Frame],
+    joints: Vec<f64>,
+    ee: [f64; 3],
+) -> crate::render::View<'a> {
+    crate::render::View {
+        origin: REACH_BASE,
+        end_effector: Some([0, 1, 2].map(|k| ee[k] - REACH_BASE[k])),
+        robot: Some(crate::render::RobotView {
+            model,
+            frames: frames.to_vec(),
+            joints,
+        }),
+        ..Default::default()
+    }
+}
+
 /// panda-gym's end-effector action: the target is the end effector's position `ee`
 /// (world frame) + 0.05·a with its z kept ≥ 0, turned into joints by PyBullet's pose IK
 /// from `q` with the gripper down, moving the joints `mask` enables.

@@ -34,7 +34,7 @@ use super::arm::{
 use super::task::{GoalKind, TaskKind, uniform};
 use crate::config_value::field;
 use crate::env::check_action;
-use crate::render::{Camera, Primitive, RobotView, View, render};
+use crate::render::{Camera, Primitive, View, render};
 use crate::tasks::panda_reach::{REACH_ACTION_SCALE, REACH_BASE, REACH_NEUTRAL};
 use crate::{
     BoxSpace, DictSpace, Env, EnvError, GoalEnv, Info, Metadata, RenderMode, ResetOptions,
@@ -317,18 +317,7 @@ impl PandaTask {
         // Drawn in the robot's base frame: the arm, the objects, their goals as markers.
         let base = Vector3::from(REACH_BASE);
         let local = |p: &[f64]| [0, 1, 2].map(|k| p[k] - REACH_BASE[k]);
-        let mut scene = View {
-            origin: REACH_BASE,
-            // The end effector the observation reports (PyBullet's link state, which
-            // lags the drawn links by a physics step, as panda-gym's does).
-            end_effector: Some([0, 1, 2].map(|k| self.ee[k] - REACH_BASE[k])),
-            robot: Some(RobotView {
-                model: &self.model,
-                frames: self.frames.clone(),
-                joints: q,
-            }),
-            ..View::default()
-        };
+        let mut scene = super::arm::arm_view(&self.model, &self.frames, q, self.ee);
         if self.objects.is_empty() {
             scene.push(
                 "goal",
