@@ -309,7 +309,7 @@ impl PandaTask {
     }
 
     /// What the env shows, in the robot's base frame (the view's origin is the base in
-    /// panda-gym's world): the arm, the objects (`object/i`), their goals as translucent
+    /// panda-gym's world): the arm, the table (`table`), the objects (`object/i`), their goals as translucent
     /// markers (`goal/i`; Reach's goal `goal`), the end effector.
     fn current_view(&mut self) -> Result<View<'_>, EnvError> {
         let q = self.positions();
@@ -318,6 +318,17 @@ impl PandaTask {
         let base = Vector3::from(REACH_BASE);
         let local = |p: &[f64]| [0, 1, 2].map(|k| p[k] - REACH_BASE[k]);
         let mut scene = super::arm::arm_view(&self.model, &self.frames, q, self.ee);
+        // The table's top drawn 1 mm above z = 0, where the ray caster's floor is.
+        let (half_extents, mut centre) = self.kind.table();
+        centre.z += 0.001;
+        scene.push(
+            "table",
+            Primitive::at(
+                praxis_robot::Geometry::Box { half_extents },
+                local(centre.as_slice()),
+                TABLE_COLOR,
+            ),
+        );
         if self.objects.is_empty() {
             scene.push(
                 "goal",
@@ -665,6 +676,10 @@ impl Env for PandaTask {
 /// panda-gym's colours: the object green (0.1, 0.9, 0.1); Stack's `object1` blue
 /// (0.1, 0.1, 0.9) and `object2` green.
 const OBJECT_COLOR: [[f32; 4]; 2] = [[0.1, 0.9, 0.1, 1.0], [0.1, 0.1, 0.9, 1.0]];
-/// Their goals the same colours, translucent (alpha 0.3 in panda-gym; 0.45 here, to stay
-/// visible on the checkered floor).
+
+/// The table's colour: a light warm grey, unlike the floor, the arm and the objects.
+const TABLE_COLOR: [f32; 4] = [0.78, 0.74, 0.68, 1.0];
+
+/// The objects' goals in the objects' colours, translucent (alpha 0.3 in panda-gym; 0.45
+/// here, to stay visible on the table).
 const GOAL_COLOR: [[f32; 4]; 2] = [[0.1, 0.9, 0.1, 0.45], [0.1, 0.1, 0.9, 0.45]];
