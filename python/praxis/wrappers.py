@@ -3,7 +3,7 @@
 The recorder logs the same entity paths as the Rust ``praxis-viewer`` crate (the CLI's
 ``--view`` and ``--rrd``; docs/viewer.md): the robot's link meshes once and every link's
 frame each step under ``world/robot/<link>``, the items of the env's view (``world/target``,
-``world/object/0``, ``world/goal/0``, ``world/board/3``, ``world/ball``), paths
+``world/object/0``, ``world/goal/0``, ``world/table``, ``world/board/3``, ``world/ball``), paths
 (``world/ball_flight``), the end effector and its trail (``world/end_effector``), the joints
 (``joints/<joint>``), the reward and every number and flag of ``info`` (``reward``,
 ``info/<key>``) and, in ``rgb_array`` mode, the frame (``camera/image``), on the ``step``
