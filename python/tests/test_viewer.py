@@ -236,3 +236,29 @@ def test_cli_pitch_test_rrd_logs_one_pitch_per_board(cli, tmp_path):
     assert table.num_rows == 9
     assert len(present(column(table, "/world/ball_flight", "LineStrips3D:strips"))) == 9
     assert len(present(column(table, "/info/distance", "Scalars:scalars"))) == 9
+
+
+def test_cli_view_streams_to_a_listening_viewer(cli, tmp_path):
+    """`praxis env run --view` with a (headless) viewer on Rerun's port: it logs there and
+    ends, the last messages flushed."""
+    probe = cli("env", "run", "PointReach-v0", "--episodes", "1", "--rrd", tmp_path / "probe.rrd", check=False)
+    _needs_viewer_build(probe)
+    rerun_cli = pytest.importorskip("rerun_cli")
+    viewer = Path(rerun_cli.__file__).parent / "rerun"
+    with socket.socket() as s:
+        if s.connect_ex(("127.0.0.1", 9876)) == 0:
+            pytest.skip("something already listens on Rerun's port 9876")
+    server = subprocess.Popen(
+        [str(viewer), "--serve-grpc", "--port", "9876"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
+    try:
+        for _ in range(100):
+            with socket.socket() as s:
+                if s.connect_ex(("127.0.0.1", 9876)) == 0:
+                    break
+            time.sleep(0.1)
+        p = cli("env", "run", "PandaPush-v3", "--policy", "expert", "--episodes", "2", "--view")
+        assert "logged to the Rerun viewer" in p.stdout
+    finally:
+        server.kill()
+        server.wait(timeout=10)
