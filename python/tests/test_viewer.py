@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import socket
 import subprocess
@@ -27,6 +28,38 @@ def read_back(path, index="step"):
     with rr.server.Server(datasets={"d": [str(path)]}) as server:
         client = server.client()  # kept alive while the query runs
         return client.get_dataset("d").reader(index=index).to_arrow_table()
+
+
+@contextlib.contextmanager
+def headless_viewer():
+    """A headless Rerun viewer (`rerun --serve-grpc`, the gRPC server without a window)
+    listening on Rerun's port 9876 while the block runs; skips where there is no viewer
+    binary or the port is taken."""
+    try:
+        import rerun_cli
+    except ImportError:
+        pytest.skip("no Rerun viewer binary (rerun-sdk installs rerun_cli)")
+    # The viewer binary itself (`rerun` on PATH from pip is a launcher of it).
+    viewer = Path(rerun_cli.__file__).parent / "rerun"
+    if not viewer.exists():
+        pytest.skip(f"no Rerun viewer binary at {viewer}")
+    with socket.socket() as s:
+        if s.connect_ex(("127.0.0.1", 9876)) == 0:
+            pytest.skip("something already listens on Rerun's port 9876")
+    server = subprocess.Popen(
+        [str(viewer), "--serve-grpc", "--port", "9876"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
+    try:
+        for _ in range(100):
+            with socket.socket() as s:
+                if s.connect_ex(("127.0.0.1", 9876)) == 0:
+                    break
+            time.sleep(0.1)
+        assert server.poll() is None, "rerun --serve-grpc exited"
+        yield
+    finally:
+        server.kill()
+        server.wait(timeout=10)
 
 
 def column(table, entity, component):
@@ -115,27 +148,7 @@ def test_recorder_refuses_envs_that_are_not_praxis_and_needs_a_destination():
 def test_human_mode_streams_to_a_listening_viewer_and_copies_without_it(tmp_path):
     """`render_mode="human"` connects to a viewer on Rerun's port: here a headless one
     (`rerun --serve-grpc`, the gRPC server without a window)."""
-    # The viewer binary itself (`rerun` on PATH from pip is a launcher of it).
-    try:
-        import rerun_cli
-    except ImportError:
-        pytest.skip("no Rerun viewer binary (rerun-sdk installs rerun_cli)")
-    viewer = Path(rerun_cli.__file__).parent / "rerun"
-    if not viewer.exists():
-        pytest.skip(f"no Rerun viewer binary at {viewer}")
-    with socket.socket() as s:
-        if s.connect_ex(("127.0.0.1", 9876)) == 0:
-            pytest.skip("something already listens on Rerun's port 9876")
-    server = subprocess.Popen(
-        [viewer, "--serve-grpc", "--port", "9876"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
-    )
-    try:
-        for _ in range(100):
-            with socket.socket() as s:
-                if s.connect_ex(("127.0.0.1", 9876)) == 0:
-                    break
-            time.sleep(0.1)
-        assert server.poll() is None, "rerun --serve-grpc exited"
+    with headless_viewer():
         env = gym.make("praxis/PandaPush-v3", render_mode="human")
         assert "human" in env.metadata["render_modes"]
         env.reset(seed=0)
@@ -146,18 +159,13 @@ def test_human_mode_streams_to_a_listening_viewer_and_copies_without_it(tmp_path
         a, b = twin.step(np.zeros(3))[0], env.step(np.zeros(3))[0]
         np.testing.assert_array_equal(a["observation"], b["observation"])
         env.close()
-    finally:
-        server.kill()
-        server.wait(timeout=10)
 
 
 def test_cli_rrd_holds_the_trace_path(cli, tmp_path):
     """The Rust recorder (`praxis env run --rrd`): its end-effector path is the trace's."""
     rrd, trace = tmp_path / "run.rrd", tmp_path / "trace.csv"
     p = cli("env", "run", "PandaReach-v0", "--episodes", "2", "--rrd", rrd, "--trace", trace, check=False)
-    if p.returncode != 0 and "built without the viewer" in p.stderr:
-        pytest.skip("this praxis binary was built without --features viewer (scripts/test_viewer.sh builds it)")
-    assert p.returncode == 0, p.stderr
+    _needs_viewer_build(p)
     assert "logged to" in p.stdout
     rows = np.genfromtxt(trace, delimiter=",", names=True, dtype=None, encoding=None)
     ee = np.stack([rows["obs_0"], rows["obs_1"], rows["obs_2"]], axis=1)
@@ -243,22 +251,6 @@ def test_cli_view_streams_to_a_listening_viewer(cli, tmp_path):
     ends, the last messages flushed."""
     probe = cli("env", "run", "PointReach-v0", "--episodes", "1", "--rrd", tmp_path / "probe.rrd", check=False)
     _needs_viewer_build(probe)
-    rerun_cli = pytest.importorskip("rerun_cli")
-    viewer = Path(rerun_cli.__file__).parent / "rerun"
-    with socket.socket() as s:
-        if s.connect_ex(("127.0.0.1", 9876)) == 0:
-            pytest.skip("something already listens on Rerun's port 9876")
-    server = subprocess.Popen(
-        [str(viewer), "--serve-grpc", "--port", "9876"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
-    )
-    try:
-        for _ in range(100):
-            with socket.socket() as s:
-                if s.connect_ex(("127.0.0.1", 9876)) == 0:
-                    break
-            time.sleep(0.1)
+    with headless_viewer():
         p = cli("env", "run", "PandaPush-v3", "--policy", "expert", "--episodes", "2", "--view")
         assert "logged to the Rerun viewer" in p.stdout
-    finally:
-        server.kill()
-        server.wait(timeout=10)
