@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import contextlib
 import copy
+import os
 import socket
 import subprocess
 import time
@@ -197,6 +198,8 @@ def test_cli_view_without_a_viewer_fails_clearly(tmp_path):
 
 def _needs_viewer_build(p):
     if p.returncode != 0 and "built without the viewer" in p.stderr:
+        # CI's second run of these tests names the viewer build: a skip there is a failure.
+        assert not os.environ.get("PRAXIS_REQUIRE_VIEWER"), "PRAXIS_REQUIRE_VIEWER is set but " + p.stderr
         pytest.skip("this praxis binary was built without --features viewer (scripts/test_viewer.sh builds it)")
     assert p.returncode == 0, p.stderr
 

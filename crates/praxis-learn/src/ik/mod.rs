@@ -26,6 +26,7 @@ mod controller;
 mod numeric;
 pub mod supervised;
 mod targets;
+mod task_space;
 pub mod throughput;
 
 /// Errors of the IK learners.

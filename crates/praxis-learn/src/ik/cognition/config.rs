@@ -2,6 +2,7 @@
 
 use super::IkLearnError;
 use crate::cognition::System2Config;
+use crate::ik::supervised::LossKind;
 
 /// Every setting of a cognition learning run on the arm; the CLI's flags and the saved
 /// `config.txt`.
@@ -62,6 +63,29 @@ pub struct ReachCognitionConfig {
     /// Most rounds (each visits every unfinished training target once).
     #[arg(long)]
     pub max_rounds: usize,
+    /// System 1's loss: `joint` (seed 000's: MSE to the joint values of the accepted
+    /// reaches) or `task-space` (the squared position error through the robot's FK and its
+    /// Jacobian on every training target, plus `anchor_weight` times the joint MSE on the
+    /// accepted reaches). `task-space` reads the robot model: the report names it as model
+    /// knowledge; every executed command still counts as a reach.
+    #[arg(long, value_enum)]
+    pub system1_loss: LossKind,
+    /// Weight of the joint-space anchor on the accepted reaches in the `task-space` loss.
+    #[arg(long)]
+    pub anchor_weight: f64,
+    /// Weight of the pull towards the rest pose in the `task-space` loss (per normalised
+    /// joint offset squared, as supervised IK's `rest_weight`).
+    #[arg(long)]
+    pub rest_weight: f64,
+    /// Epochs of System 1's training on the training targets through FK before the first
+    /// reach (`task-space` only; it executes nothing, so it spends no reach).
+    #[arg(long)]
+    pub pretrain_epochs: usize,
+    /// System 2 episodes between retrains of System 1 (1: after every correction, as
+    /// seed 000; larger values batch the corrections of a round with thousands of targets).
+    /// The corrections still waiting at the end of the loop join System 1 in the final fit.
+    #[arg(long)]
+    pub retrain_every: usize,
     /// Epochs of each retrain of System 1 (warm-started, over all its data).
     #[arg(long)]
     pub retrain_epochs: usize,
@@ -112,6 +136,11 @@ impl Default for ReachCognitionConfig {
             pso_iterations: 60,
             pso_stall: 15,
             max_rounds: 20,
+            system1_loss: LossKind::Joint,
+            anchor_weight: 1.0,
+            rest_weight: 1e-3,
+            pretrain_epochs: 0,
+            retrain_every: 1,
             retrain_epochs: 100,
             final_epochs: 1000,
             learning_rate: 3e-3,
@@ -140,6 +169,7 @@ impl ReachCognitionConfig {
             ("pso_iterations", self.pso_iterations),
             ("max_rounds", self.max_rounds),
             ("batch", self.batch),
+            ("retrain_every", self.retrain_every),
         ])
         .or_else(|p| bad(p.field, p.why))?;
         praxis_report::config_codec::check_positive(&[
@@ -157,8 +187,16 @@ impl ReachCognitionConfig {
             ("c2", self.c2),
             ("inertia", self.inertia),
             ("crash_penalty", self.crash_penalty),
+            ("anchor_weight", self.anchor_weight),
+            ("rest_weight", self.rest_weight),
         ])
         .or_else(|p| bad(p.field, p.why))?;
+        if self.pretrain_epochs > 0 && self.system1_loss != LossKind::TaskSpace {
+            return bad(
+                "pretrain_epochs",
+                "needs system1_loss = task-space (the joint loss has no data before the first reach)",
+            );
+        }
         if self.hidden.is_empty() || self.hidden.contains(&0) {
             return bad("hidden", "needs at least one positive layer size");
         }
@@ -166,6 +204,21 @@ impl ReachCognitionConfig {
             return bad("seed", why);
         }
         Ok(())
+    }
+
+    /// What of the robot model the run reads besides executing reaches (the comparison's
+    /// "model knowledge"), in words.
+    pub fn model_knowledge(&self) -> &'static str {
+        match (self.system1_loss, self.system2) {
+            (LossKind::Joint, System2Kind::Pso) => {
+                "none (every update comes from executed reaches)"
+            }
+            (LossKind::Joint, System2Kind::Numeric) => "System 2: the Jacobian (numeric IK)",
+            (LossKind::TaskSpace, System2Kind::Pso) => "System 1's loss: FK and its Jacobian",
+            (LossKind::TaskSpace, System2Kind::Numeric) => {
+                "System 1's loss: FK and its Jacobian; System 2: the Jacobian (numeric IK)"
+            }
+        }
     }
 
     pub(super) fn system2(&self) -> System2Config {

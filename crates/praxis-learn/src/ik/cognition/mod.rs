@@ -18,6 +18,7 @@ use praxis_nn::Activation;
 use praxis_report::{RunDir, RunMode, Series, line_plot};
 use praxis_robot::{CollisionChecker, KinematicTree, RobotModel};
 
+use super::supervised::LossKind;
 use super::{Accuracy, IkController, IkLearnError, OutputMap, TargetStream, evaluate};
 use crate::cognition::learn;
 
@@ -25,7 +26,7 @@ mod config;
 mod task;
 
 pub use self::config::{ReachCognitionConfig, System2Kind};
-pub use self::task::fit;
+pub use self::task::{FitPlan, fit};
 use self::task::{ReachTask, success_rate};
 
 /// One training pair of System 1: where the hand went, and the enabled joints' values that
@@ -85,6 +86,9 @@ pub struct ReachCognitionReport {
     pub reaches_to_target: Option<u64>,
     /// `target_error` (m).
     pub target_error: f64,
+    /// What of the robot model the run read besides its reaches
+    /// ([`ReachCognitionConfig::model_knowledge`]).
+    pub model_knowledge: &'static str,
 }
 
 /// Run cognition learning on the arm into the run folder `out`: `config.txt`,
@@ -149,9 +153,22 @@ pub fn train(
         data: Vec::new(),
         reaches: 0,
         held_out: &held_out,
+        targets: &targets,
         curve: Vec::new(),
     };
     task.score()?;
+    let task_space = config.system1_loss == LossKind::TaskSpace;
+    if config.pretrain_epochs > 0 {
+        // System 1 learns the training targets through FK before it executes anything.
+        let plan = FitPlan {
+            epochs: config.pretrain_epochs,
+            targets: &targets,
+            decay: true,
+            seed: config.seed ^ 0x9E_7A1,
+        };
+        fit(&mut task.controller, &[], plan, config)?;
+        task.score()?;
+    }
     let learned = learn(
         &mut task,
         &targets,
@@ -161,13 +178,13 @@ pub fn train(
         progress,
     )?;
     // The final fit: System 1 consolidates its data for as many epochs as the baseline.
-    fit(
-        &mut task.controller,
-        &task.data,
-        config.final_epochs,
-        config,
-        config.seed ^ 0xF1_0A1,
-    )?;
+    let plan = FitPlan {
+        epochs: config.final_epochs,
+        targets: &targets,
+        decay: task_space,
+        seed: config.seed ^ 0xF1_0A1,
+    };
+    fit(&mut task.controller, &task.data, plan, config)?;
     task.score()?;
     let seconds = start.elapsed().as_secs_f64();
     let trained = evaluate(&task.controller, task.controller.net.params(), &held_out)?;
@@ -230,6 +247,7 @@ pub fn train(
             .find(|p| p.mean_error_mm <= 1e3 * config.target_error)
             .map(|p| p.reaches),
         target_error: config.target_error,
+        model_knowledge: config.model_knowledge(),
         curve: task.curve,
     };
     praxis_report::write_atomic(&run.file("accuracy.txt"), report.text().as_bytes())?;
@@ -241,11 +259,12 @@ impl ReachCognitionReport {
     /// The report as `accuracy.txt` holds it (and the CLI prints it).
     pub fn text(&self) -> String {
         format!(
-            "reaches = {}\nsystem2_episodes = {}\nrounds = {}\ncompleted = {}\nsamples = {}\nseconds = {:.3}\n\
+            "model_knowledge = {}\nreaches = {}\nsystem2_episodes = {}\nrounds = {}\ncompleted = {}\nsamples = {}\nseconds = {:.3}\n\
              reaches before System 1 alone's held-out mean error was within {:.0} mm: {}\n\
              cognition learning (System 1 alone): {} ; success {:.3}\n\
              random dataset of {} samples: {}\n\
              untrained network: {}\n",
+            self.model_knowledge,
             self.reaches,
             self.episodes,
             self.rounds,
@@ -288,12 +307,21 @@ fn random_baseline(
         })
         .collect();
     let mut baseline = init.clone();
+    // The task-space loss learns from the random samples' positions alone (as supervised
+    // IK's task-space loss does); the joint loss from their joint values.
+    let positions: Vec<[f64; 3]> = random.iter().map(|s| s.reached).collect();
+    let task_space = config.system1_loss == LossKind::TaskSpace;
+    let plan = FitPlan {
+        epochs: config.final_epochs,
+        targets: &positions,
+        decay: task_space,
+        seed: config.seed ^ 0xF1_0A1,
+    };
     fit(
         &mut baseline,
-        &random,
-        config.final_epochs,
+        if task_space { &[] } else { &random },
+        plan,
         config,
-        config.seed ^ 0xF1_0A1,
     )?;
     let accuracy = evaluate(&baseline, baseline.net.params(), held_out)?;
     let success = success_rate(&baseline, held_out, config.accept_distance)?;

@@ -2,7 +2,7 @@
 //! commanded pose; System 1 the IK network, System 2 the PSO (or numeric IK) over the
 //! enabled joints; `fit` retrains System 1 on the accepted reaches.
 
-use praxis_nn::Adam;
+use praxis_nn::{Adam, cosine_decay};
 use praxis_robot::{CollisionChecker, IkError, IkSolverBuilder, IkTarget, KinematicTree};
 use rand::SeedableRng;
 use rand::seq::SliceRandom;
@@ -10,6 +10,8 @@ use rand_chacha::ChaCha8Rng;
 
 use super::{CognitionPoint, ReachCognitionConfig, ReachSample, System2Kind};
 use crate::cognition::{Attempt, Attempts, CognitionTask, Episode, Who};
+use crate::ik::supervised::LossKind;
+use crate::ik::task_space::TaskSpaceLoss;
 use crate::ik::{IkController, IkLearnError, evaluate};
 
 pub(super) struct ReachTask<'a> {
@@ -23,6 +25,8 @@ pub(super) struct ReachTask<'a> {
     pub(super) data: Vec<ReachSample>,
     pub(super) reaches: u64,
     pub(super) held_out: &'a [[f64; 3]],
+    /// The training targets (rows of the task-space loss).
+    pub(super) targets: &'a [[f64; 3]],
     pub(super) curve: Vec<CognitionPoint>,
 }
 
@@ -188,13 +192,16 @@ impl CognitionTask for ReachTask<'_> {
     }
 
     fn retrain(&mut self, retrains: u64) -> Result<(), IkLearnError> {
-        fit(
-            &mut self.controller,
-            &self.data,
-            self.config.retrain_epochs,
-            self.config,
-            self.config.seed.wrapping_add(retrains),
-        )?;
+        if !retrains.is_multiple_of(self.config.retrain_every as u64) {
+            return Ok(());
+        }
+        let plan = FitPlan {
+            epochs: self.config.retrain_epochs,
+            targets: self.targets,
+            decay: self.config.system1_loss == LossKind::TaskSpace,
+            seed: self.config.seed.wrapping_add(retrains),
+        };
+        fit(&mut self.controller, &self.data, plan, self.config)?;
         self.score()
     }
 
@@ -203,48 +210,102 @@ impl CognitionTask for ReachTask<'_> {
     }
 }
 
-/// Fit `controller`'s network (from its current weights) to `data` with the thesis's joint
-/// loss (MSE of normalised joints), Adam, seeded minibatches.
+/// How [`fit`] trains System 1.
+#[derive(Debug, Clone, Copy)]
+pub struct FitPlan<'t> {
+    /// Epochs over the rows.
+    pub epochs: usize,
+    /// The training targets: rows of the task-space loss (unused by the joint loss).
+    pub targets: &'t [[f64; 3]],
+    /// Cosine decay of the learning rate to 1e-3 of it over the epochs (else constant).
+    pub decay: bool,
+    /// Seed of the minibatch order.
+    pub seed: u64,
+}
+
+/// Fit `controller`'s network (from its current weights). With the `joint` System 1 loss
+/// (seed 000's; the thesis's joint loss): MSE of the normalised joints of the accepted
+/// samples `data`. With `task-space`: the squared position error through FK's Jacobian
+/// (the robot model) on every training target and every accepted sample's reached
+/// position, plus `anchor_weight` times the joint MSE on the accepted samples, which
+/// keeps System 1 on the branch of the redundant arm System 2's corrections found. Adam,
+/// seeded minibatches.
 pub fn fit(
     controller: &mut IkController,
     data: &[ReachSample],
-    epochs: usize,
+    plan: FitPlan,
     config: &ReachCognitionConfig,
-    seed: u64,
 ) -> Result<(), IkLearnError> {
-    if data.is_empty() || epochs == 0 {
+    let task_space = config.system1_loss == LossKind::TaskSpace;
+    let free = if task_space { plan.targets.len() } else { 0 };
+    let rows = free + data.len();
+    if rows == 0 || plan.epochs == 0 {
         return Ok(());
     }
     let n = controller.mask().count();
+    // Row r < free: training target r (no label); else accepted sample r − free.
     let (mut x, mut y) = (Vec::new(), Vec::new());
+    let mut positions = Vec::with_capacity(rows);
+    for t in &plan.targets[..free] {
+        controller.encode(t, &mut x);
+        positions.push(*t);
+    }
     for s in data {
         controller.encode(&s.reached, &mut x);
         controller.label(&s.joints, &mut y);
+        positions.push(s.reached);
     }
     let mut net = controller.net.clone();
+    let kinematics = KinematicTree::new(controller.model());
+    let loss = TaskSpaceLoss::new(controller, &kinematics, config.rest_weight);
+    let anchor = config.anchor_weight;
     let mut adam = Adam::new(net.num_params(), config.learning_rate as f32);
     let mut grads = vec![0.0f32; net.num_params()];
-    let mut order: Vec<usize> = (0..data.len()).collect();
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let (mut bx, mut by) = (Vec::new(), Vec::new());
-    for _ in 0..epochs {
+    let mut order: Vec<usize> = (0..rows).collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(plan.seed);
+    let (mut bx, mut bt, mut bl) = (Vec::new(), Vec::new(), Vec::new());
+    let steps = (plan.epochs * rows.div_ceil(config.batch)).max(1);
+    for _ in 0..plan.epochs {
         order.shuffle(&mut rng);
         for chunk in order.chunks(config.batch) {
+            if plan.decay {
+                let p = adam.steps() as f64 / steps as f64;
+                adam.lr = cosine_decay(config.learning_rate, 1e-3 * config.learning_rate, p) as f32;
+            }
             bx.clear();
-            by.clear();
+            bt.clear();
+            bl.clear();
             for &i in chunk {
                 bx.extend_from_slice(&x[3 * i..3 * i + 3]);
-                by.extend_from_slice(&y[n * i..n * i + n]);
+                bt.push(positions[i]);
+                bl.push(i.checked_sub(free));
             }
             net.loss_and_gradient(&bx, chunk.len(), 256, &mut grads, |first, out, g| {
-                let labels = &by[first * n..first * n + out.len()];
+                let mut scratch = loss.scratch();
                 let mut sum = 0.0;
-                for ((gi, &o), &l) in g.iter_mut().zip(out).zip(labels) {
-                    let d = o - l;
-                    sum += (d * d) as f64;
-                    *gi = 2.0 * d / n as f32;
+                for (r, (row, grow)) in out.chunks_exact(n).zip(g.chunks_exact_mut(n)).enumerate() {
+                    let label = bl[first + r].map(|j| &y[n * j..n * j + n]);
+                    if !task_space {
+                        // The joint loss alone, in f32 as seed 000's runs were computed.
+                        let mut row_sum = 0.0;
+                        for ((gi, &o), &l) in grow.iter_mut().zip(row).zip(label.unwrap_or(&[])) {
+                            let d = o - l;
+                            row_sum += (d * d) as f64;
+                            *gi = 2.0 * d / n as f32;
+                        }
+                        sum += row_sum / n as f64;
+                        continue;
+                    }
+                    sum += loss.row(bt[first + r], row, grow, &mut scratch);
+                    if let Some(label) = label {
+                        for ((gi, &o), &l) in grow.iter_mut().zip(row).zip(label) {
+                            let d = (o - l) as f64;
+                            sum += anchor * d * d / n as f64;
+                            *gi += (2.0 * anchor * d / n as f64) as f32;
+                        }
+                    }
                 }
-                sum / n as f64
+                sum
             });
             let scale = 1.0 / chunk.len() as f32;
             grads.iter_mut().for_each(|g| *g *= scale);

@@ -1,14 +1,11 @@
 //! The two losses of supervised IK and their gradients with respect to the network's
 //! outputs: the thesis's joint MSE and praxis's task-space loss through FK's Jacobian.
 
-use praxis_robot::{Jacobian, KinematicTree};
+use praxis_robot::KinematicTree;
 
 use super::{LossKind, SupervisedConfig};
 use crate::ik::IkController;
-
-/// Weight of the task-space loss's penalty on outputs beyond the joint limits (per
-/// normalised unit squared).
-const LIMIT_WEIGHT: f64 = 1.0;
+use crate::ik::task_space::TaskSpaceLoss;
 
 /// Loss and gradient of one shard of network outputs.
 pub(super) struct LossFn<'a> {
@@ -16,7 +13,6 @@ pub(super) struct LossFn<'a> {
     pub(super) kind: LossKind,
     pub(super) rest_weight: f64,
     pub(super) kinematics: &'a KinematicTree,
-    pub(super) rest: Vec<f64>,
 }
 
 impl LossFn<'_> {
@@ -43,48 +39,11 @@ impl LossFn<'_> {
                 sum / n as f64
             }
             LossKind::TaskSpace => {
-                let model = self.controller.model();
-                let ee = model.end_effector();
-                let origin = nalgebra::Point3::origin();
-                let mut frames = self.kinematics.frames_buffer();
-                let mut jac = Jacobian::zeros(model.dof());
-                let mut q = self.rest.clone();
-                let mut dq = vec![0.0; n];
-                // ∂(limit penalty)/∂y per enabled joint of the current row.
-                let mut d_limit = vec![0.0; n];
-                let idx = self.controller.mask().indices();
+                let loss = TaskSpaceLoss::new(self.controller, self.kinematics, self.rest_weight);
+                let mut scratch = loss.scratch();
                 let mut sum = 0.0;
                 for (r, (row, grow)) in y.chunks_exact(n).zip(g.chunks_exact_mut(n)).enumerate() {
-                    // Unclamped during training (the gradient never vanishes at a limit);
-                    // leaving [−1, 1] costs LIMIT_WEIGHT · excess².
-                    for (k, &i) in idx.iter().enumerate() {
-                        let (v, d) = self.controller.decode_unclamped(k, row[k] as f64);
-                        q[i] = v;
-                        dq[k] = d;
-                        let yk = row[k] as f64;
-                        let excess = (yk.abs() - 1.0).max(0.0);
-                        sum += LIMIT_WEIGHT * excess * excess;
-                        d_limit[k] = 2.0 * LIMIT_WEIGHT * excess * yk.signum();
-                    }
-                    let t = targets[first + r];
-                    let Ok(tip) = self
-                        .kinematics
-                        .jacobian(&q, ee, &origin, &mut frames, &mut jac)
-                    else {
-                        grow.iter_mut().for_each(|v| *v = 0.0);
-                        continue;
-                    };
-                    let e = tip.translation - nalgebra::Vector3::new(t[0], t[1], t[2]);
-                    sum += e.norm_squared();
-                    for (k, &i) in idx.iter().enumerate() {
-                        let (lo, hi) = model.sampling_range(i);
-                        let half = 0.5 * (hi - lo);
-                        let off = (q[i] - self.rest[i]) / half;
-                        sum += self.rest_weight * off * off;
-                        let dl_dq =
-                            2.0 * e.dot(&jac.linear(i)) + 2.0 * self.rest_weight * off / half;
-                        grow[k] = (dl_dq * dq[k] + d_limit[k]) as f32;
-                    }
+                    sum += loss.row(targets[first + r], row, grow, &mut scratch);
                 }
                 sum
             }
@@ -125,7 +84,6 @@ impl<'a> LossFn<'a> {
             },
             rest_weight: config.rest_weight,
             kinematics,
-            rest: controller.model().rest_pose().to_vec(),
         }
     }
 }
@@ -160,7 +118,6 @@ mod tests {
                 kind,
                 rest_weight: 0.01,
                 kinematics: &kinematics,
-                rest: model.rest_pose().to_vec(),
             };
             let mut g = vec![0.0f32; 12];
             f.eval(&targets, &labels, 0, &y, &mut g);
