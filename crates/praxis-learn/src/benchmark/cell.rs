@@ -304,6 +304,12 @@ fn train(
             controller_cell(model, dir, targets, meter.stop(), consumed)
         }
         Learner::Cognition | Learner::CognitionNumeric => {
+            let task_space = b.cognition_system1_loss == LossKind::TaskSpace;
+            let base = if task_space {
+                cognition::ReachCognitionConfig::task_space()
+            } else {
+                cognition::ReachCognitionConfig::default()
+            };
             let cfg = cognition::ReachCognitionConfig {
                 system2: if learner == Learner::CognitionNumeric {
                     cognition::System2Kind::Numeric
@@ -314,10 +320,16 @@ fn train(
                 targets: b.cognition_targets,
                 max_rounds: b.cognition_rounds,
                 final_epochs: b.cognition_final_epochs,
+                system1_loss: b.cognition_system1_loss,
+                pretrain_epochs: if task_space {
+                    b.cognition_pretrain_epochs
+                } else {
+                    0
+                },
                 eval_targets: 1,
                 random_baseline: false,
                 seed,
-                ..cognition::ReachCognitionConfig::default()
+                ..base
             };
             let meter = ResourceMeter::start();
             let report =

@@ -38,6 +38,7 @@ pub use self::cell::{CellRow, run_cell};
 pub use self::report::{morphology, report_markdown};
 pub use self::resource_meter::{ResourceMeter, Resources};
 use crate::ik::IkLearnError;
+use crate::ik::supervised::LossKind;
 
 /// Errors of the benchmark: those of the learners it runs, named as they name them.
 #[derive(Debug, thiserror::Error)]
@@ -123,6 +124,28 @@ impl Learner {
         Learner::Numeric,
     ];
 
+    /// What the learner reads of the robot model besides what it executes (its simulated
+    /// reaches, env steps or dataset draws, all counted): the comparison's "model knowledge".
+    pub fn model_knowledge(self, budgets: &Budgets) -> &'static str {
+        let task_space = budgets.cognition_system1_loss == LossKind::TaskSpace;
+        match self {
+            Learner::SupervisedJoint
+            | Learner::SupervisedEfficient
+            | Learner::Es
+            | Learner::De
+            | Learner::Ppo
+            | Learner::Sac => "none",
+            Learner::SupervisedTask => "FK and its Jacobian (the task-space loss)",
+            Learner::Cognition if task_space => "FK and its Jacobian (System 1's task-space loss)",
+            Learner::Cognition => "none",
+            Learner::CognitionNumeric if task_space => {
+                "FK and its Jacobian (System 1's task-space loss); the Jacobian (System 2, numeric IK)"
+            }
+            Learner::CognitionNumeric => "the Jacobian (System 2, numeric IK)",
+            Learner::Numeric => "the Jacobian (damped least squares)",
+        }
+    }
+
     /// The CLI and CSV spelling.
     pub fn as_str(self) -> &'static str {
         match self {
@@ -193,6 +216,13 @@ pub struct Budgets {
     pub cognition_rounds: usize,
     /// Epochs of cognition learning's final fit.
     pub cognition_final_epochs: usize,
+    /// System 1's loss in cognition learning: `task-space` (through FK and its Jacobian,
+    /// named as model knowledge in `report.md`; the settings of
+    /// `ReachCognitionConfig::task_space`) or `joint` (seed 000's, its default settings).
+    pub cognition_system1_loss: LossKind,
+    /// Epochs of System 1's training through FK on the training targets before the first
+    /// reach (`task-space` only).
+    pub cognition_pretrain_epochs: usize,
     /// Reached poses whose move energy is metered per cell.
     pub energy_targets: usize,
 }
@@ -211,9 +241,11 @@ impl Budgets {
                 de_population: 30,
                 ppo_timesteps: 200_000,
                 sac_timesteps: 30_000,
-                cognition_targets: 50,
-                cognition_rounds: 10,
-                cognition_final_epochs: 500,
+                cognition_targets: 2_000,
+                cognition_rounds: 1,
+                cognition_final_epochs: 100,
+                cognition_system1_loss: LossKind::TaskSpace,
+                cognition_pretrain_epochs: 200,
                 energy_targets: 20,
             },
             BudgetKind::Paper => Budgets {
@@ -226,9 +258,11 @@ impl Budgets {
                 de_population: 60,
                 ppo_timesteps: 1_000_000,
                 sac_timesteps: 200_000,
-                cognition_targets: 200,
-                cognition_rounds: 20,
-                cognition_final_epochs: 1_000,
+                cognition_targets: 10_000,
+                cognition_rounds: 1,
+                cognition_final_epochs: 300,
+                cognition_system1_loss: LossKind::TaskSpace,
+                cognition_pretrain_epochs: 1_000,
                 energy_targets: 100,
             },
         }

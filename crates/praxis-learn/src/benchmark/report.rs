@@ -85,6 +85,21 @@ pub fn report_markdown(config: &BenchmarkConfig, rows: &[CellRow]) -> String {
         config.target_seed,
         config.budgets.energy_targets
     );
+    let _ = writeln!(
+        md,
+        "## What each learner reads of the robot model\n\n\
+         Besides what it executes (counted below as dataset samples, FK evaluations, env \
+         steps or reaches):\n"
+    );
+    for l in &config.learners {
+        let _ = writeln!(
+            md,
+            "- `{}`: {}",
+            l.as_str(),
+            l.model_knowledge(&config.budgets)
+        );
+    }
+    let _ = writeln!(md);
     let _ = writeln!(md, "## Accuracy (mean distance, mm; success within 1 cm)\n");
     learner_table(&mut md, config, rows, |r| {
         format!(

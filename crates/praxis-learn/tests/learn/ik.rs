@@ -554,6 +554,86 @@ fn cognition_learning_on_the_arm_reaches_its_training_targets() {
     assert!(e.to_string().contains("accept_distance"), "{e}");
 }
 
+/// Cognition learning on all seven joints with System 1 in task space, on a small budget:
+/// the loop (System 1's reaches, System 2's corrections, the retrains) improves System 1
+/// over its start (the network after the pretraining through FK, before any reach) on
+/// held-out targets within a few thousand reaches; every reach is counted, the model
+/// knowledge is named, and a pretraining without the task-space loss is refused.
+#[test]
+fn cognition_on_seven_joints_improves_over_system_1s_start() {
+    use praxis_learn::ik::cognition::{CognitionPoint, ReachCognitionConfig, System2Kind, train};
+    let dir = scratch("cognition-7dof");
+    let seven: Vec<String> = [
+        "SHOULDER_ROT",
+        "SHOULDER",
+        "ELBOW_START_ROT",
+        "ELBOW",
+        "ELBOW_END_ROT",
+        "WRIST",
+        "WRIST_ROT",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let config = ReachCognitionConfig {
+        dof: seven,
+        hidden: vec![64, 64],
+        targets: 400,
+        eval_targets: 100,
+        pretrain_epochs: 15,
+        retrain_every: 40,
+        retrain_epochs: 5,
+        final_epochs: 40,
+        max_rounds: 2,
+        system2: System2Kind::Numeric,
+        random_baseline: false,
+        seed: 5,
+        ..ReachCognitionConfig::task_space()
+    };
+    let mut last = 0;
+    let r = train(
+        &config,
+        &bundled::panda(),
+        &dir,
+        praxis_learn::RunMode::New,
+        &mut |n| last = n,
+    )
+    .unwrap();
+    let curve: Vec<CognitionPoint> = praxis_report::read_records(&dir.join("curve.csv")).unwrap();
+    // The untrained network, then System 1's start: pretrained through FK, no reach spent.
+    let start = &curve[1];
+    assert_eq!((start.reaches, start.samples), (0, 0));
+    assert!(start.mean_error_mm < curve[0].mean_error_mm, "{curve:?}");
+    assert!(
+        1e3 * r.trained.mean_error < 0.8 * start.mean_error_mm,
+        "start {:.1} mm, after the loop {}",
+        start.mean_error_mm,
+        r.text()
+    );
+    assert!(r.reaches <= 3_000, "{}", r.text());
+    assert_eq!(last, r.reaches, "progress counts every reach");
+    assert!(r.episodes > 0 && r.samples > 0, "{}", r.text());
+    assert!(
+        r.reaches <= 400 * r.rounds as u64 + r.episodes as u64,
+        "one reach per proposal and per numeric episode: {}",
+        r.text()
+    );
+    assert!(r.text().contains("FK and its Jacobian"), "{}", r.text());
+    let bad = ReachCognitionConfig {
+        system1_loss: LossKind::Joint,
+        ..config
+    };
+    let e = train(
+        &bad,
+        &bundled::panda(),
+        &scratch("cognition-7dof-bad"),
+        praxis_learn::RunMode::New,
+        &mut |_| {},
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("pretrain_epochs"), "{e}");
+}
+
 /// The report says what ended a run: all its epochs, or the learning-rate floor.
 #[test]
 fn a_supervised_run_says_what_ended_it() {

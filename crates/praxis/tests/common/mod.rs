@@ -45,7 +45,7 @@ pub fn number_after(text: &str, marker: &str) -> f64 {
 }
 
 /// The tiny grid of the benchmark tests: one DoF set, every learner, budgets of seconds.
-pub const TINY_BENCHMARK: [&str; 29] = [
+pub const TINY_BENCHMARK: [&str; 31] = [
     "benchmark",
     "--dof-sets",
     "SHOULDER,ELBOW",
@@ -73,6 +73,8 @@ pub const TINY_BENCHMARK: [&str; 29] = [
     "cognition_targets=5",
     "--set",
     "cognition_final_epochs=20",
+    "--set",
+    "cognition_pretrain_epochs=20",
     "--set",
     "energy_targets=3",
 ];

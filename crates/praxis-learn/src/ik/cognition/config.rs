@@ -154,6 +154,30 @@ impl Default for ReachCognitionConfig {
 }
 
 impl ReachCognitionConfig {
+    /// The settings that hold on all seven joints (docs/cognition.md, "Seven joints"):
+    /// System 1 the supervised task-space learner's network (256-128 ReLU, Adam 1e-3, batch
+    /// 256) trained in task space on 10 000 training targets for 1 000 epochs before the
+    /// first reach, one round over the targets, corrections batched 100 to a retrain, and
+    /// the swarm warm-started tight around System 1's proposal and stopped early.
+    pub fn task_space() -> ReachCognitionConfig {
+        ReachCognitionConfig {
+            hidden: vec![256, 128],
+            targets: 10_000,
+            system1_loss: LossKind::TaskSpace,
+            pretrain_epochs: 1_000,
+            retrain_every: 100,
+            retrain_epochs: 10,
+            final_epochs: 300,
+            learning_rate: 1e-3,
+            batch: 256,
+            max_rounds: 1,
+            pso_iterations: 20,
+            pso_stall: 5,
+            spread: 0.02,
+            ..ReachCognitionConfig::default()
+        }
+    }
+
     /// Check every value; the error names the first bad field.
     pub fn check(&self) -> Result<(), IkLearnError> {
         let bad = |field: &'static str, why: &str| {
