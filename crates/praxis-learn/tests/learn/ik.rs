@@ -448,15 +448,7 @@ fn cognition_learning_on_the_arm_reaches_its_training_targets() {
         seed: 3,
         ..ReachCognitionConfig::default()
     };
-    let mut last = 0;
-    let r = train(
-        &config,
-        &bundled::panda(),
-        &dir,
-        praxis_learn::RunMode::New,
-        &mut |n| last = n,
-    )
-    .unwrap();
+    let (r, last) = cognition_run(&config, &dir);
     assert!(r.completed, "{}", r.text());
     assert_eq!(last, r.reaches, "progress counts every reach");
     assert!(r.reaches > 12, "System 2 ran: {}", r.text());
@@ -543,15 +535,8 @@ fn cognition_learning_on_the_arm_reaches_its_training_targets() {
         accept_distance: -1.0,
         ..config
     };
-    let e = train(
-        &bad,
-        &bundled::panda(),
-        &scratch("cognition-bad"),
-        praxis_learn::RunMode::New,
-        &mut |_| {},
-    )
-    .unwrap_err();
-    assert!(e.to_string().contains("accept_distance"), "{e}");
+    let e = cognition_error(&bad, "cognition-bad");
+    assert!(e.contains("accept_distance"), "{e}");
 }
 
 /// Cognition learning on all seven joints with System 1 in task space, on a small budget:
@@ -561,20 +546,9 @@ fn cognition_learning_on_the_arm_reaches_its_training_targets() {
 /// knowledge is named, and a pretraining without the task-space loss is refused.
 #[test]
 fn cognition_on_seven_joints_improves_over_system_1s_start() {
-    use praxis_learn::ik::cognition::{CognitionPoint, ReachCognitionConfig, System2Kind, train};
+    use praxis_learn::ik::cognition::{CognitionPoint, ReachCognitionConfig, System2Kind};
     let dir = scratch("cognition-7dof");
-    let seven: Vec<String> = [
-        "SHOULDER_ROT",
-        "SHOULDER",
-        "ELBOW_START_ROT",
-        "ELBOW",
-        "ELBOW_END_ROT",
-        "WRIST",
-        "WRIST_ROT",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
+    let seven: Vec<String> = bundled::PANDA_ARM.iter().map(|s| s.to_string()).collect();
     let config = ReachCognitionConfig {
         dof: seven,
         hidden: vec![64, 64],
@@ -590,15 +564,7 @@ fn cognition_on_seven_joints_improves_over_system_1s_start() {
         seed: 5,
         ..ReachCognitionConfig::task_space()
     };
-    let mut last = 0;
-    let r = train(
-        &config,
-        &bundled::panda(),
-        &dir,
-        praxis_learn::RunMode::New,
-        &mut |n| last = n,
-    )
-    .unwrap();
+    let (r, last) = cognition_run(&config, &dir);
     let curve: Vec<CognitionPoint> = praxis_report::read_records(&dir.join("curve.csv")).unwrap();
     // The untrained network, then System 1's start: pretrained through FK, no reach spent.
     let start = &curve[1];
@@ -623,15 +589,41 @@ fn cognition_on_seven_joints_improves_over_system_1s_start() {
         system1_loss: LossKind::Joint,
         ..config
     };
-    let e = train(
-        &bad,
+    let e = cognition_error(&bad, "cognition-7dof-bad");
+    assert!(e.contains("pretrain_epochs"), "{e}");
+}
+
+/// A cognition run on the arm into `dir`, and the last reach count its progress was told.
+fn cognition_run(
+    config: &praxis_learn::ik::cognition::ReachCognitionConfig,
+    dir: &std::path::Path,
+) -> (praxis_learn::ik::cognition::ReachCognitionReport, u64) {
+    let mut last = 0;
+    let r = praxis_learn::ik::cognition::train(
+        config,
         &bundled::panda(),
-        &scratch("cognition-7dof-bad"),
+        dir,
+        praxis_learn::RunMode::New,
+        &mut |n| last = n,
+    )
+    .unwrap();
+    (r, last)
+}
+
+/// The error of a cognition run on the arm that must fail, in words.
+fn cognition_error(
+    config: &praxis_learn::ik::cognition::ReachCognitionConfig,
+    name: &str,
+) -> String {
+    praxis_learn::ik::cognition::train(
+        config,
+        &bundled::panda(),
+        &scratch(name),
         praxis_learn::RunMode::New,
         &mut |_| {},
     )
-    .unwrap_err();
-    assert!(e.to_string().contains("pretrain_epochs"), "{e}");
+    .unwrap_err()
+    .to_string()
 }
 
 /// The report says what ended a run: all its epochs, or the learning-rate floor.
