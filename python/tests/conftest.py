@@ -23,11 +23,7 @@ def _cli() -> Path:
     )
 
 
-@pytest.fixture(scope="session")
-def cli():
-    """Run the praxis CLI; returns the CompletedProcess (text)."""
-    binary = _cli()
-
+def _runner(binary: Path):
     def run(*args, check=True):
         p = subprocess.run([str(binary), *map(str, args)], capture_output=True, text=True)
         if check and p.returncode != 0:
@@ -35,3 +31,18 @@ def cli():
         return p
 
     return run
+
+
+@pytest.fixture(scope="session")
+def cli():
+    """Run the praxis CLI; returns the CompletedProcess (text)."""
+    return _runner(_cli())
+
+
+@pytest.fixture(scope="session")
+def train_cli():
+    """The CLI that trains what a test then evaluates with `cli`: `PRAXIS_TRAIN_BIN` where
+    set (CI runs the viewer tests with its unoptimised viewer build as PRAXIS_BIN and trains
+    with its optimised test build; run folders are the same for both), else `cli`'s."""
+    train_bin = os.environ.get("PRAXIS_TRAIN_BIN")
+    return _runner(Path(train_bin) if train_bin else _cli())

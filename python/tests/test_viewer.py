@@ -204,12 +204,12 @@ def _needs_viewer_build(p):
     assert p.returncode == 0, p.stderr
 
 
-def test_cli_rl_eval_rrd_logs_every_evaluation_episode(cli, tmp_path):
+def test_cli_rl_eval_rrd_logs_every_evaluation_episode(cli, train_cli, tmp_path):
     run = tmp_path / "ppo"
     rrd = tmp_path / "eval.rrd"
     probe = cli("env", "run", "PointReach-v0", "--episodes", "1", "--rrd", tmp_path / "probe.rrd", check=False)
     _needs_viewer_build(probe)
-    cli(
+    train_cli(
         "rl",
         "train",
         "--preset",
@@ -232,14 +232,14 @@ def test_cli_rl_eval_rrd_logs_every_evaluation_episode(cli, tmp_path):
     assert len(present(column(table, "/world/end_effector", "Points3D:positions"))) == table.num_rows
 
 
-def test_cli_pitch_test_rrd_logs_one_pitch_per_board(cli, tmp_path):
+def test_cli_pitch_test_rrd_logs_one_pitch_per_board(cli, train_cli, tmp_path):
     """`praxis pitch test --rrd`: the nine test pitches of a (briefly) trained System 1."""
     probe = cli("env", "run", "PointReach-v0", "--episodes", "1", "--rrd", tmp_path / "probe.rrd", check=False)
     _needs_viewer_build(probe)
     run = tmp_path / "pitch"
     quick = ["max_rounds=2", "pso_iterations=4", "finetune_epochs=300", "curve_runs=2", "curve_epochs=30"]
     quick += ["random_points=5", "baselines=false", "accept_distance=0.3"]
-    cli("pitch", "train", "--out", run, "--seed", "2", *[a for q in quick for a in ("--set", q)])
+    train_cli("pitch", "train", "--out", run, "--seed", "2", *[a for q in quick for a in ("--set", q)])
     rrd = tmp_path / "pitches.rrd"
     p = cli("pitch", "test", "--model", run, "--rrd", rrd, check=False)
     _needs_viewer_build(p)
