@@ -157,13 +157,11 @@ pub fn train(
         curve: Vec::new(),
     };
     task.score()?;
-    let task_space = config.system1_loss == LossKind::TaskSpace;
     if config.pretrain_epochs > 0 {
         // System 1 learns the training targets through FK before it executes anything.
         let plan = FitPlan {
             epochs: config.pretrain_epochs,
             targets: &targets,
-            decay: true,
             seed: config.seed ^ 0x9E_7A1,
         };
         fit(&mut task.controller, &[], plan, config)?;
@@ -181,7 +179,6 @@ pub fn train(
     let plan = FitPlan {
         epochs: config.final_epochs,
         targets: &targets,
-        decay: task_space,
         seed: config.seed ^ 0xF1_0A1,
     };
     fit(&mut task.controller, &task.data, plan, config)?;
@@ -314,7 +311,6 @@ fn random_baseline(
     let plan = FitPlan {
         epochs: config.final_epochs,
         targets: &positions,
-        decay: task_space,
         seed: config.seed ^ 0xF1_0A1,
     };
     fit(

@@ -198,7 +198,6 @@ impl CognitionTask for ReachTask<'_> {
         let plan = FitPlan {
             epochs: self.config.retrain_epochs,
             targets: self.targets,
-            decay: self.config.system1_loss == LossKind::TaskSpace,
             seed: self.config.seed.wrapping_add(retrains),
         };
         fit(&mut self.controller, &self.data, plan, self.config)?;
@@ -217,8 +216,6 @@ pub struct FitPlan<'t> {
     pub epochs: usize,
     /// The training targets: rows of the task-space loss (unused by the joint loss).
     pub targets: &'t [[f64; 3]],
-    /// Cosine decay of the learning rate to 1e-3 of it over the epochs (else constant).
-    pub decay: bool,
     /// Seed of the minibatch order.
     pub seed: u64,
 }
@@ -229,7 +226,8 @@ pub struct FitPlan<'t> {
 /// (the robot model) on every training target and every accepted sample's reached
 /// position, plus `anchor_weight` times the joint MSE on the accepted samples, which
 /// keeps System 1 on the branch of the redundant arm System 2's corrections found. Adam,
-/// seeded minibatches.
+/// seeded minibatches; the task-space loss's learning rate decays (cosine) to 1e-3 of
+/// `learning_rate` over the plan's epochs, the joint loss's stays constant (seed 000's).
 pub fn fit(
     controller: &mut IkController,
     data: &[ReachSample],
@@ -268,7 +266,7 @@ pub fn fit(
     for _ in 0..plan.epochs {
         order.shuffle(&mut rng);
         for chunk in order.chunks(config.batch) {
-            if plan.decay {
+            if task_space {
                 let p = adam.steps() as f64 / steps as f64;
                 adam.lr = cosine_decay(config.learning_rate, 1e-3 * config.learning_rate, p) as f32;
             }
