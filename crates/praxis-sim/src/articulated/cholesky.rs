@@ -68,14 +68,44 @@ pub(super) fn spd_substitute(l: &[f64], k: usize, b: &mut [f64]) {
     backward(l, k, b);
 }
 
-/// Column `c` of A⁻¹ into `b` with the factor of [`spd_factor`]: [`spd_substitute`] of the
-/// unit vector e_c, its forward pass started at row c (above it the unit vector's zeros
-/// stay zeros, and below it they add nothing: the same values as the full pass).
-pub(super) fn spd_inverse_column(l: &[f64], k: usize, c: usize, b: &mut [f64]) {
-    b[..k].fill(0.0);
-    b[c] = 1.0;
-    forward_from(l, k, c, b);
-    backward(l, k, b);
+/// A⁻¹ into `y` (k × k, row-major: `y[i * k + c]` is row i of column c) with the factor of
+/// [`spd_factor`], `x` a scratch of k. Every column gets the operations, in the same order,
+/// of [`spd_substitute`] of the unit vector e_c with its forward pass started at row c
+/// (above it the unit vector's zeros stay zeros, and below it they add nothing), so the
+/// same bits; done for all columns at once, so the inner loops run along a row of `y`.
+pub(super) fn spd_inverse(l: &[f64], k: usize, y: &mut [f64], x: &mut [f64]) {
+    let (y, x) = (&mut y[..k * k], &mut x[..k]);
+    // Forward: L Y = I; column c's entries above row c are zero.
+    for i in 0..k {
+        x.fill(0.0);
+        x[i] = 1.0;
+        for p in 0..i {
+            let lip = l[i * k + p];
+            for (xc, yc) in x[..=p].iter_mut().zip(&y[p * k..p * k + p + 1]) {
+                *xc -= lip * yc;
+            }
+        }
+        let d = l[i * k + i];
+        let row = &mut y[i * k..(i + 1) * k];
+        for (yc, xc) in row[..=i].iter_mut().zip(&x[..=i]) {
+            *yc = xc / d;
+        }
+        row[i + 1..].fill(0.0);
+    }
+    // Backward: Lᵀ X = Y, from the last row up, in place.
+    for i in (0..k).rev() {
+        x.copy_from_slice(&y[i * k..(i + 1) * k]);
+        for p in i + 1..k {
+            let lpi = l[p * k + i];
+            for (xc, yc) in x.iter_mut().zip(&y[p * k..(p + 1) * k]) {
+                *xc -= lpi * yc;
+            }
+        }
+        let d = l[i * k + i];
+        for (yc, xc) in y[i * k..(i + 1) * k].iter_mut().zip(x.iter()) {
+            *yc = xc / d;
+        }
+    }
 }
 
 /// L y = b in place, where b's entries above row `from` are zero.
@@ -105,4 +135,43 @@ pub(super) fn spd_solve(a: &mut [f64], k: usize, b: &mut [f64]) -> Result<(), Si
     spd_factor(a, k)?;
     spd_substitute(a, k, b);
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// All columns at once give each column's bits of one substitution of a unit vector.
+    #[test]
+    fn the_inverse_is_bitwise_the_substitutions_of_the_unit_vectors() {
+        // Symmetric positive definite k × k matrices from a fixed recurrence (B Bᵀ + k I).
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for k in 1..=12 {
+            let b: Vec<f64> = (0..k * k).map(|_| next()).collect();
+            let mut l = vec![0.0; k * k];
+            for i in 0..k {
+                for j in 0..k {
+                    let dot: f64 = (0..k).map(|p| b[i * k + p] * b[j * k + p]).sum();
+                    l[i * k + j] = dot + if i == j { k as f64 } else { 0.0 };
+                }
+            }
+            spd_factor(&mut l, k).unwrap();
+            let (mut y, mut x) = (vec![f64::NAN; k * k], vec![f64::NAN; k]);
+            spd_inverse(&l, k, &mut y, &mut x);
+            for c in 0..k {
+                let mut e = vec![0.0; k];
+                e[c] = 1.0;
+                spd_substitute(&l, k, &mut e);
+                for r in 0..k {
+                    assert_eq!(y[r * k + c].to_bits(), e[r].to_bits(), "k {k}, ({r}, {c})");
+                }
+            }
+        }
+    }
 }

@@ -93,6 +93,8 @@ struct Scratch {
     rhs: Vec<f64>,
     /// A = Δt M⁻¹ (for the contact solve).
     inverse: DMatrix<f64>,
+    /// M⁻¹ row-major, as the factor's substitutions leave it.
+    inverse_rows: Vec<f64>,
     v_free: DVector<f64>,
     v_new: DVector<f64>,
     /// Commanded accelerations of the joint controller (`None`: a torque command).
@@ -114,6 +116,7 @@ impl Scratch {
             sub: vec![0.0; n * n],
             rhs: z(),
             inverse: DMatrix::zeros(n, n),
+            inverse_rows: vec![0.0; n * n],
             v_free: DVector::zeros(n),
             v_new: DVector::zeros(n),
             accel: vec![None; n],

@@ -14,7 +14,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::ArticulatedRobot;
-use super::cholesky::{spd_factor, spd_inverse_column};
+use super::cholesky::{spd_factor, spd_inverse};
 use crate::SimError;
 
 /// Projected Gauss–Seidel sweeps per step at most (PyBullet's default `numSolverIterations`).
@@ -30,18 +30,17 @@ impl ArticulatedRobot {
     pub(crate) fn pgs_prepare(&mut self, dt: f64) -> Result<(), SimError> {
         let n = self.q.len();
         let s = &mut self.scratch;
-        // A = Δt M⁻¹ column by column from one Cholesky factor, and the free motion
-        // v_free = v − A·bias.
+        // A = Δt M⁻¹ from one Cholesky factor, and the free motion v_free = v − A·bias.
         for r in 0..n {
             for c in 0..n {
                 s.sub[r * n + c] = self.mass[(r, c)];
             }
         }
         spd_factor(&mut s.sub, n)?;
-        for c in 0..n {
-            spd_inverse_column(&s.sub, n, c, &mut s.rhs);
-            for r in 0..n {
-                s.inverse[(r, c)] = dt * s.rhs[r];
+        spd_inverse(&s.sub, n, &mut s.inverse_rows, &mut s.rhs);
+        for r in 0..n {
+            for c in 0..n {
+                s.inverse[(r, c)] = dt * s.inverse_rows[r * n + c];
             }
         }
         let a = &s.inverse;
@@ -68,24 +67,17 @@ impl ArticulatedRobot {
         let s = &mut self.scratch;
         let a = &s.inverse;
         let v = &mut s.v_new;
-        let mut residual: f64 = 0.0;
         // A's columns as slices (column-major storage): the hot loop on plain arrays.
         let columns = a.as_slice();
         let vs = v.as_mut_slice();
-        for k in 0..n {
-            let i = if sweep % 2 == 1 { k } else { n - 1 - k };
-            let column = &columns[i * n..(i + 1) * n];
-            let w = column[i];
-            let new = (s.tau[i] + (s.wanted[i] - vs[i]) / w).clamp(-limit[i], limit[i]);
-            let d = new - s.tau[i];
-            if d != 0.0 {
-                for (x, c) in vs.iter_mut().zip(column) {
-                    *x += d * c;
-                }
-                s.tau[i] = new;
-                residual = residual.max((d * w).powi(2));
-            }
-        }
+        let forward = sweep % 2 == 1;
+        let mut residual = match n {
+            // The Panda with its fingers, and the arm alone: the rows' loop unrolled with
+            // the velocities in registers (the same operations in the same order).
+            9 => motor_rows::<9>(columns, &mut s.tau, &s.wanted, limit, vs, forward),
+            7 => motor_rows::<7>(columns, &mut s.tau, &s.wanted, limit, vs, forward),
+            _ => motor_rows_any(columns, &mut s.tau, &s.wanted, limit, vs, forward),
+        };
         for &e in &self.touching {
             let f = &mut self.contact_forces[e];
             let r = &self.contact_rows[e][0];
@@ -122,4 +114,76 @@ impl ArticulatedRobot {
         }
         residual
     }
+}
+
+/// One sweep over the motor rows of an n-joint robot (n = `v.len()`): row i's force moves
+/// toward the wanted velocity through A's column i, within ±`limit[i]`, in reverse joint
+/// order unless `forward`; the largest squared velocity change of a row.
+#[inline]
+fn motor_rows_any(
+    columns: &[f64],
+    tau: &mut [f64],
+    wanted: &[f64],
+    limit: &[f64],
+    v: &mut [f64],
+    forward: bool,
+) -> f64 {
+    let n = v.len();
+    let mut residual: f64 = 0.0;
+    for k in 0..n {
+        let i = if forward { k } else { n - 1 - k };
+        let column = &columns[i * n..(i + 1) * n];
+        let w = column[i];
+        let new = (tau[i] + (wanted[i] - v[i]) / w).clamp(-limit[i], limit[i]);
+        let d = new - tau[i];
+        if d != 0.0 {
+            for (x, c) in v.iter_mut().zip(column) {
+                *x += d * c;
+            }
+            tau[i] = new;
+            residual = residual.max((d * w).powi(2));
+        }
+    }
+    residual
+}
+
+/// [`motor_rows_any`] for `N` joints known at compile time, on local copies: the same
+/// arithmetic in the same order, so the same bits.
+#[inline]
+fn motor_rows<const N: usize>(
+    columns: &[f64],
+    tau: &mut [f64],
+    wanted: &[f64],
+    limit: &[f64],
+    v: &mut [f64],
+    forward: bool,
+) -> f64 {
+    let (Some(columns), Ok(t), Ok(wanted), Ok(limit), Ok(vv)) = (
+        columns.as_chunks::<N>().0.get(..N),
+        <&mut [f64; N]>::try_from(&mut *tau),
+        <&[f64; N]>::try_from(wanted),
+        <&[f64; N]>::try_from(limit),
+        <&mut [f64; N]>::try_from(&mut *v),
+    ) else {
+        return motor_rows_any(columns, tau, wanted, limit, v, forward);
+    };
+    let (mut x, mut f) = (*vv, *t);
+    let mut residual: f64 = 0.0;
+    for k in 0..N {
+        let i = if forward { k } else { N - 1 - k };
+        let column = &columns[i];
+        let w = column[i];
+        let new = (f[i] + (wanted[i] - x[i]) / w).clamp(-limit[i], limit[i]);
+        let d = new - f[i];
+        if d != 0.0 {
+            for (xj, c) in x.iter_mut().zip(column) {
+                *xj += d * c;
+            }
+            f[i] = new;
+            residual = residual.max((d * w).powi(2));
+        }
+    }
+    *vv = x;
+    *t = f;
+    residual
 }
