@@ -40,12 +40,14 @@ pub struct GroundContact {
 }
 
 /// One contact row: v' · j = target (with compliance `cfm`); `aj` = A jᵀ is the joint-space
-/// response to a unit force and `w` = j·A jᵀ its inverse effective mass.
+/// response to a unit force, `w` = j·A jᵀ its inverse effective mass and `inv_w` =
+/// 1/(`w` + `cfm`) its effective mass (Bullet's `m_jacDiagABInv`).
 #[derive(Debug, Clone)]
 pub(super) struct Row {
     pub(super) j: DVector<f64>,
     pub(super) aj: DVector<f64>,
     pub(super) w: f64,
+    pub(super) inv_w: f64,
     pub(super) target: f64,
     pub(super) cfm: f64,
 }
@@ -56,6 +58,7 @@ impl Row {
             j: DVector::zeros(n),
             aj: DVector::zeros(n),
             w: 0.0,
+            inv_w: 0.0,
             target: 0.0,
             cfm: 0.0,
         }

@@ -95,6 +95,8 @@ struct Scratch {
     inverse: DMatrix<f64>,
     /// M⁻¹ row-major, as the factor's substitutions leave it.
     inverse_rows: Vec<f64>,
+    /// The motor rows' effective masses 1/Aᵢᵢ.
+    inv_w: Vec<f64>,
     v_free: DVector<f64>,
     v_new: DVector<f64>,
     /// Commanded accelerations of the joint controller (`None`: a torque command).
@@ -117,6 +119,7 @@ impl Scratch {
             rhs: z(),
             inverse: DMatrix::zeros(n, n),
             inverse_rows: vec![0.0; n * n],
+            inv_w: z(),
             v_free: DVector::zeros(n),
             v_new: DVector::zeros(n),
             accel: vec![None; n],

@@ -44,6 +44,11 @@ impl ArticulatedRobot {
             }
         }
         let a = &s.inverse;
+        for i in 0..n {
+            // Each motor row's effective mass 1/(j A jᵀ) = 1/Aᵢᵢ (Bullet's `m_jacDiagABInv`:
+            // the sweeps multiply by it).
+            s.inv_w[i] = 1.0 / a[(i, i)];
+        }
         for r in 0..n {
             s.v_free[r] = self.v[r] - (0..n).map(|c| a[(r, c)] * s.bias[c]).sum::<f64>();
         }
@@ -51,6 +56,7 @@ impl ArticulatedRobot {
             for row in &mut self.contact_rows[e] {
                 row.aj.gemv(1.0, a, &row.j, 0.0);
                 row.w = row.j.dot(&row.aj);
+                row.inv_w = 1.0 / (row.w + row.cfm);
             }
         }
         s.tau.fill(0.0);
@@ -74,15 +80,15 @@ impl ArticulatedRobot {
         let mut residual = match n {
             // The Panda with its fingers, and the arm alone: the rows' loop unrolled with
             // the velocities in registers (the same operations in the same order).
-            9 => motor_rows::<9>(columns, &mut s.tau, &s.wanted, limit, vs, forward),
-            7 => motor_rows::<7>(columns, &mut s.tau, &s.wanted, limit, vs, forward),
-            _ => motor_rows_any(columns, &mut s.tau, &s.wanted, limit, vs, forward),
+            9 => motor_rows::<9>(columns, &s.inv_w, &mut s.tau, &s.wanted, limit, vs, forward),
+            7 => motor_rows::<7>(columns, &s.inv_w, &mut s.tau, &s.wanted, limit, vs, forward),
+            _ => motor_rows_any(columns, &s.inv_w, &mut s.tau, &s.wanted, limit, vs, forward),
         };
         for &e in &self.touching {
             let f = &mut self.contact_forces[e];
             let r = &self.contact_rows[e][0];
             let u = r.j.dot(v);
-            let new = (f[0] + (r.target - u - r.cfm * f[0]) / (r.w + r.cfm)).max(0.0);
+            let new = (f[0] + (r.target - u - r.cfm * f[0]) * r.inv_w).max(0.0);
             let d = new - f[0];
             if d != 0.0 {
                 v.axpy(d, &r.aj, 1.0);
@@ -94,10 +100,11 @@ impl ArticulatedRobot {
             let f = &mut self.contact_forces[e];
             let [_, ra, rb] = &self.contact_rows[e];
             // Both rows' unprojected forces from the same velocities, then the cone.
-            let sum_a = f[1] + (ra.target - ra.j.dot(v)) / ra.w;
-            let sum_b = f[2] + (rb.target - rb.j.dot(v)) / rb.w;
+            let sum_a = f[1] + (ra.target - ra.j.dot(v)) * ra.inv_w;
+            let sum_b = f[2] + (rb.target - rb.j.dot(v)) * rb.inv_w;
             let limit = mu * f[0];
-            let norm = sum_a.hypot(sum_b);
+            // sqrt(a² + b²), not libm's slower `hypot`: forces are far from overflow.
+            let norm = (sum_a * sum_a + sum_b * sum_b).sqrt();
             let (fa, fb) = if norm <= limit {
                 (sum_a, sum_b)
             } else if limit > 0.0 {
@@ -117,11 +124,13 @@ impl ArticulatedRobot {
 }
 
 /// One sweep over the motor rows of an n-joint robot (n = `v.len()`): row i's force moves
-/// toward the wanted velocity through A's column i, within ±`limit[i]`, in reverse joint
-/// order unless `forward`; the largest squared velocity change of a row.
+/// toward the wanted velocity through A's column i (`inv_w[i]` = 1/Aᵢᵢ), within
+/// ±`limit[i]`, in reverse joint order unless `forward`; the largest squared velocity
+/// change of a row.
 #[inline]
 fn motor_rows_any(
     columns: &[f64],
+    inv_w: &[f64],
     tau: &mut [f64],
     wanted: &[f64],
     limit: &[f64],
@@ -134,7 +143,7 @@ fn motor_rows_any(
         let i = if forward { k } else { n - 1 - k };
         let column = &columns[i * n..(i + 1) * n];
         let w = column[i];
-        let new = (tau[i] + (wanted[i] - v[i]) / w).clamp(-limit[i], limit[i]);
+        let new = (tau[i] + (wanted[i] - v[i]) * inv_w[i]).clamp(-limit[i], limit[i]);
         let d = new - tau[i];
         if d != 0.0 {
             for (x, c) in v.iter_mut().zip(column) {
@@ -152,38 +161,78 @@ fn motor_rows_any(
 #[inline]
 fn motor_rows<const N: usize>(
     columns: &[f64],
+    inv_w: &[f64],
     tau: &mut [f64],
     wanted: &[f64],
     limit: &[f64],
     v: &mut [f64],
     forward: bool,
 ) -> f64 {
-    let (Some(columns), Ok(t), Ok(wanted), Ok(limit), Ok(vv)) = (
+    let (Some(columns), Ok(inv_w), Ok(t), Ok(wanted), Ok(limit), Ok(vv)) = (
         columns.as_chunks::<N>().0.get(..N),
+        <&[f64; N]>::try_from(inv_w),
         <&mut [f64; N]>::try_from(&mut *tau),
         <&[f64; N]>::try_from(wanted),
         <&[f64; N]>::try_from(limit),
         <&mut [f64; N]>::try_from(&mut *v),
     ) else {
-        return motor_rows_any(columns, tau, wanted, limit, v, forward);
+        return motor_rows_any(columns, inv_w, tau, wanted, limit, v, forward);
     };
     let (mut x, mut f) = (*vv, *t);
     let mut residual: f64 = 0.0;
-    for k in 0..N {
-        let i = if forward { k } else { N - 1 - k };
-        let column = &columns[i];
-        let w = column[i];
-        let new = (f[i] + (wanted[i] - x[i]) / w).clamp(-limit[i], limit[i]);
-        let d = new - f[i];
-        if d != 0.0 {
-            for (xj, c) in x.iter_mut().zip(column) {
-                *xj += d * c;
-            }
-            f[i] = new;
-            residual = residual.max((d * w).powi(2));
+    // Two loops, so that each unrolls with its indices known.
+    if forward {
+        for i in 0..N {
+            let r = motor_row(
+                i,
+                &columns[i],
+                inv_w[i],
+                wanted[i],
+                limit[i],
+                &mut x,
+                &mut f,
+            );
+            residual = residual.max(r);
+        }
+    } else {
+        for i in (0..N).rev() {
+            let r = motor_row(
+                i,
+                &columns[i],
+                inv_w[i],
+                wanted[i],
+                limit[i],
+                &mut x,
+                &mut f,
+            );
+            residual = residual.max(r);
         }
     }
     *vv = x;
     *t = f;
     residual
+}
+
+/// Motor row `i` of [`motor_rows`]: its force `f[i]` updated, the velocities `x` moved by
+/// the change through A's column i; the squared velocity change (0 without a change).
+#[inline(always)]
+fn motor_row<const N: usize>(
+    i: usize,
+    column: &[f64; N],
+    inv_w: f64,
+    wanted: f64,
+    limit: f64,
+    x: &mut [f64; N],
+    f: &mut [f64; N],
+) -> f64 {
+    let new = (f[i] + (wanted - x[i]) * inv_w).clamp(-limit, limit);
+    let d = new - f[i];
+    if d == 0.0 {
+        return 0.0;
+    }
+    for (xj, c) in x.iter_mut().zip(column) {
+        *xj += d * c;
+    }
+    f[i] = new;
+    (d * column[i]).powi(2)
 }

@@ -34,6 +34,8 @@ pub(crate) struct Row {
     pub(crate) moves_a: bool,
     pub(crate) moves_b: bool,
     pub(crate) w: f64,
+    /// 1/(`w` + `cfm`), the row's effective mass (0 where `w` is not positive).
+    pub(crate) inv_w: f64,
     pub(crate) target: f64,
     /// Constraint force mixing of a compliant contact (m/s per N·s; 0: rigid).
     pub(crate) cfm: f64,
@@ -263,6 +265,16 @@ impl Rows {
                 r.normal = k;
                 self.torsion.push(*r);
             }
+        }
+        // Each row's effective mass 1/(w + cfm) (Bullet's `m_jacDiagABInv`; the friction,
+        // spinning and rolling rows have no cfm): the sweeps multiply by it.
+        for r in self
+            .normal
+            .iter_mut()
+            .chain(&mut self.friction)
+            .chain(&mut self.torsion)
+        {
+            r.inv_w = if r.w > 0.0 { 1.0 / (r.w + r.cfm) } else { 0.0 };
         }
         Ok(())
     }

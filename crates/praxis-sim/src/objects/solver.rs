@@ -39,7 +39,7 @@ pub(crate) fn sweep(rows: &mut Rows, vel: &mut [[f64; 6]], qd: &mut [f64]) -> f6
             continue;
         }
         let u = r.velocity(vel, qd, robot);
-        let new = (r.impulse + (r.target - u - r.cfm * r.impulse) / (r.w + r.cfm)).max(0.0);
+        let new = (r.impulse + (r.target - u - r.cfm * r.impulse) * r.inv_w).max(0.0);
         let d = new - r.impulse;
         if d != 0.0 {
             apply(r, d, vel, qd, robot);
@@ -54,8 +54,8 @@ pub(crate) fn sweep(rows: &mut Rows, vel: &mut [[f64; 6]], qd: &mut [f64]) -> f6
         }
         let limit = ra.mu * rows.normal[ra.normal].impulse;
         // Both rows' unprojected impulses from the same velocities, then the cone.
-        let sa = ra.impulse + (ra.target - ra.velocity(vel, qd, robot)) / ra.w;
-        let sb = rb.impulse + (rb.target - rb.velocity(vel, qd, robot)) / rb.w;
+        let sa = ra.impulse + (ra.target - ra.velocity(vel, qd, robot)) * ra.inv_w;
+        let sb = rb.impulse + (rb.target - rb.velocity(vel, qd, robot)) * rb.inv_w;
         // sqrt(a² + b²), not libm's slower `hypot`: impulses are far from overflow.
         let norm = (sa * sa + sb * sb).sqrt();
         let (fa, fb) = if norm <= limit {
@@ -78,7 +78,7 @@ pub(crate) fn sweep(rows: &mut Rows, vel: &mut [[f64; 6]], qd: &mut [f64]) -> f6
         }
         let limit = r.mu * rows.normal[r.normal].impulse;
         let u = r.velocity(vel, qd, robot);
-        let new = (r.impulse + (r.target - u) / r.w).clamp(-limit, limit);
+        let new = (r.impulse + (r.target - u) * r.inv_w).clamp(-limit, limit);
         let d = new - r.impulse;
         if d != 0.0 {
             apply(r, d, vel, qd, robot);
