@@ -2,7 +2,7 @@
 
 use crate::config_value::{ConfigValue, read_config, text_settings};
 use crate::tasks::panda_gym::parse_task_id;
-use crate::tasks::pitch::{PitchEnv, PitchEnvConfig};
+use crate::tasks::pitch::{PitchEnv, PitchEnvConfig, Pitcher};
 use crate::tasks::{
     PandaConfig, PandaEnv, PandaReach, PandaReachConfig, PandaTask, PandaTaskConfig, PointReach,
 };
@@ -223,6 +223,18 @@ pub const REGISTRY: &[EnvSpec] = &[
         render_fps: 1.0,
         entry_point: |s| {
             let config: PitchEnvConfig = read_config("Pitch-v0", s)?;
+            Ok(Box::new(PitchEnv::new(config)?))
+        },
+    },
+    EnvSpec {
+        id: "PandaPitch-v0",
+        description: "the pitching game played by the Panda: the ball held by friction, one pitch per episode; obs the target board, action the 4 motor parameters, reward Eq 9",
+        max_episode_steps: None,
+        render_modes: &[RenderMode::RgbArray],
+        render_fps: 1.0,
+        entry_point: |s| {
+            let mut config: PitchEnvConfig = read_config("PandaPitch-v0", s)?;
+            config.world = config.world.for_pitcher(Pitcher::Panda);
             Ok(Box::new(PitchEnv::new(config)?))
         },
     },

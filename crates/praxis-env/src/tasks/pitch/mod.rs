@@ -23,12 +23,13 @@
 pub use self::fitness::{K1, K2, fitness, in_centre_column, waist_agrees};
 pub use self::motor_params::{MotorParams, MotorRanges};
 pub use self::pitch_env::{PitchEnv, PitchEnvConfig};
-pub use self::pitch_world::{NoiseState, PitchOutcome, PitchWorld, PitchWorldConfig};
+pub use self::pitch_world::{NoiseState, PitchOutcome, PitchWorld, PitchWorldConfig, Pitcher};
 pub use self::square_cameras::{CameraReading, SquareCameras};
 pub use self::target_square::TargetSquare;
 
 mod fitness;
 mod motor_params;
+mod panda_pitcher;
 mod pitch_env;
 mod pitch_world;
 mod square_cameras;

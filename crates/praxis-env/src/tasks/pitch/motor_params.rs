@@ -54,6 +54,17 @@ impl Default for MotorRanges {
 }
 
 impl MotorRanges {
+    /// The Panda's (`tasks::pitch::panda_pitcher`): swing velocity 2–5 rad/s (beyond the
+    /// URDF's 2.175 rad/s: the motors are force-limited only, as PyBullet's), waist ±30°,
+    /// release at a shoulder angle of −1.45…−0.9 rad, elbow −1.2…−0.2 rad at the wind-up.
+    pub fn panda() -> MotorRanges {
+        let deg = std::f64::consts::PI / 180.0;
+        MotorRanges {
+            low: [2.0, -30.0 * deg, -1.45, -1.2],
+            high: [5.0, 30.0 * deg, -0.9, -0.2],
+        }
+    }
+
     /// Parameter names in order (for CSV headers and configs).
     pub const NAMES: [&'static str; 4] = ["velocity", "waist", "release", "elbow"];
 

@@ -1,10 +1,11 @@
-//! `Pitch-v0`: the pitching world as a one-step environment, so any learner of the env
-//! contract (PPO, a Python agent) can be tried on the pitching task.
+//! `Pitch-v0` and `PandaPitch-v0`: the pitching world (the humanoid's, the Panda's) as a
+//! one-step environment, so any learner of the env contract (PPO, SAC, a Python agent) can
+//! be tried on the pitching task.
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::{K1, PitchOutcome, PitchWorld, PitchWorldConfig, TargetSquare, fitness};
+use super::{K1, PitchOutcome, PitchWorld, PitchWorldConfig, Pitcher, TargetSquare, fitness};
 use crate::config_value::field;
 use crate::env::check_action;
 use crate::render::{Camera, View, render};
@@ -152,7 +153,7 @@ impl PitchEnv {
     pub fn new(config: PitchEnvConfig) -> Result<PitchEnv, EnvError> {
         if config.boards.is_empty() {
             return Err(EnvError::BadConfigValue {
-                env: "Pitch-v0".into(),
+                env: env_id(config.world.pitcher).into(),
                 key: "boards".into(),
                 value: String::new(),
                 why: "name at least one board".into(),
@@ -284,7 +285,15 @@ impl Env for PitchEnv {
         self.current_view().map(Some)
     }
     fn id(&self) -> &str {
-        "Pitch-v0"
+        env_id(self.world.config().pitcher)
+    }
+}
+
+/// The env's registered id: `Pitch-v0` for the humanoid, `PandaPitch-v0` for the Panda.
+fn env_id(pitcher: Pitcher) -> &'static str {
+    match pitcher {
+        Pitcher::Humanoid => "Pitch-v0",
+        Pitcher::Panda => "PandaPitch-v0",
     }
 }
 

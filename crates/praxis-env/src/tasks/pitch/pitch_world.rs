@@ -1,4 +1,5 @@
-//! The pitching world: the bundled pitcher, a tennis ball and the target square in rapier.
+//! The pitching world: the pitcher (the bundled humanoid in rapier, or the Panda on the
+//! joint-space physics: `panda_pitcher.rs`), a tennis ball and the target square.
 
 use praxis_robot::{Frame, Geometry, LinkId, RobotModel, bundled};
 use praxis_sim::{
@@ -9,13 +10,39 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
+use super::panda_pitcher::PandaPitcher;
 use super::{CameraReading, MotorParams, MotorRanges, SquareCameras, TargetSquare};
 use crate::EnvError;
 use crate::render::{Path, Primitive, RobotView, TARGET_COLOR, View};
 
+/// Who pitches.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Pitcher {
+    /// The bundled humanoid pitcher (seed 000's robot): a kinematic grip, rapier's flight
+    /// with air drag.
+    #[default]
+    Humanoid,
+    /// panda-gym's Panda on praxis's joint-space physics, the ball held between its
+    /// fingers by friction (`panda_pitcher.rs`).
+    Panda,
+}
+
+impl Pitcher {
+    /// The name used in configs and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Pitcher::Humanoid => "humanoid",
+            Pitcher::Panda => "panda",
+        }
+    }
+}
+
 /// Everything that defines the pitching world.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PitchWorldConfig {
+    /// Who pitches (the humanoid by default; [`PitchWorldConfig::panda`] for the Panda).
+    pub pitcher: Pitcher,
     /// The target square.
     pub square: TargetSquare,
     /// The cameras that read the hit point.
@@ -48,6 +75,7 @@ impl Default for PitchWorldConfig {
     /// A tennis ball, the default square, 1 ms steps, noise of 0.2° and 1 %.
     fn default() -> Self {
         PitchWorldConfig {
+            pitcher: Pitcher::Humanoid,
             square: TargetSquare::default(),
             cameras: SquareCameras::default(),
             ranges: MotorRanges::default(),
@@ -66,6 +94,55 @@ impl Default for PitchWorldConfig {
 }
 
 impl PitchWorldConfig {
+    /// The Panda's pitching world: the same square (centred on the arm: it swings in its
+    /// base's plane), ball and noise, the Panda's motor ranges
+    /// ([`MotorRanges::panda`]), its wind-up and panda-gym's 2 ms step. Air drag does not
+    /// apply (the object world has none).
+    pub fn panda() -> PitchWorldConfig {
+        PitchWorldConfig {
+            pitcher: Pitcher::Panda,
+            square: TargetSquare {
+                lateral: 0.0,
+                ..TargetSquare::default()
+            },
+            ranges: MotorRanges::panda(),
+            timestep: super::panda_pitcher::TIMESTEP,
+            windup: super::panda_pitcher::WINDUP,
+            ..PitchWorldConfig::default()
+        }
+    }
+
+    /// This world's settings for `pitcher`: [`PitchWorldConfig::panda`]'s ranges, wind-up,
+    /// step and square centre where the Panda pitches, the rest kept.
+    pub fn for_pitcher(self, pitcher: Pitcher) -> PitchWorldConfig {
+        match pitcher {
+            Pitcher::Humanoid => PitchWorldConfig { pitcher, ..self },
+            Pitcher::Panda => {
+                let p = PitchWorldConfig::panda();
+                PitchWorldConfig {
+                    pitcher,
+                    square: TargetSquare {
+                        lateral: p.square.lateral,
+                        ..self.square
+                    },
+                    ranges: p.ranges,
+                    timestep: p.timestep,
+                    windup: p.windup,
+                    ..self
+                }
+            }
+        }
+    }
+
+    /// The largest elbow angle the pitcher's elbow reaches (rad): the humanoid's is 0
+    /// (straight), the Panda's `panda_joint4` stops at −0.0698.
+    fn elbow_max(&self) -> f64 {
+        match self.pitcher {
+            Pitcher::Humanoid => 0.0,
+            Pitcher::Panda => super::panda_pitcher::ELBOW_MAX,
+        }
+    }
+
     /// Check every value; the error names the first bad one.
     pub fn validate(&self) -> Result<(), EnvError> {
         let bad = |key: &str, value: f64, why: &str| EnvError::BadConfigValue {
@@ -177,19 +254,33 @@ impl PitchOutcome {
     }
 }
 
-/// The pitching game's world: the bundled pitcher on a fixed pelvis, a tennis ball held at
-/// its ball seat, the square, and two cameras. Every [`PitchWorld::pitch`] is one pitch of the
-/// real experiment — counted, with seeded actuator noise.
+/// The pitching game's world: the pitcher (the bundled humanoid on a fixed pelvis, or the
+/// Panda), a tennis ball in its hand, the square, and two cameras. Every
+/// [`PitchWorld::pitch`] is one pitch of the real experiment — counted, with seeded
+/// actuator noise.
 #[derive(Debug)]
 pub struct PitchWorld {
     config: PitchWorldConfig,
+    body: Body,
+    rng: ChaCha8Rng,
+    pitches: u64,
+}
+
+/// The pitcher's simulation.
+#[derive(Debug)]
+enum Body {
+    Humanoid(Box<Humanoid>),
+    Panda(Box<PandaPitcher>),
+}
+
+/// The humanoid in rapier: its scene, the ball and the hand's ball seat.
+#[derive(Debug)]
+struct Humanoid {
     scene: Scene,
     robot: RobotHandle,
     ball: BodyHandle,
     seat: LinkId,
     start: SceneSnapshot,
-    rng: ChaCha8Rng,
-    pitches: u64,
 }
 
 /// Gain of the position loops that hold the waist and elbow (1/s).
@@ -199,49 +290,17 @@ impl PitchWorld {
     /// Build the world.
     pub fn new(config: PitchWorldConfig) -> Result<PitchWorld, EnvError> {
         config.validate()?;
-        let model: RobotModel = bundled::pitcher();
-        let world = WorldBuilder::new()
-            .timestep(config.timestep)
-            .solver_iterations(2)
-            .build()?;
-        let mut scene = Scene::new(world);
-        // The pitcher's joints are hobby servos: one loop each.
-        let controller = JointController {
-            mode: ControlMode::Velocity,
-            bandwidth: 80.0,
-            coupling: Coupling::Independent,
-            ..JointController::default()
+        let body = match config.pitcher {
+            Pitcher::Humanoid => Body::Humanoid(Box::new(Humanoid::new(&config)?)),
+            Pitcher::Panda => Body::Panda(Box::new(PandaPitcher::new(
+                config.ball_mass,
+                config.ball_diameter,
+            )?)),
         };
-        let robot = scene.add_robot(
-            SimRobotBuilder::new(&model)
-                .controller(controller)
-                .initial(vec![0.0, config.windup, 0.0]),
-        )?;
-        let seat = model.link_id("pitcher_ball_seat")?;
-        let k = air_drag_constant(
-            config.ball_diameter,
-            config.drag_coefficient,
-            config.air_density,
-        );
-        let ball = scene.add_body(
-            BodyBuilder::new(Geometry::Sphere {
-                radius: config.ball_diameter / 2.0,
-            })
-            .mass(config.ball_mass)
-            .quadratic_drag(k)
-            .robot_contacts(false)
-            .color([0.85, 0.95, 0.2, 1.0])
-            .position([0.0, 0.0, 3.0]),
-        )?;
-        let start = scene.snapshot();
         Ok(PitchWorld {
             rng: ChaCha8Rng::seed_from_u64(config.seed),
             config,
-            scene,
-            robot,
-            ball,
-            seat,
-            start,
+            body,
             pitches: 0,
         })
     }
@@ -299,7 +358,7 @@ impl PitchWorld {
             velocity: commanded.velocity * (1.0 + sv * e0),
             waist: commanded.waist + sa * e1,
             release: commanded.release + sa * e2,
-            elbow: (commanded.elbow + sa * e3).min(0.0),
+            elbow: (commanded.elbow + sa * e3).min(self.config.elbow_max()),
         };
         self.pitches += 1;
         self.simulate(commanded, applied)
@@ -321,7 +380,182 @@ impl PitchWorld {
         commanded: MotorParams,
         applied: MotorParams,
     ) -> Result<PitchOutcome, EnvError> {
-        let cfg = self.config.clone();
+        match &mut self.body {
+            Body::Humanoid(h) => h.simulate(&self.config, commanded, applied),
+            Body::Panda(p) => panda_pitch(p, &self.config, commanded, applied),
+        }
+    }
+
+    /// Put the pitcher back at its start (wound up, at rest): what every pitch starts
+    /// from anyway, so this changes no pitch; a reset shows it.
+    pub fn rest(&mut self) {
+        match &mut self.body {
+            Body::Humanoid(h) => h.scene.restore(&h.start),
+            Body::Panda(p) => p.rest(),
+        }
+    }
+
+    /// The pitcher's model and its links' world frames now.
+    pub fn robot_frames(&self) -> Result<(&RobotModel, Vec<Frame>), EnvError> {
+        match &self.body {
+            Body::Humanoid(h) => {
+                let robot = h.scene.robot(h.robot)?;
+                Ok((robot.model(), robot.link_frames(h.scene.world())))
+            }
+            Body::Panda(p) => p.robot_frames(),
+        }
+    }
+
+    /// What the pitching world shows for a pitch at `target` (square coordinates): the
+    /// pitcher, the nine boards (`board/1`…`board/9`; the target
+    /// green, the hit orange), the ball (`ball`: in the hand, or where it landed after the
+    /// pitch, larger and red) and the last pitch's flight (`ball_flight`), the hand as the
+    /// end effector.
+    pub fn view(
+        &self,
+        target: [f64; 2],
+        last: Option<&PitchOutcome>,
+    ) -> Result<View<'_>, EnvError> {
+        let (model, frames) = self.robot_frames()?;
+        let seat = self.seat_position()?;
+        let mut view = View {
+            end_effector: Some(seat),
+            robot: Some(RobotView {
+                model,
+                frames,
+                joints: self.robot_joints()?,
+            }),
+            ..View::default()
+        };
+        let square = self.config().square;
+        let target = TargetSquare::board_at(target);
+        let hit = last.and_then(|o| o.board);
+        let gap = 0.008;
+        for board in 1..=9u8 {
+            let Some(uv) = TargetSquare::board_center(board) else {
+                continue;
+            };
+            let color = if Some(board) == target {
+                TARGET_COLOR
+            } else if Some(board) == hit {
+                HIT_COLOR
+            } else if board % 2 == 0 {
+                [0.55, 0.6, 0.7, 1.0]
+            } else {
+                [0.8, 0.82, 0.88, 1.0]
+            };
+            let half_extents =
+                nalgebra::Vector3::new(0.01, square.width / 6.0 - gap, square.height / 6.0 - gap);
+            view.push(
+                format!("board/{board}"),
+                Primitive::at(Geometry::Box { half_extents }, square.to_world(uv), color),
+            );
+        }
+        if self.config.pitcher == Pitcher::Panda {
+            let h = super::panda_pitcher::BASE_HEIGHT / 2.0;
+            view.push(
+                "pedestal",
+                Primitive::at(
+                    Geometry::Box {
+                        half_extents: nalgebra::Vector3::new(0.12, 0.12, h),
+                    },
+                    [0.0, 0.0, h],
+                    [0.45, 0.45, 0.5, 1.0],
+                ),
+            );
+        }
+        let radius = self.config().ball_diameter / 2.0;
+        let ball = |at: [f64; 3], r: f64, color: [f32; 4]| {
+            Primitive::at(Geometry::Sphere { radius: r }, at, color)
+        };
+        let yellow = [0.85, 0.95, 0.2, 1.0];
+        match last {
+            None => view.push("ball", ball(seat, radius, yellow)),
+            Some(o) => {
+                view.paths.push(Path {
+                    name: "ball_flight".into(),
+                    points: o.trajectory.clone(),
+                    radius: radius * 0.5,
+                    color: yellow,
+                });
+                if let Some(last) = o.trajectory.last() {
+                    view.push("ball", ball(*last, radius * 1.3, [0.9, 0.15, 0.1, 1.0]));
+                }
+            }
+        }
+        Ok(view)
+    }
+
+    /// The pitcher's joint vector now (every actuated joint, disabled ones at rest).
+    pub fn robot_joints(&self) -> Result<Vec<f64>, EnvError> {
+        match &self.body {
+            Body::Humanoid(h) => Ok(h.scene.robot(h.robot)?.full_positions()),
+            Body::Panda(p) => p.joints(),
+        }
+    }
+
+    /// Where the ball sits in the hand now (the humanoid's ball seat; the ball's centre
+    /// between the Panda's fingers), m.
+    pub fn seat_position(&self) -> Result<[f64; 3], EnvError> {
+        match &self.body {
+            Body::Humanoid(h) => h.seat_position(),
+            Body::Panda(p) => p.ball(),
+        }
+    }
+}
+
+impl Humanoid {
+    fn new(config: &PitchWorldConfig) -> Result<Humanoid, EnvError> {
+        let model: RobotModel = bundled::pitcher();
+        let world = WorldBuilder::new()
+            .timestep(config.timestep)
+            .solver_iterations(2)
+            .build()?;
+        let mut scene = Scene::new(world);
+        // The pitcher's joints are hobby servos: one loop each.
+        let controller = JointController {
+            mode: ControlMode::Velocity,
+            bandwidth: 80.0,
+            coupling: Coupling::Independent,
+            ..JointController::default()
+        };
+        let robot = scene.add_robot(
+            SimRobotBuilder::new(&model)
+                .controller(controller)
+                .initial(vec![0.0, config.windup, 0.0]),
+        )?;
+        let seat = model.link_id("pitcher_ball_seat")?;
+        let k = air_drag_constant(
+            config.ball_diameter,
+            config.drag_coefficient,
+            config.air_density,
+        );
+        let ball = scene.add_body(
+            BodyBuilder::new(Geometry::Sphere {
+                radius: config.ball_diameter / 2.0,
+            })
+            .mass(config.ball_mass)
+            .quadratic_drag(k)
+            .robot_contacts(false)
+            .color([0.85, 0.95, 0.2, 1.0])
+            .position([0.0, 0.0, 3.0]),
+        )?;
+        let start = scene.snapshot();
+        Ok(Humanoid {
+            scene,
+            robot,
+            ball,
+            seat,
+            start,
+        })
+    }
+
+    fn simulate(
+        &mut self,
+        cfg: &PitchWorldConfig,
+        commanded: MotorParams,
+        applied: MotorParams,
+    ) -> Result<PitchOutcome, EnvError> {
         let dt = cfg.timestep;
         let g = -9.81;
         let radius = cfg.ball_diameter / 2.0;
@@ -374,7 +608,9 @@ impl PitchWorld {
         }
         let Some((release_point, release_velocity, waist_angle, tau)) = release else {
             // The arm never reached the release angle: the ball drops at the hand.
-            return Ok(self.outcome_without_flight(commanded, applied, p_prev, q_prev[0]));
+            return Ok(outcome_without_flight(
+                cfg, commanded, applied, p_prev, q_prev[0],
+            ));
         };
         // The flight: the arm brakes, the ball flies under gravity and drag.
         let mut trajectory = vec![release_point];
@@ -411,69 +647,21 @@ impl PitchWorld {
             }
             b_prev = b;
         }
-        let (square, reading) = match (crossing, landing) {
-            // A crossing no camera can image (above the top camera) is placed at its
-            // true square coordinates, far off the square.
-            (Some(c), _) => match cfg.cameras.read(&cfg.square, c) {
-                Some(r) => (r.square, Some(r)),
-                None => (cfg.square.to_square(c[1], c[2]), None),
+        Ok(flight_outcome(
+            cfg,
+            Flight {
+                commanded,
+                applied,
+                waist_angle,
+                release_point,
+                release_velocity,
+                crossing,
+                landing,
+                last: b_prev,
+                flight_time: t,
+                trajectory,
             },
-            (None, Some(l)) => (Self::unfold(&cfg.square, l), None),
-            (None, None) => (Self::unfold(&cfg.square, b_prev), None),
-        };
-        let on_square = crossing.is_some() && TargetSquare::contains(square);
-        Ok(PitchOutcome {
-            commanded,
-            applied,
-            waist_angle,
-            release_point,
-            release_velocity,
-            crossing,
-            reading,
-            landing,
-            square,
-            on_square,
-            board: if on_square {
-                TargetSquare::board_at(square)
-            } else {
-                None
-            },
-            flight_time: t,
-            trajectory,
-        })
-    }
-
-    /// Square coordinates of a point on the floor short of the square: the floor unfolded
-    /// below the square's plane.
-    fn unfold(square: &TargetSquare, p: [f64; 3]) -> [f64; 2] {
-        let short = (square.distance - p[0]).max(0.0);
-        let [u, _] = square.to_square(p[1], 0.0);
-        [u, (square.top() + short) / square.height]
-    }
-
-    fn outcome_without_flight(
-        &self,
-        commanded: MotorParams,
-        applied: MotorParams,
-        at: [f64; 3],
-        waist: f64,
-    ) -> PitchOutcome {
-        let square = Self::unfold(&self.config.square, [at[0], at[1], 0.0]);
-        PitchOutcome {
-            commanded,
-            applied,
-            waist_angle: waist,
-            release_point: at,
-            release_velocity: [0.0; 3],
-            crossing: None,
-            reading: None,
-            landing: Some([at[0], at[1], 0.0]),
-            square,
-            on_square: false,
-            board: None,
-            flight_time: 0.0,
-            trajectory: vec![at],
-        }
+        ))
     }
 
     /// The pitcher's joint angles (waist, shoulder, elbow).
@@ -507,98 +695,10 @@ impl PitchWorld {
             .unwrap_or([f64::NAN; 3])
     }
 
-    /// The scene (for rendering).
-    pub fn scene(&self) -> &Scene {
-        &self.scene
-    }
-
-    /// Put the pitcher back at its start (wound up, at rest): what every pitch starts
-    /// from anyway, so this changes no pitch; a reset shows it.
-    pub fn rest(&mut self) {
-        self.scene.restore(&self.start);
-    }
-
-    /// The pitcher's model and its links' world frames now.
-    pub fn robot_frames(&self) -> Result<(&RobotModel, Vec<Frame>), EnvError> {
-        let robot = self.scene.robot(self.robot)?;
-        Ok((robot.model(), robot.link_frames(self.scene.world())))
-    }
-
-    /// What the pitching world shows for a pitch at `target` (square coordinates): the
-    /// pitcher, the nine boards (`board/1`…`board/9`; the target
-    /// green, the hit orange), the ball (`ball`: in the hand, or where it landed after the
-    /// pitch, larger and red) and the last pitch's flight (`ball_flight`), the hand as the
-    /// end effector.
-    pub fn view(
-        &self,
-        target: [f64; 2],
-        last: Option<&PitchOutcome>,
-    ) -> Result<View<'_>, EnvError> {
-        let (model, frames) = self.robot_frames()?;
-        let seat = self.seat_position()?;
-        let mut view = View {
-            end_effector: Some(seat),
-            robot: Some(RobotView {
-                model,
-                frames,
-                joints: self.robot_joints()?,
-            }),
-            ..View::default()
-        };
-        let square = self.config().square;
-        let target = TargetSquare::board_at(target);
-        let hit = last.and_then(|o| o.board);
-        let gap = 0.008;
-        for board in 1..=9u8 {
-            let Some(uv) = TargetSquare::board_center(board) else {
-                continue;
-            };
-            let color = if Some(board) == target {
-                TARGET_COLOR
-            } else if Some(board) == hit {
-                HIT_COLOR
-            } else if board % 2 == 0 {
-                [0.55, 0.6, 0.7, 1.0]
-            } else {
-                [0.8, 0.82, 0.88, 1.0]
-            };
-            let half_extents =
-                nalgebra::Vector3::new(0.01, square.width / 6.0 - gap, square.height / 6.0 - gap);
-            view.push(
-                format!("board/{board}"),
-                Primitive::at(Geometry::Box { half_extents }, square.to_world(uv), color),
-            );
-        }
-        let radius = self.config().ball_diameter / 2.0;
-        let ball = |at: [f64; 3], r: f64, color: [f32; 4]| {
-            Primitive::at(Geometry::Sphere { radius: r }, at, color)
-        };
-        let yellow = [0.85, 0.95, 0.2, 1.0];
-        match last {
-            None => view.push("ball", ball(seat, radius, yellow)),
-            Some(o) => {
-                view.paths.push(Path {
-                    name: "ball_flight".into(),
-                    points: o.trajectory.clone(),
-                    radius: radius * 0.5,
-                    color: yellow,
-                });
-                if let Some(last) = o.trajectory.last() {
-                    view.push("ball", ball(*last, radius * 1.3, [0.9, 0.15, 0.1, 1.0]));
-                }
-            }
-        }
-        Ok(view)
-    }
-
-    /// The pitcher's joint vector now (every actuated joint, disabled ones at rest).
-    pub fn robot_joints(&self) -> Result<Vec<f64>, EnvError> {
-        Ok(self.scene.robot(self.robot)?.full_positions())
-    }
-
     /// Where the ball sits in the hand now (the ball seat's origin, m).
-    pub fn seat_position(&self) -> Result<[f64; 3], EnvError> {
-        let (_, frames) = self.robot_frames()?;
+    fn seat_position(&self) -> Result<[f64; 3], EnvError> {
+        let robot = self.scene.robot(self.robot)?;
+        let frames = robot.link_frames(self.scene.world());
         let seat = frames
             .get(self.seat.index())
             .ok_or(EnvError::BadConfigValue {
@@ -609,6 +709,134 @@ impl PitchWorld {
             })?;
         Ok(seat.translation.into())
     }
+}
+
+/// What a pitch's flight did, for [`flight_outcome`].
+struct Flight {
+    commanded: MotorParams,
+    applied: MotorParams,
+    waist_angle: f64,
+    release_point: [f64; 3],
+    release_velocity: [f64; 3],
+    crossing: Option<[f64; 3]>,
+    landing: Option<[f64; 3]>,
+    /// The ball's last point before it stopped being followed.
+    last: [f64; 3],
+    flight_time: f64,
+    trajectory: Vec<[f64; 3]>,
+}
+
+/// The outcome of a flight, measured as the paper measures it: the cameras' reading of the
+/// crossing, or the floor unfolded below the square for a ball that fell short.
+fn flight_outcome(cfg: &PitchWorldConfig, f: Flight) -> PitchOutcome {
+    let (square, reading) = match (f.crossing, f.landing) {
+        // A crossing no camera can image (above the top camera) is placed at its true
+        // square coordinates, far off the square.
+        (Some(c), _) => match cfg.cameras.read(&cfg.square, c) {
+            Some(r) => (r.square, Some(r)),
+            None => (cfg.square.to_square(c[1], c[2]), None),
+        },
+        (None, Some(l)) => (unfold(&cfg.square, l), None),
+        (None, None) => (unfold(&cfg.square, f.last), None),
+    };
+    let on_square = f.crossing.is_some() && TargetSquare::contains(square);
+    PitchOutcome {
+        commanded: f.commanded,
+        applied: f.applied,
+        waist_angle: f.waist_angle,
+        release_point: f.release_point,
+        release_velocity: f.release_velocity,
+        crossing: f.crossing,
+        reading,
+        landing: f.landing,
+        square,
+        on_square,
+        board: if on_square {
+            TargetSquare::board_at(square)
+        } else {
+            None
+        },
+        flight_time: f.flight_time,
+        trajectory: f.trajectory,
+    }
+}
+
+/// Square coordinates of a point on the floor short of the square: the floor unfolded
+/// below the square's plane.
+fn unfold(square: &TargetSquare, p: [f64; 3]) -> [f64; 2] {
+    let short = (square.distance - p[0]).max(0.0);
+    let [u, _] = square.to_square(p[1], 0.0);
+    [u, (square.top() + short) / square.height]
+}
+
+/// The outcome of a pitch whose ball never left the hand: it drops where the hand is.
+fn outcome_without_flight(
+    cfg: &PitchWorldConfig,
+    commanded: MotorParams,
+    applied: MotorParams,
+    at: [f64; 3],
+    waist: f64,
+) -> PitchOutcome {
+    let square = unfold(&cfg.square, [at[0], at[1], 0.0]);
+    PitchOutcome {
+        commanded,
+        applied,
+        waist_angle: waist,
+        release_point: at,
+        release_velocity: [0.0; 3],
+        crossing: None,
+        reading: None,
+        landing: Some([at[0], at[1], 0.0]),
+        square,
+        on_square: false,
+        board: None,
+        flight_time: 0.0,
+        trajectory: vec![at],
+    }
+}
+
+/// One pitch of the Panda: its throw, measured as the humanoid's.
+fn panda_pitch(
+    p: &mut PandaPitcher,
+    cfg: &PitchWorldConfig,
+    commanded: MotorParams,
+    applied: MotorParams,
+) -> Result<PitchOutcome, EnvError> {
+    let pose = p.windup_pose(applied.waist, applied.release, applied.elbow);
+    let throw = p.throw(
+        pose,
+        applied.velocity,
+        applied.release,
+        cfg.square.distance,
+        cfg.max_flight_time,
+    )?;
+    let last = throw.trajectory.last().copied().unwrap_or([0.0; 3]);
+    let Some((release_point, release_velocity)) = throw.release else {
+        return Ok(outcome_without_flight(
+            cfg,
+            commanded,
+            applied,
+            last,
+            throw.waist,
+        ));
+    };
+    let crossing = throw.crossed.then_some(last);
+    let landing = (!throw.crossed && last[2] <= cfg.ball_diameter / 2.0).then_some(last);
+    Ok(flight_outcome(
+        cfg,
+        Flight {
+            commanded,
+            applied,
+            waist_angle: throw.waist,
+            release_point,
+            release_velocity,
+            crossing,
+            landing,
+            last,
+            flight_time: throw.flight_time,
+            trajectory: throw.trajectory,
+        },
+    ))
 }
 
 /// The colour of the board the ball hit.
