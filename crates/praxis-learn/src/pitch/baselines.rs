@@ -322,6 +322,7 @@ pub fn ppo_pitch(
     let start = world.pitches();
     let boards: Vec<String> = cfg.training_targets.iter().map(u8::to_string).collect();
     let mut config = Preset::Pitch.config();
+    config.env = cfg.pitcher.env_id().into();
     config.seed = cfg.seed;
     config.env_config = [
         ("boards", boards.join(",")),
@@ -348,7 +349,7 @@ pub fn ppo_pitch(
         }
     }
     Ok(BaselineResult {
-        name: "PPO on Pitch-v0".into(),
+        name: format!("PPO on {}", cfg.pitcher.env_id()),
         pitches: trained + (world.pitches() - start),
         hits,
         reached: hits == 9,

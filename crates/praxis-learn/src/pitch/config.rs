@@ -1,7 +1,7 @@
 //! Every hyperparameter of the pitching experiment: the CLI's defaults and the saved
 //! `config.txt` (`key = value` lines, readable back with [`PitchConfig::parse`]).
 
-use praxis_env::tasks::pitch::{PitchWorldConfig, TargetSquare};
+use praxis_env::tasks::pitch::{PitchWorldConfig, Pitcher, TargetSquare};
 
 use super::PitchError;
 
@@ -10,6 +10,10 @@ use super::PitchError;
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize, clap::Args)]
 #[serde(default, deny_unknown_fields)]
 pub struct PitchConfig {
+    /// Who pitches: `humanoid` (seed 000's robot, `Pitch-v0`'s world) or `panda` (the
+    /// Panda holding the ball by friction, `PandaPitch-v0`'s world: its motor ranges).
+    #[arg(long, value_parser = clap::builder::ValueParser::new(parse_pitcher))]
+    pub pitcher: Pitcher,
     /// Seed of everything: actuator noise, network initialisation, PSO, random targets.
     #[arg(long)]
     pub seed: u64,
@@ -114,6 +118,7 @@ pub struct PitchConfig {
 impl Default for PitchConfig {
     fn default() -> Self {
         PitchConfig {
+            pitcher: Pitcher::Humanoid,
             seed: 0,
             noise_angle_deg: 0.1,
             noise_velocity: 0.002,
@@ -149,6 +154,11 @@ impl Default for PitchConfig {
     }
 }
 
+/// The `--pitcher` value.
+fn parse_pitcher(s: &str) -> Result<Pitcher, String> {
+    s.parse()
+}
+
 fn join<T: ToString>(v: &[T]) -> String {
     v.iter()
         .map(|x| x.to_string())
@@ -173,6 +183,7 @@ impl PitchConfig {
             seed: self.seed,
             ..PitchWorldConfig::default()
         }
+        .for_pitcher(self.pitcher)
     }
 
     /// Check every value; the error names the first bad one.

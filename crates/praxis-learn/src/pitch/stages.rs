@@ -230,7 +230,8 @@ impl Stages {
             end.finish(self)?;
         }
         if cfg.ppo_pitches > 0 && self.baselines.len() == methods.len() {
-            progress("PPO on Pitch-v0", 0);
+            let ppo_name = format!("PPO on {}", cfg.pitcher.env_id());
+            progress(&ppo_name, 0);
             let mut w = PitchWorld::new(cfg.world())?;
             // A PPO run cut short by the interruption starts again.
             if ppo_dir.exists() {
@@ -240,7 +241,7 @@ impl Stages {
                 })?;
             }
             let result = baselines::ppo_pitch(cfg, &mut w, ppo_dir)?;
-            progress("PPO on Pitch-v0", result.pitches);
+            progress(&ppo_name, result.pitches);
             self.baselines.push(result);
             end.finish(self)?;
         }

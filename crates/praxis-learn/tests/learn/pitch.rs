@@ -351,3 +351,27 @@ fn the_baselines_report_their_pitches_to_the_progress() {
     assert!(counts.iter().all(|&n| n > 0), "{counts:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `pitcher = "panda"` selects the Panda's world (its motor ranges, its square centre), is
+/// written to and read back from `config.txt`, and an unknown pitcher is an error naming it.
+#[test]
+fn the_pitcher_is_a_setting() {
+    use praxis_env::tasks::pitch::{MotorRanges, Pitcher};
+    let panda = PitchConfig {
+        pitcher: Pitcher::Panda,
+        ..PitchConfig::default()
+    };
+    let text = panda.to_text().unwrap();
+    assert!(text.contains("pitcher = \"panda\""), "{text}");
+    assert_eq!(PitchConfig::parse(&text, "c.txt").unwrap(), panda);
+    let world = panda.world();
+    assert_eq!(world.pitcher, Pitcher::Panda);
+    assert_eq!(world.ranges, MotorRanges::panda());
+    assert_eq!(world.square.distance, 1.40);
+    assert_eq!(world.noise_velocity, panda.noise_velocity);
+    assert_eq!(PitchConfig::default().world().pitcher, Pitcher::Humanoid);
+    let e = PitchConfig::parse("pitcher = \"robot\"\n", "c.txt")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("pitcher") || e.contains("robot"), "{e}");
+}

@@ -291,10 +291,7 @@ impl Env for PitchEnv {
 
 /// The env's registered id: `Pitch-v0` for the humanoid, `PandaPitch-v0` for the Panda.
 fn env_id(pitcher: Pitcher) -> &'static str {
-    match pitcher {
-        Pitcher::Humanoid => "Pitch-v0",
-        Pitcher::Panda => "PandaPitch-v0",
-    }
+    pitcher.env_id()
 }
 
 impl PitchEnv {

@@ -28,7 +28,28 @@ pub enum Pitcher {
     Panda,
 }
 
+impl std::str::FromStr for Pitcher {
+    type Err = String;
+
+    /// `humanoid` or `panda`.
+    fn from_str(s: &str) -> Result<Pitcher, String> {
+        match s {
+            "humanoid" => Ok(Pitcher::Humanoid),
+            "panda" => Ok(Pitcher::Panda),
+            _ => Err(format!("unknown pitcher {s:?}: expected humanoid or panda")),
+        }
+    }
+}
+
 impl Pitcher {
+    /// The pitching env of this pitcher: `Pitch-v0` or `PandaPitch-v0`.
+    pub fn env_id(self) -> &'static str {
+        match self {
+            Pitcher::Humanoid => "Pitch-v0",
+            Pitcher::Panda => "PandaPitch-v0",
+        }
+    }
+
     /// The name used in configs and on the command line.
     pub fn name(self) -> &'static str {
         match self {
