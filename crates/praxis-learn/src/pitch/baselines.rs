@@ -246,6 +246,16 @@ pub fn ballistic_residual(
     cfg: &PitchConfig,
     world: &mut PitchWorld,
 ) -> Result<BaselineResult, PitchError> {
+    if world.config().pitcher != praxis_env::tasks::pitch::Pitcher::Humanoid {
+        // The model is the humanoid's three joints; the Panda's whip has none written yet.
+        return Ok(BaselineResult {
+            name: "Ballistics + learned residual".into(),
+            pitches: 0,
+            hits: 0,
+            reached: false,
+            note: "not run: its ballistic model is the humanoid pitcher's kinematics".into(),
+        });
+    }
     let start = world.pitches();
     let model = bundled::pitcher();
     let ranges = world.config().ranges;

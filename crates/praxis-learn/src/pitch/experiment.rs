@@ -243,7 +243,11 @@ fn summary_markdown(
                 b.name,
                 b.pitches,
                 b.hits,
-                if b.reached { "" } else { " (budget spent)" },
+                match (b.reached, b.pitches) {
+                    (true, _) => "",
+                    (false, 0) => " (not run)",
+                    (false, _) => " (budget spent)",
+                },
                 b.note
             );
         }

@@ -370,6 +370,12 @@ fn the_pitcher_is_a_setting() {
     assert_eq!(world.square.distance, 1.40);
     assert_eq!(world.noise_velocity, panda.noise_velocity);
     assert_eq!(PitchConfig::default().world().pitcher, Pitcher::Humanoid);
+    // The ballistic baseline models the humanoid's joints: on the Panda it says it did
+    // not run rather than pitch with the wrong model.
+    let mut w = PitchWorld::new(world).unwrap();
+    let b = praxis_learn::pitch::baselines::ballistic_residual(&panda, &mut w).unwrap();
+    assert_eq!((b.pitches, w.pitches()), (0, 0));
+    assert!(b.note.contains("not run"), "{}", b.note);
     let e = PitchConfig::parse("pitcher = \"robot\"\n", "c.txt")
         .unwrap_err()
         .to_string();

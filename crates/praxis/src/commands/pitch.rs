@@ -174,6 +174,10 @@ fn experiment(a: TrainArgs) -> Result<()> {
         summary.grid_hits, summary.random_hits, summary.random_total
     )?;
     for b in &summary.baselines {
+        if b.pitches == 0 {
+            writeln!(o, "{}: {}", b.name, b.note)?;
+            continue;
+        }
         writeln!(
             o,
             "{}: {} pitches, last test {}/9{}",
