@@ -142,22 +142,13 @@ fn motor_rows_any(
     for k in 0..n {
         let i = if forward { k } else { n - 1 - k };
         let column = &columns[i * n..(i + 1) * n];
-        let w = column[i];
-        let new = (tau[i] + (wanted[i] - v[i]) * inv_w[i]).clamp(-limit[i], limit[i]);
-        let d = new - tau[i];
-        if d != 0.0 {
-            for (x, c) in v.iter_mut().zip(column) {
-                *x += d * c;
-            }
-            tau[i] = new;
-            residual = residual.max((d * w).powi(2));
-        }
+        residual = residual.max(motor_row(i, column, inv_w[i], wanted[i], limit[i], v, tau));
     }
     residual
 }
 
-/// [`motor_rows_any`] for `N` joints known at compile time, on local copies: the same
-/// arithmetic in the same order, so the same bits.
+/// [`motor_rows_any`] for `N` joints known at compile time, on local copies (the
+/// velocities kept in registers): the same arithmetic in the same order, so the same bits.
 #[inline]
 fn motor_rows<const N: usize>(
     columns: &[f64],
@@ -180,50 +171,35 @@ fn motor_rows<const N: usize>(
     };
     let (mut x, mut f) = (*vv, *t);
     let mut residual: f64 = 0.0;
-    // Two loops, so that each unrolls with its indices known.
-    if forward {
-        for i in 0..N {
-            let r = motor_row(
-                i,
-                &columns[i],
-                inv_w[i],
-                wanted[i],
-                limit[i],
-                &mut x,
-                &mut f,
-            );
-            residual = residual.max(r);
-        }
-    } else {
-        for i in (0..N).rev() {
-            let r = motor_row(
-                i,
-                &columns[i],
-                inv_w[i],
-                wanted[i],
-                limit[i],
-                &mut x,
-                &mut f,
-            );
-            residual = residual.max(r);
-        }
+    for k in 0..N {
+        let i = if forward { k } else { N - 1 - k };
+        let r = motor_row(
+            i,
+            &columns[i],
+            inv_w[i],
+            wanted[i],
+            limit[i],
+            &mut x,
+            &mut f,
+        );
+        residual = residual.max(r);
     }
     *vv = x;
     *t = f;
     residual
 }
 
-/// Motor row `i` of [`motor_rows`]: its force `f[i]` updated, the velocities `x` moved by
-/// the change through A's column i; the squared velocity change (0 without a change).
+/// Motor row `i`: its force `f[i]` updated, the velocities `x` moved by the change through
+/// A's column i; the squared velocity change (0 without a change).
 #[inline(always)]
-fn motor_row<const N: usize>(
+fn motor_row(
     i: usize,
-    column: &[f64; N],
+    column: &[f64],
     inv_w: f64,
     wanted: f64,
     limit: f64,
-    x: &mut [f64; N],
-    f: &mut [f64; N],
+    x: &mut [f64],
+    f: &mut [f64],
 ) -> f64 {
     let new = (f[i] + (wanted - x[i]) * inv_w).clamp(-limit, limit);
     let d = new - f[i];
