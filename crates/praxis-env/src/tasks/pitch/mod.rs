@@ -27,6 +27,7 @@ pub use self::pitch_world::{NoiseState, PitchOutcome, PitchWorld, PitchWorldConf
 pub use self::square_cameras::{CameraReading, SquareCameras};
 pub use self::target_square::TargetSquare;
 
+mod ball_flight;
 mod fitness;
 mod motor_params;
 mod panda_pitcher;

@@ -36,6 +36,7 @@ use praxis_sim::{
     VelocityMotors, WorldRobot,
 };
 
+use super::ball_flight::{self, BallFlight};
 use crate::EnvError;
 use crate::tasks::panda_gym::arm::{FINGER_CONTACT, REACH_MOTOR_FORCES};
 
@@ -74,20 +75,17 @@ pub(super) struct PandaPitcher {
     radius: f64,
 }
 
-/// The arm's state through a pitch that the outcome needs.
+/// What a throw did, for the pitch's outcome.
 #[derive(Debug, Clone, PartialEq)]
 pub(super) struct Throw {
-    /// The waist angle at release (rad).
+    /// The waist angle at release (rad; at the end of the swing if it never released).
     pub waist: f64,
-    /// The ball's position and velocity when the fingers began to open (world, m, m/s).
-    pub release: Option<([f64; 3], [f64; 3])>,
-    /// The ball's positions from the release on, every physics step, until it crossed
-    /// `plane_x` (the last point interpolated onto it) or fell to the floor.
-    pub trajectory: Vec<[f64; 3]>,
-    /// Time from the release to the last point (s).
-    pub flight_time: f64,
-    /// Whether the ball crossed the plane (else it fell, or never left the hand).
-    pub crossed: bool,
+    /// The ball's position and velocity when the fingers began to open (world, m, m/s),
+    /// and its flight from there on; `None` if the shoulder never reached the release
+    /// angle.
+    pub release: Option<([f64; 3], [f64; 3], BallFlight)>,
+    /// The ball's centre when the throw ended (world, m).
+    pub ball: [f64; 3],
     /// The largest distance of the ball's centre from the grasp point between the grip's
     /// settling and the release (m): how far it slipped in the hand.
     pub slip: f64,
@@ -276,18 +274,15 @@ impl PandaPitcher {
             }
             self.world.step_robot(&targets, &self.motors)?;
         }
-        let waist = self.positions()?[0];
-        let Some(waist_at_release) = released else {
+        let Some(waist) = released else {
             return Ok(Throw {
-                waist,
+                waist: self.positions()?[0],
                 release: None,
-                trajectory: vec![self.ball_position()?],
-                flight_time: 0.0,
-                crossed: false,
+                ball: self.ball_position()?,
                 slip,
             });
         };
-        let release_state = (self.ball_position()?, self.ball_velocity()?);
+        let (at, velocity) = (self.ball_position()?, self.ball_velocity()?);
         // The release: the fingers open, the swing joints stop where they are.
         let q = self.positions()?;
         for (j, _) in SWING {
@@ -295,40 +290,22 @@ impl PandaPitcher {
         }
         targets[7] = FINGER_OPEN;
         targets[8] = FINGER_OPEN;
-        let mut trajectory = vec![release_state.0];
-        let mut t = 0.0;
-        let mut prev = release_state.0;
-        let mut crossed = false;
-        for _ in 0..(max_flight / TIMESTEP) as usize {
-            self.world.step_robot(&targets, &self.motors)?;
-            let b = self.ball_position()?;
-            if !b.iter().all(|v| v.is_finite()) {
-                return Err(EnvError::Sim(praxis_sim::SimError::InvalidParameter {
-                    field: "ball state",
-                    value: f64::NAN,
-                    why: "the ball's flight became non-finite",
-                }));
-            }
-            if prev[0] < plane_x && b[0] >= plane_x {
-                let a = (plane_x - prev[0]) / (b[0] - prev[0]);
-                trajectory.push(std::array::from_fn(|i| prev[i] + a * (b[i] - prev[i])));
-                t += a * TIMESTEP;
-                crossed = true;
-                break;
-            }
-            t += TIMESTEP;
-            trajectory.push(b);
-            if b[2] <= self.radius {
-                break;
-            }
-            prev = b;
-        }
+        let flight = ball_flight::follow(
+            vec![at],
+            0.0,
+            plane_x,
+            self.radius,
+            TIMESTEP,
+            (max_flight / TIMESTEP) as usize,
+            || {
+                self.world.step_robot(&targets, &self.motors)?;
+                self.ball_position()
+            },
+        )?;
         Ok(Throw {
-            waist: waist_at_release,
-            release: Some(release_state),
-            trajectory,
-            flight_time: t,
-            crossed,
+            waist,
+            ball: self.ball_position()?,
+            release: Some((at, velocity, flight)),
             slip,
         })
     }
@@ -407,9 +384,9 @@ mod tests {
                 "{velocity} {release} {elbow}: slipped {}",
                 throw.slip
             );
-            let (at, v) = throw.release.unwrap();
+            let (at, v, flight) = throw.release.unwrap();
             let hand = p.grasp_point(&p.positions().unwrap()).unwrap();
-            let last = throw.trajectory.last().unwrap();
+            let last = flight.trajectory.last().unwrap();
             let gone = (Vector3::from(*last) - hand).norm();
             assert!(
                 gone > 0.3,

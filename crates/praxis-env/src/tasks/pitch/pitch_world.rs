@@ -10,6 +10,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
+use super::ball_flight::{self, BallFlight};
 use super::panda_pitcher::PandaPitcher;
 use super::{CameraReading, MotorParams, MotorRanges, SquareCameras, TargetSquare};
 use crate::EnvError;
@@ -634,40 +635,19 @@ impl Humanoid {
             ));
         };
         // The flight: the arm brakes, the ball flies under gravity and drag.
-        let mut trajectory = vec![release_point];
-        let mut b_prev = self.ball_position();
-        trajectory.push(b_prev);
-        let mut t = tau;
-        let mut crossing = None;
-        let mut landing = None;
-        let max_steps = (cfg.max_flight_time / dt) as usize;
-        for _ in 0..max_steps {
-            self.servo_step(&applied, 0.0)?;
-            let b = self.ball_position();
-            if !b.iter().all(|v| v.is_finite()) {
-                return Err(EnvError::Sim(praxis_sim::SimError::InvalidParameter {
-                    field: "ball state",
-                    value: f64::NAN,
-                    why: "the ball's flight became non-finite",
-                }));
-            }
-            let x = cfg.square.distance;
-            if b_prev[0] < x && b[0] >= x {
-                let a = (x - b_prev[0]) / (b[0] - b_prev[0]);
-                let c: [f64; 3] = std::array::from_fn(|i| b_prev[i] + a * (b[i] - b_prev[i]));
-                t += a * dt;
-                trajectory.push(c);
-                crossing = Some(c);
-                break;
-            }
-            t += dt;
-            trajectory.push(b);
-            if b[2] <= radius + 1e-3 {
-                landing = Some(b);
-                break;
-            }
-            b_prev = b;
-        }
+        let now = self.ball_position();
+        let flight = ball_flight::follow(
+            vec![release_point, now],
+            tau,
+            cfg.square.distance,
+            radius + 1e-3,
+            dt,
+            (cfg.max_flight_time / dt) as usize,
+            || {
+                self.servo_step(&applied, 0.0)?;
+                Ok(self.ball_position())
+            },
+        )?;
         Ok(flight_outcome(
             cfg,
             Flight {
@@ -676,11 +656,7 @@ impl Humanoid {
                 waist_angle,
                 release_point,
                 release_velocity,
-                crossing,
-                landing,
-                last: b_prev,
-                flight_time: t,
-                trajectory,
+                flight,
             },
         ))
     }
@@ -739,18 +715,20 @@ struct Flight {
     waist_angle: f64,
     release_point: [f64; 3],
     release_velocity: [f64; 3],
-    crossing: Option<[f64; 3]>,
-    landing: Option<[f64; 3]>,
-    /// The ball's last point before it stopped being followed.
-    last: [f64; 3],
-    flight_time: f64,
-    trajectory: Vec<[f64; 3]>,
+    flight: BallFlight,
 }
 
 /// The outcome of a flight, measured as the paper measures it: the cameras' reading of the
 /// crossing, or the floor unfolded below the square for a ball that fell short.
 fn flight_outcome(cfg: &PitchWorldConfig, f: Flight) -> PitchOutcome {
-    let (square, reading) = match (f.crossing, f.landing) {
+    let BallFlight {
+        trajectory,
+        flight_time,
+        crossing,
+        landing,
+        last,
+    } = f.flight;
+    let (square, reading) = match (crossing, landing) {
         // A crossing no camera can image (above the top camera) is placed at its true
         // square coordinates, far off the square.
         (Some(c), _) => match cfg.cameras.read(&cfg.square, c) {
@@ -758,18 +736,18 @@ fn flight_outcome(cfg: &PitchWorldConfig, f: Flight) -> PitchOutcome {
             None => (cfg.square.to_square(c[1], c[2]), None),
         },
         (None, Some(l)) => (unfold(&cfg.square, l), None),
-        (None, None) => (unfold(&cfg.square, f.last), None),
+        (None, None) => (unfold(&cfg.square, last), None),
     };
-    let on_square = f.crossing.is_some() && TargetSquare::contains(square);
+    let on_square = crossing.is_some() && TargetSquare::contains(square);
     PitchOutcome {
         commanded: f.commanded,
         applied: f.applied,
         waist_angle: f.waist_angle,
         release_point: f.release_point,
         release_velocity: f.release_velocity,
-        crossing: f.crossing,
+        crossing,
         reading,
-        landing: f.landing,
+        landing,
         square,
         on_square,
         board: if on_square {
@@ -777,8 +755,8 @@ fn flight_outcome(cfg: &PitchWorldConfig, f: Flight) -> PitchOutcome {
         } else {
             None
         },
-        flight_time: f.flight_time,
-        trajectory: f.trajectory,
+        flight_time,
+        trajectory,
     }
 }
 
@@ -831,18 +809,15 @@ fn panda_pitch(
         cfg.square.distance,
         cfg.max_flight_time,
     )?;
-    let last = throw.trajectory.last().copied().unwrap_or([0.0; 3]);
-    let Some((release_point, release_velocity)) = throw.release else {
+    let Some((release_point, release_velocity, flight)) = throw.release else {
         return Ok(outcome_without_flight(
             cfg,
             commanded,
             applied,
-            last,
+            throw.ball,
             throw.waist,
         ));
     };
-    let crossing = throw.crossed.then_some(last);
-    let landing = (!throw.crossed && last[2] <= cfg.ball_diameter / 2.0).then_some(last);
     Ok(flight_outcome(
         cfg,
         Flight {
@@ -851,11 +826,7 @@ fn panda_pitch(
             waist_angle: throw.waist,
             release_point,
             release_velocity,
-            crossing,
-            landing,
-            last,
-            flight_time: throw.flight_time,
-            trajectory: throw.trajectory,
+            flight,
         },
     ))
 }
