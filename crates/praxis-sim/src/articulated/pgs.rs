@@ -147,8 +147,8 @@ fn motor_rows_any(
     residual
 }
 
-/// [`motor_rows_any`] for `N` joints known at compile time, on local copies (the
-/// velocities kept in registers): the same arithmetic in the same order, so the same bits.
+/// [`motor_rows_any`] for `N` joints known at compile time, on local copies of the
+/// velocities and forces (kept in registers): the same function, so the same bits.
 #[inline]
 fn motor_rows<const N: usize>(
     columns: &[f64],
@@ -159,31 +159,14 @@ fn motor_rows<const N: usize>(
     v: &mut [f64],
     forward: bool,
 ) -> f64 {
-    let (Some(columns), Ok(inv_w), Ok(t), Ok(wanted), Ok(limit), Ok(vv)) = (
-        columns.as_chunks::<N>().0.get(..N),
-        <&[f64; N]>::try_from(inv_w),
-        <&mut [f64; N]>::try_from(&mut *tau),
-        <&[f64; N]>::try_from(wanted),
-        <&[f64; N]>::try_from(limit),
+    let (Ok(vv), Ok(t)) = (
         <&mut [f64; N]>::try_from(&mut *v),
+        <&mut [f64; N]>::try_from(&mut *tau),
     ) else {
         return motor_rows_any(columns, inv_w, tau, wanted, limit, v, forward);
     };
     let (mut x, mut f) = (*vv, *t);
-    let mut residual: f64 = 0.0;
-    for k in 0..N {
-        let i = if forward { k } else { N - 1 - k };
-        let r = motor_row(
-            i,
-            &columns[i],
-            inv_w[i],
-            wanted[i],
-            limit[i],
-            &mut x,
-            &mut f,
-        );
-        residual = residual.max(r);
-    }
+    let residual = motor_rows_any(columns, inv_w, &mut f, wanted, limit, &mut x, forward);
     *vv = x;
     *t = f;
     residual
