@@ -64,7 +64,7 @@ pub(super) fn spd_factor(a: &mut [f64], k: usize) -> Result<(), SimError> {
 
 /// Solve L Lᵀ x = b in place with the factor of [`spd_factor`].
 pub(super) fn spd_substitute(l: &[f64], k: usize, b: &mut [f64]) {
-    forward_from(l, k, 0, b);
+    forward(l, k, b);
     backward(l, k, b);
 }
 
@@ -108,11 +108,11 @@ pub(super) fn spd_inverse(l: &[f64], k: usize, y: &mut [f64], x: &mut [f64]) {
     }
 }
 
-/// L y = b in place, where b's entries above row `from` are zero.
-fn forward_from(l: &[f64], k: usize, from: usize, b: &mut [f64]) {
-    for i in from..k {
+/// L y = b in place.
+fn forward(l: &[f64], k: usize, b: &mut [f64]) {
+    for i in 0..k {
         let mut x = b[i];
-        for p in from..i {
+        for p in 0..i {
             x -= l[i * k + p] * b[p];
         }
         b[i] = x / l[i * k + i];

@@ -5,7 +5,7 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::{K1, PitchOutcome, PitchWorld, PitchWorldConfig, Pitcher, TargetSquare, fitness};
+use super::{K1, PitchOutcome, PitchWorld, PitchWorldConfig, TargetSquare, fitness};
 use crate::config_value::field;
 use crate::env::check_action;
 use crate::render::{Camera, View, render};
@@ -153,7 +153,7 @@ impl PitchEnv {
     pub fn new(config: PitchEnvConfig) -> Result<PitchEnv, EnvError> {
         if config.boards.is_empty() {
             return Err(EnvError::BadConfigValue {
-                env: env_id(config.world.pitcher).into(),
+                env: config.world.pitcher.env_id().into(),
                 key: "boards".into(),
                 value: String::new(),
                 why: "name at least one board".into(),
@@ -285,13 +285,8 @@ impl Env for PitchEnv {
         self.current_view().map(Some)
     }
     fn id(&self) -> &str {
-        env_id(self.world.config().pitcher)
+        self.world.config().pitcher.env_id()
     }
-}
-
-/// The env's registered id: `Pitch-v0` for the humanoid, `PandaPitch-v0` for the Panda.
-fn env_id(pitcher: Pitcher) -> &'static str {
-    pitcher.env_id()
 }
 
 impl PitchEnv {
