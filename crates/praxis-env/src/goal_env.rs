@@ -4,7 +4,7 @@
 //! functions of an achieved and a desired goal, so that a transition can be scored again
 //! for another goal.
 
-use crate::{DictSpace, EnvError, Info};
+use crate::{DictSpace, EnvError, Info, ResetOptions};
 
 /// Names of the three parts of a goal-conditioned observation, in the order an env's flat
 /// observation holds them.
@@ -26,6 +26,16 @@ pub trait GoalEnv {
     /// `false` by default).
     fn compute_truncated(&self, _achieved: &[f64], _desired: &[f64], _info: &Info) -> bool {
         false
+    }
+
+    /// The reset options that start an episode as the one whose first observation (the
+    /// flat one `reset` returned) is `first` started: its goal, and its objects where the
+    /// observation shows them, so that a search can run that episode again in the
+    /// resettable simulator (System 2 guiding an off-policy learner). `None` (the
+    /// default): the observation does not determine the start.
+    fn start_options(&self, first: &[f64]) -> Option<ResetOptions> {
+        let _ = first;
+        None
     }
 
     /// [`GoalEnv::compute_reward`] for many goal pairs: `achieved` and `desired` hold one

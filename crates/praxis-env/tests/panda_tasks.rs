@@ -312,3 +312,50 @@ fn the_picture_shows_the_arm_the_object_and_its_goal() {
         "object {object}, goal {goal} pixels"
     );
 }
+
+#[test]
+fn an_episodes_first_observation_gives_the_options_that_start_it_again() {
+    // System 2 runs a learner's failed episode again from its start (offpolicy::guide):
+    // the start options of a first observation reset to that observation, and the same
+    // actions then give the same episode.
+    for id in [
+        "PandaReach-v3",
+        "PandaPush-v3",
+        "PandaSlide-v3",
+        "PandaPickAndPlace-v3",
+        "PandaStack-v3",
+        "PandaFlip-v3",
+        "PointGoal-v0",
+    ] {
+        let mut a = make(id, &[]).unwrap();
+        let mut b = make(id, &[]).unwrap();
+        let (first, _) = a.reset(Some(11), &ResetOptions::default()).unwrap();
+        let options = a.goal().unwrap().start_options(&first).expect(id);
+        let (again, _) = b.reset(Some(999), &options).unwrap();
+        assert_eq!(first, again, "{id}");
+        let act = a.action_space().dim();
+        for t in 0..20 {
+            let u: Vec<f64> = (0..act)
+                .map(|k| ((t * 7 + k * 3) % 11) as f64 / 5.0 - 1.0)
+                .collect();
+            let (sa, sb) = (a.step(&u).unwrap(), b.step(&u).unwrap());
+            assert_eq!(sa.obs, sb.obs, "{id}, step {t}");
+            if sa.terminated {
+                break;
+            }
+        }
+        // The wrong length: no options.
+        assert!(
+            a.goal().unwrap().start_options(&first[1..]).is_none(),
+            "{id}"
+        );
+    }
+    // A point's start outside its square is a named error.
+    let mut p = make("PointGoal-v0", &[]).unwrap();
+    let bad = ResetOptions {
+        initial_joints: Some(vec![2.0, 0.0]),
+        ..ResetOptions::default()
+    };
+    let err = p.reset(Some(0), &bad).unwrap_err().to_string();
+    assert!(err.contains("initial_joints"), "{err}");
+}

@@ -85,10 +85,22 @@ impl Env for PointReach {
         if let Some(s) = seed {
             self.rng = ChaCha8Rng::seed_from_u64(s);
         }
-        self.p = [
-            self.rng.random_range(-1.0..1.0),
-            self.rng.random_range(-1.0..1.0),
-        ];
+        self.p = match options.initial_joints.as_deref() {
+            // The point's configuration is its position: a start given as its two
+            // coordinates.
+            Some(&[x, y]) if [x, y].iter().all(|v| (-1.0..=1.0).contains(v)) => [x, y],
+            Some(q) => {
+                return Err(EnvError::BadResetOption {
+                    env: self.id().into(),
+                    option: "initial_joints",
+                    why: format!("the point's start is (x, y) in [-1, 1]², got {q:?}"),
+                });
+            }
+            None => [
+                self.rng.random_range(-1.0..1.0),
+                self.rng.random_range(-1.0..1.0),
+            ],
+        };
         self.g = match options.target {
             Some(t) => [t[0].clamp(-1.0, 1.0), t[1].clamp(-1.0, 1.0)],
             None => [
@@ -214,5 +226,16 @@ impl GoalEnv for PointReach {
     fn compute_terminated(&self, achieved: &[f64], desired: &[f64], _info: &Info) -> bool {
         let d = ((achieved[0] - desired[0]).powi(2) + (achieved[1] - desired[1]).powi(2)).sqrt();
         d < super::SUCCESS_DISTANCE
+    }
+    fn start_options(&self, first: &[f64]) -> Option<ResetOptions> {
+        // (p, p, g): the start and the goal.
+        let &[x, y, _, _, gx, gy] = first else {
+            return None;
+        };
+        Some(ResetOptions {
+            initial_joints: Some(vec![x, y]),
+            target: Some([gx, gy, 0.0]),
+            ..ResetOptions::default()
+        })
     }
 }

@@ -549,6 +549,40 @@ impl GoalEnv for PandaTask {
     fn compute_terminated(&self, achieved: &[f64], desired: &[f64], _info: &Info) -> bool {
         self.kind.goal_kind().distance(achieved, desired) < self.threshold
     }
+    fn start_options(&self, first: &[f64]) -> Option<ResetOptions> {
+        // The robot starts at its neutral pose and the objects at rest, unturned: the goal
+        // and the objects' places are the whole start.
+        if first.len() != self.observation_space.dim() {
+            return None;
+        }
+        let g = self.goal.len();
+        let desired = &first[first.len() - g..];
+        let achieved = &first[first.len() - 2 * g..first.len() - g];
+        let point = |p: &[f64], (lo, hi): ([f64; 3], [f64; 3])| -> [f64; 3] {
+            [0, 1, 2].map(|k| p[k].clamp(lo[k], hi[k]))
+        };
+        let mut o = ResetOptions::default();
+        match self.kind {
+            TaskKind::Flip => {
+                let q = [desired[0], desired[1], desired[2], desired[3]];
+                o.goal_quaternion = Some(q);
+                // After the end effector (3), its velocity (3) and the fingers' width (1).
+                o.object = Some(point(&first[7..10], self.kind.object_range(0)));
+            }
+            kind => {
+                o.target = kind.goal_range().map(|r| point(desired, r));
+                for i in 0..self.objects.len() {
+                    let p = Some(point(&achieved[3 * i..3 * i + 3], kind.object_range(i)));
+                    if i == 0 {
+                        o.object = p;
+                    } else {
+                        o.object2 = p;
+                    }
+                }
+            }
+        }
+        Some(o)
+    }
 }
 
 impl Env for PandaTask {
