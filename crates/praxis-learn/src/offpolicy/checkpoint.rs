@@ -28,6 +28,12 @@ pub(super) struct State {
     pub log_ent_coef: f64,
     /// The normaliser.
     pub normalizer: Normalizer,
+    /// System 2's env steps (its searches' reruns).
+    pub system2_timesteps: u64,
+    /// System 2's searches.
+    pub system2_searches: u64,
+    /// Searches that found a solved rerun.
+    pub system2_solved: u64,
 }
 
 /// Everything a run resumes from.
@@ -35,6 +41,8 @@ pub(super) struct Learner {
     pub nets: Networks,
     pub opt: Optimisers,
     pub buffer: ReplayBuffer,
+    /// System 2's solved episodes (with `system2`).
+    pub demos: Option<ReplayBuffer>,
     pub state: State,
 }
 
@@ -65,6 +73,9 @@ pub(super) fn save(
             &fresh.join("replay.safetensors"),
             &l.buffer.to_safetensors()?,
         )?;
+        if let Some(d) = &l.demos {
+            praxis_report::write_atomic(&fresh.join("system2.safetensors"), &d.to_safetensors()?)?;
+        }
         let state = State {
             log_ent_coef: nets.log_ent_coef as f64,
             ..l.state.clone()
@@ -133,10 +144,21 @@ pub(super) fn load(
         obs_dim,
         act_dim,
     )?;
+    let demos = match config.system2 {
+        true => Some(ReplayBuffer::from_safetensors(
+            &checkpoint_dir::read(&dir.join("system2.safetensors"))?,
+            config.system2_buffer,
+            1,
+            obs_dim,
+            act_dim,
+        )?),
+        false => None,
+    };
     Ok(Learner {
         nets,
         opt,
         buffer,
+        demos,
         state,
     })
 }

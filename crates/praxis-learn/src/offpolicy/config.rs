@@ -153,6 +153,45 @@ pub struct OffPolicyConfig {
     /// is the uninterrupted one exactly.
     #[arg(long)]
     pub checkpoint_freq: u64,
+    /// System 2 guiding the agent (seed 000 §I–II, docs/rl.md): a failed training episode
+    /// is run again by an inertia-weight PSO over perturbations of its actions in the
+    /// resettable simulator, and a solved one joins a demonstration buffer that every
+    /// minibatch draws from. Its env steps count in `total_timesteps`. Needs a
+    /// goal-conditioned env.
+    #[arg(long, num_args = 0..=1, default_missing_value = "true", action = clap::ArgAction::Set)]
+    pub system2: bool,
+    /// System 2 searches only while its env steps are at most this share of all env steps.
+    #[arg(long)]
+    pub system2_share: f64,
+    /// Particles of System 2's swarm.
+    #[arg(long)]
+    pub system2_particles: usize,
+    /// Most PSO iterations of a search.
+    #[arg(long)]
+    pub system2_iterations: usize,
+    /// A search also stops after this many iterations without a better fitness.
+    #[arg(long)]
+    pub system2_stall: usize,
+    /// Knots of the action perturbation over the episode (linearly interpolated between).
+    #[arg(long)]
+    pub system2_knots: usize,
+    /// Largest perturbation of a normalised action (the actions stay in [−1, 1]).
+    #[arg(long)]
+    pub system2_amplitude: f64,
+    /// Half-width of the swarm's start around the unperturbed episode, in [0, 1]
+    /// coordinates (0.5: the whole range).
+    #[arg(long)]
+    pub system2_spread: f64,
+    /// Weight of the hand's closest approach to the object in System 2's fitness (task
+    /// knowledge: the observation starts with the end effector; 0: goal distance alone).
+    #[arg(long)]
+    pub system2_reach_weight: f64,
+    /// Share of each minibatch drawn from System 2's episodes once it holds one.
+    #[arg(long)]
+    pub system2_batch_fraction: f64,
+    /// Capacity of System 2's demonstration buffer (transitions; the oldest go first).
+    #[arg(long)]
+    pub system2_buffer: usize,
     /// Seed of everything.
     #[arg(long)]
     pub seed: u64,
@@ -195,6 +234,17 @@ impl Default for OffPolicyConfig {
             eval_freq: 2_000,
             eval_episodes: 0,
             checkpoint_freq: 10_000,
+            system2: false,
+            system2_share: 0.5,
+            system2_particles: 8,
+            system2_iterations: 6,
+            system2_stall: 2,
+            system2_knots: 5,
+            system2_amplitude: 1.0,
+            system2_spread: 0.25,
+            system2_reach_weight: 0.5,
+            system2_batch_fraction: 0.25,
+            system2_buffer: 100_000,
             seed: 0,
             preset: None,
         }
@@ -476,6 +526,39 @@ impl OffPolicyConfig {
                     self.checkpoint_freq, self.eval_freq
                 ),
             );
+        }
+        if self.system2 {
+            for (key, v, lo, hi) in [
+                ("system2_share", self.system2_share, 0.0, 1.0),
+                (
+                    "system2_batch_fraction",
+                    self.system2_batch_fraction,
+                    0.0,
+                    1.0,
+                ),
+                ("system2_spread", self.system2_spread, 0.0, 0.5),
+                ("system2_amplitude", self.system2_amplitude, 0.0, 2.0),
+            ] {
+                if !(v > lo && v <= hi) {
+                    return bad(key, format!("{v} is not in ({lo}, {hi}]"));
+                }
+            }
+            if !(self.system2_reach_weight.is_finite() && self.system2_reach_weight >= 0.0) {
+                return bad(
+                    "system2_reach_weight",
+                    format!("{} is not a non-negative number", self.system2_reach_weight),
+                );
+            }
+            for (key, v) in [
+                ("system2_particles", self.system2_particles),
+                ("system2_iterations", self.system2_iterations),
+                ("system2_knots", self.system2_knots),
+                ("system2_buffer", self.system2_buffer),
+            ] {
+                if v == 0 {
+                    return bad(key, "must be positive".into());
+                }
+            }
         }
         if let Some(why) = praxis_report::config_codec::integer_problem(self.seed) {
             return bad("seed", why.into());

@@ -8,7 +8,9 @@
 //! - [`train`]: collection, the replay buffer, the updates, evaluation, records,
 //!   checkpoints (the replay buffer included) and exact resume;
 //! - [`OffPolicyPolicy`]: the trained actor with its normaliser, saved and evaluated;
-//! - [`Normalizer`]: `VecNormalize`'s running observation and reward normalisation.
+//! - [`Normalizer`]: `VecNormalize`'s running observation and reward normalisation;
+//! - `guide.rs`: System 2 guiding the agent (`system2`): a PSO over a failed episode's
+//!   actions whose solved reruns are replayed from a buffer of their own.
 
 pub use self::config::{Algo, OffPolicyConfig, OffPolicyPreset};
 pub use self::networks::{Networks, Optimisers};
@@ -20,6 +22,7 @@ pub use self::train::{Evaluation, OffPolicyReport, evaluate, gradient_step, trai
 
 mod checkpoint;
 mod config;
+mod guide;
 mod networks;
 mod normalizer;
 mod policy;
@@ -58,6 +61,9 @@ pub enum OffPolicyError {
     /// Report errors.
     #[error(transparent)]
     Report(#[from] praxis_report::ReportError),
+    /// System 2's search.
+    #[error(transparent)]
+    Optim(#[from] praxis_optim::OptimError),
     /// The replay buffer.
     #[error(transparent)]
     Replay(#[from] crate::replay::ReplayError),

@@ -39,6 +39,19 @@ pub struct RoundMetrics {
     pub eval_success_rate: f64,
     /// Mean return of those episodes.
     pub eval_mean_return: f64,
+    /// System 2's env steps after it (its searches' reruns; 0 without `system2`).
+    #[serde(default)]
+    pub system2_timesteps: u64,
+    /// System 2's searches after it.
+    #[serde(default)]
+    pub system2_searches: u64,
+    /// Those that found a solved rerun (its demonstrations).
+    #[serde(default)]
+    pub system2_solved: u64,
+    /// Every simulated env step after it: the agent's and System 2's (what a comparison of
+    /// guided and unguided runs counts).
+    #[serde(default)]
+    pub all_timesteps: u64,
 }
 
 /// One row of `episodes.csv`: a training episode that ended.
@@ -71,7 +84,7 @@ pub fn plot_metrics(
         points: rows
             .iter()
             .filter(|r| y(r).is_finite())
-            .map(|r| (r.timesteps as f64, y(r)))
+            .map(|r| (r.all_timesteps.max(r.timesteps) as f64, y(r)))
             .collect(),
     };
     let plots: [(&str, &str, Vec<Series>); 3] = [
@@ -102,7 +115,14 @@ pub fn plot_metrics(
         ),
     ];
     for (file, y, s) in plots {
-        line_plot(&run.file(file), title, "timesteps", y, &s, false)?;
+        line_plot(
+            &run.file(file),
+            title,
+            "env steps (System 2's included)",
+            y,
+            &s,
+            false,
+        )?;
     }
     let by_time = |label: &str, y: fn(&RoundMetrics) -> f64| Series {
         label: label.into(),

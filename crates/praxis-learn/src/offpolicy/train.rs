@@ -16,6 +16,13 @@
 //!    stream (derived from the seed and the segment), so a resumed run is the
 //!    uninterrupted one, bit for bit, for a given thread count.
 //!
+//! With `system2` (guide.rs), an episode that ends unsolved at its time limit once
+//! learning has started is searched by System 2 while its steps are within
+//! `system2_share` of all steps; a solved rerun joins the demonstration buffer, which
+//! supplies `system2_batch_fraction` of every minibatch from then on, and
+//! `total_timesteps` counts System 2's steps too (the run ends at the round in which the
+//! two together reach it).
+//!
 //! A stop request ends the run at the next round's end without a new checkpoint: the
 //! resume continues from the last one (at most `checkpoint_freq` steps are redone).
 
@@ -31,6 +38,7 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
 use super::checkpoint::{self, Learner, State};
+use super::guide::{Guide, to_space};
 use super::networks::{Networks, SquashedSample};
 use super::records::{OffPolicyEpisode, RoundMetrics, plot_metrics};
 use super::steps::{Losses, Minibatch, Scratch};
@@ -47,6 +55,8 @@ const SALT_RESETS: u64 = 2;
 const SALT_TRAIN: u64 = 3;
 /// Salt of a round's evaluation episodes.
 const SALT_EVAL: u64 = 4;
+/// Salt of System 2's searches (search k: `derive(seed, k, SALT_SYSTEM2)`).
+const SALT_SYSTEM2: u64 = 5;
 
 /// What a run produced.
 #[derive(Debug, Clone, PartialEq)]
@@ -151,6 +161,10 @@ fn train_on_worker(
         0 => None,
         _ => Some(make(&config.env, &config.env_config)?),
     };
+    let mut guide = match config.system2 {
+        true => Some(Guide::new(config)?),
+        false => None,
+    };
     let run = RunDir::open(out, control.mode)?;
     run.write_config(config)?;
 
@@ -179,6 +193,10 @@ fn train_on_worker(
             let opt = nets.optimisers(config.learning_rate);
             let learner = Learner {
                 buffer: ReplayBuffer::new(config.buffer_size, n, od, ad)?,
+                demos: match config.system2 {
+                    true => Some(ReplayBuffer::new(config.system2_buffer, 1, od, ad)?),
+                    false => None,
+                },
                 state: State {
                     normalizer: Normalizer::new(od, n, config.gamma),
                     log_ent_coef: nets.log_ent_coef as f64,
@@ -202,8 +220,25 @@ fn train_on_worker(
     let mut ws = Workspace::default();
     let mut scratch = Scratch::default();
     let start_round = l.state.rounds;
-    let title = format!("{} on {}", config.algo.as_str().to_uppercase(), config.env);
+    let title = format!(
+        "{}{} on {}",
+        config.algo.as_str().to_uppercase(),
+        if config.system2 {
+            " guided by System 2"
+        } else {
+            ""
+        },
+        config.env
+    );
+    // Per env, with System 2: the running episode's first observation and actions.
+    let mut first_obs: Vec<Vec<f64>> = vec![Vec::new(); n];
+    let mut taken: Vec<Vec<f64>> = vec![Vec::new(); n];
+    let spent =
+        |s: &State| config.system2 && s.timesteps + s.system2_timesteps >= config.total_timesteps;
     for round in start_round..rounds {
+        if spent(&l.state) {
+            break;
+        }
         let t0 = Instant::now();
         let segment = round / rounds_per_segment;
         let segment_end = ((segment + 1) * rounds_per_segment).min(rounds) * steps_per_round;
@@ -211,6 +246,10 @@ fn train_on_worker(
             // A new segment: fresh episodes and its own random stream.
             let (o, _) = envs.reset(Some(derive(config.seed, segment, SALT_RESETS)))?;
             obs = o;
+            for e in 0..n {
+                first_obs[e] = obs[e * od..(e + 1) * od].to_vec();
+                taken[e].clear();
+            }
             rng = ChaCha8Rng::seed_from_u64(derive(config.seed, segment, SALT_TRAIN));
             let norm = &mut l.state.normalizer;
             norm.returns.iter_mut().for_each(|r| *r = 0.0);
@@ -219,19 +258,19 @@ fn train_on_worker(
             }
         }
         let (mut sum, mut count, mut actor_updates) = (Losses::default(), 0usize, 0usize);
+        let timesteps_before = l.state.timesteps;
         let first_episode = episodes.len();
         let round_end = ((round + 1) * steps_per_round).min(total_steps);
         for step in round * steps_per_round..round_end {
             // 1. Act, step, store.
             let actions = explore(&l, config, &obs, &mut rng, &mut ws);
-            let env_actions: Vec<f64> = actions
+            let mut env_actions = vec![0.0; actions.len()];
+            for (a, o) in actions
                 .chunks(ad.max(1))
-                .flat_map(|a| {
-                    a.iter()
-                        .zip(space.low().iter().zip(space.high()))
-                        .map(|(&a, (lo, hi))| lo + (a + 1.0) * 0.5 * (hi - lo))
-                })
-                .collect();
+                .zip(env_actions.chunks_mut(ad.max(1)))
+            {
+                to_space(a, space.low(), space.high(), o);
+            }
             envs.step_into(&env_actions, &mut vstep)?;
             let mut next = vstep.obs.clone();
             let mut truncated = vstep.truncated.clone();
@@ -243,14 +282,46 @@ fn train_on_worker(
                 truncated[e] |= cut && !vstep.terminated[e];
                 if vstep.terminated[e] || vstep.truncated[e] {
                     let info = &vstep.infos[e];
+                    let success = info.get_flag("is_success").unwrap_or(false);
                     episodes.push(OffPolicyEpisode {
                         round,
                         timesteps: l.state.timesteps + (e + 1) as u64,
                         env: e,
                         episode_return: info.get_number("episode_return").unwrap_or(f64::NAN),
                         length: info.get_number("episode_length").unwrap_or(0.0) as usize,
-                        success: info.get_flag("is_success").unwrap_or(false),
+                        success,
                     });
+                }
+            }
+            if let Some(guide) = guide.as_mut() {
+                // System 2: the failed episodes (unsolved at their time limit) of System 1.
+                for e in 0..n {
+                    taken[e].extend_from_slice(&actions[e * ad..(e + 1) * ad]);
+                    if !(vstep.terminated[e] || vstep.truncated[e]) {
+                        continue;
+                    }
+                    let s = &mut l.state;
+                    let failed = vstep.truncated[e]
+                        && !vstep.terminated[e]
+                        && !vstep.infos[e].get_flag("is_success").unwrap_or(false);
+                    let all = s.timesteps + s.system2_timesteps;
+                    if failed
+                        && s.timesteps >= config.learning_starts
+                        && (s.system2_timesteps as f64) <= config.system2_share * all as f64
+                        && !spent(s)
+                    {
+                        let seed = derive(config.seed, s.system2_searches as usize, SALT_SYSTEM2);
+                        let found = guide.search(&first_obs[e], &taken[e], seed)?;
+                        s.system2_searches += 1;
+                        s.system2_timesteps += found.steps;
+                        if let (Some(r), Some(demos)) = (found.solved, l.demos.as_mut()) {
+                            s.system2_solved += 1;
+                            r.store(demos)?;
+                        }
+                    }
+                    // The next episode started at this step (same-step autoreset).
+                    first_obs[e] = vstep.obs[e * od..(e + 1) * od].to_vec();
+                    taken[e].clear();
                 }
             }
             l.buffer.add(
@@ -271,21 +342,32 @@ fn train_on_worker(
             }
             std::mem::swap(&mut obs, &mut vstep.obs);
             l.state.timesteps += n as u64;
+            if spent(&l.state) {
+                break;
+            }
             // 2. Train.
             if (step + 1) % config.train_freq == 0 && l.state.timesteps > config.learning_starts {
                 for _ in 0..config.gradient_steps_per_phase() {
                     let goal = envs.envs()[0].goal();
-                    let raw = match (&layout, goal) {
-                        (Some(layout), Some(g)) => sample_her(
-                            &l.buffer,
-                            g,
-                            layout,
-                            config.n_sampled_goal,
-                            config.batch_size,
-                            &mut rng,
-                        )?,
-                        _ => l.buffer.sample(config.batch_size, &mut rng)?,
+                    // System 2's share of the minibatch, once it has solved an episode.
+                    let from_demos = match &l.demos {
+                        Some(d) if !d.is_empty() => (config.batch_size as f64
+                            * config.system2_batch_fraction)
+                            .round() as usize,
+                        _ => 0,
                     };
+                    let draw = |buffer: &ReplayBuffer, rows: usize, rng: &mut ChaCha8Rng| match (
+                        &layout, goal,
+                    ) {
+                        (Some(layout), Some(g)) => {
+                            sample_her(buffer, g, layout, config.n_sampled_goal, rows, rng)
+                        }
+                        _ => buffer.sample(rows, rng),
+                    };
+                    let mut raw = draw(&l.buffer, config.batch_size - from_demos, &mut rng)?;
+                    if let (Some(demos), true) = (&l.demos, from_demos > 0) {
+                        raw.append(draw(demos, from_demos, &mut rng)?);
+                    }
                     let mb = prepare(raw, config.normalize.then_some(&l.state.normalizer));
                     l.state.gradient_steps += 1;
                     let losses = gradient_step(
@@ -334,7 +416,7 @@ fn train_on_worker(
             seconds: seconds_before + started.elapsed().as_secs_f64(),
             train_seconds: rows.last().map_or(0.0, |r: &RoundMetrics| r.train_seconds)
                 + train_seconds,
-            steps_per_second: ((round_end - round * steps_per_round) * n) as f64
+            steps_per_second: (l.state.timesteps - timesteps_before) as f64
                 / train_seconds.max(1e-9),
             gradient_steps: l.state.gradient_steps,
             episodes: ended.len(),
@@ -350,11 +432,16 @@ fn train_on_worker(
             },
             eval_success_rate: eval.map_or(f64::NAN, |e| e.success_rate),
             eval_mean_return: eval.map_or(f64::NAN, |e| e.mean_return),
+            system2_timesteps: l.state.system2_timesteps,
+            system2_searches: l.state.system2_searches,
+            system2_solved: l.state.system2_solved,
+            all_timesteps: l.state.timesteps + l.state.system2_timesteps,
         });
         on_round(&rows[rows.len() - 1]);
         l.state.rounds = round + 1;
         // 4. Segment end: records, then the checkpoint.
-        if (round + 1) % rounds_per_segment == 0 || round + 1 == rounds {
+        let last = round + 1 == rounds || spent(&l.state);
+        if (round + 1) % rounds_per_segment == 0 || last {
             run.write_records("metrics.csv", &rows)?;
             praxis_report::append_records(&run.file("episodes.csv"), &episodes)?;
             episodes.clear();
@@ -362,7 +449,10 @@ fn train_on_worker(
             plot_metrics(&run, &rows, &title)?;
             checkpoint::save(&run.file("checkpoint"), &l, &policy)?;
         }
-        if control.stopping() && round + 1 < rounds {
+        if last {
+            break;
+        }
+        if control.stopping() {
             RunDir::mark_interrupted(out)?;
             return Err(OffPolicyError::Interrupted {
                 out: out.to_owned(),

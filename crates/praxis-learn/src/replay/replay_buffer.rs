@@ -24,6 +24,17 @@ pub struct Batch {
     pub terminated: Vec<f32>,
 }
 
+impl Batch {
+    /// Append `other`'s rows (a minibatch drawn from two buffers).
+    pub fn append(&mut self, other: Batch) {
+        self.obs.extend(other.obs);
+        self.actions.extend(other.actions);
+        self.rewards.extend(other.rewards);
+        self.next_obs.extend(other.next_obs);
+        self.terminated.extend(other.terminated);
+    }
+}
+
 /// Transitions of `n_envs` envs, the oldest overwritten once `capacity` is reached.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReplayBuffer {

@@ -322,3 +322,102 @@ fn every_preset_is_valid_for_every_learner_and_round_trips_through_config_txt() 
         (2048, 0.05, vec![512; 3], 1_000_000)
     );
 }
+
+#[test]
+fn system2_searches_failed_episodes_and_every_rerun_step_counts() {
+    let config = OffPolicyConfig {
+        system2: true,
+        total_timesteps: 3_000,
+        eval_freq: 1_000,
+        checkpoint_freq: 1_000,
+        ..OffPolicyPreset::PointGoal.config(Algo::Sac)
+    };
+    let out = tmp("system2");
+    let report = offpolicy::train(&config, &out, false, |_| {}).unwrap();
+    let last = report.rows.last().unwrap();
+    eprintln!(
+        "guided SAC: {} searches, {} solved, {} of {} steps System 2's",
+        last.system2_searches, last.system2_solved, last.system2_timesteps, last.all_timesteps
+    );
+    assert!(last.system2_searches > 0, "no failed episode was searched");
+    assert!(
+        last.system2_solved > 0,
+        "System 2 solved none of its searches"
+    );
+    assert_eq!(last.all_timesteps, last.timesteps + last.system2_timesteps);
+    // The budget is all steps together (a search may overrun it by its own reruns).
+    let one_search = (config.system2_particles * (config.system2_iterations + 1) * 50) as u64;
+    assert!(last.all_timesteps >= config.total_timesteps as u64);
+    assert!(last.all_timesteps <= config.total_timesteps as u64 + one_search);
+    // System 2 stays within its share (checked before each search).
+    assert!(
+        last.system2_timesteps as f64
+            <= config.system2_share * last.all_timesteps as f64 + one_search as f64
+    );
+    // The demonstrations are part of the checkpoint, and the records carry the counts.
+    assert!(out.join("checkpoint/system2.safetensors").exists());
+    let metrics = std::fs::read_to_string(out.join("metrics.csv")).unwrap();
+    assert!(metrics.lines().next().unwrap().contains("system2_solved"));
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn a_stopped_guided_run_resumes_to_the_uninterrupted_result() {
+    use praxis_learn::TrainControl;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let config = OffPolicyConfig {
+        system2: true,
+        total_timesteps: 4_000,
+        eval_freq: 500,
+        checkpoint_freq: 1_000,
+        eval_episodes: 3,
+        hidden: vec![32, 32],
+        ..OffPolicyPreset::PointGoal.config(Algo::Sac)
+    };
+    let whole_dir = tmp("system2-whole");
+    let whole = offpolicy::train(&config, &whole_dir, false, |_| {}).unwrap();
+    // System 2 has searched before the stop, so its demonstrations cross the checkpoint.
+    assert!(whole.rows[1].system2_solved > 0, "{:?}", whole.rows[1]);
+    let dir = tmp("system2-stopped");
+    let stop = AtomicBool::new(false);
+    let control = TrainControl {
+        mode: praxis_learn::RunMode::New,
+        stop: Some(&stop),
+    };
+    let e = offpolicy::train_with(&config, &dir, control, |m| {
+        if m.round == 2 {
+            stop.store(true, Ordering::SeqCst);
+        }
+    })
+    .unwrap_err();
+    assert!(matches!(e, OffPolicyError::Interrupted { .. }), "{e}");
+    let resumed = offpolicy::train(&config, &dir, true, |_| {}).unwrap();
+    assert_eq!(resumed.rows.len(), whole.rows.len());
+    for (a, b) in resumed.rows.iter().zip(&whole.rows) {
+        assert_eq!(deterministic(a), deterministic(b), "round {}", a.round);
+        assert_eq!(
+            (a.system2_searches, a.system2_solved, a.system2_timesteps),
+            (b.system2_searches, b.system2_solved, b.system2_timesteps),
+            "round {}",
+            a.round
+        );
+    }
+    for d in [dir, whole_dir] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+#[test]
+fn system2_needs_a_goal_env() {
+    let config = OffPolicyConfig {
+        system2: true,
+        ..OffPolicyPreset::Point.config(Algo::Sac)
+    };
+    let out = tmp("system2-flat");
+    let e = offpolicy::train(&config, &out, false, |_| {}).unwrap_err();
+    assert!(
+        e.to_string().contains("system2") && e.to_string().contains("PointReach-v0"),
+        "{e}"
+    );
+    assert!(!out.exists(), "a refused run left {}", out.display());
+}
