@@ -347,8 +347,8 @@ fn system2_searches_failed_episodes_and_every_rerun_step_counts() {
     assert_eq!(last.all_timesteps, last.timesteps + last.system2_timesteps);
     // The budget is all steps together (a search may overrun it by its own reruns).
     let one_search = (config.system2_particles * (config.system2_iterations + 1) * 50) as u64;
-    assert!(last.all_timesteps >= config.total_timesteps as u64);
-    assert!(last.all_timesteps <= config.total_timesteps as u64 + one_search);
+    assert!(last.all_timesteps >= config.total_timesteps);
+    assert!(last.all_timesteps <= config.total_timesteps + one_search);
     // System 2 stays within its share (checked before each search).
     assert!(
         last.system2_timesteps as f64
