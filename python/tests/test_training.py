@@ -97,6 +97,21 @@ def test_off_policy_learners_train_evaluate_and_resume(tmp_path, learner):
     assert longer["gradient_steps"] == 1800
 
 
+def test_system2_guides_an_off_policy_learner_and_its_steps_count(tmp_path):
+    rows = []
+    guided = dict(OFF, total_timesteps=3000, eval_freq=1000, checkpoint_freq=1000, hidden=[32, 32], system2=True)
+    done = praxis.train("sac", guided, tmp_path / "g", preset="point-goal", on_progress=rows.append)
+    last = rows[-1]
+    assert last["system2_searches"] > 0, last
+    assert last["all_timesteps"] == last["timesteps"] + last["system2_timesteps"] >= 3000
+    assert done["timesteps"] == last["timesteps"] < 3000
+    assert (tmp_path / "g" / "checkpoint" / "system2.safetensors").is_file()
+    with pytest.raises(ValueError, match="system2.*PointReach-v0"):
+        praxis.train("sac", dict(OFF, system2=True), tmp_path / "h", preset="point")
+    with pytest.raises(ValueError, match="system2_share"):
+        praxis.train("sac", dict(guided, system2_share=1.5), tmp_path / "i", preset="point-goal")
+
+
 def test_off_policy_configs_and_bad_keys(tmp_path):
     reach = praxis.default_config("tqc", "reach")
     assert (reach["env"], reach["her"], reach["hidden"], reach["n_critics"]) == ("PandaReach-v3", True, [64, 64], 1)

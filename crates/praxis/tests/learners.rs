@@ -901,3 +901,103 @@ fn rl_trains_on_a_urdf_arm_other_than_the_panda() {
         stdout(&o)
     );
 }
+
+/// `rl train --system2` reports System 2's work, and `rl compare` draws a guided run
+/// beside an unguided one against all env steps; bad input is exit 2.
+#[test]
+fn rl_train_system2_and_compare() {
+    let dir = scratch_dir("rl-compare");
+    let run = |name: &str, extra: &[&str]| {
+        let out = dir.join(name);
+        let mut args = vec![
+            "rl",
+            "train",
+            "--algo",
+            "sac",
+            "--preset",
+            "point-goal",
+            "--total-timesteps",
+            "3000",
+            "--eval-freq",
+            "1000",
+            "--eval-episodes",
+            "3",
+            "--hidden",
+            "32,32",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let o = praxis(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        (out, stdout(&o))
+    };
+    let (her, _) = run("her", &[]);
+    let (guided, s) = run("guided", &["--system2"]);
+    assert!(
+        s.contains("System 2: ") && s.contains("env steps in all"),
+        "{s}"
+    );
+    let solved = number_after(&s, "System 2: ");
+    assert!(solved >= 1.0, "{s}");
+    let out = dir.join("cmp");
+    let (h, g, o_) = (
+        her.to_str().unwrap(),
+        guided.to_str().unwrap(),
+        out.to_str().unwrap(),
+    );
+    let o = praxis(&["rl", "compare", h, g, "--out", o_]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = stdout(&o);
+    assert!(
+        s.contains("| SAC + HER (seed 0) |") && s.contains("| SAC + HER + System 2 (seed 0) |"),
+        "{s}"
+    );
+    for f in ["compare_success.png", "compare_success_time.png"] {
+        let bytes = std::fs::read(out.join(f)).unwrap();
+        assert!(bytes.starts_with(b"\x89PNG"), "{f}");
+    }
+    // One row per round of each run; the guided run's all-steps column counts System 2.
+    let table = std::fs::read_to_string(out.join("compare.csv")).unwrap();
+    let rows: Vec<&str> = table.lines().skip(1).collect();
+    let of = |label: &str| rows.iter().filter(|r| r.starts_with(label)).count();
+    assert_eq!(of("SAC + HER (seed 0),"), 3, "{table}");
+    assert!(of("SAC + HER + System 2 (seed 0),") >= 2, "{table}");
+    let last: Vec<&str> = rows.last().unwrap().split(',').collect();
+    let (all, own, s2): (u64, u64, u64) = (
+        last[2].parse().unwrap(),
+        last[3].parse().unwrap(),
+        last[4].parse().unwrap(),
+    );
+    assert!(s2 > 0 && all == own + s2, "{table}");
+    // A second comparison into the same folder is refused; labels must match the runs.
+    let o = praxis(&["rl", "compare", h, g, "--out", o_]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--overwrite"), "{}", stderr(&o));
+    let o = praxis(&[
+        "rl",
+        "compare",
+        h,
+        g,
+        "--out",
+        o_,
+        "--overwrite",
+        "--labels",
+        "a",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("1 labels for 2 runs"), "{}", stderr(&o));
+    // A folder without a run names the file it lacks.
+    let o = praxis(&[
+        "rl",
+        "compare",
+        h,
+        dir.to_str().unwrap(),
+        "--out",
+        o_,
+        "--overwrite",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("config.txt"), "{}", stderr(&o));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -9,9 +9,12 @@
 //!   checkpoints (the replay buffer included) and exact resume;
 //! - [`OffPolicyPolicy`]: the trained actor with its normaliser, saved and evaluated;
 //! - [`Normalizer`]: `VecNormalize`'s running observation and reward normalisation;
+//! - [`ComparedRun`], [`write_comparison`]: runs side by side against all env steps and
+//!   training seconds (`praxis rl compare`);
 //! - `guide.rs`: System 2 guiding the agent (`system2`): a PSO over a failed episode's
 //!   actions whose solved reruns are replayed from a buffer of their own.
 
+pub use self::comparison::{ComparedRound, ComparedRun, first_at, write_comparison};
 pub use self::config::{Algo, OffPolicyConfig, OffPolicyPreset};
 pub use self::networks::{Networks, Optimisers};
 pub use self::normalizer::{Normalizer, RunningMeanStd};
@@ -21,6 +24,7 @@ pub use self::steps::{Losses, Minibatch, Scratch};
 pub use self::train::{Evaluation, OffPolicyReport, evaluate, gradient_step, train, train_with};
 
 mod checkpoint;
+mod comparison;
 mod config;
 mod guide;
 mod networks;

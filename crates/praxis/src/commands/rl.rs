@@ -28,6 +28,29 @@ pub enum RlCommand {
     Train(Box<TrainArgs>),
     /// Evaluate a trained policy: success rate, final distance, energy.
     Eval(EvalArgs),
+    /// Off-policy runs side by side: evaluation success against all env steps (System 2's
+    /// reruns included) and against training seconds, as figures and a table.
+    Compare(CompareArgs),
+}
+
+/// Arguments of `rl compare`.
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// Run folders of `praxis rl train --algo sac|td3|tqc` (finished, stopped or running).
+    #[arg(required = true, num_args = 1..)]
+    pub runs: Vec<PathBuf>,
+    /// Folder for compare_success.png, compare_success_time.png and compare.csv.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// A label per run, in order (default: learner, HER, System 2 and seed).
+    #[arg(long, value_delimiter = ',')]
+    pub labels: Vec<String>,
+    /// Title of the figures [default: the first run's env].
+    #[arg(long)]
+    pub title: Option<String>,
+    /// Replace a comparison already in --out.
+    #[arg(long)]
+    pub overwrite: bool,
 }
 
 /// Arguments of `rl train`. Every hyperparameter defaults to the preset's value.
@@ -91,7 +114,71 @@ pub fn run(cmd: RlCommand) -> Result<()> {
     match cmd {
         RlCommand::Train(a) => train(*a),
         RlCommand::Eval(a) => eval(a),
+        RlCommand::Compare(a) => compare(a),
     }
+}
+
+fn compare(a: CompareArgs) -> Result<()> {
+    if !a.labels.is_empty() && a.labels.len() != a.runs.len() {
+        bail!(
+            "--labels: {} labels for {} runs (give one per run, in order)",
+            a.labels.len(),
+            a.runs.len()
+        );
+    }
+    if a.out.join("compare.csv").exists() && !a.overwrite {
+        bail!(
+            "{} already holds a comparison (compare.csv); --overwrite replaces it",
+            a.out.display()
+        );
+    }
+    let runs = a
+        .runs
+        .iter()
+        .enumerate()
+        .map(|(i, dir)| {
+            offpolicy::ComparedRun::read(dir, a.labels.get(i).map(String::as_str))
+                .with_context(|| format!("run {}", dir.display()))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let title = a
+        .title
+        .clone()
+        .unwrap_or_else(|| runs[0].config.env.clone());
+    offpolicy::write_comparison(&a.out, &title, &runs)?;
+    let mut o = std::io::stdout().lock();
+    writeln!(
+        o,
+        "| run | env steps (System 2's) | training s | last evaluation | first ≥ 0.5: env steps · s | first ≥ 0.9: env steps · s |"
+    )?;
+    writeln!(o, "|---|---|---|---|---|---|")?;
+    for run in &runs {
+        let last = run
+            .rows
+            .last()
+            .expect("ComparedRun::read refuses an empty run");
+        let at = |level| {
+            offpolicy::first_at(run, level)
+                .map_or("never".to_owned(), |(n, s)| format!("{n} · {s:.0}"))
+        };
+        writeln!(
+            o,
+            "| {} | {} ({}) | {:.0} | {:.2} | {} | {} |",
+            run.label,
+            last.all_timesteps.max(last.timesteps),
+            last.system2_timesteps,
+            last.train_seconds,
+            last.eval_success_rate,
+            at(0.5),
+            at(0.9)
+        )?;
+    }
+    writeln!(
+        o,
+        "figures and table: {}",
+        a.out.join("compare_success.png").display()
+    )?;
+    Ok(())
 }
 
 /// The learner of `rl train`: `--algo`, else the resumed run's, else PPO.
@@ -295,11 +382,20 @@ fn train_offpolicy(a: TrainArgs, algo: Algo) -> Result<()> {
     super::INTERRUPTIBLE.store(true, std::sync::atomic::Ordering::SeqCst);
     let control = praxis_learn::TrainControl::new(mode, Some(&super::STOP));
     let result = offpolicy::train_with(&c, &out, control, |m| {
+        let guided = if c.system2 {
+            format!(
+                ", System 2 {}/{} solved ({} steps)",
+                m.system2_solved, m.system2_searches, m.system2_timesteps
+            )
+        } else {
+            String::new()
+        };
         bar.set_message(format!(
-            "{:.0} SPS, success {:.2}, eval {:.2}",
+            "{:.0} SPS, success {:.2}, eval {:.2}{guided}",
             m.steps_per_second, m.success_rate, m.eval_success_rate
         ));
-        bar.set_position(m.timesteps);
+        // The budget is every env step, System 2's reruns included.
+        bar.set_position(m.all_timesteps);
     });
     super::INTERRUPTIBLE.store(false, std::sync::atomic::Ordering::SeqCst);
     bar.finish_and_clear();
@@ -332,6 +428,13 @@ fn train_offpolicy(a: TrainArgs, algo: Algo) -> Result<()> {
         last.map_or(f64::NAN, |r| r.eval_success_rate),
         last.map_or(f64::NAN, |r| r.eval_mean_return)
     )?;
+    if let Some(r) = last.filter(|_| c.system2) {
+        writeln!(
+            o,
+            "System 2: {} of {} failed episodes solved, {} env steps of reruns ({} env steps in all)",
+            r.system2_solved, r.system2_searches, r.system2_timesteps, r.all_timesteps
+        )?;
+    }
     writeln!(o, "run folder: {}", out.display())?;
     Ok(())
 }
