@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from typing import Any, Optional, Sequence
 
+import numpy as np
+
 #: Seeds drawn for a first unseeded reset lie below this (the native envs take u64 seeds).
 SEED_LIMIT = 2**63 - 1
 
@@ -20,3 +22,30 @@ def native_settings(env_id: str, modes: Sequence[str], render_mode: Optional[str
     if render_mode is not None:
         settings["render_mode"] = render_mode
     return settings
+
+
+def resolve_dtype(env_id: str, dtype: Any, goal_conditioned: bool) -> np.dtype:
+    """The dtype of an env's spaces, observations and actions: ``float32`` or ``float64``;
+    ``None`` picks ``float32`` for the goal-conditioned envs (panda-gym's tasks, as
+    panda-gym's spaces) and ``float64`` for the others (the Rust env's own values). The
+    physics runs in ``float64`` either way.
+
+    Raises:
+        ValueError: any other dtype, named with the env.
+    """
+    if dtype is None:
+        return np.dtype(np.float32 if goal_conditioned else np.float64)
+    try:
+        resolved = np.dtype(dtype)
+    except TypeError as e:
+        raise ValueError(f"{env_id}: dtype={dtype!r} is not a dtype (float32 or float64)") from e
+    if resolved not in (np.dtype(np.float32), np.dtype(np.float64)):
+        raise ValueError(f"{env_id}: dtype={dtype!r} is not supported (float32 or float64)")
+    return resolved
+
+
+def bounds_of(bounds: tuple[np.ndarray, np.ndarray], dtype: np.dtype) -> tuple[np.ndarray, np.ndarray]:
+    """A native env's ``(low, high)`` in ``dtype`` (a ``Box`` of ``float32`` warns of bounds
+    given in ``float64``)."""
+    low, high = bounds
+    return np.asarray(low).astype(dtype), np.asarray(high).astype(dtype)

@@ -1,6 +1,6 @@
 """The goal-conditioned side of praxis's envs (gymnasium-robotics' ``GoalEnv``): Dict
-observations of ``observation``, ``achieved_goal`` and ``desired_goal`` (``float32``, as
-panda-gym's), and rewards, terminations and truncations as functions of goal pairs,
+observations of ``observation``, ``achieved_goal`` and ``desired_goal`` (``float32`` by
+default, as panda-gym's; ``float64`` on request), and rewards, terminations and truncations as functions of goal pairs,
 vectorised over leading dimensions (what Stable-Baselines3's ``HerReplayBuffer`` calls).
 """
 
@@ -14,21 +14,20 @@ from gymnasium import spaces
 Layout = Sequence[tuple[str, int, int]]
 
 
-def dict_space(layout: Layout, low: np.ndarray, high: np.ndarray) -> spaces.Dict:
-    """The ``float32`` Dict space of a flat observation's parts."""
+def dict_space(layout: Layout, low: np.ndarray, high: np.ndarray, dtype: Any = np.float32) -> spaces.Dict:
+    """The Dict space (of ``dtype`` boxes) of a flat observation's parts."""
     return spaces.Dict(
-        {
-            key: spaces.Box(low[a:b].astype(np.float32), high[a:b].astype(np.float32), dtype=np.float32)
-            for key, a, b in layout
-        }
+        {key: spaces.Box(low[a:b].astype(dtype), high[a:b].astype(dtype), dtype=dtype) for key, a, b in layout}
     )
 
 
-def split(layout: Layout, flat: np.ndarray, out: Optional[dict[str, np.ndarray]] = None) -> dict[str, np.ndarray]:
-    """A flat observation (or a batch of them, one per row) as a dict of ``float32`` arrays;
-    into ``out``'s arrays where given."""
+def split(
+    layout: Layout, flat: np.ndarray, out: Optional[dict[str, np.ndarray]] = None, dtype: Any = np.float32
+) -> dict[str, np.ndarray]:
+    """A flat observation (or a batch of them, one per row) as a dict of ``dtype`` arrays
+    (copies); into ``out``'s arrays where given."""
     if out is None:
-        return {key: flat[..., a:b].astype(np.float32) for key, a, b in layout}
+        return {key: flat[..., a:b].astype(dtype) for key, a, b in layout}
     for key, a, b in layout:
         np.copyto(out[key], flat[..., a:b], casting="same_kind")
     return out

@@ -15,7 +15,7 @@ from gymnasium import spaces
 
 from . import _praxis
 from ._box import BoundedBox
-from ._config import SEED_LIMIT, native_settings
+from ._config import SEED_LIMIT, bounds_of, native_settings, resolve_dtype
 from ._goal import dict_space, goal_call, split
 
 
@@ -25,11 +25,13 @@ class PraxisEnv(gym.Env[np.ndarray, np.ndarray]):
     * Keyword arguments are the env's config keys (``praxis env list`` and ``docs/python.md``
       list them), typed as Python values: ``dof=["SHOULDER", "ELBOW"]``, ``timestep=0.02``,
       ``observe_gripper=True``. An unknown key or a bad value raises ``ValueError`` naming it.
-    * Observations and actions are ``float64`` ``Box`` spaces: what the Rust env produces.
-      A goal-conditioned env (``PandaPush-v3`` and the other panda-gym tasks) observes a
-      ``Dict`` of ``observation``, ``achieved_goal`` and ``desired_goal`` (``float32``, as
-      panda-gym) and has ``compute_reward``, ``compute_terminated`` and
-      ``compute_truncated`` over goal pairs, as gymnasium-robotics' ``GoalEnv``.
+    * Observations and actions are ``Box`` spaces of ``dtype``: by default ``float64`` (what
+      the Rust env produces, bit for bit) and ``float32`` for the goal-conditioned envs
+      (as panda-gym's). A goal-conditioned env (``PandaPush-v3`` and the other panda-gym
+      tasks) observes a ``Dict`` of ``observation``, ``achieved_goal`` and
+      ``desired_goal`` and has ``compute_reward``, ``compute_terminated`` and
+      ``compute_truncated`` over goal pairs, as gymnasium-robotics' ``GoalEnv``. The
+      physics runs in ``float64`` whatever the dtype.
     * ``reset(seed=s)`` re-seeds the env; later unseeded resets continue that stream. A first
       reset without a seed draws one from ``self.np_random`` (seeded from OS entropy, as
       Gymnasium does).
@@ -45,17 +47,19 @@ class PraxisEnv(gym.Env[np.ndarray, np.ndarray]):
         render_mode: one of the id's ``metadata["render_modes"]`` (``"rgb_array"`` where
             the env renders; ``"human"``, a live Rerun viewer, needs ``praxis[viewer]``) or
             ``None``.
+        dtype: ``"float32"`` or ``"float64"`` for the spaces, observations and actions;
+            ``None``: ``float32`` on goal-conditioned envs, ``float64`` elsewhere.
         **config: the env's config keys.
 
     Raises:
-        ValueError: an unknown config key, a bad value, or an unsupported render mode.
+        ValueError: an unknown config key, a bad value, an unsupported render mode or dtype.
         TypeError: ``PraxisEnv`` itself built instead of a registered subclass.
     """
 
     praxis_id: str = ""
     metadata: dict[str, Any] = {"render_modes": [], "render_fps": 25.0}
 
-    def __init__(self, render_mode: Optional[str] = None, **config: Any) -> None:
+    def __init__(self, render_mode: Optional[str] = None, dtype: Any = None, **config: Any) -> None:
         if not self.praxis_id:
             raise TypeError("use a registered subclass, e.g. gymnasium.make('praxis/PandaReach-v0')")
         modes = type(self).metadata["render_modes"]
@@ -67,14 +71,13 @@ class PraxisEnv(gym.Env[np.ndarray, np.ndarray]):
         self._human = _open_viewer(self) if render_mode == "human" else None
         self.render_mode = render_mode
         self.metadata = {"render_modes": list(modes), "render_fps": float(self._env.render_fps)}
-        low, high = self._env.observation_bounds
         self._layout = self._env.goal_layout
+        self.dtype = resolve_dtype(self.praxis_id, dtype, self._layout is not None)
         if self._layout is None:
-            self.observation_space = spaces.Box(low, high, dtype=np.float64)
+            self.observation_space = spaces.Box(*bounds_of(self._env.observation_bounds, self.dtype), dtype=self.dtype)
         else:
-            self.observation_space = dict_space(self._layout, low, high)
-        low, high = self._env.action_bounds
-        self.action_space = BoundedBox(low, high, dtype=np.float64)
+            self.observation_space = dict_space(self._layout, *self._env.observation_bounds, self.dtype)
+        self.action_space = BoundedBox(*bounds_of(self._env.action_bounds, self.dtype), dtype=self.dtype)
         self._seeded = False
 
     def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
@@ -125,7 +128,9 @@ class PraxisEnv(gym.Env[np.ndarray, np.ndarray]):
         return self._obs(obs), reward, terminated, truncated, info
 
     def _obs(self, flat: np.ndarray):
-        return flat if self._layout is None else split(self._layout, flat)
+        if self._layout is None:
+            return flat.astype(self.dtype, copy=False)
+        return split(self._layout, flat, dtype=self.dtype)
 
     # The goal functions exist only on goal-conditioned envs: on a flat one the attribute
     # lookup raises AttributeError, so ``hasattr(env, "compute_reward")`` (how

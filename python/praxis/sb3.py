@@ -22,7 +22,7 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 
 from . import _praxis
 from ._box import BoundedBox
-from ._config import native_settings
+from ._config import bounds_of, native_settings, resolve_dtype
 from ._goal import dict_space, goal_call, split
 from .env import ENV_CLASSES
 
@@ -38,6 +38,9 @@ class PraxisVecEnv(VecEnv):
     config keys. Sub-env ``i`` gets seed ``seed + i`` from :meth:`seed`. With
     ``render_mode="rgb_array"`` every sub-env renders: :meth:`get_images` returns their
     frames and SB3's ``render()`` tiles them (what ``VecVideoRecorder`` records).
+    ``dtype`` (``"float32"`` or ``"float64"``) is the spaces' and observations' as for
+    ``gymnasium.make``: by default ``float32`` on goal-conditioned envs, ``float64``
+    elsewhere (SB3 recommends ``float32`` actions; its checker warns otherwise).
     """
 
     def __init__(
@@ -46,6 +49,7 @@ class PraxisVecEnv(VecEnv):
         n_envs: int = 1,
         max_episode_steps: Optional[int] = None,
         render_mode: Optional[str] = None,
+        dtype: Any = None,
         **config: Any,
     ) -> None:
         env_id = _praxis_id(env_id)
@@ -64,12 +68,13 @@ class PraxisVecEnv(VecEnv):
         self.render_mode = render_mode
         self._venv = _praxis.VectorEnv(env_id, settings, int(n_envs), True)
         self._layout = self._venv.goal_layout
+        self.dtype = resolve_dtype(env_id, dtype, self._layout is not None)
         if self._layout is None:
-            observation_space = spaces.Box(*self._venv.observation_bounds, dtype=np.float64)
+            observation_space = spaces.Box(*bounds_of(self._venv.observation_bounds, self.dtype), dtype=self.dtype)
         else:
             # Goal-conditioned: SB3's Dict observations (MultiInputPolicy, HerReplayBuffer).
-            observation_space = dict_space(self._layout, *self._venv.observation_bounds)
-        action_space = BoundedBox(*self._venv.action_bounds, dtype=np.float64)
+            observation_space = dict_space(self._layout, *self._venv.observation_bounds, self.dtype)
+        action_space = BoundedBox(*bounds_of(self._venv.action_bounds, self.dtype), dtype=self.dtype)
         self._actions: Optional[np.ndarray] = None
         self._seeded = False
         super().__init__(int(n_envs), observation_space, action_space)
@@ -91,7 +96,9 @@ class PraxisVecEnv(VecEnv):
         return self._obs(obs)
 
     def _obs(self, flat: np.ndarray):
-        return flat.copy() if self._layout is None else split(self._layout, flat)
+        if self._layout is None:
+            return flat.astype(self.dtype)
+        return split(self._layout, flat, dtype=self.dtype)
 
     def step_async(self, actions: np.ndarray) -> None:
         self._actions = np.ascontiguousarray(actions, dtype=np.float64).reshape(self.num_envs, -1)

@@ -18,7 +18,7 @@ from gymnasium.vector.utils import batch_space
 
 from . import _praxis
 from ._box import BoundedBox
-from ._config import SEED_LIMIT, native_settings
+from ._config import SEED_LIMIT, bounds_of, native_settings, resolve_dtype
 from ._goal import dict_space, goal_call, split
 
 
@@ -37,12 +37,15 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
             time, overwritten by the next call, and saves the copies: only for a caller that
             copies what it keeps (a learner that stores the returned arrays, as RLlib's env
             runner does, learns from overwritten data).
+        dtype: ``"float32"`` or ``"float64"`` for the spaces, observations and actions
+            (``None``: ``float32`` on goal-conditioned envs, ``float64`` elsewhere, as
+            ``gymnasium.make``'s envs).
         **config: the env's config keys, as for ``gymnasium.make``.
 
     Sub-env ``i`` is seeded ``seed + i`` by ``reset(seed=seed)``; a list of seeds gives one
     per sub-env. Results do not depend on the number of threads.
 
-    A goal-conditioned env's observations are a dict of ``num_envs × k`` ``float32`` arrays
+    A goal-conditioned env's observations are a dict of ``num_envs × k`` arrays
     (``observation``, ``achieved_goal``, ``desired_goal``; allocated once where
     ``copy=False``), and ``compute_reward`` / ``compute_terminated`` score goal pairs.
     """
@@ -55,6 +58,7 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
         autoreset_mode: Union[str, AutoresetMode] = AutoresetMode.NEXT_STEP,
         render_mode: Optional[str] = None,
         copy: bool = True,
+        dtype: Any = None,
         **config: Any,
     ) -> None:
         modes = [m for i, _, _, ms, _ in _praxis.registry() if i == env_id for m in ms]
@@ -75,13 +79,18 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
         self.render_mode = render_mode
         self._copy = copy
         self._layout = self._env.goal_layout
+        self.dtype = resolve_dtype(env_id, dtype, self._layout is not None)
         if self._layout is None:
-            self.single_observation_space = spaces.Box(*self._env.observation_bounds, dtype=np.float64)
+            self.single_observation_space = spaces.Box(
+                *bounds_of(self._env.observation_bounds, self.dtype), dtype=self.dtype
+            )
             self._dict_obs = None
+            # float32: one array converted into at every call where copy=False.
+            self._flat_obs = np.zeros((self.num_envs, *self.single_observation_space.shape), self.dtype)
         else:
-            self.single_observation_space = dict_space(self._layout, *self._env.observation_bounds)
-            self._dict_obs = {key: np.zeros((self.num_envs, b - a), dtype=np.float32) for key, a, b in self._layout}
-        self.single_action_space = BoundedBox(*self._env.action_bounds, dtype=np.float64)
+            self.single_observation_space = dict_space(self._layout, *self._env.observation_bounds, self.dtype)
+            self._dict_obs = {key: np.zeros((self.num_envs, b - a), dtype=self.dtype) for key, a, b in self._layout}
+        self.single_action_space = BoundedBox(*bounds_of(self._env.action_bounds, self.dtype), dtype=self.dtype)
         self.metadata = {
             "render_modes": modes,
             "render_fps": float(self._env.render_fps),
@@ -162,7 +171,12 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
         obs, rewards, terminated, truncated, infos = self._env.step(a)
         if self._layout is not None and "final_obs" in infos:
             infos["final_obs"] = np.array(
-                [None if o is None else split(self._layout, o) for o in infos["final_obs"]], dtype=object
+                [None if o is None else split(self._layout, o, dtype=self.dtype) for o in infos["final_obs"]],
+                dtype=object,
+            )
+        elif self.dtype != np.float64 and "final_obs" in infos:
+            infos["final_obs"] = np.array(
+                [None if o is None else o.astype(self.dtype) for o in infos["final_obs"]], dtype=object
             )
         if self._copy:
             return self._obs(obs), rewards.copy(), terminated.copy(), truncated.copy(), infos
@@ -170,8 +184,13 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
 
     def _obs(self, flat: np.ndarray):
         if self._layout is None:
-            return flat.copy() if self._copy else flat
-        return split(self._layout, flat, None if self._copy else self._dict_obs)
+            if self.dtype == np.float64:
+                return flat.copy() if self._copy else flat
+            if self._copy:
+                return flat.astype(self.dtype)
+            np.copyto(self._flat_obs, flat, casting="same_kind")
+            return self._flat_obs
+        return split(self._layout, flat, None if self._copy else self._dict_obs, self.dtype)
 
     def compute_reward(self, achieved_goal, desired_goal, info=None) -> np.ndarray:
         """The sub-envs' reward for goal pairs of shape ``(…, 3)`` (``float32``)."""

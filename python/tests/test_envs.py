@@ -375,3 +375,46 @@ def test_the_action_space_samples_what_gymnasiums_box_samples(gid):
     venv.action_space.seed(2)
     batched.seed(2)
     np.testing.assert_array_equal(venv.action_space.sample(), batched.sample())
+
+
+def test_dtype_float32_rounds_the_float64_trajectory_and_float64_stays_the_default():
+    """``dtype="float32"``: spaces, observations and actions in float32 (what SB3
+    recommends), the physics in float64 — the observations are the float64 ones rounded."""
+    e64 = gym.make("praxis/PandaReach-v0")
+    e32 = gym.make("praxis/PandaReach-v0", dtype="float32")
+    assert e64.observation_space.dtype == np.float64 and e64.action_space.dtype == np.float64
+    assert e32.observation_space.dtype == np.float32 and e32.action_space.dtype == np.float32
+    assert e32.action_space.sample().dtype == np.float32
+    o64, _ = e64.reset(seed=3)
+    o32, _ = e32.reset(seed=3)
+    assert o32.dtype == np.float32 and np.array_equal(o32, o64.astype(np.float32))
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        a = rng.uniform(-1, 1, e32.action_space.shape).astype(np.float32)
+        s64 = e64.step(a.astype(np.float64))
+        s32 = e32.step(a)
+        assert np.array_equal(s32[0], s64[0].astype(np.float32)) and s32[1:4] == s64[1:4]
+        assert s32[0] in e32.observation_space
+    assert not [w for w in checker_warnings(e32) if "float" in w]
+
+
+def test_goal_envs_default_to_float32_and_take_float64():
+    push = gym.make("praxis/PandaPush-v3")
+    assert push.action_space.dtype == np.float32
+    assert all(s.dtype == np.float32 for s in push.observation_space.spaces.values())
+    wide = gym.make("praxis/PandaPush-v3", dtype=np.float64)
+    assert all(s.dtype == np.float64 for s in wide.observation_space.spaces.values())
+    o32, _ = push.reset(seed=1)
+    o64, _ = wide.reset(seed=1)
+    for key in o32:
+        assert o64[key].dtype == np.float64 and np.array_equal(o32[key], o64[key].astype(np.float32)), key
+    v = praxis.PraxisVectorEnv("PandaPush-v3", num_envs=2, dtype="float64", copy=False)
+    obs, _ = v.reset(seed=1)
+    assert obs["observation"].dtype == np.float64 and np.array_equal(obs["observation"][0], o64["observation"])
+    flat = praxis.PraxisVectorEnv("PointReach-v0", num_envs=2, dtype="float32", copy=False)
+    first, _ = flat.reset(seed=0)
+    again, *_ = flat.step(np.zeros((2, 2), np.float32))
+    assert first.dtype == again.dtype == np.float32 and first is again  # copy=False: one array
+    for bad in ("float16", "int64", "fast"):
+        with pytest.raises(ValueError, match=f"PandaPush-v3: dtype={bad!r}"):
+            gym.make("praxis/PandaPush-v3", dtype=bad)
