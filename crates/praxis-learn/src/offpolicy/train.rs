@@ -366,7 +366,13 @@ fn train_on_worker(
                     };
                     let mut raw = draw(&l.buffer, config.batch_size - from_demos, &mut rng)?;
                     if let (Some(demos), true) = (&l.demos, from_demos > 0) {
-                        raw.append(draw(demos, from_demos, &mut rng)?);
+                        // System 2's episodes reached their own goal: replayed with it,
+                        // unless `system2_her` relabels them as the agent's.
+                        raw.append(if config.system2_her {
+                            draw(demos, from_demos, &mut rng)?
+                        } else {
+                            demos.sample(from_demos, &mut rng)?
+                        });
                     }
                     let mb = prepare(raw, config.normalize.then_some(&l.state.normalizer));
                     l.state.gradient_steps += 1;

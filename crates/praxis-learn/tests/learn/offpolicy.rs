@@ -421,3 +421,33 @@ fn system2_needs_a_goal_env() {
     );
     assert!(!out.exists(), "a refused run left {}", out.display());
 }
+
+#[test]
+fn system2_her_relabels_the_demonstrations_and_changes_the_learning() {
+    let config = OffPolicyConfig {
+        system2: true,
+        total_timesteps: 3_000,
+        eval_freq: 1_000,
+        checkpoint_freq: 1_000,
+        hidden: vec![32, 32],
+        ..OffPolicyPreset::PointGoal.config(Algo::Sac)
+    };
+    let (a, b) = (tmp("system2-plain"), tmp("system2-her"));
+    let plain = offpolicy::train(&config, &a, false, |_| {}).unwrap();
+    let relabelled = OffPolicyConfig {
+        system2_her: true,
+        ..config
+    };
+    let her = offpolicy::train(&relabelled, &b, false, |_| {}).unwrap();
+    // Once System 2 has solved an episode, its rows reach the minibatches otherwise.
+    assert!(
+        plain.rows.iter().any(|r| r.system2_solved > 0),
+        "{:?}",
+        plain.rows
+    );
+    let last = |r: &offpolicy::OffPolicyReport| r.rows.last().unwrap().critic_loss;
+    assert_ne!(last(&plain), last(&her));
+    for d in [a, b] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
