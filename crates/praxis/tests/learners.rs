@@ -971,33 +971,17 @@ fn rl_train_system2_and_compare() {
     );
     assert!(s2 > 0 && all == own + s2, "{table}");
     // A second comparison into the same folder is refused; labels must match the runs.
-    let o = praxis(&["rl", "compare", h, g, "--out", o_]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("--overwrite"), "{}", stderr(&o));
-    let o = praxis(&[
-        "rl",
-        "compare",
-        h,
-        g,
-        "--out",
-        o_,
-        "--overwrite",
-        "--labels",
-        "a",
-    ]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("1 labels for 2 runs"), "{}", stderr(&o));
+    refused(&["rl", "compare", h, g, "--out", o_], "--overwrite");
+    let again = ["rl", "compare", h, g, "--out", o_, "--overwrite"];
+    refused(
+        &[&again[..], &["--labels", "a"]].concat(),
+        "1 labels for 2 runs",
+    );
     // A folder without a run names the file it lacks.
-    let o = praxis(&[
-        "rl",
-        "compare",
-        h,
-        dir.to_str().unwrap(),
-        "--out",
-        o_,
-        "--overwrite",
-    ]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("config.txt"), "{}", stderr(&o));
+    let empty = dir.to_str().unwrap();
+    refused(
+        &["rl", "compare", h, empty, "--out", o_, "--overwrite"],
+        "config.txt",
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

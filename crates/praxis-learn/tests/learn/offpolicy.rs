@@ -231,17 +231,32 @@ fn a_stopped_run_resumes_to_the_uninterrupted_result() {
 }
 
 #[test]
-fn her_needs_a_goal_env_and_the_actor_bounds() {
-    let config = OffPolicyConfig {
-        her: true,
-        ..OffPolicyPreset::Point.config(Algo::Sac)
-    };
-    let out = tmp("her-flat");
-    let e = offpolicy::train(&config, &out, false, |_| {}).unwrap_err();
-    assert!(
-        e.to_string().contains("her") && e.to_string().contains("PointReach-v0"),
-        "{e}"
-    );
+fn her_and_system2_need_a_goal_env() {
+    let flat = OffPolicyPreset::Point.config(Algo::Sac);
+    for (key, config) in [
+        (
+            "her",
+            OffPolicyConfig {
+                her: true,
+                ..flat.clone()
+            },
+        ),
+        (
+            "system2",
+            OffPolicyConfig {
+                system2: true,
+                ..flat.clone()
+            },
+        ),
+    ] {
+        let out = tmp(&format!("{key}-flat"));
+        let e = offpolicy::train(&config, &out, false, |_| {}).unwrap_err();
+        assert!(
+            e.to_string().contains(key) && e.to_string().contains("PointReach-v0"),
+            "{e}"
+        );
+        assert!(!out.exists(), "a refused run left {}", out.display());
+    }
 }
 
 #[test]
@@ -405,21 +420,6 @@ fn a_stopped_guided_run_resumes_to_the_uninterrupted_result() {
     for d in [dir, whole_dir] {
         let _ = std::fs::remove_dir_all(d);
     }
-}
-
-#[test]
-fn system2_needs_a_goal_env() {
-    let config = OffPolicyConfig {
-        system2: true,
-        ..OffPolicyPreset::Point.config(Algo::Sac)
-    };
-    let out = tmp("system2-flat");
-    let e = offpolicy::train(&config, &out, false, |_| {}).unwrap_err();
-    assert!(
-        e.to_string().contains("system2") && e.to_string().contains("PointReach-v0"),
-        "{e}"
-    );
-    assert!(!out.exists(), "a refused run left {}", out.display());
 }
 
 #[test]

@@ -78,3 +78,11 @@ pub const TINY_BENCHMARK: [&str; 31] = [
     "--set",
     "energy_targets=3",
 ];
+
+/// Run the binary on `args` and check that it refuses them: exit 2 (bad input) with
+/// `needle` in its error.
+pub fn refused(args: &[&str], needle: &str) {
+    let o = praxis(args);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+    assert!(stderr(&o).contains(needle), "{args:?}: {}", stderr(&o));
+}
