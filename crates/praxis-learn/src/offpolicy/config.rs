@@ -192,8 +192,8 @@ pub struct OffPolicyConfig {
     /// Capacity of System 2's demonstration buffer (transitions; the oldest go first).
     #[arg(long)]
     pub system2_buffer: usize,
-    /// Relabel System 2's episodes with HER as the agent's (false: they are replayed with
-    /// the goal they reached, the desired one).
+    /// Relabel System 2's episodes with HER as the agent's (false: replay them with the
+    /// goal they reached, the desired one; on PandaPush-v3 that learned worse, docs/rl.md).
     #[arg(long, num_args = 0..=1, default_missing_value = "true", action = clap::ArgAction::Set)]
     pub system2_her: bool,
     /// Seed of everything.
@@ -249,7 +249,7 @@ impl Default for OffPolicyConfig {
             system2_reach_weight: 0.5,
             system2_batch_fraction: 0.25,
             system2_buffer: 100_000,
-            system2_her: false,
+            system2_her: true,
             seed: 0,
             preset: None,
         }

@@ -366,8 +366,8 @@ fn train_on_worker(
                     };
                     let mut raw = draw(&l.buffer, config.batch_size - from_demos, &mut rng)?;
                     if let (Some(demos), true) = (&l.demos, from_demos > 0) {
-                        // System 2's episodes reached their own goal: replayed with it,
-                        // unless `system2_her` relabels them as the agent's.
+                        // System 2's episodes: relabelled by HER as the agent's
+                        // (`system2_her`), or replayed with the goal they reached.
                         raw.append(if config.system2_her {
                             draw(demos, from_demos, &mut rng)?
                         } else {

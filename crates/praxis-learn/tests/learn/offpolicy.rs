@@ -423,7 +423,7 @@ fn a_stopped_guided_run_resumes_to_the_uninterrupted_result() {
 }
 
 #[test]
-fn system2_her_relabels_the_demonstrations_and_changes_the_learning() {
+fn system2_her_false_replays_the_demonstrations_unrelabelled_and_changes_the_learning() {
     let config = OffPolicyConfig {
         system2: true,
         total_timesteps: 3_000,
@@ -433,12 +433,14 @@ fn system2_her_relabels_the_demonstrations_and_changes_the_learning() {
         ..OffPolicyPreset::PointGoal.config(Algo::Sac)
     };
     let (a, b) = (tmp("system2-plain"), tmp("system2-her"));
-    let plain = offpolicy::train(&config, &a, false, |_| {}).unwrap();
-    let relabelled = OffPolicyConfig {
-        system2_her: true,
-        ..config
+    let plain_config = OffPolicyConfig {
+        system2_her: false,
+        ..config.clone()
     };
-    let her = offpolicy::train(&relabelled, &b, false, |_| {}).unwrap();
+    let (plain, her) = (
+        offpolicy::train(&plain_config, &a, false, |_| {}).unwrap(),
+        offpolicy::train(&config, &b, false, |_| {}).unwrap(),
+    );
     // Once System 2 has solved an episode, its rows reach the minibatches otherwise.
     assert!(
         plain.rows.iter().any(|r| r.system2_solved > 0),
