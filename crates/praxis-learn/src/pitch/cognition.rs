@@ -137,11 +137,17 @@ impl CognitionTask for PitchTask<'_> {
 
     fn retrain(&mut self, retrains: u64) -> Result<(), PitchError> {
         let cfg = self.attempts.cfg;
+        let epochs = if cfg.hindsight {
+            // Hindsight's data grows by the hundred: bound a refit's sample updates.
+            (2_500_000 / self.attempts.data.len().max(1)).clamp(200, cfg.finetune_epochs)
+        } else {
+            cfg.finetune_epochs
+        };
         self.s1 = System1::fit(
             cfg,
             NetworkKind::Dbn,
             self.attempts.data,
-            cfg.finetune_epochs,
+            epochs,
             cfg.seed.wrapping_add(retrains),
         )
         .0;

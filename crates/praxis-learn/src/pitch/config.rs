@@ -95,6 +95,12 @@ pub struct PitchConfig {
     /// Most training rounds (each visits every unfinished training target once).
     #[arg(long)]
     pub max_rounds: usize,
+    /// Hindsight (not in the paper; as HER relabels goals): every System 2 pitch that
+    /// lands on the square also joins System 1's data as the parameters for the place it
+    /// landed, not only the accepted corrections. System 1's refits then cost about 2.5 M
+    /// sample updates (`finetune_epochs` fewer per sample as the data grows).
+    #[arg(long, num_args = 0..=1, default_missing_value = "true", action = clap::ArgAction::Set)]
+    pub hindsight: bool,
     /// Hit radius for targets that are not board centres (square units).
     #[arg(long)]
     pub hit_radius: f64,
@@ -144,6 +150,7 @@ impl Default for PitchConfig {
             accept_distance: 0.015,
             training_targets: vec![1, 3, 5, 7, 9],
             max_rounds: 30,
+            hindsight: false,
             hit_radius: 0.1,
             random_points: 100,
             curve_runs: 10,

@@ -1,7 +1,7 @@
 //! System 2: the inertia-weight PSO that takes over from System 1 for one target (§III.E,
 //! Fig 7). Every particle evaluation is a pitch.
 
-use praxis_env::tasks::pitch::{PitchOutcome, PitchWorld, fitness};
+use praxis_env::tasks::pitch::{PitchOutcome, PitchWorld, fitness, waist_agrees};
 
 use crate::cognition::{Attempt, Attempts, Episode, System2Config, Who, system2_episode};
 
@@ -86,6 +86,26 @@ impl Attempts for PitchAttempts<'_> {
             f,
             ok,
         ));
+        if self.cfg.hindsight
+            && who == Who::System2
+            && !ok
+            && o.on_square
+            && waist_agrees(o.square[0], o.waist_angle)
+        {
+            // A miss of this target is a hit of the place it landed: kept where System 1's
+            // data has nothing within twice the accept distance (an accepted correction
+            // there stays).
+            let spacing = 2.0 * self.cfg.accept_distance;
+            let near = |x: &Experience| {
+                (x.landed[0] - o.square[0]).hypot(x.landed[1] - o.square[1]) <= spacing
+            };
+            if !self.data.iter().any(near) {
+                self.data.push(Experience {
+                    landed: o.square,
+                    params: p,
+                });
+            }
+        }
         Ok((
             Attempt {
                 fitness: f,

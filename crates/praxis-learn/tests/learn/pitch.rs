@@ -85,6 +85,40 @@ fn the_cognition_loop_reaches_nine_of_nine_with_a_tiny_budget() {
     assert!(searched > 0, "some System 2 episode searched");
 }
 
+/// `hindsight`: System 2's misses that land on the square join System 1's data as the
+/// parameters for where they landed — each one reproduces its landing, none crowds
+/// another, and there are more of them than the accepted corrections alone.
+#[test]
+fn hindsight_keeps_system2s_misses_as_examples_of_where_they_landed() {
+    let cfg = PitchConfig {
+        hindsight: true,
+        max_rounds: 1,
+        ..tiny(0)
+    };
+    let mut world = PitchWorld::new(cfg.world()).unwrap();
+    let t = train(&cfg, &mut world, &mut |_| {}).unwrap();
+    let plain = {
+        let cfg = PitchConfig {
+            hindsight: false,
+            ..cfg.clone()
+        };
+        let mut world = PitchWorld::new(cfg.world()).unwrap();
+        train(&cfg, &mut world, &mut |_| {}).unwrap().data.len()
+    };
+    assert!(t.data.len() > plain, "{} vs {plain} examples", t.data.len());
+    for (i, e) in t.data.iter().enumerate() {
+        // The world is noise-free here: the same parameters land in the same place.
+        let o = world.pitch_normalized(&e.params).unwrap();
+        assert!(o.on_square);
+        let d = (o.square[0] - e.landed[0]).hypot(o.square[1] - e.landed[1]);
+        assert!(d < 1e-9, "example {i} lands {d} from where it was recorded");
+        for f in &t.data[..i] {
+            let gap = (f.landed[0] - e.landed[0]).hypot(f.landed[1] - e.landed[1]);
+            assert!(gap > 2.0 * cfg.accept_distance, "examples {i} crowd: {gap}");
+        }
+    }
+}
+
 #[test]
 fn training_is_deterministic_for_a_seed() {
     let mut cfg = tiny(3);
