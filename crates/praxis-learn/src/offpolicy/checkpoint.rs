@@ -36,6 +36,13 @@ pub(super) struct State {
     pub system2_solved: u64,
 }
 
+impl State {
+    /// Every env step so far: the agent's and System 2's.
+    pub fn all_timesteps(&self) -> u64 {
+        self.timesteps + self.system2_timesteps
+    }
+}
+
 /// Everything a run resumes from.
 pub(super) struct Learner {
     pub nets: Networks,

@@ -78,12 +78,7 @@ pub fn first_at(run: &ComparedRun, level: f64) -> Option<(u64, f64)> {
     run.rows
         .iter()
         .find(|r| r.eval_success_rate >= level)
-        .map(|r| (all_steps(r), r.train_seconds))
-}
-
-/// Every env step of a row; rows written before System 2 existed carry only `timesteps`.
-fn all_steps(r: &RoundMetrics) -> u64 {
-    r.all_timesteps.max(r.timesteps)
+        .map(|r| (r.env_steps(), r.train_seconds))
 }
 
 /// Write `compare_success.png` (evaluation success against all env steps),
@@ -114,7 +109,7 @@ pub fn write_comparison(
         title,
         "env steps, System 2's reruns included",
         y,
-        &series(|r| all_steps(r) as f64),
+        &series(|r| r.env_steps() as f64),
         false,
     )?;
     line_plot(
@@ -131,7 +126,7 @@ pub fn write_comparison(
             run.rows.iter().map(|r| ComparedRound {
                 run: run.label.clone(),
                 round: r.round,
-                all_timesteps: all_steps(r),
+                all_timesteps: r.env_steps(),
                 timesteps: r.timesteps,
                 system2_timesteps: r.system2_timesteps,
                 train_seconds: r.train_seconds,

@@ -54,6 +54,14 @@ pub struct RoundMetrics {
     pub all_timesteps: u64,
 }
 
+impl RoundMetrics {
+    /// Every simulated env step after this round, System 2's included; a row written
+    /// before System 2 existed carries only `timesteps` (its `all_timesteps` reads 0).
+    pub fn env_steps(&self) -> u64 {
+        self.all_timesteps.max(self.timesteps)
+    }
+}
+
 /// One row of `episodes.csv`: a training episode that ended.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct OffPolicyEpisode {
@@ -84,7 +92,7 @@ pub fn plot_metrics(
         points: rows
             .iter()
             .filter(|r| y(r).is_finite())
-            .map(|r| (r.all_timesteps.max(r.timesteps) as f64, y(r)))
+            .map(|r| (r.env_steps() as f64, y(r)))
             .collect(),
     };
     let plots: [(&str, &str, Vec<Series>); 3] = [

@@ -233,8 +233,7 @@ fn train_on_worker(
     // Per env, with System 2: the running episode's first observation and actions.
     let mut first_obs: Vec<Vec<f64>> = vec![Vec::new(); n];
     let mut taken: Vec<Vec<f64>> = vec![Vec::new(); n];
-    let spent =
-        |s: &State| config.system2 && s.timesteps + s.system2_timesteps >= config.total_timesteps;
+    let spent = |s: &State| config.system2 && s.all_timesteps() >= config.total_timesteps;
     for round in start_round..rounds {
         if spent(&l.state) {
             break;
@@ -282,14 +281,13 @@ fn train_on_worker(
                 truncated[e] |= cut && !vstep.terminated[e];
                 if vstep.terminated[e] || vstep.truncated[e] {
                     let info = &vstep.infos[e];
-                    let success = info.get_flag("is_success").unwrap_or(false);
                     episodes.push(OffPolicyEpisode {
                         round,
                         timesteps: l.state.timesteps + (e + 1) as u64,
                         env: e,
                         episode_return: info.get_number("episode_return").unwrap_or(f64::NAN),
                         length: info.get_number("episode_length").unwrap_or(0.0) as usize,
-                        success,
+                        success: info.get_flag("is_success").unwrap_or(false),
                     });
                 }
             }
@@ -304,10 +302,10 @@ fn train_on_worker(
                     let failed = vstep.truncated[e]
                         && !vstep.terminated[e]
                         && !vstep.infos[e].get_flag("is_success").unwrap_or(false);
-                    let all = s.timesteps + s.system2_timesteps;
                     if failed
                         && s.timesteps >= config.learning_starts
-                        && (s.system2_timesteps as f64) <= config.system2_share * all as f64
+                        && (s.system2_timesteps as f64)
+                            <= config.system2_share * s.all_timesteps() as f64
                         && !spent(s)
                     {
                         let seed = derive(config.seed, s.system2_searches as usize, SALT_SYSTEM2);
@@ -441,7 +439,7 @@ fn train_on_worker(
             system2_timesteps: l.state.system2_timesteps,
             system2_searches: l.state.system2_searches,
             system2_solved: l.state.system2_solved,
-            all_timesteps: l.state.timesteps + l.state.system2_timesteps,
+            all_timesteps: l.state.all_timesteps(),
         });
         on_round(&rows[rows.len() - 1]);
         l.state.rounds = round + 1;

@@ -117,8 +117,7 @@ pub fn random_system1(
             }
         }
         rounds += 1;
-        // Keep the cost of a refit bounded: about 2.5 M sample updates.
-        let epochs = (2_500_000 / data.len().max(1)).clamp(200, cfg.finetune_epochs);
+        let epochs = System1::bounded_epochs(data.len(), cfg.finetune_epochs);
         let (s1, _) = System1::fit(cfg, NetworkKind::Dbn, &data, epochs, cfg.seed ^ 0xBA5E);
         let r = test_targets("random", &s1, world, &board_targets(), HitRule::Board)?;
         hits = r.hits();

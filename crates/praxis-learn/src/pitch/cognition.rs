@@ -139,7 +139,7 @@ impl CognitionTask for PitchTask<'_> {
         let cfg = self.attempts.cfg;
         let epochs = if cfg.hindsight {
             // Hindsight's data grows by the hundred: bound a refit's sample updates.
-            (2_500_000 / self.attempts.data.len().max(1)).clamp(200, cfg.finetune_epochs)
+            System1::bounded_epochs(self.attempts.data.len(), cfg.finetune_epochs)
         } else {
             cfg.finetune_epochs
         };

@@ -57,6 +57,12 @@ impl System1 {
         }
     }
 
+    /// Epochs for a refit on `samples` experiences whose cost stays bounded: about 2.5 M
+    /// sample updates, at least 200 epochs and at most `most`.
+    pub fn bounded_epochs(samples: usize, most: usize) -> usize {
+        (2_500_000 / samples.max(1)).clamp(200, most)
+    }
+
     /// Train from scratch on `data` for `epochs` of back-propagation: a DBN is first
     /// pretrained on the landing points. Returns the network and the RMSE before each epoch.
     pub fn fit(

@@ -37,12 +37,25 @@ pub fn accepted(cfg: &PitchConfig, target: [f64; 2], d: f64, on_square: bool, wa
 /// and when the slow system found a different posture for the same spot (the four motor
 /// parameters are redundant for a 2-D target), the newest correction wins.
 pub fn remember(data: &mut Vec<Experience>, e: Experience, accept_distance: f64) {
-    let near = |x: &Experience| {
-        let (du, dv) = (x.landed[0] - e.landed[0], x.landed[1] - e.landed[1]);
-        (du * du + dv * dv).sqrt() <= 2.0 * accept_distance
-    };
-    data.retain(|x| !near(x));
+    data.retain(|x| !lands_near(x, e.landed, accept_distance));
     data.push(e);
+}
+
+/// Add an experience only where System 1's data has none within twice `accept_distance`
+/// (hindsight's examples: an accepted correction there stays).
+fn remember_if_new(data: &mut Vec<Experience>, e: Experience, accept_distance: f64) {
+    if !data
+        .iter()
+        .any(|x| lands_near(x, e.landed, accept_distance))
+    {
+        data.push(e);
+    }
+}
+
+/// Whether `x` landed within twice `accept_distance` of `landed`.
+fn lands_near(x: &Experience, landed: [f64; 2], accept_distance: f64) -> bool {
+    let (du, dv) = (x.landed[0] - landed[0], x.landed[1] - landed[1]);
+    (du * du + dv * dv).sqrt() <= 2.0 * accept_distance
 }
 
 /// The pitching world as cognition learning's [`Attempts`]: every attempt is a pitch,
@@ -92,19 +105,15 @@ impl Attempts for PitchAttempts<'_> {
             && o.on_square
             && waist_agrees(o.square[0], o.waist_angle)
         {
-            // A miss of this target is a hit of the place it landed: kept where System 1's
-            // data has nothing within twice the accept distance (an accepted correction
-            // there stays).
-            let spacing = 2.0 * self.cfg.accept_distance;
-            let near = |x: &Experience| {
-                (x.landed[0] - o.square[0]).hypot(x.landed[1] - o.square[1]) <= spacing
-            };
-            if !self.data.iter().any(near) {
-                self.data.push(Experience {
+            // A miss of this target is a hit of the place it landed.
+            remember_if_new(
+                self.data,
+                Experience {
                     landed: o.square,
                     params: p,
-                });
-            }
+                },
+                self.cfg.accept_distance,
+            );
         }
         Ok((
             Attempt {

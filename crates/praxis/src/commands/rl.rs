@@ -165,7 +165,7 @@ fn compare(a: CompareArgs) -> Result<()> {
             o,
             "| {} | {} ({}) | {:.0} | {:.2} | {} | {} |",
             run.label,
-            last.all_timesteps.max(last.timesteps),
+            last.env_steps(),
             last.system2_timesteps,
             last.train_seconds,
             last.eval_success_rate,
