@@ -1,10 +1,14 @@
-"""Constants and settings shared by the env wrappers."""
+"""Constants, settings and spaces shared by the env wrappers."""
 
 from __future__ import annotations
 
 from typing import Any, Optional, Sequence
 
 import numpy as np
+from gymnasium import spaces
+
+from ._box import BoundedBox
+from ._goal import dict_space
 
 #: Seeds drawn for a first unseeded reset lie below this (the native envs take u64 seeds).
 SEED_LIMIT = 2**63 - 1
@@ -44,8 +48,21 @@ def resolve_dtype(env_id: str, dtype: Any, goal_conditioned: bool) -> np.dtype:
     return resolved
 
 
-def bounds_of(bounds: tuple[np.ndarray, np.ndarray], dtype: np.dtype) -> tuple[np.ndarray, np.ndarray]:
-    """A native env's ``(low, high)`` in ``dtype`` (a ``Box`` of ``float32`` warns of bounds
-    given in ``float64``)."""
-    low, high = bounds
-    return np.asarray(low).astype(dtype), np.asarray(high).astype(dtype)
+def native_spaces(env_id: str, native: Any, dtype: Any) -> tuple[np.dtype, spaces.Space, BoundedBox]:
+    """The dtype, the (single-env) observation space and the action space of a native env or
+    vector env: a ``Box`` or, for a goal-conditioned env, the ``Dict`` of its goal layout,
+    each in the dtype :func:`resolve_dtype` picks; the bounds are cast to it (a ``float32``
+    ``Box`` warns of bounds given in ``float64``).
+
+    Raises:
+        ValueError: an unsupported dtype, named with the env.
+    """
+    layout = native.goal_layout
+    resolved = resolve_dtype(env_id, dtype, layout is not None)
+    low, high = (np.asarray(b).astype(resolved) for b in native.observation_bounds)
+    if layout is None:
+        observation = spaces.Box(low, high, dtype=resolved)
+    else:
+        observation = dict_space(layout, low, high, resolved)
+    low, high = (np.asarray(b).astype(resolved) for b in native.action_bounds)
+    return resolved, observation, BoundedBox(low, high, dtype=resolved)

@@ -11,12 +11,10 @@ from typing import Any, Optional
 
 import gymnasium as gym
 import numpy as np
-from gymnasium import spaces
 
 from . import _praxis
-from ._box import BoundedBox
-from ._config import SEED_LIMIT, bounds_of, native_settings, resolve_dtype
-from ._goal import dict_space, goal_call, split
+from ._config import SEED_LIMIT, native_settings, native_spaces
+from ._goal import goal_call, split
 
 
 class PraxisEnv(gym.Env[np.ndarray, np.ndarray]):
@@ -72,12 +70,7 @@ class PraxisEnv(gym.Env[np.ndarray, np.ndarray]):
         self.render_mode = render_mode
         self.metadata = {"render_modes": list(modes), "render_fps": float(self._env.render_fps)}
         self._layout = self._env.goal_layout
-        self.dtype = resolve_dtype(self.praxis_id, dtype, self._layout is not None)
-        if self._layout is None:
-            self.observation_space = spaces.Box(*bounds_of(self._env.observation_bounds, self.dtype), dtype=self.dtype)
-        else:
-            self.observation_space = dict_space(self._layout, *self._env.observation_bounds, self.dtype)
-        self.action_space = BoundedBox(*bounds_of(self._env.action_bounds, self.dtype), dtype=self.dtype)
+        self.dtype, self.observation_space, self.action_space = native_spaces(self.praxis_id, self._env, dtype)
         self._seeded = False
 
     def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):

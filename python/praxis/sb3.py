@@ -16,14 +16,12 @@ from __future__ import annotations
 from typing import Any, Optional, Sequence
 
 import numpy as np
-from gymnasium import spaces
 from stable_baselines3.common.vec_env import VecMonitor
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 
 from . import _praxis
-from ._box import BoundedBox
-from ._config import bounds_of, native_settings, resolve_dtype
-from ._goal import dict_space, goal_call, split
+from ._config import native_settings, native_spaces
+from ._goal import goal_call, split
 from .env import ENV_CLASSES
 
 
@@ -68,13 +66,8 @@ class PraxisVecEnv(VecEnv):
         self.render_mode = render_mode
         self._venv = _praxis.VectorEnv(env_id, settings, int(n_envs), True)
         self._layout = self._venv.goal_layout
-        self.dtype = resolve_dtype(env_id, dtype, self._layout is not None)
-        if self._layout is None:
-            observation_space = spaces.Box(*bounds_of(self._venv.observation_bounds, self.dtype), dtype=self.dtype)
-        else:
-            # Goal-conditioned: SB3's Dict observations (MultiInputPolicy, HerReplayBuffer).
-            observation_space = dict_space(self._layout, *self._venv.observation_bounds, self.dtype)
-        action_space = BoundedBox(*bounds_of(self._venv.action_bounds, self.dtype), dtype=self.dtype)
+        # Goal-conditioned: SB3's Dict observations (MultiInputPolicy, HerReplayBuffer).
+        self.dtype, observation_space, action_space = native_spaces(env_id, self._venv, dtype)
         self._actions: Optional[np.ndarray] = None
         self._seeded = False
         super().__init__(int(n_envs), observation_space, action_space)

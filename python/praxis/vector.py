@@ -12,14 +12,13 @@ from typing import Any, Optional, Sequence, Union
 
 import gymnasium as gym
 import numpy as np
-from gymnasium import spaces
 from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
 from . import _praxis
 from ._box import BoundedBox
-from ._config import SEED_LIMIT, bounds_of, native_settings, resolve_dtype
-from ._goal import dict_space, goal_call, split
+from ._config import SEED_LIMIT, native_settings, native_spaces
+from ._goal import goal_call, split
 
 
 class PraxisVectorEnv(gym.vector.VectorEnv):
@@ -79,18 +78,13 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
         self.render_mode = render_mode
         self._copy = copy
         self._layout = self._env.goal_layout
-        self.dtype = resolve_dtype(env_id, dtype, self._layout is not None)
+        self.dtype, self.single_observation_space, self.single_action_space = native_spaces(env_id, self._env, dtype)
         if self._layout is None:
-            self.single_observation_space = spaces.Box(
-                *bounds_of(self._env.observation_bounds, self.dtype), dtype=self.dtype
-            )
             self._dict_obs = None
             # float32: one array converted into at every call where copy=False.
             self._flat_obs = np.zeros((self.num_envs, *self.single_observation_space.shape), self.dtype)
         else:
-            self.single_observation_space = dict_space(self._layout, *self._env.observation_bounds, self.dtype)
             self._dict_obs = {key: np.zeros((self.num_envs, b - a), dtype=self.dtype) for key, a, b in self._layout}
-        self.single_action_space = BoundedBox(*bounds_of(self._env.action_bounds, self.dtype), dtype=self.dtype)
         self.metadata = {
             "render_modes": modes,
             "render_fps": float(self._env.render_fps),
