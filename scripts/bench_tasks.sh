@@ -4,10 +4,14 @@
 # env and a vector env of 16 (praxis's native one against Gymnasium's AsyncVectorEnv over
 # panda-gym; both use both cores). Installs its peers (pybullet, panda-gym) into a
 # virtualenv of its own (target/bench-venv) with praxis built into it; never into praxis.
-# Usage: scripts/bench_tasks.sh [ENV_STEPS]
+# The two sides alternate for ROUNDS rounds and each figure is its side's best round: the
+# shared machine's speed drifts by tens of percent within minutes, and a side measured only
+# once, after the other, reads that drift as a ratio.
+# Usage: scripts/bench_tasks.sh [ENV_STEPS] [ROUNDS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 steps=${1:-2000}
+rounds=${2:-3}
 out=target/bench
 mkdir -p "$out"
 venv=target/bench-venv
@@ -20,14 +24,21 @@ cargo build --profile dist -q -p praxis
 pin=""
 if command -v taskset >/dev/null; then pin="taskset -c 0"; fi
 ids=PandaReach-v3,PandaPush-v3,PandaSlide-v3,PandaPickAndPlace-v3,PandaStack-v3,PandaFlip-v3
-$pin target/dist/praxis env bench --ids "$ids" --steps "$steps" --out "$out/praxis_tasks.json"
-"$venv/bin/python" scripts/bench_tasks_peers.py --env-steps "$steps" --out "$out/peers_tasks.json" 2>/dev/null \
-  | grep -v -e "^pybullet build time" -e "^argv" || true
-python3 - "$out" <<'PY'
+for r in $(seq "$rounds"); do
+  echo "round $r of $rounds"
+  $pin target/dist/praxis env bench --ids "$ids" --steps "$steps" --out "$out/praxis_tasks_$r.json"
+  "$venv/bin/python" scripts/bench_tasks_peers.py --env-steps "$steps" --out "$out/peers_tasks_$r.json" 2>/dev/null \
+    | grep -v -e "^pybullet build time" -e "^argv" || true
+done
+python3 - "$out" "$rounds" <<'PY'
 import json, sys
-d = sys.argv[1]
-ours = json.load(open(f"{d}/praxis_tasks.json"))
-peer = json.load(open(f"{d}/peers_tasks.json"))
+d, rounds = sys.argv[1], int(sys.argv[2])
+def best(name):
+    runs = [json.load(open(f"{d}/{name}_{r}.json")) for r in range(1, rounds + 1)]
+    return {k: max(run[k] for run in runs) for k in runs[0]}
+ours = best("praxis_tasks")
+peer = best("peers_tasks")
+print(f"best of {rounds} rounds:")
 targets = {"PandaReach-v3": 20, "PandaPush-v3": 20, "PandaSlide-v3": 10,
            "PandaPickAndPlace-v3": 10, "PandaStack-v3": 10, "PandaFlip-v3": 10}
 ratios = {}

@@ -39,7 +39,7 @@ use praxis_robot::{DynamicsWorkspace, Frame, InverseDynamics, Jacobian, LinkId, 
 
 pub use self::contact::GroundContact;
 use self::contact::Row;
-pub(crate) use self::pgs::{PGS_RESIDUAL, PGS_SWEEPS};
+pub(crate) use self::pgs::{PGS_RESIDUAL, PGS_SWEEPS, dot, onto_cone};
 use crate::error::{check_length, check_vector};
 use crate::{Coupling, JointController, SimError};
 

@@ -68,26 +68,23 @@ impl ArticulatedRobot {
     /// One sweep over the motor rows and the ground's contact rows (sweep number `sweep`
     /// sets the motor order); the largest squared velocity change of a row in it.
     pub(crate) fn pgs_sweep(&mut self, sweep: usize, limit: &[f64]) -> f64 {
-        let n = self.q.len();
         let mu = self.ground.as_ref().map_or(0.0, |g| g.friction);
         let s = &mut self.scratch;
         let a = &s.inverse;
         let v = &mut s.v_new;
         // A's columns as slices (column-major storage): the hot loop on plain arrays.
-        let columns = a.as_slice();
-        let vs = v.as_mut_slice();
-        let forward = sweep % 2 == 1;
-        let mut residual = match n {
-            // The Panda with its fingers, and the arm alone: the rows' loop unrolled with
-            // the velocities in registers (the same operations in the same order).
-            9 => motor_rows::<9>(columns, &s.inv_w, &mut s.tau, &s.wanted, limit, vs, forward),
-            7 => motor_rows::<7>(columns, &s.inv_w, &mut s.tau, &s.wanted, limit, vs, forward),
-            _ => motor_rows_any(columns, &s.inv_w, &mut s.tau, &s.wanted, limit, vs, forward),
+        let rows = MotorRows {
+            columns: a.as_slice(),
+            inv_w: &s.inv_w,
+            wanted: &s.wanted,
+            limit,
         };
+        let forward = sweep % 2 == 1;
+        let mut residual = motor_rows(rows, s.tau.as_mut_slice(), v.as_mut_slice(), forward);
         for &e in &self.touching {
             let f = &mut self.contact_forces[e];
             let r = &self.contact_rows[e][0];
-            let u = r.j.dot(v);
+            let u = dot(r.j.as_slice(), v.as_slice());
             let new = (f[0] + (r.target - u - r.cfm * f[0]) * r.inv_w).max(0.0);
             let d = new - f[0];
             if d != 0.0 {
@@ -100,18 +97,10 @@ impl ArticulatedRobot {
             let f = &mut self.contact_forces[e];
             let [_, ra, rb] = &self.contact_rows[e];
             // Both rows' unprojected forces from the same velocities, then the cone.
-            let sum_a = f[1] + (ra.target - ra.j.dot(v)) * ra.inv_w;
-            let sum_b = f[2] + (rb.target - rb.j.dot(v)) * rb.inv_w;
+            let sum_a = f[1] + (ra.target - dot(ra.j.as_slice(), v.as_slice())) * ra.inv_w;
+            let sum_b = f[2] + (rb.target - dot(rb.j.as_slice(), v.as_slice())) * rb.inv_w;
             let limit = mu * f[0];
-            // sqrt(a² + b²), not libm's slower `hypot`: forces are far from overflow.
-            let norm = (sum_a * sum_a + sum_b * sum_b).sqrt();
-            let (fa, fb) = if norm <= limit {
-                (sum_a, sum_b)
-            } else if limit > 0.0 {
-                (sum_a * limit / norm, sum_b * limit / norm)
-            } else {
-                (0.0, 0.0)
-            };
+            let (fa, fb) = onto_cone(sum_a, sum_b, limit);
             let (da, db) = (fa - f[1], fb - f[2]);
             v.axpy(da, &ra.aj, 1.0);
             v.axpy(db, &rb.aj, 1.0);
@@ -123,75 +112,279 @@ impl ArticulatedRobot {
     }
 }
 
-/// One sweep over the motor rows of an n-joint robot (n = `v.len()`): row i's force moves
-/// toward the wanted velocity through A's column i (`inv_w[i]` = 1/Aᵢᵢ), within
-/// ±`limit[i]`, in reverse joint order unless `forward`; the largest squared velocity
-/// change of a row.
-#[inline]
-fn motor_rows_any(
-    columns: &[f64],
-    inv_w: &[f64],
-    tau: &mut [f64],
-    wanted: &[f64],
-    limit: &[f64],
-    v: &mut [f64],
-    forward: bool,
-) -> f64 {
-    let n = v.len();
+/// (`a`, `b`) projected onto the disc of radius `limit` ≥ 0 (Bullet's implicit cone
+/// friction: scaled onto it when outside). Inside, the common case, it takes no square
+/// root (comparing squares; sqrt(a² + b²), not libm's slower `hypot`, where it scales:
+/// impulses are far from overflow).
+#[inline(always)]
+pub(crate) fn onto_cone(a: f64, b: f64, limit: f64) -> (f64, f64) {
+    let squared = a * a + b * b;
+    if squared <= limit * limit {
+        (a, b)
+    } else if limit > 0.0 {
+        let k = limit / squared.sqrt();
+        (a * k, b * k)
+    } else {
+        (0.0, 0.0)
+    }
+}
+
+/// Σ xᵢyᵢ over equally long `x` and `y` in three partial sums (of i mod 3), added at
+/// the end: the sweep's rows wait on a third of one running sum's chain of additions.
+#[inline(always)]
+pub(crate) fn dot(x: &[f64], y: &[f64]) -> f64 {
+    let ((xc, xr), (yc, yr)) = (x.as_chunks::<3>(), y.as_chunks::<3>());
+    let mut s = [0.0; 3];
+    for (a, b) in xc.iter().zip(yc) {
+        s[0] += a[0] * b[0];
+        s[1] += a[1] * b[1];
+        s[2] += a[2] * b[2];
+    }
+    for (k, (a, b)) in xr.iter().zip(yr).enumerate() {
+        s[k] += a * b;
+    }
+    (s[0] + s[1]) + s[2]
+}
+
+/// The motor rows' data for a sweep: A's columns (column-major, n × n), each row's
+/// effective mass 1/Aᵢᵢ, wanted velocity and force bound.
+#[derive(Clone, Copy)]
+struct MotorRows<'a> {
+    columns: &'a [f64],
+    inv_w: &'a [f64],
+    wanted: &'a [f64],
+    limit: &'a [f64],
+}
+
+/// One sweep over the motor rows of an n-joint robot (n = `x.len()`) on the velocities `x`
+/// and forces `f`: row i's force moves toward the wanted velocity through A's column i,
+/// within ±`limit[i]`, in reverse joint order unless `forward`; the largest squared
+/// velocity change of a row. Every multiply-add is fused (one rounding): on the CPUs
+/// that have the instruction it shortens the chain each row waits on, elsewhere libm's
+/// `fma` gives the same bits.
+fn motor_rows(rows: MotorRows, f: &mut [f64], x: &mut [f64], forward: bool) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the CPU has the instructions `motor_rows_fma` is compiled for.
+        return unsafe { motor_rows_fma(rows, f, x, forward) };
+    }
+    motor_rows_sized(rows, f, x, forward)
+}
+
+/// [`motor_rows_sized`] compiled with the FMA instructions.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "fma")]
+fn motor_rows_fma(rows: MotorRows, f: &mut [f64], x: &mut [f64], forward: bool) -> f64 {
+    motor_rows_sized(rows, f, x, forward)
+}
+
+/// [`motor_rows`] on fixed-size arrays for the Panda with its fingers (9) and the arm
+/// alone (7), any size otherwise.
+#[inline(always)]
+fn motor_rows_sized(rows: MotorRows, f: &mut [f64], x: &mut [f64], forward: bool) -> f64 {
+    match x.len() {
+        9 => motor_rows_n::<9>(rows, f, x, forward),
+        7 => motor_rows_n::<7>(rows, f, x, forward),
+        _ => motor_rows_any(rows, f, x, forward),
+    }
+}
+
+/// [`motor_rows`] for any number of joints, on slices.
+#[inline(always)]
+fn motor_rows_any(rows: MotorRows, f: &mut [f64], x: &mut [f64], forward: bool) -> f64 {
+    let n = x.len();
     let mut residual: f64 = 0.0;
     for k in 0..n {
         let i = if forward { k } else { n - 1 - k };
-        let column = &columns[i * n..(i + 1) * n];
-        residual = residual.max(motor_row(i, column, inv_w[i], wanted[i], limit[i], v, tau));
+        let column = &rows.columns[i * n..(i + 1) * n];
+        let change = motor_row(i, column, rows, x, f);
+        if change > residual {
+            residual = change;
+        }
     }
     residual
 }
 
-/// [`motor_rows_any`] for `N` joints known at compile time, on local copies of the
-/// velocities and forces (kept in registers): the same function, so the same bits.
-#[inline]
-fn motor_rows<const N: usize>(
-    columns: &[f64],
-    inv_w: &[f64],
-    tau: &mut [f64],
-    wanted: &[f64],
-    limit: &[f64],
-    v: &mut [f64],
+/// [`motor_rows_any`] for `N` joints known at compile time: the velocities and forces
+/// local arrays and every index a constant, so that they stay in registers; the same
+/// operations in the same order, so the same bits.
+#[inline(always)]
+fn motor_rows_n<const N: usize>(
+    rows: MotorRows,
+    f: &mut [f64],
+    x: &mut [f64],
     forward: bool,
 ) -> f64 {
-    let (Ok(vv), Ok(t)) = (
-        <&mut [f64; N]>::try_from(&mut *v),
-        <&mut [f64; N]>::try_from(&mut *tau),
-    ) else {
-        return motor_rows_any(columns, inv_w, tau, wanted, limit, v, forward);
+    let (cols, []) = rows.columns.as_chunks::<N>() else {
+        return motor_rows_any(rows, f, x, forward);
     };
-    let (mut x, mut f) = (*vv, *t);
-    let residual = motor_rows_any(columns, inv_w, &mut f, wanted, limit, &mut x, forward);
-    *vv = x;
-    *t = f;
+    let (Ok(xv), Ok(fv), Ok(cols), true) = (
+        <&mut [f64; N]>::try_from(&mut *x),
+        <&mut [f64; N]>::try_from(&mut *f),
+        <&[[f64; N]; N]>::try_from(cols),
+        rows.inv_w.len() == N && rows.wanted.len() == N && rows.limit.len() == N,
+    ) else {
+        return motor_rows_any(rows, f, x, forward);
+    };
+    let (mut xl, mut fl) = (*xv, *fv);
+    let mut residual: f64 = 0.0;
+    // The rows written out with constant indices (a loop over i keeps the velocities in
+    // memory); a macro, not a closure, so that they are compiled with the caller's
+    // target features.
+    macro_rules! row {
+        ($i:expr) => {{
+            let change = motor_row($i, &cols[$i], rows, &mut xl, &mut fl);
+            // `max` for the finite changes a sweep makes, without its NaN handling.
+            if change > residual {
+                residual = change;
+            }
+        }};
+    }
+    macro_rules! in_order {
+        ($($i:literal)*) => {{
+            if N == [$($i),*].len() {
+                if forward {
+                    $(row!($i);)*
+                } else {
+                    in_order!(@rev [$($i)*] []);
+                }
+                true
+            } else {
+                false
+            }
+        }};
+        (@rev [] [$($r:literal)*]) => { $(row!($r);)* };
+        (@rev [$first:literal $($rest:literal)*] [$($r:literal)*]) => {
+            in_order!(@rev [$($rest)*] [$first $($r)*])
+        };
+    }
+    let unrolled = in_order!(0 1 2 3 4 5 6 7 8) || in_order!(0 1 2 3 4 5 6);
+    if !unrolled {
+        for k in 0..N {
+            row!(if forward { k } else { N - 1 - k });
+        }
+    }
+    *xv = xl;
+    *fv = fl;
     residual
 }
 
-/// Motor row `i`: its force `f[i]` updated, the velocities `x` moved by the change through
-/// A's column i; the squared velocity change (0 without a change).
+/// Motor row `i` (its column of A `column`): the force `f[i]` moved toward the wanted
+/// velocity within its bound, the velocities `x` moved by the change; the squared
+/// velocity change (0 without a change).
 #[inline(always)]
-fn motor_row(
-    i: usize,
-    column: &[f64],
-    inv_w: f64,
-    wanted: f64,
-    limit: f64,
-    x: &mut [f64],
-    f: &mut [f64],
-) -> f64 {
-    let new = (f[i] + (wanted - x[i]) * inv_w).clamp(-limit, limit);
-    let d = new - f[i];
-    if d == 0.0 {
+fn motor_row(i: usize, column: &[f64], rows: MotorRows, x: &mut [f64], f: &mut [f64]) -> f64 {
+    let (inv_w, limit, old) = (rows.inv_w[i], rows.limit[i], f[i]);
+    // f + (wanted − xᵢ)/Aᵢᵢ, with the part that does not wait on xᵢ formed first.
+    let start = rows.wanted[i].mul_add(inv_w, old);
+    let free = (-x[i]).mul_add(inv_w, start);
+    // `free.clamp(-limit, limit)`, written out: std's is not inlined into the FMA build.
+    let new = if free < -limit {
+        -limit
+    } else if free > limit {
+        limit
+    } else {
+        free
+    };
+    if new == old {
         return 0.0;
     }
+    // x + (new − old)·c as x − old·c + new·c: the chain to the next row waits on one
+    // multiply-add after the clamp, not on a subtraction too.
     for (xj, c) in x.iter_mut().zip(column) {
-        *xj += d * c;
+        *xj = new.mul_add(*c, (-old).mul_add(*c, *xj));
     }
     f[i] = new;
-    (d * column[i]).powi(2)
+    ((new - old) * column[i]).powi(2)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// A sweep's rows for `n` joints: an A with a dominant diagonal, wanted velocities,
+    /// bounds that clamp some rows.
+    fn problem(n: usize, seed: u64) -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let mut columns = vec![0.0; n * n];
+        for c in 0..n {
+            for r in 0..=c {
+                let x = if r == c {
+                    rng.random_range(1.0..3.0)
+                } else {
+                    rng.random_range(-0.3..0.3)
+                };
+                columns[c * n + r] = x;
+                columns[r * n + c] = x;
+            }
+        }
+        let inv_w = (0..n).map(|i| 1.0 / columns[i * n + i]).collect();
+        let wanted = (0..n).map(|_| rng.random_range(-2.0..2.0)).collect();
+        let limit = (0..n).map(|_| rng.random_range(0.1..1.5)).collect();
+        (columns, inv_w, wanted, limit)
+    }
+
+    /// The sweeps the step runs (on this CPU: with FMA where it has it) give the bits of
+    /// the portable code (libm's correctly rounded `fma`), for the unrolled sizes and any
+    /// other; and they converge to the bounded solution's stationarity.
+    #[test]
+    fn motor_sweeps_give_the_same_bits_on_every_cpu() {
+        for n in [9, 7, 4] {
+            let (columns, inv_w, wanted, limit) = problem(n, n as u64);
+            let rows = MotorRows {
+                columns: &columns,
+                inv_w: &inv_w,
+                wanted: &wanted,
+                limit: &limit,
+            };
+            let (mut f1, mut x1) = (vec![0.0; n], vec![0.0; n]);
+            let (mut f2, mut x2) = (vec![0.0; n], vec![0.0; n]);
+            let mut last = f64::INFINITY;
+            for sweep in 0..60 {
+                let forward = sweep % 2 == 1;
+                let r1 = motor_rows(rows, &mut f1, &mut x1, forward);
+                let r2 = motor_rows_any(rows, &mut f2, &mut x2, forward);
+                assert_eq!(r1.to_bits(), r2.to_bits(), "n {n}, sweep {sweep}");
+                last = r1;
+            }
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&x1), bits(&x2), "n {n}");
+            assert_eq!(bits(&f1), bits(&f2), "n {n}");
+            assert!(last < 1e-20, "n {n}: still changing by {last}");
+            // Converged: every row at its wanted velocity or pushing at its bound.
+            for i in 0..n {
+                let at_bound = (f1[i].abs() - limit[i]).abs() < 1e-12;
+                assert!(
+                    at_bound || (x1[i] - wanted[i]).abs() < 1e-9,
+                    "n {n}, row {i}"
+                );
+                assert!(f1[i].abs() <= limit[i], "n {n}, row {i}");
+            }
+            // Some row of each problem is clamped, so the bound's branch is exercised.
+            assert!((0..n).any(|i| f1[i].abs() == limit[i]), "n {n}");
+        }
+    }
+
+    #[test]
+    fn the_cone_scales_onto_its_rim_and_keeps_what_is_inside() {
+        assert_eq!(onto_cone(0.3, 0.4, 1.0), (0.3, 0.4));
+        let (a, b) = onto_cone(3.0, 4.0, 1.0);
+        assert!((a - 0.6).abs() < 1e-15 && (b - 0.8).abs() < 1e-15);
+        assert_eq!(onto_cone(3.0, 4.0, 0.0), (0.0, 0.0));
+        assert_eq!(onto_cone(0.0, 0.0, 0.0), (0.0, 0.0));
+    }
+
+    #[test]
+    fn the_dot_product_in_three_sums_is_the_dot_product() {
+        for n in 0..12 {
+            let x: Vec<f64> = (0..n).map(|i| 1.0 + i as f64 * 0.37).collect();
+            let y: Vec<f64> = (0..n).map(|i| 0.5 - i as f64 * 0.11).collect();
+            let plain: f64 = x.iter().zip(&y).map(|(a, b)| a * b).sum();
+            assert!(
+                (dot(&x, &y) - plain).abs() <= 1e-13 * (1.0 + plain.abs()),
+                "n {n}"
+            );
+        }
+    }
 }

@@ -15,6 +15,7 @@ use super::collision::ContactPoint;
 use super::object::Object;
 use super::world_robot::WorldRobot;
 use crate::SimError;
+use crate::articulated::dot;
 
 /// One row: u = jₐ·Vₐ + j_b·V_b (+ j_robot·q̇ where side `a` is the robot) should reach
 /// `target` within the impulse's bounds.
@@ -331,13 +332,13 @@ impl Row {
     #[inline]
     pub(crate) fn velocity(&self, vel: &[[f64; 6]], qd: &[f64], robot: &RobotRows) -> f64 {
         let mut u = match (self.moves_a, self.moves_b) {
-            (true, true) => dot6(&self.ja, &vel[self.a]) + dot6(&self.jb, &vel[self.b]),
-            (false, true) => dot6(&self.jb, &vel[self.b]),
-            (true, false) => dot6(&self.ja, &vel[self.a]),
+            (true, true) => dot(&self.ja, &vel[self.a]) + dot(&self.jb, &vel[self.b]),
+            (false, true) => dot(&self.jb, &vel[self.b]),
+            (true, false) => dot(&self.ja, &vel[self.a]),
             (false, false) => 0.0,
         };
         if let Some(k) = self.robot {
-            u += robot.j[k].iter().zip(qd).map(|(j, v)| j * v).sum::<f64>();
+            u += dot(&robot.j[k], qd);
         }
         u
     }

@@ -7,6 +7,7 @@
 //! sweeps its motor rows (`articulated/pgs.rs`) and these in one loop.
 
 use super::contact_rows::{RobotRows, Row, Rows};
+use crate::articulated::onto_cone;
 
 /// Apply impulse change `d` of `row` to the velocities.
 #[inline]
@@ -56,15 +57,7 @@ pub(crate) fn sweep(rows: &mut Rows, vel: &mut [[f64; 6]], qd: &mut [f64]) -> f6
         // Both rows' unprojected impulses from the same velocities, then the cone.
         let sa = ra.impulse + (ra.target - ra.velocity(vel, qd, robot)) * ra.inv_w;
         let sb = rb.impulse + (rb.target - rb.velocity(vel, qd, robot)) * rb.inv_w;
-        // sqrt(a² + b²), not libm's slower `hypot`: impulses are far from overflow.
-        let norm = (sa * sa + sb * sb).sqrt();
-        let (fa, fb) = if norm <= limit {
-            (sa, sb)
-        } else if limit > 0.0 {
-            (sa * limit / norm, sb * limit / norm)
-        } else {
-            (0.0, 0.0)
-        };
+        let (fa, fb) = onto_cone(sa, sb, limit);
         let (da, db) = (fa - ra.impulse, fb - rb.impulse);
         apply(ra, da, vel, qd, robot);
         apply(rb, db, vel, qd, robot);
