@@ -180,6 +180,45 @@ fn jacobian_matches_central_finite_differences() {
     }
 }
 
+/// From the frames of a full forward pass, the Jacobian is `jacobian`'s to the bit; a
+/// Jacobian buffer or frames of the wrong size are errors.
+#[test]
+fn jacobian_at_frames_is_the_jacobian_without_the_forward_pass() {
+    let m = bundled::panda_gym();
+    let kin = KinematicTree::new(&m);
+    let (mut frames, mut full) = (kin.frames_buffer(), kin.frames_buffer());
+    let (mut a, mut b) = (
+        praxis_robot::Jacobian::zeros(m.dof()),
+        praxis_robot::Jacobian::zeros(m.dof()),
+    );
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let point = Point3::new(0.003, 0.01, -0.02);
+    for link_name in ["panda_leftfinger", "panda_rightfinger", "panda_link5"] {
+        let link = m.link_id(link_name).unwrap();
+        for _ in 0..20 {
+            let q = random_pose(&m, &mut rng);
+            let tip_a = kin.jacobian(&q, link, &point, &mut frames, &mut a).unwrap();
+            kin.forward(&q, &mut full).unwrap();
+            let tip_b = kin.jacobian_at_frames(link, &point, &full, &mut b).unwrap();
+            assert_eq!(tip_a, tip_b);
+            for c in 0..m.dof() {
+                assert_eq!(a.linear(c), b.linear(c), "{link_name} col {c}");
+                assert_eq!(a.angular(c), b.angular(c), "{link_name} col {c}");
+            }
+        }
+    }
+    let link = m.link_id("panda_leftfinger").unwrap();
+    let mut wrong = praxis_robot::Jacobian::zeros(m.dof() - 1);
+    assert!(matches!(
+        kin.jacobian_at_frames(link, &point, &full, &mut wrong),
+        Err(LookupError::WrongLength { .. })
+    ));
+    assert!(matches!(
+        kin.jacobian_at_frames(link, &point, &full[..2], &mut b),
+        Err(LookupError::WrongLength { .. })
+    ));
+}
+
 // ---------------------------------------------------------------------------------------
 // IK
 

@@ -268,7 +268,33 @@ impl KinematicTree {
                 got: jac.cols(),
             });
         }
-        let tip = self.forward_link(q, link, frames)?;
+        self.forward_link(q, link, frames)?;
+        self.jacobian_at_frames(link, point, frames, jac)
+    }
+
+    /// [`KinematicTree::jacobian`] from `frames` that already hold the link chain's frames
+    /// of the joint vector (as [`KinematicTree::forward`] or [`KinematicTree::forward_link`]
+    /// of it left them): the same columns without the forward pass.
+    pub fn jacobian_at_frames(
+        &self,
+        link: LinkId,
+        point: &Point3<f64>,
+        frames: &[Frame],
+        jac: &mut Jacobian,
+    ) -> Result<Frame, LookupError> {
+        if jac.cols() != self.dof {
+            return Err(LookupError::WrongLength {
+                expected: self.dof,
+                got: jac.cols(),
+            });
+        }
+        if frames.len() != self.n_links {
+            return Err(LookupError::WrongLength {
+                expected: self.n_links,
+                got: frames.len(),
+            });
+        }
+        let tip = frames[link.index()];
         let p = tip.rotation * point.coords + tip.translation;
         jac.clear();
         let l = link.index();

@@ -90,13 +90,7 @@ impl ArticulatedRobot {
             if !inside || penetration <= -g.speculative.max(0.0) {
                 continue;
             }
-            kinematics.jacobian(
-                &self.q,
-                *link,
-                local,
-                self.ws.frames_mut(),
-                &mut self.jacobian,
-            )?;
+            kinematics.jacobian_at_frames(*link, local, self.ws.frames(), &mut self.jacobian)?;
             // Friction along the world's horizontal axes (PyBullet's frame for a horizontal
             // contact normal).
             // Implicit spring–damper: v_n' + f/(k·Δt + d) = k·penetration/(k·Δt + d); a point

@@ -560,11 +560,11 @@ impl ArticulatedRobot {
         link: LinkId,
         local: &Point3<f64>,
     ) -> Result<&Jacobian, SimError> {
-        self.dynamics.kinematics().jacobian(
-            &self.q,
+        // The step's dynamics left every link frame of the current positions.
+        self.dynamics.kinematics().jacobian_at_frames(
             link,
             local,
-            self.ws.frames_mut(),
+            self.ws.frames(),
             &mut self.jacobian,
         )?;
         Ok(&self.jacobian)
