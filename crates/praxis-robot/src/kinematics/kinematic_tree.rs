@@ -140,19 +140,8 @@ impl KinematicTree {
     }
 
     fn check(&self, q: &[f64], frames: &[Frame]) -> Result<(), LookupError> {
-        if q.len() != self.dof {
-            return Err(LookupError::WrongLength {
-                expected: self.dof,
-                got: q.len(),
-            });
-        }
-        if frames.len() != self.n_links {
-            return Err(LookupError::WrongLength {
-                expected: self.n_links,
-                got: frames.len(),
-            });
-        }
-        Ok(())
+        expect_length(self.dof, q.len())?;
+        expect_length(self.n_links, frames.len())
     }
 
     fn check_batch(&self, qs: &[f64], out: &[[f64; 3]]) -> Result<(), LookupError> {
@@ -262,12 +251,7 @@ impl KinematicTree {
         frames: &mut [Frame],
         jac: &mut Jacobian,
     ) -> Result<Frame, LookupError> {
-        if jac.cols() != self.dof {
-            return Err(LookupError::WrongLength {
-                expected: self.dof,
-                got: jac.cols(),
-            });
-        }
+        expect_length(self.dof, jac.cols())?;
         self.forward_link(q, link, frames)?;
         self.jacobian_at_frames(link, point, frames, jac)
     }
@@ -282,18 +266,8 @@ impl KinematicTree {
         frames: &[Frame],
         jac: &mut Jacobian,
     ) -> Result<Frame, LookupError> {
-        if jac.cols() != self.dof {
-            return Err(LookupError::WrongLength {
-                expected: self.dof,
-                got: jac.cols(),
-            });
-        }
-        if frames.len() != self.n_links {
-            return Err(LookupError::WrongLength {
-                expected: self.n_links,
-                got: frames.len(),
-            });
-        }
+        expect_length(self.dof, jac.cols())?;
+        expect_length(self.n_links, frames.len())?;
         let tip = frames[link.index()];
         let p = tip.rotation * point.coords + tip.translation;
         jac.clear();
@@ -312,6 +286,15 @@ impl KinematicTree {
             jac.add_to_column(s.source, lin * s.multiplier, ang * s.multiplier);
         }
         Ok(tip)
+    }
+}
+
+/// `got` values where `expected` are needed: an error unless equal.
+fn expect_length(expected: usize, got: usize) -> Result<(), LookupError> {
+    if got == expected {
+        Ok(())
+    } else {
+        Err(LookupError::WrongLength { expected, got })
     }
 }
 
