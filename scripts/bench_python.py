@@ -6,13 +6,17 @@
 3. Stable-Baselines3 PPO with Table 3.1's settings (4 envs, 256 steps, minibatch 64,
    10 epochs, 128-256-256 tanh, log std 0) on praxis (praxis.sb3.make_vec_env) vs on
    panda-gym (SB3's make_vec_env): steps/s, and steps and wall time until the success rate
-   of the last 100 training episodes reaches 95 %.
+   of the last 100 training episodes reaches 95 %; with --busy-core the same again while
+   another process keeps the last core busy, with the defaults and with docs/python.md's
+   advice (torch.set_num_threads(1), the vector env's threads=1).
 
 Prints each figure and ratio and writes them as JSON (--out).
 """
 import argparse
 import json
 import os
+import subprocess
+import sys
 import time
 
 import gymnasium as gym
@@ -65,6 +69,31 @@ def vector_loop(envs, steps, seed):
     return steps * envs.num_envs / (time.perf_counter() - t)
 
 
+def ppo_side_by_side(a, torch_threads, env_threads, prefix):
+    """SB3 PPO on praxis and on panda-gym, one after the other; the figures under `prefix`."""
+    from stable_baselines3.common.env_util import make_vec_env
+
+    import praxis.sb3
+
+    fig = {}
+    mine = sb3_ppo(lambda: praxis.sb3.make_vec_env("PandaReach-v0", n_envs=4, seed=a.seed, threads=env_threads),
+                   "MlpPolicy", torch_threads, a.ppo_timesteps, a.seed)
+    theirs = sb3_ppo(lambda: make_vec_env("PandaReachDense-v3", n_envs=4, seed=a.seed),
+                     "MultiInputPolicy", torch_threads, a.ppo_timesteps, a.seed)
+    fig[f"{prefix}sb3_on_praxis"] = mine
+    fig[f"{prefix}sb3_on_panda_gym"] = theirs
+    for name, r in (("praxis", mine), ("panda-gym", theirs)):
+        to95 = (f"{r['timesteps_to_95']} steps, {r['seconds_to_95']:.1f} s" if r["timesteps_to_95"]
+                else "not reached")
+        print(f"SB3 PPO on {name}: {r['steps_per_s']:.0f} steps/s; 95 % success: {to95}")
+    fig[f"{prefix}ppo_steps_per_s_ratio"] = mine["steps_per_s"] / theirs["steps_per_s"]
+    print(f"  steps/s ratio {fig[f'{prefix}ppo_steps_per_s_ratio']:.1f}x")
+    if mine["seconds_to_95"] and theirs["seconds_to_95"]:
+        fig[f"{prefix}ppo_wall_time_ratio"] = theirs["seconds_to_95"] / mine["seconds_to_95"]
+        print(f"  wall time to 95 % ratio {fig[f'{prefix}ppo_wall_time_ratio']:.1f}x (target >= 2x)")
+    return fig
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--steps", type=int, default=5000, help="env steps per single-env loop")
@@ -72,6 +101,8 @@ def main():
     ap.add_argument("--ppo-timesteps", type=int, default=100_000, help="PPO cap (0: skip PPO)")
     ap.add_argument("--rust-sps", type=float, help="praxis env bench's PandaReach-v0 steps/s")
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--busy-core", action="store_true",
+                    help="also run the PPO comparison with another process busy on the last core")
     ap.add_argument("--out")
     a = ap.parse_args()
     import panda_gym  # noqa: F401  (registers its envs)
@@ -129,24 +160,22 @@ def main():
           f"{fig['vector_ratio']:.1f}x (target >= 20x)")
 
     if a.ppo_timesteps > 0:
-        from stable_baselines3.common.env_util import make_vec_env
-
-        threads = os.cpu_count()
-        mine = sb3_ppo(lambda: praxis.sb3.make_vec_env("PandaReach-v0", n_envs=4, seed=a.seed),
-                   "MlpPolicy", threads, a.ppo_timesteps, a.seed)
-        theirs = sb3_ppo(lambda: make_vec_env("PandaReachDense-v3", n_envs=4, seed=a.seed),
-                     "MultiInputPolicy", threads, a.ppo_timesteps, a.seed)
-        fig["sb3_on_praxis"] = mine
-        fig["sb3_on_panda_gym"] = theirs
-        for name, r in (("praxis", mine), ("panda-gym", theirs)):
-            to95 = (f"{r['timesteps_to_95']} steps, {r['seconds_to_95']:.1f} s" if r["timesteps_to_95"]
-                    else "not reached")
-            print(f"SB3 PPO on {name}: {r['steps_per_s']:.0f} steps/s; 95 % success: {to95}")
-        fig["ppo_steps_per_s_ratio"] = mine["steps_per_s"] / theirs["steps_per_s"]
-        print(f"  steps/s ratio {fig['ppo_steps_per_s_ratio']:.1f}x")
-        if mine["seconds_to_95"] and theirs["seconds_to_95"]:
-            fig["ppo_wall_time_ratio"] = theirs["seconds_to_95"] / mine["seconds_to_95"]
-            print(f"  wall time to 95 % ratio {fig['ppo_wall_time_ratio']:.1f}x (target >= 2x)")
+        fig.update(ppo_side_by_side(a, os.cpu_count(), None, ""))
+    if a.busy_core and a.ppo_timesteps > 0:
+        # Another process keeps the last core busy throughout; first the defaults (PyTorch
+        # on every core, praxis on rayon's global pool), then docs/python.md's advice
+        # (torch.set_num_threads(1), the vector env on one thread of its own).
+        core = (os.cpu_count() or 1) - 1
+        spinner = subprocess.Popen([sys.executable, "-c", "while True: pass"])
+        try:
+            os.sched_setaffinity(spinner.pid, {core})
+            print(f"== with another process busy on core {core}")
+            fig.update(ppo_side_by_side(a, os.cpu_count(), None, "busy_"))
+            print("== the same, torch.set_num_threads(1) and threads=1")
+            fig.update(ppo_side_by_side(a, 1, 1, "busy_advice_"))
+        finally:
+            spinner.kill()
+            spinner.wait()
     if a.out:
         with open(a.out, "w") as f:
             json.dump(fig, f, indent=2)

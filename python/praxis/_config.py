@@ -28,6 +28,16 @@ def native_settings(env_id: str, modes: Sequence[str], render_mode: Optional[str
     return settings
 
 
+def resolve_threads(threads: Any) -> Optional[int]:
+    """A vector env's ``threads`` option: ``None`` (rayon's global pool) or a positive
+    integer; anything else is a ``ValueError`` naming it."""
+    if threads is None:
+        return None
+    if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 1:
+        raise ValueError(f"threads must be a positive integer or None, got {threads!r}")
+    return int(threads)
+
+
 def resolve_dtype(env_id: str, dtype: Any, goal_conditioned: bool) -> np.dtype:
     """The dtype of an env's spaces, observations and actions: ``float32`` or ``float64``;
     ``None`` picks ``float32`` for the goal-conditioned envs (panda-gym's tasks, as

@@ -20,7 +20,7 @@ from stable_baselines3.common.vec_env import VecMonitor
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 
 from . import _praxis
-from ._config import native_settings, native_spaces
+from ._config import native_settings, native_spaces, resolve_threads
 from ._goal import goal_call, split
 from .env import ENV_CLASSES
 
@@ -39,6 +39,10 @@ class PraxisVecEnv(VecEnv):
     ``dtype`` (``"float32"`` or ``"float64"``) is the spaces' and observations' as for
     ``gymnasium.make``: by default ``float32`` on goal-conditioned envs, ``float64``
     elsewhere (SB3 recommends ``float32`` actions; its checker warns otherwise).
+    ``threads`` steps the sub-envs on a pool of that many worker threads of their own
+    (``None``: rayon's global pool): under PyTorch in the same process, or another busy
+    process, fewer threads than cores keeps praxis and the learner from competing for
+    them (docs/python.md).
     """
 
     def __init__(
@@ -48,6 +52,7 @@ class PraxisVecEnv(VecEnv):
         max_episode_steps: Optional[int] = None,
         render_mode: Optional[str] = None,
         dtype: Any = None,
+        threads: Optional[int] = None,
         **config: Any,
     ) -> None:
         env_id = _praxis_id(env_id)
@@ -64,7 +69,7 @@ class PraxisVecEnv(VecEnv):
             settings["max_episode_steps"] = int(limit)
         self.praxis_id = env_id
         self.render_mode = render_mode
-        self._venv = _praxis.VectorEnv(env_id, settings, int(n_envs), True)
+        self._venv = _praxis.VectorEnv(env_id, settings, int(n_envs), True, resolve_threads(threads))
         self._layout = self._venv.goal_layout
         # Goal-conditioned: SB3's Dict observations (MultiInputPolicy, HerReplayBuffer).
         self.dtype, observation_space, action_space = native_spaces(env_id, self._venv, dtype)

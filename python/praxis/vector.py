@@ -17,7 +17,7 @@ from gymnasium.vector.utils import batch_space
 
 from . import _praxis
 from ._box import BoundedBox
-from ._config import SEED_LIMIT, native_settings, native_spaces
+from ._config import SEED_LIMIT, native_settings, native_spaces, resolve_threads
 from ._goal import goal_call, split
 
 
@@ -39,6 +39,10 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
         dtype: ``"float32"`` or ``"float64"`` for the spaces, observations and actions
             (``None``: ``float32`` on goal-conditioned envs, ``float64`` elsewhere, as
             ``gymnasium.make``'s envs).
+        threads: step the sub-envs on a pool of this many worker threads of the vector
+            env's own (``None``: rayon's global pool, one thread per core or
+            ``RAYON_NUM_THREADS``). Fewer than the cores leaves cores to what runs beside
+            it, e.g. PyTorch's threads in the same process (docs/python.md).
         **config: the env's config keys, as for ``gymnasium.make``.
 
     Sub-env ``i`` is seeded ``seed + i`` by ``reset(seed=seed)``; a list of seeds gives one
@@ -58,6 +62,7 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
         render_mode: Optional[str] = None,
         copy: bool = True,
         dtype: Any = None,
+        threads: Optional[int] = None,
         **config: Any,
     ) -> None:
         modes = [m for i, _, _, ms, _ in _praxis.registry() if i == env_id for m in ms]
@@ -71,7 +76,9 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
             max_episode_steps = {i: m for i, _, m, _, _ in _praxis.registry()}.get(env_id)
         if max_episode_steps is not None:
             settings["max_episode_steps"] = int(max_episode_steps)
-        self._env = _praxis.VectorEnv(env_id, settings, int(num_envs), mode == AutoresetMode.SAME_STEP)
+        self._env = _praxis.VectorEnv(
+            env_id, settings, int(num_envs), mode == AutoresetMode.SAME_STEP, resolve_threads(threads)
+        )
         self.praxis_id = env_id
         self.num_envs = int(num_envs)
         self.autoreset_mode = mode

@@ -41,6 +41,14 @@ def test_vec_env_contract():
     assert venv.get_attr("render_mode") == [None] * 3
 
 
+def test_vec_env_threads_option():
+    venv = praxis.sb3.PraxisVecEnv("PointReach-v0", n_envs=2, threads=1)
+    assert venv._venv.threads == 1
+    venv.reset()
+    with pytest.raises(ValueError, match="threads"):
+        praxis.sb3.PraxisVecEnv("PointReach-v0", n_envs=2, threads=0)
+
+
 def test_same_transitions_as_sb3_dummy_vec_env():
     from stable_baselines3.common.vec_env import DummyVecEnv
 

@@ -151,6 +151,26 @@ def test_seeds_per_env_and_thread_independence():
         a.reset(seed=[1, 2])
 
 
+def test_own_threads_give_the_same_steps_and_bad_counts_are_refused():
+    runs = []
+    for threads in [None, 1, 3]:
+        envs = praxis.PraxisVectorEnv("PandaPush-v3", num_envs=4, threads=threads)
+        if threads is not None:
+            assert envs._env.threads == threads
+        obs, _ = envs.reset(seed=2)
+        rng = np.random.default_rng(0)
+        seen = [obs["observation"].copy()]
+        for _ in range(5):
+            obs, *_ = envs.step(rng.uniform(-1, 1, (4, 3)).astype(np.float32))
+            seen.append(obs["observation"].copy())
+        runs.append(np.stack(seen))
+    np.testing.assert_array_equal(runs[0], runs[1])
+    np.testing.assert_array_equal(runs[0], runs[2])
+    for bad in [0, -2, 1.5, "2", True]:
+        with pytest.raises(ValueError, match="threads"):
+            praxis.PraxisVectorEnv("PointReach-v0", num_envs=2, threads=bad)
+
+
 def test_bad_arguments():
     with pytest.raises(ValueError, match="num_envs"):
         praxis.PraxisVectorEnv("PointReach-v0", num_envs=0)

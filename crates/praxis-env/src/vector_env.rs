@@ -50,9 +50,12 @@ pub enum AutoresetMode {
 /// resets that environment (its action is ignored; reward 0, not terminated, and
 /// [`VectorStep::autoreset`]); [`AutoresetMode::SameStep`] resets within the ending step.
 /// Environment `i` is seeded with `seed + i`, so results are identical for any number of
-/// threads.
+/// threads. The environments step on rayon's global pool unless
+/// [`VectorEnv::with_threads`] gives them a pool of their own.
 pub struct VectorEnv {
     envs: Vec<Box<dyn Env>>,
+    /// The vector env's own worker threads, where it has them.
+    pool: Option<std::sync::Arc<rayon::ThreadPool>>,
     needs_reset: Vec<bool>,
     /// The current observations (`None` before the first reset).
     obs: Option<Vec<f64>>,
@@ -83,6 +86,7 @@ impl VectorEnv {
             obs: None,
             mode: AutoresetMode::NextStep,
             envs,
+            pool: None,
             obs_dim,
             act_dim,
         })
@@ -92,6 +96,39 @@ impl VectorEnv {
     pub fn with_autoreset(mut self, mode: AutoresetMode) -> Self {
         self.mode = mode;
         self
+    }
+
+    /// Step on a pool of `threads` worker threads of its own instead of rayon's global pool
+    /// (whose size is the machine's cores, or `RAYON_NUM_THREADS`): fewer threads than
+    /// cores leaves cores to a learner beside it (PyTorch's threads, another process); 1
+    /// steps every environment on one thread. The results do not depend on it.
+    pub fn with_threads(mut self, threads: usize) -> Result<Self, EnvError> {
+        if threads == 0 {
+            return Err(EnvError::Threads("threads must be at least 1".into()));
+        }
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .thread_name(|i| format!("praxis-vector-{i}"))
+            .build()
+            .map_err(|e| EnvError::Threads(e.to_string()))?;
+        self.pool = Some(std::sync::Arc::new(pool));
+        Ok(self)
+    }
+
+    /// The worker threads it steps on (its own pool's, or the global pool's).
+    pub fn threads(&self) -> usize {
+        self.pool
+            .as_ref()
+            .map_or_else(rayon::current_num_threads, |p| p.current_num_threads())
+    }
+
+    /// Run `f` on the vector env's own pool where it has one (its parallel loops then use
+    /// that pool), on the global pool otherwise.
+    fn on_pool<R: Send>(&mut self, f: impl FnOnce(&mut Self) -> R + Send) -> R {
+        match self.pool.clone() {
+            Some(pool) => pool.install(|| f(self)),
+            None => f(self),
+        }
     }
 
     /// The autoreset mode.
@@ -140,6 +177,13 @@ impl VectorEnv {
 
     /// Reset all; environment `i` gets `seeds[i]` (`None`: it continues its stream).
     pub fn reset_each(&mut self, seeds: &[Option<u64>]) -> Result<(Vec<f64>, Vec<Info>), EnvError> {
+        self.on_pool(|v| v.reset_each_here(seeds))
+    }
+
+    fn reset_each_here(
+        &mut self,
+        seeds: &[Option<u64>],
+    ) -> Result<(Vec<f64>, Vec<Info>), EnvError> {
         if seeds.len() != self.envs.len() {
             return Err(EnvError::SeedCount {
                 expected: self.envs.len(),
@@ -172,6 +216,10 @@ impl VectorEnv {
 
     /// [`VectorEnv::step`] into `out`, whose buffers are cleared and reused.
     pub fn step_into(&mut self, actions: &[f64], out: &mut VectorStep) -> Result<(), EnvError> {
+        self.on_pool(|v| v.step_into_here(actions, out))
+    }
+
+    fn step_into_here(&mut self, actions: &[f64], out: &mut VectorStep) -> Result<(), EnvError> {
         if actions.len() != self.envs.len() * self.act_dim {
             return Err(EnvError::ActionShape {
                 expected: self.envs.len() * self.act_dim,
@@ -257,6 +305,14 @@ impl VectorEnv {
     /// count. Actions are stored as the policy returned them and stepped clipped to the
     /// action space.
     pub fn rollout<P: RolloutPolicy>(
+        &mut self,
+        n_steps: usize,
+        policy: &P,
+    ) -> Result<Rollout, EnvError> {
+        self.on_pool(|v| v.rollout_here(n_steps, policy))
+    }
+
+    fn rollout_here<P: RolloutPolicy>(
         &mut self,
         n_steps: usize,
         policy: &P,

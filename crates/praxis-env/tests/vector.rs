@@ -43,6 +43,32 @@ fn vector_env_is_identical_for_one_and_two_threads() {
     assert_eq!(one, run(2).0);
 }
 
+/// A vector env's own pool (`with_threads`) steps on that many threads, whatever the
+/// global pool, and gives the same numbers as the global pool; 0 threads is an error.
+#[test]
+fn own_threads_step_on_their_pool_and_change_no_number() {
+    let run = |threads: Option<usize>| {
+        let mut v = VectorEnv::new(4, |_| make("PandaPush-v3", &[])).unwrap();
+        if let Some(t) = threads {
+            v = v.with_threads(t).unwrap();
+            assert_eq!(v.threads(), t);
+        }
+        let (mut out, _) = v.reset(Some(3)).unwrap();
+        let mut space = BoxSpace::uniform(4 * v.act_dim(), -1.0, 1.0);
+        space.seed(9);
+        for _ in 0..6 {
+            out.extend(v.step(&space.sample()).unwrap().obs);
+        }
+        out
+    };
+    let global = run(None);
+    assert_eq!(global, run(Some(1)));
+    assert_eq!(global, run(Some(3)));
+    let v = VectorEnv::new(1, |_| make("PointReach-v0", &[])).unwrap();
+    let err = v.with_threads(0).unwrap_err().to_string();
+    assert!(err.contains("at least 1"), "{err}");
+}
+
 /// Same-step autoreset: the step that ends an episode already returns the next episode's
 /// first observation, with the last one in `final_obs` and the ending step's info; no step
 /// is spent on the reset.

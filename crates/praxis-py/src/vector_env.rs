@@ -120,19 +120,26 @@ impl PyVectorEnv {
 impl PyVectorEnv {
     /// `num_envs` envs `id` built from `(key, value)` pairs; `same_step` chooses same-step
     /// autoreset (default next-step). `max_episode_steps` among the pairs sets the time
-    /// limit (Rust's `TimeLimit`, applied to each env).
+    /// limit (Rust's `TimeLimit`, applied to each env). `threads`: step on a pool of that
+    /// many worker threads of its own (`None`: rayon's global pool).
     #[new]
-    #[pyo3(signature = (id, config, num_envs, same_step=false))]
+    #[pyo3(signature = (id, config, num_envs, same_step=false, threads=None))]
     fn new(
         py: Python<'_>,
         id: &str,
         config: &Bound<'_, PyAny>,
         num_envs: usize,
         same_step: bool,
+        threads: Option<usize>,
     ) -> PyResult<Self> {
         guard(|| {
             if num_envs == 0 {
                 return Err(value_err("num_envs must be at least 1"));
+            }
+            if threads == Some(0) {
+                return Err(value_err(
+                    "threads must be at least 1 (None: rayon's global pool)",
+                ));
             }
             let given = config.clone().unbind();
             let settings = crate::convert::settings(config)?;
@@ -143,6 +150,10 @@ impl PyVectorEnv {
                 } else {
                     AutoresetMode::NextStep
                 });
+            let envs = match threads {
+                Some(t) => envs.with_threads(t).map_err(env_err)?,
+                None => envs,
+            };
             let bounds = |b: &praxis_env::BoxSpace| (b.low().to_vec(), b.high().to_vec());
             let first = &envs.envs()[0];
             let (obs_bounds, act_bounds) = (
@@ -179,6 +190,13 @@ impl PyVectorEnv {
     #[getter]
     fn num_envs(&self) -> usize {
         self.num_envs
+    }
+
+    /// The worker threads the envs step on (the vector env's own pool's, or rayon's global
+    /// pool's).
+    #[getter]
+    fn threads(&self) -> PyResult<usize> {
+        Ok(self.lock()?.envs.threads())
     }
 
     /// `(low, high)` of one env's observation space.
