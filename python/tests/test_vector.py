@@ -169,6 +169,9 @@ def test_own_threads_give_the_same_steps_and_bad_counts_are_refused():
     for bad in [0, -2, 1.5, "2", True]:
         with pytest.raises(ValueError, match="threads"):
             praxis.PraxisVectorEnv("PointReach-v0", num_envs=2, threads=bad)
+    # The native layer refuses a pool of no threads itself, as a ValueError.
+    with pytest.raises(ValueError, match="threads must be at least 1"):
+        praxis._praxis.VectorEnv("PointReach-v0", {}, 2, False, 0)
 
 
 def test_bad_arguments():

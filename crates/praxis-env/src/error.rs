@@ -112,6 +112,9 @@ pub enum EnvError {
     /// A thread pool could not be built.
     #[error("cannot start worker threads: {0}")]
     Threads(String),
+    /// A pool of no threads was asked for.
+    #[error("threads must be at least 1")]
+    NoThreads,
     /// The render mode is not supported.
     #[error("render mode '{mode}' is not supported by {env} (supported: {supported})")]
     RenderMode {

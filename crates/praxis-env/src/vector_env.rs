@@ -104,7 +104,7 @@ impl VectorEnv {
     /// steps every environment on one thread. The results do not depend on it.
     pub fn with_threads(mut self, threads: usize) -> Result<Self, EnvError> {
         if threads == 0 {
-            return Err(EnvError::Threads("threads must be at least 1".into()));
+            return Err(EnvError::NoThreads);
         }
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)

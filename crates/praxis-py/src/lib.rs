@@ -82,6 +82,7 @@ pub(crate) fn env_err(e: praxis_env::EnvError) -> PyErr {
         | E::BadResetOption { .. }
         | E::NotGoalConditioned { .. }
         | E::ExpertObservation { .. }
+        | E::NoThreads
         | E::Lookup(_) => PyValueError::new_err(e.to_string()),
         E::Model(m) => model_err(*m),
         other => PraxisError::new_err(other.to_string()),

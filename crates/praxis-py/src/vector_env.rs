@@ -136,11 +136,6 @@ impl PyVectorEnv {
             if num_envs == 0 {
                 return Err(value_err("num_envs must be at least 1"));
             }
-            if threads == Some(0) {
-                return Err(value_err(
-                    "threads must be at least 1 (None: rayon's global pool)",
-                ));
-            }
             let given = config.clone().unbind();
             let settings = crate::convert::settings(config)?;
             let envs = VectorEnv::new(num_envs, |_| make_env(id, &settings))

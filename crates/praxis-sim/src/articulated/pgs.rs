@@ -260,9 +260,7 @@ fn motor_rows_n<const N: usize>(
     }
     let unrolled = in_order!(0 1 2 3 4 5 6 7 8) || in_order!(0 1 2 3 4 5 6);
     if !unrolled {
-        for k in 0..N {
-            row!(if forward { k } else { N - 1 - k });
-        }
+        residual = motor_rows_any(rows, &mut fl, &mut xl, forward);
     }
     *xv = xl;
     *fv = fl;
