@@ -9,6 +9,10 @@
 //! * **PPO on `Pitch-v0`** — the `pitch` preset's PPO, one pitch per episode, trained on the
 //!   training boards with Eq 9 as the reward; its deterministic policy (the mean action)
 //!   takes the nine-board test every few updates, until 9/9 or `ppo_pitches` are spent.
+//! * **SAC on `Pitch-v0`** — the off-policy `point` preset's SAC (64-64 networks, a
+//!   gradient step per pitch), the same env, boards and reward; its deterministic policy
+//!   (tanh of the mean) takes the nine-board test every [`SAC_TEST_EVERY`] pitches, until
+//!   9/9 or `sac_pitches` are spent.
 //! * **Ballistics + learned residual** (after TossingBot) — a drag-free ballistic model on
 //!   the pitcher's kinematics gives the waist angle and swing speed for a fixed release
 //!   posture; a residual, affine in the target, corrects where it aims, refitted from the
@@ -364,6 +368,76 @@ pub fn ppo_pitch(
         reached: hits == 9,
         note: format!(
             "{trained} PPO pitches on boards {:?} (reward Eq 9), {tests} nine-board tests of the mean action",
+            cfg.training_targets
+        ),
+    })
+}
+
+/// Training pitches of SAC between two nine-board tests.
+pub const SAC_TEST_EVERY: u64 = 1024;
+
+/// SAC on `Pitch-v0` (the off-policy `point` preset, seeded by the experiment's seed),
+/// trained on the training boards with the experiment's actuator noise, its run folder
+/// `dir`; the deterministic policy is tested on the nine boards in `world` every
+/// [`SAC_TEST_EVERY`] pitches. Counts SAC's pitches and the test pitches.
+pub fn sac_pitch(
+    cfg: &PitchConfig,
+    world: &mut PitchWorld,
+    dir: &std::path::Path,
+) -> Result<BaselineResult, PitchError> {
+    sac_pitch_every(cfg, world, dir, SAC_TEST_EVERY)
+}
+
+/// [`sac_pitch`] with a nine-board test every `every` training pitches (each chunk
+/// resumes the run from its checkpoint).
+pub fn sac_pitch_every(
+    cfg: &PitchConfig,
+    world: &mut PitchWorld,
+    dir: &std::path::Path,
+    every: u64,
+) -> Result<BaselineResult, PitchError> {
+    use crate::offpolicy::{self, Algo, OffPolicyPolicy, OffPolicyPreset};
+    let start = world.pitches();
+    let boards: Vec<String> = cfg.training_targets.iter().map(u8::to_string).collect();
+    let mut config = OffPolicyPreset::Point.config(Algo::Sac);
+    config.env = cfg.pitcher.env_id().into();
+    config.seed = cfg.seed;
+    config.env_config = [
+        ("boards", boards.join(",")),
+        ("noise_angle_deg", cfg.noise_angle_deg.to_string()),
+        ("noise_velocity", cfg.noise_velocity.to_string()),
+    ]
+    .map(|(k, v)| (k.to_owned(), v))
+    .to_vec();
+    // The nine-board test replaces the preset's evaluation; a checkpoint after every chunk.
+    config.eval_episodes = 0;
+    let chunk = every.max(1);
+    config.eval_freq = chunk;
+    config.checkpoint_freq = chunk;
+    let (mut trained, mut hits, mut tests) = (0u64, 0, 0);
+    let ws = std::cell::RefCell::new(praxis_nn::Workspace::default());
+    while trained + chunk <= cfg.sac_pitches.max(chunk) && hits < 9 {
+        config.total_timesteps = trained + chunk;
+        let report = offpolicy::train(&config, dir, trained > 0, |_| {})?;
+        trained = report.timesteps;
+        let policy = OffPolicyPolicy::load(&dir.join("policy"))?;
+        let act = |t: [f64; 2]| -> [f64; 4] {
+            let a = policy.act(&t, &mut ws.borrow_mut());
+            std::array::from_fn(|i| 0.5 * (a[i].clamp(-1.0, 1.0) + 1.0))
+        };
+        hits = test_policy("sac", &act, world, &board_targets(), HitRule::Board)?.hits();
+        tests += 1;
+        if trained >= cfg.sac_pitches {
+            break;
+        }
+    }
+    Ok(BaselineResult {
+        name: format!("SAC on {}", cfg.pitcher.env_id()),
+        pitches: trained + (world.pitches() - start),
+        hits,
+        reached: hits == 9,
+        note: format!(
+            "{trained} SAC pitches on boards {:?} (reward Eq 9), {tests} nine-board tests of the deterministic policy",
             cfg.training_targets
         ),
     })

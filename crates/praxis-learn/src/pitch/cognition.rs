@@ -6,7 +6,7 @@ use praxis_env::tasks::pitch::{
     PitchOutcome, PitchWorld, TargetSquare, in_centre_column, waist_agrees,
 };
 
-use super::system2::{PitchAttempts, system2_config};
+use super::system2::{PitchAttempts, remember_if_new, system2_config};
 use super::{
     Experience, NetworkKind, PitchConfig, PitchError, PitchRecord, Stage, System1, System2Episode,
 };
@@ -107,7 +107,32 @@ impl Attempts for PitchTask<'_> {
         x: &[f64],
         who: Who,
     ) -> Result<(Attempt, PitchOutcome), PitchError> {
-        self.attempts.attempt(target, x, who)
+        let (attempt, o) = self.attempts.attempt(target, x, who)?;
+        let cfg = self.attempts.cfg;
+        if cfg.hindsight
+            && cfg.hindsight_branch > 0.0
+            && !attempt.accepted
+            && o.on_square
+            && waist_agrees(o.square[0], o.waist_angle)
+        {
+            // A miss of this target is a hit of the place it landed — kept when it lies
+            // on System 1's branch there.
+            let own = self.s1.predict(o.square);
+            if x.iter()
+                .zip(own)
+                .all(|(p, q)| (p - q).abs() <= cfg.hindsight_branch)
+            {
+                remember_if_new(
+                    self.attempts.data,
+                    Experience {
+                        landed: o.square,
+                        params: std::array::from_fn(|i| x[i]),
+                    },
+                    cfg.accept_distance,
+                );
+            }
+        }
+        Ok((attempt, o))
     }
 
     fn remember(&mut self, x: &[f64], outcome: &PitchOutcome) {

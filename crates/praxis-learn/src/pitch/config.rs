@@ -101,6 +101,12 @@ pub struct PitchConfig {
     /// sample updates (`finetune_epochs` fewer per sample as the data grows).
     #[arg(long, num_args = 0..=1, default_missing_value = "true", action = clap::ArgAction::Set)]
     pub hindsight: bool,
+    /// With `hindsight`, keep only examples on System 1's branch: a pitch (System 1's or
+    /// System 2's) that landed at l with parameters p joins the data when every parameter
+    /// of p lies within this distance (of its [0, 1] range) of System 1's answer for l
+    /// (0: no such test, System 2's pitches only).
+    #[arg(long)]
+    pub hindsight_branch: f64,
     /// Hit radius for targets that are not board centres (square units).
     #[arg(long)]
     pub hit_radius: f64,
@@ -119,6 +125,9 @@ pub struct PitchConfig {
     /// Most training pitches of the PPO comparison (`Pitch-v0`; 0: skip it).
     #[arg(long)]
     pub ppo_pitches: u64,
+    /// Most training pitches of the SAC comparison (`Pitch-v0`; 0: skip it).
+    #[arg(long)]
+    pub sac_pitches: u64,
 }
 
 impl Default for PitchConfig {
@@ -151,12 +160,14 @@ impl Default for PitchConfig {
             training_targets: vec![1, 3, 5, 7, 9],
             max_rounds: 30,
             hindsight: false,
+            hindsight_branch: 0.0,
             hit_radius: 0.1,
             random_points: 100,
             curve_runs: 10,
             curve_epochs: 1500,
             baselines: true,
             ppo_pitches: 8192,
+            sac_pitches: 8192,
         }
     }
 }
@@ -220,6 +231,7 @@ impl PitchConfig {
             ("c2", self.c2),
             ("inertia", self.inertia),
             ("spread", self.spread),
+            ("hindsight_branch", self.hindsight_branch),
         ])
         .map_err(|p| bad(p.field, p.value, p.why))?;
         praxis_report::config_codec::check_at_least_one(&[

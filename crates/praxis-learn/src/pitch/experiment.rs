@@ -92,7 +92,12 @@ pub fn run_experiment_with(
     // Beyond the paper: the same world and seed for every method.
     let mut results = Vec::new();
     if cfg.baselines {
-        results = stages.baselines(&end, &run.file("ppo_pitch"), progress)?;
+        results = stages.baselines(
+            &end,
+            &run.file("ppo_pitch"),
+            &run.file("sac_pitch"),
+            progress,
+        )?;
         let rows: Vec<BaselineRow> = results
             .iter()
             .map(|r| BaselineRow {

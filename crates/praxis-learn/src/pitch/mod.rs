@@ -80,6 +80,9 @@ pub enum PitchError {
     /// An error of the PPO comparison.
     #[error(transparent)]
     Ppo(#[from] Box<crate::ppo::PpoError>),
+    /// An error of the SAC comparison.
+    #[error(transparent)]
+    OffPolicy(#[from] Box<crate::offpolicy::OffPolicyError>),
     /// A checkpoint that cannot be written or resumed from.
     #[error(transparent)]
     Checkpoint(#[from] crate::checkpoint_dir::CheckpointError),
@@ -94,5 +97,11 @@ pub enum PitchError {
 impl From<crate::ppo::PpoError> for PitchError {
     fn from(e: crate::ppo::PpoError) -> PitchError {
         PitchError::Ppo(Box::new(e))
+    }
+}
+
+impl From<crate::offpolicy::OffPolicyError> for PitchError {
+    fn from(e: crate::offpolicy::OffPolicyError) -> PitchError {
+        PitchError::OffPolicy(Box::new(e))
     }
 }

@@ -203,11 +203,13 @@ impl Stages {
     }
 
     /// Beyond the paper: the comparisons, each on a fresh world of the same seed, then PPO
-    /// on `Pitch-v0` (its run folder `ppo_dir`) when `ppo_pitches` > 0; each a stage.
+    /// and SAC on `Pitch-v0` (their run folders `ppo_dir`, `sac_dir`) when `ppo_pitches`,
+    /// `sac_pitches` > 0; each a stage.
     pub(super) fn baselines(
         &mut self,
         end: &StageEnd,
         ppo_dir: &Path,
+        sac_dir: &Path,
         progress: &mut dyn FnMut(&str, u64),
     ) -> Result<Vec<BaselineResult>, PitchError> {
         let cfg = end.cfg;
@@ -229,19 +231,28 @@ impl Stages {
             self.baselines.push(result);
             end.finish(self)?;
         }
-        if cfg.ppo_pitches > 0 && self.baselines.len() == methods.len() {
-            let ppo_name = format!("PPO on {}", cfg.pitcher.env_id());
-            progress(&ppo_name, 0);
+        type Learner =
+            fn(&PitchConfig, &mut PitchWorld, &Path) -> Result<BaselineResult, PitchError>;
+        let learners: [(&str, u64, &Path, Learner); 2] = [
+            ("PPO", cfg.ppo_pitches, ppo_dir, baselines::ppo_pitch),
+            ("SAC", cfg.sac_pitches, sac_dir, baselines::sac_pitch),
+        ];
+        for (algo, budget, dir, learner) in learners {
+            let name = format!("{algo} on {}", cfg.pitcher.env_id());
+            if budget == 0 || self.baselines.iter().any(|b| b.name == name) {
+                continue;
+            }
+            progress(&name, 0);
             let mut w = PitchWorld::new(cfg.world())?;
-            // A PPO run cut short by the interruption starts again.
-            if ppo_dir.exists() {
-                std::fs::remove_dir_all(ppo_dir).map_err(|e| praxis_report::ReportError::Io {
-                    path: ppo_dir.to_owned(),
+            // A run cut short by the interruption starts again.
+            if dir.exists() {
+                std::fs::remove_dir_all(dir).map_err(|e| praxis_report::ReportError::Io {
+                    path: dir.to_owned(),
                     source: e,
                 })?;
             }
-            let result = baselines::ppo_pitch(cfg, &mut w, ppo_dir)?;
-            progress(&ppo_name, result.pitches);
+            let result = learner(cfg, &mut w, dir)?;
+            progress(&name, result.pitches);
             self.baselines.push(result);
             end.finish(self)?;
         }

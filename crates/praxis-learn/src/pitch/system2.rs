@@ -43,7 +43,7 @@ pub fn remember(data: &mut Vec<Experience>, e: Experience, accept_distance: f64)
 
 /// Add an experience only where System 1's data has none within twice `accept_distance`
 /// (hindsight's examples: an accepted correction there stays).
-fn remember_if_new(data: &mut Vec<Experience>, e: Experience, accept_distance: f64) {
+pub(super) fn remember_if_new(data: &mut Vec<Experience>, e: Experience, accept_distance: f64) {
     if !data
         .iter()
         .any(|x| lands_near(x, e.landed, accept_distance))
@@ -100,6 +100,7 @@ impl Attempts for PitchAttempts<'_> {
             ok,
         ));
         if self.cfg.hindsight
+            && self.cfg.hindsight_branch == 0.0
             && who == Who::System2
             && !ok
             && o.on_square

@@ -119,6 +119,35 @@ fn hindsight_keeps_system2s_misses_as_examples_of_where_they_landed() {
     }
 }
 
+/// `hindsight_branch`: a miss joins System 1's data only where its parameters lie within
+/// that distance of System 1's own answer for the place it landed — none at a branch of
+/// (nearly) zero, System 1's and System 2's misses at a branch that admits everything.
+#[test]
+fn hindsight_branch_keeps_only_the_misses_on_system1s_branch() {
+    let run = |branch: f64| {
+        let cfg = PitchConfig {
+            hindsight: true,
+            hindsight_branch: branch,
+            max_rounds: 1,
+            ..tiny(0)
+        };
+        let mut world = PitchWorld::new(cfg.world()).unwrap();
+        let t = train(&cfg, &mut world, &mut |_| {}).unwrap();
+        let accepted = t.log.iter().filter(|r| r.accepted).count();
+        (t.data.len(), accepted)
+    };
+    let (narrow, accepted) = run(1e-12);
+    assert_eq!(narrow, accepted, "only the accepted pitches at a zero branch");
+    let (wide, accepted) = run(1.0);
+    assert!(wide > accepted, "{wide} examples vs {accepted} accepted");
+    let bad = PitchConfig {
+        hindsight_branch: -0.1,
+        ..tiny(0)
+    };
+    let e = bad.validate().unwrap_err().to_string();
+    assert!(e.contains("hindsight_branch"), "{e}");
+}
+
 #[test]
 fn training_is_deterministic_for_a_seed() {
     let mut cfg = tiny(3);
@@ -367,6 +396,7 @@ fn the_baselines_report_their_pitches_to_the_progress() {
         curve_runs: 0,
         baselines: true,
         ppo_pitches: 0,
+        sac_pitches: 0,
         finetune_epochs: 200,
         max_rounds: 2,
         pso_iterations: 5,
@@ -414,4 +444,27 @@ fn the_pitcher_is_a_setting() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("pitcher") || e.contains("robot"), "{e}");
+}
+
+/// SAC on `Pitch-v0`, the comparison's learner: its training pitches (two chunks, the
+/// second resumed from the first's checkpoint) and every nine-board test's pitches are
+/// counted, and its run folder keeps the deterministic policy.
+#[test]
+fn the_sac_comparison_counts_its_training_and_test_pitches() {
+    let cfg = PitchConfig {
+        sac_pitches: 512,
+        ..tiny(3)
+    };
+    let dir = temp("sac");
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut world = PitchWorld::new(cfg.world()).unwrap();
+    let r = pitch::baselines::sac_pitch_every(&cfg, &mut world, &dir, 256).unwrap();
+    assert_eq!(r.name, "SAC on Pitch-v0");
+    // 512 SAC pitches (on its own env), then nine test pitches per chunk in `world`.
+    let tests = if r.reached { world.pitches() / 9 } else { 2 };
+    assert_eq!(world.pitches(), 9 * tests, "{}", r.note);
+    assert_eq!(r.pitches, 512 + world.pitches(), "{}", r.note);
+    assert!(r.note.contains("512 SAC pitches"), "{}", r.note);
+    assert!(praxis_learn::offpolicy::OffPolicyPolicy::is_at(&dir));
+    let _ = std::fs::remove_dir_all(&dir);
 }
