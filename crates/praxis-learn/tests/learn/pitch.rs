@@ -137,7 +137,10 @@ fn hindsight_branch_keeps_only_the_misses_on_system1s_branch() {
         (t.data.len(), accepted)
     };
     let (narrow, accepted) = run(1e-12);
-    assert_eq!(narrow, accepted, "only the accepted pitches at a zero branch");
+    assert_eq!(
+        narrow, accepted,
+        "only the accepted pitches at a zero branch"
+    );
     let (wide, accepted) = run(1.0);
     assert!(wide > accepted, "{wide} examples vs {accepted} accepted");
     let bad = PitchConfig {
@@ -277,15 +280,27 @@ const HEADLINE_RANDOM_HITS: usize = 96;
 
 /// The README's headline result: `praxis pitch` on its bundled defaults (noise on,
 /// acceptance 0.015, seed 0) — the documented figures: 3328 training pitches, 9/9 boards,
-/// 25/25 and 96/100 on the denser grids. About 4 minutes in the test profile on 2 cores: ignored by `cargo test`,
+/// 25/25 and 96/100 on the denser grids. About 3 minutes in the test profile on 2 cores: ignored by `cargo test`,
 /// run by `.ci/run` with `cargo test -- --ignored`.
 #[test]
-#[ignore = "the full experiment: ~4 min (run by .ci/run)"]
+#[ignore = "the full experiment: ~3 min (run by .ci/run)"]
 fn readme_headline_pitching_result() {
     let dir = temp("headline");
     let _ = std::fs::remove_dir_all(&dir);
-    let cfg = PitchConfig::default();
-    assert_eq!((cfg.seed, cfg.accept_distance), (0, 0.015));
+    assert_eq!(
+        (
+            PitchConfig::default().seed,
+            PitchConfig::default().accept_distance
+        ),
+        (0, 0.015)
+    );
+    // The RL comparisons run last, on worlds of their own, and change no figure asserted
+    // here (their own tests: ppo.rs, `the_sac_comparison_counts_…`): left out for time.
+    let cfg = PitchConfig {
+        ppo_pitches: 0,
+        sac_pitches: 0,
+        ..PitchConfig::default()
+    };
     let s = pitch::run_experiment(&cfg, &dir, &mut |_, _| {}).unwrap();
     assert_eq!(s.final_hits, 9, "final test: hits {}/9", s.final_hits);
     assert!(s.completed);
