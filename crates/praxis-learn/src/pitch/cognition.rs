@@ -6,6 +6,9 @@ use praxis_env::tasks::pitch::{
     PitchOutcome, PitchWorld, TargetSquare, in_centre_column, waist_agrees,
 };
 
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
 use super::system2::{PitchAttempts, remember_if_new, system2_config};
 use super::{
     Experience, NetworkKind, PitchConfig, PitchError, PitchRecord, Stage, System1, System2Episode,
@@ -96,6 +99,64 @@ struct PitchTask<'a> {
     attempts: PitchAttempts<'a>,
 }
 
+/// Salt of the exploration pitches' stream (`explore_pitches`).
+const SALT_EXPLORE: u64 = 0xE7;
+
+impl PitchTask<'_> {
+    /// With `hindsight_branch`: a pitch with parameters `x` that landed on the square,
+    /// waist the right way, joins System 1's data when every parameter lies within the
+    /// branch of System 1's own answer for where it landed.
+    fn keep_on_branch(&mut self, x: &[f64], o: &PitchOutcome) {
+        let cfg = self.attempts.cfg;
+        if !(cfg.hindsight
+            && cfg.hindsight_branch > 0.0
+            && o.on_square
+            && waist_agrees(o.square[0], o.waist_angle))
+        {
+            return;
+        }
+        let own = self.s1.predict(o.square);
+        if x.iter()
+            .zip(own)
+            .all(|(p, q)| (p - q).abs() <= cfg.hindsight_branch)
+        {
+            remember_if_new(
+                self.attempts.data,
+                Experience {
+                    landed: o.square,
+                    params: std::array::from_fn(|i| x[i]),
+                },
+                cfg.accept_distance,
+            );
+        }
+    }
+
+    /// `explore_pitches` of System 1 at targets anywhere on the square, perturbed within
+    /// `spread`, kept where they land on its branch.
+    fn explore(&mut self, retrains: u64) -> Result<(), PitchError> {
+        let cfg = self.attempts.cfg;
+        if cfg.explore_pitches == 0 {
+            return Ok(());
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(praxis_env::seeding::derive_seed(
+            cfg.seed,
+            retrains,
+            SALT_EXPLORE,
+        ));
+        for _ in 0..cfg.explore_pitches {
+            let t = [rng.random::<f64>(), rng.random::<f64>()];
+            let own = self.s1.predict(t);
+            let x: Vec<f64> = own
+                .iter()
+                .map(|p| (p + cfg.spread * (2.0 * rng.random::<f64>() - 1.0)).clamp(0.0, 1.0))
+                .collect();
+            let (_, o) = self.attempts.attempt(t, &x, Who::System1)?;
+            self.keep_on_branch(&x, &o);
+        }
+        Ok(())
+    }
+}
+
 impl Attempts for PitchTask<'_> {
     type Target = [f64; 2];
     type Outcome = PitchOutcome;
@@ -108,29 +169,8 @@ impl Attempts for PitchTask<'_> {
         who: Who,
     ) -> Result<(Attempt, PitchOutcome), PitchError> {
         let (attempt, o) = self.attempts.attempt(target, x, who)?;
-        let cfg = self.attempts.cfg;
-        if cfg.hindsight
-            && cfg.hindsight_branch > 0.0
-            && !attempt.accepted
-            && o.on_square
-            && waist_agrees(o.square[0], o.waist_angle)
-        {
-            // A miss of this target is a hit of the place it landed — kept when it lies
-            // on System 1's branch there.
-            let own = self.s1.predict(o.square);
-            if x.iter()
-                .zip(own)
-                .all(|(p, q)| (p - q).abs() <= cfg.hindsight_branch)
-            {
-                remember_if_new(
-                    self.attempts.data,
-                    Experience {
-                        landed: o.square,
-                        params: std::array::from_fn(|i| x[i]),
-                    },
-                    cfg.accept_distance,
-                );
-            }
+        if !attempt.accepted {
+            self.keep_on_branch(x, &o);
         }
         Ok((attempt, o))
     }
@@ -176,6 +216,7 @@ impl CognitionTask for PitchTask<'_> {
             cfg.seed.wrapping_add(retrains),
         )
         .0;
+        self.explore(retrains)?;
         Ok(())
     }
 

@@ -107,6 +107,12 @@ pub struct PitchConfig {
     /// (0: no such test, System 2's pitches only).
     #[arg(long)]
     pub hindsight_branch: f64,
+    /// With `hindsight_branch`, after every refit System 1 also pitches at this many
+    /// targets drawn uniformly over the square, each answer perturbed by up to `spread`
+    /// per parameter; those that land on the square on its branch join its data (0: none).
+    /// Every such pitch counts.
+    #[arg(long)]
+    pub explore_pitches: usize,
     /// Hit radius for targets that are not board centres (square units).
     #[arg(long)]
     pub hit_radius: f64,
@@ -161,6 +167,7 @@ impl Default for PitchConfig {
             max_rounds: 30,
             hindsight: false,
             hindsight_branch: 0.0,
+            explore_pitches: 0,
             hit_radius: 0.1,
             random_points: 100,
             curve_runs: 10,
@@ -248,6 +255,13 @@ impl PitchConfig {
                 "hidden",
                 join(&self.hidden),
                 "needs at least one hidden layer, none of zero width",
+            ));
+        }
+        if self.explore_pitches > 0 && !(self.hindsight && self.hindsight_branch > 0.0) {
+            return Err(bad(
+                "explore_pitches",
+                self.explore_pitches.to_string(),
+                "needs hindsight = true and hindsight_branch > 0 (its pitches join System 1's data through them)",
             ));
         }
         if self.training_targets.is_empty() {

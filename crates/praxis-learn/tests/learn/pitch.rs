@@ -151,6 +151,56 @@ fn hindsight_branch_keeps_only_the_misses_on_system1s_branch() {
     assert!(e.contains("hindsight_branch"), "{e}");
 }
 
+/// `explore_pitches`: after every refit System 1 pitches at that many targets anywhere on
+/// the square (logged as System 1's, counted), and those on its branch join its data;
+/// without hindsight's branch test the setting is refused, naming it.
+#[test]
+fn exploration_pitches_are_counted_and_teach_system1() {
+    let cfg = PitchConfig {
+        hindsight: true,
+        hindsight_branch: 0.1,
+        max_rounds: 1,
+        finetune_epochs: 2000,
+        ..tiny(1)
+    };
+    let explored = PitchConfig {
+        explore_pitches: 6,
+        ..cfg.clone()
+    };
+    let run = |cfg: &PitchConfig| {
+        let mut world = PitchWorld::new(cfg.world()).unwrap();
+        let t = train(cfg, &mut world, &mut |_| {}).unwrap();
+        assert_eq!(t.pitches, world.pitches());
+        assert_eq!(t.pitches as usize, t.log.len(), "every pitch logged");
+        t
+    };
+    let (plain, more) = (run(&cfg), run(&explored));
+    let off_target = |t: &pitch::Training| {
+        // System 1's pitches at targets that are not training boards' centres.
+        let centres = board_targets();
+        t.log
+            .iter()
+            .filter(|r| r.stage == pitch::Stage::System1 && !centres.contains(&r.target))
+            .count()
+    };
+    assert_eq!(off_target(&plain), 0);
+    let refits = more.episodes.len();
+    assert!(refits > 0, "some System 2 episode, so some refit");
+    assert_eq!(
+        off_target(&more),
+        6 * refits,
+        "six exploration pitches per refit"
+    );
+    assert_eq!(run(&explored).log, more.log, "deterministic per seed");
+    let bad = PitchConfig {
+        explore_pitches: 4,
+        hindsight_branch: 0.0,
+        ..cfg
+    };
+    let e = bad.validate().unwrap_err().to_string();
+    assert!(e.contains("explore_pitches"), "{e}");
+}
+
 #[test]
 fn training_is_deterministic_for_a_seed() {
     let mut cfg = tiny(3);
