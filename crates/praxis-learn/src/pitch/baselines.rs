@@ -322,6 +322,60 @@ pub fn ballistic_residual(
 /// Updates of PPO between two nine-board tests.
 pub const PPO_TEST_EVERY: u64 = 4;
 
+/// A learned pitching policy: the target (square coordinates) to the motor parameters in
+/// [0, 1].
+type PitchPolicy = Box<dyn Fn([f64; 2]) -> [f64; 4]>;
+
+/// The env settings of the RL comparisons: the training boards and the experiment's noise.
+fn pitch_env_config(cfg: &PitchConfig) -> Vec<(String, String)> {
+    let boards: Vec<String> = cfg.training_targets.iter().map(u8::to_string).collect();
+    [
+        ("boards", boards.join(",")),
+        ("noise_angle_deg", cfg.noise_angle_deg.to_string()),
+        ("noise_velocity", cfg.noise_velocity.to_string()),
+    ]
+    .map(|(k, v)| (k.to_owned(), v))
+    .to_vec()
+}
+
+/// An action in [−1, 1]⁴ as motor parameters in [0, 1].
+fn action_to_params(a: &[f64]) -> [f64; 4] {
+    std::array::from_fn(|i| 0.5 * (a[i].clamp(-1.0, 1.0) + 1.0))
+}
+
+/// An RL comparison: `train(total, resume)` trains up to `total` pitches (resuming after
+/// the first chunk) and returns the pitches trained and the policy, which then takes the
+/// nine-board test in `world`; chunks of `chunk` until 9/9 or `budget`.
+fn tested_in_chunks(
+    cfg: &PitchConfig,
+    world: &mut PitchWorld,
+    (algo, policy_kind): (&str, &str),
+    (budget, chunk): (u64, u64),
+    mut train: impl FnMut(u64, bool) -> Result<(u64, PitchPolicy), PitchError>,
+) -> Result<BaselineResult, PitchError> {
+    let start = world.pitches();
+    let (mut trained, mut hits, mut tests) = (0u64, 0, 0);
+    while trained + chunk <= budget.max(chunk) && hits < 9 {
+        let (now, policy) = train(trained + chunk, trained > 0)?;
+        trained = now;
+        hits = test_policy(algo, &*policy, world, &board_targets(), HitRule::Board)?.hits();
+        tests += 1;
+        if trained >= budget {
+            break;
+        }
+    }
+    Ok(BaselineResult {
+        name: format!("{algo} on {}", cfg.pitcher.env_id()),
+        pitches: trained + (world.pitches() - start),
+        hits,
+        reached: hits == 9,
+        note: format!(
+            "{trained} {algo} pitches on boards {:?} (reward Eq 9), {tests} nine-board tests of the {policy_kind}",
+            cfg.training_targets
+        ),
+    })
+}
+
 /// PPO on `Pitch-v0` (the `pitch` preset, seeded by the experiment's seed), trained on the
 /// training boards with the experiment's actuator noise, its run folder `dir`; the mean
 /// action is tested on the nine boards in `world` every [`PPO_TEST_EVERY`] updates. Counts
@@ -332,45 +386,27 @@ pub fn ppo_pitch(
     dir: &std::path::Path,
 ) -> Result<BaselineResult, PitchError> {
     use crate::ppo::{self, ActorCritic, Preset};
-    let start = world.pitches();
-    let boards: Vec<String> = cfg.training_targets.iter().map(u8::to_string).collect();
     let mut config = Preset::Pitch.config();
     config.env = cfg.pitcher.env_id().into();
     config.seed = cfg.seed;
-    config.env_config = [
-        ("boards", boards.join(",")),
-        ("noise_angle_deg", cfg.noise_angle_deg.to_string()),
-        ("noise_velocity", cfg.noise_velocity.to_string()),
-    ]
-    .map(|(k, v)| (k.to_owned(), v))
-    .to_vec();
+    config.env_config = pitch_env_config(cfg);
     let chunk = PPO_TEST_EVERY * (config.num_envs * config.n_steps) as u64;
-    let (mut trained, mut hits, mut tests) = (0u64, 0, 0);
-    while trained + chunk <= cfg.ppo_pitches.max(chunk) && hits < 9 {
-        config.total_timesteps = trained + chunk;
-        let report = ppo::train(&config, dir, trained > 0, |_| {})?;
-        trained = report.timesteps;
-        let ac = ActorCritic::load(&dir.join("policy"))?;
-        let policy = |t: [f64; 2]| -> [f64; 4] {
-            let a = ac.means(&ac.encode(&t), &mut praxis_nn::Workspace::default());
-            std::array::from_fn(|i| 0.5 * (a[i].clamp(-1.0, 1.0) + 1.0))
-        };
-        hits = test_policy("ppo", &policy, world, &board_targets(), HitRule::Board)?.hits();
-        tests += 1;
-        if trained >= cfg.ppo_pitches {
-            break;
-        }
-    }
-    Ok(BaselineResult {
-        name: format!("PPO on {}", cfg.pitcher.env_id()),
-        pitches: trained + (world.pitches() - start),
-        hits,
-        reached: hits == 9,
-        note: format!(
-            "{trained} PPO pitches on boards {:?} (reward Eq 9), {tests} nine-board tests of the mean action",
-            cfg.training_targets
-        ),
-    })
+    tested_in_chunks(
+        cfg,
+        world,
+        ("PPO", "mean action"),
+        (cfg.ppo_pitches, chunk),
+        |total, resume| {
+            config.total_timesteps = total;
+            let report = ppo::train(&config, dir, resume, |_| {})?;
+            let ac = ActorCritic::load(&dir.join("policy"))?;
+            let ws = std::cell::RefCell::new(praxis_nn::Workspace::default());
+            let policy = move |t: [f64; 2]| {
+                action_to_params(&ac.means(&ac.encode(&t), &mut ws.borrow_mut()))
+            };
+            Ok((report.timesteps, Box::new(policy) as PitchPolicy))
+        },
+    )
 }
 
 /// Training pitches of SAC between two nine-board tests.
@@ -397,48 +433,27 @@ pub fn sac_pitch_every(
     every: u64,
 ) -> Result<BaselineResult, PitchError> {
     use crate::offpolicy::{self, Algo, OffPolicyPolicy, OffPolicyPreset};
-    let start = world.pitches();
-    let boards: Vec<String> = cfg.training_targets.iter().map(u8::to_string).collect();
     let mut config = OffPolicyPreset::Point.config(Algo::Sac);
     config.env = cfg.pitcher.env_id().into();
     config.seed = cfg.seed;
-    config.env_config = [
-        ("boards", boards.join(",")),
-        ("noise_angle_deg", cfg.noise_angle_deg.to_string()),
-        ("noise_velocity", cfg.noise_velocity.to_string()),
-    ]
-    .map(|(k, v)| (k.to_owned(), v))
-    .to_vec();
+    config.env_config = pitch_env_config(cfg);
     // The nine-board test replaces the preset's evaluation; a checkpoint after every chunk.
-    config.eval_episodes = 0;
     let chunk = every.max(1);
+    config.eval_episodes = 0;
     config.eval_freq = chunk;
     config.checkpoint_freq = chunk;
-    let (mut trained, mut hits, mut tests) = (0u64, 0, 0);
-    let ws = std::cell::RefCell::new(praxis_nn::Workspace::default());
-    while trained + chunk <= cfg.sac_pitches.max(chunk) && hits < 9 {
-        config.total_timesteps = trained + chunk;
-        let report = offpolicy::train(&config, dir, trained > 0, |_| {})?;
-        trained = report.timesteps;
-        let policy = OffPolicyPolicy::load(&dir.join("policy"))?;
-        let act = |t: [f64; 2]| -> [f64; 4] {
-            let a = policy.act(&t, &mut ws.borrow_mut());
-            std::array::from_fn(|i| 0.5 * (a[i].clamp(-1.0, 1.0) + 1.0))
-        };
-        hits = test_policy("sac", &act, world, &board_targets(), HitRule::Board)?.hits();
-        tests += 1;
-        if trained >= cfg.sac_pitches {
-            break;
-        }
-    }
-    Ok(BaselineResult {
-        name: format!("SAC on {}", cfg.pitcher.env_id()),
-        pitches: trained + (world.pitches() - start),
-        hits,
-        reached: hits == 9,
-        note: format!(
-            "{trained} SAC pitches on boards {:?} (reward Eq 9), {tests} nine-board tests of the deterministic policy",
-            cfg.training_targets
-        ),
-    })
+    tested_in_chunks(
+        cfg,
+        world,
+        ("SAC", "deterministic policy"),
+        (cfg.sac_pitches, chunk),
+        |total, resume| {
+            config.total_timesteps = total;
+            let report = offpolicy::train(&config, dir, resume, |_| {})?;
+            let policy = OffPolicyPolicy::load(&dir.join("policy"))?;
+            let ws = std::cell::RefCell::new(praxis_nn::Workspace::default());
+            let act = move |t: [f64; 2]| action_to_params(&policy.act(&t, &mut ws.borrow_mut()));
+            Ok((report.timesteps, Box::new(act) as PitchPolicy))
+        },
+    )
 }
