@@ -9,7 +9,7 @@ use praxis_env::tasks::pitch::{
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::system2::{PitchAttempts, remember_if_new, system2_config};
+use super::system2::{PitchAttempts, remember_hindsight, system2_config};
 use super::{
     Experience, NetworkKind, PitchConfig, PitchError, PitchRecord, Stage, System1, System2Episode,
 };
@@ -64,6 +64,7 @@ pub fn train(
             data: &mut data,
             log: &mut log,
             system2_stage: Stage::System2,
+            own_hindsight: false,
         },
     };
     let learned = learn(
@@ -103,36 +104,8 @@ struct PitchTask<'a> {
 const SALT_EXPLORE: u64 = 0xE7;
 
 impl PitchTask<'_> {
-    /// With `hindsight_branch`: a pitch with parameters `x` that landed on the square,
-    /// waist the right way, joins System 1's data when every parameter lies within the
-    /// branch of System 1's own answer for where it landed.
-    fn keep_on_branch(&mut self, x: &[f64], o: &PitchOutcome) {
-        let cfg = self.attempts.cfg;
-        if !(cfg.hindsight
-            && cfg.hindsight_branch > 0.0
-            && o.on_square
-            && waist_agrees(o.square[0], o.waist_angle))
-        {
-            return;
-        }
-        let own = self.s1.predict(o.square);
-        if x.iter()
-            .zip(own)
-            .all(|(p, q)| (p - q).abs() <= cfg.hindsight_branch)
-        {
-            remember_if_new(
-                self.attempts.data,
-                Experience {
-                    landed: o.square,
-                    params: std::array::from_fn(|i| x[i]),
-                },
-                cfg.accept_distance,
-            );
-        }
-    }
-
     /// `explore_pitches` of System 1 at targets anywhere on the square, perturbed within
-    /// `spread`, kept where they land on its branch.
+    /// `spread`, kept where they land on its branch (hindsight's rule, accepted or not).
     fn explore(&mut self, retrains: u64) -> Result<(), PitchError> {
         let cfg = self.attempts.cfg;
         if cfg.explore_pitches == 0 {
@@ -151,7 +124,14 @@ impl PitchTask<'_> {
                 .map(|p| (p + cfg.spread * (2.0 * rng.random::<f64>() - 1.0)).clamp(0.0, 1.0))
                 .collect();
             let (_, o) = self.attempts.attempt(t, &x, Who::System1)?;
-            self.keep_on_branch(&x, &o);
+            remember_hindsight(
+                self.attempts.data,
+                cfg,
+                Who::System1,
+                &x,
+                &o,
+                Some(&self.s1),
+            );
         }
         Ok(())
     }
@@ -170,7 +150,8 @@ impl Attempts for PitchTask<'_> {
     ) -> Result<(Attempt, PitchOutcome), PitchError> {
         let (attempt, o) = self.attempts.attempt(target, x, who)?;
         if !attempt.accepted {
-            self.keep_on_branch(x, &o);
+            let cfg = self.attempts.cfg;
+            remember_hindsight(self.attempts.data, cfg, who, x, &o, Some(&self.s1));
         }
         Ok((attempt, o))
     }

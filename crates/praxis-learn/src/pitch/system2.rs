@@ -5,7 +5,7 @@ use praxis_env::tasks::pitch::{PitchOutcome, PitchWorld, fitness, waist_agrees};
 
 use crate::cognition::{Attempt, Attempts, Episode, System2Config, Who, system2_episode};
 
-use super::{Experience, PitchConfig, PitchError, PitchRecord, Stage};
+use super::{Experience, PitchConfig, PitchError, PitchRecord, Stage, System1};
 
 /// What one System 2 episode did.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -43,12 +43,46 @@ pub fn remember(data: &mut Vec<Experience>, e: Experience, accept_distance: f64)
 
 /// Add an experience only where System 1's data has none within twice `accept_distance`
 /// (hindsight's examples: an accepted correction there stays).
-pub(super) fn remember_if_new(data: &mut Vec<Experience>, e: Experience, accept_distance: f64) {
+fn remember_if_new(data: &mut Vec<Experience>, e: Experience, accept_distance: f64) {
     if !data
         .iter()
         .any(|x| lands_near(x, e.landed, accept_distance))
     {
         data.push(e);
+    }
+}
+
+/// Hindsight (`hindsight`, `hindsight_branch`): a missed pitch with parameters `x` by
+/// `who` that ended in `o` joins `data` (see [`remember_if_new`]) as the parameters for
+/// the place it landed, when it landed on the square with the waist turned toward that
+/// side. Without a branch (`hindsight_branch` 0) only System 2's misses join; with one,
+/// a miss of either system joins when every parameter lies within the branch of
+/// `system1`'s answer for the landing point (none without `system1`).
+pub(super) fn remember_hindsight(
+    data: &mut Vec<Experience>,
+    cfg: &PitchConfig,
+    who: Who,
+    x: &[f64],
+    o: &PitchOutcome,
+    system1: Option<&System1>,
+) {
+    if !(cfg.hindsight && o.on_square && waist_agrees(o.square[0], o.waist_angle)) {
+        return;
+    }
+    let on_branch = match (cfg.hindsight_branch > 0.0, system1) {
+        (false, _) => who == Who::System2,
+        (true, Some(s1)) => x
+            .iter()
+            .zip(s1.predict(o.square))
+            .all(|(p, q)| (p - q).abs() <= cfg.hindsight_branch),
+        (true, None) => false,
+    };
+    if on_branch {
+        let e = Experience {
+            landed: o.square,
+            params: std::array::from_fn(|i| x[i]),
+        };
+        remember_if_new(data, e, cfg.accept_distance);
     }
 }
 
@@ -68,6 +102,9 @@ pub(super) struct PitchAttempts<'a> {
     pub(super) log: &'a mut Vec<PitchRecord>,
     /// The stage System 2's pitches are logged under.
     pub(super) system2_stage: Stage,
+    /// Whether it applies hindsight ([`remember_hindsight`]) to its misses itself; the
+    /// cognition task, which knows System 1, applies it in its stead.
+    pub(super) own_hindsight: bool,
 }
 
 impl Attempts for PitchAttempts<'_> {
@@ -99,22 +136,8 @@ impl Attempts for PitchAttempts<'_> {
             f,
             ok,
         ));
-        if self.cfg.hindsight
-            && self.cfg.hindsight_branch == 0.0
-            && who == Who::System2
-            && !ok
-            && o.on_square
-            && waist_agrees(o.square[0], o.waist_angle)
-        {
-            // A miss of this target is a hit of the place it landed.
-            remember_if_new(
-                self.data,
-                Experience {
-                    landed: o.square,
-                    params: p,
-                },
-                self.cfg.accept_distance,
-            );
+        if !ok && self.own_hindsight {
+            remember_hindsight(self.data, self.cfg, who, x, &o, None);
         }
         Ok((
             Attempt {
@@ -194,6 +217,7 @@ pub fn system2(
         data,
         log,
         system2_stage: stage,
+        own_hindsight: true,
     };
     let ep = system2_episode(
         &mut attempts,

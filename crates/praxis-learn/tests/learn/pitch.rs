@@ -337,19 +337,14 @@ const HEADLINE_RANDOM_HITS: usize = 96;
 fn readme_headline_pitching_result() {
     let dir = temp("headline");
     let _ = std::fs::remove_dir_all(&dir);
-    assert_eq!(
-        (
-            PitchConfig::default().seed,
-            PitchConfig::default().accept_distance
-        ),
-        (0, 0.015)
-    );
+    let defaults = PitchConfig::default();
+    assert_eq!((defaults.seed, defaults.accept_distance), (0, 0.015));
     // The RL comparisons run last, on worlds of their own, and change no figure asserted
     // here (their own tests: ppo.rs, `the_sac_comparison_counts_…`): left out for time.
     let cfg = PitchConfig {
         ppo_pitches: 0,
         sac_pitches: 0,
-        ..PitchConfig::default()
+        ..defaults
     };
     let s = pitch::run_experiment(&cfg, &dir, &mut |_, _| {}).unwrap();
     assert_eq!(s.final_hits, 9, "final test: hits {}/9", s.final_hits);
