@@ -34,7 +34,9 @@ def train(
         learner: ``"ppo"``, ``"sac"``, ``"td3"``, ``"tqc"``, ``"ik"``, ``"blackbox"``,
             ``"pitch"`` or ``"benchmark"``.
         config: keys of the learner's ``config.txt`` over its defaults (for ``ppo``,
-            ``sac``, ``td3`` and ``tqc`` over ``preset``; for ``ik`` also ``data``, the dataset's path). Resuming, over the
+            ``sac``, ``td3`` and ``tqc`` over ``preset``; for ``pitch`` over the defaults of the
+            pitcher it names, ``{"pitcher": "panda"}`` the Panda's; for ``ik`` also ``data``,
+            the dataset's path). Resuming, over the
             run's own ``config.txt``: a key that changes it raises ``ValueError``.
         out: the run folder.
         resume: continue the run in ``out`` from its checkpoint (from its beginning if it

@@ -124,3 +124,12 @@ def test_off_policy_configs_and_bad_keys(tmp_path):
         praxis.train("sac", dict(OFF, n_stepz=3), tmp_path / "c", preset="point")
     with pytest.raises(ValueError, match="preset"):
         praxis.train("tqc", OFF, tmp_path / "d", preset="73")
+
+
+def test_a_pitching_config_takes_the_defaults_of_its_pitcher(tmp_path):
+    # The Panda's defaults explore around System 1's answers, which needs hindsight: turning
+    # hindsight off alone is refused, naming the Panda default it breaks.
+    with pytest.raises(ValueError, match="explore_pitches"):
+        praxis.train("pitch", {"pitcher": "panda", "hindsight": False}, tmp_path / "a")
+    with pytest.raises(ValueError, match="practice_hit_rate"):
+        praxis.train("pitch", {"pitcher": "panda", "practice_hit_rate": 1.5}, tmp_path / "b")

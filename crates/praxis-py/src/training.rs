@@ -464,7 +464,12 @@ pub fn train<'py>(
                     &out,
                     resume,
                     &[],
-                    || Ok(Default::default()),
+                    || {
+                        // The defaults of the pitcher the overrides name.
+                        let named: pitch::PitchConfig =
+                            merged("pitch", pitch::PitchConfig::default(), &overrides)?;
+                        Ok(pitch::PitchConfig::defaults_for(named.pitcher))
+                    },
                     &overrides,
                     Ok,
                 )?;

@@ -199,6 +199,18 @@ fn pitch_bad_input_exits_2() {
     let o = praxis(&["pitch", "train", "--config", cfg.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("pitch.cfg:2"), "{}", stderr(&o));
+    // The Panda's defaults apply to every key set nowhere, however the pitcher is named:
+    // without hindsight its exploration (a Panda default) is refused, naming it.
+    let panda = temp_file("panda.cfg", "pitcher = \"panda\"\nhindsight = false\n");
+    for args in [
+        &["--pitcher", "panda", "--hindsight", "false"][..],
+        &["--set", "pitcher=panda", "--set", "hindsight=false"],
+        &["--config", panda.to_str().unwrap()],
+    ] {
+        let o = praxis(&[&["pitch", "train"][..], args].concat());
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(stderr(&o).contains("explore_pitches"), "{}", stderr(&o));
+    }
     let o = praxis(&["pitch", "test", "--model", "/nonexistent/run"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("pitch_config.txt"), "{}", stderr(&o));

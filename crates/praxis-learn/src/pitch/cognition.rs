@@ -9,7 +9,7 @@ use praxis_env::tasks::pitch::{
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::system2::{PitchAttempts, remember_hindsight, system2_config};
+use super::system2::{PitchAttempts, remember, remember_hindsight, system2_config};
 use super::{
     Experience, NetworkKind, PitchConfig, PitchError, PitchRecord, Stage, System1, System2Episode,
 };
@@ -32,6 +32,20 @@ pub struct Training {
     pub rounds: usize,
     /// Whether System 1 alone hit every training target (within `accept_distance`).
     pub completed: bool,
+    /// Practice rounds run after training (`practice_pitches`), and whether the last one
+    /// met `practice_hit_rate`.
+    pub practice: Practice,
+}
+
+/// What practice (`practice_pitches`) did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+pub struct Practice {
+    /// Practice rounds run (each `practice_pitches` pitches).
+    pub rounds: usize,
+    /// Hits (within `hit_radius`) of the last round.
+    pub last_hits: usize,
+    /// Whether the last round met `practice_hit_rate`.
+    pub passed: bool,
 }
 
 /// Train on the configured boards: for each unfinished target, System 1 proposes and the
@@ -75,6 +89,7 @@ pub fn train(
         cfg.seed,
         progress,
     )?;
+    let practice = task.practise()?;
     let s1 = task.s1;
     let pitches = world.pitches() - start;
     Ok(Training {
@@ -89,6 +104,7 @@ pub fn train(
         pitches,
         rounds: learned.rounds,
         completed: learned.completed,
+        practice,
     })
 }
 
@@ -102,6 +118,11 @@ struct PitchTask<'a> {
 
 /// Salt of the exploration pitches' stream (`explore_pitches`).
 const SALT_EXPLORE: u64 = 0xE7;
+/// Salt of the practice pitches' stream (`practice_pitches`).
+const SALT_PRACTICE: u64 = 0xE8;
+/// Practice refits are numbered from here, apart from training's (their seeds and their
+/// exploration streams differ from every training refit's).
+const PRACTICE_REFITS: u64 = 1 << 32;
 
 impl PitchTask<'_> {
     /// `explore_pitches` of System 1 at targets anywhere on the square, perturbed within
@@ -134,6 +155,64 @@ impl PitchTask<'_> {
             );
         }
         Ok(())
+    }
+
+    /// Practice after training (`practice_pitches`): System 1 alone pitches at targets
+    /// drawn uniformly over the square (logged as [`Stage::Practice`]). A round with fewer
+    /// than `practice_hit_rate` of them within `hit_radius` teaches System 1 what it did:
+    /// each of its pitches that landed on the square with the waist the right way joins
+    /// the data as the parameters for where it landed, replacing the data within twice
+    /// `accept_distance` of that spot (the newest pitch of a spot wins, as System 2's
+    /// corrections do: System 1's own pitches lie on its current branch, so they also
+    /// clear out examples of other branches that its fit averaged); then System 1 is
+    /// refitted (with its exploration pitches, as every refit) and practises again, at
+    /// most `practice_rounds` rounds. System 1 is left as the last round measured it.
+    fn practise(&mut self) -> Result<Practice, PitchError> {
+        let cfg = self.attempts.cfg;
+        let mut practice = Practice::default();
+        if cfg.practice_pitches == 0 {
+            return Ok(practice);
+        }
+        let needed = (cfg.practice_hit_rate * cfg.practice_pitches as f64).ceil() as usize;
+        for round in 0..cfg.practice_rounds as u64 {
+            let mut rng = ChaCha8Rng::seed_from_u64(praxis_env::seeding::derive_seed(
+                cfg.seed,
+                round,
+                SALT_PRACTICE,
+            ));
+            let mut hits = 0;
+            let mut pitched = Vec::with_capacity(cfg.practice_pitches);
+            for _ in 0..cfg.practice_pitches {
+                let t = [rng.random::<f64>(), rng.random::<f64>()];
+                let x = self.s1.predict(t);
+                let (_, o) = self.attempts.attempt(t, &x, Who::System1)?;
+                if let Some(r) = self.attempts.log.last_mut() {
+                    r.stage = Stage::Practice;
+                }
+                if o.distance_to(t) <= cfg.hit_radius {
+                    hits += 1;
+                }
+                if o.on_square && waist_agrees(o.square[0], o.waist_angle) {
+                    pitched.push(Experience {
+                        landed: o.square,
+                        params: x,
+                    });
+                }
+            }
+            practice = Practice {
+                rounds: round as usize + 1,
+                last_hits: hits,
+                passed: hits >= needed,
+            };
+            if practice.passed || round + 1 == cfg.practice_rounds as u64 {
+                break;
+            }
+            for e in pitched {
+                remember(self.attempts.data, e, cfg.accept_distance);
+            }
+            self.retrain(PRACTICE_REFITS + round)?;
+        }
+        Ok(practice)
     }
 }
 

@@ -12,6 +12,7 @@ use super::PitchError;
 pub struct PitchConfig {
     /// Who pitches: `humanoid` (seed 000's robot, `Pitch-v0`'s world) or `panda` (the
     /// Panda holding the ball by friction, `PandaPitch-v0`'s world: its motor ranges).
+    /// Every key set nowhere takes its pitcher's default ([`PitchConfig::defaults_for`]).
     #[arg(long, value_parser = clap::builder::ValueParser::new(parse_pitcher))]
     pub pitcher: Pitcher,
     /// Seed of everything: actuator noise, network initialisation, PSO, random targets.
@@ -32,7 +33,7 @@ pub struct PitchConfig {
     /// Height of the square's bottom edge (m).
     #[arg(long)]
     pub square_bottom: f64,
-    /// System 1's hidden layers (paper: 3, 3, 3).
+    /// System 1's hidden layers (paper: 3, 3, 3; the Panda's default: 12, 12).
     #[arg(long, value_delimiter = ',', num_args = 1..)]
     pub hidden: Vec<usize>,
     /// RBM pretraining epochs (paper: 100).
@@ -98,21 +99,36 @@ pub struct PitchConfig {
     /// Hindsight (not in the paper; as HER relabels goals): every System 2 pitch that
     /// lands on the square also joins System 1's data as the parameters for the place it
     /// landed, not only the accepted corrections. System 1's refits then cost about 2.5 M
-    /// sample updates (`finetune_epochs` fewer per sample as the data grows).
+    /// sample updates (`finetune_epochs` fewer per sample as the data grows). On by
+    /// default for the Panda.
     #[arg(long, num_args = 0..=1, default_missing_value = "true", action = clap::ArgAction::Set)]
     pub hindsight: bool,
     /// With `hindsight`, keep only examples on System 1's branch: a pitch (System 1's or
     /// System 2's) that landed at l with parameters p joins the data when every parameter
     /// of p lies within this distance (of its [0, 1] range) of System 1's answer for l
-    /// (0: no such test, System 2's pitches only).
+    /// (0: no such test, System 2's pitches only; the Panda's default: 0.1).
     #[arg(long)]
     pub hindsight_branch: f64,
     /// With `hindsight_branch`, after every refit System 1 also pitches at this many
     /// targets drawn uniformly over the square, each answer perturbed by up to `spread`
-    /// per parameter; those that land on the square on its branch join its data (0: none).
-    /// Every such pitch counts.
+    /// per parameter; those that land on the square on its branch join its data (0: none;
+    /// the Panda's default: 16). Every such pitch counts.
     #[arg(long)]
     pub explore_pitches: usize,
+    /// With `hindsight_branch`, practice after training (not in the paper): System 1 alone
+    /// pitches at this many targets drawn uniformly over the square; when fewer than
+    /// `practice_hit_rate` of them land within `hit_radius`, those that landed on the
+    /// square join its data in place of the examples where they landed, it is refitted,
+    /// and it practises again, at most `practice_rounds` times (0: no practice; the Panda's default: 128). Every practice pitch counts as a
+    /// training pitch.
+    #[arg(long)]
+    pub practice_pitches: usize,
+    /// Most practice rounds (see `practice_pitches`).
+    #[arg(long)]
+    pub practice_rounds: usize,
+    /// The share of a practice round's pitches within `hit_radius` that ends practice.
+    #[arg(long)]
+    pub practice_hit_rate: f64,
     /// Hit radius for targets that are not board centres (square units).
     #[arg(long)]
     pub hit_radius: f64,
@@ -168,6 +184,9 @@ impl Default for PitchConfig {
             hindsight: false,
             hindsight_branch: 0.0,
             explore_pitches: 0,
+            practice_pitches: 0,
+            practice_rounds: 20,
+            practice_hit_rate: 0.97,
             hit_radius: 0.1,
             random_points: 100,
             curve_runs: 10,
@@ -192,6 +211,29 @@ fn join<T: ToString>(v: &[T]) -> String {
 }
 
 impl PitchConfig {
+    /// The defaults for `pitcher`. The humanoid's are the paper's ([`PitchConfig::default`]).
+    /// The Panda's run the same cognition loop with the options that make it learn the
+    /// Panda's more curved, redundant map from few examples (docs/pitching.md): hindsight on
+    /// System 1's branch (0.1), a 12-12 System 1, 16 exploration pitches per refit, and
+    /// practice after training (rounds of 128 pitches until 99 % land within
+    /// `hit_radius`, at most 20 rounds).
+    pub fn defaults_for(pitcher: Pitcher) -> PitchConfig {
+        match pitcher {
+            Pitcher::Humanoid => PitchConfig::default(),
+            Pitcher::Panda => PitchConfig {
+                pitcher,
+                hidden: vec![12, 12],
+                hindsight: true,
+                hindsight_branch: 0.1,
+                explore_pitches: 16,
+                practice_pitches: 128,
+                practice_rounds: 20,
+                practice_hit_rate: 0.99,
+                ..PitchConfig::default()
+            },
+        }
+    }
+
     /// The world these settings describe.
     pub fn world(&self) -> PitchWorldConfig {
         let square = TargetSquare {
@@ -262,6 +304,20 @@ impl PitchConfig {
                 "explore_pitches",
                 self.explore_pitches.to_string(),
                 "needs hindsight = true and hindsight_branch > 0 (its pitches join System 1's data through them)",
+            ));
+        }
+        if self.practice_pitches > 0 && !(self.hindsight && self.hindsight_branch > 0.0) {
+            return Err(bad(
+                "practice_pitches",
+                self.practice_pitches.to_string(),
+                "needs hindsight = true and hindsight_branch > 0 (its pitches join System 1's data through them)",
+            ));
+        }
+        if !(self.practice_hit_rate > 0.0 && self.practice_hit_rate <= 1.0) {
+            return Err(bad(
+                "practice_hit_rate",
+                self.practice_hit_rate.to_string(),
+                "must lie in (0, 1]",
             ));
         }
         if self.training_targets.is_empty() {

@@ -177,6 +177,21 @@ fn summary_markdown(
         training.episodes.len(),
         training.data.len()
     );
+    let p = training.practice;
+    if p.rounds > 0 {
+        let _ = writeln!(
+            md,
+            "The pitches include practice: {} {} of {} pitches of System 1 at uniform targets; the last hit {}/{} within {} ({} the {} that ends practice).\n",
+            p.rounds,
+            if p.rounds == 1 { "round" } else { "rounds" },
+            cfg.practice_pitches,
+            p.last_hits,
+            cfg.practice_pitches,
+            cfg.hit_radius,
+            if p.passed { "meeting" } else { "short of" },
+            cfg.practice_hit_rate
+        );
+    }
     let _ = writeln!(md, "## Tests (System 1 alone, one pitch per target)\n");
     let _ = writeln!(
         md,

@@ -10,7 +10,7 @@
 
 use std::path::PathBuf;
 
-pub use self::cognition::{Training, train};
+pub use self::cognition::{Practice, Training, train};
 pub use self::config::PitchConfig;
 pub use self::evaluation::{
     HitRule, PitchObserver, TestPitch, TestResult, board_targets, grid_targets, random_targets,

@@ -10,6 +10,8 @@ pub enum Stage {
     System1,
     /// A System 2 (PSO) particle during training.
     System2,
+    /// System 1 practising after training (`practice_pitches`).
+    Practice,
     /// A test pitch (System 1 alone).
     Test,
     /// A pitch of a comparison method.
@@ -22,6 +24,7 @@ impl Stage {
         match self {
             Stage::System1 => "system1",
             Stage::System2 => "system2",
+            Stage::Practice => "practice",
             Stage::Test => "test",
             Stage::Baseline => "baseline",
         }

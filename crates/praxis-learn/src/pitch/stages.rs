@@ -38,6 +38,7 @@ pub(super) struct TrainingStage {
     pitches: u64,
     rounds: usize,
     completed: bool,
+    practice: super::Practice,
     world: praxis_env::tasks::pitch::NoiseState,
 }
 
@@ -132,6 +133,7 @@ impl Stages {
                 pitches: t.pitches,
                 rounds: t.rounds,
                 completed: t.completed,
+                practice: t.practice,
             });
         }
         let t = train(end.cfg, world, &mut |n| progress("training", n))?;
@@ -142,6 +144,7 @@ impl Stages {
             pitches: t.pitches,
             rounds: t.rounds,
             completed: t.completed,
+            practice: t.practice,
             world: world.noise_state(),
         });
         self.system1 = Some(t.system1.clone());

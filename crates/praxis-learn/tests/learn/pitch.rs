@@ -201,6 +201,120 @@ fn exploration_pitches_are_counted_and_teach_system1() {
     assert!(e.contains("explore_pitches"), "{e}");
 }
 
+/// `practice_pitches`: after training System 1 alone pitches at uniform targets, logged
+/// as practice and counted; a round short of `practice_hit_rate` teaches System 1 its own
+/// pitches and refits it, up to `practice_rounds`; a round that meets the rate ends it;
+/// the settings are checked, naming them.
+#[test]
+fn practice_rounds_are_counted_and_stop_at_the_hit_rate() {
+    let cfg = PitchConfig {
+        hindsight: true,
+        hindsight_branch: 0.1,
+        max_rounds: 1,
+        finetune_epochs: 2000,
+        practice_pitches: 8,
+        practice_rounds: 3,
+        practice_hit_rate: 1.0,
+        ..tiny(1)
+    };
+    let run = |cfg: &PitchConfig| {
+        let mut world = PitchWorld::new(cfg.world()).unwrap();
+        let t = train(cfg, &mut world, &mut |_| {}).unwrap();
+        assert_eq!(t.pitches, world.pitches(), "practice pitches count");
+        assert_eq!(t.pitches as usize, t.log.len(), "every pitch logged");
+        let practised = t
+            .log
+            .iter()
+            .filter(|r| r.stage == pitch::Stage::Practice)
+            .count();
+        assert_eq!(practised, 8 * t.practice.rounds, "{:?}", t.practice);
+        t
+    };
+    // Every pitch within the hit radius is more than this System 1 does: all rounds run.
+    let strict = run(&cfg);
+    assert_eq!(strict.practice.rounds, 3, "{:?}", strict.practice);
+    assert!(!strict.practice.passed && strict.practice.last_hits < 8);
+    // The first two rounds' pitches that landed on the square taught System 1.
+    let taught = strict
+        .log
+        .iter()
+        .filter(|r| r.stage == pitch::Stage::Practice && r.on_square)
+        .take(16)
+        .filter(|r| {
+            strict
+                .data
+                .iter()
+                .any(|e| e.landed == r.landed && e.params == r.params)
+        })
+        .count();
+    assert!(taught > 0, "no practice pitch in System 1's data");
+    assert_eq!(run(&cfg).log, strict.log, "deterministic per seed");
+    // A rate that one hit meets, in a radius that this System 1 meets, ends practice
+    // after its first round.
+    let easy = run(&PitchConfig {
+        practice_hit_rate: 0.01,
+        hit_radius: 0.6,
+        ..cfg.clone()
+    });
+    assert_eq!(easy.practice.rounds, 1, "{:?}", easy.practice);
+    assert!(easy.practice.passed && easy.practice.last_hits >= 1);
+    for (bad, key) in [
+        (
+            PitchConfig {
+                hindsight_branch: 0.0,
+                ..cfg.clone()
+            },
+            "practice_pitches",
+        ),
+        (
+            PitchConfig {
+                practice_hit_rate: 0.0,
+                ..cfg.clone()
+            },
+            "practice_hit_rate",
+        ),
+        (
+            PitchConfig {
+                practice_hit_rate: 1.5,
+                ..cfg.clone()
+            },
+            "practice_hit_rate",
+        ),
+    ] {
+        let e = bad.validate().unwrap_err().to_string();
+        assert!(e.contains(key), "{e}");
+    }
+}
+
+/// The Panda's defaults are the paper's loop with the options that make it learn the
+/// Panda's map; the humanoid's are the paper's.
+#[test]
+fn each_pitcher_has_its_defaults() {
+    use praxis_env::tasks::pitch::Pitcher;
+    assert_eq!(
+        PitchConfig::defaults_for(Pitcher::Humanoid),
+        PitchConfig::default()
+    );
+    let panda = PitchConfig::defaults_for(Pitcher::Panda);
+    panda.validate().unwrap();
+    assert_eq!(panda.pitcher, Pitcher::Panda);
+    assert!(panda.hindsight && panda.hindsight_branch > 0.0);
+    assert!(panda.explore_pitches > 0 && panda.practice_pitches > 0);
+    // Everything else is the paper's.
+    let paper = PitchConfig {
+        pitcher: Pitcher::Panda,
+        hidden: panda.hidden.clone(),
+        hindsight: true,
+        hindsight_branch: panda.hindsight_branch,
+        explore_pitches: panda.explore_pitches,
+        practice_pitches: panda.practice_pitches,
+        practice_rounds: panda.practice_rounds,
+        practice_hit_rate: panda.practice_hit_rate,
+        ..PitchConfig::default()
+    };
+    assert_eq!(panda, paper);
+}
+
 #[test]
 fn training_is_deterministic_for_a_seed() {
     let mut cfg = tiny(3);

@@ -105,17 +105,26 @@ pub fn run(cmd: Option<PitchCommand>, args: TrainArgs) -> Result<()> {
     }
 }
 
-/// The config from a file, then `--set` overrides, then flags.
+/// The config from a file, then `--set` overrides, then flags, over the defaults of the
+/// pitcher they name (`PitchConfig::defaults_for`): a key set nowhere takes its pitcher's
+/// default.
 fn resolve(a: &TrainArgs) -> Result<PitchConfig> {
-    let base = match &a.config {
-        Some(p) => {
-            let text = std::fs::read_to_string(p)
-                .with_context(|| format!("cannot read {}", p.display()))?;
-            praxis_report::config_codec::from_text(&text, &p.display().to_string())?
-        }
-        None => PitchConfig::default(),
+    let text = match &a.config {
+        Some(p) => Some((
+            std::fs::read_to_string(p).with_context(|| format!("cannot read {}", p.display()))?,
+            p.display().to_string(),
+        )),
+        None => None,
     };
-    let cfg = overlay(a, base)?;
+    let over = |base: PitchConfig| -> Result<PitchConfig> {
+        let base = match &text {
+            Some((text, source)) => praxis_report::config_codec::overlay(&base, text, source)?,
+            None => base,
+        };
+        overlay(a, base)
+    };
+    let pitcher = over(PitchConfig::default())?.pitcher;
+    let cfg = over(PitchConfig::defaults_for(pitcher))?;
     cfg.validate()?;
     Ok(cfg)
 }
