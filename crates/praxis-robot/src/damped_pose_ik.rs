@@ -9,7 +9,7 @@
 //! iteration is ≤ 10⁻⁴ m (that iteration's step is still applied). The result is not
 //! clamped to the joint limits (PyBullet's motors clamp their targets).
 
-use nalgebra::{DMatrix, DVector, Matrix6, Point3, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{DMatrix, Matrix6, Point3, UnitQuaternion, Vector3, Vector6};
 
 use crate::dof_mask::DofMask;
 use crate::error::LookupError;
@@ -36,6 +36,10 @@ pub struct DampedPoseIk {
     residual: f64,
     frames: Vec<Frame>,
     jacobian: Jacobian,
+    /// The 6 × n Jacobian of an iteration (masked columns zero) and its step: a solve
+    /// allocates only its result.
+    j: DMatrix<f64>,
+    step: Vec<f64>,
 }
 
 impl DampedPoseIk {
@@ -45,6 +49,8 @@ impl DampedPoseIk {
         DampedPoseIk {
             frames: kinematics.frames_buffer(),
             jacobian: Jacobian::zeros(model.dof()),
+            j: DMatrix::zeros(6, model.dof()),
+            step: vec![0.0; model.dof()],
             kinematics,
             link,
             damping: BULLET_IK_DAMPING,
@@ -83,18 +89,31 @@ impl DampedPoseIk {
         orientation: &UnitQuaternion<f64>,
         mask: Option<&DofMask>,
     ) -> Result<Vec<f64>, LookupError> {
+        let mut q = start.to_vec();
+        self.solve_into(&mut q, position, orientation, mask)?;
+        Ok(q)
+    }
+
+    /// [`DampedPoseIk::solve_masked`] (all joints without a mask) iterated in place from
+    /// the start in `q`: allocates nothing.
+    pub fn solve_into(
+        &mut self,
+        q: &mut [f64],
+        position: &Vector3<f64>,
+        orientation: &UnitQuaternion<f64>,
+        mask: Option<&DofMask>,
+    ) -> Result<(), LookupError> {
         let n = self.kinematics.dof();
-        if start.len() != n {
+        if q.len() != n {
             return Err(LookupError::WrongLength {
                 expected: n,
-                got: start.len(),
+                got: q.len(),
             });
         }
-        let mut q = start.to_vec();
-        let mut j = DMatrix::<f64>::zeros(6, n);
+        let j = &mut self.j;
         for _ in 0..self.iterations {
             let tip = self.kinematics.jacobian(
-                &q,
+                q,
                 self.link,
                 &Point3::origin(),
                 &mut self.frames,
@@ -128,10 +147,18 @@ impl DampedPoseIk {
             let Some(y) = u.cholesky().map(|ch| ch.solve(&e)) else {
                 break;
             };
-            let mut step = j.transpose() * DVector::from_column_slice(y.as_slice());
-            let largest = step.amax();
+            // Jᵀy, summed over J's rows in order (as nalgebra's product of Jᵀ and y).
+            let step = &mut self.step;
+            for (c, s) in step.iter_mut().enumerate() {
+                *s = j[(0, c)] * y[0];
+                for r in 1..6 {
+                    *s += j[(r, c)] * y[r];
+                }
+            }
+            let largest = step.iter().fold(0.0f64, |m, s| m.max(s.abs()));
             if largest > BULLET_IK_MAX_STEP {
-                step *= BULLET_IK_MAX_STEP / largest;
+                let k = BULLET_IK_MAX_STEP / largest;
+                step.iter_mut().for_each(|s| *s *= k);
             }
             for (qi, s) in q.iter_mut().zip(step.iter()) {
                 *qi += s;
@@ -140,7 +167,7 @@ impl DampedPoseIk {
                 break;
             }
         }
-        Ok(q)
+        Ok(())
     }
 }
 
@@ -204,6 +231,97 @@ mod tests {
         let p1 = fk.forward_link(&once, ee, &mut frames).unwrap().translation;
         assert!((p1 - goal).norm() < (p0 - goal).norm());
         assert!((p1 - goal).norm() > 1e-4);
+    }
+
+    /// The solve as first written, on nalgebra's products (Jᵀy through a transposed
+    /// copy): the allocation-free solve must give its bits.
+    fn reference(
+        ik: &DampedPoseIk,
+        start: &[f64],
+        position: &Vector3<f64>,
+        orientation: &UnitQuaternion<f64>,
+        mask: &DofMask,
+    ) -> Vec<f64> {
+        let n = ik.kinematics.dof();
+        let (mut frames, mut jac) = (ik.kinematics.frames_buffer(), Jacobian::zeros(n));
+        let mut q = start.to_vec();
+        let mut j = DMatrix::<f64>::zeros(6, n);
+        for _ in 0..ik.iterations {
+            let tip = ik
+                .kinematics
+                .jacobian(&q, ik.link, &Point3::origin(), &mut frames, &mut jac)
+                .unwrap();
+            let dp = position - tip.translation;
+            let dr = rotation_error(orientation, &tip.quaternion());
+            for c in 0..n {
+                let (l, a) = if mask.is_enabled(c) {
+                    (jac.linear(c), jac.angular(c))
+                } else {
+                    (Vector3::zeros(), Vector3::zeros())
+                };
+                for r in 0..3 {
+                    j[(r, c)] = l[r];
+                    j[(r + 3, c)] = a[r];
+                }
+            }
+            let e = Vector6::from_iterator(dp.iter().chain(dr.iter()).copied());
+            let mut u = Matrix6::zeros();
+            for r in 0..6 {
+                for c in r..6 {
+                    let v: f64 = (0..n).map(|k| j[(r, k)] * j[(c, k)]).sum();
+                    u[(r, c)] = v;
+                    u[(c, r)] = v;
+                }
+                u[(r, r)] += ik.damping;
+            }
+            let Some(y) = u.cholesky().map(|ch| ch.solve(&e)) else {
+                break;
+            };
+            let mut step = j.transpose() * nalgebra::DVector::from_column_slice(y.as_slice());
+            let largest = step.amax();
+            if largest > BULLET_IK_MAX_STEP {
+                step *= BULLET_IK_MAX_STEP / largest;
+            }
+            for (qi, s) in q.iter_mut().zip(step.iter()) {
+                *qi += s;
+            }
+            if dp.norm() <= ik.residual {
+                break;
+            }
+        }
+        q
+    }
+
+    #[test]
+    fn the_allocation_free_solve_gives_the_bits_of_nalgebras_products() {
+        use rand::{Rng, SeedableRng};
+        let panda = bundled::panda();
+        let ee = panda.end_effector();
+        let mut ik = DampedPoseIk::new(&panda, ee);
+        let fk = KinematicTree::new(&panda);
+        let mut frames = fk.frames_buffer();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let arm = DofMask::from_flags((0..panda.dof()).map(|i| i < 7).collect());
+        let all = DofMask::all(&panda);
+        for case in 0..200 {
+            let start: Vec<f64> = panda
+                .rest_pose()
+                .iter()
+                .map(|q| q + rng.random_range(-0.5..0.5))
+                .collect();
+            let p0 = fk
+                .forward_link(&start, ee, &mut frames)
+                .unwrap()
+                .translation;
+            // Near goals (the env's 5 cm actions) and far ones (steps clipped at 45°).
+            let reach = if case % 2 == 0 { 0.05 } else { 1.0 };
+            let goal = p0 + reach * Vector3::new(rng.random(), rng.random(), rng.random());
+            let mask = if case % 3 == 0 { &all } else { &arm };
+            let want = reference(&ik, &start, &goal, &down(), mask);
+            let got = ik.solve_masked(&start, &goal, &down(), mask).unwrap();
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&got), bits(&want), "case {case}");
+        }
     }
 
     #[test]
