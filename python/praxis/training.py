@@ -102,7 +102,8 @@ def default_config(learner: str, preset: Optional[str] = None) -> dict:
 
     Args:
         learner: as for :func:`train`.
-        preset: for ``ppo``, ``sac``, ``td3`` and ``tqc``, the preset whose config to return.
+        preset: for ``ppo``, ``sac``, ``td3`` and ``tqc``, the preset whose config to return;
+            for ``pitch``, the pitcher (``"humanoid"``, the default, or ``"panda"``).
 
     Returns:
         The config as a dict of its ``config.txt`` keys.

@@ -133,3 +133,8 @@ def test_a_pitching_config_takes_the_defaults_of_its_pitcher(tmp_path):
         praxis.train("pitch", {"pitcher": "panda", "hindsight": False}, tmp_path / "a")
     with pytest.raises(ValueError, match="practice_hit_rate"):
         praxis.train("pitch", {"pitcher": "panda", "practice_hit_rate": 1.5}, tmp_path / "b")
+    panda, paper = praxis.default_config("pitch", "panda"), praxis.default_config("pitch")
+    assert (panda["pitcher"], panda["hidden"], panda["practice_pitches"]) == ("panda", [12, 12], 128)
+    assert (paper["pitcher"], paper["hidden"], paper["practice_pitches"]) == ("humanoid", [3, 3, 3], 0)
+    with pytest.raises(ValueError, match="robot"):
+        praxis.default_config("pitch", "robot")

@@ -610,8 +610,9 @@ pub fn error_bar_plot(
     })
 }
 
-/// The defaults of learner `learner`'s config (for `ppo`, of `preset`), as `train`'s
-/// `config` takes them.
+/// The defaults of learner `learner`'s config (for `ppo`, `sac`, `td3` and `tqc` those of
+/// `preset`; for `pitch` those of the pitcher `preset` names), as `train`'s `config` takes
+/// them.
 #[pyfunction]
 #[pyo3(signature = (learner, preset=None))]
 pub fn default_config<'py>(
@@ -620,9 +621,9 @@ pub fn default_config<'py>(
     preset: Option<&str>,
 ) -> PyResult<Bound<'py, PyAny>> {
     guard(|| {
-        if preset.is_some() && !WITH_PRESETS.contains(&learner) {
+        if preset.is_some() && !WITH_PRESETS.contains(&learner) && learner != "pitch" {
             return Err(value_err(format!(
-                "preset: only ppo, sac, td3 and tqc have presets, not {learner}"
+                "preset: only ppo, sac, td3, tqc and pitch (a pitcher) have presets, not {learner}"
             )));
         }
         let v = match learner {
@@ -633,7 +634,15 @@ pub fn default_config<'py>(
             )?)?,
             "ik" => serialized(&ik::supervised::SupervisedConfig::default())?,
             "blackbox" => serialized(&BlackboxConfig::default())?,
-            "pitch" => serialized(&pitch::PitchConfig::default())?,
+            "pitch" => {
+                let pitcher = match preset {
+                    None => Default::default(),
+                    Some(p) => p
+                        .parse()
+                        .map_err(|e: String| value_err(format!("preset: {e}")))?,
+                };
+                serialized(&pitch::PitchConfig::defaults_for(pitcher))?
+            }
             "benchmark" => serialized(&benchmark::BenchmarkConfig::default())?,
             other => {
                 return Err(value_err(format!(
