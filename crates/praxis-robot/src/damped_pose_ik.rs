@@ -94,9 +94,9 @@ impl DampedPoseIk {
         Ok(q)
     }
 
-    /// [`DampedPoseIk::solve_masked`] (all joints without a mask) iterated in place from
-    /// the start in `q`: allocates nothing.
-    pub fn solve_into(
+    /// The iterations of [`DampedPoseIk::solve_masked`] (all joints without a mask) in
+    /// place, from the start in `q`: they allocate nothing.
+    fn solve_into(
         &mut self,
         q: &mut [f64],
         position: &Vector3<f64>,

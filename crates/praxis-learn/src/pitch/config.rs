@@ -119,8 +119,8 @@ pub struct PitchConfig {
     /// pitches at this many targets drawn uniformly over the square; when fewer than
     /// `practice_hit_rate` of them land within `hit_radius`, those that landed on the
     /// square join its data in place of the examples where they landed, it is refitted,
-    /// and it practises again, at most `practice_rounds` times (0: no practice; the Panda's default: 128). Every practice pitch counts as a
-    /// training pitch.
+    /// and it practises again, at most `practice_rounds` times (0: no practice; the
+    /// Panda's default: 128). Every practice pitch counts as a training pitch.
     #[arg(long)]
     pub practice_pitches: usize,
     /// Most practice rounds (see `practice_pitches`).
