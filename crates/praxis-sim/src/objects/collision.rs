@@ -193,15 +193,12 @@ pub(crate) fn find_robot_contacts(
     let frames = robot.arm.link_frames();
     for (k, col) in robot.colliders.iter().enumerate() {
         let f = &frames[col.link.index()];
-        // The link's frame in the world.
-        let link_world = Isometry3::from_parts(
-            (robot.base.translation.vector + robot.base.rotation * f.translation).into(),
-            robot.base.rotation
-                * nalgebra::UnitQuaternion::from_rotation_matrix(
-                    &nalgebra::Rotation3::from_matrix_unchecked(f.rotation),
-                ),
-        );
-        let centre = link_world.transform_point(&col.sphere.0.into());
+        // The bounding sphere's centre in the world, from the link's rotation matrix: the
+        // link's pose as an isometry (a quaternion) is formed only for a link near an
+        // object.
+        let centre = robot.base.translation.vector
+            + robot.base.rotation * (f.translation + f.rotation * col.sphere.0);
+        let mut link_world = None;
         let mut pa = None;
         for (b, ob) in objects.iter().enumerate() {
             if !movable(ob) {
@@ -209,9 +206,19 @@ pub(crate) fn find_robot_contacts(
             }
             // Spheres first: the link shape's and the object's, apart by more than the margin.
             let reach = col.sphere.1 + ob.shape.bounding_radius() + margin;
-            if (centre.coords - ob.position()).norm_squared() > reach * reach {
+            if (centre - ob.position()).norm_squared() > reach * reach {
                 continue;
             }
+            // The link's frame in the world.
+            let link_world = *link_world.get_or_insert_with(|| {
+                Isometry3::from_parts(
+                    (robot.base.translation.vector + robot.base.rotation * f.translation).into(),
+                    robot.base.rotation
+                        * nalgebra::UnitQuaternion::from_rotation_matrix(
+                            &nalgebra::Rotation3::from_matrix_unchecked(f.rotation),
+                        ),
+                )
+            });
             let pa = *pa.get_or_insert_with(|| link_world * col.local);
             let pb = ob.pose * ob.collider_offset;
             let manifold = &mut scratch.robot_manifolds[k * n + b];
