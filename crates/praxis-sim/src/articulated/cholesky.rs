@@ -74,6 +74,80 @@ pub(super) fn spd_substitute(l: &[f64], k: usize, b: &mut [f64]) {
 /// (above it the unit vector's zeros stay zeros, and below it they add nothing), so the
 /// same bits; done for all columns at once, so the inner loops run along a row of `y`.
 pub(super) fn spd_inverse(l: &[f64], k: usize, y: &mut [f64], x: &mut [f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has the instructions `spd_inverse_avx2` is compiled for.
+        return unsafe { spd_inverse_avx2(l, k, y, x) };
+    }
+    spd_inverse_sized(l, k, y, x)
+}
+
+/// [`spd_inverse_sized`] compiled with AVX2 (wider vectors for the loops along a row;
+/// no fused multiply-adds, so the same bits).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn spd_inverse_avx2(l: &[f64], k: usize, y: &mut [f64], x: &mut [f64]) {
+    spd_inverse_sized(l, k, y, x)
+}
+
+/// [`spd_inverse`] on fixed-size arrays for the Panda with its fingers (9) and the arm
+/// alone (7), on slices otherwise.
+#[inline(always)]
+fn spd_inverse_sized(l: &[f64], k: usize, y: &mut [f64], x: &mut [f64]) {
+    match k {
+        9 => spd_inverse_n::<9>(l, y, x),
+        7 => spd_inverse_n::<7>(l, y, x),
+        _ => spd_inverse_any(l, k, y, x),
+    }
+}
+
+/// [`spd_inverse_any`] for `N` × `N` known at compile time: the same operations in the
+/// same order, on arrays (no bounds checks, constant trip counts).
+#[inline(always)]
+fn spd_inverse_n<const N: usize>(l: &[f64], y: &mut [f64], x: &mut [f64]) {
+    let (Some(l), Some(y)) = (
+        l.get(..N * N)
+            .and_then(|l| <&[[f64; N]; N]>::try_from(l.as_chunks::<N>().0).ok()),
+        y.get_mut(..N * N)
+            .and_then(|y| <&mut [[f64; N]; N]>::try_from(y.as_chunks_mut::<N>().0).ok()),
+    ) else {
+        return spd_inverse_any(l, N, y, x);
+    };
+    let mut x: [f64; N];
+    // Forward: L Y = I; column c's entries above row c are zero.
+    for i in 0..N {
+        x = [0.0; N];
+        x[i] = 1.0;
+        for p in 0..i {
+            let lip = l[i][p];
+            for c in 0..=p {
+                x[c] -= lip * y[p][c];
+            }
+        }
+        let d = l[i][i];
+        for c in 0..N {
+            y[i][c] = if c <= i { x[c] / d } else { 0.0 };
+        }
+    }
+    // Backward: Lᵀ X = Y, from the last row up, in place.
+    for i in (0..N).rev() {
+        x = y[i];
+        for p in i + 1..N {
+            let lpi = l[p][i];
+            for c in 0..N {
+                x[c] -= lpi * y[p][c];
+            }
+        }
+        let d = l[i][i];
+        for c in 0..N {
+            y[i][c] = x[c] / d;
+        }
+    }
+}
+
+/// [`spd_inverse`] for any size, on slices.
+#[inline(always)]
+fn spd_inverse_any(l: &[f64], k: usize, y: &mut [f64], x: &mut [f64]) {
     let (y, x) = (&mut y[..k * k], &mut x[..k]);
     // Forward: L Y = I; column c's entries above row c are zero.
     for i in 0..k {

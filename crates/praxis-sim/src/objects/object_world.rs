@@ -94,7 +94,8 @@ pub struct ObjectWorld {
     collision: CollisionScratch,
     steps: u64,
     last_sweeps: usize,
-    robot: Option<WorldRobot>,
+    /// Boxed, so that a step takes it out and puts it back without copying it.
+    robot: Option<Box<WorldRobot>>,
 }
 
 impl ObjectWorld {
@@ -149,17 +150,17 @@ impl ObjectWorld {
                 why: "must equal the world's timestep",
             });
         }
-        self.robot = Some(robot);
+        self.robot = Some(Box::new(robot));
         self.reserve_buffers();
         Ok(())
     }
     /// The world's robot, if it has one.
     pub fn robot(&self) -> Option<&WorldRobot> {
-        self.robot.as_ref()
+        self.robot.as_deref()
     }
     /// The world's robot, to place it.
     pub fn robot_mut(&mut self) -> Option<&mut WorldRobot> {
-        self.robot.as_mut()
+        self.robot.as_deref_mut()
     }
 
     /// Its settings.
