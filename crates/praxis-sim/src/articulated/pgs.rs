@@ -233,7 +233,8 @@ fn motor_rows_n<const N: usize>(
     // target features.
     macro_rules! row {
         ($i:expr) => {{
-            let change = motor_row($i, &cols[$i], rows, &mut xl, &mut fl);
+            let next = if forward { $i + 1 } else { ($i as usize).wrapping_sub(1) };
+            let change = motor_row_next($i, next, &cols[$i], rows, &mut xl, &mut fl);
             // `max` for the finite changes a sweep makes, without its NaN handling.
             if change > residual {
                 residual = change;
@@ -291,6 +292,44 @@ fn motor_row(i: usize, column: &[f64], rows: MotorRows, x: &mut [f64], f: &mut [
     // multiply-add after the clamp, not on a subtraction too.
     for (xj, c) in x.iter_mut().zip(column) {
         *xj = new.mul_add(*c, (-old).mul_add(*c, *xj));
+    }
+    f[i] = new;
+    ((new - old) * column[i]).powi(2)
+}
+
+/// [`motor_row`] with the next row's velocity `x[next]` (if any) moved first and alone,
+/// so that the next row does not wait on a vector of velocities.
+#[inline(always)]
+fn motor_row_next<const N: usize>(
+    i: usize,
+    next: usize,
+    column: &[f64; N],
+    rows: MotorRows,
+    x: &mut [f64; N],
+    f: &mut [f64; N],
+) -> f64 {
+    let (inv_w, limit, old) = (rows.inv_w[i], rows.limit[i], f[i]);
+    let start = rows.wanted[i].mul_add(inv_w, old);
+    let free = (-x[i]).mul_add(inv_w, start);
+    let new = if free < -limit {
+        -limit
+    } else if free > limit {
+        limit
+    } else {
+        free
+    };
+    if new == old {
+        return 0.0;
+    }
+    if next < N {
+        let c = column[next];
+        x[next] = new.mul_add(c, (-old).mul_add(c, x[next]));
+    }
+    for j in 0..N {
+        if j != next {
+            let c = column[j];
+            x[j] = new.mul_add(c, (-old).mul_add(c, x[j]));
+        }
     }
     f[i] = new;
     ((new - old) * column[i]).powi(2)
