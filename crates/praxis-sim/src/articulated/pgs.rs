@@ -88,7 +88,7 @@ impl ArticulatedRobot {
             let new = (f[0] + (r.target - u - r.cfm * f[0]) * r.inv_w).max(0.0);
             let d = new - f[0];
             if d != 0.0 {
-                v.axpy(d, &r.aj, 1.0);
+                add_scaled(v.as_mut_slice(), d, r.aj.as_slice());
                 f[0] = new;
                 residual = residual.max((d * r.w).powi(2));
             }
@@ -102,13 +102,21 @@ impl ArticulatedRobot {
             let limit = mu * f[0];
             let (fa, fb) = onto_cone(sum_a, sum_b, limit);
             let (da, db) = (fa - f[1], fb - f[2]);
-            v.axpy(da, &ra.aj, 1.0);
-            v.axpy(db, &rb.aj, 1.0);
+            add_scaled(v.as_mut_slice(), da, ra.aj.as_slice());
+            add_scaled(v.as_mut_slice(), db, rb.aj.as_slice());
             f[1] = fa;
             f[2] = fb;
             residual = residual.max((da * ra.w + db * rb.w).powi(2));
         }
         residual
+    }
+}
+
+/// y += a·x (the bits of nalgebra's `axpy(a, x, 1.0)`: a·x + 1·y), on plain slices.
+#[inline(always)]
+fn add_scaled(y: &mut [f64], a: f64, x: &[f64]) {
+    for (yi, xi) in y.iter_mut().zip(x) {
+        *yi += a * xi;
     }
 }
 
