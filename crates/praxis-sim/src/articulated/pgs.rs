@@ -241,7 +241,11 @@ fn motor_rows_n<const N: usize>(
     // target features.
     macro_rules! row {
         ($i:expr) => {{
-            let next = if forward { $i + 1 } else { ($i as usize).wrapping_sub(1) };
+            let next = if forward {
+                $i + 1
+            } else {
+                ($i as usize).wrapping_sub(1)
+            };
             let change = motor_row_next($i, next, &cols[$i], rows, &mut xl, &mut fl);
             // `max` for the finite changes a sweep makes, without its NaN handling.
             if change > residual {
