@@ -28,6 +28,17 @@ def native_settings(env_id: str, modes: Sequence[str], render_mode: Optional[str
     return settings
 
 
+SCHEDULES = ("adaptive", "parallel", "serial")
+
+
+def resolve_schedule(schedule: Any) -> str:
+    """A vector env's ``schedule`` option: one of :data:`SCHEDULES`; anything else is a
+    ``ValueError`` naming it."""
+    if not isinstance(schedule, str) or schedule not in SCHEDULES:
+        raise ValueError(f"schedule must be one of {', '.join(SCHEDULES)}, got {schedule!r}")
+    return schedule
+
+
 def resolve_threads(threads: Any) -> Optional[int]:
     """A vector env's ``threads`` option: ``None`` (rayon's global pool) or a positive
     integer; anything else is a ``ValueError`` naming it."""

@@ -20,7 +20,7 @@ from stable_baselines3.common.vec_env import VecMonitor
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 
 from . import _praxis
-from ._config import native_settings, native_spaces, resolve_threads
+from ._config import native_settings, native_spaces, resolve_schedule, resolve_threads
 from ._goal import goal_call, split
 from .env import ENV_CLASSES
 
@@ -42,7 +42,9 @@ class PraxisVecEnv(VecEnv):
     ``threads`` steps the sub-envs on a pool of that many worker threads of their own
     (``None``: rayon's global pool): under PyTorch in the same process, or another busy
     process, fewer threads than cores keeps praxis and the learner from competing for
-    them (docs/python.md).
+    them (docs/python.md). ``schedule`` is the vector env's (``"adaptive"`` by default:
+    each step on the worker threads or on the calling thread, whichever is faster under the
+    machine's load; ``"parallel"``, ``"serial"``).
     """
 
     def __init__(
@@ -53,6 +55,7 @@ class PraxisVecEnv(VecEnv):
         render_mode: Optional[str] = None,
         dtype: Any = None,
         threads: Optional[int] = None,
+        schedule: str = "adaptive",
         **config: Any,
     ) -> None:
         env_id = _praxis_id(env_id)
@@ -69,7 +72,9 @@ class PraxisVecEnv(VecEnv):
             settings["max_episode_steps"] = int(limit)
         self.praxis_id = env_id
         self.render_mode = render_mode
-        self._venv = _praxis.VectorEnv(env_id, settings, int(n_envs), True, resolve_threads(threads))
+        self._venv = _praxis.VectorEnv(
+            env_id, settings, int(n_envs), True, resolve_threads(threads), resolve_schedule(schedule)
+        )
         self._layout = self._venv.goal_layout
         # Goal-conditioned: SB3's Dict observations (MultiInputPolicy, HerReplayBuffer).
         self.dtype, observation_space, action_space = native_spaces(env_id, self._venv, dtype)

@@ -17,7 +17,7 @@ from gymnasium.vector.utils import batch_space
 
 from . import _praxis
 from ._box import BoundedBox
-from ._config import SEED_LIMIT, native_settings, native_spaces, resolve_threads
+from ._config import SEED_LIMIT, native_settings, native_spaces, resolve_schedule, resolve_threads
 from ._goal import goal_call, split
 
 
@@ -43,6 +43,10 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
             env's own (``None``: rayon's global pool, one thread per core or
             ``RAYON_NUM_THREADS``). Fewer than the cores leaves cores to what runs beside
             it, e.g. PyTorch's threads in the same process (docs/python.md).
+        schedule: ``"adaptive"`` (the default: each step runs on the worker threads or on
+            the calling thread alone, whichever its timings show to be faster under the
+            machine's load; the slower way runs again for a few steps every 64), ``"parallel"``
+            or ``"serial"``. Results do not depend on it.
         **config: the env's config keys, as for ``gymnasium.make``.
 
     Sub-env ``i`` is seeded ``seed + i`` by ``reset(seed=seed)``; a list of seeds gives one
@@ -63,6 +67,7 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
         copy: bool = True,
         dtype: Any = None,
         threads: Optional[int] = None,
+        schedule: str = "adaptive",
         **config: Any,
     ) -> None:
         modes = [m for i, _, _, ms, _ in _praxis.registry() if i == env_id for m in ms]
@@ -77,7 +82,12 @@ class PraxisVectorEnv(gym.vector.VectorEnv):
         if max_episode_steps is not None:
             settings["max_episode_steps"] = int(max_episode_steps)
         self._env = _praxis.VectorEnv(
-            env_id, settings, int(num_envs), mode == AutoresetMode.SAME_STEP, resolve_threads(threads)
+            env_id,
+            settings,
+            int(num_envs),
+            mode == AutoresetMode.SAME_STEP,
+            resolve_threads(threads),
+            resolve_schedule(schedule),
         )
         self.praxis_id = env_id
         self.num_envs = int(num_envs)

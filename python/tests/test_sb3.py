@@ -47,6 +47,10 @@ def test_vec_env_threads_option():
     venv.reset()
     with pytest.raises(ValueError, match="threads"):
         praxis.sb3.PraxisVecEnv("PointReach-v0", n_envs=2, threads=0)
+    assert praxis.sb3.PraxisVecEnv("PointReach-v0", n_envs=2)._venv.schedule == "adaptive"
+    assert praxis.sb3.make_vec_env("PointReach-v0", n_envs=2, schedule="serial").venv._venv.schedule == "serial"
+    with pytest.raises(ValueError, match="schedule"):
+        praxis.sb3.PraxisVecEnv("PointReach-v0", n_envs=2, schedule="threads")
 
 
 def test_same_transitions_as_sb3_dummy_vec_env():

@@ -174,6 +174,30 @@ def test_own_threads_give_the_same_steps_and_bad_counts_are_refused():
         praxis._praxis.VectorEnv("PointReach-v0", {}, 2, False, 0)
 
 
+def test_every_schedule_gives_the_same_steps_and_bad_ones_are_refused():
+    runs = []
+    for schedule in ["adaptive", "parallel", "serial"]:
+        envs = praxis.PraxisVectorEnv("PointReach-v0", num_envs=3, threads=2, schedule=schedule)
+        assert envs._env.schedule == schedule
+        obs, _ = envs.reset(seed=4)
+        rng = np.random.default_rng(1)
+        seen = [obs.copy()]
+        # Enough steps for the adaptive schedule to measure both ways and retry one.
+        for _ in range(70):
+            obs, reward, *_ = envs.step(rng.uniform(-1, 1, (3, 2)))
+            seen.append(np.concatenate([obs.ravel(), reward]))
+        runs.append(np.concatenate([s.ravel() for s in seen]))
+    np.testing.assert_array_equal(runs[0], runs[1])
+    np.testing.assert_array_equal(runs[0], runs[2])
+    assert praxis.PraxisVectorEnv("PointReach-v0", num_envs=2)._env.schedule == "adaptive"
+    for bad in ["fast", "", 3, None]:
+        with pytest.raises(ValueError, match="schedule"):
+            praxis.PraxisVectorEnv("PointReach-v0", num_envs=2, schedule=bad)
+    # The native layer refuses an unknown name itself, as a ValueError.
+    with pytest.raises(ValueError, match="schedule must be"):
+        praxis._praxis.VectorEnv("PointReach-v0", {}, 2, False, None, "fast")
+
+
 def test_bad_arguments():
     with pytest.raises(ValueError, match="num_envs"):
         praxis.PraxisVectorEnv("PointReach-v0", num_envs=0)

@@ -34,6 +34,7 @@ pub use self::registry::{
 };
 pub use self::replay::{Transition, TransitionKind, replay};
 pub use self::rollout::{EpisodeEnd, Rollout, RolloutPolicy};
+pub use self::schedule::Schedule;
 pub use self::spaces::{BoxSpace, DictSpace};
 pub use self::vector_env::{AutoresetMode, VectorEnv, VectorStep};
 
@@ -48,6 +49,7 @@ mod registry;
 pub mod render;
 mod replay;
 mod rollout;
+mod schedule;
 pub mod seeding;
 pub mod spaces;
 pub mod tasks;

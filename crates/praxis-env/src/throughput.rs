@@ -3,7 +3,7 @@
 
 use std::time::Instant;
 
-use crate::{BoxSpace, Env, EnvError, ResetOptions, VectorEnv, make, parse_pairs};
+use crate::{BoxSpace, Env, EnvError, ResetOptions, Schedule, VectorEnv, make, parse_pairs};
 
 /// What [`env_throughput`] measured.
 #[derive(Debug, Clone, PartialEq)]
@@ -140,7 +140,9 @@ pub fn env_throughput(steps: usize) -> Result<EnvThroughput, EnvError> {
             .build()
             .map_err(|e| EnvError::Threads(e.to_string()))?;
         pool.install(|| {
-            let mut v = VectorEnv::new(4, |_| make("PandaTargetEnv-v0", &parse_pairs(&reach)?))?;
+            // Always across the threads: this measures how a step scales over them.
+            let mut v = VectorEnv::new(4, |_| make("PandaTargetEnv-v0", &parse_pairs(&reach)?))?
+                .with_schedule(Schedule::Parallel);
             v.reset(Some(3))?;
             let one = v.envs()[0].action_space();
             let mut space = BoxSpace::new(one.low().repeat(4), one.high().repeat(4));

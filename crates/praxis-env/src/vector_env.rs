@@ -4,7 +4,8 @@
 use rayon::prelude::*;
 
 use crate::rollout::{EpisodeEnd, Rollout, RolloutPolicy};
-use crate::{Env, EnvError, Info, ResetOptions, Step};
+use crate::schedule::Adaptive;
+use crate::{Env, EnvError, Info, ResetOptions, Schedule, Step};
 
 /// The results of [`VectorEnv::step`], one entry per environment.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -51,11 +52,15 @@ pub enum AutoresetMode {
 /// [`VectorStep::autoreset`]); [`AutoresetMode::SameStep`] resets within the ending step.
 /// Environment `i` is seeded with `seed + i`, so results are identical for any number of
 /// threads. The environments step on rayon's global pool unless
-/// [`VectorEnv::with_threads`] gives them a pool of their own.
+/// [`VectorEnv::with_threads`] gives them a pool of their own, and by default a step runs
+/// on the worker threads or on the calling thread, whichever is faster as the machine is
+/// loaded ([`Schedule::Adaptive`]; [`VectorEnv::with_schedule`]).
 pub struct VectorEnv {
     envs: Vec<Box<dyn Env>>,
     /// The vector env's own worker threads, where it has them.
     pool: Option<std::sync::Arc<rayon::ThreadPool>>,
+    schedule: Schedule,
+    adaptive: Adaptive,
     needs_reset: Vec<bool>,
     /// The current observations (`None` before the first reset).
     obs: Option<Vec<f64>>,
@@ -87,6 +92,8 @@ impl VectorEnv {
             mode: AutoresetMode::NextStep,
             envs,
             pool: None,
+            schedule: Schedule::default(),
+            adaptive: Adaptive::default(),
             obs_dim,
             act_dim,
         })
@@ -113,6 +120,18 @@ impl VectorEnv {
             .map_err(|e| EnvError::Threads(e.to_string()))?;
         self.pool = Some(std::sync::Arc::new(pool));
         Ok(self)
+    }
+
+    /// Choose how a step spreads over threads (default [`Schedule::Adaptive`]); the results
+    /// do not depend on it.
+    pub fn with_schedule(mut self, schedule: Schedule) -> Self {
+        self.schedule = schedule;
+        self
+    }
+
+    /// How a step spreads over threads.
+    pub fn schedule(&self) -> Schedule {
+        self.schedule
     }
 
     /// The worker threads it steps on (its own pool's, or the global pool's).
@@ -216,10 +235,31 @@ impl VectorEnv {
 
     /// [`VectorEnv::step`] into `out`, whose buffers are cleared and reused.
     pub fn step_into(&mut self, actions: &[f64], out: &mut VectorStep) -> Result<(), EnvError> {
-        self.on_pool(|v| v.step_into_here(actions, out))
+        let parallel = match self.schedule {
+            Schedule::Parallel => true,
+            Schedule::Serial => false,
+            Schedule::Adaptive => self.adaptive.parallel_next(),
+        };
+        let start = std::time::Instant::now();
+        let done = if parallel {
+            self.on_pool(|v| v.step_into_here(actions, out, true))
+        } else {
+            self.step_into_here(actions, out, false)
+        };
+        if self.schedule == Schedule::Adaptive {
+            self.adaptive
+                .record(parallel, start.elapsed().as_secs_f64());
+        }
+        done
     }
 
-    fn step_into_here(&mut self, actions: &[f64], out: &mut VectorStep) -> Result<(), EnvError> {
+    /// The step on the worker threads (`parallel`) or on the calling thread.
+    fn step_into_here(
+        &mut self,
+        actions: &[f64],
+        out: &mut VectorStep,
+        parallel: bool,
+    ) -> Result<(), EnvError> {
         if actions.len() != self.envs.len() * self.act_dim {
             return Err(EnvError::ActionShape {
                 expected: self.envs.len() * self.act_dim,
@@ -261,18 +301,26 @@ impl VectorEnv {
                     Ok((s, None))
                 }
             };
-        let results: Vec<Result1> = self
-            .envs
-            .par_chunks_mut(block)
-            .zip(self.needs_reset.par_chunks(block))
-            .zip(actions.par_chunks(act_dim * block))
-            .flat_map_iter(|((envs, resets), acts)| {
-                envs.iter_mut()
-                    .zip(resets)
-                    .zip(acts.chunks(act_dim))
-                    .map(|((e, &reset), a)| step_one(e, reset, a))
-            })
-            .collect::<Result<_, EnvError>>()?;
+        let results: Vec<Result1> = if parallel {
+            self.envs
+                .par_chunks_mut(block)
+                .zip(self.needs_reset.par_chunks(block))
+                .zip(actions.par_chunks(act_dim * block))
+                .flat_map_iter(|((envs, resets), acts)| {
+                    envs.iter_mut()
+                        .zip(resets)
+                        .zip(acts.chunks(act_dim))
+                        .map(|((e, &reset), a)| step_one(e, reset, a))
+                })
+                .collect::<Result<_, EnvError>>()?
+        } else {
+            self.envs
+                .iter_mut()
+                .zip(&self.needs_reset)
+                .zip(actions.chunks(act_dim))
+                .map(|((e, &reset), a)| step_one(e, reset, a))
+                .collect::<Result<_, EnvError>>()?
+        };
         out.obs.clear();
         out.rewards.clear();
         out.terminated.clear();

@@ -2,7 +2,7 @@
 
 mod common;
 
-use praxis_env::{AutoresetMode, BoxSpace, Env, VectorEnv, make};
+use praxis_env::{AutoresetMode, BoxSpace, Env, Schedule, VectorEnv, make};
 
 use common::*;
 
@@ -67,6 +67,39 @@ fn own_threads_step_on_their_pool_and_change_no_number() {
     let v = VectorEnv::new(1, |_| make("PointReach-v0", &[])).unwrap();
     let err = v.with_threads(0).unwrap_err().to_string();
     assert!(err.contains("at least 1"), "{err}");
+}
+
+/// Every schedule (the worker threads, the calling thread, the adaptive choice between
+/// them, which switches as it measures) gives the same numbers, autoresets included.
+#[test]
+fn every_schedule_gives_the_same_numbers() {
+    let run = |schedule: Schedule| {
+        let mut v = VectorEnv::new(3, |_| {
+            make("PointReach-v0", &pairs(&["max_episode_steps=4"]))
+        })
+        .unwrap()
+        .with_threads(2)
+        .unwrap()
+        .with_schedule(schedule);
+        assert_eq!(v.schedule(), schedule);
+        let (mut out, _) = v.reset(Some(21)).unwrap();
+        let mut space = BoxSpace::uniform(3 * v.act_dim(), -1.0, 1.0);
+        space.seed(2);
+        let mut resets = 0;
+        // Enough steps for the adaptive schedule to measure both ways and retry.
+        for _ in 0..80 {
+            let s = v.step(&space.sample()).unwrap();
+            out.extend(&s.obs);
+            out.extend(&s.rewards);
+            resets += s.autoreset.iter().filter(|&&r| r).count();
+        }
+        (out, resets)
+    };
+    let (parallel, resets) = run(Schedule::Parallel);
+    assert!(resets >= 30, "episodes of 4 steps autoreset: {resets}");
+    assert_eq!(parallel, run(Schedule::Serial).0);
+    assert_eq!(parallel, run(Schedule::Adaptive).0);
+    assert_eq!(Schedule::default(), Schedule::Adaptive);
 }
 
 /// Same-step autoreset: the step that ends an episode already returns the next episode's

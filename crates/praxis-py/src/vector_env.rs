@@ -6,7 +6,7 @@ use std::sync::Mutex;
 use numpy::{
     PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods,
 };
-use praxis_env::{AutoresetMode, VectorEnv, VectorStep};
+use praxis_env::{AutoresetMode, Schedule, VectorEnv, VectorStep};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
@@ -121,9 +121,11 @@ impl PyVectorEnv {
     /// `num_envs` envs `id` built from `(key, value)` pairs; `same_step` chooses same-step
     /// autoreset (default next-step). `max_episode_steps` among the pairs sets the time
     /// limit (Rust's `TimeLimit`, applied to each env). `threads`: step on a pool of that
-    /// many worker threads of its own (`None`: rayon's global pool).
+    /// many worker threads of its own (`None`: rayon's global pool). `schedule`:
+    /// `"adaptive"` (the default: each step on the worker threads or on the calling thread,
+    /// whichever is faster under the machine's load), `"parallel"` or `"serial"`.
     #[new]
-    #[pyo3(signature = (id, config, num_envs, same_step=false, threads=None))]
+    #[pyo3(signature = (id, config, num_envs, same_step=false, threads=None, schedule="adaptive"))]
     fn new(
         py: Python<'_>,
         id: &str,
@@ -131,11 +133,17 @@ impl PyVectorEnv {
         num_envs: usize,
         same_step: bool,
         threads: Option<usize>,
+        schedule: &str,
     ) -> PyResult<Self> {
         guard(|| {
             if num_envs == 0 {
                 return Err(value_err("num_envs must be at least 1"));
             }
+            let schedule = Schedule::parse(schedule).ok_or_else(|| {
+                value_err(format!(
+                    "schedule must be 'adaptive', 'parallel' or 'serial', got {schedule:?}"
+                ))
+            })?;
             let given = config.clone().unbind();
             let settings = crate::convert::settings(config)?;
             let envs = VectorEnv::new(num_envs, |_| make_env(id, &settings))
@@ -144,7 +152,8 @@ impl PyVectorEnv {
                     AutoresetMode::SameStep
                 } else {
                     AutoresetMode::NextStep
-                });
+                })
+                .with_schedule(schedule);
             let envs = match threads {
                 Some(t) => envs.with_threads(t).map_err(env_err)?,
                 None => envs,
@@ -185,6 +194,12 @@ impl PyVectorEnv {
     #[getter]
     fn num_envs(&self) -> usize {
         self.num_envs
+    }
+
+    /// How a step spreads over threads: `"adaptive"`, `"parallel"` or `"serial"`.
+    #[getter]
+    fn schedule(&self) -> PyResult<&'static str> {
+        Ok(self.lock()?.envs.schedule().name())
     }
 
     /// The worker threads the envs step on (the vector env's own pool's, or rayon's global
