@@ -280,23 +280,29 @@ fn motor_rows_n<const N: usize>(
     residual
 }
 
-/// Motor row `i` (its column of A `column`): the force `f[i]` moved toward the wanted
-/// velocity within its bound, the velocities `x` moved by the change; the squared
-/// velocity change (0 without a change).
+/// Motor row `i`'s new force from its velocity `xi` and force `old`: f + (wanted − xᵢ)/Aᵢᵢ
+/// within ±limit, with the part that does not wait on xᵢ formed first.
 #[inline(always)]
-fn motor_row(i: usize, column: &[f64], rows: MotorRows, x: &mut [f64], f: &mut [f64]) -> f64 {
-    let (inv_w, limit, old) = (rows.inv_w[i], rows.limit[i], f[i]);
-    // f + (wanted − xᵢ)/Aᵢᵢ, with the part that does not wait on xᵢ formed first.
+fn motor_force(i: usize, rows: MotorRows, xi: f64, old: f64) -> f64 {
+    let (inv_w, limit) = (rows.inv_w[i], rows.limit[i]);
     let start = rows.wanted[i].mul_add(inv_w, old);
-    let free = (-x[i]).mul_add(inv_w, start);
+    let free = (-xi).mul_add(inv_w, start);
     // `free.clamp(-limit, limit)`, written out: std's is not inlined into the FMA build.
-    let new = if free < -limit {
+    if free < -limit {
         -limit
     } else if free > limit {
         limit
     } else {
         free
-    };
+    }
+}
+
+/// Motor row `i` (its column of A `column`): the force `f[i]` moved toward the wanted
+/// velocity within its bound, the velocities `x` moved by the change; the squared
+/// velocity change (0 without a change).
+#[inline(always)]
+fn motor_row(i: usize, column: &[f64], rows: MotorRows, x: &mut [f64], f: &mut [f64]) -> f64 {
+    let (old, new) = (f[i], motor_force(i, rows, x[i], f[i]));
     if new == old {
         return 0.0;
     }
@@ -320,16 +326,7 @@ fn motor_row_next<const N: usize>(
     x: &mut [f64; N],
     f: &mut [f64; N],
 ) -> f64 {
-    let (inv_w, limit, old) = (rows.inv_w[i], rows.limit[i], f[i]);
-    let start = rows.wanted[i].mul_add(inv_w, old);
-    let free = (-x[i]).mul_add(inv_w, start);
-    let new = if free < -limit {
-        -limit
-    } else if free > limit {
-        limit
-    } else {
-        free
-    };
+    let (old, new) = (f[i], motor_force(i, rows, x[i], f[i]));
     if new == old {
         return 0.0;
     }
