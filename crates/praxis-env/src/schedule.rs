@@ -141,7 +141,12 @@ mod tests {
         assert_eq!(run(&mut a, Adaptive::BURST, 2.0, 1.0), 0);
         // Serial is faster: it runs, with a burst of parallel steps every RETRY steps.
         let rounds = 5;
-        let parallel = run(&mut a, rounds * (Adaptive::RETRY + Adaptive::BURST), 2.0, 1.0);
+        let parallel = run(
+            &mut a,
+            rounds * (Adaptive::RETRY + Adaptive::BURST),
+            2.0,
+            1.0,
+        );
         assert_eq!(parallel, rounds * Adaptive::BURST);
         // A cold first step of a burst is not counted: it does not hide that parallel steps
         // became fast once the load went, and after one burst they run.
@@ -152,7 +157,16 @@ mod tests {
         for _ in 0..(2 * (Adaptive::RETRY + Adaptive::BURST)) {
             let p = cold.parallel_next();
             let first_of_burst = matches!(cold.burst, Some((_, 0)));
-            cold.record(p, if first_of_burst { 50.0 } else if p { 0.5 } else { 1.0 });
+            cold.record(
+                p,
+                if first_of_burst {
+                    50.0
+                } else if p {
+                    0.5
+                } else {
+                    1.0
+                },
+            );
         }
         assert_eq!(run(&mut cold, Adaptive::RETRY, 0.5, 1.0), Adaptive::RETRY);
     }
