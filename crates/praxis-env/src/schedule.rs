@@ -63,9 +63,12 @@ impl Adaptive {
     pub(crate) const RETRY: u64 = 64;
     /// Steps of a burst (the first one not counted).
     pub(crate) const BURST: u64 = 4;
-    /// The weight of the newest counted measurement in a mean: high enough that one
-    /// burst of the slower way shows a change of load.
-    const WEIGHT: f64 = 0.3;
+    /// The weight of the newest counted measurement in a mean: a memory of about ten
+    /// steps, because under load a step on the workers is fast most of the time and
+    /// thousands of microseconds slow now and then (a worker waiting for its core), and a
+    /// short memory would take a lucky burst for the truth. A change of load then shows
+    /// after a few bursts.
+    const WEIGHT: f64 = 0.1;
 
     /// Whether the next step runs on the worker threads: a burst of each way first, then
     /// the faster by its mean, with a burst of the other every [`Adaptive::RETRY`] steps.
@@ -149,12 +152,12 @@ mod tests {
         );
         assert_eq!(parallel, rounds * Adaptive::BURST);
         // A cold first step of a burst is not counted: it does not hide that parallel steps
-        // became fast once the load went, and after one burst they run.
+        // became fast once the load went, and after a few bursts they run.
         let mut warm = a.clone();
-        run(&mut warm, 2 * (Adaptive::RETRY + Adaptive::BURST), 0.5, 1.0);
+        run(&mut warm, 8 * (Adaptive::RETRY + Adaptive::BURST), 0.5, 1.0);
         assert_eq!(run(&mut warm, Adaptive::RETRY, 0.5, 1.0), Adaptive::RETRY);
         let mut cold = a;
-        for _ in 0..(2 * (Adaptive::RETRY + Adaptive::BURST)) {
+        for _ in 0..(8 * (Adaptive::RETRY + Adaptive::BURST)) {
             let p = cold.parallel_next();
             let first_of_burst = matches!(cold.burst, Some((_, 0)));
             cold.record(
@@ -169,6 +172,36 @@ mod tests {
             );
         }
         assert_eq!(run(&mut cold, Adaptive::RETRY, 0.5, 1.0), Adaptive::RETRY);
+    }
+
+    /// Under load a step on the workers is mostly fast and now and then very slow: its
+    /// mean is what counts, and lucky bursts do not lure the schedule onto the workers.
+    #[test]
+    fn a_heavy_tail_on_the_workers_keeps_the_steps_on_the_calling_thread() {
+        let mut a = Adaptive::default();
+        let mut k = 0u64;
+        let mut parallel = 0u64;
+        let steps = 40 * (Adaptive::RETRY + Adaptive::BURST);
+        for _ in 0..steps {
+            let p = a.parallel_next();
+            parallel += u64::from(p);
+            let secs = if p {
+                k += 1;
+                // One step in ten waits for its core: a mean of 0.67 against 0.4.
+                if k.is_multiple_of(10) { 4.0 } else { 0.3 }
+            } else {
+                0.4
+            };
+            a.record(p, secs);
+        }
+        assert!(
+            parallel * 100 < steps * 12,
+            "{parallel} of {steps} on the workers"
+        );
+        // A quiet machine: the workers are steadily faster, and nearly every step is theirs.
+        let mut q = Adaptive::default();
+        let on_workers = run(&mut q, steps, 0.2, 0.33);
+        assert!(on_workers * 100 > steps * 90, "{on_workers} of {steps}");
     }
 
     #[test]

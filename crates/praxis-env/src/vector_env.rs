@@ -123,7 +123,9 @@ impl VectorEnv {
     }
 
     /// Choose how a step spreads over threads (default [`Schedule::Adaptive`]); the results
-    /// do not depend on it.
+    /// do not depend on it. It applies to [`VectorEnv::step`] and [`VectorEnv::step_into`];
+    /// [`VectorEnv::rollout`] always runs its blocks on the worker threads (they meet once
+    /// per rollout, not once per step).
     pub fn with_schedule(mut self, schedule: Schedule) -> Self {
         self.schedule = schedule;
         self
