@@ -20,14 +20,12 @@ pub enum Schedule {
 }
 
 impl Schedule {
-    /// The schedule of a name: `parallel`, `serial` or `adaptive`.
+    /// Every schedule, the default first.
+    pub const ALL: [Schedule; 3] = [Schedule::Adaptive, Schedule::Parallel, Schedule::Serial];
+
+    /// The schedule of a name: `adaptive`, `parallel` or `serial` (see [`Schedule::name`]).
     pub fn parse(name: &str) -> Option<Schedule> {
-        match name {
-            "parallel" => Some(Schedule::Parallel),
-            "serial" => Some(Schedule::Serial),
-            "adaptive" => Some(Schedule::Adaptive),
-            _ => None,
-        }
+        Schedule::ALL.into_iter().find(|s| s.name() == name)
     }
 
     /// Its name, as [`Schedule::parse`] reads it.
@@ -206,9 +204,10 @@ mod tests {
 
     #[test]
     fn schedules_parse_their_names() {
-        for s in [Schedule::Parallel, Schedule::Serial, Schedule::Adaptive] {
+        for s in Schedule::ALL {
             assert_eq!(Schedule::parse(s.name()), Some(s));
         }
+        assert_eq!(Schedule::parse("parallel"), Some(Schedule::Parallel));
         assert_eq!(Schedule::parse("fast"), None);
         assert_eq!(Schedule::default(), Schedule::Adaptive);
     }

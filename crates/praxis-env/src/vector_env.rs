@@ -237,22 +237,33 @@ impl VectorEnv {
 
     /// [`VectorEnv::step`] into `out`, whose buffers are cleared and reused.
     pub fn step_into(&mut self, actions: &[f64], out: &mut VectorStep) -> Result<(), EnvError> {
-        let parallel = match self.schedule {
-            Schedule::Parallel => true,
-            Schedule::Serial => false,
-            Schedule::Adaptive => self.adaptive.parallel_next(),
-        };
-        let start = std::time::Instant::now();
-        let done = if parallel {
+        match self.schedule {
+            Schedule::Parallel => self.step_on(true, actions, out),
+            Schedule::Serial => self.step_on(false, actions, out),
+            Schedule::Adaptive => {
+                let parallel = self.adaptive.parallel_next();
+                let start = std::time::Instant::now();
+                let done = self.step_on(parallel, actions, out);
+                self.adaptive
+                    .record(parallel, start.elapsed().as_secs_f64());
+                done
+            }
+        }
+    }
+
+    /// The step on the worker threads (`parallel`: within the vector env's own pool where
+    /// it has one) or on the calling thread.
+    fn step_on(
+        &mut self,
+        parallel: bool,
+        actions: &[f64],
+        out: &mut VectorStep,
+    ) -> Result<(), EnvError> {
+        if parallel {
             self.on_pool(|v| v.step_into_here(actions, out, true))
         } else {
             self.step_into_here(actions, out, false)
-        };
-        if self.schedule == Schedule::Adaptive {
-            self.adaptive
-                .record(parallel, start.elapsed().as_secs_f64());
         }
-        done
     }
 
     /// The step on the worker threads (`parallel`) or on the calling thread.

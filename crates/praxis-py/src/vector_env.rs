@@ -140,8 +140,13 @@ impl PyVectorEnv {
                 return Err(value_err("num_envs must be at least 1"));
             }
             let schedule = Schedule::parse(schedule).ok_or_else(|| {
+                let names: Vec<_> = Schedule::ALL
+                    .iter()
+                    .map(|s| format!("'{}'", s.name()))
+                    .collect();
                 value_err(format!(
-                    "schedule must be 'adaptive', 'parallel' or 'serial', got {schedule:?}"
+                    "schedule must be one of {}, got {schedule:?}",
+                    names.join(", ")
                 ))
             })?;
             let given = config.clone().unbind();
