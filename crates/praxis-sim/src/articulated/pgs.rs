@@ -297,6 +297,14 @@ fn motor_force(i: usize, rows: MotorRows, xi: f64, old: f64) -> f64 {
     }
 }
 
+/// A velocity `x` moved by a row's force change from `old` to `new` through its entry `c`
+/// of A's column: x + (new − old)·c as x − old·c + new·c, so that the chain to the next row
+/// waits on one multiply-add after the clamp, not on a subtraction too.
+#[inline(always)]
+fn moved(x: f64, c: f64, old: f64, new: f64) -> f64 {
+    new.mul_add(c, (-old).mul_add(c, x))
+}
+
 /// Motor row `i` (its column of A `column`): the force `f[i]` moved toward the wanted
 /// velocity within its bound, the velocities `x` moved by the change; the squared
 /// velocity change (0 without a change).
@@ -306,10 +314,8 @@ fn motor_row(i: usize, column: &[f64], rows: MotorRows, x: &mut [f64], f: &mut [
     if new == old {
         return 0.0;
     }
-    // x + (new − old)·c as x − old·c + new·c: the chain to the next row waits on one
-    // multiply-add after the clamp, not on a subtraction too.
     for (xj, c) in x.iter_mut().zip(column) {
-        *xj = new.mul_add(*c, (-old).mul_add(*c, *xj));
+        *xj = moved(*xj, *c, old, new);
     }
     f[i] = new;
     ((new - old) * column[i]).powi(2)
@@ -332,12 +338,12 @@ fn motor_row_next<const N: usize>(
     }
     if next < N {
         let c = column[next];
-        x[next] = new.mul_add(c, (-old).mul_add(c, x[next]));
+        x[next] = moved(x[next], c, old, new);
     }
     for j in 0..N {
         if j != next {
             let c = column[j];
-            x[j] = new.mul_add(c, (-old).mul_add(c, x[j]));
+            x[j] = moved(x[j], c, old, new);
         }
     }
     f[i] = new;
